@@ -1,0 +1,5 @@
+if(TARGET pinnpc_experiments)
+  add_executable(pinnpc_cli pinnpc.cpp)
+  set_target_properties(pinnpc_cli PROPERTIES OUTPUT_NAME pinnpc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_link_libraries(pinnpc_cli PRIVATE pinnpc_experiments CLI11::CLI11)
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+// Errors at the user-input boundary. Solvers and control steps never throw; they return
+// status values. A bad file or field is reported as "FILE: FIELD: expected …, got …".
+#include <stdexcept>
+#include <string>
+
+namespace pinnpc {
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, const std::string& field, const std::string& what);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_, field_;
+};
+
+// Exit code of the CLI for bad input (usage, files, fields).
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace pinnpc

@@ -1,0 +1,1 @@
+pinnpc_add_test(test_common SOURCES test_rotation.cpp test_yaml_util.cpp LIBS pinnpc_common)
