@@ -1,5 +1,13 @@
-if(TARGET pinnpc_experiments)
-  add_executable(pinnpc_cli pinnpc.cpp)
-  set_target_properties(pinnpc_cli PROPERTIES OUTPUT_NAME pinnpc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-  target_link_libraries(pinnpc_cli PRIVATE pinnpc_experiments CLI11::CLI11)
-endif()
+# The pinnpc CLI: main in pinnpc.cpp, one file per command group (cmd_*.cpp), each defining
+# `void add_<group>_commands(CLI::App&)` declared in commands.hpp.
+file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(pinnpc_cli pinnpc.cpp ${cmd_sources})
+set_target_properties(pinnpc_cli PROPERTIES OUTPUT_NAME pinnpc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set(cli_libs)
+foreach(m experiments control mpc pinn ident locomotion sim qp dynamics common)
+  if(TARGET pinnpc_${m})
+    list(APPEND cli_libs pinnpc_${m})
+  endif()
+endforeach()
+target_link_libraries(pinnpc_cli PRIVATE ${cli_libs} CLI11::CLI11)
+target_include_directories(pinnpc_cli PRIVATE ${CMAKE_SOURCE_DIR})

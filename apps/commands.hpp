@@ -1,0 +1,14 @@
+#pragma once
+// Command groups of the pinnpc CLI. Each command throws pinnpc::InputError on bad input
+// (main prints it on one line and exits 2) and returns its exit code.
+#include <CLI/CLI.hpp>
+
+namespace pinnpc::cli {
+
+// Sets the callback of `sub` so that it runs `fn` and stores its return as the exit code.
+void set_command(CLI::App* sub, std::function<int()> fn);
+
+void add_qp_commands(CLI::App& app);   // pinnpc qp solve | qp bench     (cmd_qp.cpp)
+void add_sim_commands(CLI::App& app);  // pinnpc sim                     (cmd_sim.cpp)
+
+}  // namespace pinnpc::cli

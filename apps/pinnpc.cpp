@@ -1,0 +1,35 @@
+// pinnpc — command-line entry point. See `pinnpc --help` and README.md.
+#include <cstdio>
+#include <exception>
+
+#include "apps/commands.hpp"
+#include "common/error.hpp"
+
+namespace pinnpc::cli {
+namespace {
+int g_exit_code = 0;
+}
+void set_command(CLI::App* sub, std::function<int()> fn) {
+  sub->callback([fn = std::move(fn)] { g_exit_code = fn(); });
+}
+}  // namespace pinnpc::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"pinnpc: OPI-PINNPC — payload identification, PINN and NMPC for quadrupeds"};
+  app.require_subcommand(1);
+  pinnpc::cli::add_qp_commands(app);
+  pinnpc::cli::add_sim_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : pinnpc::kExitBadInput;
+  } catch (const pinnpc::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return pinnpc::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return pinnpc::cli::g_exit_code;
+}

@@ -1,0 +1,38 @@
+#pragma once
+// The controller interface. A controller sees only RobotMeasurement (as a real robot's
+// hardware layer gives it) and returns joint efforts; it never sees MuJoCo.
+#include <string>
+
+#include "common/robot_measurement.hpp"
+#include "common/types.hpp"
+
+namespace pinnpc::control {
+
+// What a controller reports each tick for logging and metrics (not used for control).
+struct ControllerTelemetry {
+  State x = State::Zero();          // estimated state used by the controller
+  State x_ref = State::Zero();      // reference at this tick
+  Input u_cmd = Input::Zero();      // commanded ground reaction forces, world, N
+  std::array<bool, kNumLegs> stance{};  // planned stance per leg
+  bool tracking = false;            // true during the tracked (trotting) phase
+  double mpc_ms = -1.0;             // wall time of the MPC update done this tick, ms; <0 if none
+  // Payload estimate ω̂ = [m̂_p, p̂] and derived CoM offset estimate (torso frame).
+  double mass_est_kg = 0.0;
+  Vec3 p_est = Vec3::Zero();
+  Vec3 offset_est_m = Vec3::Zero();
+  bool identification_done = false;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  // Called once before the first step, outside the real-time loop (may allocate).
+  virtual void reset(const RobotMeasurement& m) = 0;
+  // Called at 1 kHz: joint efforts (N·m for hinges, N for slides), joint order of
+  // RobotMeasurement. No heap allocation, no I/O, never throws.
+  virtual void step(const RobotMeasurement& m, Vec12& tau) noexcept = 0;
+  virtual const ControllerTelemetry& telemetry() const = 0;
+};
+
+}  // namespace pinnpc::control
