@@ -1,0 +1,28 @@
+#pragma once
+// The robot's nominal parameters as a controller knows them (what a robot's URDF/spec sheet
+// gives). Filled by the simulator layer from the loaded model; controllers receive it and
+// never see MuJoCo. Payload excluded.
+#include <string>
+
+#include "common/types.hpp"
+
+namespace pinnpc {
+
+struct RobotDescription {
+  std::string model_file;               // the MJCF it was read from
+  double mass_total = 0.0;              // kg, whole robot without payload
+  double mass_torso = 0.0;              // kg
+  std::array<double, kNumLegs> mass_leg{};  // kg, each leg's links
+  Mat3 inertia_B = Mat3::Identity();    // kg·m², whole robot about its CoM, standing, torso frame
+  Vec3 com_B = Vec3::Zero();            // m, whole-robot CoM at standing, torso frame
+  std::array<Vec3, kNumLegs> hip_B{};   // m, HAA joint origin in torso frame
+  double stand_height = 0.38;           // m, base (torso origin) height when standing
+  double foot_radius = 0.0;             // m
+  Vec12 q_stand = Vec12::Zero();        // standing joint posture (rad | m)
+  Vec12 q_min = Vec12::Zero();          // joint range lower limits
+  Vec12 q_max = Vec12::Zero();          // joint range upper limits
+  Vec12 effort_limit = Vec12::Zero();   // |τ| limits, N·m | N
+  double friction = 0.8;                // foot–floor friction coefficient in the model
+};
+
+}  // namespace pinnpc
