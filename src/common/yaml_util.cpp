@@ -168,6 +168,16 @@ double ConfigNode::get_double_in(const std::string& key, double lo, double hi, d
   return get_double_in(key, lo, hi);
 }
 
+ConfigNode ConfigNode::node(const std::string& key) const { return ConfigNode(at(key), file_, key_path(key)); }
+
+std::optional<ConfigNode> ConfigNode::node_opt(const std::string& key) const {
+  if (!has(key)) {
+    used_->insert(key);
+    return std::nullopt;
+  }
+  return node(key);
+}
+
 ConfigNode ConfigNode::child(const std::string& key) const {
   const YAML::Node n = at(key);
   if (!n.IsMap()) fail(key, "expected a mapping, got " + describe(n));

@@ -44,6 +44,8 @@ class ConfigNode {
   double get_double_in(const std::string& key, double lo, double hi) const;
   double get_double_in(const std::string& key, double lo, double hi, double fallback) const;
 
+  ConfigNode node(const std::string& key) const;                  // required, any kind
+  std::optional<ConfigNode> node_opt(const std::string& key) const;
   ConfigNode child(const std::string& key) const;                 // required mapping
   std::optional<ConfigNode> child_opt(const std::string& key) const;
   ConfigNode element(std::size_t i) const;                          // sequence element

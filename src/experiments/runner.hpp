@@ -1,0 +1,30 @@
+#pragma once
+// The scenario runner: simulator + controller at 1 kHz, scenario events, logging and
+// the metrics of DESIGN.md ("metrics.json of pinnpc sim").
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "experiments/scenario.hpp"
+
+namespace pinnpc::experiments {
+
+struct RunOptions {
+  std::string out_dir;          // where log.csv and metrics.json go; empty: write nothing
+  double log_rate_hz = 200.0;   // rows per second in log.csv (≤ 1000, the control rate)
+  double fall_height_fraction = 0.5;  // fell if base height < this × reference height
+  double fall_tilt_rad = 0.8;   // fell if |roll| or |pitch| exceeds this
+  void validate() const;
+};
+
+struct RunResult {
+  nlohmann::json metrics;       // what metrics.json holds
+  bool fell = false;
+  double sim_time = 0.0;        // s simulated
+  double wall_time = 0.0;       // s of wall clock for the loop
+};
+
+// Runs the scenario; writes OUT/log.csv and OUT/metrics.json (each atomically) when
+// options.out_dir is set. Throws InputError for an unusable scenario (before any write).
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+}  // namespace pinnpc::experiments

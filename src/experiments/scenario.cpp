@@ -1,0 +1,163 @@
+#include "experiments/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace pinnpc::experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kControllers = {"stand", "cmpc", "acql", "opi-pinnpc"};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " | " : "") + v[i];
+  return s;
+}
+
+PayloadConfig parse_payload(const ConfigNode& n) {
+  PayloadConfig p;
+  p.mass_kg = n.get_double_in("mass", 0.0, kMaxPayloadKg);
+  p.com_offset_B = n.get_vec3("com_offset", Vec3::Zero());
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(p.com_offset_B[i]) > 0.5)
+      n.fail("com_offset", "expected offsets within ±0.5 m, got " + std::to_string(p.com_offset_B[i]));
+  if (n.has("box_size")) {
+    const Vec3 b = n.get_vec3("box_size");
+    if ((b.array() <= 0.0).any()) n.fail("box_size", "expected three positive sizes in m");
+    p.box_size = b;
+  } else {
+    n.node_opt("box_size");  // optional: marks the key as known
+  }
+  n.finish();
+  return p;
+}
+
+ControllerConfig parse_controller(const ConfigNode& root) {
+  ControllerConfig c;
+  const ConfigNode n = root.node("controller");
+  std::optional<ConfigNode> opts;
+  if (n.is_map()) {
+    opts = n;
+    c.name = n.get_string("name");
+  } else if (n.is_scalar()) {
+    c.name = n.as_string();
+  } else {
+    n.fail("", "expected a controller name or a mapping {name: ..., options}");
+  }
+  if (std::find(kControllers.begin(), kControllers.end(), c.name) == kControllers.end())
+    (opts ? *opts : root).fail(opts ? "name" : "controller",
+                               "expected one of " + join(kControllers) + ", got '" + c.name + "'");
+  if (opts) {
+    const std::string mm = opts->get_string("mass_model", "nominal");
+    if (mm == "nominal") {
+      c.mass_model = ControllerConfig::MassModel::Nominal;
+    } else if (mm == "true") {
+      c.mass_model = ControllerConfig::MassModel::True;
+    } else {
+      opts->fail("mass_model", "expected nominal or true, got '" + mm + "'");
+    }
+    opts->finish();
+  }
+  return c;
+}
+
+void parse_events(const ConfigNode& list, Scenario& s) {
+  if (!list.is_sequence()) list.fail("", "expected a list of events");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode e = list.element(i);
+    if (!e.is_map()) e.fail("", "expected an event mapping {time: ..., type: ...}");
+    const double time = e.get_double_in("time", 0.0, s.duration);
+    const std::string type = e.get_string("type");
+    if (type == "push") {
+      PushEventConfig p;
+      p.time = time;
+      p.force_W = e.get_vec3("force");
+      if (p.force_W.norm() > 5000.0) e.fail("force", "expected a push of at most 5000 N");
+      p.duration = e.get_double_in("duration", 1e-3, 10.0);
+      s.pushes.push_back(p);
+    } else if (type == "payload") {
+      PayloadEventConfig p;
+      p.time = time;
+      p.payload.mass_kg = e.get_double_in("mass", 0.0, kMaxPayloadKg);
+      p.payload.com_offset_B = e.get_vec3("com_offset", Vec3::Zero());
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(p.payload.com_offset_B[k]) > 0.5) e.fail("com_offset", "expected offsets within ±0.5 m");
+      s.payload_events.push_back(p);
+    } else {
+      e.fail("type", "expected push or payload, got '" + type + "'");
+    }
+    e.finish();
+  }
+}
+
+std::string resolve_robot(const ConfigNode& root, const std::string& scenario_file) {
+  const std::string robot = root.get_string("robot");
+  const fs::path p(robot);
+  if (p.is_absolute()) {
+    if (!fs::exists(p)) root.fail("robot", "file not found: " + robot);
+    return robot;
+  }
+  if (fs::exists(p)) return p.lexically_normal().string();
+  fs::path dir = fs::absolute(fs::path(scenario_file)).parent_path();
+  while (!dir.empty()) {
+    if (fs::exists(dir / p)) return (dir / p).lexically_normal().string();
+    if (dir == dir.root_path()) break;
+    dir = dir.parent_path();
+  }
+  root.fail("robot", "file not found: " + robot);
+}
+
+}  // namespace
+
+const char* to_string(ControllerConfig::MassModel m) {
+  return m == ControllerConfig::MassModel::True ? "true" : "nominal";
+}
+
+Scenario parse_scenario(const ConfigNode& root) {
+  if (!root.is_map()) root.fail("", "expected a mapping of scenario keys");
+  Scenario s;
+  s.file = root.file();
+  s.robot = resolve_robot(root, root.file());
+  s.controller = parse_controller(root);
+  s.duration = root.get_double_in("duration", 1e-3, 3600.0);
+  s.seed = root.get_int("seed", 1);
+
+  if (auto p = root.child_opt("payload")) s.payload = parse_payload(*p);
+
+  if (auto id = root.child_opt("identification")) {
+    s.identification.enabled = id->get_bool("enabled", s.identification.enabled);
+    s.identification.max_time = id->get_double_in("max_time", 0.0, 60.0, s.identification.max_time);
+    s.identification.continuous = id->get_bool("continuous", s.identification.continuous);
+    id->finish();
+  }
+  if (auto r = root.child_opt("reference")) {
+    s.reference.speed = r->get_double_in("speed", -1.0, 1.0, s.reference.speed);
+    s.reference.height = r->get_double_in("height", 0.2, 0.5, s.reference.height);
+    s.reference.pitch = r->get_double_in("pitch", -0.3, 0.3, s.reference.pitch);
+    s.reference.roll = r->get_double_in("roll", -0.3, 0.3, s.reference.roll);
+    s.reference.yaw = r->get_double_in("yaw", -M_PI, M_PI, s.reference.yaw);
+    r->finish();
+  }
+  if (auto g = root.child_opt("gait")) {
+    s.gait.type = g->get_string("type", s.gait.type);
+    if (s.gait.type != "trot" && s.gait.type != "stand")
+      g->fail("type", "expected trot or stand, got '" + s.gait.type + "'");
+    s.gait.period = g->get_double_in("period", 0.1, 2.0, s.gait.period);
+    s.gait.duty = g->get_double_in("duty", 0.3, 0.9, s.gait.duty);
+    g->finish();
+  }
+  if (auto ev = root.node_opt("events")) parse_events(*ev, s);
+  root.finish();
+  return s;
+}
+
+Scenario load_scenario(const std::string& file) {
+  const ConfigNode root = ConfigNode::load_file(file);
+  return parse_scenario(root);
+}
+
+}  // namespace pinnpc::experiments

@@ -1,0 +1,84 @@
+#pragma once
+// Scenario files (YAML), DESIGN.md "Contracts": every key shown there parses and is
+// validated; unknown keys are an error naming the file and the key.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/types.hpp"
+#include "common/yaml_util.hpp"
+
+namespace pinnpc::experiments {
+
+// Payload truth placed on the torso (the simulator's; controllers must estimate it).
+struct PayloadConfig {
+  double mass_kg = 0.0;                  // [0, 225] kg
+  Vec3 com_offset_B = Vec3::Zero();      // m, torso frame
+  std::optional<Vec3> box_size;          // m, solid box whose inertia the payload gets (default in sim)
+};
+
+// Controller choice and its options. `name` is one of stand | cmpc | acql | opi-pinnpc.
+struct ControllerConfig {
+  std::string name = "stand";
+  // Mass the controller's model uses: nominal (robot only; the payload is unknown) or
+  // true (the simulator's payload, an oracle for comparisons).
+  enum class MassModel { Nominal, True } mass_model = MassModel::Nominal;
+};
+
+struct IdentificationConfig {
+  bool enabled = true;       // run the identification phase before the trot
+  double max_time = 3.0;     // s, longest identification phase
+  bool continuous = false;   // keep estimating during the trot
+};
+
+struct ReferenceConfig {
+  double speed = 0.2;        // m/s, forward along the initial heading
+  double height = 0.38;      // m, base height
+  double pitch = -0.05;      // rad
+  double roll = 0.0;         // rad
+  double yaw = 2.95;         // rad, initial heading (the robot starts with this yaw)
+};
+
+struct GaitConfig {
+  std::string type = "trot";  // trot | stand
+  double period = 0.4;        // s
+  double duty = 0.5;          // stance fraction
+};
+
+struct PushEventConfig {
+  double time = 0.0;          // s
+  double duration = 0.0;      // s
+  Vec3 force_W = Vec3::Zero();  // N, world, at the torso
+};
+
+struct PayloadEventConfig {
+  double time = 0.0;          // s
+  PayloadConfig payload;      // the new payload from `time` on
+};
+
+struct Scenario {
+  std::string file;           // the YAML it was read from
+  std::string robot;          // MJCF path as resolved (exists)
+  ControllerConfig controller;
+  double duration = 10.0;     // s, total, identification included
+  int seed = 1;
+  PayloadConfig payload;
+  IdentificationConfig identification;
+  ReferenceConfig reference;
+  GaitConfig gait;
+  std::vector<PushEventConfig> pushes;
+  std::vector<PayloadEventConfig> payload_events;
+};
+
+inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum
+
+// Reads and validates a scenario file; throws InputError("FILE", "key", "expected …, got …").
+// A relative `robot` path is resolved against the working directory, then against the
+// scenario file's directory and its parents (so scenarios work from the repo root and
+// from their own folder).
+Scenario load_scenario(const std::string& file);
+Scenario parse_scenario(const ConfigNode& root);
+
+const char* to_string(ControllerConfig::MassModel m);
+
+}  // namespace pinnpc::experiments

@@ -1,0 +1,1 @@
+pinnpc_add_test(test_experiments SOURCES test_scenario.cpp LIBS pinnpc_experiments)

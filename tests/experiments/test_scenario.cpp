@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "experiments/scenario.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+const std::string kBase =
+    "robot: models/kirin/kirin.xml\n"
+    "controller: opi-pinnpc\n"
+    "duration: 12.0\n"
+    "seed: 1\n"
+    "payload: {mass: 50.0, com_offset: [0.0, 0.0, 0.0]}\n"
+    "identification: {enabled: true, max_time: 3.0}\n"
+    "reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"
+    "gait: {type: trot, period: 0.4, duty: 0.5}\n"
+    "events:\n"
+    "  - {time: 6.0, type: push, force: [0, 150, 0], duration: 0.2}\n"
+    "  - {time: 8.0, type: payload, mass: 25.0, com_offset: [0, 0, 0]}\n";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(ConfigNode::from_string(text, "s.yaml"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Scenario, DesignExampleParses) {
+  const Scenario s = parse_scenario(ConfigNode::from_string(kBase, "s.yaml"));
+  EXPECT_EQ(s.controller.name, "opi-pinnpc");
+  EXPECT_DOUBLE_EQ(s.duration, 12.0);
+  EXPECT_DOUBLE_EQ(s.payload.mass_kg, 50.0);
+  EXPECT_TRUE(s.identification.enabled);
+  EXPECT_DOUBLE_EQ(s.identification.max_time, 3.0);
+  EXPECT_DOUBLE_EQ(s.reference.yaw, 2.95);
+  EXPECT_DOUBLE_EQ(s.reference.pitch, -0.05);
+  EXPECT_EQ(s.gait.type, "trot");
+  ASSERT_EQ(s.pushes.size(), 1u);
+  EXPECT_EQ(s.pushes[0].force_W, Vec3(0, 150, 0));
+  EXPECT_DOUBLE_EQ(s.pushes[0].duration, 0.2);
+  ASSERT_EQ(s.payload_events.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.payload_events[0].payload.mass_kg, 25.0);
+  EXPECT_DOUBLE_EQ(s.payload_events[0].time, 8.0);
+  EXPECT_TRUE(std::filesystem::exists(s.robot));
+}
+
+TEST(Scenario, ControllerMappingWithOptions) {
+  const Scenario s = parse_scenario(ConfigNode::from_string(
+      replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, mass_model: true}"), "s.yaml"));
+  EXPECT_EQ(s.controller.name, "cmpc");
+  EXPECT_EQ(s.controller.mass_model, ControllerConfig::MassModel::True);
+}
+
+TEST(Scenario, BadInputNamesFileAndKey) {
+  EXPECT_EQ(error_of(replace(kBase, "duration: 12.0\n", "")), "s.yaml: duration: required key is missing");
+  EXPECT_EQ(error_of(replace(kBase, "duration: 12.0", "duration: long")),
+            "s.yaml: duration: expected a number, got 'long'");
+  EXPECT_EQ(error_of(replace(kBase, "mass: 50.0", "mass: 300.0")),
+            "s.yaml: payload.mass: expected a number in [0, 225], got 300");
+  EXPECT_EQ(error_of(replace(kBase, "mass: 50.0", "mass: -1")),
+            "s.yaml: payload.mass: expected a number in [0, 225], got -1");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: mpc9")),
+            "s.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc, got 'mpc9'");
+  EXPECT_EQ(error_of(replace(kBase, "models/kirin/kirin.xml", "models/none.xml")),
+            "s.yaml: robot: file not found: models/none.xml");
+  EXPECT_EQ(error_of(kBase + "colour: red\n"), "s.yaml: colour: unknown key");
+  EXPECT_EQ(error_of(replace(kBase, "max_time: 3.0", "max_tme: 3.0")), "s.yaml: identification.max_tme: unknown key");
+  EXPECT_EQ(error_of(replace(kBase, "type: push", "type: shove")),
+            "s.yaml: events[0].type: expected push or payload, got 'shove'");
+  EXPECT_EQ(error_of(replace(kBase, "force: [0, 150, 0]", "force: [0, 150]")),
+            "s.yaml: events[0].force: expected a list of 3 numbers, got a list of 2");
+  EXPECT_EQ(error_of(replace(kBase, "mass: 25.0", "mass: 250.0")),
+            "s.yaml: events[1].mass: expected a number in [0, 225], got 250");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, mass_model: maybe}")),
+            "s.yaml: controller.mass_model: expected nominal or true, got 'maybe'");
+  EXPECT_EQ(error_of(replace(kBase, "enabled: true", "enabled: 3")),
+            "s.yaml: identification.enabled: expected true or false, got '3'");
+}
+
+TEST(Scenario, MissingFile) {
+  try {
+    load_scenario("configs/scenarios/does-not-exist.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "configs/scenarios/does-not-exist.yaml: file not found");
+  }
+}
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const auto& f : std::filesystem::directory_iterator("configs/scenarios")) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_scenario(f.path().string())) << f.path();
+  }
+}
