@@ -1,0 +1,32 @@
+// pinnpc sim — run one scenario: simulator + controller, log.csv and metrics.json.
+#include <cstdio>
+
+#include "apps/commands.hpp"
+#include "experiments/runner.hpp"
+#include "experiments/scenario.hpp"
+
+namespace pinnpc::cli {
+
+void add_sim_commands(CLI::App& app) {
+  auto* sub = app.add_subcommand("sim", "Run a scenario (YAML) and write log.csv and metrics.json to --out");
+  auto scenario = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto opts = std::make_shared<experiments::RunOptions>();
+  sub->add_option("--scenario", *scenario, "scenario file (see docs/scenarios.md)")->required();
+  sub->add_option("--out", *out, "output directory")->required();
+  sub->add_option("--log-rate", opts->log_rate_hz, "log.csv rows per second (≤ 1000)");
+  set_command(sub, [=] {
+    const experiments::Scenario sc = experiments::load_scenario(*scenario);
+    experiments::RunOptions o = *opts;
+    o.out_dir = *out;
+    const experiments::RunResult r = experiments::run_scenario(sc, o);
+    std::printf("sim: %s, %s: fell %s, rmse position %.4f m, orientation %.4f rad, %.1fx real time\n",
+                sc.file.c_str(), sc.controller.name.c_str(), r.fell ? "yes" : "no",
+                r.metrics["rmse_position_m"].get<double>(), r.metrics["rmse_orientation_rad"].get<double>(),
+                r.metrics["realtime_factor"].get<double>());
+    std::printf("sim: wrote %s/log.csv and %s/metrics.json\n", out->c_str(), out->c_str());
+    return 0;
+  });
+}
+
+}  // namespace pinnpc::cli

@@ -1,0 +1,21 @@
+#include "experiments/controller_factory.hpp"
+
+#include "common/error.hpp"
+#include "control/stand_controller.hpp"
+
+namespace pinnpc::experiments {
+
+std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const RobotDescription& robot,
+                                                     const sim::PayloadSpec& payload_truth) {
+  const bool oracle = sc.controller.mass_model == ControllerConfig::MassModel::True;
+  if (sc.controller.name == "stand") {
+    control::StandSettings s;
+    s.mass_model = oracle;
+    auto c = std::make_unique<control::StandController>(robot, s);
+    if (oracle) c->set_payload_mass(payload_truth.mass_kg);
+    return c;
+  }
+  throw InputError(sc.file, "controller", "controller '" + sc.controller.name + "' is not available in this build");
+}
+
+}  // namespace pinnpc::experiments

@@ -1,0 +1,188 @@
+#include "experiments/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/file_util.hpp"
+#include "common/rotation.hpp"
+#include "experiments/controller_factory.hpp"
+#include "experiments/metrics.hpp"
+#include "sim/simulator.hpp"
+
+namespace pinnpc::experiments {
+
+namespace {
+
+constexpr const char* kJointNames[12] = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                                         "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw",
+                                         "vx", "vy", "vz", "wx", "wy", "wz"};
+
+// One log row, fixed layout (see docs/outputs.md).
+constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1;
+
+std::string log_header() {
+  std::ostringstream h;
+  h << "t,tracking";
+  for (auto n : kStateNames) h << ',' << n;
+  for (auto n : kStateNames) h << ",ref_" << n;
+  for (auto n : kJointNames) h << ",tau_" << n;
+  for (int l = 0; l < 4; ++l)
+    for (char a : {'x', 'y', 'z'}) h << ",Fcmd_" << kLegNames[l] << '_' << a;
+  for (int l = 0; l < 4; ++l)
+    for (char a : {'x', 'y', 'z'}) h << ",Ftrue_" << kLegNames[l] << '_' << a;
+  for (int l = 0; l < 4; ++l) h << ",contact_" << kLegNames[l];
+  for (int l = 0; l < 4; ++l) h << ",stance_" << kLegNames[l];
+  h << ",mass_est,offset_est_x,offset_est_y,offset_est_z,mass_true,mpc_ms";
+  return h.str();
+}
+
+State truth_state(const RobotMeasurement& m) {
+  State x;
+  x.segment<3>(sx::p) = m.p_WB;
+  x.segment<3>(sx::theta) = rpy_from_quat(m.quat_WB);
+  x.segment<3>(sx::v) = m.v_WB;
+  x.segment<3>(sx::w) = m.omega_W;
+  return x;
+}
+
+sim::PayloadSpec to_spec(const PayloadConfig& p) {
+  sim::PayloadSpec s;
+  s.mass_kg = p.mass_kg;
+  s.com_offset_B = p.com_offset_B;
+  if (p.box_size) s.inertia = sim::solid_box_inertia(p.mass_kg, *p.box_size);
+  return s;
+}
+
+}  // namespace
+
+void RunOptions::validate() const {
+  if (!(log_rate_hz > 0.0 && log_rate_hz <= 1000.0))
+    throw InputError("", "--log-rate", "expected a rate in (0, 1000] Hz, got " + std::to_string(log_rate_hz));
+}
+
+RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
+  opt.validate();
+  sim::Simulator simulator(sc.robot);
+  simulator.reset_standing(sc.reference.yaw);
+  simulator.set_payload(to_spec(sc.payload));
+  {
+    std::vector<sim::PushEvent> pushes;
+    for (const auto& p : sc.pushes) pushes.push_back({p.time, p.duration, p.force_W});
+    std::vector<sim::PayloadEvent> loads;
+    for (const auto& p : sc.payload_events) loads.push_back({p.time, to_spec(p.payload)});
+    simulator.set_events(std::move(pushes), std::move(loads));
+  }
+  std::unique_ptr<control::Controller> controller =
+      make_controller(sc, simulator.description(), to_spec(sc.payload));
+
+  const double dt = simulator.timestep();
+  const auto steps = static_cast<long>(std::llround(sc.duration / dt));
+  const long log_every = std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt)));
+  std::vector<std::array<double, kLogCols>> log;
+  log.reserve(static_cast<std::size_t>(steps / log_every + 2));
+  std::vector<double> mpc_ms;
+  mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
+
+  TrackingMetrics tracking, all;
+  double max_penetration = 0.0;
+  bool fell = false;
+  double fell_time = -1.0;
+  Vec12 tau = Vec12::Zero();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  controller->reset(simulator.measure());
+  long k = 0;
+  for (; k < steps; ++k) {
+    const RobotMeasurement& m = simulator.measure();
+    controller->step(m, tau);
+    const control::ControllerTelemetry& tel = controller->telemetry();
+    const State x = truth_state(m);
+    all.add(x, tel.x_ref);
+    if (tel.tracking) tracking.add(x, tel.x_ref);
+    if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
+    max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
+    if (k % log_every == 0) {
+      std::array<double, kLogCols> row{};
+      int c = 0;
+      row[c++] = m.t;
+      row[c++] = tel.tracking ? 1.0 : 0.0;
+      for (int i = 0; i < 12; ++i) row[c++] = x[i];
+      for (int i = 0; i < 12; ++i) row[c++] = tel.x_ref[i];
+      for (int i = 0; i < 12; ++i) row[c++] = tau[i];
+      for (int i = 0; i < 12; ++i) row[c++] = tel.u_cmd[i];
+      for (int l = 0; l < 4; ++l)
+        for (int a = 0; a < 3; ++a) row[c++] = m.F_contact_W[l][a];
+      for (int l = 0; l < 4; ++l) row[c++] = m.contact[l] ? 1.0 : 0.0;
+      for (int l = 0; l < 4; ++l) row[c++] = tel.stance[l] ? 1.0 : 0.0;
+      row[c++] = tel.mass_est_kg;
+      for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
+      row[c++] = simulator.payload().mass_kg;
+      row[c++] = tel.mpc_ms;
+      log.push_back(row);
+    }
+    const bool finite = x.allFinite();
+    if (!finite || x[sx::p + 2] < opt.fall_height_fraction * sc.reference.height ||
+        std::abs(wrap_angle(x[sx::theta])) > opt.fall_tilt_rad ||
+        std::abs(wrap_angle(x[sx::theta + 1])) > opt.fall_tilt_rad) {
+      fell = true;
+      fell_time = m.t;
+      ++k;
+      break;
+    }
+    simulator.step(tau);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  RunResult r;
+  r.fell = fell;
+  r.sim_time = k * dt;
+  r.wall_time = wall;
+  const TrackingMetrics& tm = tracking.count() > 0 ? tracking : all;
+  nlohmann::json& j = r.metrics;
+  j["fell"] = fell;
+  j["fell_time_s"] = fell ? nlohmann::json(fell_time) : nlohmann::json(nullptr);
+  j["rmse_position_m"] = tm.rmse_position();
+  j["rmse_orientation_rad"] = tm.rmse_orientation();
+  j["rmse_xyz_m"] = to_json(tm.rmse_xyz());
+  j["rmse_rpy_rad"] = to_json(tm.rmse_rpy());
+  j["max_position_error_m"] = tm.max_position_error();
+  j["tracked_samples"] = tm.count();
+  j["realtime_factor"] = wall > 0.0 ? r.sim_time / wall : 0.0;
+  j["sim_time_s"] = r.sim_time;
+  j["wall_time_s"] = wall;
+  j["mpc_ms"] = to_json(timing_stats(mpc_ms));
+  j["max_foot_penetration_m"] = max_penetration;
+  j["payload_mass_kg"] = sc.payload.mass_kg;
+  j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
+
+  const control::ControllerTelemetry& tel = controller->telemetry();
+  if (sc.controller.name != "stand" && sc.identification.enabled) {
+    nlohmann::json id;
+    id["mass_true_kg"] = simulator.payload().mass_kg;
+    id["mass_est_kg"] = tel.mass_est_kg;
+    id["offset_true_m"] = to_json(simulator.payload().com_offset_B);
+    id["offset_est_m"] = to_json(tel.offset_est_m);
+    j["identification"] = id;
+  }
+
+  if (!opt.out_dir.empty()) {
+    const std::filesystem::path out(opt.out_dir);
+    ensure_dir(out);
+    std::ostringstream csv;
+    csv.precision(9);
+    csv << log_header() << '\n';
+    for (const auto& row : log) {
+      for (int c = 0; c < kLogCols; ++c) csv << (c ? "," : "") << row[c];
+      csv << '\n';
+    }
+    write_file_atomic(out / "log.csv", csv.str());
+    write_file_atomic(out / "metrics.json", j.dump(2) + "\n");
+  }
+  return r;
+}
+
+}  // namespace pinnpc::experiments
