@@ -1,0 +1,1 @@
+pinnpc_add_bench(bench_locomotion SOURCES bench_locomotion.cpp LIBS pinnpc_locomotion)

@@ -1,0 +1,10 @@
+pinnpc_add_test(test_locomotion
+  SOURCES
+    test_gait_scheduler.cpp
+    test_reference_trajectory.cpp
+    test_foothold_planner.cpp
+    test_swing_trajectory.cpp
+    test_leg_controller.cpp
+    test_state_estimator.cpp
+    test_allocations.cpp
+  LIBS pinnpc_locomotion)
