@@ -1,0 +1,8 @@
+add_library(pinnpc_qp STATIC
+  settings.cpp
+  ldl.cpp
+  solver.cpp
+  qps_reader.cpp
+)
+target_include_directories(pinnpc_qp PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(pinnpc_qp PUBLIC pinnpc_common Eigen3::Eigen)

@@ -1,0 +1,161 @@
+#include "qp/ldl.hpp"
+
+#include <Eigen/OrderingMethods>
+#include <cmath>
+#include <stdexcept>
+
+namespace pinnpc::qp {
+
+void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_idx) {
+  if (n < 0 || static_cast<int>(col_ptr.size()) != n + 1 ||
+      static_cast<int>(row_idx.size()) != col_ptr[n])
+    throw std::invalid_argument("SparseLdl::analyze: inconsistent CSC arrays");
+  n_ = n;
+  const int nnz = col_ptr[n];
+
+  // Fill-reducing ordering of the symmetric pattern (AMD on K + Kᵀ).
+  perm_.resize(n);
+  iperm_.resize(n);
+  if (n > 0) {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(n, n);
+    std::vector<Eigen::Triplet<double, int>> trips;
+    trips.reserve(nnz);
+    for (int j = 0; j < n; ++j)
+      for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+        const int i = row_idx[p];
+        if (i > j || i < 0) throw std::invalid_argument("SparseLdl::analyze: entry below diagonal");
+        trips.emplace_back(i, j, 1.0);
+      }
+    pattern.setFromTriplets(trips.begin(), trips.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+    Eigen::AMDOrdering<int>()(pattern, amd);
+    for (int k = 0; k < n; ++k) perm_[k] = amd.indices()(k);
+  }
+  for (int k = 0; k < n; ++k) iperm_[perm_[k]] = k;
+
+  // Permuted upper triangle C = (P K Pᵀ) upper, with the map back to the original entries.
+  Cp_.assign(n + 1, 0);
+  Ci_.resize(nnz);
+  Cmap_.resize(nnz);
+  Cx_.assign(nnz, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+      const int a = iperm_[row_idx[p]], b = iperm_[j];
+      ++Cp_[std::max(a, b) + 1];
+    }
+  for (int k = 0; k < n; ++k) Cp_[k + 1] += Cp_[k];
+  std::vector<int> next(Cp_.begin(), Cp_.end() - 1);
+  for (int j = 0; j < n; ++j)
+    for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+      const int a = iperm_[row_idx[p]], b = iperm_[j];
+      const int q = next[std::max(a, b)]++;
+      Ci_[q] = std::min(a, b);
+      Cmap_[q] = p;
+    }
+
+  // Elimination tree and column counts of L.
+  parent_.assign(n, -1);
+  flag_.assign(n, -1);
+  Lnz_.assign(n, 0);
+  for (int k = 0; k < n; ++k) {
+    flag_[k] = k;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      int i = Ci_[p];
+      if (i >= k) continue;
+      for (; flag_[i] != k; i = parent_[i]) {
+        if (parent_[i] == -1) parent_[i] = k;
+        ++Lnz_[i];
+        flag_[i] = k;
+      }
+    }
+  }
+  Lp_.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) Lp_[k + 1] = Lp_[k] + Lnz_[k];
+  Li_.assign(Lp_[n], 0);
+  Lx_.assign(Lp_[n], 0.0);
+  Dinv_.assign(n, 0.0);
+  pattern_.assign(n, 0);
+  y_.assign(n, 0.0);
+  work_.assign(n, 0.0);
+  positive_pivots_ = 0;
+}
+
+bool SparseLdl::factor(const double* values) {
+  const int n = n_;
+  const int nnz = static_cast<int>(Ci_.size());
+  for (int q = 0; q < nnz; ++q) Cx_[q] = values[Cmap_[q]];
+
+  int* flag = flag_.data();
+  int* pattern = pattern_.data();
+  int* Lnz = Lnz_.data();
+  int* Li = Li_.data();
+  double* Lx = Lx_.data();
+  double* y = y_.data();
+  const int* parent = parent_.data();
+  const int* Lp = Lp_.data();
+  positive_pivots_ = 0;
+  bool ok = true;
+
+  // Up-looking factorization: row k of L from a sparse triangular solve with L(0:k, 0:k).
+  for (int k = 0; k < n; ++k) {
+    y[k] = 0.0;
+    int top = n;
+    flag[k] = k;
+    Lnz[k] = 0;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      int i = Ci_[p];
+      y[i] += Cx_[p];
+      int len = 0;
+      for (; flag[i] != k; i = parent[i]) {
+        pattern[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) pattern[--top] = pattern[--len];
+    }
+    double d = y[k];
+    y[k] = 0.0;
+    for (; top < n; ++top) {
+      const int i = pattern[top];
+      const double yi = y[i];
+      y[i] = 0.0;
+      const int end = Lp[i] + Lnz[i];
+      for (int p = Lp[i]; p < end; ++p) y[Li[p]] -= Lx[p] * yi;
+      const double l_ki = yi * Dinv_[i];
+      d -= l_ki * yi;
+      Li[end] = k;
+      Lx[end] = l_ki;
+      ++Lnz[i];
+    }
+    if (d == 0.0 || !std::isfinite(d)) {
+      ok = false;
+      Dinv_[k] = 0.0;
+    } else {
+      Dinv_[k] = 1.0 / d;
+      if (d > 0.0) ++positive_pivots_;
+    }
+  }
+  return ok;
+}
+
+void SparseLdl::solve(double* b) const {
+  const int n = n_;
+  double* x = work_.data();
+  for (int k = 0; k < n; ++k) x[k] = b[perm_[k]];
+  const int* Lp = Lp_.data();
+  const int* Li = Li_.data();
+  const double* Lx = Lx_.data();
+  for (int j = 0; j < n; ++j) {
+    const double xj = x[j];
+    if (xj != 0.0)
+      for (int p = Lp[j]; p < Lp[j + 1]; ++p) x[Li[p]] -= Lx[p] * xj;
+  }
+  for (int j = 0; j < n; ++j) x[j] *= Dinv_[j];
+  for (int j = n - 1; j >= 0; --j) {
+    double s = x[j];
+    for (int p = Lp[j]; p < Lp[j + 1]; ++p) s -= Lx[p] * x[Li[p]];
+    x[j] = s;
+  }
+  for (int k = 0; k < n; ++k) b[perm_[k]] = x[k];
+}
+
+}  // namespace pinnpc::qp

@@ -1,0 +1,397 @@
+#include "qp/qps_reader.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include "common/error.hpp"
+
+namespace pinnpc::qp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+enum class Section { none, name, rows, columns, rhs, ranges, bounds, quadobj, qmatrix, endata };
+enum class RowType { objective, free, equal, less, greater };
+
+struct Parser {
+  std::string file;
+  int line_no = 0;
+
+  [[noreturn]] void fail(const std::string& expected, const std::string& got) const {
+    throw InputError(file + ":" + std::to_string(line_no), "", "expected " + expected + ", got " + got);
+  }
+
+  double number(std::string_view tok) const {
+    std::string_view t = tok;
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || ec != std::errc() || ptr != t.data() + t.size())
+      fail("a number", "'" + std::string(tok) + "'");
+    if (std::abs(v) >= 1e30) v = v > 0 ? kInf : -kInf;  // MPS convention for infinity
+    return v;
+  }
+};
+
+std::vector<std::string_view> split(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r')) ++i;
+    const std::size_t b = i;
+    while (i < s.size() && s[i] != ' ' && s[i] != '\t' && s[i] != '\r') ++i;
+    if (i > b) out.push_back(s.substr(b, i - b));
+  }
+  return out;
+}
+
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+}  // namespace
+
+QpsProblem parse_qps(std::string_view text, const std::string& file) {
+  Parser ps{file};
+  QpsProblem prob;
+  prob.file = file;
+
+  std::unordered_map<std::string, int> row_index;   // name → constraint row (N rows: -1)
+  std::unordered_map<std::string, RowType> row_type;
+  std::string objective_row;
+  std::vector<RowType> types;
+  std::unordered_map<std::string, int> col_index;
+  std::vector<Eigen::Triplet<double, int>> a_trips;
+  std::vector<double> c;
+  std::vector<double> rhs;
+  std::vector<bool> has_range;
+  std::vector<double> range;
+  std::vector<double> var_lo, var_up;
+  std::vector<bool> lower_set;
+  std::map<std::pair<int, int>, std::pair<double, int>> q_entries;  // (row, col) → (value, line)
+  bool in_qmatrix = false;
+  bool ended = false;
+  Section sec = Section::none;
+  std::string last_col;
+
+  auto column = [&](std::string_view name) -> int {
+    const auto it = col_index.find(std::string(name));
+    if (it == col_index.end()) ps.fail("a column defined in COLUMNS", quoted(name));
+    return it->second;
+  };
+  auto row = [&](std::string_view name, bool allow_objective) -> int {
+    const auto it = row_type.find(std::string(name));
+    if (it == row_type.end()) ps.fail("a row defined in ROWS", quoted(name));
+    if (it->second == RowType::objective || it->second == RowType::free) {
+      if (!allow_objective) ps.fail("a constraint row", "objective/free row " + quoted(name));
+      return -1;
+    }
+    return row_index.at(std::string(name));
+  };
+
+  std::size_t pos = 0;
+  while (pos < text.size() && !ended) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++ps.line_no;
+    if (line.empty() || line[0] == '*') continue;
+    const auto tok = split(line);
+    if (tok.empty()) continue;
+
+    if (line[0] != ' ' && line[0] != '\t') {  // section header
+      const std::string_view h = tok[0];
+      if (h == "NAME") {
+        sec = Section::name;
+        const std::size_t b = line.find_first_not_of(" \t", 4);
+        if (b != std::string_view::npos) {
+          std::string_view rest = line.substr(b);
+          while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\r' || rest.back() == '\t'))
+            rest.remove_suffix(1);
+          prob.name = std::string(rest);
+        }
+      } else if (h == "ROWS") {
+        sec = Section::rows;
+      } else if (h == "COLUMNS") {
+        sec = Section::columns;
+      } else if (h == "RHS") {
+        sec = Section::rhs;
+      } else if (h == "RANGES") {
+        sec = Section::ranges;
+      } else if (h == "BOUNDS") {
+        sec = Section::bounds;
+      } else if (h == "QUADOBJ" || h == "QMATRIX") {
+        if (prob.quadobj_line != 0) ps.fail("one QUADOBJ/QMATRIX section", "a second one");
+        sec = h == "QUADOBJ" ? Section::quadobj : Section::qmatrix;
+        in_qmatrix = sec == Section::qmatrix;
+        prob.quadobj_line = ps.line_no;
+      } else if (h == "ENDATA") {
+        ended = true;
+      } else {
+        ps.fail("a section name (NAME, ROWS, COLUMNS, RHS, RANGES, BOUNDS, QUADOBJ, QMATRIX, ENDATA)",
+                quoted(h));
+      }
+      if (tok.size() > 1 && sec != Section::name)
+        ps.fail("nothing after the section name " + std::string(h), quoted(tok[1]));
+      continue;
+    }
+
+    switch (sec) {
+      case Section::none:
+      case Section::name:
+      case Section::endata:
+        ps.fail("a section header", "data line " + quoted(tok[0]));
+      case Section::rows: {
+        if (tok.size() != 2) ps.fail("'TYPE NAME' (2 fields)", std::to_string(tok.size()) + " fields");
+        const std::string name(tok[1]);
+        if (row_type.count(name)) ps.fail("a new row name", "duplicate row " + quoted(name));
+        RowType t;
+        if (tok[0] == "N") {
+          t = objective_row.empty() ? RowType::objective : RowType::free;
+          if (objective_row.empty()) objective_row = name;
+        } else if (tok[0] == "E") {
+          t = RowType::equal;
+        } else if (tok[0] == "L") {
+          t = RowType::less;
+        } else if (tok[0] == "G") {
+          t = RowType::greater;
+        } else {
+          ps.fail("a row type N, E, L or G", quoted(tok[0]));
+        }
+        row_type[name] = t;
+        if (t != RowType::objective && t != RowType::free) {
+          row_index[name] = static_cast<int>(types.size());
+          types.push_back(t);
+          prob.row_names.push_back(name);
+        }
+        break;
+      }
+      case Section::columns: {
+        if (tok.size() >= 2 && tok[1] == "'MARKER'")
+          ps.fail("continuous columns (integer MARKER lines are not supported)", quoted(tok[2 < tok.size() ? 2 : 1]));
+        if (tok.size() != 3 && tok.size() != 5)
+          ps.fail("'COLUMN ROW VALUE [ROW VALUE]' (3 or 5 fields)", std::to_string(tok.size()) + " fields");
+        const std::string cname(tok[0]);
+        int j;
+        const auto it = col_index.find(cname);
+        if (it == col_index.end()) {
+          j = static_cast<int>(c.size());
+          col_index[cname] = j;
+          prob.variable_names.push_back(cname);
+          c.push_back(0.0);
+        } else {
+          j = it->second;
+          if (cname != last_col) ps.fail("the entries of a column on consecutive lines", "column " + quoted(cname) + " again");
+        }
+        last_col = cname;
+        for (std::size_t k = 1; k + 1 < tok.size(); k += 2) {
+          const int i = row(tok[k], true);
+          const double v = ps.number(tok[k + 1]);
+          if (!std::isfinite(v)) ps.fail("a finite coefficient", quoted(tok[k + 1]));
+          if (i < 0) {
+            if (tok[k] == objective_row) c[j] += v;
+          } else {
+            a_trips.emplace_back(i, j, v);
+          }
+        }
+        break;
+      }
+      case Section::rhs:
+      case Section::ranges: {
+        // Optional set name: 3 or 5 fields with it, 2 or 4 without.
+        const std::size_t first = (tok.size() == 3 || tok.size() == 5) ? 1 : 0;
+        if (tok.size() < 2 || tok.size() > 5)
+          ps.fail("'[SET] ROW VALUE [ROW VALUE]'", std::to_string(tok.size()) + " fields");
+        if (rhs.empty()) {
+          rhs.assign(types.size(), 0.0);
+          has_range.assign(types.size(), false);
+          range.assign(types.size(), 0.0);
+        }
+        for (std::size_t k = first; k + 1 < tok.size(); k += 2) {
+          const bool is_rhs = sec == Section::rhs;
+          const int i = row(tok[k], is_rhs);
+          const double v = ps.number(tok[k + 1]);
+          if (i < 0) {
+            if (tok[k] == objective_row) prob.objective_constant = -v;
+            continue;
+          }
+          if (is_rhs) {
+            rhs[i] = v;
+          } else {
+            has_range[i] = true;
+            range[i] = v;
+          }
+        }
+        break;
+      }
+      case Section::bounds: {
+        if (var_lo.empty()) {
+          var_lo.assign(c.size(), 0.0);
+          var_up.assign(c.size(), kInf);
+          lower_set.assign(c.size(), false);
+        }
+        const std::string_view type = tok[0];
+        const bool needs_value = type == "UP" || type == "LO" || type == "FX";
+        const bool no_value = type == "FR" || type == "MI" || type == "PL";
+        if (!needs_value && !no_value)
+          ps.fail("a bound type UP, LO, FX, FR, MI or PL", quoted(type));
+        const std::size_t with_set = needs_value ? 4 : 3;
+        if (tok.size() != with_set && tok.size() != with_set - 1)
+          ps.fail("'TYPE [SET] COLUMN" + std::string(needs_value ? " VALUE'" : "'"),
+                  std::to_string(tok.size()) + " fields");
+        const std::size_t ci = tok.size() == with_set ? 2 : 1;
+        const int j = column(tok[ci]);
+        const double v = needs_value ? ps.number(tok[ci + 1]) : 0.0;
+        if (type == "UP") {
+          var_up[j] = v;
+          if (v < 0.0 && !lower_set[j] && var_lo[j] == 0.0) var_lo[j] = -kInf;
+        } else if (type == "LO") {
+          var_lo[j] = v;
+          lower_set[j] = true;
+        } else if (type == "FX") {
+          var_lo[j] = var_up[j] = v;
+          lower_set[j] = true;
+        } else if (type == "FR") {
+          var_lo[j] = -kInf;
+          var_up[j] = kInf;
+          lower_set[j] = true;
+        } else if (type == "MI") {
+          var_lo[j] = -kInf;
+          lower_set[j] = true;
+        } else {
+          var_up[j] = kInf;
+        }
+        break;
+      }
+      case Section::quadobj:
+      case Section::qmatrix: {
+        if (tok.size() != 3) ps.fail("'COLUMN COLUMN VALUE' (3 fields)", std::to_string(tok.size()) + " fields");
+        const int a = column(tok[0]), b = column(tok[1]);
+        const double v = ps.number(tok[2]);
+        if (!std::isfinite(v)) ps.fail("a finite coefficient", quoted(tok[2]));
+        const auto key = std::make_pair(a, b);
+        const auto it = q_entries.find(key);
+        if (it != q_entries.end())
+          ps.fail("each (column, column) entry once", "a repeat of line " + std::to_string(it->second.second));
+        q_entries[key] = {v, ps.line_no};
+        break;
+      }
+    }
+  }
+  if (!ended) {
+    ++ps.line_no;
+    ps.fail("ENDATA", "end of file");
+  }
+  if (objective_row.empty()) {
+    ps.line_no = 1;
+    ps.fail("an objective row (type N) in ROWS", "none");
+  }
+
+  const int n = static_cast<int>(c.size());
+  const int m = static_cast<int>(types.size());
+  if (rhs.empty()) {
+    rhs.assign(m, 0.0);
+    has_range.assign(m, false);
+    range.assign(m, 0.0);
+  }
+  if (var_lo.empty()) {
+    var_lo.assign(n, 0.0);
+    var_up.assign(n, kInf);
+  }
+  prob.c = Eigen::Map<const Eigen::VectorXd>(c.data(), n);
+  prob.A.resize(m, n);
+  prob.A.setFromTriplets(a_trips.begin(), a_trips.end());
+  prob.A.makeCompressed();
+  prob.row_lower.resize(m);
+  prob.row_upper.resize(m);
+  for (int i = 0; i < m; ++i) {
+    const double b = rhs[i], r = range[i];
+    double lo = b, up = b;
+    switch (types[i]) {
+      case RowType::equal:
+        if (has_range[i]) {
+          if (r >= 0.0) up = b + r;
+          else lo = b + r;
+        }
+        break;
+      case RowType::less:
+        lo = has_range[i] ? b - std::abs(r) : -kInf;
+        break;
+      case RowType::greater:
+        up = has_range[i] ? b + std::abs(r) : kInf;
+        break;
+      default:
+        break;
+    }
+    prob.row_lower[i] = lo;
+    prob.row_upper[i] = up;
+  }
+  prob.var_lower = Eigen::Map<const Eigen::VectorXd>(var_lo.data(), n);
+  prob.var_upper = Eigen::Map<const Eigen::VectorXd>(var_up.data(), n);
+  for (int j = 0; j < n; ++j)
+    if (prob.var_lower[j] > prob.var_upper[j]) {
+      ps.line_no = 0;
+      throw InputError(file, "BOUNDS", "expected lower ≤ upper for column " + quoted(prob.variable_names[j]) +
+                                           ", got " + std::to_string(prob.var_lower[j]) + " > " +
+                                           std::to_string(prob.var_upper[j]));
+    }
+
+  std::vector<Eigen::Triplet<double, int>> q_trips;
+  for (const auto& [key, val] : q_entries) {
+    const auto [a, b] = key;
+    q_trips.emplace_back(a, b, val.first);
+    if (!in_qmatrix && a != b && !q_entries.count({b, a})) q_trips.emplace_back(b, a, val.first);
+  }
+  prob.Q.resize(n, n);
+  prob.Q.setFromTriplets(q_trips.begin(), q_trips.end());
+  prob.Q.makeCompressed();
+  return prob;
+}
+
+QpsProblem read_qps(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "expected a readable QPS file, got none");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_qps(ss.str(), path);
+}
+
+QpData to_qp_data(const QpsProblem& p) {
+  const int n = static_cast<int>(p.c.size());
+  const int m_rows = static_cast<int>(p.row_lower.size());
+  std::vector<int> bounded;
+  for (int j = 0; j < n; ++j)
+    if (std::isfinite(p.var_lower[j]) || std::isfinite(p.var_upper[j])) bounded.push_back(j);
+  const int m = m_rows + static_cast<int>(bounded.size());
+  QpData d;
+  d.P = p.Q;
+  d.q = p.c;
+  d.objective_constant = p.objective_constant;
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(p.A.nonZeros() + bounded.size());
+  for (int j = 0; j < p.A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(p.A, j); it; ++it)
+      t.emplace_back(static_cast<int>(it.row()), j, it.value());
+  d.l.resize(m);
+  d.u.resize(m);
+  d.l.head(m_rows) = p.row_lower;
+  d.u.head(m_rows) = p.row_upper;
+  for (std::size_t k = 0; k < bounded.size(); ++k) {
+    const int j = bounded[k];
+    const int r = m_rows + static_cast<int>(k);
+    t.emplace_back(r, j, 1.0);
+    d.l[r] = p.var_lower[j];
+    d.u[r] = p.var_upper[j];
+  }
+  d.A.resize(m, n);
+  d.A.setFromTriplets(t.begin(), t.end());
+  d.A.makeCompressed();
+  return d;
+}
+
+}  // namespace pinnpc::qp

@@ -1,0 +1,104 @@
+// After setup, solve() and the data updates perform no heap allocation: global operator
+// new is replaced in this test executable and counts calls while counting is switched on.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "qp/solver.hpp"
+#include "qp_test_util.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void* counted_alloc(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return counted_alloc(size); }
+void* operator new[](std::size_t size) { return counted_alloc(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pinnpc::qp {
+namespace {
+
+struct Counter {
+  Counter() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~Counter() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+TEST(SolverAllocations, CounterSeesAllocations) {
+  Counter c;
+  auto* v = new std::vector<double>(100);
+  const long seen = c.count();
+  delete v;
+  EXPECT_GE(seen, 2);
+}
+
+TEST(SolverAllocations, SolveAndUpdatesAllocateNothingAfterSetup) {
+  const test::Problem p = test::random_qp(40, 60, 17);
+  Settings s;
+  s.polish = true;
+  s.time_limit = 10.0;  // exercises the clock path
+  Solver solver;
+  solver.setup(p.P, p.q, p.A, p.l, p.u, s);
+  Eigen::VectorXd q2 = 1.01 * p.q, l2 = p.l, u2 = p.u;
+  l2[0] = u2[0];  // row type change: ρ vector change and refactorization
+  const SparseMatrix P2 = 1.2 * p.P, A2 = 0.9 * p.A;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(40), y0 = Eigen::VectorXd::Zero(60);
+  Status s1, s2, s3, s4;
+  bool polished = false;
+  {
+    Counter c;
+    s1 = solver.solve().status;
+    polished = solver.result().polished;
+    solver.update_q(q2);
+    s2 = solver.solve().status;
+    solver.update_bounds(l2, u2);
+    s3 = solver.solve().status;
+    solver.update_P_values(P2);
+    solver.update_A_values(A2);
+    solver.warm_start(x0, y0);
+    s4 = solver.solve().status;
+    EXPECT_EQ(c.count(), 0);
+  }
+  EXPECT_EQ(s1, Status::solved);
+  EXPECT_TRUE(polished);
+  EXPECT_EQ(s2, Status::solved);
+  EXPECT_EQ(s3, Status::solved);
+  EXPECT_EQ(s4, Status::solved);
+}
+
+TEST(SolverAllocations, InfeasibleSolveAllocatesNothing) {
+  Eigen::MatrixXd A(2, 1);
+  A << 1, 1;
+  SparseMatrix As = A.sparseView(), P(1, 1);
+  Solver solver;
+  solver.setup(P, Eigen::VectorXd::Ones(1), As, Eigen::Vector2d(1, -1e30), Eigen::Vector2d(1e30, 0));
+  Status st;
+  {
+    Counter c;
+    st = solver.solve().status;
+    EXPECT_EQ(c.count(), 0);
+  }
+  EXPECT_EQ(st, Status::primal_infeasible);
+}
+
+}  // namespace
+}  // namespace pinnpc::qp
