@@ -2,8 +2,10 @@
 // override counts heap allocations while a tick loop of the whole layer runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <functional>
 #include <new>
 #include <vector>
 
