@@ -15,7 +15,7 @@ struct RobotDescription {
   std::array<double, kNumLegs> mass_leg{};  // kg, each leg's links
   Mat3 inertia_B = Mat3::Identity();    // kg·m², whole robot about its CoM, standing, torso frame
   Vec3 com_B = Vec3::Zero();            // m, whole-robot CoM at standing, torso frame
-  std::array<Vec3, kNumLegs> hip_B{};   // m, HAA joint origin in torso frame
+  std::array<Vec3, kNumLegs> hip_B = zero_per_leg<Vec3>();   // m, HAA joint origin in torso frame
   double stand_height = 0.38;           // m, base (torso origin) height when standing
   double foot_radius = 0.0;             // m
   Vec12 q_stand = Vec12::Zero();        // standing joint posture (rad | m)

@@ -28,16 +28,16 @@ struct RobotMeasurement {
   Vec3 omega_B = Vec3::Zero();       // rad/s, body
 
   // Feet (kinematics: what a robot computes from q and the IMU).
-  std::array<Vec3, kNumLegs> p_WF{};  // m, foot sphere centre, world
-  std::array<Vec3, kNumLegs> v_WF{};  // m/s, foot velocity, world
+  std::array<Vec3, kNumLegs> p_WF = zero_per_leg<Vec3>();  // m, foot sphere centre, world
+  std::array<Vec3, kNumLegs> v_WF = zero_per_leg<Vec3>();  // m/s, foot velocity, world
   // 3×3 Jacobian of the foot position (world frame) w.r.t. the leg's own three joints,
   // at fixed base: v_WF = J · q̇_leg + (base motion terms).
-  std::array<Mat3, kNumLegs> J_F{};
+  std::array<Mat3, kNumLegs> J_F = zero_per_leg<Mat3>();
 
   // Contact (a foot switch on a real robot).
   std::array<bool, kNumLegs> contact{};
   // Truth, evaluation only: contact force of the ground on each foot, world frame, N.
-  std::array<Vec3, kNumLegs> F_contact_W{};
+  std::array<Vec3, kNumLegs> F_contact_W = zero_per_leg<Vec3>();
 };
 
 }  // namespace pinnpc

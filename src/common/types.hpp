@@ -30,6 +30,15 @@ using FootVecs = Vec12;  // r_c: foot positions minus base origin, world frame, 
 enum class Leg : int { LF = 0, RF = 1, LH = 2, RH = 3 };
 inline constexpr std::array<const char*, 4> kLegNames = {"LF", "RF", "LH", "RH"};
 
+// A per-leg array of zero-initialized Eigen values (std::array{} leaves Eigen types
+// uninitialized).
+template <class T>
+std::array<T, kNumLegs> zero_per_leg() {
+  std::array<T, kNumLegs> a;
+  a.fill(T::Zero());
+  return a;
+}
+
 // Index helpers into the 12-vectors above.
 namespace sx {
 inline constexpr int p = 0, theta = 3, v = 6, w = 9;
