@@ -1,0 +1,513 @@
+#include "sim/simulator.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace pinnpc::sim {
+
+namespace {
+
+constexpr std::array<const char*, kJointsPerLeg> kJointSuffix = {"HAA", "HFE", "KFE"};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string joint_name(int leg, int j) { return std::string(kLegNames[leg]) + "_" + kJointSuffix[j]; }
+
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; the
+// simulator reports the conditions that matter through diverged() instead.
+void silent_warning(const char*) {}
+
+void install_warning_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = silent_warning; });
+}
+
+}  // namespace
+
+Vec3 default_payload_box_size() { return {0.4, 0.3, 0.2}; }
+
+Mat3 solid_box_inertia(double mass_kg, const Vec3& s) {
+  const double k = mass_kg / 12.0;
+  return Vec3(k * (s.y() * s.y() + s.z() * s.z()), k * (s.x() * s.x() + s.z() * s.z()),
+              k * (s.x() * s.x() + s.y() * s.y()))
+      .asDiagonal();
+}
+
+Mat3 PayloadSpec::effective_inertia() const {
+  return inertia ? *inertia : solid_box_inertia(mass_kg, default_payload_box_size());
+}
+
+void PayloadSpec::validate() const {
+  if (!std::isfinite(mass_kg) || mass_kg < 0.0)
+    throw InputError("", "payload.mass", "expected a finite mass ≥ 0 kg, got " + fmt(mass_kg));
+  if (!com_offset_B.allFinite())
+    throw InputError("", "payload.com_offset", "expected finite values (m), got non-finite");
+  if (!inertia) return;
+  const Mat3& I = *inertia;
+  if (!I.allFinite())
+    throw InputError("", "payload.inertia", "expected finite values (kg·m²), got non-finite");
+  const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+    throw InputError("", "payload.inertia", "expected a symmetric matrix, got an asymmetric one");
+  const Vec3 ev = Eigen::SelfAdjointEigenSolver<Mat3>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-9 * scale;
+  if (ev.minCoeff() < -tol)
+    throw InputError("", "payload.inertia",
+                     "expected a positive semi-definite matrix, got eigenvalue " + fmt(ev.minCoeff()));
+  // Principal moments of a rigid body: the largest is at most the sum of the other two.
+  if (ev(2) > ev(0) + ev(1) + tol)
+    throw InputError("", "payload.inertia",
+                     "expected principal moments with I3 ≤ I1 + I2, got " + fmt(ev(0)) + ", " +
+                         fmt(ev(1)) + ", " + fmt(ev(2)));
+}
+
+void SimSettings::validate() const {
+  if (!std::isfinite(timestep) || timestep <= 0.0 || timestep > 0.0025)
+    throw InputError("", "sim.timestep", "expected a value in (0, 0.0025] s, got " + fmt(timestep));
+}
+
+struct Simulator::Impl {
+  std::string path;
+  SimSettings settings;
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+
+  // Model indices, resolved by name once.
+  int torso_body = -1, payload_body = -1, floor_geom = -1, torso_geom = -1, key_stand = -1;
+  std::array<int, kNumLegs> foot_geom{}, shank_body{};
+  std::array<int, kNumJoints> jnt_id{}, qpos_adr{}, dof_adr{}, act_id{};
+  std::array<int, kNumJoints> sens_q{}, sens_qd{}, sens_tau{};
+  int sens_quat = -1, sens_gyro = -1, sens_acc = -1;
+  Vec12 effort_limit = Vec12::Zero();
+
+  RobotDescription desc;
+  PayloadSpec payload;
+  std::vector<PushEvent> pushes;
+  std::vector<PayloadEvent> payload_events;  // sorted by time
+  std::size_t next_payload_event = 0;
+
+  // True when MuJoCo's position/velocity stages are current for the state in d.
+  bool pv_current = false;
+  std::vector<mjtNum> jacp;                     // 3 × nv, row-major, for mj_jac
+  std::array<Vec3, kNumLegs> F_contact_W = zero_per_leg<Vec3>();  // N, from the last constraint solve
+  RobotMeasurement meas;
+
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(path, "", what); }
+
+  int id(int type, const std::string& name, const char* kind) const {
+    const int i = mj_name2id(m, type, name.c_str());
+    if (i < 0) fail(std::string("expected ") + kind + " '" + name + "' in the model, not found");
+    return i;
+  }
+
+  void load() {
+    if (!std::filesystem::exists(path)) fail("file not found");
+    install_warning_handler();
+    char err[1000] = "";
+    m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+    if (!m) fail(std::string("MuJoCo could not load the model: ") + err);
+    d = mj_makeData(m);
+    m->opt.timestep = settings.timestep;
+    if (!settings.clamp_torques) m->opt.disableflags |= mjDSBL_CLAMPCTRL;
+
+    torso_body = id(mjOBJ_BODY, "torso", "body");
+    payload_body = id(mjOBJ_BODY, "payload", "body");
+    floor_geom = id(mjOBJ_GEOM, "floor", "geom");
+    torso_geom = id(mjOBJ_GEOM, "torso", "geom");
+    key_stand = id(mjOBJ_KEY, "stand", "keyframe");
+    if (m->body_jntnum[torso_body] != 1 || m->jnt_type[m->body_jntadr[torso_body]] != mjJNT_FREE ||
+        m->jnt_qposadr[m->body_jntadr[torso_body]] != 0)
+      fail("expected the torso to have a single free joint first in qpos");
+    if (m->body_parentid[payload_body] != torso_body || m->body_jntnum[payload_body] != 0)
+      fail("expected body 'payload' to be a child of 'torso' without joints");
+    if (m->nq != 7 + kNumJoints || m->nv != 6 + kNumJoints)
+      fail("expected 12 joints besides the free joint, got nv = " + std::to_string(m->nv));
+
+    for (int l = 0; l < kNumLegs; ++l) {
+      const std::string L = kLegNames[l];
+      foot_geom[l] = id(mjOBJ_GEOM, L + "_foot", "geom");
+      shank_body[l] = id(mjOBJ_BODY, L + "_shank", "body");
+      if (m->geom_type[foot_geom[l]] != mjGEOM_SPHERE || m->geom_bodyid[foot_geom[l]] != shank_body[l])
+        fail("expected geom '" + L + "_foot' to be a sphere on body '" + L + "_shank'");
+      for (int j = 0; j < kJointsPerLeg; ++j) {
+        const int k = l * kJointsPerLeg + j;
+        const std::string n = joint_name(l, j);
+        jnt_id[k] = id(mjOBJ_JOINT, n, "joint");
+        const int want = j == 2 ? mjJNT_SLIDE : mjJNT_HINGE;
+        if (m->jnt_type[jnt_id[k]] != want)
+          fail("expected joint '" + n + "' to be a " + (j == 2 ? "slide" : "hinge"));
+        if (!m->jnt_limited[jnt_id[k]]) fail("expected joint '" + n + "' to have a range");
+        qpos_adr[k] = m->jnt_qposadr[jnt_id[k]];
+        dof_adr[k] = m->jnt_dofadr[jnt_id[k]];
+        act_id[k] = id(mjOBJ_ACTUATOR, n, "actuator");
+        if (m->actuator_trntype[act_id[k]] != mjTRN_JOINT || m->actuator_trnid[2 * act_id[k]] != jnt_id[k] ||
+            !m->actuator_ctrllimited[act_id[k]])
+          fail("expected actuator '" + n + "' to be a ctrl-limited motor on joint '" + n + "'");
+        const double* cr = m->actuator_ctrlrange + 2 * act_id[k];
+        effort_limit(k) = std::min(-cr[0], cr[1]) * std::abs(m->actuator_gear[6 * act_id[k]]);
+        sens_q[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_q", "sensor")];
+        sens_qd[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_qd", "sensor")];
+        sens_tau[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_tau", "sensor")];
+      }
+    }
+    sens_quat = m->sensor_adr[id(mjOBJ_SENSOR, "imu_quat", "sensor")];
+    sens_gyro = m->sensor_adr[id(mjOBJ_SENSOR, "imu_gyro", "sensor")];
+    sens_acc = m->sensor_adr[id(mjOBJ_SENSOR, "imu_acc", "sensor")];
+    jacp.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
+  }
+
+  // Nominal parameters at the standing pose, payload excluded (its mass is 0 after load).
+  void describe() {
+    const mjtNum* key = m->key_qpos + static_cast<std::size_t>(key_stand) * m->nq;
+    mju_copy(d->qpos, key, m->nq);
+    mju_zero(d->qvel, m->nv);
+    mj_forward(m, d);
+    desc = RobotDescription{};
+    desc.model_file = path;
+    const Vec3 p_WB(d->xpos + 3 * torso_body);
+    const Mat3 R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * torso_body);
+    double mass = 0.0;
+    Vec3 mc = Vec3::Zero();
+    for (int b = 1; b < m->nbody; ++b) {
+      if (b == payload_body) continue;
+      mass += m->body_mass[b];
+      mc += m->body_mass[b] * Vec3(d->xipos + 3 * b);
+    }
+    const Vec3 com_W = mc / mass;
+    Mat3 I_W = Mat3::Zero();
+    for (int b = 1; b < m->nbody; ++b) {
+      if (b == payload_body) continue;
+      const Mat3 R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->ximat + 9 * b);
+      const Vec3 r = Vec3(d->xipos + 3 * b) - com_W;
+      I_W += R * Vec3(m->body_inertia + 3 * b).asDiagonal() * R.transpose() +
+             m->body_mass[b] * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
+    }
+    desc.mass_total = mass;
+    desc.mass_torso = m->body_mass[torso_body];
+    desc.inertia_B = R_WB.transpose() * I_W * R_WB;
+    desc.com_B = R_WB.transpose() * (com_W - p_WB);
+    for (int l = 0; l < kNumLegs; ++l) {
+      const std::string L = kLegNames[l];
+      desc.mass_leg[l] = m->body_mass[id(mjOBJ_BODY, L + "_hip", "body")] +
+                         m->body_mass[id(mjOBJ_BODY, L + "_thigh", "body")] + m->body_mass[shank_body[l]];
+      desc.hip_B[l] = R_WB.transpose() * (Vec3(d->xanchor + 3 * jnt_id[l * kJointsPerLeg]) - p_WB);
+    }
+    desc.stand_height = key[2];
+    desc.foot_radius = m->geom_size[3 * foot_geom[0]];
+    for (int k = 0; k < kNumJoints; ++k) {
+      desc.q_stand(k) = key[qpos_adr[k]];
+      desc.q_min(k) = m->jnt_range[2 * jnt_id[k]];
+      desc.q_max(k) = m->jnt_range[2 * jnt_id[k] + 1];
+    }
+    desc.effort_limit = effort_limit;
+    desc.friction = std::max(m->geom_friction[3 * foot_geom[0]], m->geom_friction[3 * floor_geom]);
+  }
+
+  int foot_of_contact(const mjContact& c, bool& foot_is_geom1) const {
+    for (int l = 0; l < kNumLegs; ++l) {
+      if (c.geom1 == foot_geom[l] && c.geom2 == floor_geom) {
+        foot_is_geom1 = true;
+        return l;
+      }
+      if (c.geom2 == foot_geom[l] && c.geom1 == floor_geom) {
+        foot_is_geom1 = false;
+        return l;
+      }
+    }
+    return -1;
+  }
+
+  // Contact forces of the ground on each foot from the constraint solve in d (world, N).
+  void collect_contact_forces() {
+    for (auto& f : F_contact_W) f.setZero();
+    for (int i = 0; i < d->ncon; ++i) {
+      bool foot_first = false;
+      const int l = foot_of_contact(d->contact[i], foot_first);
+      if (l < 0) continue;
+      mjtNum f6[6];
+      mj_contactForce(m, d, i, f6);
+      // frame rows: normal (from geom1 to geom2), tangents; the force acts on geom2 along +.
+      const mjtNum* fr = d->contact[i].frame;
+      const Vec3 f_W = f6[0] * Vec3(fr) + f6[1] * Vec3(fr + 3) + f6[2] * Vec3(fr + 6);
+      F_contact_W[l] += foot_first ? Vec3(-f_W) : f_W;
+    }
+  }
+
+  void forward() {
+    mj_forward(m, d);
+    collect_contact_forces();
+    pv_current = true;
+  }
+
+  void apply_payload(const PayloadSpec& p) noexcept {
+    payload = p;
+    const Mat3 I = p.effective_inertia();
+    Eigen::SelfAdjointEigenSolver<Mat3> es(I);
+    Mat3 V = es.eigenvectors();
+    if (V.determinant() < 0) V.col(0) = -V.col(0);
+    const Quat q(V);
+    const int b = payload_body;
+    m->body_mass[b] = p.mass_kg;
+    m->body_sameframe[b] = 0;  // the inertial frame (offset, principal axes) differs from the body's
+    for (int i = 0; i < 3; ++i) {
+      m->body_ipos[3 * b + i] = p.com_offset_B(i);
+      m->body_inertia[3 * b + i] = std::max(0.0, es.eigenvalues()(i));
+    }
+    m->body_iquat[4 * b + 0] = q.w();
+    m->body_iquat[4 * b + 1] = q.x();
+    m->body_iquat[4 * b + 2] = q.y();
+    m->body_iquat[4 * b + 3] = q.z();
+    // mj_setConst evaluates the model at qpos0 in d: keep the state around it.
+    std::array<mjtNum, 7 + kNumJoints> qpos;
+    std::array<mjtNum, 6 + kNumJoints> qvel, warm;
+    std::array<mjtNum, kNumJoints> ctrl;
+    const mjtNum t = d->time;
+    mju_copy(qpos.data(), d->qpos, m->nq);
+    mju_copy(qvel.data(), d->qvel, m->nv);
+    mju_copy(warm.data(), d->qacc_warmstart, m->nv);
+    mju_copy(ctrl.data(), d->ctrl, m->nu);
+    mj_setConst(m, d);
+    mju_copy(d->qpos, qpos.data(), m->nq);
+    mju_copy(d->qvel, qvel.data(), m->nv);
+    mju_copy(d->qacc_warmstart, warm.data(), m->nv);
+    mju_copy(d->ctrl, ctrl.data(), m->nu);
+    d->time = t;
+    forward();
+  }
+
+  bool due(double t_event) const { return d->time >= t_event - 0.5 * m->opt.timestep; }
+
+  // Position/velocity stages at the current time, after applying the payload events due.
+  void ensure_pv() noexcept {
+    while (next_payload_event < payload_events.size() && due(payload_events[next_payload_event].time))
+      apply_payload(payload_events[next_payload_event++].payload);
+    if (!pv_current) {
+      mj_step1(m, d);
+      pv_current = true;
+    }
+  }
+
+  void fill_measurement() noexcept {
+    RobotMeasurement& r = meas;
+    const mjtNum* s = d->sensordata;
+    r.t = d->time;
+    for (int k = 0; k < kNumJoints; ++k) {
+      r.q(k) = s[sens_q[k]];
+      r.qd(k) = s[sens_qd[k]];
+      r.tau(k) = s[sens_tau[k]];
+    }
+    r.imu_quat = Quat(s[sens_quat], s[sens_quat + 1], s[sens_quat + 2], s[sens_quat + 3]).normalized();
+    r.imu_gyro = Vec3(s + sens_gyro);
+    r.imu_acc = Vec3(s + sens_acc);
+    r.p_WB = Vec3(d->qpos);
+    r.quat_WB = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]).normalized();
+    r.v_WB = Vec3(d->qvel);
+    r.omega_B = Vec3(d->qvel + 3);
+    r.omega_W = r.quat_WB * r.omega_B;
+    const int nv = m->nv;
+    for (int l = 0; l < kNumLegs; ++l) {
+      const mjtNum* p = d->geom_xpos + 3 * foot_geom[l];
+      r.p_WF[l] = Vec3(p);
+      mj_jac(m, d, jacp.data(), nullptr, p, shank_body[l]);
+      for (int row = 0; row < 3; ++row) {
+        const mjtNum* jr = jacp.data() + static_cast<std::size_t>(row) * nv;
+        double v = 0.0;
+        for (int c = 0; c < nv; ++c) v += jr[c] * d->qvel[c];
+        r.v_WF[l](row) = v;
+        for (int j = 0; j < kJointsPerLeg; ++j) r.J_F[l](row, j) = jr[dof_adr[l * kJointsPerLeg + j]];
+      }
+      r.contact[l] = false;
+      r.F_contact_W[l] = F_contact_W[l];
+    }
+    for (int i = 0; i < d->ncon; ++i) {
+      bool foot_first = false;
+      const int l = foot_of_contact(d->contact[i], foot_first);
+      if (l >= 0) r.contact[l] = true;
+    }
+  }
+
+  void reset_standing(double yaw, const Eigen::Vector2d& xy) {
+    mj_resetData(m, d);
+    const mjtNum* key = m->key_qpos + static_cast<std::size_t>(key_stand) * m->nq;
+    mju_copy(d->qpos, key, m->nq);
+    d->qpos[0] = xy.x();
+    d->qpos[1] = xy.y();
+    d->qpos[3] = std::cos(0.5 * yaw);
+    d->qpos[4] = 0.0;
+    d->qpos[5] = 0.0;
+    d->qpos[6] = std::sin(0.5 * yaw);
+    next_payload_event = 0;
+    forward();
+  }
+};
+
+Simulator::Simulator(const std::string& mjcf_path, const SimSettings& settings)
+    : impl_(std::make_unique<Impl>()) {
+  settings.validate();
+  impl_->path = mjcf_path;
+  impl_->settings = settings;
+  impl_->load();
+  impl_->describe();
+  impl_->apply_payload(PayloadSpec{});
+  impl_->reset_standing(0.0, Eigen::Vector2d::Zero());
+}
+
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+const RobotDescription& Simulator::description() const { return impl_->desc; }
+const SimSettings& Simulator::settings() const { return impl_->settings; }
+
+void Simulator::set_payload(const PayloadSpec& payload) {
+  payload.validate();
+  impl_->apply_payload(payload);
+}
+
+const PayloadSpec& Simulator::payload() const { return impl_->payload; }
+
+void Simulator::reset_standing(double yaw, const Eigen::Vector2d& xy) {
+  if (!std::isfinite(yaw) || !xy.allFinite())
+    throw InputError("", "reset", "expected a finite yaw and position, got non-finite");
+  impl_->reset_standing(yaw, xy);
+}
+
+void Simulator::set_events(std::vector<PushEvent> pushes, std::vector<PayloadEvent> payload_events) {
+  for (std::size_t i = 0; i < pushes.size(); ++i) {
+    const PushEvent& e = pushes[i];
+    const std::string f = "pushes[" + std::to_string(i) + "].";
+    if (!std::isfinite(e.time) || e.time < 0.0)
+      throw InputError("", f + "time", "expected a finite time ≥ 0 s, got " + fmt(e.time));
+    if (!std::isfinite(e.duration) || e.duration <= 0.0)
+      throw InputError("", f + "duration", "expected a finite duration > 0 s, got " + fmt(e.duration));
+    if (!e.force_W.allFinite()) throw InputError("", f + "force", "expected finite values (N), got non-finite");
+  }
+  for (std::size_t i = 0; i < payload_events.size(); ++i) {
+    const PayloadEvent& e = payload_events[i];
+    const std::string f = "payload_events[" + std::to_string(i) + "].";
+    if (!std::isfinite(e.time) || e.time < 0.0)
+      throw InputError("", f + "time", "expected a finite time ≥ 0 s, got " + fmt(e.time));
+    try {
+      e.payload.validate();
+    } catch (const InputError& err) {
+      throw InputError("", f + err.field(), err.what());
+    }
+  }
+  std::stable_sort(payload_events.begin(), payload_events.end(),
+                   [](const PayloadEvent& a, const PayloadEvent& b) { return a.time < b.time; });
+  impl_->pushes = std::move(pushes);
+  impl_->payload_events = std::move(payload_events);
+  impl_->next_payload_event = 0;
+  while (impl_->next_payload_event < impl_->payload_events.size() &&
+         impl_->payload_events[impl_->next_payload_event].time < impl_->d->time -
+                                                                     0.5 * impl_->m->opt.timestep)
+    ++impl_->next_payload_event;
+}
+
+const RobotMeasurement& Simulator::measure() {
+  impl_->ensure_pv();
+  impl_->fill_measurement();
+  return impl_->meas;
+}
+
+void Simulator::step(const Vec12& tau) noexcept {
+  Impl& s = *impl_;
+  s.ensure_pv();
+  for (int k = 0; k < kNumJoints; ++k) {
+    double u = std::isfinite(tau(k)) ? tau(k) : 0.0;
+    if (s.settings.clamp_torques) u = std::clamp(u, -s.effort_limit(k), s.effort_limit(k));
+    s.d->ctrl[s.act_id[k]] = u / s.m->actuator_gear[6 * s.act_id[k]];
+  }
+  mjtNum* xf = s.d->xfrc_applied + 6 * s.torso_body;
+  mju_zero(xf, 6);
+  const double t = s.d->time, h = 0.5 * s.m->opt.timestep;
+  for (const PushEvent& e : s.pushes) {
+    if (t >= e.time - h && t < e.time + e.duration - h)
+      for (int i = 0; i < 3; ++i) xf[i] += e.force_W(i);
+  }
+  mj_step2(s.m, s.d);
+  s.collect_contact_forces();
+  s.pv_current = false;
+}
+
+double Simulator::time() const { return impl_->d->time; }
+double Simulator::timestep() const { return impl_->m->opt.timestep; }
+
+double Simulator::total_mass() const {
+  double mass = 0.0;
+  for (int b = 1; b < impl_->m->nbody; ++b) mass += impl_->m->body_mass[b];
+  return mass;
+}
+
+Vec3 Simulator::com_W() const { return Vec3(impl_->d->subtree_com + 3 * impl_->torso_body); }
+
+Momentum Simulator::momentum() {
+  Impl& s = *impl_;
+  s.ensure_pv();
+  mj_subtreeVel(s.m, s.d);
+  Momentum p;
+  p.linear_W = s.m->body_subtreemass[s.torso_body] * Vec3(s.d->subtree_linvel + 3 * s.torso_body);
+  p.angular_W = Vec3(s.d->subtree_angmom + 3 * s.torso_body);
+  return p;
+}
+
+double Simulator::max_foot_penetration() const {
+  const Impl& s = *impl_;
+  double depth = 0.0;
+  for (int i = 0; i < s.d->ncon; ++i) {
+    bool foot_first = false;
+    if (s.foot_of_contact(s.d->contact[i], foot_first) >= 0) depth = std::max(depth, -s.d->contact[i].dist);
+  }
+  return depth;
+}
+
+bool Simulator::torso_contact() const {
+  const Impl& s = *impl_;
+  for (int i = 0; i < s.d->ncon; ++i) {
+    const mjContact& c = s.d->contact[i];
+    if ((c.geom1 == s.torso_geom && c.geom2 == s.floor_geom) || (c.geom2 == s.torso_geom && c.geom1 == s.floor_geom))
+      return true;
+  }
+  return false;
+}
+
+bool Simulator::diverged() const {
+  const mjData* d = impl_->d;
+  return d->warning[mjWARN_BADQPOS].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
+         d->warning[mjWARN_BADQACC].number > 0;
+}
+
+VecX Simulator::qpos() const { return Eigen::Map<const VecX>(impl_->d->qpos, impl_->m->nq); }
+VecX Simulator::qvel() const { return Eigen::Map<const VecX>(impl_->d->qvel, impl_->m->nv); }
+
+void Simulator::set_state(const VecX& qpos, const VecX& qvel) {
+  Impl& s = *impl_;
+  if (qpos.size() != s.m->nq || !qpos.allFinite())
+    throw InputError("", "qpos", "expected " + std::to_string(s.m->nq) + " finite values, got " +
+                                     std::to_string(qpos.size()));
+  if (qvel.size() != s.m->nv || !qvel.allFinite())
+    throw InputError("", "qvel", "expected " + std::to_string(s.m->nv) + " finite values, got " +
+                                     std::to_string(qvel.size()));
+  mju_copy(s.d->qpos, qpos.data(), s.m->nq);
+  mju_copy(s.d->qvel, qvel.data(), s.m->nv);
+  s.forward();
+}
+
+}  // namespace pinnpc::sim

@@ -1,0 +1,142 @@
+#pragma once
+// The simulator layer: the Kirin-like robot (models/kirin/kirin.xml) in MuJoCo 2.2.2 at
+// 1 kHz, with a payload rigidly fixed on the torso whose mass, CoM offset and inertia can be
+// changed at run time, scenario events (pushes, payload changes) and a RobotMeasurement per
+// tick. This is the only module that includes MuJoCo; this header does not (pimpl).
+//
+// Loop protocol (one control tick):
+//   const RobotMeasurement& m = sim.measure();   // state at time t
+//   controller.step(m, tau);
+//   sim.step(tau);                                // t → t + dt
+// measure() runs MuJoCo's position/velocity stages (mj_step1) so that q, q̇ and the
+// kinematics are those of time t; step() applies the efforts and integrates (mj_step2).
+// Quantities of MuJoCo's acceleration stage (accelerometer, measured actuator effort,
+// contact forces) are those of the last integration step, i.e. what acted over [t − dt, t]
+// (after reset / set_payload / set_state: those of a static evaluation at t).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/robot_description.hpp"
+#include "common/robot_measurement.hpp"
+#include "common/types.hpp"
+
+namespace pinnpc::sim {
+
+// The payload truth. It is a rigid body welded to the torso; its frame is the torso frame.
+struct PayloadSpec {
+  double mass_kg = 0.0;              // kg, ≥ 0 (0: no payload; represented exactly)
+  Vec3 com_offset_B = Vec3::Zero();  // m, payload CoM in the torso frame (from the torso origin)
+  // kg·m², about the payload CoM, torso-frame axes; symmetric positive semi-definite with
+  // principal moments satisfying the triangle inequality. Unset: a solid box of
+  // default_payload_box_size() with mass_kg.
+  std::optional<Mat3> inertia;
+  // Throws InputError("", "payload.<field>", "expected …, got …").
+  void validate() const;
+  // The inertia the simulator uses: `inertia` if set, else the default box's.
+  Mat3 effective_inertia() const;
+};
+
+// m: size (x, y, z) of the solid box whose inertia a payload gets by default (0.4 × 0.3 × 0.2).
+Vec3 default_payload_box_size();
+// kg·m², about the CoM in the box axes: diag(m/12 (y²+z²), m/12 (x²+z²), m/12 (x²+y²)).
+Mat3 solid_box_inertia(double mass_kg, const Vec3& size_m);
+
+// A horizontal/vertical push on the torso: force_W applied at the torso body's CoM (the torso
+// origin) for t ∈ [time, time + duration).
+struct PushEvent {
+  double time = 0.0;            // s
+  double duration = 0.0;        // s, > 0
+  Vec3 force_W = Vec3::Zero();  // N, world frame
+};
+
+// The payload becomes `payload` at `time` (state is kept; mass, CoM and inertia change).
+struct PayloadEvent {
+  double time = 0.0;  // s
+  PayloadSpec payload;
+};
+
+struct SimSettings {
+  // s, physics step; the model's 0.001 by default. ≤ 0.0025 so that the foot contact time
+  // constant (solref 0.005 s) spans at least two steps.
+  double timestep = 0.001;
+  // true: efforts are clamped to the actuator limits (the model's ctrlrange) before they are
+  // applied; false: applied as commanded (for model-ablation runs only).
+  bool clamp_torques = true;
+  // Throws InputError("", "sim.<field>", "expected …, got …").
+  void validate() const;
+};
+
+// Linear and angular momentum of the whole robot (payload included), world frame.
+struct Momentum {
+  Vec3 linear_W = Vec3::Zero();   // kg·m/s, = total mass × CoM velocity
+  Vec3 angular_W = Vec3::Zero();  // kg·m²/s, about the whole-robot CoM
+};
+
+class Simulator {
+ public:
+  // Loads the MJCF (each Simulator owns its own mjModel/mjData: payload edits change the
+  // model). Throws InputError(path, "", "file not found") for a missing file and
+  // InputError(path, "", <MuJoCo's message>) if it does not load or lacks the named bodies,
+  // joints, actuators, sensors, foot geoms or the "stand" keyframe. The robot is left in the
+  // standing pose (reset_standing(0)) with no payload.
+  explicit Simulator(const std::string& mjcf_path, const SimSettings& settings = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+  Simulator(Simulator&&) noexcept;
+  Simulator& operator=(Simulator&&) noexcept;
+
+  // Nominal robot parameters computed from the loaded model at the standing pose (payload
+  // excluded): masses, whole-robot inertia and CoM, hip positions, limits, q_stand.
+  const RobotDescription& description() const;
+  const SimSettings& settings() const;
+
+  // Sets the payload truth (validated; throws InputError). Keeps qpos, qvel and time; the
+  // total mass, CoM and inertia change immediately (mj_setConst with the state preserved).
+  void set_payload(const PayloadSpec& payload);
+  const PayloadSpec& payload() const;  // the truth currently in the simulation
+
+  // Standing pose of the "stand" keyframe: base at (xy, stand height), level, heading `yaw`
+  // (rad), joints at q_stand, feet touching the floor, zero velocity, t = 0, no applied
+  // forces. Keeps the current payload; re-arms all events.
+  void reset_standing(double yaw, const Eigen::Vector2d& xy = Eigen::Vector2d::Zero());
+
+  // Scenario events (validated; throws InputError "events[i].<field>"). Replaces earlier ones.
+  void set_events(std::vector<PushEvent> pushes, std::vector<PayloadEvent> payload_events);
+
+  // The measurement at the current time (allocation-free; see the loop protocol above).
+  const RobotMeasurement& measure();
+  // Applies `tau` (N·m | N, joint order of RobotMeasurement; clamped to the limits if
+  // settings().clamp_torques), due payload events and active pushes, then integrates one step.
+  // Allocation-free and non-throwing (payload events are validated in set_events).
+  void step(const Vec12& tau) noexcept;
+
+  double time() const;        // s
+  double timestep() const;    // s
+  double total_mass() const;  // kg, robot + payload
+  Vec3 com_W() const;         // m, whole-robot CoM (payload included), world
+  Momentum momentum();        // at the current state (runs the velocity stage if needed)
+  // m, max over the current foot–floor contacts of the penetration depth (0 if none), at the
+  // last position evaluation (measure(), reset, set_state, set_payload).
+  double max_foot_penetration() const;
+  // Whether the torso box touches the floor (a fall).
+  bool torso_contact() const;
+  // Whether MuJoCo met a non-finite or diverging state since the last reset (it then resets
+  // its data to the model's qpos0, so a run that diverged is invalid).
+  bool diverged() const;
+
+  // Raw state (MuJoCo layout: qpos 19 = base position, quaternion w x y z, 12 joints;
+  // qvel 18 = base linear velocity (world), angular velocity (body), 12 joints) for tests
+  // and checkpointing. set_state re-evaluates the model at the new state (mj_forward).
+  VecX qpos() const;
+  VecX qvel() const;
+  void set_state(const VecX& qpos, const VecX& qvel);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pinnpc::sim

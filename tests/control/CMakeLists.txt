@@ -1,0 +1,1 @@
+pinnpc_add_test(test_control SOURCES test_stand_controller.cpp LIBS pinnpc_control pinnpc_sim)
