@@ -116,7 +116,9 @@ class Simulator {
   double time() const;        // s
   double timestep() const;    // s
   double total_mass() const;  // kg, robot + payload
-  Vec3 com_W() const;         // m, whole-robot CoM (payload included), world
+  // m, whole-robot CoM (payload included), world, at the last position evaluation
+  // (measure(), reset, set_state, set_payload).
+  Vec3 com_W() const;
   Momentum momentum();        // at the current state (runs the velocity stage if needed)
   // m, max over the current foot–floor contacts of the penetration depth (0 if none), at the
   // last position evaluation (measure(), reset, set_state, set_payload).
