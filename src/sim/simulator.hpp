@@ -110,6 +110,7 @@ class Simulator {
   const RobotMeasurement& measure();
   // Applies `tau` (N·m | N, joint order of RobotMeasurement; clamped to the limits if
   // settings().clamp_torques), due payload events and active pushes, then integrates one step.
+  // A non-finite effort is applied as 0 (MuJoCo would otherwise reset its state).
   // Allocation-free and non-throwing (payload events are validated in set_events).
   void step(const Vec12& tau) noexcept;
 
