@@ -124,8 +124,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
       row[c++] = tel.mpc_ms;
       log.push_back(row);
     }
-    const bool finite = x.allFinite();
-    if (!finite || x[sx::p + 2] < opt.fall_height_fraction * sc.reference.height ||
+    const bool finite = x.allFinite() && !simulator.diverged();
+    if (!finite || simulator.torso_contact() || x[sx::p + 2] < opt.fall_height_fraction * sc.reference.height ||
         std::abs(wrap_angle(x[sx::theta])) > opt.fall_tilt_rad ||
         std::abs(wrap_angle(x[sx::theta + 1])) > opt.fall_tilt_rad) {
       fell = true;
