@@ -1,0 +1,1 @@
+pinnpc_add_bench(bench_dynamics SOURCES bench_dynamics.cpp LIBS pinnpc_dynamics)
