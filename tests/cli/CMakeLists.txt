@@ -1,0 +1,4 @@
+# End-to-end checks of the pinnpc CLI (the binary is build/pinnpc).
+add_test(NAME cli.sim_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.sim_bad_input PROPERTIES TIMEOUT 120)

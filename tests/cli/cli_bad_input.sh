@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Bad scenario input: one-line error naming the file and the key, exit code 2, nothing
+# written to --out. Usage: cli_bad_input.sh PINNPC_BINARY (run from the repo root).
+set -u
+PINNPC=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0
+base='robot: models/kirin/kirin.xml
+controller: stand
+duration: 1.0
+payload: {mass: 50.0, com_offset: [0.0, 0.0, 0.0]}
+gait: {type: stand}'
+
+check() {  # name, scenario text, expected error text
+  local name=$1 text=$2 want=$3
+  local f="$work/$name.yaml" out="$work/out-$name"
+  printf '%s\n' "$text" > "$f"
+  "$PINNPC" sim --scenario "$f" --out "$out" > "$work/stdout" 2> "$work/stderr"
+  local rc=$?
+  local lines
+  lines=$(wc -l < "$work/stderr")
+  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2"; fails=$((fails + 1)); return; fi
+  if [ "$lines" -ne 1 ]; then echo "FAIL $name: $lines error lines, expected 1"; cat "$work/stderr"; fails=$((fails + 1)); return; fi
+  if ! grep -qF -- "error: $f: $want" "$work/stderr"; then
+    echo "FAIL $name: got '$(cat "$work/stderr")', expected 'error: $f: $want'"; fails=$((fails + 1)); return
+  fi
+  if [ -e "$out" ]; then echo "FAIL $name: --out was created"; fails=$((fails + 1)); return; fi
+  echo "ok   $name: $(cat "$work/stderr")"
+}
+
+check missing-key "${base/duration: 1.0/}" "duration: required key is missing"
+check wrong-type "${base/duration: 1.0/duration: [1, 2]}" "duration: expected a number, got a list"
+check mass-range "${base/mass: 50.0/mass: 230.0}" "payload.mass: expected a number in [0, 225], got 230"
+check negative-mass "${base/mass: 50.0/mass: -5}" "payload.mass: expected a number in [0, 225], got -5"
+check unknown-controller "${base/controller: stand/controller: pid9000}" "controller: expected one of stand | cmpc | acql | opi-pinnpc, got 'pid9000'"
+check missing-mjcf "${base/models\/kirin\/kirin.xml/models/kirin/nope.xml}" "robot: file not found: models/kirin/nope.xml"
+check unknown-key "$base
+colour: red" "colour: unknown key"
+
+# A missing scenario file.
+"$PINNPC" sim --scenario "$work/none.yaml" --out "$work/out-none" 2> "$work/stderr"
+rc=$?
+if [ "$rc" -ne 2 ] || ! grep -qF "error: $work/none.yaml: file not found" "$work/stderr" || [ -e "$work/out-none" ]; then
+  echo "FAIL missing-file: rc $rc, $(cat "$work/stderr")"; fails=$((fails + 1))
+else
+  echo "ok   missing-file: $(cat "$work/stderr")"
+fi
+
+# A good scenario writes both files.
+printf '%s\n' "$base" > "$work/good.yaml"
+if "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/out-good" > /dev/null && \
+   [ -s "$work/out-good/metrics.json" ] && [ -s "$work/out-good/log.csv" ] && \
+   ! ls "$work/out-good" | grep -q tmp; then
+  echo "ok   good: metrics.json and log.csv written"
+else
+  echo "FAIL good: outputs missing"; fails=$((fails + 1))
+fi
+exit $((fails > 0))
