@@ -74,6 +74,9 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   Li_.assign(Lp_[n], 0);
   Lx_.assign(Lp_[n], 0.0);
   Dinv_.assign(n, 0.0);
+  Rp_.assign(n + 1, 0);
+  Rj_.assign(Lp_[n], 0);
+  Rx_.assign(Lp_[n], 0.0);
   pattern_.assign(n, 0);
   y_.assign(n, 0.0);
   work_.assign(n, 0.0);
@@ -134,28 +137,45 @@ bool SparseLdl::factor(const double* values) {
       if (d > 0.0) ++positive_pivots_;
     }
   }
+  // Row-wise copy of L: the forward solve becomes dot products over rows.
+  std::fill(Rp_.begin(), Rp_.end(), 0);
+  for (int p = 0; p < Lp[n]; ++p) ++Rp_[Li[p] + 1];
+  for (int k = 0; k < n; ++k) Rp_[k + 1] += Rp_[k];
+  int* next = pattern;  // reuse as the insertion cursor per row
+  for (int k = 0; k < n; ++k) next[k] = Rp_[k];
+  for (int j = 0; j < n; ++j)
+    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
+      const int q = next[Li[p]]++;
+      Rj_[q] = j;
+      Rx_[q] = Lx[p];
+    }
   return ok;
 }
 
 void SparseLdl::solve(double* b) const {
+  // x = P b; L w = x (rows of L); Lᵀ x = D⁻¹ w (columns of L); b = Pᵀ x. The permutation is
+  // applied inside the two sweeps, all inner loops are gathers (dot products).
   const int n = n_;
   double* x = work_.data();
-  for (int k = 0; k < n; ++k) x[k] = b[perm_[k]];
+  const int* perm = perm_.data();
+  const int* Rp = Rp_.data();
+  const int* Rj = Rj_.data();
+  const double* Rx = Rx_.data();
+  for (int i = 0; i < n; ++i) {
+    double s = b[perm[i]];
+    for (int p = Rp[i]; p < Rp[i + 1]; ++p) s -= Rx[p] * x[Rj[p]];
+    x[i] = s;
+  }
   const int* Lp = Lp_.data();
   const int* Li = Li_.data();
   const double* Lx = Lx_.data();
-  for (int j = 0; j < n; ++j) {
-    const double xj = x[j];
-    if (xj != 0.0)
-      for (int p = Lp[j]; p < Lp[j + 1]; ++p) x[Li[p]] -= Lx[p] * xj;
-  }
-  for (int j = 0; j < n; ++j) x[j] *= Dinv_[j];
+  const double* Dinv = Dinv_.data();
   for (int j = n - 1; j >= 0; --j) {
-    double s = x[j];
+    double s = x[j] * Dinv[j];
     for (int p = Lp[j]; p < Lp[j + 1]; ++p) s -= Lx[p] * x[Li[p]];
     x[j] = s;
+    b[perm[j]] = s;
   }
-  for (int k = 0; k < n; ++k) b[perm_[k]] = x[k];
 }
 
 }  // namespace pinnpc::qp

@@ -34,6 +34,8 @@ class SparseLdl {
   std::vector<double> Cx_;               // permuted values
   std::vector<int> parent_, Lp_, Li_;    // elimination tree and pattern of L (strict lower, CSC)
   std::vector<double> Lx_, Dinv_;
+  std::vector<int> Rp_, Rj_;             // L by rows (CSR), for the forward solve
+  std::vector<double> Rx_;
   // factorization / solve workspace
   std::vector<int> flag_, pattern_, Lnz_;
   std::vector<double> y_;

@@ -1,5 +1,7 @@
 #include "qp/qps_reader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -392,6 +394,29 @@ QpData to_qp_data(const QpsProblem& p) {
   d.A.setFromTriplets(t.begin(), t.end());
   d.A.makeCompressed();
   return d;
+}
+
+std::string problem_key(std::string_view name) {
+  std::string k;
+  for (const char ch : name)
+    if (ch != '_') k.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(ch))));
+  return k;
+}
+
+std::map<std::string, double> read_opt_table(const std::string& readme_path) {
+  std::ifstream f(readme_path);
+  if (!f) throw InputError(readme_path, "", "expected a readable 00README.QP, got none");
+  std::map<std::string, double> opt;
+  std::string line;
+  while (std::getline(f, line)) {
+    std::istringstream ss(line);
+    std::string name;
+    long rows = 0, cols = 0, nz = 0, qn = 0, qnz = 0;
+    double v = 0.0;
+    if (ss >> name >> rows >> cols >> nz >> qn >> qnz >> v) opt[problem_key(name)] = v;
+  }
+  if (opt.empty()) throw InputError(readme_path, "", "expected table rows 'NAME M N NZ QN QNZ OPT', got none");
+  return opt;
 }
 
 }  // namespace pinnpc::qp

@@ -8,6 +8,7 @@
 // objective row. Bad input throws pinnpc::InputError "FILE:LINE: expected …, got …".
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,5 +44,11 @@ QpsProblem read_qps(const std::string& path);
 // Parses QPS text; `file` names it in error messages.
 QpsProblem parse_qps(std::string_view text, const std::string& file);
 QpData to_qp_data(const QpsProblem& p);
+
+// The OPT column of a Maros–Mészáros 00README.QP table (rows NAME M N NZ QN QNZ OPT), keyed
+// by problem_key(NAME). Throws InputError if the file cannot be read or has no table rows.
+std::map<std::string, double> read_opt_table(const std::string& readme_path);
+// Key matching a table name to a file stem: upper case without '_' (cvxqp1s ↔ CVXQP1_S).
+std::string problem_key(std::string_view name);
 
 }  // namespace pinnpc::qp

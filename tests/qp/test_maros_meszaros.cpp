@@ -4,11 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 
 #include "qp/qps_reader.hpp"
 #include "qp/solver.hpp"
@@ -19,28 +15,10 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kShared = PINNPC_SHARED_DIR;
 
-std::map<std::string, double> read_opt_column(const fs::path& readme) {
-  // Table rows: NAME M N NZ QN QNZ OPT.
-  std::map<std::string, double> opt;
-  std::ifstream f(readme);
-  std::string line;
-  while (std::getline(f, line)) {
-    std::istringstream ss(line);
-    std::string name;
-    long mm, nn, nz, qn, qnz;
-    double v;
-    if (ss >> name >> mm >> nn >> nz >> qn >> qnz >> v) {
-      std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::toupper(c); });
-      opt[name] = v;
-    }
-  }
-  return opt;
-}
-
 TEST(MarosMeszaros, EveryProblemSolvedToTheOptColumn) {
   const fs::path dir = kShared / "qp-problems" / "maros-meszaros";
   if (!fs::exists(dir / "00README.QP")) GTEST_SKIP() << "no " << dir;
-  const auto opt = read_opt_column(dir / "00README.QP");
+  const auto opt = read_opt_table((dir / "00README.QP").string());
   ASSERT_GT(opt.size(), 100u);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
@@ -48,9 +26,7 @@ TEST(MarosMeszaros, EveryProblemSolvedToTheOptColumn) {
   std::sort(files.begin(), files.end());
   ASSERT_FALSE(files.empty());
   for (const auto& file : files) {
-    // File names are upper case with '_' before a size suffix (CVXQP1_S ↔ cvxqp1s).
-    std::string name = file.stem().string();
-    name.erase(std::remove(name.begin(), name.end(), '_'), name.end());
+    const std::string name = problem_key(file.stem().string());
     SCOPED_TRACE(name);
     ASSERT_TRUE(opt.count(name)) << "no OPT for " << name;
     const QpData d = to_qp_data(read_qps(file.string()));
