@@ -21,10 +21,16 @@ set(PINNPC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Path to the sh
 option(PINNPC_BUILD_TRAINER "Build the libtorch trainer" ON)
 option(PINNPC_BUILD_TESTS "Build the tests" ON)
 option(PINNPC_BUILD_BENCH "Build the Google benchmarks" ON)
+# The real-time kernels (MPC, PINN inference) vectorize with the host's AVX2/FMA when built
+# for it; turn off for a binary that must run on other x86-64 machines.
+option(PINNPC_NATIVE "Optimize for the building machine (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
+endif()
+if(PINNPC_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
