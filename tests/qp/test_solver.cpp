@@ -327,6 +327,43 @@ TEST(Solver, IterationAndTimeLimits) {
   EXPECT_EQ(r2.iterations, 1);
 }
 
+TEST(Solver, CombinedMatrixUpdateEqualsSeparateUpdates) {
+  const Problem p = random_qp(15, 20, 51);
+  SparseMatrix P2 = p.P * 0.5, A2 = p.A * 2.0;
+  P2.makeCompressed();
+  A2.makeCompressed();
+  Settings s;
+  s.polish = true;
+  Solver a, b;
+  a.setup(p.P, p.q, p.A, p.l, p.u, s);
+  b.setup(p.P, p.q, p.A, p.l, p.u, s);
+  ASSERT_EQ(a.update_P_A_values(P2, A2), UpdateStatus::ok);
+  ASSERT_EQ(b.update_P_values(P2), UpdateStatus::ok);
+  ASSERT_EQ(b.update_A_values(A2), UpdateStatus::ok);
+  const Result ra = a.solve();
+  const Result& rb = b.solve();
+  ASSERT_EQ(ra.status, Status::solved);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(a.update_P_A_values(P2, SparseMatrix(20, 15)), UpdateStatus::pattern_mismatch);
+}
+
+TEST(Solver, SettingsThatShapeTheFactorizationCannotChangeAfterSetup) {
+  const Problem p = random_qp(5, 5, 1);
+  Solver solver;
+  solver.setup(p.P, p.q, p.A, p.l, p.u);
+  Settings s = solver.settings();
+  s.eps_abs = 1e-6;
+  s.polish = true;
+  EXPECT_NO_THROW(solver.update_settings(s));
+  EXPECT_EQ(solver.settings().eps_abs, 1e-6);
+  s.sigma = 1e-3;
+  EXPECT_THROW(solver.update_settings(s), InputError);
+  s = solver.settings();
+  s.alpha = 3.0;
+  EXPECT_THROW(solver.update_settings(s), InputError);
+}
+
 TEST(Solver, BadSettingsAreRejected) {
   const Problem p = random_qp(5, 5, 1);
   auto rejects = [&](auto change, const char* field) {
