@@ -55,6 +55,43 @@ std::vector<std::string_view> split(std::string_view s) {
 
 std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+// Fields of a fixed-format MPS data line (1-based columns 2–3, 5–12, 15–22, 25–36, 40–47,
+// 50–61); names there may contain spaces. Empty fields are dropped.
+std::vector<std::string_view> fixed_fields(std::string_view line) {
+  static constexpr std::size_t kBegin[6] = {1, 4, 14, 24, 39, 49}, kLen[6] = {2, 8, 8, 12, 8, 12};
+  std::vector<std::string_view> out;
+  for (int k = 0; k < 6; ++k) {
+    if (kBegin[k] >= line.size()) break;
+    const std::string_view f = trim(line.substr(kBegin[k], kLen[k]));
+    if (!f.empty()) out.push_back(f);
+  }
+  return out;
+}
+
+bool valid_field_count(Section sec, const std::vector<std::string_view>& t) {
+  const std::size_t n = t.size();
+  switch (sec) {
+    case Section::rows: return n == 2;
+    case Section::columns: return n == 3 || n == 5 || (n >= 2 && t[1] == "'MARKER'");
+    case Section::rhs:
+    case Section::ranges: return n >= 2 && n <= 5;
+    case Section::bounds: {
+      if (n == 0) return false;
+      const bool value = t[0] == "UP" || t[0] == "LO" || t[0] == "FX";
+      return value ? (n == 3 || n == 4) : (n == 2 || n == 3);
+    }
+    case Section::quadobj:
+    case Section::qmatrix: return n == 3;
+    default: return true;
+  }
+}
+
 }  // namespace
 
 QpsProblem parse_qps(std::string_view text, const std::string& file) {
@@ -76,9 +113,9 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
   std::vector<bool> lower_set;
   std::map<std::pair<int, int>, std::pair<double, int>> q_entries;  // (row, col) → (value, line)
   bool in_qmatrix = false;
+  bool fixed_mode = false;
   bool ended = false;
   Section sec = Section::none;
-  std::string last_col;
 
   auto column = [&](std::string_view name) -> int {
     const auto it = col_index.find(std::string(name));
@@ -103,10 +140,11 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
     pos = end + 1;
     ++ps.line_no;
     if (line.empty() || line[0] == '*') continue;
-    const auto tok = split(line);
+    const bool header = line[0] != ' ' && line[0] != '\t';
+    auto tok = fixed_mode && !header ? fixed_fields(line) : split(line);
     if (tok.empty()) continue;
 
-    if (line[0] != ' ' && line[0] != '\t') {  // section header
+    if (header) {
       const std::string_view h = tok[0];
       if (h == "NAME") {
         sec = Section::name;
@@ -141,6 +179,16 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
       if (tok.size() > 1 && sec != Section::name)
         ps.fail("nothing after the section name " + std::string(h), quoted(tok[1]));
       continue;
+    }
+
+    // Free format first; a line whose field count does not fit is read as fixed format
+    // (names with spaces). A row name with a space switches the whole file to fixed format.
+    if (!fixed_mode && !valid_field_count(sec, tok)) {
+      auto fixed = fixed_fields(line);
+      if (valid_field_count(sec, fixed)) {
+        tok = std::move(fixed);
+        if (sec == Section::rows && tok[1].find(' ') != std::string_view::npos) fixed_mode = true;
+      }
     }
 
     switch (sec) {
@@ -188,9 +236,7 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
           c.push_back(0.0);
         } else {
           j = it->second;
-          if (cname != last_col) ps.fail("the entries of a column on consecutive lines", "column " + quoted(cname) + " again");
         }
-        last_col = cname;
         for (std::size_t k = 1; k + 1 < tok.size(); k += 2) {
           const int i = row(tok[k], true);
           const double v = ps.number(tok[k + 1]);

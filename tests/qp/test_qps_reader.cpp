@@ -158,6 +158,51 @@ TEST(QpsReader, MalformedFilesGiveOneLineErrorsWithTheLineNumber) {
     EXPECT_EQ(e.find('\n'), std::string::npos);
 }
 
+TEST(QpsReader, FixedFormatNamesWithSpaces) {
+  // Fixed-column MPS (fields at columns 2, 5, 15, 25, 40, 50) with spaces inside names.
+  const char* text =
+      "NAME          FIXED\n"
+      "ROWS\n"
+      " N  COST\n"
+      " L  LIM 1\n"
+      " G  LIM 2\n"
+      "COLUMNS\n"
+      "    X ONE     COST               1.0   LIM 1              1.0\n"
+      "    X ONE     LIM 2              1.0\n"
+      "    Y TWO     COST               2.0   LIM 1              1.0\n"
+      "RHS\n"
+      "    RHS       LIM 1              4.0   LIM 2              1.0\n"
+      "BOUNDS\n"
+      " UP BND       X ONE              3.0\n"
+      "QUADOBJ\n"
+      "    X ONE     X ONE              2.0\n"
+      "    Y TWO     Y TWO              2.0\n"
+      "ENDATA\n";
+  const QpsProblem p = parse_qps(text, "fixed.qps");
+  ASSERT_EQ(p.variable_names, (std::vector<std::string>{"X ONE", "Y TWO"}));
+  ASSERT_EQ(p.row_names, (std::vector<std::string>{"LIM 1", "LIM 2"}));
+  EXPECT_EQ(p.row_upper[0], 4.0);
+  EXPECT_EQ(p.row_lower[1], 1.0);
+  EXPECT_EQ(p.var_upper[0], 3.0);
+  EXPECT_DOUBLE_EQ(p.Q.coeff(1, 1), 2.0);
+  const QpData d = to_qp_data(p);
+  Settings s;
+  s.polish = true;
+  Solver solver;
+  solver.setup(d.P, d.q, d.A, d.l, d.u, s);
+  const Result& r = solver.solve();
+  ASSERT_EQ(r.status, Status::solved);
+  EXPECT_NEAR(r.objective, 2.0, 1e-6);  // x = 1 (row LIM 2), y = 0
+}
+
+TEST(QpsReader, ColumnEntriesMayBeSplitAcrossTheSection) {
+  const QpsProblem p = parse_qps("NAME T\nROWS\n N obj\n L r1\nCOLUMNS\n    x obj 1.0\n    y r1 1.0\n"
+                                 "    x r1 2.0\nENDATA\n", "t.qps");
+  EXPECT_EQ(p.A.coeff(0, 0), 2.0);
+  EXPECT_EQ(p.A.coeff(0, 1), 1.0);
+  EXPECT_EQ(p.c[0], 1.0);
+}
+
 TEST(QpsReader, MissingFileIsAnInputError) {
   EXPECT_THROW(read_qps("/nonexistent/x.qps"), InputError);
 }
