@@ -30,7 +30,22 @@ double limit_scaling(double v) {
   return v > kMaxScaling ? kMaxScaling : v;
 }
 
-double norm_inf(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+double norm_inf(const Eigen::VectorXd& v) {
+  double r = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) r = std::max(r, std::abs(v[i]));
+  return r;
+}
+
+double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+// out = clamp(v, −kInfinity, kInfinity) (infinite bounds as OSQP's ±1e30).
+void clamp_infinity(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[i] = std::clamp(v[i], -kInfinity, kInfinity);
+}
 
 double scaled_norm_inf(const Eigen::VectorXd& s, const Eigen::VectorXd& v) {
   double r = 0.0;
@@ -180,8 +195,10 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   A0_.x.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
 
   q0_ = q;
-  l0_ = l.cwiseMax(-kInfinity);
-  u0_ = u.cwiseMin(kInfinity);
+  l0_.resize(m);
+  u0_.resize(m);
+  clamp_infinity(l, l0_);
+  clamp_infinity(u, u0_);
 
   // Scaled copies and scaling work vectors.
   P_ = P0_;
@@ -384,7 +401,9 @@ void Solver::rescale() {
         D_temp_[j] = std::max(D_temp_[j], a);
         D_temp_[P_.i[p]] = std::max(D_temp_[P_.i[p]], a);
       }
-    const double mean_col = D_temp_.mean();
+    double mean_col = 0.0;
+    for (int j = 0; j < n_; ++j) mean_col += D_temp_[j];
+    mean_col /= n_;
     const double q_norm = limit_scaling(norm_inf(q_));
     const double c_temp = 1.0 / limit_scaling(std::max(mean_col, q_norm));
     for (int p = 0; p < nnzP; ++p) P_.x[p] *= c_temp;
@@ -461,8 +480,8 @@ UpdateStatus Solver::update_bounds(const Eigen::VectorXd& l, const Eigen::Vector
   for (int i = 0; i < m_; ++i)
     if (std::isnan(l[i]) || std::isnan(u[i]) || l[i] > u[i]) return UpdateStatus::invalid_bounds;
   const auto t0 = Clock::now();
-  l0_ = l.cwiseMax(-kInfinity);
-  u0_ = u.cwiseMin(kInfinity);
+  clamp_infinity(l, l0_);
+  clamp_infinity(u, u0_);
   l_ = E_.cwiseProduct(l0_);
   u_ = E_.cwiseProduct(u0_);
   if (set_rho_vector()) {
@@ -567,8 +586,8 @@ void Solver::compute_residuals() {
   dual_res_scaled_ = norm_inf(tmp_n_);
   dual_res_ = settings_.scaled_termination ? dual_res_scaled_ : cinv_ * scaled_norm_inf(Dinv_, tmp_n_);
 
-  xPx_ = Px_.dot(x_);
-  qx_ = q_.dot(x_);
+  xPx_ = dot(Px_, x_);
+  qx_ = dot(q_, x_);
   double sc = 0.0;
   for (int i = 0; i < m_; ++i) {
     const double yi = y_[i];
@@ -605,7 +624,7 @@ bool Solver::is_dual_infeasible(double eps) {
   const double norm_dx = settings_.scaled_termination ? norm_inf(delta_x_) : scaled_norm_inf(D_, delta_x_);
   const double cost_scale = settings_.scaled_termination ? 1.0 : c_;
   if (!(norm_dx > kDivisionTol)) return false;
-  if (!(q_.dot(delta_x_) < 0.0)) return false;
+  if (!(dot(q_, delta_x_) < 0.0)) return false;
   sym_mul(P_.p, P_.i, P_.x, delta_x_, Pdelta_x_);
   const double norm_pdx = settings_.scaled_termination ? norm_inf(Pdelta_x_) : scaled_norm_inf(Dinv_, Pdelta_x_);
   if (!(norm_pdx < cost_scale * eps * norm_dx)) return false;
