@@ -1,0 +1,136 @@
+#pragma once
+// The MPC problem of the paper (eqs. 4–5) as a sparse QP for src/qp (docs/mpc.md):
+//
+//   min  Σ_{i=1..N} ‖x_i − x_ref,i‖²_Q + Σ_{j=0..N−1} ‖Δu_j‖²_R + α Σ_j ‖u_j‖²
+//   s.t. x_{k+1} = A_k x_k + B_k u_k + c_k          (predictor, k = 0..N−1; x_0 given)
+//        u_j = u_{j−1} + Δu_j,  u_{−1} = u_prev     (the input applied since the last solve)
+//        per foot and step: |f_x|, |f_y| ≤ μ f_z (pyramid), fz_min ≤ f_z ≤ fz_max in stance;
+//                           f = 0 in swing (per the gait schedule)
+//        |Δu_j| ≤ du_max while the foot stays in stance (free across a contact switch)
+//        x_min ≤ x_i ≤ x_max                        (only if settings.state_bounds)
+//
+// Variables z = [δx_1 … δx_N, ũ_0 … ũ_{N−1}] (n = 24 N) with δx_i = x_i − x_ref,i and
+// ũ_j = u_j / kForceUnit. In deviations the tracking cost has no linear term, so the solver's
+// relative tolerances are not swamped by −2 Q x_ref (positions grow along the trot, yaw ≈ 3
+// rad); in units of 100 N the forces are of order one like the deviations, which conditions
+// the ADMM iteration. Δu is eliminated (Δu_j = u_j − u_{j−1}). The rows below are written in
+// x and u; in the QP each force column is multiplied by kForceUnit (A, P, q accordingly) and
+// force bounds divided by it.
+// Rows (m = 44 N, + 12 N with state bounds), in this order:
+//   dynamics     12 N   row 12 k + i:       δx_{k+1} − A_k δx_k − B_k u_k
+//                                           = c_k + A_k x_ref,k − x_ref,k+1 (x_ref,0 := x_0)
+//   forces       20 N   row 12 N + 20 k + 5 leg + r, r = 0..4:
+//                       f_x − μ f_z ≤ 0, f_x + μ f_z ≥ 0, f_y − μ f_z ≤ 0, f_y + μ f_z ≥ 0,
+//                       fz_min ≤ f_z ≤ fz_max (stance); every row = 0 (swing)
+//   rates        12 N   row 32 N + 12 j + c: u_j − u_{j−1} (u_0 for j = 0, bounds shifted by u_prev)
+//   states       12 N   row 44 N + 12 (i−1) + c: δx_i ∈ [x_min − x_ref,i, x_max − x_ref,i] (optional)
+// The sparsity pattern (P, A) is fixed at setup from the predictor's ModelStructure whatever
+// the contact schedule; solve() only writes values (update_A_values / update_bounds /
+// update_q) and warm starts from the previous solution.
+//
+// Use: construct (allocates and sets the QP up), fill data(), then solve(x0, u_prev) at each
+// MPC update. solve() allocates nothing, does no I/O and never throws.
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "mpc/predictor.hpp"
+#include "mpc/settings.hpp"
+#include "qp/solver.hpp"
+
+namespace pinnpc::mpc {
+
+enum class MpcStatus {
+  not_solved,         // no solve() yet
+  solved,             // QP solved to the tolerances
+  solved_inaccurate,  // QP solved to 10× the tolerances (iteration budget ran out)
+  infeasible,         // the QP is (certified) primal infeasible
+  failed,             // no usable solution (iteration or time limit, non-convexity)
+  invalid_data,       // the horizon data or the predictor produced non-finite values
+};
+
+std::string_view mpc_status_name(MpcStatus s);
+// True for the statuses whose solution may be applied.
+inline bool usable(MpcStatus s) { return s == MpcStatus::solved || s == MpcStatus::solved_inaccurate; }
+
+class Mpc {
+ public:
+  static constexpr double kForceUnit = 100.0;  // N, unit of the QP's force variables ũ
+
+  // Validates the settings (throws InputError), reads the predictor's structure and sets the
+  // QP up. The predictor is shared (e.g. with the controller that updates its parameters).
+  Mpc(const MpcSettings& settings, std::shared_ptr<const Predictor> predictor);
+
+  const MpcSettings& settings() const { return settings_; }
+  const Predictor& predictor() const { return *predictor_; }
+  int horizon() const { return N_; }
+
+  // The horizon data to fill before solve() (reference knots, contact points, schedule,
+  // payload parameters).
+  HorizonData& data() noexcept { return data_; }
+  const HorizonData& data() const noexcept { return data_; }
+
+  // Builds the QP from data() about the linearization points (below) and solves it.
+  // x0 (12): current state; u_prev (12) N: the input applied since the last solve (u_{−1}).
+  // Linearization points: x̄_0 = x0; for k ≥ 1, x̄_k = the previous solution's x_k, or
+  // x_ref[k] before the first usable solution; ū_k = the previous solution's u_k, or u_prev.
+  // On a status that is not usable() the previous solution is kept (inputs(), states()).
+  MpcStatus solve(const State& x0, const Input& u_prev) noexcept;
+
+  MpcStatus status() const noexcept { return status_; }
+  // True once some solve() returned a usable status.
+  bool has_solution() const noexcept { return has_solution_; }
+  // u_k (12) N, k = 0..N−1, and the predicted x_k, k = 0..N (x_0 = the solve's x0), of the
+  // last usable solution.
+  const Input& input(int k) const { return u_sol_[k]; }
+  const State& state(int k) const { return x_sol_[k]; }
+  // The affine models of the last solve, k = 0..N−1.
+  const AffineModel& model(int k) const { return models_[k]; }
+  const qp::Result& qp_result() const { return solver_.result(); }
+  const qp::Solver& qp_solver() const { return solver_; }
+
+  // Layout of the QP (see the header comment).
+  int num_variables() const { return n_; }
+  int num_constraints() const { return m_; }
+  int x_index(int i) const { return 12 * (i - 1); }       // first column of δx_i, i = 1..N
+  int u_index(int j) const { return 12 * N_ + 12 * j; }   // first column of u_j, j = 0..N−1
+  int dynamics_row(int k) const { return 12 * k; }
+  int force_row(int k, int leg) const { return 12 * N_ + 20 * k + 5 * leg; }
+  int rate_row(int j) const { return 32 * N_ + 12 * j; }
+  int state_row(int i) const { return 44 * N_ + 12 * (i - 1); }  // only with state bounds
+  // The QP data of the last solve (P upper triangle, constant; A; q; l; u).
+  const qp::SparseMatrix& P() const { return P_; }
+  const qp::SparseMatrix& A() const { return A_; }
+  const VecX& q() const { return q_; }
+  const VecX& lower() const { return l_; }
+  const VecX& upper() const { return u_; }
+
+ private:
+  void build_pattern();
+  void fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept;
+  void write_model_values() noexcept;  // −A_k, −B_k·kForceUnit of models_ into A_
+
+  MpcSettings settings_;
+  std::shared_ptr<const Predictor> predictor_;
+  int N_ = 0, n_ = 0, m_ = 0;
+  HorizonData data_;
+
+  ModelStructure structure_;
+  std::vector<std::pair<int, int>> a_entries_, b_entries_;  // (row, col) of the masks
+  std::vector<int> a_value_, b_value_;  // value index in A_ of −A_k (k ≥ 1) and −B_k entries
+
+  qp::SparseMatrix P_, A_;
+  VecX q_, l_, u_;
+  VecX warm_x_, warm_y_;
+  qp::Solver solver_;
+
+  std::vector<AffineModel> models_;
+  std::vector<State> x_bar_, x_sol_;
+  std::vector<Input> u_bar_, u_sol_;
+  std::array<bool, kNumLegs> prev_stance_{};  // stance of step 0 at the previous solve
+  bool has_solution_ = false;
+  bool first_solve_ = true;
+  MpcStatus status_ = MpcStatus::not_solved;
+};
+
+}  // namespace pinnpc::mpc

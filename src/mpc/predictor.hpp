@@ -1,0 +1,63 @@
+#pragma once
+// The prediction model of the MPC: per horizon step k an affine model
+//   x_{k+1} ≈ A_k x_k + B_k u_k + c_k
+// obtained by linearizing a discrete model x_{k+1} = g_k(x_k, u_k) about a point (x̄_k, ū_k):
+//   A_k = ∂g_k/∂x,  B_k = ∂g_k/∂u,  c_k = g_k(x̄_k, ū_k) − A_k x̄_k − B_k ū_k.
+// A predictor whose model is already affine (the convex MPC's) ignores the point; nonlinear
+// predictors (SRB-RK4 with its Jacobians, the PINN) use it, and an SQP / real-time iteration
+// loop re-linearizes along its latest predicted trajectory.
+//
+// Dimensions: x (12) [p_W m, Θ rad ZYX roll-pitch-yaw, v_W m/s, ω_W rad/s]; u (12) ground
+// reaction forces on the robot at LF, RF, LH, RH, world frame, N (DESIGN.md).
+#include <array>
+#include <string>
+
+#include "common/types.hpp"
+#include "dynamics/srb_model.hpp"
+#include "mpc/settings.hpp"
+
+namespace pinnpc::mpc {
+
+// x_{k+1} ≈ A x_k + B u_k + c.
+struct AffineModel {
+  Mat12 A = Mat12::Identity();  // (12×12)
+  Mat12 B = Mat12::Zero();      // (12×12), per N
+  State c = State::Zero();      // (12)
+};
+
+// Entries of A_k and B_k that may be non-zero for some k and some data; the MPC's QP has
+// exactly these entries (its sparsity pattern is fixed at setup). A predictor must leave
+// every other entry zero.
+using Mask12 = Eigen::Matrix<bool, 12, 12>;
+struct ModelStructure {
+  Mask12 A = Mask12::Constant(true);
+  Mask12 B = Mask12::Constant(true);
+};
+
+// What the MPC knows of the horizon besides the current state: filled by the controller
+// before each solve (fixed-size tables; entries beyond N are ignored).
+struct HorizonData {
+  // x_ref[k]: reference at the knot t0 + k dt, k = 0..N (the cost uses k = 1..N; predictors
+  // may use any, e.g. the convex MPC's reference yaw).
+  std::array<State, kMaxHorizon + 1> x_ref{};
+  // r_c[k] (12) m, world: contact points minus the base origin during step k, k = 0..N−1.
+  std::array<FootVecs, kMaxHorizon> r_c{};
+  // stance[k][leg]: planned contact of `leg` during step k (a swing foot gets zero force).
+  std::array<std::array<bool, kNumLegs>, kMaxHorizon> stance{};
+  // Payload parameters ω = [m_p kg, p (3) rad/s², world] the model uses (zero: nominal robot).
+  dynamics::Payload payload = dynamics::Payload::Zero();
+};
+
+class Predictor {
+ public:
+  virtual ~Predictor() = default;
+  virtual std::string name() const = 0;
+  // Which entries of A_k, B_k can be non-zero (read once, when the MPC is set up).
+  virtual ModelStructure structure() const = 0;
+  // The affine model of step k (0 ≤ k < N) of length dt (s) about (x̄, ū), written into
+  // `out`. Allocation-free, no I/O, never throws.
+  virtual void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
+                         AffineModel& out) const noexcept = 0;
+};
+
+}  // namespace pinnpc::mpc

@@ -1,0 +1,75 @@
+#include "mpc/settings.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace pinnpc::mpc {
+
+namespace {
+
+constexpr const char* kSource = "mpc settings";
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, double got) {
+  if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
+}
+
+std::string indexed(const char* field, int i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
+
+}  // namespace
+
+qp::Settings default_mpc_qp_settings() {
+  qp::Settings s;
+  s.scaling = 4;
+  s.eps_abs = 1e-3;
+  s.eps_rel = 1e-3;
+  s.check_termination = 5;
+  s.max_iter = 400;
+  s.adaptive_rho_interval = 25;
+  s.warm_start = true;
+  s.polish = false;
+  return s;
+}
+
+void MpcSettings::validate() const {
+  require(horizon >= 1 && horizon <= kMaxHorizon, "horizon", "an integer in [1, " + std::to_string(kMaxHorizon) + "]",
+          horizon);
+  require(std::isfinite(dt) && dt > 0.0, "dt", "a step > 0 s", dt);
+  for (int i = 0; i < 12; ++i)
+    require(std::isfinite(q_weights[i]) && q_weights[i] >= 0.0, indexed("q_weights", i), "a finite weight >= 0",
+            q_weights[i]);
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(r_weights[i]) && r_weights[i] >= 0.0, indexed("r_weights", i), "a finite weight >= 0",
+            r_weights[i]);
+    require(!std::isnan(du_max[i]) && du_max[i] > 0.0, indexed("du_max", i), "a bound > 0 N (may be inf)",
+            du_max[i]);
+  }
+  require(std::isfinite(u_regularization) && u_regularization >= 0.0, "u_regularization", "a finite weight >= 0",
+          u_regularization);
+  require(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "mu", "a friction coefficient in (0, 2]", mu);
+  require(std::isfinite(fz_min) && fz_min >= 0.0, "fz_min", "a force >= 0 N", fz_min);
+  require(std::isfinite(fz_max) && fz_max > fz_min, "fz_max", "a finite force > fz_min (" + num(fz_min) + " N)",
+          fz_max);
+  // Δu is eliminated: the cost must still be strictly convex in u (R > 0 or α > 0).
+  require(u_regularization > 0.0 || r_weights.minCoeff() > 0.0, "r_weights",
+          "weights > 0 when u_regularization is 0 (the cost must be strictly convex in u)", r_weights.minCoeff());
+  if (state_bounds) {
+    for (int i = 0; i < 12; ++i) {
+      require(!std::isnan(x_min[i]), indexed("x_min", i), "a bound (may be -inf)", x_min[i]);
+      require(!std::isnan(x_max[i]) && x_max[i] >= x_min[i], indexed("x_max", i),
+              "a bound >= x_min (" + num(x_min[i]) + ")", x_max[i]);
+    }
+  }
+  qp.validate();
+}
+
+}  // namespace pinnpc::mpc

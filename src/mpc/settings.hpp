@@ -1,0 +1,46 @@
+#pragma once
+// Settings of the MPC problem (docs/mpc.md): horizon, weights, force and rate bounds,
+// optional state bounds and the QP solver settings.
+//
+// Units: states in the DESIGN.md convention (m, rad, m/s, rad/s), forces in N (world frame),
+// rates Δu in N per prediction step.
+#include "common/types.hpp"
+#include "qp/settings.hpp"
+
+namespace pinnpc::mpc {
+
+// Largest horizon the fixed-size horizon tables hold.
+inline constexpr int kMaxHorizon = 50;
+
+// The QP settings the MPC uses unless told otherwise (docs/mpc.md, "Solver settings"):
+// 4 equilibration passes (the force variables are already in units of 100 N), tolerances
+// 1e-3, a termination check every 5 iterations so that a warm-started solve stops after a
+// few tens of iterations, at most 400 iterations, no polishing.
+qp::Settings default_mpc_qp_settings();
+
+struct MpcSettings {
+  int horizon = 10;    // N, prediction steps, in [1, kMaxHorizon]
+  double dt = 0.03;    // s, prediction step length, > 0
+  // Diagonal of Q (12), weight of (x_i − x_ref,i)², i = 1..N, order [p, Θ, v, ω]; ≥ 0.
+  State q_weights = (State() << 5e4, 5e4, 1e5, 2e4, 4e4, 2e4, 1e3, 1e3, 1e3, 1e2, 1e2, 1e2).finished();
+  // Diagonal of R per force axis (x, y, z; the same for every foot), weight of Δu_j², 1/N²; ≥ 0.
+  Vec3 r_weights = Vec3(2e-4, 2e-4, 1e-4);
+  // α of the regularization α Σ_j ‖u_j‖² (1/N²), ≥ 0: picks the smallest internal force
+  // among the force distributions that give the same wrench (docs/mpc.md).
+  double u_regularization = 1e-6;
+  double mu = 0.6;         // friction coefficient of the pyramid |f_x|, |f_y| ≤ μ f_z, in (0, 2]
+  double fz_min = 10.0;    // N, least normal force of a stance foot, ≥ 0
+  double fz_max = 1500.0;  // N, largest normal force of a stance foot, > fz_min
+  // N per step, |Δu| bound per axis while a foot stays in stance (relaxed across a contact
+  // switch, where the force must jump to or from zero), > 0 (may be +inf).
+  Vec3 du_max = Vec3(400.0, 400.0, 800.0);
+  bool state_bounds = false;  // add the rows x_min ≤ x_i ≤ x_max, i = 1..N (pattern fixed at setup)
+  State x_min = State::Constant(-qp::kInfinity);  // lower state bounds (used if state_bounds)
+  State x_max = State::Constant(qp::kInfinity);   // upper state bounds (used if state_bounds), ≥ x_min
+  qp::Settings qp = default_mpc_qp_settings();    // QP solver settings
+
+  // Throws InputError("mpc settings", field, "expected …, got …") for the first bad field.
+  void validate() const;
+};
+
+}  // namespace pinnpc::mpc
