@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "common/error.hpp"
@@ -111,7 +112,12 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
   std::vector<double> range;
   std::vector<double> var_lo, var_up;
   std::vector<bool> lower_set;
-  std::map<std::pair<int, int>, std::pair<double, int>> q_entries;  // (row, col) → (value, line)
+  struct QEntry {
+    int a, b;
+    double v;
+    int line;
+  };
+  std::vector<QEntry> q_entries;  // as listed: (column, column, value, line)
   bool in_qmatrix = false;
   bool fixed_mode = false;
   bool ended = false;
@@ -322,11 +328,7 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
         const int a = column(tok[0]), b = column(tok[1]);
         const double v = ps.number(tok[2]);
         if (!std::isfinite(v)) ps.fail("a finite coefficient", quoted(tok[2]));
-        const auto key = std::make_pair(a, b);
-        const auto it = q_entries.find(key);
-        if (it != q_entries.end())
-          ps.fail("each (column, column) entry once", "a repeat of line " + std::to_string(it->second.second));
-        q_entries[key] = {v, ps.line_no};
+        q_entries.push_back({a, b, v, ps.line_no});
         break;
       }
     }
@@ -389,11 +391,23 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
                                            std::to_string(prob.var_upper[j]));
     }
 
+  std::sort(q_entries.begin(), q_entries.end(), [](const QEntry& x, const QEntry& y) {
+    return std::tie(x.a, x.b, x.line) < std::tie(y.a, y.b, y.line);
+  });
+  for (std::size_t k = 1; k < q_entries.size(); ++k)
+    if (q_entries[k].a == q_entries[k - 1].a && q_entries[k].b == q_entries[k - 1].b) {
+      ps.line_no = q_entries[k].line;
+      ps.fail("each (column, column) entry once", "a repeat of line " + std::to_string(q_entries[k - 1].line));
+    }
+  const auto listed = [&](int a, int b) {
+    return std::binary_search(q_entries.begin(), q_entries.end(), QEntry{a, b, 0.0, 0},
+                              [](const QEntry& x, const QEntry& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  };
   std::vector<Eigen::Triplet<double, int>> q_trips;
-  for (const auto& [key, val] : q_entries) {
-    const auto [a, b] = key;
-    q_trips.emplace_back(a, b, val.first);
-    if (!in_qmatrix && a != b && !q_entries.count({b, a})) q_trips.emplace_back(b, a, val.first);
+  q_trips.reserve(2 * q_entries.size());
+  for (const QEntry& e : q_entries) {
+    q_trips.emplace_back(e.a, e.b, e.v);
+    if (!in_qmatrix && e.a != e.b && !listed(e.b, e.a)) q_trips.emplace_back(e.b, e.a, e.v);
   }
   prob.Q.resize(n, n);
   prob.Q.setFromTriplets(q_trips.begin(), q_trips.end());
