@@ -3,6 +3,7 @@ add_library(pinnpc_common STATIC
   error.cpp
   yaml_util.cpp
   file_util.cpp
+  progress.cpp
 )
 target_include_directories(pinnpc_common PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pinnpc_common PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)

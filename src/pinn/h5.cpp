@@ -24,6 +24,16 @@ struct Handle {  // closes an HDF5 id with the matching function
   }
 };
 
+// Creation property list of `cls` (file, group or dataset) without object timestamps: HDF5
+// records access/modification/change/birth times in every object header by default, which
+// makes two writes of the same content differ. Files are byte-identical functions of their
+// content.
+Handle untimed_plist(hid_t cls) {
+  Handle p{H5Pcreate(cls), H5Pclose};
+  H5Pset_obj_track_times(p.id, 0);
+  return p;
+}
+
 }  // namespace
 
 Group::Group(Group&& o) noexcept : id_(o.id_), file_(std::move(o.file_)), path_(std::move(o.path_)) { o.id_ = -1; }
@@ -46,7 +56,8 @@ void Group::fail(const std::string& name, const std::string& what) const {
 }
 
 Group Group::create_group(const std::string& name) const {
-  const hid_t g = H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const Handle gcpl = untimed_plist(H5P_GROUP_CREATE);
+  const hid_t g = H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, gcpl.id, H5P_DEFAULT);
   if (g < 0) fail(name, "cannot create group");
   return Group(g, file_, child_path(name));
 }
@@ -76,8 +87,8 @@ std::vector<std::string> Group::children() const {
 void Group::write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) const {
   const hsize_t dims[2] = {rows, cols};
   Handle space{H5Screate_simple(2, dims, nullptr), H5Sclose};
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            H5Dclose};
+  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) fail(name, "cannot create dataset");
   if (rows * cols > 0 && H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail(name, "cannot write dataset");
@@ -86,8 +97,8 @@ void Group::write_matrix(const std::string& name, const double* data, std::size_
 void Group::write_vector(const std::string& name, const std::vector<double>& v) const {
   const hsize_t dims[1] = {v.size()};
   Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            H5Dclose};
+  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) fail(name, "cannot create dataset");
   if (!v.empty() && H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail(name, "cannot write dataset");
@@ -96,11 +107,42 @@ void Group::write_vector(const std::string& name, const std::vector<double>& v) 
 void Group::write_int_vector(const std::string& name, const std::vector<std::int64_t>& v) const {
   const hsize_t dims[1] = {v.size()};
   Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            H5Dclose};
+  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) fail(name, "cannot create dataset");
   if (!v.empty() && H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail(name, "cannot write dataset");
+}
+
+void Group::write_int_matrix(const std::string& name, const std::int64_t* data, std::size_t rows,
+                             std::size_t cols) const {
+  const hsize_t dims[2] = {rows, cols};
+  Handle space{H5Screate_simple(2, dims, nullptr), H5Sclose};
+  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) fail(name, "cannot create dataset");
+  if (rows * cols > 0 && H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail(name, "cannot write dataset");
+}
+
+std::vector<std::int64_t> Group::read_int_matrix(const std::string& name, std::size_t& rows,
+                                                 std::size_t& cols) const {
+  if (!has(name)) fail(name, "expected a dataset, got nothing");
+  Handle ds{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) fail(name, "expected a dataset");
+  Handle type{H5Dget_type(ds.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_INTEGER) fail(name, "expected an integer dataset");
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1 || rank > 2) fail(name, "expected a 1- or 2-dimensional dataset, got rank " + std::to_string(rank));
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  rows = dims[0];
+  cols = rank == 2 ? dims[1] : 1;
+  std::vector<std::int64_t> out(rows * cols);
+  if (!out.empty() && H5Dread(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(name, "cannot read dataset");
+  return out;
 }
 
 std::vector<double> Group::read_matrix(const std::string& name, std::size_t& rows, std::size_t& cols) const {
@@ -242,7 +284,8 @@ std::string Group::dataset_attr_string(const std::string& dataset, const std::st
 }
 
 File File::create(const std::string& path) {
-  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const Handle fcpl = untimed_plist(H5P_FILE_CREATE);
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id, H5P_DEFAULT);
   if (f < 0) throw InputError(path, "", "cannot create HDF5 file");
   return File(f, path, "/");
 }

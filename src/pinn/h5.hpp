@@ -1,7 +1,8 @@
 #pragma once
 // A small RAII layer over the HDF5 C API for the project's self-describing files
 // (datasets and PINN models, readable with h5py). Errors throw InputError naming the file
-// and the object path. Arrays are stored row-major (C order) as h5py reads them.
+// and the object path. Arrays are stored row-major (C order) as h5py reads them. Objects are
+// created without HDF5's object timestamps, so the same content gives byte-identical files.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,10 +32,14 @@ class Group {
   void write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) const;
   void write_vector(const std::string& name, const std::vector<double>& v) const;
   void write_int_vector(const std::string& name, const std::vector<std::int64_t>& v) const;
+  // rows × cols 64-bit integers, row-major (e.g. per-sample flags).
+  void write_int_matrix(const std::string& name, const std::int64_t* data, std::size_t rows, std::size_t cols) const;
   // Reads a rank-1 or rank-2 double dataset; `rows`, `cols` receive its shape (cols = 1 for rank 1).
   std::vector<double> read_matrix(const std::string& name, std::size_t& rows, std::size_t& cols) const;
   std::vector<double> read_vector(const std::string& name) const;
   std::vector<std::int64_t> read_int_vector(const std::string& name) const;
+  // Reads a rank-1 or rank-2 integer dataset; `rows`, `cols` receive its shape.
+  std::vector<std::int64_t> read_int_matrix(const std::string& name, std::size_t& rows, std::size_t& cols) const;
 
   // Attributes on this group.
   void set_attr(const std::string& name, double v) const;
