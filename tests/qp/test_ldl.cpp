@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <random>
 
 #include "qp/ldl.hpp"
@@ -122,6 +123,10 @@ TEST(SparseLdl, AmdOrderingReducesFillOfAGridLaplacian) {
   SparseLdl ldl;
   ldl.analyze(c.n, c.p, c.i);
   ASSERT_TRUE(ldl.factor(c.x.data()));
+  ASSERT_EQ(ldl.size(), n);
+  std::vector<int> perm = ldl.permutation();
+  std::sort(perm.begin(), perm.end());
+  for (int k = 0; k < n; ++k) ASSERT_EQ(perm[k], k);
   // Natural-order fill of the band: each column j has min(j, k) entries below the diagonal.
   long band = 0;
   for (int j = 0; j < n; ++j) band += std::min(n - 1 - j, k);

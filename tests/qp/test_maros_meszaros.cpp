@@ -55,13 +55,18 @@ TEST(QuadMpc, ColdThenWarmReachOsqpObjectivesAtDefaultSettings) {
   solver.setup(d0.P, d0.q, d0.A, d0.l, d0.u);
   const Result r0 = solver.solve();
   ASSERT_EQ(r0.status, Status::solved);
+  EXPECT_GT(r0.rho_updates, 0);
+  EXPECT_EQ(solver.rho(), r0.rho);
+  EXPECT_NE(r0.rho, Settings{}.rho);  // adapted, and kept for the warm solve
   EXPECT_LE(std::abs(r0.objective - -127.48658), 1e-4 * 127.48658);
   ASSERT_EQ(solver.update_q(d1.q), UpdateStatus::ok);
   ASSERT_EQ(solver.update_bounds(d1.l, d1.u), UpdateStatus::ok);
   const Result& r1 = solver.solve();
   ASSERT_EQ(r1.status, Status::solved);
   EXPECT_LE(std::abs(r1.objective - -127.48258), 1e-4 * 127.48258);
-  EXPECT_LT(r1.iterations, r0.iterations);
+  // OSQP 1.0 with the same defaults (shared/qp-problems/README.md): 725 then 25 iterations.
+  EXPECT_EQ(r0.iterations, 725);
+  EXPECT_EQ(r1.iterations, 25);
 }
 
 }  // namespace
