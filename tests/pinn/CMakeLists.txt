@@ -1,3 +1,9 @@
-pinnpc_add_test(test_pinn SOURCES test_h5.cpp LIBS pinnpc_pinn)
-# The dataset: layout, pairs, split, progress (fast).
-pinnpc_add_test(test_dataset SOURCES test_dataset.cpp test_dataset_progress.cpp LIBS pinnpc_pinn HDF5::HDF5)
+pinnpc_add_test(test_pinn
+  SOURCES test_h5.cpp test_model_file.cpp test_pinn_model.cpp
+  LIBS pinnpc_pinn HDF5::HDF5)
+if(TARGET pinnpc_trainer)
+  # The trainer's tests include torch (pinn/torch_pinn.hpp): a binary of their own.
+  find_package(Torch REQUIRED)
+  pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp LIBS pinnpc_trainer torch)
+  target_compile_options(test_pinn_trainer PRIVATE ${TORCH_CXX_FLAGS})
+endif()

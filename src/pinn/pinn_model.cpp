@@ -1,0 +1,192 @@
+#include "pinn/pinn_model.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace pinnpc::pinn {
+
+namespace {
+
+using Feat = Eigen::Matrix<double, kNumFeatures, 1>;
+
+// a_H = Rz(ψ)ᵀ a for a world vector a, with c = cos ψ, s = sin ψ.
+inline Vec3 to_heading(double c, double s, const Vec3& a) {
+  return {c * a.x() + s * a.y(), -s * a.x() + c * a.y(), a.z()};
+}
+// Rz(ψ) a_H.
+inline Vec3 to_world(double c, double s, const Vec3& a) {
+  return {c * a.x() - s * a.y(), s * a.x() + c * a.y(), a.z()};
+}
+
+// Row blocks of x that Q(ψ) rotates (p, v, ω); Θ is passed through.
+constexpr int kRotated[3] = {sx::p, sx::v, sx::w};
+// Feature groups that are heading-frame vectors: v, ω, F_i, r_i, p̂.
+constexpr int kVectorGroups[11] = {feat::v, feat::w, feat::F, feat::F + 3, feat::F + 6, feat::F + 9,
+                                   feat::r, feat::r + 3, feat::r + 6, feat::r + 9, feat::p};
+
+}  // namespace
+
+PinnModel PinnModel::load(const std::string& path) { return PinnModel(read_model_file(path), path); }
+
+PinnModel::PinnModel(ModelFile model, const std::string& source) : file_(std::move(model)) {
+  file_.validate(source);
+  const std::size_t n = file_.layers.size();
+  W_.resize(n);
+  b_.resize(n);
+  for (std::size_t l = 0; l < n; ++l) {
+    const DenseLayer& L = file_.layers[l];
+    W_[l] = Eigen::Map<const RowMat>(L.W.data(), L.rows, L.cols);
+    b_[l] = Eigen::Map<const Eigen::VectorXd>(L.b.data(), L.rows);
+  }
+  // Fold z = (φ − μ_in)/σ_in into layer 0 and rate = μ_out + σ_out ⊙ y into the last one.
+  const Eigen::Map<const Eigen::VectorXd> mu_in(file_.norm.input_mean.data(), kNumFeatures);
+  const Eigen::Map<const Eigen::VectorXd> sd_in(file_.norm.input_std.data(), kNumFeatures);
+  const Eigen::Map<const Eigen::VectorXd> mu_out(file_.norm.output_mean.data(), kNumOutputs);
+  const Eigen::Map<const Eigen::VectorXd> sd_out(file_.norm.output_std.data(), kNumOutputs);
+  W_[0] = W_[0] * sd_in.cwiseInverse().asDiagonal();
+  b_[0] -= W_[0] * mu_in;
+  W_[n - 1] = sd_out.asDiagonal() * W_[n - 1];
+  b_[n - 1] = sd_out.cwiseProduct(b_[n - 1]) + mu_out;
+}
+
+PinnWorkspace::PinnWorkspace(const PinnModel& model) {
+  const int H = model.hidden_width();
+  const int L = model.hidden_layers();
+  phi.setZero();
+  h.assign(L, Eigen::VectorXd::Zero(H));
+  slope.assign(L, Eigen::VectorXd::Zero(H));
+  for (int l = 0; l < L; ++l) {
+    h[l].resize(model.W_[l].rows());
+    slope[l].resize(model.W_[l].rows());
+  }
+  rate.setZero();
+  M0.setZero(kNumOutputs, H);
+  M1.setZero(kNumOutputs, H);
+  G.setZero();
+}
+
+Feat PinnModel::features(const State& x0, const Input& u, const FootVecs& r_c, double T,
+                         const dynamics::Payload& w) noexcept {
+  const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
+  Feat phi;
+  phi(feat::roll) = x0(sx::theta);
+  phi(feat::pitch) = x0(sx::theta + 1);
+  phi.segment<3>(feat::v) = to_heading(c, s, x0.segment<3>(sx::v));
+  phi.segment<3>(feat::w) = to_heading(c, s, x0.segment<3>(sx::w));
+  for (int i = 0; i < kNumLegs; ++i) {
+    phi.segment<3>(feat::F + 3 * i) = to_heading(c, s, u.segment<3>(3 * i));
+    phi.segment<3>(feat::r + 3 * i) = to_heading(c, s, r_c.segment<3>(3 * i));
+  }
+  phi(feat::t) = T;
+  phi(feat::m_p) = w(0);
+  phi.segment<3>(feat::p) = to_heading(c, s, w.segment<3>(1));
+  return phi;
+}
+
+void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
+  const int L = hidden_layers();
+  for (int l = 0; l < L; ++l) {
+    Eigen::VectorXd& z = ws.h[l];
+    if (l == 0)
+      z.noalias() = W_[0] * ws.phi;
+    else
+      z.noalias() = W_[l] * ws.h[l - 1];
+    z += b_[l];
+    Eigen::VectorXd& d = ws.slope[l];
+    switch (file_.activation) {
+      case Activation::relu:
+        if (keep_slopes) d = (z.array() > 0.0).cast<double>();
+        z = z.cwiseMax(0.0);
+        break;
+      case Activation::tanh:
+        z = 1.0 - 2.0 / (1.0 + (2.0 * z.array()).exp());  // tanh through the vectorized exp
+        if (keep_slopes) d = 1.0 - z.array().square();
+        break;
+      case Activation::silu:
+        d = (1.0 + (-z.array()).exp()).inverse();  // σ(z)
+        z = z.array() * d.array();                 // silu(z) = z σ(z)
+        if (keep_slopes) d = d.array() + z.array() * (1.0 - d.array());  // σ (1 + z (1 − σ))
+        break;
+    }
+  }
+  ws.rate.noalias() = W_[L] * ws.h[L - 1];
+  ws.rate += b_[L];
+}
+
+State PinnModel::predict(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
+                         const dynamics::Payload& w) const noexcept {
+  ws.phi = features(x0, u, r_c, T, w);
+  forward(ws, false);
+  const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
+  State x = x0;
+  for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * ws.rate.segment<3>(blk));
+  x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
+  return x;
+}
+
+State PinnModel::predict_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c,
+                                   double T, const dynamics::Payload& w, PinnJacobians& J) const noexcept {
+  ws.phi = features(x0, u, r_c, T, w);
+  forward(ws, true);
+  const int L = hidden_layers();
+
+  // Reverse sweep: G = ∂rate/∂φ = W_L D_{L−1} W_{L−1} … D_0 W_0 (D_l = diag of slopes).
+  ws.M0 = W_[L] * ws.slope[L - 1].asDiagonal();
+  for (int l = L - 1; l >= 1; --l) {
+    ws.M1.noalias() = ws.M0 * W_[l];
+    ws.M0 = ws.M1 * ws.slope[l - 1].asDiagonal();
+  }
+  ws.G.noalias() = ws.M0 * W_[0];
+
+  const double psi = x0(sx::theta + 2);
+  const double c = std::cos(psi), s = std::sin(psi);
+  // Rzᵀ as a matrix, for the right factors ∂φ_group/∂(world vector) = Rzᵀ.
+  Mat3 RzT;
+  RzT << c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0;
+  // ∂rate/∂ψ through the rotated feature groups: ∂(Rzᵀ a)/∂ψ = −e_z × a_H = (a_H.y, −a_H.x, 0).
+  Eigen::Matrix<double, kNumOutputs, 1> drate_dpsi = Eigen::Matrix<double, kNumOutputs, 1>::Zero();
+  for (int g : kVectorGroups) drate_dpsi += ws.G.col(g) * ws.phi(g + 1) - ws.G.col(g + 1) * ws.phi(g);
+
+  // ∂rate/∂x₀ and ∂rate/∂u (12 × 12 each), written into J then mapped through x = x₀ + Q T rate.
+  Mat12& A = J.A;
+  Mat12& B = J.B;
+  A.block<12, 3>(0, sx::p).setZero();
+  A.col(sx::theta) = ws.G.col(feat::roll);
+  A.col(sx::theta + 1) = ws.G.col(feat::pitch);
+  A.col(sx::theta + 2) = drate_dpsi;
+  A.block<12, 3>(0, sx::v).noalias() = ws.G.block<12, 3>(0, feat::v) * RzT;
+  A.block<12, 3>(0, sx::w).noalias() = ws.G.block<12, 3>(0, feat::w) * RzT;
+  for (int i = 0; i < kNumLegs; ++i) B.block<12, 3>(0, 3 * i).noalias() = ws.G.block<12, 3>(0, feat::F + 3 * i) * RzT;
+
+  A *= T;
+  B *= T;
+  Mat3 Rz = RzT.transpose();
+  for (int blk : kRotated) {
+    A.block<3, 12>(blk, 0) = (Rz * A.block<3, 12>(blk, 0)).eval();
+    B.block<3, 12>(blk, 0) = (Rz * B.block<3, 12>(blk, 0)).eval();
+  }
+  State x = x0;
+  for (int blk : kRotated) {
+    const Vec3 d = to_world(c, s, T * ws.rate.segment<3>(blk));
+    x.segment<3>(blk) += d;
+    // ∂(Rz a)/∂ψ = e_z × (Rz a).
+    A(blk, sx::theta + 2) -= d.y();
+    A(blk + 1, sx::theta + 2) += d.x();
+  }
+  x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
+  A.diagonal().array() += 1.0;
+  return x;
+}
+
+void PinnModel::rollout(PinnWorkspace& ws, const State& x0, std::span<const Input> u, std::span<const FootVecs> r_c,
+                        double T, const dynamics::Payload& w, std::span<State> x,
+                        std::span<PinnJacobians> J) const noexcept {
+  const std::size_t N = x.size();
+  const State* prev = &x0;
+  for (std::size_t k = 0; k < N && k < u.size() && k < r_c.size(); ++k) {
+    x[k] = J.size() >= N ? predict_jacobians(ws, *prev, u[k], r_c[k], T, w, J[k]) : predict(ws, *prev, u[k], r_c[k], T, w);
+    prev = &x[k];
+  }
+}
+
+}  // namespace pinnpc::pinn

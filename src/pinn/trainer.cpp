@@ -1,0 +1,443 @@
+#include "pinn/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "pinn/torch_pinn.hpp"
+
+namespace pinnpc::pinn {
+
+namespace {
+
+using torch::indexing::Slice;
+namespace ti = torch_impl;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& source, const std::string& key, const std::string& expected, double got) {
+  if (!ok) throw InputError(source, key, "expected " + expected + ", got " + num(got));
+}
+
+// ---- pairs → tensors ----------------------------------------------------------------
+
+struct PairTensors {
+  torch::Tensor x0, u, r_c, T, w, xT;  // double, rows = pairs
+  std::int64_t n = 0;
+};
+
+PairTensors to_tensors(const TrainingPairs& p, const std::string& name) {
+  const std::size_t n = p.size();
+  if (n == 0) throw InputError("pairs", name, "expected at least one training pair, got 0");
+  auto check = [&](const std::vector<double>& v, std::size_t cols, const char* field) {
+    if (v.size() != n * cols)
+      throw InputError("pairs", name + "." + field,
+                       "expected " + std::to_string(n * cols) + " values, got " + std::to_string(v.size()));
+    for (double x : v)
+      if (!std::isfinite(x)) throw InputError("pairs", name + "." + field, "expected finite values, got " + num(x));
+  };
+  check(p.x0, 12, "x0");
+  check(p.u, 12, "u");
+  check(p.r_c, 12, "r_c");
+  check(p.T, 1, "T");
+  check(p.w, 4, "w");
+  check(p.xT, 12, "xT");
+  for (double t : p.T)
+    if (!(t > 0.0)) throw InputError("pairs", name + ".T", "expected window lengths > 0 s, got " + num(t));
+  const auto o = torch::TensorOptions().dtype(torch::kDouble);
+  auto mk = [&](const std::vector<double>& v, std::int64_t cols) {
+    return torch::from_blob(const_cast<double*>(v.data()), {static_cast<std::int64_t>(n), cols}, o).clone();
+  };
+  PairTensors t;
+  t.n = static_cast<std::int64_t>(n);
+  t.x0 = mk(p.x0, 12);
+  t.u = mk(p.u, 12);
+  t.r_c = mk(p.r_c, 12);
+  t.T = mk(p.T, 1).squeeze(1);
+  t.w = mk(p.w, 4);
+  t.xT = mk(p.xT, 12);
+  return t;
+}
+
+std::vector<double> to_vec(const torch::Tensor& t) {
+  const auto c = t.to(torch::kDouble).contiguous();
+  return {c.data_ptr<double>(), c.data_ptr<double>() + c.numel()};
+}
+
+// σ with a floor: a (near-)constant column gets σ = 1 so it passes through unscaled.
+torch::Tensor safe_std(const torch::Tensor& x) {
+  const auto sd = x.std(0, /*unbiased=*/false);
+  const auto mean_abs = x.abs().mean(0);
+  return torch::where(sd > 1e-9 * (1.0 + mean_abs), sd, torch::ones_like(sd));
+}
+
+// ---- losses -----------------------------------------------------------------------
+
+struct Scales {
+  torch::Tensor data_scale, output_std;  // (12) float
+};
+
+// Σ of squared normalized residuals (sums, not means, so that chunks add up).
+torch::Tensor data_sq_sum(ti::PinnNet& net, const torch::Tensor& phi, const torch::Tensor& delta, const Scales& sc) {
+  const auto t = phi.select(1, feat::t).unsqueeze(1);
+  return ((t * net->rate(phi) - delta) / sc.data_scale).square().sum();
+}
+
+torch::Tensor physics_sq_sum(ti::PinnNet& net, const dynamics::SrbParams& srb, const torch::Tensor& phi_c,
+                             const Scales& sc) {
+  auto [delta, ddelta] = net->delta_and_dt(phi_c);
+  return ((ddelta - ti::heading_f(srb, phi_c, delta)) / sc.output_std).square().sum();
+}
+
+// Features with the t column replaced by collocation times.
+torch::Tensor with_times(const torch::Tensor& phi, const torch::Tensor& t) {
+  auto c = phi.clone();
+  c.index_put_({Slice(), feat::t}, t);
+  return c;
+}
+
+// Collocation inputs: the pairs' features, optionally jittered by Gaussian noise of
+// `jitter_sd` (37, zero for t) per feature, with times drawn from U[0, t_max].
+torch::Tensor collocation(const torch::Tensor& phi, const torch::Tensor& jitter_sd, double t_max) {
+  auto c = with_times(phi, torch::rand({phi.size(0)}, phi.options()) * t_max);
+  if (jitter_sd.defined()) {
+    c += torch::randn_like(c) * jitter_sd;
+    c.index_put_({Slice(), feat::m_p}, c.select(1, feat::m_p).clamp_min(0.0));  // a payload has mass ≥ 0
+  }
+  return c;
+}
+
+struct EvalLosses {
+  double data = 0.0, physics = 0.0;
+};
+
+// Mean losses over a whole set, in chunks, without gradients.
+EvalLosses evaluate(ti::PinnNet& net, const dynamics::SrbParams& srb, const torch::Tensor& phi,
+                    const torch::Tensor& delta, const torch::Tensor& phi_c, const Scales& sc) {
+  torch::NoGradGuard ng;
+  constexpr std::int64_t kChunk = 16384;
+  double d = 0.0, p = 0.0;
+  for (std::int64_t i = 0; i < phi.size(0); i += kChunk) {
+    const auto s = Slice(i, std::min(i + kChunk, phi.size(0)));
+    d += data_sq_sum(net, phi.index({s}), delta.index({s}), sc).item<double>();
+  }
+  for (std::int64_t i = 0; i < phi_c.size(0); i += kChunk) {
+    const auto s = Slice(i, std::min(i + kChunk, phi_c.size(0)));
+    p += physics_sq_sum(net, srb, phi_c.index({s}), sc).item<double>();
+  }
+  return {d / (12.0 * phi.size(0)), p / (12.0 * phi_c.size(0))};
+}
+
+std::vector<torch::Tensor> clone_params(const ti::PinnNet& net) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : net->parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+void restore_params(ti::PinnNet& net, const std::vector<torch::Tensor>& saved) {
+  torch::NoGradGuard ng;
+  auto params = net->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(saved[i]);
+}
+
+std::vector<double> row_values(const HistoryRow& r) {
+  return {double(r.epoch), double(r.phase), r.lr, r.train_data, r.train_physics, r.train_total,
+          r.val_data, r.val_physics, r.val_total, r.seconds};
+}
+
+}  // namespace
+
+void TrainerSettings::validate(const std::string& source) const {
+  require(hidden_layers >= 1 && hidden_layers <= 16, source, "network.hidden_layers", "an integer in [1, 16]", hidden_layers);
+  require(hidden_width >= 1 && hidden_width <= 4096, source, "network.hidden_width", "an integer in [1, 4096]", hidden_width);
+  require(std::isfinite(physics_weight) && physics_weight >= 0.0, source, "loss.physics_weight", "a number >= 0",
+          physics_weight);
+  require(collocation_fraction > 0.0 && collocation_fraction <= 1.0, source, "loss.collocation_fraction",
+          "a number in (0, 1]", collocation_fraction);
+  require(std::isfinite(t_max) && t_max >= 0.0, source, "loss.t_max", "a time >= 0 s (0: from the pairs)", t_max);
+  require(std::isfinite(collocation_jitter) && collocation_jitter >= 0.0, source, "loss.collocation_jitter",
+          "a number >= 0", collocation_jitter);
+  require(adam_epochs >= 0, source, "adam.epochs", "an integer >= 0", adam_epochs);
+  require(std::isfinite(adam_lr) && adam_lr > 0.0, source, "adam.lr", "a number > 0", adam_lr);
+  require(std::isfinite(adam_lr_final) && adam_lr_final > 0.0, source, "adam.lr_final", "a number > 0", adam_lr_final);
+  require(batch_size >= 1, source, "adam.batch_size", "an integer >= 1", batch_size);
+  require(lbfgs_iterations >= 0, source, "lbfgs.iterations", "an integer >= 0", lbfgs_iterations);
+  require(lbfgs_round >= 1, source, "lbfgs.round", "an integer >= 1", lbfgs_round);
+  require(lbfgs_history >= 1, source, "lbfgs.history", "an integer >= 1", lbfgs_history);
+  require(lbfgs_max_pairs >= 0, source, "lbfgs.max_pairs", "an integer >= 0 (0: all)", lbfgs_max_pairs);
+  require(adam_epochs + lbfgs_iterations > 0, source, "adam.epochs", "Adam epochs or L-BFGS iterations > 0",
+          adam_epochs);
+  require(threads >= 1 && threads <= 2, source, "threads", "1 or 2 (the machine is shared)", threads);
+  require(log_every >= 1, source, "log_every", "an integer >= 1", log_every);
+}
+
+TrainerSettings read_trainer_settings(const ConfigNode& root) {
+  TrainerSettings s;
+  if (auto n = root.child_opt("network")) {
+    s.hidden_layers = n->get_int("hidden_layers", s.hidden_layers);
+    s.hidden_width = n->get_int("hidden_width", s.hidden_width);
+    const std::string act = n->get_string("activation", activation_name(s.activation));
+    if (!parse_activation(act, s.activation)) n->fail("activation", "expected relu, tanh or silu, got '" + act + "'");
+    n->finish();
+  }
+  if (auto n = root.child_opt("loss")) {
+    s.physics_weight = n->get_double("physics_weight", s.physics_weight);
+    s.collocation_fraction = n->get_double("collocation_fraction", s.collocation_fraction);
+    s.t_max = n->get_double("t_max", s.t_max);
+    s.collocation_jitter = n->get_double("collocation_jitter", s.collocation_jitter);
+    n->finish();
+  }
+  if (auto n = root.child_opt("adam")) {
+    s.adam_epochs = n->get_int("epochs", s.adam_epochs);
+    s.adam_lr = n->get_double("lr", s.adam_lr);
+    s.adam_lr_final = n->get_double("lr_final", s.adam_lr);
+    s.batch_size = n->get_int("batch_size", s.batch_size);
+    n->finish();
+  }
+  if (auto n = root.child_opt("lbfgs")) {
+    s.lbfgs_iterations = n->get_int("iterations", s.lbfgs_iterations);
+    s.lbfgs_round = n->get_int("round", s.lbfgs_round);
+    s.lbfgs_history = n->get_int("history", s.lbfgs_history);
+    s.lbfgs_max_pairs = n->get_int("max_pairs", s.lbfgs_max_pairs);
+    n->finish();
+  }
+  s.seed = root.get_int("seed", s.seed);
+  s.threads = root.get_int("threads", s.threads);
+  s.log_every = root.get_int("log_every", s.log_every);
+  s.validate(root.file());
+  return s;
+}
+
+std::string to_yaml(const TrainerSettings& s) {
+  std::ostringstream y;
+  y.precision(12);
+  y << "network: {hidden_layers: " << s.hidden_layers << ", hidden_width: " << s.hidden_width
+    << ", activation: " << activation_name(s.activation) << "}\n"
+    << "loss: {physics_weight: " << s.physics_weight << ", collocation_fraction: " << s.collocation_fraction
+    << ", t_max: " << s.t_max << ", collocation_jitter: " << s.collocation_jitter << "}\n"
+    << "adam: {epochs: " << s.adam_epochs << ", lr: " << s.adam_lr << ", lr_final: " << s.adam_lr_final
+    << ", batch_size: " << s.batch_size << "}\n"
+    << "lbfgs: {iterations: " << s.lbfgs_iterations << ", round: " << s.lbfgs_round << ", history: " << s.lbfgs_history
+    << ", max_pairs: " << s.lbfgs_max_pairs << "}\n"
+    << "seed: " << s.seed << "\nthreads: " << s.threads << "\nlog_every: " << s.log_every << "\n";
+  return y.str();
+}
+
+std::vector<std::string> history_columns() {
+  return {"epoch", "phase", "lr", "train_data", "train_physics", "train_total",
+          "val_data", "val_physics", "val_total", "seconds"};
+}
+
+ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const dynamics::SrbParams& srb,
+                     const TrainerSettings& settings, const std::string& data_source, const ProgressFn& progress) {
+  settings.validate();
+  srb.validate("srb");
+  const auto t_start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  torch::set_num_threads(settings.threads);
+  torch::manual_seed(static_cast<std::uint64_t>(settings.seed));
+  const double lambda = settings.physics_weight;
+
+  const PairTensors tr = to_tensors(train, "train");
+  const PairTensors va = to_tensors(val, "val");
+  const double t_max = settings.t_max > 0.0 ? settings.t_max : tr.T.max().item<double>();
+
+  // Normalization from the training split (double). The t feature is scaled for the
+  // collocation law U[0, t_max] so that data and physics points share it.
+  const auto phi_tr64 = ti::features(tr.x0, tr.u, tr.r_c, tr.T, tr.w);
+  const auto delta_tr64 = ti::heading_deltas(tr.x0, tr.xT);
+  auto mu_in = phi_tr64.mean(0);
+  auto sd_in = safe_std(phi_tr64);
+  mu_in[feat::t] = 0.5 * t_max;
+  sd_in[feat::t] = t_max / std::sqrt(12.0);
+  const auto rates = delta_tr64 / tr.T.unsqueeze(1);
+  ModelFile model;
+  model.norm.input_mean = to_vec(mu_in);
+  model.norm.input_std = to_vec(sd_in);
+  model.norm.output_mean = to_vec(rates.mean(0));
+  model.norm.output_std = to_vec(safe_std(rates));
+  model.norm.data_scale = to_vec(safe_std(delta_tr64));
+
+  const auto f32 = torch::kFloat32;
+  const auto phi_tr = phi_tr64.to(f32);
+  const auto delta_tr = delta_tr64.to(f32);
+  const auto phi_va = ti::features(va.x0, va.u, va.r_c, va.T, va.w).to(f32);
+  const auto delta_va = ti::heading_deltas(va.x0, va.xT).to(f32);
+  const Scales sc{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32)};
+
+  torch::Tensor jitter_sd;
+  if (settings.collocation_jitter > 0.0) {
+    jitter_sd = (sd_in * settings.collocation_jitter).to(f32);
+    jitter_sd[feat::t] = 0.0;
+  }
+
+  ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32);
+  // Fixed collocation points of the validation physics loss (comparable across epochs).
+  const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
+
+  std::vector<HistoryRow> history;
+  std::vector<torch::Tensor> best = clone_params(net);
+  double best_val = std::numeric_limits<double>::infinity();
+  int best_row = 0;
+  Losses best_losses;
+  auto record = [&](HistoryRow row, bool force_report) {
+    const EvalLosses v = evaluate(net, srb, phi_va, delta_va, phi_va_c, sc);
+    row.epoch = static_cast<int>(history.size());
+    row.val_data = v.data;
+    row.val_physics = v.physics;
+    row.val_total = v.data + lambda * v.physics;
+    row.train_total = row.train_data + lambda * row.train_physics;
+    row.seconds = elapsed();
+    if (row.val_total < best_val) {
+      best_val = row.val_total;
+      best = clone_params(net);
+      best_row = row.epoch;
+      best_losses = {row.train_data, row.train_physics, row.train_total, row.val_data, row.val_physics, row.val_total};
+    }
+    history.push_back(row);
+    if (progress && (force_report || row.epoch % settings.log_every == 0)) progress(row);
+  };
+
+  // ---- Adam ----
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(settings.adam_lr));
+  const std::int64_t B = settings.batch_size;
+  for (int e = 0; e < settings.adam_epochs; ++e) {
+    const double frac = settings.adam_epochs > 1 ? double(e) / (settings.adam_epochs - 1) : 0.0;
+    const double lr = settings.adam_lr * std::pow(settings.adam_lr_final / settings.adam_lr, frac);
+    static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options()).lr(lr);
+    const auto perm = torch::randperm(tr.n, torch::TensorOptions().dtype(torch::kLong));
+    double sum_d = 0.0, sum_p = 0.0;
+    std::int64_t n_d = 0, n_p = 0;
+    for (std::int64_t i = 0; i < tr.n; i += B) {
+      const auto idx = perm.index({Slice(i, std::min(i + B, tr.n))});
+      const auto phi_b = phi_tr.index_select(0, idx);
+      const std::int64_t nb = idx.size(0);
+      const std::int64_t nc = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nb));
+      const auto phi_c = collocation(phi_b.index({Slice(0, nc)}), jitter_sd, t_max);
+      adam.zero_grad();
+      const auto ld = data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc) / double(12 * nb);
+      torch::Tensor lp;
+      if (lambda > 0.0) {
+        lp = physics_sq_sum(net, srb, phi_c, sc) / double(12 * nc);
+        (ld + lambda * lp).backward();
+      } else {
+        ld.backward();
+        torch::NoGradGuard ng;
+        lp = physics_sq_sum(net, srb, phi_c, sc) / double(12 * nc);
+      }
+      adam.step();
+      sum_d += ld.item<double>() * nb;
+      sum_p += lp.item<double>() * nc;
+      n_d += nb;
+      n_p += nc;
+    }
+    HistoryRow row;
+    row.phase = 0;
+    row.lr = lr;
+    row.train_data = sum_d / n_d;
+    row.train_physics = sum_p / n_p;
+    record(row, e + 1 == settings.adam_epochs);
+  }
+
+  // ---- L-BFGS (full batch on a fixed set of collocation points) ----
+  std::int64_t lbfgs_done = 0;
+  if (settings.lbfgs_iterations > 0) {
+    auto idx = torch::randperm(tr.n, torch::TensorOptions().dtype(torch::kLong));
+    if (settings.lbfgs_max_pairs > 0 && settings.lbfgs_max_pairs < tr.n) idx = idx.index({Slice(0, settings.lbfgs_max_pairs)});
+    const auto phi_l = phi_tr.index_select(0, idx);
+    const auto delta_l = delta_tr.index_select(0, idx);
+    const std::int64_t nl = phi_l.size(0);
+    const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
+    const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), jitter_sd, t_max);
+    // Start from the best Adam weights.
+    if (settings.adam_epochs > 0) restore_params(net, best);
+    torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
+                                                     .max_iter(settings.lbfgs_round)
+                                                     .history_size(settings.lbfgs_history)
+                                                     .tolerance_grad(1e-12)
+                                                     .tolerance_change(1e-15)
+                                                     .line_search_fn("strong_wolfe"));
+    double last_d = 0.0, last_p = 0.0;
+    auto closure = [&]() -> torch::Tensor {
+      lbfgs.zero_grad();
+      constexpr std::int64_t kChunk = 16384;
+      double d = 0.0, p = 0.0;
+      for (std::int64_t i = 0; i < nl; i += kChunk) {
+        const auto s = Slice(i, std::min(i + kChunk, nl));
+        const auto ld = data_sq_sum(net, phi_l.index({s}), delta_l.index({s}), sc) / double(12 * nl);
+        ld.backward();
+        d += ld.item<double>();
+      }
+      for (std::int64_t i = 0; i < ncl; i += kChunk) {
+        const auto s = Slice(i, std::min(i + kChunk, ncl));
+        auto lp = physics_sq_sum(net, srb, phi_lc.index({s}), sc) / double(12 * ncl);
+        if (lambda > 0.0) {
+          (lambda * lp).backward();
+        } else {
+          lp = lp.detach();
+        }
+        p += lp.item<double>();
+      }
+      last_d = d;
+      last_p = p;
+      return torch::tensor(d + lambda * p, torch::TensorOptions().dtype(torch::kDouble));
+    };
+    const int rounds = (settings.lbfgs_iterations + settings.lbfgs_round - 1) / settings.lbfgs_round;
+    for (int r = 0; r < rounds; ++r) {
+      const int iters = std::min(settings.lbfgs_round, settings.lbfgs_iterations - r * settings.lbfgs_round);
+      static_cast<torch::optim::LBFGSOptions&>(lbfgs.param_groups()[0].options()).max_iter(iters).max_eval(iters * 5 / 4 + 1);
+      const std::int64_t before = lbfgs_done;
+      lbfgs.step(closure);
+      for (const auto& kv : lbfgs.state())
+        lbfgs_done = static_cast<const torch::optim::LBFGSParamState&>(*kv.second).n_iter();
+      closure();  // losses at the weights the round ended with
+      HistoryRow row;
+      row.phase = 1;
+      row.train_data = last_d;
+      row.train_physics = last_p;
+      const bool stalled = lbfgs_done == before;
+      record(row, true);
+      if (stalled) break;  // converged to the tolerances: further rounds would not move
+    }
+  }
+
+  restore_params(net, best);
+  model.activation = settings.activation;
+  model.layers = net->export_layers();
+  model.t_min = tr.T.min().item<double>();
+  model.t_max = t_max;
+  model.payload_mass_range = {tr.w.select(1, 0).min().item<double>(), tr.w.select(1, 0).max().item<double>()};
+  for (int i = 0; i < 3; ++i) {
+    model.payload_p_range[i] = tr.w.select(1, 1 + i).min().item<double>();
+    model.payload_p_range[3 + i] = tr.w.select(1, 1 + i).max().item<double>();
+  }
+  model.srb = srb;
+  TrainingRecord& rec = model.training;
+  rec.config_yaml = to_yaml(settings);
+  rec.data_source = data_source;
+  rec.physics_weight = lambda;
+  rec.epochs_adam = settings.adam_epochs;
+  rec.iterations_lbfgs = lbfgs_done;
+  rec.best_epoch = best_row;
+  rec.seconds = elapsed();
+  rec.train_pairs = tr.n;
+  rec.val_pairs = va.n;
+  rec.losses = best_losses;
+  rec.history_columns = history_columns();
+  for (const auto& row : history) {
+    const auto v = row_values(row);
+    rec.history.insert(rec.history.end(), v.begin(), v.end());
+  }
+  model.validate("trainer");
+  return model;
+}
+
+}  // namespace pinnpc::pinn

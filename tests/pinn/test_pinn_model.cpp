@@ -1,0 +1,235 @@
+// PinnModel, the Eigen inference kernel: the built-in initial condition, the heading-frame
+// invariance, Jacobians against central finite differences, the horizon against chained
+// single evaluations, and no heap allocation on the hot path.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "pinn/pinn_model.hpp"
+#include "pinn_test_util.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace pinnpc;
+using namespace pinnpc::pinn;
+using test_util::Sampler;
+
+namespace {
+
+struct Point {
+  State x0;
+  Input u;
+  FootVecs r;
+  dynamics::Payload w;
+  double T;
+};
+
+Point random_point(Sampler& s) {
+  Point p;
+  p.x0 = s.state();
+  const double yaw = p.x0(sx::theta + 2);
+  p.u = s.forces(900.0, yaw);
+  p.r = s.feet(yaw);
+  p.w << s.uniform(0.0, 100.0), s.vec3(-2.0, 2.0);
+  p.T = s.uniform(0.005, 0.03);
+  return p;
+}
+
+// Largest |a − b| / (1 + |a|) elementwise.
+double scaled_error(const Mat12& a, const Mat12& b) { return ((a - b).array().abs() / (1.0 + a.array().abs())).maxCoeff(); }
+
+class PinnModelActivations : public ::testing::TestWithParam<Activation> {};
+
+TEST_P(PinnModelActivations, ZeroWindowReturnsTheInitialStateExactly) {
+  const PinnModel model(test_util::random_model(4, 32, GetParam(), 3));
+  PinnWorkspace ws(model);
+  Sampler s(5);
+  for (int k = 0; k < 20; ++k) {
+    const Point p = random_point(s);
+    const State x = model.predict(ws, p.x0, p.u, p.r, 0.0, p.w);
+    EXPECT_EQ(x, p.x0);
+    PinnJacobians J;
+    model.predict_jacobians(ws, p.x0, p.u, p.r, 0.0, p.w, J);
+    EXPECT_EQ(J.A, Mat12::Identity());
+    EXPECT_EQ(J.B, Mat12::Zero());
+  }
+}
+
+// Turning the whole problem about the vertical by α and shifting it horizontally turns the
+// prediction the same way (the features are heading-frame quantities).
+TEST_P(PinnModelActivations, PredictionIsInvariantToHeadingAndPosition) {
+  const PinnModel model(test_util::random_model(3, 48, GetParam(), 4));
+  PinnWorkspace ws(model);
+  Sampler s(6);
+  for (int k = 0; k < 20; ++k) {
+    const Point p = random_point(s);
+    const double alpha = s.uniform(-3.0, 3.0);
+    const Vec3 shift(s.uniform(-5, 5), s.uniform(-5, 5), 0.0);
+    const Mat3 Rz = rotation_from_rpy(Vec3(0.0, 0.0, alpha));
+    auto turn = [&](const State& x) {
+      State y = x;
+      y.segment<3>(sx::p) = Rz * x.segment<3>(sx::p) + shift;
+      y(sx::theta + 2) += alpha;
+      y.segment<3>(sx::v) = Rz * x.segment<3>(sx::v);
+      y.segment<3>(sx::w) = Rz * x.segment<3>(sx::w);
+      return y;
+    };
+    Input u2;
+    FootVecs r2;
+    for (int i = 0; i < 4; ++i) {
+      u2.segment<3>(3 * i) = Rz * p.u.segment<3>(3 * i);
+      r2.segment<3>(3 * i) = Rz * p.r.segment<3>(3 * i);
+    }
+    dynamics::Payload w2 = p.w;
+    w2.segment<3>(1) = Rz * p.w.segment<3>(1);
+    const State a = turn(model.predict(ws, p.x0, p.u, p.r, p.T, p.w));
+    const State b = model.predict(ws, turn(p.x0), u2, r2, p.T, w2);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-11) << "k = " << k;
+  }
+}
+
+// Central differences with h = 1e-6 in every coordinate of x₀ and u. Truncation error is
+// O(h²) (the network is smooth, or piecewise linear for ReLU, in the inputs; the heading
+// rotation is smooth) and rounding error ≈ 1e-16 · |x| / h ≈ 1e-10, so 1e-6 relative is a
+// strict bound. For ReLU a perturbation of 1e-6 crosses a kink (a pre-activation changes
+// sign) with a probability of ~1e-6 per neuron and direction; the seeded points below do
+// not, and the check would fail loudly if one did.
+TEST_P(PinnModelActivations, JacobiansMatchFiniteDifferences) {
+  const PinnModel model(test_util::random_model(4, 64, GetParam(), 7));
+  PinnWorkspace ws(model);
+  Sampler s(8);
+  const double h = 1e-6;
+  for (int k = 0; k < 10; ++k) {
+    const Point p = random_point(s);
+    PinnJacobians J;
+    const State x = model.predict_jacobians(ws, p.x0, p.u, p.r, p.T, p.w, J);
+    EXPECT_LT((x - model.predict(ws, p.x0, p.u, p.r, p.T, p.w)).cwiseAbs().maxCoeff(), 1e-14);
+    Mat12 A_fd, B_fd;
+    for (int j = 0; j < 12; ++j) {
+      State xp = p.x0, xm = p.x0;
+      xp(j) += h;
+      xm(j) -= h;
+      A_fd.col(j) = (model.predict(ws, xp, p.u, p.r, p.T, p.w) - model.predict(ws, xm, p.u, p.r, p.T, p.w)) / (2 * h);
+      Input up = p.u, um = p.u;
+      up(j) += h;
+      um(j) -= h;
+      B_fd.col(j) = (model.predict(ws, p.x0, up, p.r, p.T, p.w) - model.predict(ws, p.x0, um, p.r, p.T, p.w)) / (2 * h);
+    }
+    EXPECT_LT(scaled_error(J.A, A_fd), 1e-6) << "k = " << k;
+    EXPECT_LT(scaled_error(J.B, B_fd), 1e-6) << "k = " << k;
+    // The Jacobians are not trivially I and 0: the network contributes.
+    EXPECT_GT((J.A - Mat12::Identity()).cwiseAbs().maxCoeff(), 1e-4);
+    EXPECT_GT(J.B.cwiseAbs().maxCoeff(), 1e-6);
+  }
+}
+
+TEST_P(PinnModelActivations, RolloutChainsSingleSteps) {
+  const PinnModel model(test_util::random_model(4, 32, GetParam(), 9));
+  PinnWorkspace ws(model);
+  Sampler s(10);
+  const Point p = random_point(s);
+  constexpr int N = 10;
+  std::vector<Input> u(N);
+  std::vector<FootVecs> r(N);
+  for (int k = 0; k < N; ++k) {
+    u[k] = s.forces(900.0, p.x0(sx::theta + 2));
+    r[k] = s.feet(p.x0(sx::theta + 2));
+  }
+  std::vector<State> x(N), x_noj(N);
+  std::vector<PinnJacobians> J(N);
+  model.rollout(ws, p.x0, u, r, 0.03, p.w, x, J);
+  model.rollout(ws, p.x0, u, r, 0.03, p.w, x_noj);
+  State prev = p.x0;
+  for (int k = 0; k < N; ++k) {
+    PinnJacobians Jk;
+    const State xk = model.predict_jacobians(ws, prev, u[k], r[k], 0.03, p.w, Jk);
+    EXPECT_EQ(x[k], xk);
+    EXPECT_EQ(x_noj[k], xk);
+    EXPECT_EQ(J[k].A, Jk.A);
+    EXPECT_EQ(J[k].B, Jk.B);
+    prev = xk;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, PinnModelActivations,
+                         ::testing::Values(Activation::relu, Activation::tanh, Activation::silu),
+                         [](const auto& info) { return std::string(activation_name(info.param)); });
+
+TEST(PinnModel, FeaturesFollowTheDocumentedLayout) {
+  Sampler s(11);
+  const Point p = random_point(s);
+  const auto phi = PinnModel::features(p.x0, p.u, p.r, p.T, p.w);
+  const double c = std::cos(p.x0(5)), sn = std::sin(p.x0(5));
+  EXPECT_EQ(phi(feat::roll), p.x0(3));
+  EXPECT_EQ(phi(feat::pitch), p.x0(4));
+  EXPECT_NEAR(phi(feat::v), c * p.x0(6) + sn * p.x0(7), 1e-15);
+  EXPECT_NEAR(phi(feat::v + 1), -sn * p.x0(6) + c * p.x0(7), 1e-15);
+  EXPECT_EQ(phi(feat::w + 2), p.x0(11));
+  EXPECT_NEAR(phi(feat::F + 9), c * p.u(9) + sn * p.u(10), 1e-12);
+  EXPECT_NEAR(phi(feat::r + 4), -sn * p.r(3) + c * p.r(4), 1e-15);
+  EXPECT_EQ(phi(feat::t), p.T);
+  EXPECT_EQ(phi(feat::m_p), p.w(0));
+  EXPECT_NEAR(phi(feat::p), c * p.w(1) + sn * p.w(2), 1e-15);
+  EXPECT_EQ(kFeatureNames[feat::t], "t");
+  EXPECT_EQ(kFeatureNames[feat::p + 2], "pH_z");
+  EXPECT_EQ(kFeatureNames[feat::F + 11], "FH_RH_z");
+}
+
+TEST(PinnModel, HotPathAllocatesNothingAndIsNoexcept) {
+  const PinnModel model(test_util::random_model(4, 96, Activation::relu, 12));
+  PinnWorkspace ws(model);
+  Sampler s(13);
+  const Point p = random_point(s);
+  PinnJacobians J;
+  std::vector<Input> u(10, p.u);
+  std::vector<FootVecs> r(10, p.r);
+  std::vector<State> x(10);
+  std::vector<PinnJacobians> Js(10);
+  static_assert(noexcept(model.predict(ws, p.x0, p.u, p.r, p.T, p.w)));
+  static_assert(noexcept(model.predict_jacobians(ws, p.x0, p.u, p.r, p.T, p.w, J)));
+  static_assert(noexcept(model.rollout(ws, p.x0, u, r, p.T, p.w, x, Js)));
+
+  const long before_probe = g_allocations.load();
+  std::vector<double> probe(16, 1.0);
+  ASSERT_GE(g_allocations.load(), before_probe + 1);  // the counter works
+  ASSERT_EQ(probe.size(), 16u);
+
+  for (Activation act : {Activation::relu, Activation::tanh, Activation::silu}) {
+    const PinnModel m(test_util::random_model(4, 96, act, 14));
+    PinnWorkspace w(m);
+    const long before = g_allocations.load();
+    State acc = State::Zero();
+    for (int k = 0; k < 5; ++k) {
+      acc += m.predict(w, p.x0, p.u, p.r, p.T, p.w);
+      acc += m.predict_jacobians(w, p.x0, p.u, p.r, p.T, p.w, J);
+      m.rollout(w, p.x0, u, r, p.T, p.w, x, Js);
+      m.rollout(w, p.x0, u, r, p.T, p.w, x);
+      acc += x.back();
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << activation_name(act);
+    EXPECT_TRUE(acc.allFinite());
+  }
+}
+
+}  // namespace
