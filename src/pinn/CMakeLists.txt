@@ -2,6 +2,8 @@
 # only, no libtorch).
 add_library(pinnpc_pinn STATIC h5.cpp model_file.cpp pinn_model.cpp)
 target_link_libraries(pinnpc_pinn PUBLIC pinnpc_common pinnpc_dynamics PRIVATE HDF5::HDF5)
+# The training dataset: layout writer/reader, training pairs, split (docs/data.md).
+target_sources(pinnpc_pinn PRIVATE dataset.cpp)
 
 # pinnpc_trainer: the libtorch trainer — the only target that links torch. Its public
 # header (trainer.hpp) does not include torch; torch_pinn.hpp is private to it and its tests.

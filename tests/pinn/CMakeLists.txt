@@ -7,3 +7,5 @@ if(TARGET pinnpc_trainer)
   pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp LIBS pinnpc_trainer torch)
   target_compile_options(test_pinn_trainer PRIVATE ${TORCH_CXX_FLAGS})
 endif()
+# The dataset: layout, pairs, split, progress (fast).
+pinnpc_add_test(test_dataset SOURCES test_dataset.cpp test_dataset_progress.cpp LIBS pinnpc_pinn HDF5::HDF5)
