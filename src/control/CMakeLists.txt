@@ -1,2 +1,2 @@
-add_library(pinnpc_control STATIC stand_controller.cpp)
-target_link_libraries(pinnpc_control PUBLIC pinnpc_common)
+add_library(pinnpc_control STATIC stand_controller.cpp cmpc_controller.cpp)
+target_link_libraries(pinnpc_control PUBLIC pinnpc_common pinnpc_mpc pinnpc_locomotion)

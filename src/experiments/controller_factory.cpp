@@ -1,6 +1,7 @@
 #include "experiments/controller_factory.hpp"
 
 #include "common/error.hpp"
+#include "control/cmpc_controller.hpp"
 #include "control/stand_controller.hpp"
 
 namespace pinnpc::experiments {
@@ -13,6 +14,20 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.mass_model = oracle;
     auto c = std::make_unique<control::StandController>(robot, s);
     if (oracle) c->set_payload_mass(payload_truth.mass_kg);
+    return c;
+  }
+  if (sc.controller.name == "cmpc") {
+    control::CmpcSettings s;
+    s.mass_model = oracle;
+    s.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
+    s.gait.period = sc.gait.period;
+    s.gait.duty = sc.gait.duty;
+    s.reference.speed = sc.reference.speed;
+    s.reference.height = sc.reference.height;
+    s.reference.pitch = sc.reference.pitch;
+    s.reference.roll = sc.reference.roll;
+    auto c = std::make_unique<control::CmpcController>(robot, s);
+    if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
   }
   throw InputError(sc.file, "controller", "controller '" + sc.controller.name + "' is not available in this build");

@@ -56,7 +56,10 @@ Mpc::Mpc(const MpcSettings& settings, std::shared_ptr<const Predictor> predictor
   u_.setZero(m_);
   warm_x_.setZero(n_);
   warm_y_.setZero(m_);
+  for (auto& x : data_.x_ref) x.setZero();  // (Eigen leaves fixed-size members uninitialized)
+  for (auto& r : data_.r_c) r.setZero();
   for (auto& s : data_.stance) s.fill(true);
+  data_.payload.setZero();
   build_pattern();
 }
 

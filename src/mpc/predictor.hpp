@@ -35,7 +35,8 @@ struct ModelStructure {
 };
 
 // What the MPC knows of the horizon besides the current state: filled by the controller
-// before each solve (fixed-size tables; entries beyond N are ignored).
+// before each solve (fixed-size tables; entries beyond N are ignored). Mpc zero-fills its
+// own copy at construction (all feet in stance).
 struct HorizonData {
   // x_ref[k]: reference at the knot t0 + k dt, k = 0..N (the cost uses k = 1..N; predictors
   // may use any, e.g. the convex MPC's reference yaw).

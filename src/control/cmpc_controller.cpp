@@ -1,0 +1,217 @@
+#include "control/cmpc_controller.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "dynamics/srb_params.hpp"
+
+namespace pinnpc::control {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+locomotion::FootholdSettings default_cmpc_foothold_settings() {
+  locomotion::FootholdSettings s;
+  s.lateral_offset = 0.08;  // Kirin stands with its feet 0.08 m outside the HAA axes
+  return s;
+}
+
+locomotion::SwingSettings default_cmpc_swing_settings() {
+  locomotion::SwingSettings s;
+  s.apex_height = 0.08;
+  s.apex_phase = 0.5;
+  return s;
+}
+
+locomotion::LegControllerSettings default_cmpc_leg_settings() {
+  locomotion::LegControllerSettings s;
+  s.kp_swing = Vec3(3000.0, 3000.0, 3000.0);
+  s.kd_swing = Vec3(80.0, 80.0, 80.0);
+  s.ff_mass = 2.0;  // kg, about the thigh + shank mass the swing PD carries
+  return s;
+}
+
+void CmpcSettings::validate() const {
+  mpc.validate();
+  if (mpc_decimation < 1)
+    throw InputError("cmpc settings", "mpc_decimation", "expected an integer >= 1, got " + num(mpc_decimation));
+  if (!(std::isfinite(touchdown_depth) && touchdown_depth >= 0.0))
+    throw InputError("cmpc settings", "touchdown_depth", "expected a depth >= 0 m, got " + num(touchdown_depth));
+  if (!(std::isfinite(stand_time) && stand_time >= 0.0))
+    throw InputError("cmpc settings", "stand_time", "expected a time >= 0 s, got " + num(stand_time));
+  gait.validate();
+  reference.validate();
+  foothold.validate();
+  swing.validate();
+  legs.validate();
+}
+
+CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings& settings)
+    : robot_(robot),
+      settings_(settings),
+      srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
+      gait_(settings.gait),
+      ref_(settings.reference),
+      footholds_(settings.foothold, robot.hip_B, robot.foot_radius),
+      legs_(settings.legs, robot.effort_limit) {
+  settings_.validate();
+  predictor_ = std::make_shared<mpc::ConvexSrbPredictor>(srb_.params());
+  mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
+  swing_.fill(locomotion::SwingTrajectory(settings_.swing));
+  planned_stance_.fill(true);
+  telemetry_.stance.fill(true);
+}
+
+void CmpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
+  if (!std::isfinite(mass_kg) || mass_kg < 0.0)
+    throw InputError("", "payload.mass", "expected a finite mass >= 0 kg, got " + num(mass_kg));
+  if (!com_offset_B.allFinite())
+    throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
+  payload_mass_kg_ = mass_kg;
+  payload_com_B_ = com_offset_B;
+}
+
+void CmpcController::reset(const RobotMeasurement& m) {
+  estimator_.reset(m);
+  const State& x = estimator_.state();
+  // The trot starts at m.t + stand_time less 1 ns: a tick at that nominal time (whose
+  // accumulated clock may fall a rounding error short of it) already trots, and every later
+  // contact switch falls on its nominal tick too.
+  constexpr double kClockSlack = 1e-9;  // s
+  const double t_start = m.t + settings_.stand_time - kClockSlack;
+  gait_.set_start_time(t_start);
+  ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
+  legs_.reset();
+  planned_stance_.fill(true);
+  ticks_to_mpc_ = 0;
+  mpc_failures_ = 0;
+  mpc_updates_ = 0;
+
+  // Payload parameters ω = [m_p, p] at the reference orientation; r_p relative to the robot CoM.
+  const double m_p = settings_.mass_model ? payload_mass_kg_ : 0.0;
+  payload_w_ = srb_.payload_params(ref_.at(t_start).segment<3>(sx::theta), m_p, payload_com_B_ - robot_.com_B);
+  u_hold_.setZero();
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    u_hold_(3 * leg + 2) = (robot_.mass_total + m_p) * srb_.params().gravity / kNumLegs;
+
+  telemetry_ = ControllerTelemetry{};
+  telemetry_.stance.fill(true);
+  telemetry_.mass_est_kg = m_p;
+  telemetry_.offset_est_m = settings_.mass_model ? payload_com_B_ : Vec3::Zero();
+  telemetry_.u_cmd = u_hold_;
+}
+
+Vec3 CmpcController::foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept {
+  return footholds_.plan(leg, x, x_ref, t_td, gait_.stance_duration());
+}
+
+void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int N = mpc_->horizon();
+  const double dt = settings_.mpc.dt;
+  const double T_st = gait_.stance_duration();
+  const double r_foot = robot_.foot_radius;
+  mpc::HorizonData& d = mpc_->data();
+
+  for (int k = 0; k <= N; ++k) d.x_ref[k] = ref_.at(t + k * dt);
+  const State& x_ref_now = d.x_ref[0];
+  const Vec3 p = x.segment<3>(sx::p);
+  const double s_now = ref_.distance(t);
+  for (int k = 0; k < N; ++k) {
+    // Contact of step k: at its start for k = 0 (the force is applied from now until the next
+    // update), at its midpoint for the later steps (the state over most of the step).
+    const double tk = k == 0 ? t : t + (k + 0.5) * dt;
+    // Base during step k: the current position moved along the reference.
+    const Vec3 base = p + (ref_.distance(t + (k + 0.5) * dt) - s_now) * ref_.heading();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const locomotion::LegPhase lp = gait_.leg_phase(leg, tk);
+      d.stance[k][leg] = lp.stance;
+      Vec3 foot = m.p_WF[leg];
+      if (lp.stance && gait_.running(tk)) {
+        const double t_td = tk - lp.phase * T_st;  // touchdown that began this stance
+        if (t_td > t) foot = foothold(leg, x, x_ref_now, t_td - t);
+      }
+      foot.z() -= r_foot;  // contact point under the sphere centre
+      d.r_c[k].segment<3>(3 * leg) = foot - base;
+    }
+  }
+  d.payload = payload_w_;
+
+  const mpc::MpcStatus st = mpc_->solve(x, u_hold_);
+  ++mpc_updates_;
+  if (mpc::usable(st)) {
+    u_hold_ = mpc_->input(0);
+  } else {
+    ++mpc_failures_;
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      if (!d.stance[0][leg]) u_hold_.segment<3>(3 * leg).setZero();
+  }
+  telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
+  estimator_.update(m);
+  const State& x = estimator_.state();
+  const double t = m.t;
+  const State x_ref = ref_.at(t);
+
+  std::array<locomotion::LegPhase, kNumLegs> lp;
+  bool switched = false;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    lp[leg] = gait_.leg_phase(leg, t);
+    if (lp[leg].stance != planned_stance_[leg]) switched = true;
+    if (!lp[leg].stance) {
+      const Vec3 target = foothold(leg, x, x_ref, lp[leg].remaining) - Vec3(0.0, 0.0, settings_.touchdown_depth);
+      if (planned_stance_[leg])
+        swing_[leg].start(m.p_WF[leg], target, gait_.swing_duration());
+      else
+        swing_[leg].set_target(target);
+    }
+    planned_stance_[leg] = lp[leg].stance;
+  }
+
+  telemetry_.mpc_ms = -1.0;
+  if (ticks_to_mpc_ <= 0 || switched) {
+    update_mpc(m, x, t);
+    ticks_to_mpc_ = settings_.mpc_decimation;
+  }
+  --ticks_to_mpc_;
+
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    locomotion::LegCommand& c = commands_[leg];
+    c.stance = lp[leg].stance;
+    if (c.stance) {
+      c.F = u_hold_.segment<3>(3 * leg);
+      c.swing_phase = 0.0;
+    } else {
+      const locomotion::SwingPoint sp = swing_[leg].evaluate(lp[leg].phase);
+      c.F.setZero();
+      c.swing_phase = lp[leg].phase;
+      c.p_des = sp.p;
+      c.v_des = sp.v;
+      c.a_des = sp.a;
+    }
+  }
+  legs_.step(m, commands_, tau);
+
+  telemetry_.x = x;
+  telemetry_.x_ref = x_ref;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    telemetry_.stance[leg] = lp[leg].stance;
+    telemetry_.u_cmd.segment<3>(3 * leg) = commands_[leg].F;
+  }
+  telemetry_.tracking = t >= gait_.start_time();
+}
+
+}  // namespace pinnpc::control

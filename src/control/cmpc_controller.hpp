@@ -1,0 +1,116 @@
+#pragma once
+// The `cmpc` controller: the classical convex MPC of Di Carlo et al. (IROS 2018) on the
+// locomotion layer (docs/cmpc.md).
+//
+//   1 kHz (every step()):  ground-truth state estimate; gait phases; Raibert footholds and
+//                          swing trajectories of the swing legs; leg torques (stance
+//                          τ = −Jᵀ F with the latest MPC force held, swing Cartesian PD).
+//   100 Hz (every mpc_decimation ticks, and at once when a leg's planned contact switches):
+//                          the MPC (mpc::Mpc with the ConvexSrbPredictor, N = 10 × 0.03 s)
+//                          over the reference, the contact schedule and the contact points.
+//
+// Phases: from reset() the robot stands for stand_time s, all feet in stance, the MPC holding
+// the start pose (position of the reset, reference height, roll and pitch, yaw of the reset);
+// then the gait and the reference start together (forward speed along the heading of the
+// reset). telemetry().tracking is true from the trot start on (the RMSE window).
+//
+// Mass model: nominal (robot only, the payload unknown; the default) or true (the payload
+// given with set_payload(): its mass in the translational dynamics and its weight's torque
+// through p = I_W⁻¹ (r_p × m_p g), DESIGN.md; an oracle for comparisons).
+#include <memory>
+
+#include "common/robot_description.hpp"
+#include "control/controller.hpp"
+#include "dynamics/srb_model.hpp"
+#include "locomotion/foothold_planner.hpp"
+#include "locomotion/gait_scheduler.hpp"
+#include "locomotion/leg_controller.hpp"
+#include "locomotion/reference_trajectory.hpp"
+#include "locomotion/state_estimator.hpp"
+#include "locomotion/swing_trajectory.hpp"
+#include "mpc/convex_predictor.hpp"
+#include "mpc/mpc.hpp"
+
+namespace pinnpc::control {
+
+// The locomotion defaults of the cmpc controller (tuned on the Kirin model, docs/cmpc.md).
+locomotion::FootholdSettings default_cmpc_foothold_settings();
+locomotion::SwingSettings default_cmpc_swing_settings();
+locomotion::LegControllerSettings default_cmpc_leg_settings();
+
+struct CmpcSettings {
+  mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
+  int mpc_decimation = 10;                  // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
+  double stand_time = 0.5;                  // s, standing with the MPC before the trot starts, ≥ 0
+  locomotion::GaitSettings gait;            // gait type, period, duty (t_start is set by reset())
+  locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch, speed ramp
+  locomotion::FootholdSettings foothold = default_cmpc_foothold_settings();  // Raibert footholds
+  locomotion::SwingSettings swing = default_cmpc_swing_settings();           // swing apex
+  locomotion::LegControllerSettings legs = default_cmpc_leg_settings();      // swing PD, touchdown
+  // m, ≥ 0: the swing ends this far below the ground, so that the foot (lagging its PD target)
+  // still makes contact by the planned touchdown instead of late.
+  double touchdown_depth = 0.02;
+  // false: the MPC's model has the robot's mass only (payload unknown); true: it also has the
+  // payload given with set_payload() (an oracle).
+  bool mass_model = false;
+
+  // Throws InputError("cmpc settings" or the sub-settings' source, field, "expected …, got …").
+  void validate() const;
+};
+
+class CmpcController final : public Controller {
+ public:
+  // `robot` supplies the nominal mass, inertia and CoM (the SRB model), the hips, the foot
+  // radius and the effort limits. Validates (throws InputError); allocates the MPC.
+  explicit CmpcController(const RobotDescription& robot, const CmpcSettings& settings = {});
+
+  std::string name() const override { return "cmpc"; }
+  // Starts the stand phase at m.t: gait and reference start at m.t + stand_time from the
+  // measured base position and yaw. Resets the legs and the held forces (weight / 4 per foot).
+  void reset(const RobotMeasurement& m) override;
+  void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
+  const ControllerTelemetry& telemetry() const override { return telemetry_; }
+
+  // The payload the model uses when settings().mass_model is true (ignored otherwise): mass
+  // (kg, ≥ 0) and CoM (m, torso frame, from the torso origin). Throws InputError("",
+  // "payload.<field>", …). Takes effect at the next reset().
+  void set_payload(double mass_kg, const Vec3& com_offset_B);
+
+  const CmpcSettings& settings() const { return settings_; }
+  const mpc::Mpc& mpc() const { return *mpc_; }
+  // s, time at which the trot (and the tracked phase) starts; valid after reset().
+  double trot_start_time() const { return gait_.start_time(); }
+  // MPC updates whose status was not usable (the previous forces were held) since reset().
+  int mpc_failures() const { return mpc_failures_; }
+  int mpc_updates() const { return mpc_updates_; }
+
+ private:
+  void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
+  // m, world: the touchdown point (foot sphere centre) of `leg` for a touchdown t_td s ahead.
+  Vec3 foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept;
+
+  RobotDescription robot_;
+  CmpcSettings settings_;
+  double payload_mass_kg_ = 0.0;
+  Vec3 payload_com_B_ = Vec3::Zero();
+
+  std::shared_ptr<mpc::ConvexSrbPredictor> predictor_;
+  std::unique_ptr<mpc::Mpc> mpc_;
+  dynamics::SrbModel srb_;  // payload parameters p from (m_p, r_p)
+  locomotion::GaitScheduler gait_;
+  locomotion::ReferenceTrajectory ref_;
+  locomotion::FootholdPlanner footholds_;
+  std::array<locomotion::SwingTrajectory, kNumLegs> swing_;
+  locomotion::LegController legs_;
+  locomotion::GroundTruthEstimator estimator_;
+
+  dynamics::Payload payload_w_ = dynamics::Payload::Zero();  // ω the MPC uses
+  Input u_hold_ = Input::Zero();                   // N, world: the MPC force being applied
+  std::array<bool, kNumLegs> planned_stance_{};    // plan of the previous tick
+  locomotion::LegCommands commands_{};
+  int ticks_to_mpc_ = 0;
+  int mpc_failures_ = 0, mpc_updates_ = 0;
+  ControllerTelemetry telemetry_;
+};
+
+}  // namespace pinnpc::control

@@ -1,0 +1,207 @@
+// The cmpc controller on the simulator: stand phase then trot, MPC at 100 Hz, telemetry,
+// the mass model, settings errors, and an allocation-free step().
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "control/cmpc_controller.hpp"
+#include "sim/simulator.hpp"
+
+// Heap allocations of this test binary, counted while g_counting is set. (GCC flags the
+// malloc/free pair behind a replaced global operator new/delete as mismatched; it is not.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void* counted_alloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* counted_aligned_alloc(std::size_t n, std::align_val_t al) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  void* p = nullptr;
+  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
+  if (posix_memalign(&p, a, n == 0 ? 1 : n) == 0) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+void* operator new(std::size_t n) { return counted_alloc(n); }
+void* operator new[](std::size_t n) { return counted_alloc(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace pinnpc;
+using pinnpc::control::CmpcController;
+using pinnpc::control::CmpcSettings;
+
+namespace {
+
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+constexpr double kYaw = 2.95;
+
+struct Rig {
+  sim::Simulator sim{kModel};
+  std::unique_ptr<CmpcController> c;
+  explicit Rig(const CmpcSettings& s = {}, double payload = 0.0) {
+    sim.reset_standing(kYaw);
+    sim::PayloadSpec p;
+    p.mass_kg = payload;
+    sim.set_payload(p);
+    c = std::make_unique<CmpcController>(sim.description(), s);
+    c->set_payload(payload, Vec3::Zero());
+    c->reset(sim.measure());
+  }
+  // One control tick; returns the telemetry of it.
+  const control::ControllerTelemetry& tick() {
+    Vec12 tau;
+    c->step(sim.measure(), tau);
+    sim.step(tau);
+    return c->telemetry();
+  }
+};
+
+}  // namespace
+
+TEST(CmpcController, StandsThenTrotsWithTheMpcAt100Hz) {
+  Rig rig;
+  const auto& d = rig.sim.description();
+  EXPECT_NEAR(rig.c->trot_start_time(), 0.5, 1e-8);
+  int updates = 0;
+  int swing_ticks = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = rig.sim.time();
+    const auto& tel = rig.tick();
+    if (tel.mpc_ms >= 0.0) {
+      ++updates;
+      EXPECT_EQ(k % 10, 0) << "MPC update off the 100 Hz grid at tick " << k;
+    }
+    EXPECT_EQ(tel.tracking, k >= 500) << t;
+    // The reference: start position, height, pitch −0.05, yaw of the start, forward along it.
+    EXPECT_NEAR(tel.x_ref(sx::theta + 2), kYaw, 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::theta + 1), -0.05, 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::p + 2), 0.38, 1e-12);
+    const double speed = k >= 500 ? 0.2 : 0.0;
+    EXPECT_NEAR(tel.x_ref(sx::v), speed * std::cos(kYaw), 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::v + 1), speed * std::sin(kYaw), 1e-12);
+    int stance = 0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Vec3 F = tel.u_cmd.segment<3>(3 * leg);
+      if (tel.stance[leg]) {
+        ++stance;
+        EXPECT_GE(F.z(), rig.c->settings().mpc.fz_min - 1.0);
+        EXPECT_LE(std::hypot(F.x(), F.y()), std::sqrt(2.0) * rig.c->settings().mpc.mu * F.z() + 1.0);
+      } else {
+        ++swing_ticks;
+        EXPECT_EQ(F, Vec3::Zero());
+      }
+    }
+    EXPECT_EQ(stance, k < 500 ? 4 : 2) << t;
+    // The estimate is the truth.
+    EXPECT_LT((tel.x.segment<3>(sx::p) - rig.sim.qpos().head<3>()).norm(), 0.01);
+  }
+  EXPECT_EQ(updates, 200);
+  EXPECT_EQ(rig.c->mpc_updates(), 200);
+  EXPECT_EQ(rig.c->mpc_failures(), 0);
+  EXPECT_EQ(swing_ticks, 2 * 1500);
+  // It walked along the heading: about 0.2 m/s × 1.5 s.
+  const Vec3 p = rig.sim.qpos().head<3>();
+  const Vec3 heading(std::cos(kYaw), std::sin(kYaw), 0.0);
+  EXPECT_NEAR(p.dot(heading), 0.3, 0.03);
+  EXPECT_NEAR(p.z(), d.stand_height, 0.02);
+}
+
+TEST(CmpcController, MassModelSetsTheSupportedWeight) {
+  // Standing with 50 kg: the stand-phase MPC forces carry the model's weight (robot only for
+  // nominal, robot + payload for true); in both the first held forces are the model weight / 4.
+  for (bool truth : {false, true}) {
+    CmpcSettings s;
+    s.mass_model = truth;
+    s.gait.type = locomotion::GaitType::stand;
+    Rig rig(s, 50.0);
+    const double m_model = rig.sim.description().mass_total + (truth ? 50.0 : 0.0);
+    EXPECT_NEAR(rig.c->telemetry().u_cmd(2), m_model * kGravity / 4.0, 1e-9);
+    EXPECT_DOUBLE_EQ(rig.c->telemetry().mass_est_kg, truth ? 50.0 : 0.0);
+    double fz = 0.0, z_err = 0.0;
+    for (int k = 0; k < 1500; ++k) {
+      const auto& tel = rig.tick();
+      if (k >= 1000) {
+        for (int leg = 0; leg < kNumLegs; ++leg) fz += tel.u_cmd(3 * leg + 2) / 500.0;
+        z_err += (tel.x(sx::p + 2) - tel.x_ref(sx::p + 2)) / 500.0;
+      }
+    }
+    // The MPC's position feedback adds what the model lacks; the oracle needs little of it.
+    const double weight = (rig.sim.description().mass_total + 50.0) * kGravity;
+    EXPECT_NEAR(fz, weight, 0.02 * weight) << truth;
+    if (truth) {
+      EXPECT_LT(std::abs(z_err), 0.005);
+    } else {
+      EXPECT_LT(z_err, -0.01);  // a nominal model sags under the unknown payload
+    }
+  }
+}
+
+TEST(CmpcController, StepAllocatesNothing) {
+  Rig rig(CmpcSettings{}, 25.0);
+  Vec12 tau;
+  long allocations = 0;
+  for (int k = 0; k < 1500; ++k) {  // stand phase, then 1 s of trot with MPC updates
+    const RobotMeasurement& m = rig.sim.measure();
+    g_allocations = 0;
+    g_counting = true;
+    rig.c->step(m, tau);
+    g_counting = false;
+    allocations += g_allocations.load();
+    rig.sim.step(tau);
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GE(rig.c->mpc_updates(), 150);
+}
+
+TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
+  sim::Simulator sim(kModel);
+  auto field_of = [&](const CmpcSettings& s) {
+    try {
+      CmpcController c(sim.description(), s);
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string();
+  };
+  CmpcSettings s;
+  s.mpc_decimation = 0;
+  EXPECT_EQ(field_of(s), "mpc_decimation");
+  s = CmpcSettings{};
+  s.stand_time = -1.0;
+  EXPECT_EQ(field_of(s), "stand_time");
+  s = CmpcSettings{};
+  s.touchdown_depth = -0.01;
+  EXPECT_EQ(field_of(s), "touchdown_depth");
+  s = CmpcSettings{};
+  s.mpc.mu = -0.2;
+  EXPECT_EQ(field_of(s), "mu");
+  s = CmpcSettings{};
+  s.gait.duty = 1.5;
+  EXPECT_EQ(field_of(s), "duty");
+  CmpcController c(sim.description());
+  try {
+    c.set_payload(-5.0, Vec3::Zero());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "payload.mass");
+    EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos);
+  }
+}

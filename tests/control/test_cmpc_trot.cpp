@@ -1,0 +1,53 @@
+// Closed-loop trots of the cmpc controller through the scenario runner (the metrics of
+// metrics.json): 4 s at 0.2 m/s with 50 kg, mass model true, meets the acceptance bounds
+// (position RMSE ≤ 0.03 m, orientation RMSE ≤ 0.03 rad, no fall); the nominal model sags;
+// 100 kg survives a 150 N lateral push of 0.2 s.
+#include <gtest/gtest.h>
+
+#include "experiments/runner.hpp"
+#include "experiments/scenario.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+Scenario trot(double mass_kg, ControllerConfig::MassModel mm, double duration) {
+  Scenario sc = load_scenario("configs/scenarios/trot-50kg.yaml");
+  EXPECT_EQ(sc.controller.name, "cmpc");
+  EXPECT_EQ(sc.controller.mass_model, ControllerConfig::MassModel::Nominal);  // the file's default
+  sc.controller.mass_model = mm;
+  sc.payload.mass_kg = mass_kg;
+  sc.duration = duration;
+  return sc;
+}
+
+}  // namespace
+
+TEST(CmpcTrot, FiftyKilogramsWithTheTrueMassTracksWithinTheAcceptanceBounds) {
+  const RunResult r = run_scenario(trot(50.0, ControllerConfig::MassModel::True, 4.5), RunOptions{});
+  const nlohmann::json& j = r.metrics;
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(j["tracked_samples"].get<int>(), 4000);  // 4 s of trot after the 0.5 s stand
+  EXPECT_LE(j["rmse_position_m"].get<double>(), 0.03);
+  EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 0.03);
+  EXPECT_EQ(j["mpc_ms"]["count"].get<int>(), 450);  // 100 Hz over 4.5 s
+}
+
+TEST(CmpcTrot, NominalMassSagsUnderTheUnknownPayload) {
+  const RunResult truth = run_scenario(trot(50.0, ControllerConfig::MassModel::True, 2.5), RunOptions{});
+  const RunResult nominal = run_scenario(trot(50.0, ControllerConfig::MassModel::Nominal, 2.5), RunOptions{});
+  EXPECT_FALSE(nominal.metrics["fell"].get<bool>());
+  const double z_truth = truth.metrics["rmse_xyz_m"][2].get<double>();
+  const double z_nominal = nominal.metrics["rmse_xyz_m"][2].get<double>();
+  EXPECT_GT(z_nominal, 2.0 * z_truth);
+  EXPECT_GT(z_nominal, 0.01);
+}
+
+TEST(CmpcTrot, HundredKilogramsSurviveALateralPush) {
+  Scenario sc = trot(100.0, ControllerConfig::MassModel::True, 3.5);
+  sc.pushes.push_back({2.0, 0.2, Vec3(0.0, 150.0, 0.0)});
+  const RunResult r = run_scenario(sc, RunOptions{});
+  EXPECT_FALSE(r.metrics["fell"].get<bool>());
+  EXPECT_LE(r.metrics["rmse_position_m"].get<double>(), 0.03);
+}
