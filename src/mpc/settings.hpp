@@ -24,7 +24,7 @@ struct MpcSettings {
   // Diagonal of Q (12), weight of (x_i − x_ref,i)², i = 1..N, order [p, Θ, v, ω]; ≥ 0.
   State q_weights = (State() << 5e4, 5e4, 1e5, 2e4, 4e4, 2e4, 1e3, 1e3, 1e3, 1e2, 1e2, 1e2).finished();
   // Diagonal of R per force axis (x, y, z; the same for every foot), weight of Δu_j², 1/N²; ≥ 0.
-  Vec3 r_weights = Vec3(2e-4, 2e-4, 1e-4);
+  Vec3 r_weights = Vec3(1e-5, 1e-5, 1e-5);
   // α of the regularization α Σ_j ‖u_j‖² (1/N²), ≥ 0: picks the smallest internal force
   // among the force distributions that give the same wrench (docs/mpc.md).
   double u_regularization = 1e-6;
