@@ -70,38 +70,90 @@ nlohmann::json settings_json(const qp::Settings& s) {
   return {{"eps_abs", s.eps_abs}, {"eps_rel", s.eps_rel}, {"polish", s.polish}, {"max_iter", s.max_iter}};
 }
 
-int run_solve(const std::string& file, const QpFlags& flags) {
+bool same_values(const qp::SparseMatrix& a, const qp::SparseMatrix& b) {
+  return a.nonZeros() == b.nonZeros() &&
+         std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+// One measured solve of FILE: cold (fresh setup), or warm: set up and solve WARM_FROM, update
+// q, l, u (and P, A values if they differ) to FILE's and solve from the last iterates.
+qp::Result timed_solve(const qp::QpData& d, const qp::QpData* warm_from, const qp::Settings& s,
+                       const std::string& file, const std::string& warm_file) {
+  qp::Solver solver;
+  if (!warm_from) {
+    solver.setup(d.P, d.q, d.A, d.l, d.u, s);
+    return solver.solve();
+  }
+  const qp::QpData& d0 = *warm_from;
+  solver.setup(d0.P, d0.q, d0.A, d0.l, d0.u, s);
+  const double setup_ms = solver.solve().setup_ms;
+  qp::UpdateStatus st = solver.update_q(d.q);
+  if (st == qp::UpdateStatus::ok) st = solver.update_bounds(d.l, d.u);
+  if (st == qp::UpdateStatus::ok && !(same_values(d.P, d0.P) && same_values(d.A, d0.A)))
+    st = solver.update_P_A_values(d.P, d.A);
+  if (st != qp::UpdateStatus::ok)
+    throw InputError(file, "--warm-from",
+                     "expected the dimensions and sparsity pattern of " + warm_file + ", got update status " +
+                         std::string(qp::update_status_name(st)));
+  qp::Result r = solver.solve();
+  r.setup_ms = setup_ms;
+  return r;
+}
+
+int run_solve(const std::string& file, const QpFlags& flags, const std::string& warm_file, int repeat) {
   const qp::Settings s = settings_of(flags);
+  if (repeat < 1) throw InputError("qp solve", "--repeat", "expected an integer ≥ 1, got " + std::to_string(repeat));
   const qp::QpsProblem prob = qp::read_qps(file);
-  const Outcome o = solve_problem(prob, s);
-  const qp::Result& r = o.result;
+  const qp::QpData d = qp::to_qp_data(prob);
+  qp::QpData d0;
+  if (!warm_file.empty()) d0 = qp::to_qp_data(qp::read_qps(warm_file));
+  const qp::QpData* warm = warm_file.empty() ? nullptr : &d0;
+
+  std::vector<double> setup_ms, solve_ms;
+  qp::Result r;
+  for (int k = 0; k < repeat; ++k) {
+    r = timed_solve(d, warm, s, file, warm_file);
+    setup_ms.push_back(r.setup_ms);
+    solve_ms.push_back(r.solve_ms);
+  }
   if (r.status == qp::Status::non_convex) {
     const std::string where = prob.quadobj_line > 0 ? file + ":" + std::to_string(prob.quadobj_line) : file;
     throw InputError(where, "", "expected a convex objective (symmetric positive semidefinite QUADOBJ), "
                                 "got a non-convex one (solver status non_convex)");
   }
+  const double objective = r.objective + d.objective_constant;
   nlohmann::json j = {
       {"problem", prob.name},
       {"status", std::string(qp::status_name(r.status))},
-      {"objective", finite_or_nan(o.objective)},
+      {"objective", finite_or_nan(objective)},
       {"iterations", r.iterations},
-      {"setup_ms", r.setup_ms},
-      {"solve_ms", r.solve_ms},
+      {"setup_ms", median(setup_ms)},
+      {"solve_ms", median(solve_ms)},
+      {"solve_ms_min", *std::min_element(solve_ms.begin(), solve_ms.end())},
       {"polish_ms", r.polish_ms},
-      {"total_ms", r.setup_ms + r.solve_ms + r.polish_ms},
+      {"total_ms", median(setup_ms) + median(solve_ms) + r.polish_ms},
       {"prim_res", finite_or_nan(r.prim_res)},
       {"dual_res", finite_or_nan(r.dual_res)},
       {"duality_gap", finite_or_nan(r.duality_gap)},
       {"polished", r.polished},
       {"rho_updates", r.rho_updates},
-      {"n", o.n},
-      {"m", o.m},
+      {"n", d.A.cols()},
+      {"m", d.A.rows()},
+      {"repeat", repeat},
+      {"warm_start", warm != nullptr},
       {"settings", settings_json(s)},
   };
   ensure_dir(flags.out);
   write_file_atomic(fs::path(flags.out) / "metrics.json", j.dump(2) + "\n");
-  std::printf("qp solve: %s: %s in %d iterations, objective %.8g, setup %.3f ms, solve %.3f ms\n", file.c_str(),
-              std::string(qp::status_name(r.status)).c_str(), r.iterations, o.objective, r.setup_ms, r.solve_ms);
+  std::printf("qp solve: %s%s: %s in %d iterations, objective %.8g, setup %.3f ms, solve %.3f ms%s\n",
+              file.c_str(), warm ? " (warm)" : "", std::string(qp::status_name(r.status)).c_str(), r.iterations,
+              objective, median(setup_ms), median(solve_ms), repeat > 1 ? " (medians)" : "");
   std::printf("qp solve: wrote %s/metrics.json\n", flags.out.c_str());
   return 0;
 }
@@ -181,10 +233,15 @@ void add_qp_commands(CLI::App& app) {
 
   auto* solve = qp_cmd->add_subcommand("solve", "Solve one QPS file; writes metrics.json to --out");
   auto file = std::make_shared<std::string>();
+  auto warm_file = std::make_shared<std::string>();
+  auto repeat = std::make_shared<int>(1);
   auto solve_flags = std::make_shared<QpFlags>();
   solve->add_option("FILE", *file, "problem in QPS format")->required();
   add_flags(solve, *solve_flags);
-  set_command(solve, [=] { return run_solve(*file, *solve_flags); });
+  solve->add_option("--warm-from", *warm_file,
+                    "solve this QPS file first, then FILE warm after updating q, l, u (same pattern)");
+  solve->add_option("--repeat", *repeat, "repeat the measurement N times, report medians (default 1)");
+  set_command(solve, [=] { return run_solve(*file, *solve_flags, *warm_file, *repeat); });
 
   auto* bench = qp_cmd->add_subcommand("bench", "Solve every .qps file of a folder; writes results.csv and metrics.json");
   auto dir = std::make_shared<std::string>();
