@@ -164,9 +164,9 @@ enum class PairHold {
 };
 
 struct PairSettings {
-  // Window lengths in samples: T = k / sample_rate for each k (≥ 1); {3} with 100 Hz records
-  // is the NMPC's step of 0.03 s.
-  std::vector<int> window_samples = {3};
+  // Window lengths in samples: T = k / sample_rate for each k (≥ 1). With 100 Hz records
+  // {1, 2, 3} gives T = 0.01, 0.02, 0.03 s: the PINN's time input up to the NMPC's step.
+  std::vector<int> window_samples = {1, 2, 3};
   int stride = 1;                        // samples between successive window starts, ≥ 1
   PairInput input = PairInput::commanded;  // source of u
   PairHold hold = PairHold::mean;          // reduction of u over the window

@@ -284,9 +284,9 @@ TEST(Dataset, ReadPairsFollowsTheListedInstances) {
                                             synthetic(2, 12, 90.0, 17)};
   write(path, header(3), recs);
   const DatasetReader rd(path);
-  PairSettings s;
+  PairSettings s;  // windows of 1, 2 and 3 samples
   const TrainingPairs p = read_pairs(rd, {2, 0}, s);
-  ASSERT_EQ(p.size(), 2u * 9u);
+  ASSERT_EQ(p.size(), 2u * (11u + 10u + 9u));
   EXPECT_EQ(p.instance.front(), 2);
   EXPECT_EQ(p.instance.back(), 0);
   EXPECT_EQ(p.w_true[0], recs[2].w_true[0]);
