@@ -43,7 +43,7 @@ struct Counter {
   long count() const { return g_allocations.load(); }
 };
 
-TEST(SolverAllocations, CounterSeesAllocations) {
+TEST(QpSolverAllocations, CounterSeesAllocations) {
   Counter c;
   auto* v = new std::vector<double>(100);
   const long seen = c.count();
@@ -51,7 +51,7 @@ TEST(SolverAllocations, CounterSeesAllocations) {
   EXPECT_GE(seen, 2);
 }
 
-TEST(SolverAllocations, SolveAndUpdatesAllocateNothingAfterSetup) {
+TEST(QpSolverAllocations, SolveAndUpdatesAllocateNothingAfterSetup) {
   const test::Problem p = test::random_qp(40, 60, 17);
   Settings s;
   s.polish = true;
@@ -85,7 +85,7 @@ TEST(SolverAllocations, SolveAndUpdatesAllocateNothingAfterSetup) {
   EXPECT_EQ(s4, Status::solved);
 }
 
-TEST(SolverAllocations, InfeasibleSolveAllocatesNothing) {
+TEST(QpSolverAllocations, InfeasibleSolveAllocatesNothing) {
   Eigen::MatrixXd A(2, 1);
   A << 1, 1;
   SparseMatrix As = A.sparseView(), P(1, 1);

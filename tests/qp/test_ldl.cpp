@@ -50,7 +50,7 @@ Eigen::MatrixXd random_quasi_definite(int n, int m, unsigned seed) {
   return K;
 }
 
-TEST(SparseLdl, SolvesQuasiDefiniteSystemsLikeDenseLu) {
+TEST(QpSparseLdl, SolvesQuasiDefiniteSystemsLikeDenseLu) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const int n = 30, m = 20;
     const Eigen::MatrixXd K = random_quasi_definite(n, m, seed);
@@ -68,7 +68,7 @@ TEST(SparseLdl, SolvesQuasiDefiniteSystemsLikeDenseLu) {
   }
 }
 
-TEST(SparseLdl, RefactorsNewValuesOnTheSamePattern) {
+TEST(QpSparseLdl, RefactorsNewValuesOnTheSamePattern) {
   const Eigen::MatrixXd K1 = random_quasi_definite(25, 15, 7);
   Eigen::MatrixXd K2 = K1;
   K2.bottomRightCorner(15, 15) *= 10.0;  // as a change of ρ does
@@ -85,7 +85,7 @@ TEST(SparseLdl, RefactorsNewValuesOnTheSamePattern) {
   EXPECT_LT((K2 * x - b).lpNorm<Eigen::Infinity>(), 1e-10);
 }
 
-TEST(SparseLdl, CountsInertiaOfIndefiniteMatrices) {
+TEST(QpSparseLdl, CountsInertiaOfIndefiniteMatrices) {
   Eigen::MatrixXd K = random_quasi_definite(10, 4, 3);
   K(0, 0) = -50.0;  // one negative direction in the "positive" block
   const UpperCsc c = to_upper(K);
@@ -97,7 +97,7 @@ TEST(SparseLdl, CountsInertiaOfIndefiniteMatrices) {
   EXPECT_LT(ldl.positive_pivots(), 10);
 }
 
-TEST(SparseLdl, ReportsZeroPivot) {
+TEST(QpSparseLdl, ReportsZeroPivot) {
   Eigen::MatrixXd K = Eigen::MatrixXd::Identity(3, 3);
   K(1, 1) = 0.0;
   const UpperCsc c = to_upper(K);
@@ -106,7 +106,7 @@ TEST(SparseLdl, ReportsZeroPivot) {
   EXPECT_FALSE(ldl.factor(c.x.data()));
 }
 
-TEST(SparseLdl, AmdOrderingReducesFillOfAGridLaplacian) {
+TEST(QpSparseLdl, AmdOrderingReducesFillOfAGridLaplacian) {
   // 2-D 5-point Laplacian on a k×k grid: natural ordering fills the band (≈ k³ entries).
   const int k = 20, n = k * k;
   UpperCsc c;

@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kShared = PINNPC_SHARED_DIR;
 
-TEST(MarosMeszaros, EveryProblemSolvedToTheOptColumn) {
+TEST(QpMarosMeszaros, EveryProblemSolvedToTheOptColumn) {
   const fs::path dir = kShared / "qp-problems" / "maros-meszaros";
   if (!fs::exists(dir / "00README.QP")) GTEST_SKIP() << "no " << dir;
   const auto opt = read_opt_table((dir / "00README.QP").string());
@@ -44,7 +44,7 @@ TEST(MarosMeszaros, EveryProblemSolvedToTheOptColumn) {
   }
 }
 
-TEST(QuadMpc, ColdThenWarmReachOsqpObjectivesAtDefaultSettings) {
+TEST(QpQuadMpc, ColdThenWarmReachOsqpObjectivesAtDefaultSettings) {
   const fs::path dir = kShared / "qp-problems" / "mpc";
   if (!fs::exists(dir / "QUADMPC0.QPS")) GTEST_SKIP() << "no " << dir;
   const QpData d0 = to_qp_data(read_qps((dir / "QUADMPC0.QPS").string()));

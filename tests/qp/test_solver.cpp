@@ -20,7 +20,7 @@ SparseMatrix sparse(const Eigen::MatrixXd& M) {
   return S;
 }
 
-TEST(Solver, RandomQpsPolishedToKktResidualsBelow1e6) {
+TEST(QpSolver, RandomQpsPolishedToKktResidualsBelow1e6) {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Problem p = random_qp(20 + static_cast<int>(seed), 30, seed);
     Settings s;
@@ -41,7 +41,7 @@ TEST(Solver, RandomQpsPolishedToKktResidualsBelow1e6) {
   }
 }
 
-TEST(Solver, RandomQpsWithoutPolishMeetTheEpsTolerances) {
+TEST(QpSolver, RandomQpsWithoutPolishMeetTheEpsTolerances) {
   for (unsigned seed = 11; seed <= 20; ++seed) {
     const Problem p = random_qp(30, 40, seed);
     for (double eps : {1e-3, 1e-5}) {
@@ -69,7 +69,7 @@ TEST(Solver, RandomQpsWithoutPolishMeetTheEpsTolerances) {
   }
 }
 
-TEST(Solver, PrimalInfeasibleWithValidCertificate) {
+TEST(QpSolver, PrimalInfeasibleWithValidCertificate) {
   // x0 + x1 ≥ 2 and x0 + x1 ≤ 1, 0 ≤ x ≤ 5.
   Eigen::MatrixXd A(4, 2);
   A << 1, 1, 1, 1, 1, 0, 0, 1;
@@ -92,7 +92,7 @@ TEST(Solver, PrimalInfeasibleWithValidCertificate) {
   EXPECT_TRUE(r.x.array().isNaN().all());
 }
 
-TEST(Solver, DualInfeasibleWithValidCertificate) {
+TEST(QpSolver, DualInfeasibleWithValidCertificate) {
   // min −x0 − x1 + ½x1² s.t. x0 − x1 ≥ 0, x1 ∈ [−1, 1]: x0 is unbounded above.
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(2, 2);
   P(1, 1) = 1;
@@ -113,7 +113,7 @@ TEST(Solver, DualInfeasibleWithValidCertificate) {
   EXPECT_NEAR(adx[1], 0.0, 1e-4);
 }
 
-TEST(Solver, EqualityOnlyQpMatchesTheKktLinearSystem) {
+TEST(QpSolver, EqualityOnlyQpMatchesTheKktLinearSystem) {
   const int n = 12, m = 5;
   Problem p = random_qp(n, m, 99);
   Eigen::MatrixXd A = Eigen::MatrixXd(p.A);
@@ -140,7 +140,7 @@ TEST(Solver, EqualityOnlyQpMatchesTheKktLinearSystem) {
   }
 }
 
-TEST(Solver, UnconstrainedQpSolvesPxEqualsMinusQ) {
+TEST(QpSolver, UnconstrainedQpSolvesPxEqualsMinusQ) {
   const Problem p = random_qp(15, 1, 5);
   SparseMatrix A(0, 15);
   Settings s;
@@ -153,7 +153,7 @@ TEST(Solver, UnconstrainedQpSolvesPxEqualsMinusQ) {
   EXPECT_LT((r.x - x_ref).lpNorm<Eigen::Infinity>(), 1e-6);
 }
 
-TEST(Solver, FullSymmetricPEqualsUpperTriangleInput) {
+TEST(QpSolver, FullSymmetricPEqualsUpperTriangleInput) {
   const Problem p = random_qp(20, 25, 3);
   const SparseMatrix P_full = sparse(test::full_symmetric(p.P));
   Settings s;
@@ -168,7 +168,7 @@ TEST(Solver, FullSymmetricPEqualsUpperTriangleInput) {
   EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
-TEST(Solver, ScalingDoesNotChangeThePolishedSolution) {
+TEST(QpSolver, ScalingDoesNotChangeThePolishedSolution) {
   Problem p = random_qp(20, 25, 4);
   p.A = p.A * 1e3;  // badly scaled rows
   p.l *= 1e3;
@@ -188,7 +188,7 @@ TEST(Solver, ScalingDoesNotChangeThePolishedSolution) {
   EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-5);
 }
 
-TEST(Solver, WarmStartAfterSmallChangeOfQTakesFewerIterations) {
+TEST(QpSolver, WarmStartAfterSmallChangeOfQTakesFewerIterations) {
   const Problem p = random_qp(40, 60, 21);
   Solver warm;
   warm.setup(p.P, p.q, p.A, p.l, p.u);
@@ -206,7 +206,7 @@ TEST(Solver, WarmStartAfterSmallChangeOfQTakesFewerIterations) {
   EXPECT_NEAR(rw.objective, rc.objective, 1e-2 * std::max(1.0, std::abs(rc.objective)));
 }
 
-TEST(Solver, UserWarmStartAtTheSolutionConvergesAtTheFirstCheck) {
+TEST(QpSolver, UserWarmStartAtTheSolutionConvergesAtTheFirstCheck) {
   const Problem p = random_qp(25, 30, 8);
   Settings s;
   s.polish = true;
@@ -223,7 +223,7 @@ TEST(Solver, UserWarmStartAtTheSolutionConvergesAtTheFirstCheck) {
   EXPECT_EQ(r.iterations, s.check_termination);
 }
 
-TEST(Solver, MatrixValueUpdatesMatchAFreshSetup) {
+TEST(QpSolver, MatrixValueUpdatesMatchAFreshSetup) {
   const Problem p = random_qp(20, 25, 31);
   Problem p2 = p;
   p2.P = p.P * 1.7;
@@ -249,7 +249,7 @@ TEST(Solver, MatrixValueUpdatesMatchAFreshSetup) {
   EXPECT_LE(k.prim, 1e-6);
 }
 
-TEST(Solver, BoundUpdatesMatchAFreshSetup) {
+TEST(QpSolver, BoundUpdatesMatchAFreshSetup) {
   const Problem p = random_qp(20, 25, 41);
   Eigen::VectorXd l2 = p.l, u2 = p.u;
   l2[0] = u2[0];          // an inequality becomes an equality (ρ of the row changes)
@@ -268,7 +268,7 @@ TEST(Solver, BoundUpdatesMatchAFreshSetup) {
   EXPECT_LT((ru.x - rf.x).lpNorm<Eigen::Infinity>(), 1e-6);
 }
 
-TEST(Solver, UpdatesRejectBadData) {
+TEST(QpSolver, UpdatesRejectBadData) {
   const Problem p = random_qp(10, 12, 2);
   Solver solver;
   EXPECT_EQ(solver.update_q(p.q), UpdateStatus::not_set_up);
@@ -287,7 +287,7 @@ TEST(Solver, UpdatesRejectBadData) {
   EXPECT_EQ(solver.update_A_values(A2), UpdateStatus::dimension_mismatch);
 }
 
-TEST(Solver, IndefiniteObjectiveIsNonConvex) {
+TEST(QpSolver, IndefiniteObjectiveIsNonConvex) {
   Eigen::MatrixXd P = Eigen::MatrixXd::Identity(3, 3);
   P(1, 1) = -2.0;
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
@@ -299,7 +299,7 @@ TEST(Solver, IndefiniteObjectiveIsNonConvex) {
   EXPECT_EQ(solver.solve().status, Status::non_convex);
 }
 
-TEST(Solver, NonSymmetricFullPIsNonConvex) {
+TEST(QpSolver, NonSymmetricFullPIsNonConvex) {
   Eigen::MatrixXd P(2, 2);
   P << 2, 1, 0.5, 2;
   Solver solver;
@@ -308,7 +308,7 @@ TEST(Solver, NonSymmetricFullPIsNonConvex) {
   EXPECT_EQ(solver.solve().status, Status::non_convex);
 }
 
-TEST(Solver, IterationAndTimeLimits) {
+TEST(QpSolver, IterationAndTimeLimits) {
   const Problem p = random_qp(30, 40, 6);
   Settings s;
   s.max_iter = 3;
@@ -327,7 +327,7 @@ TEST(Solver, IterationAndTimeLimits) {
   EXPECT_EQ(r2.iterations, 1);
 }
 
-TEST(Solver, CombinedMatrixUpdateEqualsSeparateUpdates) {
+TEST(QpSolver, CombinedMatrixUpdateEqualsSeparateUpdates) {
   const Problem p = random_qp(15, 20, 51);
   SparseMatrix P2 = p.P * 0.5, A2 = p.A * 2.0;
   P2.makeCompressed();
@@ -348,7 +348,7 @@ TEST(Solver, CombinedMatrixUpdateEqualsSeparateUpdates) {
   EXPECT_EQ(a.update_P_A_values(P2, SparseMatrix(20, 15)), UpdateStatus::pattern_mismatch);
 }
 
-TEST(Solver, SettingsThatShapeTheFactorizationCannotChangeAfterSetup) {
+TEST(QpSolver, SettingsThatShapeTheFactorizationCannotChangeAfterSetup) {
   const Problem p = random_qp(5, 5, 1);
   Solver solver;
   solver.setup(p.P, p.q, p.A, p.l, p.u);
@@ -364,7 +364,7 @@ TEST(Solver, SettingsThatShapeTheFactorizationCannotChangeAfterSetup) {
   EXPECT_THROW(solver.update_settings(s), InputError);
 }
 
-TEST(Solver, BadSettingsAreRejected) {
+TEST(QpSolver, BadSettingsAreRejected) {
   const Problem p = random_qp(5, 5, 1);
   auto rejects = [&](auto change, const char* field) {
     Settings s;
@@ -399,7 +399,7 @@ TEST(Solver, BadSettingsAreRejected) {
   EXPECT_NO_THROW(Settings{}.validate());
 }
 
-TEST(Solver, BadDataIsRejectedAtSetup) {
+TEST(QpSolver, BadDataIsRejectedAtSetup) {
   const Problem p = random_qp(5, 5, 1);
   Solver solver;
   EXPECT_THROW(solver.setup(p.P, Eigen::VectorXd::Zero(4), p.A, p.l, p.u), InputError);
