@@ -34,6 +34,15 @@ struct RobotMeasurement {
   // at fixed base: v_WF = J · q̇_leg + (base motion terms).
   std::array<Mat3, kNumLegs> J_F = zero_per_leg<Mat3>();
 
+  // Robot model terms (what a robot computes from its URDF, q and the IMU attitude).
+  // Joint efforts that hold the legs' own weight at the current q and attitude, each leg as
+  // if its foot were free: g_leg = −Σ_b m_b J_bᵀ g_W over the leg's links b (J_b: Jacobian of
+  // the link CoM w.r.t. the leg's joints, world; g_W = (0, 0, −g)). N·m | N, joint order of q.
+  Vec12 tau_gravity = Vec12::Zero();
+  // m, CoM of the whole robot (payload excluded) at the current q, minus the torso origin,
+  // torso frame.
+  Vec3 com_robot_B = Vec3::Zero();
+
   // Contact (a foot switch on a real robot).
   std::array<bool, kNumLegs> contact{};
   // Truth, evaluation only: contact force of the ground on each foot, world frame, N.

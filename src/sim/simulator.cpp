@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <random>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -73,6 +74,17 @@ void PayloadSpec::validate() const {
                          fmt(ev(1)) + ", " + fmt(ev(2)));
 }
 
+void SensorNoise::validate() const {
+  const std::array<std::pair<const char*, double>, 5> sigmas = {{{"joint_torque", joint_torque},
+                                                                {"joint_velocity", joint_velocity},
+                                                                {"imu_gyro", imu_gyro},
+                                                                {"imu_acc", imu_acc},
+                                                                {"imu_orientation", imu_orientation}}};
+  for (const auto& [field, v] : sigmas)
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError("", std::string("noise.") + field, "expected a finite standard deviation ≥ 0, got " + fmt(v));
+}
+
 void SimSettings::validate() const {
   if (!std::isfinite(timestep) || timestep <= 0.0 || timestep > 0.0025)
     throw InputError("", "sim.timestep", "expected a value in (0, 0.0025] s, got " + fmt(timestep));
@@ -87,6 +99,7 @@ struct Simulator::Impl {
   // Model indices, resolved by name once.
   int torso_body = -1, payload_body = -1, floor_geom = -1, torso_geom = -1, key_stand = -1;
   std::array<int, kNumLegs> foot_geom{}, shank_body{};
+  std::array<std::array<int, kJointsPerLeg>, kNumLegs> leg_body{};  // hip, thigh, shank
   std::array<int, kNumJoints> jnt_id{}, qpos_adr{}, dof_adr{}, act_id{};
   std::array<int, kNumJoints> sens_q{}, sens_qd{}, sens_tau{};
   int sens_quat = -1, sens_gyro = -1, sens_acc = -1;
@@ -100,6 +113,11 @@ struct Simulator::Impl {
 
   // True when MuJoCo's position/velocity stages are current for the state in d.
   bool pv_current = false;
+  // True when meas holds the measurement (noise drawn) of the state in d.
+  bool meas_current = false;
+  SensorNoise noise;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
   std::vector<mjtNum> jacp;                     // 3 × nv, row-major, for mj_jac
   std::array<Vec3, kNumLegs> F_contact_W = zero_per_leg<Vec3>();  // N, from the last constraint solve
   RobotMeasurement meas;
@@ -144,6 +162,7 @@ struct Simulator::Impl {
       const std::string L = kLegNames[l];
       foot_geom[l] = id(mjOBJ_GEOM, L + "_foot", "geom");
       shank_body[l] = id(mjOBJ_BODY, L + "_shank", "body");
+      leg_body[l] = {id(mjOBJ_BODY, L + "_hip", "body"), id(mjOBJ_BODY, L + "_thigh", "body"), shank_body[l]};
       if (m->geom_type[foot_geom[l]] != mjGEOM_SPHERE || m->geom_bodyid[foot_geom[l]] != shank_body[l])
         fail("expected geom '" + L + "_foot' to be a sphere on body '" + L + "_shank'");
       for (int j = 0; j < kJointsPerLeg; ++j) {
@@ -254,6 +273,12 @@ struct Simulator::Impl {
     mj_forward(m, d);
     collect_contact_forces();
     pv_current = true;
+    meas_current = false;
+  }
+
+  void reseed() noexcept {
+    rng.seed(noise.seed);
+    normal.reset();
   }
 
   void apply_payload(const PayloadSpec& p) noexcept {
@@ -336,10 +361,53 @@ struct Simulator::Impl {
       r.contact[l] = false;
       r.F_contact_W[l] = F_contact_W[l];
     }
+    // Model terms: the legs' gravity efforts from the link CoM Jacobians, the robot's CoM.
+    const Vec3 g_W(m->opt.gravity);
+    r.tau_gravity.setZero();
+    Vec3 mc = Vec3::Zero();
+    double mass = 0.0;
+    for (int b = 1; b < m->nbody; ++b) {
+      if (b == payload_body) continue;
+      mass += m->body_mass[b];
+      mc += m->body_mass[b] * Vec3(d->xipos + 3 * b);
+    }
+    for (int l = 0; l < kNumLegs; ++l) {
+      for (const int b : leg_body[l]) {
+        mj_jacBodyCom(m, d, jacp.data(), nullptr, b);
+        for (int j = 0; j < kJointsPerLeg; ++j) {
+          const int k = l * kJointsPerLeg + j;
+          const int c = dof_adr[k];
+          double gj = 0.0;
+          for (int row = 0; row < 3; ++row) gj += jacp[static_cast<std::size_t>(row) * nv + c] * g_W(row);
+          r.tau_gravity(k) -= m->body_mass[b] * gj;
+        }
+      }
+    }
+    const Mat3 R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * torso_body);
+    r.com_robot_B = R_WB.transpose() * (mc / mass - Vec3(d->xpos + 3 * torso_body));
     for (int i = 0; i < d->ncon; ++i) {
       bool foot_first = false;
       const int l = foot_of_contact(d->contact[i], foot_first);
       if (l >= 0) r.contact[l] = true;
+    }
+  }
+
+  // Adds the sensor noise to the sensor channels of meas.
+  void apply_noise() noexcept {
+    RobotMeasurement& r = meas;
+    if (noise.joint_torque > 0.0)
+      for (int k = 0; k < kNumJoints; ++k) r.tau(k) *= 1.0 + noise.joint_torque * normal(rng);
+    if (noise.joint_velocity > 0.0)
+      for (int k = 0; k < kNumJoints; ++k) r.qd(k) += noise.joint_velocity * normal(rng);
+    if (noise.imu_gyro > 0.0)
+      for (int a = 0; a < 3; ++a) r.imu_gyro(a) += noise.imu_gyro * normal(rng);
+    if (noise.imu_acc > 0.0)
+      for (int a = 0; a < 3; ++a) r.imu_acc(a) += noise.imu_acc * normal(rng);
+    if (noise.imu_orientation > 0.0) {
+      Vec3 dtheta;
+      for (int a = 0; a < 3; ++a) dtheta(a) = noise.imu_orientation * normal(rng);
+      const double angle = dtheta.norm();
+      if (angle > 0.0) r.imu_quat = (r.imu_quat * Quat(Eigen::AngleAxisd(angle, dtheta / angle))).normalized();
     }
   }
 
@@ -354,6 +422,7 @@ struct Simulator::Impl {
     d->qpos[5] = 0.0;
     d->qpos[6] = std::sin(0.5 * yaw);
     next_payload_event = 0;
+    reseed();
     forward();
   }
 };
@@ -421,10 +490,24 @@ void Simulator::set_events(std::vector<PushEvent> pushes, std::vector<PayloadEve
     ++impl_->next_payload_event;
 }
 
+void Simulator::set_sensor_noise(const SensorNoise& noise) {
+  noise.validate();
+  impl_->noise = noise;
+  impl_->reseed();
+  impl_->meas_current = false;
+}
+
+const SensorNoise& Simulator::sensor_noise() const { return impl_->noise; }
+
 const RobotMeasurement& Simulator::measure() {
-  impl_->ensure_pv();
-  impl_->fill_measurement();
-  return impl_->meas;
+  Impl& s = *impl_;
+  s.ensure_pv();
+  if (!s.meas_current) {
+    s.fill_measurement();
+    s.apply_noise();
+    s.meas_current = true;
+  }
+  return s.meas;
 }
 
 void Simulator::step(const Vec12& tau) noexcept {
@@ -445,6 +528,7 @@ void Simulator::step(const Vec12& tau) noexcept {
   mj_step2(s.m, s.d);
   s.collect_contact_forces();
   s.pv_current = false;
+  s.meas_current = false;
 }
 
 double Simulator::time() const { return impl_->d->time; }

@@ -68,6 +68,23 @@ struct SimSettings {
   void validate() const;
 };
 
+// Sensor noise of the measurement: white Gaussian noise, independent per channel, axis and
+// tick, from a generator seeded with `seed` (the same seed gives the same noise sequence).
+// A σ of 0 leaves that channel exact. Only the sensor channels below are noisy; the kinematic
+// quantities (q, feet, Jacobians, model terms) and the truth fields are never.
+// Typical MEMS IMU and QDD drive values are listed in docs/ident.md.
+struct SensorNoise {
+  unsigned long long seed = 1;    // seed of the noise generator (re-armed by reset_standing)
+  double joint_torque = 0.0;      // relative σ of the measured efforts: τ (1 + σ n), ≥ 0
+  double joint_velocity = 0.0;    // σ of q̇, rad/s (hinges) | m/s (slides), ≥ 0
+  double imu_gyro = 0.0;          // σ of the gyro per axis, rad/s, ≥ 0
+  double imu_acc = 0.0;           // σ of the accelerometer per axis, m/s², ≥ 0
+  double imu_orientation = 0.0;   // σ per axis of the body-frame rotation vector δθ applied
+                                  // to imu_quat (q ⊗ exp(δθ/2)), rad, ≥ 0
+  // Throws InputError("", "noise.<field>", "expected …, got …").
+  void validate() const;
+};
+
 // Linear and angular momentum of the whole robot (payload included), world frame.
 struct Momentum {
   Vec3 linear_W = Vec3::Zero();   // kg·m/s, = total mass × CoM velocity
@@ -100,13 +117,18 @@ class Simulator {
 
   // Standing pose of the "stand" keyframe: base at (xy, stand height), level, heading `yaw`
   // (rad), joints at q_stand, feet touching the floor, zero velocity, t = 0, no applied
-  // forces. Keeps the current payload; re-arms all events.
+  // forces. Keeps the current payload; re-arms all events and re-seeds the sensor noise.
   void reset_standing(double yaw, const Eigen::Vector2d& xy = Eigen::Vector2d::Zero());
 
   // Scenario events (validated; throws InputError "events[i].<field>"). Replaces earlier ones.
   void set_events(std::vector<PushEvent> pushes, std::vector<PayloadEvent> payload_events);
 
+  // Sensor noise of measure() (validated; throws InputError). Re-seeds the generator.
+  void set_sensor_noise(const SensorNoise& noise);
+  const SensorNoise& sensor_noise() const;
+
   // The measurement at the current time (allocation-free; see the loop protocol above).
+  // Repeated calls without a step() in between return the same values (noise included).
   const RobotMeasurement& measure();
   // Applies `tau` (N·m | N, joint order of RobotMeasurement; clamped to the limits if
   // settings().clamp_torques), due payload events and active pushes, then integrates one step.
