@@ -4,7 +4,8 @@
 // the convex model itself stepped 10 ms with the first input, so every solve sees a new
 // state, a moving reference and a sliding contact schedule, as in the controller.
 // Each iteration is timed on its own (manual time); the counters give the median, p99 and
-// max per step in ms, the medians of the QP's data update (equilibration and KKT
+// max per step in ms (wall clock), the median and p99 of the thread's CPU time per step
+// (which leaves out preemption by other processes on a shared machine), the medians of the QP's data update (equilibration and KKT
 // factorization) and of its ADMM solve, and the mean QP iterations.
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <vector>
+
+#include <time.h>
 
 #include "common/rotation.hpp"
 #include "mpc/convex_predictor.hpp"
@@ -30,6 +33,13 @@ dynamics::SrbParams kirin_params() {
   p.inertia_B << 1.38578, 0.0, -0.0230542, 0.0, 3.42356, 0.0, -0.0230542, 0.0, 4.19951;
   p.com_B = Vec3(-0.00328, 0.0, -0.02089);
   return p;
+}
+
+// s, CPU time of this thread (excludes time the thread was preempted).
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 bool trot_stance(int leg, double t) {
@@ -73,17 +83,20 @@ void BM_MpcStep(benchmark::State& state) {
   for (int leg = 0; leg < kNumLegs; ++leg) u(3 * leg + 2) = (50.0 + payload) * kGravity / 4.0;
   HorizonData plant;
   double t = 0.0;
-  std::vector<double> ms, upd, sol;
+  std::vector<double> ms, cpu, upd, sol;
   ms.reserve(1 << 16);
+  cpu.reserve(1 << 16);
   upd.reserve(1 << 16);
   sol.reserve(1 << 16);
   long iterations = 0, failures = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_s();
     build(mpc.data(), s.horizon, s.dt, t, x);
     mpc.data().payload = dynamics::Payload(payload, 0.0, 0.0, 0.0);
     const MpcStatus st = mpc.solve(x, u);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu.push_back(1e3 * (thread_cpu_s() - c0));
     state.SetIterationTime(sec);
     ms.push_back(1e3 * sec);
     iterations += mpc.qp_result().iterations;
@@ -105,6 +118,8 @@ void BM_MpcStep(benchmark::State& state) {
   state.counters["median_ms"] = at(ms, 0.5);
   state.counters["p99_ms"] = at(ms, 0.99);
   state.counters["max_ms"] = ms.back();
+  state.counters["cpu_median_ms"] = at(cpu, 0.5);
+  state.counters["cpu_p99_ms"] = at(cpu, 0.99);
   state.counters["qp_update_median_ms"] = at(upd, 0.5);
   state.counters["qp_solve_median_ms"] = at(sol, 0.5);
   state.counters["qp_iters"] = static_cast<double>(iterations) / static_cast<double>(ms.size());

@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "common/error.hpp"
-#include "common/rotation.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
