@@ -21,6 +21,9 @@ struct ControllerTelemetry {
   Vec3 p_est = Vec3::Zero();
   Vec3 offset_est_m = Vec3::Zero();
   bool identification_done = false;
+  // s, time at which the payload estimate settled (e ≤ e_threshold, docs/ident.md); < 0 if it
+  // has not (yet) or the controller does not identify.
+  double identification_settled_s = -1.0;
 };
 
 class Controller {

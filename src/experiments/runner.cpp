@@ -9,6 +9,7 @@
 #include "common/file_util.hpp"
 #include "common/rotation.hpp"
 #include "experiments/controller_factory.hpp"
+#include "experiments/identify.hpp"
 #include "experiments/metrics.hpp"
 #include "sim/simulator.hpp"
 
@@ -49,14 +50,6 @@ State truth_state(const RobotMeasurement& m) {
   return x;
 }
 
-sim::PayloadSpec to_spec(const PayloadConfig& p) {
-  sim::PayloadSpec s;
-  s.mass_kg = p.mass_kg;
-  s.com_offset_B = p.com_offset_B;
-  if (p.box_size) s.inertia = sim::solid_box_inertia(p.mass_kg, *p.box_size);
-  return s;
-}
-
 }  // namespace
 
 void RunOptions::validate() const {
@@ -68,16 +61,17 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   opt.validate();
   sim::Simulator simulator(sc.robot);
   simulator.reset_standing(sc.reference.yaw);
-  simulator.set_payload(to_spec(sc.payload));
+  simulator.set_payload(payload_spec(sc.payload));
+  simulator.set_sensor_noise(sensor_noise(sc.noise));
   {
     std::vector<sim::PushEvent> pushes;
     for (const auto& p : sc.pushes) pushes.push_back({p.time, p.duration, p.force_W});
     std::vector<sim::PayloadEvent> loads;
-    for (const auto& p : sc.payload_events) loads.push_back({p.time, to_spec(p.payload)});
+    for (const auto& p : sc.payload_events) loads.push_back({p.time, payload_spec(p.payload)});
     simulator.set_events(std::move(pushes), std::move(loads));
   }
   std::unique_ptr<control::Controller> controller =
-      make_controller(sc, simulator.description(), to_spec(sc.payload));
+      make_controller(sc, simulator.description(), payload_spec(sc.payload));
 
   const double dt = simulator.timestep();
   const auto steps = static_cast<long>(std::llround(sc.duration / dt));
@@ -160,14 +154,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
 
   const control::ControllerTelemetry& tel = controller->telemetry();
-  if (sc.controller.name != "stand" && sc.identification.enabled) {
-    nlohmann::json id;
-    id["mass_true_kg"] = simulator.payload().mass_kg;
-    id["mass_est_kg"] = tel.mass_est_kg;
-    id["offset_true_m"] = to_json(simulator.payload().com_offset_B);
-    id["offset_est_m"] = to_json(tel.offset_est_m);
-    j["identification"] = id;
-  }
+  if (sc.controller.name != "stand" && sc.identification.enabled)
+    j["identification"] = identification_metrics(simulator.payload(), tel);
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);

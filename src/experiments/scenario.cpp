@@ -132,7 +132,18 @@ Scenario parse_scenario(const ConfigNode& root) {
     s.identification.enabled = id->get_bool("enabled", s.identification.enabled);
     s.identification.max_time = id->get_double_in("max_time", 0.0, 60.0, s.identification.max_time);
     s.identification.continuous = id->get_bool("continuous", s.identification.continuous);
+    s.identification.e_threshold = id->get_double_in("e_threshold", 1e-6, 1e3, s.identification.e_threshold);
     id->finish();
+  }
+  s.noise.seed = s.seed;
+  if (auto nz = root.child_opt("noise")) {
+    s.noise.seed = nz->get_int("seed", s.seed);
+    s.noise.joint_torque = nz->get_double_in("joint_torque", 0.0, 0.5, 0.0);
+    s.noise.joint_velocity = nz->get_double_in("joint_velocity", 0.0, 10.0, 0.0);
+    s.noise.imu_gyro = nz->get_double_in("imu_gyro", 0.0, 1.0, 0.0);
+    s.noise.imu_acc = nz->get_double_in("imu_acc", 0.0, 10.0, 0.0);
+    s.noise.imu_orientation = nz->get_double_in("imu_orientation", 0.0, 0.5, 0.0);
+    nz->finish();
   }
   if (auto r = root.child_opt("reference")) {
     s.reference.speed = r->get_double_in("speed", -1.0, 1.0, s.reference.speed);

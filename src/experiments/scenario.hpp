@@ -29,6 +29,18 @@ struct IdentificationConfig {
   bool enabled = true;       // run the identification phase before the trot
   double max_time = 3.0;     // s, longest identification phase
   bool continuous = false;   // keep estimating during the trot
+  double e_threshold = 0.5;  // N·m, the estimate has settled when its residual moment error is below this
+};
+
+// Sensor noise of the simulated measurement (white Gaussian, per tick; docs/ident.md lists
+// typical values). All σ default to 0 (no noise).
+struct NoiseConfig {
+  int seed = 1;                  // seed of the noise generator (default: the scenario's seed)
+  double joint_torque = 0.0;     // relative σ of the measured joint efforts (0.02 = 2 %)
+  double joint_velocity = 0.0;   // σ of q̇, rad/s (hinges) | m/s (knees)
+  double imu_gyro = 0.0;         // σ of the gyro per axis, rad/s
+  double imu_acc = 0.0;          // σ of the accelerometer per axis, m/s²
+  double imu_orientation = 0.0;  // σ of the IMU attitude per axis, rad
 };
 
 struct ReferenceConfig {
@@ -64,6 +76,7 @@ struct Scenario {
   int seed = 1;
   PayloadConfig payload;
   IdentificationConfig identification;
+  NoiseConfig noise;
   ReferenceConfig reference;
   GaitConfig gait;
   std::vector<PushEventConfig> pushes;

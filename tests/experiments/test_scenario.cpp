@@ -107,3 +107,28 @@ TEST(Scenario, ShippedScenariosLoad) {
     EXPECT_NO_THROW(load_scenario(f.path().string())) << f.path();
   }
 }
+
+TEST(Scenario, NoiseAndIdentificationThreshold) {
+  const Scenario plain = parse_scenario(ConfigNode::from_string(kBase, "s.yaml"));
+  EXPECT_DOUBLE_EQ(plain.noise.joint_torque, 0.0);
+  EXPECT_DOUBLE_EQ(plain.noise.imu_gyro, 0.0);
+  EXPECT_EQ(plain.noise.seed, 1);
+  EXPECT_DOUBLE_EQ(plain.identification.e_threshold, 0.5);
+  const Scenario s = parse_scenario(ConfigNode::from_string(
+      replace(replace(kBase, "seed: 1", "seed: 7"), "max_time: 3.0}", "max_time: 3.0, e_threshold: 0.2}") +
+          "noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}\n",
+      "s.yaml"));
+  EXPECT_DOUBLE_EQ(s.identification.e_threshold, 0.2);
+  EXPECT_EQ(s.noise.seed, 7);  // the scenario's seed unless given
+  EXPECT_DOUBLE_EQ(s.noise.joint_torque, 0.02);
+  EXPECT_DOUBLE_EQ(s.noise.joint_velocity, 0.02);
+  EXPECT_DOUBLE_EQ(s.noise.imu_gyro, 0.0055);
+  EXPECT_DOUBLE_EQ(s.noise.imu_acc, 0.04);
+  EXPECT_DOUBLE_EQ(s.noise.imu_orientation, 0.001);
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "noise: {seed: 3, imu_gyro: 0.01}\n", "s.yaml")).noise.seed, 3);
+  EXPECT_EQ(error_of(kBase + "noise: {joint_torque: -0.1}\n"),
+            "s.yaml: noise.joint_torque: expected a number in [0, 0.5], got -0.1");
+  EXPECT_EQ(error_of(kBase + "noise: {gyro: 0.01}\n"), "s.yaml: noise.gyro: unknown key");
+  EXPECT_EQ(error_of(replace(kBase, "max_time: 3.0}", "max_time: 3.0, e_threshold: 0}")),
+            "s.yaml: identification.e_threshold: expected a number in [1e-06, 1000], got 0");
+}

@@ -1,0 +1,173 @@
+#include "ident/payload_identifier.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace pinnpc::ident {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const char* field, const char* expected, double got) {
+  if (!ok) throw InputError("", std::string("identification.") + field, std::string("expected ") + expected + ", got " + num(got));
+}
+
+}  // namespace
+
+void IdentificationSettings::validate() const {
+  law.validate();
+  mass.validate();
+  forces.validate();
+  require(std::isfinite(max_time) && max_time >= 0.0, "max_time", "a time ≥ 0 s", max_time);
+  require(std::isfinite(e_threshold) && e_threshold > 0.0, "e_threshold", "a moment > 0 N·m", e_threshold);
+  require(std::isfinite(mass_threshold) && mass_threshold > 0.0, "mass_threshold", "a mass > 0 kg", mass_threshold);
+  require(std::isfinite(settle_window) && settle_window > 0.0, "settle_window", "a time > 0 s", settle_window);
+  require(std::isfinite(min_time) && min_time >= 0.0, "min_time", "a time ≥ 0 s", min_time);
+  require(std::isfinite(min_payload_mass) && min_payload_mass > 0.0, "min_payload_mass", "a mass > 0 kg",
+          min_payload_mass);
+  require(std::isfinite(offset_z) && std::abs(offset_z) <= 1.0, "offset_z", "a height within ±1 m", offset_z);
+}
+
+Vec3 offset_from_payload_p(const Vec3& p, double m_p, const Mat3& R, const Mat3& I_W, const Vec3& com_B,
+                           double offset_z, double gravity) noexcept {
+  // I_W p = (R r) × (−m_p g e_z) = m_p g [e_z]× R r,  r = offset − com_B (torso frame).
+  const Vec3 b = I_W * p / (m_p * gravity);
+  Mat3 ez_x;
+  ez_x << 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const Mat3 M = ez_x * R;
+  const double r_z = offset_z - com_B.z();
+  const Eigen::Matrix<double, 3, 2> A = M.leftCols<2>();
+  const Vec3 rhs = b - M.col(2) * r_z;
+  const Eigen::Vector2d r_xy = (A.transpose() * A).inverse() * (A.transpose() * rhs);
+  return Vec3(r_xy.x() + com_B.x(), r_xy.y() + com_B.y(), offset_z);
+}
+
+Vec3 legs_weight_moment(double robot_mass, const Mat3& R, const Vec3& com_robot_B, const Vec3& com_B,
+                        double gravity) noexcept {
+  return (robot_mass * (R * (com_robot_B - com_B))).cross(Vec3(0.0, 0.0, -gravity));
+}
+
+PayloadIdentifier::PayloadIdentifier(const RobotDescription& robot, const IdentificationSettings& settings)
+    : settings_(settings),
+      robot_mass_(robot.mass_total),
+      inertia_B_(robot.inertia_B),
+      com_B_(robot.com_B),
+      mass_(robot.mass_total, settings.mass),
+      torque_(settings.law) {
+  settings_.validate();
+  if (!(inertia_B_.allFinite() && std::abs(inertia_B_.determinant()) > 0.0))
+    throw InputError(robot.model_file, "inertia_B", "expected an invertible robot inertia");
+}
+
+void PayloadIdentifier::measure_terms(const RobotMeasurement& m) noexcept {
+  R_WB_ = m.imu_quat.normalized().toRotationMatrix();
+  inertia_W_ = R_WB_ * inertia_B_ * R_WB_.transpose();
+  inertia_W_inv_ = inertia_W_.inverse();
+  omega_W_ = R_WB_ * m.imu_gyro;
+  estimate_foot_forces(m, settings_.forces, forces_);
+  const Vec3 c_W = R_WB_ * com_B_;
+  Vec3 moment = Vec3::Zero();
+  for (int l = 0; l < kNumLegs; ++l)
+    if (forces_.counted[l]) moment += (m.p_WF[l] - m.p_WB - c_W).cross(forces_.F_W[l]);
+  u_ = inertia_W_inv_ * moment;
+  k_ = inertia_W_inv_ * legs_weight_moment(robot_mass_, R_WB_, m.com_robot_B, com_B_, gravity_);
+}
+
+void PayloadIdentifier::reset(const RobotMeasurement& m) noexcept {
+  measure_terms(m);
+  mass_.reset();
+  torque_.reset(omega_W_);
+  t0_ = t_prev_ = support_since_ = m.t;
+  first_ = true;
+  done_ = settings_.max_time <= 0.0;
+  settled_time_ = -1.0;
+  done_time_ = done_ ? m.t : -1.0;
+  blocks_stored_ = block_head_ = 0;
+  acc_p_.setZero();
+  acc_m_ = acc_t_ = 0.0;
+  acc_t0_ = m.t;
+  z_est_.setZero();
+  e_ = std::numeric_limits<double>::infinity();
+  offset_B_.setZero();
+}
+
+void PayloadIdentifier::update(const RobotMeasurement& m) noexcept {
+  if (done_ && !settings_.continuous) return;
+  const double dt = first_ ? 0.0 : m.t - t_prev_;
+  if (!(dt >= 0.0)) return;
+  first_ = false;
+  t_prev_ = m.t;
+  measure_terms(m);
+  int counted = 0;
+  for (bool c : forces_.counted) counted += c ? 1 : 0;
+  if (counted > 0) {
+    mass_.update(forces_.sum().z(), (R_WB_ * m.imu_acc).z(), dt);
+    torque_.update(u_, k_, omega_W_, dt);
+  } else {
+    support_since_ = m.t;
+  }
+  update_offset();
+  update_settling(m.t, dt);
+}
+
+void PayloadIdentifier::update_offset() noexcept {
+  const double m_p = mass_.payload_mass();
+  if (!(m_p >= settings_.min_payload_mass)) {
+    offset_B_.setZero();
+    return;
+  }
+  offset_B_ = offset_from_payload_p(torque_.estimate(), m_p, R_WB_, inertia_W_, com_B_, settings_.offset_z, gravity_);
+}
+
+void PayloadIdentifier::update_settling(double t, double dt) noexcept {
+  acc_p_ += dt * torque_.estimate();
+  acc_m_ += dt * mass_.payload_mass();
+  acc_t_ += dt;
+  const double T_block = settings_.settle_window / kBlocks;
+  if (acc_t_ >= T_block - 1e-12) {
+    block_p_[block_head_] = acc_p_ / acc_t_;
+    block_m_[block_head_] = acc_m_ / acc_t_;
+    block_t_[block_head_] = acc_t0_ + 0.5 * acc_t_;
+    const int newest = block_head_;
+    block_head_ = (block_head_ + 1) % (kBlocks + 1);
+    if (blocks_stored_ < kBlocks + 1) ++blocks_stored_;
+    acc_p_.setZero();
+    acc_m_ = acc_t_ = 0.0;
+    acc_t0_ = t;
+    if (blocks_stored_ == kBlocks + 1) {
+      const int oldest = block_head_;  // the slot the next block overwrites
+      const double T = block_t_[newest] - block_t_[oldest];
+      const Vec3 dp = block_p_[newest] - block_p_[oldest];
+      // p̂ + Ψ − p = z with ż = −K z: the newer mean minus the older is z_new (1 − e^{K T}).
+      for (int a = 0; a < 3; ++a) z_est_(a) = dp(a) / (1.0 - std::exp(settings_.law.K(a) * T));
+      e_ = (inertia_W_ * z_est_).norm();
+      const double dm = std::abs(block_m_[newest] - block_m_[oldest]);
+      const bool supported = t - support_since_ >= settings_.settle_window - 1e-9;
+      if (!done_ && supported && t - t0_ >= settings_.min_time && e_ <= settings_.e_threshold &&
+          dm <= settings_.mass_threshold) {
+        settled_time_ = t;
+        done_ = true;
+        done_time_ = t;
+      }
+    }
+  }
+  if (!done_ && t - t0_ >= settings_.max_time - 1e-9) {
+    done_ = true;
+    done_time_ = t;
+  }
+}
+
+Vec3 PayloadIdentifier::auxiliary_control(const Vec3& e1) const noexcept {
+  return torque_.auxiliary_control(e1, omega_W_, k_);
+}
+
+}  // namespace pinnpc::ident

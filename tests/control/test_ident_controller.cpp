@@ -1,0 +1,100 @@
+// The identification-phase controller (control/identification_controller.hpp) on the MuJoCo
+// robot: its foot-force feed-forward realizes the estimated weight and the auxiliary law.
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "control/identification_controller.hpp"
+#include "sim/simulator.hpp"
+
+using namespace pinnpc;
+using pinnpc::control::IdentificationController;
+using pinnpc::control::IdentificationControllerSettings;
+
+namespace {
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+
+struct StandRun {
+  double mass = 0.0, offset_err = 0.0, max_tilt = 0.0;
+};
+
+StandRun stand(bool feedforward) {
+  sim::Simulator s(kModel);
+  s.reset_standing(2.95);
+  sim::PayloadSpec p;
+  p.mass_kg = 75.0;
+  p.com_offset_B = Vec3(-0.05, 0.03, 0.0);
+  s.set_payload(p);
+  IdentificationControllerSettings st;
+  st.feedforward = feedforward;
+  IdentificationController c(s.description(), st);
+  c.reset(s.measure());
+  Vec12 tau;
+  StandRun r;
+  for (int k = 0; k < 3000 && !c.done(); ++k) {
+    const RobotMeasurement& m = s.measure();
+    c.step(m, tau);
+    const Vec3 rpy = rpy_from_quat(m.quat_WB);
+    if (m.t > 0.5) r.max_tilt = std::max(r.max_tilt, std::max(std::abs(rpy.x()), std::abs(rpy.y())));
+    s.step(tau);
+  }
+  r.mass = c.identifier().payload_mass();
+  r.offset_err = (c.identifier().offset_B() - p.com_offset_B).head<2>().norm();
+  return r;
+}
+
+}  // namespace
+
+TEST(IdentificationController, FeedForwardCarriesTheEstimatedWeightAndTheAuxiliaryMoment) {
+  sim::Simulator s(kModel);
+  s.reset_standing(1.0);
+  sim::PayloadSpec p;
+  p.mass_kg = 50.0;
+  p.com_offset_B = Vec3(0.05, 0.0, 0.0);
+  s.set_payload(p);
+  const RobotDescription& d = s.description();
+  IdentificationController c(d);
+  c.reset(s.measure());
+  Vec12 tau;
+  for (int k = 0; k < 800; ++k) {
+    c.step(s.measure(), tau);
+    s.step(tau);
+  }
+  const RobotMeasurement& m = s.measure();
+  c.step(m, tau);
+  const ident::PayloadIdentifier& id = c.identifier();
+  const Input& F = c.telemetry().u_cmd;
+  Vec3 sum = Vec3::Zero(), moment = Vec3::Zero();
+  const Vec3 c_W = id.R_WB() * d.com_B;
+  for (int l = 0; l < kNumLegs; ++l) {
+    sum += F.segment<3>(3 * l);
+    moment += (m.p_WF[l] - m.p_WB - c_W).cross(Vec3(F.segment<3>(3 * l)));
+  }
+  EXPECT_NEAR(sum.z(), (d.mass_total + id.payload_mass()) * kGravity, 1e-6);
+  EXPECT_LT(sum.head<2>().norm(), 1e-12);
+  const Eigen::AngleAxisd e(id.R_WB() * rotation_from_rpy(Vec3(0, 0, 1.0)).transpose());
+  const Vec3 target = id.inertia_W() * id.auxiliary_control(e.angle() * e.axis());
+  EXPECT_LT((moment.head<2>() - target.head<2>()).norm(), 1e-6);
+  // At 0.8 s the laws already compensate most (1 − e^{−1.7·0.8} ≈ 74 %) of the payload's
+  // moment, m_p g |offset − com_B| ≈ 26 N·m.
+  EXPECT_GT(target.head<2>().norm(), 0.6 * 50.0 * kGravity * (0.05 - d.com_B.x()));
+}
+
+TEST(IdentificationController, FeedForwardKeepsTheTorsoLevelerWithTheSameEstimates) {
+  const StandRun with = stand(true), without = stand(false);
+  EXPECT_NEAR(with.mass, 75.0, 0.02 * 75.0);
+  EXPECT_NEAR(without.mass, 75.0, 0.02 * 75.0);
+  EXPECT_LT(with.offset_err, 0.01);
+  EXPECT_LT(without.offset_err, 0.01);
+  EXPECT_LT(with.max_tilt, without.max_tilt);
+}
+
+TEST(IdentificationController, SettingsAreValidated) {
+  sim::Simulator s(kModel);
+  IdentificationControllerSettings st;
+  st.ident.settle_window = 0.0;
+  EXPECT_THROW(IdentificationController(s.description(), st), InputError);
+  st = IdentificationControllerSettings{};
+  st.stand.kp.x() = -1.0;
+  EXPECT_THROW(st.validate(), InputError);
+}
