@@ -32,7 +32,7 @@ def read_log(path):
             "ref_px", "ref_py", "ref_pz", "ref_roll", "ref_pitch", "ref_yaw"]
     missing = [c for c in need if c not in header]
     if missing:
-        fail(f"{path}: header: expected columns {', '.join(missing)}, got none of them")
+        fail(f"{path}: header: expected columns {', '.join(missing)}, got a header without them")
     idx = {c: header.index(c) for c in need}
     cols = {c: [] for c in need}
     for n, row in enumerate(rows[1:], start=2):
