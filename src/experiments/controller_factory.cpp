@@ -1,8 +1,10 @@
 #include "experiments/controller_factory.hpp"
 
 #include "common/error.hpp"
+#include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
 #include "control/stand_controller.hpp"
+#include "experiments/identify.hpp"
 
 namespace pinnpc::experiments {
 
@@ -27,6 +29,22 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.reference.pitch = sc.reference.pitch;
     s.reference.roll = sc.reference.roll;
     auto c = std::make_unique<control::CmpcController>(robot, s);
+    if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
+    return c;
+  }
+  if (sc.controller.name == "acql") {
+    control::AcqlSettings s;
+    s.identification = identification_settings(sc);
+    s.identify = sc.identification.enabled;
+    s.mass_model = oracle;
+    s.locomotion.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
+    s.locomotion.gait.period = sc.gait.period;
+    s.locomotion.gait.duty = sc.gait.duty;
+    s.reference.speed = sc.reference.speed;
+    s.reference.height = sc.reference.height;
+    s.reference.pitch = sc.reference.pitch;
+    s.reference.roll = sc.reference.roll;
+    auto c = std::make_unique<control::AcqlController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
   }

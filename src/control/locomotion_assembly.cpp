@@ -1,0 +1,76 @@
+#include "control/locomotion_assembly.hpp"
+
+#include <cmath>
+
+namespace pinnpc::control {
+
+void LocomotionAssemblySettings::validate() const {
+  gait.validate();
+  foothold.validate();
+  swing.validate();
+  legs.validate();
+}
+
+LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings)
+    : settings_(settings),
+      gait_(settings.gait),
+      footholds_(settings.foothold, robot.hip_B, robot.foot_radius),
+      legs_(settings.legs, robot.effort_limit) {
+  settings_.validate();
+  swing_.fill(locomotion::SwingTrajectory(settings_.swing));
+  planned_stance_.fill(true);
+}
+
+void LocomotionAssembly::reset(double t_start) noexcept {
+  gait_.set_start_time(t_start);
+  legs_.reset();
+  planned_stance_.fill(true);
+  for (auto& p : phase_) p = locomotion::LegPhase{};
+}
+
+Vec3 LocomotionAssembly::foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept {
+  const double yaw = x(sx::theta + 2);
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Vec3 shift_W(c * shift_B_.x() - s * shift_B_.y(), s * shift_B_.x() + c * shift_B_.y(), 0.0);
+  return footholds_.plan(leg, x, x_ref, t_td, gait_.stance_duration()) + shift_W;
+}
+
+bool LocomotionAssembly::plan(const RobotMeasurement& m, const State& x, const State& x_ref) noexcept {
+  bool switched = false;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const locomotion::LegPhase lp = gait_.leg_phase(leg, m.t);
+    if (lp.stance != planned_stance_[leg]) switched = true;
+    if (!lp.stance) {
+      const Vec3 target = foothold(leg, x, x_ref, lp.remaining);
+      if (planned_stance_[leg])
+        swing_[leg].start(m.p_WF[leg], target, gait_.swing_duration());
+      else
+        swing_[leg].set_target(target);
+    }
+    planned_stance_[leg] = lp.stance;
+    phase_[leg] = lp;
+  }
+  return switched;
+}
+
+void LocomotionAssembly::apply(const RobotMeasurement& m, const Input& F, Vec12& tau) noexcept {
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    locomotion::LegCommand& c = commands_[leg];
+    const locomotion::LegPhase& lp = phase_[leg];
+    c.stance = lp.stance;
+    if (c.stance) {
+      c.F = F.segment<3>(3 * leg);
+      c.swing_phase = 0.0;
+    } else {
+      const locomotion::SwingPoint sp = swing_[leg].evaluate(lp.phase);
+      c.F.setZero();
+      c.swing_phase = lp.phase;
+      c.p_des = sp.p;
+      c.v_des = sp.v;
+      c.a_des = sp.a;
+    }
+  }
+  legs_.step(m, commands_, tau);
+}
+
+}  // namespace pinnpc::control

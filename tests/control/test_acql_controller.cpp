@@ -1,0 +1,262 @@
+// The `acql` controller (control/acql_controller.hpp): the stance-force QP's certificates,
+// closed-loop trots on the MuJoCo robot with unknown payloads, the continuous identification
+// following a payload change, and the allocation-free tick.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "control/acql_controller.hpp"
+#include "experiments/runner.hpp"
+#include "experiments/scenario.hpp"
+#include "sim/simulator.hpp"
+
+// Heap allocations in this test binary, counted while `g_count_allocs` is set.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+static std::atomic<bool> g_count_allocs{false};
+static std::atomic<long> g_allocs{0};
+void* operator new(std::size_t n) {
+  if (g_count_allocs) ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace pinnpc;
+using pinnpc::control::AcqlController;
+using pinnpc::control::AcqlForceQp;
+using pinnpc::control::AcqlQpSettings;
+using pinnpc::control::AcqlSettings;
+using pinnpc::control::ForceQpStatus;
+
+namespace {
+
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+
+FootVecs stance_lever_arms() {
+  FootVecs r;
+  const double x[4] = {0.3, 0.3, -0.3, -0.3}, y[4] = {0.23, -0.23, 0.23, -0.23};
+  for (int l = 0; l < 4; ++l) r.segment<3>(3 * l) = Vec3(x[l], y[l], -0.38);
+  return r;
+}
+
+// max violation of the QP's constraints by F for the stance set.
+double violation(const AcqlQpSettings& s, const std::array<bool, 4>& stance, const Input& F) {
+  double v = 0.0;
+  for (int l = 0; l < 4; ++l) {
+    const Vec3 f = F.segment<3>(3 * l);
+    if (!stance[l]) {
+      v = std::max(v, f.cwiseAbs().maxCoeff());
+      continue;
+    }
+    v = std::max({v, std::abs(f.x()) - s.mu * f.z(), std::abs(f.y()) - s.mu * f.z(), s.fz_min - f.z(), f.z() - s.fz_max});
+  }
+  return v;
+}
+
+struct TrotRun {
+  bool fell = false;
+  double rmse_pos = 0.0, rmse_ori = 0.0, trot_start = 0.0;
+  double mass_est = 0.0, offset_err = 0.0;
+  double mass_at[3] = {0.0, 0.0, 0.0};  // m̂_p at probe times
+};
+
+// Runs the acql controller for `duration` s; RMSEs over the trot as the runner computes them.
+TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings& st,
+             std::vector<sim::PayloadEvent> events = {}, const std::array<double, 3>& probes = {}) {
+  sim::Simulator s(kModel);
+  s.reset_standing(2.95);
+  sim::PayloadSpec p;
+  p.mass_kg = m_p;
+  p.com_offset_B = offset;
+  s.set_payload(p);
+  s.set_events({}, std::move(events));
+  AcqlController c(s.description(), st);
+  c.reset(s.measure());
+  Vec12 tau;
+  TrotRun r;
+  double sp = 0.0, so = 0.0;
+  long n = 0;
+  const long steps = std::lround(duration / s.timestep());
+  for (long k = 0; k < steps; ++k) {
+    const RobotMeasurement& m = s.measure();
+    c.step(m, tau);
+    const control::ControllerTelemetry& tel = c.telemetry();
+    for (int i = 0; i < 3; ++i)
+      if (probes[i] > 0.0 && std::abs(m.t - probes[i]) < 0.5e-3) r.mass_at[i] = c.identifier().payload_mass();
+    if (tel.tracking) {
+      const Vec3 rpy = rpy_from_quat(m.quat_WB);
+      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      ++n;
+    }
+    if (s.torso_contact() || m.p_WB.z() < 0.19) {
+      r.fell = true;
+      break;
+    }
+    s.step(tau);
+  }
+  r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
+  r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
+  r.trot_start = c.trot_start_time();
+  r.mass_est = c.identifier().payload_mass();
+  r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
+  EXPECT_EQ(c.qp_failures(), 0);
+  return r;
+}
+
+}  // namespace
+
+TEST(AcqlForceQp, RealizesAFeasibleWrenchWithinTheFrictionPyramid) {
+  AcqlQpSettings st;
+  AcqlForceQp qp(st);
+  const FootVecs r = stance_lever_arms();
+  Eigen::Matrix<double, 6, 12> A = Eigen::Matrix<double, 6, 12>::Zero();
+  for (int l = 0; l < 4; ++l) {
+    A.block<3, 3>(0, 3 * l).setIdentity();
+    A.block<3, 3>(3, 3 * l) = skew(r.segment<3>(3 * l));
+  }
+  for (const auto& stance : {std::array<bool, 4>{true, true, true, true}, std::array<bool, 4>{true, false, false, true}}) {
+    // A wrench that feet inside their pyramids can produce.
+    Input F_ok = Input::Zero();
+    for (int l = 0; l < 4; ++l)
+      if (stance[l]) F_ok.segment<3>(3 * l) = Vec3(30.0 - 10.0 * l, 20.0 * l - 25.0, 500.0 + 40.0 * l);
+    const Eigen::Matrix<double, 6, 1> w = A * F_ok;
+    for (int rep = 0; rep < 3; ++rep) ASSERT_NE(qp.solve(stance, r, w), ForceQpStatus::failed);
+    const Input& F = qp.forces();
+    // The optimum reproduces the wrench up to the tolerances (1e-4 of forces of ~500 N) and the
+    // regularization α ‖F‖² (α = 1e-4: a shift of ≈ α F / S ≈ 0.05 N).
+    const Eigen::Matrix<double, 6, 1> err = qp.wrench_matrix() * F - w;
+    EXPECT_LT(err.head<3>().norm(), 0.2) << err.transpose();
+    EXPECT_LT(err.tail<3>().norm(), 0.02) << err.transpose();
+    EXPECT_LT(violation(st, stance, F), 0.1);
+    EXPECT_LT(qp.solver().result().dual_res, 0.1);
+  }
+}
+
+TEST(AcqlForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
+  // A sideways force beyond μ Σ f_z cannot be realized: the solution stays in the pyramid.
+  AcqlQpSettings st;
+  AcqlForceQp qp(st);
+  const std::array<bool, 4> stance{true, true, true, true};
+  Eigen::Matrix<double, 6, 1> w;
+  w << 0.0, 1200.0, 1000.0, 0.0, 0.0, 0.0;
+  ASSERT_NE(qp.solve(stance, stance_lever_arms(), w), ForceQpStatus::failed);
+  const Input& F = qp.forces();
+  EXPECT_LT(violation(st, stance, F), 0.1);
+  double fy = 0, fz = 0;
+  for (int l = 0; l < 4; ++l) {
+    fy += F(3 * l + 1);
+    fz += F(3 * l + 2);
+  }
+  EXPECT_NEAR(fy, st.mu * fz, 0.01 * fy);  // on the pyramid's face
+  EXPECT_GT(fy, 600.0);
+
+  AcqlQpSettings bad;
+  bad.fz_max = 5.0;
+  EXPECT_THROW(AcqlForceQp{bad}, InputError);
+}
+
+TEST(AcqlController, TrotsWithAnUnknownOffCentrePayload) {
+  // 3 s of identification (at most), then 4 s of trot at 0.2 m/s.
+  const TrotRun r = trot(75.0, Vec3(-0.05, 0.03, 0.0), 7.0, AcqlSettings{});
+  EXPECT_FALSE(r.fell);
+  EXPECT_GT(r.trot_start, 0.5);
+  EXPECT_LE(r.trot_start, 3.0 + 1e-6);
+  EXPECT_LT(r.rmse_pos, 0.04);
+  EXPECT_LT(r.rmse_ori, 0.04);
+  EXPECT_NEAR(r.mass_est, 75.0, 0.02 * 75.0);
+  EXPECT_LT(r.offset_err, 0.01);
+}
+
+TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot) {
+  AcqlSettings st;
+  st.identification.ident.continuous = true;
+  // 100 kg until t = 6 s (trotting from ≤ 3 s), then 50 kg; the estimate within 5 % by 8 s.
+  const TrotRun r = trot(100.0, Vec3::Zero(), 9.0, st, {{6.0, sim::PayloadSpec{50.0, Vec3::Zero(), {}}}},
+                         {5.9, 8.0, 9.0 - 1e-3});
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.mass_at[0], 100.0, 0.05 * 100.0);
+  EXPECT_NEAR(r.mass_at[1], 50.0, 0.05 * 50.0);
+  EXPECT_NEAR(r.mass_at[2], 50.0, 0.05 * 50.0);
+  EXPECT_LT(r.rmse_pos, 0.04);
+  EXPECT_LT(r.rmse_ori, 0.04);
+}
+
+TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
+  AcqlSettings st;
+  st.mass_model = true;
+  st.identify = false;
+  sim::Simulator s(kModel);
+  AcqlController c(s.description(), st);
+  c.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
+  c.reset(s.measure());
+  EXPECT_TRUE(c.trotting());
+  EXPECT_DOUBLE_EQ(c.payload_mass(), 50.0);
+  EXPECT_NEAR(c.payload_moment_W().y(), 50.0 * kGravity * (0.05 - s.description().com_B.x()), 1e-9);
+  EXPECT_THROW(c.set_payload(-1.0, Vec3::Zero()), InputError);
+}
+
+TEST(AcqlController, TrotTickDoesNotAllocate) {
+  sim::Simulator s(kModel);
+  s.reset_standing(0.5);
+  AcqlSettings st;
+  st.identify = false;
+  AcqlController c(s.description(), st);
+  c.reset(s.measure());
+  Vec12 tau;
+  for (int k = 0; k < 50; ++k) {
+    c.step(s.measure(), tau);
+    s.step(tau);
+  }
+  g_allocs = 0;
+  g_count_allocs = true;
+  for (int k = 0; k < 800; ++k) {  // two gait cycles: lift-offs, touchdowns, QP re-solves
+    c.step(s.measure(), tau);
+    s.step(tau);
+  }
+  g_count_allocs = false;
+  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_GT(c.qp_solves(), 800);
+}
+
+TEST(AcqlController, SettingsAreValidated) {
+  sim::Simulator s(kModel);
+  AcqlSettings st;
+  st.kp_position.x() = -1.0;
+  try {
+    AcqlController c(s.description(), st);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "kp_position[0]");
+  }
+  st = AcqlSettings{};
+  st.qp_decimation = 0;
+  EXPECT_THROW(st.validate(), InputError);
+  st = AcqlSettings{};
+  st.qp.mu = 0.0;
+  EXPECT_THROW(st.validate(), InputError);
+}
+
+TEST(AcqlController, ScenarioRunFillsTheIdentificationBlock) {
+  // configs/scenarios/acql-50kg.yaml through the factory and the runner, shortened to 5 s.
+  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/acql-50kg.yaml");
+  EXPECT_EQ(sc.controller.name, "acql");
+  sc.duration = 5.0;
+  const experiments::RunResult r = experiments::run_scenario(sc, experiments::RunOptions{});
+  EXPECT_FALSE(r.fell);
+  const nlohmann::json& id = r.metrics["identification"];
+  EXPECT_DOUBLE_EQ(id["mass_true_kg"].get<double>(), 50.0);
+  EXPECT_NEAR(id["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
+  EXPECT_LT(id["offset_error_xy_m"].get<double>(), 0.01);
+  ASSERT_FALSE(id["converged_s"].is_null());
+  EXPECT_GT(id["converged_s"].get<double>(), 0.5);
+  EXPECT_LE(id["converged_s"].get<double>(), 3.0);
+  EXPECT_TRUE(id["done"].get<bool>());
+  EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
+}
