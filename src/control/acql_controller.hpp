@@ -116,6 +116,7 @@ class AcqlController final : public Controller {
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
+  bool identifies_payload() const override { return true; }
 
   // The payload used when settings().mass_model (ignored otherwise): mass (kg, ≥ 0) and CoM
   // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).

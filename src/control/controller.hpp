@@ -36,6 +36,9 @@ class Controller {
   // RobotMeasurement. No heap allocation, no I/O, never throws.
   virtual void step(const RobotMeasurement& m, Vec12& tau) noexcept = 0;
   virtual const ControllerTelemetry& telemetry() const = 0;
+  // Whether the controller estimates the payload itself (its telemetry's estimate is then
+  // an identification result, reported in metrics.json's `identification` block).
+  virtual bool identifies_payload() const { return false; }
 };
 
 }  // namespace pinnpc::control

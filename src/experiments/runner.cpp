@@ -154,7 +154,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
 
   const control::ControllerTelemetry& tel = controller->telemetry();
-  if (sc.controller.name != "stand" && sc.identification.enabled)
+  if (controller->identifies_payload() && sc.identification.enabled)
     j["identification"] = identification_metrics(simulator.payload(), tel);
 
   if (!opt.out_dir.empty()) {
