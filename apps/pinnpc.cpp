@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   pinnpc::cli::add_qp_commands(app);
   pinnpc::cli::add_sim_commands(app);
+  pinnpc::cli::add_data_commands(app);
   pinnpc::cli::add_identify_commands(app);
   try {
     app.parse(argc, argv);

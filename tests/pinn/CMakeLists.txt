@@ -7,5 +7,9 @@ if(TARGET pinnpc_trainer)
   pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp LIBS pinnpc_trainer torch)
   target_compile_options(test_pinn_trainer PRIVATE ${TORCH_CXX_FLAGS})
 endif()
-# The dataset: layout, pairs, split, progress (fast).
+# The dataset: layout, pairs, split, progress (fast), and the generator end to end.
 pinnpc_add_test(test_dataset SOURCES test_dataset.cpp test_dataset_progress.cpp LIBS pinnpc_pinn HDF5::HDF5)
+pinnpc_add_test(test_dataset_generate SOURCES test_dataset_generate.cpp LIBS pinnpc_experiments)
+add_test(NAME cli.dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_dataset_cli.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.dataset PROPERTIES TIMEOUT 300)
