@@ -13,9 +13,12 @@ function(pinnpc_add_test name)
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
+# Shared helpers first: the module tests link them.
+add_subdirectory(support)
+
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(d ${test_dirs})
-  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt AND NOT d STREQUAL ${CMAKE_CURRENT_SOURCE_DIR}/support)
     add_subdirectory(${d})
   endif()
 endforeach()

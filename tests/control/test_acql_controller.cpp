@@ -4,9 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
@@ -14,18 +12,7 @@
 #include "experiments/runner.hpp"
 #include "experiments/scenario.hpp"
 #include "sim/simulator.hpp"
-
-// Heap allocations in this test binary, counted while `g_count_allocs` is set.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<bool> g_count_allocs{false};
-static std::atomic<long> g_allocs{0};
-void* operator new(std::size_t n) {
-  if (g_count_allocs) ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::AcqlController;
@@ -214,14 +201,12 @@ TEST(AcqlController, TrotTickDoesNotAllocate) {
     c.step(s.measure(), tau);
     s.step(tau);
   }
-  g_allocs = 0;
-  g_count_allocs = true;
+  test_support::AllocationCounter counter;
   for (int k = 0; k < 800; ++k) {  // two gait cycles: lift-offs, touchdowns, QP re-solves
     c.step(s.measure(), tau);
     s.step(tau);
   }
-  g_count_allocs = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(counter.count(), 0);
   EXPECT_GT(c.qp_solves(), 800);
 }
 

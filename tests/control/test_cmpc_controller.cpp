@@ -2,47 +2,13 @@
 // the mass model, settings errors, and an allocation-free step().
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/cmpc_controller.hpp"
 #include "sim/simulator.hpp"
-
-// Heap allocations of this test binary, counted while g_counting is set. (GCC flags the
-// malloc/free pair behind a replaced global operator new/delete as mismatched; it is not.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void* counted_alloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned_alloc(std::size_t n, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = nullptr;
-  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
-  if (posix_memalign(&p, a, n == 0 ? 1 : n) == 0) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::CmpcController;
@@ -160,11 +126,11 @@ TEST(CmpcController, StepAllocatesNothing) {
   long allocations = 0;
   for (int k = 0; k < 1500; ++k) {  // stand phase, then 1 s of trot with MPC updates
     const RobotMeasurement& m = rig.sim.measure();
-    g_allocations = 0;
-    g_counting = true;
-    rig.c->step(m, tau);
-    g_counting = false;
-    allocations += g_allocations.load();
+    {
+      test_support::AllocationCounter counter;
+      rig.c->step(m, tau);
+      allocations += counter.count();
+    }
     rig.sim.step(tau);
   }
   EXPECT_EQ(allocations, 0);

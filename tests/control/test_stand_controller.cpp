@@ -1,32 +1,17 @@
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::StandController;
 using pinnpc::control::StandSettings;
-
-// Heap allocations in this test binary, counted while `g_count_allocs` is set. (GCC flags the
-// malloc/free pair behind a replaced global operator new/delete as mismatched; it is not.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<bool> g_count_allocs{false};
-static std::atomic<long> g_allocs{0};
-void* operator new(std::size_t n) {
-  if (g_count_allocs) ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -139,11 +124,9 @@ TEST(StandController, StepDoesNotAllocate) {
   c.reset(s.measure());
   Vec12 tau;
   const RobotMeasurement& m = s.measure();
-  g_allocs = 0;
-  g_count_allocs = true;
+  test_support::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) c.step(m, tau);
-  g_count_allocs = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(counter.count(), 0);
 }
 
 // Acceptance: 10 s standing with an unknown payload (nominal mass model). After the

@@ -1,35 +1,13 @@
 // The model, its Jacobians and the RK4 step run in the MPC's hot loop: they must not touch
-// the heap. Global operator new is replaced in this test binary to count allocations.
+// the heap, as counted by a test_support::AllocationCounter.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <type_traits>
 #include <vector>
 
 #include "dynamics/rk4.hpp"
 #include "dynamics_test_util.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::dynamics;
@@ -50,12 +28,12 @@ TEST(DynamicsHotPath, NoHeapAllocationAndNoexcept) {
   static_assert(noexcept(rk4_step_jacobians(model, x, u, r, w, 0.03, J)));
 
   // The counter itself works.
-  const long before_probe = g_allocations.load();
+  test_support::AllocationCounter probe_counter;
   std::vector<double> probe(16, 1.0);
-  ASSERT_GE(g_allocations.load(), before_probe + 1);
+  ASSERT_GE(probe_counter.count(), 1);
   ASSERT_EQ(probe.size(), 16u);
 
-  const long before = g_allocations.load();
+  test_support::AllocationCounter counter;
   State acc = State::Zero();
   for (int k = 0; k < 10; ++k) {
     acc += model.f(x, u, r, w);
@@ -64,8 +42,7 @@ TEST(DynamicsHotPath, NoHeapAllocationAndNoexcept) {
     acc += rk4_step_jacobians(model, x, u, r, w, 0.03, J);
     acc += model.payload_params(x.segment<3>(sx::theta), 30.0, Vec3(0.1, 0.0, 0.1)).head<3>().replicate<4, 1>();
   }
-  const long after = g_allocations.load();
-  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(acc.allFinite());
 }
 

@@ -7,4 +7,4 @@ pinnpc_add_test(test_locomotion
     test_leg_controller.cpp
     test_state_estimator.cpp
     test_allocations.cpp
-  LIBS pinnpc_locomotion)
+  LIBS pinnpc_locomotion pinnpc_test_support)

@@ -1,12 +1,8 @@
-// The per-tick calls of the locomotion layer allocate nothing: a global operator new
-// override counts heap allocations while a tick loop of the whole layer runs.
+// The per-tick calls of the locomotion layer allocate nothing: a test_support::AllocationCounter
+// counts heap allocations while a tick loop of the whole layer runs.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <atomic>
-#include <cstdlib>
 #include <functional>
-#include <new>
 #include <vector>
 
 #include "common/rotation.hpp"
@@ -16,49 +12,17 @@
 #include "locomotion/reference_trajectory.hpp"
 #include "locomotion/state_estimator.hpp"
 #include "locomotion/swing_trajectory.hpp"
+#include "support/alloc_counter.hpp"
 #include "zero_measurement.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* counted_alloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned_alloc(std::size_t n, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = nullptr;
-  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
-  if (posix_memalign(&p, a, n == 0 ? 1 : n) == 0) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 using namespace pinnpc;
 using namespace pinnpc::locomotion;
 
 namespace {
 long count_allocations(const std::function<void()>& f) {
-  g_allocations = 0;
-  g_counting = true;
+  test_support::AllocationCounter counter;
   f();
-  g_counting = false;
-  return g_allocations;
+  return counter.count();
 }
 }  // namespace
 

@@ -1,6 +1,6 @@
 pinnpc_add_test(test_pinn
   SOURCES test_h5.cpp test_model_file.cpp test_pinn_model.cpp
-  LIBS pinnpc_pinn HDF5::HDF5)
+  LIBS pinnpc_pinn HDF5::HDF5 pinnpc_test_support)
 if(TARGET pinnpc_trainer)
   # The trainer's tests include torch (pinn/torch_pinn.hpp): a binary of their own.
   find_package(Torch REQUIRED)

@@ -3,33 +3,11 @@
 // single evaluations, and no heap allocation on the hot path.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "pinn/pinn_model.hpp"
 #include "pinn_test_util.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::pinn;
@@ -210,15 +188,15 @@ TEST(PinnModel, HotPathAllocatesNothingAndIsNoexcept) {
   static_assert(noexcept(model.predict_jacobians(ws, p.x0, p.u, p.r, p.T, p.w, J)));
   static_assert(noexcept(model.rollout(ws, p.x0, u, r, p.T, p.w, x, Js)));
 
-  const long before_probe = g_allocations.load();
+  test_support::AllocationCounter probe_counter;
   std::vector<double> probe(16, 1.0);
-  ASSERT_GE(g_allocations.load(), before_probe + 1);  // the counter works
+  ASSERT_GE(probe_counter.count(), 1);  // the counter works
   ASSERT_EQ(probe.size(), 16u);
 
   for (Activation act : {Activation::relu, Activation::tanh, Activation::silu}) {
     const PinnModel m(test_util::random_model(4, 96, act, 14));
     PinnWorkspace w(m);
-    const long before = g_allocations.load();
+    test_support::AllocationCounter counter;
     State acc = State::Zero();
     for (int k = 0; k < 5; ++k) {
       acc += m.predict(w, p.x0, p.u, p.r, p.T, p.w);
@@ -227,7 +205,7 @@ TEST(PinnModel, HotPathAllocatesNothingAndIsNoexcept) {
       m.rollout(w, p.x0, u, r, p.T, p.w, x);
       acc += x.back();
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << activation_name(act);
+    EXPECT_EQ(counter.count(), 0) << activation_name(act);
     EXPECT_TRUE(acc.allFinite());
   }
 }

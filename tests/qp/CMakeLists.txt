@@ -1,6 +1,6 @@
 pinnpc_add_test(test_qp
   SOURCES test_ldl.cpp test_solver.cpp test_alloc.cpp test_qps_reader.cpp test_maros_meszaros.cpp
-  LIBS pinnpc_qp
+  LIBS pinnpc_qp pinnpc_test_support
   TIMEOUT 120)
 
 # The `pinnpc qp` commands (exit codes, one-line errors, outputs).

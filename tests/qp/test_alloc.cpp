@@ -1,50 +1,16 @@
-// After setup, solve() and the data updates perform no heap allocation: global operator
-// new is replaced in this test executable and counts calls while counting is switched on.
+// After setup, solve() and the data updates perform no heap allocation, as counted by a
+// test_support::AllocationCounter.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "qp/solver.hpp"
 #include "qp_test_util.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* counted_alloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 namespace pinnpc::qp {
 namespace {
 
-struct Counter {
-  Counter() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~Counter() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
-
 TEST(QpSolverAllocations, CounterSeesAllocations) {
-  Counter c;
+  test_support::AllocationCounter c;
   auto* v = new std::vector<double>(100);
   const long seen = c.count();
   delete v;
@@ -65,7 +31,7 @@ TEST(QpSolverAllocations, SolveAndUpdatesAllocateNothingAfterSetup) {
   Status s1, s2, s3, s4;
   bool polished = false;
   {
-    Counter c;
+    test_support::AllocationCounter c;
     s1 = solver.solve().status;
     polished = solver.result().polished;
     solver.update_q(q2);
@@ -93,7 +59,7 @@ TEST(QpSolverAllocations, InfeasibleSolveAllocatesNothing) {
   solver.setup(P, Eigen::VectorXd::Ones(1), As, Eigen::Vector2d(1, -1e30), Eigen::Vector2d(1e30, 0));
   Status st;
   {
-    Counter c;
+    test_support::AllocationCounter c;
     st = solver.solve().status;
     EXPECT_EQ(c.count(), 0);
   }

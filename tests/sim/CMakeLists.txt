@@ -1,1 +1,1 @@
-pinnpc_add_test(test_sim SOURCES test_simulator.cpp test_measurement_terms.cpp LIBS pinnpc_sim pinnpc_control)
+pinnpc_add_test(test_sim SOURCES test_simulator.cpp test_measurement_terms.cpp LIBS pinnpc_sim pinnpc_control pinnpc_test_support)

@@ -2,35 +2,20 @@
 
 #include <Eigen/Eigenvalues>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <random>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
+#include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
 using pinnpc::sim::PayloadSpec;
 using pinnpc::sim::Simulator;
-
-// Heap allocations in this test binary, counted while `g_count_allocs` is set. (GCC flags the
-// malloc/free pair behind a replaced global operator new/delete as mismatched; it is not.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<bool> g_count_allocs{false};
-static std::atomic<long> g_allocs{0};
-void* operator new(std::size_t n) {
-  if (g_count_allocs) ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -392,14 +377,12 @@ TEST(Simulator, MeasureAndStepDoNotAllocate) {
   c.reset(s.measure());
   s.set_events({{0.01, 0.02, Vec3(50, 0, 0)}}, {});
   Vec12 tau = Vec12::Zero();
-  g_allocs = 0;
-  g_count_allocs = true;
+  test_support::AllocationCounter counter;
   for (int k = 0; k < 100; ++k) {
     const RobotMeasurement& m = s.measure();
     c.step(m, tau);
     s.step(tau);
   }
-  g_count_allocs = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(counter.count(), 0);
   EXPECT_FALSE(s.diverged());
 }
