@@ -18,28 +18,19 @@ std::string num(double v) {
   return s.str();
 }
 
+// The gait-and-legs part of `s`, validated with the rest of `s` first (cmpc's errors).
+LocomotionAssemblySettings validated_locomotion_settings(const CmpcSettings& s) {
+  s.validate();
+  LocomotionAssemblySettings l;
+  l.gait = s.gait;
+  l.foothold = s.foothold;
+  l.swing = s.swing;
+  l.legs = s.legs;
+  l.touchdown_depth = s.touchdown_depth;
+  return l;
+}
+
 }  // namespace
-
-locomotion::FootholdSettings default_cmpc_foothold_settings() {
-  locomotion::FootholdSettings s;
-  s.lateral_offset = 0.08;  // Kirin stands with its feet 0.08 m outside the HAA axes
-  return s;
-}
-
-locomotion::SwingSettings default_cmpc_swing_settings() {
-  locomotion::SwingSettings s;
-  s.apex_height = 0.08;
-  s.apex_phase = 0.5;
-  return s;
-}
-
-locomotion::LegControllerSettings default_cmpc_leg_settings() {
-  locomotion::LegControllerSettings s;
-  s.kp_swing = Vec3(3000.0, 3000.0, 3000.0);
-  s.kd_swing = Vec3(80.0, 80.0, 80.0);
-  s.ff_mass = 2.0;  // kg, about the thigh + shank mass the swing PD carries
-  return s;
-}
 
 void CmpcSettings::validate() const {
   mpc.validate();
@@ -60,15 +51,10 @@ CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings
     : robot_(robot),
       settings_(settings),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
-      gait_(settings.gait),
-      ref_(settings.reference),
-      footholds_(settings.foothold, robot.hip_B, robot.foot_radius),
-      legs_(settings.legs, robot.effort_limit) {
-  settings_.validate();
+      legs_(robot, validated_locomotion_settings(settings)),
+      ref_(settings.reference) {
   predictor_ = std::make_shared<mpc::ConvexSrbPredictor>(srb_.params());
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
-  swing_.fill(locomotion::SwingTrajectory(settings_.swing));
-  planned_stance_.fill(true);
   telemetry_.stance.fill(true);
 }
 
@@ -89,10 +75,8 @@ void CmpcController::reset(const RobotMeasurement& m) {
   // contact switch falls on its nominal tick too.
   constexpr double kClockSlack = 1e-9;  // s
   const double t_start = m.t + settings_.stand_time - kClockSlack;
-  gait_.set_start_time(t_start);
+  legs_.reset(t_start);
   ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
-  legs_.reset();
-  planned_stance_.fill(true);
   ticks_to_mpc_ = 0;
   mpc_failures_ = 0;
   mpc_updates_ = 0;
@@ -111,15 +95,12 @@ void CmpcController::reset(const RobotMeasurement& m) {
   telemetry_.u_cmd = u_hold_;
 }
 
-Vec3 CmpcController::foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept {
-  return footholds_.plan(leg, x, x_ref, t_td, gait_.stance_duration());
-}
-
 void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = mpc_->horizon();
   const double dt = settings_.mpc.dt;
-  const double T_st = gait_.stance_duration();
+  const locomotion::GaitScheduler& gait = legs_.gait();
+  const double T_st = gait.stance_duration();
   const double r_foot = robot_.foot_radius;
   mpc::HorizonData& d = mpc_->data();
 
@@ -134,12 +115,12 @@ void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, doubl
     // Base during step k: the current position moved along the reference.
     const Vec3 base = p + (ref_.distance(t + (k + 0.5) * dt) - s_now) * ref_.heading();
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      const locomotion::LegPhase lp = gait_.leg_phase(leg, tk);
+      const locomotion::LegPhase lp = gait.leg_phase(leg, tk);
       d.stance[k][leg] = lp.stance;
       Vec3 foot = m.p_WF[leg];
-      if (lp.stance && gait_.running(tk)) {
+      if (lp.stance && gait.running(tk)) {
         const double t_td = tk - lp.phase * T_st;  // touchdown that began this stance
-        if (t_td > t) foot = foothold(leg, x, x_ref_now, t_td - t);
+        if (t_td > t) foot = legs_.foothold(leg, x, x_ref_now, t_td - t);
       }
       foot.z() -= r_foot;  // contact point under the sphere centre
       d.r_c[k].segment<3>(3 * leg) = foot - base;
@@ -165,20 +146,7 @@ void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double t = m.t;
   const State x_ref = ref_.at(t);
 
-  std::array<locomotion::LegPhase, kNumLegs> lp;
-  bool switched = false;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    lp[leg] = gait_.leg_phase(leg, t);
-    if (lp[leg].stance != planned_stance_[leg]) switched = true;
-    if (!lp[leg].stance) {
-      const Vec3 target = foothold(leg, x, x_ref, lp[leg].remaining) - Vec3(0.0, 0.0, settings_.touchdown_depth);
-      if (planned_stance_[leg])
-        swing_[leg].start(m.p_WF[leg], target, gait_.swing_duration());
-      else
-        swing_[leg].set_target(target);
-    }
-    planned_stance_[leg] = lp[leg].stance;
-  }
+  const bool switched = legs_.plan(m, x, x_ref);
 
   telemetry_.mpc_ms = -1.0;
   if (ticks_to_mpc_ <= 0 || switched) {
@@ -187,30 +155,18 @@ void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   }
   --ticks_to_mpc_;
 
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    locomotion::LegCommand& c = commands_[leg];
-    c.stance = lp[leg].stance;
-    if (c.stance) {
-      c.F = u_hold_.segment<3>(3 * leg);
-      c.swing_phase = 0.0;
-    } else {
-      const locomotion::SwingPoint sp = swing_[leg].evaluate(lp[leg].phase);
-      c.F.setZero();
-      c.swing_phase = lp[leg].phase;
-      c.p_des = sp.p;
-      c.v_des = sp.v;
-      c.a_des = sp.a;
-    }
-  }
-  legs_.step(m, commands_, tau);
+  legs_.apply(m, u_hold_, tau);
 
   telemetry_.x = x;
   telemetry_.x_ref = x_ref;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    telemetry_.stance[leg] = lp[leg].stance;
-    telemetry_.u_cmd.segment<3>(3 * leg) = commands_[leg].F;
+    telemetry_.stance[leg] = legs_.stance(leg);
+    if (legs_.stance(leg))
+      telemetry_.u_cmd.segment<3>(3 * leg) = u_hold_.segment<3>(3 * leg);
+    else
+      telemetry_.u_cmd.segment<3>(3 * leg).setZero();
   }
-  telemetry_.tracking = t >= gait_.start_time();
+  telemetry_.tracking = t >= legs_.gait().start_time();
 }
 
 }  // namespace pinnpc::control

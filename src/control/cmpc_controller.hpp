@@ -4,7 +4,8 @@
 //
 //   1 kHz (every step()):  ground-truth state estimate; gait phases; Raibert footholds and
 //                          swing trajectories of the swing legs; leg torques (stance
-//                          τ = −Jᵀ F with the latest MPC force held, swing Cartesian PD).
+//                          τ = −Jᵀ F with the latest MPC force held, swing Cartesian PD);
+//                          all on a LocomotionAssembly.
 //   100 Hz (every mpc_decimation ticks, and at once when a leg's planned contact switches):
 //                          the MPC (mpc::Mpc with the ConvexSrbPredictor, N = 10 × 0.03 s)
 //                          over the reference, the contact schedule and the contact points.
@@ -21,6 +22,7 @@
 
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
+#include "control/locomotion_assembly.hpp"
 #include "dynamics/srb_model.hpp"
 #include "locomotion/foothold_planner.hpp"
 #include "locomotion/gait_scheduler.hpp"
@@ -32,11 +34,6 @@
 #include "mpc/mpc.hpp"
 
 namespace pinnpc::control {
-
-// The locomotion defaults of the cmpc controller (tuned on the Kirin model, docs/cmpc.md).
-locomotion::FootholdSettings default_cmpc_foothold_settings();
-locomotion::SwingSettings default_cmpc_swing_settings();
-locomotion::LegControllerSettings default_cmpc_leg_settings();
 
 struct CmpcSettings {
   mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
@@ -79,15 +76,13 @@ class CmpcController final : public Controller {
   const CmpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
   // s, time at which the trot (and the tracked phase) starts; valid after reset().
-  double trot_start_time() const { return gait_.start_time(); }
+  double trot_start_time() const { return legs_.gait().start_time(); }
   // MPC updates whose status was not usable (the previous forces were held) since reset().
   int mpc_failures() const { return mpc_failures_; }
   int mpc_updates() const { return mpc_updates_; }
 
  private:
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
-  // m, world: the touchdown point (foot sphere centre) of `leg` for a touchdown t_td s ahead.
-  Vec3 foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept;
 
   RobotDescription robot_;
   CmpcSettings settings_;
@@ -97,17 +92,12 @@ class CmpcController final : public Controller {
   std::shared_ptr<mpc::ConvexSrbPredictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;
   dynamics::SrbModel srb_;  // payload parameters p from (m_p, r_p)
-  locomotion::GaitScheduler gait_;
+  LocomotionAssembly legs_;  // gait, footholds, swing, leg torques (constructed validated)
   locomotion::ReferenceTrajectory ref_;
-  locomotion::FootholdPlanner footholds_;
-  std::array<locomotion::SwingTrajectory, kNumLegs> swing_;
-  locomotion::LegController legs_;
   locomotion::GroundTruthEstimator estimator_;
 
   dynamics::Payload payload_w_ = dynamics::Payload::Zero();  // ω the MPC uses
   Input u_hold_ = Input::Zero();                   // N, world: the MPC force being applied
-  std::array<bool, kNumLegs> planned_stance_{};    // plan of the previous tick
-  locomotion::LegCommands commands_{};
   int ticks_to_mpc_ = 0;
   int mpc_failures_ = 0, mpc_updates_ = 0;
   ControllerTelemetry telemetry_;

@@ -1,14 +1,44 @@
 #include "control/locomotion_assembly.hpp"
 
 #include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
 
 namespace pinnpc::control {
+
+locomotion::FootholdSettings default_cmpc_foothold_settings() {
+  locomotion::FootholdSettings s;
+  s.lateral_offset = 0.08;  // Kirin stands with its feet 0.08 m outside the HAA axes
+  return s;
+}
+
+locomotion::SwingSettings default_cmpc_swing_settings() {
+  locomotion::SwingSettings s;
+  s.apex_height = 0.08;
+  s.apex_phase = 0.5;
+  return s;
+}
+
+locomotion::LegControllerSettings default_cmpc_leg_settings() {
+  locomotion::LegControllerSettings s;
+  s.kp_swing = Vec3(3000.0, 3000.0, 3000.0);
+  s.kd_swing = Vec3(80.0, 80.0, 80.0);
+  s.ff_mass = 2.0;  // kg, about the thigh + shank mass the swing PD carries
+  return s;
+}
 
 void LocomotionAssemblySettings::validate() const {
   gait.validate();
   foothold.validate();
   swing.validate();
   legs.validate();
+  if (!(std::isfinite(touchdown_depth) && touchdown_depth >= 0.0)) {
+    std::ostringstream got;
+    got.precision(9);
+    got << touchdown_depth;
+    throw InputError("locomotion settings", "touchdown_depth", "expected a depth >= 0 m, got " + got.str());
+  }
 }
 
 LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings)
@@ -41,7 +71,7 @@ bool LocomotionAssembly::plan(const RobotMeasurement& m, const State& x, const S
     const locomotion::LegPhase lp = gait_.leg_phase(leg, m.t);
     if (lp.stance != planned_stance_[leg]) switched = true;
     if (!lp.stance) {
-      const Vec3 target = foothold(leg, x, x_ref, lp.remaining);
+      const Vec3 target = foothold(leg, x, x_ref, lp.remaining) - Vec3(0.0, 0.0, settings_.touchdown_depth);
       if (planned_stance_[leg])
         swing_[leg].start(m.p_WF[leg], target, gait_.swing_duration());
       else

@@ -2,7 +2,7 @@
 // The gait-and-legs layer a force-based locomotion controller sits on: per tick the gait
 // phases, Raibert footholds and swing trajectories of the swing legs, then leg torques from
 // the stance forces (stance τ = −J_Fᵀ F, swing Cartesian PD; locomotion::LegController).
-// It is the `cmpc` controller's per-tick gait and leg logic as a reusable piece, with the
+// It is the per-tick gait and leg logic of the `cmpc` controller (which runs on it), with the
 // cmpc defaults (default_cmpc_*_settings), so that `acql` trots with the same gait and leg
 // control as `cmpc`.
 //
@@ -16,7 +16,6 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
-#include "control/cmpc_controller.hpp"
 #include "locomotion/foothold_planner.hpp"
 #include "locomotion/gait_scheduler.hpp"
 #include "locomotion/leg_controller.hpp"
@@ -24,11 +23,19 @@
 
 namespace pinnpc::control {
 
+// The locomotion defaults of the cmpc controller (tuned on the Kirin model, docs/cmpc.md).
+locomotion::FootholdSettings default_cmpc_foothold_settings();
+locomotion::SwingSettings default_cmpc_swing_settings();
+locomotion::LegControllerSettings default_cmpc_leg_settings();
+
 struct LocomotionAssemblySettings {
   locomotion::GaitSettings gait;  // gait type, period, duty (t_start is set by reset())
   locomotion::FootholdSettings foothold = default_cmpc_foothold_settings();  // Raibert footholds
   locomotion::SwingSettings swing = default_cmpc_swing_settings();           // swing apex
   locomotion::LegControllerSettings legs = default_cmpc_leg_settings();      // swing PD, touchdown
+  // m, ≥ 0: the swing ends this far below the foothold (cmpc: so that the foot, lagging its
+  // PD target, still makes contact by the planned touchdown instead of late).
+  double touchdown_depth = 0.0;
   // Throws InputError(<the sub-settings' source>, field, "expected …, got …").
   void validate() const;
 };
@@ -39,11 +46,13 @@ class LocomotionAssembly {
   LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings);
 
   const LocomotionAssemblySettings& settings() const { return settings_; }
+  // The gait (phases, start time, stance and swing durations).
+  const locomotion::GaitScheduler& gait() const noexcept { return gait_; }
   // The gait starts at t_start (every leg stands before); legs back to stance.
   void reset(double t_start) noexcept;
 
   // Gait phases at m.t; for each swing leg the foothold (planned for its touchdown from the
-  // state x and reference x_ref) and its swing trajectory (started at lift-off from the
+  // state x and reference x_ref, lowered by touchdown_depth) and its swing trajectory (started at lift-off from the
   // measured foot, re-targeted after). Returns true if a leg's planned contact switched.
   bool plan(const RobotMeasurement& m, const State& x, const State& x_ref) noexcept;
   bool stance(int leg) const noexcept { return phase_[leg].stance; }
