@@ -10,6 +10,7 @@ void set_command(CLI::App* sub, std::function<int()> fn);
 
 void add_qp_commands(CLI::App& app);   // pinnpc qp solve | qp bench     (cmd_qp.cpp)
 void add_sim_commands(CLI::App& app);  // pinnpc sim                     (cmd_sim.cpp)
+void add_train_commands(CLI::App& app);  // pinnpc train | eval-model     (cmd_train.cpp)
 void add_data_commands(CLI::App& app);  // pinnpc datagen | data merge | data check (cmd_data.cpp)
 void add_identify_commands(CLI::App& app);  // pinnpc identify          (cmd_identify.cpp)
 

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   pinnpc::cli::add_qp_commands(app);
   pinnpc::cli::add_sim_commands(app);
+#ifdef PINNPC_HAVE_TRAINER
+  pinnpc::cli::add_train_commands(app);
+#endif
   pinnpc::cli::add_data_commands(app);
   pinnpc::cli::add_identify_commands(app);
   try {

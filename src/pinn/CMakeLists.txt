@@ -1,6 +1,6 @@
 # pinnpc_pinn: HDF5 file layer, datasets, the model file and PinnModel inference (Eigen
 # only, no libtorch).
-add_library(pinnpc_pinn STATIC h5.cpp model_file.cpp pinn_model.cpp)
+add_library(pinnpc_pinn STATIC h5.cpp model_file.cpp pinn_model.cpp evaluation.cpp)
 target_link_libraries(pinnpc_pinn PUBLIC pinnpc_common pinnpc_dynamics PRIVATE HDF5::HDF5)
 # The training dataset: layout writer/reader, training pairs, split (docs/data.md).
 target_sources(pinnpc_pinn PRIVATE dataset.cpp)
@@ -9,7 +9,7 @@ target_sources(pinnpc_pinn PRIVATE dataset.cpp)
 # header (trainer.hpp) does not include torch; torch_pinn.hpp is private to it and its tests.
 if(PINNPC_BUILD_TRAINER)
   find_package(Torch REQUIRED)
-  add_library(pinnpc_trainer STATIC trainer.cpp torch_pinn.cpp)
+  add_library(pinnpc_trainer STATIC trainer.cpp torch_pinn.cpp train_run.cpp)
   target_link_libraries(pinnpc_trainer PUBLIC pinnpc_pinn PRIVATE torch)
   target_compile_options(pinnpc_trainer PRIVATE ${TORCH_CXX_FLAGS})  # torch's C++ ABI flags
 endif()

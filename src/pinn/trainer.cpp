@@ -83,6 +83,7 @@ torch::Tensor safe_std(const torch::Tensor& x) {
 
 struct Scales {
   torch::Tensor data_scale, output_std;  // (12) float
+  torch::Tensor row_weight;              // (12) weights of the physics rows: 1 for ṗ, Θ̇; dynamics_weight for v̇, ω̇
 };
 
 // Σ of squared normalized residuals (sums, not means, so that chunks add up).
@@ -94,7 +95,7 @@ torch::Tensor data_sq_sum(ti::PinnNet& net, const torch::Tensor& phi, const torc
 torch::Tensor physics_sq_sum(ti::PinnNet& net, const dynamics::SrbParams& srb, const torch::Tensor& phi_c,
                              const Scales& sc) {
   auto [delta, ddelta] = net->delta_and_dt(phi_c);
-  return ((ddelta - ti::heading_f(srb, phi_c, delta)) / sc.output_std).square().sum();
+  return (((ddelta - ti::heading_f(srb, phi_c, delta)) / sc.output_std).square() * sc.row_weight).sum();
 }
 
 // Features with the t column replaced by collocation times.
@@ -163,6 +164,8 @@ void TrainerSettings::validate(const std::string& source) const {
   require(collocation_fraction > 0.0 && collocation_fraction <= 1.0, source, "loss.collocation_fraction",
           "a number in (0, 1]", collocation_fraction);
   require(std::isfinite(t_max) && t_max >= 0.0, source, "loss.t_max", "a time >= 0 s (0: from the pairs)", t_max);
+  require(dynamics_weight >= 0.0 && dynamics_weight <= 1.0, source, "loss.dynamics_weight", "a number in [0, 1]",
+          dynamics_weight);
   require(std::isfinite(collocation_jitter) && collocation_jitter >= 0.0, source, "loss.collocation_jitter",
           "a number >= 0", collocation_jitter);
   require(adam_epochs >= 0, source, "adam.epochs", "an integer >= 0", adam_epochs);
@@ -190,6 +193,7 @@ TrainerSettings read_trainer_settings(const ConfigNode& root) {
   }
   if (auto n = root.child_opt("loss")) {
     s.physics_weight = n->get_double("physics_weight", s.physics_weight);
+    s.dynamics_weight = n->get_double("dynamics_weight", s.dynamics_weight);
     s.collocation_fraction = n->get_double("collocation_fraction", s.collocation_fraction);
     s.t_max = n->get_double("t_max", s.t_max);
     s.collocation_jitter = n->get_double("collocation_jitter", s.collocation_jitter);
@@ -221,7 +225,8 @@ std::string to_yaml(const TrainerSettings& s) {
   y.precision(12);
   y << "network: {hidden_layers: " << s.hidden_layers << ", hidden_width: " << s.hidden_width
     << ", activation: " << activation_name(s.activation) << "}\n"
-    << "loss: {physics_weight: " << s.physics_weight << ", collocation_fraction: " << s.collocation_fraction
+    << "loss: {physics_weight: " << s.physics_weight << ", dynamics_weight: " << s.dynamics_weight
+    << ", collocation_fraction: " << s.collocation_fraction
     << ", t_max: " << s.t_max << ", collocation_jitter: " << s.collocation_jitter << "}\n"
     << "adam: {epochs: " << s.adam_epochs << ", lr: " << s.adam_lr << ", lr_final: " << s.adam_lr_final
     << ", batch_size: " << s.batch_size << "}\n"
@@ -271,7 +276,10 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   const auto delta_tr = delta_tr64.to(f32);
   const auto phi_va = ti::features(va.x0, va.u, va.r_c, va.T, va.w).to(f32);
   const auto delta_va = ti::heading_deltas(va.x0, va.xT).to(f32);
-  const Scales sc{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32)};
+  auto row_weight = torch::ones({kNumOutputs}, torch::TensorOptions().dtype(f32));
+  row_weight.index_put_({Slice(sx::v, kNumOutputs)}, settings.dynamics_weight);
+  const Scales sc{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32),
+                  row_weight};
 
   torch::Tensor jitter_sd;
   if (settings.collocation_jitter > 0.0) {

@@ -4,7 +4,8 @@
 //
 //   loss = data + λ · physics                                    (docs/pinn.md)
 //   data    = mean_{pairs, i} ((Δ̂_H,i(T) − Δ_H,i) / data_scale_i)²
-//   physics = mean_{collocation, i} ((dΔ̂_H,i/dt − f_H,i(x̂(t), u, r_c, ω̂)) / output_std_i)²
+//   physics = mean_{collocation, i} c_i ((dΔ̂_H,i/dt − f_H,i(x̂(t), u, r_c, ω̂)) / output_std_i)²
+//             (c_i = 1 for the kinematic rows ṗ, Θ̇ and dynamics_weight for v̇, ω̇)
 //
 // with the initial condition x(0) = x₀ built into the network, collocation times
 // t ~ U[0, t_max] drawn afresh each epoch, Adam then L-BFGS, mini-batches, a validation
@@ -27,6 +28,8 @@ struct TrainerSettings {
   int hidden_width = 96;                     // neurons per hidden layer, ≥ 1 (paper: 96)
   Activation activation = Activation::relu;  // hidden activation (paper: ReLU)
   double physics_weight = 1.0;               // λ ≥ 0; 0 trains the data-only network
+  double dynamics_weight = 1.0;              // in [0, 1]: weight of the physics rows v̇, ω̇ (SRB dynamics)
+                                             // against ṗ = v, Θ̇ = E⁻¹ω (exact kinematics); 1: the paper's MSE
   double collocation_fraction = 0.25;        // physics points per data pair of a batch, in (0, 1]
   double t_max = 0.0;                        // s, collocation range [0, t_max]; 0: the largest T of the pairs
   double collocation_jitter = 0.0;           // ≥ 0: collocation inputs are the batch's pairs' plus Gaussian

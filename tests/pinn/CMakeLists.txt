@@ -4,7 +4,7 @@ pinnpc_add_test(test_pinn
 if(TARGET pinnpc_trainer)
   # The trainer's tests include torch (pinn/torch_pinn.hpp): a binary of their own.
   find_package(Torch REQUIRED)
-  pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp LIBS pinnpc_trainer torch)
+  pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp test_train_run.cpp LIBS pinnpc_trainer torch)
   target_compile_options(test_pinn_trainer PRIVATE ${TORCH_CXX_FLAGS})
 endif()
 # The dataset: layout, pairs, split, progress (fast), and the generator end to end.

@@ -11,6 +11,7 @@
 
 #include "common/rotation.hpp"
 #include "dynamics/rk4.hpp"
+#include "pinn/dataset.hpp"
 #include "pinn/model_file.hpp"
 #include "pinn/training_pairs.hpp"
 
@@ -153,6 +154,82 @@ inline ModelFile random_model(int hidden_layers, int width, Activation act, unsi
   m.training.config_yaml = "seed: 1\n";
   m.training.data_source = "random";
   return m;
+}
+
+// A dataset file whose instances follow the SRB model exactly: 100 Hz samples of 1.5 s of
+// near-standing motion under random stance forces with an attitude PD (commanded = measured, redrawn every 3
+// samples, i.e. constant over the 0.03 s windows that start at multiples of 3) on feet fixed
+// relative to the base, each interval
+// integrated with 10 RK4 substeps under the true payload ω (mass 20 + 10 i kg at the CoM,
+// so p = 0 at every attitude and a held ω is exact); the "identified" payload has 1.5 kg more
+// mass. A push is recorded in instance 0 at t = 0.5 s for 0.1 s (its force is not applied:
+// pairs overlapping it are excluded anyway).
+inline void write_srb_dataset(const std::string& path, const dynamics::SrbModel& model, int instances,
+                              unsigned seed) {
+  DatasetHeader h;
+  h.robot = "synthetic-srb";
+  h.controller = "random stance forces";
+  h.identification = "truth + 1.5 kg";
+  h.instances_total = instances;
+  h.sample_rate_hz = 100.0;
+  DatasetWriter w(path, h);
+  Sampler s(seed);
+  const double g = model.params().gravity;
+  const Vec3 r_p = Vec3::Zero();
+  for (int i = 0; i < instances; ++i) {
+    InstanceRecord r;
+    const std::size_t n = 150;
+    r.resize(n);
+    r.index = i;
+    r.seed = seed + i;
+    r.payload_mass_kg = 20.0 + 10.0 * i;
+    r.payload_com_offset_m = r_p;
+    r.mass_est_kg = r.payload_mass_kg + 1.5;
+    r.offset_est_m = r_p;
+    r.yaw0_rad = 2.95;
+    if (i == 0) r.pushes.push_back({0.5, 0.1, Vec3(50.0, 0.0, 0.0)});
+    State x = State::Zero();
+    x(sx::p + 2) = 0.38;
+    x(sx::theta + 1) = -0.05;
+    x(sx::theta + 2) = 2.95 + s.uniform(-0.1, 0.1);
+    x.segment<3>(sx::v) = rotation_from_rpy(Vec3(0, 0, x(5))) * Vec3(0.2, 0.0, 0.0);
+    const double weight = (model.params().mass + r.payload_mass_kg) * g;
+    const FootVecs rc = s.feet(x(5));
+    Input u = Input::Zero();
+    for (std::size_t k = 0; k < n; ++k) {
+      r.t[k] = 0.01 * k;
+      const Vec3 rpy = x.segment<3>(sx::theta);
+      const dynamics::Payload w_true = model.payload_params(rpy, r.payload_mass_kg, r_p);
+      const dynamics::Payload w_est = model.payload_params(rpy, r.mass_est_kg, r_p);
+      if (k % 3 == 0) {
+        // Random forces plus a roll/pitch PD (small-angle, world axes) that keeps the body up.
+        const Vec3 tilt = rotation_from_rpy(Vec3(0.0, 0.0, x(5))) * Vec3(x(3), x(4), 0.0);
+        const Vec3 tau_d = -300.0 * tilt - 60.0 * Vec3(x(9), x(10), 0.0);
+        double sxx = 0.0, syy = 0.0;
+        for (int leg = 0; leg < kNumLegs; ++leg) {
+          sxx += rc(3 * leg) * rc(3 * leg);
+          syy += rc(3 * leg + 1) * rc(3 * leg + 1);
+        }
+        for (int leg = 0; leg < kNumLegs; ++leg) {
+          // τ_x = Σ r_y F_z, τ_y = −Σ r_x F_z.
+          const double dfz = tau_d.x() * rc(3 * leg + 1) / syy - tau_d.y() * rc(3 * leg) / sxx;
+          u.segment<3>(3 * leg) =
+              Vec3(s.uniform(-5.0, 5.0), s.uniform(-5.0, 5.0), weight / 4 * s.uniform(0.95, 1.05) + dfz);
+        }
+      }
+      std::copy(x.data(), x.data() + 12, r.x.begin() + 12 * k);
+      std::copy(x.data(), x.data() + 12, r.x_ref.begin() + 12 * k);
+      std::copy(u.data(), u.data() + 12, r.u_cmd.begin() + 12 * k);
+      std::copy(u.data(), u.data() + 12, r.F_meas.begin() + 12 * k);
+      std::copy(rc.data(), rc.data() + 12, r.r_c.begin() + 12 * k);
+      std::copy(w_true.data(), w_true.data() + 4, r.w_true.begin() + 4 * k);
+      std::copy(w_est.data(), w_est.data() + 4, r.w_est.begin() + 4 * k);
+      for (int leg = 0; leg < kNumLegs; ++leg) r.contact[4 * k + leg] = r.stance[4 * k + leg] = 1;
+      for (int j = 0; j < 10; ++j) x = dynamics::rk4_step(model, x, u, rc, w_true, 0.001);
+    }
+    w.append(r);
+  }
+  w.close();
 }
 
 }  // namespace pinnpc::pinn::test_util

@@ -35,7 +35,20 @@ Point random_point(Sampler& s) {
 }
 
 // Largest |a − b| / (1 + |a|) elementwise.
-double scaled_error(const Mat12& a, const Mat12& b) { return ((a - b).array().abs() / (1.0 + a.array().abs())).maxCoeff(); }
+// Plain loops: GCC 12 warns falsely on Eigen's vectorized maxCoeff under -march=native.
+template <class M>
+double max_abs(const M& m) {
+  double worst = 0.0;
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j) worst = std::max(worst, std::abs(m(i, j)));
+  return worst;
+}
+double scaled_error(const Mat12& a, const Mat12& b) {
+  double worst = 0.0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) worst = std::max(worst, std::abs(a(i, j) - b(i, j)) / (1.0 + std::abs(a(i, j))));
+  return worst;
+}
 
 class PinnModelActivations : public ::testing::TestWithParam<Activation> {};
 
@@ -83,7 +96,7 @@ TEST_P(PinnModelActivations, PredictionIsInvariantToHeadingAndPosition) {
     w2.segment<3>(1) = Rz * p.w.segment<3>(1);
     const State a = turn(model.predict(ws, p.x0, p.u, p.r, p.T, p.w));
     const State b = model.predict(ws, turn(p.x0), u2, r2, p.T, w2);
-    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-11) << "k = " << k;
+    EXPECT_LT(max_abs(a - b), 1e-11) << "k = " << k;
   }
 }
 
@@ -102,7 +115,7 @@ TEST_P(PinnModelActivations, JacobiansMatchFiniteDifferences) {
     const Point p = random_point(s);
     PinnJacobians J;
     const State x = model.predict_jacobians(ws, p.x0, p.u, p.r, p.T, p.w, J);
-    EXPECT_LT((x - model.predict(ws, p.x0, p.u, p.r, p.T, p.w)).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT(max_abs(x - model.predict(ws, p.x0, p.u, p.r, p.T, p.w)), 1e-14);
     Mat12 A_fd, B_fd;
     for (int j = 0; j < 12; ++j) {
       State xp = p.x0, xm = p.x0;
@@ -117,8 +130,8 @@ TEST_P(PinnModelActivations, JacobiansMatchFiniteDifferences) {
     EXPECT_LT(scaled_error(J.A, A_fd), 1e-6) << "k = " << k;
     EXPECT_LT(scaled_error(J.B, B_fd), 1e-6) << "k = " << k;
     // The Jacobians are not trivially I and 0: the network contributes.
-    EXPECT_GT((J.A - Mat12::Identity()).cwiseAbs().maxCoeff(), 1e-4);
-    EXPECT_GT(J.B.cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_GT(max_abs(J.A - Mat12::Identity()), 1e-4);
+    EXPECT_GT(max_abs(J.B), 1e-6);
   }
 }
 
