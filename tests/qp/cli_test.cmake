@@ -18,6 +18,15 @@ foreach(case "unknown_section:7" "bad_number:6" "unknown_row:6" "indefinite_quad
     message(FATAL_ERROR "${name}: output directory written on bad input")
   endif()
 endforeach()
+# qp bench parses every file before solving or writing: one malformed file, nothing written.
+file(MAKE_DIRECTORY ${WORK}/mixed)
+file(COPY ${DATA}/indefinite_quadobj.qps ${DATA}/bad_number.qps DESTINATION ${WORK}/mixed)
+execute_process(COMMAND ${CLI} qp bench ${WORK}/mixed --out ${WORK}/mixed_out
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "bad_number.qps:6: expected a number" OR EXISTS ${WORK}/mixed_out)
+  message(FATAL_ERROR "qp bench with a malformed file: expected exit 2, the error and no output, got ${rc} '${err}'")
+endif()
+
 set(hs21 ${SHARED}/qp-problems/maros-meszaros/HS21.QPS)
 if(EXISTS ${hs21})
   execute_process(COMMAND ${CLI} qp solve ${hs21} --polish --eps-abs 1e-6 --eps-rel 1e-6 --out ${WORK}/hs21
