@@ -10,6 +10,7 @@
 #include "common/rotation.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
+#include "experiments/csv.hpp"
 #include "experiments/metrics.hpp"
 
 namespace pinnpc::experiments {
@@ -157,14 +158,7 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);
     ensure_dir(out);
-    std::ostringstream csv;
-    csv.precision(9);
-    csv << csv_header() << '\n';
-    for (const auto& r : rows) {
-      for (int c = 0; c < kCols; ++c) csv << (c ? "," : "") << r[c];
-      csv << '\n';
-    }
-    write_file_atomic(out / "identification.csv", csv.str());
+    write_csv_atomic(out / "identification.csv", csv_header(), rows);
     write_file_atomic(out / "metrics.json", j.dump(2) + "\n");
   }
   return res;

@@ -10,6 +10,7 @@
 #include "common/rotation.hpp"
 #include "experiments/controller_factory.hpp"
 #include "experiments/identify.hpp"
+#include "experiments/csv.hpp"
 #include "experiments/metrics.hpp"
 #include "sim/simulator.hpp"
 
@@ -160,14 +161,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);
     ensure_dir(out);
-    std::ostringstream csv;
-    csv.precision(9);
-    csv << log_header() << '\n';
-    for (const auto& row : log) {
-      for (int c = 0; c < kLogCols; ++c) csv << (c ? "," : "") << row[c];
-      csv << '\n';
-    }
-    write_file_atomic(out / "log.csv", csv.str());
+    write_csv_atomic(out / "log.csv", log_header(), log);
     write_file_atomic(out / "metrics.json", j.dump(2) + "\n");
   }
   return r;
