@@ -84,45 +84,40 @@ std::vector<std::string> Group::children() const {
   return names;
 }
 
+namespace {
+// Creates dataset `name` of rank 1 or 2 in `group` (without object timestamps, so files are
+// byte-reproducible) and writes `data`.
+void write_dataset(const Group& group, hid_t parent, const std::string& name, int rank, const hsize_t* dims,
+                   hid_t file_type, hid_t mem_type, const void* data) {
+  Handle space{H5Screate_simple(rank, dims, nullptr), H5Sclose};
+  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle ds{H5Dcreate2(parent, name.c_str(), file_type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) group.fail(name, "cannot create dataset");
+  const hsize_t count = rank == 1 ? dims[0] : dims[0] * dims[1];
+  if (count > 0 && H5Dwrite(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    group.fail(name, "cannot write dataset");
+}
+}  // namespace
+
 void Group::write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) const {
   const hsize_t dims[2] = {rows, cols};
-  Handle space{H5Screate_simple(2, dims, nullptr), H5Sclose};
-  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "cannot create dataset");
-  if (rows * cols > 0 && H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail(name, "cannot write dataset");
+  write_dataset(*this, id_, name, 2, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data);
 }
 
 void Group::write_vector(const std::string& name, const std::vector<double>& v) const {
   const hsize_t dims[1] = {v.size()};
-  Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "cannot create dataset");
-  if (!v.empty() && H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-    fail(name, "cannot write dataset");
+  write_dataset(*this, id_, name, 1, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data());
 }
 
 void Group::write_int_vector(const std::string& name, const std::vector<std::int64_t>& v) const {
   const hsize_t dims[1] = {v.size()};
-  Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "cannot create dataset");
-  if (!v.empty() && H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-    fail(name, "cannot write dataset");
+  write_dataset(*this, id_, name, 1, dims, H5T_STD_I64LE, H5T_NATIVE_INT64, v.data());
 }
 
 void Group::write_int_matrix(const std::string& name, const std::int64_t* data, std::size_t rows,
                              std::size_t cols) const {
   const hsize_t dims[2] = {rows, cols};
-  Handle space{H5Screate_simple(2, dims, nullptr), H5Sclose};
-  const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
-  Handle ds{H5Dcreate2(id_, name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "cannot create dataset");
-  if (rows * cols > 0 && H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail(name, "cannot write dataset");
+  write_dataset(*this, id_, name, 2, dims, H5T_STD_I64LE, H5T_NATIVE_INT64, data);
 }
 
 std::vector<std::int64_t> Group::read_int_matrix(const std::string& name, std::size_t& rows,
