@@ -6,6 +6,10 @@ if(TARGET pinnpc_trainer)
   find_package(Torch REQUIRED)
   pinnpc_add_test(test_pinn_trainer SOURCES test_trainer.cpp test_train_run.cpp LIBS pinnpc_trainer torch)
   target_compile_options(test_pinn_trainer PRIVATE ${TORCH_CXX_FLAGS})
+  # train | eval-model from the command line: errors, and a tiny datagen → train → eval run.
+  add_test(NAME cli.train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_train_cli.sh $<TARGET_FILE:pinnpc_cli>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.train PROPERTIES TIMEOUT 300)
 endif()
 # The dataset: layout, pairs, split, progress (fast), and the generator end to end.
 pinnpc_add_test(test_dataset SOURCES test_dataset.cpp test_dataset_progress.cpp LIBS pinnpc_pinn HDF5::HDF5)
