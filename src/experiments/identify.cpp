@@ -34,6 +34,17 @@ sim::SensorNoise sensor_noise(const NoiseConfig& n) {
   return s;
 }
 
+void prepare_simulator(const Scenario& sc, sim::Simulator& simulator) {
+  simulator.reset_standing(sc.reference.yaw);
+  simulator.set_payload(payload_spec(sc.payload));
+  simulator.set_sensor_noise(sensor_noise(sc.noise));
+  std::vector<sim::PushEvent> pushes;
+  for (const auto& p : sc.pushes) pushes.push_back({p.time, p.duration, p.force_W});
+  std::vector<sim::PayloadEvent> loads;
+  for (const auto& p : sc.payload_events) loads.push_back({p.time, payload_spec(p.payload)});
+  simulator.set_events(std::move(pushes), std::move(loads));
+}
+
 control::IdentificationControllerSettings identification_settings(const Scenario& sc) {
   control::IdentificationControllerSettings s;
   s.ident.max_time = sc.identification.max_time;
@@ -72,16 +83,7 @@ std::string csv_header() {
 
 IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt) {
   sim::Simulator simulator(sc.robot);
-  simulator.reset_standing(sc.reference.yaw);
-  simulator.set_payload(payload_spec(sc.payload));
-  simulator.set_sensor_noise(sensor_noise(sc.noise));
-  {
-    std::vector<sim::PushEvent> pushes;
-    for (const auto& p : sc.pushes) pushes.push_back({p.time, p.duration, p.force_W});
-    std::vector<sim::PayloadEvent> loads;
-    for (const auto& p : sc.payload_events) loads.push_back({p.time, payload_spec(p.payload)});
-    simulator.set_events(std::move(pushes), std::move(loads));
-  }
+  prepare_simulator(sc, simulator);
   const RobotDescription& robot = simulator.description();
   control::IdentificationControllerSettings settings = identification_settings(sc);
   settings.ident.continuous = false;

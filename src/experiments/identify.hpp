@@ -17,6 +17,9 @@ namespace pinnpc::experiments {
 // Scenario → simulator conversions shared by the runners.
 sim::PayloadSpec payload_spec(const PayloadConfig& p);
 sim::SensorNoise sensor_noise(const NoiseConfig& n);
+// Puts `simulator` in the scenario's initial condition: standing at the reference heading,
+// the payload, the sensor noise and the events of the scenario.
+void prepare_simulator(const Scenario& sc, sim::Simulator& simulator);
 // The identification-phase settings a scenario asks for (identification.max_time,
 // e_threshold, continuous; defaults otherwise).
 control::IdentificationControllerSettings identification_settings(const Scenario& sc);

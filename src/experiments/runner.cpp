@@ -61,16 +61,7 @@ void RunOptions::validate() const {
 RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   opt.validate();
   sim::Simulator simulator(sc.robot);
-  simulator.reset_standing(sc.reference.yaw);
-  simulator.set_payload(payload_spec(sc.payload));
-  simulator.set_sensor_noise(sensor_noise(sc.noise));
-  {
-    std::vector<sim::PushEvent> pushes;
-    for (const auto& p : sc.pushes) pushes.push_back({p.time, p.duration, p.force_W});
-    std::vector<sim::PayloadEvent> loads;
-    for (const auto& p : sc.payload_events) loads.push_back({p.time, payload_spec(p.payload)});
-    simulator.set_events(std::move(pushes), std::move(loads));
-  }
+  prepare_simulator(sc, simulator);
   std::unique_ptr<control::Controller> controller =
       make_controller(sc, simulator.description(), payload_spec(sc.payload));
 
