@@ -64,4 +64,49 @@ SrbParams srb_params_from_robot(const RobotDescription& robot) {
   return p;
 }
 
+const char* to_string(PayloadModel m) { return m == PayloadModel::composite ? "composite" : "paper"; }
+
+bool parse_payload_model(const std::string& name, PayloadModel& out) {
+  if (name == "paper") {
+    out = PayloadModel::paper;
+  } else if (name == "composite") {
+    out = PayloadModel::composite;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void PayloadPhysics::validate(const std::string& source) const {
+  const Mat3& K = inertia_per_kg;
+  if (!K.allFinite()) throw InputError(source, "inertia_per_kg", "expected finite entries, got " + mat(K));
+  if ((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + K.cwiseAbs().maxCoeff()))
+    throw InputError(source, "inertia_per_kg", "expected a symmetric matrix, got " + mat(K));
+  const Vec3 k = Eigen::SelfAdjointEigenSolver<Mat3>(K, Eigen::EigenvaluesOnly).eigenvalues();
+  if (k.minCoeff() < -1e-12)
+    throw InputError(source, "inertia_per_kg",
+                     "expected a positive semi-definite matrix, got smallest principal value " + num(k.minCoeff()));
+  if (k(2) > (k(0) + k(1)) * (1.0 + 1e-9) + 1e-15)
+    throw InputError(source, "inertia_per_kg",
+                     "expected principal values satisfying the triangle inequality, got " + num(k(0)) + ", " +
+                         num(k(1)) + ", " + num(k(2)) + " m²");
+}
+
+Mat3 box_inertia_per_kg(const Vec3& s) {
+  const Vec3 q = s.cwiseProduct(s);
+  return (Vec3(q.y() + q.z(), q.x() + q.z(), q.x() + q.y()) / 12.0).asDiagonal();
+}
+
+SrbParams composite_srb_params(const SrbParams& robot, double m_p, const Vec3& r_p_B, const Mat3& I_p_B) {
+  if (!(m_p > 0.0)) return robot;
+  // S(d) = |d|² I − d dᵀ: the inertia of a unit point mass at d about the origin.
+  const auto S = [](const Vec3& d) -> Mat3 { return d.squaredNorm() * Mat3::Identity() - d * d.transpose(); };
+  SrbParams c = robot;
+  c.mass = robot.mass + m_p;
+  c.com_B = (robot.mass * robot.com_B + m_p * r_p_B) / c.mass;
+  c.inertia_B = robot.inertia_B + robot.mass * S(robot.com_B - c.com_B) + I_p_B + m_p * S(r_p_B - c.com_B);
+  c.inertia_B = 0.5 * (c.inertia_B + c.inertia_B.transpose()).eval();
+  return c;
+}
+
 }  // namespace pinnpc::dynamics

@@ -1,8 +1,10 @@
 // The SRB model with the gyroscopic term is the exact rigid-body dynamics: its v̇ and ω̇
-// must equal MuJoCo's accelerations of a free-floating box under the same feet forces.
+// must equal MuJoCo's accelerations of a free-floating box under the same feet forces —
+// also for the composite body of a box and a payload welded to it (composite_srb_params).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -25,7 +27,14 @@ struct BoxBody {
   Vec3 com_B;            // m, inertial frame origin in the body frame
 };
 
-std::string box_mjcf(const BoxBody& b) {
+// A payload welded to the box: a child body without joint, solid box inertia.
+struct WeldedPayload {
+  double mass = 0.0;      // kg (0: none)
+  Vec3 com_B = Vec3::Zero();  // m, its CoM in the box frame
+  Vec3 size = Vec3::Zero();   // m, box size (inertia about its CoM, box axes = torso axes)
+};
+
+std::string box_mjcf(const BoxBody& b, const WeldedPayload& pl = {}) {
   std::ostringstream s;
   s.precision(17);
   const Quat& q = b.inertial_quat;
@@ -37,8 +46,15 @@ std::string box_mjcf(const BoxBody& b) {
     << "      <inertial pos=\"" << b.com_B.x() << " " << b.com_B.y() << " " << b.com_B.z() << "\" quat=\""
     << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << "\" mass=\"" << b.mass << "\" diaginertia=\""
     << b.diag_inertia.x() << " " << b.diag_inertia.y() << " " << b.diag_inertia.z() << "\"/>\n"
-    << "      <geom type=\"box\" size=\"0.35 0.15 0.1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    </body>\n"
+    << "      <geom type=\"box\" size=\"0.35 0.15 0.1\" contype=\"0\" conaffinity=\"0\"/>\n";
+  if (pl.mass > 0.0) {
+    const Vec3 I = box_inertia_per_kg(pl.size).diagonal() * pl.mass;
+    s << "      <body name=\"payload\" pos=\"" << pl.com_B.x() << " " << pl.com_B.y() << " " << pl.com_B.z() << "\">\n"
+      << "        <inertial pos=\"0 0 0\" mass=\"" << pl.mass << "\" diaginertia=\"" << I.x() << " " << I.y() << " "
+      << I.z() << "\"/>\n"
+      << "      </body>\n";
+  }
+  s << "    </body>\n"
     << "  </worldbody>\n"
     << "</mujoco>\n";
   return s.str();
@@ -66,8 +82,8 @@ std::unique_ptr<mjModel, MjModelDeleter> load_from_string(const std::string& xml
 }
 
 // Compares f (gyroscopic on) with mj_forward's qacc at random poses, twists and forces.
-void compare_with_mujoco(const BoxBody& body, unsigned seed) {
-  auto m = load_from_string(box_mjcf(body));
+void compare_with_mujoco(const BoxBody& body, unsigned seed, const WeldedPayload& payload = {}) {
+  auto m = load_from_string(box_mjcf(body, payload));
   ASSERT_NE(m, nullptr);
   std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m.get()));
   ASSERT_EQ(m->nq, 7);
@@ -79,6 +95,8 @@ void compare_with_mujoco(const BoxBody& body, unsigned seed) {
   prm.inertia_B = Q * body.diag_inertia.asDiagonal() * Q.transpose();
   prm.com_B = body.com_B;
   prm.gyroscopic = true;
+  const SrbParams robot = prm;
+  prm = composite_srb_params(robot, payload.mass, payload.com_B, box_inertia_per_kg(payload.size) * payload.mass);
   const SrbModel model(prm);
   prm.gyroscopic = false;
   const SrbModel model_no_gyro(prm);
@@ -116,8 +134,11 @@ void compare_with_mujoco(const BoxBody& body, unsigned seed) {
     }
     mj_forward(m.get(), d.get());
 
-    // Frames agree: MuJoCo's CoM minus body origin is R com_B.
+    // Frames agree: MuJoCo's CoM of the box minus its origin is R com_B; of the whole body,
+    // R times the composite CoM.
     ASSERT_LT((Eigen::Map<const Vec3>(d->xipos + 3) - Eigen::Map<const Vec3>(d->xpos + 3) - c_W).norm(), 1e-12);
+    ASSERT_LT((Eigen::Map<const Vec3>(d->subtree_com + 3) - Eigen::Map<const Vec3>(d->xpos + 3) - R * prm.com_B).norm(),
+              1e-12);
 
     const Vec3 vdot_mj = Eigen::Map<const Vec3>(d->qacc);
     const Vec3 wdot_mj = R * Eigen::Map<const Vec3>(d->qacc + 3);  // d(R ω_B)/dt = R ω̇_B
@@ -143,6 +164,39 @@ TEST(SrbModelVsMujoco, RotatedInertialFrameGivesOffDiagonalInertia) {
 TEST(SrbModelVsMujoco, RotatedInertiaWithComOffset) {
   const Quat q(Eigen::AngleAxisd(-0.7, Vec3(0.3, 1.0, -0.4).normalized()));
   compare_with_mujoco({55.0, Vec3(1.1, 2.4, 3.1), q, Vec3(0.04, -0.02, -0.05)}, 23);
+}
+
+// The composite body of a box and a welded payload (payload inertia and parallel-axis terms).
+TEST(SrbModelVsMujoco, CompositeWithWeldedPayload) {
+  const Quat q(Eigen::AngleAxisd(0.3, Vec3(0.2, 1.0, 0.1).normalized()));
+  const BoxBody robot{50.0, Vec3(1.39, 3.42, 4.2), q, Vec3(-0.003, 0.0, -0.021)};
+  compare_with_mujoco(robot, 24, {100.0, Vec3(0.05, -0.03, 0.0), Vec3(0.4, 0.3, 0.2)});
+  compare_with_mujoco(robot, 25, {25.0, Vec3(-0.04, 0.05, 0.12), Vec3(0.2, 0.2, 0.1)});
+  compare_with_mujoco(robot, 26, {60.0, Vec3(0.0, 0.0, 0.15), Vec3(0.0, 0.0, 0.0)});  // point mass
+}
+
+// composite_srb_params against the inertia of point masses summed directly.
+TEST(CompositeSrbParams, EqualsDirectSumOfPointMasses) {
+  // The "robot": two point masses; the payload: a third one. Composite of all three about
+  // their common CoM, computed directly.
+  const std::array<Vec3, 3> pos = {Vec3(0.2, 0.1, -0.05), Vec3(-0.3, -0.1, 0.0), Vec3(0.05, 0.02, 0.1)};
+  const std::array<double, 3> mass = {20.0, 30.0, 40.0};
+  const auto S = [](const Vec3& d) -> Mat3 { return d.squaredNorm() * Mat3::Identity() - d * d.transpose(); };
+  SrbParams robot;
+  robot.mass = mass[0] + mass[1];
+  robot.com_B = (mass[0] * pos[0] + mass[1] * pos[1]) / robot.mass;
+  robot.inertia_B = mass[0] * S(pos[0] - robot.com_B) + mass[1] * S(pos[1] - robot.com_B);
+  const SrbParams c = composite_srb_params(robot, mass[2], pos[2], Mat3::Zero());
+  const Vec3 com = (mass[0] * pos[0] + mass[1] * pos[1] + mass[2] * pos[2]) / 90.0;
+  Mat3 I = Mat3::Zero();
+  for (int i = 0; i < 3; ++i) I += mass[i] * S(pos[i] - com);
+  EXPECT_DOUBLE_EQ(c.mass, 90.0);
+  EXPECT_LT((c.com_B - com).norm(), 1e-15);
+  EXPECT_LT((c.inertia_B - I).cwiseAbs().maxCoeff(), 1e-13);
+  // No payload: the robot unchanged.
+  const SrbParams same = composite_srb_params(robot, 0.0, pos[2], Mat3::Identity());
+  EXPECT_EQ(same.inertia_B, robot.inertia_B);
+  EXPECT_EQ(same.com_B, robot.com_B);
 }
 
 }  // namespace
