@@ -134,7 +134,7 @@ void add_eval(CLI::App& app) {
     es.input = pairs.input;
     es.hold = pairs.hold;
     es.exclude_pushes = pairs.exclude_pushes;
-    const pinn::EvalResult r = pinn::evaluate_predictors(reader, instances, pinn, data_only, pinn.file().srb, es);
+    const pinn::EvalResult r = pinn::evaluate_predictors(reader, instances, pinn, data_only, pinn.file().srb, es, pinn.file().payload);
 
     nlohmann::json one, roll;
     for (int i = 0; i < pinn::kNumPredictors; ++i) {
@@ -151,6 +151,7 @@ void add_eval(CLI::App& app) {
                         {"instances", instances},
                         {"model", *model},
                         {"baseline", base},
+                        {"srb_payload_model", dynamics::to_string(pinn.file().payload.model)},
                         {"dataset", *data}};
     std::ostringstream summary, by_step;
     summary.precision(10);

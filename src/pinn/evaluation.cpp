@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
@@ -57,9 +58,13 @@ void EvalSettings::validate() const {
 
 EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<std::int64_t>& instances,
                                const PinnModel& pinn, const PinnModel& data_only, const dynamics::SrbParams& srb,
-                               const EvalSettings& st) {
+                               const EvalSettings& st, const dynamics::PayloadPhysics& payload) {
   st.validate();
+  payload.validate(reader.path() + ": payload");
+  const bool composite = payload.model == dynamics::PayloadModel::composite;
   const dynamics::SrbModel model(srb, reader.path() + ": srb");
+  // The composite bodies of the instance being evaluated (identified and true payload).
+  std::optional<dynamics::SrbModel> body_est, body_true;
   const double T = st.step_samples / reader.header().sample_rate_hz;
   const int k = st.step_samples, R = st.rollout_steps;
   PinnWorkspace ws_pinn(pinn), ws_data(data_only);
@@ -75,14 +80,27 @@ EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<st
       case 0: return pinn.predict(ws_pinn, x, u, r_c, T, w_est);
       case 1: return data_only.predict(ws_data, x, u, r_c, T, w_est);
       case 2: return dynamics::rk4_step(model, x, u, r_c, dynamics::Payload::Zero(), T);
-      case 3: return dynamics::rk4_step(model, x, u, r_c, w_est, T);
-      default: return dynamics::rk4_step(model, x, u, r_c, w_true, T);
+      case 3:
+        return composite ? dynamics::rk4_step(*body_est, x, u, r_c, dynamics::Payload::Zero(), T)
+                         : dynamics::rk4_step(model, x, u, r_c, w_est, T);
+      default:
+        return composite ? dynamics::rk4_step(*body_true, x, u, r_c, dynamics::Payload::Zero(), T)
+                         : dynamics::rk4_step(model, x, u, r_c, w_true, T);
     }
   };
 
   for (std::int64_t index : instances) {
     const InstanceRecord r = reader.read_index(index);
     const std::size_t n = r.samples();
+    if (composite) {
+      const auto body = [&](double m_p, const Vec3& r_p) {
+        return dynamics::SrbModel(
+            dynamics::composite_srb_params(srb, std::max(0.0, m_p), r_p, std::max(0.0, m_p) * payload.inertia_per_kg),
+            reader.path() + ": composite body");
+      };
+      body_est.emplace(body(r.mass_est_kg, r.offset_est_m));
+      body_true.emplace(body(r.payload_mass_kg, r.payload_com_offset_m));
+    }
     for (std::size_t s = 0; s + k < n; s += st.stride) {
       if (st.exclude_pushes && overlaps_push(r, s, s + k)) continue;
       const State x0 = row<12>(r.x, s), x1 = row<12>(r.x, s + k);

@@ -7,7 +7,10 @@
 //   rollout:   R open-loop steps x̂_{j+1} = Φ(x̂_j, u_j, r_c(s + jk), T, ω(s)), u_j the forces
 //              held over [s + jk, s + (j+1)k), each x̂_j compared with x(s + jk).
 // Predictors: the PINN, the data-only network, and one RK4 step of the SRB model per step
-// with no payload (ω = 0), the identified payload ω̂ and the true payload ω.
+// with no payload (ω = 0), the identified payload ω̂ and the true payload ω. The payload
+// enters the SRB predictors as it entered the PINN's physics loss (`payload`, the model
+// file's): paper — through ω = [m_p, p]; composite — as the composite rigid body of the robot
+// and the identified (or true) payload mass and CoM.
 // Errors per prediction: ‖p̂ − p‖ (m), ‖wrap(Θ̂ − Θ)‖ (rad), ‖v̂ − v‖ (m/s); reported as
 // RMSE = sqrt(mean ‖e‖²) over predictions (rollout: over all starts and steps).
 #include <array>
@@ -53,9 +56,10 @@ struct EvalResult {
 };
 
 // Evaluates on the listed instances (dataset indices). `srb` is the nominal SRB model of the
-// SRB predictors (the model file's). Throws InputError for bad settings or no usable start.
+// SRB predictors and `payload` how the payload enters it (both the model file's). Throws
+// InputError for bad settings or no usable start.
 EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<std::int64_t>& instances,
                                const PinnModel& pinn, const PinnModel& data_only, const dynamics::SrbParams& srb,
-                               const EvalSettings& settings);
+                               const EvalSettings& settings, const dynamics::PayloadPhysics& payload = {});
 
 }  // namespace pinnpc::pinn

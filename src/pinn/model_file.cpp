@@ -101,6 +101,7 @@ void ModelFile::validate(const std::string& source) const {
         !std::isfinite(payload_p_range[3 + i]))
       throw InputError(source, "payload_p_range", "expected finite [min xyz, max xyz] with min <= max");
   srb.validate(source + ": srb");
+  payload.validate(source + ": srb/payload");
   if (!training.history_columns.empty() && training.history.size() % training.history_columns.size() != 0)
     throw InputError(source, "training/history", "expected a whole number of rows");
 }
@@ -162,6 +163,15 @@ ModelFile read_model_file(const std::string& path) {
   m.srb.com_B = Vec3(c[0], c[1], c[2]);
   m.srb.gravity = srb.attr_double("gravity");
   m.srb.gyroscopic = srb.attr_int("gyroscopic") != 0;
+  if (srb.has_attr("payload_model")) {
+    const std::string pm = srb.attr_string("payload_model");
+    if (!dynamics::parse_payload_model(pm, m.payload.model))
+      srb.fail("payload_model", "expected paper or composite, got '" + pm + "'");
+    const auto K = srb.attr_doubles("payload_inertia_per_kg");
+    if (K.size() != 9)
+      srb.fail("payload_inertia_per_kg", "expected 9 values, got " + std::to_string(K.size()));
+    for (int i = 0; i < 9; ++i) m.payload.inertia_per_kg(i / 3, i % 3) = K[i];
+  }
 
   const auto tr = f.open_group("training");
   TrainingRecord& t = m.training;
@@ -228,6 +238,10 @@ void write_model_file(const std::string& path, const ModelFile& m) {
     srb.set_attr("com_B", std::vector<double>{m.srb.com_B.x(), m.srb.com_B.y(), m.srb.com_B.z()});
     srb.set_attr("gravity", m.srb.gravity);
     srb.set_attr("gyroscopic", std::int64_t{m.srb.gyroscopic ? 1 : 0});
+    srb.set_attr("payload_model", std::string(dynamics::to_string(m.payload.model)));
+    std::vector<double> K(9);
+    for (int i = 0; i < 9; ++i) K[i] = m.payload.inertia_per_kg(i / 3, i % 3);
+    srb.set_attr("payload_inertia_per_kg", K);
 
     const auto tr = f.create_group("training");
     const TrainingRecord& t = m.training;

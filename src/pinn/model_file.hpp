@@ -66,7 +66,8 @@ struct ModelFile {
   double t_max = 0.0;               // s, largest T; physics collocation covers [0, t_max]
   std::array<double, 2> payload_mass_range{};  // kg, [min, max] of m̂_p in training
   std::array<double, 6> payload_p_range{};     // rad/s², [min x, y, z, max x, y, z] of p̂ (world)
-  dynamics::SrbParams srb;          // the physics of the physics loss
+  dynamics::SrbParams srb;          // the physics of the physics loss: the robot's SRB …
+  dynamics::PayloadPhysics payload; // … and how the payload enters it (absent in a file: paper)
   TrainingRecord training;
 
   // Checks dimensions, finiteness and positivity; throws InputError(source, field, …).

@@ -31,8 +31,6 @@ torch::Tensor mat3(const Mat3& m, const torch::TensorOptions& o) {
   return t.to(o);
 }
 
-// (3×3) · (B×3) per row.
-torch::Tensor mat_vec(const torch::Tensor& M, const torch::Tensor& v) { return torch::matmul(v, M.transpose(-1, -2)); }
 // (B×3×3) · (B×3).
 torch::Tensor bmat_vec(const torch::Tensor& M, const torch::Tensor& v) { return torch::matmul(M, v.unsqueeze(2)).squeeze(2); }
 torch::Tensor cross3(const torch::Tensor& a, const torch::Tensor& b) { return torch::linalg_cross(a, b, 1); }
@@ -71,11 +69,35 @@ torch::Tensor compose_state(const torch::Tensor& x0, const torch::Tensor& delta_
                          1);
 }
 
-torch::Tensor srb_f(const dynamics::SrbParams& srb, const torch::Tensor& x, const torch::Tensor& u,
-                    const torch::Tensor& r_c, const torch::Tensor& w) {
+BodyRows composite_rows(const dynamics::SrbParams& srb, const dynamics::PayloadPhysics& payload,
+                        const torch::Tensor& m_p, const torch::Tensor& r_p) {
+  const auto o = r_p.options();
+  const auto B = r_p.size(0);
+  const auto com_r = torch::tensor({srb.com_B.x(), srb.com_B.y(), srb.com_B.z()},
+                                   torch::TensorOptions().dtype(torch::kDouble))
+                         .to(o)
+                         .expand({B, 3});
+  const auto mp = m_p.reshape({B, 1});
+  BodyRows b;
+  b.mass = srb.mass + mp;
+  b.com = (srb.mass * com_r + mp * r_p) / b.mass;
+  // S(d) = |d|² I − d dᵀ, batched.
+  const auto eye = torch::eye(3, o).expand({B, 3, 3});
+  const auto S = [&](const torch::Tensor& d) {
+    return d.square().sum(1).reshape({B, 1, 1}) * eye - d.unsqueeze(2) * d.unsqueeze(1);
+  };
+  const auto m3 = mp.reshape({B, 1, 1});
+  b.I = mat3(srb.inertia_B, o).expand({B, 3, 3}) + srb.mass * S(com_r - b.com) +
+        m3 * mat3(payload.inertia_per_kg, o).expand({B, 3, 3}) + m3 * S(r_p - b.com);
+  b.I_inv = torch::linalg_inv(b.I);
+  return b;
+}
+
+torch::Tensor srb_f_rows(const dynamics::SrbParams& srb, const BodyRows& body, const torch::Tensor& x,
+                         const torch::Tensor& u, const torch::Tensor& r_c, const torch::Tensor& p) {
   const auto o = x.options();
-  const auto r = x.select(1, sx::theta), p = x.select(1, sx::theta + 1), y = x.select(1, sx::theta + 2);
-  const auto cr = torch::cos(r), sr = torch::sin(r), cp = torch::cos(p), sp = torch::sin(p);
+  const auto r = x.select(1, sx::theta), pt = x.select(1, sx::theta + 1), y = x.select(1, sx::theta + 2);
+  const auto cr = torch::cos(r), sr = torch::sin(r), cp = torch::cos(pt), sp = torch::sin(pt);
   const auto cy = torch::cos(y), sy = torch::sin(y);
   // R = Rz(y) Ry(p) Rx(r), B × 3 × 3.
   const auto R = torch::stack({cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
@@ -88,28 +110,37 @@ torch::Tensor srb_f(const dynamics::SrbParams& srb, const torch::Tensor& x, cons
   // Θ̇ = E(Θ)⁻¹ ω.
   const auto a = cy * om.select(1, 0) + sy * om.select(1, 1);
   const auto b = -sy * om.select(1, 0) + cy * om.select(1, 1);
-  const auto theta_dot = torch::stack({a / cp, b, a * torch::tan(p) + om.select(1, 2)}, 1);
+  const auto theta_dot = torch::stack({a / cp, b, a * torch::tan(pt) + om.select(1, 2)}, 1);
 
-  const auto com = torch::tensor({srb.com_B.x(), srb.com_B.y(), srb.com_B.z()},
-                                 torch::TensorOptions().dtype(torch::kDouble))
-                       .to(o);
-  const auto c = bmat_vec(R, com.expand({x.size(0), 3}));
+  const auto c = bmat_vec(R, body.com);
   const auto F = u.reshape({-1, 4, 3});
   const auto F_sum = F.sum(1);
   const auto arm = r_c.reshape({-1, 4, 3}) - c.unsqueeze(1);
   const auto tau = torch::linalg_cross(arm, F, 2).sum(1);
-  const auto I_B = mat3(srb.inertia_B, o);
-  const auto I_B_inv = mat3(srb.inertia_B.inverse(), o);
   auto n = tau;
   if (srb.gyroscopic) {
-    const auto L = bmat_vec(R, mat_vec(I_B, bmat_vec(Rt, om)));
+    const auto L = bmat_vec(R, bmat_vec(body.I, bmat_vec(Rt, om)));
     n = tau - cross3(om, L);
   }
-  const auto alpha = bmat_vec(R, mat_vec(I_B_inv, bmat_vec(Rt, n))) + cols(w, 1, 3);
-  const auto m = srb.mass + cols(w, 0, 1);
-  auto acc = F_sum / m - cross3(alpha, c) - cross3(om, cross3(om, c));
+  auto alpha = bmat_vec(R, bmat_vec(body.I_inv, bmat_vec(Rt, n)));
+  if (p.defined()) alpha = alpha + p;
+  auto acc = F_sum / body.mass - cross3(alpha, c) - cross3(om, cross3(om, c));
   acc = acc - torch::tensor({0.0, 0.0, srb.gravity}, torch::TensorOptions().dtype(torch::kDouble)).to(o);
   return torch::cat({v, theta_dot, acc, alpha}, 1);
+}
+
+torch::Tensor srb_f(const dynamics::SrbParams& srb, const torch::Tensor& x, const torch::Tensor& u,
+                    const torch::Tensor& r_c, const torch::Tensor& w) {
+  const auto o = x.options();
+  const auto B = x.size(0);
+  BodyRows body;
+  body.mass = srb.mass + cols(w, 0, 1);
+  body.com = torch::tensor({srb.com_B.x(), srb.com_B.y(), srb.com_B.z()}, torch::TensorOptions().dtype(torch::kDouble))
+                 .to(o)
+                 .expand({B, 3});
+  body.I = mat3(srb.inertia_B, o).expand({B, 3, 3});
+  body.I_inv = mat3(srb.inertia_B.inverse(), o).expand({B, 3, 3});
+  return srb_f_rows(srb, body, x, u, r_c, cols(w, 1, 3));
 }
 
 torch::Tensor heading_state(const torch::Tensor& phi, const torch::Tensor& delta_H) {
@@ -119,7 +150,12 @@ torch::Tensor heading_state(const torch::Tensor& phi, const torch::Tensor& delta
                     1);
 }
 
-torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H) {
+torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
+                        const dynamics::PayloadPhysics& payload, const torch::Tensor& r_p) {
+  if (payload.model == dynamics::PayloadModel::composite) {
+    const auto body = composite_rows(srb, payload, cols(phi, feat::m_p, 1), r_p.to(phi.scalar_type()));
+    return srb_f_rows(srb, body, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12), {});
+  }
   return srb_f(srb, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12),
                torch::cat({cols(phi, feat::m_p, 1), cols(phi, feat::p, 3)}, 1));
 }

@@ -29,6 +29,26 @@ torch::Tensor compose_state(const torch::Tensor& x0, const torch::Tensor& delta_
 torch::Tensor srb_f(const dynamics::SrbParams& srb, const torch::Tensor& x, const torch::Tensor& u,
                     const torch::Tensor& r_c, const torch::Tensor& w);
 
+// Rigid-body parameters per row (B rows): what SrbParams holds, batched.
+struct BodyRows {
+  torch::Tensor mass;   // B × 1, kg
+  torch::Tensor com;    // B × 3, m, CoM minus base origin, torso frame
+  torch::Tensor I;      // B × 3 × 3, kg·m², about the CoM, torso axes
+  torch::Tensor I_inv;  // B × 3 × 3
+};
+
+// The composite bodies of the robot `srb` and payloads of mass m_p (B × 1, kg) at r_p
+// (B × 3, m, torso frame, from the base origin) with inertia m_p · payload.inertia_per_kg
+// (dynamics::composite_srb_params, batched).
+BodyRows composite_rows(const dynamics::SrbParams& srb, const dynamics::PayloadPhysics& payload,
+                        const torch::Tensor& m_p, const torch::Tensor& r_p);
+
+// f with per-row bodies (gravity and gyroscopic from srb) and the payload's angular
+// acceleration term p (B × 3; undefined: none). srb_f(srb, …, w) is
+// srb_f_rows(srb, {m + m_p, com_B, I_B, I_B⁻¹}, …, p).
+torch::Tensor srb_f_rows(const dynamics::SrbParams& srb, const BodyRows& body, const torch::Tensor& x,
+                         const torch::Tensor& u, const torch::Tensor& r_c, const torch::Tensor& p);
+
 // The state in the heading frame of x₀ reached by the change Δ_H (B × 12):
 // [Δp_H, roll₀ + Δroll, pitch₀ + Δpitch, Δyaw, v_H0 + Δv_H, ω_H0 + Δω_H], x₀'s part read
 // from the features φ (B × 37).
@@ -36,7 +56,10 @@ torch::Tensor heading_state(const torch::Tensor& phi, const torch::Tensor& delta
 
 // f of the SRB model in the heading frame at that state with the inputs of φ (u_H, r_H,
 // [m̂_p, p̂_H]); equals Rz(ψ₀)ᵀ-rotated world f by the model's invariance (tested).
-torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H);
+// payload.model == composite: the composite body of the robot and the payload of mass φ's
+// m̂_p at r_p (B × 3, torso frame; required then, ignored otherwise), with no p term.
+torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
+                        const dynamics::PayloadPhysics& payload = {}, const torch::Tensor& r_p = {});
 
 // The MLP N with the input/output normalization and the hard initial condition:
 // rate(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in), Δ_H(t) = t · rate.

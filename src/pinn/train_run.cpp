@@ -80,6 +80,7 @@ nlohmann::json summary(const ModelFile& m, const std::string& path) {
   const Losses& l = m.training.losses;
   return {{"file", path},
           {"physics_weight", m.training.physics_weight},
+          {"payload_model", dynamics::to_string(m.payload.model)},
           {"loss", {{"train_data", l.train_data}, {"train_physics", l.train_physics}, {"train_total", l.train_total},
                     {"val_data", l.val_data}, {"val_physics", l.val_physics}, {"val_total", l.val_total}}},
           {"epochs_adam", m.training.epochs_adam},
@@ -105,6 +106,18 @@ TrainConfig load_train_config(const std::string& file) {
   if (auto ph = root.child_opt("physics")) {
     c.gyroscopic = ph->get_bool("gyroscopic", c.gyroscopic);
     c.com_offset = ph->get_bool("com_offset", c.com_offset);
+    const std::string pm = ph->get_string("payload_model", dynamics::to_string(c.payload_model));
+    if (!dynamics::parse_payload_model(pm, c.payload_model))
+      ph->fail("payload_model", "expected paper or composite, got '" + pm + "'");
+    if (ph->has("payload_box")) {
+      const auto box = ph->get_doubles("payload_box");
+      if (box.size() != 3) ph->fail("payload_box", "expected 3 sizes [x, y, z] in m, got " + std::to_string(box.size()) + " values");
+      for (int i = 0; i < 3; ++i) {
+        if (!(std::isfinite(box[i]) && box[i] >= 0.0 && box[i] <= 10.0))
+          ph->fail("payload_box", "expected sizes in [0, 10] m, got " + std::to_string(box[i]));
+        c.payload_box(i) = box[i];
+      }
+    }
     ph->finish();
   }
   c.baseline = root.get_bool("baseline", c.baseline);
@@ -121,7 +134,9 @@ std::string to_yaml(const TrainConfig& c) {
     << to_string(c.pairs.hold) << "\n  exclude_pushes: " << (c.pairs.exclude_pushes ? "true" : "false")
     << "\n  split: {validation: " << c.split.validation << ", test: " << c.split.test << ", seed: " << c.split.seed
     << "}\nphysics: {gyroscopic: " << (c.gyroscopic ? "true" : "false")
-    << ", com_offset: " << (c.com_offset ? "true" : "false") << "}\nbaseline: " << (c.baseline ? "true" : "false")
+    << ", com_offset: " << (c.com_offset ? "true" : "false") << ", payload_model: " << dynamics::to_string(c.payload_model)
+    << ", payload_box: [" << c.payload_box.x() << ", " << c.payload_box.y() << ", " << c.payload_box.z()
+    << "]}\nbaseline: " << (c.baseline ? "true" : "false")
     << "\n";
   return y.str();
 }
@@ -148,6 +163,9 @@ TrainRunResult run_training(const TrainConfig& config, const std::string& datase
   dynamics::SrbParams srb = robot_srb;
   srb.gyroscopic = config.gyroscopic;
   if (!config.com_offset) srb.com_B.setZero();
+  TrainConfig cfg = config;
+  cfg.trainer.payload.model = config.payload_model;
+  cfg.trainer.payload.inertia_per_kg = dynamics::box_inertia_per_kg(config.payload_box);
 
   TrainRunResult res;
   auto report = [&](const std::string& name) {
@@ -155,10 +173,10 @@ TrainRunResult run_training(const TrainConfig& config, const std::string& datase
       if (progress) progress(name, r);
     };
   };
-  res.pinn = train_pinn(train, val, srb, config.trainer, dataset, report("pinn"));
+  res.pinn = train_pinn(train, val, srb, cfg.trainer, dataset, report("pinn"));
   res.pinn.training.config_yaml = to_yaml(config);
   if (config.baseline) {
-    TrainConfig c0 = config;
+    TrainConfig c0 = cfg;
     c0.trainer.physics_weight = 0.0;
     c0.baseline = false;
     res.data_only = train_pinn(train, val, srb, c0.trainer, dataset, report("nn_data_only"));

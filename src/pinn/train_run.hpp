@@ -20,6 +20,11 @@ struct TrainConfig {
   SplitSettings split;          // data.split: the dataset's split by payload (test never trained on)
   bool gyroscopic = false;      // physics.gyroscopic: −ω × I_W ω in the physics loss (paper: false)
   bool com_offset = true;       // physics.com_offset: the robot's CoM offset in the physics (false: base origin = CoM)
+  // physics.payload_model: paper (the paper's SRB; payload inertia neglected) | composite
+  // (robot + payload as one rigid body); physics.payload_box: m, the payload's size, whose
+  // solid-box inertia per kg scales with the identified mass (composite; [0, 0, 0]: point mass).
+  dynamics::PayloadModel payload_model = dynamics::PayloadModel::paper;
+  Vec3 payload_box = Vec3::Zero();
   bool baseline = true;         // also train the data-only network (physics_weight 0)
 };
 

@@ -31,10 +31,11 @@ void require(bool ok, const std::string& source, const std::string& key, const s
 
 struct PairTensors {
   torch::Tensor x0, u, r_c, T, w, xT;  // double, rows = pairs
+  torch::Tensor r_p;                   // identified payload CoM (torso frame), zeros if not given
   std::int64_t n = 0;
 };
 
-PairTensors to_tensors(const TrainingPairs& p, const std::string& name) {
+PairTensors to_tensors(const TrainingPairs& p, const std::string& name, bool need_r_p) {
   const std::size_t n = p.size();
   if (n == 0) throw InputError("pairs", name, "expected at least one training pair, got 0");
   auto check = [&](const std::vector<double>& v, std::size_t cols, const char* field) {
@@ -50,6 +51,7 @@ PairTensors to_tensors(const TrainingPairs& p, const std::string& name) {
   check(p.T, 1, "T");
   check(p.w, 4, "w");
   check(p.xT, 12, "xT");
+  if (need_r_p || !p.r_p.empty()) check(p.r_p, 3, "r_p");
   for (double t : p.T)
     if (!(t > 0.0)) throw InputError("pairs", name + ".T", "expected window lengths > 0 s, got " + num(t));
   const auto o = torch::TensorOptions().dtype(torch::kDouble);
@@ -64,6 +66,7 @@ PairTensors to_tensors(const TrainingPairs& p, const std::string& name) {
   t.T = mk(p.T, 1).squeeze(1);
   t.w = mk(p.w, 4);
   t.xT = mk(p.xT, 12);
+  t.r_p = p.r_p.empty() ? torch::zeros({t.n, 3}, o) : mk(p.r_p, 3);
   return t;
 }
 
@@ -92,10 +95,17 @@ torch::Tensor data_sq_sum(ti::PinnNet& net, const torch::Tensor& phi, const torc
   return ((t * net->rate(phi) - delta) / sc.data_scale).square().sum();
 }
 
-torch::Tensor physics_sq_sum(ti::PinnNet& net, const dynamics::SrbParams& srb, const torch::Tensor& phi_c,
+// The physics model of the loss: the robot's SRB and how the payload enters it.
+struct Physics {
+  const dynamics::SrbParams& srb;
+  const dynamics::PayloadPhysics& payload;
+};
+
+torch::Tensor physics_sq_sum(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi_c, const torch::Tensor& r_p_c,
                              const Scales& sc) {
   auto [delta, ddelta] = net->delta_and_dt(phi_c);
-  return (((ddelta - ti::heading_f(srb, phi_c, delta)) / sc.output_std).square() * sc.row_weight).sum();
+  return (((ddelta - ti::heading_f(ph.srb, phi_c, delta, ph.payload, r_p_c)) / sc.output_std).square() * sc.row_weight)
+      .sum();
 }
 
 // Features with the t column replaced by collocation times.
@@ -121,8 +131,8 @@ struct EvalLosses {
 };
 
 // Mean losses over a whole set, in chunks, without gradients.
-EvalLosses evaluate(ti::PinnNet& net, const dynamics::SrbParams& srb, const torch::Tensor& phi,
-                    const torch::Tensor& delta, const torch::Tensor& phi_c, const Scales& sc) {
+EvalLosses evaluate(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi, const torch::Tensor& delta,
+                    const torch::Tensor& phi_c, const torch::Tensor& r_p_c, const Scales& sc) {
   torch::NoGradGuard ng;
   constexpr std::int64_t kChunk = 16384;
   double d = 0.0, p = 0.0;
@@ -132,7 +142,7 @@ EvalLosses evaluate(ti::PinnNet& net, const dynamics::SrbParams& srb, const torc
   }
   for (std::int64_t i = 0; i < phi_c.size(0); i += kChunk) {
     const auto s = Slice(i, std::min(i + kChunk, phi_c.size(0)));
-    p += physics_sq_sum(net, srb, phi_c.index({s}), sc).item<double>();
+    p += physics_sq_sum(net, ph, phi_c.index({s}), r_p_c.index({s}), sc).item<double>();
   }
   return {d / (12.0 * phi.size(0)), p / (12.0 * phi_c.size(0))};
 }
@@ -251,8 +261,11 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   torch::manual_seed(static_cast<std::uint64_t>(settings.seed));
   const double lambda = settings.physics_weight;
 
-  const PairTensors tr = to_tensors(train, "train");
-  const PairTensors va = to_tensors(val, "val");
+  settings.payload.validate("settings: physics.payload");
+  const bool composite = settings.payload.model == dynamics::PayloadModel::composite;
+  const Physics physics{srb, settings.payload};
+  const PairTensors tr = to_tensors(train, "train", composite);
+  const PairTensors va = to_tensors(val, "val", composite);
   const double t_max = settings.t_max > 0.0 ? settings.t_max : tr.T.max().item<double>();
 
   // Normalization from the training split (double). The t feature is scaled for the
@@ -290,6 +303,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32);
   // Fixed collocation points of the validation physics loss (comparable across epochs).
   const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
+  const auto r_p_tr = tr.r_p.to(f32), r_p_va = va.r_p.to(f32);
 
   std::vector<HistoryRow> history;
   std::vector<torch::Tensor> best = clone_params(net);
@@ -297,7 +311,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   int best_row = 0;
   Losses best_losses;
   auto record = [&](HistoryRow row, bool force_report) {
-    const EvalLosses v = evaluate(net, srb, phi_va, delta_va, phi_va_c, sc);
+    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, r_p_va, sc);
     row.epoch = static_cast<int>(history.size());
     row.val_data = v.data;
     row.val_physics = v.physics;
@@ -330,16 +344,17 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       const std::int64_t nb = idx.size(0);
       const std::int64_t nc = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nb));
       const auto phi_c = collocation(phi_b.index({Slice(0, nc)}), jitter_sd, t_max);
+      const auto r_p_c = r_p_tr.index_select(0, idx.index({Slice(0, nc)}));
       adam.zero_grad();
       const auto ld = data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc) / double(12 * nb);
       torch::Tensor lp;
       if (lambda > 0.0) {
-        lp = physics_sq_sum(net, srb, phi_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, r_p_c, sc) / double(12 * nc);
         (ld + lambda * lp).backward();
       } else {
         ld.backward();
         torch::NoGradGuard ng;
-        lp = physics_sq_sum(net, srb, phi_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, r_p_c, sc) / double(12 * nc);
       }
       adam.step();
       sum_d += ld.item<double>() * nb;
@@ -365,6 +380,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
     const std::int64_t nl = phi_l.size(0);
     const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
     const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), jitter_sd, t_max);
+    const auto r_p_lc = r_p_tr.index_select(0, idx.index({Slice(0, ncl)}));
     // Start from the best Adam weights.
     if (settings.adam_epochs > 0) restore_params(net, best);
     torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
@@ -386,7 +402,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       }
       for (std::int64_t i = 0; i < ncl; i += kChunk) {
         const auto s = Slice(i, std::min(i + kChunk, ncl));
-        auto lp = physics_sq_sum(net, srb, phi_lc.index({s}), sc) / double(12 * ncl);
+        auto lp = physics_sq_sum(net, physics, phi_lc.index({s}), r_p_lc.index({s}), sc) / double(12 * ncl);
         if (lambda > 0.0) {
           (lambda * lp).backward();
         } else {
@@ -428,6 +444,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
     model.payload_p_range[3 + i] = tr.w.select(1, 1 + i).max().item<double>();
   }
   model.srb = srb;
+  model.payload = settings.payload;
   TrainingRecord& rec = model.training;
   rec.config_yaml = to_yaml(settings);
   rec.data_source = data_source;

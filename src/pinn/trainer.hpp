@@ -45,6 +45,10 @@ struct TrainerSettings {
   int seed = 1;                              // seeds weights, shuffling and collocation points
   int threads = 2;                           // torch intra-op threads, in [1, 2] on the shared machine
   int log_every = 100;                       // progress callback period in epochs, ≥ 1
+  // How the physics loss treats the payload (set from the config's physics section by
+  // train_run; paper: the paper's SRB, composite: robot + payload as one rigid body, which
+  // needs TrainingPairs::r_p).
+  dynamics::PayloadPhysics payload;
 
   // Throws InputError(source, "<key>", "expected …, got …") for the first bad field.
   void validate(const std::string& source = "TrainerSettings") const;

@@ -16,6 +16,9 @@ struct TrainingPairs {
   std::vector<double> T;    // (n) window length, s
   std::vector<double> w;    // (n × 4) payload parameters ω̂ = [m̂_p, p̂(3)] the network is given
   std::vector<double> w_true;  // (n × 4) the simulator's truth ω, for evaluation
+  std::vector<double> r_p;     // (n × 3) identified payload CoM, torso frame, from the base origin, m
+                               // (composite physics; empty: not known, paper physics only)
+  std::vector<double> r_p_true;  // (n × 3) the simulator's payload CoM, same frame (may be empty)
   std::vector<double> xT;   // (n × 12) label: the recorded state T after x₀
   std::vector<std::int64_t> instance;  // (n) dataset instance index of each pair
   std::vector<std::int64_t> k0;        // (n) sample index of x₀ within its instance

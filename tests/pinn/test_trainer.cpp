@@ -123,6 +123,42 @@ TEST(TorchSrb, HeadingFrameDynamicsAreTheTurnedWorldDynamics) {
   }
 }
 
+// The composite payload model: the heading-frame physics with per-row composite bodies must
+// be the C++ SrbModel of composite_srb_params (no p term), turned into the heading frame.
+TEST(TorchSrb, CompositePayloadPhysicsMatchesTheCppCompositeBody) {
+  for (bool gyro : {false, true}) {
+    const auto prm = test_util::kirin_like_srb(true, gyro);
+    dynamics::PayloadPhysics payload;
+    payload.model = dynamics::PayloadModel::composite;
+    payload.inertia_per_kg = dynamics::box_inertia_per_kg(Vec3(0.4, 0.3, 0.2));
+    const Batch b = random_batch(32, 25, false);
+    Sampler s(26);
+    std::vector<torch::Tensor> deltas, rps;
+    std::vector<Vec3> rp;
+    for (int k = 0; k < 32; ++k) {
+      Vec12 d;
+      for (int j = 0; j < 12; ++j) d(j) = s.uniform(-0.05, 0.05);
+      deltas.push_back(row<12>(d));
+      rp.push_back(s.vec3(-0.08, 0.08));
+      rps.push_back(row<3>(rp.back()));
+    }
+    const auto delta = torch::cat(deltas);
+    const auto phi = ti::features(b.x0, b.u, b.r, b.T, b.w);
+    const auto fH = ti::heading_f(prm, phi, delta, payload, torch::cat(rps));
+    const auto x = ti::compose_state(b.x0, delta);
+    for (int k = 0; k < 32; ++k) {
+      const double m_p = b.ws[k](0);
+      const dynamics::SrbModel body(dynamics::composite_srb_params(prm, m_p, rp[k], m_p * payload.inertia_per_kg));
+      const State f = body.f(vec12(x, k), b.us[k], b.rs[k], dynamics::Payload::Zero());
+      const Mat3 RzT = rotation_from_rpy(Vec3(0, 0, b.x0s[k](5))).transpose();
+      State expect = f;
+      for (int blk : {sx::p, sx::v, sx::w}) expect.segment<3>(blk) = RzT * f.segment<3>(blk);
+      EXPECT_LT((vec12(fH, k) - expect).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expect.cwiseAbs().maxCoeff()))
+          << "gyro " << gyro << " k " << k;
+    }
+  }
+}
+
 TEST(TorchSrb, HeadingDeltasInvertComposeAndWrapAngles) {
   const Batch b = random_batch(16, 24, false);
   const auto d = torch::randn({16, 12}, kF64) * 0.1;
