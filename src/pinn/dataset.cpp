@@ -402,6 +402,8 @@ void SplitSettings::validate() const {
   if (!(validation + test < 1.0))
     throw InputError("", "split.test", "expected validation + test < 1, got " + num(validation + test));
   if (seed < 0) throw InputError("", "split.seed", "expected a seed >= 0, got " + std::to_string(seed));
+  if (train_payloads < 0)
+    throw InputError("", "split.train_payloads", "expected a count >= 0 (0: all), got " + std::to_string(train_payloads));
 }
 
 DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, const SplitSettings& settings) {
@@ -435,6 +437,11 @@ DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, cons
   for (long i = 0; i < G; ++i) remaining[i] = i;
   if (n_test > 0) pick(remaining, n_test, test_pos);
   if (n_val > 0) pick(remaining, n_val, val_pos);
+  if (settings.train_payloads > 0 && settings.train_payloads < static_cast<std::int64_t>(remaining.size())) {
+    std::vector<long> kept;
+    pick(remaining, static_cast<long>(settings.train_payloads), kept);
+    remaining = std::move(kept);
+  }
 
   DatasetSplit out;
   const auto add = [&](const std::vector<long>& pos, std::vector<std::int64_t>& to) {

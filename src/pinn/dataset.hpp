@@ -196,6 +196,9 @@ struct SplitSettings {
   double validation = 0.1;  // fraction of payload groups for validation, in [0, 1)
   double test = 0.1;        // fraction of payload groups for test, in [0, 1), validation + test < 1
   std::int64_t seed = 1;    // seed of the split's random phase
+  // ≥ 0: keep only this many training payload groups, evenly spaced in mass (learning
+  // curves: less data, the same validation and test parts); 0: all.
+  std::int64_t train_payloads = 0;
   // Throws InputError("", "split.<field>", "expected …, got …").
   void validate() const;
 };
@@ -206,7 +209,8 @@ struct DatasetSplit {
 
 // Payload groups are sorted by mass and the test and validation groups are taken at evenly
 // spaced positions of that order (a seeded phase), so every part spans the payload range.
-// round(test · G) test groups and round(validation · G) validation groups of G groups.
+// round(test · G) test groups and round(validation · G) validation groups of G groups; then,
+// if train_payloads > 0, that many of the remaining groups, picked the same way, train.
 DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, const SplitSettings& settings);
 
 }  // namespace pinnpc::pinn

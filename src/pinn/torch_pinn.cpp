@@ -93,6 +93,11 @@ BodyRows composite_rows(const dynamics::SrbParams& srb, const dynamics::PayloadP
   return b;
 }
 
+BodyRows select_rows(const BodyRows& b, const torch::Tensor& idx) {
+  return {b.mass.index_select(0, idx), b.com.index_select(0, idx), b.I.index_select(0, idx),
+          b.I_inv.index_select(0, idx)};
+}
+
 torch::Tensor srb_f_rows(const dynamics::SrbParams& srb, const BodyRows& body, const torch::Tensor& x,
                          const torch::Tensor& u, const torch::Tensor& r_c, const torch::Tensor& p) {
   const auto o = x.options();
@@ -152,12 +157,15 @@ torch::Tensor heading_state(const torch::Tensor& phi, const torch::Tensor& delta
 
 torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
                         const dynamics::PayloadPhysics& payload, const torch::Tensor& r_p) {
-  if (payload.model == dynamics::PayloadModel::composite) {
-    const auto body = composite_rows(srb, payload, cols(phi, feat::m_p, 1), r_p.to(phi.scalar_type()));
-    return srb_f_rows(srb, body, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12), {});
-  }
+  if (payload.model == dynamics::PayloadModel::composite)
+    return heading_f_body(srb, phi, delta_H, composite_rows(srb, payload, cols(phi, feat::m_p, 1), r_p.to(phi.scalar_type())));
   return srb_f(srb, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12),
                torch::cat({cols(phi, feat::m_p, 1), cols(phi, feat::p, 3)}, 1));
+}
+
+torch::Tensor heading_f_body(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
+                             const BodyRows& body) {
+  return srb_f_rows(srb, body, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12), {});
 }
 
 PinnNetImpl::PinnNetImpl(int hidden_layers, int hidden_width, Activation activation, const Normalization& norm,

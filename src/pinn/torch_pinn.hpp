@@ -43,6 +43,9 @@ struct BodyRows {
 BodyRows composite_rows(const dynamics::SrbParams& srb, const dynamics::PayloadPhysics& payload,
                         const torch::Tensor& m_p, const torch::Tensor& r_p);
 
+// The rows `idx` (Long tensor) of every member.
+BodyRows select_rows(const BodyRows& b, const torch::Tensor& idx);
+
 // f with per-row bodies (gravity and gyroscopic from srb) and the payload's angular
 // acceleration term p (B × 3; undefined: none). srb_f(srb, …, w) is
 // srb_f_rows(srb, {m + m_p, com_B, I_B, I_B⁻¹}, …, p).
@@ -60,6 +63,9 @@ torch::Tensor heading_state(const torch::Tensor& phi, const torch::Tensor& delta
 // m̂_p at r_p (B × 3, torso frame; required then, ignored otherwise), with no p term.
 torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
                         const dynamics::PayloadPhysics& payload = {}, const torch::Tensor& r_p = {});
+// The same with the rows' bodies given (composite_rows of φ's m̂_p, computed once).
+torch::Tensor heading_f_body(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
+                             const BodyRows& body);
 
 // The MLP N with the input/output normalization and the hard initial condition:
 // rate(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in), Δ_H(t) = t · rate.

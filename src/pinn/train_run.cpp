@@ -56,6 +56,7 @@ void parse_data(const ConfigNode& data, PairSettings& pairs, SplitSettings& spli
     split.validation = sp->get_double("validation", split.validation);
     split.test = sp->get_double("test", split.test);
     split.seed = sp->get_int("seed", static_cast<int>(split.seed));
+    split.train_payloads = sp->get_int("train_payloads", static_cast<int>(split.train_payloads));
     try {
       split.validate();
     } catch (const InputError& e) {
@@ -133,7 +134,7 @@ std::string to_yaml(const TrainConfig& c) {
   y << "]\n  stride: " << c.pairs.stride << "\n  input: " << to_string(c.pairs.input) << "\n  hold: "
     << to_string(c.pairs.hold) << "\n  exclude_pushes: " << (c.pairs.exclude_pushes ? "true" : "false")
     << "\n  split: {validation: " << c.split.validation << ", test: " << c.split.test << ", seed: " << c.split.seed
-    << "}\nphysics: {gyroscopic: " << (c.gyroscopic ? "true" : "false")
+    << ", train_payloads: " << c.split.train_payloads << "}\nphysics: {gyroscopic: " << (c.gyroscopic ? "true" : "false")
     << ", com_offset: " << (c.com_offset ? "true" : "false") << ", payload_model: " << dynamics::to_string(c.payload_model)
     << ", payload_box: [" << c.payload_box.x() << ", " << c.payload_box.y() << ", " << c.payload_box.z()
     << "]}\nbaseline: " << (c.baseline ? "true" : "false")

@@ -101,11 +101,28 @@ struct Physics {
   const dynamics::PayloadPhysics& payload;
 };
 
-torch::Tensor physics_sq_sum(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi_c, const torch::Tensor& r_p_c,
+// The physics points' bodies: composite rows (composite payload model) or none (paper).
+struct PointBodies {
+  bool composite = false;
+  ti::BodyRows body;
+};
+
+// The bodies of collocation points φ_c whose payload CoMs are r_p_c.
+PointBodies bodies_of(const Physics& ph, const torch::Tensor& phi_c, const torch::Tensor& r_p_c) {
+  if (ph.payload.model != dynamics::PayloadModel::composite) return {};
+  torch::NoGradGuard ng;
+  return {true, ti::composite_rows(ph.srb, ph.payload, phi_c.index({Slice(), Slice(feat::m_p, feat::m_p + 1)}), r_p_c)};
+}
+
+PointBodies select(const PointBodies& b, const torch::Tensor& idx) {
+  return b.composite ? PointBodies{true, ti::select_rows(b.body, idx)} : PointBodies{};
+}
+
+torch::Tensor physics_sq_sum(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi_c, const PointBodies& bodies,
                              const Scales& sc) {
   auto [delta, ddelta] = net->delta_and_dt(phi_c);
-  return (((ddelta - ti::heading_f(ph.srb, phi_c, delta, ph.payload, r_p_c)) / sc.output_std).square() * sc.row_weight)
-      .sum();
+  const auto f = bodies.composite ? ti::heading_f_body(ph.srb, phi_c, delta, bodies.body) : ti::heading_f(ph.srb, phi_c, delta);
+  return (((ddelta - f) / sc.output_std).square() * sc.row_weight).sum();
 }
 
 // Features with the t column replaced by collocation times.
@@ -132,7 +149,7 @@ struct EvalLosses {
 
 // Mean losses over a whole set, in chunks, without gradients.
 EvalLosses evaluate(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi, const torch::Tensor& delta,
-                    const torch::Tensor& phi_c, const torch::Tensor& r_p_c, const Scales& sc) {
+                    const torch::Tensor& phi_c, const PointBodies& bodies_c, const Scales& sc) {
   torch::NoGradGuard ng;
   constexpr std::int64_t kChunk = 16384;
   double d = 0.0, p = 0.0;
@@ -142,7 +159,8 @@ EvalLosses evaluate(ti::PinnNet& net, const Physics& ph, const torch::Tensor& ph
   }
   for (std::int64_t i = 0; i < phi_c.size(0); i += kChunk) {
     const auto s = Slice(i, std::min(i + kChunk, phi_c.size(0)));
-    p += physics_sq_sum(net, ph, phi_c.index({s}), r_p_c.index({s}), sc).item<double>();
+    const auto rows = torch::arange(i, std::min(i + kChunk, phi_c.size(0)), torch::TensorOptions().dtype(torch::kLong));
+    p += physics_sq_sum(net, ph, phi_c.index({s}), select(bodies_c, rows), sc).item<double>();
   }
   return {d / (12.0 * phi.size(0)), p / (12.0 * phi_c.size(0))};
 }
@@ -303,7 +321,11 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32);
   // Fixed collocation points of the validation physics loss (comparable across epochs).
   const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
-  const auto r_p_tr = tr.r_p.to(f32), r_p_va = va.r_p.to(f32);
+  const auto r_p_tr = tr.r_p.to(f32);
+  // Composite bodies of every training pair and validation point, once (they depend on the
+  // inputs only; recomputed per batch when collocation jitter moves m̂_p).
+  const PointBodies bodies_tr = bodies_of(physics, phi_tr, r_p_tr);
+  const PointBodies bodies_va = bodies_of(physics, phi_va_c, va.r_p.to(f32));
 
   std::vector<HistoryRow> history;
   std::vector<torch::Tensor> best = clone_params(net);
@@ -311,7 +333,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   int best_row = 0;
   Losses best_losses;
   auto record = [&](HistoryRow row, bool force_report) {
-    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, r_p_va, sc);
+    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, bodies_va, sc);
     row.epoch = static_cast<int>(history.size());
     row.val_data = v.data;
     row.val_physics = v.physics;
@@ -344,17 +366,19 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       const std::int64_t nb = idx.size(0);
       const std::int64_t nc = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nb));
       const auto phi_c = collocation(phi_b.index({Slice(0, nc)}), jitter_sd, t_max);
-      const auto r_p_c = r_p_tr.index_select(0, idx.index({Slice(0, nc)}));
+      const auto idx_c = idx.index({Slice(0, nc)});
+      const PointBodies bodies_c = jitter_sd.defined() ? bodies_of(physics, phi_c, r_p_tr.index_select(0, idx_c))
+                                                       : select(bodies_tr, idx_c);
       adam.zero_grad();
       const auto ld = data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc) / double(12 * nb);
       torch::Tensor lp;
       if (lambda > 0.0) {
-        lp = physics_sq_sum(net, physics, phi_c, r_p_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc) / double(12 * nc);
         (ld + lambda * lp).backward();
       } else {
         ld.backward();
         torch::NoGradGuard ng;
-        lp = physics_sq_sum(net, physics, phi_c, r_p_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc) / double(12 * nc);
       }
       adam.step();
       sum_d += ld.item<double>() * nb;
@@ -380,7 +404,9 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
     const std::int64_t nl = phi_l.size(0);
     const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
     const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), jitter_sd, t_max);
-    const auto r_p_lc = r_p_tr.index_select(0, idx.index({Slice(0, ncl)}));
+    const auto idx_lc = idx.index({Slice(0, ncl)});
+    const PointBodies bodies_lc = jitter_sd.defined() ? bodies_of(physics, phi_lc, r_p_tr.index_select(0, idx_lc))
+                                                      : select(bodies_tr, idx_lc);
     // Start from the best Adam weights.
     if (settings.adam_epochs > 0) restore_params(net, best);
     torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
@@ -402,7 +428,8 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       }
       for (std::int64_t i = 0; i < ncl; i += kChunk) {
         const auto s = Slice(i, std::min(i + kChunk, ncl));
-        auto lp = physics_sq_sum(net, physics, phi_lc.index({s}), r_p_lc.index({s}), sc) / double(12 * ncl);
+        const auto rows = torch::arange(i, std::min(i + kChunk, ncl), torch::TensorOptions().dtype(torch::kLong));
+        auto lp = physics_sq_sum(net, physics, phi_lc.index({s}), select(bodies_lc, rows), sc) / double(12 * ncl);
         if (lambda > 0.0) {
           (lambda * lp).backward();
         } else {

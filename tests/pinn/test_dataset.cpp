@@ -1,5 +1,6 @@
 // The dataset layout (pinn/dataset.hpp) on synthetic records: round trip, byte-identical
 // rewrites, rejection of foreign or damaged files, training pairs and the split by instance.
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -345,4 +346,24 @@ TEST(Dataset, SplitKeepsPayloadsApartAndSpansTheRange) {
   const DatasetSplit one = split_instances({inst[0]}, ss);
   EXPECT_EQ(one.train.size(), 1u);
   EXPECT_TRUE(one.test.empty());
+
+  // train_payloads: fewer training payloads, spread over the mass range; validation and
+  // test unchanged.
+  ss = SplitSettings{};
+  ss.train_payloads = 8;
+  const DatasetSplit few = split_instances(inst, ss);
+  EXPECT_EQ(few.test, sp.test);
+  EXPECT_EQ(few.validation, sp.validation);
+  ASSERT_EQ(few.train.size(), 8u);
+  double flo = 1e9, fhi = -1e9;
+  for (auto i : few.train) {
+    EXPECT_TRUE(std::binary_search(sp.train.begin(), sp.train.end(), i));
+    flo = std::min(flo, mass(i));
+    fhi = std::max(fhi, mass(i));
+  }
+  EXPECT_LT(flo, 25.0 + 12.0);
+  EXPECT_GT(fhi, 100.0 - 12.0);
+  ss.train_payloads = -1;
+  EXPECT_NE(error_of([&] { split_instances(inst, ss); }).find("split.train_payloads: expected a count >= 0"),
+            std::string::npos);
 }
