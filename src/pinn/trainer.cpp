@@ -1,5 +1,7 @@
 #include "pinn/trainer.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -15,6 +17,18 @@ namespace {
 
 using torch::indexing::Slice;
 namespace ti = torch_impl;
+
+// Caps the threads of the BLAS torch calls into. torch::set_num_threads sizes torch's own
+// pool only; OpenBLAS (Debian's libopenblas0-pthread behind libblas.so.3) keeps one worker
+// per core that busy-waits between calls, which on this 2-core machine took a core from the
+// training (or from the other process): measured 15.8 s → 5.4 s wall for 30 epochs of the
+// paper config next to another training, 5.4 → 4.6 s CPU alone (docs/pinn.md). Looked up at
+// run time, so any BLAS (or none with this entry point) works.
+void limit_blas_threads(int n) {
+  using SetThreads = void (*)(int);
+  for (const char* name : {"openblas_set_num_threads", "goto_set_num_threads"})
+    if (auto fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, name))) fn(n);
+}
 
 std::string num(double v) {
   std::ostringstream s;
@@ -276,6 +290,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
   torch::set_num_threads(settings.threads);
+  limit_blas_threads(settings.threads);
   torch::manual_seed(static_cast<std::uint64_t>(settings.seed));
   const double lambda = settings.physics_weight;
 
