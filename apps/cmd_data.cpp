@@ -1,10 +1,13 @@
 // pinnpc datagen | data merge | data check — the PINN's training dataset (docs/data.md).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "common/error.hpp"
+#include "dynamics/srb_params.hpp"
 #include "experiments/datagen.hpp"
 
 namespace pinnpc::cli {
@@ -61,16 +64,29 @@ void add_data_commands(CLI::App& app) {
     auto windows = std::make_shared<std::vector<int>>(std::vector<int>{1, 3});
     auto gyroscopic = std::make_shared<bool>(false);
     auto robot = std::make_shared<std::string>();
+    auto box = std::make_shared<std::vector<double>>();
     sub->add_option("dataset", *dataset, "dataset file (.h5)")->required();
     sub->add_option("--out", *out, "output directory (metrics.json)")->required();
     sub->add_option("--windows", *windows, "window lengths in samples (default 1 3)");
     sub->add_flag("--gyroscopic", *gyroscopic, "SRB model with the gyroscopic term (default: the paper's, without)");
     sub->add_option("--robot", *robot, "robot MJCF for the nominal parameters (default: the dataset's)");
+    sub->add_option("--payload-box", *box,
+                    "X Y Z (m): the composite model (robot + payload as one body, the payload a solid box of this "
+                    "size with the identified mass) instead of the paper's")
+        ->expected(3);
     set_command(sub, [=] {
-      const auto j = experiments::check_dataset(*dataset, *out, *windows, *gyroscopic, *robot);
-      std::printf("data check: %s, %lld instances, model %s; RMS error of the prediction | RMS change\n",
+      dynamics::PayloadPhysics payload;
+      if (!box->empty()) {
+        for (double v : *box)
+          if (!(std::isfinite(v) && v >= 0.0))
+            throw InputError("", "--payload-box", "expected three sizes >= 0 m, got " + std::to_string(v));
+        payload.model = dynamics::PayloadModel::composite;
+        payload.inertia_per_kg = dynamics::box_inertia_per_kg(Vec3((*box)[0], (*box)[1], (*box)[2]));
+      }
+      const auto j = experiments::check_dataset(*dataset, *out, *windows, *gyroscopic, *robot, payload);
+      std::printf("data check: %s, %lld instances, model %s (payload %s); RMS error of the prediction | RMS change\n",
                   dataset->c_str(), static_cast<long long>(j["instances"].get<std::int64_t>()),
-                  j["model"].get<std::string>().c_str());
+                  j["model"].get<std::string>().c_str(), j["payload_model"].get<std::string>().c_str());
       std::printf("  %-6s %-9s %-5s %8s %21s %21s\n", "T (s)", "input", "hold", "pairs", "v (m/s)", "omega (rad/s)");
       for (const auto& r : j["results"])
         std::printf("  %-6.2f %-9s %-5s %8lld %10.4f | %8.4f %10.4f | %8.4f\n", r["T_s"].get<double>(),

@@ -795,15 +795,28 @@ nlohmann::json merge_datasets(const std::vector<std::string>& inputs, const std:
 // ---------------------------------------------------------------------------------------------
 // Checks
 
-PairResidual pair_model_residual(const pinn::TrainingPairs& p, const dynamics::SrbModel& model) {
+PairResidual pair_model_residual(const pinn::TrainingPairs& p, const dynamics::SrbModel& model,
+                                 const dynamics::PayloadPhysics& payload) {
   PairResidual r;
   r.pairs = p.size();
+  const bool composite = payload.model == dynamics::PayloadModel::composite;
+  if (composite && p.r_p.size() != 3 * p.size())
+    throw InputError("pairs", "r_p", "expected the payload CoM of every pair for the composite model, got " +
+                                         std::to_string(p.r_p.size()) + " values");
   for (std::size_t i = 0; i < p.size(); ++i) {
     const State x0 = Eigen::Map<const State>(&p.x0[12 * i]);
     const State xT = Eigen::Map<const State>(&p.xT[12 * i]);
-    const State xp = dynamics::rk4_step(model, x0, Eigen::Map<const Input>(&p.u[12 * i]),
-                                        Eigen::Map<const FootVecs>(&p.r_c[12 * i]),
-                                        Eigen::Map<const Vec4>(&p.w[4 * i]), p.T[i]);
+    const Input u = Eigen::Map<const Input>(&p.u[12 * i]);
+    const FootVecs r_c = Eigen::Map<const FootVecs>(&p.r_c[12 * i]);
+    State xp;
+    if (composite) {
+      const double m_p = std::max(0.0, p.w[4 * i]);
+      const dynamics::SrbModel body(dynamics::composite_srb_params(model.params(), m_p, Eigen::Map<const Vec3>(&p.r_p[3 * i]),
+                                                                   m_p * payload.inertia_per_kg));
+      xp = dynamics::rk4_step(body, x0, u, r_c, dynamics::Payload::Zero(), p.T[i]);
+    } else {
+      xp = dynamics::rk4_step(model, x0, u, r_c, Eigen::Map<const Vec4>(&p.w[4 * i]), p.T[i]);
+    }
     for (int b = 0; b < 4; ++b) {
       r.rms_error[b] += (xp - xT).segment<3>(3 * b).squaredNorm();
       r.rms_change[b] += (xT - x0).segment<3>(3 * b).squaredNorm();
@@ -817,7 +830,8 @@ PairResidual pair_model_residual(const pinn::TrainingPairs& p, const dynamics::S
 }
 
 nlohmann::json check_dataset(const std::string& dataset, const std::string& out_dir, const std::vector<int>& windows,
-                             bool gyroscopic, const std::string& robot_mjcf) {
+                             bool gyroscopic, const std::string& robot_mjcf, const dynamics::PayloadPhysics& payload) {
+  payload.validate("payload");
   if (out_dir.empty()) throw InputError("", "--out", "expected an output directory, got nothing");
   const pinn::DatasetReader rd(dataset);
   const std::string robot = robot_mjcf.empty() ? rd.header().robot : robot_mjcf;
@@ -841,7 +855,7 @@ nlohmann::json check_dataset(const std::string& dataset, const std::string& out_
         ps.input = input;
         ps.hold = hold;
         ps.validate();
-        const PairResidual r = pair_model_residual(pinn::read_pairs(rd, all, ps), model);
+        const PairResidual r = pair_model_residual(pinn::read_pairs(rd, all, ps), model, payload);
         results.push_back({{"T_s", k / rd.header().sample_rate_hz},
                            {"input", pinn::to_string(input)},
                            {"hold", pinn::to_string(hold)},
@@ -855,6 +869,7 @@ nlohmann::json check_dataset(const std::string& dataset, const std::string& out_
   j["dataset"] = dataset;
   j["instances"] = rd.size();
   j["model"] = gyroscopic ? "srb_rk4_gyroscopic" : "srb_rk4";
+  j["payload_model"] = dynamics::to_string(payload.model);
   j["exclude_pushes"] = pinn::PairSettings{}.exclude_pushes;
   j["results"] = results;
   ensure_dir(out_dir);

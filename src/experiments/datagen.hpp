@@ -167,13 +167,19 @@ struct PairResidual {
   Vec4 rms_error = Vec4::Zero();   // of ‖x̂(T) − x(T)‖ per block [p m, Θ rad, v m/s, ω rad/s]
   Vec4 rms_change = Vec4::Zero();  // of ‖x(T) − x₀‖ per block, same units
 };
-PairResidual pair_model_residual(const pinn::TrainingPairs& pairs, const dynamics::SrbModel& model);
+// `payload` composite: each pair's prediction uses the composite body of `model`'s robot and
+// the pair's m̂_p = w[0] at r_p (needs TrainingPairs::r_p); paper: `model` with ω̂ = w.
+PairResidual pair_model_residual(const pinn::TrainingPairs& pairs, const dynamics::SrbModel& model,
+                                 const dynamics::PayloadPhysics& payload = {});
 
 // `pinnpc data check`: the SRB model's residual on the pairs of every instance of `dataset`
 // for each input source (commanded, measured), hold (mean, start) and window length; writes
 // OUT/metrics.json. `robot_mjcf` gives the nominal robot parameters (empty: the dataset's
-// robot, resolved from the working directory). Throws InputError for bad input.
+// robot, resolved from the working directory); `payload` how the identified payload enters
+// the model (paper: ω̂; composite: the composite body of m̂_p and r̂_p). Throws InputError
+// for bad input.
 nlohmann::json check_dataset(const std::string& dataset, const std::string& out_dir, const std::vector<int>& windows,
-                             bool gyroscopic, const std::string& robot_mjcf = "");
+                             bool gyroscopic, const std::string& robot_mjcf = "",
+                             const dynamics::PayloadPhysics& payload = {});
 
 }  // namespace pinnpc::experiments

@@ -268,6 +268,37 @@ TEST(Datagen, RecordedForcesExplainTheMotionThroughTheSrbModel) {
   remove_with_metrics(out);
 }
 
+// With a heavy payload the paper's model (payload inertia neglected) misses the rotation
+// that pushes cause; the composite body of robot and payload (docs/dynamics.md) explains
+// most of it.
+TEST(Datagen, CompositePayloadModelExplainsTheRotationOfAHeavyPayload) {
+  DatagenConfig c = standing_config(100.0);
+  c.payload.com_offset_xy_m = {0.04, 0.04};
+  const std::string out = tmp_path("srb_heavy");
+  generate_dataset(c, options(out, 2));
+  const pinn::DatasetReader rd(out);
+  sim::Simulator simulator(c.robot_path);
+  dynamics::SrbParams params = dynamics::srb_params_from_robot(simulator.description());
+  params.gyroscopic = true;  // the rigid body exactly, as the zero-payload test above
+  const dynamics::SrbModel model(params);
+  dynamics::PayloadPhysics composite;
+  composite.model = dynamics::PayloadModel::composite;
+  composite.inertia_per_kg = dynamics::box_inertia_per_kg(sim::default_payload_box_size());
+  pinn::PairSettings ps;
+  ps.window_samples = {3};
+  ps.input = pinn::PairInput::measured;
+  const auto pairs = pinn::read_pairs(rd, {0, 1, 2}, ps);
+  const PairResidual paper = pair_model_residual(pairs, model);
+  const PairResidual comp = pair_model_residual(pairs, model, composite);
+  const double rel_paper = paper.rms_error[3] / paper.rms_change[3], rel_comp = comp.rms_error[3] / comp.rms_change[3];
+  std::printf("T = 0.03 s, 100 kg payload, relative ω residual: paper %.3f, composite %.3f\n", rel_paper, rel_comp);
+  // Measured: paper 1.83 (worse than predicting no change), composite 0.305 (0.139 for the
+  // robot without payload in the test above; the rest: legs and feet that still move).
+  EXPECT_LT(rel_comp, 0.5 * rel_paper);
+  EXPECT_LT(rel_comp, 1.0);
+  remove_with_metrics(out);
+}
+
 TEST(Datagen, FallenAttemptsAreLoggedAndReplacedNeverKept) {
   // Pushes of up to 3 kN for 0.2–0.3 s topple a standing robot for some draws and not others.
   DatagenConfig c = standing_config(50.0);
