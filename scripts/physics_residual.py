@@ -6,7 +6,10 @@ mean, windows overlapping pushes left out) it compares the mean rates of v and �
 window with the SRB model's f (the mean of f at the window's two ends), for the paper's
 payload model and the composite one, and prints the mean squared residual divided by the
 variance of the rates — the physics loss the recorded motion itself would score in the
-trainer's units (0: the physics explains the motion, 1: no better than the mean rate).
+trainer's units (0: the physics explains the motion, 1: no better than the mean rate) —
+and the share of each residual's variance carried by its average over the gait phase
+(the record starts at the trot start; phase = time in the record modulo --period): a
+residual locked to the gait is what the legs' swing, which the SRB model neglects, leaves.
 
 Usage: /usr/bin/python3 scripts/physics_residual.py data/paper.h5 models/pinn/kirin-default.h5
        [--box 0.4 0.3 0.2] [--input u_cmd|F_meas]
@@ -48,6 +51,7 @@ def main():
     ap.add_argument('model', help='a PINN model file (for the robot SRB parameters in /srb)')
     ap.add_argument('--box', type=float, nargs=3, default=[0.4, 0.3, 0.2], help='payload box size (m)')
     ap.add_argument('--input', default='u_cmd', choices=['u_cmd', 'F_meas'])
+    ap.add_argument('--period', type=float, default=0.4, help='gait period (s)')
     a = ap.parse_args()
     srb = h5py.File(a.model, 'r')['srb'].attrs
     m_r, g = float(srb['mass']), float(srb['gravity'])
@@ -56,7 +60,7 @@ def main():
     bx, by, bz = a.box
     K = np.diag([by * by + bz * bz, bx * bx + bz * bz, bx * bx + by * by]) / 12.0
     data = h5py.File(a.dataset, 'r')
-    rates, res = [], {'paper': [], 'composite': []}
+    rates, res, phase = [], {'paper': [], 'composite': []}, []
     for name in sorted(k for k in data if k.startswith('instance')):
         G = data[name]
         m_p, r_p = float(G.attrs['mass_est_kg']), np.array(G.attrs['offset_est_m'])
@@ -67,6 +71,8 @@ def main():
         ub = (u[s] + u[s + 1] + u[s + 2]) / 3.0
         rate = np.concatenate([x[s + 3, 6:12] - x[s, 6:12]], 1) / 0.03
         rates.append(rate)
+        rate_hz = float(data.attrs['sample_rate_hz'])
+        phase.append(np.round((s / rate_hz) % a.period * rate_hz).astype(int))
         f0 = f_vw(x[s], ub, r_c[s], m_r + m_p, com_r, I_r, w_est[s, 1:4], g)
         f1 = f_vw(x[s + 3], ub, r_c[s], m_r + m_p, com_r, I_r, w_est[s + 3, 1:4], g)
         res['paper'].append(rate - 0.5 * (f0 + f1))
@@ -77,11 +83,18 @@ def main():
         f1 = f_vw(x[s + 3], ub, r_c[s], M, c, I_c, 0.0, g)
         res['composite'].append(rate - 0.5 * (f0 + f1))
     rates = np.concatenate(rates)
+    phase = np.concatenate(phase)
     var = rates.var(0)
     print(f'{len(rates)} pairs, forces {a.input}; residual MSE / variance of the rates, rows v_x v_y v_z w_x w_y w_z (world)')
     for k, v in res.items():
-        e = (np.concatenate(v) ** 2).mean(0) / var
+        r = np.concatenate(v)
+        e = (r ** 2).mean(0) / var
         print(f'  {k:9s} ' + ' '.join(f'{q:6.3f}' for q in e) + f'   mean {e.mean():.3f}')
+        mean_by_phase = np.zeros_like(r)
+        for b in np.unique(phase):
+            mean_by_phase[phase == b] = r[phase == b].mean(0)
+        share = (mean_by_phase ** 2).mean(0) / (r ** 2).mean(0)
+        print(f'  {"":9s} ' + ' '.join(f'{q:6.3f}' for q in share) + '   share of the residual locked to the gait phase')
 
 
 if __name__ == '__main__':

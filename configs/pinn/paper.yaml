@@ -35,6 +35,11 @@ data:
 physics:
   gyroscopic: false         # the paper's SRB model (no −ω × Iω)
   com_offset: true          # the robot's CoM offset from the base origin
+  # How the identified payload enters the physics: composite = robot and payload as one rigid
+  # body (identified mass and CoM, inertia of a solid box of payload_box with that mass);
+  # paper = the paper's SRB (payload inertia neglected). docs/dynamics.md, docs/pinn.md.
+  payload_model: composite
+  payload_box: [0.4, 0.3, 0.2]   # m, the payloads' shape (the simulator's default box)
 baseline: true
 seed: 1
 threads: 1                  # 1 or 2; see docs/pinn.md for why 1 on a shared machine

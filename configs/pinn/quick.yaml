@@ -16,7 +16,11 @@ data:
   hold: mean
   exclude_pushes: true
   split: {validation: 0.1, test: 0.1, seed: 1}
-physics: {gyroscopic: false, com_offset: true}
+physics:                    # as configs/pinn/paper.yaml
+  gyroscopic: false
+  com_offset: true
+  payload_model: composite
+  payload_box: [0.4, 0.3, 0.2]
 baseline: true
 seed: 1
 threads: 1

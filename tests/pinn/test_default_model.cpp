@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -19,8 +20,9 @@ namespace {
 
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
 
-// One-step RMSE bounds on the 115 kg trot: about twice the errors measured when the model
-// was shipped (1.16e-4 m, 2.45e-4 rad, 3.95e-3 m/s; docs/pinn.md).
+// One-step RMSE bounds on the 115 kg trot, set at about twice the errors of the first shipped
+// model (paper payload physics: 1.16e-4 m, 2.45e-4 rad, 3.95e-3 m/s) and kept for the current
+// one (composite payload physics: 9.35e-5 m, 2.10e-4 rad, 4.38e-3 m/s; docs/pinn.md).
 constexpr double kMaxPositionM = 2.5e-4;
 constexpr double kMaxOrientationRad = 5.0e-4;
 constexpr double kMaxVelocityMps = 8.0e-3;
@@ -60,14 +62,18 @@ TEST(DefaultModel, PredictsATrotWithAPayloadOutsideItsTrainingDraws) {
   const DatasetReader reader(o.out);
   ASSERT_EQ(reader.size(), 1u);
   EXPECT_NEAR(reader.summaries()[0].payload_mass_kg, 115.0, 1e-9);
-  const EvalResult e = evaluate_predictors(reader, {reader.summaries()[0].index}, m, m, m.file().srb, EvalSettings{});
+  const EvalResult e = evaluate_predictors(reader, {reader.summaries()[0].index}, m, m, m.file().srb, EvalSettings{},
+                                           m.file().payload);
   EXPECT_GT(e.one_step_count, 300);
   const StateErrors& pinn = e.one_step[0];
+  std::printf("115 kg trot, one-step RMSE: pinn %.3g m %.3g rad %.3g m/s; srb_identified %.3g m %.3g rad %.3g m/s\n",
+              pinn.position_m, pinn.orientation_rad, pinn.velocity_mps, e.one_step[3].position_m,
+              e.one_step[3].orientation_rad, e.one_step[3].velocity_mps);
   EXPECT_LT(pinn.position_m, kMaxPositionM);
   EXPECT_LT(pinn.orientation_rad, kMaxOrientationRad);
   EXPECT_LT(pinn.velocity_mps, kMaxVelocityMps);
   // And a useful one there: far better than the SRB model that ignores the payload, and
-  // better in orientation than the SRB model with the identified payload (measured 4×).
+  // better in orientation than the SRB model with the identified payload (measured 3.3×).
   EXPECT_LT(pinn.velocity_mps, 0.1 * e.one_step[2].velocity_mps);
   EXPECT_LT(pinn.orientation_rad, 0.5 * e.one_step[3].orientation_rad);
   std::filesystem::remove_all(dir);
