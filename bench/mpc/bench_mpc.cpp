@@ -1,8 +1,10 @@
-// The MPC step of the cmpc controller (N = 10, dt = 0.03 s): building the horizon data
+// The MPC step (N = 10, dt = 0.03 s) with each predictor — the cmpc controller's convex SRB
+// (range(1) = 0), the NMPC's SRB-RK4 (1) and PINN (2, the shipped default model): building the horizon data
 // (reference knots, trot contact schedule, contact points), the predictor's linearization,
 // the QP update and the warm-started solve. A synthetic closed loop at 100 Hz: the plant is
 // the convex model itself stepped 10 ms with the first input, so every solve sees a new
-// state, a moving reference and a sliding contact schedule, as in the controller.
+// state, a moving reference and a sliding contact schedule, as in the controller (for the
+// nonlinear predictors the plant is their own affine model about the current point).
 // Each iteration is timed on its own (manual time); the counters give the median, p99 and
 // max per step in ms (wall clock), the median and p99 of the thread's CPU time per step
 // (which leaves out preemption by other processes on a shared machine), the medians of the QP's data update (equilibration and KKT
@@ -19,6 +21,8 @@
 #include "common/rotation.hpp"
 #include "mpc/convex_predictor.hpp"
 #include "mpc/mpc.hpp"
+#include "mpc/pinn_predictor.hpp"
+#include "mpc/srb_rk4_predictor.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::mpc;
@@ -74,7 +78,15 @@ void build(HorizonData& d, int N, double dt, double t, const State& x) {
 void BM_MpcStep(benchmark::State& state) {
   const double payload = static_cast<double>(state.range(0));
   const MpcSettings s;
-  const auto pred = std::make_shared<const ConvexSrbPredictor>(kirin_params());
+  std::shared_ptr<const Predictor> pred;
+  switch (state.range(1)) {
+    case 0: pred = std::make_shared<const ConvexSrbPredictor>(kirin_params()); break;
+    case 1: pred = std::make_shared<const SrbRk4Predictor>(kirin_params()); break;
+    default:
+      pred = std::make_shared<const PinnPredictor>(std::make_shared<const pinn::PinnModel>(
+          pinn::PinnModel::load(std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5")));
+  }
+  state.SetLabel(pred->name());
   Mpc mpc(s, pred);
   State x = State::Zero();
   x(sx::p + 2) = kHeight;
@@ -107,7 +119,7 @@ void BM_MpcStep(benchmark::State& state) {
     // Plant: the model itself over the 10 ms until the next update.
     plant = mpc.data();
     AffineModel m;
-    pred->linearize(plant, 0, 0.01, x, u, m);
+    pred->linearize(plant, 0, 0.01, x, u, m);  // the 10 ms step of the plant
     x = m.A * x + m.B * u + m.c;
     t += 0.01;
   }
@@ -128,6 +140,13 @@ void BM_MpcStep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_MpcStep)->Arg(0)->Arg(100)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+BENCHMARK(BM_MpcStep)
+    ->Args({0, 0})
+    ->Args({100, 0})
+    ->Args({50, 1})
+    ->Args({50, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
 
 BENCHMARK_MAIN();

@@ -1,7 +1,9 @@
 add_library(pinnpc_mpc STATIC
   settings.cpp
   convex_predictor.cpp
+  srb_rk4_predictor.cpp
+  pinn_predictor.cpp
   mpc.cpp
 )
 target_include_directories(pinnpc_mpc PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pinnpc_mpc PUBLIC pinnpc_common pinnpc_dynamics pinnpc_qp)
+target_link_libraries(pinnpc_mpc PUBLIC pinnpc_common pinnpc_dynamics pinnpc_qp pinnpc_pinn)

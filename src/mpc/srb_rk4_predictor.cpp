@@ -1,0 +1,33 @@
+#include "mpc/srb_rk4_predictor.hpp"
+
+#include "dynamics/rk4.hpp"
+
+namespace pinnpc::mpc {
+
+SrbRk4Predictor::SrbRk4Predictor(const dynamics::SrbParams& params, const std::string& source)
+    : model_(params, source) {}
+
+ModelStructure SrbRk4Predictor::structure() const {
+  ModelStructure s;
+  s.A.setConstant(true);
+  // Columns of p: only ∂p⁺/∂p = I.
+  s.A.middleCols<3>(sx::p).setConstant(false);
+  for (int i = 0; i < 3; ++i) s.A(sx::p + i, sx::p + i) = true;
+  // Columns of v: v enters ṗ = v and is carried by v̇ (which does not depend on v).
+  s.A.middleCols<3>(sx::v).setConstant(false);
+  s.A.block<3, 3>(sx::p, sx::v).setConstant(true);
+  for (int i = 0; i < 3; ++i) s.A(sx::v + i, sx::v + i) = true;
+  s.B.setConstant(true);
+  return s;
+}
+
+void SrbRk4Predictor::linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
+                                AffineModel& out) const noexcept {
+  dynamics::SrbJacobians J;
+  const State x_next = dynamics::rk4_step_jacobians(model_, x_bar, u_bar, data.r_c[k], data.payload, dt, J);
+  out.A = J.A;
+  out.B = J.B;
+  out.c = x_next - J.A * x_bar - J.B * u_bar;
+}
+
+}  // namespace pinnpc::mpc

@@ -1,0 +1,34 @@
+#pragma once
+// The nonlinear SRB predictor of the NMPC (DESIGN.md `mpc`: predictors SRB-RK4, PINN): one
+// RK4 step of the SRB model (dynamics/rk4.hpp; gyroscopic term and CoM offset as in the
+// parameters) per horizon step, with r_c = data.r_c[k] and ω = data.payload held over it,
+// linearized about (x̄_k, ū_k) with the exact Jacobians of the discrete map:
+//   A_k = ∂x⁺/∂x, B_k = ∂x⁺/∂u, c_k = x⁺(x̄_k, ū_k) − A_k x̄_k − B_k ū_k,
+// so the affine model is exact at the point and first-order accurate around it. The MPC
+// re-linearizes along its previous solution at every solve (a real-time iteration).
+#include <string>
+
+#include "dynamics/srb_model.hpp"
+#include "mpc/predictor.hpp"
+
+namespace pinnpc::mpc {
+
+class SrbRk4Predictor final : public Predictor {
+ public:
+  // Validates `params` (throws InputError naming `source`).
+  explicit SrbRk4Predictor(const dynamics::SrbParams& params, const std::string& source = "SrbParams");
+
+  std::string name() const override { return "srb-rk4"; }
+  // A: the position block is the identity on p (nothing depends on p) and v enters only
+  // p and v; every other entry may be non-zero. B: dense.
+  ModelStructure structure() const override;
+  void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
+                 AffineModel& out) const noexcept override;
+
+  const dynamics::SrbModel& model() const noexcept { return model_; }
+
+ private:
+  dynamics::SrbModel model_;
+};
+
+}  // namespace pinnpc::mpc
