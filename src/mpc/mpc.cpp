@@ -74,7 +74,7 @@ void Mpc::build_pattern() {
   for (int j = 0; j < N; ++j)
     for (int c = 0; c < 12; ++c) {
       const double r = s.r_weights[c % 3];
-      const double diag = 2.0 * r * (j < N - 1 ? 2.0 : 1.0) + 2.0 * s.u_regularization;
+      const double diag = 2.0 * r * (j < N - 1 ? 2.0 : 1.0) + 2.0 * s.u_regularization + 2.0 * s.step_weight;
       pt.emplace_back(u_index(j) + c, u_index(j) + c, kF2 * diag);
       if (j < N - 1) pt.emplace_back(u_index(j) + c, u_index(j + 1) + c, -2.0 * kF2 * r);
     }
@@ -201,10 +201,16 @@ void Mpc::fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept {
       }
     }
 
-  // Linear cost: only −2 R u_prev on u_0 (the Δu_0 term); the tracking cost ‖δx_i‖²_Q is
+  // Linear cost: −2 R u_prev on u_0 (the Δu_0 term) and the proximal term; the tracking cost ‖δx_i‖²_Q is
   // purely quadratic in the deviations.
   for (int leg = 0; leg < kNumLegs; ++leg)
     q_.segment<3>(u_index(0) + 3 * leg) = -2.0 * kForceUnit * s.r_weights.cwiseProduct(u_prev.segment<3>(3 * leg));
+  // The proximal term β ‖u_j − ū_j‖² about the linearization inputs.
+  if (s.step_weight > 0.0)
+    for (int j = 0; j < N; ++j) {
+      if (j > 0) q_.segment<12>(u_index(j)).setZero();
+      q_.segment<12>(u_index(j)) -= 2.0 * kForceUnit * s.step_weight * u_bar_[j];
+    }
 }
 
 MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {

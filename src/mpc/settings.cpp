@@ -55,6 +55,7 @@ void MpcSettings::validate() const {
   }
   require(std::isfinite(u_regularization) && u_regularization >= 0.0, "u_regularization", "a finite weight >= 0",
           u_regularization);
+  require(std::isfinite(step_weight) && step_weight >= 0.0, "step_weight", "a finite weight >= 0", step_weight);
   require(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "mu", "a friction coefficient in (0, 2]", mu);
   require(std::isfinite(fz_min) && fz_min >= 0.0, "fz_min", "a force >= 0 N", fz_min);
   require(std::isfinite(fz_max) && fz_max > fz_min, "fz_max", "a finite force > fz_min (" + num(fz_min) + " N)",

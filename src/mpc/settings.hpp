@@ -28,6 +28,11 @@ struct MpcSettings {
   // α of the regularization α Σ_j ‖u_j‖² (1/N²), ≥ 0: picks the smallest internal force
   // among the force distributions that give the same wrench (docs/mpc.md).
   double u_regularization = 1e-6;
+  // β of the proximal term β Σ_j ‖u_j − ū_j‖² (1/N²), ≥ 0: damps the change of the forces
+  // from the linearization point ū (the previous solution) — a Levenberg–Marquardt-type step
+  // control for nonlinear predictors, whose affine models hold only near ū. 0: none (the
+  // convex MPC's model is affine everywhere).
+  double step_weight = 0.0;
   double mu = 0.6;         // friction coefficient of the pyramid |f_x|, |f_y| ≤ μ f_z, in (0, 2]
   double fz_min = 10.0;    // N, least normal force of a stance foot, ≥ 0
   double fz_max = 1500.0;  // N, largest normal force of a stance foot, > fz_min

@@ -544,3 +544,35 @@ TEST(MpcSettings, ValidateNamesTheField) {
   expect_field([](MpcSettings& s) { s.state_bounds = true; s.x_min(2) = 1.0; s.x_max(2) = 0.5; }, "x_max[2]");
   EXPECT_THROW(Mpc(MpcSettings{}, nullptr), InputError);
 }
+
+// The proximal term β Σ_j ‖u_j − ū_j‖²: P gets 2β (in force units) on every u diagonal, q
+// gets −2β ū_j, and a large β holds the forces at the linearization inputs ū (here u_prev on
+// the first solve: the weight split), while β = 0 moves them.
+TEST(MpcProblem, StepWeightDampsTheForcesTowardsTheLinearizationPoint) {
+  MpcSettings s0 = tight(MpcSettings{});
+  MpcSettings s1 = s0;
+  s1.step_weight = 10.0;
+  Mpc free_mpc(s0, kirin_predictor()), damped(s1, kirin_predictor());
+  State x0 = standing_state();
+  x0(sx::p + 2) -= 0.02;  // 2 cm low: the MPC wants more vertical force
+  // Standing (all feet in stance over the horizon), so that no contact switch forces a change.
+  for (Mpc* m : {&free_mpc, &damped}) fill_trot(m->data(), s0.horizon, s0.dt, 0.05, 0.0, false);
+  const Input u_prev = weight_split(free_mpc.data(), 50.0);
+  ASSERT_EQ(free_mpc.solve(x0, u_prev), MpcStatus::solved);
+  ASSERT_EQ(damped.solve(x0, u_prev), MpcStatus::solved);
+  const double kF = Mpc::kForceUnit;
+  for (int j = 0; j < s0.horizon; ++j)
+    for (int c = 0; c < 12; ++c) {
+      const int i = damped.u_index(j) + c;
+      EXPECT_NEAR(damped.P().coeff(i, i) - free_mpc.P().coeff(i, i), 2.0 * s1.step_weight * kF * kF, 1e-6);
+      const double q_free = free_mpc.q()(i);
+      EXPECT_NEAR(damped.q()(i) - q_free, -2.0 * s1.step_weight * kF * u_prev(c), 1e-6);
+    }
+  double moved_free = 0.0, moved_damped = 0.0;
+  for (int j = 0; j < s0.horizon; ++j) {
+    moved_free = std::max(moved_free, (free_mpc.input(j) - u_prev).cwiseAbs().maxCoeff());
+    moved_damped = std::max(moved_damped, (damped.input(j) - u_prev).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(moved_free, 20.0);   // N
+  EXPECT_LT(moved_damped, 1.0);  // N
+}

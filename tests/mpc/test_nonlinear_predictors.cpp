@@ -184,3 +184,34 @@ TEST(NonlinearPredictors, MpcWithThePinnSolvesATrotHorizonOnItsAffineModels) {
     }
   }
 }
+
+// Real-time iterations at a fixed state with the PINN: without damping the first-step
+// vertical force jumps between iterations (the ReLU network's linearization changes with the
+// point); the proximal term step_weight (docs/mpc.md) calms them.
+TEST(NonlinearPredictors, StepWeightSettlesThePinnsRealTimeIterations) {
+  auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kModel));
+  const auto spread = [&](double beta) {
+    MpcSettings s;
+    s.step_weight = beta;
+    Mpc mpc(s, std::make_shared<const PinnPredictor>(model));
+    fill_trot(mpc.data(), s.horizon, s.dt, 0.05);
+    mpc.data().payload << 50.0, 0.0, 0.0, 0.0;
+    const State x0 = mpc.data().x_ref[0];
+    const Input u = weight_split(mpc.data(), 100.0);
+    double lo = 1e9, hi = -1e9;
+    for (int it = 0; it < 12; ++it) {
+      EXPECT_TRUE(usable(mpc.solve(x0, u)));
+      double fz = 0.0;
+      for (int leg = 0; leg < kNumLegs; ++leg) fz += mpc.input(0)(3 * leg + 2);
+      if (it >= 2) {
+        lo = std::min(lo, fz);
+        hi = std::max(hi, fz);
+      }
+    }
+    return hi - lo;
+  };
+  const double free = spread(0.0), damped = spread(1e-3);
+  std::printf("PINN RTI, spread of the first-step sum f_z over iterations 3-12: beta 0: %.1f N, beta 1e-3: %.1f N\n",
+              free, damped);
+  EXPECT_LT(damped, 0.25 * free);
+}
