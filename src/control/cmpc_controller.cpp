@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "control/mpc_horizon.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
@@ -97,35 +98,8 @@ void CmpcController::reset(const RobotMeasurement& m) {
 
 void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
-  const int N = mpc_->horizon();
-  const double dt = settings_.mpc.dt;
-  const locomotion::GaitScheduler& gait = legs_.gait();
-  const double T_st = gait.stance_duration();
-  const double r_foot = robot_.foot_radius;
   mpc::HorizonData& d = mpc_->data();
-
-  for (int k = 0; k <= N; ++k) d.x_ref[k] = ref_.at(t + k * dt);
-  const State& x_ref_now = d.x_ref[0];
-  const Vec3 p = x.segment<3>(sx::p);
-  const double s_now = ref_.distance(t);
-  for (int k = 0; k < N; ++k) {
-    // Contact of step k: at its start for k = 0 (the force is applied from now until the next
-    // update), at its midpoint for the later steps (the state over most of the step).
-    const double tk = k == 0 ? t : t + (k + 0.5) * dt;
-    // Base during step k: the current position moved along the reference.
-    const Vec3 base = p + (ref_.distance(t + (k + 0.5) * dt) - s_now) * ref_.heading();
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const locomotion::LegPhase lp = gait.leg_phase(leg, tk);
-      d.stance[k][leg] = lp.stance;
-      Vec3 foot = m.p_WF[leg];
-      if (lp.stance && gait.running(tk)) {
-        const double t_td = tk - lp.phase * T_st;  // touchdown that began this stance
-        if (t_td > t) foot = legs_.foothold(leg, x, x_ref_now, t_td - t);
-      }
-      foot.z() -= r_foot;  // contact point under the sphere centre
-      d.r_c[k].segment<3>(3 * leg) = foot - base;
-    }
-  }
+  fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
   d.payload = payload_w_;
 
   const mpc::MpcStatus st = mpc_->solve(x, u_hold_);
