@@ -3,6 +3,10 @@
 #include "common/error.hpp"
 #include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
+#include "control/opi_pinnpc_controller.hpp"
+#include "dynamics/srb_params.hpp"
+#include "mpc/pinn_predictor.hpp"
+#include "mpc/srb_rk4_predictor.hpp"
 #include "control/stand_controller.hpp"
 #include "experiments/identify.hpp"
 
@@ -45,6 +49,34 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.reference.pitch = sc.reference.pitch;
     s.reference.roll = sc.reference.roll;
     auto c = std::make_unique<control::AcqlController>(robot, s);
+    if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
+    return c;
+  }
+  if (sc.controller.name == "opi-pinnpc") {
+    control::OpiPinnpcSettings s;
+    s.identification = identification_settings(sc);
+    s.identify = sc.identification.enabled;
+    s.mass_model = oracle;
+    s.mpc.step_weight = sc.controller.step_weight;
+    s.locomotion.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
+    s.locomotion.gait.period = sc.gait.period;
+    s.locomotion.gait.duty = sc.gait.duty;
+    s.reference.speed = sc.reference.speed;
+    s.reference.height = sc.reference.height;
+    s.reference.pitch = sc.reference.pitch;
+    s.reference.roll = sc.reference.roll;
+    std::shared_ptr<const mpc::Predictor> predictor;
+    if (sc.controller.predictor == "srb-rk4") {
+      predictor = std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot), sc.robot);
+    } else {
+      auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(sc.controller.model));
+      if (s.mpc.dt > model->t_max() + 1e-12)
+        throw InputError(sc.file, "controller.model",
+                         "expected a PINN trained for the MPC step " + std::to_string(s.mpc.dt) + " s, got t_max " +
+                             std::to_string(model->t_max()) + " s");
+      predictor = std::make_shared<const mpc::PinnPredictor>(std::move(model));
+    }
+    auto c = std::make_unique<control::OpiPinnpcController>(robot, s, std::move(predictor));
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
   }

@@ -36,6 +36,24 @@ PayloadConfig parse_payload(const ConfigNode& n) {
   return p;
 }
 
+// A relative path against the working directory, then the scenario's folder and its parents.
+std::string resolve_path(const ConfigNode& node, const std::string& key, const std::string& path,
+                         const std::string& scenario_file) {
+  const fs::path p(path);
+  if (p.is_absolute()) {
+    if (!fs::exists(p)) node.fail(key, "file not found: " + path);
+    return path;
+  }
+  if (fs::exists(p)) return p.lexically_normal().string();
+  fs::path dir = fs::absolute(fs::path(scenario_file)).parent_path();
+  while (!dir.empty()) {
+    if (fs::exists(dir / p)) return (dir / p).lexically_normal().string();
+    if (dir == dir.root_path()) break;
+    dir = dir.parent_path();
+  }
+  node.fail(key, "file not found: " + path);
+}
+
 ControllerConfig parse_controller(const ConfigNode& root) {
   ControllerConfig c;
   const ConfigNode n = root.node("controller");
@@ -60,8 +78,20 @@ ControllerConfig parse_controller(const ConfigNode& root) {
     } else {
       opts->fail("mass_model", "expected nominal or true, got '" + mm + "'");
     }
+    if (c.name == "opi-pinnpc") {
+      c.predictor = opts->get_string("predictor", c.predictor);
+      if (c.predictor != "pinn" && c.predictor != "srb-rk4")
+        opts->fail("predictor", "expected pinn or srb-rk4, got '" + c.predictor + "'");
+      c.model = opts->get_string("model", c.model);
+      c.step_weight = opts->get_double("step_weight", c.step_weight);
+      if (!(std::isfinite(c.step_weight) && c.step_weight >= 0.0))
+        opts->fail("step_weight", "expected a weight >= 0, got " + std::to_string(c.step_weight));
+    }
     opts->finish();
   }
+  if (c.name == "opi-pinnpc" && c.predictor == "pinn")
+    c.model = opts ? resolve_path(*opts, "model", c.model, root.file())
+                   : resolve_path(root, "controller", c.model, root.file());
   return c;
 }
 
@@ -95,20 +125,7 @@ void parse_events(const ConfigNode& list, Scenario& s) {
 }
 
 std::string resolve_robot(const ConfigNode& root, const std::string& scenario_file) {
-  const std::string robot = root.get_string("robot");
-  const fs::path p(robot);
-  if (p.is_absolute()) {
-    if (!fs::exists(p)) root.fail("robot", "file not found: " + robot);
-    return robot;
-  }
-  if (fs::exists(p)) return p.lexically_normal().string();
-  fs::path dir = fs::absolute(fs::path(scenario_file)).parent_path();
-  while (!dir.empty()) {
-    if (fs::exists(dir / p)) return (dir / p).lexically_normal().string();
-    if (dir == dir.root_path()) break;
-    dir = dir.parent_path();
-  }
-  root.fail("robot", "file not found: " + robot);
+  return resolve_path(root, "robot", root.get_string("robot"), scenario_file);
 }
 
 }  // namespace

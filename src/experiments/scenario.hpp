@@ -23,6 +23,11 @@ struct ControllerConfig {
   // Mass the controller's model uses: nominal (robot only; the payload is unknown) or
   // true (the simulator's payload, an oracle for comparisons).
   enum class MassModel { Nominal, True } mass_model = MassModel::Nominal;
+  // opi-pinnpc only: the NMPC's predictor (pinn | srb-rk4), the PINN model file (resolved
+  // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight.
+  std::string predictor = "pinn";
+  std::string model = "models/pinn/kirin-default.h5";
+  double step_weight = 1e-3;
 };
 
 struct IdentificationConfig {

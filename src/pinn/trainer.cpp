@@ -210,6 +210,8 @@ void TrainerSettings::validate(const std::string& source) const {
           dynamics_weight);
   require(std::isfinite(collocation_jitter) && collocation_jitter >= 0.0, source, "loss.collocation_jitter",
           "a number >= 0", collocation_jitter);
+  require(std::isfinite(collocation_jitter_forces) && collocation_jitter_forces >= 0.0, source,
+          "loss.collocation_jitter_forces", "a number >= 0", collocation_jitter_forces);
   require(adam_epochs >= 0, source, "adam.epochs", "an integer >= 0", adam_epochs);
   require(std::isfinite(adam_lr) && adam_lr > 0.0, source, "adam.lr", "a number > 0", adam_lr);
   require(std::isfinite(adam_lr_final) && adam_lr_final > 0.0, source, "adam.lr_final", "a number > 0", adam_lr_final);
@@ -239,6 +241,7 @@ TrainerSettings read_trainer_settings(const ConfigNode& root) {
     s.collocation_fraction = n->get_double("collocation_fraction", s.collocation_fraction);
     s.t_max = n->get_double("t_max", s.t_max);
     s.collocation_jitter = n->get_double("collocation_jitter", s.collocation_jitter);
+    s.collocation_jitter_forces = n->get_double("collocation_jitter_forces", s.collocation_jitter_forces);
     n->finish();
   }
   if (auto n = root.child_opt("adam")) {
@@ -269,7 +272,8 @@ std::string to_yaml(const TrainerSettings& s) {
     << ", activation: " << activation_name(s.activation) << "}\n"
     << "loss: {physics_weight: " << s.physics_weight << ", dynamics_weight: " << s.dynamics_weight
     << ", collocation_fraction: " << s.collocation_fraction
-    << ", t_max: " << s.t_max << ", collocation_jitter: " << s.collocation_jitter << "}\n"
+    << ", t_max: " << s.t_max << ", collocation_jitter: " << s.collocation_jitter
+    << ", collocation_jitter_forces: " << s.collocation_jitter_forces << "}\n"
     << "adam: {epochs: " << s.adam_epochs << ", lr: " << s.adam_lr << ", lr_final: " << s.adam_lr_final
     << ", batch_size: " << s.batch_size << "}\n"
     << "lbfgs: {iterations: " << s.lbfgs_iterations << ", round: " << s.lbfgs_round << ", history: " << s.lbfgs_history
@@ -328,8 +332,11 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
                   row_weight};
 
   torch::Tensor jitter_sd;
-  if (settings.collocation_jitter > 0.0) {
-    jitter_sd = (sd_in * settings.collocation_jitter).to(f32);
+  if (settings.collocation_jitter > 0.0 || settings.collocation_jitter_forces > 0.0) {
+    auto sd = sd_in * settings.collocation_jitter;
+    sd.index_put_({Slice(feat::F, feat::F + 12)}, sd_in.index({Slice(feat::F, feat::F + 12)}) *
+                                                      (settings.collocation_jitter + settings.collocation_jitter_forces));
+    jitter_sd = sd.to(f32);
     jitter_sd[feat::t] = 0.0;
   }
 

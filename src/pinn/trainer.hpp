@@ -34,6 +34,10 @@ struct TrainerSettings {
   double t_max = 0.0;                        // s, collocation range [0, t_max]; 0: the largest T of the pairs
   double collocation_jitter = 0.0;           // ≥ 0: collocation inputs are the batch's pairs' plus Gaussian
                                              // noise of this many input σ per feature (0: the pairs' own)
+  // ≥ 0: Gaussian noise of this many input σ on the collocation points' foot forces only
+  // (added to collocation_jitter's): physics points off the recorded forces, where the data
+  // (closed-loop: forces follow the state) says nothing about the response to the forces.
+  double collocation_jitter_forces = 0.0;
   int adam_epochs = 5000;                    // Adam epochs (passes over the training pairs), ≥ 0
   double adam_lr = 1e-3;                     // Adam learning rate at the first epoch (paper: 1e-3)
   double adam_lr_final = 1e-3;               // learning rate at the last epoch (geometric decay), > 0

@@ -1,0 +1,248 @@
+#include "control/opi_pinnpc_controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "control/mpc_horizon.hpp"
+#include "dynamics/srb_params.hpp"
+
+namespace pinnpc::control {
+
+namespace {
+
+constexpr const char* kSource = "opi-pinnpc settings";
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, double got) {
+  if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
+}
+
+void require_gains(const Vec3& g, const char* field) {
+  for (int i = 0; i < 3; ++i)
+    require(std::isfinite(g(i)) && g(i) >= 0.0, std::string(field) + "[" + std::to_string(i) + "]",
+            "a finite value ≥ 0", g(i));
+}
+
+}  // namespace
+
+mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
+  mpc::MpcSettings s;
+  s.step_weight = 1e-3;
+  return s;
+}
+
+LocomotionAssemblySettings default_opi_pinnpc_locomotion_settings() {
+  LocomotionAssemblySettings l;
+  l.touchdown_depth = 0.02;  // as cmpc (docs/cmpc.md)
+  return l;
+}
+
+void OpiPinnpcSettings::validate() const {
+  identification.validate();
+  mpc.validate();
+  require(mpc_decimation >= 1, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
+  locomotion.validate();
+  reference.validate();
+  require_gains(kp_position, "kp_position");
+  require_gains(kd_position, "kd_position");
+  require_gains(ki_position, "ki_position");
+  require_gains(kp_orientation, "kp_orientation");
+  require_gains(kd_orientation, "kd_orientation");
+  require_gains(ki_orientation, "ki_orientation");
+  require_gains(integral_limit_position, "integral_limit_position");
+  require_gains(integral_limit_orientation, "integral_limit_orientation");
+  qp.validate();
+}
+
+OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
+                                         std::shared_ptr<const mpc::Predictor> predictor)
+    : robot_(robot),
+      settings_(settings),
+      predictor_(std::move(predictor)),
+      srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
+      identification_(robot, settings.identification),
+      legs_(robot, settings.locomotion),
+      ref_(settings.reference),
+      qp_(settings.qp) {
+  settings_.validate();
+  if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
+  mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
+  telemetry_.stance.fill(true);
+}
+
+void OpiPinnpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
+  if (!std::isfinite(mass_kg) || mass_kg < 0.0)
+    throw InputError("", "payload.mass", "expected a finite mass ≥ 0 kg, got " + num(mass_kg));
+  if (!com_offset_B.allFinite())
+    throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
+  oracle_mass_ = mass_kg;
+  oracle_com_B_ = com_offset_B;
+}
+
+void OpiPinnpcController::reset(const RobotMeasurement& m) {
+  estimator_.reset(m);
+  yaw0_ = estimator_.state()(sx::theta + 2);
+  identification_.reset(m);
+  trotting_ = false;
+  t_prev_ = m.t;
+  int_p_.setZero();
+  int_R_.setZero();
+  ticks_to_mpc_ = 0;
+  mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
+  m_p_ = 0.0;
+  r_p_B_.setZero();
+  telemetry_ = identification_.telemetry();
+  telemetry_.tracking = false;
+  if (!settings_.identify) {
+    update_payload();
+    start_trot(m);
+  }
+}
+
+void OpiPinnpcController::update_payload() noexcept {
+  if (settings_.mass_model) {
+    m_p_ = oracle_mass_;
+    r_p_B_ = oracle_com_B_;
+  } else if (settings_.identify) {
+    const ident::PayloadIdentifier& id = identification_.identifier();
+    m_p_ = std::max(0.0, id.payload_mass());
+    r_p_B_ = id.offset_B();
+  } else {
+    m_p_ = 0.0;
+    r_p_B_.setZero();
+  }
+  Vec3 shift = Vec3::Zero();
+  if (settings_.com_footholds && m_p_ > 0.0)
+    shift.head<2>() = m_p_ * (r_p_B_ - robot_.com_B).head<2>() / (robot_.mass_total + m_p_);
+  legs_.set_foothold_shift(shift);
+}
+
+void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
+  trotting_ = true;
+  trot_start_ = m.t;
+  const State& x = estimator_.state();
+  legs_.reset(m.t);
+  ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
+  int_p_.setZero();
+  int_R_.setZero();
+  ticks_to_mpc_ = 0;
+  u_opt_.setZero();
+  const double weight = (robot_.mass_total + m_p_) * kGravity;
+  for (int l = 0; l < kNumLegs; ++l) u_opt_(3 * l + 2) = weight / kNumLegs;
+  qp_.reset(u_opt_);
+}
+
+void OpiPinnpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
+  estimator_.update(m);
+  if (!trotting_) {
+    identification_.step(m, tau);
+    telemetry_ = identification_.telemetry();
+    if (identification_.done()) {
+      update_payload();
+      start_trot(m);
+    }
+    if (!trotting_) {
+      t_prev_ = m.t;
+      return;
+    }
+  }
+  trot_step(m, tau);
+  t_prev_ = m.t;
+}
+
+void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  mpc::HorizonData& d = mpc_->data();
+  fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
+  // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
+  // training data's w_est).
+  d.payload = srb_.payload_params(x.segment<3>(sx::theta), m_p_, r_p_B_ - robot_.com_B);
+  const mpc::MpcStatus st = mpc_->solve(x, u_opt_);
+  ++mpc_updates_;
+  if (mpc::usable(st)) {
+    u_opt_ = mpc_->input(0);
+  } else {
+    ++mpc_failures_;
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      if (!d.stance[0][leg]) u_opt_.segment<3>(3 * leg).setZero();
+  }
+  telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
+  const double dt = std::max(0.0, m.t - t_prev_);
+  const State& x = estimator_.state();
+  const State x_ref = ref_.at(m.t);
+  const bool switched = legs_.plan(m, x, x_ref);
+
+  telemetry_.mpc_ms = -1.0;
+  if (ticks_to_mpc_ <= 0 || switched) {
+    update_mpc(m, x, m.t);
+    ticks_to_mpc_ = settings_.mpc_decimation;
+  }
+  --ticks_to_mpc_;
+
+  // PID feedback (acql's law without its feed-forward).
+  const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
+  const Mat3 R_ref = rotation_from_rpy(x_ref.segment<3>(sx::theta));
+  const Vec3 e_p = x_ref.segment<3>(sx::p) - x.segment<3>(sx::p);
+  const Vec3 e_v = x_ref.segment<3>(sx::v) - x.segment<3>(sx::v);
+  int_p_ = (int_p_ + dt * e_p).cwiseMax(-settings_.integral_limit_position).cwiseMin(settings_.integral_limit_position);
+  const Vec3 a_pid = settings_.kp_position.cwiseProduct(e_p) + settings_.kd_position.cwiseProduct(e_v) +
+                     settings_.ki_position.cwiseProduct(int_p_);
+  const Eigen::AngleAxisd aa(R_ref * R.transpose());
+  const Vec3 e_R_B = R.transpose() * (aa.angle() * aa.axis());
+  const Vec3 e_w_B = R.transpose() * (x_ref.segment<3>(sx::w) - x.segment<3>(sx::w));
+  int_R_ = (int_R_ + dt * e_R_B).cwiseMax(-settings_.integral_limit_orientation).cwiseMin(settings_.integral_limit_orientation);
+  const Vec3 alpha_B = settings_.kp_orientation.cwiseProduct(e_R_B) + settings_.kd_orientation.cwiseProduct(e_w_B) +
+                       settings_.ki_orientation.cwiseProduct(int_R_);
+
+  // Composite forces: the wrench of u_opt about the CoM plus the PID wrench, distributed
+  // over the stance feet within the friction pyramid.
+  const Mat3 I_W = R * robot_.inertia_B * R.transpose();
+  const Vec3 c_W = R * robot_.com_B;
+  std::array<bool, kNumLegs> stance{};
+  FootVecs r;
+  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int l = 0; l < kNumLegs; ++l) {
+    stance[l] = legs_.stance(l);
+    Vec3 contact = m.p_WF[l];
+    contact.z() -= robot_.foot_radius;
+    r.segment<3>(3 * l) = contact - x.segment<3>(sx::p) - c_W;
+    if (stance[l]) {
+      const Vec3 F = u_opt_.segment<3>(3 * l);
+      w.head<3>() += F;
+      w.tail<3>() += Vec3(r.segment<3>(3 * l)).cross(F);
+    }
+  }
+  w.head<3>() += (robot_.mass_total + m_p_) * a_pid;
+  w.tail<3>() += I_W * (R * alpha_B);
+  if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
+  const Input& F = qp_.forces();
+  legs_.apply(m, F, tau);
+
+  telemetry_.x = x;
+  telemetry_.x_ref = x_ref;
+  for (int l = 0; l < kNumLegs; ++l) {
+    telemetry_.stance[l] = stance[l];
+    telemetry_.u_cmd.segment<3>(3 * l) = stance[l] ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
+  }
+  telemetry_.tracking = true;
+  const ident::PayloadIdentifier& id = identification_.identifier();
+  telemetry_.mass_est_kg = m_p_;
+  telemetry_.p_est = mpc_->data().payload.tail<3>();
+  telemetry_.offset_est_m = r_p_B_;
+  telemetry_.identification_done = settings_.identify ? id.done() : false;
+  telemetry_.identification_settled_s = settings_.identify ? id.settled_time() : -1.0;
+}
+
+}  // namespace pinnpc::control

@@ -1,0 +1,153 @@
+// The `opi-pinnpc` controller (control/opi_pinnpc_controller.hpp): closed-loop trots on the
+// MuJoCo robot with an unknown payload — identification, the NMPC with the SRB-RK4 predictor
+// plus PID — the PINN predictor wired through the scenario factory, the allocation-free tick,
+// settings validation.
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "control/opi_pinnpc_controller.hpp"
+#include "dynamics/srb_params.hpp"
+#include "experiments/runner.hpp"
+#include "experiments/scenario.hpp"
+#include "mpc/pinn_predictor.hpp"
+#include "mpc/srb_rk4_predictor.hpp"
+#include "sim/simulator.hpp"
+#include "support/alloc_counter.hpp"
+
+using namespace pinnpc;
+using pinnpc::control::OpiPinnpcController;
+using pinnpc::control::OpiPinnpcSettings;
+
+namespace {
+
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+
+std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
+  return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
+}
+
+struct TrotRun {
+  bool fell = false;
+  double rmse_pos = 0.0, rmse_ori = 0.0, trot_start = 0.0, mass_est = 0.0;
+  int mpc_updates = 0, mpc_failures = 0, qp_failures = 0;
+};
+
+TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st) {
+  sim::Simulator s(kModel);
+  s.reset_standing(2.95);
+  sim::PayloadSpec p;
+  p.mass_kg = m_p;
+  p.com_offset_B = offset;
+  s.set_payload(p);
+  OpiPinnpcController c(s.description(), st, srb_rk4(s.description()));
+  c.reset(s.measure());
+  Vec12 tau;
+  TrotRun r;
+  double sp = 0.0, so = 0.0;
+  long n = 0;
+  const long steps = std::lround(duration / s.timestep());
+  for (long k = 0; k < steps; ++k) {
+    const RobotMeasurement& m = s.measure();
+    c.step(m, tau);
+    const control::ControllerTelemetry& tel = c.telemetry();
+    if (tel.tracking) {
+      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy_from_quat(m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      ++n;
+    }
+    if (s.torso_contact() || m.p_WB.z() < 0.19) {
+      r.fell = true;
+      break;
+    }
+    s.step(tau);
+  }
+  r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
+  r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
+  r.trot_start = c.trot_start_time();
+  r.mass_est = c.telemetry().mass_est_kg;
+  r.mpc_updates = c.mpc_updates();
+  r.mpc_failures = c.mpc_failures();
+  r.qp_failures = c.qp_failures();
+  return r;
+}
+
+}  // namespace
+
+// Identification (≤ 3 s standing), then 4 s of trot at 0.2 m/s with 75 kg off centre, unknown
+// to the controller: the same bounds as acql's closed-loop test (4 cm, 0.04 rad).
+TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor) {
+  const TrotRun r = trot(75.0, Vec3(-0.05, 0.03, 0.0), 7.0, OpiPinnpcSettings{});
+  std::printf("opi-pinnpc (srb-rk4), 75 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
+              r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GT(r.trot_start, 0.5);
+  EXPECT_LE(r.trot_start, 3.0 + 1e-6);
+  EXPECT_NEAR(r.mass_est, 75.0, 0.02 * 75.0);
+  EXPECT_LT(r.rmse_pos, 0.04);
+  EXPECT_LT(r.rmse_ori, 0.04);
+  EXPECT_GT(r.mpc_updates, 300);
+  EXPECT_EQ(r.mpc_failures, 0);
+  EXPECT_EQ(r.qp_failures, 0);
+}
+
+TEST(OpiPinnpcController, TrotTickDoesNotAllocate) {
+  sim::Simulator s(kModel);
+  s.reset_standing(0.5);
+  OpiPinnpcSettings st;
+  st.identify = false;
+  auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
+  for (int which = 0; which < 2; ++which) {
+    s.reset_standing(0.5);
+    OpiPinnpcController c(s.description(), st,
+                          which == 0 ? srb_rk4(s.description())
+                                     : std::shared_ptr<const mpc::Predictor>(std::make_shared<const mpc::PinnPredictor>(model)));
+    c.reset(s.measure());
+    Vec12 tau;
+    for (int k = 0; k < 50; ++k) {
+      c.step(s.measure(), tau);
+      s.step(tau);
+    }
+    test_support::AllocationCounter counter;
+    for (int k = 0; k < 300; ++k) {  // lift-offs, touchdowns, MPC updates
+      c.step(s.measure(), tau);
+      s.step(tau);
+    }
+    EXPECT_EQ(counter.count(), 0) << which;
+    EXPECT_GT(c.mpc_updates(), 30) << which;
+  }
+}
+
+TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
+  sim::Simulator s(kModel);
+  OpiPinnpcSettings st;
+  st.kp_position.x() = -1.0;
+  try {
+    OpiPinnpcController c(s.description(), st, srb_rk4(s.description()));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "kp_position[0]");
+  }
+  st = OpiPinnpcSettings{};
+  st.mpc_decimation = 0;
+  EXPECT_THROW(st.validate(), InputError);
+  EXPECT_THROW(OpiPinnpcController(s.description(), OpiPinnpcSettings{}, nullptr), InputError);
+  // The scenario's controller options: predictor, model, step_weight.
+  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
+  EXPECT_EQ(sc.controller.name, "opi-pinnpc");
+  EXPECT_EQ(sc.controller.predictor, "pinn");
+  EXPECT_DOUBLE_EQ(sc.controller.step_weight, 1e-3);
+}
+
+// The scenario runner with the SRB-RK4 predictor (configs/scenarios/opi-srb-50kg.yaml),
+// shortened to 5 s: no fall, the identification block filled.
+TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
+  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-srb-50kg.yaml");
+  EXPECT_EQ(sc.controller.predictor, "srb-rk4");
+  sc.duration = 5.0;
+  const experiments::RunResult r = experiments::run_scenario(sc, experiments::RunOptions{});
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.metrics["identification"]["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
+  EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
+}
