@@ -2,11 +2,12 @@
 """Trot acceptance table (docs/acql.md): `pinnpc sim` for payloads 25/50/75/100 kg × CoM
 offsets (0, 0), (0.05, 0), (0, −0.04), (−0.05, 0.03) m, trotting at 0.2 m/s for at least
 10 s, with the controllers acql (OPI, then the inverse-dynamics QP), cmpc with the nominal
-mass model and cmpc told the true payload.
+mass model and cmpc told the true payload; optionally opi-pinnpc (OPI, then the NMPC on the
+shipped PINN plus PID; docs/opi-pinnpc.md) and opi-srb (the same with the SRB-RK4 predictor).
 
 Run from the repository root after building:
     python3 scripts/trot_table.py [--pinnpc build/pinnpc] [--out out/trot-table]
-        [--controllers acql,cmpc,cmpc-true] [--noise]
+        [--controllers acql,cmpc,cmpc-true,opi-pinnpc,opi-srb] [--noise]
 Writes one scenario and one output folder per run under --out, prints a Markdown table
 and writes it to OUT/table.md and the figures to OUT/table.json. Exits 1 if an acql run
 fell or missed rmse_position_m ≤ 0.04 or rmse_orientation_rad ≤ 0.04."""
@@ -26,6 +27,8 @@ CONTROLLERS = {
     "acql": ("acql", 13.0),
     "cmpc": ("{name: cmpc, mass_model: nominal}", 10.5),
     "cmpc-true": ("{name: cmpc, mass_model: true}", 10.5),
+    "opi-pinnpc": ("{name: opi-pinnpc, predictor: pinn}", 13.0),
+    "opi-srb": ("{name: opi-pinnpc, predictor: srb-rk4}", 13.0),
 }
 
 
@@ -92,6 +95,15 @@ def main():
             cells.append(f"{r['rmse_position_m']:.4f}{fell} | {r['rmse_orientation_rad']:.4f}")
         lines.append(f"| {row['mass_kg']:.0f} | ({row['offset_m'][0]:+.2f}, {row['offset_m'][1]:+.2f}) | " +
                      " | ".join(cells) + " |")
+    means = []
+    for c in ctrls:
+        runs = [row[c] for row in rows]
+        mp = sum(r["rmse_position_m"] for r in runs) / len(runs)
+        mo = sum(r["rmse_orientation_rad"] for r in runs) / len(runs)
+        falls = sum(1 for r in runs if r["fell"])
+        means.append(f"{c}: mean {mp:.4f} m, {mo:.4f} rad, {falls} fell")
+    lines.append("")
+    lines.append("Means over the cases: " + "; ".join(means) + ".")
     table = "\n".join(lines) + "\n"
     print(table)
     with open(os.path.join(a.out, "table.md"), "w") as f:
