@@ -13,7 +13,12 @@ network:
 loss:
   physics_weight: 1.0       # λ in loss = data + λ physics (paper: 1)
   collocation_fraction: 0.25  # physics points per data pair of a mini-batch
-  collocation_jitter: 0.0   # collocation at the pairs' own inputs (times t ~ U[0, t_max] fresh each epoch)
+  collocation_jitter: 0.0   # collocation at the pairs' own inputs (times t ~ U[0, t_max] fresh each epoch) …
+  # … with their foot forces moved by 0.1 σ (≈ 25 N): physics points off the recorded forces.
+  # The dataset is closed-loop (the forces follow the state), so the data alone cannot tell
+  # the network how the robot responds to a force; the NMPC needs exactly that
+  # (docs/pinn.md "The physics loss and the force response", docs/opi-pinnpc.md).
+  collocation_jitter_forces: 0.1
   t_max: 0.03               # s, the MPC's step
 adam:
   epochs: 5000

@@ -6,7 +6,7 @@
 #   build/pinnpc eval-model --model data/quick-pinn.h5 --data data/quick.h5 --out data/quick-eval
 # Keys and choices: docs/pinn.md.
 network: {hidden_layers: 4, hidden_width: 96, activation: relu}
-loss: {physics_weight: 1.0, collocation_fraction: 0.25, t_max: 0.03}
+loss: {physics_weight: 1.0, collocation_fraction: 0.25, t_max: 0.03, collocation_jitter_forces: 0.1}  # as paper.yaml
 adam: {epochs: 300, lr: 1.0e-3, lr_final: 1.0e-4, batch_size: 512}
 lbfgs: {iterations: 40, round: 20, history: 50}
 data:

@@ -36,7 +36,7 @@ void require_gains(const Vec3& g, const char* field) {
 
 mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
   mpc::MpcSettings s;
-  s.step_weight = 1e-3;
+  s.step_weight = 1e-4;
   return s;
 }
 

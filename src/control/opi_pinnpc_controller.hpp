@@ -33,8 +33,8 @@
 
 namespace pinnpc::control {
 
-// The MPC settings of opi-pinnpc: the cmpc problem with the proximal step weight 1e-3 that
-// settles the PINN's real-time iterations (docs/mpc.md).
+// The MPC settings of opi-pinnpc: the cmpc problem with the proximal step weight 1e-4 that
+// did best in a sweep on the 50 kg trot (docs/opi-pinnpc.md).
 mpc::MpcSettings default_opi_pinnpc_mpc_settings();
 // The gait and legs of cmpc (its footholds, swing, leg PD and 2 cm touchdown depth).
 LocomotionAssemblySettings default_opi_pinnpc_locomotion_settings();

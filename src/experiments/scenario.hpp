@@ -27,7 +27,7 @@ struct ControllerConfig {
   // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight.
   std::string predictor = "pinn";
   std::string model = "models/pinn/kirin-default.h5";
-  double step_weight = 1e-3;
+  double step_weight = 1e-4;
 };
 
 struct IdentificationConfig {

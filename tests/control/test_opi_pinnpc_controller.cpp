@@ -137,7 +137,7 @@ TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
   experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
   EXPECT_EQ(sc.controller.name, "opi-pinnpc");
   EXPECT_EQ(sc.controller.predictor, "pinn");
-  EXPECT_DOUBLE_EQ(sc.controller.step_weight, 1e-3);
+  EXPECT_DOUBLE_EQ(sc.controller.step_weight, 1e-4);
 }
 
 // The scenario runner with the SRB-RK4 predictor (configs/scenarios/opi-srb-50kg.yaml),

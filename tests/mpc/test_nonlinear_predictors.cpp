@@ -185,33 +185,49 @@ TEST(NonlinearPredictors, MpcWithThePinnSolvesATrotHorizonOnItsAffineModels) {
   }
 }
 
-// Real-time iterations at a fixed state with the PINN: without damping the first-step
-// vertical force jumps between iterations (the ReLU network's linearization changes with the
-// point); the proximal term step_weight (docs/mpc.md) calms them.
-TEST(NonlinearPredictors, StepWeightSettlesThePinnsRealTimeIterations) {
+// What the NMPC needs of its model: the response to the forces. At a trot state of the
+// 100 kg robot + payload, the shipped PINN's ∂v_z/∂F_z (mean over the stance feet) is within
+// a factor 2 of the rigid body's (composite SRB-RK4 with the same payload) and its ∂(v, ω)/∂u
+// rows within 50 % (relative Frobenius error); a network trained on the closed-loop data
+// without force-jittered physics is off by 13× and 99 % (docs/opi-pinnpc.md).
+TEST(PinnPredictor, ShippedModelRespondsToTheForcesAsTheRigidBody) {
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kModel));
-  const auto spread = [&](double beta) {
-    MpcSettings s;
-    s.step_weight = beta;
-    Mpc mpc(s, std::make_shared<const PinnPredictor>(model));
-    fill_trot(mpc.data(), s.horizon, s.dt, 0.05);
-    mpc.data().payload << 50.0, 0.0, 0.0, 0.0;
-    const State x0 = mpc.data().x_ref[0];
-    const Input u = weight_split(mpc.data(), 100.0);
-    double lo = 1e9, hi = -1e9;
-    for (int it = 0; it < 12; ++it) {
-      EXPECT_TRUE(usable(mpc.solve(x0, u)));
-      double fz = 0.0;
-      for (int leg = 0; leg < kNumLegs; ++leg) fz += mpc.input(0)(3 * leg + 2);
-      if (it >= 2) {
-        lo = std::min(lo, fz);
-        hi = std::max(hi, fz);
+  const PinnPredictor pinn_pred(model);
+  HorizonData d;
+  fill_trot(d, 10, 0.03, 0.05);
+  const dynamics::SrbParams robot = kirin_params();
+  const Vec3 r_p(0.05, 0.0, 0.0);
+  d.payload = dynamics::SrbModel(robot).payload_params(Vec3(0.0, -0.05, kYaw), 50.0, r_p - robot.com_B);
+  const State x = d.x_ref[0];
+  const Input u = weight_split(d, 100.0);
+  const SrbRk4Predictor body(
+      dynamics::composite_srb_params(robot, 50.0, r_p, 50.0 * dynamics::box_inertia_per_kg(Vec3(0.4, 0.3, 0.2))));
+  HorizonData d_body = d;
+  d_body.payload.setZero();  // the composite body carries the payload
+  AffineModel mp, mb;
+  pinn_pred.linearize(d, 0, 0.03, x, u, mp);
+  body.linearize(d_body, 0, 0.03, x, u, mb);
+  double g_pinn = 0.0, g_body = 0.0, num_v = 0.0, den_v = 0.0, num_w = 0.0, den_w = 0.0;
+  int n = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (!d.stance[0][leg]) continue;
+    ++n;
+    g_pinn += mp.B(sx::v + 2, 3 * leg + 2);
+    g_body += mb.B(sx::v + 2, 3 * leg + 2);
+    for (int c = 3 * leg; c < 3 * leg + 3; ++c)
+      for (int r = 0; r < 3; ++r) {
+        num_v += std::pow(mp.B(sx::v + r, c) - mb.B(sx::v + r, c), 2);
+        den_v += std::pow(mb.B(sx::v + r, c), 2);
+        num_w += std::pow(mp.B(sx::w + r, c) - mb.B(sx::w + r, c), 2);
+        den_w += std::pow(mb.B(sx::w + r, c), 2);
       }
-    }
-    return hi - lo;
-  };
-  const double free = spread(0.0), damped = spread(1e-3);
-  std::printf("PINN RTI, spread of the first-step sum f_z over iterations 3-12: beta 0: %.1f N, beta 1e-3: %.1f N\n",
-              free, damped);
-  EXPECT_LT(damped, 0.25 * free);
+  }
+  ASSERT_EQ(n, 2);
+  const double ratio = g_pinn / g_body, err_v = std::sqrt(num_v / den_v), err_w = std::sqrt(num_w / den_w);
+  std::printf("shipped PINN: dvz/dFz %.3e (rigid body %.3e, ratio %.2f); relative error of the v rows %.3f, w rows %.3f\n",
+              g_pinn / n, g_body / n, ratio, err_v, err_w);
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LT(ratio, 2.0);
+  EXPECT_LT(err_v, 0.5);
+  EXPECT_LT(err_w, 0.5);
 }

@@ -21,8 +21,9 @@ namespace {
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
 
 // One-step RMSE bounds on the 115 kg trot, set at about twice the errors of the first shipped
-// model (paper payload physics: 1.16e-4 m, 2.45e-4 rad, 3.95e-3 m/s) and kept for the current
-// one (composite payload physics: 9.35e-5 m, 2.10e-4 rad, 4.38e-3 m/s; docs/pinn.md).
+// model (paper payload physics: 1.16e-4 m, 2.45e-4 rad, 3.95e-3 m/s) and kept since
+// (composite physics: 9.35e-5 m, 2.10e-4 rad, 4.38e-3 m/s; with force-jittered physics, the
+// current one: 1.96e-4 m, 3.24e-4 rad, 4.65e-3 m/s; docs/pinn.md).
 constexpr double kMaxPositionM = 2.5e-4;
 constexpr double kMaxOrientationRad = 5.0e-4;
 constexpr double kMaxVelocityMps = 8.0e-3;
@@ -73,7 +74,7 @@ TEST(DefaultModel, PredictsATrotWithAPayloadOutsideItsTrainingDraws) {
   EXPECT_LT(pinn.orientation_rad, kMaxOrientationRad);
   EXPECT_LT(pinn.velocity_mps, kMaxVelocityMps);
   // And a useful one there: far better than the SRB model that ignores the payload, and
-  // better in orientation than the SRB model with the identified payload (measured 3.3×).
+  // better in orientation than the SRB model with the identified payload (measured 2.2×).
   EXPECT_LT(pinn.velocity_mps, 0.1 * e.one_step[2].velocity_mps);
   EXPECT_LT(pinn.orientation_rad, 0.5 * e.one_step[3].orientation_rad);
   std::filesystem::remove_all(dir);
