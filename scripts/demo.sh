@@ -14,6 +14,14 @@ echo "demo: trotting 10 s at 0.2 m/s with a 50 kg payload (convex MPC, payload u
 "$BUILD/pinnpc" sim --scenario configs/scenarios/trot-50kg.yaml --out "$OUT/trot-50kg"
 /usr/bin/python3 scripts/plot_run.py "$OUT/trot-50kg/log.csv" "$OUT/trot-50kg/tracking.png"
 
+echo "demo: OPI-PINNPC (the paper's method) and ACQL (its baseline), 50 kg unknown: identification, then 10 s of trot"
+"$BUILD/pinnpc" sim --scenario configs/scenarios/opi-pinnpc-50kg.yaml --out "$OUT/opi-pinnpc-50kg"
+/usr/bin/python3 scripts/plot_run.py "$OUT/opi-pinnpc-50kg/log.csv" "$OUT/opi-pinnpc-50kg/tracking.png"
+"$BUILD/pinnpc" sim --scenario configs/scenarios/acql-50kg.yaml --out "$OUT/acql-50kg"
+/usr/bin/python3 scripts/plot_run.py "$OUT/acql-50kg/log.csv" "$OUT/acql-50kg/tracking.png"
+
 echo "demo: outputs"
 echo "  $OUT/stand-100kg/{log.csv,metrics.json}"
 echo "  $OUT/trot-50kg/{log.csv,metrics.json,tracking.png}"
+echo "  $OUT/opi-pinnpc-50kg/{log.csv,metrics.json,tracking.png}"
+echo "  $OUT/acql-50kg/{log.csv,metrics.json,tracking.png}"
