@@ -148,14 +148,7 @@ void AcqlSettings::validate() const {
   identification.validate();
   locomotion.validate();
   reference.validate();
-  require_gains(kp_position, "kp_position", false);
-  require_gains(kd_position, "kd_position", false);
-  require_gains(ki_position, "ki_position", false);
-  require_gains(kp_orientation, "kp_orientation", false);
-  require_gains(kd_orientation, "kd_orientation", false);
-  require_gains(ki_orientation, "ki_orientation", false);
-  require_gains(integral_limit_position, "integral_limit_position", false);
-  require_gains(integral_limit_orientation, "integral_limit_orientation", false);
+  pid.validate(kSource);
   require(qp_decimation >= 1, "qp_decimation", "an integer ≥ 1", qp_decimation);
   qp.validate();
 }
@@ -166,7 +159,8 @@ AcqlController::AcqlController(const RobotDescription& robot, const AcqlSettings
       identification_(robot, settings.identification),
       legs_(robot, settings.locomotion),
       ref_(settings.reference),
-      qp_(settings.qp) {
+      qp_(settings.qp),
+      pid_(settings.pid) {
   settings_.validate();
   telemetry_.stance.fill(true);
 }
@@ -186,8 +180,7 @@ void AcqlController::reset(const RobotMeasurement& m) {
   identification_.reset(m);
   trotting_ = false;
   t_prev_ = m.t;
-  int_p_.setZero();
-  int_R_.setZero();
+  pid_.reset();
   qp_failures_ = qp_solves_ = 0;
   ticks_to_qp_ = 0;
   m_p_ = 0.0;
@@ -204,8 +197,7 @@ void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
   legs_.reset(m.t);
   ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
-  int_p_.setZero();
-  int_R_.setZero();
+  pid_.reset();
   ticks_to_qp_ = 0;
   Input F0 = Input::Zero();
   const double weight = (robot_.mass_total + m_p_) * kGravity;
@@ -263,20 +255,8 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   if (settings_.mass_model || settings_.identification.ident.continuous) update_payload_terms();
 
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
-  const Mat3 R_ref = rotation_from_rpy(x_ref.segment<3>(sx::theta));
-  // Position PID (world axes).
-  const Vec3 e_p = x_ref.segment<3>(sx::p) - x.segment<3>(sx::p);
-  const Vec3 e_v = x_ref.segment<3>(sx::v) - x.segment<3>(sx::v);
-  int_p_ = (int_p_ + dt * e_p).cwiseMax(-settings_.integral_limit_position).cwiseMin(settings_.integral_limit_position);
-  const Vec3 a_des = settings_.kp_position.cwiseProduct(e_p) + settings_.kd_position.cwiseProduct(e_v) +
-                     settings_.ki_position.cwiseProduct(int_p_);
-  // Orientation PID (torso axes), e_R = log(R_ref Rᵀ).
-  const Eigen::AngleAxisd aa(R_ref * R.transpose());
-  const Vec3 e_R_B = R.transpose() * (aa.angle() * aa.axis());
-  const Vec3 e_w_B = R.transpose() * (x_ref.segment<3>(sx::w) - x.segment<3>(sx::w));
-  int_R_ = (int_R_ + dt * e_R_B).cwiseMax(-settings_.integral_limit_orientation).cwiseMin(settings_.integral_limit_orientation);
-  const Vec3 alpha_B = settings_.kp_orientation.cwiseProduct(e_R_B) + settings_.kd_orientation.cwiseProduct(e_w_B) +
-                       settings_.ki_orientation.cwiseProduct(int_R_);
+  Vec3 a_des, alpha_B;
+  pid_.update(x, x_ref, dt, a_des, alpha_B);
   // Desired wrench of the feet about the nominal CoM.
   const Mat3 I_W = R * robot_.inertia_B * R.transpose();
   const Vec3 c_W = R * robot_.com_B;

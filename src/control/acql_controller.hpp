@@ -25,6 +25,7 @@
 #include "control/controller.hpp"
 #include "control/identification_controller.hpp"
 #include "control/locomotion_assembly.hpp"
+#include "control/pose_pid.hpp"
 #include "locomotion/reference_trajectory.hpp"
 #include "locomotion/state_estimator.hpp"
 #include "qp/solver.hpp"
@@ -89,14 +90,7 @@ struct AcqlSettings {
   bool mass_model = false;
   LocomotionAssemblySettings locomotion;       // gait, footholds, swing, legs (as cmpc)
   locomotion::ReferenceSettings reference;     // forward speed, height, roll, pitch
-  Vec3 kp_position = Vec3(100.0, 100.0, 400.0);  // 1/s², per world axis, ≥ 0
-  Vec3 kd_position = Vec3(20.0, 20.0, 40.0);     // 1/s, per world axis, ≥ 0
-  Vec3 ki_position = Vec3(20.0, 20.0, 400.0);    // 1/s³, per world axis, ≥ 0
-  Vec3 kp_orientation = Vec3(400.0, 400.0, 100.0);  // 1/s², per torso axis (roll, pitch, yaw), ≥ 0
-  Vec3 kd_orientation = Vec3(40.0, 40.0, 20.0);     // 1/s, per torso axis, ≥ 0
-  Vec3 ki_orientation = Vec3(200.0, 200.0, 0.0);    // 1/s³, per torso axis, ≥ 0
-  Vec3 integral_limit_position = Vec3(0.05, 0.05, 0.05);     // m·s, |∫ e_p| clamp, ≥ 0
-  Vec3 integral_limit_orientation = Vec3(0.05, 0.05, 0.05);  // rad·s, |∫ e_R| clamp, ≥ 0
+  PosePidSettings pid;  // the pose PID (gains per axis, integral clamps; control/pose_pid.hpp)
   // Shift the footholds by the horizontal CoM displacement the payload causes,
   // m̂_p (r̂_p − com_B)_xy / (m + m̂_p) (torso frame), so that a trot's diagonal support line
   // passes under the loaded robot's CoM (docs/acql.md).
@@ -154,7 +148,7 @@ class AcqlController final : public Controller {
   double m_p_ = 0.0;               // kg, payload mass used
   Vec3 r_p_B_ = Vec3::Zero();      // m, torso frame, payload CoM offset used (foothold shift)
   Vec3 tau_p_W_ = Vec3::Zero();    // N·m, world, payload weight moment about the CoM used
-  Vec3 int_p_ = Vec3::Zero(), int_R_ = Vec3::Zero();
+  PosePid pid_;
   int ticks_to_qp_ = 0, qp_failures_ = 0, qp_solves_ = 0;
   ControllerTelemetry telemetry_;
 };

@@ -26,11 +26,6 @@ void require(bool ok, const std::string& field, const std::string& expected, dou
   if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
 }
 
-void require_gains(const Vec3& g, const char* field) {
-  for (int i = 0; i < 3; ++i)
-    require(std::isfinite(g(i)) && g(i) >= 0.0, std::string(field) + "[" + std::to_string(i) + "]",
-            "a finite value ≥ 0", g(i));
-}
 
 }  // namespace
 
@@ -38,6 +33,17 @@ mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
   mpc::MpcSettings s;
   s.step_weight = 1e-4;
   return s;
+}
+
+PosePidSettings default_opi_pinnpc_pid_settings() {
+  PosePidSettings p;
+  p.kp_position = Vec3(25.0, 25.0, 100.0);
+  p.kd_position = Vec3(5.0, 5.0, 10.0);
+  p.ki_position = Vec3(10.0, 10.0, 100.0);
+  p.kp_orientation = Vec3(100.0, 100.0, 25.0);
+  p.kd_orientation = Vec3(10.0, 10.0, 5.0);
+  p.ki_orientation = Vec3(50.0, 50.0, 0.0);
+  return p;
 }
 
 LocomotionAssemblySettings default_opi_pinnpc_locomotion_settings() {
@@ -52,14 +58,7 @@ void OpiPinnpcSettings::validate() const {
   require(mpc_decimation >= 1, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
   locomotion.validate();
   reference.validate();
-  require_gains(kp_position, "kp_position");
-  require_gains(kd_position, "kd_position");
-  require_gains(ki_position, "ki_position");
-  require_gains(kp_orientation, "kp_orientation");
-  require_gains(kd_orientation, "kd_orientation");
-  require_gains(ki_orientation, "ki_orientation");
-  require_gains(integral_limit_position, "integral_limit_position");
-  require_gains(integral_limit_orientation, "integral_limit_orientation");
+  pid.validate(kSource);
   qp.validate();
 }
 
@@ -72,7 +71,8 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
       identification_(robot, settings.identification),
       legs_(robot, settings.locomotion),
       ref_(settings.reference),
-      qp_(settings.qp) {
+      qp_(settings.qp),
+      pid_(settings.pid) {
   settings_.validate();
   if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
@@ -94,8 +94,7 @@ void OpiPinnpcController::reset(const RobotMeasurement& m) {
   identification_.reset(m);
   trotting_ = false;
   t_prev_ = m.t;
-  int_p_.setZero();
-  int_R_.setZero();
+  pid_.reset();
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
   m_p_ = 0.0;
@@ -132,8 +131,7 @@ void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
   legs_.reset(m.t);
   ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
-  int_p_.setZero();
-  int_R_.setZero();
+  pid_.reset();
   ticks_to_mpc_ = 0;
   u_opt_.setZero();
   const double weight = (robot_.mass_total + m_p_) * kGravity;
@@ -193,18 +191,8 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
 
   // PID feedback (acql's law without its feed-forward).
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
-  const Mat3 R_ref = rotation_from_rpy(x_ref.segment<3>(sx::theta));
-  const Vec3 e_p = x_ref.segment<3>(sx::p) - x.segment<3>(sx::p);
-  const Vec3 e_v = x_ref.segment<3>(sx::v) - x.segment<3>(sx::v);
-  int_p_ = (int_p_ + dt * e_p).cwiseMax(-settings_.integral_limit_position).cwiseMin(settings_.integral_limit_position);
-  const Vec3 a_pid = settings_.kp_position.cwiseProduct(e_p) + settings_.kd_position.cwiseProduct(e_v) +
-                     settings_.ki_position.cwiseProduct(int_p_);
-  const Eigen::AngleAxisd aa(R_ref * R.transpose());
-  const Vec3 e_R_B = R.transpose() * (aa.angle() * aa.axis());
-  const Vec3 e_w_B = R.transpose() * (x_ref.segment<3>(sx::w) - x.segment<3>(sx::w));
-  int_R_ = (int_R_ + dt * e_R_B).cwiseMax(-settings_.integral_limit_orientation).cwiseMin(settings_.integral_limit_orientation);
-  const Vec3 alpha_B = settings_.kp_orientation.cwiseProduct(e_R_B) + settings_.kd_orientation.cwiseProduct(e_w_B) +
-                       settings_.ki_orientation.cwiseProduct(int_R_);
+  Vec3 a_pid, alpha_B;
+  pid_.update(x, x_ref, dt, a_pid, alpha_B);
 
   // Composite forces: the wrench of u_opt about the CoM plus the PID wrench, distributed
   // over the stance feet within the friction pyramid.

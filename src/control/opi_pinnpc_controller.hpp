@@ -26,6 +26,7 @@
 #include "control/controller.hpp"
 #include "control/identification_controller.hpp"
 #include "control/locomotion_assembly.hpp"
+#include "control/pose_pid.hpp"
 #include "dynamics/srb_model.hpp"
 #include "locomotion/reference_trajectory.hpp"
 #include "locomotion/state_estimator.hpp"
@@ -38,6 +39,9 @@ namespace pinnpc::control {
 mpc::MpcSettings default_opi_pinnpc_mpc_settings();
 // The gait and legs of cmpc (its footholds, swing, leg PD and 2 cm touchdown depth).
 LocomotionAssemblySettings default_opi_pinnpc_locomotion_settings();
+// The PID of the composite controller: ¼ of acql's proportional and derivative gains,
+// smaller integral gains (the MPC carries the load).
+PosePidSettings default_opi_pinnpc_pid_settings();
 
 struct OpiPinnpcSettings {
   IdentificationControllerSettings identification;  // the OPI phase (stand PID, laws, max_time)
@@ -47,15 +51,8 @@ struct OpiPinnpcSettings {
   int mpc_decimation = 10;    // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
   LocomotionAssemblySettings locomotion = default_opi_pinnpc_locomotion_settings();  // as cmpc
   locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch
-  // PID feedback of the composite controller (acql's law; gains ≥ 0, 0 switches a term off).
-  Vec3 kp_position = Vec3(25.0, 25.0, 100.0);    // 1/s², per world axis
-  Vec3 kd_position = Vec3(5.0, 5.0, 10.0);       // 1/s
-  Vec3 ki_position = Vec3(10.0, 10.0, 100.0);    // 1/s³
-  Vec3 kp_orientation = Vec3(100.0, 100.0, 25.0);  // 1/s², per torso axis
-  Vec3 kd_orientation = Vec3(10.0, 10.0, 5.0);     // 1/s
-  Vec3 ki_orientation = Vec3(50.0, 50.0, 0.0);     // 1/s³
-  Vec3 integral_limit_position = Vec3(0.05, 0.05, 0.05);     // m·s, ≥ 0
-  Vec3 integral_limit_orientation = Vec3(0.05, 0.05, 0.05);  // rad·s, ≥ 0
+  // PID feedback of the composite controller (acql's law; a zero gain switches a term off).
+  PosePidSettings pid = default_opi_pinnpc_pid_settings();
   bool com_footholds = true;  // shift the footholds under the loaded CoM (as acql)
   AcqlQpSettings qp;          // the force QP of the composite forces
   // Throws InputError("opi-pinnpc settings" or the sub-settings' source, field, …).
@@ -113,7 +110,7 @@ class OpiPinnpcController final : public Controller {
   double m_p_ = 0.0;           // kg, payload mass in use
   Vec3 r_p_B_ = Vec3::Zero();  // m, torso frame from the torso origin, payload CoM in use
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
-  Vec3 int_p_ = Vec3::Zero(), int_R_ = Vec3::Zero();
+  PosePid pid_;
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
   ControllerTelemetry telemetry_;
 };

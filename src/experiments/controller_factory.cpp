@@ -12,6 +12,28 @@
 
 namespace pinnpc::experiments {
 
+namespace {
+
+// The scenario's gait and trot reference, as every trotting controller takes them.
+locomotion::GaitSettings gait_of(const Scenario& sc) {
+  locomotion::GaitSettings g;
+  g.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
+  g.period = sc.gait.period;
+  g.duty = sc.gait.duty;
+  return g;
+}
+
+locomotion::ReferenceSettings reference_of(const Scenario& sc) {
+  locomotion::ReferenceSettings r;
+  r.speed = sc.reference.speed;
+  r.height = sc.reference.height;
+  r.pitch = sc.reference.pitch;
+  r.roll = sc.reference.roll;
+  return r;
+}
+
+}  // namespace
+
 std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const RobotDescription& robot,
                                                      const sim::PayloadSpec& payload_truth) {
   const bool oracle = sc.controller.mass_model == ControllerConfig::MassModel::True;
@@ -25,13 +47,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   if (sc.controller.name == "cmpc") {
     control::CmpcSettings s;
     s.mass_model = oracle;
-    s.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
-    s.gait.period = sc.gait.period;
-    s.gait.duty = sc.gait.duty;
-    s.reference.speed = sc.reference.speed;
-    s.reference.height = sc.reference.height;
-    s.reference.pitch = sc.reference.pitch;
-    s.reference.roll = sc.reference.roll;
+    s.gait = gait_of(sc);
+    s.reference = reference_of(sc);
     auto c = std::make_unique<control::CmpcController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
@@ -41,13 +58,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.identification = identification_settings(sc);
     s.identify = sc.identification.enabled;
     s.mass_model = oracle;
-    s.locomotion.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
-    s.locomotion.gait.period = sc.gait.period;
-    s.locomotion.gait.duty = sc.gait.duty;
-    s.reference.speed = sc.reference.speed;
-    s.reference.height = sc.reference.height;
-    s.reference.pitch = sc.reference.pitch;
-    s.reference.roll = sc.reference.roll;
+    s.locomotion.gait = gait_of(sc);
+    s.reference = reference_of(sc);
     auto c = std::make_unique<control::AcqlController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
@@ -58,13 +70,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.identify = sc.identification.enabled;
     s.mass_model = oracle;
     s.mpc.step_weight = sc.controller.step_weight;
-    s.locomotion.gait.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
-    s.locomotion.gait.period = sc.gait.period;
-    s.locomotion.gait.duty = sc.gait.duty;
-    s.reference.speed = sc.reference.speed;
-    s.reference.height = sc.reference.height;
-    s.reference.pitch = sc.reference.pitch;
-    s.reference.roll = sc.reference.roll;
+    s.locomotion.gait = gait_of(sc);
+    s.reference = reference_of(sc);
     std::shared_ptr<const mpc::Predictor> predictor;
     if (sc.controller.predictor == "srb-rk4") {
       predictor = std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot), sc.robot);

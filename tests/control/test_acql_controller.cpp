@@ -213,7 +213,7 @@ TEST(AcqlController, TrotTickDoesNotAllocate) {
 TEST(AcqlController, SettingsAreValidated) {
   sim::Simulator s(kModel);
   AcqlSettings st;
-  st.kp_position.x() = -1.0;
+  st.pid.kp_position.x() = -1.0;
   try {
     AcqlController c(s.description(), st);
     FAIL();

@@ -122,7 +122,7 @@ TEST(OpiPinnpcController, TrotTickDoesNotAllocate) {
 TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
   sim::Simulator s(kModel);
   OpiPinnpcSettings st;
-  st.kp_position.x() = -1.0;
+  st.pid.kp_position.x() = -1.0;
   try {
     OpiPinnpcController c(s.description(), st, srb_rk4(s.description()));
     FAIL();
