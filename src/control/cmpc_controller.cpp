@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "control/payload.hpp"
 #include "control/mpc_horizon.hpp"
 #include "dynamics/srb_params.hpp"
 
@@ -60,10 +61,7 @@ CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings
 }
 
 void CmpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
-  if (!std::isfinite(mass_kg) || mass_kg < 0.0)
-    throw InputError("", "payload.mass", "expected a finite mass >= 0 kg, got " + num(mass_kg));
-  if (!com_offset_B.allFinite())
-    throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
+  validate_payload(mass_kg, com_offset_B);
   payload_mass_kg_ = mass_kg;
   payload_com_B_ = com_offset_B;
 }

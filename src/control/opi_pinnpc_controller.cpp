@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "control/payload.hpp"
 #include "common/rotation.hpp"
 #include "control/mpc_horizon.hpp"
 #include "dynamics/srb_params.hpp"
@@ -80,10 +81,7 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
 }
 
 void OpiPinnpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
-  if (!std::isfinite(mass_kg) || mass_kg < 0.0)
-    throw InputError("", "payload.mass", "expected a finite mass ≥ 0 kg, got " + num(mass_kg));
-  if (!com_offset_B.allFinite())
-    throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
+  validate_payload(mass_kg, com_offset_B);
   oracle_mass_ = mass_kg;
   oracle_com_B_ = com_offset_B;
 }
@@ -119,10 +117,7 @@ void OpiPinnpcController::update_payload() noexcept {
     m_p_ = 0.0;
     r_p_B_.setZero();
   }
-  Vec3 shift = Vec3::Zero();
-  if (settings_.com_footholds && m_p_ > 0.0)
-    shift.head<2>() = m_p_ * (r_p_B_ - robot_.com_B).head<2>() / (robot_.mass_total + m_p_);
-  legs_.set_foothold_shift(shift);
+  legs_.set_foothold_shift(settings_.com_footholds ? payload_com_shift(robot_, m_p_, r_p_B_) : Vec3::Zero());
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {

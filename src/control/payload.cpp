@@ -1,0 +1,26 @@
+#include "control/payload.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace pinnpc::control {
+
+void validate_payload(double mass_kg, const Vec3& com_offset_B) {
+  if (!std::isfinite(mass_kg) || mass_kg < 0.0) {
+    std::ostringstream v;
+    v << mass_kg;
+    throw InputError("", "payload.mass", "expected a finite mass ≥ 0 kg, got " + v.str());
+  }
+  if (!com_offset_B.allFinite())
+    throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
+}
+
+Vec3 payload_com_shift(const RobotDescription& robot, double m_p, const Vec3& r_p_B) noexcept {
+  Vec3 shift = Vec3::Zero();
+  if (m_p > 0.0) shift.head<2>() = m_p * (r_p_B - robot.com_B).head<2>() / (robot.mass_total + m_p);
+  return shift;
+}
+
+}  // namespace pinnpc::control
