@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <filesystem>
 
 namespace pinnpc::experiments {
@@ -84,8 +85,11 @@ ControllerConfig parse_controller(const ConfigNode& root) {
         opts->fail("predictor", "expected pinn or srb-rk4, got '" + c.predictor + "'");
       c.model = opts->get_string("model", c.model);
       c.step_weight = opts->get_double("step_weight", c.step_weight);
-      if (!(std::isfinite(c.step_weight) && c.step_weight >= 0.0))
-        opts->fail("step_weight", "expected a weight >= 0, got " + std::to_string(c.step_weight));
+      if (!(std::isfinite(c.step_weight) && c.step_weight >= 0.0)) {
+        std::ostringstream v;
+        v << c.step_weight;
+        opts->fail("step_weight", "expected a weight >= 0, got " + v.str());
+      }
     }
     opts->finish();
   }

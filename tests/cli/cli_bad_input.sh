@@ -37,6 +37,9 @@ check unknown-controller "${base/controller: stand/controller: pid9000}" "contro
 check missing-mjcf "${base/models\/kirin\/kirin.xml/models/kirin/nope.xml}" "robot: file not found: models/kirin/nope.xml"
 check unknown-key "$base
 colour: red" "colour: unknown key"
+check opi-predictor "${base/controller: stand/controller: {name: opi-pinnpc, predictor: lstm\}}" "controller.predictor: expected pinn or srb-rk4, got 'lstm'"
+check opi-model "${base/controller: stand/controller: {name: opi-pinnpc, model: models/pinn/none.h5\}}" "controller.model: file not found: models/pinn/none.h5"
+check opi-step-weight "${base/controller: stand/controller: {name: opi-pinnpc, step_weight: -1\}}" "controller.step_weight: expected a weight >= 0, got -1"
 
 # A missing scenario file.
 "$PINNPC" sim --scenario "$work/none.yaml" --out "$work/out-none" 2> "$work/stderr"
