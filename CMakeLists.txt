@@ -12,8 +12,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # base_dir = the checkout: paths inside it reach ccache relative to the build folder, so a
+  # second checkout (a CI clone, a worktree) hits the cache of the first.
+  set(PINNPC_CCACHE env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PINNPC_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${PINNPC_CCACHE})
 endif()
 
 # Where ../shared (QP test problems, the paper) lives; tests that need it skip without it.
