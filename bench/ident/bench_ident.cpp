@@ -58,7 +58,7 @@ BENCHMARK(BM_PayloadIdentifierUpdate);
 void BM_AcqlTrotStep(benchmark::State& state) {
   sim::Simulator s(kModel);
   control::AcqlSettings st;
-  st.identify = false;
+  st.payload.identify = false;
   control::AcqlController c(s.description(), st);
   const std::vector<RobotMeasurement> ms = record(c, s, 2.0);
   c.reset(ms.front());

@@ -2,7 +2,7 @@
 # 0.2 m/s with the NMPC predicting with the PINN (models/pinn/kirin-default.h5) plus PID,
 # carrying 50 kg at (0.05, 0) m unknown to the controller. docs/opi-pinnpc.md.
 robot: models/kirin/kirin.xml
-controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, step_weight: 1.0e-4}
+controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5}
 duration: 13.0
 seed: 1
 payload: {mass: 50.0, com_offset: [0.05, 0.0, 0.0]}

@@ -20,16 +20,10 @@ std::string num(double v) {
   return s.str();
 }
 
-// The gait-and-legs part of `s`, validated with the rest of `s` first (cmpc's errors).
-LocomotionAssemblySettings validated_locomotion_settings(const CmpcSettings& s) {
+// `s`'s payload part, validated with the rest of `s` first (cmpc's errors before the parts').
+const IdentifyThenTrotSettings& validated_payload_settings(const CmpcSettings& s) {
   s.validate();
-  LocomotionAssemblySettings l;
-  l.gait = s.gait;
-  l.foothold = s.foothold;
-  l.swing = s.swing;
-  l.legs = s.legs;
-  l.touchdown_depth = s.touchdown_depth;
-  return l;
+  return s.payload;
 }
 
 }  // namespace
@@ -38,36 +32,42 @@ void CmpcSettings::validate() const {
   mpc.validate();
   if (mpc_decimation < 1)
     throw InputError("cmpc settings", "mpc_decimation", "expected an integer >= 1, got " + num(mpc_decimation));
-  if (!(std::isfinite(touchdown_depth) && touchdown_depth >= 0.0))
-    throw InputError("cmpc settings", "touchdown_depth", "expected a depth >= 0 m, got " + num(touchdown_depth));
   if (!(std::isfinite(stand_time) && stand_time >= 0.0))
     throw InputError("cmpc settings", "stand_time", "expected a time >= 0 s, got " + num(stand_time));
-  gait.validate();
+  locomotion.validate();
   reference.validate();
-  foothold.validate();
-  swing.validate();
-  legs.validate();
+  payload.validate();
 }
 
 CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings& settings)
     : robot_(robot),
       settings_(settings),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
-      legs_(robot, validated_locomotion_settings(settings)),
+      phase_(robot, validated_payload_settings(settings)),
+      legs_(robot, settings.locomotion),
       ref_(settings.reference) {
   predictor_ = std::make_shared<mpc::ConvexSrbPredictor>(srb_.params());
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
   telemetry_.stance.fill(true);
 }
 
-void CmpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
-  validate_payload(mass_kg, com_offset_B);
-  payload_mass_kg_ = mass_kg;
-  payload_com_B_ = com_offset_B;
-}
-
 void CmpcController::reset(const RobotMeasurement& m) {
   estimator_.reset(m);
+  phase_.reset(m);
+  mpc_failures_ = 0;
+  mpc_updates_ = 0;
+  telemetry_ = ControllerTelemetry{};
+  telemetry_.stance.fill(true);
+  if (phase_.trotting()) begin(m);
+}
+
+void CmpcController::update_payload(const State& x_at) noexcept {
+  // Payload parameters ω = [m_p, p] at the attitude x_at; r_p relative to the robot CoM.
+  payload_w_ = srb_.payload_params(x_at.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
+  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+}
+
+void CmpcController::begin(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
   // The trot starts at m.t + stand_time less 1 ns: a tick at that nominal time (whose
   // accumulated clock may fall a rounding error short of it) already trots, and every later
@@ -77,21 +77,13 @@ void CmpcController::reset(const RobotMeasurement& m) {
   legs_.reset(t_start);
   ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
   ticks_to_mpc_ = 0;
-  mpc_failures_ = 0;
-  mpc_updates_ = 0;
-
-  // Payload parameters ω = [m_p, p] at the reference orientation; r_p relative to the robot CoM.
-  const double m_p = settings_.mass_model ? payload_mass_kg_ : 0.0;
-  payload_w_ = srb_.payload_params(ref_.at(t_start).segment<3>(sx::theta), m_p, payload_com_B_ - robot_.com_B);
+  update_payload(ref_.at(t_start));
   u_hold_.setZero();
   for (int leg = 0; leg < kNumLegs; ++leg)
-    u_hold_(3 * leg + 2) = (robot_.mass_total + m_p) * srb_.params().gravity / kNumLegs;
-
-  telemetry_ = ControllerTelemetry{};
+    u_hold_(3 * leg + 2) = (robot_.mass_total + phase_.mass_kg()) * srb_.params().gravity / kNumLegs;
   telemetry_.stance.fill(true);
-  telemetry_.mass_est_kg = m_p;
-  telemetry_.offset_est_m = settings_.mass_model ? payload_com_B_ : Vec3::Zero();
   telemetry_.u_cmd = u_hold_;
+  phase_.fill_telemetry(telemetry_);
 }
 
 void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
@@ -114,6 +106,18 @@ void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, doubl
 
 void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   estimator_.update(m);
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau);
+  if (tick == IdentifyThenTrot::Tick::identifying) {
+    telemetry_ = phase_.identification_telemetry();
+    return;
+  }
+  if (tick == IdentifyThenTrot::Tick::started) {
+    telemetry_ = phase_.identification_telemetry();
+    telemetry_.tracking = false;
+    begin(m);
+  } else if (phase_.payload_changed()) {
+    update_payload(estimator_.state());
+  }
   const State& x = estimator_.state();
   const double t = m.t;
   const State x_ref = ref_.at(t);
@@ -139,6 +143,7 @@ void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
       telemetry_.u_cmd.segment<3>(3 * leg).setZero();
   }
   telemetry_.tracking = t >= legs_.gait().start_time();
+  phase_.fill_telemetry(telemetry_);
 }
 
 }  // namespace pinnpc::control

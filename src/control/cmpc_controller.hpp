@@ -15,13 +15,16 @@
 // then the gait and the reference start together (forward speed along the heading of the
 // reset). telemetry().tracking is true from the trot start on (the RMSE window).
 //
-// Mass model: nominal (robot only, the payload unknown; the default) or true (the payload
-// given with set_payload(): its mass in the translational dynamics and its weight's torque
-// through p = I_W⁻¹ (r_p × m_p g), DESIGN.md; an oracle for comparisons).
+// Payload (control::IdentifyThenTrot): none (the robot's mass only, the payload unknown; the
+// classical cMPC and the default), identified (OPI + cMPC: the OPI standing phase first, then
+// the stand phase and the trot with ω̂) or oracle (the payload given with set_payload()). A
+// known payload enters as its mass in the translational dynamics and its weight's torque
+// through p = I_W⁻¹ (r_p × m_p g) (DESIGN.md), and shifts the footholds under the loaded CoM.
 #include <memory>
 
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
+#include "control/identify_then_trot.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "dynamics/srb_model.hpp"
 #include "locomotion/foothold_planner.hpp"
@@ -39,17 +42,11 @@ struct CmpcSettings {
   mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
   int mpc_decimation = 10;                  // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
   double stand_time = 0.5;                  // s, standing with the MPC before the trot starts, ≥ 0
-  locomotion::GaitSettings gait;            // gait type, period, duty (t_start is set by reset())
+  // Gait, footholds, swing, legs, touchdown depth: the trotting defaults (t_start set by reset()).
+  LocomotionAssemblySettings locomotion;
   locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch, speed ramp
-  locomotion::FootholdSettings foothold = default_cmpc_foothold_settings();  // Raibert footholds
-  locomotion::SwingSettings swing = default_cmpc_swing_settings();           // swing apex
-  locomotion::LegControllerSettings legs = default_cmpc_leg_settings();      // swing PD, touchdown
-  // m, ≥ 0: the swing ends this far below the ground, so that the foot (lagging its PD target)
-  // still makes contact by the planned touchdown instead of late.
-  double touchdown_depth = 0.02;
-  // false: the MPC's model has the robot's mass only (payload unknown); true: it also has the
-  // payload given with set_payload() (an oracle).
-  bool mass_model = false;
+  // What the MPC's model knows of the payload: none by default (the classical cMPC).
+  IdentifyThenTrotSettings payload = {PayloadKnowledge::none};
 
   // Throws InputError("cmpc settings" or the sub-settings' source, field, "expected …, got …").
   void validate() const;
@@ -62,20 +59,22 @@ class CmpcController final : public Controller {
   explicit CmpcController(const RobotDescription& robot, const CmpcSettings& settings = {});
 
   std::string name() const override { return "cmpc"; }
-  // Starts the stand phase at m.t: gait and reference start at m.t + stand_time from the
-  // measured base position and yaw. Resets the legs and the held forces (weight / 4 per foot).
+  // Starts at m.t: the OPI phase (identified), then — or at once — the stand phase: gait and
+  // reference start stand_time later from the measured base position and yaw. Resets the legs
+  // and the held forces (weight / 4 per foot).
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
 
-  // The payload the model uses when settings().mass_model is true (ignored otherwise): mass
-  // (kg, ≥ 0) and CoM (m, torso frame, from the torso origin). Throws InputError("",
-  // "payload.<field>", …). Takes effect at the next reset().
-  void set_payload(double mass_kg, const Vec3& com_offset_B);
+  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM (m, torso
+  // frame, from the torso origin). Throws InputError("", "payload.<field>", …). Takes effect at
+  // the next reset().
+  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  bool identifies_payload() const override { return phase_.identifies(); }
 
   const CmpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
-  // s, time at which the trot (and the tracked phase) starts; valid after reset().
+  // s, time at which the trot (and the tracked phase) starts; valid after the OPI phase.
   double trot_start_time() const { return legs_.gait().start_time(); }
   // MPC updates whose status was not usable (the previous forces were held) since reset().
   int mpc_failures() const { return mpc_failures_; }
@@ -83,11 +82,12 @@ class CmpcController final : public Controller {
 
  private:
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
+  void begin(const RobotMeasurement& m) noexcept;  // the stand phase, then the trot
+  void update_payload(const State& x_at) noexcept;  // ω from the payload in use
 
   RobotDescription robot_;
   CmpcSettings settings_;
-  double payload_mass_kg_ = 0.0;
-  Vec3 payload_com_B_ = Vec3::Zero();
+  IdentifyThenTrot phase_;
 
   std::shared_ptr<mpc::ConvexSrbPredictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;

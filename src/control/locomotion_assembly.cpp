@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "control/payload.hpp"
 
 namespace pinnpc::control {
 
@@ -43,12 +44,18 @@ void LocomotionAssemblySettings::validate() const {
 
 LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings)
     : settings_(settings),
+      robot_mass_(robot.mass_total),
+      robot_com_B_(robot.com_B),
       gait_(settings.gait),
       footholds_(settings.foothold, robot.hip_B, robot.foot_radius),
       legs_(settings.legs, robot.effort_limit) {
   settings_.validate();
   swing_.fill(locomotion::SwingTrajectory(settings_.swing));
   planned_stance_.fill(true);
+}
+
+void LocomotionAssembly::set_payload(double m_p, const Vec3& r_p_B) noexcept {
+  shift_B_ = settings_.com_footholds ? payload_com_shift(robot_mass_, robot_com_B_, m_p, r_p_B) : Vec3::Zero();
 }
 
 void LocomotionAssembly::reset(double t_start) noexcept {

@@ -2,9 +2,11 @@
 // The gait-and-legs layer a force-based locomotion controller sits on: per tick the gait
 // phases, Raibert footholds and swing trajectories of the swing legs, then leg torques from
 // the stance forces (stance τ = −J_Fᵀ F, swing Cartesian PD; locomotion::LegController).
-// It is the per-tick gait and leg logic of the `cmpc` controller (which runs on it), with the
-// cmpc defaults (default_cmpc_*_settings), so that `acql` trots with the same gait and leg
-// control as `cmpc`.
+// Every trotting controller (cmpc, acql, opi-pinnpc) runs on it, and LocomotionAssemblySettings{}
+// is the one source of their trotting defaults (gait, footholds, swing, leg PD, touchdown
+// depth, the payload foothold shift; tuned on the Kirin model, docs/cmpc.md): a controller
+// that departs from them does so by setting a field of its `locomotion` settings, named in
+// its docs.
 //
 // Use per control tick:
 //   plan(m, x, x_ref)   gait phases at m.t, swing starts (lift-off) and re-targets
@@ -23,7 +25,7 @@
 
 namespace pinnpc::control {
 
-// The locomotion defaults of the cmpc controller (tuned on the Kirin model, docs/cmpc.md).
+// The trotting defaults of the sub-settings (tuned with cmpc on the Kirin model, docs/cmpc.md).
 locomotion::FootholdSettings default_cmpc_foothold_settings();
 locomotion::SwingSettings default_cmpc_swing_settings();
 locomotion::LegControllerSettings default_cmpc_leg_settings();
@@ -35,7 +37,11 @@ struct LocomotionAssemblySettings {
   locomotion::LegControllerSettings legs = default_cmpc_leg_settings();      // swing PD, touchdown
   // m, ≥ 0: the swing ends this far below the foothold (cmpc: so that the foot, lagging its
   // PD target, still makes contact by the planned touchdown instead of late).
-  double touchdown_depth = 0.0;
+  double touchdown_depth = 0.02;
+  // Shift the footholds by the horizontal CoM displacement of the payload in use (set_payload):
+  // m_p (r_p − com_B)_xy / (m + m_p), torso frame, so that a trot's diagonal support line
+  // passes under the loaded robot's CoM (docs/acql.md).
+  bool com_footholds = true;
   // Throws InputError(<the sub-settings' source>, field, "expected …, got …").
   void validate() const;
 };
@@ -59,15 +65,18 @@ class LocomotionAssembly {
   // m, world: the touchdown point (foot-sphere centre) of `leg` for a touchdown t_td s ahead:
   // the Raibert foothold plus the foothold shift (below) rotated by the torso's yaw.
   Vec3 foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept;
-  // m, torso frame (x, y used): a horizontal shift of every foothold, e.g. to centre the
-  // support under a CoM that a payload moved. Allocation-free.
-  void set_foothold_shift(const Vec3& shift_B) noexcept { shift_B_ = shift_B; }
+  // The payload the controller uses (kg ≥ 0; m, torso frame, from the torso origin): with
+  // com_footholds, every foothold shifts under the loaded CoM (above). Allocation-free.
+  void set_payload(double m_p, const Vec3& r_p_B) noexcept;
+  const Vec3& foothold_shift() const noexcept { return shift_B_; }  // m, torso frame
 
   // Leg commands from the plan (stance legs get F's segment, N, world) and the joint efforts.
   void apply(const RobotMeasurement& m, const Input& F, Vec12& tau) noexcept;
 
  private:
   LocomotionAssemblySettings settings_;
+  double robot_mass_ = 0.0;      // kg, the robot without payload
+  Vec3 robot_com_B_ = Vec3::Zero();  // m, torso frame
   locomotion::GaitScheduler gait_;
   locomotion::FootholdPlanner footholds_;
   std::array<locomotion::SwingTrajectory, kNumLegs> swing_;

@@ -47,14 +47,8 @@ PosePidSettings default_opi_pinnpc_pid_settings() {
   return p;
 }
 
-LocomotionAssemblySettings default_opi_pinnpc_locomotion_settings() {
-  LocomotionAssemblySettings l;
-  l.touchdown_depth = 0.02;  // as cmpc (docs/cmpc.md)
-  return l;
-}
-
 void OpiPinnpcSettings::validate() const {
-  identification.validate();
+  payload.validate();
   mpc.validate();
   require(mpc_decimation >= 1, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
   locomotion.validate();
@@ -69,7 +63,7 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
       settings_(settings),
       predictor_(std::move(predictor)),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
-      identification_(robot, settings.identification),
+      phase_(robot, settings.payload),
       legs_(robot, settings.locomotion),
       ref_(settings.reference),
       qp_(settings.qp),
@@ -80,73 +74,46 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
   telemetry_.stance.fill(true);
 }
 
-void OpiPinnpcController::set_payload(double mass_kg, const Vec3& com_offset_B) {
-  validate_payload(mass_kg, com_offset_B);
-  oracle_mass_ = mass_kg;
-  oracle_com_B_ = com_offset_B;
-}
-
 void OpiPinnpcController::reset(const RobotMeasurement& m) {
   estimator_.reset(m);
   yaw0_ = estimator_.state()(sx::theta + 2);
-  identification_.reset(m);
-  trotting_ = false;
+  phase_.reset(m);
   t_prev_ = m.t;
   pid_.reset();
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
-  m_p_ = 0.0;
-  r_p_B_.setZero();
-  telemetry_ = identification_.telemetry();
+  telemetry_ = phase_.identification_telemetry();
   telemetry_.tracking = false;
-  if (!settings_.identify) {
-    update_payload();
-    start_trot(m);
-  }
-}
-
-void OpiPinnpcController::update_payload() noexcept {
-  if (settings_.mass_model) {
-    m_p_ = oracle_mass_;
-    r_p_B_ = oracle_com_B_;
-  } else if (settings_.identify) {
-    const ident::PayloadIdentifier& id = identification_.identifier();
-    m_p_ = std::max(0.0, id.payload_mass());
-    r_p_B_ = id.offset_B();
-  } else {
-    m_p_ = 0.0;
-    r_p_B_.setZero();
-  }
-  legs_.set_foothold_shift(settings_.com_footholds ? payload_com_shift(robot_, m_p_, r_p_B_) : Vec3::Zero());
+  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+  if (phase_.trotting()) start_trot(m);
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
-  trotting_ = true;
-  trot_start_ = m.t;
   const State& x = estimator_.state();
   legs_.reset(m.t);
   ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
   pid_.reset();
   ticks_to_mpc_ = 0;
   u_opt_.setZero();
-  const double weight = (robot_.mass_total + m_p_) * kGravity;
+  const double weight = (robot_.mass_total + phase_.mass_kg()) * kGravity;
   for (int l = 0; l < kNumLegs; ++l) u_opt_(3 * l + 2) = weight / kNumLegs;
   qp_.reset(u_opt_);
 }
 
 void OpiPinnpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   estimator_.update(m);
-  if (!trotting_) {
-    identification_.step(m, tau);
-    telemetry_ = identification_.telemetry();
-    if (identification_.done()) {
-      update_payload();
-      start_trot(m);
-    }
-    if (!trotting_) {
-      t_prev_ = m.t;
-      return;
-    }
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau);
+  if (tick == IdentifyThenTrot::Tick::identifying) {
+    telemetry_ = phase_.identification_telemetry();
+    t_prev_ = m.t;
+    return;
+  }
+  if (tick == IdentifyThenTrot::Tick::started) {
+    telemetry_ = phase_.identification_telemetry();
+    legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+    start_trot(m);
+  } else if (phase_.payload_changed()) {
+    legs_.set_payload(phase_.mass_kg(), phase_.com_B());
   }
   trot_step(m, tau);
   t_prev_ = m.t;
@@ -158,7 +125,7 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
   // training data's w_est).
-  d.payload = srb_.payload_params(x.segment<3>(sx::theta), m_p_, r_p_B_ - robot_.com_B);
+  d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
   const mpc::MpcStatus st = mpc_->solve(x, u_opt_);
   ++mpc_updates_;
   if (mpc::usable(st)) {
@@ -207,7 +174,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
       w.tail<3>() += Vec3(r.segment<3>(3 * l)).cross(F);
     }
   }
-  w.head<3>() += (robot_.mass_total + m_p_) * a_pid;
+  w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
   w.tail<3>() += I_W * (R * alpha_B);
   if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
   const Input& F = qp_.forces();
@@ -220,12 +187,8 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     telemetry_.u_cmd.segment<3>(3 * l) = stance[l] ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
   telemetry_.tracking = true;
-  const ident::PayloadIdentifier& id = identification_.identifier();
-  telemetry_.mass_est_kg = m_p_;
+  phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = mpc_->data().payload.tail<3>();
-  telemetry_.offset_est_m = r_p_B_;
-  telemetry_.identification_done = settings_.identify ? id.done() : false;
-  telemetry_.identification_settled_s = settings_.identify ? id.settled_time() : -1.0;
 }
 
 }  // namespace pinnpc::control

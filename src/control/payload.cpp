@@ -17,9 +17,9 @@ void validate_payload(double mass_kg, const Vec3& com_offset_B) {
     throw InputError("", "payload.com_offset", "expected a finite offset in m, got a non-finite one");
 }
 
-Vec3 payload_com_shift(const RobotDescription& robot, double m_p, const Vec3& r_p_B) noexcept {
+Vec3 payload_com_shift(double robot_mass, const Vec3& robot_com_B, double m_p, const Vec3& r_p_B) noexcept {
   Vec3 shift = Vec3::Zero();
-  if (m_p > 0.0) shift.head<2>() = m_p * (r_p_B - robot.com_B).head<2>() / (robot.mass_total + m_p);
+  if (m_p > 0.0) shift.head<2>() = m_p * (r_p_B - robot_com_B).head<2>() / (robot_mass + m_p);
   return shift;
 }
 

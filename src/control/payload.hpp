@@ -1,7 +1,6 @@
 #pragma once
 // Payload helpers shared by the controllers that take a payload (cmpc's and acql's oracle
 // mass model, opi-pinnpc).
-#include "common/robot_description.hpp"
 #include "common/types.hpp"
 
 namespace pinnpc::control {
@@ -13,6 +12,7 @@ void validate_payload(double mass_kg, const Vec3& com_offset_B);
 // m, torso frame: the horizontal displacement of the robot's CoM that a payload of m_p kg at
 // r_p_B (torso frame, from the base origin) causes, m_p (r_p − com_B)_xy / (m + m_p) — the
 // foothold shift that puts the support under the loaded CoM (docs/acql.md). Zero for m_p ≤ 0.
-Vec3 payload_com_shift(const RobotDescription& robot, double m_p, const Vec3& r_p_B) noexcept;
+// (robot_mass kg and robot_com_B m, torso frame: the robot without payload).
+Vec3 payload_com_shift(double robot_mass, const Vec3& robot_com_B, double m_p, const Vec3& r_p_B) noexcept;
 
 }  // namespace pinnpc::control

@@ -8,6 +8,7 @@
 #include "mpc/pinn_predictor.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
 #include "control/stand_controller.hpp"
+#include "control/tuned_defaults.hpp"
 #include "experiments/identify.hpp"
 
 namespace pinnpc::experiments {
@@ -32,11 +33,29 @@ locomotion::ReferenceSettings reference_of(const Scenario& sc) {
   return r;
 }
 
+control::PayloadKnowledge knowledge_of(ControllerConfig::MassModel m) {
+  switch (m) {
+    case ControllerConfig::MassModel::Identified: return control::PayloadKnowledge::identified;
+    case ControllerConfig::MassModel::True: return control::PayloadKnowledge::oracle;
+    default: return control::PayloadKnowledge::none;
+  }
+}
+
+// The scenario's payload knowledge and identification phase.
+control::IdentifyThenTrotSettings payload_of(const Scenario& sc) {
+  control::IdentifyThenTrotSettings p;
+  p.knowledge = knowledge_of(sc.controller.mass_model);
+  p.identify = sc.identification.enabled;
+  p.identification = identification_settings(sc);
+  return p;
+}
+
 }  // namespace
 
 std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const RobotDescription& robot,
                                                      const sim::PayloadSpec& payload_truth) {
   const bool oracle = sc.controller.mass_model == ControllerConfig::MassModel::True;
+  const control::GainMultipliers& gains = sc.controller.gains;
   if (sc.controller.name == "stand") {
     control::StandSettings s;
     s.mass_model = oracle;
@@ -45,35 +64,37 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     return c;
   }
   if (sc.controller.name == "cmpc") {
-    control::CmpcSettings s;
-    s.mass_model = oracle;
-    s.gait = gait_of(sc);
+    control::CmpcSettings s = control::default_cmpc_settings(knowledge_of(sc.controller.mass_model));
+    s.payload = payload_of(sc);
+    s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, gains);
     auto c = std::make_unique<control::CmpcController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
   }
   if (sc.controller.name == "acql") {
-    control::AcqlSettings s;
-    s.identification = identification_settings(sc);
-    s.identify = sc.identification.enabled;
-    s.mass_model = oracle;
+    control::AcqlSettings s = control::default_acql_settings();
+    s.payload = payload_of(sc);
     s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
+    control::scale_pid_gains(s.pid, gains);
     auto c = std::make_unique<control::AcqlController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
   }
   if (sc.controller.name == "opi-pinnpc") {
-    control::OpiPinnpcSettings s;
-    s.identification = identification_settings(sc);
-    s.identify = sc.identification.enabled;
-    s.mass_model = oracle;
-    s.mpc.step_weight = sc.controller.step_weight;
+    const bool srb = sc.controller.predictor == "srb-rk4";
+    control::OpiPinnpcSettings s =
+        control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn);
+    s.payload = payload_of(sc);
+    if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
     s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, gains);
+    control::scale_pid_gains(s.pid, gains);
     std::shared_ptr<const mpc::Predictor> predictor;
-    if (sc.controller.predictor == "srb-rk4") {
+    if (srb) {
       predictor = std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot), sc.robot);
     } else {
       auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(sc.controller.model));

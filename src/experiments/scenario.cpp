@@ -55,6 +55,27 @@ std::string resolve_path(const ConfigNode& node, const std::string& key, const s
   node.fail(key, "file not found: " + path);
 }
 
+// The gain multipliers a controller takes: MPC weights (cmpc, opi-pinnpc), PID gains (acql,
+// opi-pinnpc).
+control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& controller) {
+  control::GainMultipliers g;
+  const bool mpc = controller == "cmpc" || controller == "opi-pinnpc";
+  const bool pid = controller == "acql" || controller == "opi-pinnpc";
+  auto scale = [&](const char* key, bool allowed, double& v) {
+    if (!n.has(key)) return;
+    if (!allowed) n.fail(key, "expected no '" + std::string(key) + "' gain for controller " + controller);
+    v = n.get_double_in(key, 1e-3, 1e3);
+  };
+  scale("q_pose", mpc, g.q_pose);
+  scale("q_twist", mpc, g.q_twist);
+  scale("r", mpc, g.r);
+  scale("kp", pid, g.kp);
+  scale("kd", pid, g.kd);
+  scale("ki", pid, g.ki);
+  n.finish();
+  return g;
+}
+
 ControllerConfig parse_controller(const ConfigNode& root) {
   ControllerConfig c;
   const ConfigNode n = root.node("controller");
@@ -70,27 +91,39 @@ ControllerConfig parse_controller(const ConfigNode& root) {
   if (std::find(kControllers.begin(), kControllers.end(), c.name) == kControllers.end())
     (opts ? *opts : root).fail(opts ? "name" : "controller",
                                "expected one of " + join(kControllers) + ", got '" + c.name + "'");
+  const bool identifies = c.name == "acql" || c.name == "opi-pinnpc";
+  c.mass_model = identifies ? ControllerConfig::MassModel::Identified : ControllerConfig::MassModel::Nominal;
   if (opts) {
-    const std::string mm = opts->get_string("mass_model", "nominal");
+    const bool can_identify = c.name != "stand";
+    const std::string choices = can_identify ? "nominal, identified or true" : "nominal or true";
+    const std::string mm = opts->get_string("mass_model", to_string(c.mass_model));
     if (mm == "nominal") {
       c.mass_model = ControllerConfig::MassModel::Nominal;
+    } else if (mm == "identified" && can_identify) {
+      c.mass_model = ControllerConfig::MassModel::Identified;
     } else if (mm == "true") {
       c.mass_model = ControllerConfig::MassModel::True;
     } else {
-      opts->fail("mass_model", "expected nominal or true, got '" + mm + "'");
+      opts->fail("mass_model", "expected " + choices + ", got '" + mm + "'");
     }
     if (c.name == "opi-pinnpc") {
       c.predictor = opts->get_string("predictor", c.predictor);
       if (c.predictor != "pinn" && c.predictor != "srb-rk4")
         opts->fail("predictor", "expected pinn or srb-rk4, got '" + c.predictor + "'");
-      c.model = opts->get_string("model", c.model);
-      c.step_weight = opts->get_double("step_weight", c.step_weight);
-      if (!(std::isfinite(c.step_weight) && c.step_weight >= 0.0)) {
-        std::ostringstream v;
-        v << c.step_weight;
-        opts->fail("step_weight", "expected a weight >= 0, got " + v.str());
+      if (c.predictor == "pinn") c.model = opts->get_string("model", c.model);
+      else if (opts->has("model"))
+        opts->fail("model", "expected no model file with predictor srb-rk4 (it is the rigid-body model)");
+      if (opts->has("step_weight")) {
+        const double w = opts->get_double("step_weight");
+        if (!(std::isfinite(w) && w >= 0.0)) {
+          std::ostringstream v;
+          v << w;
+          opts->fail("step_weight", "expected a weight >= 0, got " + v.str());
+        }
+        c.step_weight = w;
       }
     }
+    if (auto g = opts->child_opt("gains")) c.gains = parse_gains(*g, c.name);
     opts->finish();
   }
   if (c.name == "opi-pinnpc" && c.predictor == "pinn")
@@ -135,7 +168,11 @@ std::string resolve_robot(const ConfigNode& root, const std::string& scenario_fi
 }  // namespace
 
 const char* to_string(ControllerConfig::MassModel m) {
-  return m == ControllerConfig::MassModel::True ? "true" : "nominal";
+  switch (m) {
+    case ControllerConfig::MassModel::Identified: return "identified";
+    case ControllerConfig::MassModel::True: return "true";
+    default: return "nominal";
+  }
 }
 
 Scenario parse_scenario(const ConfigNode& root) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/types.hpp"
+#include "control/gain_multipliers.hpp"
 #include "common/yaml_util.hpp"
 
 namespace pinnpc::experiments {
@@ -20,14 +21,21 @@ struct PayloadConfig {
 // Controller choice and its options. `name` is one of stand | cmpc | acql | opi-pinnpc.
 struct ControllerConfig {
   std::string name = "stand";
-  // Mass the controller's model uses: nominal (robot only; the payload is unknown) or
-  // true (the simulator's payload, an oracle for comparisons).
-  enum class MassModel { Nominal, True } mass_model = MassModel::Nominal;
+  // What the controller's model knows of the payload (control::PayloadKnowledge): nominal
+  // (robot only; the payload is unknown), identified (the OPI phase, then ω̂) or true (the
+  // simulator's payload, an oracle for comparisons). Default: identified for acql and
+  // opi-pinnpc (the paper's controllers), nominal for stand and cmpc.
+  enum class MassModel { Nominal, Identified, True } mass_model = MassModel::Nominal;
   // opi-pinnpc only: the NMPC's predictor (pinn | srb-rk4), the PINN model file (resolved
-  // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight.
+  // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight
+  // (default: the tuned value of the predictor, control::default_opi_pinnpc_settings).
   std::string predictor = "pinn";
   std::string model = "models/pinn/kirin-default.h5";
-  double step_weight = 1e-4;
+  std::optional<double> step_weight;
+  // Multipliers (> 0) of the controller's default gains, for tuning (docs/tuning.md): the MPC
+  // weights of the pose (p, Θ) and twist (v, ω) rows of Q and of R (cmpc, opi-pinnpc), and the
+  // pose PID's proportional, derivative and integral gains (acql, opi-pinnpc).
+  control::GainMultipliers gains;
 };
 
 struct IdentificationConfig {

@@ -16,8 +16,8 @@
 
 using namespace pinnpc;
 using pinnpc::control::AcqlController;
-using pinnpc::control::AcqlForceQp;
-using pinnpc::control::AcqlQpSettings;
+using pinnpc::control::StanceForceQp;
+using pinnpc::control::StanceForceQpSettings;
 using pinnpc::control::AcqlSettings;
 using pinnpc::control::ForceQpStatus;
 
@@ -33,7 +33,7 @@ FootVecs stance_lever_arms() {
 }
 
 // max violation of the QP's constraints by F for the stance set.
-double violation(const AcqlQpSettings& s, const std::array<bool, 4>& stance, const Input& F) {
+double violation(const StanceForceQpSettings& s, const std::array<bool, 4>& stance, const Input& F) {
   double v = 0.0;
   for (int l = 0; l < 4; ++l) {
     const Vec3 f = F.segment<3>(3 * l);
@@ -99,9 +99,9 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings
 
 }  // namespace
 
-TEST(AcqlForceQp, RealizesAFeasibleWrenchWithinTheFrictionPyramid) {
-  AcqlQpSettings st;
-  AcqlForceQp qp(st);
+TEST(StanceForceQp, RealizesAFeasibleWrenchWithinTheFrictionPyramid) {
+  StanceForceQpSettings st;
+  StanceForceQp qp(st);
   const FootVecs r = stance_lever_arms();
   Eigen::Matrix<double, 6, 12> A = Eigen::Matrix<double, 6, 12>::Zero();
   for (int l = 0; l < 4; ++l) {
@@ -126,10 +126,10 @@ TEST(AcqlForceQp, RealizesAFeasibleWrenchWithinTheFrictionPyramid) {
   }
 }
 
-TEST(AcqlForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
+TEST(StanceForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
   // A sideways force beyond μ Σ f_z cannot be realized: the solution stays in the pyramid.
-  AcqlQpSettings st;
-  AcqlForceQp qp(st);
+  StanceForceQpSettings st;
+  StanceForceQp qp(st);
   const std::array<bool, 4> stance{true, true, true, true};
   Eigen::Matrix<double, 6, 1> w;
   w << 0.0, 1200.0, 1000.0, 0.0, 0.0, 0.0;
@@ -144,9 +144,9 @@ TEST(AcqlForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
   EXPECT_NEAR(fy, st.mu * fz, 0.01 * fy);  // on the pyramid's face
   EXPECT_GT(fy, 600.0);
 
-  AcqlQpSettings bad;
+  StanceForceQpSettings bad;
   bad.fz_max = 5.0;
-  EXPECT_THROW(AcqlForceQp{bad}, InputError);
+  EXPECT_THROW(StanceForceQp{bad}, InputError);
 }
 
 TEST(AcqlController, TrotsWithAnUnknownOffCentrePayload) {
@@ -163,7 +163,7 @@ TEST(AcqlController, TrotsWithAnUnknownOffCentrePayload) {
 
 TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot) {
   AcqlSettings st;
-  st.identification.ident.continuous = true;
+  st.payload.identification.ident.continuous = true;
   // 100 kg until t = 6 s (trotting from ≤ 3 s), then 50 kg; the estimate within 5 % by 8 s.
   const TrotRun r = trot(100.0, Vec3::Zero(), 9.0, st, {{6.0, sim::PayloadSpec{50.0, Vec3::Zero(), {}}}},
                          {5.9, 8.0, 9.0 - 1e-3});
@@ -177,8 +177,7 @@ TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot)
 
 TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   AcqlSettings st;
-  st.mass_model = true;
-  st.identify = false;
+  st.payload.knowledge = pinnpc::control::PayloadKnowledge::oracle;
   sim::Simulator s(kModel);
   AcqlController c(s.description(), st);
   c.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
@@ -193,7 +192,7 @@ TEST(AcqlController, TrotTickDoesNotAllocate) {
   sim::Simulator s(kModel);
   s.reset_standing(0.5);
   AcqlSettings st;
-  st.identify = false;
+  st.payload.identify = false;
   AcqlController c(s.description(), st);
   c.reset(s.measure());
   Vec12 tau;

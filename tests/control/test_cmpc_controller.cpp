@@ -95,8 +95,8 @@ TEST(CmpcController, MassModelSetsTheSupportedWeight) {
   // nominal, robot + payload for true); in both the first held forces are the model weight / 4.
   for (bool truth : {false, true}) {
     CmpcSettings s;
-    s.mass_model = truth;
-    s.gait.type = locomotion::GaitType::stand;
+    s.payload.knowledge = truth ? pinnpc::control::PayloadKnowledge::oracle : pinnpc::control::PayloadKnowledge::none;
+    s.locomotion.gait.type = locomotion::GaitType::stand;
     Rig rig(s, 50.0);
     const double m_model = rig.sim.description().mass_total + (truth ? 50.0 : 0.0);
     EXPECT_NEAR(rig.c->telemetry().u_cmd(2), m_model * kGravity / 4.0, 1e-9);
@@ -154,13 +154,13 @@ TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
   s.stand_time = -1.0;
   EXPECT_EQ(field_of(s), "stand_time");
   s = CmpcSettings{};
-  s.touchdown_depth = -0.01;
+  s.locomotion.touchdown_depth = -0.01;
   EXPECT_EQ(field_of(s), "touchdown_depth");
   s = CmpcSettings{};
   s.mpc.mu = -0.2;
   EXPECT_EQ(field_of(s), "mu");
   s = CmpcSettings{};
-  s.gait.duty = 1.5;
+  s.locomotion.gait.duty = 1.5;
   EXPECT_EQ(field_of(s), "duty");
   CmpcController c(sim.description());
   try {

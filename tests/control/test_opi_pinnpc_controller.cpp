@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/opi_pinnpc_controller.hpp"
+#include "control/tuned_defaults.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/scenario.hpp"
@@ -23,6 +24,9 @@ namespace {
 
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
 const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+// m, rad: twice docs/opi-pinnpc.md's RMSE of the shipped opi-pinnpc on the 50 kg (0.05, 0) case.
+constexpr double kHeadlinePositionBound = 2.0 * 0.0042;
+constexpr double kHeadlineOrientationBound = 2.0 * 0.0061;
 
 std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
@@ -34,14 +38,15 @@ struct TrotRun {
   int mpc_updates = 0, mpc_failures = 0, qp_failures = 0;
 };
 
-TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st) {
+TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st,
+             std::shared_ptr<const mpc::Predictor> predictor = nullptr) {
   sim::Simulator s(kModel);
   s.reset_standing(2.95);
   sim::PayloadSpec p;
   p.mass_kg = m_p;
   p.com_offset_B = offset;
   s.set_payload(p);
-  OpiPinnpcController c(s.description(), st, srb_rk4(s.description()));
+  OpiPinnpcController c(s.description(), st, predictor ? std::move(predictor) : srb_rk4(s.description()));
   c.reset(s.measure());
   Vec12 tau;
   TrotRun r;
@@ -92,11 +97,31 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
   EXPECT_EQ(r.qp_failures, 0);
 }
 
+// The headline path: the paper's method with the shipped PINN as the NMPC's model, on the
+// standard 50 kg case (CoM 5 cm forward, unknown; configs/scenarios/opi-pinnpc-50kg.yaml):
+// identification, then 10 s of trot at 0.2 m/s. Bounds: twice the RMSE docs/opi-pinnpc.md
+// reports for this case (a regression of the model, the NMPC or the PID shows), no failed
+// MPC update or force QP.
+TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
+  const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
+  const control::OpiPinnpcSettings st = control::default_opi_pinnpc_settings(control::NmpcModel::pinn);
+  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.0, st, std::make_shared<const mpc::PinnPredictor>(model));
+  std::printf("opi-pinnpc (pinn), 50 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
+              r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.mass_est, 50.0, 0.02 * 50.0);
+  EXPECT_LT(r.rmse_pos, kHeadlinePositionBound);
+  EXPECT_LT(r.rmse_ori, kHeadlineOrientationBound);
+  EXPECT_GT(r.mpc_updates, 1000);
+  EXPECT_EQ(r.mpc_failures, 0);
+  EXPECT_EQ(r.qp_failures, 0);
+}
+
 TEST(OpiPinnpcController, TrotTickDoesNotAllocate) {
   sim::Simulator s(kModel);
   s.reset_standing(0.5);
   OpiPinnpcSettings st;
-  st.identify = false;
+  st.payload.identify = false;
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   for (int which = 0; which < 2; ++which) {
     s.reset_standing(0.5);
@@ -137,7 +162,7 @@ TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
   experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
   EXPECT_EQ(sc.controller.name, "opi-pinnpc");
   EXPECT_EQ(sc.controller.predictor, "pinn");
-  EXPECT_DOUBLE_EQ(sc.controller.step_weight, 1e-4);
+  EXPECT_FALSE(sc.controller.step_weight.has_value());  // the predictor's tuned default
 }
 
 // The scenario runner with the SRB-RK4 predictor (configs/scenarios/opi-srb-50kg.yaml),

@@ -66,6 +66,26 @@ TEST(Scenario, ControllerMappingWithOptions) {
   EXPECT_EQ(s.controller.mass_model, ControllerConfig::MassModel::True);
 }
 
+TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
+  auto controller_of = [](const std::string& c) {
+    return parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc", "controller: " + c), "s.yaml"))
+        .controller;
+  };
+  // The paper's controllers identify by default; cmpc and stand know nothing by default.
+  EXPECT_EQ(controller_of("acql").mass_model, ControllerConfig::MassModel::Identified);
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").mass_model, ControllerConfig::MassModel::Identified);
+  EXPECT_EQ(controller_of("cmpc").mass_model, ControllerConfig::MassModel::Nominal);
+  EXPECT_EQ(controller_of("{name: cmpc, mass_model: identified}").mass_model, ControllerConfig::MassModel::Identified);
+  EXPECT_EQ(controller_of("{name: acql, mass_model: nominal}").mass_model, ControllerConfig::MassModel::Nominal);
+  const ControllerConfig g = controller_of("{name: opi-pinnpc, predictor: srb-rk4, step_weight: 0.001, gains: {q_pose: 2, kd: 0.5}}");
+  EXPECT_DOUBLE_EQ(*g.step_weight, 1e-3);
+  EXPECT_DOUBLE_EQ(g.gains.q_pose, 2.0);
+  EXPECT_DOUBLE_EQ(g.gains.kd, 0.5);
+  EXPECT_DOUBLE_EQ(g.gains.q_twist, 1.0);
+  EXPECT_DOUBLE_EQ(controller_of("{name: acql, gains: {kp: 1.5}}").gains.kp, 1.5);
+  EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
+}
+
 TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "duration: 12.0\n", "")), "s.yaml: duration: required key is missing");
   EXPECT_EQ(error_of(replace(kBase, "duration: 12.0", "duration: long")),
@@ -87,7 +107,20 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "mass: 25.0", "mass: 250.0")),
             "s.yaml: events[1].mass: expected a number in [0, 225], got 250");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, mass_model: maybe}")),
-            "s.yaml: controller.mass_model: expected nominal or true, got 'maybe'");
+            "s.yaml: controller.mass_model: expected nominal, identified or true, got 'maybe'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: stand, mass_model: identified}")),
+            "s.yaml: controller.mass_model: expected nominal or true, got 'identified'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, gains: {q_pose: 2}}")),
+            "s.yaml: controller.gains.q_pose: expected no 'q_pose' gain for controller acql");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, gains: {kp: 2}}")),
+            "s.yaml: controller.gains.kp: expected no 'kp' gain for controller cmpc");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, gains: {r: 0}}")),
+            "s.yaml: controller.gains.r: expected a number in [0.001, 1000], got 0");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, gains: {rr: 2}}")),
+            "s.yaml: controller.gains.rr: unknown key");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
+                             "controller: {name: opi-pinnpc, predictor: srb-rk4, model: none.h5}")),
+            "s.yaml: controller.model: expected no model file with predictor srb-rk4 (it is the rigid-body model)");
   EXPECT_EQ(error_of(replace(kBase, "enabled: true", "enabled: 3")),
             "s.yaml: identification.enabled: expected true or false, got '3'");
 }

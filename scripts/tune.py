@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""The tuning protocol (docs/tuning.md): every controller variant gets the same budget of
+closed-loop evaluations on the tuning cases (scripts/cases.py TUNING, disjoint from the
+standard and hard evaluation cases), searching its own gains with the same method.
+
+Method: coordinate search on log-scale multipliers of the variant's defaults (cases.TUNED_PARAMS),
+starting from the defaults (multipliers 1): for each parameter in turn, try the current best
+× f, then ÷ f, and move to the first that lowers the cost; a full pass without a move halves
+the step on the log scale, f ← √f (f = 2 first). Stops when
+the budget of evaluations (each = all tuning cases) is spent. Objective: cases.cost (mean of
+mm + mrad, a fall costs 200).
+
+Run from the repository root after building:
+    /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 20] [--jobs 2]
+        [--pinnpc build/pinnpc] [--out out/tune]
+Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost) and
+OUT/summary.json (each variant's default and best cost and parameters), prints a table.
+Finished runs are kept: a rerun continues where it stopped."""
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cases  # noqa: E402
+
+STEP_WEIGHT_DEFAULT = 1e-4  # 1/N², opi-pinnpc's proximal step weight before tuning
+
+
+def point_key(params):
+    return "_".join(f"{k}{v:.4g}" for k, v in sorted(params.items())) or "defaults"
+
+
+def evaluate(a, variant, params):
+    tasks = []
+    for case in cases.TUNING:
+        out = os.path.join(a.out, variant, point_key(params), case["name"])
+        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params))
+    res = cases.run_many(a.jobs, tasks)
+    return cases.cost(res), res
+
+
+def tune(a, variant):
+    names = cases.TUNED_PARAMS[variant]
+    start = {k: 1.0 for k in names}
+    if "step_weight" in start:
+        start["step_weight"] = STEP_WEIGHT_DEFAULT
+    sweep = []
+
+    def run(p):
+        # a point is stored with the parameters that differ from the defaults only
+        shown = {k: v for k, v in p.items() if not math.isclose(v, start[k], rel_tol=1e-9)}
+        c, res = evaluate(a, variant, shown)
+        sweep.append({"params": dict(p), "cost": c, "results": res})
+        print(f"  {variant} [{len(sweep)}/{a.budget}] cost {c:7.3f}  {point_key(shown)}", flush=True)
+        return c
+
+    best, best_cost = dict(start), run(start)
+    f = 2.0
+    while len(sweep) < a.budget:
+        improved_any = False
+        for k in names:
+            for s in (f, 1.0 / f):
+                if len(sweep) >= a.budget:
+                    break
+                p = dict(best)
+                p[k] = best[k] * s
+                c = run(p)
+                if c < best_cost - 1e-9:
+                    best, best_cost, improved_any = p, c, True
+                    break  # keep moving this parameter's way in the next pass
+        if not improved_any:
+            f = math.sqrt(f)
+    result = {"variant": variant, "budget": a.budget, "cases": [c["name"] for c in cases.TUNING],
+              "default": {"params": start, "cost": sweep[0]["cost"]},
+              "best": {"params": best, "cost": best_cost}, "sweep": sweep}
+    path = os.path.join(a.out, variant, "sweep.json")
+    with open(path + ".tmp", "w") as fh:
+        json.dump(result, fh, indent=1)
+    os.replace(path + ".tmp", path)
+    return result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pinnpc", default="build/pinnpc")
+    ap.add_argument("--out", default="out/tune")
+    ap.add_argument("--variants", default=",".join(cases.VARIANTS))
+    ap.add_argument("--budget", type=int, default=20, help="evaluations (each: every tuning case) per variant")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args()
+    variants = a.variants.split(",")
+    for v in variants:
+        if v not in cases.VARIANTS:
+            sys.exit(f"error: --variants: expected names from {', '.join(cases.VARIANTS)}, got '{v}'")
+    if a.budget < 1:
+        sys.exit(f"error: --budget: expected an integer >= 1, got {a.budget}")
+    os.makedirs(a.out, exist_ok=True)
+    summary = {}
+    for v in variants:
+        r = tune(a, v)
+        summary[v] = {"default": r["default"], "best": r["best"], "budget": r["budget"]}
+    path = os.path.join(a.out, "summary.json")
+    old = {}
+    if os.path.exists(path):
+        with open(path) as fh:
+            old = json.load(fh)
+    old.update(summary)
+    with open(path + ".tmp", "w") as fh:
+        json.dump(old, fh, indent=1)
+    os.replace(path + ".tmp", path)
+    print("\n| variant | default cost | tuned cost | tuned parameters |\n|---|---|---|---|")
+    for v, s in old.items():
+        ps = ", ".join(f"{k} {x:.3g}" for k, x in s["best"]["params"].items())
+        print(f"| {v} | {s['default']['cost']:.3f} | {s['best']['cost']:.3f} | {ps} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

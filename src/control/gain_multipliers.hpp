@@ -1,0 +1,16 @@
+#pragma once
+// Multipliers of a controller's default gains: what the tuning protocol searches over
+// (docs/tuning.md) and what a scenario's `controller: {…, gains: {…}}` sets.
+
+namespace pinnpc::control {
+
+struct GainMultipliers {  // all > 0; 1 keeps a gain
+  double q_pose = 1.0;   // MPC Q rows of p and Θ (cmpc, opi-pinnpc)
+  double q_twist = 1.0;  // MPC Q rows of v and ω (cmpc, opi-pinnpc)
+  double r = 1.0;        // MPC R, the Δu weights (cmpc, opi-pinnpc)
+  double kp = 1.0;       // pose PID proportional gains, position and orientation (acql, opi-pinnpc)
+  double kd = 1.0;       // pose PID derivative gains (acql, opi-pinnpc)
+  double ki = 1.0;       // pose PID integral gains (acql, opi-pinnpc)
+};
+
+}  // namespace pinnpc::control

@@ -1,0 +1,25 @@
+#pragma once
+// The defaults every trotting controller starts from, after the tuning protocol of
+// docs/tuning.md (scripts/tune.py: the same budget of closed-loop runs for every controller,
+// on tuning cases disjoint from the evaluation cases). The scenario factory builds each
+// controller from these; a scenario's `gains:` multiplies them (control/… settings structs
+// keep their untuned in-class values, the starting point of the tuning).
+#include "control/acql_controller.hpp"
+#include "control/gain_multipliers.hpp"
+#include "control/cmpc_controller.hpp"
+#include "control/opi_pinnpc_controller.hpp"
+
+namespace pinnpc::control {
+
+void scale_mpc_weights(mpc::MpcSettings& s, const GainMultipliers& g) noexcept;
+void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept;
+
+// The NMPC's prediction model in opi-pinnpc.
+enum class NmpcModel { pinn, srb_rk4 };
+
+// cmpc with each payload knowledge (none: the classical cMPC; identified: OPI + cMPC; oracle).
+CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge);
+AcqlSettings default_acql_settings();
+OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model);
+
+}  // namespace pinnpc::control
