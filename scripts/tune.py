@@ -11,7 +11,7 @@ the budget of evaluations (each = all tuning cases) is spent. Objective: cases.c
 mm + mrad, a fall costs 200).
 
 Run from the repository root after building:
-    /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 20] [--jobs 2]
+    /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 12] [--jobs 2]
         [--pinnpc build/pinnpc] [--out out/tune]
 Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost) and
 OUT/summary.json (each variant's default and best cost and parameters), prints a table.
@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 
 STEP_WEIGHT_DEFAULT = 1e-4  # 1/N², opi-pinnpc's proximal step weight before tuning
+TUNING_TROT_S = 6.0  # s of trot per tuning case (the evaluation cases trot 10 s)
 
 
 def point_key(params):
@@ -36,7 +37,7 @@ def evaluate(a, variant, params):
     tasks = []
     for case in cases.TUNING:
         out = os.path.join(a.out, variant, point_key(params), case["name"])
-        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params))
+        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params, trot_s=TUNING_TROT_S))
     res = cases.run_many(a.jobs, tasks)
     return cases.cost(res), res
 
@@ -87,7 +88,7 @@ def main():
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--out", default="out/tune")
     ap.add_argument("--variants", default=",".join(cases.VARIANTS))
-    ap.add_argument("--budget", type=int, default=20, help="evaluations (each: every tuning case) per variant")
+    ap.add_argument("--budget", type=int, default=12, help="evaluations (each: every tuning case) per variant")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     variants = a.variants.split(",")

@@ -156,28 +156,39 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   Vec3 a_pid, alpha_B;
   pid_.update(x, x_ref, dt, a_pid, alpha_B);
 
-  // Composite forces: the wrench of u_opt about the CoM plus the PID wrench, distributed
-  // over the stance feet within the friction pyramid.
-  const Mat3 I_W = R * robot_.inertia_B * R.transpose();
-  const Vec3 c_W = R * robot_.com_B;
   std::array<bool, kNumLegs> stance{};
-  FootVecs r;
-  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
-  for (int l = 0; l < kNumLegs; ++l) {
-    stance[l] = legs_.stance(l);
-    Vec3 contact = m.p_WF[l];
-    contact.z() -= robot_.foot_radius;
-    r.segment<3>(3 * l) = contact - x.segment<3>(sx::p) - c_W;
-    if (stance[l]) {
-      const Vec3 F = u_opt_.segment<3>(3 * l);
-      w.head<3>() += F;
-      w.tail<3>() += Vec3(r.segment<3>(3 * l)).cross(F);
+  for (int l = 0; l < kNumLegs; ++l) stance[l] = legs_.stance(l);
+  if (settings_.composite != Composite::nmpc) {
+    // Composite forces: the wrench of u_opt about the CoM (plus the PID wrench), distributed
+    // over the stance feet within the friction pyramid.
+    const Mat3 I_W = R * robot_.inertia_B * R.transpose();
+    const Vec3 c_W = R * robot_.com_B;
+    FootVecs r;
+    Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int l = 0; l < kNumLegs; ++l) {
+      Vec3 contact = m.p_WF[l];
+      contact.z() -= robot_.foot_radius;
+      r.segment<3>(3 * l) = contact - x.segment<3>(sx::p) - c_W;
+      if (stance[l]) {
+        const Vec3 F = u_opt_.segment<3>(3 * l);
+        w.head<3>() += F;
+        w.tail<3>() += Vec3(r.segment<3>(3 * l)).cross(F);
+      }
     }
+    if (settings_.composite == Composite::nmpc_pid_qp) {
+      w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
+      w.tail<3>() += I_W * (R * alpha_B);
+    }
+    if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
   }
-  w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
-  w.tail<3>() += I_W * (R * alpha_B);
-  if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
-  const Input& F = qp_.forces();
+  Input& F = F_;
+  if (settings_.composite == Composite::nmpc) {
+    F = u_opt_;
+    for (int l = 0; l < kNumLegs; ++l)
+      if (!stance[l]) F.segment<3>(3 * l).setZero();
+  } else {
+    F = qp_.forces();
+  }
   legs_.apply(m, F, tau);
 
   telemetry_.x = x;

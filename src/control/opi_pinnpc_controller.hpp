@@ -41,6 +41,12 @@ mpc::MpcSettings default_opi_pinnpc_mpc_settings();
 // smaller integral gains (the MPC carries the load).
 PosePidSettings default_opi_pinnpc_pid_settings();
 
+// How the NMPC's forces reach the legs (the composite controller's parts, for ablations):
+//   nmpc          u_opt itself on the stance feet (as cmpc applies its MPC's forces)
+//   nmpc_qp       the force QP redistributes u_opt's wrench about the CoM
+//   nmpc_pid_qp   the force QP realizes u_opt's wrench plus the PID wrench (the paper's composite)
+enum class Composite { nmpc, nmpc_qp, nmpc_pid_qp };
+
 struct OpiPinnpcSettings {
   // What the controller knows of the payload and its OPI phase (control/identify_then_trot.hpp):
   // identified by default — the paper's method.
@@ -49,6 +55,7 @@ struct OpiPinnpcSettings {
   int mpc_decimation = 10;    // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
   LocomotionAssemblySettings locomotion;  // gait, footholds, swing, legs: the trotting defaults
   locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch
+  Composite composite = Composite::nmpc_pid_qp;  // the composite's parts (above)
   // PID feedback of the composite controller (acql's law; a zero gain switches a term off).
   PosePidSettings pid = default_opi_pinnpc_pid_settings();
   StanceForceQpSettings qp;          // the force QP of the composite forces
@@ -101,6 +108,7 @@ class OpiPinnpcController final : public Controller {
   double yaw0_ = 0.0;
   double t_prev_ = 0.0;
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
+  Input F_ = Input::Zero();      // N, world: the stance forces of this tick
   PosePid pid_;
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
   ControllerTelemetry telemetry_;

@@ -89,6 +89,9 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
         control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn);
     s.payload = payload_of(sc);
     if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
+    s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
+                  : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
+                                                         : control::Composite::nmpc_pid_qp;
     s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);

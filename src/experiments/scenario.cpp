@@ -113,6 +113,9 @@ ControllerConfig parse_controller(const ConfigNode& root) {
       if (c.predictor == "pinn") c.model = opts->get_string("model", c.model);
       else if (opts->has("model"))
         opts->fail("model", "expected no model file with predictor srb-rk4 (it is the rigid-body model)");
+      c.composite = opts->get_string("composite", c.composite);
+      if (c.composite != "nmpc" && c.composite != "nmpc+qp" && c.composite != "nmpc+pid+qp")
+        opts->fail("composite", "expected nmpc, nmpc+qp or nmpc+pid+qp, got '" + c.composite + "'");
       if (opts->has("step_weight")) {
         const double w = opts->get_double("step_weight");
         if (!(std::isfinite(w) && w >= 0.0)) {

@@ -32,6 +32,8 @@ struct ControllerConfig {
   std::string predictor = "pinn";
   std::string model = "models/pinn/kirin-default.h5";
   std::optional<double> step_weight;
+  // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
+  std::string composite = "nmpc+pid+qp";
   // Multipliers (> 0) of the controller's default gains, for tuning (docs/tuning.md): the MPC
   // weights of the pose (p, Θ) and twist (v, ω) rows of Q and of R (cmpc, opi-pinnpc), and the
   // pose PID's proportional, derivative and integral gains (acql, opi-pinnpc).

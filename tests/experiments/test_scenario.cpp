@@ -83,6 +83,8 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_DOUBLE_EQ(g.gains.kd, 0.5);
   EXPECT_DOUBLE_EQ(g.gains.q_twist, 1.0);
   EXPECT_DOUBLE_EQ(controller_of("{name: acql, gains: {kp: 1.5}}").gains.kp, 1.5);
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").composite, "nmpc+pid+qp");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}").composite, "nmpc");
   EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
 }
 
@@ -121,6 +123,9 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, model: none.h5}")),
             "s.yaml: controller.model: expected no model file with predictor srb-rk4 (it is the rigid-body model)");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
+                             "controller: {name: opi-pinnpc, predictor: srb-rk4, composite: pid}")),
+            "s.yaml: controller.composite: expected nmpc, nmpc+qp or nmpc+pid+qp, got 'pid'");
   EXPECT_EQ(error_of(replace(kBase, "enabled: true", "enabled: 3")),
             "s.yaml: identification.enabled: expected true or false, got '3'");
 }
