@@ -53,7 +53,8 @@ control::IdentifyThenTrotSettings payload_of(const Scenario& sc) {
 }  // namespace
 
 std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const RobotDescription& robot,
-                                                     const sim::PayloadSpec& payload_truth) {
+                                                     const sim::PayloadSpec& payload_truth, ControllerDefaults defaults) {
+  const bool tuned = defaults == ControllerDefaults::tuned;
   const bool oracle = sc.controller.mass_model == ControllerConfig::MassModel::True;
   const control::GainMultipliers& gains = sc.controller.gains;
   if (sc.controller.name == "stand") {
@@ -64,7 +65,12 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     return c;
   }
   if (sc.controller.name == "cmpc") {
-    control::CmpcSettings s = control::default_cmpc_settings(knowledge_of(sc.controller.mass_model));
+    control::CmpcSettings s;
+    if (tuned) {
+      s = control::default_cmpc_settings(knowledge_of(sc.controller.mass_model));
+    } else {
+      s.locomotion.com_footholds = false;
+    }
     s.payload = payload_of(sc);
     s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
@@ -74,7 +80,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     return c;
   }
   if (sc.controller.name == "acql") {
-    control::AcqlSettings s = control::default_acql_settings();
+    control::AcqlSettings s = tuned ? control::default_acql_settings() : control::AcqlSettings{};
     s.payload = payload_of(sc);
     s.locomotion.gait = gait_of(sc);
     s.reference = reference_of(sc);
@@ -86,7 +92,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   if (sc.controller.name == "opi-pinnpc") {
     const bool srb = sc.controller.predictor == "srb-rk4";
     control::OpiPinnpcSettings s =
-        control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn);
+        tuned ? control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn)
+              : control::OpiPinnpcSettings{};
     s.payload = payload_of(sc);
     if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc

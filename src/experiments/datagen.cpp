@@ -371,7 +371,8 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
     model_payload.mass_kg = std::max(0.0, mass_est);
     model_payload.com_offset_B = offset_est;
   }
-  const std::unique_ptr<control::Controller> controller = make_controller(sc, robot, model_payload);
+  const std::unique_ptr<control::Controller> controller =
+      make_controller(sc, robot, model_payload, ControllerDefaults::recording);
 
   const int decim = static_cast<int>(std::lround(1.0 / (c.sample_rate * dt)));
   const auto n = static_cast<std::size_t>(std::lround(c.duration * c.sample_rate));
