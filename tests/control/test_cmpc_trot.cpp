@@ -51,3 +51,27 @@ TEST(CmpcTrot, HundredKilogramsSurviveALateralPush) {
   EXPECT_FALSE(r.metrics["fell"].get<bool>());
   EXPECT_LE(r.metrics["rmse_position_m"].get<double>(), 0.03);
 }
+
+// OPI + cMPC ({name: cmpc, mass_model: identified}): the OPI standing phase (≤ 3 s), then
+// cmpc's stand and trot with ω̂. 75 kg off centre, unknown: the identified mass within 2 %
+// (the identification's acceptance), the trot within the acceptance bounds, and far below
+// the nominal model's sag.
+TEST(CmpcTrot, IdentifiedPayloadIsOpiPlusCmpc) {
+  Scenario sc = trot(75.0, ControllerConfig::MassModel::Identified, 7.0);
+  sc.payload.com_offset_B = Vec3(-0.05, 0.03, 0.0);
+  sc.identification.enabled = true;  // the file trots cmpc without it
+  sc.identification.max_time = 3.0;
+  const RunResult r = run_scenario(sc, RunOptions{});
+  const nlohmann::json& j = r.metrics;
+  EXPECT_FALSE(j["fell"].get<bool>());
+  ASSERT_TRUE(j.contains("identification"));
+  EXPECT_NEAR(j["identification"]["mass_est_kg"].get<double>(), 75.0, 0.02 * 75.0);
+  // the trot (and the RMSE window) starts after the OPI phase and cmpc's 0.5 s stand
+  EXPECT_GT(j["tracked_samples"].get<int>(), 7000 - 3500 - 1);
+  EXPECT_LT(j["tracked_samples"].get<int>(), 7000 - 500 - 500);
+  EXPECT_LE(j["rmse_position_m"].get<double>(), 0.03);
+  EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 0.03);
+  sc.controller.mass_model = ControllerConfig::MassModel::Nominal;
+  const RunResult nominal = run_scenario(sc, RunOptions{});
+  EXPECT_LT(j["rmse_position_m"].get<double>(), 0.5 * nominal.metrics["rmse_position_m"].get<double>());
+}
