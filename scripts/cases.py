@@ -59,6 +59,12 @@ VARIANTS = {
     "cmpc-true": ("{name: cmpc, mass_model: true}", 0.5),
     "opi-pinnpc": ("{name: opi-pinnpc, predictor: pinn}", 3.0),
     "opi-srb": ("{name: opi-pinnpc, predictor: srb-rk4}", 3.0),
+    # the composite's parts (ablation; docs/opi-pinnpc.md): the NMPC's forces alone, their
+    # wrench through the force QP, and (the variants above) plus the PID
+    "opi-srb-nmpc": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}", 3.0),
+    "opi-srb-nmpc-qp": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc+qp}", 3.0),
+    "opi-pinnpc-nmpc": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc}", 3.0),
+    "opi-pinnpc-nmpc-qp": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc+qp}", 3.0),
 }
 
 # The gain multipliers each variant takes (src/control/gain_multipliers.hpp) and what the tuning
@@ -80,7 +86,7 @@ NOISE_ON = {"joint_torque": 0.02, "joint_velocity": 0.02, "imu_gyro": 0.0055, "i
 def controller_text(variant, params=None, model=None):
     base, _ = VARIANTS[variant]
     extra = []
-    if model and variant == "opi-pinnpc":
+    if model and variant.startswith("opi-pinnpc"):
         extra.append(f"model: {model}")
     params = params or {}
     if "step_weight" in params:

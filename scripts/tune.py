@@ -13,8 +13,9 @@ mm + mrad, a fall costs 200).
 Run from the repository root after building:
     /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 12] [--jobs 2]
         [--pinnpc build/pinnpc] [--out out/tune]
-Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost) and
-OUT/summary.json (each variant's default and best cost and parameters), prints a table.
+Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost),
+OUT/summary.json (each variant's default and best cost and parameters), OUT/sweep.md (every
+evaluation of every variant as Markdown tables), prints a table.
 Finished runs are kept: a rerun continues where it stopped."""
 import argparse
 import json
@@ -87,14 +88,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--out", default="out/tune")
-    ap.add_argument("--variants", default=",".join(cases.VARIANTS))
+    ap.add_argument("--variants", default=",".join(cases.TUNED_PARAMS))
     ap.add_argument("--budget", type=int, default=12, help="evaluations (each: every tuning case) per variant")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     variants = a.variants.split(",")
     for v in variants:
-        if v not in cases.VARIANTS:
-            sys.exit(f"error: --variants: expected names from {', '.join(cases.VARIANTS)}, got '{v}'")
+        if v not in cases.TUNED_PARAMS:
+            sys.exit(f"error: --variants: expected names from {', '.join(cases.TUNED_PARAMS)}, got '{v}'")
     if a.budget < 1:
         sys.exit(f"error: --budget: expected an integer >= 1, got {a.budget}")
     os.makedirs(a.out, exist_ok=True)
@@ -111,6 +112,19 @@ def main():
     with open(path + ".tmp", "w") as fh:
         json.dump(old, fh, indent=1)
     os.replace(path + ".tmp", path)
+    lines = []
+    for v in old:
+        path_v = os.path.join(a.out, v, "sweep.json")
+        if not os.path.exists(path_v):
+            continue
+        with open(path_v) as fh:
+            sw = json.load(fh)
+        lines.append(f"\n{v} (budget {sw['budget']}):\n\n| # | cost | parameters (multipliers; step_weight 1/N²) |\n|---|---|---|")
+        for i, e in enumerate(sw["sweep"]):
+            ps = ", ".join(f"{k} {x:.3g}" for k, x in e["params"].items())
+            lines.append(f"| {i + 1} | {e['cost']:.3f} | {ps} |")
+    with open(os.path.join(a.out, "sweep.md"), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
     print("\n| variant | default cost | tuned cost | tuned parameters |\n|---|---|---|---|")
     for v, s in old.items():
         ps = ", ".join(f"{k} {x:.3g}" for k, x in s["best"]["params"].items())

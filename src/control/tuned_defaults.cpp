@@ -17,20 +17,43 @@ void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept {
   p.ki_orientation *= g.ki;
 }
 
+namespace {
+
+// The tuned multipliers of each variant's in-class defaults: `scripts/tune.py --budget 12
+// --jobs 2` (12 evaluations of the 6 tuning cases each; docs/tuning.md has the sweep).
+constexpr GainMultipliers kCmpcNone{.q_pose = 8.0, .q_twist = 0.25, .r = 0.25};
+constexpr GainMultipliers kCmpcIdentified{.q_pose = 8.0, .q_twist = 0.25, .r = 0.25};
+constexpr GainMultipliers kCmpcOracle{.q_pose = 8.0, .q_twist = 0.25, .r = 0.5};
+constexpr GainMultipliers kAcql{.kp = 8.0, .kd = 2.0, .ki = 8.0};
+constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 2.0, .q_twist = 0.5, .r = 2.0};
+constexpr double kStepWeightPinn = 1e-4;  // 1/N²
+constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 2.0, .q_twist = 0.5, .r = 0.5, .kp = 2.0, .kd = 0.5, .ki = 2.0};
+constexpr double kStepWeightSrb = 5e-5;  // 1/N²
+
+}  // namespace
+
 CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge) {
   CmpcSettings s;
   s.payload.knowledge = knowledge;
+  scale_mpc_weights(s.mpc, knowledge == PayloadKnowledge::none         ? kCmpcNone
+                           : knowledge == PayloadKnowledge::identified ? kCmpcIdentified
+                                                                       : kCmpcOracle);
   return s;
 }
 
 AcqlSettings default_acql_settings() {
   AcqlSettings s;
+  scale_pid_gains(s.pid, kAcql);
   return s;
 }
 
 OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   OpiPinnpcSettings s;
-  (void)model;
+  const bool pinn = model == NmpcModel::pinn;
+  const GainMultipliers& g = pinn ? kOpiPinnpcPinn : kOpiPinnpcSrb;
+  scale_mpc_weights(s.mpc, g);
+  scale_pid_gains(s.pid, g);
+  s.mpc.step_weight = pinn ? kStepWeightPinn : kStepWeightSrb;
   return s;
 }
 

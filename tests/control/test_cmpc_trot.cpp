@@ -40,8 +40,10 @@ TEST(CmpcTrot, NominalMassSagsUnderTheUnknownPayload) {
   EXPECT_FALSE(nominal.metrics["fell"].get<bool>());
   const double z_truth = truth.metrics["rmse_xyz_m"][2].get<double>();
   const double z_nominal = nominal.metrics["rmse_xyz_m"][2].get<double>();
-  EXPECT_GT(z_nominal, 2.0 * z_truth);
-  EXPECT_GT(z_nominal, 0.01);
+  std::printf("z RMSE with 50 kg: nominal model %.4f m, true mass %.4f m\n", z_nominal, z_truth);
+  // The unknown weight shows as a height error several times the oracle's (the absolute sag
+  // depends on the tuned height weight: 0.0099 m with the tuned defaults, 0.04 m untuned).
+  EXPECT_GT(z_nominal, 4.0 * z_truth);
 }
 
 TEST(CmpcTrot, HundredKilogramsSurviveALateralPush) {
