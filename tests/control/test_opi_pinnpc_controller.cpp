@@ -24,9 +24,10 @@ namespace {
 
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
 const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
-// m, rad: twice docs/opi-pinnpc.md's RMSE of the shipped opi-pinnpc on the 50 kg (0.05, 0) case.
-constexpr double kHeadlinePositionBound = 2.0 * 0.0042;
-constexpr double kHeadlineOrientationBound = 2.0 * 0.0061;
+// m, rad: twice the RMSE of the shipped opi-pinnpc (tuned defaults) on the 50 kg (0.05, 0)
+// case in docs/tuning.md's standard table.
+constexpr double kHeadlinePositionBound = 2.0 * 0.0044;
+constexpr double kHeadlineOrientationBound = 2.0 * 0.0054;
 
 std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
@@ -99,7 +100,7 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
 
 // The headline path: the paper's method with the shipped PINN as the NMPC's model, on the
 // standard 50 kg case (CoM 5 cm forward, unknown; configs/scenarios/opi-pinnpc-50kg.yaml):
-// identification, then 10 s of trot at 0.2 m/s. Bounds: twice the RMSE docs/opi-pinnpc.md
+// identification, then 10 s of trot at 0.2 m/s. Bounds: twice the RMSE docs/tuning.md
 // reports for this case (a regression of the model, the NMPC or the PID shows), no failed
 // MPC update or force QP.
 TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
