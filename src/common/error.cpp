@@ -1,5 +1,7 @@
 #include "common/error.hpp"
 
+#include <sstream>
+
 namespace pinnpc {
 
 namespace {
@@ -16,5 +18,16 @@ std::string compose(const std::string& file, const std::string& field, const std
 
 InputError::InputError(const std::string& file, const std::string& field, const std::string& what)
     : std::runtime_error(compose(file, field, what)), file_(file), field_(field) {}
+
+std::string format_value(double v, int precision) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got) {
+  if (!ok) throw InputError(source, field, "expected " + expected + ", got " + format_value(got));
+}
 
 }  // namespace pinnpc

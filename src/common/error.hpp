@@ -16,6 +16,12 @@ class InputError : public std::runtime_error {
   std::string file_, field_;
 };
 
+// v as settings errors print it (`precision` significant digits).
+std::string format_value(double v, int precision = 6);
+// Throws InputError(source, field, "expected <expected>, got <got>") unless ok: the check of
+// a settings struct's validate().
+void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got);
+
 // Exit code of the CLI for bad input (usage, files, fields).
 inline constexpr int kExitBadInput = 2;
 

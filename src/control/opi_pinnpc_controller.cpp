@@ -17,14 +17,8 @@ namespace {
 
 constexpr const char* kSource = "opi-pinnpc settings";
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
+  require_setting(ok, kSource, field, expected, got);
 }
 
 

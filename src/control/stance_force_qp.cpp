@@ -13,14 +13,8 @@ namespace {
 
 constexpr const char* kSource = "stance force qp settings";
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
+  require_setting(ok, kSource, field, expected, got);
 }
 
 void require_gains(const Vec3& g, const char* field, bool positive) {
@@ -58,7 +52,7 @@ void StanceForceQpSettings::validate() const {
   require(std::isfinite(smoothing) && smoothing >= 0.0, "qp.smoothing", "a value ≥ 0", smoothing);
   require(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "qp.mu", "a friction coefficient in (0, 2]", mu);
   require(std::isfinite(fz_min) && fz_min >= 0.0, "qp.fz_min", "a force ≥ 0 N", fz_min);
-  require(std::isfinite(fz_max) && fz_max > fz_min, "qp.fz_max", "a force > fz_min = " + num(fz_min) + " N", fz_max);
+  require(std::isfinite(fz_max) && fz_max > fz_min, "qp.fz_max", "a force > fz_min = " + format_value(fz_min) + " N", fz_max);
   qp.validate();
 }
 
