@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -105,6 +106,9 @@ double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0
 
 constexpr std::uint32_t kPayloadStream = 0x7061796cU;  // "payl"
 constexpr std::uint32_t kCommandStream = 0x636d6473U;  // "cmds"
+constexpr std::uint32_t kDitherStream = 0x64697468U;   // "dith"
+
+constexpr double kControlRateHz = 1000.0;  // Hz, the simulator's and the controllers' rate
 
 std::mt19937_64 stream(std::int64_t seed, std::int64_t index, std::int64_t attempt, std::uint32_t tag) {
   const auto s = static_cast<std::uint64_t>(seed);
@@ -153,6 +157,17 @@ void DatagenConfig::validate() const {
   if (excitation.pushes < 0) bad("excitation.pushes", "expected a count >= 0, got " + std::to_string(excitation.pushes));
   if (excitation.pushes > 0 && !(2.0 * excitation.push_margin_s < duration))
     bad("excitation.push_margin", "expected 2 × margin < duration, got margin " + short_num(excitation.push_margin_s));
+  const ForceDitherConfig& fd = excitation.force_dither;
+  for (int a = 0; a < 3; ++a)
+    if (!(std::isfinite(fd.amplitude_N[a]) && fd.amplitude_N[a] >= 0.0 && fd.amplitude_N[a] <= 1000.0))
+      bad("excitation.force_dither.amplitude",
+          "expected amplitudes in [0, 1000] N, got " + short_num(fd.amplitude_N[a]));
+  const double nyquist = 0.5 * kControlRateHz;
+  if (!(fd.bandwidth_hz > 0.0 && fd.bandwidth_hz < nyquist))
+    bad("excitation.force_dither.bandwidth", "expected a bandwidth in (0, " + short_num(nyquist) +
+                                                 ") Hz (below the Nyquist frequency of the " +
+                                                 short_num(kControlRateHz) + " Hz control rate), got " +
+                                                 short_num(fd.bandwidth_hz));
   if (max_attempts < 1) bad("replacement.max_attempts", "expected a count >= 1, got " + std::to_string(max_attempts));
 }
 
@@ -215,6 +230,15 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
     x.push_force_N = get_range(*e, "push_force", 0.0, 5000.0, x.push_force_N);
     x.push_duration_s = get_range(*e, "push_duration", 1e-3, 10.0, x.push_duration_s);
     x.push_margin_s = e->get_double_in("push_margin", 0.0, 3600.0, x.push_margin_s);
+    if (auto fd = e->child_opt("force_dither")) {
+      // Ranges are checked by validate() (below), with the same message for a file and code.
+      ForceDitherConfig& f = x.force_dither;
+      if (fd->has("amplitude"))
+        f.amplitude_N = fd->node("amplitude").is_scalar() ? Vec3::Constant(fd->get_double("amplitude"))
+                                                          : fd->get_vec3("amplitude");
+      f.bandwidth_hz = fd->get_double("bandwidth", f.bandwidth_hz);
+      fd->finish();
+    }
     e->finish();
   }
   if (auto r = root.child_opt("replacement")) {
@@ -252,8 +276,14 @@ std::string DatagenConfig::to_yaml() const {
     << "excitation: {yaw: " << range(excitation.yaw_rad) << ", speed: " << range(excitation.speed_mps)
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)
     << ", pushes: " << excitation.pushes << ", push_force: " << range(excitation.push_force_N)
-    << ", push_duration: " << range(excitation.push_duration_s) << ", push_margin: " << num(excitation.push_margin_s)
-    << "}\n"
+    << ", push_duration: " << range(excitation.push_duration_s) << ", push_margin: " << num(excitation.push_margin_s);
+  // Written only when on, so that configurations without a dither keep the canonical text
+  // (and the dataset bytes) they had before the dither existed.
+  const ForceDitherConfig& fd = excitation.force_dither;
+  if (fd.enabled())
+    y << ", force_dither: {amplitude: [" << num(fd.amplitude_N.x()) << ", " << num(fd.amplitude_N.y()) << ", "
+      << num(fd.amplitude_N.z()) << "], bandwidth: " << num(fd.bandwidth_hz) << "}";
+  y << "}\n"
     << "replacement: {max_attempts: " << max_attempts << "}\n"
     << "fall: {height_fraction: " << num(fall_height_fraction) << ", tilt: " << num(fall_tilt_rad) << "}\n"
     << "start_timeout: " << num(start_timeout) << "\n";
@@ -391,6 +421,18 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
   r.pitch_rad = d.pitch;
   r.resize(n);
 
+  // The force dither (off: nothing below changes what is recorded or applied).
+  const ForceDitherConfig& fdc = c.excitation.force_dither;
+  std::optional<ForceDither> dither;
+  std::vector<std::uint8_t> dithered_ticks;  // (n × 4) ticks of each interval with the dither applied per leg
+  if (fdc.enabled()) {
+    dither.emplace(fdc, dt);
+    dither->reset(stream(c.seed, d.index, d.attempt, kDitherStream)());
+    out.u_dither.assign(12 * n, 0.0);
+    dithered_ticks.assign(kNumLegs * n, 0);
+  }
+  Input d_W = Input::Zero();
+
   controller->reset(simulator.measure());
   truth.reset(simulator.measure());
   const long wait_ticks = std::lround(c.start_timeout / dt);
@@ -460,11 +502,99 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
         }
         if (k % 100 == 0) report(simulator.time());
       }
-      for (int i = 0; i < 12; ++i) r.u_cmd[12 * k + i] += tel.u_cmd[i] / decim;
+      if (dither) {
+        // d acts on the legs the controller has in stance and that touch the ground, through
+        // the leg controller's stance law τ = −J_Fᵀ F (F on the robot), then the same effort
+        // limits. The other legs get none (their d is recorded as 0).
+        dither->step(d_W);
+        for (int l = 0; l < kNumLegs; ++l) {
+          if (!(tel.stance[l] && m.contact[l])) {
+            d_W.segment<3>(3 * l).setZero();
+            continue;
+          }
+          const Vec3 lim = robot.effort_limit.segment<3>(kJointsPerLeg * l);
+          const Vec3 want = tau.segment<3>(kJointsPerLeg * l) - m.J_F[l].transpose() * d_W.segment<3>(3 * l);
+          const Vec3 applied = want.cwiseMax(-lim).cwiseMin(lim);
+          if (applied != want) ++out.dither.saturated_ticks;
+          ++out.dither.ticks;
+          tau.segment<3>(kJointsPerLeg * l) = applied;
+          ++dithered_ticks[kNumLegs * k + l];
+        }
+        for (int i = 0; i < 12; ++i) {
+          r.u_cmd[12 * k + i] += (tel.u_cmd[i] + d_W[i]) / decim;
+          out.u_dither[12 * k + i] += d_W[i] / decim;
+        }
+      } else {
+        for (int i = 0; i < 12; ++i) r.u_cmd[12 * k + i] += tel.u_cmd[i] / decim;
+      }
     }
     simulator.step(tau);
   }
+  if (dither) {
+    // The dither's share of the command, over the intervals dithered throughout.
+    DitherStats& ds = out.dither;
+    const auto full = [&](std::size_t k, int l) { return dithered_ticks[kNumLegs * k + l] == decim; };
+    const auto dither_of = [&](std::size_t k, int l) { return Vec3(Eigen::Map<const Vec3>(&out.u_dither[12 * k + 3 * l])); };
+    const auto own_of = [&](std::size_t k, int l) {
+      return Vec3(Eigen::Map<const Vec3>(&r.u_cmd[12 * k + 3 * l]) - dither_of(k, l));
+    };
+    for (int l = 0; l < kNumLegs; ++l) {
+      // Deviations from this leg's means over the instance (the payload and the leg's share of
+      // the weight set the mean force; the variation is what the data show about ∂x/∂u).
+      std::int64_t count = 0;
+      Vec3 mean_d = Vec3::Zero(), mean_c = Vec3::Zero();
+      for (std::size_t k = 0; k < n; ++k)
+        if (full(k, l)) {
+          ++count;
+          mean_d += dither_of(k, l);
+          mean_c += own_of(k, l);
+        }
+      if (count == 0) continue;
+      mean_d /= static_cast<double>(count);
+      mean_c /= static_cast<double>(count);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!full(k, l)) continue;
+        const Vec3 dk = dither_of(k, l), ck = own_of(k, l);
+        ++ds.intervals;
+        ds.m2_d += (dk - mean_d).cwiseAbs2();
+        ds.m2_c += (ck - mean_c).cwiseAbs2();
+        if (k > 0 && full(k - 1, l)) {
+          ++ds.changes;
+          ds.sum_dd2 += (dk - dither_of(k - 1, l)).cwiseAbs2();
+          ds.sum_dc2 += (ck - own_of(k - 1, l)).cwiseAbs2();
+        }
+      }
+    }
+  }
   return finish();
+}
+
+void DitherStats::add(const DitherStats& o) {
+  intervals += o.intervals;
+  m2_d += o.m2_d;
+  m2_c += o.m2_c;
+  changes += o.changes;
+  sum_dd2 += o.sum_dd2;
+  sum_dc2 += o.sum_dc2;
+  ticks += o.ticks;
+  saturated_ticks += o.saturated_ticks;
+}
+
+nlohmann::json DitherStats::to_json() const {
+  const auto arr = [](const Vec3& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  const double n = std::max<double>(1.0, static_cast<double>(intervals));
+  const double nc = std::max<double>(1.0, static_cast<double>(changes));
+  const Vec3 var_d = m2_d / n, var_c = m2_c / n;
+  Vec3 share = Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    if (var_d[a] + var_c[a] > 0.0) share[a] = var_d[a] / (var_d[a] + var_c[a]);
+  return {{"intervals", intervals},
+          {"sigma_dither_N", arr(var_d.cwiseSqrt())},
+          {"sigma_controller_N", arr(var_c.cwiseSqrt())},
+          {"variance_share", arr(share)},
+          {"rms_change_dither_N", arr((sum_dd2 / nc).cwiseSqrt())},
+          {"rms_change_controller_N", arr((sum_dc2 / nc).cwiseSqrt())},
+          {"saturated_fraction", ticks > 0 ? static_cast<double>(saturated_ticks) / static_cast<double>(ticks) : 0.0}};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -512,6 +642,7 @@ struct InstanceStats {
   std::int64_t index = 0, attempts = 0;
   double sim_time_s = 0.0, wall_time_s = 0.0;  // of the kept attempt
   double mass_error_kg = 0.0, offset_error_m = 0.0;
+  DitherStats dither;  // of the kept attempt
 };
 
 pinn::DatasetHeader make_header(const DatagenConfig& c, const Shard& shard) {
@@ -605,6 +736,7 @@ DatagenResult generate_dataset(const DatagenConfig& c, const DatagenOptions& o) 
         st.wall_time_s = result.wall_time_s;
         st.mass_error_kg = result.record.mass_est_kg - result.record.payload_mass_kg;
         st.offset_error_m = (result.record.offset_est_m - result.record.payload_com_offset_m).head<2>().norm();
+        st.dither = result.dither;
         std::lock_guard<std::mutex> lock(mutex);
         fraction[w] = 0.0;
         stats.push_back(st);
@@ -709,6 +841,11 @@ DatagenResult generate_dataset(const DatagenConfig& c, const DatagenOptions& o) 
                     {"fell_time_s", f.time_s},
                     {"phase", f.phase}});
   j["fallen_attempts"] = fell;
+  if (c.excitation.force_dither.enabled()) {
+    DitherStats pooled;
+    for (const InstanceStats& s : stats) pooled.add(s.dither);
+    j["force_dither"] = pooled.to_json();
+  }
   j["per_instance"] = per;
   write_file_atomic(metrics_file, j.dump(2) + "\n");
 

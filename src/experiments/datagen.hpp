@@ -8,6 +8,10 @@
 //             attempt keeps the payload distribution uniform;
 //   commands  yaw₀, forward speed, height, pitch ~ U[ranges], pushes (count, force, duration,
 //             one per equal slot of the recorded window), from the stream (seed, i, a);
+//   dither    with excitation.force_dither: a band-limited random force d (ForceDither, its own
+//             stream (seed, i, a)) added during the record to the commanded force of every leg
+//             the controller has in stance and in contact, as joint efforts −J_Fᵀ d (the leg
+//             controller's stance law); the recorded u_cmd includes it;
 //   run       a fresh robot standing at heading yaw₀ with the payload → identification phase
 //             (OPI: control::IdentificationController until its identifier is done; or the
 //             truth) → the trotting controller (experiments::make_controller, its model given
@@ -27,6 +31,7 @@
 #include <vector>
 
 #include "dynamics/srb_model.hpp"
+#include "experiments/force_dither.hpp"
 #include "experiments/scenario.hpp"
 #include "pinn/dataset.hpp"
 #include "sim/simulator.hpp"
@@ -67,6 +72,7 @@ struct ExcitationConfig {
   Range push_force_N{40.0, 120.0};   // N, horizontal magnitude (direction uniform)
   Range push_duration_s{0.1, 0.2};   // s
   double push_margin_s = 1.0;     // s, no push in the first and last margin of the record
+  ForceDitherConfig force_dither;  // random stance-force dither during the record; default off
 };
 
 struct DatagenConfig {
@@ -107,6 +113,25 @@ struct InstanceDraw {
 };
 InstanceDraw draw_instance(const DatagenConfig& config, std::int64_t index, std::int64_t attempt);
 
+// How much of the commanded force variation the dither is, over the sample intervals on
+// which a leg had the dither applied for the whole interval, per world axis x, y, z. With d̄
+// and c̄ the interval means of the dither and of the controller's own command (u_cmd − d̄),
+// deviations are taken from each (instance, leg)'s mean, so the payload and the legs' shares
+// of the weight do not count as variation. Sums, so that instances pool.
+struct DitherStats {
+  std::int64_t intervals = 0;        // leg-intervals counted
+  Vec3 m2_d = Vec3::Zero();          // N², Σ (d̄ − mean)²
+  Vec3 m2_c = Vec3::Zero();          // N², Σ (c̄ − mean)² of the controller's own command
+  std::int64_t changes = 0;          // leg-interval pairs (consecutive, both counted)
+  Vec3 sum_dd2 = Vec3::Zero(), sum_dc2 = Vec3::Zero();  // Σ (Δd̄)², Σ (Δc̄)² over 1 / sample_rate
+  std::int64_t ticks = 0, saturated_ticks = 0;  // dithered leg-ticks; of them with an effort limit hit
+  void add(const DitherStats& o);
+  // {intervals, sigma_dither_N, sigma_controller_N, variance_share, rms_change_dither_N,
+  //  rms_change_controller_N, saturated_fraction}: σ = sqrt(m2 / intervals), share =
+  //  var(d) / (var(d) + var(c)) per axis, RMS of the changes over one sample interval.
+  nlohmann::json to_json() const;
+};
+
 struct InstanceOutcome {
   bool fell = false;
   double fell_time_s = -1.0;   // s, simulation time of the fall
@@ -114,6 +139,10 @@ struct InstanceOutcome {
   pinn::InstanceRecord record;  // complete if !fell
   double sim_time_s = 0.0;     // s simulated (identification included)
   double wall_time_s = 0.0;    // s of wall clock
+  // (n × 12) N, world: the dither's part of record.u_cmd, mean over each interval (empty
+  // without a dither; not stored in the dataset).
+  std::vector<double> u_dither;
+  DitherStats dither;
 };
 
 // Runs one attempt on `simulator` (reset by the call; its model must be config.robot_path).

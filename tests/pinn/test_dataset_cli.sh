@@ -37,6 +37,12 @@ expect_error missing-config "error: $work/none.yaml: file not found" \
 sed 's/instances: 3/instances: -1/' "$work/small.yaml" > "$work/bad.yaml"
 expect_error bad-count "error: $work/bad.yaml: instances: expected a count in [1, 100000], got -1" \
   "$PINNPC" datagen --config "$work/bad.yaml" --out "$work/x.h5"
+sed 's/push_margin: 0.1}/push_margin: 0.1, force_dither: {amplitude: 20, bandwidth: 600}}/' "$work/small.yaml" > "$work/bad-dither.yaml"
+expect_error bad-dither-bandwidth "error: $work/bad-dither.yaml: excitation.force_dither.bandwidth: expected a bandwidth in (0, 500) Hz (below the Nyquist frequency of the 1000 Hz control rate), got 600" \
+  "$PINNPC" datagen --config "$work/bad-dither.yaml" --out "$work/x.h5"
+sed 's/push_margin: 0.1}/push_margin: 0.1, force_dither: {amplitude: -1}}/' "$work/small.yaml" > "$work/bad-amp.yaml"
+expect_error bad-dither-amplitude "error: $work/bad-amp.yaml: excitation.force_dither.amplitude: expected amplitudes in [0, 1000] N, got -1" \
+  "$PINNPC" datagen --config "$work/bad-amp.yaml" --out "$work/x.h5"
 expect_error bad-shard "error: --shard: expected i/n with 0 <= i < n, got '3/2'" \
   "$PINNPC" datagen --config "$work/small.yaml" --out "$work/x.h5" --shard 3/2
 [ -e "$work/x.h5" ] && { echo "FAIL: a failed datagen wrote its output"; fails=$((fails + 1)); }
