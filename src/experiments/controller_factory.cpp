@@ -30,6 +30,7 @@ locomotion::ReferenceSettings reference_of(const Scenario& sc) {
   r.height = sc.reference.height;
   r.pitch = sc.reference.pitch;
   r.roll = sc.reference.roll;
+  r.speed_changes = sc.reference.speed_changes;
   return r;
 }
 

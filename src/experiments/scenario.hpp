@@ -8,6 +8,7 @@
 #include "common/types.hpp"
 #include "control/gain_multipliers.hpp"
 #include "common/yaml_util.hpp"
+#include "locomotion/reference_trajectory.hpp"
 
 namespace pinnpc::experiments {
 
@@ -64,6 +65,9 @@ struct ReferenceConfig {
   double pitch = -0.05;      // rad
   double roll = 0.0;         // rad
   double yaw = 2.95;         // rad, initial heading (the robot starts with this yaw)
+  // New speed commands during the trot (s after its start, m/s; datagen's in-episode
+  // excitation, not a scenario-file key). Empty: the one speed above.
+  std::vector<locomotion::SpeedChange> speed_changes;
 };
 
 struct GaitConfig {

@@ -9,13 +9,21 @@
 // Speed profile: ṡ(τ) = speed · min(τ / ramp_time, 1) (a linear ramp; ramp_time = 0 is the
 // paper's step, ṡ = speed from τ = 0), so s(τ) = speed τ² / (2 ramp_time) during the ramp and
 // speed (τ − ramp_time / 2) after it. Before t_start the reference holds the start pose with
-// zero velocity.
+// zero velocity. Optional speed changes (datagen's in-episode excitation): from each change's
+// τ_i on, ṡ ramps the same way from the speed before to the change's speed, and s integrates it.
 #include <array>
+#include <vector>
 
 #include "common/types.hpp"
 #include "locomotion/gait_scheduler.hpp"
 
 namespace pinnpc::locomotion {
+
+// A new forward speed command during the trot.
+struct SpeedChange {
+  double time = 0.0;   // s after the start (τ), > 0
+  double speed = 0.0;  // m/s, the new forward speed along the initial heading (may be < 0)
+};
 
 struct ReferenceSettings {
   double speed = 0.2;       // m/s, forward speed along the initial heading (may be < 0)
@@ -23,6 +31,10 @@ struct ReferenceSettings {
   double roll = 0.0;        // rad
   double pitch = -0.05;     // rad
   double ramp_time = 0.0;   // s, ≥ 0, linear speed ramp after the start; 0 = step (paper)
+  // Speed commands during the trot, each ramped over ramp_time from the one before; times
+  // increasing, the first ≥ ramp_time, consecutive ones ≥ ramp_time apart (the ramps do not
+  // overlap). Empty: the one speed above (paper).
+  std::vector<SpeedChange> speed_changes;
 
   // Throws InputError("ReferenceSettings", field, "expected …, got …").
   void validate() const;
@@ -59,7 +71,12 @@ class ReferenceTrajectory {
   void horizon(double t0, double dt, int N, ReferenceHorizon& out) const noexcept;
 
  private:
+  // The change in effect at τ (−1: none yet) and the speed before it.
+  int change_at(double tau) const noexcept;
+  double speed_before(int i) const noexcept { return i == 0 ? settings_.speed : settings_.speed_changes[i - 1].speed; }
+
   ReferenceSettings settings_;
+  std::vector<double> s_change_;  // m, distance travelled at each change's time
   double t_start_ = 0.0, x0_ = 0.0, y0_ = 0.0, yaw0_ = 0.0;
   Vec3 heading_ = Vec3::UnitX();
 };

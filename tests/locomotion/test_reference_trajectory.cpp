@@ -90,3 +90,73 @@ TEST(ReferenceTrajectory, ValidateNamesTheField) {
   s.ramp_time = -1.0;
   EXPECT_THROW(s.validate(), InputError);
 }
+
+TEST(ReferenceTrajectory, SpeedChangesRampFromTheSpeedBeforeAndIntegrate) {
+  ReferenceSettings s;
+  s.speed = 0.2;
+  s.ramp_time = 0.5;
+  s.speed_changes = {{2.0, 0.0}, {3.0, -0.1}, {5.0, 0.3}};
+  ReferenceTrajectory ref(s);
+  ref.start(1.0, 0.0, 0.0, 0.7);
+  // Commanded speed: the ramps start at each change (τ = t − 1 s) and last ramp_time.
+  EXPECT_NEAR(ref.speed(2.9), 0.2, 1e-15);
+  EXPECT_NEAR(ref.speed(3.25), 0.1, 1e-15);  // halfway from 0.2 to 0
+  EXPECT_NEAR(ref.speed(3.9), 0.0, 1e-15);
+  EXPECT_NEAR(ref.speed(4.25), -0.05, 1e-15);
+  EXPECT_NEAR(ref.speed(5.9), -0.1, 1e-15);
+  EXPECT_NEAR(ref.speed(6.1), -0.1 + 0.4 * 0.1 / 0.5, 1e-15);
+  EXPECT_NEAR(ref.speed(9.0), 0.3, 1e-15);
+  // Distance: 0.2 (2 − 0.25) by the first change, then the ramps' means.
+  EXPECT_NEAR(ref.distance(3.0), 0.35, 1e-14);
+  EXPECT_NEAR(ref.distance(4.0), 0.35 + 0.5 * 0.2 * 0.5, 1e-14);
+  EXPECT_NEAR(ref.distance(9.0), 0.35 + 0.05 + (-0.05 * 0.5 - 0.1 * 1.5) + (0.1 * 0.5 + 0.3 * 2.5), 1e-14);
+  // Continuous, with the speed as its derivative.
+  const double h = 1e-6;
+  for (double t = 1.1; t < 9.0; t += 0.0173) {
+    EXPECT_NEAR((ref.distance(t + h) - ref.distance(t - h)) / (2 * h), ref.speed(t), 1e-6) << t;
+    const Vec3 fd = (ref.at(t + h).segment<3>(sx::p) - ref.at(t - h).segment<3>(sx::p)) / (2 * h);
+    EXPECT_LT((fd - ref.at(t).segment<3>(sx::v)).norm(), 1e-7) << t;
+  }
+  // Steps (ramp_time 0): the new speed from the change on.
+  s.ramp_time = 0.0;
+  ReferenceTrajectory step(s);
+  step.start(0.0, 0.0, 0.0, 0.0);
+  EXPECT_EQ(step.speed(1.999), 0.2);
+  EXPECT_EQ(step.speed(2.0), 0.0);
+  EXPECT_NEAR(step.distance(4.0), 0.4 + 0.0 - 0.1, 1e-14);
+  // No changes: the values of the paper profile, bit for bit.
+  ReferenceSettings plain;
+  plain.ramp_time = 0.3;
+  ReferenceTrajectory a(plain);
+  a.start(0.5, 1.0, 2.0, 0.1);
+  for (double t = 0.0; t < 4.0; t += 0.0371) {
+    const double tau = t - 0.5;
+    const double v = tau <= 0.0 ? 0.0 : tau < 0.3 ? 0.2 * tau / 0.3 : 0.2;
+    const double d = tau <= 0.0 ? 0.0 : tau < 0.3 ? 0.2 * tau * tau / (2.0 * 0.3) : 0.2 * (tau - 0.5 * 0.3);
+    EXPECT_EQ(a.speed(t), v);
+    EXPECT_EQ(a.distance(t), d);
+  }
+}
+
+TEST(ReferenceTrajectory, SpeedChangesAreValidated) {
+  ReferenceSettings s;
+  s.ramp_time = 0.5;
+  s.speed_changes = {{1.0, 0.1}, {1.2, 0.0}};
+  try {
+    s.validate();
+    FAIL() << "overlapping ramps accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "ReferenceSettings: speed_changes[1].time: expected a time after the previous change (or the start) by "
+              "> 0 s and >= ramp_time, got 1.2");
+  }
+  s.speed_changes = {{0.2, 0.1}};
+  EXPECT_THROW(s.validate(), InputError);  // inside the start ramp
+  s.ramp_time = 0.0;
+  s.speed_changes = {{1.0, 0.1}, {1.0, 0.2}};
+  EXPECT_THROW(s.validate(), InputError);  // not increasing
+  s.speed_changes = {{1.0, std::nan("")}};
+  EXPECT_THROW(s.validate(), InputError);
+  s.speed_changes = {{1.0, 0.1}, {1.5, -0.2}};
+  EXPECT_NO_THROW(s.validate());
+}
