@@ -107,6 +107,7 @@ double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0
 constexpr std::uint32_t kPayloadStream = 0x7061796cU;  // "payl"
 constexpr std::uint32_t kCommandStream = 0x636d6473U;  // "cmds"
 constexpr std::uint32_t kDitherStream = 0x64697468U;   // "dith"
+constexpr std::uint32_t kSpeedStream = 0x73706564U;    // "sped"
 
 constexpr double kControlRateHz = 1000.0;  // Hz, the simulator's and the controllers' rate
 
@@ -157,6 +158,10 @@ void DatagenConfig::validate() const {
   if (excitation.pushes < 0) bad("excitation.pushes", "expected a count >= 0, got " + std::to_string(excitation.pushes));
   if (excitation.pushes > 0 && !(2.0 * excitation.push_margin_s < duration))
     bad("excitation.push_margin", "expected 2 × margin < duration, got margin " + short_num(excitation.push_margin_s));
+  const Range& si = excitation.speed_interval_s;
+  if (si.hi > 0.0 && !(si.lo >= 0.1))
+    bad("excitation.speed_interval", "expected 0 (one speed per instance) or a range with lo >= 0.1 s, got [" +
+                                         short_num(si.lo) + ", " + short_num(si.hi) + "]");
   const ForceDitherConfig& fd = excitation.force_dither;
   for (int a = 0; a < 3; ++a)
     if (!(std::isfinite(fd.amplitude_N[a]) && fd.amplitude_N[a] >= 0.0 && fd.amplitude_N[a] <= 1000.0))
@@ -223,6 +228,7 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
     ExcitationConfig& x = c.excitation;
     x.yaw_rad = get_range(*e, "yaw", -M_PI, M_PI, x.yaw_rad);
     x.speed_mps = get_range(*e, "speed", -1.0, 1.0, x.speed_mps);
+    x.speed_interval_s = get_range(*e, "speed_interval", 0.0, 3600.0, x.speed_interval_s);
     x.height_m = get_range(*e, "height", 0.2, 0.5, x.height_m);
     x.pitch_rad = get_range(*e, "pitch", -0.3, 0.3, x.pitch_rad);
     x.pushes = e->get_int("pushes", x.pushes);
@@ -277,8 +283,9 @@ std::string DatagenConfig::to_yaml() const {
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)
     << ", pushes: " << excitation.pushes << ", push_force: " << range(excitation.push_force_N)
     << ", push_duration: " << range(excitation.push_duration_s) << ", push_margin: " << num(excitation.push_margin_s);
-  // Written only when on, so that configurations without a dither keep the canonical text
-  // (and the dataset bytes) they had before the dither existed.
+  // Written only when on, so that configurations without them keep the canonical text (and
+  // the dataset bytes) they had before these settings existed.
+  if (excitation.speed_interval_s.hi > 0.0) y << ", speed_interval: " << range(excitation.speed_interval_s);
   const ForceDitherConfig& fd = excitation.force_dither;
   if (fd.enabled())
     y << ", force_dither: {amplitude: [" << num(fd.amplitude_N.x()) << ", " << num(fd.amplitude_N.y()) << ", "
@@ -320,6 +327,11 @@ InstanceDraw draw_instance(const DatagenConfig& c, std::int64_t index, std::int6
     const double f = e.push_force_N.at(uniform01(cmd));
     p.force_W = Vec3(f * std::cos(angle), f * std::sin(angle), 0.0);
     d.pushes.push_back(p);
+  }
+  if (e.speed_interval_s.hi > 0.0) {
+    std::mt19937_64 sp = stream(c.seed, index, attempt, kSpeedStream);
+    for (double t = e.speed_interval_s.at(uniform01(sp)); t < c.duration; t += e.speed_interval_s.at(uniform01(sp)))
+      d.speed_changes.push_back({t, e.speed_mps.at(uniform01(sp))});
   }
   return d;
 }
@@ -395,6 +407,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
   sc.reference.pitch = d.pitch;
   sc.reference.roll = 0.0;
   sc.reference.yaw = d.yaw0;
+  sc.reference.speed_changes = d.speed_changes;
   sc.gait = c.gait;
   sim::PayloadSpec model_payload = to_spec(d.payload);
   if (c.controller.mass_model == "estimate") {
@@ -558,6 +571,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
         ++ds.intervals;
         ds.m2_d += (dk - mean_d).cwiseAbs2();
         ds.m2_c += (ck - mean_c).cwiseAbs2();
+        ds.m2_cd += (ck - mean_c).cwiseProduct(dk - mean_d);
         if (k > 0 && full(k - 1, l)) {
           ++ds.changes;
           ds.sum_dd2 += (dk - dither_of(k - 1, l)).cwiseAbs2();
@@ -573,6 +587,7 @@ void DitherStats::add(const DitherStats& o) {
   intervals += o.intervals;
   m2_d += o.m2_d;
   m2_c += o.m2_c;
+  m2_cd += o.m2_cd;
   changes += o.changes;
   sum_dd2 += o.sum_dd2;
   sum_dc2 += o.sum_dc2;
@@ -584,13 +599,18 @@ nlohmann::json DitherStats::to_json() const {
   const auto arr = [](const Vec3& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
   const double n = std::max<double>(1.0, static_cast<double>(intervals));
   const double nc = std::max<double>(1.0, static_cast<double>(changes));
-  const Vec3 var_d = m2_d / n, var_c = m2_c / n;
-  Vec3 share = Vec3::Zero();
-  for (int a = 0; a < 3; ++a)
-    if (var_d[a] + var_c[a] > 0.0) share[a] = var_d[a] / (var_d[a] + var_c[a]);
+  const Vec3 var_d = m2_d / n, var_c = m2_c / n, cov = m2_cd / n;
+  const Vec3 var_u = (var_c + var_d + 2.0 * cov).cwiseMax(0.0);
+  Vec3 share = Vec3::Zero(), corr = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    if (var_u[a] > 0.0) share[a] = var_d[a] / var_u[a];
+    if (var_c[a] > 0.0 && var_d[a] > 0.0) corr[a] = cov[a] / std::sqrt(var_c[a] * var_d[a]);
+  }
   return {{"intervals", intervals},
           {"sigma_dither_N", arr(var_d.cwiseSqrt())},
           {"sigma_controller_N", arr(var_c.cwiseSqrt())},
+          {"sigma_command_N", arr(var_u.cwiseSqrt())},
+          {"correlation", arr(corr)},
           {"variance_share", arr(share)},
           {"rms_change_dither_N", arr((sum_dd2 / nc).cwiseSqrt())},
           {"rms_change_controller_N", arr((sum_dc2 / nc).cwiseSqrt())},

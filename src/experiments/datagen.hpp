@@ -7,7 +7,9 @@
 //             from the stream (seed, i): the same for every attempt, so replacing a fallen
 //             attempt keeps the payload distribution uniform;
 //   commands  yaw₀, forward speed, height, pitch ~ U[ranges], pushes (count, force, duration,
-//             one per equal slot of the recorded window), from the stream (seed, i, a);
+//             one per equal slot of the recorded window), from the stream (seed, i, a); with
+//             excitation.speed_interval, new speeds ~ U[speed] every U[speed_interval] s of the
+//             trot (their own stream);
 //   dither    with excitation.force_dither: a band-limited random force d (ForceDither, its own
 //             stream (seed, i, a)) added during the record to the commanded force of every leg
 //             the controller has in stance and in contact, as joint efforts −J_Fᵀ d (the leg
@@ -66,6 +68,8 @@ struct DatagenControllerConfig {
 struct ExcitationConfig {
   Range yaw_rad{2.95, 2.95};      // rad, initial heading (paper: 2.95)
   Range speed_mps{0.0, 0.3};      // m/s, forward speed command of the trot
+  // s between in-episode speed commands, each drawn from speed_mps; [0, 0]: one speed per instance
+  Range speed_interval_s{0.0, 0.0};
   Range height_m{0.36, 0.40};     // m, base height command
   Range pitch_rad{-0.10, 0.0};    // rad, pitch command
   int pushes = 2;                 // pushes per instance, ≥ 0, one per equal slot of the record
@@ -109,6 +113,9 @@ struct InstanceDraw {
   std::int64_t seed = 0;          // the attempt's seed (from config seed, index, attempt), 63 bits
   PayloadConfig payload;          // truth (mass, CoM offset; default box inertia)
   double yaw0 = 0.0, speed = 0.0, height = 0.0, pitch = 0.0;
+  // New speed commands at times after the trot start (excitation.speed_interval), from the
+  // stream (seed, index, attempt, "sped"): the other draws do not depend on them.
+  std::vector<locomotion::SpeedChange> speed_changes;
   std::vector<pinn::PushRecord> pushes;  // times relative to the record start
 };
 InstanceDraw draw_instance(const DatagenConfig& config, std::int64_t index, std::int64_t attempt);
@@ -122,13 +129,15 @@ struct DitherStats {
   std::int64_t intervals = 0;        // leg-intervals counted
   Vec3 m2_d = Vec3::Zero();          // N², Σ (d̄ − mean)²
   Vec3 m2_c = Vec3::Zero();          // N², Σ (c̄ − mean)² of the controller's own command
+  Vec3 m2_cd = Vec3::Zero();         // N², Σ (c̄ − mean)(d̄ − mean): the controller's reaction
   std::int64_t changes = 0;          // leg-interval pairs (consecutive, both counted)
   Vec3 sum_dd2 = Vec3::Zero(), sum_dc2 = Vec3::Zero();  // Σ (Δd̄)², Σ (Δc̄)² over 1 / sample_rate
   std::int64_t ticks = 0, saturated_ticks = 0;  // dithered leg-ticks; of them with an effort limit hit
   void add(const DitherStats& o);
-  // {intervals, sigma_dither_N, sigma_controller_N, variance_share, rms_change_dither_N,
-  //  rms_change_controller_N, saturated_fraction}: σ = sqrt(m2 / intervals), share =
-  //  var(d) / (var(d) + var(c)) per axis, RMS of the changes over one sample interval.
+  // {intervals, sigma_dither_N, sigma_controller_N, sigma_command_N (of u_cmd = c + d),
+  //  correlation (of c and d), variance_share, rms_change_dither_N, rms_change_controller_N,
+  //  saturated_fraction}: σ = sqrt(m2 / intervals), share = var(d) / var(c + d) per axis, RMS
+  //  of the changes over one sample interval.
   nlohmann::json to_json() const;
 };
 

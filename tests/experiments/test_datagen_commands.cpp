@@ -1,0 +1,119 @@
+// Datagen's command randomization (experiments/datagen.hpp, docs/data.md "Excitation"):
+// in-episode speed commands (excitation.speed_interval) drawn from their own stream, followed
+// by the trot's reference; headings over the full circle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "common/yaml_util.hpp"
+#include "experiments/datagen.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+const std::string kQuick = std::string(PINNPC_SOURCE_DIR) + "/configs/datagen/quick.yaml";
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(DatagenCommands, SpeedChangesHaveTheirOwnStreamAndTheConfiguredSpacing) {
+  DatagenConfig off = load_datagen_config(kQuick), on = off;
+  on.duration = 10.0;
+  off.duration = 10.0;
+  on.excitation.speed_interval_s = {1.5, 3.0};
+  for (int i = 0; i < 50; ++i) {
+    const InstanceDraw a = draw_instance(off, i, 0), b = draw_instance(on, i, 0);
+    EXPECT_TRUE(a.speed_changes.empty());
+    // The other draws are those without changes.
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.yaw0, b.yaw0);
+    EXPECT_EQ(a.speed, b.speed);
+    EXPECT_EQ(a.pitch, b.pitch);
+    EXPECT_EQ(a.pushes.back().force_W, b.pushes.back().force_W);
+    ASSERT_GE(b.speed_changes.size(), 3u);  // 10 s / at most 3 s
+    ASSERT_LE(b.speed_changes.size(), 6u);  // 10 s / at least 1.5 s
+    double t = 0.0;
+    for (const locomotion::SpeedChange& c : b.speed_changes) {
+      EXPECT_GE(c.time - t, 1.5);
+      EXPECT_LE(c.time - t, 3.0);
+      EXPECT_LT(c.time, on.duration);
+      EXPECT_GE(c.speed, 0.0);
+      EXPECT_LE(c.speed, 0.3);
+      t = c.time;
+    }
+    EXPECT_GT(on.duration - t, 0.0);
+    EXPECT_EQ(draw_instance(on, i, 0).speed_changes.back().speed, b.speed_changes.back().speed);
+  }
+  // Written into the canonical configuration only when on.
+  EXPECT_EQ(off.to_yaml().find("speed_interval"), std::string::npos);
+  EXPECT_NE(on.to_yaml().find("speed_interval: [1.5, 3]"), std::string::npos);
+}
+
+TEST(DatagenCommands, TheTrotFollowsTheSpeedCommands) {
+  DatagenConfig c = load_datagen_config(kQuick);
+  c.duration = 3.0;
+  c.identification.method = "truth";
+  c.excitation.push_margin_s = 0.5;
+  c.excitation.speed_interval_s = {1.0, 1.0};
+  c.excitation.yaw_rad = {-M_PI, M_PI};
+  const InstanceDraw d = draw_instance(c, 3, 0);
+  ASSERT_EQ(d.speed_changes.size(), 2u);
+  sim::Simulator simulator(c.robot_path);
+  const InstanceOutcome o = simulate_instance(c, d, simulator);
+  ASSERT_FALSE(o.fell);
+  const pinn::InstanceRecord& r = o.record;
+  // The reference speed of each sample is the command in effect (the reference starts within
+  // a control tick of the record; ramp_time 0: steps), along the initial heading.
+  for (std::size_t k = 0; k < r.samples(); ++k) {
+    const double t = r.t[k] - r.record_start_s;
+    if (std::abs(t - 1.0) < 0.02 || std::abs(t - 2.0) < 0.02) continue;
+    const double want = t < 1.0 ? d.speed : t < 2.0 ? d.speed_changes[0].speed : d.speed_changes[1].speed;
+    const double vx = r.x_ref[12 * k + 6], vy = r.x_ref[12 * k + 7];
+    EXPECT_NEAR(vx * std::cos(d.yaw0) + vy * std::sin(d.yaw0), want, 1e-12) << "sample " << k;
+    EXPECT_NEAR(-vx * std::sin(d.yaw0) + vy * std::cos(d.yaw0), 0.0, 1e-12);
+  }
+  // The robot follows: its mean forward speed over each last half second is near the command.
+  for (int seg = 0; seg < 3; ++seg) {
+    double v = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < r.samples(); ++k) {
+      const double t = r.t[k] - r.record_start_s;
+      if (t > seg + 0.5 && t < seg + 1.0) {
+        v += r.x[12 * k + 6] * std::cos(d.yaw0) + r.x[12 * k + 7] * std::sin(d.yaw0);
+        ++count;
+      }
+    }
+    const double want = seg == 0 ? d.speed : d.speed_changes[static_cast<std::size_t>(seg - 1)].speed;
+    EXPECT_NEAR(v / count, want, 0.1) << "segment " << seg;
+  }
+}
+
+TEST(DatagenCommands, BadSpeedIntervalNamesTheFileAndKey) {
+  const std::string dir = std::filesystem::path(kQuick).parent_path().string();
+  std::ifstream f(kQuick);
+  const std::string base((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto parse = [&](const std::string& value) {
+    std::string text = base;
+    const std::string margin = "push_margin: 0.5";
+    text.replace(text.find(margin), margin.size(), margin + "\n  speed_interval: " + value);
+    return error_of([&] { parse_datagen_config(ConfigNode::from_string(text, dir + "/bad.yaml")); });
+  };
+  EXPECT_EQ(parse("[2, 4]"), "(no error)");
+  EXPECT_EQ(parse("0"), "(no error)");
+  EXPECT_EQ(parse("[0, 4]"), dir + "/bad.yaml: excitation.speed_interval: expected 0 (one speed per instance) or a "
+                                   "range with lo >= 0.1 s, got [0, 4]");
+  EXPECT_EQ(parse("[4, 2]"), dir + "/bad.yaml: excitation.speed_interval: expected [lo, hi] with lo <= hi, got [4, 2]");
+}
