@@ -1,6 +1,7 @@
 #include "mpc/mpc.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -10,6 +11,11 @@ namespace pinnpc::mpc {
 namespace {
 
 using Triplet = Eigen::Triplet<double, int>;
+using Clock = std::chrono::steady_clock;
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 constexpr double kForceUnit = Mpc::kForceUnit;
 constexpr double kF2 = kForceUnit * kForceUnit;
@@ -218,13 +224,18 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   const double dt = settings_.dt;
 
   // Linearization points and the affine models.
+  const auto t0 = Clock::now();
+  times_ = MpcStepTimes{};
   x_bar_[0] = x0;
   for (int k = 1; k < N; ++k) x_bar_[k] = has_solution_ ? x_sol_[k] : data_.x_ref[k];
   for (int k = 0; k < N; ++k) u_bar_[k] = has_solution_ ? u_sol_[k] : u_prev;
   for (int k = 0; k < N; ++k) predictor_->linearize(data_, k, dt, x_bar_[k], u_bar_[k], models_[k]);
+  const auto t1 = Clock::now();
+  times_.linearize_ms = ms_between(t0, t1);
 
   write_model_values();
   fill_bounds_and_cost(x0, u_prev);
+  times_.build_ms = ms_between(t1, Clock::now());
 
   if (solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok || solver_.update_A_values(A_) != qp::UpdateStatus::ok ||
       solver_.update_q(q_) != qp::UpdateStatus::ok) {
@@ -242,6 +253,10 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   first_solve_ = false;
 
   const qp::Result& r = solver_.solve();
+  times_.qp_update_ms = r.update_ms;
+  times_.qp_solve_ms = r.solve_ms;
+  times_.qp_iterations = r.iterations;
+  times_.factorizations = r.factorizations;
   switch (r.status) {
     case qp::Status::solved: status_ = MpcStatus::solved; break;
     case qp::Status::solved_inaccurate: status_ = MpcStatus::solved_inaccurate; break;

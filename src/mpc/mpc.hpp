@@ -53,6 +53,16 @@ std::string_view mpc_status_name(MpcStatus s);
 // True for the statuses whose solution may be applied.
 inline bool usable(MpcStatus s) { return s == MpcStatus::solved || s == MpcStatus::solved_inaccurate; }
 
+// Where the time of the last solve() went (steady clock), ms, and its KKT factorizations.
+struct MpcStepTimes {
+  double linearize_ms = 0.0;  // ms, the predictor's N affine models
+  double build_ms = 0.0;      // ms, writing the QP's A values, bounds and q
+  double qp_update_ms = 0.0;  // ms, the solver's data updates (equilibration, KKT factorization)
+  double qp_solve_ms = 0.0;   // ms, the ADMM iterations (ρ-update factorizations included)
+  int qp_iterations = 0;      // ADMM iterations
+  int factorizations = 0;     // numeric KKT factorizations (data update + ρ updates)
+};
+
 class Mpc {
  public:
   static constexpr double kForceUnit = 100.0;  // N, unit of the QP's force variables ũ
@@ -87,6 +97,7 @@ class Mpc {
   // The affine models of the last solve, k = 0..N−1.
   const AffineModel& model(int k) const { return models_[k]; }
   const qp::Result& qp_result() const { return solver_.result(); }
+  const MpcStepTimes& step_times() const noexcept { return times_; }
   const qp::Solver& qp_solver() const { return solver_; }
 
   // Layout of the QP (see the header comment).
@@ -131,6 +142,7 @@ class Mpc {
   bool has_solution_ = false;
   bool first_solve_ = true;
   MpcStatus status_ = MpcStatus::not_solved;
+  MpcStepTimes times_;
 };
 
 }  // namespace pinnpc::mpc

@@ -37,7 +37,6 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   Cp_.assign(n + 1, 0);
   Ci_.resize(nnz);
   Cmap_.resize(nnz);
-  Cx_.assign(nnz, 0.0);
   for (int j = 0; j < n; ++j)
     for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
       const int a = iperm_[row_idx[p]], b = iperm_[j];
@@ -71,84 +70,108 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   }
   Lp_.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) Lp_[k + 1] = Lp_[k] + Lnz_[k];
-  Li_.assign(Lp_[n], 0);
-  Lx_.assign(Lp_[n], 0.0);
+  const int nnz_L = Lp_[n];
+  Li_.assign(nnz_L, 0);
+  Lx_.assign(nnz_L, 0.0);
   Dinv_.assign(n, 0.0);
-  Rp_.assign(n + 1, 0);
-  Rj_.assign(Lp_[n], 0);
-  Rx_.assign(Lp_[n], 0.0);
   pattern_.assign(n, 0);
   y_.assign(n, 0.0);
   work_.assign(n, 0.0);
   positive_pivots_ = 0;
+
+  // Symbolic up-looking pass: the pattern of row k of L is the reach of column k of C in the
+  // elimination tree. Record each row's columns in the order the elimination visits them
+  // (a topological order) and where each entry goes in the columns of L, so that factor()
+  // is purely numeric.
+  Sp_.assign(n + 1, 0);
+  Si_.assign(nnz_L, 0);
+  Spos_.assign(nnz_L, 0);
+  Srow_pos_.assign(nnz_L, 0);
+  std::fill(flag_.begin(), flag_.end(), -1);
+  std::fill(Lnz_.begin(), Lnz_.end(), 0);
+  int s = 0;
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag_[k] = k;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      int i = Ci_[p];
+      int len = 0;
+      for (; flag_[i] != k; i = parent_[i]) {
+        pattern_[len++] = i;
+        flag_[i] = k;
+      }
+      while (len > 0) pattern_[--top] = pattern_[--len];
+    }
+    for (; top < n; ++top) {
+      const int i = pattern_[top];
+      const int pos = Lp_[i] + Lnz_[i]++;
+      Li_[pos] = k;
+      Si_[s] = i;
+      Spos_[s] = pos;
+      ++s;
+    }
+    Sp_[k + 1] = s;
+  }
+  // L by rows (ascending columns) and the row position of every entry.
+  Rp_.assign(n + 1, 0);
+  Rj_.assign(nnz_L, 0);
+  Rx_.assign(nnz_L, 0.0);
+  for (int p = 0; p < nnz_L; ++p) ++Rp_[Li_[p] + 1];
+  for (int k = 0; k < n; ++k) Rp_[k + 1] += Rp_[k];
+  std::vector<int> next_row(Rp_.begin(), Rp_.end() - 1), l_to_row(nnz_L, 0);
+  for (int j = 0; j < n; ++j)
+    for (int p = Lp_[j]; p < Lp_[j + 1]; ++p) {
+      const int q = next_row[Li_[p]]++;
+      Rj_[q] = j;
+      l_to_row[p] = q;
+    }
+  for (int q = 0; q < nnz_L; ++q) Srow_pos_[q] = l_to_row[Spos_[q]];
 }
 
 bool SparseLdl::factor(const double* values) {
   const int n = n_;
-  const int nnz = static_cast<int>(Ci_.size());
-  for (int q = 0; q < nnz; ++q) Cx_[q] = values[Cmap_[q]];
-
-  int* flag = flag_.data();
-  int* pattern = pattern_.data();
-  int* Lnz = Lnz_.data();
-  int* Li = Li_.data();
-  double* Lx = Lx_.data();
-  double* y = y_.data();
-  const int* parent = parent_.data();
+  const int* Cp = Cp_.data();
+  const int* Ci = Ci_.data();
+  const int* Cmap = Cmap_.data();
+  const int* Sp = Sp_.data();
+  const int* Si = Si_.data();
+  const int* Spos = Spos_.data();
+  const int* Srow_pos = Srow_pos_.data();
+  const int* Li = Li_.data();
   const int* Lp = Lp_.data();
-  positive_pivots_ = 0;
+  double* Lx = Lx_.data();
+  double* Rx = Rx_.data();
+  double* Dinv = Dinv_.data();
+  double* y = y_.data();  // zero on entry and on exit
+  int positive = 0;
   bool ok = true;
 
-  // Up-looking factorization: row k of L from a sparse triangular solve with L(0:k, 0:k).
+  // Up-looking factorization: row k of L from a sparse triangular solve with L(0:k, 0:k),
+  // along the row patterns of analyze() (entries of column i with rows < k precede L(k, i)).
   for (int k = 0; k < n; ++k) {
-    y[k] = 0.0;
-    int top = n;
-    flag[k] = k;
-    Lnz[k] = 0;
-    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
-      int i = Ci_[p];
-      y[i] += Cx_[p];
-      int len = 0;
-      for (; flag[i] != k; i = parent[i]) {
-        pattern[len++] = i;
-        flag[i] = k;
-      }
-      while (len > 0) pattern[--top] = pattern[--len];
-    }
+    for (int p = Cp[k]; p < Cp[k + 1]; ++p) y[Ci[p]] += values[Cmap[p]];
     double d = y[k];
     y[k] = 0.0;
-    for (; top < n; ++top) {
-      const int i = pattern[top];
+    for (int s = Sp[k]; s < Sp[k + 1]; ++s) {
+      const int i = Si[s];
       const double yi = y[i];
       y[i] = 0.0;
-      const int end = Lp[i] + Lnz[i];
+      const int end = Spos[s];
       for (int p = Lp[i]; p < end; ++p) y[Li[p]] -= Lx[p] * yi;
-      const double l_ki = yi * Dinv_[i];
+      const double l_ki = yi * Dinv[i];
       d -= l_ki * yi;
-      Li[end] = k;
       Lx[end] = l_ki;
-      ++Lnz[i];
+      Rx[Srow_pos[s]] = l_ki;
     }
     if (d == 0.0 || !std::isfinite(d)) {
       ok = false;
-      Dinv_[k] = 0.0;
+      Dinv[k] = 0.0;
     } else {
-      Dinv_[k] = 1.0 / d;
-      if (d > 0.0) ++positive_pivots_;
+      Dinv[k] = 1.0 / d;
+      if (d > 0.0) ++positive;
     }
   }
-  // Row-wise copy of L: the forward solve becomes dot products over rows.
-  std::fill(Rp_.begin(), Rp_.end(), 0);
-  for (int p = 0; p < Lp[n]; ++p) ++Rp_[Li[p] + 1];
-  for (int k = 0; k < n; ++k) Rp_[k + 1] += Rp_[k];
-  int* next = pattern;  // reuse as the insertion cursor per row
-  for (int k = 0; k < n; ++k) next[k] = Rp_[k];
-  for (int j = 0; j < n; ++j)
-    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
-      const int q = next[Li[p]]++;
-      Rj_[q] = j;
-      Rx_[q] = Lx[p];
-    }
+  positive_pivots_ = positive;
   return ok;
 }
 

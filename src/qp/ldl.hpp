@@ -15,7 +15,8 @@ class SparseLdl {
   void analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_idx);
 
   // Numeric factorization P K Pᵀ = L D Lᵀ with `values` in the order of row_idx given to
-  // analyze(). Returns false if a pivot is zero or not finite (then the factor is unusable).
+  // analyze(), on the symbolic rows of analyze() (no graph traversal, no allocation).
+  // Returns false if a pivot is zero or not finite (then the factor is unusable).
   bool factor(const double* values);
 
   // Solves K x = b in place (b: n entries, original ordering). Requires a successful factor().
@@ -31,11 +32,14 @@ class SparseLdl {
   int positive_pivots_ = 0;
   std::vector<int> perm_, iperm_;        // new → original, original → new
   std::vector<int> Cp_, Ci_, Cmap_;      // permuted upper pattern; Cmap_[entry] = original entry
-  std::vector<double> Cx_;               // permuted values
   std::vector<int> parent_, Lp_, Li_;    // elimination tree and pattern of L (strict lower, CSC)
   std::vector<double> Lx_, Dinv_;
-  std::vector<int> Rp_, Rj_;             // L by rows (CSR), for the forward solve
+  std::vector<int> Rp_, Rj_;             // L by rows (CSR, ascending columns), for the forward solve
   std::vector<double> Rx_;
+  // Symbolic rows of L for the numeric factorization (from analyze()): row k's columns i < k
+  // in the order the up-looking elimination visits them (Sp_[k] .. Sp_[k+1]), each with the
+  // position of L(k, i) in Lx_ (Spos_) and in Rx_ (Srow_pos_).
+  std::vector<int> Sp_, Si_, Spos_, Srow_pos_;
   // factorization / solve workspace
   std::vector<int> flag_, pattern_, Lnz_;
   std::vector<double> y_;

@@ -77,12 +77,15 @@ struct Result {
   double duality_gap = 0.0;       // xᵀPx + qᵀx + S_C(y), the primal–dual objective gap
   int iterations = 0;             // ADMM iterations of the last solve()
   int rho_updates = 0;            // ρ refactorizations in the last solve()
+  // Numeric KKT factorizations of the last solve(): the one of the data updates since the
+  // previous solve() (0 or 1, however many updates) plus the ρ updates.
+  int factorizations = 0;
   double rho = 0.0;               // ρ at the end of the last solve()
   double prim_res = 0.0;          // ‖Ax − z‖∞ (unscaled)
   double dual_res = 0.0;          // ‖Px + q + Aᵀy‖∞ (unscaled)
   bool polished = false;          // the polished solution was accepted
   double setup_ms = 0.0;          // ms, setup() (scaling, ordering, factorization)
-  double update_ms = 0.0;         // ms, data updates since the previous solve()
+  double update_ms = 0.0;         // ms, data updates since the previous solve() (their KKT factorization included)
   double solve_ms = 0.0;          // ms, ADMM loop of the last solve()
   double polish_ms = 0.0;         // ms, polishing of the last solve()
 };

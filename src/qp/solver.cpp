@@ -306,6 +306,7 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   result_.dual_inf_cert.setConstant(n, kNaN);
   result_.rho = rho_;
   update_ms_ = 0.0;
+  factorizations_ = 0;  // setup's own factorization is not counted
   set_up_ = true;
   result_.setup_ms = ms_since(t0);
 }
@@ -446,6 +447,8 @@ void Solver::assemble_kkt_values() {
 void Solver::refactor() {
   const bool ok = ldl_.factor(Kx_.data());
   kkt_ok_ = ok && ldl_.positive_pivots() == n_ && P_symmetric_;
+  kkt_dirty_ = false;
+  ++factorizations_;
 }
 
 void Solver::update_rho(double rho_new) {
@@ -486,7 +489,7 @@ UpdateStatus Solver::update_bounds(const Eigen::VectorXd& l, const Eigen::Vector
   u_ = E_.cwiseProduct(u0_);
   if (set_rho_vector()) {
     for (int i = 0; i < m_; ++i) Kx_[K_diag_[n_ + i]] = -rho_inv_vec_[i];
-    refactor();
+    kkt_dirty_ = true;  // factored once at the next solve(), with any other update's values
   }
   update_ms_ += ms_since(t0);
   return UpdateStatus::ok;
@@ -505,7 +508,7 @@ void Solver::after_matrix_update() {
   }
   set_rho_vector();
   assemble_kkt_values();
-  refactor();
+  kkt_dirty_ = true;  // factored once at the next solve(), with any other update's values
 }
 
 UpdateStatus Solver::update_P_values(const SparseMatrix& P) {
@@ -700,8 +703,14 @@ double Solver::rho_estimate() const {
 // solve
 
 const Result& Solver::solve() {
-  const auto t0 = Clock::now();
   Result& r = result_;
+  if (set_up_ && kkt_dirty_) {
+    // The factorization the data updates since the last solve() need (one for all of them).
+    const auto tf = Clock::now();
+    refactor();
+    update_ms_ += ms_since(tf);
+  }
+  const auto t0 = Clock::now();
   r.update_ms = update_ms_;
   update_ms_ = 0.0;
   r.rho_updates = 0;
@@ -879,6 +888,8 @@ void Solver::polish() {
 void Solver::store_result() {
   Result& r = result_;
   r.rho = rho_;
+  r.factorizations = factorizations_;  // the data updates' and the ρ updates' of this solve()
+  factorizations_ = 0;
   if (has_solution(r.status)) {
     r.x = D_.cwiseProduct(x_);
     r.y = cinv_ * E_.cwiseProduct(y_);

@@ -7,7 +7,9 @@
 //
 // Use: setup() once (allocates, scales, orders, factors), then per step update_q /
 // update_bounds / update_P_values / update_A_values and solve(). After setup, updates and
-// solve() allocate nothing, do no I/O and never throw. Algorithm and settings: docs/qp.md.
+// solve() allocate nothing, do no I/O and never throw. Updates that change values of the KKT
+// matrix (P, A, a row's constraint type) defer its numeric factorization to the next solve(),
+// which factors once for all of them. Algorithm and settings: docs/qp.md.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>
@@ -55,6 +57,8 @@ class Solver {
   int m() const { return m_; }
   double rho() const { return rho_; }
   bool is_set_up() const { return set_up_; }
+  // The KKT factorization as of setup() or the last solve(): updates that change KKT values
+  // only mark it stale, and solve() factors once for all of them.
   const SparseLdl& kkt_factor() const { return ldl_; }
 
  private:
@@ -114,6 +118,8 @@ class Solver {
   std::vector<int> K_A_entry_;      // Â entry → KKT entry
   SparseLdl ldl_, ldl_pol_;
   bool kkt_ok_ = true;              // last factorization had the inertia of a convex problem
+  bool kkt_dirty_ = false;          // Kx_ changed since the last factorization (updates defer it to solve())
+  int factorizations_ = 0;          // numeric KKT factorizations since the last solve()
 
   // iterates (scaled)
   Eigen::VectorXd x_, x_prev_, z_, z_prev_, y_, xz_tilde_, delta_x_, delta_y_;

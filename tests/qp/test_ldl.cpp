@@ -85,6 +85,31 @@ TEST(QpSparseLdl, RefactorsNewValuesOnTheSamePattern) {
   EXPECT_LT((K2 * x - b).lpNorm<Eigen::Infinity>(), 1e-10);
 }
 
+TEST(QpSparseLdl, RefactorizationEqualsAFreshAnalysisBitForBit) {
+  // factor() runs on the row patterns recorded by analyze(): a factorization of new values
+  // after one of other values is exactly that of a fresh analyze() + factor().
+  const Eigen::MatrixXd K1 = random_quasi_definite(30, 20, 11);
+  Eigen::MatrixXd K2 = K1;
+  K2.bottomRightCorner(20, 20) *= 0.2;
+  K2.topRightCorner(30, 20) *= 1.5;
+  K2.bottomLeftCorner(20, 30) *= 1.5;
+  const UpperCsc c1 = to_upper(K1), c2 = to_upper(K2);
+  ASSERT_EQ(c1.i, c2.i);
+  SparseLdl reused, fresh;
+  reused.analyze(c1.n, c1.p, c1.i);
+  ASSERT_TRUE(reused.factor(c1.x.data()));
+  ASSERT_TRUE(reused.factor(c2.x.data()));
+  fresh.analyze(c2.n, c2.p, c2.i);
+  ASSERT_TRUE(fresh.factor(c2.x.data()));
+  EXPECT_EQ(reused.positive_pivots(), 30);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(50, -1.0, 2.0);
+  Eigen::VectorXd x1 = b, x2 = b;
+  reused.solve(x1.data());
+  fresh.solve(x2.data());
+  EXPECT_EQ((x1 - x2).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_LT((K2 * x1 - b).lpNorm<Eigen::Infinity>(), 1e-10);
+}
+
 TEST(QpSparseLdl, CountsInertiaOfIndefiniteMatrices) {
   Eigen::MatrixXd K = random_quasi_definite(10, 4, 3);
   K(0, 0) = -50.0;  // one negative direction in the "positive" block

@@ -268,6 +268,48 @@ TEST(QpSolver, BoundUpdatesMatchAFreshSetup) {
   EXPECT_LT((ru.x - rf.x).lpNorm<Eigen::Infinity>(), 1e-6);
 }
 
+TEST(QpSolver, KktUpdatesAreFactoredOnceAtTheNextSolve) {
+  // A bound update that changes constraint types and a matrix update both change KKT values;
+  // the solver factors once, at the next solve(), for both, whatever their order, and an
+  // update of q or of bounds of unchanged types needs no factorization.
+  const Problem p = random_qp(20, 25, 61);
+  Eigen::VectorXd l2 = p.l, u2 = p.u;
+  l2[0] = u2[0];  // an inequality becomes an equality
+  u2[3] = kInf;   // and a row loses its upper bound
+  SparseMatrix A2 = p.A * 0.7;
+  A2.makeCompressed();
+  Settings s;
+  s.adaptive_rho = false;  // no ρ factorizations: the counts are the updates' alone
+  Solver a, b;
+  a.setup(p.P, p.q, p.A, p.l, p.u, s);
+  b.setup(p.P, p.q, p.A, p.l, p.u, s);
+  ASSERT_EQ(a.solve().factorizations, 0);  // setup factored already
+  ASSERT_EQ(b.solve().factorizations, 0);
+  ASSERT_EQ(a.update_bounds(l2, u2), UpdateStatus::ok);
+  ASSERT_EQ(a.update_A_values(A2), UpdateStatus::ok);
+  ASSERT_EQ(b.update_A_values(A2), UpdateStatus::ok);
+  ASSERT_EQ(b.update_bounds(l2, u2), UpdateStatus::ok);
+  const Result ra = a.solve();
+  const Result rb = b.solve();
+  ASSERT_EQ(ra.status, Status::solved);
+  EXPECT_EQ(ra.factorizations, 1);
+  EXPECT_EQ(rb.factorizations, 1);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_EQ((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 0.0);  // the same KKT values, bit for bit
+  // The same as a fresh setup on the new data.
+  Solver fresh;
+  fresh.setup(p.P, p.q, A2, l2, u2, s);
+  const Result& rf = fresh.solve();
+  ASSERT_EQ(rf.status, Status::solved);
+  EXPECT_LT((ra.x - rf.x).lpNorm<Eigen::Infinity>(), 1e-3);
+  // q and bounds shifted without a change of type: no factorization.
+  const Eigen::VectorXd q3 = p.q * 1.1;
+  const Eigen::VectorXd l3 = l2.array() + 0.1, u3 = u2.array() + 0.1;
+  ASSERT_EQ(a.update_q(q3), UpdateStatus::ok);
+  ASSERT_EQ(a.update_bounds(l3, u3), UpdateStatus::ok);
+  EXPECT_EQ(a.solve().factorizations, 0);
+}
+
 TEST(QpSolver, UpdatesRejectBadData) {
   const Problem p = random_qp(10, 12, 2);
   Solver solver;
