@@ -213,6 +213,8 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   D_temp_.resize(n);
   D_temp_A_.resize(n);
   E_temp_.resize(m);
+  P_norm_.resize(n);
+  E_norm_.resize(m);
   D_old_.resize(n);
   E_old_.resize(m);
   rescale();
@@ -359,6 +361,11 @@ bool Solver::load_A_values(const SparseMatrix& A, UpdateStatus& st) {
 // scaling
 
 void Solver::rescale() {
+  // Modified Ruiz equilibration (OSQP's scale_data). The column norms a pass needs are those of
+  // the matrices the previous pass left; they are taken while that pass scales the values
+  // (one sweep over P̂ and Â per pass for the scaling, one over P̂ for the cost scaling). Every
+  // value is computed with the same operations as by separate sweeps: a maximum of absolute
+  // values is exact, and max|c·v| = c·max|v| for c > 0 (rounding is monotonic).
   std::copy(P0_.x.begin(), P0_.x.end(), P_.x.begin());
   std::copy(A0_.x.begin(), A0_.x.end(), A_.x.begin());
   q_ = q0_;
@@ -366,8 +373,8 @@ void Solver::rescale() {
   E_.setOnes();
   c_ = 1.0;
   const int nnzP = static_cast<int>(P_.i.size());
-  for (int it = 0; it < settings_.scaling; ++it) {
-    // Column ∞-norms of the KKT matrix [P Aᵀ; A 0].
+  if (settings_.scaling > 0) {
+    // Column ∞-norms of the KKT matrix [P Aᵀ; A 0] of the unscaled data.
     D_temp_.setZero();
     D_temp_A_.setZero();
     E_temp_.setZero();
@@ -384,32 +391,51 @@ void Solver::rescale() {
         D_temp_A_[j] = std::max(D_temp_A_[j], a);
         E_temp_[A_.i[p]] = std::max(E_temp_[A_.i[p]], a);
       }
+  }
+  for (int it = 0; it < settings_.scaling; ++it) {
+    // D_temp_ / D_temp_A_ / E_temp_ hold the column ∞-norms of [P̂ Âᵀ; Â 0].
     for (int j = 0; j < n_; ++j) D_temp_[j] = 1.0 / std::sqrt(limit_scaling(std::max(D_temp_[j], D_temp_A_[j])));
     for (int i = 0; i < m_; ++i) E_temp_[i] = 1.0 / std::sqrt(limit_scaling(E_temp_[i]));
+    // Scale; on the way the column norms of the new P̂ (for the cost scaling) and of the new
+    // Â (for the next pass).
+    P_norm_.setZero();
+    D_temp_A_.setZero();
+    E_norm_.setZero();
     for (int j = 0; j < n_; ++j) {
-      for (int p = P_.p[j]; p < P_.p[j + 1]; ++p) P_.x[p] *= D_temp_[P_.i[p]] * D_temp_[j];
-      for (int p = A_.p[j]; p < A_.p[j + 1]; ++p) A_.x[p] *= E_temp_[A_.i[p]] * D_temp_[j];
+      const double dj = D_temp_[j];
+      for (int p = P_.p[j]; p < P_.p[j + 1]; ++p) {
+        const int i = P_.i[p];
+        P_.x[p] *= D_temp_[i] * dj;
+        const double a = std::abs(P_.x[p]);
+        P_norm_[j] = std::max(P_norm_[j], a);
+        P_norm_[i] = std::max(P_norm_[i], a);
+      }
+      double col = 0.0;
+      for (int p = A_.p[j]; p < A_.p[j + 1]; ++p) {
+        const int i = A_.i[p];
+        A_.x[p] *= E_temp_[i] * dj;
+        const double a = std::abs(A_.x[p]);
+        col = std::max(col, a);
+        E_norm_[i] = std::max(E_norm_[i], a);
+      }
+      D_temp_A_[j] = col;
     }
     q_.array() *= D_temp_.array();
     D_.array() *= D_temp_.array();
     E_.array() *= E_temp_.array();
 
     // Cost scaling: mean column norm of P̂ against ‖q̂‖∞.
-    D_temp_.setZero();
-    for (int j = 0; j < n_; ++j)
-      for (int p = P_.p[j]; p < P_.p[j + 1]; ++p) {
-        const double a = std::abs(P_.x[p]);
-        D_temp_[j] = std::max(D_temp_[j], a);
-        D_temp_[P_.i[p]] = std::max(D_temp_[P_.i[p]], a);
-      }
     double mean_col = 0.0;
-    for (int j = 0; j < n_; ++j) mean_col += D_temp_[j];
+    for (int j = 0; j < n_; ++j) mean_col += P_norm_[j];
     mean_col /= n_;
     const double q_norm = limit_scaling(norm_inf(q_));
     const double c_temp = 1.0 / limit_scaling(std::max(mean_col, q_norm));
     for (int p = 0; p < nnzP; ++p) P_.x[p] *= c_temp;
     q_ *= c_temp;
     c_ *= c_temp;
+    // Norms of the next pass: P̂'s scaled by c_temp, Â's as taken above.
+    for (int j = 0; j < n_; ++j) D_temp_[j] = c_temp * P_norm_[j];
+    E_temp_.swap(E_norm_);
   }
   cinv_ = 1.0 / c_;
   Dinv_ = D_.cwiseInverse();

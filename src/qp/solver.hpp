@@ -102,7 +102,7 @@ class Solver {
   Eigen::VectorXd q_, l_, u_;
   Eigen::VectorXd D_, Dinv_, E_, Einv_;
   double c_ = 1.0, cinv_ = 1.0;
-  Eigen::VectorXd D_temp_, D_temp_A_, E_temp_;
+  Eigen::VectorXd D_temp_, D_temp_A_, E_temp_, P_norm_, E_norm_;  // equilibration work
   Eigen::VectorXd D_old_, E_old_;
 
   // ρ
