@@ -1,6 +1,7 @@
 // mpc_steps PREDICTOR PAYLOAD_KG STEPS: runs STEPS updates of bench_mpc's synthetic loop
 // (PREDICTOR 0 convex SRB, 1 SRB-RK4, 2 PINN) after 20 warm-up steps and prints the mean QP
-// iterations, ρ updates and KKT factorizations per update and the mean step split. A fixed,
+// iterations, ρ updates and KKT factorizations per update, the mean step split and the size
+// of the KKT factor. A fixed,
 // deterministic workload for instruction counts (valgrind --tool=callgrind), which the load
 // of a shared machine does not distort; wall-clock figures are bench_mpc's.
 #include <cstdio>
@@ -38,9 +39,10 @@ int main(int argc, char** argv) {
     loop.advance();
   }
   const double n = steps;
-  std::printf("%s: %d steps, %ld failures; per step: %.2f QP iterations, %.3f rho updates, %.3f KKT factorizations; "
+  std::printf("%s (n = %d, m = %d, nnz(L) = %d): %d steps, %ld failures; per step: %.2f QP iterations, %.3f rho updates, %.3f KKT factorizations; "
               "mean ms: linearize %.4f, build %.4f, qp update %.4f, qp solve %.4f\n",
-              loop.predictor().name().c_str(), steps, failures, iters / n, rho / n, fact / n, lin / n, bld / n, upd / n,
+              loop.predictor().name().c_str(), loop.mpc().num_variables(), loop.mpc().num_constraints(),
+              loop.mpc().qp_solver().kkt_factor().nnz_L(), steps, failures, iters / n, rho / n, fact / n, lin / n, bld / n, upd / n,
               sol / n);
   return failures == 0 ? 0 : 1;
 }
