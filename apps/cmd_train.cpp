@@ -136,14 +136,20 @@ void add_eval(CLI::App& app) {
     es.exclude_pushes = pairs.exclude_pushes;
     const pinn::EvalResult r = pinn::evaluate_predictors(reader, instances, pinn, data_only, pinn.file().srb, es, pinn.file().payload);
 
-    nlohmann::json one, roll;
+    nlohmann::json one, roll, force;
     for (int i = 0; i < pinn::kNumPredictors; ++i) {
       one[pinn::kPredictorNames[i]] = errors_json(r.one_step[i]);
       roll[pinn::kPredictorNames[i]] = errors_json(r.rollout[i]);
+      force[pinn::kPredictorNames[i]] = {{"v_rows", r.force_response[i].v_rows},
+                                         {"w_rows", r.force_response[i].w_rows}};
     }
     const std::string rollout_key = "rollout" + std::to_string(*steps);
     nlohmann::json j = {{"one_step", one},
                         {rollout_key, roll},
+                        {"force_response", force},
+                        {"force_response_reference", "srb_true"},
+                        {"form", pinn::model_form_name(pinn.file().form)},
+                        {"contact_inputs", pinn.file().contact_inputs},
                         {"T_s", r.T_s},
                         {"rollout_steps", *steps},
                         {"one_step_predictions", r.one_step_count},
@@ -156,15 +162,16 @@ void add_eval(CLI::App& app) {
     std::ostringstream summary, by_step;
     summary.precision(10);
     by_step.precision(10);
-    summary << "metric,predictor,position_m,orientation_rad,velocity_mps\n";
+    summary << "metric,predictor,position_m,orientation_rad,velocity_mps,force_v_rows,force_w_rows\n";
     by_step << "step,time_s,predictor,position_m,orientation_rad,velocity_mps\n";
     for (int i = 0; i < pinn::kNumPredictors; ++i) {
       const auto& a = r.one_step[i];
       const auto& b = r.rollout[i];
+      const auto& f = r.force_response[i];
       summary << "one_step," << pinn::kPredictorNames[i] << ',' << a.position_m << ',' << a.orientation_rad << ','
-              << a.velocity_mps << '\n';
+              << a.velocity_mps << ',' << f.v_rows << ',' << f.w_rows << '\n';
       summary << rollout_key << ',' << pinn::kPredictorNames[i] << ',' << b.position_m << ',' << b.orientation_rad
-              << ',' << b.velocity_mps << '\n';
+              << ',' << b.velocity_mps << ",,\n";
       for (std::size_t s = 0; s < r.rollout_by_step[i].size(); ++s) {
         const auto& e = r.rollout_by_step[i][s];
         by_step << s + 1 << ',' << (s + 1) * r.T_s << ',' << pinn::kPredictorNames[i] << ',' << e.position_m << ','
@@ -179,12 +186,13 @@ void add_eval(CLI::App& app) {
     std::printf("eval-model: %zu %s instances, %lld one-step predictions, %lld rollouts of %d × %.3f s\n",
                 instances.size(), part->c_str(), static_cast<long long>(r.one_step_count),
                 static_cast<long long>(r.rollout_count), *steps, r.T_s);
-    std::printf("  %-16s %12s %12s %12s | %12s %12s %12s\n", "RMSE", "1-step p m", "Θ rad", "v m/s",
-                (rollout_key + " p").c_str(), "Θ", "v");
+    std::printf("  %-16s %12s %12s %12s | %12s %12s %12s | %9s %9s\n", "RMSE", "1-step p m", "Θ rad", "v m/s",
+                (rollout_key + " p").c_str(), "Θ", "v", "B err v", "B err ω");
     for (int i = 0; i < pinn::kNumPredictors; ++i)
-      std::printf("  %-16s %12.3e %12.3e %12.3e | %12.3e %12.3e %12.3e\n", pinn::kPredictorNames[i],
+      std::printf("  %-16s %12.3e %12.3e %12.3e | %12.3e %12.3e %12.3e | %9.3f %9.3f\n", pinn::kPredictorNames[i],
                   r.one_step[i].position_m, r.one_step[i].orientation_rad, r.one_step[i].velocity_mps,
-                  r.rollout[i].position_m, r.rollout[i].orientation_rad, r.rollout[i].velocity_mps);
+                  r.rollout[i].position_m, r.rollout[i].orientation_rad, r.rollout[i].velocity_mps,
+                  r.force_response[i].v_rows, r.force_response[i].w_rows);
     std::printf("eval-model: wrote %s/metrics.json, summary.csv, rollout_steps.csv (figure: python3 "
                 "scripts/plot_losses.py --eval %s)\n",
                 out->c_str(), out->c_str());

@@ -7,7 +7,7 @@ shipped PINN plus PID; docs/opi-pinnpc.md) and opi-srb (the same with the SRB-RK
 
 Run from the repository root after building:
     python3 scripts/trot_table.py [--pinnpc build/pinnpc] [--out out/trot-table]
-        [--controllers acql,cmpc,cmpc-true,opi-pinnpc,opi-srb] [--noise]
+        [--controllers acql,cmpc,cmpc-true,opi-pinnpc,opi-srb] [--noise] [--pinn-model FILE]
 Writes one scenario and one output folder per run under --out, prints a Markdown table
 and writes it to OUT/table.md and the figures to OUT/table.json. Exits 1 if an acql run
 fell or missed rmse_position_m ≤ 0.04 or rmse_orientation_rad ≤ 0.04."""
@@ -55,7 +55,10 @@ def main():
     ap.add_argument("--out", default="out/trot-table")
     ap.add_argument("--controllers", default="acql,cmpc,cmpc-true")
     ap.add_argument("--noise", action="store_true", help="sensor noise on (docs/ident.md values)")
+    ap.add_argument("--pinn-model", default="", help="opi-pinnpc's model file (default: the shipped PINN)")
     a = ap.parse_args()
+    if a.pinn_model:
+        CONTROLLERS["opi-pinnpc"] = (f"{{name: opi-pinnpc, predictor: pinn, model: {a.pinn_model}}}", 13.0)
     ctrls = a.controllers.split(",")
     for c in ctrls:
         if c not in CONTROLLERS:

@@ -6,4 +6,4 @@ add_library(pinnpc_mpc STATIC
   mpc.cpp
 )
 target_include_directories(pinnpc_mpc PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pinnpc_mpc PUBLIC pinnpc_common pinnpc_dynamics pinnpc_qp pinnpc_pinn)
+target_link_libraries(pinnpc_mpc PUBLIC pinnpc_common pinnpc_dynamics pinnpc_qp pinnpc_pinn pinnpc_ident)

@@ -1,8 +1,15 @@
 #include "mpc/pinn_predictor.hpp"
 
+#include "common/rotation.hpp"
+#include "ident/payload_identifier.hpp"
+
 namespace pinnpc::mpc {
 
-PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model) : model_(std::move(model)), ws_(*model_) {}
+PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model)
+    : model_(std::move(model)),
+      needs_r_p_(model_->form() == pinn::ModelForm::residual &&
+                 model_->file().payload.model == dynamics::PayloadModel::composite),
+      ws_(*model_) {}
 
 ModelStructure PinnPredictor::structure() const {
   ModelStructure s;
@@ -13,10 +20,25 @@ ModelStructure PinnPredictor::structure() const {
   return s;
 }
 
+pinn::StepContext PinnPredictor::context(const HorizonData& data, int k) const noexcept {
+  pinn::StepContext c;
+  c.stance = data.stance[k];
+  const double m_p = data.payload(0);
+  if (needs_r_p_ && m_p >= 1.0) {
+    const dynamics::SrbParams& srb = model_->file().srb;
+    const Mat3 R = rotation_from_rpy(data.x_ref[0].segment<3>(sx::theta));
+    const Mat3 I_W = R * srb.inertia_B * R.transpose();
+    c.r_p_B = ident::offset_from_payload_p(data.payload.tail<3>(), m_p, R, I_W, srb.com_B,
+                                           model_->file().payload_offset_z, srb.gravity);
+  }
+  return c;
+}
+
 void PinnPredictor::linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                               AffineModel& out) const noexcept {
   pinn::PinnJacobians J;
-  const State x_next = model_->predict_jacobians(ws_, x_bar, u_bar, data.r_c[k], dt, data.payload, J);
+  const State x_next =
+      model_->predict_jacobians(ws_, x_bar, u_bar, data.r_c[k], dt, data.payload, J, context(data, k));
   out.A = J.A;
   out.B = J.B;
   out.c = x_next - J.A * x_bar - J.B * u_bar;

@@ -3,6 +3,9 @@
 // the learned surrogate pinn::PinnModel over one step of length dt with r_c = data.r_c[k]
 // and ω̂ = data.payload, linearized about (x̄_k, ū_k) with the network's exact Jacobians:
 //   A_k = ∂Φ/∂x₀, B_k = ∂Φ/∂u, c_k = Φ(x̄_k, ū_k) − A_k x̄_k − B_k ū_k.
+// Model options (pinn/layout.hpp): a model with contact inputs gets the planned stance of the
+// step, data.stance[k]; a residual model with the composite payload gets the identified
+// payload CoM r̂_p recovered from ω̂ (below), held over the horizon like ω̂.
 // The network is trained for step lengths up to its t_max (the model file's; 0.03 s for the
 // shipped model): dt beyond it extrapolates in time (the MPC's settings should match it).
 // One predictor is used by one thread at a time (it keeps the network's workspace).
@@ -20,15 +23,24 @@ class PinnPredictor final : public Predictor {
 
   std::string name() const override { return "pinn"; }
   // A: the position columns are the identity on p (Φ is translation invariant: p₀ enters
-  // only through x = x₀ + …); every other entry may be non-zero. B: dense.
+  // only through x = x₀ + …, also for the residual form's SRB step); every other entry may
+  // be non-zero. B: dense.
   ModelStructure structure() const override;
   void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                  AffineModel& out) const noexcept override;
+
+  // The step context of step k: the planned stance data.stance[k] and r̂_p (m, torso frame,
+  // from the base origin) = the payload CoM whose weight's moment gives data.payload's p̂ at the
+  // attitude of the first reference knot data.x_ref[0], with the height the model's
+  // payload_offset_z (ident::offset_from_payload_p; the controller forms p̂ at the current
+  // attitude, which the reference tracks); r̂_p = 0 below 1 kg, where the offset is undefined.
+  pinn::StepContext context(const HorizonData& data, int k) const noexcept;
 
   const pinn::PinnModel& model() const noexcept { return *model_; }
 
  private:
   std::shared_ptr<const pinn::PinnModel> model_;
+  bool needs_r_p_ = false;          // residual form with the composite payload
   mutable pinn::PinnWorkspace ws_;  // the network's scratch (linearize is logically const)
 };
 

@@ -374,6 +374,7 @@ void append_pairs(const InstanceRecord& r, double sample_rate_hz, const PairSett
       out.w_true.insert(out.w_true.end(), r.w_true.begin() + 4 * s, r.w_true.begin() + 4 * (s + 1));
       out.r_p.insert(out.r_p.end(), r.offset_est_m.data(), r.offset_est_m.data() + 3);
       out.r_p_true.insert(out.r_p_true.end(), r.payload_com_offset_m.data(), r.payload_com_offset_m.data() + 3);
+      for (int leg = 0; leg < kNumLegs; ++leg) out.stance.push_back(r.stance[kNumLegs * s + leg] != 0 ? 1.0 : 0.0);
       out.xT.insert(out.xT.end(), r.x.begin() + 12 * (s + kk), r.x.begin() + 12 * (s + kk + 1));
       out.instance.push_back(r.index);
       out.k0.push_back(static_cast<std::int64_t>(s));

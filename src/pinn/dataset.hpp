@@ -183,7 +183,8 @@ const char* to_string(PairHold v);
 // Appends the pairs of one instance to `out`: for each window length k and each start
 // s = 0, stride, … with s + k < n (and [t_s, t_{s+k}) clear of pushes if exclude_pushes):
 // x₀ = x[s], u = the held force (PairSettings), r_c = r_c[s], T = k / sample_rate,
-// w = w_est[s], w_true = w_true[s], r_p = offset_est, r_p_true = payload_com_offset, xT = x[s + k].
+// w = w_est[s], w_true = w_true[s], r_p = offset_est, r_p_true = payload_com_offset,
+// stance = stance[s] (the planned stance at the window start), xT = x[s + k].
 void append_pairs(const InstanceRecord& record, double sample_rate_hz, const PairSettings& settings,
                   TrainingPairs& out);
 // The pairs of the listed instances (dataset indices, any order; the pairs follow it).

@@ -20,18 +20,28 @@
 //
 // so p(t) = p₀ + Rz Δp_H, Θ(t) = Θ₀ + ΔΘ (yaw not wrapped: continuous along a horizon),
 // v(t) = v₀ + Rz Δv_H, ω(t) = ω₀ + Rz Δω_H. N is the MLP; μ, σ come from the training split.
+//
+// Model options (docs/model.md, docs/pinn.md):
+//   contact inputs: 4 more features, the planned stance flags s_leg ∈ {0, 1} of the step
+//                   (LF, RF, LH, RH), appended after the 37 above (41 features);
+//   residual form:  x(t) = RK4_SRB(x₀, u, r_c, ω̂, t) + Q(ψ₀) Δ_H(t): the network learns what one
+//                   RK4 step of the physics loss's SRB model (over the whole window t) leaves,
+//                   with the same hard initial condition (both terms vanish at t = 0).
 #include <array>
 #include <string>
 #include <string_view>
 
 namespace pinnpc::pinn {
 
-inline constexpr int kNumFeatures = 37;
+inline constexpr int kNumFeatures = 37;          // the paper's inputs (every model)
+inline constexpr int kNumStanceFeatures = 4;     // planned stance flags (contact inputs)
+inline constexpr int kMaxFeatures = kNumFeatures + kNumStanceFeatures;
 inline constexpr int kNumOutputs = 12;
 
 // Offsets into the feature vector.
 namespace feat {
 inline constexpr int roll = 0, pitch = 1, v = 2, w = 5, F = 8, r = 20, t = 32, m_p = 33, p = 34;
+inline constexpr int stance = 37;  // contact inputs only: s_LF, s_RF, s_LH, s_RH (0 swing, 1 stance)
 }  // namespace feat
 
 // Names in order, as stored in the model file (attribute `input_names`, comma separated).
@@ -42,6 +52,10 @@ inline constexpr std::array<std::string_view, kNumFeatures> kFeatureNames = {
     "rH_LF_x", "rH_LF_y", "rH_LF_z", "rH_RF_x", "rH_RF_y", "rH_RF_z",
     "rH_LH_x", "rH_LH_y", "rH_LH_z", "rH_RH_x", "rH_RH_y", "rH_RH_z",
     "t", "m_p", "pH_x", "pH_y", "pH_z"};
+
+// Names of the contact-input features (after kFeatureNames).
+inline constexpr std::array<std::string_view, kNumStanceFeatures> kStanceFeatureNames = {
+    "stance_LF", "stance_RF", "stance_LH", "stance_RH"};
 
 // Output i is the mean rate of the i-th component of Δ_H over [0, t] (units of x per s).
 inline constexpr std::array<std::string_view, kNumOutputs> kOutputNames = {
@@ -58,6 +72,23 @@ std::string join_names(const std::array<std::string_view, N>& names) {
   }
   return s;
 }
+
+// The feature names of a model with or without contact inputs, comma joined.
+inline std::string feature_names(bool contact_inputs) {
+  std::string s = join_names(kFeatureNames);
+  if (contact_inputs) s += ',' + join_names(kStanceFeatureNames);
+  return s;
+}
+
+// How the network's output becomes the prediction (header comment).
+enum class ModelForm {
+  direct,    // x(t) = x₀ + Q Δ_H(t) (the paper's PINN)
+  residual,  // x(t) = RK4_SRB(x₀, u, r_c, ω̂, t) + Q Δ_H(t)
+};
+// "direct" | "residual".
+const char* model_form_name(ModelForm f);
+// Parses a form name; returns false for an unknown one.
+bool parse_model_form(const std::string& name, ModelForm& out);
 
 // Hidden-layer activation.
 enum class Activation { relu, tanh, silu };

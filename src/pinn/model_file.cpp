@@ -28,6 +28,19 @@ bool parse_activation(const std::string& name, Activation& out) {
   return false;
 }
 
+const char* model_form_name(ModelForm f) { return f == ModelForm::residual ? "residual" : "direct"; }
+
+bool parse_model_form(const std::string& name, ModelForm& out) {
+  if (name == "direct") {
+    out = ModelForm::direct;
+  } else if (name == "residual") {
+    out = ModelForm::residual;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 bool all_finite(const std::vector<double>& v) {
@@ -63,14 +76,19 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 void ModelFile::validate(const std::string& source) const {
-  if (version != kModelFormatVersion)
+  if (version < kModelFormatOldestVersion || version > kModelFormatVersion)
     throw InputError(source, "version",
-                     "expected " + std::to_string(kModelFormatVersion) + ", got " + std::to_string(version));
+                     "expected " + std::to_string(kModelFormatOldestVersion) + " … " + std::to_string(kModelFormatVersion) +
+                         ", got " + std::to_string(version));
+  if (version < 2 && (form != ModelForm::direct || contact_inputs))
+    throw InputError(source, "version", "expected 2 for a model with options (form, contact inputs), got " +
+                                            std::to_string(version));
   if (layers.size() < 2)
     throw InputError(source, "network",
                      "expected at least one hidden layer and the output layer, got " + std::to_string(layers.size()) +
                          " layers");
-  int in = kNumFeatures;
+  const int n_in = num_features();
+  int in = n_in;
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const DenseLayer& L = layers[l];
     const std::string f = "network/W" + std::to_string(l);
@@ -84,8 +102,8 @@ void ModelFile::validate(const std::string& source) const {
     check_vector(source, "network/b" + std::to_string(l), L.b, L.rows, false);
     in = L.rows;
   }
-  check_vector(source, "normalization/input_mean", norm.input_mean, kNumFeatures, false);
-  check_vector(source, "normalization/input_std", norm.input_std, kNumFeatures, true);
+  check_vector(source, "normalization/input_mean", norm.input_mean, n_in, false);
+  check_vector(source, "normalization/input_std", norm.input_std, n_in, true);
   check_vector(source, "normalization/output_mean", norm.output_mean, kNumOutputs, false);
   check_vector(source, "normalization/output_std", norm.output_std, kNumOutputs, true);
   check_vector(source, "normalization/data_scale", norm.data_scale, kNumOutputs, true);
@@ -100,6 +118,8 @@ void ModelFile::validate(const std::string& source) const {
     if (!(payload_p_range[i] <= payload_p_range[3 + i]) || !std::isfinite(payload_p_range[i]) ||
         !std::isfinite(payload_p_range[3 + i]))
       throw InputError(source, "payload_p_range", "expected finite [min xyz, max xyz] with min <= max");
+  if (!(std::isfinite(payload_offset_z) && std::abs(payload_offset_z) <= 1.0))
+    throw InputError(source, "srb/payload_offset_z", "expected a height within ±1 m, got " + std::to_string(payload_offset_z));
   srb.validate(source + ": srb");
   payload.validate(source + ": srb/payload");
   if (!training.history_columns.empty() && training.history.size() % training.history_columns.size() != 0)
@@ -113,15 +133,20 @@ ModelFile read_model_file(const std::string& path) {
   if (format != kModelFormatName)
     f.fail("", "expected attribute format = '" + std::string(kModelFormatName) + "', got '" + format + "'");
   m.version = f.attr_int("version");
-  if (m.version != kModelFormatVersion)
-    f.fail("", "expected attribute version = " + std::to_string(kModelFormatVersion) + ", got " +
-                   std::to_string(m.version));
+  if (m.version < kModelFormatOldestVersion || m.version > kModelFormatVersion)
+    f.fail("", "expected attribute version = " + std::to_string(kModelFormatOldestVersion) + " … " +
+                   std::to_string(kModelFormatVersion) + ", got " + std::to_string(m.version));
+  if (m.version >= 2) {
+    const std::string form = f.attr_string("form");
+    if (!parse_model_form(form, m.form)) f.fail("", "expected attribute form = direct | residual, got '" + form + "'");
+    m.contact_inputs = f.attr_int("contact_inputs") != 0;
+  }
   const std::string act = f.attr_string("activation");
   if (!parse_activation(act, m.activation))
     f.fail("", "expected attribute activation = relu | tanh | silu, got '" + act + "'");
   const std::string inputs = f.attr_string("input_names");
-  if (inputs != join_names(kFeatureNames))
-    f.fail("", "expected attribute input_names = '" + join_names(kFeatureNames) + "', got '" + inputs + "'");
+  if (inputs != feature_names(m.contact_inputs))
+    f.fail("", "expected attribute input_names = '" + feature_names(m.contact_inputs) + "', got '" + inputs + "'");
   const std::string outputs = f.attr_string("output_names");
   if (outputs != join_names(kOutputNames))
     f.fail("", "expected attribute output_names = '" + join_names(kOutputNames) + "', got '" + outputs + "'");
@@ -172,6 +197,7 @@ ModelFile read_model_file(const std::string& path) {
       srb.fail("payload_inertia_per_kg", "expected 9 values, got " + std::to_string(K.size()));
     for (int i = 0; i < 9; ++i) m.payload.inertia_per_kg(i / 3, i % 3) = K[i];
   }
+  if (srb.has_attr("payload_offset_z")) m.payload_offset_z = srb.attr_double("payload_offset_z");
 
   const auto tr = f.open_group("training");
   TrainingRecord& t = m.training;
@@ -207,7 +233,9 @@ void write_model_file(const std::string& path, const ModelFile& m) {
     f.set_attr("format", std::string(kModelFormatName));
     f.set_attr("version", m.version);
     f.set_attr("activation", std::string(activation_name(m.activation)));
-    f.set_attr("input_names", join_names(kFeatureNames));
+    f.set_attr("form", std::string(model_form_name(m.form)));
+    f.set_attr("contact_inputs", std::int64_t{m.contact_inputs ? 1 : 0});
+    f.set_attr("input_names", feature_names(m.contact_inputs));
     f.set_attr("output_names", join_names(kOutputNames));
     f.set_attr("hidden_layers", std::int64_t{m.hidden_layers()});
     f.set_attr("hidden_width", std::int64_t{m.hidden_width()});
@@ -242,6 +270,7 @@ void write_model_file(const std::string& path, const ModelFile& m) {
     std::vector<double> K(9);
     for (int i = 0; i < 9; ++i) K[i] = m.payload.inertia_per_kg(i / 3, i % 3);
     srb.set_attr("payload_inertia_per_kg", K);
+    srb.set_attr("payload_offset_z", m.payload_offset_z);
 
     const auto tr = f.create_group("training");
     const TrainingRecord& t = m.training;

@@ -13,8 +13,10 @@
 
 namespace pinnpc::pinn {
 
-// Bumped when the layout changes incompatibly; readers reject other versions.
-inline constexpr std::int64_t kModelFormatVersion = 1;
+// Bumped when the layout changes; readers accept versions 1 (the paper's form, 37 inputs:
+// read as form direct without contact inputs) and 2 (adds the model options) and reject others.
+inline constexpr std::int64_t kModelFormatVersion = 2;
+inline constexpr std::int64_t kModelFormatOldestVersion = 1;
 inline constexpr const char* kModelFormatName = "pinnpc-pinn";
 
 // One affine layer y = W x + b.
@@ -28,8 +30,8 @@ struct DenseLayer {
 // Affine normalization of the network's inputs and outputs, from the training split
 // (layout.hpp): z = (features − input_mean) / input_std, rate = output_mean + output_std ⊙ N.
 struct Normalization {
-  std::vector<double> input_mean;   // (37) units of the features
-  std::vector<double> input_std;    // (37) > 0
+  std::vector<double> input_mean;   // (37, or 41 with contact inputs) units of the features
+  std::vector<double> input_std;    // (same) > 0
   std::vector<double> output_mean;  // (12) units of x per s
   std::vector<double> output_std;   // (12) > 0; also the scale of the physics residual
   std::vector<double> data_scale;   // (12) > 0, σ of the labels Δ_H(T): scale of the data loss
@@ -60,7 +62,9 @@ struct TrainingRecord {
 struct ModelFile {
   std::int64_t version = kModelFormatVersion;
   Activation activation = Activation::relu;
-  std::vector<DenseLayer> layers;   // hidden layers then the output layer (37 → … → 12)
+  ModelForm form = ModelForm::direct;  // direct (the paper's) | residual on one SRB RK4 step
+  bool contact_inputs = false;      // the 4 planned stance flags are inputs (41 features)
+  std::vector<DenseLayer> layers;   // hidden layers then the output layer (num_features() → … → 12)
   Normalization norm;
   double t_min = 0.0;               // s, smallest window length T in the training pairs
   double t_max = 0.0;               // s, largest T; physics collocation covers [0, t_max]
@@ -68,12 +72,17 @@ struct ModelFile {
   std::array<double, 6> payload_p_range{};     // rad/s², [min x, y, z, max x, y, z] of p̂ (world)
   dynamics::SrbParams srb;          // the physics of the physics loss: the robot's SRB …
   dynamics::PayloadPhysics payload; // … and how the payload enters it (absent in a file: paper)
+  // m, the height (torso frame) of the identified payload CoM of the training pairs: the
+  // offset OPI reports has this z (not identifiable; ident offset_z). A residual model with the
+  // composite payload recovers r̂_p from p̂ with it (mpc::PinnPredictor).
+  double payload_offset_z = 0.0;
   TrainingRecord training;
 
   // Checks dimensions, finiteness and positivity; throws InputError(source, field, …).
   void validate(const std::string& source) const;
   int hidden_layers() const { return static_cast<int>(layers.size()) - 1; }
   int hidden_width() const { return layers.empty() ? 0 : layers.front().rows; }
+  int num_features() const { return contact_inputs ? kMaxFeatures : kNumFeatures; }
 };
 
 // Reads and validates a model file. Throws InputError naming the file and the object for a

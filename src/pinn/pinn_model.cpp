@@ -1,13 +1,16 @@
 #include "pinn/pinn_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+
+#include "dynamics/rk4.hpp"
 
 namespace pinnpc::pinn {
 
 namespace {
 
-using Feat = Eigen::Matrix<double, kNumFeatures, 1>;
+using Feat = Eigen::Matrix<double, kMaxFeatures, 1>;
 
 // a_H = Rz(ψ)ᵀ a for a world vector a, with c = cos ψ, s = sin ψ.
 inline Vec3 to_heading(double c, double s, const Vec3& a) {
@@ -30,6 +33,8 @@ PinnModel PinnModel::load(const std::string& path) { return PinnModel(read_model
 
 PinnModel::PinnModel(ModelFile model, const std::string& source) : file_(std::move(model)) {
   file_.validate(source);
+  srb_.emplace(file_.srb, source + ": srb");
+  const int n_in = file_.num_features();
   const std::size_t n = file_.layers.size();
   W_.resize(n);
   b_.resize(n);
@@ -39,8 +44,8 @@ PinnModel::PinnModel(ModelFile model, const std::string& source) : file_(std::mo
     b_[l] = Eigen::Map<const Eigen::VectorXd>(L.b.data(), L.rows);
   }
   // Fold z = (φ − μ_in)/σ_in into layer 0 and rate = μ_out + σ_out ⊙ y into the last one.
-  const Eigen::Map<const Eigen::VectorXd> mu_in(file_.norm.input_mean.data(), kNumFeatures);
-  const Eigen::Map<const Eigen::VectorXd> sd_in(file_.norm.input_std.data(), kNumFeatures);
+  const Eigen::Map<const Eigen::VectorXd> mu_in(file_.norm.input_mean.data(), n_in);
+  const Eigen::Map<const Eigen::VectorXd> sd_in(file_.norm.input_std.data(), n_in);
   const Eigen::Map<const Eigen::VectorXd> mu_out(file_.norm.output_mean.data(), kNumOutputs);
   const Eigen::Map<const Eigen::VectorXd> sd_out(file_.norm.output_std.data(), kNumOutputs);
   W_[0] = W_[0] * sd_in.cwiseInverse().asDiagonal();
@@ -63,10 +68,11 @@ PinnWorkspace::PinnWorkspace(const PinnModel& model) {
   M0.setZero(kNumOutputs, H);
   M1.setZero(kNumOutputs, H);
   G.setZero();
+  J_srb = dynamics::SrbJacobians{};
 }
 
 Feat PinnModel::features(const State& x0, const Input& u, const FootVecs& r_c, double T,
-                         const dynamics::Payload& w) noexcept {
+                         const dynamics::Payload& w, const StepContext& ctx) noexcept {
   const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
   Feat phi;
   phi(feat::roll) = x0(sx::theta);
@@ -80,7 +86,27 @@ Feat PinnModel::features(const State& x0, const Input& u, const FootVecs& r_c, d
   phi(feat::t) = T;
   phi(feat::m_p) = w(0);
   phi.segment<3>(feat::p) = to_heading(c, s, w.segment<3>(1));
+  for (int i = 0; i < kNumLegs; ++i) phi(feat::stance + i) = ctx.stance[i] ? 1.0 : 0.0;
   return phi;
+}
+
+const dynamics::SrbModel& PinnModel::residual_body(PinnWorkspace& ws, const dynamics::Payload& w,
+                                                   const StepContext& ctx, dynamics::Payload& w_body) const noexcept {
+  if (file_.payload.model != dynamics::PayloadModel::composite) {
+    w_body = w;
+    return *srb_;
+  }
+  w_body.setZero();  // the composite body carries the payload; gravity acts at its CoM
+  const double m = std::max(0.0, w(0));
+  const Vec3 r = ctx.r_p_B.allFinite() ? ctx.r_p_B : Vec3::Zero();
+  if (!ws.body || ws.body_m != m || ws.body_r != r) {
+    // A valid robot plus a payload of mass ≥ 0 with a valid inertia is a valid body: the
+    // constructor's validation does not throw here.
+    ws.body.emplace(dynamics::composite_srb_params(file_.srb, m, r, m * file_.payload.inertia_per_kg), "composite");
+    ws.body_m = m;
+    ws.body_r = r;
+  }
+  return *ws.body;
 }
 
 void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
@@ -88,7 +114,7 @@ void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
   for (int l = 0; l < L; ++l) {
     Eigen::VectorXd& z = ws.h[l];
     if (l == 0)
-      z.noalias() = W_[0] * ws.phi;
+      z.noalias() = W_[0] * ws.phi.head(W_[0].cols());
     else
       z.noalias() = W_[l] * ws.h[l - 1];
     z += b_[l];
@@ -114,19 +140,25 @@ void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
 }
 
 State PinnModel::predict(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
-                         const dynamics::Payload& w) const noexcept {
-  ws.phi = features(x0, u, r_c, T, w);
+                         const dynamics::Payload& w, const StepContext& ctx) const noexcept {
+  ws.phi = features(x0, u, r_c, T, w, ctx);
   forward(ws, false);
   const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
   State x = x0;
+  if (file_.form == ModelForm::residual) {
+    dynamics::Payload w_body;
+    const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
+    x = dynamics::rk4_step(body, x0, u, r_c, w_body, T);
+  }
   for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * ws.rate.segment<3>(blk));
   x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
   return x;
 }
 
 State PinnModel::predict_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c,
-                                   double T, const dynamics::Payload& w, PinnJacobians& J) const noexcept {
-  ws.phi = features(x0, u, r_c, T, w);
+                                   double T, const dynamics::Payload& w, PinnJacobians& J,
+                                   const StepContext& ctx) const noexcept {
+  ws.phi = features(x0, u, r_c, T, w, ctx);
   forward(ws, true);
   const int L = hidden_layers();
 
@@ -136,7 +168,7 @@ State PinnModel::predict_jacobians(PinnWorkspace& ws, const State& x0, const Inp
     ws.M1.noalias() = ws.M0 * W_[l];
     ws.M0 = ws.M1 * ws.slope[l - 1].asDiagonal();
   }
-  ws.G.noalias() = ws.M0 * W_[0];
+  ws.G.leftCols(W_[0].cols()).noalias() = ws.M0 * W_[0];
 
   const double psi = x0(sx::theta + 2);
   const double c = std::cos(psi), s = std::sin(psi);
@@ -174,17 +206,30 @@ State PinnModel::predict_jacobians(PinnWorkspace& ws, const State& x0, const Inp
     A(blk + 1, sx::theta + 2) += d.x();
   }
   x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
+  if (file_.form == ModelForm::residual) {
+    // x = RK4(x₀) + (network term): x₀'s identity is the RK4 step's (its A includes it).
+    dynamics::Payload w_body;
+    const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
+    const State x_srb = dynamics::rk4_step_jacobians(body, x0, u, r_c, w_body, T, ws.J_srb);
+    x += x_srb - x0;
+    A += ws.J_srb.A;
+    B += ws.J_srb.B;
+    return x;
+  }
   A.diagonal().array() += 1.0;
   return x;
 }
 
 void PinnModel::rollout(PinnWorkspace& ws, const State& x0, std::span<const Input> u, std::span<const FootVecs> r_c,
-                        double T, const dynamics::Payload& w, std::span<State> x,
-                        std::span<PinnJacobians> J) const noexcept {
+                        double T, const dynamics::Payload& w, std::span<State> x, std::span<PinnJacobians> J,
+                        std::span<const StepContext> ctx) const noexcept {
   const std::size_t N = x.size();
   const State* prev = &x0;
+  const StepContext none;
   for (std::size_t k = 0; k < N && k < u.size() && k < r_c.size(); ++k) {
-    x[k] = J.size() >= N ? predict_jacobians(ws, *prev, u[k], r_c[k], T, w, J[k]) : predict(ws, *prev, u[k], r_c[k], T, w);
+    const StepContext& c = ctx.size() >= N ? ctx[k] : none;
+    x[k] = J.size() >= N ? predict_jacobians(ws, *prev, u[k], r_c[k], T, w, J[k], c)
+                         : predict(ws, *prev, u[k], r_c[k], T, w, c);
     prev = &x[k];
   }
 }

@@ -8,6 +8,13 @@
 //   r_c (12) foot positions minus the base origin, world frame, m
 //   T        s, in [0, t_max()] (the network was trained there; outside it extrapolates)
 //   w  (4)   ω̂ = [m̂_p kg, p̂ (3) rad/s² world]
+//   ctx      StepContext: the planned stance of the step (models with contact inputs) and the
+//            identified payload CoM r̂_p (residual models with the composite payload)
+//
+// Model options (ModelFile::form, contact_inputs; pinn/layout.hpp): the residual form adds one
+// RK4 step over T of the model file's SRB (dynamics/rk4.hpp, the payload entering as in the
+// physics loss: paper — through ω̂; composite — as the rigid body of the robot and the payload
+// of mass m̂_p at r̂_p) to the network's term, and its exact discrete Jacobians to the network's.
 //
 // Arithmetic is double precision throughout (weights stored as double; the float32
 // libtorch network they come from agrees to ~1e-7 relative). Constant model + mutable
@@ -15,6 +22,8 @@
 // its own PinnWorkspace. predict*/rollout allocate nothing, do no I/O and never throw.
 // With ReLU the map is piecewise linear in the inputs: the Jacobians are those of the
 // linear piece the point lies in (exact away from the kinks, where they jump).
+#include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +41,15 @@ struct PinnJacobians {
   Mat12 B = Mat12::Zero();  // ∂x(T)/∂u  (12×12)
 };
 
+// What a step needs besides (x₀, u, r_c, T, ω̂) for the model options; a model ignores what
+// its options do not use (the paper's form uses nothing of it).
+struct StepContext {
+  StepContext() noexcept : r_p_B(Vec3::Zero()) {}  // noexcept: the default argument of the hot-path calls
+  std::array<bool, kNumLegs> stance{true, true, true, true};  // planned stance of LF, RF, LH, RH over the step
+  Vec3 r_p_B;  // m, identified payload CoM, torso frame, from the base origin (residual form
+               // with the composite payload; held over the step); default 0
+};
+
 class PinnWorkspace;
 
 class PinnModel {
@@ -46,30 +64,41 @@ class PinnModel {
   int hidden_width() const noexcept { return file_.hidden_width(); }
   int hidden_layers() const noexcept { return file_.hidden_layers(); }
 
+  ModelForm form() const noexcept { return file_.form; }
+  bool contact_inputs() const noexcept { return file_.contact_inputs; }
+
   // x(T) for one point.
   State predict(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
-                const dynamics::Payload& w) const noexcept;
-  // x(T) and J.A = ∂x(T)/∂x₀, J.B = ∂x(T)/∂u.
+                const dynamics::Payload& w, const StepContext& ctx = {}) const noexcept;
+  // x(T) and J.A = ∂x(T)/∂x₀, J.B = ∂x(T)/∂u (ctx held: r̂_p is a parameter of the step).
   State predict_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
-                          const dynamics::Payload& w, PinnJacobians& J) const noexcept;
-  // Open-loop horizon of N = x.size() steps of length T: x[k] = Φ(x[k−1], u[k], r_c[k], T, w)
-  // with x[−1] = x0. u and r_c hold N entries each. If J is non-empty (N entries), J[k] gets
-  // the one-step Jacobians at (x[k−1], u[k]) (the MPC chains them itself).
+                          const dynamics::Payload& w, PinnJacobians& J, const StepContext& ctx = {}) const noexcept;
+  // Open-loop horizon of N = x.size() steps of length T: x[k] = Φ(x[k−1], u[k], r_c[k], T, w, ctx[k])
+  // with x[−1] = x0. u and r_c hold N entries each, ctx N or none (the default context). If J
+  // is non-empty (N entries), J[k] gets the one-step Jacobians at (x[k−1], u[k]) (the MPC
+  // chains them itself).
   void rollout(PinnWorkspace& ws, const State& x0, std::span<const Input> u, std::span<const FootVecs> r_c,
-               double T, const dynamics::Payload& w, std::span<State> x,
-               std::span<PinnJacobians> J = {}) const noexcept;
+               double T, const dynamics::Payload& w, std::span<State> x, std::span<PinnJacobians> J = {},
+               std::span<const StepContext> ctx = {}) const noexcept;
 
-  // The network input features (37, layout.hpp) of a point.
-  static Eigen::Matrix<double, kNumFeatures, 1> features(const State& x0, const Input& u, const FootVecs& r_c,
-                                                         double T, const dynamics::Payload& w) noexcept;
+  // The network input features of a point (layout.hpp): the 37 of every model, then the 4
+  // stance flags of ctx (used by models with contact inputs only).
+  static Eigen::Matrix<double, kMaxFeatures, 1> features(const State& x0, const Input& u, const FootVecs& r_c,
+                                                         double T, const dynamics::Payload& w,
+                                                         const StepContext& ctx = {}) noexcept;
 
  private:
   friend class PinnWorkspace;
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   // Rates g(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in); keeps per-layer activation slopes in ws.
   void forward(PinnWorkspace& ws, bool keep_slopes) const noexcept;
+  // The SRB body of the residual term and the payload vector it takes (paper: the nominal
+  // body and ω̂; composite: the composite body of (m̂_p, r̂_p), cached in ws, and 0).
+  const dynamics::SrbModel& residual_body(PinnWorkspace& ws, const dynamics::Payload& w, const StepContext& ctx,
+                                          dynamics::Payload& w_body) const noexcept;
 
   ModelFile file_;
+  std::optional<dynamics::SrbModel> srb_;  // the nominal SRB of the file (residual form)
   // Normalization folded into the first and last layers: layer 0 maps raw features,
   // the last layer returns rates in units of x per s.
   std::vector<RowMat> W_;
@@ -83,12 +112,17 @@ class PinnWorkspace {
 
  private:
   friend class PinnModel;
-  Eigen::Matrix<double, kNumFeatures, 1> phi;
+  Eigen::Matrix<double, kMaxFeatures, 1> phi;  // the first file().num_features() are used
   std::vector<Eigen::VectorXd> h;      // activations per hidden layer (width)
   std::vector<Eigen::VectorXd> slope;  // activation derivatives per hidden layer (width)
   Eigen::Matrix<double, kNumOutputs, 1> rate;
   PinnModel::RowMat M0, M1;             // 12 × width reverse-mode sweeps
-  Eigen::Matrix<double, kNumOutputs, kNumFeatures, Eigen::RowMajor> G;  // ∂rate/∂φ
+  Eigen::Matrix<double, kNumOutputs, kMaxFeatures, Eigen::RowMajor> G;  // ∂rate/∂φ (first num_features() columns)
+  // Residual form: the composite body of (body_m kg, body_r m) and the SRB step's Jacobians.
+  std::optional<dynamics::SrbModel> body;
+  double body_m = -1.0;
+  Vec3 body_r = Vec3::Zero();
+  dynamics::SrbJacobians J_srb;
 };
 
 }  // namespace pinnpc::pinn

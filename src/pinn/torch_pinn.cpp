@@ -42,13 +42,15 @@ torch::Tensor vec_tensor(const std::vector<double>& v, torch::Dtype dtype) {
 }  // namespace
 
 torch::Tensor features(const torch::Tensor& x0, const torch::Tensor& u, const torch::Tensor& r_c,
-                       const torch::Tensor& t, const torch::Tensor& w) {
+                       const torch::Tensor& t, const torch::Tensor& w, const torch::Tensor& stance) {
   const auto psi = cols(x0, sx::theta + 2, 1);
   const auto c = torch::cos(psi), s = torch::sin(psi);
-  return torch::cat({cols(x0, sx::theta, 2), rotate_z(cols(x0, sx::v, 3), c, s, 1.0),
-                     rotate_z(cols(x0, sx::w, 3), c, s, 1.0), rotate_z(u, c, s, 1.0), rotate_z(r_c, c, s, 1.0),
-                     t.reshape({-1, 1}), cols(w, 0, 1), rotate_z(cols(w, 1, 3), c, s, 1.0)},
-                    1);
+  std::vector<torch::Tensor> parts = {cols(x0, sx::theta, 2), rotate_z(cols(x0, sx::v, 3), c, s, 1.0),
+                                      rotate_z(cols(x0, sx::w, 3), c, s, 1.0), rotate_z(u, c, s, 1.0),
+                                      rotate_z(r_c, c, s, 1.0), t.reshape({-1, 1}), cols(w, 0, 1),
+                                      rotate_z(cols(w, 1, 3), c, s, 1.0)};
+  if (stance.defined()) parts.push_back(stance.to(x0.scalar_type()));
+  return torch::cat(parts, 1);
 }
 
 torch::Tensor heading_deltas(const torch::Tensor& x0, const torch::Tensor& xT) {
@@ -168,10 +170,26 @@ torch::Tensor heading_f_body(const dynamics::SrbParams& srb, const torch::Tensor
   return srb_f_rows(srb, body, heading_state(phi, delta_H), cols(phi, feat::F, 12), cols(phi, feat::r, 12), {});
 }
 
+torch::Tensor srb_rk4_delta(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& t,
+                            const BodyRows& body) {
+  const auto x0 = heading_state(phi, torch::zeros({phi.size(0), kNumOutputs}, phi.options()));
+  const auto u = cols(phi, feat::F, 12), r = cols(phi, feat::r, 12);
+  const auto w = torch::cat({cols(phi, feat::m_p, 1), cols(phi, feat::p, 3)}, 1);
+  const auto f = [&](const torch::Tensor& x) {
+    return body.mass.defined() ? srb_f_rows(srb, body, x, u, r, {}) : srb_f(srb, x, u, r, w);
+  };
+  const auto h = t.reshape({-1, 1});
+  const auto k1 = f(x0);
+  const auto k2 = f(x0 + 0.5 * h * k1);
+  const auto k3 = f(x0 + 0.5 * h * k2);
+  const auto k4 = f(x0 + h * k3);
+  return (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 PinnNetImpl::PinnNetImpl(int hidden_layers, int hidden_width, Activation activation, const Normalization& norm,
-                         torch::Dtype dtype)
+                         torch::Dtype dtype, int inputs)
     : activation_(activation) {
-  int in = kNumFeatures;
+  int in = inputs;
   for (int l = 0; l <= hidden_layers; ++l) {
     const int out = l == hidden_layers ? kNumOutputs : hidden_width;
     linears_.push_back(register_module("linear" + std::to_string(l), torch::nn::Linear(in, out)));

@@ -13,9 +13,10 @@
 namespace pinnpc::pinn::torch_impl {
 
 // Heading-frame features (B × 37, layout.hpp) from x₀ (B×12), u (B×12), r_c (B×12),
-// t (B), w (B×4), all world frame as in TrainingPairs.
+// t (B), w (B×4), all world frame as in TrainingPairs; with `stance` (B × 4, 0/1) defined,
+// the 4 stance flags are appended (B × 41, contact inputs).
 torch::Tensor features(const torch::Tensor& x0, const torch::Tensor& u, const torch::Tensor& r_c,
-                       const torch::Tensor& t, const torch::Tensor& w);
+                       const torch::Tensor& t, const torch::Tensor& w, const torch::Tensor& stance = {});
 
 // Labels Δ_H (B × 12) of the network from x₀ and the recorded x(T): the change of state in
 // the heading frame of x₀, Euler-angle differences wrapped to (−π, π].
@@ -67,14 +68,23 @@ torch::Tensor heading_f(const dynamics::SrbParams& srb, const torch::Tensor& phi
 torch::Tensor heading_f_body(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& delta_H,
                              const BodyRows& body);
 
+// The SRB term of the residual form in the heading frame of x₀: Δ_H of one RK4 step over t
+// (B, s; any sign) of the SRB model from the heading-frame state of φ (p = 0, yaw 0, x₀'s
+// roll, pitch, v_H, ω_H) with φ's u_H, r_H held, i.e. Rz(ψ₀)ᵀ-rotated (RK4_SRB(x₀, t) − x₀)
+// (the model's invariance). body defined (composite rows): that body, no p term; undefined
+// (body.mass undefined): the nominal srb with φ's m̂_p and p̂_H (the paper's payload).
+torch::Tensor srb_rk4_delta(const dynamics::SrbParams& srb, const torch::Tensor& phi, const torch::Tensor& t,
+                            const BodyRows& body);
+
 // The MLP N with the input/output normalization and the hard initial condition:
 // rate(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in), Δ_H(t) = t · rate.
 class PinnNetImpl : public torch::nn::Module {
  public:
+  // inputs: the number of features (kNumFeatures, or kMaxFeatures with contact inputs).
   PinnNetImpl(int hidden_layers, int hidden_width, Activation activation, const Normalization& norm,
-              torch::Dtype dtype);
+              torch::Dtype dtype, int inputs = kNumFeatures);
 
-  // rate (B × 12) of features φ (B × 37, raw units).
+  // rate (B × 12) of features φ (B × inputs, raw units).
   torch::Tensor rate(const torch::Tensor& phi);
   // rate and its derivative with respect to the feature t (B × 12 each), by propagating the
   // tangent ∂/∂t through the layers alongside the values (exact forward-mode derivative;

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "pinn/evaluation.hpp"
+#include "pinn/pinn_model.hpp"
 #include "pinn/torch_pinn.hpp"
 
 namespace pinnpc::pinn {
@@ -46,10 +49,11 @@ void require(bool ok, const std::string& source, const std::string& key, const s
 struct PairTensors {
   torch::Tensor x0, u, r_c, T, w, xT;  // double, rows = pairs
   torch::Tensor r_p;                   // identified payload CoM (torso frame), zeros if not given
+  torch::Tensor stance;                // planned stance flags (0/1); undefined without contact inputs
   std::int64_t n = 0;
 };
 
-PairTensors to_tensors(const TrainingPairs& p, const std::string& name, bool need_r_p) {
+PairTensors to_tensors(const TrainingPairs& p, const std::string& name, bool need_r_p, bool need_stance) {
   const std::size_t n = p.size();
   if (n == 0) throw InputError("pairs", name, "expected at least one training pair, got 0");
   auto check = [&](const std::vector<double>& v, std::size_t cols, const char* field) {
@@ -66,6 +70,7 @@ PairTensors to_tensors(const TrainingPairs& p, const std::string& name, bool nee
   check(p.w, 4, "w");
   check(p.xT, 12, "xT");
   if (need_r_p || !p.r_p.empty()) check(p.r_p, 3, "r_p");
+  if (need_stance) check(p.stance, 4, "stance");
   for (double t : p.T)
     if (!(t > 0.0)) throw InputError("pairs", name + ".T", "expected window lengths > 0 s, got " + num(t));
   const auto o = torch::TensorOptions().dtype(torch::kDouble);
@@ -81,6 +86,7 @@ PairTensors to_tensors(const TrainingPairs& p, const std::string& name, bool nee
   t.w = mk(p.w, 4);
   t.xT = mk(p.xT, 12);
   t.r_p = p.r_p.empty() ? torch::zeros({t.n, 3}, o) : mk(p.r_p, 3);
+  if (need_stance) t.stance = mk(p.stance, 4);
   return t;
 }
 
@@ -103,10 +109,14 @@ struct Scales {
   torch::Tensor row_weight;              // (12) weights of the physics rows: 1 for ṗ, Θ̇; dynamics_weight for v̇, ω̇
 };
 
-// Σ of squared normalized residuals (sums, not means, so that chunks add up).
-torch::Tensor data_sq_sum(ti::PinnNet& net, const torch::Tensor& phi, const torch::Tensor& delta, const Scales& sc) {
+// Σ of squared normalized residuals (sums, not means, so that chunks add up). srb_delta: the
+// SRB term Δ_H^SRB(T) of the residual form (undefined: direct form).
+torch::Tensor data_sq_sum(ti::PinnNet& net, const torch::Tensor& phi, const torch::Tensor& delta, const Scales& sc,
+                          const torch::Tensor& srb_delta) {
   const auto t = phi.select(1, feat::t).unsqueeze(1);
-  return ((t * net->rate(phi) - delta) / sc.data_scale).square().sum();
+  auto pred = t * net->rate(phi);
+  if (srb_delta.defined()) pred = pred + srb_delta;
+  return ((pred - delta) / sc.data_scale).square().sum();
 }
 
 // The physics model of the loss: the robot's SRB and how the payload enters it.
@@ -132,9 +142,52 @@ PointBodies select(const PointBodies& b, const torch::Tensor& idx) {
   return b.composite ? PointBodies{true, ti::select_rows(b.body, idx)} : PointBodies{};
 }
 
+// The residual form's SRB term at points φ (float) whose payload CoMs are r_p: Δ_H^SRB(t) and
+// dΔ_H^SRB/dt, computed in double without gradients (the term does not depend on the weights),
+// the derivative by a central difference of h = 1e-6 s (truncation O(h²) ≈ 1e-12 of the
+// rates, rounding ≈ 1e-10). Returned in φ's dtype.
+struct SrbTerm {
+  torch::Tensor delta, ddelta;  // B × 12 each; undefined: direct form
+};
+
+SrbTerm srb_term(const Physics& ph, const torch::Tensor& phi, const torch::Tensor& r_p, bool with_dt) {
+  torch::NoGradGuard ng;
+  const auto phi64 = phi.to(torch::kDouble);
+  ti::BodyRows body;
+  if (ph.payload.model == dynamics::PayloadModel::composite)
+    body = ti::composite_rows(ph.srb, ph.payload, phi64.index({Slice(), Slice(feat::m_p, feat::m_p + 1)}).clamp_min(0.0),
+                              r_p.to(torch::kDouble));
+  const auto t = phi64.select(1, feat::t);
+  SrbTerm out;
+  out.delta = ti::srb_rk4_delta(ph.srb, phi64, t, body).to(phi.scalar_type());
+  if (with_dt) {
+    constexpr double h = 1e-6;
+    out.ddelta = ((ti::srb_rk4_delta(ph.srb, phi64, t + h, body) - ti::srb_rk4_delta(ph.srb, phi64, t - h, body)) /
+                  (2.0 * h))
+                     .to(phi.scalar_type());
+  }
+  return out;
+}
+
+// The SRB term of a whole set, in chunks (residual form; undefined otherwise).
+torch::Tensor srb_deltas(const Physics& ph, const torch::Tensor& phi, const torch::Tensor& r_p, bool residual) {
+  if (!residual) return {};
+  constexpr std::int64_t kChunk = 16384;
+  std::vector<torch::Tensor> parts;
+  for (std::int64_t i = 0; i < phi.size(0); i += kChunk) {
+    const auto s = Slice(i, std::min(i + kChunk, phi.size(0)));
+    parts.push_back(srb_term(ph, phi.index({s}), r_p.index({s}), false).delta);
+  }
+  return torch::cat(parts, 0);
+}
+
 torch::Tensor physics_sq_sum(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi_c, const PointBodies& bodies,
-                             const Scales& sc) {
+                             const Scales& sc, const SrbTerm& srb = {}) {
   auto [delta, ddelta] = net->delta_and_dt(phi_c);
+  if (srb.delta.defined()) {
+    delta = delta + srb.delta;
+    ddelta = ddelta + srb.ddelta;
+  }
   const auto f = bodies.composite ? ti::heading_f_body(ph.srb, phi_c, delta, bodies.body) : ti::heading_f(ph.srb, phi_c, delta);
   return (((ddelta - f) / sc.output_std).square() * sc.row_weight).sum();
 }
@@ -161,20 +214,27 @@ struct EvalLosses {
   double data = 0.0, physics = 0.0;
 };
 
-// Mean losses over a whole set, in chunks, without gradients.
+// Rows of a tensor that may be undefined (then undefined).
+torch::Tensor rows_of(const torch::Tensor& t, const Slice& s) { return t.defined() ? t.index({s}) : t; }
+torch::Tensor rows_of(const torch::Tensor& t, const torch::Tensor& idx) { return t.defined() ? t.index_select(0, idx) : t; }
+SrbTerm rows_of(const SrbTerm& t, const Slice& s) { return {rows_of(t.delta, s), rows_of(t.ddelta, s)}; }
+
+// Mean losses over a whole set, in chunks, without gradients. srb_delta / srb_c: the SRB
+// terms of the data and collocation points (residual form; undefined otherwise).
 EvalLosses evaluate(ti::PinnNet& net, const Physics& ph, const torch::Tensor& phi, const torch::Tensor& delta,
-                    const torch::Tensor& phi_c, const PointBodies& bodies_c, const Scales& sc) {
+                    const torch::Tensor& phi_c, const PointBodies& bodies_c, const Scales& sc,
+                    const torch::Tensor& srb_delta, const SrbTerm& srb_c) {
   torch::NoGradGuard ng;
   constexpr std::int64_t kChunk = 16384;
   double d = 0.0, p = 0.0;
   for (std::int64_t i = 0; i < phi.size(0); i += kChunk) {
     const auto s = Slice(i, std::min(i + kChunk, phi.size(0)));
-    d += data_sq_sum(net, phi.index({s}), delta.index({s}), sc).item<double>();
+    d += data_sq_sum(net, phi.index({s}), delta.index({s}), sc, rows_of(srb_delta, s)).item<double>();
   }
   for (std::int64_t i = 0; i < phi_c.size(0); i += kChunk) {
     const auto s = Slice(i, std::min(i + kChunk, phi_c.size(0)));
     const auto rows = torch::arange(i, std::min(i + kChunk, phi_c.size(0)), torch::TensorOptions().dtype(torch::kLong));
-    p += physics_sq_sum(net, ph, phi_c.index({s}), select(bodies_c, rows), sc).item<double>();
+    p += physics_sq_sum(net, ph, phi_c.index({s}), select(bodies_c, rows), sc, rows_of(srb_c, s)).item<double>();
   }
   return {d / (12.0 * phi.size(0)), p / (12.0 * phi_c.size(0))};
 }
@@ -193,7 +253,7 @@ void restore_params(ti::PinnNet& net, const std::vector<torch::Tensor>& saved) {
 
 std::vector<double> row_values(const HistoryRow& r) {
   return {double(r.epoch), double(r.phase), r.lr, r.train_data, r.train_physics, r.train_total,
-          r.val_data, r.val_physics, r.val_total, r.seconds};
+          r.val_data, r.val_physics, r.val_total, r.seconds, r.val_rollout, r.val_force};
 }
 
 }  // namespace
@@ -224,6 +284,34 @@ void TrainerSettings::validate(const std::string& source) const {
           adam_epochs);
   require(threads >= 1 && threads <= 2, source, "threads", "1 or 2 (the machine is shared)", threads);
   require(log_every >= 1, source, "log_every", "an integer >= 1", log_every);
+  require(selection_every >= 1, source, "selection.every", "an integer >= 1", selection_every);
+  require(selection_rollout_steps >= 1 && selection_rollout_steps <= 1000, source, "selection.rollout_steps",
+          "an integer in [1, 1000]", selection_rollout_steps);
+  require(selection_rollout_starts >= 1, source, "selection.rollout_starts", "an integer >= 1", selection_rollout_starts);
+  require(selection_force_points >= 1, source, "selection.force_points", "an integer >= 1", selection_force_points);
+  require(std::isfinite(selection_force_weight) && selection_force_weight >= 0.0, source, "selection.force_weight",
+          "a number >= 0", selection_force_weight);
+}
+
+const char* to_string(SelectionCriterion c) {
+  switch (c) {
+    case SelectionCriterion::val_total: return "val_total";
+    case SelectionCriterion::rollout: return "rollout";
+    case SelectionCriterion::force_response: return "force_response";
+    case SelectionCriterion::combined: return "combined";
+  }
+  return "val_total";
+}
+
+bool parse_selection_criterion(const std::string& name, SelectionCriterion& out) {
+  for (SelectionCriterion c : {SelectionCriterion::val_total, SelectionCriterion::rollout,
+                               SelectionCriterion::force_response, SelectionCriterion::combined}) {
+    if (name == to_string(c)) {
+      out = c;
+      return true;
+    }
+  }
+  return false;
 }
 
 TrainerSettings read_trainer_settings(const ConfigNode& root) {
@@ -233,6 +321,23 @@ TrainerSettings read_trainer_settings(const ConfigNode& root) {
     s.hidden_width = n->get_int("hidden_width", s.hidden_width);
     const std::string act = n->get_string("activation", activation_name(s.activation));
     if (!parse_activation(act, s.activation)) n->fail("activation", "expected relu, tanh or silu, got '" + act + "'");
+    const std::string form = n->get_string("form", model_form_name(s.form));
+    if (!parse_model_form(form, s.form)) n->fail("form", "expected direct or residual, got '" + form + "'");
+    if (auto in = n->child_opt("inputs")) {
+      s.contact_inputs = in->get_bool("contact", s.contact_inputs);
+      in->finish();
+    }
+    n->finish();
+  }
+  if (auto n = root.child_opt("selection")) {
+    const std::string c = n->get_string("criterion", to_string(s.selection));
+    if (!parse_selection_criterion(c, s.selection))
+      n->fail("criterion", "expected val_total, rollout, force_response or combined, got '" + c + "'");
+    s.selection_every = n->get_int("every", s.selection_every);
+    s.selection_rollout_steps = n->get_int("rollout_steps", s.selection_rollout_steps);
+    s.selection_rollout_starts = n->get_int("rollout_starts", s.selection_rollout_starts);
+    s.selection_force_points = n->get_int("force_points", s.selection_force_points);
+    s.selection_force_weight = n->get_double("force_weight", s.selection_force_weight);
     n->finish();
   }
   if (auto n = root.child_opt("loss")) {
@@ -269,7 +374,11 @@ std::string to_yaml(const TrainerSettings& s) {
   std::ostringstream y;
   y.precision(12);
   y << "network: {hidden_layers: " << s.hidden_layers << ", hidden_width: " << s.hidden_width
-    << ", activation: " << activation_name(s.activation) << "}\n"
+    << ", activation: " << activation_name(s.activation) << ", form: " << model_form_name(s.form)
+    << ", inputs: {contact: " << (s.contact_inputs ? "true" : "false") << "}}\n"
+    << "selection: {criterion: " << to_string(s.selection) << ", every: " << s.selection_every
+    << ", rollout_steps: " << s.selection_rollout_steps << ", rollout_starts: " << s.selection_rollout_starts
+    << ", force_points: " << s.selection_force_points << ", force_weight: " << s.selection_force_weight << "}\n"
     << "loss: {physics_weight: " << s.physics_weight << ", dynamics_weight: " << s.dynamics_weight
     << ", collocation_fraction: " << s.collocation_fraction
     << ", t_max: " << s.t_max << ", collocation_jitter: " << s.collocation_jitter
@@ -284,7 +393,7 @@ std::string to_yaml(const TrainerSettings& s) {
 
 std::vector<std::string> history_columns() {
   return {"epoch", "phase", "lr", "train_data", "train_physics", "train_total",
-          "val_data", "val_physics", "val_total", "seconds"};
+          "val_data", "val_physics", "val_total", "seconds", "val_rollout", "val_force"};
 }
 
 ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const dynamics::SrbParams& srb,
@@ -301,20 +410,33 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   settings.payload.validate("settings: physics.payload");
   const bool composite = settings.payload.model == dynamics::PayloadModel::composite;
   const Physics physics{srb, settings.payload};
-  const PairTensors tr = to_tensors(train, "train", composite);
-  const PairTensors va = to_tensors(val, "val", composite);
+  const bool residual = settings.form == ModelForm::residual;
+  const bool contact = settings.contact_inputs;
+  const PairTensors tr = to_tensors(train, "train", composite, contact);
+  const PairTensors va = to_tensors(val, "val", composite, contact);
   const double t_max = settings.t_max > 0.0 ? settings.t_max : tr.T.max().item<double>();
 
   // Normalization from the training split (double). The t feature is scaled for the
-  // collocation law U[0, t_max] so that data and physics points share it.
-  const auto phi_tr64 = ti::features(tr.x0, tr.u, tr.r_c, tr.T, tr.w);
+  // collocation law U[0, t_max] so that data and physics points share it. The outputs are
+  // the rates of what the network predicts: of the whole change (direct form) or of what the
+  // SRB step leaves (residual form).
+  const auto phi_tr64 = ti::features(tr.x0, tr.u, tr.r_c, tr.T, tr.w, tr.stance);
   const auto delta_tr64 = ti::heading_deltas(tr.x0, tr.xT);
+  const auto srb_delta_tr64 = srb_deltas(physics, phi_tr64, tr.r_p, residual);
   auto mu_in = phi_tr64.mean(0);
   auto sd_in = safe_std(phi_tr64);
   mu_in[feat::t] = 0.5 * t_max;
   sd_in[feat::t] = t_max / std::sqrt(12.0);
-  const auto rates = delta_tr64 / tr.T.unsqueeze(1);
+  const auto rates = (residual ? delta_tr64 - srb_delta_tr64 : delta_tr64) / tr.T.unsqueeze(1);
   ModelFile model;
+  model.activation = settings.activation;
+  model.form = settings.form;
+  model.contact_inputs = contact;
+  model.srb = srb;
+  model.payload = settings.payload;
+  model.t_max = t_max;
+  model.t_min = tr.T.min().item<double>();
+  if (composite) model.payload_offset_z = tr.r_p.select(1, 2).mean().item<double>();
   model.norm.input_mean = to_vec(mu_in);
   model.norm.input_std = to_vec(sd_in);
   model.norm.output_mean = to_vec(rates.mean(0));
@@ -324,8 +446,10 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   const auto f32 = torch::kFloat32;
   const auto phi_tr = phi_tr64.to(f32);
   const auto delta_tr = delta_tr64.to(f32);
-  const auto phi_va = ti::features(va.x0, va.u, va.r_c, va.T, va.w).to(f32);
+  const auto phi_va = ti::features(va.x0, va.u, va.r_c, va.T, va.w, va.stance).to(f32);
   const auto delta_va = ti::heading_deltas(va.x0, va.xT).to(f32);
+  const auto srb_delta_tr = residual ? srb_delta_tr64.to(f32) : torch::Tensor();
+  const auto srb_delta_va = residual ? srb_deltas(physics, phi_va, va.r_p, true) : torch::Tensor();
   auto row_weight = torch::ones({kNumOutputs}, torch::TensorOptions().dtype(f32));
   row_weight.index_put_({Slice(sx::v, kNumOutputs)}, settings.dynamics_weight);
   const Scales sc{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32),
@@ -338,12 +462,27 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
                                                       (settings.collocation_jitter + settings.collocation_jitter_forces));
     jitter_sd = sd.to(f32);
     jitter_sd[feat::t] = 0.0;
+    if (contact) jitter_sd.index_put_({Slice(feat::stance, feat::stance + kNumStanceFeatures)}, 0.0);  // flags stay 0/1
   }
 
-  ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32);
+  ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32,
+                  model.num_features());
   // Fixed collocation points of the validation physics loss (comparable across epochs).
   const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
+  const SrbTerm srb_va_c = residual ? srb_term(physics, phi_va_c, va.r_p, true) : SrbTerm{};
   const auto r_p_tr = tr.r_p.to(f32);
+
+  // Model selection beyond the validation loss: the rollout and force-response metrics of the
+  // validation pairs, computed with the Eigen kernel on the current weights.
+  // Computed every selection_every epochs whatever the criterion (history columns val_rollout,
+  // val_force); the criterion decides which weights are kept.
+  const bool select_by_metrics = settings.selection != SelectionCriterion::val_total;
+  std::optional<PairSelectionMetrics> selection;
+  selection.emplace(val, model, model.norm.data_scale, settings.selection_rollout_steps,
+                    settings.selection_rollout_starts, settings.selection_force_points);
+  if (select_by_metrics && settings.selection != SelectionCriterion::force_response && selection->chains() == 0)
+    throw InputError("pairs", "val", "expected validation chains of " + std::to_string(settings.selection_rollout_steps) +
+                                         " consecutive pairs for selection." + to_string(settings.selection) + ", got none");
   // Composite bodies of every training pair and validation point, once (they depend on the
   // inputs only; recomputed per batch when collocation jitter moves m̂_p).
   const PointBodies bodies_tr = bodies_of(physics, phi_tr, r_p_tr);
@@ -354,16 +493,34 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   double best_val = std::numeric_limits<double>::infinity();
   int best_row = 0;
   Losses best_losses;
-  auto record = [&](HistoryRow row, bool force_report) {
-    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, bodies_va, sc);
+  auto record = [&](HistoryRow row, bool force_report, bool select_now) {
+    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, bodies_va, sc, srb_delta_va, srb_va_c);
     row.epoch = static_cast<int>(history.size());
     row.val_data = v.data;
     row.val_physics = v.physics;
     row.val_total = v.data + lambda * v.physics;
     row.train_total = row.train_data + lambda * row.train_physics;
+    row.val_rollout = row.val_force = std::numeric_limits<double>::quiet_NaN();
+    double score = row.val_total;
+    if (select_now) {
+      ModelFile current = model;
+      current.layers = net->export_layers();
+      const SelectionMetrics m = selection->evaluate(PinnModel(std::move(current), "trainer"));
+      row.val_rollout = m.rollout_ratio;
+      row.val_force = m.force.mean();
+    }
+    if (select_by_metrics) {
+      switch (settings.selection) {
+        case SelectionCriterion::rollout: score = row.val_rollout; break;
+        case SelectionCriterion::force_response: score = row.val_force; break;
+        case SelectionCriterion::combined: score = row.val_rollout + settings.selection_force_weight * row.val_force; break;
+        case SelectionCriterion::val_total: break;
+      }
+      if (!std::isfinite(score)) score = std::numeric_limits<double>::infinity();  // not evaluated this row
+    }
     row.seconds = elapsed();
-    if (row.val_total < best_val) {
-      best_val = row.val_total;
+    if (score < best_val || (history.empty() && best_val == std::numeric_limits<double>::infinity())) {
+      best_val = score;
       best = clone_params(net);
       best_row = row.epoch;
       best_losses = {row.train_data, row.train_physics, row.train_total, row.val_data, row.val_physics, row.val_total};
@@ -392,15 +549,17 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       const PointBodies bodies_c = jitter_sd.defined() ? bodies_of(physics, phi_c, r_p_tr.index_select(0, idx_c))
                                                        : select(bodies_tr, idx_c);
       adam.zero_grad();
-      const auto ld = data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc) / double(12 * nb);
+      const SrbTerm srb_c = residual ? srb_term(physics, phi_c, r_p_tr.index_select(0, idx_c), true) : SrbTerm{};
+      const auto ld =
+          data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc, rows_of(srb_delta_tr, idx)) / double(12 * nb);
       torch::Tensor lp;
       if (lambda > 0.0) {
-        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc, srb_c) / double(12 * nc);
         (ld + lambda * lp).backward();
       } else {
         ld.backward();
         torch::NoGradGuard ng;
-        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc) / double(12 * nc);
+        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc, srb_c) / double(12 * nc);
       }
       adam.step();
       sum_d += ld.item<double>() * nb;
@@ -413,7 +572,8 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
     row.lr = lr;
     row.train_data = sum_d / n_d;
     row.train_physics = sum_p / n_p;
-    record(row, e + 1 == settings.adam_epochs);
+    record(row, e + 1 == settings.adam_epochs,
+           (e + 1) % settings.selection_every == 0 || e + 1 == settings.adam_epochs);
   }
 
   // ---- L-BFGS (full batch on a fixed set of collocation points) ----
@@ -423,12 +583,14 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
     if (settings.lbfgs_max_pairs > 0 && settings.lbfgs_max_pairs < tr.n) idx = idx.index({Slice(0, settings.lbfgs_max_pairs)});
     const auto phi_l = phi_tr.index_select(0, idx);
     const auto delta_l = delta_tr.index_select(0, idx);
+    const auto srb_delta_l = rows_of(srb_delta_tr, idx);
     const std::int64_t nl = phi_l.size(0);
     const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
     const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), jitter_sd, t_max);
     const auto idx_lc = idx.index({Slice(0, ncl)});
     const PointBodies bodies_lc = jitter_sd.defined() ? bodies_of(physics, phi_lc, r_p_tr.index_select(0, idx_lc))
                                                       : select(bodies_tr, idx_lc);
+    const SrbTerm srb_lc = residual ? srb_term(physics, phi_lc, r_p_tr.index_select(0, idx_lc), true) : SrbTerm{};
     // Start from the best Adam weights.
     if (settings.adam_epochs > 0) restore_params(net, best);
     torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
@@ -444,14 +606,17 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       double d = 0.0, p = 0.0;
       for (std::int64_t i = 0; i < nl; i += kChunk) {
         const auto s = Slice(i, std::min(i + kChunk, nl));
-        const auto ld = data_sq_sum(net, phi_l.index({s}), delta_l.index({s}), sc) / double(12 * nl);
+        const auto ld =
+            data_sq_sum(net, phi_l.index({s}), delta_l.index({s}), sc, rows_of(srb_delta_l, s)) / double(12 * nl);
         ld.backward();
         d += ld.item<double>();
       }
       for (std::int64_t i = 0; i < ncl; i += kChunk) {
         const auto s = Slice(i, std::min(i + kChunk, ncl));
         const auto rows = torch::arange(i, std::min(i + kChunk, ncl), torch::TensorOptions().dtype(torch::kLong));
-        auto lp = physics_sq_sum(net, physics, phi_lc.index({s}), select(bodies_lc, rows), sc) / double(12 * ncl);
+        auto lp =
+            physics_sq_sum(net, physics, phi_lc.index({s}), select(bodies_lc, rows), sc, rows_of(srb_lc, s)) /
+            double(12 * ncl);
         if (lambda > 0.0) {
           (lambda * lp).backward();
         } else {
@@ -477,23 +642,18 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
       row.train_data = last_d;
       row.train_physics = last_p;
       const bool stalled = lbfgs_done == before;
-      record(row, true);
+      record(row, true, true);
       if (stalled) break;  // converged to the tolerances: further rounds would not move
     }
   }
 
   restore_params(net, best);
-  model.activation = settings.activation;
   model.layers = net->export_layers();
-  model.t_min = tr.T.min().item<double>();
-  model.t_max = t_max;
   model.payload_mass_range = {tr.w.select(1, 0).min().item<double>(), tr.w.select(1, 0).max().item<double>()};
   for (int i = 0; i < 3; ++i) {
     model.payload_p_range[i] = tr.w.select(1, 1 + i).min().item<double>();
     model.payload_p_range[3 + i] = tr.w.select(1, 1 + i).max().item<double>();
   }
-  model.srb = srb;
-  model.payload = settings.payload;
   TrainingRecord& rec = model.training;
   rec.config_yaml = to_yaml(settings);
   rec.data_source = data_source;

@@ -23,10 +23,30 @@
 
 namespace pinnpc::pinn {
 
+// Which weights the trainer keeps (docs/pinn.md "Model selection"): those of the epoch (or
+// L-BFGS round) with the lowest
+//   val_total       validation total loss data + λ physics (the paper's; the default);
+//   rollout         validation rollout error relative to the SRB's (PairSelectionMetrics);
+//   force_response  mean of the relative errors of B's v and ω rows against the rigid body;
+//   combined        rollout + force_weight · force_response.
+enum class SelectionCriterion { val_total, rollout, force_response, combined };
+const char* to_string(SelectionCriterion c);
+bool parse_selection_criterion(const std::string& name, SelectionCriterion& out);
+
 struct TrainerSettings {
   int hidden_layers = 4;                     // number of hidden layers, ≥ 1 (paper: 4)
   int hidden_width = 96;                     // neurons per hidden layer, ≥ 1 (paper: 96)
   Activation activation = Activation::relu;  // hidden activation (paper: ReLU)
+  ModelForm form = ModelForm::direct;        // direct (the paper's) | residual on one SRB RK4 step (layout.hpp)
+  bool contact_inputs = false;               // the 4 planned stance flags as inputs (pairs need `stance`)
+  SelectionCriterion selection = SelectionCriterion::val_total;  // which weights are kept
+  int selection_every = 10;                  // epochs between evaluations of the rollout / force metrics
+                                             // (and every L-BFGS round), ≥ 1; with those criteria
+                                             // weights can be kept only then
+  int selection_rollout_steps = 10;          // steps of the selection rollouts, ≥ 1
+  int selection_rollout_starts = 500;        // at most this many rollout chains (evenly spaced), ≥ 1
+  int selection_force_points = 500;          // at most this many points for the B error, ≥ 1
+  double selection_force_weight = 1.0;       // ≥ 0: weight of the force error in `combined`
   double physics_weight = 1.0;               // λ ≥ 0; 0 trains the data-only network
   double dynamics_weight = 1.0;              // in [0, 1]: weight of the physics rows v̇, ω̇ (SRB dynamics)
                                              // against ṗ = v, Θ̇ = E⁻¹ω (exact kinematics); 1: the paper's MSE
@@ -73,13 +93,17 @@ struct HistoryRow {
   double train_data = 0.0, train_physics = 0.0, train_total = 0.0;
   double val_data = 0.0, val_physics = 0.0, val_total = 0.0;
   double seconds = 0.0;  // since the start of training
+  // Selection metrics of the validation pairs (NaN when not computed this row): rollout error
+  // relative to the SRB's, mean relative error of B's v and ω rows (PairSelectionMetrics).
+  double val_rollout = 0.0, val_force = 0.0;
 };
 // Column names of TrainingRecord::history, in the order of HistoryRow.
 std::vector<std::string> history_columns();
 
 using ProgressFn = std::function<void(const HistoryRow&)>;
 
-// Trains on `train`, validates on `val` (both non-empty; T in (0, ∞)). Returns the model
+// Trains on `train`, validates on `val` (both non-empty; T in (0, ∞); `stance` required with
+// contact inputs, `r_p` with the composite payload). Returns the model
 // with the best-validation weights, the normalization, ranges, `srb`, and the training
 // record (history, losses, time). Throws InputError("pairs", …) for empty or non-finite
 // pairs. `progress` is called every log_every epochs and at the end of each phase.

@@ -19,6 +19,8 @@ struct TrainingPairs {
   std::vector<double> r_p;     // (n × 3) identified payload CoM, torso frame, from the base origin, m
                                // (composite physics; empty: not known, paper physics only)
   std::vector<double> r_p_true;  // (n × 3) the simulator's payload CoM, same frame (may be empty)
+  std::vector<double> stance;  // (n × 4) planned stance (0/1) of LF, RF, LH, RH at the window start
+                               // (contact inputs; may be empty: all feet in stance)
   std::vector<double> xT;   // (n × 12) label: the recorded state T after x₀
   std::vector<std::int64_t> instance;  // (n) dataset instance index of each pair
   std::vector<std::int64_t> k0;        // (n) sample index of x₀ within its instance

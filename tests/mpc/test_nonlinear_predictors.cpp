@@ -11,6 +11,7 @@
 #include "mpc/pinn_predictor.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
 #include "mpc_test_util.hpp"
+#include "../pinn/pinn_test_util.hpp"
 #include "support/alloc_counter.hpp"
 
 using namespace pinnpc;
@@ -114,6 +115,53 @@ TEST(PinnPredictor, AffineModelIsExactAtThePointAndZeroOutsideItsStructure) {
     EXPECT_LT((m.A * p.x + m.B * p.u + m.c - exact).cwiseAbs().maxCoeff(), 1e-11);
     EXPECT_EQ(outside_structure(st, m), 0.0);
   }
+}
+
+// The model options: a residual model with the composite payload and contact inputs (random
+// weights). Its affine model is exact at the point with the step's context — the planned
+// stance of step k and r̂_p recovered from ω̂ — and zero outside the (same) structure.
+TEST(PinnPredictor, ResidualContactModelIsExactAtThePointWithTheStepsContext) {
+  pinn::ModelFile f = pinn::test_util::random_model(4, 64, pinn::Activation::relu, 3, pinn::ModelForm::residual, true,
+                                                    dynamics::PayloadModel::composite);
+  f.srb = kirin_params();
+  f.payload_offset_z = 0.1;
+  auto model = std::make_shared<const pinn::PinnModel>(f);
+  const PinnPredictor pred(model);
+  pinn::PinnWorkspace ws(*model);
+  HorizonData d;
+  fill_trot(d, 10, 0.03, 0.05);
+  // ω̂ as the controller forms it: p̂ of a 60 kg payload at r̂_p at the attitude of the first knot.
+  const Vec3 r_p(0.04, -0.03, 0.1);
+  const dynamics::SrbModel srb(f.srb);
+  d.payload = srb.payload_params(d.x_ref[0].segment<3>(sx::theta), 60.0, r_p - f.srb.com_B);
+  const pinn::StepContext c = pred.context(d, 3);
+  EXPECT_LT((c.r_p_B - r_p).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(c.stance, d.stance[3]);
+  const ModelStructure st = pred.structure();
+  for (const Point& p : random_points(d, 110.0, 42, 10)) {
+    AffineModel m;
+    pred.linearize(d, 3, 0.03, p.x, p.u, m);
+    const State exact = model->predict(ws, p.x, p.u, d.r_c[3], 0.03, d.payload, c);
+    EXPECT_LT((m.A * p.x + m.B * p.u + m.c - exact).cwiseAbs().maxCoeff(), 1e-11);
+    EXPECT_EQ(outside_structure(st, m), 0.0);
+    // The stance flags are inputs: another step's schedule gives another model.
+    HorizonData d2 = d;
+    d2.stance[3] = {!d.stance[3][0], !d.stance[3][1], !d.stance[3][2], !d.stance[3][3]};
+    AffineModel m2;
+    pred.linearize(d2, 3, 0.03, p.x, p.u, m2);
+    EXPECT_GT((m2.c - m.c).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // Below 1 kg the offset is undefined: r̂_p = 0.
+  d.payload << 0.5, 0.0, 0.0, 0.0;
+  EXPECT_EQ(pred.context(d, 0).r_p_B, Vec3::Zero());
+
+  // Allocation-free like the paper's model (the composite body is cached per payload).
+  AffineModel m;
+  pred.linearize(d, 1, 0.03, d.x_ref[1], weight_split(d, 110.0), m);
+  const auto pts = random_points(d, 110.0, 43, 5);
+  test_support::AllocationCounter counter;
+  for (const Point& p : pts) pred.linearize(d, 1, 0.03, p.x, p.u, m);
+  EXPECT_EQ(counter.count(), 0);
 }
 
 TEST(NonlinearPredictors, LinearizeAllocatesNothing) {

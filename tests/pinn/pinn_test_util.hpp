@@ -110,12 +110,20 @@ inline TrainingPairs synthetic_pairs(const dynamics::SrbModel& model, std::size_
 }
 
 // A model file with random weights (He-scaled) and plausible normalization, for tests of the
-// kernel that do not need a trained network.
-inline ModelFile random_model(int hidden_layers, int width, Activation act, unsigned seed) {
+// kernel that do not need a trained network; optionally with the model options (the residual
+// form with the paper's or the composite payload — a 0.4 × 0.3 × 0.2 m box —, contact inputs).
+inline ModelFile random_model(int hidden_layers, int width, Activation act, unsigned seed,
+                              ModelForm form = ModelForm::direct, bool contact = false,
+                              dynamics::PayloadModel payload = dynamics::PayloadModel::paper) {
   Sampler s(seed);
   ModelFile m;
   m.activation = act;
-  int in = kNumFeatures;
+  m.form = form;
+  m.contact_inputs = contact;
+  m.payload.model = payload;
+  if (payload == dynamics::PayloadModel::composite) m.payload.inertia_per_kg = dynamics::box_inertia_per_kg(Vec3(0.4, 0.3, 0.2));
+  const int n_in = m.num_features();
+  int in = n_in;
   for (int l = 0; l <= hidden_layers; ++l) {
     DenseLayer L;
     L.rows = l == hidden_layers ? kNumOutputs : width;
@@ -126,9 +134,13 @@ inline ModelFile random_model(int hidden_layers, int width, Activation act, unsi
     m.layers.push_back(std::move(L));
     in = width;
   }
-  for (int i = 0; i < kNumFeatures; ++i) {
+  for (int i = 0; i < n_in; ++i) {
     m.norm.input_mean.push_back(0.1 * s.normal());
     m.norm.input_std.push_back(s.uniform(0.2, 2.0));
+  }
+  for (int i = kNumFeatures; i < n_in; ++i) {  // stance flags
+    m.norm.input_mean[i] = 0.5;
+    m.norm.input_std[i] = 0.5;
   }
   // Forces and payload mass on their physical scales, so that the first layer sees O(1) inputs.
   for (int i = feat::F; i < feat::F + 12; ++i) {

@@ -120,7 +120,16 @@ TEST(ModelFile, RejectsOtherFormatsVersionsAndLayouts) {
 
   write_model_file(path, m);
   set_root_attr(path, "version", std::int64_t{99});
-  EXPECT_EQ(error_of(path), path + ": /: expected attribute version = 1, got 99");
+  EXPECT_EQ(error_of(path), path + ": /: expected attribute version = 1 … 2, got 99");
+
+  write_model_file(path, m);
+  set_root_attr(path, "form", std::string("hybrid"));
+  EXPECT_EQ(error_of(path), path + ": /: expected attribute form = direct | residual, got 'hybrid'");
+
+  // A model with contact inputs whose file says it has none: the input layout disagrees.
+  write_model_file(path, test_util::random_model(2, 8, Activation::relu, 3, ModelForm::direct, true));
+  set_root_attr(path, "contact_inputs", std::int64_t{0});
+  EXPECT_NE(error_of(path).find(path + ": /: expected attribute input_names = 'roll0,pitch0,"), std::string::npos);
 
   write_model_file(path, m);
   set_root_attr(path, "format", std::string("pinnpc-dataset"));
@@ -169,6 +178,53 @@ TEST(ModelFile, ValidationNamesTheBadField) {
   m = test_util::random_model(2, 8, Activation::relu, 4);
   m.layers.back().b[3] = std::nan("");
   expect_error(m, path + ": network/b2: expected finite values, got a non-finite one");
+
+  // Contact inputs need 41 input columns; a version-1 file cannot hold the options.
+  m = test_util::random_model(2, 8, Activation::relu, 4);
+  m.contact_inputs = true;
+  expect_error(m, path + ": network/W0: expected 8×41, got 8×37");
+  m = test_util::random_model(2, 8, Activation::relu, 4, ModelForm::residual);
+  m.version = 1;
+  expect_error(m, path + ": version: expected 2 for a model with options (form, contact inputs), got 1");
+  m = test_util::random_model(2, 8, Activation::relu, 4, ModelForm::residual);
+  m.payload_offset_z = 2.0;
+  expect_error(m, path + ": srb/payload_offset_z: expected a height within ±1 m, got 2.000000");
+}
+
+TEST(ModelFile, RoundTripsTheModelOptions) {
+  const std::string path = test_util::tmp_path("model_options.h5");
+  ModelFile m = test_util::random_model(2, 16, Activation::tanh, 5, ModelForm::residual, true,
+                                        dynamics::PayloadModel::composite);
+  m.payload_offset_z = 0.12;
+  write_model_file(path, m);
+  const ModelFile r = read_model_file(path);
+  EXPECT_EQ(r.form, ModelForm::residual);
+  EXPECT_TRUE(r.contact_inputs);
+  EXPECT_EQ(r.num_features(), 41);
+  EXPECT_EQ(r.payload_offset_z, 0.12);
+  EXPECT_EQ(r.payload.model, dynamics::PayloadModel::composite);
+  EXPECT_EQ(r.layers[0].W, m.layers[0].W);
+  EXPECT_EQ(r.norm.input_std, m.norm.input_std);
+  std::filesystem::remove(path);
+}
+
+// Files of format version 1 (before the model options; the first shipped models) still load:
+// as the direct form with the 37 inputs. The shipped default model is such a file.
+TEST(ModelFile, VersionOneFilesLoadAsThePapersForm) {
+  const std::string shipped = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+  const ModelFile r = read_model_file(shipped);
+  EXPECT_EQ(r.version, 1);
+  EXPECT_EQ(r.form, ModelForm::direct);
+  EXPECT_FALSE(r.contact_inputs);
+  EXPECT_EQ(r.num_features(), kNumFeatures);
+  EXPECT_EQ(r.payload_offset_z, 0.0);
+  // Written back it stays a version-1 file that reads the same.
+  const std::string path = test_util::tmp_path("v1_model.h5");
+  write_model_file(path, r);
+  const ModelFile back = read_model_file(path);
+  EXPECT_EQ(back.version, 1);
+  EXPECT_EQ(back.layers[2].W, r.layers[2].W);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "dynamics/rk4.hpp"
 #include "pinn/pinn_model.hpp"
 #include "pinn_test_util.hpp"
 #include "support/alloc_counter.hpp"
@@ -162,6 +163,190 @@ TEST_P(PinnModelActivations, RolloutChainsSingleSteps) {
     prev = xk;
   }
 }
+
+// The model options (layout.hpp): contact inputs, the residual form on the paper's and the
+// composite payload's SRB step, and both.
+struct Options {
+  const char* name;
+  ModelForm form;
+  bool contact;
+  dynamics::PayloadModel payload;
+};
+class PinnModelOptions : public ::testing::TestWithParam<Options> {
+ protected:
+  ModelFile model_file(int layers, int width, Activation act, unsigned seed) const {
+    return test_util::random_model(layers, width, act, seed, GetParam().form, GetParam().contact, GetParam().payload);
+  }
+  static StepContext random_context(Sampler& s) {
+    StepContext c;
+    for (int i = 0; i < kNumLegs; ++i) c.stance[i] = s.uniform(0.0, 1.0) < 0.5;
+    c.r_p_B = Vec3(s.uniform(-0.06, 0.06), s.uniform(-0.06, 0.06), s.uniform(0.0, 0.15));
+    return c;
+  }
+};
+
+TEST_P(PinnModelOptions, ZeroWindowReturnsTheInitialStateExactly) {
+  for (Activation act : {Activation::relu, Activation::tanh}) {
+    const PinnModel model(model_file(3, 32, act, 21));
+    PinnWorkspace ws(model);
+    Sampler s(22);
+    for (int k = 0; k < 10; ++k) {
+      const Point p = random_point(s);
+      const StepContext c = random_context(s);
+      EXPECT_EQ(model.predict(ws, p.x0, p.u, p.r, 0.0, p.w, c), p.x0);
+      PinnJacobians J;
+      EXPECT_EQ(model.predict_jacobians(ws, p.x0, p.u, p.r, 0.0, p.w, J, c), p.x0);
+      EXPECT_EQ(J.A, Mat12::Identity());
+      EXPECT_EQ(J.B, Mat12::Zero());
+    }
+  }
+}
+
+// As for the paper's form: r̂_p is a torso-frame quantity and the stance flags are scalars,
+// both unchanged by the turn.
+TEST_P(PinnModelOptions, PredictionIsInvariantToHeadingAndPosition) {
+  const PinnModel model(model_file(3, 48, Activation::silu, 23));
+  PinnWorkspace ws(model);
+  Sampler s(24);
+  for (int k = 0; k < 10; ++k) {
+    const Point p = random_point(s);
+    const StepContext c = random_context(s);
+    const double alpha = s.uniform(-3.0, 3.0);
+    const Vec3 shift(s.uniform(-5, 5), s.uniform(-5, 5), 0.0);
+    const Mat3 Rz = rotation_from_rpy(Vec3(0.0, 0.0, alpha));
+    auto turn = [&](const State& x) {
+      State y = x;
+      y.segment<3>(sx::p) = Rz * x.segment<3>(sx::p) + shift;
+      y(sx::theta + 2) += alpha;
+      y.segment<3>(sx::v) = Rz * x.segment<3>(sx::v);
+      y.segment<3>(sx::w) = Rz * x.segment<3>(sx::w);
+      return y;
+    };
+    Input u2;
+    FootVecs r2;
+    for (int i = 0; i < 4; ++i) {
+      u2.segment<3>(3 * i) = Rz * p.u.segment<3>(3 * i);
+      r2.segment<3>(3 * i) = Rz * p.r.segment<3>(3 * i);
+    }
+    dynamics::Payload w2 = p.w;
+    w2.segment<3>(1) = Rz * p.w.segment<3>(1);
+    const State a = turn(model.predict(ws, p.x0, p.u, p.r, p.T, p.w, c));
+    const State b = model.predict(ws, turn(p.x0), u2, r2, p.T, w2, c);
+    EXPECT_LT(max_abs(a - b), 1e-11) << "k = " << k;
+  }
+}
+
+// Central differences as for the paper's form (same h and bound). The residual form's SRB
+// part is smooth; its Jacobians are the exact discrete ones of dynamics/rk4.hpp.
+TEST_P(PinnModelOptions, JacobiansMatchFiniteDifferences) {
+  for (Activation act : {Activation::relu, Activation::silu}) {
+    const PinnModel model(model_file(4, 64, act, 25));
+    PinnWorkspace ws(model);
+    Sampler s(26);
+    const double h = 1e-6;
+    for (int k = 0; k < 8; ++k) {
+      const Point p = random_point(s);
+      const StepContext c = random_context(s);
+      PinnJacobians J;
+      const State x = model.predict_jacobians(ws, p.x0, p.u, p.r, p.T, p.w, J, c);
+      EXPECT_LT(max_abs(x - model.predict(ws, p.x0, p.u, p.r, p.T, p.w, c)), 1e-14);
+      Mat12 A_fd, B_fd;
+      for (int j = 0; j < 12; ++j) {
+        State xp = p.x0, xm = p.x0;
+        xp(j) += h;
+        xm(j) -= h;
+        A_fd.col(j) = (model.predict(ws, xp, p.u, p.r, p.T, p.w, c) - model.predict(ws, xm, p.u, p.r, p.T, p.w, c)) / (2 * h);
+        Input up = p.u, um = p.u;
+        up(j) += h;
+        um(j) -= h;
+        B_fd.col(j) = (model.predict(ws, p.x0, up, p.r, p.T, p.w, c) - model.predict(ws, p.x0, um, p.r, p.T, p.w, c)) / (2 * h);
+      }
+      EXPECT_LT(scaled_error(J.A, A_fd), 1e-6) << activation_name(act) << " k = " << k;
+      EXPECT_LT(scaled_error(J.B, B_fd), 1e-6) << activation_name(act) << " k = " << k;
+    }
+  }
+}
+
+// What the options change: the stance flags move the prediction (contact inputs) or not; the
+// residual form is the SRB step plus the network's term of the same weights in the direct form.
+TEST_P(PinnModelOptions, OptionsEnterThePredictionAsDocumented) {
+  const ModelFile f = model_file(3, 32, Activation::tanh, 27);
+  const PinnModel model(f);
+  ModelFile fd = f;
+  fd.form = ModelForm::direct;
+  const PinnModel direct(fd);
+  PinnWorkspace ws(model), wd(direct);
+  Sampler s(28);
+  for (int k = 0; k < 5; ++k) {
+    const Point p = random_point(s);
+    StepContext c = random_context(s), c2 = c;
+    c2.stance[k % 4] = !c.stance[k % 4];
+    const State a = model.predict(ws, p.x0, p.u, p.r, p.T, p.w, c), b = model.predict(ws, p.x0, p.u, p.r, p.T, p.w, c2);
+    if (GetParam().contact)
+      EXPECT_GT(max_abs(a - b), 1e-8);
+    else
+      EXPECT_EQ(a, b);
+    if (GetParam().form == ModelForm::residual) {
+      const bool composite = GetParam().payload == dynamics::PayloadModel::composite;
+      const double m = std::max(0.0, p.w(0));
+      const dynamics::SrbModel body(composite ? dynamics::composite_srb_params(f.srb, m, c.r_p_B, m * f.payload.inertia_per_kg)
+                                              : f.srb);
+      const State x_srb = dynamics::rk4_step(body, p.x0, p.u, p.r, composite ? dynamics::Payload::Zero() : p.w, p.T);
+      EXPECT_LT(max_abs(a - (x_srb + direct.predict(wd, p.x0, p.u, p.r, p.T, p.w, c) - p.x0)), 1e-12);
+    }
+  }
+}
+
+TEST_P(PinnModelOptions, RolloutChainsSingleStepsAndAllocatesNothing) {
+  const PinnModel model(model_file(4, 96, Activation::relu, 29));
+  PinnWorkspace ws(model);
+  Sampler s(30);
+  const Point p = random_point(s);
+  constexpr int N = 10;
+  std::vector<Input> u(N);
+  std::vector<FootVecs> r(N);
+  std::vector<StepContext> c(N);
+  for (int k = 0; k < N; ++k) {
+    u[k] = s.forces(900.0, p.x0(sx::theta + 2));
+    r[k] = s.feet(p.x0(sx::theta + 2));
+    c[k] = random_context(s);
+    c[k].r_p_B = c[0].r_p_B;
+  }
+  std::vector<State> x(N), x_noj(N);
+  std::vector<PinnJacobians> J(N);
+  {
+    test_support::AllocationCounter counter;
+    for (int rep = 0; rep < 3; ++rep) {
+      model.rollout(ws, p.x0, u, r, 0.03, p.w, x, J, c);
+      model.rollout(ws, p.x0, u, r, 0.03, p.w, x_noj, {}, c);
+    }
+    EXPECT_EQ(counter.count(), 0);
+  }
+  // With Jacobians the steps are predict_jacobians', without them predict's (the SRB step's
+  // two evaluations agree to rounding only, so each chain is checked against its own).
+  State prev = p.x0, prev_noj = p.x0;
+  for (int k = 0; k < N; ++k) {
+    PinnJacobians Jk;
+    const State xk = model.predict_jacobians(ws, prev, u[k], r[k], 0.03, p.w, Jk, c[k]);
+    EXPECT_EQ(x[k], xk);
+    EXPECT_EQ(J[k].A, Jk.A);
+    EXPECT_EQ(J[k].B, Jk.B);
+    prev = xk;
+    const State xn = model.predict(ws, prev_noj, u[k], r[k], 0.03, p.w, c[k]);
+    EXPECT_EQ(x_noj[k], xn);
+    EXPECT_LT(max_abs(x_noj[k] - x[k]), 1e-12);
+    prev_noj = xn;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, PinnModelOptions,
+    ::testing::Values(Options{"contact", ModelForm::direct, true, dynamics::PayloadModel::paper},
+                      Options{"residual_paper", ModelForm::residual, false, dynamics::PayloadModel::paper},
+                      Options{"residual_composite", ModelForm::residual, false, dynamics::PayloadModel::composite},
+                      Options{"residual_composite_contact", ModelForm::residual, true,
+                              dynamics::PayloadModel::composite}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(All, PinnModelActivations,
                          ::testing::Values(Activation::relu, Activation::tanh, Activation::silu),

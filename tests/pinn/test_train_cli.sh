@@ -92,6 +92,12 @@ for table in ("one_step", "rollout4"):
         for q in ("position_m", "orientation_rad", "velocity_mps"):
             v = m[table][p][q]
             assert isinstance(v, float) and math.isfinite(v) and v >= 0, (table, p, q, v)
+for p in ("pinn", "nn_data_only", "srb_nominal", "srb_identified", "srb_true"):
+    for q in ("v_rows", "w_rows"):
+        v = m["force_response"][p][q]
+        assert isinstance(v, float) and math.isfinite(v) and v >= 0, ("force_response", p, q, v)
+assert m["force_response"]["srb_true"]["v_rows"] == 0.0 and m["force_response_reference"] == "srb_true"
+assert m["form"] == "direct" and m["contact_inputs"] is False
 assert m["one_step_predictions"] > 0 and m["rollouts"] > 0 and len(m["instances"]) == 1
 # The SRB model without the payload is the worst one-step velocity predictor on the test payload.
 assert m["one_step"]["srb_nominal"]["velocity_mps"] > m["one_step"]["srb_true"]["velocity_mps"]

@@ -109,11 +109,12 @@ TEST(TrainRun, TrainsWritesAndEvaluatesOnAnSrbDataset) {
   std::ifstream csv(losses_csv_path(out));
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "model,epoch,phase,lr,train_data,train_physics,train_total,val_data,val_physics,val_total,seconds");
+  EXPECT_EQ(header, "model,epoch,phase,lr,train_data,train_physics,train_total,val_data,val_physics,val_total,seconds,"
+                    "val_rollout,val_force");
   int rows_pinn = 0, rows_data = 0;
   while (std::getline(csv, line)) (line.rfind("pinn,", 0) == 0 ? rows_pinn : rows_data)++;
-  EXPECT_EQ(rows_pinn, static_cast<int>(r.pinn.training.history.size() / 10));
-  EXPECT_EQ(rows_data, static_cast<int>(r.data_only.training.history.size() / 10));
+  EXPECT_EQ(rows_pinn, static_cast<int>(r.pinn.training.history.size() / r.pinn.training.history_columns.size()));
+  EXPECT_EQ(rows_data, static_cast<int>(r.data_only.training.history.size() / r.data_only.training.history_columns.size()));
   EXPECT_GE(rows_pinn, 21);
   std::ifstream mj(metrics_json_path(out));
   const auto metrics = nlohmann::json::parse(mj);
@@ -157,6 +158,14 @@ TEST(TrainRun, TrainsWritesAndEvaluatesOnAnSrbDataset) {
   // 1.5 kg of identification error (≈ 4e-3 m/s per step), and no payload at all, show.
   EXPECT_GT(id.velocity_mps, 1e-3);
   EXPECT_GT(nom.velocity_mps, 10.0 * id.velocity_mps);
+  // Force response against srb_true (the reference: 0): the identified mass 1.5 kg off shows
+  // in B's v rows (≈ 1.5 / (m + m_p) ≈ 1–2 %), the nominal model without the payload far more.
+  EXPECT_EQ(a.force_response[4].v_rows, 0.0);
+  EXPECT_EQ(a.force_response[4].w_rows, 0.0);
+  EXPECT_GT(a.force_response[3].v_rows, 5e-3);
+  EXPECT_LT(a.force_response[3].v_rows, 3e-2);
+  EXPECT_GT(a.force_response[2].v_rows, 10.0 * a.force_response[3].v_rows);
+  EXPECT_TRUE(std::isfinite(a.force_response[0].w_rows) && a.force_response[0].w_rows > 0.0);
   // Errors grow along the open-loop rollout.
   EXPECT_GT(a.rollout_by_step[2].back().position_m, 5.0 * a.rollout_by_step[2].front().position_m);
   for (const auto& v : {a.one_step[0], a.one_step[1], a.rollout[0], a.rollout[1]})

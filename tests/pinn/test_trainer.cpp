@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "dynamics/rk4.hpp"
+#include "pinn/evaluation.hpp"
 #include "pinn/pinn_model.hpp"
 #include "pinn/torch_pinn.hpp"
 #include "pinn/trainer.hpp"
@@ -70,10 +71,10 @@ Batch random_batch(int n, unsigned seed, bool wide_angles) {
   return b;
 }
 
-Normalization unit_norm() {
+Normalization unit_norm(bool contact = false) {
   Normalization n;
-  n.input_mean.assign(kNumFeatures, 0.0);
-  n.input_std.assign(kNumFeatures, 1.0);
+  n.input_mean.assign(contact ? kMaxFeatures : kNumFeatures, 0.0);
+  n.input_std.assign(contact ? kMaxFeatures : kNumFeatures, 1.0);
   n.input_std[feat::t] = 0.01;
   n.input_std[feat::m_p] = 30.0;
   for (int i = feat::F; i < feat::F + 12; ++i) n.input_std[i] = 200.0;
@@ -233,6 +234,91 @@ TEST_P(TorchNetActivations, EigenKernelAgreesWithTheTorchNetwork) {
   }
 }
 
+// The residual form's SRB term in torch is one RK4 step of the C++ model (dynamics/rk4.hpp) in
+// the heading frame of x₀: paper and composite payload, to 1e-9 (float64).
+TEST(TorchSrb, ResidualSrbTermIsTheCppRk4StepInTheHeadingFrame) {
+  const auto prm = test_util::kirin_like_srb(true, false);
+  dynamics::PayloadPhysics composite;
+  composite.model = dynamics::PayloadModel::composite;
+  composite.inertia_per_kg = dynamics::box_inertia_per_kg(Vec3(0.4, 0.3, 0.2));
+  const Batch b = random_batch(32, 27, false);
+  Sampler s(28);
+  std::vector<Vec3> r_p;
+  std::vector<torch::Tensor> rp;
+  for (int k = 0; k < 32; ++k) {
+    r_p.push_back(Vec3(s.uniform(-0.05, 0.05), s.uniform(-0.05, 0.05), s.uniform(0.0, 0.15)));
+    rp.push_back(row<3>(r_p.back()));
+  }
+  const auto r_p_t = torch::cat(rp);
+  const auto phi = ti::features(b.x0, b.u, b.r, b.T, b.w);
+  for (bool comp : {false, true}) {
+    const ti::BodyRows body = comp ? ti::composite_rows(prm, composite, b.w.select(1, 0).unsqueeze(1), r_p_t) : ti::BodyRows{};
+    const auto x = ti::compose_state(b.x0, ti::srb_rk4_delta(prm, phi, b.T, body));
+    for (int k = 0; k < 32; ++k) {
+      const double m = b.ws[k](0);
+      const dynamics::SrbModel model(comp ? dynamics::composite_srb_params(prm, m, r_p[k], m * composite.inertia_per_kg) : prm);
+      const State ref =
+          dynamics::rk4_step(model, b.x0s[k], b.us[k], b.rs[k], comp ? dynamics::Payload::Zero() : b.ws[k], b.Ts[k]);
+      const double err = ((vec12(x, k) - ref).array().abs() / (1.0 + ref.array().abs())).maxCoeff();
+      EXPECT_LT(err, 1e-9) << "composite " << comp << " k " << k;
+    }
+  }
+}
+
+// The Eigen kernel evaluates the libtorch network of the model options: contact inputs (41
+// features) and the residual form (SRB step + network) with the paper's and the composite
+// payload, exactly for a float64 network and to 1e-5 relative for float32.
+TEST(TorchNet, EigenKernelAgreesWithTheTorchNetworkForTheModelOptions) {
+  const auto prm = test_util::kirin_like_srb(true, false);
+  for (const auto& [form, contact, comp] : {std::tuple{ModelForm::direct, true, false},
+                                            std::tuple{ModelForm::residual, false, false},
+                                            std::tuple{ModelForm::residual, true, true}}) {
+    for (auto dtype : {torch::kDouble, torch::kFloat32}) {
+      torch::manual_seed(5);
+      const int n_in = contact ? kMaxFeatures : kNumFeatures;
+      ti::PinnNet net(4, 96, Activation::silu, unit_norm(contact), dtype, n_in);
+      ModelFile mf = test_util::random_model(4, 96, Activation::silu, 1, form, contact,
+                                             comp ? dynamics::PayloadModel::composite : dynamics::PayloadModel::paper);
+      mf.srb = prm;
+      mf.norm = unit_norm(contact);
+      mf.layers = net->export_layers();
+      const PinnModel kernel(mf);
+      PinnWorkspace ws(kernel);
+      const Batch b = random_batch(100, 29, false);
+      Sampler s(30);
+      std::vector<StepContext> ctx(100);
+      std::vector<torch::Tensor> st, rp;
+      for (auto& c : ctx) {
+        for (int i = 0; i < kNumLegs; ++i) c.stance[i] = s.uniform(0.0, 1.0) < 0.5;
+        c.r_p_B = Vec3(s.uniform(-0.05, 0.05), s.uniform(-0.05, 0.05), 0.1);
+        Eigen::Vector4d f;
+        for (int i = 0; i < kNumLegs; ++i) f(i) = c.stance[i] ? 1.0 : 0.0;
+        st.push_back(row<4>(f));
+        rp.push_back(row<3>(c.r_p_B));
+      }
+      torch::NoGradGuard ng;
+      const auto phi64 = ti::features(b.x0, b.u, b.r, b.T, b.w, contact ? torch::cat(st) : torch::Tensor());
+      const auto phi = phi64.to(dtype);
+      auto delta = (phi.select(1, feat::t).unsqueeze(1) * net->rate(phi)).to(torch::kDouble);
+      if (form == ModelForm::residual) {
+        const ti::BodyRows body =
+            comp ? ti::composite_rows(prm, mf.payload, b.w.select(1, 0).unsqueeze(1).clamp_min(0.0), torch::cat(rp))
+                 : ti::BodyRows{};
+        delta = delta + ti::srb_rk4_delta(prm, phi64, b.T, body);
+      }
+      const auto x = ti::compose_state(b.x0, delta);
+      double worst = 0.0;
+      for (int k = 0; k < 100; ++k) {
+        const State xk = kernel.predict(ws, b.x0s[k], b.us[k], b.rs[k], b.Ts[k], b.ws[k], ctx[k]);
+        const State dk = xk - b.x0s[k], dt = vec12(x, k) - b.x0s[k];
+        worst = std::max(worst, (dk - dt).cwiseAbs().maxCoeff() / dt.cwiseAbs().maxCoeff());
+      }
+      EXPECT_LT(worst, dtype == torch::kDouble ? 1e-12 : 1e-5)
+          << model_form_name(form) << " contact " << contact << " dtype " << dtype;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(All, TorchNetActivations, ::testing::Values(Activation::relu, Activation::tanh, Activation::silu),
                          [](const auto& info) { return std::string(activation_name(info.param)); });
 
@@ -280,7 +366,7 @@ TEST(Trainer, LearnsSrbDynamicsAndKeepsTheBestWeights) {
 
   const auto& h = m.training.history;
   const std::size_t cols = m.training.history_columns.size();
-  ASSERT_EQ(cols, 10u);
+  ASSERT_EQ(cols, 12u);
   const std::size_t rows = h.size() / cols;
   EXPECT_GE(rows, 101u);  // 100 Adam epochs + at least one L-BFGS round
   double best = 1e300;
@@ -429,6 +515,91 @@ TEST(Trainer, ForceJitteredPhysicsTeachesTheResponseToTheForces) {
   EXPECT_LT(e_pinn, 0.5);
 }
 
+// Pairs of the SRB dataset of the test utilities (windows of 3 samples at stride 3: chains of
+// consecutive pairs), split into instances [0, n_train) and the rest.
+std::pair<TrainingPairs, TrainingPairs> srb_chain_pairs(const dynamics::SrbModel& model, int instances, int n_train) {
+  const std::string path = test_util::tmp_path("chains.h5");
+  test_util::write_srb_dataset(path, model, instances, 71);
+  const DatasetReader reader(path);
+  PairSettings ps;
+  ps.window_samples = {3};
+  ps.stride = 3;
+  std::vector<std::int64_t> tr, va;
+  for (int i = 0; i < instances; ++i) (i < n_train ? tr : va).push_back(i);
+  auto out = std::make_pair(read_pairs(reader, tr, ps), read_pairs(reader, va, ps));
+  std::filesystem::remove(path);
+  return out;
+}
+
+// selection.criterion keeps the weights of the history row with the lowest criterion; the
+// metrics are computed every selection.every rows (NaN in between) and are what
+// PairSelectionMetrics gives for the kept weights.
+TEST(Trainer, SelectionKeepsTheWeightsWithTheLowestCriterion) {
+  const auto prm = test_util::kirin_like_srb();
+  const dynamics::SrbModel model(prm);
+  const auto [train, val] = srb_chain_pairs(model, 6, 4);
+  for (SelectionCriterion c : {SelectionCriterion::rollout, SelectionCriterion::force_response,
+                               SelectionCriterion::combined, SelectionCriterion::val_total}) {
+    TrainerSettings s = small_settings();
+    s.adam_epochs = 24;
+    s.lbfgs_iterations = 0;
+    s.selection = c;
+    s.selection_every = c == SelectionCriterion::val_total ? 4 : 1;
+    s.selection_rollout_steps = 5;
+    const ModelFile m = train_pinn(train, val, prm, s, "synthetic chains");
+    const auto& h = m.training.history;
+    const std::size_t cols = m.training.history_columns.size();
+    ASSERT_EQ(m.training.history_columns[10], "val_rollout");
+    ASSERT_EQ(m.training.history_columns[11], "val_force");
+    double best = 1e300;
+    std::int64_t best_row = -1;
+    for (std::size_t r = 0; r < h.size() / cols; ++r) {
+      const double roll = h[r * cols + 10], force = h[r * cols + 11];
+      const bool evaluated = (r + 1) % s.selection_every == 0;
+      EXPECT_EQ(std::isfinite(roll) && std::isfinite(force), evaluated) << "row " << r;
+      double score = h[r * cols + 8];
+      if (c == SelectionCriterion::rollout) score = roll;
+      if (c == SelectionCriterion::force_response) score = force;
+      if (c == SelectionCriterion::combined) score = roll + force;
+      if (std::isfinite(score) && score < best) best = score, best_row = static_cast<std::int64_t>(r);
+    }
+    EXPECT_EQ(m.training.best_epoch, best_row) << to_string(c);
+    if (c != SelectionCriterion::val_total) {
+      const PairSelectionMetrics metrics(val, m, m.norm.data_scale, 5, s.selection_rollout_starts,
+                                         s.selection_force_points);
+      EXPECT_GT(metrics.chains(), 50u);
+      const SelectionMetrics e = metrics.evaluate(PinnModel(m));
+      EXPECT_NEAR(c == SelectionCriterion::rollout ? e.rollout_ratio
+                  : c == SelectionCriterion::force_response ? e.force.mean()
+                                                            : e.rollout_ratio + e.force.mean(),
+                  best, 1e-9 * best)
+          << to_string(c);
+    }
+  }
+}
+
+// The residual form starts from the physics: on data that follow the SRB model (the
+// identified payload 1.5 kg off the truth) its network only has to learn the small rest, and
+// after a few epochs its validation data loss is far below the direct form's (measured after
+// 20 epochs: 1.05e-3 against 1.91).
+TEST(Trainer, ResidualFormLearnsWhatTheSrbStepLeaves) {
+  const auto prm = test_util::kirin_like_srb();
+  const dynamics::SrbModel model(prm);
+  const auto [train, val] = srb_chain_pairs(model, 6, 4);
+  TrainerSettings s = small_settings();
+  s.adam_epochs = 20;
+  s.lbfgs_iterations = 0;
+  const ModelFile direct = train_pinn(train, val, prm, s, "synthetic");
+  s.form = ModelForm::residual;
+  const ModelFile residual = train_pinn(train, val, prm, s, "synthetic");
+  std::printf("val data loss after 20 epochs: direct %.3e, residual %.3e\n", direct.training.losses.val_data,
+              residual.training.losses.val_data);
+  EXPECT_LT(residual.training.losses.val_data, 0.1 * direct.training.losses.val_data);
+  // The kernel reproduces the residual model's validation data loss (as for the direct form).
+  EXPECT_NEAR(normalized_data_loss(PinnModel(residual), val), residual.training.losses.val_data,
+              1e-4 * residual.training.losses.val_data);
+}
+
 TEST(Trainer, SettingsErrorsNameTheFileAndKey) {
   auto error_of = [](const std::string& yaml) {
     try {
@@ -450,10 +621,27 @@ TEST(Trainer, SettingsErrorsNameTheFileAndKey) {
   EXPECT_EQ(error_of("loss: {collocation_jitter_forces: -1}"),
             "cfg.yaml: loss.collocation_jitter_forces: expected a number >= 0, got -1");
   EXPECT_EQ(error_of("seed: 3\nsed: 4"), "cfg.yaml: sed: unknown key");
+  EXPECT_EQ(error_of("network: {form: hybrid}"), "cfg.yaml: network.form: expected direct or residual, got 'hybrid'");
+  EXPECT_EQ(error_of("network: {inputs: {phase: true}}"), "cfg.yaml: network.inputs.phase: unknown key");
+  EXPECT_EQ(error_of("selection: {criterion: best}"),
+            "cfg.yaml: selection.criterion: expected val_total, rollout, force_response or combined, got 'best'");
+  EXPECT_EQ(error_of("selection: {every: 0}"), "cfg.yaml: selection.every: expected an integer >= 1, got 0");
+  EXPECT_EQ(error_of("selection: {force_weight: -1}"), "cfg.yaml: selection.force_weight: expected a number >= 0, got -1");
+  EXPECT_EQ(error_of("selection: {rollout_steps: 0}"),
+            "cfg.yaml: selection.rollout_steps: expected an integer in [1, 1000], got 0");
   EXPECT_EQ(error_of("network: {hidden_layers: 2}\nadam: {epochs: 7}"), "");
 
-  const ConfigNode root = ConfigNode::from_string("network: {hidden_layers: 3, activation: silu}\nadam: {lr: 0.002}", "c");
+  const ConfigNode root = ConfigNode::from_string(
+      "network: {hidden_layers: 3, activation: silu, form: residual, inputs: {contact: true}}\nadam: {lr: 0.002}\n"
+      "selection: {criterion: combined, every: 3, force_weight: 0.5}",
+      "c");
   const TrainerSettings s = read_trainer_settings(root);
+  EXPECT_EQ(s.form, ModelForm::residual);
+  EXPECT_TRUE(s.contact_inputs);
+  EXPECT_EQ(s.selection, SelectionCriterion::combined);
+  EXPECT_EQ(s.selection_every, 3);
+  EXPECT_EQ(s.selection_force_weight, 0.5);
+  EXPECT_EQ(s.selection_rollout_steps, 10);
   EXPECT_EQ(s.hidden_layers, 3);
   EXPECT_EQ(s.activation, Activation::silu);
   EXPECT_EQ(s.adam_lr, 0.002);
