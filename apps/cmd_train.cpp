@@ -150,6 +150,7 @@ void add_eval(CLI::App& app) {
                         {"force_response_reference", "srb_true"},
                         {"form", pinn::model_form_name(pinn.file().form)},
                         {"contact_inputs", pinn.file().contact_inputs},
+                        {"force_inputs", pinn.file().force_inputs},
                         {"T_s", r.T_s},
                         {"rollout_steps", *steps},
                         {"one_step_predictions", r.one_step_count},

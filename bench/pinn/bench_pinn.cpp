@@ -65,6 +65,28 @@ void BM_pinn_forward_jacobians(benchmark::State& st) {
   }
 }
 
+// The model options, 4 × 96 ReLU: range(0) = 0 contact inputs, 1 residual (composite
+// payload), 2 both; with the Jacobians.
+void BM_pinn_options_jacobians(benchmark::State& st) {
+  const bool contact = st.range(0) != 1, residual = st.range(0) != 0;
+  const PinnModel m(test_util::random_model(4, 96, Activation::relu, 1,
+                                            residual ? ModelForm::residual : ModelForm::direct, contact,
+                                            dynamics::PayloadModel::composite));
+  PinnWorkspace ws(m);
+  const Args a = make_args();
+  StepContext c;
+  c.stance = {true, false, false, true};
+  c.r_p_B = Vec3(0.05, 0.0, 0.1);
+  PinnJacobians J;
+  int k = 0;
+  for (auto _ : st) {
+    State x = m.predict_jacobians(ws, a.x[k], a.u[k], a.r[k], 0.03, a.w, J, c);
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(J);
+    k = (k + 1) % kSamples;
+  }
+}
+
 // The MPC's linearization: roll out N = 10 steps of 0.03 s with the one-step Jacobians.
 void BM_pinn_horizon10_jacobians(benchmark::State& st) {
   const PinnModel m(test_util::random_model(4, 96, Activation::relu, 1));
@@ -112,6 +134,7 @@ void BM_srb_rk4_step_jacobians(benchmark::State& st) {
 // Arguments: hidden width, activation (0 relu, 1 tanh, 2 silu).
 BENCHMARK(BM_pinn_forward)->Args({96, 0})->Args({96, 1})->Args({96, 2})->Args({64, 0})->Args({128, 0});
 BENCHMARK(BM_pinn_forward_jacobians)->Args({96, 0})->Args({96, 1})->Args({96, 2})->Args({64, 0})->Args({128, 0});
+BENCHMARK(BM_pinn_options_jacobians)->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_pinn_horizon10_jacobians);
 BENCHMARK(BM_srb_rk4_step);
 BENCHMARK(BM_srb_rk4_step_jacobians);

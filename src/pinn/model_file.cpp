@@ -80,7 +80,7 @@ void ModelFile::validate(const std::string& source) const {
     throw InputError(source, "version",
                      "expected " + std::to_string(kModelFormatOldestVersion) + " … " + std::to_string(kModelFormatVersion) +
                          ", got " + std::to_string(version));
-  if (version < 2 && (form != ModelForm::direct || contact_inputs))
+  if (version < 2 && (form != ModelForm::direct || contact_inputs || !force_inputs))
     throw InputError(source, "version", "expected 2 for a model with options (form, contact inputs), got " +
                                             std::to_string(version));
   if (layers.size() < 2)
@@ -101,6 +101,16 @@ void ModelFile::validate(const std::string& source) const {
       throw InputError(source, f, "expected " + std::to_string(L.rows * L.cols) + " finite values");
     check_vector(source, "network/b" + std::to_string(l), L.b, L.rows, false);
     in = L.rows;
+  }
+  if (!force_inputs) {
+    if (form != ModelForm::residual)
+      throw InputError(source, "force_inputs", "expected 1 (force inputs) for the direct form, got 0");
+    const DenseLayer& L0 = layers.front();
+    for (int r = 0; r < L0.rows; ++r)
+      for (int c = feat::F; c < feat::F + 12; ++c)
+        if (L0.W[static_cast<std::size_t>(r) * L0.cols + c] != 0.0)
+          throw InputError(source, "network/W0", "expected zero columns on the force features (force_inputs 0), got " +
+                                                     std::to_string(L0.W[static_cast<std::size_t>(r) * L0.cols + c]));
   }
   check_vector(source, "normalization/input_mean", norm.input_mean, n_in, false);
   check_vector(source, "normalization/input_std", norm.input_std, n_in, true);
@@ -140,6 +150,7 @@ ModelFile read_model_file(const std::string& path) {
     const std::string form = f.attr_string("form");
     if (!parse_model_form(form, m.form)) f.fail("", "expected attribute form = direct | residual, got '" + form + "'");
     m.contact_inputs = f.attr_int("contact_inputs") != 0;
+    if (f.has_attr("force_inputs")) m.force_inputs = f.attr_int("force_inputs") != 0;
   }
   const std::string act = f.attr_string("activation");
   if (!parse_activation(act, m.activation))
@@ -235,6 +246,7 @@ void write_model_file(const std::string& path, const ModelFile& m) {
     f.set_attr("activation", std::string(activation_name(m.activation)));
     f.set_attr("form", std::string(model_form_name(m.form)));
     f.set_attr("contact_inputs", std::int64_t{m.contact_inputs ? 1 : 0});
+    f.set_attr("force_inputs", std::int64_t{m.force_inputs ? 1 : 0});
     f.set_attr("input_names", feature_names(m.contact_inputs));
     f.set_attr("output_names", join_names(kOutputNames));
     f.set_attr("hidden_layers", std::int64_t{m.hidden_layers()});

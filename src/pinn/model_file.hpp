@@ -64,6 +64,9 @@ struct ModelFile {
   Activation activation = Activation::relu;
   ModelForm form = ModelForm::direct;  // direct (the paper's) | residual on one SRB RK4 step
   bool contact_inputs = false;      // the 4 planned stance flags are inputs (41 features)
+  // false: the network does not use the foot forces (the columns of W0 on the 12 force
+  // features are zero), so ∂x/∂u is the residual form's SRB step's alone; residual form only.
+  bool force_inputs = true;
   std::vector<DenseLayer> layers;   // hidden layers then the output layer (num_features() → … → 12)
   Normalization norm;
   double t_min = 0.0;               // s, smallest window length T in the training pairs

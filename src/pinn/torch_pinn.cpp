@@ -187,7 +187,7 @@ torch::Tensor srb_rk4_delta(const dynamics::SrbParams& srb, const torch::Tensor&
 }
 
 PinnNetImpl::PinnNetImpl(int hidden_layers, int hidden_width, Activation activation, const Normalization& norm,
-                         torch::Dtype dtype, int inputs)
+                         torch::Dtype dtype, int inputs, bool force_inputs)
     : activation_(activation) {
   int in = inputs;
   for (int l = 0; l <= hidden_layers; ++l) {
@@ -196,6 +196,13 @@ PinnNetImpl::PinnNetImpl(int hidden_layers, int hidden_width, Activation activat
     in = out;
   }
   to(dtype);
+  if (!force_inputs) {
+    auto mask = torch::ones({1, inputs}, torch::TensorOptions().dtype(dtype));
+    mask.index_put_({Slice(), Slice(feat::F, feat::F + 12)}, 0.0);
+    torch::NoGradGuard ng;
+    linears_[0]->weight.mul_(mask);
+    linears_[0]->weight.register_hook([mask](torch::Tensor g) { return g * mask; });
+  }
   mu_in_ = register_buffer("mu_in", vec_tensor(norm.input_mean, dtype));
   sd_in_ = register_buffer("sd_in", vec_tensor(norm.input_std, dtype));
   mu_out_ = register_buffer("mu_out", vec_tensor(norm.output_mean, dtype));

@@ -81,8 +81,10 @@ torch::Tensor srb_rk4_delta(const dynamics::SrbParams& srb, const torch::Tensor&
 class PinnNetImpl : public torch::nn::Module {
  public:
   // inputs: the number of features (kNumFeatures, or kMaxFeatures with contact inputs).
+  // force_inputs false: the first layer's columns on the 12 force features are zero and kept
+  // zero (their gradients are masked), so the network does not depend on the forces.
   PinnNetImpl(int hidden_layers, int hidden_width, Activation activation, const Normalization& norm,
-              torch::Dtype dtype, int inputs = kNumFeatures);
+              torch::Dtype dtype, int inputs = kNumFeatures, bool force_inputs = true);
 
   // rate (B × 12) of features φ (B × inputs, raw units).
   torch::Tensor rate(const torch::Tensor& phi);

@@ -84,6 +84,7 @@ nlohmann::json summary(const ModelFile& m, const std::string& path) {
           {"payload_model", dynamics::to_string(m.payload.model)},
           {"form", model_form_name(m.form)},
           {"contact_inputs", m.contact_inputs},
+          {"force_inputs", m.force_inputs},
           {"loss", {{"train_data", l.train_data}, {"train_physics", l.train_physics}, {"train_total", l.train_total},
                     {"val_data", l.val_data}, {"val_physics", l.val_physics}, {"val_total", l.val_total}}},
           {"epochs_adam", m.training.epochs_adam},

@@ -284,6 +284,9 @@ void TrainerSettings::validate(const std::string& source) const {
           adam_epochs);
   require(threads >= 1 && threads <= 2, source, "threads", "1 or 2 (the machine is shared)", threads);
   require(log_every >= 1, source, "log_every", "an integer >= 1", log_every);
+  if (!force_inputs && form != ModelForm::residual)
+    throw InputError(source, "network.inputs.forces", "expected true with the direct form (the network is then the "
+                                                      "whole force response), got false");
   require(selection_every >= 1, source, "selection.every", "an integer >= 1", selection_every);
   require(selection_rollout_steps >= 1 && selection_rollout_steps <= 1000, source, "selection.rollout_steps",
           "an integer in [1, 1000]", selection_rollout_steps);
@@ -325,6 +328,7 @@ TrainerSettings read_trainer_settings(const ConfigNode& root) {
     if (!parse_model_form(form, s.form)) n->fail("form", "expected direct or residual, got '" + form + "'");
     if (auto in = n->child_opt("inputs")) {
       s.contact_inputs = in->get_bool("contact", s.contact_inputs);
+      s.force_inputs = in->get_bool("forces", s.force_inputs);
       in->finish();
     }
     n->finish();
@@ -375,7 +379,8 @@ std::string to_yaml(const TrainerSettings& s) {
   y.precision(12);
   y << "network: {hidden_layers: " << s.hidden_layers << ", hidden_width: " << s.hidden_width
     << ", activation: " << activation_name(s.activation) << ", form: " << model_form_name(s.form)
-    << ", inputs: {contact: " << (s.contact_inputs ? "true" : "false") << "}}\n"
+    << ", inputs: {contact: " << (s.contact_inputs ? "true" : "false")
+    << ", forces: " << (s.force_inputs ? "true" : "false") << "}}\n"
     << "selection: {criterion: " << to_string(s.selection) << ", every: " << s.selection_every
     << ", rollout_steps: " << s.selection_rollout_steps << ", rollout_starts: " << s.selection_rollout_starts
     << ", force_points: " << s.selection_force_points << ", force_weight: " << s.selection_force_weight << "}\n"
@@ -432,6 +437,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   model.activation = settings.activation;
   model.form = settings.form;
   model.contact_inputs = contact;
+  model.force_inputs = settings.force_inputs;
   model.srb = srb;
   model.payload = settings.payload;
   model.t_max = t_max;
@@ -466,7 +472,7 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   }
 
   ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32,
-                  model.num_features());
+                  model.num_features(), settings.force_inputs);
   // Fixed collocation points of the validation physics loss (comparable across epochs).
   const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
   const SrbTerm srb_va_c = residual ? srb_term(physics, phi_va_c, va.r_p, true) : SrbTerm{};

@@ -39,6 +39,8 @@ struct TrainerSettings {
   Activation activation = Activation::relu;  // hidden activation (paper: ReLU)
   ModelForm form = ModelForm::direct;        // direct (the paper's) | residual on one SRB RK4 step (layout.hpp)
   bool contact_inputs = false;               // the 4 planned stance flags as inputs (pairs need `stance`)
+  bool force_inputs = true;                  // false: the network ignores the forces (residual form only):
+                                             // ∂x/∂u is the SRB step's (ModelFile::force_inputs)
   SelectionCriterion selection = SelectionCriterion::val_total;  // which weights are kept
   int selection_every = 10;                  // epochs between evaluations of the rollout / force metrics
                                              // (and every L-BFGS round), ≥ 1; with those criteria

@@ -187,6 +187,13 @@ TEST(ModelFile, ValidationNamesTheBadField) {
   m.version = 1;
   expect_error(m, path + ": version: expected 2 for a model with options (form, contact inputs), got 1");
   m = test_util::random_model(2, 8, Activation::relu, 4, ModelForm::residual);
+  m.force_inputs = false;
+  expect_error(m, path + ": network/W0: expected zero columns on the force features (force_inputs 0), got " +
+                      std::to_string(m.layers[0].W[feat::F]));
+  m = test_util::random_model(2, 8, Activation::relu, 4);
+  m.force_inputs = false;
+  expect_error(m, path + ": force_inputs: expected 1 (force inputs) for the direct form, got 0");
+  m = test_util::random_model(2, 8, Activation::relu, 4, ModelForm::residual);
   m.payload_offset_z = 2.0;
   expect_error(m, path + ": srb/payload_offset_z: expected a height within ±1 m, got 2.000000");
 }

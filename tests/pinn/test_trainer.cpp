@@ -598,6 +598,33 @@ TEST(Trainer, ResidualFormLearnsWhatTheSrbStepLeaves) {
   // The kernel reproduces the residual model's validation data loss (as for the direct form).
   EXPECT_NEAR(normalized_data_loss(PinnModel(residual), val), residual.training.losses.val_data,
               1e-4 * residual.training.losses.val_data);
+
+  // Without force inputs the first layer's force columns stay zero through Adam and L-BFGS,
+  // and the model's ∂x/∂u is the SRB step's exactly.
+  s.force_inputs = false;
+  s.lbfgs_iterations = 10;
+  const ModelFile noforce = train_pinn(train, val, prm, s, "synthetic");
+  EXPECT_FALSE(noforce.force_inputs);
+  const DenseLayer& L0 = noforce.layers.front();
+  double force_cols = 0.0, other_cols = 0.0;
+  for (int r = 0; r < L0.rows; ++r)
+    for (int c = 0; c < L0.cols; ++c)
+      (c >= feat::F && c < feat::F + 12 ? force_cols : other_cols) += std::abs(L0.W[r * L0.cols + c]);
+  EXPECT_EQ(force_cols, 0.0);
+  EXPECT_GT(other_cols, 1.0);
+  const PinnModel kernel(noforce);
+  PinnWorkspace ws(kernel);
+  for (std::size_t k = 0; k < 5; ++k) {
+    const State x0 = Eigen::Map<const State>(&val.x0[12 * k]);
+    const Input u = Eigen::Map<const Input>(&val.u[12 * k]);
+    const FootVecs r = Eigen::Map<const FootVecs>(&val.r_c[12 * k]);
+    const dynamics::Payload w = Eigen::Map<const dynamics::Payload>(&val.w[4 * k]);
+    PinnJacobians J;
+    kernel.predict_jacobians(ws, x0, u, r, val.T[k], w, J);
+    dynamics::SrbJacobians Js;
+    dynamics::rk4_step_jacobians(model, x0, u, r, w, val.T[k], Js);
+    EXPECT_EQ(J.B, Js.B) << k;
+  }
 }
 
 TEST(Trainer, SettingsErrorsNameTheFileAndKey) {
@@ -623,6 +650,9 @@ TEST(Trainer, SettingsErrorsNameTheFileAndKey) {
   EXPECT_EQ(error_of("seed: 3\nsed: 4"), "cfg.yaml: sed: unknown key");
   EXPECT_EQ(error_of("network: {form: hybrid}"), "cfg.yaml: network.form: expected direct or residual, got 'hybrid'");
   EXPECT_EQ(error_of("network: {inputs: {phase: true}}"), "cfg.yaml: network.inputs.phase: unknown key");
+  EXPECT_EQ(error_of("network: {inputs: {forces: false}}"),
+            "cfg.yaml: network.inputs.forces: expected true with the direct form (the network is then the whole force "
+            "response), got false");
   EXPECT_EQ(error_of("selection: {criterion: best}"),
             "cfg.yaml: selection.criterion: expected val_total, rollout, force_response or combined, got 'best'");
   EXPECT_EQ(error_of("selection: {every: 0}"), "cfg.yaml: selection.every: expected an integer >= 1, got 0");
