@@ -51,20 +51,20 @@ TUNING = [
 SETS = {"standard": STANDARD, "hard": HARD, "tuning": TUNING}
 
 # variant → (scenario controller mapping without gains, latest trot start s): the trot lasts 10 s
-# after it. OPI takes ≤ 3 s; cmpc stands 0.5 s first (after OPI when it identifies).
+# after it. OPI takes ≤ 3 s; every controller then stands 0.5 s under its own control.
 VARIANTS = {
-    "acql": ("{name: acql}", 3.0),
+    "acql": ("{name: acql}", 3.5),
     "cmpc": ("{name: cmpc, mass_model: nominal}", 0.5),
     "opi-cmpc": ("{name: cmpc, mass_model: identified}", 3.5),
     "cmpc-true": ("{name: cmpc, mass_model: true}", 0.5),
-    "opi-pinnpc": ("{name: opi-pinnpc, predictor: pinn}", 3.0),
-    "opi-srb": ("{name: opi-pinnpc, predictor: srb-rk4}", 3.0),
+    "opi-pinnpc": ("{name: opi-pinnpc, predictor: pinn}", 3.5),
+    "opi-srb": ("{name: opi-pinnpc, predictor: srb-rk4}", 3.5),
     # the composite's parts (ablation; docs/opi-pinnpc.md): the NMPC's forces alone, their
     # wrench through the force QP, and (the variants above) plus the PID
-    "opi-srb-nmpc": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}", 3.0),
-    "opi-srb-nmpc-qp": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc+qp}", 3.0),
-    "opi-pinnpc-nmpc": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc}", 3.0),
-    "opi-pinnpc-nmpc-qp": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc+qp}", 3.0),
+    "opi-srb-nmpc": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}", 3.5),
+    "opi-srb-nmpc-qp": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc+qp}", 3.5),
+    "opi-pinnpc-nmpc": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc}", 3.5),
+    "opi-pinnpc-nmpc-qp": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc+qp}", 3.5),
 }
 
 # The gain multipliers each variant takes (src/control/gain_multipliers.hpp) and what the tuning

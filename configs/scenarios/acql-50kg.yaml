@@ -2,7 +2,7 @@
 # with the inverse-dynamics QP, carrying 50 kg at (0.05, 0) m unknown to the controller.
 robot: models/kirin/kirin.xml
 controller: acql
-duration: 13.0
+duration: 13.5
 seed: 1
 payload: {mass: 50.0, com_offset: [0.05, 0.0, 0.0]}
 identification: {enabled: true, max_time: 3.0}

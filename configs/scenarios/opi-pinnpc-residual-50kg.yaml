@@ -4,7 +4,7 @@
 # (0.05, 0) m unknown to the controller. docs/tuning.md compares it with the shipped PINN.
 robot: models/kirin/kirin.xml
 controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-residual-contact.h5}
-duration: 13.0
+duration: 13.5
 seed: 1
 payload: {mass: 50.0, com_offset: [0.05, 0.0, 0.0]}
 identification: {enabled: true, max_time: 3.0}

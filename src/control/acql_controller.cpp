@@ -59,8 +59,8 @@ void AcqlController::reset(const RobotMeasurement& m) {
 
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
-  legs_.reset(m.t);
-  ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
+  const double t_start = legs_.begin(m.t);  // stand_time of standing under the QP first
+  ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
   pid_.reset();
   ticks_to_qp_ = 0;
   Input F0 = Input::Zero();
@@ -141,7 +141,7 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
     telemetry_.stance[l] = legs_.stance(l);
     telemetry_.u_cmd.segment<3>(3 * l) = legs_.stance(l) ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
-  telemetry_.tracking = true;
+  telemetry_.tracking = m.t >= legs_.gait().start_time();
   telemetry_.mpc_ms = -1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = phase_.identifies() ? phase_.identifier().payload_p() : Vec3(I_W.inverse() * tau_p_W_);

@@ -63,7 +63,8 @@ class AcqlController final : public Controller {
 
   const AcqlSettings& settings() const { return settings_; }
   bool trotting() const { return phase_.trotting(); }
-  double trot_start_time() const { return phase_.trot_start_time(); }  // s, valid once trotting()
+  // s, the gait's start (stand_time after the hand-over); valid once trotting()
+  double trot_start_time() const { return legs_.gait().start_time(); }
   const ident::PayloadIdentifier& identifier() const { return phase_.identifier(); }
   const StanceForceQp& force_qp() const { return qp_; }
   int qp_failures() const { return qp_failures_; }

@@ -32,8 +32,6 @@ void CmpcSettings::validate() const {
   mpc.validate();
   if (mpc_decimation < 1)
     throw InputError("cmpc settings", "mpc_decimation", "expected an integer >= 1, got " + num(mpc_decimation));
-  if (!(std::isfinite(stand_time) && stand_time >= 0.0))
-    throw InputError("cmpc settings", "stand_time", "expected a time >= 0 s, got " + num(stand_time));
   locomotion.validate();
   reference.validate();
   payload.validate();
@@ -69,12 +67,7 @@ void CmpcController::update_payload(const State& x_at) noexcept {
 
 void CmpcController::begin(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
-  // The trot starts at m.t + stand_time less 1 ns: a tick at that nominal time (whose
-  // accumulated clock may fall a rounding error short of it) already trots, and every later
-  // contact switch falls on its nominal tick too.
-  constexpr double kClockSlack = 1e-9;  // s
-  const double t_start = m.t + settings_.stand_time - kClockSlack;
-  legs_.reset(t_start);
+  const double t_start = legs_.begin(m.t);  // stand_time of standing under the MPC first
   ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
   ticks_to_mpc_ = 0;
   update_payload(ref_.at(t_start));

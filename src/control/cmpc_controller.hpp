@@ -41,7 +41,6 @@ namespace pinnpc::control {
 struct CmpcSettings {
   mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
   int mpc_decimation = 10;                  // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
-  double stand_time = 0.5;                  // s, standing with the MPC before the trot starts, ≥ 0
   // Gait, footholds, swing, legs, touchdown depth: the trotting defaults (t_start set by reset()).
   LocomotionAssemblySettings locomotion;
   locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch, speed ramp

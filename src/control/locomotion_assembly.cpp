@@ -40,6 +40,8 @@ void LocomotionAssemblySettings::validate() const {
     got << touchdown_depth;
     throw InputError("locomotion settings", "touchdown_depth", "expected a depth >= 0 m, got " + got.str());
   }
+  require_setting(std::isfinite(stand_time) && stand_time >= 0.0, "locomotion settings", "stand_time",
+                  "a time >= 0 s", stand_time);
 }
 
 LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings)
@@ -56,6 +58,13 @@ LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const Loco
 
 void LocomotionAssembly::set_payload(double m_p, const Vec3& r_p_B) noexcept {
   shift_B_ = settings_.com_footholds ? payload_com_shift(robot_mass_, robot_com_B_, m_p, r_p_B) : Vec3::Zero();
+}
+
+double LocomotionAssembly::begin(double t_now) noexcept {
+  constexpr double kClockSlack = 1e-9;  // s
+  const double t_start = t_now + settings_.stand_time - kClockSlack;
+  reset(t_start);
+  return t_start;
 }
 
 void LocomotionAssembly::reset(double t_start) noexcept {

@@ -42,6 +42,10 @@ struct LocomotionAssemblySettings {
   // m_p (r_p − com_B)_xy / (m + m_p), torso frame, so that a trot's diagonal support line
   // passes under the loaded robot's CoM (docs/acql.md).
   bool com_footholds = true;
+  // s, ≥ 0: the robot stands under the controller this long before the gait starts (begin()),
+  // so that every controller starts its trot from its own settled stance — after the OPI
+  // phase as after a reset (the RMSE window starts with the gait).
+  double stand_time = 0.5;
   // Throws InputError(<the sub-settings' source>, field, "expected …, got …").
   void validate() const;
 };
@@ -56,6 +60,10 @@ class LocomotionAssembly {
   const locomotion::GaitScheduler& gait() const noexcept { return gait_; }
   // The gait starts at t_start (every leg stands before); legs back to stance.
   void reset(double t_start) noexcept;
+  // reset() for a gait that starts stand_time after t_now, less 1 ns (so that a tick at that
+  // nominal time, whose accumulated clock may fall a rounding error short of it, already
+  // trots, and every later contact switch falls on its nominal tick). Returns the start time.
+  double begin(double t_now) noexcept;
 
   // Gait phases at m.t; for each swing leg the foothold (planned for its touchdown from the
   // state x and reference x_ref, lowered by touchdown_depth) and its swing trajectory (started at lift-off from the

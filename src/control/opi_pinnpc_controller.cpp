@@ -84,8 +84,8 @@ void OpiPinnpcController::reset(const RobotMeasurement& m) {
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
   const State& x = estimator_.state();
-  legs_.reset(m.t);
-  ref_.start(m.t, x(sx::p), x(sx::p + 1), yaw0_);
+  const double t_start = legs_.begin(m.t);  // stand_time of standing under the NMPC first
+  ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
   pid_.reset();
   ticks_to_mpc_ = 0;
   u_opt_.setZero();
@@ -191,7 +191,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     telemetry_.stance[l] = stance[l];
     telemetry_.u_cmd.segment<3>(3 * l) = stance[l] ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
-  telemetry_.tracking = true;
+  telemetry_.tracking = m.t >= legs_.gait().start_time();
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = mpc_->data().payload.tail<3>();
 }

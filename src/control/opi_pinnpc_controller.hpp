@@ -84,7 +84,8 @@ class OpiPinnpcController final : public Controller {
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
   bool trotting() const { return phase_.trotting(); }
-  double trot_start_time() const { return phase_.trot_start_time(); }
+  // s, the gait's start (stand_time after the hand-over); valid once trotting()
+  double trot_start_time() const { return legs_.gait().start_time(); }
   int mpc_updates() const { return mpc_updates_; }
   int mpc_failures() const { return mpc_failures_; }
   int qp_failures() const { return qp_failures_; }

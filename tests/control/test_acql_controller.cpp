@@ -154,7 +154,7 @@ TEST(AcqlController, TrotsWithAnUnknownOffCentrePayload) {
   const TrotRun r = trot(75.0, Vec3(-0.05, 0.03, 0.0), 7.0, AcqlSettings{});
   EXPECT_FALSE(r.fell);
   EXPECT_GT(r.trot_start, 0.5);
-  EXPECT_LE(r.trot_start, 3.0 + 1e-6);
+  EXPECT_LE(r.trot_start, 3.0 + 0.5 + 1e-6);  // OPI ≤ 3 s, then the 0.5 s stand
   EXPECT_LT(r.rmse_pos, 0.04);
   EXPECT_LT(r.rmse_ori, 0.04);
   EXPECT_NEAR(r.mass_est, 75.0, 0.02 * 75.0);

@@ -151,7 +151,7 @@ TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
   s.mpc_decimation = 0;
   EXPECT_EQ(field_of(s), "mpc_decimation");
   s = CmpcSettings{};
-  s.stand_time = -1.0;
+  s.locomotion.stand_time = -1.0;
   EXPECT_EQ(field_of(s), "stand_time");
   s = CmpcSettings{};
   s.locomotion.touchdown_depth = -0.01;

@@ -89,7 +89,7 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
               r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
   EXPECT_FALSE(r.fell);
   EXPECT_GT(r.trot_start, 0.5);
-  EXPECT_LE(r.trot_start, 3.0 + 1e-6);
+  EXPECT_LE(r.trot_start, 3.0 + 0.5 + 1e-6);  // OPI ≤ 3 s, then the 0.5 s stand
   EXPECT_NEAR(r.mass_est, 75.0, 0.02 * 75.0);
   EXPECT_LT(r.rmse_pos, 0.04);
   EXPECT_LT(r.rmse_ori, 0.04);
@@ -106,7 +106,7 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
 TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   const control::OpiPinnpcSettings st = control::default_opi_pinnpc_settings(control::NmpcModel::pinn);
-  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.0, st, std::make_shared<const mpc::PinnPredictor>(model));
+  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.5, st, std::make_shared<const mpc::PinnPredictor>(model));
   std::printf("opi-pinnpc (pinn), 50 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
               r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
   EXPECT_FALSE(r.fell);
