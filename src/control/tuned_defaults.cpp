@@ -19,16 +19,18 @@ void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept {
 
 namespace {
 
-// The tuned multipliers of each variant's in-class defaults: `scripts/tune.py --budget 12
-// --jobs 2` (12 evaluations of the 6 tuning cases each; docs/tuning.md has the sweep).
-constexpr GainMultipliers kCmpcNone{.q_pose = 8.0, .q_twist = 0.25, .r = 0.25};
-constexpr GainMultipliers kCmpcIdentified{.q_pose = 8.0, .q_twist = 0.25, .r = 0.25};
-constexpr GainMultipliers kCmpcOracle{.q_pose = 8.0, .q_twist = 0.25, .r = 0.5};
-constexpr GainMultipliers kAcql{.kp = 8.0, .kd = 2.0, .ki = 8.0};
-constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 2.0, .q_twist = 0.5, .r = 2.0};
-constexpr double kStepWeightPinn = 1e-4;  // 1/N²
-constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 2.0, .q_twist = 0.5, .r = 0.5, .kp = 2.0, .kd = 0.5, .ki = 2.0};
-constexpr double kStepWeightSrb = 5e-5;  // 1/N²
+// The tuned multipliers of each variant's in-class defaults (docs/tuning.md): two rounds of
+// `scripts/tune.py --budget 12 --jobs 2` (12 evaluations of the 6 tuning cases each), the
+// second from the first's result after every controller got the same start (stand_time);
+// each value is the product of the two rounds' multipliers.
+constexpr GainMultipliers kCmpcNone{.q_pose = 64.0, .q_twist = 0.0625, .r = 0.5};
+constexpr GainMultipliers kCmpcIdentified{.q_pose = 16.0, .q_twist = 0.125, .r = 1.0};
+constexpr GainMultipliers kCmpcOracle{.q_pose = 8.0 * 2.8284271247461903, .q_twist = 0.125, .r = 1.0};
+constexpr GainMultipliers kAcql{.kp = 8.0, .kd = 2.0, .ki = 32.0};
+constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 1.0, .q_twist = 0.5, .r = 2.0, .kp = 2.0, .kd = 2.0, .ki = 2.0};
+constexpr double kStepWeightPinn = 5e-5;  // 1/N²
+constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 4.0, .q_twist = 0.25, .r = 0.5, .kp = 2.0, .kd = 0.25, .ki = 4.0};
+constexpr double kStepWeightSrb = 1e-4;  // 1/N²
 
 }  // namespace
 

@@ -42,7 +42,7 @@ TEST(CmpcTrot, NominalMassSagsUnderTheUnknownPayload) {
   const double z_nominal = nominal.metrics["rmse_xyz_m"][2].get<double>();
   std::printf("z RMSE with 50 kg: nominal model %.4f m, true mass %.4f m\n", z_nominal, z_truth);
   // The unknown weight shows as a height error several times the oracle's (the absolute sag
-  // depends on the tuned height weight: 0.0099 m with the tuned defaults, 0.04 m untuned).
+  // depends on the tuned height weight: 0.008 m with the tuned defaults, 0.04 m untuned).
   EXPECT_GT(z_nominal, 4.0 * z_truth);
 }
 

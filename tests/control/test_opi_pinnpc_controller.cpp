@@ -26,8 +26,8 @@ const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin
 const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
 // m, rad: twice the RMSE of the shipped opi-pinnpc (tuned defaults) on the 50 kg (0.05, 0)
 // case in docs/tuning.md's standard table.
-constexpr double kHeadlinePositionBound = 2.0 * 0.0044;
-constexpr double kHeadlineOrientationBound = 2.0 * 0.0054;
+constexpr double kHeadlinePositionBound = 2.0 * 0.0032;
+constexpr double kHeadlineOrientationBound = 2.0 * 0.0040;
 
 std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
