@@ -83,14 +83,12 @@ void AcqlController::update_payload_terms() noexcept {
 
 void AcqlController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   estimator_.update(m);
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau);
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
   if (tick == IdentifyThenTrot::Tick::identifying) {
-    telemetry_ = phase_.identification_telemetry();
     t_prev_ = m.t;
     return;
   }
   if (tick == IdentifyThenTrot::Tick::started) {
-    telemetry_ = phase_.identification_telemetry();
     update_payload_terms();
     start_trot(m);
   }

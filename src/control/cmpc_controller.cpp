@@ -99,13 +99,9 @@ void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, doubl
 
 void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   estimator_.update(m);
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau);
-  if (tick == IdentifyThenTrot::Tick::identifying) {
-    telemetry_ = phase_.identification_telemetry();
-    return;
-  }
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
+  if (tick == IdentifyThenTrot::Tick::identifying) return;
   if (tick == IdentifyThenTrot::Tick::started) {
-    telemetry_ = phase_.identification_telemetry();
     telemetry_.tracking = false;
     begin(m);
   } else if (phase_.payload_changed()) {

@@ -46,7 +46,8 @@ void IdentifyThenTrot::update_payload() noexcept {
   r_p_B_ = r;
 }
 
-IdentifyThenTrot::Tick IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& tau) noexcept {
+IdentifyThenTrot::Tick IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& tau,
+                                              ControllerTelemetry& telemetry) noexcept {
   changed_ = false;
   if (trotting_) {
     if (continuous()) {
@@ -56,6 +57,7 @@ IdentifyThenTrot::Tick IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& 
     return Tick::trotting;
   }
   identification_.step(m, tau);
+  telemetry = identification_.telemetry();
   if (!identification_.done()) return Tick::identifying;
   update_payload();
   trotting_ = true;

@@ -12,9 +12,10 @@
 //   PayloadKnowledge::oracle      ω̂ = the payload given with set_oracle() (the simulator's
 //                                 truth; a bound for comparisons), the trot at once
 //
-// Use: reset(m) at the start; every tick step(m, tau): while it returns identifying, tau holds
-// the identification controller's efforts; `started` marks the hand-over tick (trot_start_time()
-// = m.t, the payload in use updated), from then on `trotting`. Allocation-free and non-throwing
+// Use: reset(m) at the start; every tick step(m, tau, telemetry): while it returns identifying,
+// tau holds the identification controller's efforts and telemetry its report; `started` marks
+// the hand-over tick (trot_start_time() = m.t, the payload in use updated, telemetry the
+// phase's last report), from then on `trotting` (telemetry untouched). Allocation-free and non-throwing
 // after construction (reset and set_oracle aside).
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
@@ -46,7 +47,7 @@ class IdentifyThenTrot {
   void set_oracle(double mass_kg, const Vec3& com_offset_B);
   // Starts at m.t: the OPI phase, or (no phase) the trot at once (trotting() is then true).
   void reset(const RobotMeasurement& m);
-  Tick step(const RobotMeasurement& m, Vec12& tau) noexcept;
+  Tick step(const RobotMeasurement& m, Vec12& tau, ControllerTelemetry& telemetry) noexcept;
 
   bool identifies() const noexcept { return phase_runs(); }  // the OPI phase runs
   bool trotting() const noexcept { return trotting_; }

@@ -96,14 +96,12 @@ void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
 
 void OpiPinnpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   estimator_.update(m);
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau);
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
   if (tick == IdentifyThenTrot::Tick::identifying) {
-    telemetry_ = phase_.identification_telemetry();
     t_prev_ = m.t;
     return;
   }
   if (tick == IdentifyThenTrot::Tick::started) {
-    telemetry_ = phase_.identification_telemetry();
     legs_.set_payload(phase_.mass_kg(), phase_.com_B());
     start_trot(m);
   } else if (phase_.payload_changed()) {

@@ -33,8 +33,11 @@ TEST(IdentifyThenTrot, KnowledgeWithoutAPhaseTrotsAtOnce) {
     EXPECT_DOUBLE_EQ(p.mass_kg(), oracle ? 40.0 : 0.0);
     EXPECT_DOUBLE_EQ(p.com_B().x(), oracle ? 0.02 : 0.0);
     Vec12 tau = Vec12::Constant(7.0);
-    EXPECT_EQ(p.step(s.measure(), tau), IdentifyThenTrot::Tick::trotting);
-    EXPECT_EQ(tau, Vec12::Constant(7.0));  // the trot's torques are the controller's
+    control::ControllerTelemetry t;
+    t.mass_est_kg = 3.0;
+    EXPECT_EQ(p.step(s.measure(), tau, t), IdentifyThenTrot::Tick::trotting);
+    EXPECT_EQ(tau, Vec12::Constant(7.0));  // the trot's torques and telemetry are the controller's
+    EXPECT_DOUBLE_EQ(t.mass_est_kg, 3.0);
   }
   IdentifyThenTrot p(s.description(), IdentifyThenTrotSettings{});
   EXPECT_THROW(p.set_oracle(-1.0, Vec3::Zero()), InputError);
@@ -53,10 +56,12 @@ TEST(IdentifyThenTrot, TheOpiPhaseIdentifiesThenHandsOver) {
   EXPECT_FALSE(p.trotting());
   EXPECT_TRUE(p.identifies());
   Vec12 tau;
+  control::ControllerTelemetry tel;
   int started = 0;
   double t_start = -1.0;
   for (int k = 0; k < 4000 && !p.trotting(); ++k) {
-    const IdentifyThenTrot::Tick tick = p.step(s.measure(), tau);
+    const IdentifyThenTrot::Tick tick = p.step(s.measure(), tau, tel);
+    EXPECT_FALSE(tel.tracking);
     if (tick == IdentifyThenTrot::Tick::started) {
       ++started;
       t_start = s.measure().t;
