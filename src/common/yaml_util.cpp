@@ -16,6 +16,7 @@ std::string describe(const YAML::Node& n) {
 
 ConfigNode ConfigNode::load_file(const std::string& file) {
   if (!std::filesystem::exists(file)) throw InputError(file, "", "file not found");
+  if (std::filesystem::is_directory(file)) throw InputError(file, "", "expected a YAML file, got a directory");
   try {
     return ConfigNode(YAML::LoadFile(file), file, "");
   } catch (const YAML::Exception& e) {

@@ -50,6 +50,25 @@ else
   echo "ok   missing-file: $(cat "$work/stderr")"
 fi
 
+# A directory given as the scenario (and as a datagen config: the same loader).
+mkdir -p "$work/adir"
+"$PINNPC" sim --scenario "$work/adir" --out "$work/out-dir" 2> "$work/stderr"
+rc=$?
+if [ "$rc" -ne 2 ] || [ "$(wc -l < "$work/stderr")" -ne 1 ] || \
+   ! grep -qF "error: $work/adir: expected a YAML file, got a directory" "$work/stderr" || [ -e "$work/out-dir" ]; then
+  echo "FAIL directory-scenario: rc $rc, $(cat "$work/stderr")"; fails=$((fails + 1))
+else
+  echo "ok   directory-scenario: $(cat "$work/stderr")"
+fi
+"$PINNPC" datagen --config "$work/adir" --out "$work/out-dir.h5" 2> "$work/stderr"
+rc=$?
+if [ "$rc" -ne 2 ] || ! grep -qF "error: $work/adir: expected a YAML file, got a directory" "$work/stderr" || \
+   [ -e "$work/out-dir.h5" ]; then
+  echo "FAIL directory-config: rc $rc, $(cat "$work/stderr")"; fails=$((fails + 1))
+else
+  echo "ok   directory-config: $(cat "$work/stderr")"
+fi
+
 # A good scenario writes both files.
 printf '%s\n' "$base" > "$work/good.yaml"
 if "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/out-good" > /dev/null && \
