@@ -15,6 +15,7 @@
 #include "common/yaml_util.hpp"
 #include "dither_test_util.hpp"
 #include "experiments/datagen.hpp"
+#include "../support/datagen_test_util.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;
@@ -54,28 +55,9 @@ std::string file_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-DatagenOptions options(const std::string& out, int threads) {
-  DatagenOptions o;
-  o.out = out;
-  o.threads = threads;
-  o.progress = false;
-  o.log_falls = false;
-  return o;
-}
-
-void remove_with_metrics(const std::string& h5) {
-  std::filesystem::remove(h5);
-  std::filesystem::remove(metrics_path(h5, ""));
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+DatagenOptions options(const std::string& out, int threads) { return pinnpc::testing::quiet_datagen_options(out, threads); }
+using pinnpc::testing::error_of;
+using pinnpc::testing::remove_with_metrics;
 
 // The stand controller with the payload known (no MPC, no identification phase: fast); all
 // four feet stay in stance, so the dither acts on every tick.
