@@ -11,7 +11,7 @@ and the share of each residual's variance carried by its average over the gait p
 (the record starts at the trot start; phase = time in the record modulo --period): a
 residual locked to the gait is what the legs' swing, which the SRB model neglects, leaves.
 
-Usage: /usr/bin/python3 scripts/physics_residual.py data/paper.h5 models/pinn/kirin-default.h5
+Usage: /usr/bin/python3 scripts/physics_residual.py data/paper.h5 models/pinn/kirin-paper.h5
        [--box 0.4 0.3 0.2] [--input u_cmd|F_meas]
 The robot's SRB parameters are read from the model file's /srb group.
 """

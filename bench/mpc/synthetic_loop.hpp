@@ -55,14 +55,21 @@ inline void build_horizon(mpc::HorizonData& d, int N, double dt, double t, const
   }
 }
 
-// 0: convex SRB (cmpc), 1: SRB-RK4, 2: PINN (the shipped default model).
+// 0: convex SRB (cmpc), 1: SRB-RK4, 2: PINN — the shipped default model (residual form) with
+// the rigid body's Jacobians (its default), 3: the same model with the network's Jacobians,
+// 4: the paper's PINN (models/pinn/kirin-paper.h5, direct form, network Jacobians).
 inline std::shared_ptr<const mpc::Predictor> make_predictor(int which) {
+  const auto load = [](const char* file) {
+    return std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(std::string(PINNPC_SOURCE_DIR) + file));
+  };
   switch (which) {
     case 0: return std::make_shared<const mpc::ConvexSrbPredictor>(kirin_params());
     case 1: return std::make_shared<const mpc::SrbRk4Predictor>(kirin_params());
-    default:
-      return std::make_shared<const mpc::PinnPredictor>(std::make_shared<const pinn::PinnModel>(
-          pinn::PinnModel::load(std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5")));
+    case 2:
+      return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-default.h5"),
+                                                        mpc::JacobianSource::rigid_body);
+    case 3: return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-default.h5"));
+    default: return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-paper.h5"));
   }
 }
 

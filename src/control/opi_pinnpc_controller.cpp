@@ -27,6 +27,9 @@ void require(bool ok, const std::string& field, const std::string& expected, dou
 mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
   mpc::MpcSettings s;
   s.step_weight = 1e-4;
+  // At the tuned weights the QP at the gait's first contact switch (warm-started from the
+  // stand) needed more than cmpc's 400 ADMM iterations (docs/opi-pinnpc.md).
+  s.qp.max_iter = 1000;
   return s;
 }
 
@@ -45,6 +48,7 @@ void OpiPinnpcSettings::validate() const {
   payload.validate();
   mpc.validate();
   require(mpc_decimation >= 1, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
+  require(sqp_iterations >= 1 && sqp_iterations <= 10, "sqp_iterations", "an integer in [1, 10]", sqp_iterations);
   locomotion.validate();
   reference.validate();
   pid.validate(kSource);
@@ -118,7 +122,10 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
   // training data's w_est).
   d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
-  const mpc::MpcStatus st = mpc_->solve(x, u_opt_);
+  // SQP iterations: each solve re-linearizes about the previous one's trajectory (the first
+  // about the last update's: the real-time iteration), all from the same x and u_prev.
+  mpc::MpcStatus st = mpc_->solve(x, u_opt_);
+  for (int i = 1; i < settings_.sqp_iterations && mpc::usable(st); ++i) st = mpc_->solve(x, u_opt_);
   ++mpc_updates_;
   if (mpc::usable(st)) {
     u_opt_ = mpc_->input(0);

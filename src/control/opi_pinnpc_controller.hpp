@@ -35,7 +35,7 @@
 namespace pinnpc::control {
 
 // The MPC settings of opi-pinnpc: the cmpc problem with the proximal step weight 1e-4 that
-// did best in a sweep on the 50 kg trot (docs/opi-pinnpc.md).
+// did best in a sweep on the 50 kg trot, and up to 1000 ADMM iterations per QP (docs/opi-pinnpc.md).
 mpc::MpcSettings default_opi_pinnpc_mpc_settings();
 // The PID of the composite controller: ¼ of acql's proportional and derivative gains,
 // smaller integral gains (the MPC carries the load).
@@ -53,6 +53,9 @@ struct OpiPinnpcSettings {
   IdentifyThenTrotSettings payload;
   mpc::MpcSettings mpc = default_opi_pinnpc_mpc_settings();  // the NMPC problem
   int mpc_decimation = 10;    // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
+  // SQP iterations per MPC update, in [1, 10]: 1 is the real-time iteration (one QP about the
+  // previous update's solution); each more re-linearizes about the last QP's trajectory.
+  int sqp_iterations = 1;
   LocomotionAssemblySettings locomotion;  // gait, footholds, swing, legs: the trotting defaults
   locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch
   Composite composite = Composite::nmpc_pid_qp;  // the composite's parts (above)

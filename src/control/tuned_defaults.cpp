@@ -19,18 +19,28 @@ void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept {
 
 namespace {
 
-// The tuned multipliers of each variant's in-class defaults (docs/tuning.md): two rounds of
+// The tuned multipliers of each variant's in-class defaults (docs/tuning.md): three rounds of
 // `scripts/tune.py --budget 12 --jobs 2` (12 evaluations of the 6 tuning cases each), the
-// second from the first's result after every controller got the same start (stand_time);
-// each value is the product of the two rounds' multipliers.
-constexpr GainMultipliers kCmpcNone{.q_pose = 64.0, .q_twist = 0.0625, .r = 0.5};
-constexpr GainMultipliers kCmpcIdentified{.q_pose = 16.0, .q_twist = 0.125, .r = 1.0};
-constexpr GainMultipliers kCmpcOracle{.q_pose = 8.0 * 2.8284271247461903, .q_twist = 0.125, .r = 1.0};
+// second from the first's result after every controller got the same start (stand_time), the
+// third from the second's (opi-pinnpc: from the start below); each value is the product of
+// the rounds' multipliers.
+constexpr GainMultipliers kCmpcNone{.q_pose = 64.0 * 2.0, .q_twist = 0.0625, .r = 0.5 * 0.25};
+// OPI + cMPC after two rounds (also the start of opi-pinnpc's round 3, below).
+constexpr GainMultipliers kCmpcIdentifiedRound2{.q_pose = 16.0, .q_twist = 0.125, .r = 1.0};
+constexpr GainMultipliers kCmpcIdentified{.q_pose = 16.0 * 1.4142135623730951, .q_twist = 0.125, .r = 1.0};
+constexpr GainMultipliers kCmpcOracle{.q_pose = 8.0 * 2.8284271247461903 * 2.0, .q_twist = 0.125, .r = 2.0};
 constexpr GainMultipliers kAcql{.kp = 8.0, .kd = 2.0, .ki = 32.0};
-constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 1.0, .q_twist = 0.5, .r = 2.0, .kp = 2.0, .kd = 2.0, .ki = 2.0};
+// opi-pinnpc, round 3 (docs/tuning.md): both predictors start from one point — the NMPC solves
+// cmpc's problem, so its weights start from cmpc's tuned ones with the identified payload
+// (kCmpcIdentified); the PID from opi-srb's round-2 gains; the proximal step weight 1e-4 —
+// and each gets round 3's budget from there. The round-3 multipliers are on top of the start.
+constexpr GainMultipliers kOpiStart{.q_pose = kCmpcIdentifiedRound2.q_pose, .q_twist = kCmpcIdentifiedRound2.q_twist,
+                                    .r = kCmpcIdentifiedRound2.r, .kp = 2.0, .kd = 0.25, .ki = 4.0};
+constexpr double kStepWeightStart = 1e-4;  // 1/N²
+constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 2.0, .q_twist = 0.5, .r = 0.5, .kp = 2.0, .kd = 0.5, .ki = 2.0};
 constexpr double kStepWeightPinn = 5e-5;  // 1/N²
-constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 4.0, .q_twist = 0.25, .r = 0.5, .kp = 2.0, .kd = 0.25, .ki = 4.0};
-constexpr double kStepWeightSrb = 1e-4;  // 1/N²
+constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 2.0, .q_twist = 0.5, .r = 2.0, .kp = 2.0, .kd = 0.5, .ki = 2.0};
+constexpr double kStepWeightSrb = 5e-5;  // 1/N²
 
 }  // namespace
 
@@ -53,6 +63,8 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   OpiPinnpcSettings s;
   const bool pinn = model == NmpcModel::pinn;
   const GainMultipliers& g = pinn ? kOpiPinnpcPinn : kOpiPinnpcSrb;
+  scale_mpc_weights(s.mpc, kOpiStart);
+  scale_pid_gains(s.pid, kOpiStart);
   scale_mpc_weights(s.mpc, g);
   scale_pid_gains(s.pid, g);
   s.mpc.step_weight = pinn ? kStepWeightPinn : kStepWeightSrb;

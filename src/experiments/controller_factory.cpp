@@ -97,6 +97,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
               : control::OpiPinnpcSettings{};
     s.payload = payload_of(sc);
     if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
+    s.sqp_iterations = sc.controller.sqp_iterations;
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                                          : control::Composite::nmpc_pid_qp;
@@ -113,7 +114,14 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
         throw InputError(sc.file, "controller.model",
                          "expected a PINN trained for the MPC step " + std::to_string(s.mpc.dt) + " s, got t_max " +
                              std::to_string(model->t_max()) + " s");
-      predictor = std::make_shared<const mpc::PinnPredictor>(std::move(model));
+      const bool residual = model->form() == pinn::ModelForm::residual;
+      const std::string jac = sc.controller.jacobians.value_or(residual ? "rigid_body" : "network");
+      if (jac == "rigid_body" && !residual)
+        throw InputError(sc.file, "controller.jacobians",
+                         "expected network for the direct-form model " + sc.controller.model +
+                             " (rigid_body needs a residual model), got rigid_body");
+      predictor = std::make_shared<const mpc::PinnPredictor>(
+          std::move(model), jac == "rigid_body" ? mpc::JacobianSource::rigid_body : mpc::JacobianSource::network);
     }
     auto c = std::make_unique<control::OpiPinnpcController>(robot, s, std::move(predictor));
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);

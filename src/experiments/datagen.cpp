@@ -35,6 +35,7 @@ namespace {
 
 const std::vector<std::string> kIdentMethods = {"opi", "truth"};
 const std::vector<std::string> kMassModels = {"nominal", "estimate", "true"};
+const std::vector<std::string> kDefaults = {"recording", "tuned"};
 
 // The shortest decimal that reads back as exactly v (canonical and exact).
 std::string num(double v) {
@@ -209,6 +210,9 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
       c.controller.mass_model = n.get_string("mass_model", c.controller.mass_model);
       if (!one_of(c.controller.mass_model, kMassModels))
         n.fail("mass_model", "expected one of " + join(kMassModels) + ", got '" + c.controller.mass_model + "'");
+      c.controller.defaults = n.get_string("defaults", c.controller.defaults);
+      if (!one_of(c.controller.defaults, kDefaults))
+        n.fail("defaults", "expected one of " + join(kDefaults) + ", got '" + c.controller.defaults + "'");
       n.finish();
     } else if (n.is_scalar()) {
       c.controller.name = n.as_string();
@@ -277,7 +281,8 @@ std::string DatagenConfig::to_yaml() const {
     << "payload: {mass: " << range(payload.mass_kg) << ", com_offset_xy: " << range(payload.com_offset_xy_m)
     << ", com_offset_z: " << num(payload.com_offset_z_m) << "}\n"
     << "identification: {method: " << identification.method << ", max_time: " << num(identification.max_time) << "}\n"
-    << "controller: {name: " << controller.name << ", mass_model: " << controller.mass_model << "}\n"
+    << "controller: {name: " << controller.name << ", mass_model: " << controller.mass_model
+    << (controller.defaults == "recording" ? "" : ", defaults: " + controller.defaults) << "}\n"
     << "gait: {type: " << gait.type << ", period: " << num(gait.period) << ", duty: " << num(gait.duty) << "}\n"
     << "excitation: {yaw: " << range(excitation.yaw_rad) << ", speed: " << range(excitation.speed_mps)
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)
@@ -415,7 +420,8 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
     model_payload.com_offset_B = offset_est;
   }
   const std::unique_ptr<control::Controller> controller =
-      make_controller(sc, robot, model_payload, ControllerDefaults::recording);
+      make_controller(sc, robot, model_payload,
+                      c.controller.defaults == "tuned" ? ControllerDefaults::tuned : ControllerDefaults::recording);
 
   const int decim = static_cast<int>(std::lround(1.0 / (c.sample_rate * dt)));
   const auto n = static_cast<std::size_t>(std::lround(c.duration * c.sample_rate));

@@ -63,6 +63,10 @@ struct DatagenControllerConfig {
   // What the trotting controller's model knows of the payload: nominal (nothing), estimate
   // (the identified ω̂, as an adaptive controller would) or true (the simulator's payload).
   std::string mass_model = "estimate";
+  // The controller's settings: `recording` — the untuned in-class settings that recorded the
+  // shipped datasets (cmpc without the CoM footholds; docs/data.md); `tuned` — the scenario
+  // runner's tuned defaults (docs/tuning.md), to record data under the controllers as they run.
+  std::string defaults = "recording";
 };
 
 struct ExcitationConfig {

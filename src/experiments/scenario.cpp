@@ -113,6 +113,15 @@ ControllerConfig parse_controller(const ConfigNode& root) {
       if (c.predictor == "pinn") c.model = opts->get_string("model", c.model);
       else if (opts->has("model"))
         opts->fail("model", "expected no model file with predictor srb-rk4 (it is the rigid-body model)");
+      c.sqp_iterations = opts->get_int("sqp_iterations", c.sqp_iterations);
+      if (c.sqp_iterations < 1 || c.sqp_iterations > 10)
+        opts->fail("sqp_iterations", "expected an integer in [1, 10], got " + std::to_string(c.sqp_iterations));
+      if (opts->has("jacobians")) {
+        if (c.predictor != "pinn") opts->fail("jacobians", "expected no jacobians option with predictor srb-rk4");
+        c.jacobians = opts->get_string("jacobians");
+        if (*c.jacobians != "network" && *c.jacobians != "rigid_body")
+          opts->fail("jacobians", "expected network or rigid_body, got '" + *c.jacobians + "'");
+      }
       c.composite = opts->get_string("composite", c.composite);
       if (c.composite != "nmpc" && c.composite != "nmpc+qp" && c.composite != "nmpc+pid+qp")
         opts->fail("composite", "expected nmpc, nmpc+qp or nmpc+pid+qp, got '" + c.composite + "'");

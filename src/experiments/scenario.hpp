@@ -33,6 +33,11 @@ struct ControllerConfig {
   std::string predictor = "pinn";
   std::string model = "models/pinn/kirin-default.h5";
   std::optional<double> step_weight;
+  // opi-pinnpc with predictor pinn: the Jacobians of the NMPC's affine models (mpc::JacobianSource):
+  // network | rigid_body. Default: rigid_body for a residual model, network for a direct one.
+  std::optional<std::string> jacobians;
+  // opi-pinnpc only: SQP iterations per MPC update (1: the real-time iteration), in [1, 10].
+  int sqp_iterations = 1;
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
   std::string composite = "nmpc+pid+qp";
   // Multipliers (> 0) of the controller's default gains, for tuning (docs/tuning.md): the MPC

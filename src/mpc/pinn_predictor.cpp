@@ -1,17 +1,25 @@
 #include "mpc/pinn_predictor.hpp"
 
+#include "common/error.hpp"
 #include "common/rotation.hpp"
+#include "mpc/srb_rk4_predictor.hpp"
 #include "ident/payload_identifier.hpp"
 
 namespace pinnpc::mpc {
 
-PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model)
+PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model, JacobianSource jacobians)
     : model_(std::move(model)),
+      jacobians_(jacobians),
       needs_r_p_(model_->form() == pinn::ModelForm::residual &&
                  model_->file().payload.model == dynamics::PayloadModel::composite),
-      ws_(*model_) {}
+      ws_(*model_) {
+  if (jacobians_ == JacobianSource::rigid_body && model_->form() != pinn::ModelForm::residual)
+    throw InputError("pinn predictor", "jacobians",
+                     "expected network for a direct-form model (rigid_body needs a residual model), got rigid_body");
+}
 
 ModelStructure PinnPredictor::structure() const {
+  if (jacobians_ == JacobianSource::rigid_body) return srb_rk4_structure();
   ModelStructure s;
   s.A.setConstant(true);
   s.A.middleCols<3>(sx::p).setConstant(false);
@@ -37,8 +45,10 @@ pinn::StepContext PinnPredictor::context(const HorizonData& data, int k) const n
 void PinnPredictor::linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                               AffineModel& out) const noexcept {
   pinn::PinnJacobians J;
-  const State x_next =
-      model_->predict_jacobians(ws_, x_bar, u_bar, data.r_c[k], dt, data.payload, J, context(data, k));
+  const pinn::StepContext ctx = context(data, k);
+  const State x_next = jacobians_ == JacobianSource::rigid_body
+                           ? model_->predict_body_jacobians(ws_, x_bar, u_bar, data.r_c[k], dt, data.payload, J, ctx)
+                           : model_->predict_jacobians(ws_, x_bar, u_bar, data.r_c[k], dt, data.payload, J, ctx);
   out.A = J.A;
   out.B = J.B;
   out.c = x_next - J.A * x_bar - J.B * u_bar;

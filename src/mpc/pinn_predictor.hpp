@@ -17,14 +17,25 @@
 
 namespace pinnpc::mpc {
 
+// Which Jacobians the affine models take (docs/pinn.md, "Jacobians of the residual"):
+//   network     the whole model's: A_k = ∂Φ/∂x₀, B_k = ∂Φ/∂u (the network's reverse sweep)
+//   rigid_body  residual models only: the SRB step's, A_k = ∂x_SRB/∂x₀, B_k = ∂x_SRB/∂u; the
+//               network's term enters c_k as its value at (x̄_k, ū_k) (its derivatives are
+//               neglected: learned from closed-loop data, they are the least reliable part of
+//               the model). The affine model is still exact at the point; the QP has the
+//               SRB-RK4 predictor's sparsity.
+enum class JacobianSource { network, rigid_body };
+
 class PinnPredictor final : public Predictor {
  public:
-  explicit PinnPredictor(std::shared_ptr<const pinn::PinnModel> model);
+  // Throws InputError("pinn predictor", "jacobians", …) for rigid_body with a direct-form model.
+  explicit PinnPredictor(std::shared_ptr<const pinn::PinnModel> model,
+                         JacobianSource jacobians = JacobianSource::network);
 
   std::string name() const override { return "pinn"; }
-  // A: the position columns are the identity on p (Φ is translation invariant: p₀ enters
-  // only through x = x₀ + …, also for the residual form's SRB step); every other entry may
-  // be non-zero. B: dense.
+  // network: A's position columns are the identity on p (Φ is translation invariant: p₀
+  // enters only through x = x₀ + …, also for the residual form's SRB step); every other entry
+  // may be non-zero; B dense. rigid_body: srb_rk4_structure().
   ModelStructure structure() const override;
   void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                  AffineModel& out) const noexcept override;
@@ -37,9 +48,11 @@ class PinnPredictor final : public Predictor {
   pinn::StepContext context(const HorizonData& data, int k) const noexcept;
 
   const pinn::PinnModel& model() const noexcept { return *model_; }
+  JacobianSource jacobians() const noexcept { return jacobians_; }
 
  private:
   std::shared_ptr<const pinn::PinnModel> model_;
+  JacobianSource jacobians_ = JacobianSource::network;
   bool needs_r_p_ = false;          // residual form with the composite payload
   mutable pinn::PinnWorkspace ws_;  // the network's scratch (linearize is logically const)
 };

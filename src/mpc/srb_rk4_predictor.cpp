@@ -7,7 +7,9 @@ namespace pinnpc::mpc {
 SrbRk4Predictor::SrbRk4Predictor(const dynamics::SrbParams& params, const std::string& source)
     : model_(params, source) {}
 
-ModelStructure SrbRk4Predictor::structure() const {
+ModelStructure SrbRk4Predictor::structure() const { return srb_rk4_structure(); }
+
+ModelStructure srb_rk4_structure() {
   ModelStructure s;
   s.A.setConstant(true);
   // Columns of p: only ∂p⁺/∂p = I.

@@ -13,6 +13,10 @@
 
 namespace pinnpc::mpc {
 
+// The entries of the SRB-RK4 step's A and B that can be non-zero (SrbRk4Predictor::structure;
+// also the PINN predictor's with the rigid body's Jacobians).
+ModelStructure srb_rk4_structure();
+
 class SrbRk4Predictor final : public Predictor {
  public:
   // Validates `params` (throws InputError naming `source`).

@@ -73,6 +73,14 @@ class PinnModel {
   // x(T) and J.A = ∂x(T)/∂x₀, J.B = ∂x(T)/∂u (ctx held: r̂_p is a parameter of the step).
   State predict_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
                           const dynamics::Payload& w, PinnJacobians& J, const StepContext& ctx = {}) const noexcept;
+  // Residual form only: x(T) of the whole model (the SRB step plus the network's term) and the
+  // SRB step's own Jacobians J.A = ∂x_SRB(T)/∂x₀, J.B = ∂x_SRB(T)/∂u — the network's term
+  // enters as a value at the point, its derivatives are neglected (docs/pinn.md, "Jacobians of
+  // the residual"). One forward pass, no reverse sweep. For a direct-form model it returns
+  // predict() and leaves J untouched (the caller checks form()).
+  State predict_body_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
+                               const dynamics::Payload& w, PinnJacobians& J,
+                               const StepContext& ctx = {}) const noexcept;
   // Open-loop horizon of N = x.size() steps of length T: x[k] = Φ(x[k−1], u[k], r_c[k], T, w, ctx[k])
   // with x[−1] = x0. u and r_c hold N entries each, ctx N or none (the default context). If J
   // is non-empty (N entries), J[k] gets the one-step Jacobians at (x[k−1], u[k]) (the MPC

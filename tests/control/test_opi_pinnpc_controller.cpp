@@ -23,11 +23,13 @@ using pinnpc::control::OpiPinnpcSettings;
 namespace {
 
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
-const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-paper.h5";
+// The shipped default model (residual form; docs/pinn.md).
+const std::string kDefaultPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
 // m, rad: twice the RMSE of the shipped opi-pinnpc (tuned defaults) on the 50 kg (0.05, 0)
 // case in docs/tuning.md's standard table.
-constexpr double kHeadlinePositionBound = 2.0 * 0.0032;
-constexpr double kHeadlineOrientationBound = 2.0 * 0.0040;
+constexpr double kHeadlinePositionBound = 2.0 * 0.0008;
+constexpr double kHeadlineOrientationBound = 2.0 * 0.00065;
 
 std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
@@ -98,15 +100,17 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
   EXPECT_EQ(r.qp_failures, 0);
 }
 
-// The headline path: the paper's method with the shipped PINN as the NMPC's model, on the
+// The headline path: the paper's method with the shipped default PINN as the NMPC's model
+// (its default, the rigid body's Jacobians), on the
 // standard 50 kg case (CoM 5 cm forward, unknown; configs/scenarios/opi-pinnpc-50kg.yaml):
 // identification, then 10 s of trot at 0.2 m/s. Bounds: twice the RMSE docs/tuning.md
 // reports for this case (a regression of the model, the NMPC or the PID shows), no failed
 // MPC update or force QP.
 TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
-  const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
+  const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kDefaultPinn));
   const control::OpiPinnpcSettings st = control::default_opi_pinnpc_settings(control::NmpcModel::pinn);
-  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.5, st, std::make_shared<const mpc::PinnPredictor>(model));
+  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.5, st,
+                         std::make_shared<const mpc::PinnPredictor>(model, mpc::JacobianSource::rigid_body));
   std::printf("opi-pinnpc (pinn), 50 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
               r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
   EXPECT_FALSE(r.fell);

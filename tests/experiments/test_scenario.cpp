@@ -86,6 +86,12 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").composite, "nmpc+pid+qp");
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}").composite, "nmpc");
   EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
+  // jacobians: unset means the model's default (rigid_body for residual models, network else).
+  EXPECT_FALSE(controller_of("{name: opi-pinnpc}").jacobians.has_value());
+  EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: network}").jacobians, "network");
+  EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: rigid_body}").jacobians, "rigid_body");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc}").sqp_iterations, 1);
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, sqp_iterations: 3}").sqp_iterations, 3);
 }
 
 TEST(Scenario, BadInputNamesFileAndKey) {
@@ -126,6 +132,13 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, composite: pid}")),
             "s.yaml: controller.composite: expected nmpc, nmpc+qp or nmpc+pid+qp, got 'pid'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, jacobians: exact}")),
+            "s.yaml: controller.jacobians: expected network or rigid_body, got 'exact'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
+                             "controller: {name: opi-pinnpc, predictor: srb-rk4, jacobians: network}")),
+            "s.yaml: controller.jacobians: expected no jacobians option with predictor srb-rk4");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, sqp_iterations: 0}")),
+            "s.yaml: controller.sqp_iterations: expected an integer in [1, 10], got 0");
   EXPECT_EQ(error_of(replace(kBase, "enabled: true", "enabled: 3")),
             "s.yaml: identification.enabled: expected true or false, got '3'");
 }

@@ -20,7 +20,7 @@ using namespace pinnpc::mpc::test_util;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-paper.h5";
 
 struct Point {
   State x;

@@ -374,6 +374,14 @@ TEST(Datagen, ConfigAndOptionErrorsNameTheFileAndKey) {
   EXPECT_EQ(parse("method: opi", "method: guess"), f + "identification.method: expected one of opi | truth, got 'guess'");
   EXPECT_EQ(parse("mass_model: estimate", "mass_model: psychic"),
             f + "controller.mass_model: expected one of nominal | estimate | true, got 'psychic'");
+  EXPECT_EQ(parse("mass_model: estimate", "mass_model: estimate, defaults: best"),
+            f + "controller.defaults: expected one of recording | tuned, got 'best'");
+  {
+    std::string text = base;
+    text.replace(text.find("mass_model: estimate"), 20, "mass_model: estimate, defaults: tuned");
+    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(text, dir + "/ok.yaml")).controller.defaults, "tuned");
+    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(base, dir + "/ok.yaml")).controller.defaults, "recording");
+  }
   EXPECT_EQ(parse("sample_rate: 100.0", "sample_rate: 300.0"),
             f + "sample_rate: expected a rate that divides the 1000 Hz control rate, got 300");
   EXPECT_EQ(parse("pushes: 2", "pushes: 2\n  colour: red"), f + "excitation.colour: unknown key");

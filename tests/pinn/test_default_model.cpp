@@ -1,4 +1,4 @@
-// The shipped default model (models/pinn/kirin-default.h5, docs/pinn.md): it loads, has the
+// The shipped default model (models/pinn/kirin-paper.h5, docs/pinn.md): it loads, has the
 // paper's network, and predicts a freshly simulated trot with a payload heavier than any of
 // its training draws (115 kg, trained on 25–100 kg) one step of 0.03 s ahead within the
 // bounds below.
@@ -18,7 +18,7 @@ using namespace pinnpc::pinn;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-paper.h5";
 
 // One-step RMSE bounds on the 115 kg trot, set at about twice the errors of the first shipped
 // model (paper payload physics: 1.16e-4 m, 2.45e-4 rad, 3.95e-3 m/s) and kept since

@@ -218,7 +218,7 @@ TEST(ModelFile, RoundTripsTheModelOptions) {
 // Files of format version 1 (before the model options; the first shipped models) still load:
 // as the direct form with the 37 inputs. The shipped default model is such a file.
 TEST(ModelFile, VersionOneFilesLoadAsThePapersForm) {
-  const std::string shipped = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
+  const std::string shipped = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-paper.h5";
   const ModelFile r = read_model_file(shipped);
   EXPECT_EQ(r.version, 1);
   EXPECT_EQ(r.form, ModelForm::direct);
