@@ -1,6 +1,7 @@
-add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp runner.cpp controller_factory.cpp identify.cpp
+add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp loop.cpp runner.cpp controller_factory.cpp identify.cpp
             force_dither.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_common pinnpc_sim pinnpc_control pinnpc_mpc pinnpc_locomotion pinnpc_ident pinnpc_dynamics)
 # The training dataset generator (docs/data.md).
-target_sources(pinnpc_experiments PRIVATE datagen.cpp)
+target_sources(pinnpc_experiments PRIVATE datagen_config.cpp datagen_draw.cpp datagen_episode.cpp datagen_pool.cpp
+                                          datagen_merge.cpp datagen_check.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_pinn)

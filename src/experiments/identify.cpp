@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/csv.hpp"
+#include "experiments/loop.hpp"
 #include "experiments/metrics.hpp"
 
 namespace pinnpc::experiments {
@@ -94,16 +96,16 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
   const auto max_steps = static_cast<long>(std::llround(settings.ident.max_time / dt)) + 1;
   std::vector<std::array<double, kCols>> rows;
   rows.reserve(static_cast<std::size_t>(max_steps));
-  Vec12 tau = Vec12::Zero();
-  bool fell = false;
+  // The runner's fall criteria without the tilt check, against the standing height.
+  FallCriteria fall;
+  fall.reference_height_m = robot.stand_height;
+  fall.max_tilt_rad = std::numeric_limits<double>::infinity();
 
   const auto t0 = std::chrono::steady_clock::now();
-  controller.reset(simulator.measure());
-  long k = 0;
-  for (; k < max_steps; ++k) {
-    const RobotMeasurement& m = simulator.measure();
-    controller.step(m, tau);
-    const control::ControllerTelemetry& tel = controller.telemetry();
+  const double duration = static_cast<double>(max_steps) * dt;
+  const LoopResult loop = run_loop(simulator, controller, duration, fall, [&](LoopTick& tick) {
+    const RobotMeasurement& m = tick.m;
+    const control::ControllerTelemetry& tel = tick.telemetry;
     const sim::PayloadSpec& truth = simulator.payload();
     const Vec3 rpy = rpy_from_quat(m.quat_WB);
     const Vec3 p_true = srb.payload_params(rpy, truth.mass_kg, truth.com_offset_B - robot.com_B).tail<3>();
@@ -120,18 +122,9 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
     r[c++] = controller.identifier().settled() ? 1.0 : 0.0;
     r[c++] = controller.done() ? 1.0 : 0.0;
     rows.push_back(r);
-    if (simulator.torso_contact() || simulator.diverged() || !m.p_WB.allFinite() ||
-        m.p_WB.z() < 0.5 * robot.stand_height) {
-      fell = true;
-      ++k;
-      break;
-    }
-    if (controller.done()) {
-      ++k;
-      break;
-    }
-    simulator.step(tau);
-  }
+    return controller.done() ? LoopControl::stop : LoopControl::next;
+  });
+  const bool fell = loop.fell;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   IdentifyResult res;

@@ -11,6 +11,7 @@
 #include "experiments/controller_factory.hpp"
 #include "experiments/identify.hpp"
 #include "experiments/csv.hpp"
+#include "experiments/loop.hpp"
 #include "experiments/metrics.hpp"
 #include "sim/simulator.hpp"
 
@@ -42,13 +43,26 @@ std::string log_header() {
   return h.str();
 }
 
-State truth_state(const RobotMeasurement& m) {
-  State x;
-  x.segment<3>(sx::p) = m.p_WB;
-  x.segment<3>(sx::theta) = rpy_from_quat(m.quat_WB);
-  x.segment<3>(sx::v) = m.v_WB;
-  x.segment<3>(sx::w) = m.omega_W;
-  return x;
+// The log row of one tick.
+std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, const control::ControllerTelemetry& tel,
+                                     const Vec12& tau, double payload_mass_kg) {
+  std::array<double, kLogCols> row{};
+  int c = 0;
+  row[c++] = m.t;
+  row[c++] = tel.tracking ? 1.0 : 0.0;
+  for (int i = 0; i < 12; ++i) row[c++] = x[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tel.x_ref[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tau[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tel.u_cmd[i];
+  for (int l = 0; l < 4; ++l)
+    for (int a = 0; a < 3; ++a) row[c++] = m.F_contact_W[l][a];
+  for (int l = 0; l < 4; ++l) row[c++] = m.contact[l] ? 1.0 : 0.0;
+  for (int l = 0; l < 4; ++l) row[c++] = tel.stance[l] ? 1.0 : 0.0;
+  row[c++] = tel.mass_est_kg;
+  for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
+  row[c++] = payload_mass_kg;
+  row[c++] = tel.mpc_ms;
+  return row;
 }
 
 }  // namespace
@@ -75,57 +89,28 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
 
   TrackingMetrics tracking, all;
   double max_penetration = 0.0;
-  bool fell = false;
-  double fell_time = -1.0;
-  Vec12 tau = Vec12::Zero();
+  FallCriteria fall = opt.fall;
+  fall.reference_height_m = sc.reference.height;
 
   const auto t0 = std::chrono::steady_clock::now();
-  controller->reset(simulator.measure());
-  long k = 0;
-  for (; k < steps; ++k) {
-    const RobotMeasurement& m = simulator.measure();
-    controller->step(m, tau);
-    const control::ControllerTelemetry& tel = controller->telemetry();
+  const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
+    const RobotMeasurement& m = tick.m;
+    const control::ControllerTelemetry& tel = tick.telemetry;
     const State x = truth_state(m);
     all.add(x, tel.x_ref);
     if (tel.tracking) tracking.add(x, tel.x_ref);
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
-    if (k % log_every == 0) {
-      std::array<double, kLogCols> row{};
-      int c = 0;
-      row[c++] = m.t;
-      row[c++] = tel.tracking ? 1.0 : 0.0;
-      for (int i = 0; i < 12; ++i) row[c++] = x[i];
-      for (int i = 0; i < 12; ++i) row[c++] = tel.x_ref[i];
-      for (int i = 0; i < 12; ++i) row[c++] = tau[i];
-      for (int i = 0; i < 12; ++i) row[c++] = tel.u_cmd[i];
-      for (int l = 0; l < 4; ++l)
-        for (int a = 0; a < 3; ++a) row[c++] = m.F_contact_W[l][a];
-      for (int l = 0; l < 4; ++l) row[c++] = m.contact[l] ? 1.0 : 0.0;
-      for (int l = 0; l < 4; ++l) row[c++] = tel.stance[l] ? 1.0 : 0.0;
-      row[c++] = tel.mass_est_kg;
-      for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
-      row[c++] = simulator.payload().mass_kg;
-      row[c++] = tel.mpc_ms;
-      log.push_back(row);
-    }
-    const bool finite = x.allFinite() && !simulator.diverged();
-    if (!finite || simulator.torso_contact() || x[sx::p + 2] < opt.fall_height_fraction * sc.reference.height ||
-        std::abs(wrap_angle(x[sx::theta])) > opt.fall_tilt_rad ||
-        std::abs(wrap_angle(x[sx::theta + 1])) > opt.fall_tilt_rad) {
-      fell = true;
-      fell_time = m.t;
-      ++k;
-      break;
-    }
-    simulator.step(tau);
-  }
+    if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload().mass_kg));
+    return LoopControl::next;
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool fell = loop.fell;
+  const double fell_time = loop.fell_time_s;
 
   RunResult r;
   r.fell = fell;
-  r.sim_time = k * dt;
+  r.sim_time = loop.ticks * dt;
   r.wall_time = wall;
   const TrackingMetrics& tm = tracking.count() > 0 ? tracking : all;
   nlohmann::json& j = r.metrics;

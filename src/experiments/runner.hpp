@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "experiments/loop.hpp"
 #include "experiments/scenario.hpp"
 
 namespace pinnpc::experiments {
@@ -11,8 +12,9 @@ namespace pinnpc::experiments {
 struct RunOptions {
   std::string out_dir;          // where log.csv and metrics.json go; empty: write nothing
   double log_rate_hz = 200.0;   // rows per second in log.csv (≤ 1000, the control rate)
-  double fall_height_fraction = 0.5;  // fell if base height < this × reference height
-  double fall_tilt_rad = 0.8;   // fell if |roll| or |pitch| exceeds this
+  // When the run counts as a fall; its reference_height_m is replaced by the scenario's
+  // reference.height (the defaults: below half the reference height, |roll| or |pitch| > 0.8 rad).
+  FallCriteria fall;
   void validate() const;
 };
 

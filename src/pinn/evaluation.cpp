@@ -282,4 +282,39 @@ EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<st
   return res;
 }
 
+PairResidual pair_model_residual(const TrainingPairs& p, const dynamics::SrbModel& model,
+                                 const dynamics::PayloadPhysics& payload) {
+  PairResidual r;
+  r.pairs = p.size();
+  const bool composite = payload.model == dynamics::PayloadModel::composite;
+  if (composite && p.r_p.size() != 3 * p.size())
+    throw InputError("pairs", "r_p", "expected the payload CoM of every pair for the composite model, got " +
+                                         std::to_string(p.r_p.size()) + " values");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const State x0 = Eigen::Map<const State>(&p.x0[12 * i]);
+    const State xT = Eigen::Map<const State>(&p.xT[12 * i]);
+    const Input u = Eigen::Map<const Input>(&p.u[12 * i]);
+    const FootVecs r_c = Eigen::Map<const FootVecs>(&p.r_c[12 * i]);
+    State xp;
+    if (composite) {
+      const double m_p = std::max(0.0, p.w[4 * i]);
+      const dynamics::SrbModel body(dynamics::composite_srb_params(model.params(), m_p, Eigen::Map<const Vec3>(&p.r_p[3 * i]),
+                                                                   m_p * payload.inertia_per_kg));
+      xp = dynamics::rk4_step(body, x0, u, r_c, dynamics::Payload::Zero(), p.T[i]);
+    } else {
+      xp = dynamics::rk4_step(model, x0, u, r_c, Eigen::Map<const Vec4>(&p.w[4 * i]), p.T[i]);
+    }
+    for (int b = 0; b < 4; ++b) {
+      r.rms_error[b] += (xp - xT).segment<3>(3 * b).squaredNorm();
+      r.rms_change[b] += (xT - x0).segment<3>(3 * b).squaredNorm();
+    }
+  }
+  if (r.pairs > 0) {
+    r.rms_error = (r.rms_error / static_cast<double>(r.pairs)).cwiseSqrt();
+    r.rms_change = (r.rms_change / static_cast<double>(r.pairs)).cwiseSqrt();
+  }
+  return r;
+}
+
+
 }  // namespace pinnpc::pinn

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "pinn/dataset.hpp"
 #include "pinn/pinn_model.hpp"
@@ -131,5 +132,19 @@ class PairSelectionMetrics {
 
 // The step context of pair i (stance flags, identified payload CoM; defaults where absent).
 StepContext pair_context(const TrainingPairs& pairs, std::size_t i);
+
+// How well a physics model explains training pairs: the RMS over the pairs of the error of
+// the model's prediction (one RK4 step over T with the pair's u, r_c and ω̂ held) against the
+// label x(T), per state block, beside the RMS change of that block over the windows (the
+// error of predicting no change).
+struct PairResidual {
+  std::size_t pairs = 0;
+  Vec4 rms_error = Vec4::Zero();   // of ‖x̂(T) − x(T)‖ per block [p m, Θ rad, v m/s, ω rad/s]
+  Vec4 rms_change = Vec4::Zero();  // of ‖x(T) − x₀‖ per block, same units
+};
+// `payload` composite: each pair's prediction uses the composite body of `model`'s robot and
+// the pair's m̂_p = w[0] at r_p (needs TrainingPairs::r_p); paper: `model` with ω̂ = w.
+PairResidual pair_model_residual(const TrainingPairs& pairs, const dynamics::SrbModel& model,
+                                 const dynamics::PayloadPhysics& payload = {});
 
 }  // namespace pinnpc::pinn

@@ -65,7 +65,7 @@ TEST(DatagenCommands, SpeedChangesHaveTheirOwnStreamAndTheConfiguredSpacing) {
 TEST(DatagenCommands, TheTrotFollowsTheSpeedCommands) {
   DatagenConfig c = load_datagen_config(kQuick);
   c.duration = 3.0;
-  c.identification.method = "truth";
+  c.identification.method = pinnpc::control::PayloadKnowledge::oracle;
   c.excitation.push_margin_s = 0.5;
   c.excitation.speed_interval_s = {1.0, 1.0};
   c.excitation.yaw_rad = {-M_PI, M_PI};

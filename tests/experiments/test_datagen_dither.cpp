@@ -66,8 +66,8 @@ DatagenConfig standing(double duration, const Vec3& amplitude, double bandwidth)
   c.instances = 1;
   c.duration = duration;
   c.controller.name = "stand";
-  c.controller.mass_model = "true";
-  c.identification.method = "truth";
+  c.controller.mass_model = pinnpc::control::PayloadKnowledge::oracle;
+  c.identification.method = pinnpc::control::PayloadKnowledge::oracle;
   c.payload.mass_kg = {50.0, 50.0};
   c.excitation.pushes = 0;
   c.excitation.force_dither.amplitude_N = amplitude;
@@ -96,8 +96,8 @@ TEST(DatagenDither, OffKeepsTheStoredConfigurationAndTheFile) {
     c->instances = 2;
     c->duration = 0.5;
     c->controller.name = "stand";
-    c->controller.mass_model = "true";
-    c->identification.method = "truth";
+    c->controller.mass_model = pinnpc::control::PayloadKnowledge::oracle;
+    c->identification.method = pinnpc::control::PayloadKnowledge::oracle;
     c->excitation.push_margin_s = 0.1;
   }
   const std::string a = tmp_path("off_a"), b = tmp_path("off_b");
@@ -171,7 +171,7 @@ TEST(DatagenDither, TrotDithersStanceLegsOnlyActsOnTheFeetAndIsDeterministic) {
   DatagenConfig c = load_datagen_config(kQuick);
   c.instances = 1;
   c.duration = 4.0;
-  c.identification.method = "truth";
+  c.identification.method = pinnpc::control::PayloadKnowledge::oracle;
   c.excitation.push_margin_s = 0.5;
   c.excitation.force_dither.amplitude_N = Vec3::Constant(30.0);
   c.excitation.force_dither.bandwidth_hz = 10.0;

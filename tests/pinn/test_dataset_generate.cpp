@@ -55,8 +55,8 @@ DatagenConfig standing_config(double payload_kg) {
   c.instances = 3;
   c.duration = 2.0;
   c.controller.name = "stand";
-  c.controller.mass_model = "true";
-  c.identification.method = "truth";
+  c.controller.mass_model = pinnpc::control::PayloadKnowledge::oracle;
+  c.identification.method = pinnpc::control::PayloadKnowledge::oracle;
   c.payload.mass_kg = {payload_kg, payload_kg};
   c.excitation.push_force_N = {150.0, 300.0};
   c.excitation.push_margin_s = 0.3;
@@ -237,7 +237,7 @@ TEST(Datagen, RecordedForcesExplainTheMotionThroughTheSrbModel) {
     ps.window_samples = {3};
     ps.input = pinn::PairInput::measured;
     ps.hold = hold;
-    const PairResidual r = pair_model_residual(pinn::read_pairs(rd, {0, 1, 2}, ps), model);
+    const pinn::PairResidual r = pinn::pair_model_residual(pinn::read_pairs(rd, {0, 1, 2}, ps), model);
     EXPECT_GT(r.pairs, 3u * 150u);
     return Eigen::Vector2d(r.rms_error[2] / r.rms_change[2], r.rms_error[3] / r.rms_change[3]);  // v, ω relative
   };
@@ -270,8 +270,8 @@ TEST(Datagen, CompositePayloadModelExplainsTheRotationOfAHeavyPayload) {
   ps.window_samples = {3};
   ps.input = pinn::PairInput::measured;
   const auto pairs = pinn::read_pairs(rd, {0, 1, 2}, ps);
-  const PairResidual paper = pair_model_residual(pairs, model);
-  const PairResidual comp = pair_model_residual(pairs, model, composite);
+  const pinn::PairResidual paper = pinn::pair_model_residual(pairs, model);
+  const pinn::PairResidual comp = pinn::pair_model_residual(pairs, model, composite);
   const double rel_paper = paper.rms_error[3] / paper.rms_change[3], rel_comp = comp.rms_error[3] / comp.rms_change[3];
   std::printf("T = 0.03 s, 100 kg payload, relative ω residual: paper %.3f, composite %.3f\n", rel_paper, rel_comp);
   // Measured: paper 1.83 (worse than predicting no change), composite 0.305 (0.139 for the
@@ -312,7 +312,7 @@ TEST(Datagen, FallenAttemptsAreLoggedAndReplacedNeverKept) {
     EXPECT_EQ(fallen_of_this, r.attempt) << "instance " << r.index;
     // The kept attempt did not fall: its whole record is above the fall height.
     for (std::size_t k = 0; k < r.samples(); ++k)
-      EXPECT_GT(r.x[12 * k + 2], c.fall_height_fraction * r.height_m);
+      EXPECT_GT(r.x[12 * k + 2], c.fall.height_fraction * r.height_m);
     // A replacement keeps the payload draw (uniform payloads), not the excitation.
     EXPECT_EQ(r.payload_mass_kg, 50.0);
   }
