@@ -23,3 +23,7 @@ foreach(d ${test_dirs})
     add_subdirectory(${d})
   endif()
 endforeach()
+
+# No function in src/ longer than 120 lines (scripts/long_functions.py; README "Function length").
+add_test(NAME long_functions COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/long_functions.py --max 120
+         ${CMAKE_SOURCE_DIR}/src)

@@ -401,12 +401,280 @@ std::vector<std::string> history_columns() {
           "val_data", "val_physics", "val_total", "seconds", "val_rollout", "val_force"};
 }
 
+namespace {
+
+// The model file before training: options, the SRB and payload physics, and the
+// normalization from the training split (double). The t feature is scaled for the collocation
+// law U[0, t_max] so that data and physics points share it. The outputs are the rates of what
+// the network predicts: of the whole change (direct form) or of what the SRB step leaves
+// (residual form). sd_in: the input feature σ (for the collocation jitter).
+ModelFile normalized_model(const TrainerSettings& settings, const dynamics::SrbParams& srb, const PairTensors& tr,
+                           double t_max, const torch::Tensor& phi_tr64, const torch::Tensor& delta_tr64,
+                           const torch::Tensor& srb_delta_tr64, torch::Tensor& sd_in) {
+  const bool composite = settings.payload.model == dynamics::PayloadModel::composite;
+  const bool residual = settings.form == ModelForm::residual;
+  auto mu_in = phi_tr64.mean(0);
+  sd_in = safe_std(phi_tr64);
+  mu_in[feat::t] = 0.5 * t_max;
+  sd_in[feat::t] = t_max / std::sqrt(12.0);
+  const auto rates = (residual ? delta_tr64 - srb_delta_tr64 : delta_tr64) / tr.T.unsqueeze(1);
+  ModelFile model;
+  model.activation = settings.activation;
+  model.form = settings.form;
+  model.contact_inputs = settings.contact_inputs;
+  model.force_inputs = settings.force_inputs;
+  model.srb = srb;
+  model.payload = settings.payload;
+  model.t_max = t_max;
+  model.t_min = tr.T.min().item<double>();
+  if (composite) model.payload_offset_z = tr.r_p.select(1, 2).mean().item<double>();
+  model.norm.input_mean = to_vec(mu_in);
+  model.norm.input_std = to_vec(sd_in);
+  model.norm.output_mean = to_vec(rates.mean(0));
+  model.norm.output_std = to_vec(safe_std(rates));
+  model.norm.data_scale = to_vec(safe_std(delta_tr64));
+  return model;
+}
+
+// σ of the collocation jitter per feature (float; undefined without jitter): the features'
+// σ times collocation_jitter (forces: plus collocation_jitter_forces); t and the stance flags
+// are not jittered.
+torch::Tensor jitter_sd_of(const TrainerSettings& settings, const torch::Tensor& sd_in) {
+  torch::Tensor jitter_sd;
+  if (settings.collocation_jitter > 0.0 || settings.collocation_jitter_forces > 0.0) {
+    auto sd = sd_in * settings.collocation_jitter;
+    sd.index_put_({Slice(feat::F, feat::F + 12)}, sd_in.index({Slice(feat::F, feat::F + 12)}) *
+                                                      (settings.collocation_jitter + settings.collocation_jitter_forces));
+    jitter_sd = sd.to(torch::kFloat32);
+    jitter_sd[feat::t] = 0.0;
+    if (settings.contact_inputs)
+      jitter_sd.index_put_({Slice(feat::stance, feat::stance + kNumStanceFeatures)}, 0.0);  // flags stay 0/1
+  }
+  return jitter_sd;
+}
+
+// What both optimizers train on: the training split (float), its bodies, the loss scales.
+struct TrainInputs {
+  const Physics& physics;
+  const TrainerSettings& settings;
+  bool residual = false;
+  double lambda = 0.0, t_max = 0.0;
+  std::int64_t n = 0;
+  torch::Tensor phi, delta, srb_delta, r_p, jitter_sd;
+  PointBodies bodies;
+  Scales sc;
+};
+
+// The validation side: losses on the validation pairs (and fixed collocation points), the
+// selection metrics, the kept (best) weights and the history rows.
+class Selector {
+ public:
+  struct Validation {
+    torch::Tensor phi, delta, phi_c, srb_delta;
+    PointBodies bodies_c;
+    SrbTerm srb_c;
+  };
+
+  Selector(ti::PinnNet& net, const TrainInputs& in, Validation va, const ModelFile& model,
+           std::optional<PairSelectionMetrics>& selection, const ProgressFn& progress, std::function<double()> elapsed)
+      : net_(net), in_(in), va_(std::move(va)), model_(model), selection_(selection), progress_(progress),
+        elapsed_(std::move(elapsed)), best_(clone_params(net)) {}
+
+  // Completes `row` with the validation losses (and, with select_now, the selection metrics),
+  // keeps the weights if they score best, reports it (force_report or every log_every rows).
+  void record(HistoryRow row, bool force_report, bool select_now) {
+    const TrainerSettings& settings = in_.settings;
+    const double lambda = in_.lambda;
+    const EvalLosses v =
+        evaluate(net_, in_.physics, va_.phi, va_.delta, va_.phi_c, va_.bodies_c, in_.sc, va_.srb_delta, va_.srb_c);
+    row.epoch = static_cast<int>(history_.size());
+    row.val_data = v.data;
+    row.val_physics = v.physics;
+    row.val_total = v.data + lambda * v.physics;
+    row.train_total = row.train_data + lambda * row.train_physics;
+    row.val_rollout = row.val_force = std::numeric_limits<double>::quiet_NaN();
+    double score = row.val_total;
+    if (select_now) {
+      ModelFile current = model_;
+      current.layers = net_->export_layers();
+      const SelectionMetrics m = selection_->evaluate(PinnModel(std::move(current), "trainer"));
+      row.val_rollout = m.rollout_ratio;
+      row.val_force = m.force.mean();
+    }
+    if (settings.selection != SelectionCriterion::val_total) {
+      switch (settings.selection) {
+        case SelectionCriterion::rollout: score = row.val_rollout; break;
+        case SelectionCriterion::force_response: score = row.val_force; break;
+        case SelectionCriterion::combined: score = row.val_rollout + settings.selection_force_weight * row.val_force; break;
+        case SelectionCriterion::val_total: break;
+      }
+      if (!std::isfinite(score)) score = std::numeric_limits<double>::infinity();  // not evaluated this row
+    }
+    row.seconds = elapsed_();
+    if (score < best_val_ || (history_.empty() && best_val_ == std::numeric_limits<double>::infinity())) {
+      best_val_ = score;
+      best_ = clone_params(net_);
+      best_row_ = row.epoch;
+      best_losses_ = {row.train_data, row.train_physics, row.train_total, row.val_data, row.val_physics, row.val_total};
+    }
+    history_.push_back(row);
+    if (progress_ && (force_report || row.epoch % settings.log_every == 0)) progress_(row);
+  }
+
+  const std::vector<torch::Tensor>& best() const { return best_; }
+  int best_row() const { return best_row_; }
+  const Losses& best_losses() const { return best_losses_; }
+  const std::vector<HistoryRow>& history() const { return history_; }
+
+ private:
+  ti::PinnNet& net_;
+  const TrainInputs& in_;
+  const Validation va_;
+  const ModelFile& model_;
+  std::optional<PairSelectionMetrics>& selection_;
+  const ProgressFn& progress_;
+  std::function<double()> elapsed_;
+  std::vector<HistoryRow> history_;
+  std::vector<torch::Tensor> best_;
+  double best_val_ = std::numeric_limits<double>::infinity();
+  int best_row_ = 0;
+  Losses best_losses_;
+};
+
+// Adam over shuffled mini-batches, the learning rate decaying geometrically to adam_lr_final;
+// one history row per epoch.
+void adam_phase(const TrainInputs& in, ti::PinnNet& net, Selector& selector) {
+  const TrainerSettings& settings = in.settings;
+  const double lambda = in.lambda;
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(settings.adam_lr));
+  const std::int64_t B = settings.batch_size;
+  for (int e = 0; e < settings.adam_epochs; ++e) {
+    const double frac = settings.adam_epochs > 1 ? double(e) / (settings.adam_epochs - 1) : 0.0;
+    const double lr = settings.adam_lr * std::pow(settings.adam_lr_final / settings.adam_lr, frac);
+    static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options()).lr(lr);
+    const auto perm = torch::randperm(in.n, torch::TensorOptions().dtype(torch::kLong));
+    double sum_d = 0.0, sum_p = 0.0;
+    std::int64_t n_d = 0, n_p = 0;
+    for (std::int64_t i = 0; i < in.n; i += B) {
+      const auto idx = perm.index({Slice(i, std::min(i + B, in.n))});
+      const auto phi_b = in.phi.index_select(0, idx);
+      const std::int64_t nb = idx.size(0);
+      const std::int64_t nc = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nb));
+      const auto phi_c = collocation(phi_b.index({Slice(0, nc)}), in.jitter_sd, in.t_max);
+      const auto idx_c = idx.index({Slice(0, nc)});
+      const PointBodies bodies_c = in.jitter_sd.defined() ? bodies_of(in.physics, phi_c, in.r_p.index_select(0, idx_c))
+                                                          : select(in.bodies, idx_c);
+      adam.zero_grad();
+      const SrbTerm srb_c =
+          in.residual ? srb_term(in.physics, phi_c, in.r_p.index_select(0, idx_c), true) : SrbTerm{};
+      const auto ld =
+          data_sq_sum(net, phi_b, in.delta.index_select(0, idx), in.sc, rows_of(in.srb_delta, idx)) / double(12 * nb);
+      torch::Tensor lp;
+      if (lambda > 0.0) {
+        lp = physics_sq_sum(net, in.physics, phi_c, bodies_c, in.sc, srb_c) / double(12 * nc);
+        (ld + lambda * lp).backward();
+      } else {
+        ld.backward();
+        torch::NoGradGuard ng;
+        lp = physics_sq_sum(net, in.physics, phi_c, bodies_c, in.sc, srb_c) / double(12 * nc);
+      }
+      adam.step();
+      sum_d += ld.item<double>() * nb;
+      sum_p += lp.item<double>() * nc;
+      n_d += nb;
+      n_p += nc;
+    }
+    HistoryRow row;
+    row.phase = 0;
+    row.lr = lr;
+    row.train_data = sum_d / n_d;
+    row.train_physics = sum_p / n_p;
+    selector.record(row, e + 1 == settings.adam_epochs,
+                    (e + 1) % settings.selection_every == 0 || e + 1 == settings.adam_epochs);
+  }
+}
+
+// L-BFGS, full batch on a fixed set of collocation points, from the best Adam weights, in
+// rounds of lbfgs_round iterations (one history row each). Returns the iterations done.
+std::int64_t lbfgs_phase(const TrainInputs& in, ti::PinnNet& net, Selector& selector) {
+  const TrainerSettings& settings = in.settings;
+  const double lambda = in.lambda;
+  std::int64_t lbfgs_done = 0;
+  auto idx = torch::randperm(in.n, torch::TensorOptions().dtype(torch::kLong));
+  if (settings.lbfgs_max_pairs > 0 && settings.lbfgs_max_pairs < in.n) idx = idx.index({Slice(0, settings.lbfgs_max_pairs)});
+  const auto phi_l = in.phi.index_select(0, idx);
+  const auto delta_l = in.delta.index_select(0, idx);
+  const auto srb_delta_l = rows_of(in.srb_delta, idx);
+  const std::int64_t nl = phi_l.size(0);
+  const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
+  const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), in.jitter_sd, in.t_max);
+  const auto idx_lc = idx.index({Slice(0, ncl)});
+  const PointBodies bodies_lc = in.jitter_sd.defined() ? bodies_of(in.physics, phi_lc, in.r_p.index_select(0, idx_lc))
+                                                       : select(in.bodies, idx_lc);
+  const SrbTerm srb_lc = in.residual ? srb_term(in.physics, phi_lc, in.r_p.index_select(0, idx_lc), true) : SrbTerm{};
+  if (settings.adam_epochs > 0) restore_params(net, selector.best());
+  torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
+                                                   .max_iter(settings.lbfgs_round)
+                                                   .history_size(settings.lbfgs_history)
+                                                   .tolerance_grad(1e-12)
+                                                   .tolerance_change(1e-15)
+                                                   .line_search_fn("strong_wolfe"));
+  double last_d = 0.0, last_p = 0.0;
+  auto closure = [&]() -> torch::Tensor {
+    lbfgs.zero_grad();
+    constexpr std::int64_t kChunk = 16384;
+    double d = 0.0, p = 0.0;
+    for (std::int64_t i = 0; i < nl; i += kChunk) {
+      const auto s = Slice(i, std::min(i + kChunk, nl));
+      const auto ld =
+          data_sq_sum(net, phi_l.index({s}), delta_l.index({s}), in.sc, rows_of(srb_delta_l, s)) / double(12 * nl);
+      ld.backward();
+      d += ld.item<double>();
+    }
+    for (std::int64_t i = 0; i < ncl; i += kChunk) {
+      const auto s = Slice(i, std::min(i + kChunk, ncl));
+      const auto rows = torch::arange(i, std::min(i + kChunk, ncl), torch::TensorOptions().dtype(torch::kLong));
+      auto lp = physics_sq_sum(net, in.physics, phi_lc.index({s}), select(bodies_lc, rows), in.sc, rows_of(srb_lc, s)) /
+                double(12 * ncl);
+      if (lambda > 0.0) {
+        (lambda * lp).backward();
+      } else {
+        lp = lp.detach();
+      }
+      p += lp.item<double>();
+    }
+    last_d = d;
+    last_p = p;
+    return torch::tensor(d + lambda * p, torch::TensorOptions().dtype(torch::kDouble));
+  };
+  const int rounds = (settings.lbfgs_iterations + settings.lbfgs_round - 1) / settings.lbfgs_round;
+  for (int r = 0; r < rounds; ++r) {
+    const int iters = std::min(settings.lbfgs_round, settings.lbfgs_iterations - r * settings.lbfgs_round);
+    static_cast<torch::optim::LBFGSOptions&>(lbfgs.param_groups()[0].options()).max_iter(iters).max_eval(iters * 5 / 4 + 1);
+    const std::int64_t before = lbfgs_done;
+    lbfgs.step(closure);
+    for (const auto& kv : lbfgs.state())
+      lbfgs_done = static_cast<const torch::optim::LBFGSParamState&>(*kv.second).n_iter();
+    closure();  // losses at the weights the round ended with
+    HistoryRow row;
+    row.phase = 1;
+    row.train_data = last_d;
+    row.train_physics = last_p;
+    const bool stalled = lbfgs_done == before;
+    selector.record(row, true, true);
+    if (stalled) break;  // converged to the tolerances: further rounds would not move
+  }
+  return lbfgs_done;
+}
+
+}  // namespace
+
 ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const dynamics::SrbParams& srb,
                      const TrainerSettings& settings, const std::string& data_source, const ProgressFn& progress) {
   settings.validate();
   srb.validate("srb");
   const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  auto elapsed = [t_start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
   torch::set_num_threads(settings.threads);
   limit_blas_threads(settings.threads);
   torch::manual_seed(static_cast<std::uint64_t>(settings.seed));
@@ -421,62 +689,32 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   const PairTensors va = to_tensors(val, "val", composite, contact);
   const double t_max = settings.t_max > 0.0 ? settings.t_max : tr.T.max().item<double>();
 
-  // Normalization from the training split (double). The t feature is scaled for the
-  // collocation law U[0, t_max] so that data and physics points share it. The outputs are
-  // the rates of what the network predicts: of the whole change (direct form) or of what the
-  // SRB step leaves (residual form).
   const auto phi_tr64 = ti::features(tr.x0, tr.u, tr.r_c, tr.T, tr.w, tr.stance);
   const auto delta_tr64 = ti::heading_deltas(tr.x0, tr.xT);
   const auto srb_delta_tr64 = srb_deltas(physics, phi_tr64, tr.r_p, residual);
-  auto mu_in = phi_tr64.mean(0);
-  auto sd_in = safe_std(phi_tr64);
-  mu_in[feat::t] = 0.5 * t_max;
-  sd_in[feat::t] = t_max / std::sqrt(12.0);
-  const auto rates = (residual ? delta_tr64 - srb_delta_tr64 : delta_tr64) / tr.T.unsqueeze(1);
-  ModelFile model;
-  model.activation = settings.activation;
-  model.form = settings.form;
-  model.contact_inputs = contact;
-  model.force_inputs = settings.force_inputs;
-  model.srb = srb;
-  model.payload = settings.payload;
-  model.t_max = t_max;
-  model.t_min = tr.T.min().item<double>();
-  if (composite) model.payload_offset_z = tr.r_p.select(1, 2).mean().item<double>();
-  model.norm.input_mean = to_vec(mu_in);
-  model.norm.input_std = to_vec(sd_in);
-  model.norm.output_mean = to_vec(rates.mean(0));
-  model.norm.output_std = to_vec(safe_std(rates));
-  model.norm.data_scale = to_vec(safe_std(delta_tr64));
+  torch::Tensor sd_in;
+  ModelFile model = normalized_model(settings, srb, tr, t_max, phi_tr64, delta_tr64, srb_delta_tr64, sd_in);
 
   const auto f32 = torch::kFloat32;
-  const auto phi_tr = phi_tr64.to(f32);
-  const auto delta_tr = delta_tr64.to(f32);
-  const auto phi_va = ti::features(va.x0, va.u, va.r_c, va.T, va.w, va.stance).to(f32);
-  const auto delta_va = ti::heading_deltas(va.x0, va.xT).to(f32);
-  const auto srb_delta_tr = residual ? srb_delta_tr64.to(f32) : torch::Tensor();
-  const auto srb_delta_va = residual ? srb_deltas(physics, phi_va, va.r_p, true) : torch::Tensor();
+  TrainInputs in{physics, settings, residual, lambda, t_max, tr.n};
+  in.phi = phi_tr64.to(f32);
+  in.delta = delta_tr64.to(f32);
+  Selector::Validation vd;
+  vd.phi = ti::features(va.x0, va.u, va.r_c, va.T, va.w, va.stance).to(f32);
+  vd.delta = ti::heading_deltas(va.x0, va.xT).to(f32);
+  in.srb_delta = residual ? srb_delta_tr64.to(f32) : torch::Tensor();
+  vd.srb_delta = residual ? srb_deltas(physics, vd.phi, va.r_p, true) : torch::Tensor();
   auto row_weight = torch::ones({kNumOutputs}, torch::TensorOptions().dtype(f32));
   row_weight.index_put_({Slice(sx::v, kNumOutputs)}, settings.dynamics_weight);
-  const Scales sc{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32),
-                  row_weight};
-
-  torch::Tensor jitter_sd;
-  if (settings.collocation_jitter > 0.0 || settings.collocation_jitter_forces > 0.0) {
-    auto sd = sd_in * settings.collocation_jitter;
-    sd.index_put_({Slice(feat::F, feat::F + 12)}, sd_in.index({Slice(feat::F, feat::F + 12)}) *
-                                                      (settings.collocation_jitter + settings.collocation_jitter_forces));
-    jitter_sd = sd.to(f32);
-    jitter_sd[feat::t] = 0.0;
-    if (contact) jitter_sd.index_put_({Slice(feat::stance, feat::stance + kNumStanceFeatures)}, 0.0);  // flags stay 0/1
-  }
+  in.sc = Scales{torch::tensor(model.norm.data_scale).to(f32), torch::tensor(model.norm.output_std).to(f32), row_weight};
+  in.jitter_sd = jitter_sd_of(settings, sd_in);
 
   ti::PinnNet net(settings.hidden_layers, settings.hidden_width, settings.activation, model.norm, f32,
                   model.num_features(), settings.force_inputs);
   // Fixed collocation points of the validation physics loss (comparable across epochs).
-  const auto phi_va_c = with_times(phi_va, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
-  const SrbTerm srb_va_c = residual ? srb_term(physics, phi_va_c, va.r_p, true) : SrbTerm{};
-  const auto r_p_tr = tr.r_p.to(f32);
+  vd.phi_c = with_times(vd.phi, torch::rand({va.n}, torch::TensorOptions().dtype(f32)) * t_max);
+  vd.srb_c = residual ? srb_term(physics, vd.phi_c, va.r_p, true) : SrbTerm{};
+  in.r_p = tr.r_p.to(f32);
 
   // Model selection beyond the validation loss: the rollout and force-response metrics of the
   // validation pairs, computed with the Eigen kernel on the current weights.
@@ -491,169 +729,14 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
                                          " consecutive pairs for selection." + to_string(settings.selection) + ", got none");
   // Composite bodies of every training pair and validation point, once (they depend on the
   // inputs only; recomputed per batch when collocation jitter moves m̂_p).
-  const PointBodies bodies_tr = bodies_of(physics, phi_tr, r_p_tr);
-  const PointBodies bodies_va = bodies_of(physics, phi_va_c, va.r_p.to(f32));
+  in.bodies = bodies_of(physics, in.phi, in.r_p);
+  vd.bodies_c = bodies_of(physics, vd.phi_c, va.r_p.to(f32));
 
-  std::vector<HistoryRow> history;
-  std::vector<torch::Tensor> best = clone_params(net);
-  double best_val = std::numeric_limits<double>::infinity();
-  int best_row = 0;
-  Losses best_losses;
-  auto record = [&](HistoryRow row, bool force_report, bool select_now) {
-    const EvalLosses v = evaluate(net, physics, phi_va, delta_va, phi_va_c, bodies_va, sc, srb_delta_va, srb_va_c);
-    row.epoch = static_cast<int>(history.size());
-    row.val_data = v.data;
-    row.val_physics = v.physics;
-    row.val_total = v.data + lambda * v.physics;
-    row.train_total = row.train_data + lambda * row.train_physics;
-    row.val_rollout = row.val_force = std::numeric_limits<double>::quiet_NaN();
-    double score = row.val_total;
-    if (select_now) {
-      ModelFile current = model;
-      current.layers = net->export_layers();
-      const SelectionMetrics m = selection->evaluate(PinnModel(std::move(current), "trainer"));
-      row.val_rollout = m.rollout_ratio;
-      row.val_force = m.force.mean();
-    }
-    if (select_by_metrics) {
-      switch (settings.selection) {
-        case SelectionCriterion::rollout: score = row.val_rollout; break;
-        case SelectionCriterion::force_response: score = row.val_force; break;
-        case SelectionCriterion::combined: score = row.val_rollout + settings.selection_force_weight * row.val_force; break;
-        case SelectionCriterion::val_total: break;
-      }
-      if (!std::isfinite(score)) score = std::numeric_limits<double>::infinity();  // not evaluated this row
-    }
-    row.seconds = elapsed();
-    if (score < best_val || (history.empty() && best_val == std::numeric_limits<double>::infinity())) {
-      best_val = score;
-      best = clone_params(net);
-      best_row = row.epoch;
-      best_losses = {row.train_data, row.train_physics, row.train_total, row.val_data, row.val_physics, row.val_total};
-    }
-    history.push_back(row);
-    if (progress && (force_report || row.epoch % settings.log_every == 0)) progress(row);
-  };
+  Selector selector(net, in, std::move(vd), model, selection, progress, elapsed);
+  adam_phase(in, net, selector);
+  const std::int64_t lbfgs_done = settings.lbfgs_iterations > 0 ? lbfgs_phase(in, net, selector) : 0;
 
-  // ---- Adam ----
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(settings.adam_lr));
-  const std::int64_t B = settings.batch_size;
-  for (int e = 0; e < settings.adam_epochs; ++e) {
-    const double frac = settings.adam_epochs > 1 ? double(e) / (settings.adam_epochs - 1) : 0.0;
-    const double lr = settings.adam_lr * std::pow(settings.adam_lr_final / settings.adam_lr, frac);
-    static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options()).lr(lr);
-    const auto perm = torch::randperm(tr.n, torch::TensorOptions().dtype(torch::kLong));
-    double sum_d = 0.0, sum_p = 0.0;
-    std::int64_t n_d = 0, n_p = 0;
-    for (std::int64_t i = 0; i < tr.n; i += B) {
-      const auto idx = perm.index({Slice(i, std::min(i + B, tr.n))});
-      const auto phi_b = phi_tr.index_select(0, idx);
-      const std::int64_t nb = idx.size(0);
-      const std::int64_t nc = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nb));
-      const auto phi_c = collocation(phi_b.index({Slice(0, nc)}), jitter_sd, t_max);
-      const auto idx_c = idx.index({Slice(0, nc)});
-      const PointBodies bodies_c = jitter_sd.defined() ? bodies_of(physics, phi_c, r_p_tr.index_select(0, idx_c))
-                                                       : select(bodies_tr, idx_c);
-      adam.zero_grad();
-      const SrbTerm srb_c = residual ? srb_term(physics, phi_c, r_p_tr.index_select(0, idx_c), true) : SrbTerm{};
-      const auto ld =
-          data_sq_sum(net, phi_b, delta_tr.index_select(0, idx), sc, rows_of(srb_delta_tr, idx)) / double(12 * nb);
-      torch::Tensor lp;
-      if (lambda > 0.0) {
-        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc, srb_c) / double(12 * nc);
-        (ld + lambda * lp).backward();
-      } else {
-        ld.backward();
-        torch::NoGradGuard ng;
-        lp = physics_sq_sum(net, physics, phi_c, bodies_c, sc, srb_c) / double(12 * nc);
-      }
-      adam.step();
-      sum_d += ld.item<double>() * nb;
-      sum_p += lp.item<double>() * nc;
-      n_d += nb;
-      n_p += nc;
-    }
-    HistoryRow row;
-    row.phase = 0;
-    row.lr = lr;
-    row.train_data = sum_d / n_d;
-    row.train_physics = sum_p / n_p;
-    record(row, e + 1 == settings.adam_epochs,
-           (e + 1) % settings.selection_every == 0 || e + 1 == settings.adam_epochs);
-  }
-
-  // ---- L-BFGS (full batch on a fixed set of collocation points) ----
-  std::int64_t lbfgs_done = 0;
-  if (settings.lbfgs_iterations > 0) {
-    auto idx = torch::randperm(tr.n, torch::TensorOptions().dtype(torch::kLong));
-    if (settings.lbfgs_max_pairs > 0 && settings.lbfgs_max_pairs < tr.n) idx = idx.index({Slice(0, settings.lbfgs_max_pairs)});
-    const auto phi_l = phi_tr.index_select(0, idx);
-    const auto delta_l = delta_tr.index_select(0, idx);
-    const auto srb_delta_l = rows_of(srb_delta_tr, idx);
-    const std::int64_t nl = phi_l.size(0);
-    const std::int64_t ncl = std::max<std::int64_t>(1, std::llround(settings.collocation_fraction * nl));
-    const auto phi_lc = collocation(phi_l.index({Slice(0, ncl)}), jitter_sd, t_max);
-    const auto idx_lc = idx.index({Slice(0, ncl)});
-    const PointBodies bodies_lc = jitter_sd.defined() ? bodies_of(physics, phi_lc, r_p_tr.index_select(0, idx_lc))
-                                                      : select(bodies_tr, idx_lc);
-    const SrbTerm srb_lc = residual ? srb_term(physics, phi_lc, r_p_tr.index_select(0, idx_lc), true) : SrbTerm{};
-    // Start from the best Adam weights.
-    if (settings.adam_epochs > 0) restore_params(net, best);
-    torch::optim::LBFGS lbfgs(net->parameters(), torch::optim::LBFGSOptions(1.0)
-                                                     .max_iter(settings.lbfgs_round)
-                                                     .history_size(settings.lbfgs_history)
-                                                     .tolerance_grad(1e-12)
-                                                     .tolerance_change(1e-15)
-                                                     .line_search_fn("strong_wolfe"));
-    double last_d = 0.0, last_p = 0.0;
-    auto closure = [&]() -> torch::Tensor {
-      lbfgs.zero_grad();
-      constexpr std::int64_t kChunk = 16384;
-      double d = 0.0, p = 0.0;
-      for (std::int64_t i = 0; i < nl; i += kChunk) {
-        const auto s = Slice(i, std::min(i + kChunk, nl));
-        const auto ld =
-            data_sq_sum(net, phi_l.index({s}), delta_l.index({s}), sc, rows_of(srb_delta_l, s)) / double(12 * nl);
-        ld.backward();
-        d += ld.item<double>();
-      }
-      for (std::int64_t i = 0; i < ncl; i += kChunk) {
-        const auto s = Slice(i, std::min(i + kChunk, ncl));
-        const auto rows = torch::arange(i, std::min(i + kChunk, ncl), torch::TensorOptions().dtype(torch::kLong));
-        auto lp =
-            physics_sq_sum(net, physics, phi_lc.index({s}), select(bodies_lc, rows), sc, rows_of(srb_lc, s)) /
-            double(12 * ncl);
-        if (lambda > 0.0) {
-          (lambda * lp).backward();
-        } else {
-          lp = lp.detach();
-        }
-        p += lp.item<double>();
-      }
-      last_d = d;
-      last_p = p;
-      return torch::tensor(d + lambda * p, torch::TensorOptions().dtype(torch::kDouble));
-    };
-    const int rounds = (settings.lbfgs_iterations + settings.lbfgs_round - 1) / settings.lbfgs_round;
-    for (int r = 0; r < rounds; ++r) {
-      const int iters = std::min(settings.lbfgs_round, settings.lbfgs_iterations - r * settings.lbfgs_round);
-      static_cast<torch::optim::LBFGSOptions&>(lbfgs.param_groups()[0].options()).max_iter(iters).max_eval(iters * 5 / 4 + 1);
-      const std::int64_t before = lbfgs_done;
-      lbfgs.step(closure);
-      for (const auto& kv : lbfgs.state())
-        lbfgs_done = static_cast<const torch::optim::LBFGSParamState&>(*kv.second).n_iter();
-      closure();  // losses at the weights the round ended with
-      HistoryRow row;
-      row.phase = 1;
-      row.train_data = last_d;
-      row.train_physics = last_p;
-      const bool stalled = lbfgs_done == before;
-      record(row, true, true);
-      if (stalled) break;  // converged to the tolerances: further rounds would not move
-    }
-  }
-
-  restore_params(net, best);
+  restore_params(net, selector.best());
   model.layers = net->export_layers();
   model.payload_mass_range = {tr.w.select(1, 0).min().item<double>(), tr.w.select(1, 0).max().item<double>()};
   for (int i = 0; i < 3; ++i) {
@@ -666,13 +749,13 @@ ModelFile train_pinn(const TrainingPairs& train, const TrainingPairs& val, const
   rec.physics_weight = lambda;
   rec.epochs_adam = settings.adam_epochs;
   rec.iterations_lbfgs = lbfgs_done;
-  rec.best_epoch = best_row;
+  rec.best_epoch = selector.best_row();
   rec.seconds = elapsed();
   rec.train_pairs = tr.n;
   rec.val_pairs = va.n;
-  rec.losses = best_losses;
+  rec.losses = selector.best_losses();
   rec.history_columns = history_columns();
-  for (const auto& row : history) {
+  for (const auto& row : selector.history()) {
     const auto v = row_values(row);
     rec.history.insert(rec.history.end(), v.begin(), v.end());
   }

@@ -11,8 +11,15 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
       static_cast<int>(row_idx.size()) != col_ptr[n])
     throw std::invalid_argument("SparseLdl::analyze: inconsistent CSC arrays");
   n_ = n;
-  const int nnz = col_ptr[n];
+  order(col_ptr, row_idx);
+  permute(col_ptr, row_idx);
+  elimination_tree();
+  symbolic_rows();
+}
 
+void SparseLdl::order(const std::vector<int>& col_ptr, const std::vector<int>& row_idx) {
+  const int n = n_;
+  const int nnz = col_ptr[n];
   // Fill-reducing ordering of the symmetric pattern (AMD on K + Kᵀ).
   perm_.resize(n);
   iperm_.resize(n);
@@ -33,6 +40,11 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   }
   for (int k = 0; k < n; ++k) iperm_[perm_[k]] = k;
 
+}
+
+void SparseLdl::permute(const std::vector<int>& col_ptr, const std::vector<int>& row_idx) {
+  const int n = n_;
+  const int nnz = col_ptr[n];
   // Permuted upper triangle C = (P K Pᵀ) upper, with the map back to the original entries.
   Cp_.assign(n + 1, 0);
   Ci_.resize(nnz);
@@ -52,6 +64,10 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
       Cmap_[q] = p;
     }
 
+}
+
+void SparseLdl::elimination_tree() {
+  const int n = n_;
   // Elimination tree and column counts of L.
   parent_.assign(n, -1);
   flag_.assign(n, -1);
@@ -79,6 +95,11 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   work_.assign(n, 0.0);
   positive_pivots_ = 0;
 
+}
+
+void SparseLdl::symbolic_rows() {
+  const int n = n_;
+  const int nnz_L = Lp_[n];
   // Symbolic up-looking pass: the pattern of row k of L is the reach of column k of C in the
   // elimination tree. Record each row's columns in the order the elimination visits them
   // (a topological order) and where each entry goes in the columns of L, so that factor()

@@ -28,6 +28,14 @@ class SparseLdl {
   const std::vector<int>& permutation() const { return perm_; }  // perm_[k] = original index
 
  private:
+  // The steps of analyze(): AMD ordering (perm_, iperm_); the permuted upper triangle C and
+  // its map to the input entries; the elimination tree and L's column counts (and the
+  // storage of L); the symbolic rows of L and L by rows.
+  void order(const std::vector<int>& col_ptr, const std::vector<int>& row_idx);
+  void permute(const std::vector<int>& col_ptr, const std::vector<int>& row_idx);
+  void elimination_tree();
+  void symbolic_rows();
+
   int n_ = 0;
   int positive_pivots_ = 0;
   std::vector<int> perm_, iperm_;        // new → original, original → new

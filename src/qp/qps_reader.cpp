@@ -93,327 +93,350 @@ bool valid_field_count(Section sec, const std::vector<std::string_view>& t) {
   }
 }
 
-}  // namespace
+// The parser of one QPS text: the state the sections build up, one method per section, and
+// the assembly of the problem at the end.
+class QpsParser {
+ public:
+  explicit QpsParser(const std::string& file) : ps_{file} { prob_.file = file; }
 
-QpsProblem parse_qps(std::string_view text, const std::string& file) {
-  Parser ps{file};
-  QpsProblem prob;
-  prob.file = file;
+  QpsProblem parse(std::string_view text) {
+    std::size_t pos = 0;
+    while (pos < text.size() && !ended_) {
+      std::size_t end = text.find('\n', pos);
+      if (end == std::string_view::npos) end = text.size();
+      const std::string_view line = text.substr(pos, end - pos);
+      pos = end + 1;
+      ++ps_.line_no;
+      if (line.empty() || line[0] == '*') continue;
+      const bool header = line[0] != ' ' && line[0] != '\t';
+      auto tok = fixed_mode_ && !header ? fixed_fields(line) : split(line);
+      if (tok.empty()) continue;
+      if (header)
+        section_header(line, tok);
+      else
+        data_line(line, std::move(tok));
+    }
+    if (!ended_) {
+      ++ps_.line_no;
+      ps_.fail("ENDATA", "end of file");
+    }
+    if (objective_row_.empty()) {
+      ps_.line_no = 1;
+      ps_.fail("an objective row (type N) in ROWS", "none");
+    }
+    assemble_constraints();
+    assemble_bounds();
+    assemble_quadratic();
+    return std::move(prob_);
+  }
 
-  std::unordered_map<std::string, int> row_index;   // name → constraint row (N rows: -1)
-  std::unordered_map<std::string, RowType> row_type;
-  std::string objective_row;
-  std::vector<RowType> types;
-  std::unordered_map<std::string, int> col_index;
-  std::vector<Eigen::Triplet<double, int>> a_trips;
-  std::vector<double> c;
-  std::vector<double> rhs;
-  std::vector<bool> has_range;
-  std::vector<double> range;
-  std::vector<double> var_lo, var_up;
-  std::vector<bool> lower_set;
+ private:
   struct QEntry {
     int a, b;
     double v;
     int line;
   };
-  std::vector<QEntry> q_entries;  // as listed: (column, column, value, line)
-  bool in_qmatrix = false;
-  bool fixed_mode = false;
-  bool ended = false;
-  Section sec = Section::none;
 
-  auto column = [&](std::string_view name) -> int {
-    const auto it = col_index.find(std::string(name));
-    if (it == col_index.end()) ps.fail("a column defined in COLUMNS", quoted(name));
+  int column(std::string_view name) const {
+    const auto it = col_index_.find(std::string(name));
+    if (it == col_index_.end()) ps_.fail("a column defined in COLUMNS", quoted(name));
     return it->second;
-  };
-  auto row = [&](std::string_view name, bool allow_objective) -> int {
-    const auto it = row_type.find(std::string(name));
-    if (it == row_type.end()) ps.fail("a row defined in ROWS", quoted(name));
+  }
+
+  int row(std::string_view name, bool allow_objective) const {
+    const auto it = row_type_.find(std::string(name));
+    if (it == row_type_.end()) ps_.fail("a row defined in ROWS", quoted(name));
     if (it->second == RowType::objective || it->second == RowType::free) {
-      if (!allow_objective) ps.fail("a constraint row", "objective/free row " + quoted(name));
+      if (!allow_objective) ps_.fail("a constraint row", "objective/free row " + quoted(name));
       return -1;
     }
-    return row_index.at(std::string(name));
-  };
+    return row_index_.at(std::string(name));
+  }
 
-  std::size_t pos = 0;
-  while (pos < text.size() && !ended) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++ps.line_no;
-    if (line.empty() || line[0] == '*') continue;
-    const bool header = line[0] != ' ' && line[0] != '\t';
-    auto tok = fixed_mode && !header ? fixed_fields(line) : split(line);
-    if (tok.empty()) continue;
-
-    if (header) {
-      const std::string_view h = tok[0];
-      if (h == "NAME") {
-        sec = Section::name;
-        const std::size_t b = line.find_first_not_of(" \t", 4);
-        if (b != std::string_view::npos) {
-          std::string_view rest = line.substr(b);
-          while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\r' || rest.back() == '\t'))
-            rest.remove_suffix(1);
-          prob.name = std::string(rest);
-        }
-      } else if (h == "ROWS") {
-        sec = Section::rows;
-      } else if (h == "COLUMNS") {
-        sec = Section::columns;
-      } else if (h == "RHS") {
-        sec = Section::rhs;
-      } else if (h == "RANGES") {
-        sec = Section::ranges;
-      } else if (h == "BOUNDS") {
-        sec = Section::bounds;
-      } else if (h == "QUADOBJ" || h == "QMATRIX") {
-        if (prob.quadobj_line != 0) ps.fail("one QUADOBJ/QMATRIX section", "a second one");
-        sec = h == "QUADOBJ" ? Section::quadobj : Section::qmatrix;
-        in_qmatrix = sec == Section::qmatrix;
-        prob.quadobj_line = ps.line_no;
-      } else if (h == "ENDATA") {
-        ended = true;
-      } else {
-        ps.fail("a section name (NAME, ROWS, COLUMNS, RHS, RANGES, BOUNDS, QUADOBJ, QMATRIX, ENDATA)",
-                quoted(h));
+  void section_header(std::string_view line, const std::vector<std::string_view>& tok) {
+    const std::string_view h = tok[0];
+    if (h == "NAME") {
+      sec_ = Section::name;
+      const std::size_t b = line.find_first_not_of(" \t", 4);
+      if (b != std::string_view::npos) {
+        std::string_view rest = line.substr(b);
+        while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\r' || rest.back() == '\t'))
+          rest.remove_suffix(1);
+        prob_.name = std::string(rest);
       }
-      if (tok.size() > 1 && sec != Section::name)
-        ps.fail("nothing after the section name " + std::string(h), quoted(tok[1]));
-      continue;
+    } else if (h == "ROWS") {
+      sec_ = Section::rows;
+    } else if (h == "COLUMNS") {
+      sec_ = Section::columns;
+    } else if (h == "RHS") {
+      sec_ = Section::rhs;
+    } else if (h == "RANGES") {
+      sec_ = Section::ranges;
+    } else if (h == "BOUNDS") {
+      sec_ = Section::bounds;
+    } else if (h == "QUADOBJ" || h == "QMATRIX") {
+      if (prob_.quadobj_line != 0) ps_.fail("one QUADOBJ/QMATRIX section", "a second one");
+      sec_ = h == "QUADOBJ" ? Section::quadobj : Section::qmatrix;
+      in_qmatrix_ = sec_ == Section::qmatrix;
+      prob_.quadobj_line = ps_.line_no;
+    } else if (h == "ENDATA") {
+      ended_ = true;
+    } else {
+      ps_.fail("a section name (NAME, ROWS, COLUMNS, RHS, RANGES, BOUNDS, QUADOBJ, QMATRIX, ENDATA)", quoted(h));
     }
+    if (tok.size() > 1 && sec_ != Section::name)
+      ps_.fail("nothing after the section name " + std::string(h), quoted(tok[1]));
+  }
 
+  void data_line(std::string_view line, std::vector<std::string_view> tok) {
     // Free format first; a line whose field count does not fit is read as fixed format
     // (names with spaces). A row name with a space switches the whole file to fixed format.
-    if (!fixed_mode && !valid_field_count(sec, tok)) {
+    if (!fixed_mode_ && !valid_field_count(sec_, tok)) {
       auto fixed = fixed_fields(line);
-      if (valid_field_count(sec, fixed)) {
+      if (valid_field_count(sec_, fixed)) {
         tok = std::move(fixed);
-        if (sec == Section::rows && tok[1].find(' ') != std::string_view::npos) fixed_mode = true;
+        if (sec_ == Section::rows && tok[1].find(' ') != std::string_view::npos) fixed_mode_ = true;
       }
     }
-
-    switch (sec) {
+    switch (sec_) {
       case Section::none:
       case Section::name:
-      case Section::endata:
-        ps.fail("a section header", "data line " + quoted(tok[0]));
-      case Section::rows: {
-        if (tok.size() != 2) ps.fail("'TYPE NAME' (2 fields)", std::to_string(tok.size()) + " fields");
-        const std::string name(tok[1]);
-        if (row_type.count(name)) ps.fail("a new row name", "duplicate row " + quoted(name));
-        RowType t;
-        if (tok[0] == "N") {
-          t = objective_row.empty() ? RowType::objective : RowType::free;
-          if (objective_row.empty()) objective_row = name;
-        } else if (tok[0] == "E") {
-          t = RowType::equal;
-        } else if (tok[0] == "L") {
-          t = RowType::less;
-        } else if (tok[0] == "G") {
-          t = RowType::greater;
-        } else {
-          ps.fail("a row type N, E, L or G", quoted(tok[0]));
-        }
-        row_type[name] = t;
-        if (t != RowType::objective && t != RowType::free) {
-          row_index[name] = static_cast<int>(types.size());
-          types.push_back(t);
-          prob.row_names.push_back(name);
-        }
-        break;
-      }
-      case Section::columns: {
-        if (tok.size() >= 2 && tok[1] == "'MARKER'")
-          ps.fail("continuous columns (integer MARKER lines are not supported)", quoted(tok[2 < tok.size() ? 2 : 1]));
-        if (tok.size() != 3 && tok.size() != 5)
-          ps.fail("'COLUMN ROW VALUE [ROW VALUE]' (3 or 5 fields)", std::to_string(tok.size()) + " fields");
-        const std::string cname(tok[0]);
-        int j;
-        const auto it = col_index.find(cname);
-        if (it == col_index.end()) {
-          j = static_cast<int>(c.size());
-          col_index[cname] = j;
-          prob.variable_names.push_back(cname);
-          c.push_back(0.0);
-        } else {
-          j = it->second;
-        }
-        for (std::size_t k = 1; k + 1 < tok.size(); k += 2) {
-          const int i = row(tok[k], true);
-          const double v = ps.number(tok[k + 1]);
-          if (!std::isfinite(v)) ps.fail("a finite coefficient", quoted(tok[k + 1]));
-          if (i < 0) {
-            if (tok[k] == objective_row) c[j] += v;
-          } else {
-            a_trips.emplace_back(i, j, v);
-          }
-        }
-        break;
-      }
+      case Section::endata: ps_.fail("a section header", "data line " + quoted(tok[0]));
+      case Section::rows: rows_line(tok); break;
+      case Section::columns: columns_line(tok); break;
       case Section::rhs:
-      case Section::ranges: {
-        // Optional set name: 3 or 5 fields with it, 2 or 4 without.
-        const std::size_t first = (tok.size() == 3 || tok.size() == 5) ? 1 : 0;
-        if (tok.size() < 2 || tok.size() > 5)
-          ps.fail("'[SET] ROW VALUE [ROW VALUE]'", std::to_string(tok.size()) + " fields");
-        if (rhs.empty()) {
-          rhs.assign(types.size(), 0.0);
-          has_range.assign(types.size(), false);
-          range.assign(types.size(), 0.0);
-        }
-        for (std::size_t k = first; k + 1 < tok.size(); k += 2) {
-          const bool is_rhs = sec == Section::rhs;
-          const int i = row(tok[k], is_rhs);
-          const double v = ps.number(tok[k + 1]);
-          if (i < 0) {
-            if (tok[k] == objective_row) prob.objective_constant = -v;
-            continue;
-          }
-          if (is_rhs) {
-            rhs[i] = v;
-          } else {
-            has_range[i] = true;
-            range[i] = v;
-          }
-        }
-        break;
-      }
-      case Section::bounds: {
-        if (var_lo.empty()) {
-          var_lo.assign(c.size(), 0.0);
-          var_up.assign(c.size(), kInf);
-          lower_set.assign(c.size(), false);
-        }
-        const std::string_view type = tok[0];
-        const bool needs_value = type == "UP" || type == "LO" || type == "FX";
-        const bool no_value = type == "FR" || type == "MI" || type == "PL";
-        if (!needs_value && !no_value)
-          ps.fail("a bound type UP, LO, FX, FR, MI or PL", quoted(type));
-        const std::size_t with_set = needs_value ? 4 : 3;
-        if (tok.size() != with_set && tok.size() != with_set - 1)
-          ps.fail("'TYPE [SET] COLUMN" + std::string(needs_value ? " VALUE'" : "'"),
-                  std::to_string(tok.size()) + " fields");
-        const std::size_t ci = tok.size() == with_set ? 2 : 1;
-        const int j = column(tok[ci]);
-        const double v = needs_value ? ps.number(tok[ci + 1]) : 0.0;
-        if (type == "UP") {
-          var_up[j] = v;
-          if (v < 0.0 && !lower_set[j] && var_lo[j] == 0.0) var_lo[j] = -kInf;
-        } else if (type == "LO") {
-          var_lo[j] = v;
-          lower_set[j] = true;
-        } else if (type == "FX") {
-          var_lo[j] = var_up[j] = v;
-          lower_set[j] = true;
-        } else if (type == "FR") {
-          var_lo[j] = -kInf;
-          var_up[j] = kInf;
-          lower_set[j] = true;
-        } else if (type == "MI") {
-          var_lo[j] = -kInf;
-          lower_set[j] = true;
-        } else {
-          var_up[j] = kInf;
-        }
-        break;
-      }
+      case Section::ranges: rhs_line(tok, sec_ == Section::rhs); break;
+      case Section::bounds: bounds_line(tok); break;
       case Section::quadobj:
-      case Section::qmatrix: {
-        if (tok.size() != 3) ps.fail("'COLUMN COLUMN VALUE' (3 fields)", std::to_string(tok.size()) + " fields");
-        const int a = column(tok[0]), b = column(tok[1]);
-        const double v = ps.number(tok[2]);
-        if (!std::isfinite(v)) ps.fail("a finite coefficient", quoted(tok[2]));
-        q_entries.push_back({a, b, v, ps.line_no});
-        break;
+      case Section::qmatrix: quadratic_line(tok); break;
+    }
+  }
+
+  void rows_line(const std::vector<std::string_view>& tok) {
+    if (tok.size() != 2) ps_.fail("'TYPE NAME' (2 fields)", std::to_string(tok.size()) + " fields");
+    const std::string name(tok[1]);
+    if (row_type_.count(name)) ps_.fail("a new row name", "duplicate row " + quoted(name));
+    RowType t;
+    if (tok[0] == "N") {
+      t = objective_row_.empty() ? RowType::objective : RowType::free;
+      if (objective_row_.empty()) objective_row_ = name;
+    } else if (tok[0] == "E") {
+      t = RowType::equal;
+    } else if (tok[0] == "L") {
+      t = RowType::less;
+    } else if (tok[0] == "G") {
+      t = RowType::greater;
+    } else {
+      ps_.fail("a row type N, E, L or G", quoted(tok[0]));
+    }
+    row_type_[name] = t;
+    if (t != RowType::objective && t != RowType::free) {
+      row_index_[name] = static_cast<int>(types_.size());
+      types_.push_back(t);
+      prob_.row_names.push_back(name);
+    }
+  }
+
+  void columns_line(const std::vector<std::string_view>& tok) {
+    if (tok.size() >= 2 && tok[1] == "'MARKER'")
+      ps_.fail("continuous columns (integer MARKER lines are not supported)", quoted(tok[2 < tok.size() ? 2 : 1]));
+    if (tok.size() != 3 && tok.size() != 5)
+      ps_.fail("'COLUMN ROW VALUE [ROW VALUE]' (3 or 5 fields)", std::to_string(tok.size()) + " fields");
+    const std::string cname(tok[0]);
+    int j;
+    const auto it = col_index_.find(cname);
+    if (it == col_index_.end()) {
+      j = static_cast<int>(c_.size());
+      col_index_[cname] = j;
+      prob_.variable_names.push_back(cname);
+      c_.push_back(0.0);
+    } else {
+      j = it->second;
+    }
+    for (std::size_t k = 1; k + 1 < tok.size(); k += 2) {
+      const int i = row(tok[k], true);
+      const double v = ps_.number(tok[k + 1]);
+      if (!std::isfinite(v)) ps_.fail("a finite coefficient", quoted(tok[k + 1]));
+      if (i < 0) {
+        if (tok[k] == objective_row_) c_[j] += v;
+      } else {
+        a_trips_.emplace_back(i, j, v);
       }
     }
   }
-  if (!ended) {
-    ++ps.line_no;
-    ps.fail("ENDATA", "end of file");
-  }
-  if (objective_row.empty()) {
-    ps.line_no = 1;
-    ps.fail("an objective row (type N) in ROWS", "none");
+
+  // RHS (is_rhs) or RANGES.
+  void rhs_line(const std::vector<std::string_view>& tok, bool is_rhs) {
+    // Optional set name: 3 or 5 fields with it, 2 or 4 without.
+    const std::size_t first = (tok.size() == 3 || tok.size() == 5) ? 1 : 0;
+    if (tok.size() < 2 || tok.size() > 5) ps_.fail("'[SET] ROW VALUE [ROW VALUE]'", std::to_string(tok.size()) + " fields");
+    if (rhs_.empty()) {
+      rhs_.assign(types_.size(), 0.0);
+      has_range_.assign(types_.size(), false);
+      range_.assign(types_.size(), 0.0);
+    }
+    for (std::size_t k = first; k + 1 < tok.size(); k += 2) {
+      const int i = row(tok[k], is_rhs);
+      const double v = ps_.number(tok[k + 1]);
+      if (i < 0) {
+        if (tok[k] == objective_row_) prob_.objective_constant = -v;
+        continue;
+      }
+      if (is_rhs) {
+        rhs_[i] = v;
+      } else {
+        has_range_[i] = true;
+        range_[i] = v;
+      }
+    }
   }
 
-  const int n = static_cast<int>(c.size());
-  const int m = static_cast<int>(types.size());
-  if (rhs.empty()) {
-    rhs.assign(m, 0.0);
-    has_range.assign(m, false);
-    range.assign(m, 0.0);
-  }
-  if (var_lo.empty()) {
-    var_lo.assign(n, 0.0);
-    var_up.assign(n, kInf);
-  }
-  prob.c = Eigen::Map<const Eigen::VectorXd>(c.data(), n);
-  prob.A.resize(m, n);
-  prob.A.setFromTriplets(a_trips.begin(), a_trips.end());
-  prob.A.makeCompressed();
-  prob.row_lower.resize(m);
-  prob.row_upper.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double b = rhs[i], r = range[i];
-    double lo = b, up = b;
-    switch (types[i]) {
-      case RowType::equal:
-        if (has_range[i]) {
-          if (r >= 0.0) up = b + r;
-          else lo = b + r;
-        }
-        break;
-      case RowType::less:
-        lo = has_range[i] ? b - std::abs(r) : -kInf;
-        break;
-      case RowType::greater:
-        up = has_range[i] ? b + std::abs(r) : kInf;
-        break;
-      default:
-        break;
+  void bounds_line(const std::vector<std::string_view>& tok) {
+    if (var_lo_.empty()) {
+      var_lo_.assign(c_.size(), 0.0);
+      var_up_.assign(c_.size(), kInf);
+      lower_set_.assign(c_.size(), false);
     }
-    prob.row_lower[i] = lo;
-    prob.row_upper[i] = up;
-  }
-  prob.var_lower = Eigen::Map<const Eigen::VectorXd>(var_lo.data(), n);
-  prob.var_upper = Eigen::Map<const Eigen::VectorXd>(var_up.data(), n);
-  for (int j = 0; j < n; ++j)
-    if (prob.var_lower[j] > prob.var_upper[j]) {
-      ps.line_no = 0;
-      throw InputError(file, "BOUNDS", "expected lower ≤ upper for column " + quoted(prob.variable_names[j]) +
-                                           ", got " + std::to_string(prob.var_lower[j]) + " > " +
-                                           std::to_string(prob.var_upper[j]));
+    const std::string_view type = tok[0];
+    const bool needs_value = type == "UP" || type == "LO" || type == "FX";
+    const bool no_value = type == "FR" || type == "MI" || type == "PL";
+    if (!needs_value && !no_value) ps_.fail("a bound type UP, LO, FX, FR, MI or PL", quoted(type));
+    const std::size_t with_set = needs_value ? 4 : 3;
+    if (tok.size() != with_set && tok.size() != with_set - 1)
+      ps_.fail("'TYPE [SET] COLUMN" + std::string(needs_value ? " VALUE'" : "'"), std::to_string(tok.size()) + " fields");
+    const std::size_t ci = tok.size() == with_set ? 2 : 1;
+    const int j = column(tok[ci]);
+    const double v = needs_value ? ps_.number(tok[ci + 1]) : 0.0;
+    if (type == "UP") {
+      var_up_[j] = v;
+      if (v < 0.0 && !lower_set_[j] && var_lo_[j] == 0.0) var_lo_[j] = -kInf;
+    } else if (type == "LO") {
+      var_lo_[j] = v;
+      lower_set_[j] = true;
+    } else if (type == "FX") {
+      var_lo_[j] = var_up_[j] = v;
+      lower_set_[j] = true;
+    } else if (type == "FR") {
+      var_lo_[j] = -kInf;
+      var_up_[j] = kInf;
+      lower_set_[j] = true;
+    } else if (type == "MI") {
+      var_lo_[j] = -kInf;
+      lower_set_[j] = true;
+    } else {
+      var_up_[j] = kInf;
     }
+  }
 
-  std::sort(q_entries.begin(), q_entries.end(), [](const QEntry& x, const QEntry& y) {
-    return std::tie(x.a, x.b, x.line) < std::tie(y.a, y.b, y.line);
-  });
-  for (std::size_t k = 1; k < q_entries.size(); ++k)
-    if (q_entries[k].a == q_entries[k - 1].a && q_entries[k].b == q_entries[k - 1].b) {
-      ps.line_no = q_entries[k].line;
-      ps.fail("each (column, column) entry once", "a repeat of line " + std::to_string(q_entries[k - 1].line));
-    }
-  const auto listed = [&](int a, int b) {
-    return std::binary_search(q_entries.begin(), q_entries.end(), QEntry{a, b, 0.0, 0},
-                              [](const QEntry& x, const QEntry& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
-  };
-  std::vector<Eigen::Triplet<double, int>> q_trips;
-  q_trips.reserve(2 * q_entries.size());
-  for (const QEntry& e : q_entries) {
-    q_trips.emplace_back(e.a, e.b, e.v);
-    if (!in_qmatrix && e.a != e.b && !listed(e.b, e.a)) q_trips.emplace_back(e.b, e.a, e.v);
+  void quadratic_line(const std::vector<std::string_view>& tok) {
+    if (tok.size() != 3) ps_.fail("'COLUMN COLUMN VALUE' (3 fields)", std::to_string(tok.size()) + " fields");
+    const int a = column(tok[0]), b = column(tok[1]);
+    const double v = ps_.number(tok[2]);
+    if (!std::isfinite(v)) ps_.fail("a finite coefficient", quoted(tok[2]));
+    q_entries_.push_back({a, b, v, ps_.line_no});
   }
-  prob.Q.resize(n, n);
-  prob.Q.setFromTriplets(q_trips.begin(), q_trips.end());
-  prob.Q.makeCompressed();
-  return prob;
-}
+
+  // c, A and the row bounds from RHS and RANGES.
+  void assemble_constraints() {
+    const int n = static_cast<int>(c_.size());
+    const int m = static_cast<int>(types_.size());
+    if (rhs_.empty()) {
+      rhs_.assign(m, 0.0);
+      has_range_.assign(m, false);
+      range_.assign(m, 0.0);
+    }
+    prob_.c = Eigen::Map<const Eigen::VectorXd>(c_.data(), n);
+    prob_.A.resize(m, n);
+    prob_.A.setFromTriplets(a_trips_.begin(), a_trips_.end());
+    prob_.A.makeCompressed();
+    prob_.row_lower.resize(m);
+    prob_.row_upper.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const double b = rhs_[i], r = range_[i];
+      double lo = b, up = b;
+      switch (types_[i]) {
+        case RowType::equal:
+          if (has_range_[i]) {
+            if (r >= 0.0) up = b + r;
+            else lo = b + r;
+          }
+          break;
+        case RowType::less: lo = has_range_[i] ? b - std::abs(r) : -kInf; break;
+        case RowType::greater: up = has_range_[i] ? b + std::abs(r) : kInf; break;
+        default: break;
+      }
+      prob_.row_lower[i] = lo;
+      prob_.row_upper[i] = up;
+    }
+  }
+
+  void assemble_bounds() {
+    const int n = static_cast<int>(c_.size());
+    if (var_lo_.empty()) {
+      var_lo_.assign(n, 0.0);
+      var_up_.assign(n, kInf);
+    }
+    prob_.var_lower = Eigen::Map<const Eigen::VectorXd>(var_lo_.data(), n);
+    prob_.var_upper = Eigen::Map<const Eigen::VectorXd>(var_up_.data(), n);
+    for (int j = 0; j < n; ++j)
+      if (prob_.var_lower[j] > prob_.var_upper[j]) {
+        ps_.line_no = 0;
+        throw InputError(ps_.file, "BOUNDS", "expected lower ≤ upper for column " + quoted(prob_.variable_names[j]) +
+                                                 ", got " + std::to_string(prob_.var_lower[j]) + " > " +
+                                                 std::to_string(prob_.var_upper[j]));
+      }
+  }
+
+  // Q from the listed entries (QUADOBJ: each also sets its mirror unless that is listed).
+  void assemble_quadratic() {
+    const int n = static_cast<int>(c_.size());
+    std::sort(q_entries_.begin(), q_entries_.end(), [](const QEntry& x, const QEntry& y) {
+      return std::tie(x.a, x.b, x.line) < std::tie(y.a, y.b, y.line);
+    });
+    for (std::size_t k = 1; k < q_entries_.size(); ++k)
+      if (q_entries_[k].a == q_entries_[k - 1].a && q_entries_[k].b == q_entries_[k - 1].b) {
+        ps_.line_no = q_entries_[k].line;
+        ps_.fail("each (column, column) entry once", "a repeat of line " + std::to_string(q_entries_[k - 1].line));
+      }
+    const auto listed = [&](int a, int b) {
+      return std::binary_search(q_entries_.begin(), q_entries_.end(), QEntry{a, b, 0.0, 0},
+                                [](const QEntry& x, const QEntry& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+    };
+    std::vector<Eigen::Triplet<double, int>> q_trips;
+    q_trips.reserve(2 * q_entries_.size());
+    for (const QEntry& e : q_entries_) {
+      q_trips.emplace_back(e.a, e.b, e.v);
+      if (!in_qmatrix_ && e.a != e.b && !listed(e.b, e.a)) q_trips.emplace_back(e.b, e.a, e.v);
+    }
+    prob_.Q.resize(n, n);
+    prob_.Q.setFromTriplets(q_trips.begin(), q_trips.end());
+    prob_.Q.makeCompressed();
+  }
+
+  Parser ps_;
+  QpsProblem prob_;
+  std::unordered_map<std::string, int> row_index_;  // name → constraint row (N rows: -1)
+  std::unordered_map<std::string, RowType> row_type_;
+  std::string objective_row_;
+  std::vector<RowType> types_;
+  std::unordered_map<std::string, int> col_index_;
+  std::vector<Eigen::Triplet<double, int>> a_trips_;
+  std::vector<double> c_;
+  std::vector<double> rhs_;
+  std::vector<bool> has_range_;
+  std::vector<double> range_;
+  std::vector<double> var_lo_, var_up_;
+  std::vector<bool> lower_set_;
+  std::vector<QEntry> q_entries_;  // as listed: (column, column, value, line)
+  bool in_qmatrix_ = false;
+  bool fixed_mode_ = false;
+  bool ended_ = false;
+  Section sec_ = Section::none;
+};
+
+}  // namespace
+
+QpsProblem parse_qps(std::string_view text, const std::string& file) { return QpsParser(file).parse(text); }
 
 QpsProblem read_qps(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

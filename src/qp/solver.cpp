@@ -129,8 +129,30 @@ bool has_solution(Status s) {
 void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const SparseMatrix& A_in,
                    const Eigen::VectorXd& l, const Eigen::VectorXd& u, const Settings& settings) {
   const auto t0 = Clock::now();
+  // As OSQP's osqp_setup: validate the data and settings, store the data, scale it, form and
+  // factor the KKT matrix, allocate the iterates.
   settings.validate();
   set_up_ = false;
+  validate_data(P_in, q, A_in, l, u);
+  SparseMatrix P = P_in, A = A_in;
+  P.makeCompressed();
+  A.makeCompressed();
+  if (!all_finite(P.valuePtr(), P.nonZeros())) bad_data("P", "finite values", "NaN or inf");
+  if (!all_finite(A.valuePtr(), A.nonZeros())) bad_data("A", "finite values", "NaN or inf");
+
+  settings_ = settings;
+  n_ = static_cast<int>(P.rows());
+  m_ = static_cast<int>(A.rows());
+  store_data(P, q, A, l, u);
+  scale_data();
+  form_kkt();
+  init_rho_and_factor();
+  allocate_iterates();
+  result_.setup_ms = ms_since(t0);
+}
+
+void Solver::validate_data(const SparseMatrix& P_in, const Eigen::VectorXd& q, const SparseMatrix& A_in,
+                           const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
   const Eigen::Index n = P_in.rows();
   if (n < 1 || P_in.cols() != n) bad_data("P", "a square matrix with n ≥ 1", dims(P_in.rows(), P_in.cols()));
   if (q.size() != n) bad_data("q", "size " + std::to_string(n), std::to_string(q.size()));
@@ -143,16 +165,12 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
     if (std::isnan(l[i]) || std::isnan(u[i]) || l[i] > u[i])
       bad_data("l, u", "l[i] ≤ u[i]", "l[" + std::to_string(i) + "] = " + std::to_string(l[i]) +
                                           ", u[" + std::to_string(i) + "] = " + std::to_string(u[i]));
-  SparseMatrix P = P_in, A = A_in;
-  P.makeCompressed();
-  A.makeCompressed();
-  if (!all_finite(P.valuePtr(), P.nonZeros())) bad_data("P", "finite values", "NaN or inf");
-  if (!all_finite(A.valuePtr(), A.nonZeros())) bad_data("A", "finite values", "NaN or inf");
+}
 
-  settings_ = settings;
-  n_ = static_cast<int>(n);
-  m_ = static_cast<int>(m);
-
+// The unscaled data: P's upper triangle (and the maps from the given entries to it), A, q, l, u.
+void Solver::store_data(const SparseMatrix& P, const Eigen::VectorXd& q, const SparseMatrix& A,
+                        const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+  const Eigen::Index n = n_, m = m_;
   // Upper-triangle pattern of P: the given upper entries and the mirrors of given lower ones.
   P_in_p_.assign(P.outerIndexPtr(), P.outerIndexPtr() + n + 1);
   P_in_i_.assign(P.innerIndexPtr(), P.innerIndexPtr() + P.nonZeros());
@@ -200,6 +218,10 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   clamp_infinity(l, l0_);
   clamp_infinity(u, u0_);
 
+}
+
+void Solver::scale_data() {
+  const Eigen::Index n = n_, m = m_;
   // Scaled copies and scaling work vectors.
   P_ = P0_;
   A_ = A0_;
@@ -219,6 +241,9 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   E_old_.resize(m);
   rescale();
 
+}
+
+void Solver::form_kkt() {
   // KKT pattern, upper triangle: [P + σI, Aᵀ; A, −diag(1/ρ)] stored as columns of [P; ·] and
   // [Aᵀ; −1/ρ] (column n+i holds row i of A).
   const int nk = n_ + m_;
@@ -268,6 +293,10 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   ldl_.analyze(nk, Kp_, Ki_);
   ldl_pol_ = ldl_;
 
+}
+
+void Solver::init_rho_and_factor() {
+  const Eigen::Index m = m_;
   rho_ = std::clamp(settings_.rho, settings_.rho_min, settings_.rho_max);
   constr_type_.assign(m, 2);  // no type yet: set_rho_vector() assigns all
   rho_vec_.resize(m);
@@ -276,6 +305,11 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   assemble_kkt_values();
   refactor();
 
+}
+
+void Solver::allocate_iterates() {
+  const Eigen::Index n = n_, m = m_;
+  const int nk = n_ + m_;
   x_.setZero(n);
   x_prev_.setZero(n);
   z_.setZero(m);
@@ -310,7 +344,6 @@ void Solver::setup(const SparseMatrix& P_in, const Eigen::VectorXd& q, const Spa
   update_ms_ = 0.0;
   factorizations_ = 0;  // setup's own factorization is not counted
   set_up_ = true;
-  result_.setup_ms = ms_since(t0);
 }
 
 bool Solver::load_P_values(const SparseMatrix& P, UpdateStatus& st) {

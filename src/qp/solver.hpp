@@ -67,6 +67,15 @@ class Solver {
     std::vector<int> p, i;
     std::vector<double> x;
   };
+  // The parts of setup(), in order (OSQP's osqp_setup: validate, store, scale, KKT, factor).
+  static void validate_data(const SparseMatrix& P, const Eigen::VectorXd& q, const SparseMatrix& A,
+                            const Eigen::VectorXd& l, const Eigen::VectorXd& u);
+  void store_data(const SparseMatrix& P, const Eigen::VectorXd& q, const SparseMatrix& A, const Eigen::VectorXd& l,
+                  const Eigen::VectorXd& u);
+  void scale_data();                  // allocates the scaled copies, then rescale()
+  void form_kkt();                    // the KKT pattern and its symbolic factorization
+  void init_rho_and_factor();         // ρ per row, KKT values, numeric factorization
+  void allocate_iterates();           // ADMM iterates, polish work, the result
   void rescale();                     // equilibration from the unscaled data
   bool set_rho_vector();              // constraint types and ρ per row; true if types changed
   void assemble_kkt_values();         // ADMM KKT values from P̂, Â, σ, ρ
