@@ -13,6 +13,7 @@
 #include "experiments/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::AcqlController;
@@ -56,38 +57,25 @@ struct TrotRun {
 // Runs the acql controller for `duration` s; RMSEs over the trot as the runner computes them.
 TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings& st,
              std::vector<sim::PayloadEvent> events = {}, const std::array<double, 3>& probes = {}) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = m_p;
-  p.com_offset_B = offset;
-  s.set_payload(p);
-  s.set_events({}, std::move(events));
-  AcqlController c(s.description(), st);
-  c.reset(s.measure());
-  Vec12 tau;
+  test_support::Robot rig(2.95, m_p, offset);
+  rig.sim.set_events({}, std::move(events));
+  AcqlController c(rig.sim.description(), st);
   TrotRun r;
   double sp = 0.0, so = 0.0;
   long n = 0;
-  const long steps = std::lround(duration / s.timestep());
-  for (long k = 0; k < steps; ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    const control::ControllerTelemetry& tel = c.telemetry();
+  const auto observe = [&](experiments::LoopTick& t) {
+    const RobotMeasurement& m = t.m;
     for (int i = 0; i < 3; ++i)
       if (probes[i] > 0.0 && std::abs(m.t - probes[i]) < 0.5e-3) r.mass_at[i] = c.identifier().payload_mass();
-    if (tel.tracking) {
+    if (t.telemetry.tracking) {
       const Vec3 rpy = rpy_from_quat(m.quat_WB);
-      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      sp += (m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy - t.telemetry.x_ref.segment<3>(sx::theta)).squaredNorm();
       ++n;
     }
-    if (s.torso_contact() || m.p_WB.z() < 0.19) {
-      r.fell = true;
-      break;
-    }
-    s.step(tau);
-  }
+    return experiments::LoopControl::next;
+  };
+  r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
   r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
   r.trot_start = c.trot_start_time();

@@ -6,6 +6,7 @@
 #include "common/rotation.hpp"
 #include "control/identification_controller.hpp"
 #include "sim/simulator.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::IdentificationController;
@@ -19,47 +20,32 @@ struct StandRun {
 };
 
 StandRun stand(bool feedforward) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = 75.0;
-  p.com_offset_B = Vec3(-0.05, 0.03, 0.0);
-  s.set_payload(p);
+  const Vec3 offset(-0.05, 0.03, 0.0);
+  test_support::Robot rig(2.95, 75.0, offset);
   IdentificationControllerSettings st;
   st.feedforward = feedforward;
-  IdentificationController c(s.description(), st);
-  c.reset(s.measure());
-  Vec12 tau;
+  IdentificationController c(rig.sim.description(), st);
   StandRun r;
-  for (int k = 0; k < 3000 && !c.done(); ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    const Vec3 rpy = rpy_from_quat(m.quat_WB);
-    if (m.t > 0.5) r.max_tilt = std::max(r.max_tilt, std::max(std::abs(rpy.x()), std::abs(rpy.y())));
-    s.step(tau);
-  }
+  // Until the phase is done (its last efforts applied) or 3 s.
+  rig.run(c, 3.0, [&](experiments::LoopTick& t) {
+    const Vec3 rpy = rpy_from_quat(t.m.quat_WB);
+    if (t.m.t > 0.5) r.max_tilt = std::max(r.max_tilt, std::max(std::abs(rpy.x()), std::abs(rpy.y())));
+    return c.done() ? experiments::LoopControl::step_and_stop : experiments::LoopControl::next;
+  });
   r.mass = c.identifier().payload_mass();
-  r.offset_err = (c.identifier().offset_B() - p.com_offset_B).head<2>().norm();
+  r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
   return r;
 }
 
 }  // namespace
 
 TEST(IdentificationController, FeedForwardCarriesTheEstimatedWeightAndTheAuxiliaryMoment) {
-  sim::Simulator s(kModel);
-  s.reset_standing(1.0);
-  sim::PayloadSpec p;
-  p.mass_kg = 50.0;
-  p.com_offset_B = Vec3(0.05, 0.0, 0.0);
-  s.set_payload(p);
+  test_support::Robot rig(1.0, 50.0, Vec3(0.05, 0.0, 0.0));
+  sim::Simulator& s = rig.sim;
   const RobotDescription& d = s.description();
   IdentificationController c(d);
-  c.reset(s.measure());
+  rig.run(c, 0.8);
   Vec12 tau;
-  for (int k = 0; k < 800; ++k) {
-    c.step(s.measure(), tau);
-    s.step(tau);
-  }
   const RobotMeasurement& m = s.measure();
   c.step(m, tau);
   const ident::PayloadIdentifier& id = c.identifier();

@@ -15,6 +15,7 @@
 #include "mpc/srb_rk4_predictor.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::OpiPinnpcController;
@@ -41,34 +42,22 @@ struct TrotRun {
 
 TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st,
              std::shared_ptr<const mpc::Predictor> predictor = nullptr) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = m_p;
-  p.com_offset_B = offset;
-  s.set_payload(p);
-  OpiPinnpcController c(s.description(), st, predictor ? std::move(predictor) : srb_rk4(s.description()));
-  c.reset(s.measure());
-  Vec12 tau;
+  test_support::Robot rig(2.95, m_p, offset);
+  const RobotDescription& d = rig.sim.description();
+  OpiPinnpcController c(d, st, predictor ? std::move(predictor) : srb_rk4(d));
   TrotRun r;
   double sp = 0.0, so = 0.0;
   long n = 0;
-  const long steps = std::lround(duration / s.timestep());
-  for (long k = 0; k < steps; ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    const control::ControllerTelemetry& tel = c.telemetry();
+  const auto observe = [&](experiments::LoopTick& t) {
+    const control::ControllerTelemetry& tel = t.telemetry;
     if (tel.tracking) {
-      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy_from_quat(m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      sp += (t.m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy_from_quat(t.m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
       ++n;
     }
-    if (s.torso_contact() || m.p_WB.z() < 0.19) {
-      r.fell = true;
-      break;
-    }
-    s.step(tau);
-  }
+    return experiments::LoopControl::next;
+  };
+  r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
   r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
   r.trot_start = c.trot_start_time();

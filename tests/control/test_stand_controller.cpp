@@ -7,7 +7,10 @@
 #include "common/rotation.hpp"
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
+#include "support/robot_fixture.hpp"
 #include "support/alloc_counter.hpp"
+
+using pinnpc::experiments::FallCriteria;
 
 using namespace pinnpc;
 using pinnpc::control::StandController;
@@ -144,22 +147,19 @@ class StandWithPayload : public ::testing::TestWithParam<StandCase> {};
 
 TEST_P(StandWithPayload, HoldsHeightAndAttitude) {
   const StandCase pc = GetParam();
-  sim::Simulator s(kModel);
+  test_support::Robot rig;
+  sim::Simulator& s = rig.sim;
   const RobotDescription& d = s.description();
   s.set_payload(sim::PayloadSpec{pc.mass, pc.offset, {}});
   const double yaw = 2.95;
   s.reset_standing(yaw, Eigen::Vector2d(0.5, -1.0));
   StandController c(d);
-  c.reset(s.measure());
   const std::array<Vec3, kNumLegs> feet0 = s.measure().p_WF;
-  Vec12 tau;
   double max_dz = 0.0, max_tilt = 0.0, max_pen = 0.0, max_effort_excess = -1e9, max_weight_err = 0.0;
   const double weight = s.total_mass() * kGravity;
-  const int steps = 10000;
-  for (int k = 0; k <= steps; ++k) {
-    const RobotMeasurement& m = s.measure();
+  // The checks of every state of the 10 s, t = 0 … 10 s (the last one after the loop).
+  const auto check = [&](const RobotMeasurement& m) {
     max_pen = std::max(max_pen, s.max_foot_penetration());
-    ASSERT_FALSE(s.torso_contact()) << "t = " << m.t;
     max_effort_excess = std::max(max_effort_excess, (m.tau.cwiseAbs() - d.effort_limit).maxCoeff());
     if (m.t >= 2.0 - 1e-9) {
       const Vec3 rpy = rpy_from_quat(m.quat_WB);
@@ -172,10 +172,16 @@ TEST_P(StandWithPayload, HoldsHeightAndAttitude) {
       max_weight_err = std::max(max_weight_err, (F - Vec3(0, 0, weight)).norm() / weight);
       for (int l = 0; l < kNumLegs; ++l) EXPECT_TRUE(m.contact[l]);
     }
-    if (k == steps) break;
-    c.step(m, tau);
-    s.step(tau);
-  }
+  };
+  FallCriteria torso = test_support::no_fall_check();
+  torso.torso_contact = true;
+  const experiments::LoopResult r = rig.run(c, 10.0, [&](experiments::LoopTick& t) {
+    check(t.m);
+    return experiments::LoopControl::next;
+  }, torso);
+  ASSERT_FALSE(r.fell) << "t = " << r.fell_time_s;
+  ASSERT_FALSE(s.torso_contact()) << "t = " << s.time();
+  check(s.measure());
   EXPECT_LT(max_dz, 0.01);
   EXPECT_LT(max_tilt, 0.02);
   EXPECT_LT(max_pen, 0.005);
@@ -209,22 +215,18 @@ TEST(StandController, KnownPayloadRemovesTheInitialSag) {
   // With the oracle mass model the feed-forward carries the payload from the first tick, so
   // the transient height error is far smaller than with the nominal model.
   auto max_sag = [](bool oracle) {
-    sim::Simulator s(kModel);
-    s.set_payload(sim::PayloadSpec{225.0, Vec3::Zero(), {}});
-    s.reset_standing(0.0);
+    test_support::Robot rig;
+    rig.sim.set_payload(sim::PayloadSpec{225.0, Vec3::Zero(), {}});
+    rig.sim.reset_standing(0.0);
     StandSettings st;
     st.mass_model = oracle;
-    StandController c(s.description(), st);
+    StandController c(rig.sim.description(), st);
     c.set_payload_mass(225.0);
-    c.reset(s.measure());
-    Vec12 tau;
     double sag = 0.0;
-    for (int k = 0; k < 2000; ++k) {
-      const RobotMeasurement& m = s.measure();
-      sag = std::max(sag, 0.38 - m.p_WB.z());
-      c.step(m, tau);
-      s.step(tau);
-    }
+    rig.run(c, 2.0, [&](experiments::LoopTick& t) {
+      sag = std::max(sag, 0.38 - t.m.p_WB.z());
+      return experiments::LoopControl::next;
+    });
     return sag;
   };
   const double nominal = max_sag(false), oracle = max_sag(true);
