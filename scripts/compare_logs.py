@@ -12,7 +12,9 @@ Compare two recorded sets (exit 0 if identical, 1 otherwise):
     /usr/bin/python3 scripts/compare_logs.py BEFORE_DIR AFTER_DIR
 
 Record and compare in one go: give BEFORE_DIR and --pinnpc/--out. Timing is ignored: the
-`mpc_ms` column of log.csv and, in every metrics JSON, the keys in TIMING_KEYS (at any depth).
+`mpc_ms` column of log.csv and, in every metrics JSON, the keys in TIMING_KEYS and those ending
+in TIMING_SUFFIXES (at any depth); other JSON files of a set (e.g. `pinnpc qp solve` outputs
+compared as two sets) are treated the same way.
 Everything else must be equal as text (log.csv, identification.csv) or as values (JSON, and
 every HDF5 dataset and attribute of a datagen file, compared as bytes).
 """
@@ -24,8 +26,11 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+# Keys of wall-clock quantities (and of where a file was written), ignored at any depth; with
+# TIMING_SUFFIXES every "*_ms" / "*_ms_min" key (e.g. pinnpc qp solve's setup_ms, solve_ms).
 TIMING_KEYS = {"mpc_ms", "realtime_factor", "wall_time_s", "instance_realtime_factor",
-               "aggregate_realtime_factor", "file"}
+               "aggregate_realtime_factor", "file", "seconds"}
+TIMING_SUFFIXES = ("_ms", "_ms_min")
 TIMING_COLUMNS = {"mpc_ms"}
 
 
@@ -65,7 +70,7 @@ def record(pinnpc, scenarios_dir, datagen, out, jobs):
 
 def strip_timing(v):
     if isinstance(v, dict):
-        return {k: strip_timing(x) for k, x in v.items() if k not in TIMING_KEYS}
+        return {k: strip_timing(x) for k, x in v.items() if k not in TIMING_KEYS and not k.endswith(TIMING_SUFFIXES)}
     if isinstance(v, list):
         return [strip_timing(x) for x in v]
     return v
@@ -165,7 +170,8 @@ def compare(before, after):
     for rel, d in differences:
         print("DIFFERS  %s: %s" % (rel, d))
     print("compare_logs: %d files compared, %d identical, %d differ (timing ignored: columns %s; keys %s)"
-          % (compared, compared - len(differences), len(differences), sorted(TIMING_COLUMNS), sorted(TIMING_KEYS)))
+          % (compared, compared - len(differences), len(differences), sorted(TIMING_COLUMNS),
+             sorted(TIMING_KEYS) + ["*" + x for x in TIMING_SUFFIXES]))
     return 0 if compared > 0 and not differences else 1
 
 
