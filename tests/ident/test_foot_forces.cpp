@@ -8,15 +8,12 @@
 #include "control/stand_controller.hpp"
 #include "ident/foot_forces.hpp"
 #include "sim/simulator.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::ident::estimate_foot_forces;
 using pinnpc::ident::FootForces;
 using pinnpc::ident::FootForceSettings;
-
-namespace {
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
-}
 
 TEST(FootForces, InvertTheStaticLegBalance) {
   std::mt19937 rng(5);
@@ -58,19 +55,10 @@ TEST(FootForces, InvertTheStaticLegBalance) {
 
 TEST(FootForces, MatchTheSimulatorsContactForcesWhenStandingAndNeedTheLegsWeight) {
   // Standing still with 25 kg off-centre: torque-derived forces vs MuJoCo's contact forces.
-  sim::Simulator s(kModel);
-  s.reset_standing(1.0);
-  sim::PayloadSpec p;
-  p.mass_kg = 25.0;
-  p.com_offset_B = Vec3(-0.05, 0.03, 0.0);
-  s.set_payload(p);
+  test_support::Robot rig(1.0, 25.0, Vec3(-0.05, 0.03, 0.0));
+  sim::Simulator& s = rig.sim;
   control::StandController c(s.description());
-  c.reset(s.measure());
-  Vec12 tau;
-  for (int k = 0; k < 2000; ++k) {
-    c.step(s.measure(), tau);
-    s.step(tau);
-  }
+  rig.run(c, 2.0);
   const RobotMeasurement& m = s.measure();
   FootForces with, without;
   estimate_foot_forces(m, FootForceSettings{}, with);

@@ -16,6 +16,7 @@
 #include "ident/payload_identifier.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::ident::IdentificationSettings;
@@ -32,24 +33,17 @@ struct Outcome {
 
 // The identification phase with the scenario defaults (max_time 3 s) on the MuJoCo robot.
 Outcome identify(double m_p, const Vec3& offset, const sim::SensorNoise& noise) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = m_p;
-  p.com_offset_B = offset;
-  s.set_payload(p);
-  s.set_sensor_noise(noise);
-  control::IdentificationController c(s.description());
-  c.reset(s.measure());
-  Vec12 tau;
+  test_support::Robot rig(2.95, m_p, offset);
+  rig.sim.set_sensor_noise(noise);
+  control::IdentificationController c(rig.sim.description());
   Outcome o;
-  for (int k = 0; k <= 3000 && !c.done(); ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    if (c.done()) break;
-    s.step(tau);
-    if (s.torso_contact()) o.fell = true;
-  }
+  // Until the phase is done (its last efforts not applied), at most 3001 ticks; a torso
+  // contact is a fall.
+  experiments::FallCriteria torso = test_support::no_fall_check();
+  torso.torso_contact = true;
+  o.fell = rig.run(c, 3.001, [&](experiments::LoopTick&) {
+    return c.done() ? experiments::LoopControl::stop : experiments::LoopControl::next;
+  }, torso).fell || rig.sim.torso_contact();
   o.mass_est = c.identifier().payload_mass();
   o.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
   o.settled = c.identifier().settled_time();
@@ -152,27 +146,19 @@ TEST(PayloadIdentifier, AcceptanceTableNoiseOn) {
 
 TEST(PayloadIdentifier, ResidualEstimateTracksTheTrueError) {
   // While the laws converge, ẑ (from the estimate's rate) predicts the true error of p̂ + Ψ.
-  sim::Simulator s(kModel);
-  s.reset_standing(0.0);
-  sim::PayloadSpec p;
-  p.mass_kg = 100.0;
-  p.com_offset_B = Vec3(0.05, 0.0, 0.0);
-  s.set_payload(p);
-  const RobotDescription& d = s.description();
+  const Vec3 offset(0.05, 0.0, 0.0);
+  test_support::Robot rig(0.0, 100.0, offset);
+  const RobotDescription& d = rig.sim.description();
   const dynamics::SrbModel srb(dynamics::srb_params_from_robot(d));
   control::IdentificationControllerSettings st;
   st.ident.max_time = 10.0;
   st.ident.e_threshold = 1e-3;  // keep running
   control::IdentificationController c(d, st);
-  c.reset(s.measure());
+  rig.run(c, 1.5);
   Vec12 tau;
-  for (int k = 0; k < 1500; ++k) {
-    c.step(s.measure(), tau);
-    s.step(tau);
-  }
-  const RobotMeasurement& m = s.measure();
+  const RobotMeasurement& m = rig.sim.measure();
   c.step(m, tau);
-  const Vec3 p_true = srb.payload_params(rpy_from_quat(m.quat_WB), 100.0, p.com_offset_B - d.com_B).tail<3>();
+  const Vec3 p_true = srb.payload_params(rpy_from_quat(m.quat_WB), 100.0, offset - d.com_B).tail<3>();
   const Vec3 z_true = c.identifier().payload_p() - p_true;
   EXPECT_GT(z_true.norm(), 0.3);  // still converging at t = 1.5 s
   EXPECT_LT((c.identifier().residual() - z_true).norm(), 0.15 * z_true.norm());
