@@ -29,7 +29,7 @@ namespace pinnpc::experiments {
 // runner's (pinnpc sim) with the paper's 0.38 m reference height.
 struct FallCriteria {
   // Fell if the base height (world z of the torso origin, m) < height_fraction ×
-  // reference_height_m. 0: no height check.
+  // reference_height_m (0: only a base below z = 0).
   double height_fraction = 0.5;
   double reference_height_m = 0.38;  // m, > 0 (the runner: the scenario's reference.height)
   // rad, fell if |roll| or |pitch| (ZYX Euler of the base, wrapped to (−π, π]) > this;

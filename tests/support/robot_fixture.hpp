@@ -13,7 +13,8 @@ namespace pinnpc::test_support {
 
 inline const std::string kRobotModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
 
-// No fall check but the ones run_loop always makes (non-finite state, divergence).
+// No fall check but the ones run_loop always makes (non-finite state, divergence) and a base
+// below z = 0.
 inline experiments::FallCriteria no_fall_check() {
   experiments::FallCriteria f;
   f.height_fraction = 0.0;
