@@ -930,12 +930,15 @@ void Solver::store_result() {
   r.prim_inf_cert.setConstant(kNaN);
   r.dual_inf_cert.setConstant(kNaN);
   if (r.status == Status::primal_infeasible || r.status == Status::primal_infeasible_inaccurate) {
-    r.prim_inf_cert = settings_.scaled_termination ? delta_y_ : E_.cwiseProduct(delta_y_);
+    // Assigned in place: a conditional expression of the two would build a VectorXd temporary.
+    if (settings_.scaled_termination) r.prim_inf_cert = delta_y_;
+    else r.prim_inf_cert = E_.cwiseProduct(delta_y_);
     const double nrm = norm_inf(r.prim_inf_cert);
     if (nrm > 0.0) r.prim_inf_cert /= nrm;
     r.objective = kInfinity;
   } else if (r.status == Status::dual_infeasible || r.status == Status::dual_infeasible_inaccurate) {
-    r.dual_inf_cert = settings_.scaled_termination ? delta_x_ : D_.cwiseProduct(delta_x_);
+    if (settings_.scaled_termination) r.dual_inf_cert = delta_x_;
+    else r.dual_inf_cert = D_.cwiseProduct(delta_x_);
     const double nrm = norm_inf(r.dual_inf_cert);
     if (nrm > 0.0) r.dual_inf_cert /= nrm;
     r.objective = -kInfinity;

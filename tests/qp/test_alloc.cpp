@@ -64,6 +64,46 @@ TEST(QpSolverAllocations, InfeasibleSolveAllocatesNothing) {
     EXPECT_EQ(c.count(), 0);
   }
   EXPECT_EQ(st, Status::primal_infeasible);
+  EXPECT_DOUBLE_EQ(solver.result().prim_inf_cert.cwiseAbs().maxCoeff(), 1.0);
+}
+
+// Both certificates, in the scaled and the unscaled termination: each is written into the
+// result's preallocated vector (a conditional of the two forms would build a temporary).
+TEST(QpSolverAllocations, InfeasibilityCertificatesAllocateNothing) {
+  for (const bool scaled : {false, true}) {
+    Settings s;
+    s.scaled_termination = scaled;
+    // Primal: x ≥ 1 and x ≤ 0.
+    Eigen::MatrixXd A(2, 1);
+    A << 1, 1;
+    const SparseMatrix As = A.sparseView(), P0(1, 1);
+    Solver primal;
+    primal.setup(P0, Eigen::VectorXd::Ones(1), As, Eigen::Vector2d(1, -1e30), Eigen::Vector2d(1e30, 0), s);
+    // Dual: min −x over x ≥ 0 (unbounded below).
+    Eigen::MatrixXd A1(1, 1);
+    A1 << 1;
+    Solver dual;
+    dual.setup(P0, -Eigen::VectorXd::Ones(1), SparseMatrix(A1.sparseView()), Eigen::VectorXd::Zero(1),
+               Eigen::VectorXd::Constant(1, 1e30), s);
+    Status sp, sd;
+    long n = -1;
+    {
+      test_support::AllocationCounter c;
+      sp = primal.solve().status;
+      sd = dual.solve().status;
+      n = c.count();
+    }
+    EXPECT_EQ(n, 0) << "scaled_termination " << scaled;
+    EXPECT_EQ(sp, Status::primal_infeasible) << scaled;
+    EXPECT_EQ(sd, Status::dual_infeasible) << scaled;
+    // Normalized certificates: ∞-norm 1, y₀ > 0 on the row x ≥ 1 and y₁ < 0 on x ≤ 0, δx > 0.
+    const Eigen::VectorXd& y = primal.result().prim_inf_cert;
+    EXPECT_DOUBLE_EQ(y.cwiseAbs().maxCoeff(), 1.0) << scaled;
+    EXPECT_LT(y[0], 0.0) << scaled;
+    EXPECT_GT(y[1], 0.0) << scaled;
+    EXPECT_NEAR(y[0] + y[1], 0.0, 1e-9) << scaled;
+    EXPECT_DOUBLE_EQ(dual.result().dual_inf_cert[0], 1.0) << scaled;
+  }
 }
 
 }  // namespace
