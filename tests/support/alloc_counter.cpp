@@ -1,47 +1,45 @@
-// The replacement global operator new/delete of the test executables that link
-// pinnpc_test_support (they must be defined out of line, once per executable), and the
-// AllocationCounter they feed.
+// The C allocator of the test executables that link pinnpc_test_support, interposed
+// (alloc_counter.hpp says why), and the AllocationCounter it feeds.
+//
+// Each function counts, then forwards to glibc's allocator through the __libc_* entry points
+// glibc exports for this purpose (__libc_malloc, __libc_calloc, __libc_realloc, __libc_free,
+// __libc_memalign, __libc_valloc, __libc_pvalloc). They never call back into the
+// interposed names, so there is no recursion and no bootstrap problem (dlsym(RTLD_NEXT, …)
+// would itself allocate through calloc before it has returned). The memory stays glibc's:
+// what glibc or another library frees or measures (malloc_usable_size) is consistent.
+// operator new/delete are not replaced: libstdc++'s call malloc / aligned_alloc / free,
+// which land here.
 #include "support/alloc_counter.hpp"
 
-#include <algorithm>
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <malloc.h>
+#include <stdlib.h>
 
-// GCC flags the malloc/free pair behind a replaced global operator new/delete as mismatched;
-// it is not.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+
+extern "C" {
+void* __libc_malloc(std::size_t n) noexcept;
+void* __libc_calloc(std::size_t count, std::size_t n) noexcept;
+void* __libc_realloc(void* p, std::size_t n) noexcept;
+void __libc_free(void* p) noexcept;
+void* __libc_memalign(std::size_t alignment, std::size_t n) noexcept;
+void* __libc_valloc(std::size_t n) noexcept;
+void* __libc_pvalloc(std::size_t n) noexcept;
+}
 
 namespace {
 
-std::atomic<int> g_active_counters{0};  // AllocationCounter scopes alive
-std::atomic<long> g_allocations{0};     // allocations made while a scope was alive
+// Constant-initialized: valid before any constructor runs (the loader and the C++ runtime
+// allocate before main).
+constinit std::atomic<int> g_active_counters{0};  // AllocationCounter scopes alive
+constinit std::atomic<long> g_allocations{0};     // allocations made while a scope was alive
 
-void note_allocation() noexcept {
+inline void note_allocation() noexcept {
   if (g_active_counters.load(std::memory_order_relaxed) > 0) g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 
-void* try_alloc(std::size_t n) noexcept {
-  note_allocation();
-  return std::malloc(n == 0 ? 1 : n);
-}
-
-void* try_aligned_alloc(std::size_t n, std::align_val_t al) noexcept {
-  note_allocation();
-  void* p = nullptr;
-  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
-  return posix_memalign(&p, a, n == 0 ? 1 : n) == 0 ? p : nullptr;
-}
-
-void* counted_alloc(std::size_t n) {
-  if (void* p = try_alloc(n)) return p;
-  throw std::bad_alloc();
-}
-
-void* counted_aligned_alloc(std::size_t n, std::align_val_t al) {
-  if (void* p = try_aligned_alloc(n, al)) return p;
-  throw std::bad_alloc();
-}
+inline bool power_of_two(std::size_t a) noexcept { return a != 0 && (a & (a - 1)) == 0; }
 
 }  // namespace
 
@@ -58,25 +56,67 @@ long AllocationCounter::count() const noexcept { return g_allocations.load(std::
 
 }  // namespace pinnpc::test_support
 
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return try_alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return try_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return try_aligned_alloc(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return try_aligned_alloc(n, a);
+// The interposed C allocator (glibc's "Replacing malloc" set). Not counted: free, and
+// realloc(p, 0) with p non-null (a free).
+extern "C" {
+
+void* malloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+
+void* calloc(std::size_t count, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_calloc(count, n);
+}
+
+void* realloc(void* p, std::size_t n) noexcept {
+  if (p == nullptr || n != 0) note_allocation();
+  return __libc_realloc(p, n);
+}
+
+void* reallocarray(void* p, std::size_t count, std::size_t n) noexcept {
+  std::size_t bytes = 0;
+  if (__builtin_mul_overflow(count, n, &bytes)) {
+    errno = ENOMEM;
+    return nullptr;
+  }
+  return realloc(p, bytes);
+}
+
+void free(void* p) noexcept { __libc_free(p); }
+
+void* memalign(std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_memalign(alignment, n);
+}
+
+void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  if (!power_of_two(alignment)) {
+    errno = EINVAL;
+    return nullptr;
+  }
+  return __libc_memalign(alignment, n);
+}
+
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  if (!power_of_two(alignment) || alignment % sizeof(void*) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, n);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+
+void* valloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_valloc(n);
+}
+
+void* pvalloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_pvalloc(n);
+}
+
+}  // extern "C"
