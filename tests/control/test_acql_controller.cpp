@@ -188,25 +188,42 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   EXPECT_THROW(c.set_payload(-1.0, Vec3::Zero()), InputError);
 }
 
-TEST(AcqlController, TrotTickDoesNotAllocate) {
-  sim::Simulator s(kModel);
-  s.reset_standing(0.5);
-  AcqlSettings st;
-  st.payload.identify = false;
-  AcqlController c(s.description(), st);
-  c.reset(s.measure());
-  Vec12 tau;
-  for (int k = 0; k < 50; ++k) {
-    c.step(s.measure(), tau);
-    s.step(tau);
+// Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm
+// forward, unknown), the hand-over tick (payload terms, footholds, the force QP re-seeded) and
+// two gait cycles of the trot; once with the estimate frozen at the hand-over, once with the
+// identification continuous through the trot.
+TEST(AcqlController, TickAllocatesNothingThroughIdentificationAndHandOver) {
+  for (const bool continuous : {false, true}) {
+    sim::Simulator s(kModel);
+    s.reset_standing(0.5);
+    sim::PayloadSpec p;
+    p.mass_kg = 50.0;
+    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
+    s.set_payload(p);
+    AcqlSettings st;  // payload.identify: true, the default
+    st.payload.identification.ident.continuous = continuous;
+    AcqlController c(s.description(), st);
+    c.reset(s.measure());
+    ASSERT_FALSE(c.trotting());
+    Vec12 tau;
+    long allocations = -1;
+    int handover = -1, k = 0;
+    {
+      test_support::AllocationCounter counter;
+      for (; k < 8000; ++k) {
+        c.step(s.measure(), tau);
+        s.step(tau);
+        if (handover < 0 && c.trotting()) handover = k;
+        if (handover >= 0 && k >= handover + 800) break;
+      }
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0) << "continuous " << continuous;
+    EXPECT_GT(handover, 100) << continuous;  // an identification phase did run
+    EXPECT_EQ(k, handover + 800) << continuous;
+    EXPECT_GT(c.qp_solves(), 800) << continuous;
+    EXPECT_NEAR(c.payload_mass(), 50.0, 0.05 * 50.0) << continuous;
   }
-  test_support::AllocationCounter counter;
-  for (int k = 0; k < 800; ++k) {  // two gait cycles: lift-offs, touchdowns, QP re-solves
-    c.step(s.measure(), tau);
-    s.step(tau);
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_GT(c.qp_solves(), 800);
 }
 
 TEST(AcqlController, SettingsAreValidated) {

@@ -118,30 +118,43 @@ TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   EXPECT_EQ(r.qp_failures, 0);
 }
 
-TEST(OpiPinnpcController, TrotTickDoesNotAllocate) {
-  sim::Simulator s(kModel);
-  s.reset_standing(0.5);
-  OpiPinnpcSettings st;
-  st.payload.identify = false;
+// Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm
+// forward, unknown), the hand-over tick (the payload into the MPC's horizon and the force QP,
+// the MPC started) and the trot's lift-offs, touchdowns and MPC updates; with both predictors.
+TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   for (int which = 0; which < 2; ++which) {
+    sim::Simulator s(kModel);
     s.reset_standing(0.5);
+    sim::PayloadSpec p;
+    p.mass_kg = 50.0;
+    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
+    s.set_payload(p);
+    const OpiPinnpcSettings st;  // payload.identify: true, the default
     OpiPinnpcController c(s.description(), st,
                           which == 0 ? srb_rk4(s.description())
                                      : std::shared_ptr<const mpc::Predictor>(std::make_shared<const mpc::PinnPredictor>(model)));
+    const char* name = which == 0 ? "srb-rk4" : "pinn";
     c.reset(s.measure());
+    ASSERT_FALSE(c.trotting()) << name;
     Vec12 tau;
-    for (int k = 0; k < 50; ++k) {
-      c.step(s.measure(), tau);
-      s.step(tau);
+    long allocations = -1;
+    int handover = -1, k = 0;
+    {
+      test_support::AllocationCounter counter;
+      for (; k < 8000; ++k) {
+        c.step(s.measure(), tau);
+        s.step(tau);
+        if (handover < 0 && c.trotting()) handover = k;
+        if (handover >= 0 && k >= handover + 400) break;
+      }
+      allocations = counter.count();
     }
-    test_support::AllocationCounter counter;
-    for (int k = 0; k < 300; ++k) {  // lift-offs, touchdowns, MPC updates
-      c.step(s.measure(), tau);
-      s.step(tau);
-    }
-    EXPECT_EQ(counter.count(), 0) << which;
-    EXPECT_GT(c.mpc_updates(), 30) << which;
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_GT(handover, 100) << name;  // an identification phase did run
+    EXPECT_EQ(k, handover + 400) << name;
+    EXPECT_GT(c.mpc_updates(), 30) << name;
+    EXPECT_NEAR(c.telemetry().mass_est_kg, 50.0, 0.05 * 50.0) << name;
   }
 }
 
