@@ -27,13 +27,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : pinnpc::kExitBadInput;
+    // --help / --version: CLI11 prints them (exit 0). A usage error: one line, exit 2
+    // (CLI11's own report adds a second line, "Run with --help for more information.").
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "error: %s\n", pinnpc::printable(e.what()).c_str());
+    return pinnpc::kExitBadInput;
   } catch (const pinnpc::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return pinnpc::kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", pinnpc::printable(e.what()).c_str());
     return 1;
   }
   return pinnpc::cli::g_exit_code;

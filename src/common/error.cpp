@@ -9,12 +9,55 @@ std::string compose(const std::string& file, const std::string& field, const std
   std::string s = file;
   if (!field.empty()) s += (s.empty() ? "" : ": ") + field;
   s += (s.empty() ? "" : ": ") + what;
-  // One line: errors are printed on a single line by the CLI.
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  return s;
+  return printable(s);
+}
+
+// Length of the valid UTF-8 sequence at s[i] that is a printable character (not a C1 control,
+// U+0080–U+009F); 0 if there is none.
+std::size_t printable_utf8(const std::string& s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  std::size_t n = 0;
+  unsigned cp = 0;
+  if (c >= 0xC2 && c <= 0xDF) n = 2, cp = c & 0x1Fu;
+  else if (c >= 0xE0 && c <= 0xEF) n = 3, cp = c & 0x0Fu;
+  else if (c >= 0xF0 && c <= 0xF4) n = 4, cp = c & 0x07u;
+  else return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xC0u) != 0x80u) return 0;
+    cp = (cp << 6) | (b(i + k) & 0x3Fu);
+  }
+  const bool overlong = (n == 3 && cp < 0x800) || (n == 4 && cp < 0x10000);
+  if (overlong || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF) || (cp >= 0x80 && cp <= 0x9F)) return 0;
+  return n;
 }
 }  // namespace
+
+std::string printable(const std::string& text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\n' || c == '\r') {  // one line: the CLI prints an error on a single line
+      out += ' ';
+      ++i;
+    } else if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+      ++i;
+    } else if (const std::size_t n = c >= 0x80 ? printable_utf8(text, i) : 0; n > 0) {
+      out.append(text, i, n);
+      i += n;
+    } else {  // a control byte (ESC, BEL, DEL, …), a C1 control or a byte that is not UTF-8
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xF];
+      ++i;
+    }
+  }
+  return out;
+}
 
 InputError::InputError(const std::string& file, const std::string& field, const std::string& what)
     : std::runtime_error(compose(file, field, what)), file_(file), field_(field) {}

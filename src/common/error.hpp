@@ -16,6 +16,12 @@ class InputError : public std::runtime_error {
   std::string file_, field_;
 };
 
+// text safe to print on one terminal line: newlines and carriage returns become spaces, and
+// every other control byte (ESC, BEL, tab, DEL, C1 controls) and every byte that is not part
+// of valid UTF-8 becomes \xNN (lower-case hex); printable ASCII and UTF-8 pass unchanged.
+// Every InputError message goes through it, so input bytes echoed into an error (a QPS
+// name, a YAML value, a file name) cannot drive the terminal.
+std::string printable(const std::string& text);
 // v as settings errors print it (`precision` significant digits).
 std::string format_value(double v, int precision = 6);
 // Throws InputError(source, field, "expected <expected>, got <got>") unless ok: the check of

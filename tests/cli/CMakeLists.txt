@@ -5,3 +5,6 @@ set_tests_properties(cli.sim_bad_input PROPERTIES TIMEOUT 120)
 add_test(NAME cli.sim_stand_100kg COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_stand.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_stand_100kg PROPERTIES TIMEOUT 120)
+add_test(NAME cli.edges COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_edges.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.edges PROPERTIES TIMEOUT 120)

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Edges a fuzzing pass found (issue 12), one section each: every one is a single line
+# "error: …" on stderr with exit code 2, and nothing is written.
+# Usage: cli_edges.sh PINNPC_BINARY (run from the repo root).
+set -u
+PINNPC=$1
+work=$(mktemp -d)
+trap 'chmod -R u+w "$work" 2>/dev/null; rm -rf "$work"' EXIT
+fails=0
+base='robot: models/kirin/kirin.xml
+controller: stand
+duration: 0.01
+payload: {mass: 50.0, com_offset: [0.0, 0.0, 0.0]}
+gait: {type: stand}'
+printf '%s\n' "$base" > "$work/good.yaml"
+
+# expect NAME WANT CMD...: exit 2, exactly one line on stderr equal to WANT, no ESC byte in it.
+expect() {
+  local name=$1 want=$2
+  shift 2
+  "$@" > "$work/stdout" 2> "$work/stderr"
+  local rc=$?
+  local got
+  got=$(cat "$work/stderr")
+  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($got)"; fails=$((fails + 1)); return 1; fi
+  if [ "$(wc -l < "$work/stderr")" -ne 1 ]; then
+    echo "FAIL $name: $(wc -l < "$work/stderr") error lines, expected 1:"; cat "$work/stderr"; fails=$((fails + 1)); return 1
+  fi
+  if [ "$got" != "$want" ]; then echo "FAIL $name: got '$got', expected '$want'"; fails=$((fails + 1)); return 1; fi
+  if LC_ALL=C grep -q $'\x1b' "$work/stderr"; then echo "FAIL $name: raw ESC byte in the error"; fails=$((fails + 1)); return 1; fi
+  echo "ok   $name: $got"
+}
+absent() {  # NAME PATH: the failed command wrote nothing there
+  if [ -e "$2" ]; then echo "FAIL $1: $2 was written"; fails=$((fails + 1)); fi
+}
+
+# --- CLI11 usage errors: one line, exit 2 (no "Run with --help" hint line)
+expect usage-missing-option "error: --out is required" "$PINNPC" sim --scenario "$work/good.yaml"
+expect usage-unknown-option "error: The following arguments were not expected: red --colour" \
+  "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/out-u" --colour red
+expect usage-no-command "error: A subcommand is required" "$PINNPC"
+expect usage-bad-number "error: Could not convert: --log-rate = fast" \
+  "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/out-u" --log-rate fast
+absent usage "$work/out-u"
+"$PINNPC" --help > "$work/help" 2>&1 && grep -q "Subcommands:" "$work/help" || { echo "FAIL --help: $(head -3 "$work/help")"; fails=$((fails + 1)); }
+
+# --- terminal escapes in the input are escaped (\x1b) in the echoed value
+printf '%s\n' "${base/controller: stand/controller: \"\\e[31mred\"}" > "$work/esc.yaml"
+expect escape-yaml-value "error: $work/esc.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc, got '\\x1b[31mred'" \
+  "$PINNPC" sim --scenario "$work/esc.yaml" --out "$work/out-esc"
+printf '%s\n' "$base" > "$work/esc2.yaml"
+printf 'col\x1b]0;owned\x07our: red\n' >> "$work/esc2.yaml"
+expect escape-yaml-key "error: $work/esc2.yaml: col\\x1b]0;owned\\x07our: unknown key" \
+  "$PINNPC" sim --scenario "$work/esc2.yaml" --out "$work/out-esc2"
+printf 'NAME          ESC\nROWS\n N  obj\n L  r1\nCOLUMNS\n    x  obj  1.0  r\x1b[2J1  1.0\nENDATA\n' > "$work/esc.qps"
+expect escape-qps "error: $work/esc.qps:6: expected a row defined in ROWS, got 'r\\x1b[2J1'" \
+  "$PINNPC" qp solve "$work/esc.qps" --out "$work/out-esc-qp"
+
+# --- a good run still writes its files into a fresh directory
+if "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/new/run" > /dev/null && [ -s "$work/new/run/metrics.json" ]; then
+  echo "ok   good: wrote $work/new/run/metrics.json"
+else
+  echo "FAIL good: no metrics.json"; fails=$((fails + 1))
+fi
+
+[ "$fails" -eq 0 ] && echo "all passed" || echo "$fails failed"
+exit "$fails"
