@@ -1,6 +1,7 @@
 #include "common/yaml_util.hpp"
 
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 namespace pinnpc {
@@ -12,13 +13,40 @@ std::string describe(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   return "a mapping";
 }
+
+std::string join_path(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+// yaml-cpp keeps every entry of a mapping, duplicates included, and a lookup returns the first:
+// a repeated key would silently lose the later value. Throws InputError(file, "PATH.KEY", …).
+void require_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) require_unique_keys(n[i], file, path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> line_of;  // key → 1-based line of its first occurrence
+  for (const auto& kv : n) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, inserted] = line_of.emplace(key, line);
+    if (!inserted)
+      throw InputError(file, join_path(path, key),
+                       "expected each key once, got it twice (" +
+                           (it->second == line ? "line " + std::to_string(line)
+                                               : "lines " + std::to_string(it->second) + " and " + std::to_string(line)) +
+                           ")");
+    require_unique_keys(kv.second, file, join_path(path, key));
+  }
+}
 }  // namespace
 
 ConfigNode ConfigNode::load_file(const std::string& file) {
   if (!std::filesystem::exists(file)) throw InputError(file, "", "file not found");
   if (std::filesystem::is_directory(file)) throw InputError(file, "", "expected a YAML file, got a directory");
   try {
-    return ConfigNode(YAML::LoadFile(file), file, "");
+    YAML::Node root = YAML::LoadFile(file);
+    require_unique_keys(root, file, "");
+    return ConfigNode(root, file, "");
   } catch (const YAML::Exception& e) {
     throw InputError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
   }
@@ -26,7 +54,9 @@ ConfigNode ConfigNode::load_file(const std::string& file) {
 
 ConfigNode ConfigNode::from_string(const std::string& text, const std::string& name) {
   try {
-    return ConfigNode(YAML::Load(text), name, "");
+    YAML::Node root = YAML::Load(text);
+    require_unique_keys(root, name, "");
+    return ConfigNode(root, name, "");
   } catch (const YAML::Exception& e) {
     throw InputError(name, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
   }

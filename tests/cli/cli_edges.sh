@@ -34,6 +34,22 @@ absent() {  # NAME PATH: the failed command wrote nothing there
   if [ -e "$2" ]; then echo "FAIL $1: $2 was written"; fails=$((fails + 1)); fi
 }
 
+# --- duplicate keys: an error naming the file, the key path and both lines (not "first wins")
+printf '%s\nduration: 5.0\n' "$base" > "$work/dup.yaml"
+expect duplicate-key "error: $work/dup.yaml: duration: expected each key once, got it twice (lines 3 and 6)" \
+  "$PINNPC" sim --scenario "$work/dup.yaml" --out "$work/out-dup"
+absent duplicate-key "$work/out-dup"
+printf '%s\n' "${base/mass: 50.0/mass: 50.0, mass: 25.0}" > "$work/dup2.yaml"
+expect duplicate-nested-key "error: $work/dup2.yaml: payload.mass: expected each key once, got it twice (line 4)" \
+  "$PINNPC" sim --scenario "$work/dup2.yaml" --out "$work/out-dup2"
+printf '%s\nevents:\n  - {time: 0.005, type: push, force: [0, 10, 0], duration: 0.1, time: 0.001}\n' "$base" > "$work/dup3.yaml"
+expect duplicate-event-key "error: $work/dup3.yaml: events[0].time: expected each key once, got it twice (line 7)" \
+  "$PINNPC" sim --scenario "$work/dup3.yaml" --out "$work/out-dup3"
+printf 'instances: 2\ninstances: 3\n' > "$work/dupdata.yaml"
+expect duplicate-datagen-key "error: $work/dupdata.yaml: instances: expected each key once, got it twice (lines 1 and 2)" \
+  "$PINNPC" datagen --config "$work/dupdata.yaml" --out "$work/dup.h5"
+absent duplicate-datagen-key "$work/dup.h5"
+
 # --- CLI11 usage errors: one line, exit 2 (no "Run with --help" hint line)
 expect usage-missing-option "error: --out is required" "$PINNPC" sim --scenario "$work/good.yaml"
 expect usage-unknown-option "error: The following arguments were not expected: red --colour" \
