@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "common/file_util.hpp"
 #include "experiments/identify.hpp"
 #include "experiments/scenario.hpp"
 
@@ -17,6 +18,7 @@ void add_identify_commands(CLI::App& app) {
   sub->add_option("--out", *out, "output directory")->required();
   set_command(sub, [=] {
     const experiments::Scenario sc = experiments::load_scenario(*scenario);
+    require_output_dir(*out);
     experiments::IdentifyOptions o;
     o.out_dir = *out;
     const experiments::IdentifyResult r = experiments::run_identification(sc, o);

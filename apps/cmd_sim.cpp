@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "common/file_util.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/scenario.hpp"
 
@@ -17,6 +18,7 @@ void add_sim_commands(CLI::App& app) {
   sub->add_option("--log-rate", opts->log_rate_hz, "log.csv rows per second (≤ 1000)");
   set_command(sub, [=] {
     const experiments::Scenario sc = experiments::load_scenario(*scenario);
+    require_output_dir(*out);
     experiments::RunOptions o = *opts;
     o.out_dir = *out;
     const experiments::RunResult r = experiments::run_scenario(sc, o);

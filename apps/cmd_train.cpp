@@ -97,6 +97,7 @@ void add_eval(CLI::App& app) {
   sub->add_option("--stride", *stride, "samples between successive starts (default 1)");
   set_command(sub, [=] {
     const pinn::PinnModel pinn = pinn::PinnModel::load(*model);
+    require_output_dir(*out);
     const std::string base = baseline->empty() ? pinn::data_only_path(*model) : *baseline;
     if (!fs::exists(base))
       throw InputError(*model, "", "expected the data-only baseline '" + base +

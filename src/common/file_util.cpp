@@ -5,6 +5,11 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+
+#include "common/error.hpp"
+
 namespace pinnpc {
 
 namespace {
@@ -21,6 +26,34 @@ void ensure_dir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create directory: " + ec.message());
+}
+
+void require_output_dir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const auto fail = [&](const std::string& got) {
+    throw InputError(dir.string(), "", "expected a writable directory, got " + got);
+  };
+  const auto kind = [](const fs::file_status& st) {
+    return fs::is_regular_file(st) ? std::string("a regular file") : std::string("a file that is not a directory");
+  };
+  if (dir.empty()) fail("an empty path");
+  std::error_code ec;
+  fs::path p = dir;
+  const fs::file_status own = fs::status(p, ec);
+  if (fs::exists(own) && !fs::is_directory(own)) fail(kind(own));
+  // The directory itself, or the nearest ancestor that exists (where it would be created).
+  while (!fs::exists(fs::status(p, ec))) {
+    const fs::path parent = p.has_relative_path() && p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (parent == p) break;
+    p = parent;
+  }
+  const fs::file_status st = fs::status(p, ec);
+  if (!fs::is_directory(st)) fail("a path under " + kind(st) + " (" + p.string() + ")");
+  if (access(p.c_str(), W_OK | X_OK) != 0) {
+    const std::string why = std::strerror(errno);
+    fail(p == dir ? "a directory that cannot be written (" + why + ")"
+                  : "a path that cannot be created in " + p.string() + " (" + why + ")");
+  }
 }
 
 void write_atomic_with(const std::filesystem::path& path,

@@ -15,5 +15,10 @@ void write_atomic_with(const std::filesystem::path& path,
                        const std::function<void(const std::filesystem::path&)>& writer);
 // Creates the directory (and parents) if missing.
 void ensure_dir(const std::filesystem::path& dir);
+// Checks, without creating or writing anything, that `dir` is an output directory a command
+// can write: an existing writable directory, or a missing one whose nearest existing ancestor
+// is a writable directory. Throws InputError(dir, "", "expected a writable directory, got …")
+// (a regular file, a path under a regular file, no write permission, a read-only file system).
+void require_output_dir(const std::filesystem::path& dir);
 
 }  // namespace pinnpc
