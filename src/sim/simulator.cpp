@@ -142,7 +142,6 @@ struct Simulator::Impl {
     m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
     if (!m) fail(std::string("MuJoCo could not load the model: ") + err);
     d = mj_makeData(m);
-    m->opt.timestep = settings.timestep;
     if (!settings.clamp_torques) m->opt.disableflags |= mjDSBL_CLAMPCTRL;
 
     torso_body = id(mjOBJ_BODY, "torso", "body");
@@ -189,6 +188,13 @@ struct Simulator::Impl {
     sens_quat = m->sensor_adr[id(mjOBJ_SENSOR, "imu_quat", "sensor")];
     sens_gyro = m->sensor_adr[id(mjOBJ_SENSOR, "imu_gyro", "sensor")];
     sens_acc = m->sensor_adr[id(mjOBJ_SENSOR, "imu_acc", "sensor")];
+    // The MJCF's <option timestep> (checked once the model is the robot expected) must be the
+    // step the simulation runs at (settings.timestep, the control rate): overriding it
+    // silently would run a model tuned for one step at another.
+    if (std::abs(m->opt.timestep - settings.timestep) > 1e-9 * settings.timestep)
+      throw InputError(path, "option.timestep",
+                       "expected " + fmt(settings.timestep) + " s (the simulation and control step), got " +
+                           fmt(m->opt.timestep) + (std::abs(m->opt.timestep - 0.002) < 1e-15 ? " (MuJoCo's default)" : ""));
     jacp.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
   }
 

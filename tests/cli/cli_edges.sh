@@ -65,6 +65,17 @@ expect duplicate-datagen-key "error: $work/dupdata.yaml: instances: expected eac
   "$PINNPC" datagen --config "$work/dupdata.yaml" --out "$work/dup.h5"
 absent duplicate-datagen-key "$work/dup.h5"
 
+# --- the MJCF's <option timestep> must be the simulation step (1 ms), not silently replaced
+sed 's/timestep="0.001"/timestep="0.002"/' models/kirin/kirin.xml > "$work/kirin-2ms.xml"
+printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/kirin-2ms.xml}" > "$work/ts.yaml"
+expect mjcf-timestep "error: $work/kirin-2ms.xml: option.timestep: expected 0.001 s (the simulation and control step), got 0.002 (MuJoCo's default)" \
+  "$PINNPC" sim --scenario "$work/ts.yaml" --out "$work/out-ts"
+absent mjcf-timestep "$work/out-ts"
+sed 's/timestep="0.001"/timestep="0.0005"/' models/kirin/kirin.xml > "$work/kirin-halfms.xml"
+printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/kirin-halfms.xml}" > "$work/ts2.yaml"
+expect mjcf-timestep-fine "error: $work/kirin-halfms.xml: option.timestep: expected 0.001 s (the simulation and control step), got 0.0005" \
+  "$PINNPC" sim --scenario "$work/ts2.yaml" --out "$work/out-ts2"
+
 # --- CLI11 usage errors: one line, exit 2 (no "Run with --help" hint line)
 expect usage-missing-option "error: --out is required" "$PINNPC" sim --scenario "$work/good.yaml"
 expect usage-unknown-option "error: The following arguments were not expected: red --colour" \

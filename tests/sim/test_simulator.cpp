@@ -93,6 +93,31 @@ TEST(Simulator, MissingOrBrokenModelIsAnInputErrorNamingTheFile) {
   std::filesystem::remove(bad);
 }
 
+// The MJCF's <option timestep> is checked against the simulation step, not overridden.
+TEST(Simulator, ModelTimestepOtherThanTheSimulationStepIsAnInputError) {
+  std::ifstream in(kModel);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "timestep=\"0.001\"";
+  const auto at = xml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, from.size(), "timestep=\"0.0005\"");
+  const auto other = std::filesystem::temp_directory_path() / "pinnpc_test_timestep.xml";
+  std::ofstream(other) << xml;
+  try {
+    Simulator s(other.string());
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), other.string());
+    EXPECT_EQ(e.field(), "option.timestep");
+    EXPECT_NE(std::string(e.what()).find("expected 0.001 s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("got 0.0005"), std::string::npos) << e.what();
+  }
+  sim::SimSettings st;
+  st.timestep = 0.0005;  // the simulation step the model has: accepted
+  EXPECT_DOUBLE_EQ(Simulator(other.string(), st).timestep(), 0.0005);
+  std::filesystem::remove(other);
+}
+
 TEST(Simulator, SettingsAndPayloadAreValidated) {
   sim::SimSettings st;
   st.timestep = 0.01;
