@@ -270,6 +270,7 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
           const bool is_rhs = sec == Section::rhs;
           const int i = row(tok[k], is_rhs);
           const double v = ps.number(tok[k + 1]);
+          if (std::isnan(v)) ps.fail("a number", quoted(tok[k + 1]));
           if (i < 0) {
             if (tok[k] == objective_row) prob.objective_constant = -v;
             continue;
@@ -301,6 +302,7 @@ QpsProblem parse_qps(std::string_view text, const std::string& file) {
         const std::size_t ci = tok.size() == with_set ? 2 : 1;
         const int j = column(tok[ci]);
         const double v = needs_value ? ps.number(tok[ci + 1]) : 0.0;
+        if (std::isnan(v)) ps.fail("a number", quoted(tok[ci + 1]));
         if (type == "UP") {
           var_up[j] = v;
           if (v < 0.0 && !lower_set[j] && var_lo[j] == 0.0) var_lo[j] = -kInf;

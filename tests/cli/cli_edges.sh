@@ -98,6 +98,24 @@ printf 'NAME          ESC\nROWS\n N  obj\n L  r1\nCOLUMNS\n    x  obj  1.0  r\x1
 expect escape-qps "error: $work/esc.qps:6: expected a row defined in ROWS, got 'r\\x1b[2J1'" \
   "$PINNPC" qp solve "$work/esc.qps" --out "$work/out-esc-qp"
 
+# --- NaN in RHS, RANGES, BOUNDS: FILE:LINE like the COLUMNS and QUADOBJ sections
+qps_head='NAME          NANS
+ROWS
+ N  obj
+ L  r1
+COLUMNS
+    x  obj  1.0  r1  1.0'
+printf '%s\nRHS\n    rhs  r1  nan\nENDATA\n' "$qps_head" > "$work/nan_rhs.qps"
+expect nan-rhs "error: $work/nan_rhs.qps:8: expected a number, got 'nan'" \
+  "$PINNPC" qp solve "$work/nan_rhs.qps" --out "$work/out-nan1"
+printf '%s\nRHS\n    rhs  r1  1.0\nRANGES\n    rng  r1  NaN\nENDATA\n' "$qps_head" > "$work/nan_ranges.qps"
+expect nan-ranges "error: $work/nan_ranges.qps:10: expected a number, got 'NaN'" \
+  "$PINNPC" qp solve "$work/nan_ranges.qps" --out "$work/out-nan2"
+printf '%s\nBOUNDS\n UP bnd  x  -nan\nENDATA\n' "$qps_head" > "$work/nan_bounds.qps"
+expect nan-bounds "error: $work/nan_bounds.qps:8: expected a number, got '-nan'" \
+  "$PINNPC" qp solve "$work/nan_bounds.qps" --out "$work/out-nan3"
+absent nan "$work/out-nan1"; absent nan "$work/out-nan2"; absent nan "$work/out-nan3"
+
 # --- a good run still writes its files into a fresh directory
 if "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/new/run" > /dev/null && [ -s "$work/new/run/metrics.json" ]; then
   echo "ok   good: wrote $work/new/run/metrics.json"
