@@ -161,8 +161,20 @@ void add_eval(CLI::App& app) {
                         {"baseline", base},
                         {"srb_payload_model", dynamics::to_string(pinn.file().payload.model)},
                         {"dataset", *data}};
+    // A figure that is not finite (a predictor whose output overflowed, e.g. a model with
+    // finite but huge weights) is an empty CSV field, as it is null in metrics.json.
+    bool non_finite = false;
+    const auto num = [&non_finite](double v) {
+      if (!std::isfinite(v)) {
+        non_finite = true;
+        return std::string();
+      }
+      std::ostringstream s;
+      s.precision(10);
+      s << v;
+      return s.str();
+    };
     std::ostringstream summary, by_step;
-    summary.precision(10);
     by_step.precision(10);
     summary << "metric,predictor,position_m,orientation_rad,velocity_mps,force_v_rows,force_w_rows\n";
     by_step << "step,time_s,predictor,position_m,orientation_rad,velocity_mps\n";
@@ -170,14 +182,14 @@ void add_eval(CLI::App& app) {
       const auto& a = r.one_step[i];
       const auto& b = r.rollout[i];
       const auto& f = r.force_response[i];
-      summary << "one_step," << pinn::kPredictorNames[i] << ',' << a.position_m << ',' << a.orientation_rad << ','
-              << a.velocity_mps << ',' << f.v_rows << ',' << f.w_rows << '\n';
-      summary << rollout_key << ',' << pinn::kPredictorNames[i] << ',' << b.position_m << ',' << b.orientation_rad
-              << ',' << b.velocity_mps << ",,\n";
+      summary << "one_step," << pinn::kPredictorNames[i] << ',' << num(a.position_m) << ',' << num(a.orientation_rad)
+              << ',' << num(a.velocity_mps) << ',' << num(f.v_rows) << ',' << num(f.w_rows) << '\n';
+      summary << rollout_key << ',' << pinn::kPredictorNames[i] << ',' << num(b.position_m) << ','
+              << num(b.orientation_rad) << ',' << num(b.velocity_mps) << ",,\n";
       for (std::size_t s = 0; s < r.rollout_by_step[i].size(); ++s) {
         const auto& e = r.rollout_by_step[i][s];
-        by_step << s + 1 << ',' << (s + 1) * r.T_s << ',' << pinn::kPredictorNames[i] << ',' << e.position_m << ','
-                << e.orientation_rad << ',' << e.velocity_mps << '\n';
+        by_step << s + 1 << ',' << (s + 1) * r.T_s << ',' << pinn::kPredictorNames[i] << ',' << num(e.position_m)
+                << ',' << num(e.orientation_rad) << ',' << num(e.velocity_mps) << '\n';
       }
     }
     ensure_dir(*out);
@@ -195,6 +207,9 @@ void add_eval(CLI::App& app) {
                   r.one_step[i].position_m, r.one_step[i].orientation_rad, r.one_step[i].velocity_mps,
                   r.rollout[i].position_m, r.rollout[i].orientation_rad, r.rollout[i].velocity_mps,
                   r.force_response[i].v_rows, r.force_response[i].w_rows);
+    if (non_finite)
+      std::printf("eval-model: some errors are not finite (a prediction overflowed): null in metrics.json, "
+                  "empty in the CSVs\n");
     std::printf("eval-model: wrote %s/metrics.json, summary.csv, rollout_steps.csv (figure: python3 "
                 "scripts/plot_losses.py --eval %s)\n",
                 out->c_str(), out->c_str());

@@ -105,5 +105,39 @@ print("ok   eval-model metrics.json")
 PY
 [ -s "$work/eval/summary.csv" ] && [ -s "$work/eval/rollout_steps.csv" ] || { echo "FAIL eval CSVs"; fails=$((fails + 1)); }
 
+# A model whose weights are finite but overflow (every layer scaled by 1e150): its errors are
+# null in metrics.json and empty fields in summary.csv and rollout_steps.csv, never inf/nan;
+# the other predictors' figures stay numbers.
+/usr/bin/python3 - "$work/m.h5" "$work/huge.h5" <<'PY' || { echo "FAIL writing the overflowing model"; fails=$((fails + 1)); }
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    net = f["network"]
+    for l in range(int(net.attrs["layers"])):
+        net["W%d" % l][...] = net["W%d" % l][...] * 1e150
+PY
+if ! "$PINNPC" eval-model --model "$work/huge.h5" --baseline "$work/m0.h5" --data "$work/d.h5" --out "$work/eval-huge" \
+    --rollout-steps 4 > "$work/log" 2>&1; then
+  echo "FAIL eval-model (overflow): $(cat "$work/log")"; fails=$((fails + 1))
+fi
+/usr/bin/python3 - "$work/eval-huge" <<'PY' || fails=$((fails + 1))
+import csv, json, math, sys
+d = sys.argv[1]
+for name in ("summary.csv", "rollout_steps.csv"):
+    text = open(d + "/" + name).read().lower()
+    assert "inf" not in text and "nan" not in text, (name, text)
+m = json.load(open(d + "/metrics.json"))
+assert m["one_step"]["pinn"]["position_m"] is None, m["one_step"]["pinn"]
+assert m["rollout4"]["pinn"]["velocity_mps"] is None, m["rollout4"]["pinn"]
+assert isinstance(m["one_step"]["srb_true"]["position_m"], float)
+rows = {(r["metric"], r["predictor"]): r for r in csv.DictReader(open(d + "/summary.csv"))}
+assert rows[("one_step", "pinn")]["position_m"] == "" and rows[("rollout4", "pinn")]["velocity_mps"] == ""
+assert math.isfinite(float(rows[("one_step", "nn_data_only")]["position_m"]))
+assert math.isfinite(float(rows[("one_step", "srb_true")]["velocity_mps"]))
+steps = [r for r in csv.DictReader(open(d + "/rollout_steps.csv")) if r["predictor"] == "pinn"]
+assert len(steps) == 4 and all(r["position_m"] == "" for r in steps), steps
+print("ok   eval-model with an overflowing model: null in metrics.json, empty CSV fields")
+PY
+
 [ "$fails" -eq 0 ] && echo "all passed" || echo "$fails failed"
 exit "$fails"
