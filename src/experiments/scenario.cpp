@@ -146,7 +146,8 @@ void parse_events(const ConfigNode& list, Scenario& s) {
       PushEventConfig p;
       p.time = time;
       p.force_W = e.get_vec3("force");
-      if (p.force_W.norm() > 5000.0) e.fail("force", "expected a push of at most 5000 N");
+      if (!(p.force_W.norm() <= 5000.0))
+        e.fail("force", "expected a push of at most 5000 N (|force|), got " + format_value(p.force_W.norm()) + " N");
       p.duration = e.get_double_in("duration", 1e-3, 10.0);
       s.pushes.push_back(p);
     } else if (type == "payload") {

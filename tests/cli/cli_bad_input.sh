@@ -39,6 +39,14 @@ check unknown-key "$base
 colour: red" "colour: unknown key"
 check opi-predictor "${base/controller: stand/controller: {name: opi-pinnpc, predictor: lstm\}}" "controller.predictor: expected pinn or srb-rk4, got 'lstm'"
 check opi-model "${base/controller: stand/controller: {name: opi-pinnpc, model: models/pinn/none.h5\}}" "controller.model: file not found: models/pinn/none.h5"
+check push-force "$base
+events:
+  - {time: 0.5, type: push, force: [0, 6000, 0], duration: 0.1}" "events[0].force: expected a push of at most 5000 N (|force|), got 6000 N"
+check push-duration "$base
+events:
+  - {time: 0.5, type: push, force: [0, 100, 0], duration: 20}" "events[0].duration: expected a number in [0.001, 10], got 20"
+check yaw-range "$base
+reference: {yaw: 4.0}" "reference.yaw: expected a number in [-3.14159, 3.14159], got 4"
 check opi-step-weight "${base/controller: stand/controller: {name: opi-pinnpc, step_weight: -1\}}" "controller.step_weight: expected a weight >= 0, got -1"
 
 # A missing scenario file.
