@@ -1,4 +1,4 @@
-# One static library per module; dependencies follow DESIGN.md's module table.
+# One static library per module; dependencies follow docs/design.md's module table.
 set(PINNPC_MODULES common dynamics qp sim locomotion ident pinn mpc control experiments)
 foreach(m ${PINNPC_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)

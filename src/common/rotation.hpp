@@ -1,5 +1,5 @@
 #pragma once
-// Rotations with the ZYX Euler convention of DESIGN.md: Θ = (roll φ, pitch θ, yaw ψ),
+// Rotations with the ZYX Euler convention of docs/design.md: Θ = (roll φ, pitch θ, yaw ψ),
 // R = Rz(ψ) Ry(θ) Rx(φ) maps body vectors to world.
 #include "common/types.hpp"
 

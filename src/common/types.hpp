@@ -1,5 +1,5 @@
 #pragma once
-// Eigen aliases and the fixed dimensions of the quadruped problem (DESIGN.md conventions).
+// Eigen aliases and the fixed dimensions of the quadruped problem (docs/design.md conventions).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>

@@ -19,7 +19,7 @@
 // classical cMPC and the default), identified (OPI + cMPC: the OPI standing phase first, then
 // the stand phase and the trot with ω̂) or oracle (the payload given with set_payload()). A
 // known payload enters as its mass in the translational dynamics and its weight's torque
-// through p = I_W⁻¹ (r_p × m_p g) (DESIGN.md), and shifts the footholds under the loaded CoM.
+// through p = I_W⁻¹ (r_p × m_p g) (docs/design.md), and shifts the footholds under the loaded CoM.
 #include <memory>
 
 #include "common/robot_description.hpp"

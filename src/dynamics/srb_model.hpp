@@ -1,6 +1,6 @@
 #pragma once
 // Single-rigid-body (SRB) dynamics of the robot with the paper's payload terms
-// (DESIGN.md "Conventions", paper eqs. (1), (14)–(17); derivation in docs/dynamics.md).
+// (docs/design.md "Conventions", paper eqs. (1), (14)–(17); derivation in docs/dynamics.md).
 //
 //   x = [p_W (3) m, Θ (3) rad roll-pitch-yaw ZYX, v_W (3) m/s, ω_W (3) rad/s]
 //       p, v: position and velocity of the base (torso) frame origin, world frame;

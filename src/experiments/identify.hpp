@@ -2,7 +2,7 @@
 // `pinnpc identify`: the identification phase of a scenario alone (docs/ident.md). The robot
 // stands with the payload of the scenario under control::IdentificationController until the
 // payload estimate settles or identification.max_time; the run writes metrics.json (the
-// `identification` block of DESIGN.md plus errors) and identification.csv (estimate and
+// `identification` block of docs/design.md plus errors) and identification.csv (estimate and
 // truth over time).
 #include <nlohmann/json.hpp>
 #include <string>

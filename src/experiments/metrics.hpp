@@ -1,5 +1,5 @@
 #pragma once
-// Metrics of DESIGN.md: position RMSE = sqrt(mean_t ‖p − p_ref‖²) over the tracked phase,
+// Metrics of docs/design.md: position RMSE = sqrt(mean_t ‖p − p_ref‖²) over the tracked phase,
 // orientation RMSE likewise on wrapped Euler errors, per-axis RMSEs, timing statistics.
 #include <nlohmann/json.hpp>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // The scenario runner: simulator + controller at 1 kHz, scenario events, logging and
-// the metrics of DESIGN.md ("metrics.json of pinnpc sim").
+// the metrics of docs/design.md ("metrics.json of pinnpc sim").
 #include <nlohmann/json.hpp>
 #include <string>
 

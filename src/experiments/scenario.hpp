@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (YAML), DESIGN.md "Contracts": every key shown there parses and is
+// Scenario files (YAML), docs/design.md "Contracts": every key shown there parses and is
 // validated; unknown keys are an error naming the file and the key.
 #include <optional>
 #include <string>

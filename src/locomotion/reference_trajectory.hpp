@@ -1,5 +1,5 @@
 #pragma once
-// The base reference of the paper's trot (DESIGN.md): constant forward speed along the
+// The base reference of the paper's trot (docs/design.md): constant forward speed along the
 // initial heading, constant height, roll and pitch, yaw = initial yaw, zero angular rate.
 //
 // x_ref(t) ∈ R¹² = [p_W (3) m, Θ = (roll, pitch, yaw) (3) rad, v_W (3) m/s, ω_W (3) rad/s].

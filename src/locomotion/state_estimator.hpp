@@ -1,6 +1,6 @@
 #pragma once
 // Base state estimation: x ∈ R¹² = [p_W (3) m, Θ = (roll, pitch, yaw) ZYX (3) rad, v_W (3) m/s,
-// ω_W (3) rad/s] of the torso frame origin (DESIGN.md), plus helpers for the foot vectors r_c.
+// ω_W (3) rad/s] of the torso frame origin (docs/design.md), plus helpers for the foot vectors r_c.
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 

@@ -10,7 +10,7 @@
 //
 // with m, I_B, com_B the nominal robot (SrbParams; the paper's and the MIT convex MPC's
 // payload-free model when the horizon's payload is zero) and ω = [m_p, p] the payload
-// parameters of HorizonData (DESIGN.md: p = I⁻¹ (r_p × m_p g), world). The continuous system
+// parameters of HorizonData (docs/design.md: p = I⁻¹ (r_p × m_p g), world). The continuous system
 // ẋ = A_c x + B_c u + g_c has A_c² = 0, so its zero-order-hold discretization over dt is
 // exact and closed-form:
 //   A = I + A_c dt,  B = (dt I + dt²/2 A_c) B_c,  c = (dt I + dt²/2 A_c) g_c.

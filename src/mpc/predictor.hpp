@@ -8,7 +8,7 @@
 // loop re-linearizes along its latest predicted trajectory.
 //
 // Dimensions: x (12) [p_W m, Θ rad ZYX roll-pitch-yaw, v_W m/s, ω_W rad/s]; u (12) ground
-// reaction forces on the robot at LF, RF, LH, RH, world frame, N (DESIGN.md).
+// reaction forces on the robot at LF, RF, LH, RH, world frame, N (docs/design.md).
 #include <array>
 #include <string>
 

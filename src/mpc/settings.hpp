@@ -2,7 +2,7 @@
 // Settings of the MPC problem (docs/mpc.md): horizon, weights, force and rate bounds,
 // optional state bounds and the QP solver settings.
 //
-// Units: states in the DESIGN.md convention (m, rad, m/s, rad/s), forces in N (world frame),
+// Units: states in the docs/design.md convention (m, rad, m/s, rad/s), forces in N (world frame),
 // rates Δu in N per prediction step.
 #include "common/types.hpp"
 #include "qp/settings.hpp"

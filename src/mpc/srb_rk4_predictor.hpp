@@ -1,5 +1,5 @@
 #pragma once
-// The nonlinear SRB predictor of the NMPC (DESIGN.md `mpc`: predictors SRB-RK4, PINN): one
+// The nonlinear SRB predictor of the NMPC (docs/design.md `mpc`: predictors SRB-RK4, PINN): one
 // RK4 step of the SRB model (dynamics/rk4.hpp; gyroscopic term and CoM offset as in the
 // parameters) per horizon step, with r_c = data.r_c[k] and ω = data.payload held over it,
 // linearized about (x̄_k, ū_k) with the exact Jacobians of the discrete map:

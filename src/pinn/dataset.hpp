@@ -3,7 +3,7 @@
 // instance, 100 Hz records of a trot under a payload), its writer and reader, the extraction
 // of the PINN's training pairs ({x₀, u, r_c, T, ω̂}, x(T)) and the split by instance.
 //
-// Conventions (DESIGN.md): x = [p_W (3) m, Θ = roll, pitch, yaw (3) rad, v_W (3) m/s,
+// Conventions (docs/design.md): x = [p_W (3) m, Θ = roll, pitch, yaw (3) rad, v_W (3) m/s,
 // ω_W (3) rad/s] of the torso frame origin; yaw is unwrapped (continuous within an
 // instance). u and the measured forces: ground reaction forces on the robot at the feet
 // LF, RF, LH, RH, world, N. r_c: foot contact points minus the base origin, world, m.

@@ -3,7 +3,7 @@
 // evaluates the trained network x(T) = Φ(x₀, u, r_c, T, ω̂) (pinn/layout.hpp) and its exact
 // Jacobians ∂x(T)/∂x₀ and ∂x(T)/∂u, for one point or along a horizon.
 //
-//   x₀ (12)  [p_W m, Θ rad (roll, pitch, yaw ZYX), v_W m/s, ω_W rad/s]   (DESIGN.md)
+//   x₀ (12)  [p_W m, Θ rad (roll, pitch, yaw ZYX), v_W m/s, ω_W rad/s]   (docs/design.md)
 //   u  (12)  ground reaction forces on the robot at LF, RF, LH, RH, world frame, N
 //   r_c (12) foot positions minus the base origin, world frame, m
 //   T        s, in [0, t_max()] (the network was trained there; outside it extrapolates)

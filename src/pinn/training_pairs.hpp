@@ -10,7 +10,7 @@ namespace pinnpc::pinn {
 
 struct TrainingPairs {
   std::size_t size() const { return T.size(); }
-  std::vector<double> x0;   // (n × 12) initial state [p, Θ, v, ω_W] (DESIGN.md)
+  std::vector<double> x0;   // (n × 12) initial state [p, Θ, v, ω_W] (docs/design.md)
   std::vector<double> u;    // (n × 12) foot forces held over the window, world, N
   std::vector<double> r_c;  // (n × 12) foot positions minus base origin at the window start, world, m
   std::vector<double> T;    // (n) window length, s

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The shipped standing scenario through the CLI: both files written, fell false, a
-# realtime_factor, and the DESIGN.md keys that apply. Usage: cli_stand.sh PINNPC (repo root).
+# realtime_factor, and the docs/design.md keys that apply. Usage: cli_stand.sh PINNPC (repo root).
 set -eu
 PINNPC=$1
 out=$(mktemp -d)/stand

@@ -14,7 +14,7 @@ using pinnpc::dynamics::test_util::Sampler;
 
 namespace {
 
-constexpr double kMpcStep = 0.03;  // s, the MPC's prediction step (DESIGN.md)
+constexpr double kMpcStep = 0.03;  // s, the MPC's prediction step (docs/design.md)
 
 // Same bound as for f (test_srb_model.cpp): central difference error
 // h²/6 |g'''| + ε |g| / h with |g| ≲ 1e2 for x⁺ (states and T·accelerations) and
