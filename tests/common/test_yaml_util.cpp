@@ -41,3 +41,26 @@ TEST(ConfigNode, UnknownKeysRejected) {
   c.get_double("a");
   EXPECT_EQ(error_of([&] { c.finish(); }), "s.yaml: bogus: unknown key");
 }
+
+TEST(ConfigNode, DuplicateKeysRejectedAtEveryDepth) {
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("a: 1\nb: 2\na: 3\n", "x.yaml"); }),
+            "x.yaml: a: expected each key once, got it twice (lines 1 and 3)");
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("f: {g: 1, h: 2, g: 3}\n", "x.yaml"); }),
+            "x.yaml: f.g: expected each key once, got it twice (line 1)");
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("e:\n  - {t: 1}\n  - {t: 2,\n     t: 3}\n", "x.yaml"); }),
+            "x.yaml: e[1].t: expected each key once, got it twice (lines 3 and 4)");
+  // The same key in different mappings, and equal values under different keys, are fine.
+  EXPECT_NO_THROW(ConfigNode::from_string("a: {k: 1}\nb: {k: 1}\nc: [{k: 1}, {k: 2}]\n", "x.yaml"));
+}
+
+TEST(InputErrorText, ControlBytesAreEscapedAndUtf8Kept) {
+  EXPECT_EQ(printable("a\x1b[31mb"), "a\\x1b[31mb");
+  EXPECT_EQ(printable("bell\x07 tab\t del\x7f"), "bell\\x07 tab\\x09 del\\x7f");
+  EXPECT_EQ(printable("two\nlines\r"), "two lines ");
+  EXPECT_EQ(printable("≥ 0 kg, θ, …"), "≥ 0 kg, θ, …");      // printable UTF-8 passes
+  EXPECT_EQ(printable("\xc2\x9b" "2J"), "\\xc2\\x9b2J");       // C1 CSI (U+009B) escaped
+  EXPECT_EQ(printable("bad \xff\xfe end \xe2\x89"), "bad \\xff\\xfe end \\xe2\\x89");  // not UTF-8
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");              // overlong '/'
+  // Every InputError goes through it, file and field included.
+  EXPECT_STREQ(InputError("f\x1b.yaml", "k\x1b", "got '\x1b'").what(), "f\\x1b.yaml: k\\x1b: got '\\x1b'");
+}
