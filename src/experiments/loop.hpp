@@ -1,5 +1,5 @@
 #pragma once
-// The one closed loop of the experiments (DESIGN.md "experiments"): measure → controller →
+// The one closed loop of the experiments (docs/design.md, "The closed loop"): measure → controller →
 // torques → step, with one fall check. The scenario runner, `pinnpc identify`, datagen's
 // episodes and the closed-loop tests all run it; what each does per tick (logging, events,
 // recording, dithering the torques, stopping early) is its Observer.

@@ -278,6 +278,7 @@ class QpsParser {
     for (std::size_t k = first; k + 1 < tok.size(); k += 2) {
       const int i = row(tok[k], is_rhs);
       const double v = ps_.number(tok[k + 1]);
+      if (std::isnan(v)) ps_.fail("a number", quoted(tok[k + 1]));
       if (i < 0) {
         if (tok[k] == objective_row_) prob_.objective_constant = -v;
         continue;
@@ -307,6 +308,7 @@ class QpsParser {
     const std::size_t ci = tok.size() == with_set ? 2 : 1;
     const int j = column(tok[ci]);
     const double v = needs_value ? ps_.number(tok[ci + 1]) : 0.0;
+    if (std::isnan(v)) ps_.fail("a number", quoted(tok[ci + 1]));
     if (type == "UP") {
       var_up_[j] = v;
       if (v < 0.0 && !lower_set_[j] && var_lo_[j] == 0.0) var_lo_[j] = -kInf;
