@@ -13,6 +13,7 @@
 #include "experiments/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::AcqlController;
@@ -56,38 +57,25 @@ struct TrotRun {
 // Runs the acql controller for `duration` s; RMSEs over the trot as the runner computes them.
 TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings& st,
              std::vector<sim::PayloadEvent> events = {}, const std::array<double, 3>& probes = {}) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = m_p;
-  p.com_offset_B = offset;
-  s.set_payload(p);
-  s.set_events({}, std::move(events));
-  AcqlController c(s.description(), st);
-  c.reset(s.measure());
-  Vec12 tau;
+  test_support::Robot rig(2.95, m_p, offset);
+  rig.sim.set_events({}, std::move(events));
+  AcqlController c(rig.sim.description(), st);
   TrotRun r;
   double sp = 0.0, so = 0.0;
   long n = 0;
-  const long steps = std::lround(duration / s.timestep());
-  for (long k = 0; k < steps; ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    const control::ControllerTelemetry& tel = c.telemetry();
+  const auto observe = [&](experiments::LoopTick& t) {
+    const RobotMeasurement& m = t.m;
     for (int i = 0; i < 3; ++i)
       if (probes[i] > 0.0 && std::abs(m.t - probes[i]) < 0.5e-3) r.mass_at[i] = c.identifier().payload_mass();
-    if (tel.tracking) {
+    if (t.telemetry.tracking) {
       const Vec3 rpy = rpy_from_quat(m.quat_WB);
-      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      sp += (m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy - t.telemetry.x_ref.segment<3>(sx::theta)).squaredNorm();
       ++n;
     }
-    if (s.torso_contact() || m.p_WB.z() < 0.19) {
-      r.fell = true;
-      break;
-    }
-    s.step(tau);
-  }
+    return experiments::LoopControl::next;
+  };
+  r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
   r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
   r.trot_start = c.trot_start_time();
@@ -188,25 +176,42 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   EXPECT_THROW(c.set_payload(-1.0, Vec3::Zero()), InputError);
 }
 
-TEST(AcqlController, TrotTickDoesNotAllocate) {
-  sim::Simulator s(kModel);
-  s.reset_standing(0.5);
-  AcqlSettings st;
-  st.payload.identify = false;
-  AcqlController c(s.description(), st);
-  c.reset(s.measure());
-  Vec12 tau;
-  for (int k = 0; k < 50; ++k) {
-    c.step(s.measure(), tau);
-    s.step(tau);
+// Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm
+// forward, unknown), the hand-over tick (payload terms, footholds, the force QP re-seeded) and
+// two gait cycles of the trot; once with the estimate frozen at the hand-over, once with the
+// identification continuous through the trot.
+TEST(AcqlController, TickAllocatesNothingThroughIdentificationAndHandOver) {
+  for (const bool continuous : {false, true}) {
+    sim::Simulator s(kModel);
+    s.reset_standing(0.5);
+    sim::PayloadSpec p;
+    p.mass_kg = 50.0;
+    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
+    s.set_payload(p);
+    AcqlSettings st;  // payload.identify: true, the default
+    st.payload.identification.ident.continuous = continuous;
+    AcqlController c(s.description(), st);
+    c.reset(s.measure());
+    ASSERT_FALSE(c.trotting());
+    Vec12 tau;
+    long allocations = -1;
+    int handover = -1, k = 0;
+    {
+      test_support::AllocationCounter counter;
+      for (; k < 8000; ++k) {
+        c.step(s.measure(), tau);
+        s.step(tau);
+        if (handover < 0 && c.trotting()) handover = k;
+        if (handover >= 0 && k >= handover + 800) break;
+      }
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0) << "continuous " << continuous;
+    EXPECT_GT(handover, 100) << continuous;  // an identification phase did run
+    EXPECT_EQ(k, handover + 800) << continuous;
+    EXPECT_GT(c.qp_solves(), 800) << continuous;
+    EXPECT_NEAR(c.payload_mass(), 50.0, 0.05 * 50.0) << continuous;
   }
-  test_support::AllocationCounter counter;
-  for (int k = 0; k < 800; ++k) {  // two gait cycles: lift-offs, touchdowns, QP re-solves
-    c.step(s.measure(), tau);
-    s.step(tau);
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_GT(c.qp_solves(), 800);
 }
 
 TEST(AcqlController, SettingsAreValidated) {

@@ -15,6 +15,7 @@
 #include "mpc/srb_rk4_predictor.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::OpiPinnpcController;
@@ -43,34 +44,22 @@ struct TrotRun {
 
 TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st,
              std::shared_ptr<const mpc::Predictor> predictor = nullptr) {
-  sim::Simulator s(kModel);
-  s.reset_standing(2.95);
-  sim::PayloadSpec p;
-  p.mass_kg = m_p;
-  p.com_offset_B = offset;
-  s.set_payload(p);
-  OpiPinnpcController c(s.description(), st, predictor ? std::move(predictor) : srb_rk4(s.description()));
-  c.reset(s.measure());
-  Vec12 tau;
+  test_support::Robot rig(2.95, m_p, offset);
+  const RobotDescription& d = rig.sim.description();
+  OpiPinnpcController c(d, st, predictor ? std::move(predictor) : srb_rk4(d));
   TrotRun r;
   double sp = 0.0, so = 0.0;
   long n = 0;
-  const long steps = std::lround(duration / s.timestep());
-  for (long k = 0; k < steps; ++k) {
-    const RobotMeasurement& m = s.measure();
-    c.step(m, tau);
-    const control::ControllerTelemetry& tel = c.telemetry();
+  const auto observe = [&](experiments::LoopTick& t) {
+    const control::ControllerTelemetry& tel = t.telemetry;
     if (tel.tracking) {
-      sp += (m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy_from_quat(m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
+      sp += (t.m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
+      so += wrap_angles(rpy_from_quat(t.m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
       ++n;
     }
-    if (s.torso_contact() || m.p_WB.z() < 0.19) {
-      r.fell = true;
-      break;
-    }
-    s.step(tau);
-  }
+    return experiments::LoopControl::next;
+  };
+  r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
   r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
   r.trot_start = c.trot_start_time();
@@ -122,30 +111,43 @@ TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   EXPECT_EQ(r.qp_failures, 0);
 }
 
-TEST(OpiPinnpcController, TrotTickDoesNotAllocate) {
-  sim::Simulator s(kModel);
-  s.reset_standing(0.5);
-  OpiPinnpcSettings st;
-  st.payload.identify = false;
+// Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm
+// forward, unknown), the hand-over tick (the payload into the MPC's horizon and the force QP,
+// the MPC started) and the trot's lift-offs, touchdowns and MPC updates; with both predictors.
+TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   for (int which = 0; which < 2; ++which) {
+    sim::Simulator s(kModel);
     s.reset_standing(0.5);
+    sim::PayloadSpec p;
+    p.mass_kg = 50.0;
+    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
+    s.set_payload(p);
+    const OpiPinnpcSettings st;  // payload.identify: true, the default
     OpiPinnpcController c(s.description(), st,
                           which == 0 ? srb_rk4(s.description())
                                      : std::shared_ptr<const mpc::Predictor>(std::make_shared<const mpc::PinnPredictor>(model)));
+    const char* name = which == 0 ? "srb-rk4" : "pinn";
     c.reset(s.measure());
+    ASSERT_FALSE(c.trotting()) << name;
     Vec12 tau;
-    for (int k = 0; k < 50; ++k) {
-      c.step(s.measure(), tau);
-      s.step(tau);
+    long allocations = -1;
+    int handover = -1, k = 0;
+    {
+      test_support::AllocationCounter counter;
+      for (; k < 8000; ++k) {
+        c.step(s.measure(), tau);
+        s.step(tau);
+        if (handover < 0 && c.trotting()) handover = k;
+        if (handover >= 0 && k >= handover + 400) break;
+      }
+      allocations = counter.count();
     }
-    test_support::AllocationCounter counter;
-    for (int k = 0; k < 300; ++k) {  // lift-offs, touchdowns, MPC updates
-      c.step(s.measure(), tau);
-      s.step(tau);
-    }
-    EXPECT_EQ(counter.count(), 0) << which;
-    EXPECT_GT(c.mpc_updates(), 30) << which;
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_GT(handover, 100) << name;  // an identification phase did run
+    EXPECT_EQ(k, handover + 400) << name;
+    EXPECT_GT(c.mpc_updates(), 30) << name;
+    EXPECT_NEAR(c.telemetry().mass_est_kg, 50.0, 0.05 * 50.0) << name;
   }
 }
 
