@@ -14,11 +14,6 @@ namespace {
 
 constexpr const char* kSource = "acql settings";
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  require_setting(ok, kSource, field, expected, got);
-}
-
-
 }  // namespace
 
 void AcqlSettings::validate() const {
@@ -26,14 +21,14 @@ void AcqlSettings::validate() const {
   locomotion.validate();
   reference.validate();
   pid.validate(kSource);
-  require(qp_decimation >= 1, "qp_decimation", "an integer ≥ 1", qp_decimation);
+  require_setting(qp_decimation >= 1, kSource, "qp_decimation", "an integer ≥ 1", qp_decimation);
   qp.validate();
 }
 
 AcqlController::AcqlController(const RobotDescription& robot, const AcqlSettings& settings)
-    : robot_(robot),
+    : IdentifyingController(robot, settings.payload),
+      robot_(robot),
       settings_(settings),
-      phase_(robot, settings.payload),
       legs_(robot, settings.locomotion),
       ref_(settings.reference),
       qp_(settings.qp),

@@ -46,7 +46,7 @@ struct AcqlSettings {
   void validate() const;
 };
 
-class AcqlController final : public Controller {
+class AcqlController final : public IdentifyingController {
  public:
   // Validates (throws InputError); sets the force QP up.
   explicit AcqlController(const RobotDescription& robot, const AcqlSettings& settings = {});
@@ -55,14 +55,9 @@ class AcqlController final : public Controller {
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  bool identifies_payload() const override { return true; }
-
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
-  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  // identifies_payload(), set_payload() (the oracle's payload) and trotting(): IdentifyingController.
 
   const AcqlSettings& settings() const { return settings_; }
-  bool trotting() const { return phase_.trotting(); }
   // s, the gait's start (stand_time after the hand-over); valid once trotting()
   double trot_start_time() const { return legs_.gait().start_time(); }
   const ident::PayloadIdentifier& identifier() const { return phase_.identifier(); }
@@ -80,7 +75,6 @@ class AcqlController final : public Controller {
 
   RobotDescription robot_;
   AcqlSettings settings_;
-  IdentifyThenTrot phase_;
   LocomotionAssembly legs_;
   locomotion::ReferenceTrajectory ref_;
   locomotion::GroundTruthEstimator estimator_;

@@ -17,11 +17,6 @@ namespace {
 
 constexpr const char* kSource = "opi-pinnpc settings";
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  require_setting(ok, kSource, field, expected, got);
-}
-
-
 }  // namespace
 
 mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
@@ -47,8 +42,9 @@ PosePidSettings default_opi_pinnpc_pid_settings() {
 void OpiPinnpcSettings::validate() const {
   payload.validate();
   mpc.validate();
-  require(mpc_decimation >= 1, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
-  require(sqp_iterations >= 1 && sqp_iterations <= 10, "sqp_iterations", "an integer in [1, 10]", sqp_iterations);
+  require_setting(mpc_decimation >= 1, kSource, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
+  require_setting(sqp_iterations >= 1 && sqp_iterations <= 10, kSource, "sqp_iterations", "an integer in [1, 10]",
+                  sqp_iterations);
   locomotion.validate();
   reference.validate();
   pid.validate(kSource);
@@ -57,11 +53,11 @@ void OpiPinnpcSettings::validate() const {
 
 OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
                                          std::shared_ptr<const mpc::Predictor> predictor)
-    : robot_(robot),
+    : IdentifyingController(robot, settings.payload),
+      robot_(robot),
       settings_(settings),
       predictor_(std::move(predictor)),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
-      phase_(robot, settings.payload),
       legs_(robot, settings.locomotion),
       ref_(settings.reference),
       qp_(settings.qp),

@@ -66,7 +66,7 @@ struct OpiPinnpcSettings {
   void validate() const;
 };
 
-class OpiPinnpcController final : public Controller {
+class OpiPinnpcController final : public IdentifyingController {
  public:
   // `predictor` is the NMPC's model (mpc::PinnPredictor or mpc::SrbRk4Predictor); `robot`
   // gives the nominal mass, inertia, CoM, hips, foot radius and effort limits. Validates
@@ -78,15 +78,10 @@ class OpiPinnpcController final : public Controller {
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  bool identifies_payload() const override { return true; }
-
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
-  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  // identifies_payload(), set_payload() (the oracle's payload) and trotting(): IdentifyingController.
 
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
-  bool trotting() const { return phase_.trotting(); }
   // s, the gait's start (stand_time after the hand-over); valid once trotting()
   double trot_start_time() const { return legs_.gait().start_time(); }
   int mpc_updates() const { return mpc_updates_; }
@@ -103,7 +98,6 @@ class OpiPinnpcController final : public Controller {
   std::shared_ptr<const mpc::Predictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;
   dynamics::SrbModel srb_;  // the nominal robot: p̂ from (m̂_p, r̂_p)
-  IdentifyThenTrot phase_;
   LocomotionAssembly legs_;
   locomotion::ReferenceTrajectory ref_;
   locomotion::GroundTruthEstimator estimator_;
