@@ -26,42 +26,24 @@ void AcqlSettings::validate() const {
 }
 
 AcqlController::AcqlController(const RobotDescription& robot, const AcqlSettings& settings)
-    : IdentifyingController(robot, settings.payload),
-      robot_(robot),
-      settings_(settings),
-      legs_(robot, settings.locomotion),
-      ref_(settings.reference),
-      qp_(settings.qp),
-      pid_(settings.pid) {
+    : IdentifyingController(robot, settings.payload, settings.locomotion, settings.reference, settings.qp, settings.pid),
+      settings_(settings) {
   settings_.validate();
-  telemetry_.stance.fill(true);
 }
 
 void AcqlController::reset(const RobotMeasurement& m) {
-  estimator_.reset(m);
-  yaw0_ = estimator_.state()(sx::theta + 2);
-  phase_.reset(m);
-  t_prev_ = m.t;
-  pid_.reset();
+  reset_common(m);
   qp_failures_ = qp_solves_ = 0;
   ticks_to_qp_ = 0;
   tau_p_W_.setZero();
-  telemetry_ = phase_.identification_telemetry();
-  telemetry_.tracking = false;
   update_payload_terms();
   if (phase_.trotting()) start_trot(m);
 }
 
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
-  const State& x = estimator_.state();
-  const double t_start = legs_.begin(m.t);  // stand_time of standing under the QP first
-  ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
-  pid_.reset();
+  Input F0;
+  start_common(m, F0);  // stand_time of standing under the QP first
   ticks_to_qp_ = 0;
-  Input F0 = Input::Zero();
-  const double weight = (robot_.mass_total + phase_.mass_kg()) * kGravity;
-  for (int l = 0; l < kNumLegs; ++l) F0(3 * l + 2) = weight / kNumLegs;
-  qp_.reset(F0);
 }
 
 void AcqlController::update_payload_terms() noexcept {

@@ -24,6 +24,7 @@
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
 #include "control/identify_then_trot.hpp"
+#include "control/identifying_controller.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
@@ -54,12 +55,10 @@ class AcqlController final : public IdentifyingController {
   std::string name() const override { return "acql"; }
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
-  const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  // identifies_payload(), set_payload() (the oracle's payload) and trotting(): IdentifyingController.
+  // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),
+  // trot_start_time(): IdentifyingController.
 
   const AcqlSettings& settings() const { return settings_; }
-  // s, the gait's start (stand_time after the hand-over); valid once trotting()
-  double trot_start_time() const { return legs_.gait().start_time(); }
   const ident::PayloadIdentifier& identifier() const { return phase_.identifier(); }
   const StanceForceQp& force_qp() const { return qp_; }
   int qp_failures() const { return qp_failures_; }
@@ -73,19 +72,9 @@ class AcqlController final : public IdentifyingController {
   void update_payload_terms() noexcept;
   void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept;
 
-  RobotDescription robot_;
   AcqlSettings settings_;
-  LocomotionAssembly legs_;
-  locomotion::ReferenceTrajectory ref_;
-  locomotion::GroundTruthEstimator estimator_;
-  StanceForceQp qp_;
-
-  double yaw0_ = 0.0;
-  double t_prev_ = 0.0;
   Vec3 tau_p_W_ = Vec3::Zero();    // N·m, world, payload weight moment about the CoM used
-  PosePid pid_;
   int ticks_to_qp_ = 0, qp_failures_ = 0, qp_solves_ = 0;
-  ControllerTelemetry telemetry_;
 };
 
 }  // namespace pinnpc::control

@@ -80,20 +80,4 @@ class IdentifyThenTrot {
   Vec3 r_p_B_ = Vec3::Zero();
 };
 
-// The base of the trotting controllers that compose the payload phase (acql, opi-pinnpc): the
-// part of the Controller interface they share, written once.
-class IdentifyingController : public Controller {
- public:
-  bool identifies_payload() const override { return true; }
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
-  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
-  bool trotting() const { return phase_.trotting(); }
-
- protected:
-  IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& settings)
-      : phase_(robot, settings) {}
-  IdentifyThenTrot phase_;
-};
-
 }  // namespace pinnpc::control

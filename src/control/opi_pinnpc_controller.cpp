@@ -53,45 +53,26 @@ void OpiPinnpcSettings::validate() const {
 
 OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
                                          std::shared_ptr<const mpc::Predictor> predictor)
-    : IdentifyingController(robot, settings.payload),
-      robot_(robot),
+    : IdentifyingController(robot, settings.payload, settings.locomotion, settings.reference, settings.qp, settings.pid),
       settings_(settings),
       predictor_(std::move(predictor)),
-      srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
-      legs_(robot, settings.locomotion),
-      ref_(settings.reference),
-      qp_(settings.qp),
-      pid_(settings.pid) {
+      srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file) {
   settings_.validate();
   if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
-  telemetry_.stance.fill(true);
 }
 
 void OpiPinnpcController::reset(const RobotMeasurement& m) {
-  estimator_.reset(m);
-  yaw0_ = estimator_.state()(sx::theta + 2);
-  phase_.reset(m);
-  t_prev_ = m.t;
-  pid_.reset();
+  reset_common(m);
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
-  telemetry_ = phase_.identification_telemetry();
-  telemetry_.tracking = false;
   legs_.set_payload(phase_.mass_kg(), phase_.com_B());
   if (phase_.trotting()) start_trot(m);
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
-  const State& x = estimator_.state();
-  const double t_start = legs_.begin(m.t);  // stand_time of standing under the NMPC first
-  ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
-  pid_.reset();
+  start_common(m, u_opt_);  // stand_time of standing under the NMPC first
   ticks_to_mpc_ = 0;
-  u_opt_.setZero();
-  const double weight = (robot_.mass_total + phase_.mass_kg()) * kGravity;
-  for (int l = 0; l < kNumLegs; ++l) u_opt_(3 * l + 2) = weight / kNumLegs;
-  qp_.reset(u_opt_);
 }
 
 void OpiPinnpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {

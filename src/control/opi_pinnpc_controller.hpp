@@ -24,6 +24,7 @@
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
 #include "control/identify_then_trot.hpp"
+#include "control/identifying_controller.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
@@ -77,13 +78,11 @@ class OpiPinnpcController final : public IdentifyingController {
   std::string name() const override { return "opi-pinnpc"; }
   void reset(const RobotMeasurement& m) override;
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
-  const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  // identifies_payload(), set_payload() (the oracle's payload) and trotting(): IdentifyingController.
+  // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),
+  // trot_start_time(): IdentifyingController.
 
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
-  // s, the gait's start (stand_time after the hand-over); valid once trotting()
-  double trot_start_time() const { return legs_.gait().start_time(); }
   int mpc_updates() const { return mpc_updates_; }
   int mpc_failures() const { return mpc_failures_; }
   int qp_failures() const { return qp_failures_; }
@@ -93,23 +92,13 @@ class OpiPinnpcController final : public IdentifyingController {
   void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept;
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
 
-  RobotDescription robot_;
   OpiPinnpcSettings settings_;
   std::shared_ptr<const mpc::Predictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;
   dynamics::SrbModel srb_;  // the nominal robot: p̂ from (m̂_p, r̂_p)
-  LocomotionAssembly legs_;
-  locomotion::ReferenceTrajectory ref_;
-  locomotion::GroundTruthEstimator estimator_;
-  StanceForceQp qp_;
-
-  double yaw0_ = 0.0;
-  double t_prev_ = 0.0;
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
   Input F_ = Input::Zero();      // N, world: the stance forces of this tick
-  PosePid pid_;
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
-  ControllerTelemetry telemetry_;
 };
 
 }  // namespace pinnpc::control

@@ -1,0 +1,34 @@
+#include "control/identifying_controller.hpp"
+
+namespace pinnpc::control {
+
+IdentifyingController::IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& payload,
+                                             const LocomotionAssemblySettings& locomotion,
+                                             const locomotion::ReferenceSettings& reference,
+                                             const StanceForceQpSettings& qp, const PosePidSettings& pid)
+    : robot_(robot), phase_(robot, payload), legs_(robot, locomotion), ref_(reference), qp_(qp), pid_(pid) {
+  telemetry_.stance.fill(true);
+}
+
+void IdentifyingController::reset_common(const RobotMeasurement& m) {
+  estimator_.reset(m);
+  yaw0_ = estimator_.state()(sx::theta + 2);
+  phase_.reset(m);
+  t_prev_ = m.t;
+  pid_.reset();
+  telemetry_ = phase_.identification_telemetry();
+  telemetry_.tracking = false;
+}
+
+void IdentifyingController::start_common(const RobotMeasurement& m, Input& F0) noexcept {
+  const State& x = estimator_.state();
+  const double t_start = legs_.begin(m.t);  // stand_time of standing under the controller first
+  ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
+  pid_.reset();
+  F0.setZero();
+  const double weight = (robot_.mass_total + phase_.mass_kg()) * kGravity;
+  for (int l = 0; l < kNumLegs; ++l) F0(3 * l + 2) = weight / kNumLegs;
+  qp_.reset(F0);
+}
+
+}  // namespace pinnpc::control

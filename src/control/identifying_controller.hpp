@@ -1,0 +1,55 @@
+#pragma once
+// IdentifyingController: the base of the trotting controllers that compose the payload phase
+// (control::IdentifyThenTrot) with the shared locomotion parts — acql and opi-pinnpc. What they
+// share is written once here: the Controller interface's payload part, the legs, reference,
+// state estimate, stance-force QP and pose PID, their reset and the start of the trot
+// (docs/design.md).
+#include "common/robot_description.hpp"
+#include "common/robot_measurement.hpp"
+#include "common/types.hpp"
+#include "control/controller.hpp"
+#include "control/identify_then_trot.hpp"
+#include "control/locomotion_assembly.hpp"
+#include "control/pose_pid.hpp"
+#include "control/stance_force_qp.hpp"
+#include "locomotion/reference_trajectory.hpp"
+#include "locomotion/state_estimator.hpp"
+
+namespace pinnpc::control {
+
+class IdentifyingController : public Controller {
+ public:
+  bool identifies_payload() const override { return true; }
+  const ControllerTelemetry& telemetry() const override { return telemetry_; }
+  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
+  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
+  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  bool trotting() const { return phase_.trotting(); }
+  // s, the gait's start (stand_time after the hand-over); valid once trotting()
+  double trot_start_time() const { return legs_.gait().start_time(); }
+
+ protected:
+  IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& payload,
+                        const LocomotionAssemblySettings& locomotion, const locomotion::ReferenceSettings& reference,
+                        const StanceForceQpSettings& qp, const PosePidSettings& pid);
+
+  // The shared part of reset(): estimator, initial yaw, payload phase, time, PID, telemetry.
+  void reset_common(const RobotMeasurement& m);
+  // The shared start of the trot: the legs begin (stand_time of standing first), the reference
+  // starts there at the current position and the initial yaw, the PID resets, and F0 (N, world)
+  // becomes the robot's and payload's weight split over the four feet, the force QP's start.
+  void start_common(const RobotMeasurement& m, Input& F0) noexcept;
+
+  RobotDescription robot_;
+  IdentifyThenTrot phase_;
+  LocomotionAssembly legs_;
+  locomotion::ReferenceTrajectory ref_;
+  locomotion::GroundTruthEstimator estimator_;
+  StanceForceQp qp_;
+  PosePid pid_;
+  double yaw0_ = 0.0;    // rad, yaw at reset (the reference's heading)
+  double t_prev_ = 0.0;  // s, time of the previous tick
+  ControllerTelemetry telemetry_;
+};
+
+}  // namespace pinnpc::control
