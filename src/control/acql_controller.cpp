@@ -58,19 +58,9 @@ void AcqlController::update_payload_terms() noexcept {
   legs_.set_payload(m_p, phase_.com_B());
 }
 
-void AcqlController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
-  if (tick == IdentifyThenTrot::Tick::identifying) {
-    t_prev_ = m.t;
-    return;
-  }
-  if (tick == IdentifyThenTrot::Tick::started) {
-    update_payload_terms();
-    start_trot(m);
-  }
-  trot_step(m, tau);
-  t_prev_ = m.t;
+void AcqlController::begin_trot(const RobotMeasurement& m) noexcept {
+  update_payload_terms();
+  start_trot(m);
 }
 
 void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {

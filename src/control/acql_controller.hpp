@@ -54,7 +54,7 @@ class AcqlController final : public IdentifyingController {
 
   std::string name() const override { return "acql"; }
   void reset(const RobotMeasurement& m) override;
-  void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
+  // step(): IdentifyingController's (the hooks below).
   // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),
   // trot_start_time(): IdentifyingController.
 
@@ -70,7 +70,8 @@ class AcqlController final : public IdentifyingController {
  private:
   void start_trot(const RobotMeasurement& m) noexcept;
   void update_payload_terms() noexcept;
-  void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept;
+  void begin_trot(const RobotMeasurement& m) noexcept override;
+  void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
 
   AcqlSettings settings_;
   Vec3 tau_p_W_ = Vec3::Zero();    // N·m, world, payload weight moment about the CoM used

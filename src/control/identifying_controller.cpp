@@ -10,6 +10,19 @@ IdentifyingController::IdentifyingController(const RobotDescription& robot, cons
   telemetry_.stance.fill(true);
 }
 
+void IdentifyingController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
+  estimator_.update(m);
+  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
+  if (tick != IdentifyThenTrot::Tick::identifying) {
+    if (tick == IdentifyThenTrot::Tick::started)
+      begin_trot(m);
+    else if (phase_.payload_changed())
+      payload_changed_in_trot();
+    trot_step(m, tau);
+  }
+  t_prev_ = m.t;
+}
+
 void IdentifyingController::reset_common(const RobotMeasurement& m) {
   estimator_.reset(m);
   yaw0_ = estimator_.state()(sx::theta + 2);

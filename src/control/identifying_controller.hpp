@@ -20,6 +20,10 @@ namespace pinnpc::control {
 class IdentifyingController : public Controller {
  public:
   bool identifies_payload() const override { return true; }
+  // One tick: the state estimate, the payload phase (its torques while it identifies), then —
+  // once trotting — begin_trot() at the hand-over, payload_changed_in_trot() when the phase
+  // reports a new estimate, and trot_step().
+  void step(const RobotMeasurement& m, Vec12& tau) noexcept final;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
   // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
   // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
@@ -32,6 +36,12 @@ class IdentifyingController : public Controller {
   IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& payload,
                         const LocomotionAssemblySettings& locomotion, const locomotion::ReferenceSettings& reference,
                         const StanceForceQpSettings& qp, const PosePidSettings& pid);
+
+  // The hooks of step() (above): at the hand-over (the payload estimate is final), when a
+  // continuous estimate changes during the trot (default: nothing), and every trotting tick.
+  virtual void begin_trot(const RobotMeasurement& m) noexcept = 0;
+  virtual void payload_changed_in_trot() noexcept {}
+  virtual void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept = 0;
 
   // The shared part of reset(): estimator, initial yaw, payload phase, time, PID, telemetry.
   void reset_common(const RobotMeasurement& m);

@@ -75,22 +75,12 @@ void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
   ticks_to_mpc_ = 0;
 }
 
-void OpiPinnpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
-  if (tick == IdentifyThenTrot::Tick::identifying) {
-    t_prev_ = m.t;
-    return;
-  }
-  if (tick == IdentifyThenTrot::Tick::started) {
-    legs_.set_payload(phase_.mass_kg(), phase_.com_B());
-    start_trot(m);
-  } else if (phase_.payload_changed()) {
-    legs_.set_payload(phase_.mass_kg(), phase_.com_B());
-  }
-  trot_step(m, tau);
-  t_prev_ = m.t;
+void OpiPinnpcController::begin_trot(const RobotMeasurement& m) noexcept {
+  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+  start_trot(m);
 }
+
+void OpiPinnpcController::payload_changed_in_trot() noexcept { legs_.set_payload(phase_.mass_kg(), phase_.com_B()); }
 
 void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
   const auto t0 = std::chrono::steady_clock::now();

@@ -77,7 +77,7 @@ class OpiPinnpcController final : public IdentifyingController {
 
   std::string name() const override { return "opi-pinnpc"; }
   void reset(const RobotMeasurement& m) override;
-  void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
+  // step(): IdentifyingController's (the hooks below).
   // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),
   // trot_start_time(): IdentifyingController.
 
@@ -89,7 +89,9 @@ class OpiPinnpcController final : public IdentifyingController {
 
  private:
   void start_trot(const RobotMeasurement& m) noexcept;
-  void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept;
+  void begin_trot(const RobotMeasurement& m) noexcept override;
+  void payload_changed_in_trot() noexcept override;
+  void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
 
   OpiPinnpcSettings settings_;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "hand_over_run.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/acql_controller.hpp"
@@ -61,23 +62,17 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings
   rig.sim.set_events({}, std::move(events));
   AcqlController c(rig.sim.description(), st);
   TrotRun r;
-  double sp = 0.0, so = 0.0;
-  long n = 0;
+  test_util::TrackingRmse rmse;
   const auto observe = [&](experiments::LoopTick& t) {
     const RobotMeasurement& m = t.m;
     for (int i = 0; i < 3; ++i)
       if (probes[i] > 0.0 && std::abs(m.t - probes[i]) < 0.5e-3) r.mass_at[i] = c.identifier().payload_mass();
-    if (t.telemetry.tracking) {
-      const Vec3 rpy = rpy_from_quat(m.quat_WB);
-      sp += (m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy - t.telemetry.x_ref.segment<3>(sx::theta)).squaredNorm();
-      ++n;
-    }
+    rmse.add(m, t.telemetry);
     return experiments::LoopControl::next;
   };
   r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
-  r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
-  r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
+  r.rmse_pos = rmse.position_m();
+  r.rmse_ori = rmse.orientation_rad();
   r.trot_start = c.trot_start_time();
   r.mass_est = c.identifier().payload_mass();
   r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
@@ -183,32 +178,14 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
 TEST(AcqlController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   for (const bool continuous : {false, true}) {
     sim::Simulator s(kModel);
-    s.reset_standing(0.5);
-    sim::PayloadSpec p;
-    p.mass_kg = 50.0;
-    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
-    s.set_payload(p);
+    test_util::stand_with_50kg_forward(s);
     AcqlSettings st;  // payload.identify: true, the default
     st.payload.identification.ident.continuous = continuous;
     AcqlController c(s.description(), st);
-    c.reset(s.measure());
-    ASSERT_FALSE(c.trotting());
-    Vec12 tau;
-    long allocations = -1;
-    int handover = -1, k = 0;
-    {
-      test_support::AllocationCounter counter;
-      for (; k < 8000; ++k) {
-        c.step(s.measure(), tau);
-        s.step(tau);
-        if (handover < 0 && c.trotting()) handover = k;
-        if (handover >= 0 && k >= handover + 800) break;
-      }
-      allocations = counter.count();
-    }
-    EXPECT_EQ(allocations, 0) << "continuous " << continuous;
-    EXPECT_GT(handover, 100) << continuous;  // an identification phase did run
-    EXPECT_EQ(k, handover + 800) << continuous;
+    const test_util::HandOverRun r = test_util::run_through_hand_over(s, c, 800);
+    EXPECT_EQ(r.allocations, 0) << "continuous " << continuous;
+    EXPECT_GT(r.handover, 100) << continuous;  // an identification phase did run
+    EXPECT_EQ(r.ticks, r.handover + 800) << continuous;
     EXPECT_GT(c.qp_solves(), 800) << continuous;
     EXPECT_NEAR(c.payload_mass(), 50.0, 0.05 * 50.0) << continuous;
   }
@@ -218,26 +195,18 @@ TEST(AcqlController, SettingsAreValidated) {
   sim::Simulator s(kModel);
   AcqlSettings st;
   st.pid.kp_position.x() = -1.0;
-  try {
-    AcqlController c(s.description(), st);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "kp_position[0]");
-  }
-  st = AcqlSettings{};
-  st.qp_decimation = 0;
-  EXPECT_THROW(st.validate(), InputError);
-  st = AcqlSettings{};
-  st.qp.mu = 0.0;
-  EXPECT_THROW(st.validate(), InputError);
+  EXPECT_EQ(test_util::error_field([&] { AcqlController c(s.description(), st); }), "kp_position[0]");
+  AcqlSettings bad_rate, bad_mu;
+  bad_rate.qp_decimation = 0;
+  bad_mu.qp.mu = 0.0;
+  EXPECT_EQ(test_util::error_field([&] { bad_rate.validate(); }), "qp_decimation");
+  EXPECT_THROW(bad_mu.validate(), InputError);
 }
 
 TEST(AcqlController, ScenarioRunFillsTheIdentificationBlock) {
   // configs/scenarios/acql-50kg.yaml through the factory and the runner, shortened to 5 s.
-  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/acql-50kg.yaml");
-  EXPECT_EQ(sc.controller.name, "acql");
-  sc.duration = 5.0;
-  const experiments::RunResult r = experiments::run_scenario(sc, experiments::RunOptions{});
+  EXPECT_EQ(experiments::load_scenario("configs/scenarios/acql-50kg.yaml").controller.name, "acql");
+  const experiments::RunResult r = test_util::run_shortened("configs/scenarios/acql-50kg.yaml", 5.0);
   EXPECT_FALSE(r.fell);
   const nlohmann::json& id = r.metrics["identification"];
   EXPECT_DOUBLE_EQ(id["mass_true_kg"].get<double>(), 50.0);

@@ -4,6 +4,7 @@
 // settings validation.
 #include <gtest/gtest.h>
 
+#include "hand_over_run.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/opi_pinnpc_controller.hpp"
@@ -48,20 +49,14 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSet
   const RobotDescription& d = rig.sim.description();
   OpiPinnpcController c(d, st, predictor ? std::move(predictor) : srb_rk4(d));
   TrotRun r;
-  double sp = 0.0, so = 0.0;
-  long n = 0;
+  test_util::TrackingRmse rmse;
   const auto observe = [&](experiments::LoopTick& t) {
-    const control::ControllerTelemetry& tel = t.telemetry;
-    if (tel.tracking) {
-      sp += (t.m.p_WB - tel.x_ref.segment<3>(sx::p)).squaredNorm();
-      so += wrap_angles(rpy_from_quat(t.m.quat_WB) - tel.x_ref.segment<3>(sx::theta)).squaredNorm();
-      ++n;
-    }
+    rmse.add(t.m, t.telemetry);
     return experiments::LoopControl::next;
   };
   r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
-  r.rmse_pos = n ? std::sqrt(sp / n) : 0.0;
-  r.rmse_ori = n ? std::sqrt(so / n) : 0.0;
+  r.rmse_pos = rmse.position_m();
+  r.rmse_ori = rmse.orientation_rad();
   r.trot_start = c.trot_start_time();
   r.mass_est = c.telemetry().mass_est_kg;
   r.mpc_updates = c.mpc_updates();
@@ -118,34 +113,16 @@ TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) 
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   for (int which = 0; which < 2; ++which) {
     sim::Simulator s(kModel);
-    s.reset_standing(0.5);
-    sim::PayloadSpec p;
-    p.mass_kg = 50.0;
-    p.com_offset_B = Vec3(0.05, 0.0, 0.0);
-    s.set_payload(p);
+    test_util::stand_with_50kg_forward(s);
     const OpiPinnpcSettings st;  // payload.identify: true, the default
     OpiPinnpcController c(s.description(), st,
                           which == 0 ? srb_rk4(s.description())
                                      : std::shared_ptr<const mpc::Predictor>(std::make_shared<const mpc::PinnPredictor>(model)));
     const char* name = which == 0 ? "srb-rk4" : "pinn";
-    c.reset(s.measure());
-    ASSERT_FALSE(c.trotting()) << name;
-    Vec12 tau;
-    long allocations = -1;
-    int handover = -1, k = 0;
-    {
-      test_support::AllocationCounter counter;
-      for (; k < 8000; ++k) {
-        c.step(s.measure(), tau);
-        s.step(tau);
-        if (handover < 0 && c.trotting()) handover = k;
-        if (handover >= 0 && k >= handover + 400) break;
-      }
-      allocations = counter.count();
-    }
-    EXPECT_EQ(allocations, 0) << name;
-    EXPECT_GT(handover, 100) << name;  // an identification phase did run
-    EXPECT_EQ(k, handover + 400) << name;
+    const test_util::HandOverRun r = test_util::run_through_hand_over(s, c, 400);
+    EXPECT_EQ(r.allocations, 0) << name;
+    EXPECT_GT(r.handover, 100) << name;  // an identification phase did run
+    EXPECT_EQ(r.ticks, r.handover + 400) << name;
     EXPECT_GT(c.mpc_updates(), 30) << name;
     EXPECT_NEAR(c.telemetry().mass_est_kg, 50.0, 0.05 * 50.0) << name;
   }
@@ -155,15 +132,11 @@ TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
   sim::Simulator s(kModel);
   OpiPinnpcSettings st;
   st.pid.kp_position.x() = -1.0;
-  try {
-    OpiPinnpcController c(s.description(), st, srb_rk4(s.description()));
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "kp_position[0]");
-  }
+  EXPECT_EQ(test_util::error_field([&] { OpiPinnpcController c(s.description(), st, srb_rk4(s.description())); }),
+            "kp_position[0]");
   st = OpiPinnpcSettings{};
   st.mpc_decimation = 0;
-  EXPECT_THROW(st.validate(), InputError);
+  EXPECT_EQ(test_util::error_field([&] { st.validate(); }), "mpc_decimation");
   EXPECT_THROW(OpiPinnpcController(s.description(), OpiPinnpcSettings{}, nullptr), InputError);
   // The scenario's controller options: predictor, model, step_weight.
   experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
@@ -175,10 +148,8 @@ TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
 // The scenario runner with the SRB-RK4 predictor (configs/scenarios/opi-srb-50kg.yaml),
 // shortened to 5 s: no fall, the identification block filled.
 TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
-  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-srb-50kg.yaml");
-  EXPECT_EQ(sc.controller.predictor, "srb-rk4");
-  sc.duration = 5.0;
-  const experiments::RunResult r = experiments::run_scenario(sc, experiments::RunOptions{});
+  EXPECT_EQ(experiments::load_scenario("configs/scenarios/opi-srb-50kg.yaml").controller.predictor, "srb-rk4");
+  const experiments::RunResult r = test_util::run_shortened("configs/scenarios/opi-srb-50kg.yaml", 5.0);
   EXPECT_FALSE(r.fell);
   EXPECT_NEAR(r.metrics["identification"]["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
   EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
