@@ -143,16 +143,20 @@ State PinnModel::predict(PinnWorkspace& ws, const State& x0, const Input& u, con
                          const dynamics::Payload& w, const StepContext& ctx) const noexcept {
   ws.phi = features(x0, u, r_c, T, w, ctx);
   forward(ws, false);
-  const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
   State x = x0;
   if (file_.form == ModelForm::residual) {
     dynamics::Payload w_body;
     const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
     x = dynamics::rk4_step(body, x0, u, r_c, w_body, T);
   }
+  add_network_term(ws, x0, T, x);
+  return x;
+}
+
+void PinnModel::add_network_term(const PinnWorkspace& ws, const State& x0, double T, State& x) const noexcept {
+  const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
   for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * ws.rate.segment<3>(blk));
   x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
-  return x;
 }
 
 State PinnModel::predict_body_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c,
@@ -161,12 +165,10 @@ State PinnModel::predict_body_jacobians(PinnWorkspace& ws, const State& x0, cons
   if (file_.form != ModelForm::residual) return predict(ws, x0, u, r_c, T, w, ctx);
   ws.phi = features(x0, u, r_c, T, w, ctx);
   forward(ws, false);
-  const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
   dynamics::Payload w_body;
   const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
   State x = dynamics::rk4_step_jacobians(body, x0, u, r_c, w_body, T, ws.J_srb);
-  for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * ws.rate.segment<3>(blk));
-  x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
+  add_network_term(ws, x0, T, x);
   J.A = ws.J_srb.A;
   J.B = ws.J_srb.B;
   return x;

@@ -100,6 +100,8 @@ class PinnModel {
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   // Rates g(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in); keeps per-layer activation slopes in ws.
   void forward(PinnWorkspace& ws, bool keep_slopes) const noexcept;
+  // x += Q(ψ₀) T·rate: the network's term of the last forward pass, mapped to the world.
+  void add_network_term(const PinnWorkspace& ws, const State& x0, double T, State& x) const noexcept;
   // The SRB body of the residual term and the payload vector it takes (paper: the nominal
   // body and ω̂; composite: the composite body of (m̂_p, r̂_p), cached in ws, and 0).
   const dynamics::SrbModel& residual_body(PinnWorkspace& ws, const dynamics::Payload& w, const StepContext& ctx,
