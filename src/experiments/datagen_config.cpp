@@ -179,9 +179,10 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
       const auto k = mass_model_from_string(mass_model);
       if (!k) n.fail("mass_model", "expected one of " + join(kMassModels) + ", got '" + mass_model + "'");
       c.controller.mass_model = *k;
-      c.controller.defaults = n.get_string("defaults", c.controller.defaults);
-      if (std::find(kDefaults.begin(), kDefaults.end(), c.controller.defaults) == kDefaults.end())
-        n.fail("defaults", "expected one of " + join(kDefaults) + ", got '" + c.controller.defaults + "'");
+      const std::string defaults = n.get_string("defaults", "recording");
+      if (defaults != "recording" && defaults != "tuned")
+        n.fail("defaults", "expected one of " + join(kDefaults) + ", got '" + defaults + "'");
+      c.controller.defaults = defaults == "tuned" ? ControllerDefaults::tuned : ControllerDefaults::recording;
       n.finish();
     } else if (n.is_scalar()) {
       c.controller.name = n.as_string();
@@ -251,7 +252,7 @@ std::string DatagenConfig::to_yaml() const {
     << ", com_offset_z: " << num(payload.com_offset_z_m) << "}\n"
     << "identification: {method: " << identification_method_to_string(identification.method) << ", max_time: " << num(identification.max_time) << "}\n"
     << "controller: {name: " << controller.name << ", mass_model: " << mass_model_to_string(controller.mass_model)
-    << (controller.defaults == "recording" ? "" : ", defaults: " + controller.defaults) << "}\n"
+    << (controller.defaults == ControllerDefaults::tuned ? ", defaults: tuned" : "") << "}\n"
     << "gait: {type: " << gait.type << ", period: " << num(gait.period) << ", duty: " << num(gait.duty) << "}\n"
     << "excitation: {yaw: " << range(excitation.yaw_rad) << ", speed: " << range(excitation.speed_mps)
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "control/identify_then_trot.hpp"
+#include "experiments/controller_factory.hpp"
 #include "experiments/force_dither.hpp"
 #include "experiments/loop.hpp"
 #include "experiments/scenario.hpp"
@@ -38,10 +39,11 @@ struct DatagenControllerConfig {
   // identified ("estimate": the ω̂ of the identification phase, as an adaptive controller
   // would) or oracle ("true": the simulator's payload).
   control::PayloadKnowledge mass_model = control::PayloadKnowledge::identified;
-  // The controller's settings: `recording` — the untuned in-class settings that recorded the
-  // shipped datasets (cmpc without the CoM footholds; docs/data.md); `tuned` — the scenario
-  // runner's tuned defaults (docs/tuning.md), to record data under the controllers as they run.
-  std::string defaults = "recording";
+  // The controller's settings (file spelling `recording` | `tuned`): recording — the untuned
+  // in-class settings that recorded the shipped datasets (cmpc without the CoM footholds;
+  // docs/data.md); tuned — the scenario runner's tuned defaults (docs/tuning.md), to record data
+  // under the controllers as they run.
+  ControllerDefaults defaults = ControllerDefaults::recording;
 };
 
 struct ExcitationConfig {

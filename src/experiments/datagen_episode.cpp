@@ -301,8 +301,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
     model_payload.com_offset_B = ph.offset_est_B;
   }
   const std::unique_ptr<control::Controller> controller =
-      make_controller(trot_scenario(c, d), simulator.description(), model_payload,
-                      c.controller.defaults == "tuned" ? ControllerDefaults::tuned : ControllerDefaults::recording);
+      make_controller(trot_scenario(c, d), simulator.description(), model_payload, c.controller.defaults);
   TrotRecorder rec(c, d, simulator, ph, out);
   FallCriteria fall = c.fall;
   fall.reference_height_m = d.height;

@@ -379,8 +379,8 @@ TEST(Datagen, ConfigAndOptionErrorsNameTheFileAndKey) {
   {
     std::string text = base;
     text.replace(text.find("mass_model: estimate"), 20, "mass_model: estimate, defaults: tuned");
-    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(text, dir + "/ok.yaml")).controller.defaults, "tuned");
-    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(base, dir + "/ok.yaml")).controller.defaults, "recording");
+    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(text, dir + "/ok.yaml")).controller.defaults, ControllerDefaults::tuned);
+    EXPECT_EQ(parse_datagen_config(ConfigNode::from_string(base, dir + "/ok.yaml")).controller.defaults, ControllerDefaults::recording);
   }
   EXPECT_EQ(parse("sample_rate: 100.0", "sample_rate: 300.0"),
             f + "sample_rate: expected a rate that divides the 1000 Hz control rate, got 300");
