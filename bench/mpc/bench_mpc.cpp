@@ -83,6 +83,8 @@ void BM_MpcStep(benchmark::State& state) {
   state.counters["qp_iters"] = static_cast<double>(iterations) / static_cast<double>(ms.size());
   state.counters["factorizations"] = static_cast<double>(factorizations) / static_cast<double>(ms.size());
   state.counters["failures"] = static_cast<double>(failures);
+  state.counters["kkt_dim"] = mpc.qp_solver().kkt_factor().size();
+  state.counters["kkt_nnz_L"] = mpc.qp_solver().kkt_factor().nnz_L();
 }
 
 }  // namespace

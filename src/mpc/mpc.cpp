@@ -229,7 +229,8 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   x_bar_[0] = x0;
   for (int k = 1; k < N; ++k) x_bar_[k] = has_solution_ ? x_sol_[k] : data_.x_ref[k];
   for (int k = 0; k < N; ++k) u_bar_[k] = has_solution_ ? u_sol_[k] : u_prev;
-  for (int k = 0; k < N; ++k) predictor_->linearize(data_, k, dt, x_bar_[k], u_bar_[k], models_[k]);
+  predictor_->linearize_horizon(data_, dt, std::span<const State>(x_bar_.data(), N),
+                                std::span<const Input>(u_bar_.data(), N), std::span<AffineModel>(models_.data(), N));
   const auto t1 = Clock::now();
   times_.linearize_ms = ms_between(t0, t1);
 

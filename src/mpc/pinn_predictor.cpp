@@ -12,7 +12,11 @@ PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model, Jacob
       jacobians_(jacobians),
       needs_r_p_(model_->form() == pinn::ModelForm::residual &&
                  model_->file().payload.model == dynamics::PayloadModel::composite),
-      ws_(*model_) {
+      ws_(*model_),
+      ctx_(kMaxHorizon),
+      x_next_(kMaxHorizon),
+      J_(kMaxHorizon) {
+  static_assert(pinn::kMaxBatch >= kMaxHorizon, "a horizon must fit one batch");
   if (jacobians_ == JacobianSource::rigid_body && model_->form() != pinn::ModelForm::residual)
     throw InputError("pinn predictor", "jacobians",
                      "expected network for a direct-form model (rigid_body needs a residual model), got rigid_body");
@@ -52,6 +56,29 @@ void PinnPredictor::linearize(const HorizonData& data, int k, double dt, const S
   out.A = J.A;
   out.B = J.B;
   out.c = x_next - J.A * x_bar - J.B * u_bar;
+}
+
+void PinnPredictor::linearize_horizon(const HorizonData& data, double dt, std::span<const State> x_bar,
+                                      std::span<const Input> u_bar, std::span<AffineModel> out) const noexcept {
+  if (jacobians_ != JacobianSource::rigid_body) {
+    Predictor::linearize_horizon(data, dt, x_bar, u_bar, out);
+    return;
+  }
+  const std::size_t n = out.size();
+  // r̂_p is held over the horizon: one context, the planned stance per step.
+  const pinn::StepContext c0 = context(data, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    ctx_[k] = c0;
+    ctx_[k].stance = data.stance[k];
+  }
+  const std::span<const FootVecs> r_c(data.r_c.data(), n);
+  model_->predict_body_jacobians_batch(ws_, x_bar, u_bar, r_c, dt, data.payload, {ctx_.data(), n},
+                                       {x_next_.data(), n}, {J_.data(), n});
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].A = J_[k].A;
+    out[k].B = J_[k].B;
+    out[k].c = x_next_[k] - J_[k].A * x_bar[k] - J_[k].B * u_bar[k];
+  }
 }
 
 }  // namespace pinnpc::mpc

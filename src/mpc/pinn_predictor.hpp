@@ -11,6 +11,7 @@
 // One predictor is used by one thread at a time (it keeps the network's workspace).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mpc/predictor.hpp"
 #include "pinn/pinn_model.hpp"
@@ -39,6 +40,10 @@ class PinnPredictor final : public Predictor {
   ModelStructure structure() const override;
   void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                  AffineModel& out) const noexcept override;
+  // rigid_body: the network's layers over the horizon as one matrix product each
+  // (PinnModel::predict_body_jacobians_batch); network: linearize() step by step.
+  void linearize_horizon(const HorizonData& data, double dt, std::span<const State> x_bar,
+                         std::span<const Input> u_bar, std::span<AffineModel> out) const noexcept override;
 
   // The step context of step k: the planned stance data.stance[k] and r̂_p (m, torso frame,
   // from the base origin) = the payload CoM whose weight's moment gives data.payload's p̂ at the
@@ -55,6 +60,10 @@ class PinnPredictor final : public Predictor {
   JacobianSource jacobians_ = JacobianSource::network;
   bool needs_r_p_ = false;          // residual form with the composite payload
   mutable pinn::PinnWorkspace ws_;  // the network's scratch (linearize is logically const)
+  // linearize_horizon's scratch (kMaxHorizon entries each): step contexts, predictions, Jacobians.
+  mutable std::vector<pinn::StepContext> ctx_;
+  mutable std::vector<State> x_next_;
+  mutable std::vector<pinn::PinnJacobians> J_;
 };
 
 }  // namespace pinnpc::mpc

@@ -10,6 +10,7 @@
 // Dimensions: x (12) [p_W m, Θ rad ZYX roll-pitch-yaw, v_W m/s, ω_W rad/s]; u (12) ground
 // reaction forces on the robot at LF, RF, LH, RH, world frame, N (docs/design.md).
 #include <array>
+#include <span>
 #include <string>
 
 #include "common/types.hpp"
@@ -59,6 +60,13 @@ class Predictor {
   // `out`. Allocation-free, no I/O, never throws.
   virtual void linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                          AffineModel& out) const noexcept = 0;
+  // The affine models of steps 0..n−1 (n = out.size() ≤ kMaxHorizon; x_bar, u_bar: n entries),
+  // equal to n linearize() calls (a predictor may batch them, e.g. the PINN's layers over the
+  // horizon). Allocation-free, no I/O, never throws.
+  virtual void linearize_horizon(const HorizonData& data, double dt, std::span<const State> x_bar,
+                                 std::span<const Input> u_bar, std::span<AffineModel> out) const noexcept {
+    for (std::size_t k = 0; k < out.size(); ++k) linearize(data, static_cast<int>(k), dt, x_bar[k], u_bar[k], out[k]);
+  }
 };
 
 }  // namespace pinnpc::mpc

@@ -33,8 +33,10 @@ qp::Settings default_mpc_qp_settings() {
   s.eps_abs = 1e-3;
   s.eps_rel = 1e-3;
   s.check_termination = 5;
+  s.check_termination_from = 15;
   s.max_iter = 400;
   s.adaptive_rho_interval = 25;
+  s.equilibrate_interval = 10;
   s.warm_start = true;
   s.polish = false;
   return s;

@@ -13,9 +13,10 @@ namespace pinnpc::mpc {
 inline constexpr int kMaxHorizon = 50;
 
 // The QP settings the MPC uses unless told otherwise (docs/mpc.md, "Solver settings"):
-// 4 equilibration passes (the force variables are already in units of 100 N), tolerances
-// 1e-3, a termination check every 5 iterations so that a warm-started solve stops after a
-// few tens of iterations, at most 400 iterations, no polishing.
+// 4 equilibration passes (the force variables are already in units of 100 N), renewed every
+// 10 updates, tolerances 1e-3, a termination check every 5 iterations from the 15th (no
+// warm-started MPC solve met the tolerances sooner, docs/mpc.md) so that a warm-started solve
+// stops after a few tens of iterations, at most 400 iterations, no polishing.
 qp::Settings default_mpc_qp_settings();
 
 struct MpcSettings {

@@ -27,6 +27,30 @@ constexpr int kRotated[3] = {sx::p, sx::v, sx::w};
 constexpr int kVectorGroups[11] = {feat::v, feat::w, feat::F, feat::F + 3, feat::F + 6, feat::F + 9,
                                    feat::r, feat::r + 3, feat::r + 6, feat::r + 9, feat::p};
 
+// z ← act(z) elementwise and, if slope is given, slope ← act′ at the input (same shape).
+template <class Z, class S>
+void activate(Activation act, Z&& z, S* slope) {
+  switch (act) {
+    case Activation::relu:
+      if (slope) *slope = (z.array() > 0.0).template cast<double>();
+      z = z.cwiseMax(0.0);
+      break;
+    case Activation::tanh:
+      z.array() = 1.0 - 2.0 / (1.0 + (2.0 * z.array()).exp());  // tanh through the vectorized exp
+      if (slope) slope->array() = 1.0 - z.array().square();
+      break;
+    case Activation::silu:
+      if (slope) {
+        slope->array() = (1.0 + (-z.array()).exp()).inverse();            // σ(z)
+        z.array() *= slope->array();                                      // silu(z) = z σ(z)
+        slope->array() += z.array() * (1.0 - slope->array());             // σ (1 + z (1 − σ))
+      } else {
+        z.array() *= (1.0 + (-z.array()).exp()).inverse();  // the same operations as with slopes
+      }
+      break;
+  }
+}
+
 }  // namespace
 
 PinnModel PinnModel::load(const std::string& path) { return PinnModel(read_model_file(path), path); }
@@ -65,6 +89,10 @@ PinnWorkspace::PinnWorkspace(const PinnModel& model) {
     slope[l].resize(model.W_[l].rows());
   }
   rate.setZero();
+  phi_batch.setZero(model.file().num_features(), kMaxBatch);
+  h_batch.resize(L);
+  for (int l = 0; l < L; ++l) h_batch[l].setZero(model.W_[l].rows(), kMaxBatch);
+  rate_batch.setZero(kNumOutputs, kMaxBatch);
   M0.setZero(kNumOutputs, H);
   M1.setZero(kNumOutputs, H);
   G.setZero();
@@ -118,25 +146,26 @@ void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
     else
       z.noalias() = W_[l] * ws.h[l - 1];
     z += b_[l];
-    Eigen::VectorXd& d = ws.slope[l];
-    switch (file_.activation) {
-      case Activation::relu:
-        if (keep_slopes) d = (z.array() > 0.0).cast<double>();
-        z = z.cwiseMax(0.0);
-        break;
-      case Activation::tanh:
-        z = 1.0 - 2.0 / (1.0 + (2.0 * z.array()).exp());  // tanh through the vectorized exp
-        if (keep_slopes) d = 1.0 - z.array().square();
-        break;
-      case Activation::silu:
-        d = (1.0 + (-z.array()).exp()).inverse();  // σ(z)
-        z = z.array() * d.array();                 // silu(z) = z σ(z)
-        if (keep_slopes) d = d.array() + z.array() * (1.0 - d.array());  // σ (1 + z (1 − σ))
-        break;
-    }
+    activate(file_.activation, z, keep_slopes ? &ws.slope[l] : nullptr);
   }
   ws.rate.noalias() = W_[L] * ws.h[L - 1];
   ws.rate += b_[L];
+}
+
+void PinnModel::forward_batch(PinnWorkspace& ws, int n) const noexcept {
+  const int L = hidden_layers();
+  for (int l = 0; l < L; ++l) {
+    auto Z = ws.h_batch[l].leftCols(n);
+    if (l == 0)
+      Z.noalias() = W_[0] * ws.phi_batch.leftCols(n);
+    else
+      Z.noalias() = W_[l] * ws.h_batch[l - 1].leftCols(n);
+    Z.colwise() += b_[l];
+    activate(file_.activation, Z, static_cast<Eigen::MatrixXd*>(nullptr));
+  }
+  auto R = ws.rate_batch.leftCols(n);
+  R.noalias() = W_[L] * ws.h_batch[L - 1].leftCols(n);
+  R.colwise() += b_[L];
 }
 
 State PinnModel::predict(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
@@ -149,14 +178,15 @@ State PinnModel::predict(PinnWorkspace& ws, const State& x0, const Input& u, con
     const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
     x = dynamics::rk4_step(body, x0, u, r_c, w_body, T);
   }
-  add_network_term(ws, x0, T, x);
+  add_network_term(ws.rate, x0, T, x);
   return x;
 }
 
-void PinnModel::add_network_term(const PinnWorkspace& ws, const State& x0, double T, State& x) const noexcept {
+void PinnModel::add_network_term(const Eigen::Matrix<double, kNumOutputs, 1>& rate, const State& x0, double T,
+                                 State& x) noexcept {
   const double c = std::cos(x0(sx::theta + 2)), s = std::sin(x0(sx::theta + 2));
-  for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * ws.rate.segment<3>(blk));
-  x.segment<3>(sx::theta) += T * ws.rate.segment<3>(sx::theta);
+  for (int blk : kRotated) x.segment<3>(blk) += to_world(c, s, T * rate.segment<3>(blk));
+  x.segment<3>(sx::theta) += T * rate.segment<3>(sx::theta);
 }
 
 State PinnModel::predict_body_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c,
@@ -168,10 +198,29 @@ State PinnModel::predict_body_jacobians(PinnWorkspace& ws, const State& x0, cons
   dynamics::Payload w_body;
   const dynamics::SrbModel& body = residual_body(ws, w, ctx, w_body);
   State x = dynamics::rk4_step_jacobians(body, x0, u, r_c, w_body, T, ws.J_srb);
-  add_network_term(ws, x0, T, x);
+  add_network_term(ws.rate, x0, T, x);
   J.A = ws.J_srb.A;
   J.B = ws.J_srb.B;
   return x;
+}
+
+void PinnModel::predict_body_jacobians_batch(PinnWorkspace& ws, std::span<const State> x0, std::span<const Input> u,
+                                             std::span<const FootVecs> r_c, double T, const dynamics::Payload& w,
+                                             std::span<const StepContext> ctx, std::span<State> x,
+                                             std::span<PinnJacobians> J) const noexcept {
+  if (file_.form != ModelForm::residual) return;
+  const int n = static_cast<int>(std::min<std::size_t>(x0.size(), kMaxBatch));
+  const int F = file_.num_features();
+  for (int k = 0; k < n; ++k) ws.phi_batch.col(k) = features(x0[k], u[k], r_c[k], T, w, ctx[k]).head(F);
+  forward_batch(ws, n);
+  for (int k = 0; k < n; ++k) {
+    dynamics::Payload w_body;
+    const dynamics::SrbModel& body = residual_body(ws, w, ctx[k], w_body);
+    x[k] = dynamics::rk4_step_jacobians(body, x0[k], u[k], r_c[k], w_body, T, ws.J_srb);
+    add_network_term(ws.rate_batch.col(k), x0[k], T, x[k]);
+    J[k].A = ws.J_srb.A;
+    J[k].B = ws.J_srb.B;
+  }
 }
 
 State PinnModel::predict_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c,

@@ -52,6 +52,9 @@ struct StepContext {
 
 class PinnWorkspace;
 
+// Most points of one batched call (predict_body_jacobians_batch); ≥ the MPC's kMaxHorizon.
+inline constexpr int kMaxBatch = 64;
+
 class PinnModel {
  public:
   // Reads and validates the model file (throws InputError naming file and object).
@@ -81,6 +84,15 @@ class PinnModel {
   State predict_body_jacobians(PinnWorkspace& ws, const State& x0, const Input& u, const FootVecs& r_c, double T,
                                const dynamics::Payload& w, PinnJacobians& J,
                                const StepContext& ctx = {}) const noexcept;
+  // predict_body_jacobians for n = x0.size() ≤ kMaxBatch points at once (u, r_c, ctx, x, J: n
+  // entries each): the network's layers as one matrix product each for all n points (the
+  // MPC's horizon), the SRB steps one by one. Equal to n calls of predict_body_jacobians up to
+  // the rounding of the products' summation order (docs/pinn.md). Residual form only; a
+  // direct-form model leaves x and J untouched (the caller checks form()).
+  void predict_body_jacobians_batch(PinnWorkspace& ws, std::span<const State> x0, std::span<const Input> u,
+                                    std::span<const FootVecs> r_c, double T, const dynamics::Payload& w,
+                                    std::span<const StepContext> ctx, std::span<State> x,
+                                    std::span<PinnJacobians> J) const noexcept;
   // Open-loop horizon of N = x.size() steps of length T: x[k] = Φ(x[k−1], u[k], r_c[k], T, w, ctx[k])
   // with x[−1] = x0. u and r_c hold N entries each, ctx N or none (the default context). If J
   // is non-empty (N entries), J[k] gets the one-step Jacobians at (x[k−1], u[k]) (the MPC
@@ -100,8 +112,11 @@ class PinnModel {
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   // Rates g(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in); keeps per-layer activation slopes in ws.
   void forward(PinnWorkspace& ws, bool keep_slopes) const noexcept;
-  // x += Q(ψ₀) T·rate: the network's term of the last forward pass, mapped to the world.
-  void add_network_term(const PinnWorkspace& ws, const State& x0, double T, State& x) const noexcept;
+  // The same for the first n columns of ws.phi_batch into ws.rate_batch (no slopes).
+  void forward_batch(PinnWorkspace& ws, int n) const noexcept;
+  // x += Q(ψ₀) T·rate: the network's term (rate: a forward pass's output), mapped to the world.
+  static void add_network_term(const Eigen::Matrix<double, kNumOutputs, 1>& rate, const State& x0, double T,
+                               State& x) noexcept;
   // The SRB body of the residual term and the payload vector it takes (paper: the nominal
   // body and ω̂; composite: the composite body of (m̂_p, r̂_p), cached in ws, and 0).
   const dynamics::SrbModel& residual_body(PinnWorkspace& ws, const dynamics::Payload& w, const StepContext& ctx,
@@ -126,6 +141,11 @@ class PinnWorkspace {
   std::vector<Eigen::VectorXd> h;      // activations per hidden layer (width)
   std::vector<Eigen::VectorXd> slope;  // activation derivatives per hidden layer (width)
   Eigen::Matrix<double, kNumOutputs, 1> rate;
+  // Batched evaluation (forward_batch): features, activations and rates of kMaxBatch points
+  // as columns (num_features() × kMaxBatch, width × kMaxBatch per layer, 12 × kMaxBatch).
+  Eigen::MatrixXd phi_batch;
+  std::vector<Eigen::MatrixXd> h_batch;
+  Eigen::MatrixXd rate_batch;
   PinnModel::RowMat M0, M1;             // 12 × width reverse-mode sweeps
   Eigen::Matrix<double, kNumOutputs, kMaxFeatures, Eigen::RowMajor> G;  // ∂rate/∂φ (first num_features() columns)
   // Residual form: the composite body of (body_m kg, body_r m) and the SRB step's Jacobians.

@@ -40,6 +40,8 @@ void Settings::validate() const {
   if (!(rho_eq_over_rho_ineq >= 1.0) || !std::isfinite(rho_eq_over_rho_ineq))
     reject("rho_eq_over_rho_ineq", "a finite number ≥ 1", rho_eq_over_rho_ineq);
   if (scaling < 0) reject("scaling", "an integer ≥ 0", scaling);
+  if (check_termination_from < 0) reject("check_termination_from", "an integer ≥ 0", check_termination_from);
+  if (equilibrate_interval < 1) reject("equilibrate_interval", "an integer ≥ 1", equilibrate_interval);
   if (adaptive_rho_interval < 1) reject("adaptive_rho_interval", "an integer ≥ 1", adaptive_rho_interval);
   if (!(adaptive_rho_tolerance >= 1.0) || !std::isfinite(adaptive_rho_tolerance))
     reject("adaptive_rho_tolerance", "a finite number ≥ 1", adaptive_rho_tolerance);

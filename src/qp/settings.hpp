@@ -20,6 +20,11 @@ struct Settings {
   bool adaptive_rho = true;             // adapt ρ from the primal/dual residual ratio
   int adaptive_rho_interval = 50;       // iterations between ρ adaptations, ≥ 1 (OSQP 1.0 default)
   double adaptive_rho_tolerance = 5.0;  // refactor only if ρ changes by more than this factor, ≥ 1
+  // Matrix value updates per Ruiz re-equilibration, ≥ 1. 1: every update (OSQP). k > 1 (not in
+  // OSQP): the first update after setup() and every k-th one re-equilibrate, those in between
+  // scale the new values by the D, E, c in force (a parametric problem whose values drift
+  // slowly, as the MPC's, keeps a fitting scaling for a while; docs/qp.md).
+  int equilibrate_interval = 1;
   int max_iter = 4000;                  // maximum ADMM iterations, ≥ 1
   double eps_abs = 1e-3;                // absolute tolerance of residuals and gap, ≥ 0
   double eps_rel = 1e-3;                // relative tolerance of residuals and gap, ≥ 0
@@ -28,6 +33,10 @@ struct Settings {
   bool scaled_termination = false;      // test residuals of the scaled problem instead
   bool check_dualgap = true;            // also require |duality gap| ≤ eps (OSQP 1.0)
   int check_termination = 25;           // iterations between termination checks, ≥ 0 (0 = at end)
+  // First iteration that may check termination, ≥ 0 (not in OSQP; 0: from the first multiple
+  // of check_termination). A warm-started parametric solve that is known to need k iterations
+  // skips the checks (residual products) before k; the iterates are the same.
+  int check_termination_from = 0;
   bool warm_start = true;               // start solve() from the last iterates (else from zero)
   bool polish = false;                  // refine the solution on the guessed active set
   double delta = 1e-6;                  // regularization of the polishing system, > 0

@@ -240,6 +240,7 @@ void Solver::scale_data() {
   D_old_.resize(n);
   E_old_.resize(m);
   rescale();
+  matrix_updates_ = 0;
 
 }
 
@@ -477,6 +478,16 @@ void Solver::rescale() {
   u_ = E_.cwiseProduct(u0_);
 }
 
+void Solver::apply_scaling() {
+  // The unscaled values with the equilibration D, E, c in force (the new P̂ = c D P D, Â = E A D).
+  for (int j = 0; j < n_; ++j) {
+    const double dj = D_[j];
+    for (int p = P_.p[j]; p < P_.p[j + 1]; ++p) P_.x[p] = c_ * D_[P_.i[p]] * dj * P0_.x[p];
+    for (int p = A_.p[j]; p < A_.p[j + 1]; ++p) A_.x[p] = E_[A_.i[p]] * dj * A0_.x[p];
+  }
+  q_ = c_ * D_.cwiseProduct(q0_);
+}
+
 // ---------------------------------------------------------------------------------------------
 // ρ and the KKT matrix
 
@@ -559,7 +570,9 @@ void Solver::after_matrix_update() {
   D_old_ = D_;
   E_old_ = E_;
   const double c_old = c_;
-  rescale();
+  if (matrix_updates_ % settings_.equilibrate_interval == 0) rescale();
+  else apply_scaling();
+  ++matrix_updates_;
   for (int j = 0; j < n_; ++j) x_[j] *= D_old_[j] * Dinv_[j];
   for (int i = 0; i < m_; ++i) {
     z_[i] *= E_[i] / E_old_[i];
@@ -789,6 +802,7 @@ const Result& Solver::solve() {
   const int n = n_, m = m_;
   const double alpha = settings_.alpha, sigma = settings_.sigma;
   const int check_every = settings_.check_termination;
+  const int check_from = settings_.check_termination_from;
   const int adapt_every = settings_.adaptive_rho_interval;
   const double time_limit_ms = settings_.time_limit * 1e3;
   bool residuals_current = false;
@@ -831,7 +845,7 @@ const Result& Solver::solve() {
       time_out = true;
       break;
     }
-    const bool can_check = check_every > 0 && iter % check_every == 0;
+    const bool can_check = check_every > 0 && iter % check_every == 0 && iter >= check_from;
     const bool can_adapt = settings_.adaptive_rho && iter % adapt_every == 0;
     if (can_check || can_adapt) {
       compute_residuals();

@@ -77,6 +77,7 @@ class Solver {
   void init_rho_and_factor();         // ρ per row, KKT values, numeric factorization
   void allocate_iterates();           // ADMM iterates, polish work, the result
   void rescale();                     // equilibration from the unscaled data
+  void apply_scaling();               // the unscaled values scaled by the D, E, c in force
   bool set_rho_vector();              // constraint types and ρ per row; true if types changed
   void assemble_kkt_values();         // ADMM KKT values from P̂, Â, σ, ρ
   void refactor();                    // numeric factorization + inertia check
@@ -111,6 +112,7 @@ class Solver {
   Eigen::VectorXd q_, l_, u_;
   Eigen::VectorXd D_, Dinv_, E_, Einv_;
   double c_ = 1.0, cinv_ = 1.0;
+  long matrix_updates_ = 0;          // matrix value updates since setup()
   Eigen::VectorXd D_temp_, D_temp_A_, E_temp_, P_norm_, E_norm_;  // equilibration work
   Eigen::VectorXd D_old_, E_old_;
 

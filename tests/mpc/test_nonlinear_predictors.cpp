@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "common/error.hpp"
 #include "dynamics/rk4.hpp"
 #include "mpc/mpc.hpp"
 #include "mpc/pinn_predictor.hpp"
@@ -162,6 +163,60 @@ TEST(PinnPredictor, ResidualContactModelIsExactAtThePointWithTheStepsContext) {
   test_support::AllocationCounter counter;
   for (const Point& p : pts) pred.linearize(d, 1, 0.03, p.x, p.u, m);
   EXPECT_EQ(counter.count(), 0);
+}
+
+// The rigid body's Jacobians (JacobianSource::rigid_body): A_k and B_k are those of the RK4 step
+// of the composite body of (m̂_p, r̂_p), the affine model is exact at the point with the step's
+// context, zero outside the SRB-RK4 structure; the horizon (the network batched over its steps)
+// is the step-by-step linearization to rounding, allocation-free; a direct-form model is refused.
+TEST(PinnPredictor, RigidBodyJacobiansAreTheCompositeBodysAndTheHorizonIsTheSteps) {
+  pinn::ModelFile f = pinn::test_util::random_model(4, 96, pinn::Activation::relu, 5, pinn::ModelForm::residual, true,
+                                                    dynamics::PayloadModel::composite);
+  f.srb = kirin_params();
+  f.payload_offset_z = 0.1;
+  auto model = std::make_shared<const pinn::PinnModel>(f);
+  const PinnPredictor pred(model, JacobianSource::rigid_body);
+  pinn::PinnWorkspace ws(*model);
+  HorizonData d;
+  fill_trot(d, 10, 0.03, 0.05);
+  const double m_p = 60.0;
+  const Vec3 r_p(0.04, -0.03, 0.1);
+  d.payload = dynamics::SrbModel(f.srb).payload_params(d.x_ref[0].segment<3>(sx::theta), m_p, r_p - f.srb.com_B);
+  const SrbRk4Predictor body(dynamics::composite_srb_params(f.srb, m_p, r_p, m_p * f.payload.inertia_per_kg));
+  HorizonData d_body = d;
+  d_body.payload.setZero();  // the composite body carries the payload
+  const ModelStructure st = srb_rk4_structure();
+  const auto pts = random_points(d, 110.0, 44, 10);
+  std::vector<State> xs;
+  std::vector<Input> us;
+  for (int k = 0; k < 10; ++k) {
+    const Point& p = pts[k];
+    xs.push_back(p.x);
+    us.push_back(p.u);
+    AffineModel m, mb;
+    pred.linearize(d, k, 0.03, p.x, p.u, m);
+    body.linearize(d_body, k, 0.03, p.x, p.u, mb);
+    const State exact = model->predict(ws, p.x, p.u, d.r_c[k], 0.03, d.payload, pred.context(d, k));
+    EXPECT_LT((m.A * p.x + m.B * p.u + m.c - exact).cwiseAbs().maxCoeff(), 1e-11) << k;
+    EXPECT_LT((m.A - mb.A).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_LT((m.B - mb.B).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_EQ(outside_structure(st, m), 0.0);
+  }
+  std::vector<AffineModel> horizon(10);
+  {
+    test_support::AllocationCounter counter;
+    pred.linearize_horizon(d, 0.03, xs, us, horizon);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  for (int k = 0; k < 10; ++k) {
+    AffineModel m;
+    pred.linearize(d, k, 0.03, xs[k], us[k], m);
+    EXPECT_EQ(horizon[k].A, m.A) << k;
+    EXPECT_EQ(horizon[k].B, m.B) << k;
+    EXPECT_LT((horizon[k].c - m.c).cwiseAbs().maxCoeff(), 1e-12) << k;
+  }
+  const auto direct = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kModel));
+  EXPECT_THROW(PinnPredictor(direct, JacobianSource::rigid_body), InputError);
 }
 
 TEST(NonlinearPredictors, LinearizeAllocatesNothing) {

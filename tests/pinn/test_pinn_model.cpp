@@ -339,6 +339,55 @@ TEST_P(PinnModelOptions, RolloutChainsSingleStepsAndAllocatesNothing) {
   }
 }
 
+// The rigid body's Jacobians (residual form): x(T) is the whole model's, J the SRB step's own;
+// the horizon batch (one matrix product per layer for all points) is the single evaluations
+// to the rounding of the products' summation order, allocation-free.
+TEST_P(PinnModelOptions, BodyJacobiansAreTheSrbStepsAndTheBatchIsTheSingleEvaluations) {
+  for (Activation act : {Activation::relu, Activation::tanh, Activation::silu}) {
+    const PinnModel model(model_file(4, 96, act, 31));
+    PinnWorkspace ws(model);
+    Sampler s(32);
+    constexpr int N = 10;
+    std::vector<State> x0(N), x(N);
+    std::vector<Input> u(N);
+    std::vector<FootVecs> r(N);
+    std::vector<StepContext> c(N);
+    std::vector<PinnJacobians> J(N);
+    const Point p = random_point(s);
+    for (int k = 0; k < N; ++k) {
+      x0[k] = s.state();
+      u[k] = s.forces(900.0, x0[k](sx::theta + 2));
+      r[k] = s.feet(x0[k](sx::theta + 2));
+      c[k] = random_context(s);
+    }
+    if (GetParam().form != ModelForm::residual) {
+      // A direct-form model has no rigid body: the batch leaves its outputs untouched.
+      const State sentinel = State::Constant(7.0);
+      std::fill(x.begin(), x.end(), sentinel);
+      model.predict_body_jacobians_batch(ws, x0, u, r, p.T, p.w, c, x, J);
+      for (int k = 0; k < N; ++k) EXPECT_EQ(x[k], sentinel);
+      return;
+    }
+    {
+      test_support::AllocationCounter counter;
+      model.predict_body_jacobians_batch(ws, x0, u, r, p.T, p.w, c, x, J);
+      EXPECT_EQ(counter.count(), 0);
+    }
+    for (int k = 0; k < N; ++k) {
+      PinnJacobians Jk, Jfull;
+      const State xk = model.predict_body_jacobians(ws, x0[k], u[k], r[k], p.T, p.w, Jk, c[k]);
+      EXPECT_LT(max_abs(x[k] - xk), 1e-12) << activation_name(act) << " " << k;
+      EXPECT_EQ(J[k].A, Jk.A);
+      EXPECT_EQ(J[k].B, Jk.B);
+      // The value is the whole model's (predict's); the Jacobians differ from the whole
+      // model's by the network's term only, which predict_jacobians adds.
+      EXPECT_LT(max_abs(xk - model.predict(ws, x0[k], u[k], r[k], p.T, p.w, c[k])), 1e-12);
+      model.predict_jacobians(ws, x0[k], u[k], r[k], p.T, p.w, Jfull, c[k]);
+      EXPECT_GT(max_abs(Jfull.B - Jk.B), 0.0);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     All, PinnModelOptions,
     ::testing::Values(Options{"contact", ModelForm::direct, true, dynamics::PayloadModel::paper},

@@ -223,6 +223,61 @@ TEST(QpSolver, UserWarmStartAtTheSolutionConvergesAtTheFirstCheck) {
   EXPECT_EQ(r.iterations, s.check_termination);
 }
 
+TEST(QpSolver, TerminationChecksStartAtCheckTerminationFrom) {
+  // Warm started at the solution, the first check already succeeds: at iteration 5 by
+  // default, at the first multiple of 5 from 12 on (15) with check_termination_from = 12.
+  const Problem p = random_qp(25, 30, 8);
+  Settings s;
+  s.polish = true;
+  Solver ref;
+  ref.setup(p.P, p.q, p.A, p.l, p.u, s);
+  const Result r0 = ref.solve();
+  ASSERT_TRUE(r0.polished);
+  s.polish = false;
+  s.check_termination = 5;
+  for (const auto& [from, expected] : {std::pair{0, 5}, std::pair{12, 15}}) {
+    s.check_termination_from = from;
+    Solver solver;
+    solver.setup(p.P, p.q, p.A, p.l, p.u, s);
+    ASSERT_EQ(solver.warm_start(r0.x, r0.y), UpdateStatus::ok);
+    const Result& r = solver.solve();
+    EXPECT_EQ(r.status, Status::solved);
+    EXPECT_EQ(r.iterations, expected) << from;
+  }
+}
+
+TEST(QpSolver, UpdatesBetweenEquilibrationsSolveTheNewProblem) {
+  // equilibrate_interval = 3: updates 1, 4 re-equilibrate, 2, 3 scale the new values by the
+  // equilibration in force. Each solve is the updated problem's optimum (KKT residuals of the
+  // unscaled data, polished) and that of a solver re-equilibrating at every update (OSQP).
+  const Problem p = random_qp(20, 25, 33);
+  Settings s;
+  s.polish = true;
+  Settings every = s;
+  s.equilibrate_interval = 3;
+  Solver kept, renewed;
+  kept.setup(p.P, p.q, p.A, p.l, p.u, s);
+  renewed.setup(p.P, p.q, p.A, p.l, p.u, every);
+  Problem pk = p;
+  for (int update = 1; update <= 4; ++update) {
+    pk.A = pk.A * (update % 2 ? 0.6 : 1.5);
+    pk.P = pk.P * (update % 2 ? 1.3 : 0.8);
+    pk.A.makeCompressed();
+    pk.P.makeCompressed();
+    ASSERT_EQ(kept.update_P_A_values(pk.P, pk.A), UpdateStatus::ok);
+    ASSERT_EQ(renewed.update_P_A_values(pk.P, pk.A), UpdateStatus::ok);
+    const Result rk = kept.solve();
+    const Result& rr = renewed.solve();
+    ASSERT_EQ(rk.status, Status::solved) << update;
+    ASSERT_EQ(rr.status, Status::solved) << update;
+    ASSERT_TRUE(rk.polished) << update;
+    const auto k = kkt_residuals(pk, rk.x, rk.y);
+    EXPECT_LE(k.dual, 1e-6) << update;
+    EXPECT_LE(k.prim, 1e-6) << update;
+    EXPECT_LT((rk.x - rr.x).lpNorm<Eigen::Infinity>(), 1e-6) << update;
+  }
+}
+
 TEST(QpSolver, MatrixValueUpdatesMatchAFreshSetup) {
   const Problem p = random_qp(20, 25, 31);
   Problem p2 = p;
@@ -438,6 +493,8 @@ TEST(QpSolver, BadSettingsAreRejected) {
   rejects([](Settings& s) { s.time_limit = -1.0; }, "time_limit");
   rejects([](Settings& s) { s.rho_max = 1e-7; }, "rho_max");
   rejects([](Settings& s) { s.check_termination = -1; }, "check_termination");
+  rejects([](Settings& s) { s.check_termination_from = -1; }, "check_termination_from");
+  rejects([](Settings& s) { s.equilibrate_interval = 0; }, "equilibrate_interval");
   EXPECT_NO_THROW(Settings{}.validate());
 }
 
