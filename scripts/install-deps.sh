@@ -9,6 +9,7 @@ PACKAGES=(
   nlohmann-json3-dev libmujoco-dev libtorch-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libegl-mesa0 libgl-dev libgles-dev
+  ffmpeg
   python3-matplotlib python3-h5py python3-numpy
 )
 
