@@ -43,6 +43,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
+# Headless (EGL) OpenGL for the offscreen video of `pinnpc sim --video` (src/sim/video_recorder.cpp).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 # MuJoCo 2.2.2's exported target lists a missing include dir: link the library directly.
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)

@@ -12,14 +12,12 @@
 
 namespace pinnpc {
 
-namespace {
 std::filesystem::path temp_sibling(const std::filesystem::path& path) {
   static thread_local std::mt19937_64 rng(std::random_device{}() ^ static_cast<unsigned>(getpid()));
   auto tmp = path;
   tmp += ".tmp" + std::to_string(rng() % 1000000000ULL);
   return tmp;
 }
-}  // namespace
 
 void ensure_dir(const std::filesystem::path& dir) {
   if (dir.empty()) return;

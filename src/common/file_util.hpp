@@ -7,6 +7,9 @@
 
 namespace pinnpc {
 
+// A fresh temporary path beside `path` (same directory, so that a rename onto `path` is
+// atomic): `path` + ".tmp" + a random number. Nothing is created.
+std::filesystem::path temp_sibling(const std::filesystem::path& path);
 // Writes `content` to `path` atomically (temporary file + rename). Throws std::runtime_error.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 // Calls `writer(tmp_path)` to produce the file at a temporary path, then renames it to `path`.

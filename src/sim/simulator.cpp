@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "sim/mujoco_view.hpp"
 
 namespace pinnpc::sim {
 
@@ -598,6 +599,11 @@ void Simulator::set_state(const VecX& qpos, const VecX& qvel) {
   mju_copy(s.d->qpos, qpos.data(), s.m->nq);
   mju_copy(s.d->qvel, qvel.data(), s.m->nv);
   s.forward();
+}
+
+MujocoView mujoco_view(const Simulator& sim) {
+  const Simulator::Impl& s = *sim.impl_;
+  return {s.m, s.d, s.torso_body, s.torso_geom, s.floor_geom, s.payload_body};
 }
 
 }  // namespace pinnpc::sim

@@ -24,6 +24,8 @@
 
 namespace pinnpc::sim {
 
+struct MujocoView;  // src/sim/mujoco_view.hpp, internal to the module (the renderer's access)
+
 // The payload truth. It is a rigid body welded to the torso; its frame is the torso frame.
 struct PayloadSpec {
   double mass_kg = 0.0;              // kg, ≥ 0 (0: no payload; represented exactly)
@@ -160,6 +162,7 @@ class Simulator {
   void set_state(const VecX& qpos, const VecX& qvel);
 
  private:
+  friend MujocoView mujoco_view(const Simulator& sim);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
