@@ -1,5 +1,7 @@
-// pinnpc sim — run one scenario: simulator + controller, log.csv and metrics.json.
+// pinnpc sim — run one scenario: simulator + controller, log.csv and metrics.json, optionally
+// an MP4 video of the run (--video, docs/outputs.md "Video").
 #include <cstdio>
+#include <filesystem>
 
 #include "apps/commands.hpp"
 #include "common/file_util.hpp"
@@ -16,9 +18,15 @@ void add_sim_commands(CLI::App& app) {
   sub->add_option("--scenario", *scenario, "scenario file (see docs/scenarios.md)")->required();
   sub->add_option("--out", *out, "output directory")->required();
   sub->add_option("--log-rate", opts->log_rate_hz, "log.csv rows per second (≤ 1000)");
+  sub->add_option("--video", opts->video_path,
+                  "also render the run to this MP4 (H.264, 640x360, 30 fps of simulated time; needs ffmpeg and EGL)");
   set_command(sub, [=] {
     const experiments::Scenario sc = experiments::load_scenario(*scenario);
     require_output_dir(*out);
+    if (!opts->video_path.empty()) {
+      const std::filesystem::path dir = std::filesystem::path(opts->video_path).parent_path();
+      require_output_dir(dir.empty() ? std::filesystem::path(".") : dir);
+    }
     experiments::RunOptions o = *opts;
     o.out_dir = *out;
     const experiments::RunResult r = experiments::run_scenario(sc, o);
@@ -27,6 +35,8 @@ void add_sim_commands(CLI::App& app) {
                 r.metrics["rmse_position_m"].get<double>(), r.metrics["rmse_orientation_rad"].get<double>(),
                 r.metrics["realtime_factor"].get<double>());
     std::printf("sim: wrote %s/log.csv and %s/metrics.json\n", out->c_str(), out->c_str());
+    if (!o.video_path.empty())
+      std::printf("sim: wrote %s (%ld frames)\n", o.video_path.c_str(), r.metrics["video"]["frames"].get<long>());
     return 0;
   });
 }

@@ -65,11 +65,29 @@ std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, 
   return row;
 }
 
+// metrics.json's `video` block (docs/outputs.md).
+nlohmann::json video_metrics(const sim::VideoRecorder& video, const RunOptions& opt) {
+  const sim::VideoStats& st = video.stats();
+  nlohmann::json j;
+  j["frames"] = video.frames();
+  j["fps"] = opt.video.encoder.fps;
+  j["width_px"] = opt.video.encoder.width;
+  j["height_px"] = opt.video.encoder.height;
+  j["render_ms"] = to_json(timing_stats(st.render_ms));
+  j["write_ms"] = to_json(timing_stats(st.write_ms));
+  j["finish_ms"] = st.finish_ms;
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(opt.video_path, ec);
+  j["file_bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+  return j;
+}
+
 }  // namespace
 
 void RunOptions::validate() const {
   if (!(log_rate_hz > 0.0 && log_rate_hz <= 1000.0))
     throw InputError("", "--log-rate", "expected a rate in (0, 1000] Hz, got " + std::to_string(log_rate_hz));
+  if (!video_path.empty()) video.validate();
 }
 
 RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
@@ -91,6 +109,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   double max_penetration = 0.0;
   FallCriteria fall = opt.fall;
   fall.reference_height_m = sc.reference.height;
+  std::unique_ptr<sim::VideoRecorder> video;
+  if (!opt.video_path.empty()) video = std::make_unique<sim::VideoRecorder>(simulator, opt.video_path, opt.video);
 
   const auto t0 = std::chrono::steady_clock::now();
   const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
@@ -102,9 +122,11 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload().mass_kg));
+    if (video) video->record_if_due();
     return LoopControl::next;
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (video) video->finish();
   const bool fell = loop.fell;
   const double fell_time = loop.fell_time_s;
 
@@ -133,6 +155,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   const control::ControllerTelemetry& tel = controller->telemetry();
   if (controller->identifies_payload() && sc.identification.enabled)
     j["identification"] = identification_metrics(simulator.payload(), tel);
+  if (video) j["video"] = video_metrics(*video, opt);
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);

@@ -6,6 +6,7 @@
 
 #include "experiments/loop.hpp"
 #include "experiments/scenario.hpp"
+#include "sim/video_recorder.hpp"
 
 namespace pinnpc::experiments {
 
@@ -15,6 +16,10 @@ struct RunOptions {
   // When the run counts as a fall; its reference_height_m is replaced by the scenario's
   // reference.height (the defaults: below half the reference height, |roll| or |pitch| > 0.8 rad).
   FallCriteria fall;
+  // Where the run's video goes (an .mp4; docs/outputs.md "Video"); empty: no video, and the
+  // loop runs exactly as without this option (one test of an empty pointer per tick).
+  std::string video_path;
+  sim::VideoSettings video;     // camera, size, fps, quality of the video
   void validate() const;
 };
 
@@ -27,6 +32,11 @@ struct RunResult {
 
 // Runs the scenario; writes OUT/log.csv and OUT/metrics.json (each atomically) when
 // options.out_dir is set. Throws InputError for an unusable scenario (before any write).
+// With options.video_path: the recorder is made before the loop (so that a missing ffmpeg or
+// EGL fails before the run, std::runtime_error, nothing written), records a frame at the
+// ticks it is due (sim::VideoRecorder, after the controller's step: never inside it), and
+// the video is complete before log.csv and metrics.json are written; metrics.json then also
+// has a `video` block (frames, size, fps, timings, file size).
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace pinnpc::experiments
