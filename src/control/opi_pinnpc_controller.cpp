@@ -22,9 +22,10 @@ constexpr const char* kSource = "opi-pinnpc settings";
 mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
   mpc::MpcSettings s;
   s.step_weight = 1e-4;
-  // At the tuned weights the QP at the gait's first contact switch (warm-started from the
-  // stand) needed more than cmpc's 400 ADMM iterations (docs/opi-pinnpc.md).
-  s.qp.max_iter = 1000;
+  // A compute budget of 60 ADMM iterations (≈ 0.8 ms on the reference machine, docs/opi-pinnpc.md,
+  // "Speed"): the few QPs at contact switches that need more apply the last iterate
+  // (accept_iteration_limit); the standard set's RMSE is the same as with 1000.
+  s.qp.max_iter = 60;
   return s;
 }
 

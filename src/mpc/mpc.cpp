@@ -37,6 +37,7 @@ std::string_view mpc_status_name(MpcStatus s) {
     case MpcStatus::not_solved: return "not_solved";
     case MpcStatus::solved: return "solved";
     case MpcStatus::solved_inaccurate: return "solved_inaccurate";
+    case MpcStatus::iteration_limit: return "iteration_limit";
     case MpcStatus::infeasible: return "infeasible";
     case MpcStatus::failed: return "failed";
     case MpcStatus::invalid_data: return "invalid_data";
@@ -261,6 +262,9 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   switch (r.status) {
     case qp::Status::solved: status_ = MpcStatus::solved; break;
     case qp::Status::solved_inaccurate: status_ = MpcStatus::solved_inaccurate; break;
+    case qp::Status::max_iterations:
+      status_ = settings_.accept_iteration_limit ? MpcStatus::iteration_limit : MpcStatus::failed;
+      break;
     case qp::Status::primal_infeasible:
     case qp::Status::primal_infeasible_inaccurate: status_ = MpcStatus::infeasible; break;
     default: status_ = MpcStatus::failed; break;

@@ -44,6 +44,8 @@ enum class MpcStatus {
   not_solved,         // no solve() yet
   solved,             // QP solved to the tolerances
   solved_inaccurate,  // QP solved to 10× the tolerances (iteration budget ran out)
+  iteration_limit,    // the iteration budget ran out short of 10× the tolerances; the last ADMM
+                      // iterate is the solution (MpcSettings::accept_iteration_limit)
   infeasible,         // the QP is (certified) primal infeasible
   failed,             // no usable solution (iteration or time limit, non-convexity)
   invalid_data,       // the horizon data or the predictor produced non-finite values
@@ -51,7 +53,9 @@ enum class MpcStatus {
 
 std::string_view mpc_status_name(MpcStatus s);
 // True for the statuses whose solution may be applied.
-inline bool usable(MpcStatus s) { return s == MpcStatus::solved || s == MpcStatus::solved_inaccurate; }
+inline bool usable(MpcStatus s) {
+  return s == MpcStatus::solved || s == MpcStatus::solved_inaccurate || s == MpcStatus::iteration_limit;
+}
 
 // Where the time of the last solve() went (steady clock), ms, and its KKT factorizations.
 struct MpcStepTimes {

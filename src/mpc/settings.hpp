@@ -44,6 +44,11 @@ struct MpcSettings {
   State x_min = State::Constant(-qp::kInfinity);  // lower state bounds (used if state_bounds)
   State x_max = State::Constant(qp::kInfinity);   // upper state bounds (used if state_bounds), ≥ x_min
   qp::Settings qp = default_mpc_qp_settings();    // QP solver settings
+  // When the QP's iteration budget (qp.max_iter) runs out short of 10× the tolerances: true
+  // applies the last ADMM iterate (MpcStatus::iteration_limit, the bounded compute of a
+  // real-time MPC: the iterate is near the optimum after tens of warm-started iterations);
+  // false reports failed, and the controller holds its previous forces (docs/mpc.md).
+  bool accept_iteration_limit = true;
 
   // Throws InputError("mpc settings", field, "expected …, got …") for the first bad field.
   void validate() const;

@@ -485,6 +485,39 @@ TEST(MpcProblem, NonFiniteDataIsAStatusNotAnException) {
   EXPECT_TRUE(usable(mpc.solve(standing_state(), u0)));
 }
 
+TEST(MpcProblem, IterationLimitAppliesTheLastIterateOrFails) {
+  // A budget of 5 ADMM iterations, 3 cm low and rolled 0.1 rad from the warm start (the weight
+  // split held over the horizon), stops short of 10× the tolerances. accept_iteration_limit:
+  // the iterate is the solution (finite forces carrying most of the weight); otherwise the
+  // solve fails and there is no solution.
+  for (const bool accept : {true, false}) {
+    MpcSettings s;
+    s.qp.max_iter = 5;
+    s.accept_iteration_limit = accept;
+    Mpc mpc(s, kirin_predictor());
+    fill_trot(mpc.data(), s.horizon, s.dt, 0.1);
+    State x0 = standing_state();
+    x0(sx::p + 2) -= 0.03;
+    x0(sx::theta) += 0.1;
+    const MpcStatus st = mpc.solve(x0, weight_split(mpc.data(), 50.0));
+    EXPECT_EQ(mpc.qp_result().status, qp::Status::max_iterations);
+    EXPECT_EQ(mpc.qp_result().iterations, 5);
+    if (accept) {
+      EXPECT_EQ(st, MpcStatus::iteration_limit);
+      EXPECT_TRUE(usable(st));
+      ASSERT_TRUE(mpc.has_solution());
+      EXPECT_TRUE(mpc.input(0).allFinite());
+      double fz = 0.0;
+      for (int leg = 0; leg < kNumLegs; ++leg) fz += mpc.input(0)(3 * leg + 2);
+      EXPECT_GT(fz, 0.5 * (kirin_params().mass + 50.0) * 9.81);
+    } else {
+      EXPECT_EQ(st, MpcStatus::failed);
+      EXPECT_FALSE(usable(st));
+      EXPECT_FALSE(mpc.has_solution());
+    }
+  }
+}
+
 TEST(MpcProblem, ClosedLoopOnTheModelConvergesToTheReference) {
   // The MPC (default settings) steering its own model at 100 Hz, standing on four feet, from
   // 3 cm low, 2 cm aside, rolled 0.05 rad and yawed 0.05 rad: the error decays below 1 mm
