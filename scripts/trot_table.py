@@ -8,10 +8,12 @@ variant, each with its (tuned) defaults:
   cmpc-true   cmpc told the true payload (an oracle)
   opi-pinnpc  OPI, then the NMPC on the shipped PINN + PID (the paper's method)
   opi-srb     the same with the SRB-RK4 predictor
-Every run trots 10 s after its start phase; RMSE over the trot.
+Every run trots 10 s after its start phase (the `tuning` set, scripts/tune.py's cases, 6 s as
+in the tuning protocol: for choices between models or options that must not look at the
+evaluation sets); RMSE over the trot.
 
 Run from the repository root after building:
-    /usr/bin/python3 scripts/trot_table.py [--set standard|hard] [--controllers acql,opi-pinnpc,...]
+    /usr/bin/python3 scripts/trot_table.py [--set standard|hard|tuning] [--controllers acql,opi-pinnpc,...]
         [--model F.h5] [--noise] [--jobs 2] [--pinnpc build/pinnpc] [--out out/trot-table]
 Writes one output folder per run under OUT/SET (kept: a rerun reuses finished runs — delete
 OUT after a rebuild that changes the controllers), prints a Markdown table and writes it to
@@ -29,7 +31,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--out", default="out/trot-table")
-    ap.add_argument("--set", default="standard", choices=["standard", "hard"])
+    ap.add_argument("--set", default="standard", choices=["standard", "hard", "tuning"])
     ap.add_argument("--controllers", default="acql,cmpc,opi-cmpc,cmpc-true,opi-pinnpc,opi-srb")
     ap.add_argument("--model", default=None, help="PINN model file for opi-pinnpc (default: the shipped one)")
     ap.add_argument("--noise", action="store_true", help="sensor noise on (docs/ident.md values)")
@@ -40,12 +42,13 @@ def main():
         if c not in cases.VARIANTS:
             sys.exit(f"error: --controllers: expected names from {', '.join(cases.VARIANTS)}, got '{c}'")
     case_list = cases.SETS[a.set]
+    trot_s = 6.0 if a.set == "tuning" else 10.0  # the tuning cases trot as in scripts/tune.py
     root = os.path.join(a.out, a.set + ("_noise" if a.noise else ""))
     tasks = []
     for case in case_list:
         for c in ctrls:
             tasks.append(dict(pinnpc=a.pinnpc, out_dir=os.path.join(root, c, case["name"]), variant=c, case=case,
-                              model=a.model, noise=a.noise))
+                              model=a.model, noise=a.noise, trot_s=trot_s))
     results = cases.run_many(a.jobs, tasks)
     by = {(t["variant"], t["case"]["name"]): r for t, r in zip(tasks, results)}
 
