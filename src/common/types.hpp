@@ -21,6 +21,7 @@ inline constexpr int kInputDim = 12;       // ground reaction forces, world, per
 inline constexpr int kPayloadDim = 4;      // ω = [m_p, p(3)]
 inline constexpr double kGravity = 9.81;   // m/s²
 
+using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 using State = Vec12;   // [p_W (3) m, Θ (3) rad ZYX roll-pitch-yaw, v_W (3) m/s, ω_W (3) rad/s]

@@ -160,6 +160,18 @@ void Mpc::write_model_values() noexcept {
   }
 }
 
+void Mpc::add_accel_disturbance(double dt) noexcept {
+  // A constant acceleration g_d = [0; 0; d_v; d_ω] over a step of a model x⁺ = A x + …: with
+  // A = I + A_c dt and A_c² = 0 its zero-order hold is (dt I + dt²/2 A_c) g_d = dt/2 (I + A) g_d.
+  State g_d = State::Zero();
+  g_d.tail<6>() = data_.accel_disturbance;
+  for (int k = 0; k < N_; ++k) {
+    State dc = g_d;
+    dc.noalias() += models_[k].A * g_d;
+    models_[k].c += (0.5 * dt) * dc;
+  }
+}
+
 void Mpc::fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept {
   const int N = N_;
   const MpcSettings& s = settings_;
@@ -230,6 +242,7 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   for (int k = 1; k < N; ++k) x_bar_[k] = has_solution_ ? x_sol_[k] : data_.x_ref[k];
   for (int k = 0; k < N; ++k) u_bar_[k] = has_solution_ ? u_sol_[k] : u_prev;
   for (int k = 0; k < N; ++k) predictor_->linearize(data_, k, dt, x_bar_[k], u_bar_[k], models_[k]);
+  if ((data_.accel_disturbance.array() != 0.0).any()) add_accel_disturbance(dt);
   const auto t1 = Clock::now();
   times_.linearize_ms = ms_between(t0, t1);
 

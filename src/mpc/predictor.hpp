@@ -47,6 +47,10 @@ struct HorizonData {
   std::array<std::array<bool, kNumLegs>, kMaxHorizon> stance{};
   // Payload parameters ω = [m_p kg, p (3) rad/s², world] the model uses (zero: nominal robot).
   dynamics::Payload payload = dynamics::Payload::Zero();
+  // A known additive disturbance of the model's accelerations, held over the horizon:
+  // [d_v (3) m/s² on v̇, d_ω (3) rad/s² on ω̇], world (l1-mpc's adaptive estimate). Not read by
+  // the predictors: Mpc::solve adds it to every step's affine model (mpc/mpc.hpp). Zero: none.
+  Vec6 accel_disturbance = Vec6::Zero();
 };
 
 class Predictor {

@@ -485,6 +485,49 @@ TEST(MpcProblem, NonFiniteDataIsAStatusNotAnException) {
   EXPECT_TRUE(usable(mpc.solve(standing_state(), u0)));
 }
 
+// The known acceleration disturbance (HorizonData::accel_disturbance) is the convex model's
+// payload torque term in another form: p enters ω̇ as + p and the base's v̇ as + c × p (c = Rz
+// com_B), so d = [Sc p; p] with no payload must give the same affine models to rounding and the
+// same forces.
+TEST(MpcProblem, AccelDisturbanceReproducesTheConvexPayloadTerm) {
+  const MpcSettings s = tight(MpcSettings{});
+  Mpc with_p(s, kirin_predictor()), with_d(s, kirin_predictor());
+  fill_trot(with_p.data(), s.horizon, s.dt, 0.13);
+  fill_trot(with_d.data(), s.horizon, s.dt, 0.13);
+  const Vec3 p(0.4, -0.7, 0.05);  // rad/s²
+  with_p.data().payload << 0.0, p;
+  const Vec3 c = rotation_from_rpy(Vec3(0.0, 0.0, kYaw)) * kirin_params().com_B;
+  with_d.data().accel_disturbance << skew(c) * p, p;
+  const Input u_prev = weight_split(with_p.data(), 50.0);
+  ASSERT_EQ(with_p.solve(standing_state(), u_prev), MpcStatus::solved);
+  ASSERT_EQ(with_d.solve(standing_state(), u_prev), MpcStatus::solved);
+  for (int k = 0; k < s.horizon; ++k) {
+    EXPECT_EQ(with_p.model(k).A, with_d.model(k).A) << k;
+    EXPECT_EQ(with_p.model(k).B, with_d.model(k).B) << k;
+    EXPECT_LT((with_p.model(k).c - with_d.model(k).c).cwiseAbs().maxCoeff(), 1e-15) << k;
+  }
+  for (int j = 0; j < s.horizon; ++j)
+    EXPECT_LT((with_p.input(j) - with_d.input(j)).cwiseAbs().maxCoeff(), 1e-6) << j;
+  EXPECT_LT(dynamics_residual(with_d), 1e-8);
+}
+
+// Sign and size: a downward disturbance of half of g on a standing robot (as an unknown
+// payload of half the robot's mass would cause) raises the supported force by m · g / 2.
+TEST(MpcProblem, DownwardAccelDisturbanceRaisesTheSupportedWeight) {
+  const MpcSettings s = tight(MpcSettings{});
+  Mpc mpc(s, kirin_predictor());
+  fill_trot(mpc.data(), s.horizon, s.dt, 0.0, 0.0, false);
+  mpc.data().accel_disturbance << 0.0, 0.0, -0.5 * kGravity, 0.0, 0.0, 0.0;
+  Input u = weight_split(mpc.data(), 75.0);
+  for (int i = 0; i < 5; ++i) {  // a few updates from the held input to the steady forces
+    ASSERT_EQ(mpc.solve(standing_state(), u), MpcStatus::solved);
+    u = mpc.input(0);
+  }
+  double fz = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) fz += mpc.input(s.horizon - 1)(3 * leg + 2);
+  EXPECT_NEAR(fz, 1.5 * 50.0 * kGravity, 0.01 * 1.5 * 50.0 * kGravity);
+}
+
 TEST(MpcProblem, ClosedLoopOnTheModelConvergesToTheReference) {
   // The MPC (default settings) steering its own model at 100 Hz, standing on four feet, from
   // 3 cm low, 2 cm aside, rolled 0.05 rad and yawed 0.05 rad: the error decays below 1 mm
