@@ -1,6 +1,7 @@
 #pragma once
 // The `cmpc` controller: the classical convex MPC of Di Carlo et al. (IROS 2018) on the
-// locomotion layer (docs/cmpc.md).
+// locomotion layer (docs/cmpc.md): the payload phase (IdentifyThenTrot) and the convex-MPC
+// trot (ConvexMpcTrot, shared with l1-mpc), on the ground-truth state estimate.
 //
 //   1 kHz (every step()):  ground-truth state estimate; gait phases; Raibert footholds and
 //                          swing trajectories of the swing legs; leg torques (stance
@@ -20,30 +21,18 @@
 // the stand phase and the trot with ω̂) or oracle (the payload given with set_payload()). A
 // known payload enters as its mass in the translational dynamics and its weight's torque
 // through p = I_W⁻¹ (r_p × m_p g) (docs/design.md), and shifts the footholds under the loaded CoM.
-#include <memory>
-
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
+#include "control/convex_mpc_trot.hpp"
 #include "control/identify_then_trot.hpp"
-#include "control/locomotion_assembly.hpp"
-#include "dynamics/srb_model.hpp"
-#include "locomotion/foothold_planner.hpp"
-#include "locomotion/gait_scheduler.hpp"
-#include "locomotion/leg_controller.hpp"
-#include "locomotion/reference_trajectory.hpp"
 #include "locomotion/state_estimator.hpp"
-#include "locomotion/swing_trajectory.hpp"
-#include "mpc/convex_predictor.hpp"
 #include "mpc/mpc.hpp"
 
 namespace pinnpc::control {
 
-struct CmpcSettings {
-  mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
-  int mpc_decimation = 10;                  // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
-  // Gait, footholds, swing, legs, touchdown depth: the trotting defaults (t_start set by reset()).
-  LocomotionAssemblySettings locomotion;
-  locomotion::ReferenceSettings reference;  // forward speed, height, roll, pitch, speed ramp
+// The MPC problem and decimation, the trotting defaults and the reference (ConvexMpcTrotSettings),
+// and the payload knowledge.
+struct CmpcSettings : ConvexMpcTrotSettings {
   // What the MPC's model knows of the payload: none by default (the classical cMPC).
   IdentifyThenTrotSettings payload = {PayloadKnowledge::none};
 
@@ -72,33 +61,21 @@ class CmpcController final : public Controller {
   bool identifies_payload() const override { return phase_.identifies(); }
 
   const CmpcSettings& settings() const { return settings_; }
-  const mpc::Mpc& mpc() const { return *mpc_; }
+  const mpc::Mpc& mpc() const { return trot_.mpc(); }
   // s, time at which the trot (and the tracked phase) starts; valid after the OPI phase.
-  double trot_start_time() const { return legs_.gait().start_time(); }
-  // MPC updates whose status was not usable (the previous forces were held) since reset().
-  int mpc_failures() const { return mpc_failures_; }
-  int mpc_updates() const { return mpc_updates_; }
+  double trot_start_time() const { return trot_.trot_start_time(); }
+  // MPC updates whose status was not usable (the previous forces were held), and all MPC
+  // updates, since the stand phase began (at reset(), or at the end of the OPI phase).
+  int mpc_failures() const { return trot_.mpc_failures(); }
+  int mpc_updates() const { return trot_.mpc_updates(); }
 
  private:
-  void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
   void begin(const RobotMeasurement& m) noexcept;  // the stand phase, then the trot
-  void update_payload(const State& x_at) noexcept;  // ω from the payload in use
 
-  RobotDescription robot_;
   CmpcSettings settings_;
   IdentifyThenTrot phase_;
-
-  std::shared_ptr<mpc::ConvexSrbPredictor> predictor_;
-  std::unique_ptr<mpc::Mpc> mpc_;
-  dynamics::SrbModel srb_;  // payload parameters p from (m_p, r_p)
-  LocomotionAssembly legs_;  // gait, footholds, swing, leg torques (constructed validated)
-  locomotion::ReferenceTrajectory ref_;
+  ConvexMpcTrot trot_;  // the MPC, legs and reference (constructed validated)
   locomotion::GroundTruthEstimator estimator_;
-
-  dynamics::Payload payload_w_ = dynamics::Payload::Zero();  // ω the MPC uses
-  Input u_hold_ = Input::Zero();                   // N, world: the MPC force being applied
-  int ticks_to_mpc_ = 0;
-  int mpc_failures_ = 0, mpc_updates_ = 0;
   ControllerTelemetry telemetry_;
 };
 
