@@ -65,12 +65,16 @@ VARIANTS = {
     "opi-srb-nmpc-qp": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc+qp}", 3.5),
     "opi-pinnpc-nmpc": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc}", 3.5),
     "opi-pinnpc-nmpc-qp": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc+qp}", 3.5),
+    # the L1-adaptive convex MPC (docs/l1-mpc.md): no identification, the payload never told
+    "l1-mpc": ("{name: l1-mpc}", 0.5),
 }
 
 # The gain multipliers each variant takes (src/control/gain_multipliers.hpp) and what the tuning
-# searches over; opi-pinnpc also its proximal step weight (absolute, 1/N²).
+# searches over; opi-pinnpc also its proximal step weight (absolute, 1/N²), l1-mpc its L1
+# filter cut-offs and predictor poles.
 MPC_GAINS = ["q_pose", "q_twist", "r"]
 PID_GAINS = ["kp", "kd", "ki"]
+L1_GAINS = ["omega_c", "a_m"]
 TUNED_PARAMS = {
     "acql": PID_GAINS,
     "cmpc": MPC_GAINS,
@@ -78,6 +82,7 @@ TUNED_PARAMS = {
     "cmpc-true": MPC_GAINS,
     "opi-pinnpc": MPC_GAINS + PID_GAINS + ["step_weight"],
     "opi-srb": MPC_GAINS + PID_GAINS + ["step_weight"],
+    "l1-mpc": MPC_GAINS + L1_GAINS,
 }
 NOISE_ON = {"joint_torque": 0.02, "joint_velocity": 0.02, "imu_gyro": 0.0055, "imu_acc": 0.04,
             "imu_orientation": 0.001}

@@ -8,6 +8,7 @@ variant, each with its (tuned) defaults:
   cmpc-true   cmpc told the true payload (an oracle)
   opi-pinnpc  OPI, then the NMPC on the shipped PINN + PID (the paper's method)
   opi-srb     the same with the SRB-RK4 predictor
+  l1-mpc      cmpc with an L1 adaptive augmentation, payload unknown, no identification
 Every run trots 10 s after its start phase; RMSE over the trot.
 
 Run from the repository root after building:

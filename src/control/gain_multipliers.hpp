@@ -5,12 +5,14 @@
 namespace pinnpc::control {
 
 struct GainMultipliers {  // all > 0; 1 keeps a gain
-  double q_pose = 1.0;   // MPC Q rows of p and Θ (cmpc, opi-pinnpc)
-  double q_twist = 1.0;  // MPC Q rows of v and ω (cmpc, opi-pinnpc)
-  double r = 1.0;        // MPC R, the Δu weights (cmpc, opi-pinnpc)
+  double q_pose = 1.0;   // MPC Q rows of p and Θ (cmpc, opi-pinnpc, l1-mpc)
+  double q_twist = 1.0;  // MPC Q rows of v and ω (cmpc, opi-pinnpc, l1-mpc)
+  double r = 1.0;        // MPC R, the Δu weights (cmpc, opi-pinnpc, l1-mpc)
   double kp = 1.0;       // pose PID proportional gains, position and orientation (acql, opi-pinnpc)
   double kd = 1.0;       // pose PID derivative gains (acql, opi-pinnpc)
   double ki = 1.0;       // pose PID integral gains (acql, opi-pinnpc)
+  double omega_c = 1.0;  // L1 filter cut-offs ω_c, all six axes (l1-mpc)
+  double a_m = 1.0;      // L1 state predictor's poles a (A_s = −diag(a)), all six axes (l1-mpc)
 };
 
 }  // namespace pinnpc::control

@@ -17,6 +17,11 @@ void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept {
   p.ki_orientation *= g.ki;
 }
 
+void scale_l1_gains(L1AdaptationSettings& a, const GainMultipliers& g) noexcept {
+  a.cutoff *= g.omega_c;
+  a.predictor_poles *= g.a_m;
+}
+
 namespace {
 
 // The tuned multipliers of each variant's in-class defaults (docs/tuning.md): three rounds of
@@ -41,6 +46,11 @@ constexpr GainMultipliers kOpiPinnpcPinn{.q_pose = 2.0, .q_twist = 0.5, .r = 0.5
 constexpr double kStepWeightPinn = 5e-5;  // 1/N²
 constexpr GainMultipliers kOpiPinnpcSrb{.q_pose = 2.0, .q_twist = 0.5, .r = 2.0, .kp = 2.0, .kd = 0.5, .ki = 2.0};
 constexpr double kStepWeightSrb = 5e-5;  // 1/N²
+// l1-mpc: its MPC solves cmpc's problem with a model that, through the adaptation, knows what
+// the payload does, so its weights start from OPI + cMPC's tuned ones (kCmpcIdentified; as
+// opi-pinnpc's round 3 started from them), the L1 parameters from their in-class values
+// (docs/l1-mpc.md); l1-mpc's own tuning rounds multiply this start.
+constexpr GainMultipliers kL1Start = kCmpcIdentified;
 
 }  // namespace
 
@@ -68,6 +78,12 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   scale_mpc_weights(s.mpc, g);
   scale_pid_gains(s.pid, g);
   s.mpc.step_weight = pinn ? kStepWeightPinn : kStepWeightSrb;
+  return s;
+}
+
+L1MpcSettings default_l1_mpc_settings() {
+  L1MpcSettings s;
+  scale_mpc_weights(s.mpc, kL1Start);
   return s;
 }
 

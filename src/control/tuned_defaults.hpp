@@ -7,12 +7,14 @@
 #include "control/acql_controller.hpp"
 #include "control/gain_multipliers.hpp"
 #include "control/cmpc_controller.hpp"
+#include "control/l1_mpc_controller.hpp"
 #include "control/opi_pinnpc_controller.hpp"
 
 namespace pinnpc::control {
 
 void scale_mpc_weights(mpc::MpcSettings& s, const GainMultipliers& g) noexcept;
 void scale_pid_gains(PosePidSettings& p, const GainMultipliers& g) noexcept;
+void scale_l1_gains(L1AdaptationSettings& a, const GainMultipliers& g) noexcept;
 
 // The NMPC's prediction model in opi-pinnpc.
 enum class NmpcModel { pinn, srb_rk4 };
@@ -21,5 +23,6 @@ enum class NmpcModel { pinn, srb_rk4 };
 CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge);
 AcqlSettings default_acql_settings();
 OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model);
+L1MpcSettings default_l1_mpc_settings();
 
 }  // namespace pinnpc::control

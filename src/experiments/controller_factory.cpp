@@ -3,6 +3,7 @@
 #include "common/error.hpp"
 #include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
+#include "control/l1_mpc_controller.hpp"
 #include "control/opi_pinnpc_controller.hpp"
 #include "dynamics/srb_params.hpp"
 #include "mpc/pinn_predictor.hpp"
@@ -89,6 +90,14 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     auto c = std::make_unique<control::AcqlController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
     return c;
+  }
+  if (sc.controller.name == "l1-mpc") {
+    control::L1MpcSettings s = tuned ? control::default_l1_mpc_settings() : control::L1MpcSettings{};
+    s.locomotion.gait = gait_of(sc);
+    s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, gains);
+    control::scale_l1_gains(s.adaptation, gains);
+    return std::make_unique<control::L1MpcController>(robot, s);
   }
   if (sc.controller.name == "opi-pinnpc") {
     const bool srb = sc.controller.predictor == "srb-rk4";

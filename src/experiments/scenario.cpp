@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kControllers = {"stand", "cmpc", "acql", "opi-pinnpc"};
+const std::vector<std::string> kControllers = {"stand", "cmpc", "acql", "opi-pinnpc", "l1-mpc"};
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -55,12 +55,13 @@ std::string resolve_path(const ConfigNode& node, const std::string& key, const s
   node.fail(key, "file not found: " + path);
 }
 
-// The gain multipliers a controller takes: MPC weights (cmpc, opi-pinnpc), PID gains (acql,
-// opi-pinnpc).
+// The gain multipliers a controller takes: MPC weights (cmpc, opi-pinnpc, l1-mpc), PID gains
+// (acql, opi-pinnpc), the L1 adaptation's cut-offs and predictor poles (l1-mpc).
 control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& controller) {
   control::GainMultipliers g;
-  const bool mpc = controller == "cmpc" || controller == "opi-pinnpc";
+  const bool mpc = controller == "cmpc" || controller == "opi-pinnpc" || controller == "l1-mpc";
   const bool pid = controller == "acql" || controller == "opi-pinnpc";
+  const bool l1 = controller == "l1-mpc";
   auto scale = [&](const char* key, bool allowed, double& v) {
     if (!n.has(key)) return;
     if (!allowed) n.fail(key, "expected no '" + std::string(key) + "' gain for controller " + controller);
@@ -72,6 +73,8 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& con
   scale("kp", pid, g.kp);
   scale("kd", pid, g.kd);
   scale("ki", pid, g.ki);
+  scale("omega_c", l1, g.omega_c);
+  scale("a_m", l1, g.a_m);
   n.finish();
   return g;
 }
@@ -94,14 +97,18 @@ ControllerConfig parse_controller(const ConfigNode& root) {
   const bool identifies = c.name == "acql" || c.name == "opi-pinnpc";
   c.mass_model = identifies ? ControllerConfig::MassModel::Identified : ControllerConfig::MassModel::Nominal;
   if (opts) {
-    const bool can_identify = c.name != "stand";
-    const std::string choices = can_identify ? "nominal, identified or true" : "nominal or true";
+    // l1-mpc is told no payload and identifies none: it adapts (docs/l1-mpc.md).
+    const bool adaptive = c.name == "l1-mpc";
+    const bool can_identify = c.name != "stand" && !adaptive;
+    const std::string choices = adaptive       ? "nominal (l1-mpc adapts to a payload it is not told)"
+                                : can_identify ? "nominal, identified or true"
+                                               : "nominal or true";
     const std::string mm = opts->get_string("mass_model", to_string(c.mass_model));
     if (mm == "nominal") {
       c.mass_model = ControllerConfig::MassModel::Nominal;
     } else if (mm == "identified" && can_identify) {
       c.mass_model = ControllerConfig::MassModel::Identified;
-    } else if (mm == "true") {
+    } else if (mm == "true" && !adaptive) {
       c.mass_model = ControllerConfig::MassModel::True;
     } else {
       opts->fail("mass_model", "expected " + choices + ", got '" + mm + "'");

@@ -19,13 +19,14 @@ struct PayloadConfig {
   std::optional<Vec3> box_size;          // m, solid box whose inertia the payload gets (default in sim)
 };
 
-// Controller choice and its options. `name` is one of stand | cmpc | acql | opi-pinnpc.
+// Controller choice and its options. `name` is one of stand | cmpc | acql | opi-pinnpc | l1-mpc.
 struct ControllerConfig {
   std::string name = "stand";
   // What the controller's model knows of the payload (control::PayloadKnowledge): nominal
   // (robot only; the payload is unknown), identified (the OPI phase, then ω̂) or true (the
   // simulator's payload, an oracle for comparisons). Default: identified for acql and
-  // opi-pinnpc (the paper's controllers), nominal for stand and cmpc.
+  // opi-pinnpc (the paper's controllers), nominal for stand and cmpc; l1-mpc: nominal only (it
+  // adapts to the payload).
   enum class MassModel { Nominal, Identified, True } mass_model = MassModel::Nominal;
   // opi-pinnpc only: the NMPC's predictor (pinn | srb-rk4), the PINN model file (resolved
   // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight
@@ -41,8 +42,9 @@ struct ControllerConfig {
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
   std::string composite = "nmpc+pid+qp";
   // Multipliers (> 0) of the controller's default gains, for tuning (docs/tuning.md): the MPC
-  // weights of the pose (p, Θ) and twist (v, ω) rows of Q and of R (cmpc, opi-pinnpc), and the
-  // pose PID's proportional, derivative and integral gains (acql, opi-pinnpc).
+  // weights of the pose (p, Θ) and twist (v, ω) rows of Q and of R (cmpc, opi-pinnpc, l1-mpc),
+  // the pose PID's proportional, derivative and integral gains (acql, opi-pinnpc), and the L1
+  // adaptation's filter cut-offs and predictor poles (l1-mpc).
   control::GainMultipliers gains;
 };
 

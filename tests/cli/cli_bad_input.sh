@@ -33,7 +33,7 @@ check missing-key "${base/duration: 1.0/}" "duration: required key is missing"
 check wrong-type "${base/duration: 1.0/duration: [1, 2]}" "duration: expected a number, got a list"
 check mass-range "${base/mass: 50.0/mass: 230.0}" "payload.mass: expected a number in [0, 225], got 230"
 check negative-mass "${base/mass: 50.0/mass: -5}" "payload.mass: expected a number in [0, 225], got -5"
-check unknown-controller "${base/controller: stand/controller: pid9000}" "controller: expected one of stand | cmpc | acql | opi-pinnpc, got 'pid9000'"
+check unknown-controller "${base/controller: stand/controller: pid9000}" "controller: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'pid9000'"
 check missing-mjcf "${base/models\/kirin\/kirin.xml/models/kirin/nope.xml}" "robot: file not found: models/kirin/nope.xml"
 check unknown-key "$base
 colour: red" "colour: unknown key"
@@ -48,6 +48,10 @@ events:
 check yaw-range "$base
 reference: {yaw: 4.0}" "reference.yaw: expected a number in [-3.14159, 3.14159], got 4"
 check opi-step-weight "${base/controller: stand/controller: {name: opi-pinnpc, step_weight: -1\}}" "controller.step_weight: expected a weight >= 0, got -1"
+check l1-mass-model "${base/controller: stand/controller: {name: l1-mpc, mass_model: true\}}" "controller.mass_model: expected nominal (l1-mpc adapts to a payload it is not told), got 'true'"
+check l1-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {omega_c: 0\}\}}" "controller.gains.omega_c: expected a number in [0.001, 1000], got 0"
+check l1-pid-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {ki: 2\}\}}" "controller.gains.ki: expected no 'ki' gain for controller l1-mpc"
+check l1-option "${base/controller: stand/controller: {name: l1-mpc, composite: nmpc\}}" "controller.composite: unknown key"
 
 # A missing scenario file.
 "$PINNPC" sim --scenario "$work/none.yaml" --out "$work/out-none" 2> "$work/stderr"

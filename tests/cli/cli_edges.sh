@@ -88,7 +88,7 @@ absent usage "$work/out-u"
 
 # --- terminal escapes in the input are escaped (\x1b) in the echoed value
 printf '%s\n' "${base/controller: stand/controller: \"\\e[31mred\"}" > "$work/esc.yaml"
-expect escape-yaml-value "error: $work/esc.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc, got '\\x1b[31mred'" \
+expect escape-yaml-value "error: $work/esc.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got '\\x1b[31mred'" \
   "$PINNPC" sim --scenario "$work/esc.yaml" --out "$work/out-esc"
 printf '%s\n' "$base" > "$work/esc2.yaml"
 printf 'col\x1b]0;owned\x07our: red\n' >> "$work/esc2.yaml"

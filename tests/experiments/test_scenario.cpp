@@ -92,6 +92,14 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: rigid_body}").jacobians, "rigid_body");
   EXPECT_EQ(controller_of("{name: opi-pinnpc}").sqp_iterations, 1);
   EXPECT_EQ(controller_of("{name: opi-pinnpc, sqp_iterations: 3}").sqp_iterations, 3);
+  // l1-mpc is told no payload; it takes the MPC's gains and the adaptation's.
+  EXPECT_EQ(controller_of("l1-mpc").mass_model, ControllerConfig::MassModel::Nominal);
+  const ControllerConfig l1 = controller_of("{name: l1-mpc, mass_model: nominal, gains: {q_pose: 2, omega_c: 0.5, a_m: 3}}");
+  EXPECT_EQ(l1.name, "l1-mpc");
+  EXPECT_DOUBLE_EQ(l1.gains.q_pose, 2.0);
+  EXPECT_DOUBLE_EQ(l1.gains.omega_c, 0.5);
+  EXPECT_DOUBLE_EQ(l1.gains.a_m, 3.0);
+  EXPECT_DOUBLE_EQ(l1.gains.r, 1.0);
 }
 
 TEST(Scenario, BadInputNamesFileAndKey) {
@@ -103,7 +111,7 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "mass: 50.0", "mass: -1")),
             "s.yaml: payload.mass: expected a number in [0, 225], got -1");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: mpc9")),
-            "s.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc, got 'mpc9'");
+            "s.yaml: controller: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'mpc9'");
   EXPECT_EQ(error_of(replace(kBase, "models/kirin/kirin.xml", "models/none.xml")),
             "s.yaml: robot: file not found: models/none.xml");
   EXPECT_EQ(error_of(kBase + "colour: red\n"), "s.yaml: colour: unknown key");
@@ -126,6 +134,18 @@ TEST(Scenario, BadInputNamesFileAndKey) {
             "s.yaml: controller.gains.r: expected a number in [0.001, 1000], got 0");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, gains: {rr: 2}}")),
             "s.yaml: controller.gains.rr: unknown key");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, mass_model: true}")),
+            "s.yaml: controller.mass_model: expected nominal (l1-mpc adapts to a payload it is not told), got 'true'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, mass_model: identified}")),
+            "s.yaml: controller.mass_model: expected nominal (l1-mpc adapts to a payload it is not told), got 'identified'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, gains: {kp: 2}}")),
+            "s.yaml: controller.gains.kp: expected no 'kp' gain for controller l1-mpc");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, gains: {omega_c: 2}}")),
+            "s.yaml: controller.gains.omega_c: expected no 'omega_c' gain for controller cmpc");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, gains: {a_m: 5000}}")),
+            "s.yaml: controller.gains.a_m: expected a number in [0.001, 1000], got 5000");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, predictor: pinn}")),
+            "s.yaml: controller.predictor: unknown key");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, model: none.h5}")),
             "s.yaml: controller.model: expected no model file with predictor srb-rk4 (it is the rigid-body model)");
