@@ -51,6 +51,10 @@ constexpr double kStepWeightSrb = 5e-5;  // 1/N²
 // opi-pinnpc's round 3 started from them), the L1 parameters from their in-class values
 // (docs/l1-mpc.md); l1-mpc's own tuning rounds multiply this start.
 constexpr GainMultipliers kL1Start = kCmpcIdentified;
+// l1-mpc's rounds of scripts/tune.py --budget 12 --jobs 2 (docs/tuning.md), each from the last.
+constexpr GainMultipliers kL1Round1{.q_pose = 0.5, .q_twist = 0.5, .r = 1.0, .omega_c = 0.5, .a_m = 0.5};
+constexpr GainMultipliers kL1Round2{.q_pose = 1.0, .q_twist = 0.5, .r = 2.0, .omega_c = 1.0, .a_m = 0.5};
+constexpr GainMultipliers kL1Round3{.q_pose = 1.0, .q_twist = 0.5, .r = 1.0, .omega_c = 1.0, .a_m = 2.0};
 
 }  // namespace
 
@@ -84,6 +88,10 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
 L1MpcSettings default_l1_mpc_settings() {
   L1MpcSettings s;
   scale_mpc_weights(s.mpc, kL1Start);
+  for (const GainMultipliers& g : {kL1Round1, kL1Round2, kL1Round3}) {
+    scale_mpc_weights(s.mpc, g);
+    scale_l1_gains(s.adaptation, g);
+  }
   return s;
 }
 

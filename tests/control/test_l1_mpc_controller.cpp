@@ -28,8 +28,8 @@ constexpr double kYaw = 2.95;
 // m, rad: twice l1-mpc's RMSE at its defaults (control::default_l1_mpc_settings) on
 // configs/scenarios/l1-mpc-50kg.yaml, the standard set's m50_x+0.05_y+0.00 case, as measured
 // (docs/l1-mpc.md "Results"): a regression of the adaptation or the MPC shows.
-constexpr double kPositionBound = 2.0 * 0.0028;
-constexpr double kOrientationBound = 2.0 * 0.00079;
+constexpr double kPositionBound = 2.0 * 0.0020;
+constexpr double kOrientationBound = 2.0 * 0.00082;
 
 }  // namespace
 
