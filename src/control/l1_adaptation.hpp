@@ -6,8 +6,9 @@
 // weight and torque, unmodelled inertia, the legs' dynamics) enters matched:
 //
 //   plant (sampled, zero-order hold)  z_{j+1} = z_j + T (a_nom,j + σ_j)
-//   state predictor                   ż^ = A_s (ẑ − z) + a_nom + σ̂,  A_s = −diag(a) Hurwitz,
-//                                     over one sample with z, a_nom, σ̂ held:
+//   state predictor                   dẑ/dt = A_s (ẑ − z) + a_nom + σ̂,  A_s = −diag(a) Hurwitz,
+//                                     sampled with its nominal part as the plant's (T a_nom) and
+//                                     its error part exact (dz̃/dt = A_s z̃ + σ̂, σ̂ held):
 //                                     ẑ_{j+1} = z_j + T a_nom,j + e^{A_s T} z̃_j + Φ(T) σ̂_j
 //   adaptation (piecewise constant)   σ̂_j = −Φ(T)⁻¹ e^{A_s T} z̃_j,  z̃_j = ẑ_j − z_j,
 //                                     Φ(T) = A_s⁻¹ (e^{A_s T} − I)

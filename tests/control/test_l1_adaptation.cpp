@@ -122,7 +122,9 @@ TEST(L1Adaptation, CorrectionRejectsAConstantDisturbanceInClosedLoop) {
     const double kappa = l1.estimate_scale()[0];
     const Vec6 want = (adapt ? 1.0 - kappa : 1.0) * kSigma / kp;
     EXPECT_LT((p.x - want).cwiseAbs().maxCoeff(), 1e-9) << adapt;
-    if (adapt) EXPECT_LT(p.x.cwiseAbs().maxCoeff(), 0.006 * kSigma.cwiseAbs().maxCoeff() / kp);
+    if (adapt) {
+      EXPECT_LT(p.x.cwiseAbs().maxCoeff(), 0.006 * kSigma.cwiseAbs().maxCoeff() / kp);
+    }
   }
 }
 
