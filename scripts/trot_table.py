@@ -12,7 +12,7 @@ Every run trots 10 s after its start phase; RMSE over the trot.
 
 Run from the repository root after building:
     /usr/bin/python3 scripts/trot_table.py [--set standard|hard] [--controllers acql,opi-pinnpc,...]
-        [--model F.h5] [--noise] [--jobs 2] [--pinnpc build/pinnpc] [--out out/trot-table]
+        [--model F.h5] [--noise] [--estimator kf|ground_truth] [--jobs 2] [--pinnpc build/pinnpc] [--out out/trot-table]
 Writes one output folder per run under OUT/SET (kept: a rerun reuses finished runs — delete
 OUT after a rebuild that changes the controllers), prints a Markdown table and writes it to
 OUT/SET/table.md and the figures to OUT/SET/table.json. Exits 1 if a run fell."""
@@ -33,6 +33,8 @@ def main():
     ap.add_argument("--controllers", default="acql,cmpc,opi-cmpc,cmpc-true,opi-pinnpc,opi-srb")
     ap.add_argument("--model", default=None, help="PINN model file for opi-pinnpc (default: the shipped one)")
     ap.add_argument("--noise", action="store_true", help="sensor noise on (docs/ident.md values)")
+    ap.add_argument("--estimator", default=None, choices=["kf", "ground_truth"],
+                    help="the scenarios' state estimator (default: the scenario default, ground_truth)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     ctrls = a.controllers.split(",")
@@ -40,12 +42,12 @@ def main():
         if c not in cases.VARIANTS:
             sys.exit(f"error: --controllers: expected names from {', '.join(cases.VARIANTS)}, got '{c}'")
     case_list = cases.SETS[a.set]
-    root = os.path.join(a.out, a.set + ("_noise" if a.noise else ""))
+    root = os.path.join(a.out, a.set + ("_noise" if a.noise else "") + (f"_{a.estimator}" if a.estimator else ""))
     tasks = []
     for case in case_list:
         for c in ctrls:
             tasks.append(dict(pinnpc=a.pinnpc, out_dir=os.path.join(root, c, case["name"]), variant=c, case=case,
-                              model=a.model, noise=a.noise))
+                              model=a.model, noise=a.noise, estimator=a.estimator))
     results = cases.run_many(a.jobs, tasks)
     by = {(t["variant"], t["case"]["name"]): r for t, r in zip(tasks, results)}
 
@@ -70,6 +72,11 @@ def main():
         falls = sum(1 for r in runs if r["fell"])
         ok &= falls == 0
         means[c] = {"rmse_position_m": mp, "rmse_orientation_rad": mo, "fell": falls}
+        est = [r for r in runs if r.get("estimator_rmse_velocity_mps") is not None]
+        if est:
+            means[c]["estimator_rmse_position_m"] = sum(r["estimator_rmse_position_m"] for r in est) / len(est)
+            means[c]["estimator_rmse_velocity_mps"] = sum(r["estimator_rmse_velocity_mps"] for r in est) / len(est)
+            means[c]["estimator_rmse_velocity_mps_max"] = max(r["estimator_rmse_velocity_mps"] for r in est)
         cells.append(f"**{mp:.4f} / {mo:.4f}**" + (f" ({falls} fell)" if falls else ""))
     lines.append("| **mean** | " + " | ".join(cells) + " |")
     table = "\n".join(lines) + "\n"
@@ -77,7 +84,7 @@ def main():
     with open(os.path.join(root, "table.md"), "w") as f:
         f.write(table)
     with open(os.path.join(root, "table.json"), "w") as f:
-        json.dump({"set": a.set, "noise": a.noise, "means": means, "rows": rows}, f, indent=1)
+        json.dump({"set": a.set, "noise": a.noise, "estimator": a.estimator, "means": means, "rows": rows}, f, indent=1)
     return 0 if ok else 1
 
 

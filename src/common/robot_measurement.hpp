@@ -33,6 +33,11 @@ struct RobotMeasurement {
   // 3×3 Jacobian of the foot position (world frame) w.r.t. the leg's own three joints,
   // at fixed base: v_WF = J · q̇_leg + (base motion terms).
   std::array<Mat3, kNumLegs> J_F = zero_per_leg<Mat3>();
+  // Leg kinematics alone (joint encoders, no base state): foot sphere centre minus the torso
+  // origin, torso frame, r_BF = f(q_leg), m; and its Jacobian w.r.t. the leg's own three joints,
+  // torso frame, so that the foot velocity relative to the torso, torso frame, is J_BF · q̇_leg.
+  std::array<Vec3, kNumLegs> r_BF_B = zero_per_leg<Vec3>();
+  std::array<Mat3, kNumLegs> J_BF_B = zero_per_leg<Mat3>();
 
   // Robot model terms (what a robot computes from its URDF, q and the IMU attitude).
   // Joint efforts that hold the legs' own weight at the current q and attitude, each leg as

@@ -37,7 +37,7 @@ void AcqlController::reset(const RobotMeasurement& m) {
   ticks_to_qp_ = 0;
   tau_p_W_.setZero();
   update_payload_terms();
-  if (phase_.trotting()) start_trot(m);
+  if (phase_.trotting()) start_trot(estimator_->measurement(m));
 }
 
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
@@ -52,7 +52,7 @@ void AcqlController::update_payload_terms() noexcept {
     // The identifier's own weight moment (what its laws estimated).
     tau_p_W_ = phase_.identifier().payload_moment();
   } else {
-    const Mat3 R = rotation_from_rpy(estimator_.state().segment<3>(sx::theta));
+    const Mat3 R = rotation_from_rpy(estimator_->state().segment<3>(sx::theta));
     tau_p_W_ = (R * (phase_.com_B() - robot_.com_B)).cross(Vec3(0.0, 0.0, -m_p * kGravity));
   }
   legs_.set_payload(m_p, phase_.com_B());
@@ -65,7 +65,7 @@ void AcqlController::begin_trot(const RobotMeasurement& m) noexcept {
 
 void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double dt = std::max(0.0, m.t - t_prev_);
-  const State& x = estimator_.state();
+  const State& x = estimator_->state();
   const State x_ref = ref_.at(m.t);
   const bool switched = legs_.plan(m, x, x_ref);
   // The oracle's weight moment turns with the torso; a continuous estimate moves.

@@ -43,14 +43,16 @@ CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
       phase_(robot, validated_payload_settings(settings)),
       legs_(robot, settings.locomotion),
-      ref_(settings.reference) {
+      ref_(settings.reference),
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot.foot_radius)) {
   predictor_ = std::make_shared<mpc::ConvexSrbPredictor>(srb_.params());
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
   telemetry_.stance.fill(true);
 }
 
-void CmpcController::reset(const RobotMeasurement& m) {
-  estimator_.reset(m);
+void CmpcController::reset(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   phase_.reset(m);
   mpc_failures_ = 0;
   mpc_updates_ = 0;
@@ -66,7 +68,7 @@ void CmpcController::update_payload(const State& x_at) noexcept {
 }
 
 void CmpcController::begin(const RobotMeasurement& m) noexcept {
-  const State& x = estimator_.state();
+  const State& x = estimator_->state();
   const double t_start = legs_.begin(m.t);  // stand_time of standing under the MPC first
   ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
   ticks_to_mpc_ = 0;
@@ -97,17 +99,18 @@ void CmpcController::update_mpc(const RobotMeasurement& m, const State& x, doubl
   telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
+void CmpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
   if (tick == IdentifyThenTrot::Tick::identifying) return;
   if (tick == IdentifyThenTrot::Tick::started) {
     telemetry_.tracking = false;
     begin(m);
   } else if (phase_.payload_changed()) {
-    update_payload(estimator_.state());
+    update_payload(estimator_->state());
   }
-  const State& x = estimator_.state();
+  const State& x = estimator_->state();
   const double t = m.t;
   const State x_ref = ref_.at(t);
 

@@ -93,7 +93,7 @@ class CmpcController final : public Controller {
   dynamics::SrbModel srb_;  // payload parameters p from (m_p, r_p)
   LocomotionAssembly legs_;  // gait, footholds, swing, leg torques (constructed validated)
   locomotion::ReferenceTrajectory ref_;
-  locomotion::GroundTruthEstimator estimator_;
+  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
 
   dynamics::Payload payload_w_ = dynamics::Payload::Zero();  // ω the MPC uses
   Input u_hold_ = Input::Zero();                   // N, world: the MPC force being applied

@@ -6,12 +6,19 @@ IdentifyingController::IdentifyingController(const RobotDescription& robot, cons
                                              const LocomotionAssemblySettings& locomotion,
                                              const locomotion::ReferenceSettings& reference,
                                              const StanceForceQpSettings& qp, const PosePidSettings& pid)
-    : robot_(robot), phase_(robot, payload), legs_(robot, locomotion), ref_(reference), qp_(qp), pid_(pid) {
+    : robot_(robot),
+      phase_(robot, payload),
+      legs_(robot, locomotion),
+      ref_(reference),
+      estimator_(locomotion::make_state_estimator(locomotion.estimator, robot.foot_radius)),
+      qp_(qp),
+      pid_(pid) {
   telemetry_.stance.fill(true);
 }
 
-void IdentifyingController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
+void IdentifyingController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
   if (tick != IdentifyThenTrot::Tick::identifying) {
     if (tick == IdentifyThenTrot::Tick::started)
@@ -23,9 +30,10 @@ void IdentifyingController::step(const RobotMeasurement& m, Vec12& tau) noexcept
   t_prev_ = m.t;
 }
 
-void IdentifyingController::reset_common(const RobotMeasurement& m) {
-  estimator_.reset(m);
-  yaw0_ = estimator_.state()(sx::theta + 2);
+void IdentifyingController::reset_common(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);
+  yaw0_ = estimator_->state()(sx::theta + 2);
   phase_.reset(m);
   t_prev_ = m.t;
   pid_.reset();
@@ -34,7 +42,7 @@ void IdentifyingController::reset_common(const RobotMeasurement& m) {
 }
 
 void IdentifyingController::start_common(const RobotMeasurement& m, Input& F0) noexcept {
-  const State& x = estimator_.state();
+  const State& x = estimator_->state();
   const double t_start = legs_.begin(m.t);  // stand_time of standing under the controller first
   ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0_);
   pid_.reset();

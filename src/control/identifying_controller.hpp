@@ -4,6 +4,8 @@
 // share is written once here: the Controller interface's payload part, the legs, reference,
 // state estimate, stance-force QP and pose PID, their reset and the start of the trot
 // (docs/design.md).
+#include <memory>
+
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
@@ -54,7 +56,7 @@ class IdentifyingController : public Controller {
   IdentifyThenTrot phase_;
   LocomotionAssembly legs_;
   locomotion::ReferenceTrajectory ref_;
-  locomotion::GroundTruthEstimator estimator_;
+  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   StanceForceQp qp_;
   PosePid pid_;
   double yaw0_ = 0.0;    // rad, yaw at reset (the reference's heading)

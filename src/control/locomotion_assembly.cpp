@@ -42,6 +42,7 @@ void LocomotionAssemblySettings::validate() const {
   }
   require_setting(std::isfinite(stand_time) && stand_time >= 0.0, "locomotion settings", "stand_time",
                   "a time >= 0 s", stand_time);
+  estimator.validate();
 }
 
 LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const LocomotionAssemblySettings& settings)

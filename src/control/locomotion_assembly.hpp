@@ -20,6 +20,7 @@
 #include "common/types.hpp"
 #include "locomotion/foothold_planner.hpp"
 #include "locomotion/gait_scheduler.hpp"
+#include "locomotion/kinematic_inertial_estimator.hpp"
 #include "locomotion/leg_controller.hpp"
 #include "locomotion/swing_trajectory.hpp"
 
@@ -46,6 +47,9 @@ struct LocomotionAssemblySettings {
   // so that every controller starts its trot from its own settled stance — after the OPI
   // phase as after a reset (the RMSE window starts with the gait).
   double stand_time = 0.5;
+  // The base state estimator the controller runs on (scenario key `estimator`): the simulator's
+  // truth by default, or the kinematic-inertial Kalman filter (docs/estimator.md).
+  locomotion::EstimatorSettings estimator;
   // Throws InputError(<the sub-settings' source>, field, "expected …, got …").
   void validate() const;
 };

@@ -68,7 +68,7 @@ void OpiPinnpcController::reset(const RobotMeasurement& m) {
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
   legs_.set_payload(phase_.mass_kg(), phase_.com_B());
-  if (phase_.trotting()) start_trot(m);
+  if (phase_.trotting()) start_trot(estimator_->measurement(m));
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
@@ -107,7 +107,7 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
 
 void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double dt = std::max(0.0, m.t - t_prev_);
-  const State& x = estimator_.state();
+  const State& x = estimator_->state();
   const State x_ref = ref_.at(m.t);
   const bool switched = legs_.plan(m, x, x_ref);
 

@@ -34,6 +34,13 @@ locomotion::ReferenceSettings reference_of(const Scenario& sc) {
   return r;
 }
 
+// The scenario's state estimator (the filter's settings are its defaults).
+locomotion::EstimatorSettings estimator_of(const Scenario& sc) {
+  locomotion::EstimatorSettings e;
+  e.kind = sc.estimator == "kf" ? locomotion::EstimatorKind::kf : locomotion::EstimatorKind::ground_truth;
+  return e;
+}
+
 control::PayloadKnowledge knowledge_of(ControllerConfig::MassModel m) {
   switch (m) {
     case ControllerConfig::MassModel::Identified: return control::PayloadKnowledge::identified;
@@ -74,6 +81,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     }
     s.payload = payload_of(sc);
     s.locomotion.gait = gait_of(sc);
+    s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
     auto c = std::make_unique<control::CmpcController>(robot, s);
@@ -84,6 +92,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::AcqlSettings s = tuned ? control::default_acql_settings() : control::AcqlSettings{};
     s.payload = payload_of(sc);
     s.locomotion.gait = gait_of(sc);
+    s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_pid_gains(s.pid, gains);
     auto c = std::make_unique<control::AcqlController>(robot, s);
@@ -102,6 +111,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                                          : control::Composite::nmpc_pid_qp;
     s.locomotion.gait = gait_of(sc);
+    s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
     control::scale_pid_gains(s.pid, gains);

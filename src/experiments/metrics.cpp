@@ -21,6 +21,15 @@ double TrackingMetrics::rmse_orientation() const { return n_ ? std::sqrt(sum_sq_
 Vec3 TrackingMetrics::rmse_xyz() const { return n_ ? Vec3((sum_sq_pos_ / n_).cwiseSqrt()) : Vec3::Zero(); }
 Vec3 TrackingMetrics::rmse_rpy() const { return n_ ? Vec3((sum_sq_rpy_ / n_).cwiseSqrt()) : Vec3::Zero(); }
 
+void EstimatorMetrics::add(const State& x_est, const State& x_true) {
+  sum_sq_pos_ += (x_est.segment<3>(sx::p) - x_true.segment<3>(sx::p)).squaredNorm();
+  sum_sq_vel_ += (x_est.segment<3>(sx::v) - x_true.segment<3>(sx::v)).squaredNorm();
+  ++n_;
+}
+
+double EstimatorMetrics::rmse_position() const { return n_ ? std::sqrt(sum_sq_pos_ / n_) : 0.0; }
+double EstimatorMetrics::rmse_velocity() const { return n_ ? std::sqrt(sum_sq_vel_ / n_) : 0.0; }
+
 TimingStats timing_stats(std::vector<double> s) {
   TimingStats t;
   t.count = s.size();

@@ -24,6 +24,20 @@ class TrackingMetrics {
   double max_pos_ = 0.0;
 };
 
+// State-estimator error over the tracked phase: RMSE of the estimate's base position and
+// velocity (world, m and m/s) against the simulator's truth.
+class EstimatorMetrics {
+ public:
+  void add(const State& x_est, const State& x_true);
+  std::size_t count() const { return n_; }
+  double rmse_position() const;  // m, sqrt(mean ‖p̂ − p‖²)
+  double rmse_velocity() const;  // m/s, sqrt(mean ‖v̂ − v‖²)
+
+ private:
+  std::size_t n_ = 0;
+  double sum_sq_pos_ = 0.0, sum_sq_vel_ = 0.0;
+};
+
 struct TimingStats {
   std::size_t count = 0;
   double median = 0.0, p99 = 0.0, max = 0.0, mean = 0.0;

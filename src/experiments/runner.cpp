@@ -25,7 +25,7 @@ constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw
                                          "vx", "vy", "vz", "wx", "wy", "wz"};
 
 // One log row, fixed layout (see docs/outputs.md).
-constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1;
+constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6;
 
 std::string log_header() {
   std::ostringstream h;
@@ -40,6 +40,7 @@ std::string log_header() {
   for (int l = 0; l < 4; ++l) h << ",contact_" << kLegNames[l];
   for (int l = 0; l < 4; ++l) h << ",stance_" << kLegNames[l];
   h << ",mass_est,offset_est_x,offset_est_y,offset_est_z,mass_true,mpc_ms";
+  h << ",est_px,est_py,est_pz,est_vx,est_vy,est_vz";
   return h.str();
 }
 
@@ -62,6 +63,8 @@ std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, 
   for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
   row[c++] = payload_mass_kg;
   row[c++] = tel.mpc_ms;
+  for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::p + i);
+  for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::v + i);
   return row;
 }
 
@@ -106,6 +109,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
 
   TrackingMetrics tracking, all;
+  EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
   double max_penetration = 0.0;
   FallCriteria fall = opt.fall;
   fall.reference_height_m = sc.reference.height;
@@ -118,7 +122,10 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     const control::ControllerTelemetry& tel = tick.telemetry;
     const State x = truth_state(m);
     all.add(x, tel.x_ref);
-    if (tel.tracking) tracking.add(x, tel.x_ref);
+    if (tel.tracking) {
+      tracking.add(x, tel.x_ref);
+      estimator.add(tel.x, x);
+    }
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload().mass_kg));
@@ -144,6 +151,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["rmse_rpy_rad"] = to_json(tm.rmse_rpy());
   j["max_position_error_m"] = tm.max_position_error();
   j["tracked_samples"] = tm.count();
+  j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
+  j["estimator_rmse_velocity_mps"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_velocity()) : nlohmann::json(nullptr);
   j["realtime_factor"] = wall > 0.0 ? r.sim_time / wall : 0.0;
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = wall;

@@ -206,6 +206,9 @@ Scenario parse_scenario(const ConfigNode& root) {
     s.identification.e_threshold = id->get_double_in("e_threshold", 1e-6, 1e3, s.identification.e_threshold);
     id->finish();
   }
+  s.estimator = root.get_string("estimator", s.estimator);
+  if (s.estimator != "kf" && s.estimator != "ground_truth")
+    root.fail("estimator", "expected kf or ground_truth, got '" + s.estimator + "'");
   s.noise.seed = s.seed;
   if (auto nz = root.child_opt("noise")) {
     s.noise.seed = nz->get_int("seed", s.seed);

@@ -100,6 +100,9 @@ struct Scenario {
   int seed = 1;
   PayloadConfig payload;
   IdentificationConfig identification;
+  // The trotting controllers' base state estimator: ground_truth (the simulator's base truth)
+  // | kf (the kinematic-inertial Kalman filter, IMU + leg kinematics; docs/estimator.md).
+  std::string estimator = "ground_truth";
   NoiseConfig noise;
   ReferenceConfig reference;
   GaitConfig gait;

@@ -15,6 +15,11 @@ class StateEstimator {
   virtual void update(const RobotMeasurement& m) noexcept = 0;
   // The latest estimate.
   virtual const State& state() const = 0;
+  // The measurement m of the latest update() as the controller sees it: an estimator that
+  // does not read the base truth returns a view whose base fields (p_WB, quat_WB, v_WB,
+  // omega_W, omega_B) and world foot kinematics (p_WF, v_WF, J_F) come from its estimate and
+  // the joint encoders; the ground truth returns m itself. Valid until the next update().
+  virtual const RobotMeasurement& measurement(const RobotMeasurement& m) const noexcept { return m; }
 };
 
 // Reads the simulator's base truth: p_WB, quat_WB (→ Θ by rpy_from_quat), v_WB, omega_W.

@@ -391,7 +391,13 @@ struct Simulator::Impl {
       }
     }
     const Mat3 R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * torso_body);
-    r.com_robot_B = R_WB.transpose() * (mc / mass - Vec3(d->xpos + 3 * torso_body));
+    const Vec3 p_torso(d->xpos + 3 * torso_body);
+    r.com_robot_B = R_WB.transpose() * (mc / mass - p_torso);
+    // Leg kinematics in the torso frame: functions of q alone (the torso pose cancels).
+    for (int l = 0; l < kNumLegs; ++l) {
+      r.r_BF_B[l] = R_WB.transpose() * (r.p_WF[l] - p_torso);
+      r.J_BF_B[l] = R_WB.transpose() * r.J_F[l];
+    }
     for (int i = 0; i < d->ncon; ++i) {
       bool foot_first = false;
       const int l = foot_of_contact(d->contact[i], foot_first);

@@ -77,3 +77,27 @@ TEST(CmpcTrot, IdentifiedPayloadIsOpiPlusCmpc) {
   const RunResult nominal = run_scenario(sc, RunOptions{});
   EXPECT_LT(j["rmse_position_m"].get<double>(), 0.5 * nominal.metrics["rmse_position_m"].get<double>());
 }
+
+// The kinematic-inertial Kalman filter in the loop (docs/estimator.md): cmpc with the true
+// mass trots 50 kg with sensor noise on (docs/ident.md's values) on `estimator: kf`: no fall,
+// the estimate's velocity RMSE ≤ 0.05 m/s, and the tracking RMSE (on the truth) within 1.3×
+// of the same run on the ground truth.
+TEST(CmpcTrot, KalmanFilterEstimatorTracksLikeTheGroundTruth) {
+  Scenario sc = trot(50.0, ControllerConfig::MassModel::True, 6.5);
+  sc.noise = {1, 0.02, 0.02, 0.0055, 0.04, 0.001};
+  const RunResult truth = run_scenario(sc, RunOptions{});
+  sc.estimator = "kf";
+  const RunResult kf = run_scenario(sc, RunOptions{});
+  const nlohmann::json& j = kf.metrics;
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_DOUBLE_EQ(truth.metrics["estimator_rmse_velocity_mps"].get<double>(), 0.0);
+  const double v_err = j["estimator_rmse_velocity_mps"].get<double>();
+  const double p_err = j["estimator_rmse_position_m"].get<double>();
+  const double rmse_kf = j["rmse_position_m"].get<double>(), rmse_gt = truth.metrics["rmse_position_m"].get<double>();
+  std::printf("kf: estimator RMSE %.4f m, %.4f m/s; tracking RMSE %.4f m (ground truth %.4f m)\n", p_err, v_err,
+              rmse_kf, rmse_gt);
+  EXPECT_LE(v_err, 0.05);
+  EXPECT_GT(v_err, 0.0);
+  EXPECT_LE(rmse_kf, 1.3 * rmse_gt);
+  EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 1.3 * truth.metrics["rmse_orientation_rad"].get<double>());
+}

@@ -183,3 +183,13 @@ TEST(Scenario, NoiseAndIdentificationThreshold) {
   EXPECT_EQ(error_of(replace(kBase, "max_time: 3.0}", "max_time: 3.0, e_threshold: 0}")),
             "s.yaml: identification.e_threshold: expected a number in [1e-06, 1000], got 0");
 }
+
+TEST(Scenario, EstimatorKey) {
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase, "s.yaml")).estimator, "ground_truth");
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "estimator: kf\n", "s.yaml")).estimator, "kf");
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "estimator: ground_truth\n", "s.yaml")).estimator,
+            "ground_truth");
+  const std::string e = error_of(kBase + "estimator: ekf\n");
+  EXPECT_NE(e.find("s.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("estimator: expected kf or ground_truth, got 'ekf'"), std::string::npos) << e;
+}

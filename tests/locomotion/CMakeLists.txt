@@ -6,5 +6,6 @@ pinnpc_add_test(test_locomotion
     test_swing_trajectory.cpp
     test_leg_controller.cpp
     test_state_estimator.cpp
+    test_kinematic_inertial_estimator.cpp
     test_allocations.cpp
   LIBS pinnpc_locomotion pinnpc_test_support)

@@ -1,0 +1,210 @@
+#include "locomotion/kinematic_inertial_estimator.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+
+namespace pinnpc::locomotion {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const char* field, const char* expected, double got) {
+  if (!ok) throw InputError("estimator settings", field, std::string("expected ") + expected + ", got " + num(got));
+}
+
+constexpr int kPos = 0;   // filter-state offset of p
+constexpr int kVel = 3;   // of v
+constexpr int kFoot = 6;  // of foot 0 (foot i at kFoot + 3 i)
+constexpr int kRowPos = 0;                      // measurement rows: R r_BF per leg (12)
+constexpr int kRowVel = 3 * kNumLegs;           // stance velocity per leg (12)
+constexpr int kRowHeight = 6 * kNumLegs;        // stance foot height per leg (4)
+
+}  // namespace
+
+void KinematicInertialSettings::validate() const {
+  const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  require(pos(process_position), "process_position", "a finite value > 0 m/√s", process_position);
+  require(pos(process_velocity), "process_velocity", "a finite value > 0 m/s/√s", process_velocity);
+  require(pos(process_foot_stance), "process_foot_stance", "a finite value > 0 m/√s", process_foot_stance);
+  require(pos(process_foot_swing) && process_foot_swing >= process_foot_stance, "process_foot_swing",
+          "a finite value ≥ process_foot_stance m/√s", process_foot_swing);
+  require(pos(meas_foot_position), "meas_foot_position", "a finite value > 0 m", meas_foot_position);
+  require(pos(meas_foot_velocity), "meas_foot_velocity", "a finite value > 0 m/s", meas_foot_velocity);
+  require(nonneg(meas_foot_height), "meas_foot_height", "a finite value ≥ 0 m", meas_foot_height);
+  require(std::isfinite(swing_variance_scale) && swing_variance_scale >= 1.0, "swing_variance_scale",
+          "a finite factor ≥ 1", swing_variance_scale);
+  require(nonneg(trust_ramp_time), "trust_ramp_time", "a finite time ≥ 0 s", trust_ramp_time);
+  require(std::isfinite(ground_height), "ground_height", "a finite height in m", ground_height);
+  require(pos(init_position), "init_position", "a finite value > 0 m", init_position);
+  require(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
+  require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
+  require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
+}
+
+KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings)
+    : foot_radius_(foot_radius), settings_(settings) {
+  settings_.validate();
+  if (!(std::isfinite(foot_radius) && foot_radius >= 0.0))
+    throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + num(foot_radius));
+}
+
+void KinematicInertialEstimator::reset(const RobotMeasurement& m) {
+  const Mat3 R_WB = m.imu_quat.toRotationMatrix();
+  s_.setZero();
+  s_.segment<3>(kPos) = m.p_WB;  // the odometry frame is anchored at the start pose
+  P_.setZero();
+  P_.diagonal().segment<3>(kPos).setConstant(settings_.init_position * settings_.init_position);
+  P_.diagonal().segment<3>(kVel).setConstant(settings_.init_velocity * settings_.init_velocity);
+  for (int l = 0; l < kNumLegs; ++l) {
+    s_.segment<3>(kFoot + 3 * l) = m.p_WB + R_WB * m.r_BF_B[l];
+    P_.diagonal().segment<3>(kFoot + 3 * l).setConstant(settings_.init_foot * settings_.init_foot);
+    contact_time_[l] = m.contact[l] ? settings_.trust_ramp_time : 0.0;
+    trust_[l] = m.contact[l] ? 1.0 : 0.0;
+  }
+  t_prev_ = m.t;
+  initialized_ = false;
+  fill_outputs(m, R_WB);
+  initialized_ = true;
+}
+
+void KinematicInertialEstimator::update_trust(const RobotMeasurement& m, double dt) noexcept {
+  const double ramp = settings_.trust_ramp_time;
+  for (int l = 0; l < kNumLegs; ++l) {
+    contact_time_[l] = m.contact[l] ? std::min(contact_time_[l] + dt, ramp) : 0.0;
+    trust_[l] = !m.contact[l] ? 0.0 : ramp > 0.0 ? contact_time_[l] / ramp : 1.0;
+  }
+}
+
+void KinematicInertialEstimator::predict(const RobotMeasurement& m, const Mat3& R_WB, double dt) noexcept {
+  const Vec3 a_W = R_WB * m.imu_acc - Vec3(0.0, 0.0, kGravity);
+  s_.segment<3>(kPos) += s_.segment<3>(kVel) * dt + 0.5 * a_W * dt * dt;
+  s_.segment<3>(kVel) += a_W * dt;
+  // P ← F P Fᵀ with F = I + [0 I dt; 0 0] on (p, v): rows and columns of p gain dt × those of v.
+  P_.middleRows<3>(kPos) += dt * P_.middleRows<3>(kVel);
+  P_.middleCols<3>(kPos) += dt * P_.middleCols<3>(kVel);
+  const KinematicInertialSettings& k = settings_;
+  P_.diagonal().segment<3>(kPos).array() += k.process_position * k.process_position * dt;
+  P_.diagonal().segment<3>(kVel).array() += k.process_velocity * k.process_velocity * dt;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const double w = trust_[l];
+    const double q = w * k.process_foot_stance * k.process_foot_stance +
+                     (1.0 - w) * k.process_foot_swing * k.process_foot_swing;
+    P_.diagonal().segment<3>(kFoot + 3 * l).array() += q * dt;
+  }
+}
+
+void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& R_WB) noexcept {
+  const KinematicInertialSettings& k = settings_;
+  H_.setZero();
+  y_.setZero();
+  const double var_pos = k.meas_foot_position * k.meas_foot_position;
+  const double var_vel = k.meas_foot_velocity * k.meas_foot_velocity;
+  const double var_h = k.meas_foot_height * k.meas_foot_height;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const Vec3& r_B = m.r_BF_B[l];
+    const Vec3 rd_B = m.J_BF_B[l] * m.qd.segment<3>(kJointsPerLeg * l);
+    const double suspect = 1.0 + (1.0 - trust_[l]) * (k.swing_variance_scale - 1.0);
+    // p_F − p = R r_BF
+    H_.block<3, 3>(kRowPos + 3 * l, kPos) = -Mat3::Identity();
+    H_.block<3, 3>(kRowPos + 3 * l, kFoot + 3 * l) = Mat3::Identity();
+    y_.segment<3>(kRowPos + 3 * l) = R_WB * r_B;
+    r_var_.segment<3>(kRowPos + 3 * l).setConstant(var_pos);
+    // v = −R (ω × r + ṙ) for a foot centre at rest; a rolling sphere's contact point is at rest
+    // instead, its centre moving at ω_shank × ρ e_z (ω_shank = ω + HAA (x) and HFE (y) rates)
+    H_.block<3, 3>(kRowVel + 3 * l, kVel) = Mat3::Identity();
+    y_.segment<3>(kRowVel + 3 * l) = -R_WB * (m.imu_gyro.cross(r_B) + rd_B);
+    if (k.rolling_foot) {
+      const double q_haa = m.q(kJointsPerLeg * l), qd_haa = m.qd(kJointsPerLeg * l);
+      const double qd_hfe = m.qd(kJointsPerLeg * l + 1);
+      const Vec3 w_shank_B = m.imu_gyro + Vec3(qd_haa, 0.0, 0.0) + qd_hfe * Vec3(0.0, std::cos(q_haa), std::sin(q_haa));
+      y_.segment<3>(kRowVel + 3 * l) += (R_WB * w_shank_B).cross(Vec3(0.0, 0.0, foot_radius_));
+    }
+    r_var_.segment<3>(kRowVel + 3 * l).setConstant(var_vel * suspect);
+    // p_F,z = ground + foot radius (a weak prior that makes the height observable)
+    if (k.meas_foot_height > 0.0) {
+      H_(kRowHeight + l, kFoot + 3 * l + 2) = 1.0;
+      y_(kRowHeight + l) = k.ground_height + foot_radius_;
+      r_var_(kRowHeight + l) = var_h * suspect;
+    } else {
+      r_var_(kRowHeight + l) = 1.0;  // a zero row: no information
+    }
+  }
+  y_ -= H_ * s_;  // innovation
+  PHt_.noalias() = P_ * H_.transpose();
+  S_.noalias() = H_ * PHt_;
+  S_.diagonal() += r_var_;
+  const Eigen::LLT<Eigen::Matrix<double, kM, kM>> llt(S_);
+  if (llt.info() != Eigen::Success) return;  // keep the prediction (cannot happen for P ⪰ 0)
+  K_ = llt.solve(PHt_.transpose()).transpose();  // K = P Hᵀ S⁻¹
+  s_.noalias() += K_ * y_;
+  P_ -= K_ * PHt_.transpose();  // (I − K H) P
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
+void KinematicInertialEstimator::fill_outputs(const RobotMeasurement& m, const Mat3& R_WB) noexcept {
+  Vec3 rpy = rpy_from_quat(m.imu_quat);
+  if (initialized_) {
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    rpy.z() += two_pi * std::round((yaw_prev_ - rpy.z()) / two_pi);
+  }
+  yaw_prev_ = rpy.z();
+  const Vec3 p = s_.segment<3>(kPos), v = s_.segment<3>(kVel);
+  const Vec3 omega_W = R_WB * m.imu_gyro;
+  x_.segment<3>(sx::p) = p;
+  x_.segment<3>(sx::theta) = rpy;
+  x_.segment<3>(sx::v) = v;
+  x_.segment<3>(sx::w) = omega_W;
+  view_ = m;
+  view_.p_WB = p;
+  view_.quat_WB = m.imu_quat;
+  view_.v_WB = v;
+  view_.omega_B = m.imu_gyro;
+  view_.omega_W = omega_W;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const Vec3& r_B = m.r_BF_B[l];
+    view_.p_WF[l] = p + R_WB * r_B;
+    view_.v_WF[l] = v + R_WB * (m.imu_gyro.cross(r_B) + m.J_BF_B[l] * m.qd.segment<3>(kJointsPerLeg * l));
+    view_.J_F[l] = R_WB * m.J_BF_B[l];
+  }
+}
+
+void KinematicInertialEstimator::update(const RobotMeasurement& m) noexcept {
+  if (!initialized_) {
+    reset(m);
+    return;
+  }
+  const double dt = std::clamp(m.t - t_prev_, 0.0, settings_.max_dt);
+  t_prev_ = m.t;
+  const Mat3 R_WB = m.imu_quat.toRotationMatrix();
+  update_trust(m, dt);
+  if (dt > 0.0) predict(m, R_WB, dt);
+  correct(m, R_WB);
+  fill_outputs(m, R_WB);
+}
+
+const RobotMeasurement& KinematicInertialEstimator::measurement(const RobotMeasurement&) const noexcept {
+  return view_;
+}
+
+std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, double foot_radius) {
+  settings.validate();
+  if (settings.kind == EstimatorKind::kf)
+    return std::make_unique<KinematicInertialEstimator>(foot_radius, settings.kf);
+  return std::make_unique<GroundTruthEstimator>(true);
+}
+
+}  // namespace pinnpc::locomotion

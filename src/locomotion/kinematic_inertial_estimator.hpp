@@ -1,0 +1,112 @@
+#pragma once
+// KinematicInertialEstimator: the linear Kalman filter of legged robots that fuses the IMU with
+// leg kinematics (Bloesch et al. 2012; Bledt et al., MIT Cheetah 3, 2018), docs/estimator.md.
+//
+// Filter state s ∈ R¹⁸ = [p_WB (3) m, v_WB (3) m/s, p_WF,i (4 × 3) m], world frame: the torso
+// origin's position and velocity and the four foot-sphere centres.
+//   predict   p ← p + v dt,  v ← v + a_W dt,  a_W = R_WB f_B + g_W  (f_B: accelerometer's
+//             specific force, R_WB from the IMU orientation), feet constant (random walk:
+//             small in stance, large in swing)
+//   measure   per leg i:  p_WF,i − p = R_WB r_BF,i(q)                           (3, always)
+//             per stance leg: 0 = v_WF,i ⇒ −v = R_WB (ω_B × r_BF,i + J_BF,i q̇_i)   (3)
+//             per stance leg: p_WF,i,z = ground_height + foot_radius               (1, optional)
+// The velocity and height rows of a leg and its foot's random walk are scaled by the leg's
+// contact trust ∈ [0, 1]: 0 in swing, ramping linearly to 1 over trust_ramp_time after the
+// measured touchdown (RobotMeasurement::contact), so that a touching-down foot (impact, slip)
+// enters the fusion gradually. Orientation Θ (ZYX, yaw unwrapped) and ω_W come from the IMU
+// (imu_quat, imu_gyro). The base truth of RobotMeasurement is read only by reset(), which
+// anchors the odometry frame at the start pose (p_WB; the velocity starts at 0).
+#include <array>
+#include <memory>
+
+#include "common/robot_measurement.hpp"
+#include "common/types.hpp"
+#include "locomotion/state_estimator.hpp"
+
+namespace pinnpc::locomotion {
+
+struct KinematicInertialSettings {
+  double process_position = 0.002;     // m/√s, random walk of p beyond ∫ v dt (discretization)
+  double process_velocity = 0.03;      // m/s/√s, random walk of v (accelerometer noise, attitude error)
+  double process_foot_stance = 0.002;  // m/√s, random walk of a stance foot (slip, rolling sphere)
+  double process_foot_swing = 20.0;    // m/√s, random walk of a swing foot (it moves freely)
+  double meas_foot_position = 0.005;   // m, σ of R r_BF per axis (kinematics, IMU attitude)
+  double meas_foot_velocity = 0.03;    // m/s, σ of a stance leg's velocity measurement per axis
+  double meas_foot_height = 0.01;      // m, σ of a stance foot's height measurement; 0: no height rows
+  double swing_variance_scale = 1e4;   // ≥ 1, a zero-trust leg's measurement variance factor
+  double trust_ramp_time = 0.03;       // s, ≥ 0, contact trust ramp after a touchdown (0: a step)
+  double ground_height = 0.0;          // m, world z of the (flat) ground under stance feet
+  double init_position = 0.01;         // m, σ of p at reset (start pose)
+  double init_velocity = 0.1;          // m/s, σ of v at reset
+  double init_foot = 0.01;             // m, σ of the feet at reset (from the kinematics)
+  // The foot sphere rolls on the ground (MuJoCo's condim-3 contact has no rolling friction):
+  // the contact point is at rest, the centre moves at ω_shank × ρ e_z, ω_shank from the gyro and
+  // the HAA (torso x) and HFE (hip y) rates (docs/robot.md's legs). false: the centre is at rest.
+  bool rolling_foot = true;
+  double max_dt = 0.01;                // s, > 0, a longer tick (or a time step back) predicts this far at most
+  // Throws InputError("estimator settings", "<field>", "expected …, got …").
+  void validate() const;
+};
+
+class KinematicInertialEstimator final : public StateEstimator {
+ public:
+  static constexpr int kN = 18;                   // filter state size
+  static constexpr int kM = 3 * kNumLegs * 2 + kNumLegs;  // measurement rows per tick (28)
+  using Vec18 = Eigen::Matrix<double, kN, 1>;
+  using Mat18 = Eigen::Matrix<double, kN, kN>;
+
+  // foot_radius: m, ≥ 0, the foot sphere's radius (its centre's height over the ground in
+  // stance). Validates `settings` (throws InputError).
+  explicit KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings = {});
+  void reset(const RobotMeasurement& m) override;
+  void update(const RobotMeasurement& m) noexcept override;
+  const State& state() const override { return x_; }
+  const RobotMeasurement& measurement(const RobotMeasurement& m) const noexcept override;
+
+  const KinematicInertialSettings& settings() const { return settings_; }
+  const Vec18& filter_state() const { return s_; }    // [p, v, p_F (4×3)], world, m | m/s
+  const Mat18& covariance() const { return P_; }      // of filter_state()
+  double trust(int leg) const { return trust_[leg]; }  // ∈ [0, 1]
+
+ private:
+  void predict(const RobotMeasurement& m, const Mat3& R_WB, double dt) noexcept;
+  void correct(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
+  void update_trust(const RobotMeasurement& m, double dt) noexcept;
+  void fill_outputs(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
+
+  double foot_radius_ = 0.0;
+  KinematicInertialSettings settings_;
+  Vec18 s_ = Vec18::Zero();
+  Mat18 P_ = Mat18::Identity();
+  std::array<double, kNumLegs> trust_{};
+  std::array<double, kNumLegs> contact_time_{};  // s since the measured touchdown (0 in swing)
+  double t_prev_ = 0.0;
+  double yaw_prev_ = 0.0;
+  bool initialized_ = false;
+  State x_ = State::Zero();
+  RobotMeasurement view_;  // the measurement with the base and feet from the estimate
+  // Workspace of correct() (fixed size: no allocation).
+  Eigen::Matrix<double, kM, kN> H_;
+  Eigen::Matrix<double, kM, 1> y_, r_var_;
+  Eigen::Matrix<double, kM, kM> S_;
+  Eigen::Matrix<double, kN, kM> PHt_, K_;
+};
+
+}  // namespace pinnpc::locomotion
+
+namespace pinnpc::locomotion {
+
+// Which estimator a controller runs on (scenario key `estimator: kf | ground_truth`).
+enum class EstimatorKind { ground_truth, kf };
+
+struct EstimatorSettings {
+  EstimatorKind kind = EstimatorKind::ground_truth;  // ground_truth: the simulator's base truth
+  KinematicInertialSettings kf;                      // the filter's settings (kind kf)
+  // Throws InputError("estimator settings", "<field>", "expected …, got …").
+  void validate() const { kf.validate(); }
+};
+
+// The estimator of `settings` (foot_radius: m, the robot's foot sphere). Allocates (setup only).
+std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, double foot_radius);
+
+}  // namespace pinnpc::locomotion

@@ -1,0 +1,269 @@
+// KinematicInertialEstimator on synthetic data: a known smooth base trajectory, a trot whose
+// stance feet stay fixed on the ground and whose swing feet move, and the IMU and leg
+// kinematics generated from it exactly (leg Jacobian J_BF = I, so q̇_leg = ṙ_BF).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "common/error.hpp"
+#include "common/rotation.hpp"
+#include "locomotion/kinematic_inertial_estimator.hpp"
+#include "support/alloc_counter.hpp"
+#include "zero_measurement.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::locomotion;
+
+namespace {
+
+constexpr double kDt = 0.001;     // s
+constexpr double kRadius = 0.02;  // m, foot sphere
+constexpr double kPeriod = 0.4;   // s, trot period (duty 0.5)
+const double kTwoPi = 2.0 * std::numbers::pi;
+
+Vec3 base_position(double t) {
+  return Vec3(1.0 + 0.2 * t, -0.5 + 0.03 * std::sin(kTwoPi * 0.5 * t), 0.38 + 0.01 * std::sin(kTwoPi * t));
+}
+Vec3 base_velocity(double t) {
+  return Vec3(0.2, 0.03 * kTwoPi * 0.5 * std::cos(kTwoPi * 0.5 * t), 0.01 * kTwoPi * std::cos(kTwoPi * t));
+}
+Vec3 base_acceleration(double t) {
+  const double w1 = kTwoPi * 0.5, w2 = kTwoPi;
+  return Vec3(0.0, -0.03 * w1 * w1 * std::sin(w1 * t), -0.01 * w2 * w2 * std::sin(w2 * t));
+}
+Mat3 base_rotation(double t) {
+  return rotation_from_rpy(Vec3(0.04 * std::sin(1.7 * t), -0.05 + 0.03 * std::sin(1.3 * t), 2.95 + 0.3 * t));
+}
+// rad/s, body frame: vee(Rᵀ Ṙ) by a central difference (error O(h²)).
+Vec3 base_rate_B(double t) {
+  constexpr double h = 1e-5;
+  const Mat3 W = base_rotation(t).transpose() * (base_rotation(t + h) - base_rotation(t - h)) / (2.0 * h);
+  return Vec3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+}
+
+const Vec3 kFootNominal_B[kNumLegs] = {Vec3(0.3, 0.15, -0.36), Vec3(0.3, -0.15, -0.36), Vec3(-0.3, 0.15, -0.36),
+                                       Vec3(-0.3, -0.15, -0.36)};
+
+// Trot: LF+RH stand in the first half period, RF+LH in the second.
+bool in_stance(int leg, double t) {
+  const bool first_half = std::fmod(t, kPeriod) < 0.5 * kPeriod;
+  return (leg == 0 || leg == 3) == first_half;
+}
+
+// The synthetic robot: stance feet are fixed where they touched down (under their nominal
+// position); a swing foot follows the base's nominal point plus a lift arc.
+class SyntheticTrot {
+ public:
+  SyntheticTrot() {
+    for (int l = 0; l < kNumLegs; ++l) {
+      anchor_[l] = touchdown_point(l, 0.0);
+      was_stance_[l] = true;
+    }
+  }
+  // The exact measurement at time t (t increasing by kDt between calls).
+  RobotMeasurement at(double t) {
+    RobotMeasurement m = test::zero_measurement();
+    m.t = t;
+    const Mat3 R = base_rotation(t);
+    const Vec3 p = base_position(t), v = base_velocity(t), w_B = base_rate_B(t);
+    m.p_WB = p;
+    m.v_WB = v;
+    m.quat_WB = Quat(R);
+    m.imu_quat = m.quat_WB;
+    m.imu_gyro = w_B;
+    m.imu_acc = R.transpose() * (base_acceleration(t) + Vec3(0.0, 0.0, kGravity));
+    for (int l = 0; l < kNumLegs; ++l) {
+      const bool st = in_stance(l, t);
+      if (st && !was_stance_[l]) anchor_[l] = touchdown_point(l, t);
+      was_stance_[l] = st;
+      Vec3 pF, vF;
+      if (st) {
+        pF = anchor_[l];
+        vF.setZero();
+      } else {
+        const double s = std::fmod(t, 0.5 * kPeriod) / (0.5 * kPeriod);
+        const Vec3 lift(0.0, 0.0, 0.08 * std::sin(std::numbers::pi * s));
+        const Vec3 lift_d(0.0, 0.0, 0.08 * std::numbers::pi * std::cos(std::numbers::pi * s) / (0.5 * kPeriod));
+        pF = p + R * kFootNominal_B[l] + lift;
+        vF = v + R * w_B.cross(kFootNominal_B[l]) + lift_d;
+      }
+      const Vec3 r_B = R.transpose() * (pF - p);
+      m.r_BF_B[l] = r_B;
+      m.J_BF_B[l] = Mat3::Identity();
+      m.qd.segment<3>(3 * l) = R.transpose() * (vF - v) - w_B.cross(r_B);  // ṙ_B
+      m.p_WF[l] = pF;
+      m.contact[l] = st;
+    }
+    return m;
+  }
+
+ private:
+  static Vec3 touchdown_point(int leg, double t) {
+    Vec3 p = base_position(t) + base_rotation(t) * kFootNominal_B[leg];
+    p.z() = kRadius;
+    return p;
+  }
+  std::array<Vec3, kNumLegs> anchor_ = zero_per_leg<Vec3>();
+  std::array<bool, kNumLegs> was_stance_{};
+};
+
+// Sensor noise as the simulator adds it (docs/ident.md values; q̇ noise here is ṙ noise, J = I).
+struct Noise {
+  double gyro = 0.0055, acc = 0.04, qd = 0.02, orientation = 0.001;
+  std::mt19937_64 rng{7};
+  std::normal_distribution<double> n{0.0, 1.0};
+  void apply(RobotMeasurement& m) {
+    for (int a = 0; a < 3; ++a) m.imu_gyro(a) += gyro * n(rng);
+    for (int a = 0; a < 3; ++a) m.imu_acc(a) += acc * n(rng);
+    for (int k = 0; k < 12; ++k) m.qd(k) += qd * n(rng);
+    const Vec3 d(orientation * n(rng), orientation * n(rng), orientation * n(rng));
+    m.imu_quat = (m.imu_quat * Quat(Eigen::AngleAxisd(d.norm(), d.normalized()))).normalized();
+  }
+};
+
+}  // namespace
+
+TEST(KinematicInertialEstimator, NoiseFreeErrorConvergesFromAWrongStart) {
+  SyntheticTrot robot;
+  KinematicInertialEstimator est(kRadius);
+  RobotMeasurement m0 = robot.at(0.0);
+  m0.p_WB.z() += 0.05;  // the start pose is 5 cm too high; the velocity starts at 0 (truth 0.2 m/s)
+  est.reset(m0);
+  double max_v_err = 0.0, max_z_err = 0.0, xy_drift = 0.0;
+  for (int k = 1; k <= 4000; ++k) {
+    const RobotMeasurement m = robot.at(k * kDt);
+    est.update(m);
+    if (k * kDt < 1.0) continue;
+    const State& x = est.state();
+    max_v_err = std::max(max_v_err, (x.segment<3>(sx::v) - m.v_WB).norm());
+    max_z_err = std::max(max_z_err, std::abs(x(sx::p + 2) - m.p_WB.z()));
+    xy_drift = std::max(xy_drift, (x.segment<2>(sx::p) - m.p_WB.head<2>()).norm());
+    EXPECT_LT((x.segment<3>(sx::theta) - rpy_from_quat(m.imu_quat)).head<2>().norm(), 1e-12);
+  }
+  // Exact kinematic velocity rows: the velocity error is the discretization's, O(|ȧ| dt) ≈ 1e-4.
+  EXPECT_LT(max_v_err, 2e-3);
+  // The stance-foot height rows make z observable: the 5 cm start error is removed.
+  EXPECT_LT(max_z_err, 2e-3);
+  // x, y are not observable (odometry): their error is what the start transient integrated,
+  // ≤ 0.2 m/s × the velocity's settling time (tens of ms), and it stops growing.
+  EXPECT_LT(xy_drift, 0.02);
+}
+
+TEST(KinematicInertialEstimator, NoisySteadyStateVelocityErrorMatchesTheCovariance) {
+  SyntheticTrot robot;
+  Noise noise;
+  KinematicInertialSettings s;
+  // Settings matched to the noise: per tick var(v) grows by (σ_acc² + (g σ_θ)²) dt², i.e. a
+  // random walk of density √((σ_acc² + (g σ_θ)²) dt); a stance leg's velocity row has σ ≈ σ_q̇
+  // (plus |r| σ_gyro); the kinematic position rows have |r| σ_θ.
+  s.process_velocity = std::sqrt((0.04 * 0.04 + std::pow(kGravity * 0.001, 2)) * kDt);
+  s.meas_foot_velocity = std::hypot(0.02, 0.5 * 0.0055);
+  s.meas_foot_position = 0.5 * 0.001 + 1e-4;
+  s.process_foot_stance = 1e-4;
+  KinematicInertialEstimator est(kRadius, s);
+  est.reset(robot.at(0.0));
+  double sum_sq = 0.0, sum_var = 0.0;
+  int n = 0;
+  for (int k = 1; k <= 6000; ++k) {
+    RobotMeasurement m = robot.at(k * kDt);
+    noise.apply(m);
+    est.update(m);
+    if (k * kDt < 1.0) continue;
+    sum_sq += (est.state().segment<3>(sx::v) - m.v_WB).squaredNorm();
+    sum_var += est.covariance().block<3, 3>(3, 3).trace();
+    ++n;
+  }
+  const double rms = std::sqrt(sum_sq / n), predicted = std::sqrt(sum_var / n);
+  EXPECT_GT(rms, 0.5 * predicted);
+  EXPECT_LT(rms, 2.0 * predicted);
+  EXPECT_LT(rms, 0.05);  // the closed-loop acceptance bound, with margin
+}
+
+TEST(KinematicInertialEstimator, MeasurementViewComesFromTheEstimateAndKinematics) {
+  SyntheticTrot robot;
+  KinematicInertialEstimator est(kRadius);
+  est.reset(robot.at(0.0));
+  for (int k = 1; k <= 500; ++k) est.update(robot.at(k * kDt));
+  RobotMeasurement m = robot.at(501 * kDt);
+  est.update(m);
+  m.p_WB += Vec3(5.0, 5.0, 5.0);  // a view must not read the base truth: poison it afterwards
+  const RobotMeasurement& v = est.measurement(m);
+  const Mat3 R = m.imu_quat.toRotationMatrix();
+  const Vec3 p = est.state().segment<3>(sx::p);
+  EXPECT_LT((v.p_WB - p).norm(), 1e-15);
+  for (int l = 0; l < kNumLegs; ++l) {
+    EXPECT_LT((v.p_WF[l] - (p + R * m.r_BF_B[l])).norm(), 1e-12);
+    EXPECT_LT((v.p_WF[l] - m.p_WF[l]).norm(), 0.01);  // the estimate is close to the truth
+    if (m.contact[l]) {
+      EXPECT_LT(v.v_WF[l].norm(), 2e-3);  // stance feet at rest
+    }
+    EXPECT_LT((v.J_F[l] - R).norm(), 1e-12);               // R J_BF with J_BF = I
+  }
+}
+
+TEST(KinematicInertialEstimator, TrustRampsInAfterTouchdown) {
+  KinematicInertialSettings s;
+  s.trust_ramp_time = 0.02;
+  KinematicInertialEstimator est(kRadius, s);
+  RobotMeasurement m = test::zero_measurement();
+  m.contact.fill(true);
+  est.reset(m);
+  EXPECT_DOUBLE_EQ(est.trust(0), 1.0);
+  m.contact[0] = false;
+  m.t = 0.001;
+  est.update(m);
+  EXPECT_DOUBLE_EQ(est.trust(0), 0.0);
+  m.contact[0] = true;
+  for (int k = 2; k <= 11; ++k) {
+    m.t = k * 0.001;
+    est.update(m);
+  }
+  EXPECT_NEAR(est.trust(0), 0.5, 1e-9);  // 10 ms of 20 ms
+  for (int k = 12; k <= 40; ++k) {
+    m.t = k * 0.001;
+    est.update(m);
+  }
+  EXPECT_DOUBLE_EQ(est.trust(0), 1.0);
+}
+
+TEST(KinematicInertialEstimator, UpdateAllocatesNothing) {
+  SyntheticTrot robot;
+  std::vector<RobotMeasurement> ms;
+  for (int k = 0; k <= 300; ++k) ms.push_back(robot.at(k * kDt));
+  auto est = make_state_estimator({EstimatorKind::kf, {}}, kRadius);
+  est->reset(ms[0]);
+  test_support::AllocationCounter counter;
+  for (int k = 1; k <= 300; ++k) {
+    est->update(ms[k]);
+    (void)est->measurement(ms[k]);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(KinematicInertialEstimator, BadSettingsNameTheField) {
+  KinematicInertialSettings s;
+  s.meas_foot_velocity = -1.0;
+  try {
+    s.validate();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "meas_foot_velocity");
+    EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("got -1"), std::string::npos);
+  }
+  s = {};
+  s.swing_variance_scale = 0.5;
+  EXPECT_THROW(s.validate(), InputError);
+  s = {};
+  s.process_foot_swing = 1e-6;  // below the stance value
+  EXPECT_THROW(s.validate(), InputError);
+  EXPECT_THROW(KinematicInertialEstimator(-0.01), InputError);
+}
+
+TEST(KinematicInertialEstimator, FactoryMakesTheKindAsked) {
+  EXPECT_NE(dynamic_cast<GroundTruthEstimator*>(make_state_estimator({}, kRadius).get()), nullptr);
+  EXPECT_NE(dynamic_cast<KinematicInertialEstimator*>(make_state_estimator({EstimatorKind::kf, {}}, kRadius).get()),
+            nullptr);
+}
