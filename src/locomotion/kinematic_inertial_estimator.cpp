@@ -32,6 +32,15 @@ constexpr int kRowPos = 0;                      // measurement rows: R r_BF per 
 constexpr int kRowVel = 3 * kNumLegs;           // stance velocity per leg (12)
 constexpr int kRowHeight = 6 * kNumLegs;        // stance foot height per leg (4)
 
+// m/s, world: the velocity of a rolling foot sphere's centre (radius ρ) whose contact point is at
+// rest, ω_shank × ρ e_z; ω_shank = ω_B + HAA rate about the torso x + HFE rate about the hip y.
+Vec3 rolling_centre_velocity(const RobotMeasurement& m, const Mat3& R_WB, int leg, double radius) {
+  const double q_haa = m.q(kJointsPerLeg * leg), qd_haa = m.qd(kJointsPerLeg * leg);
+  const double qd_hfe = m.qd(kJointsPerLeg * leg + 1);
+  const Vec3 w_shank_B = m.imu_gyro + Vec3(qd_haa, 0.0, 0.0) + qd_hfe * Vec3(0.0, std::cos(q_haa), std::sin(q_haa));
+  return (R_WB * w_shank_B).cross(Vec3(0.0, 0.0, radius));
+}
+
 }  // namespace
 
 void KinematicInertialSettings::validate() const {
@@ -100,6 +109,8 @@ void KinematicInertialEstimator::predict(const RobotMeasurement& m, const Mat3& 
   P_.diagonal().segment<3>(kPos).array() += k.process_position * k.process_position * dt;
   P_.diagonal().segment<3>(kVel).array() += k.process_velocity * k.process_velocity * dt;
   for (int l = 0; l < kNumLegs; ++l) {
+    // a rolling stance foot's centre moves with the sphere (its contact point stays)
+    if (k.rolling_foot && m.contact[l]) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, foot_radius_) * dt;
     const double w = trust_[l];
     const double q = w * k.process_foot_stance * k.process_foot_stance +
                      (1.0 - w) * k.process_foot_swing * k.process_foot_swing;
@@ -127,12 +138,7 @@ void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& 
     // instead, its centre moving at ω_shank × ρ e_z (ω_shank = ω + HAA (x) and HFE (y) rates)
     H_.block<3, 3>(kRowVel + 3 * l, kVel) = Mat3::Identity();
     y_.segment<3>(kRowVel + 3 * l) = -R_WB * (m.imu_gyro.cross(r_B) + rd_B);
-    if (k.rolling_foot) {
-      const double q_haa = m.q(kJointsPerLeg * l), qd_haa = m.qd(kJointsPerLeg * l);
-      const double qd_hfe = m.qd(kJointsPerLeg * l + 1);
-      const Vec3 w_shank_B = m.imu_gyro + Vec3(qd_haa, 0.0, 0.0) + qd_hfe * Vec3(0.0, std::cos(q_haa), std::sin(q_haa));
-      y_.segment<3>(kRowVel + 3 * l) += (R_WB * w_shank_B).cross(Vec3(0.0, 0.0, foot_radius_));
-    }
+    if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, foot_radius_);
     r_var_.segment<3>(kRowVel + 3 * l).setConstant(var_vel * suspect);
     // p_F,z = ground + foot radius (a weak prior that makes the height observable)
     if (k.meas_foot_height > 0.0) {

@@ -6,9 +6,10 @@
 // origin's position and velocity and the four foot-sphere centres.
 //   predict   p ← p + v dt,  v ← v + a_W dt,  a_W = R_WB f_B + g_W  (f_B: accelerometer's
 //             specific force, R_WB from the IMU orientation), feet constant (random walk:
-//             small in stance, large in swing)
+//             small in stance, large in swing; a rolling stance foot's centre moves with the
+//             sphere, rolling_foot)
 //   measure   per leg i:  p_WF,i − p = R_WB r_BF,i(q)                           (3, always)
-//             per stance leg: 0 = v_WF,i ⇒ −v = R_WB (ω_B × r_BF,i + J_BF,i q̇_i)   (3)
+//             per stance leg: v_roll,i = v_WF,i ⇒ v = v_roll,i − R_WB (ω_B × r_BF,i + J_BF,i q̇_i) (3)
 //             per stance leg: p_WF,i,z = ground_height + foot_radius               (1, optional)
 // The velocity and height rows of a leg and its foot's random walk are scaled by the leg's
 // contact trust ∈ [0, 1]: 0 in swing, ramping linearly to 1 over trust_ramp_time after the

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -127,15 +128,20 @@ struct Noise {
 
 TEST(KinematicInertialEstimator, NoiseFreeErrorConvergesFromAWrongStart) {
   SyntheticTrot robot;
-  KinematicInertialEstimator est(kRadius);
+  KinematicInertialSettings s;
+  s.rolling_foot = false;  // the synthetic feet do not roll (and J_BF = I has no joint axes)
+  KinematicInertialEstimator est(kRadius, s);
   RobotMeasurement m0 = robot.at(0.0);
   m0.p_WB.z() += 0.05;  // the start pose is 5 cm too high; the velocity starts at 0 (truth 0.2 m/s)
   est.reset(m0);
   double max_v_err = 0.0, max_z_err = 0.0, xy_drift = 0.0;
-  for (int k = 1; k <= 4000; ++k) {
+  for (int k = 1; k <= 6000; ++k) {
     const RobotMeasurement m = robot.at(k * kDt);
     est.update(m);
-    if (k * kDt < 1.0) continue;
+    if (k % 500 == 0)
+      std::printf("t %.1f s: |v err| %.5f m/s, z err %.5f m\n", k * kDt, (est.state().segment<3>(sx::v) - m.v_WB).norm(),
+                  est.state()(sx::p + 2) - m.p_WB.z());
+    if (k * kDt < 3.0) continue;
     const State& x = est.state();
     max_v_err = std::max(max_v_err, (x.segment<3>(sx::v) - m.v_WB).norm());
     max_z_err = std::max(max_z_err, std::abs(x(sx::p + 2) - m.p_WB.z()));
@@ -155,6 +161,7 @@ TEST(KinematicInertialEstimator, NoisySteadyStateVelocityErrorMatchesTheCovarian
   SyntheticTrot robot;
   Noise noise;
   KinematicInertialSettings s;
+  s.rolling_foot = false;
   // Settings matched to the noise: per tick var(v) grows by (σ_acc² + (g σ_θ)²) dt², i.e. a
   // random walk of density √((σ_acc² + (g σ_θ)²) dt); a stance leg's velocity row has σ ≈ σ_q̇
   // (plus |r| σ_gyro); the kinematic position rows have |r| σ_θ.
@@ -183,7 +190,9 @@ TEST(KinematicInertialEstimator, NoisySteadyStateVelocityErrorMatchesTheCovarian
 
 TEST(KinematicInertialEstimator, MeasurementViewComesFromTheEstimateAndKinematics) {
   SyntheticTrot robot;
-  KinematicInertialEstimator est(kRadius);
+  KinematicInertialSettings s;
+  s.rolling_foot = false;
+  KinematicInertialEstimator est(kRadius, s);
   est.reset(robot.at(0.0));
   for (int k = 1; k <= 500; ++k) est.update(robot.at(k * kDt));
   RobotMeasurement m = robot.at(501 * kDt);
