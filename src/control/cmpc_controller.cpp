@@ -18,12 +18,14 @@ void CmpcSettings::validate() const {
 }
 
 CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings& settings)
-    : settings_(settings), phase_(robot, validated_payload_settings(settings)), trot_(robot, settings) {
+    : settings_(settings), phase_(robot, validated_payload_settings(settings)), trot_(robot, settings),
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot.foot_radius)) {
   telemetry_.stance.fill(true);
 }
 
-void CmpcController::reset(const RobotMeasurement& m) {
-  estimator_.reset(m);
+void CmpcController::reset(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   phase_.reset(m);
   telemetry_ = ControllerTelemetry{};
   telemetry_.stance.fill(true);
@@ -31,21 +33,22 @@ void CmpcController::reset(const RobotMeasurement& m) {
 }
 
 void CmpcController::begin(const RobotMeasurement& m) noexcept {
-  trot_.begin(m, estimator_.state(), phase_.mass_kg(), phase_.com_B(), telemetry_);
+  trot_.begin(m, estimator_->state(), phase_.mass_kg(), phase_.com_B(), telemetry_);
   phase_.fill_telemetry(telemetry_);
 }
 
-void CmpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
+void CmpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
   if (tick == IdentifyThenTrot::Tick::identifying) return;
   if (tick == IdentifyThenTrot::Tick::started) {
     telemetry_.tracking = false;
     begin(m);
   } else if (phase_.payload_changed()) {
-    trot_.set_payload(phase_.mass_kg(), phase_.com_B(), estimator_.state());
+    trot_.set_payload(phase_.mass_kg(), phase_.com_B(), estimator_->state());
   }
-  trot_.step(m, estimator_.state(), tau, telemetry_);
+  trot_.step(m, estimator_->state(), tau, telemetry_);
   phase_.fill_telemetry(telemetry_);
 }
 

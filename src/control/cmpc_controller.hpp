@@ -21,10 +21,13 @@
 // the stand phase and the trot with ω̂) or oracle (the payload given with set_payload()). A
 // known payload enters as its mass in the translational dynamics and its weight's torque
 // through p = I_W⁻¹ (r_p × m_p g) (docs/design.md), and shifts the footholds under the loaded CoM.
+#include <memory>
+
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
 #include "control/convex_mpc_trot.hpp"
 #include "control/identify_then_trot.hpp"
+#include "locomotion/kinematic_inertial_estimator.hpp"
 #include "locomotion/state_estimator.hpp"
 #include "mpc/mpc.hpp"
 
@@ -75,7 +78,7 @@ class CmpcController final : public Controller {
   CmpcSettings settings_;
   IdentifyThenTrot phase_;
   ConvexMpcTrot trot_;  // the MPC, legs and reference (constructed validated)
-  locomotion::GroundTruthEstimator estimator_;
+  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   ControllerTelemetry telemetry_;
 };
 

@@ -27,17 +27,19 @@ L1MpcController::L1MpcController(const RobotDescription& robot, const L1MpcSetti
       robot_mass_(dynamics::srb_params_from_robot(robot).mass),
       foot_radius_(robot.foot_radius),
       trot_(robot, settings),
-      l1_(settings.adaptation) {
+      l1_(settings.adaptation),
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot.foot_radius)) {
   telemetry_.stance.fill(true);
 }
 
-void L1MpcController::reset(const RobotMeasurement& m) {
-  estimator_.reset(m);
+void L1MpcController::reset(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   telemetry_ = ControllerTelemetry{};
   telemetry_.stance.fill(true);
-  trot_.begin(m, estimator_.state(), 0.0, Vec3::Zero(), telemetry_);
+  trot_.begin(m, estimator_->state(), 0.0, Vec3::Zero(), telemetry_);
   trot_.set_accel_disturbance(Vec6::Zero());
-  l1_.reset(velocities(estimator_.state()));
+  l1_.reset(velocities(estimator_->state()));
   fill_adaptation_telemetry();
 }
 
@@ -64,9 +66,10 @@ void L1MpcController::fill_adaptation_telemetry() noexcept {
   telemetry_.p_est = s.tail<3>();
 }
 
-void L1MpcController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
-  estimator_.update(m);
-  const State& x = estimator_.state();
+void L1MpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
+  const State& x = estimator_->state();
   l1_.update(velocities(x));
   trot_.set_accel_disturbance(l1_.sigma_filtered());
   trot_.step(m, x, tau, telemetry_);

@@ -27,10 +27,13 @@
 // unknown payload at rest causes, docs/l1-mpc.md), p_est the filtered angular estimate σ_f,ω
 // (rad/s², world: the convention's p). identifies_payload() is false: there is no
 // identification phase and the estimate is a lumped disturbance, not a payload.
+#include <memory>
+
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
 #include "control/convex_mpc_trot.hpp"
 #include "control/l1_adaptation.hpp"
+#include "locomotion/kinematic_inertial_estimator.hpp"
 #include "locomotion/state_estimator.hpp"
 #include "mpc/predictor.hpp"
 
@@ -83,7 +86,7 @@ class L1MpcController final : public Controller {
   double foot_radius_ = 0.0;  // m
   ConvexMpcTrot trot_;        // the MPC, legs and reference (constructed validated)
   L1Adaptation l1_;
-  locomotion::GroundTruthEstimator estimator_;
+  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   mpc::HorizonData now_;      // step 0 of the L1 predictor's model: contact points, yaw
   mpc::AffineModel model_;    // the convex model over one control tick
   ControllerTelemetry telemetry_;
