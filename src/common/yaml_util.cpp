@@ -233,6 +233,13 @@ std::string ConfigNode::as_string() const {
   return node_.Scalar();
 }
 
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
 void ConfigNode::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {

@@ -51,6 +51,10 @@ class ConfigNode {
   ConfigNode element(std::size_t i) const;                          // sequence element
   // The scalar value itself (for nodes that may be a scalar or a mapping).
   std::string as_string() const;
+  // The keys of this mapping in file order (none for a scalar or a list); marks none as read.
+  std::vector<std::string> keys() const;
+  // The YAML node itself (to copy or emit it; reads through it are not checked).
+  const YAML::Node& yaml() const { return node_; }
 
   // Throws InputError naming the first key of this mapping that no getter read.
   void finish() const;

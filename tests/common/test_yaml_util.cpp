@@ -42,6 +42,16 @@ TEST(ConfigNode, UnknownKeysRejected) {
   EXPECT_EQ(error_of([&] { c.finish(); }), "s.yaml: bogus: unknown key");
 }
 
+TEST(ConfigNode, KeysInFileOrderMarkNothingRead) {
+  auto c = ConfigNode::from_string("z: 1\na: {k: 2}\nm: [3]\n", "k.yaml");
+  EXPECT_EQ(c.keys(), (std::vector<std::string>{"z", "a", "m"}));
+  c.get_double("z");
+  EXPECT_EQ(error_of([&] { c.finish(); }), "k.yaml: a: unknown key");
+  auto d = ConfigNode::from_string("a: {k: 2}\nm: [3]\n", "k.yaml");
+  EXPECT_TRUE(d.child("a").node("k").keys().empty());  // a scalar
+  EXPECT_TRUE(d.node("m").keys().empty());             // a list
+}
+
 TEST(ConfigNode, DuplicateKeysRejectedAtEveryDepth) {
   EXPECT_EQ(error_of([] { ConfigNode::from_string("a: 1\nb: 2\na: 3\n", "x.yaml"); }),
             "x.yaml: a: expected each key once, got it twice (lines 1 and 3)");
