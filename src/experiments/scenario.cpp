@@ -19,24 +19,6 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-PayloadConfig parse_payload(const ConfigNode& n) {
-  PayloadConfig p;
-  p.mass_kg = n.get_double_in("mass", 0.0, kMaxPayloadKg);
-  p.com_offset_B = n.get_vec3("com_offset", Vec3::Zero());
-  for (int i = 0; i < 3; ++i)
-    if (std::abs(p.com_offset_B[i]) > 0.5)
-      n.fail("com_offset", "expected offsets within ±0.5 m, got " + std::to_string(p.com_offset_B[i]));
-  if (n.has("box_size")) {
-    const Vec3 b = n.get_vec3("box_size");
-    if ((b.array() <= 0.0).any()) n.fail("box_size", "expected three positive sizes in m");
-    p.box_size = b;
-  } else {
-    n.node_opt("box_size");  // optional: marks the key as known
-  }
-  n.finish();
-  return p;
-}
-
 // A relative path against the working directory, then the scenario's folder and its parents.
 std::string resolve_path(const ConfigNode& node, const std::string& key, const std::string& path,
                          const std::string& scenario_file) {
@@ -76,9 +58,70 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& con
   return g;
 }
 
-ControllerConfig parse_controller(const ConfigNode& root) {
+void parse_events(const ConfigNode& list, Scenario& s) {
+  if (!list.is_sequence()) list.fail("", "expected a list of events");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode e = list.element(i);
+    if (!e.is_map()) e.fail("", "expected an event mapping {time: ..., type: ...}");
+    const double time = e.get_double_in("time", 0.0, s.duration);
+    const std::string type = e.get_string("type");
+    if (type == "push") {
+      PushEventConfig p;
+      p.time = time;
+      p.force_W = e.get_vec3("force");
+      if (!(p.force_W.norm() <= 5000.0))
+        e.fail("force", "expected a push of at most 5000 N (|force|), got " + format_value(p.force_W.norm()) + " N");
+      p.duration = e.get_double_in("duration", 1e-3, 10.0);
+      s.pushes.push_back(p);
+    } else if (type == "payload") {
+      PayloadEventConfig p;
+      p.time = time;
+      p.payload.mass_kg = e.get_double_in("mass", 0.0, kMaxPayloadKg);
+      p.payload.com_offset_B = e.get_vec3("com_offset", Vec3::Zero());
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(p.payload.com_offset_B[k]) > 0.5) e.fail("com_offset", "expected offsets within ±0.5 m");
+      s.payload_events.push_back(p);
+    } else {
+      e.fail("type", "expected push or payload, got '" + type + "'");
+    }
+    e.finish();
+  }
+}
+
+std::string resolve_robot(const ConfigNode& root, const std::string& scenario_file) {
+  return resolve_path(root, "robot", root.get_string("robot"), scenario_file);
+}
+
+}  // namespace
+
+const char* to_string(ControllerConfig::MassModel m) {
+  switch (m) {
+    case ControllerConfig::MassModel::Identified: return "identified";
+    case ControllerConfig::MassModel::True: return "true";
+    default: return "nominal";
+  }
+}
+
+PayloadConfig parse_payload(const ConfigNode& n) {
+  PayloadConfig p;
+  p.mass_kg = n.get_double_in("mass", 0.0, kMaxPayloadKg);
+  p.com_offset_B = n.get_vec3("com_offset", Vec3::Zero());
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(p.com_offset_B[i]) > 0.5)
+      n.fail("com_offset", "expected offsets within ±0.5 m, got " + std::to_string(p.com_offset_B[i]));
+  if (n.has("box_size")) {
+    const Vec3 b = n.get_vec3("box_size");
+    if ((b.array() <= 0.0).any()) n.fail("box_size", "expected three positive sizes in m");
+    p.box_size = b;
+  } else {
+    n.node_opt("box_size");  // optional: marks the key as known
+  }
+  n.finish();
+  return p;
+}
+
+ControllerConfig parse_controller(const ConfigNode& n) {
   ControllerConfig c;
-  const ConfigNode n = root.node("controller");
   std::optional<ConfigNode> opts;
   if (n.is_map()) {
     opts = n;
@@ -89,8 +132,7 @@ ControllerConfig parse_controller(const ConfigNode& root) {
     n.fail("", "expected a controller name or a mapping {name: ..., options}");
   }
   if (std::find(kControllers.begin(), kControllers.end(), c.name) == kControllers.end())
-    (opts ? *opts : root).fail(opts ? "name" : "controller",
-                               "expected one of " + join(kControllers) + ", got '" + c.name + "'");
+    n.fail(opts ? "name" : "", "expected one of " + join(kControllers) + ", got '" + c.name + "'");
   const bool identifies = c.name == "acql" || c.name == "opi-pinnpc";
   c.mass_model = identifies ? ControllerConfig::MassModel::Identified : ControllerConfig::MassModel::Nominal;
   if (opts) {
@@ -139,53 +181,8 @@ ControllerConfig parse_controller(const ConfigNode& root) {
     opts->finish();
   }
   if (c.name == "opi-pinnpc" && c.predictor == "pinn")
-    c.model = opts ? resolve_path(*opts, "model", c.model, root.file())
-                   : resolve_path(root, "controller", c.model, root.file());
+    c.model = opts ? resolve_path(*opts, "model", c.model, n.file()) : resolve_path(n, "", c.model, n.file());
   return c;
-}
-
-void parse_events(const ConfigNode& list, Scenario& s) {
-  if (!list.is_sequence()) list.fail("", "expected a list of events");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const ConfigNode e = list.element(i);
-    if (!e.is_map()) e.fail("", "expected an event mapping {time: ..., type: ...}");
-    const double time = e.get_double_in("time", 0.0, s.duration);
-    const std::string type = e.get_string("type");
-    if (type == "push") {
-      PushEventConfig p;
-      p.time = time;
-      p.force_W = e.get_vec3("force");
-      if (!(p.force_W.norm() <= 5000.0))
-        e.fail("force", "expected a push of at most 5000 N (|force|), got " + format_value(p.force_W.norm()) + " N");
-      p.duration = e.get_double_in("duration", 1e-3, 10.0);
-      s.pushes.push_back(p);
-    } else if (type == "payload") {
-      PayloadEventConfig p;
-      p.time = time;
-      p.payload.mass_kg = e.get_double_in("mass", 0.0, kMaxPayloadKg);
-      p.payload.com_offset_B = e.get_vec3("com_offset", Vec3::Zero());
-      for (int k = 0; k < 3; ++k)
-        if (std::abs(p.payload.com_offset_B[k]) > 0.5) e.fail("com_offset", "expected offsets within ±0.5 m");
-      s.payload_events.push_back(p);
-    } else {
-      e.fail("type", "expected push or payload, got '" + type + "'");
-    }
-    e.finish();
-  }
-}
-
-std::string resolve_robot(const ConfigNode& root, const std::string& scenario_file) {
-  return resolve_path(root, "robot", root.get_string("robot"), scenario_file);
-}
-
-}  // namespace
-
-const char* to_string(ControllerConfig::MassModel m) {
-  switch (m) {
-    case ControllerConfig::MassModel::Identified: return "identified";
-    case ControllerConfig::MassModel::True: return "true";
-    default: return "nominal";
-  }
 }
 
 Scenario parse_scenario(const ConfigNode& root) {
@@ -193,7 +190,7 @@ Scenario parse_scenario(const ConfigNode& root) {
   Scenario s;
   s.file = root.file();
   s.robot = resolve_robot(root, root.file());
-  s.controller = parse_controller(root);
+  s.controller = parse_controller(root.node("controller"));
   s.duration = root.get_double_in("duration", 1e-3, 3600.0);
   s.seed = root.get_int("seed", 1);
 

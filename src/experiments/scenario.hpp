@@ -115,6 +115,12 @@ inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum
 // from their own folder).
 Scenario load_scenario(const std::string& file);
 Scenario parse_scenario(const ConfigNode& root);
+// The parts of a scenario that other files embed (campaigns, docs/reproduce.md): a
+// `controller:` value (a name or a mapping; errors name the node's path, e.g. "controller.name",
+// and a relative model path is resolved like `robot`, against the node's file) and a `payload:`
+// mapping. Both throw InputError as parse_scenario does.
+ControllerConfig parse_controller(const ConfigNode& value);
+PayloadConfig parse_payload(const ConfigNode& payload);
 
 const char* to_string(ControllerConfig::MassModel m);
 
