@@ -1,0 +1,106 @@
+#pragma once
+// Campaign files of `pinnpc reproduce` (configs/reproduce/*.yaml, docs/reproduce.md): the
+// experiments of a report as data — the controllers (scenario `controller:` values under a
+// label), the payload cases, the scenario keys every run shares, which cases feed which
+// figure and table, the convergence band, the video and the retraining configs — and the
+// plan they expand to: one `pinnpc sim` run per controller × case (runs/LABEL/CASE), one
+// `pinnpc identify` run for the identification figure (runs/identify/CASE).
+//
+// Every key is validated when the file is read, through the scenario parser for the parts
+// that are scenario keys, so that a bad key fails before any run with
+// InputError("FILE", "KEY.PATH", "expected …, got …"): e.g. "controllers.opi-srb.predictor",
+// "scenario.duration", "cases[2].mass", "sets.paper[1]".
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/types.hpp"
+#include "common/yaml_util.hpp"
+#include "experiments/scenario.hpp"
+
+namespace pinnpc::experiments {
+
+struct CampaignController {
+  std::string label;       // [A-Za-z0-9_+-]+, not "identify"; the run folder runs/LABEL/
+  std::string value_yaml;  // the scenario `controller:` value as written (flow YAML)
+  ControllerConfig config; // as parsed (validated)
+};
+
+struct CampaignCase {
+  std::string name;        // [A-Za-z0-9._+-]+, not starting with '.'; the run folder runs/LABEL/NAME
+  double mass_kg = 0.0;    // payload truth, kg
+  Vec3 com_offset_B = Vec3::Zero();  // m, torso frame
+  std::string payload_yaml;          // the run's `payload:` value: the case's keys but name, as written
+};
+
+// Convergence of a run (docs/reproduce.md "Convergence"): the time from the start of the
+// trot after which every window of `window_s` of the error norm has an RMS within the band.
+struct ConvergenceBand {
+  double position_m = 0.005;      // m, band of ‖p − p_ref‖
+  double orientation_rad = 0.01;  // rad, band of ‖wrap(Θ − Θ_ref)‖
+  double window_s = 0.4;          // s, the RMS window (one gait period by default)
+};
+
+struct CampaignVideo {
+  std::string controller, case_name;  // the run rendered (a label and a case of the campaign)
+  std::string file;                   // name under DIR/video/ (ends in .mp4)
+};
+
+// The figures a report can draw (DIR/figures/, docs/reproduce.md "Figures").
+inline const std::vector<std::string> kCampaignFigures = {"pos_error", "ori_error", "error_norm",
+                                                          "rmse_vs_payload", "identification", "losses"};
+
+struct Campaign {
+  std::string file;          // the campaign file as given
+  std::string text;          // its text (copied to DIR/campaign.yaml)
+  std::string title;
+  std::string method, baseline;          // labels: the paper's method and its baseline
+  std::vector<std::string> compare;      // labels of the per-axis time-series figures (default: method, baseline)
+  std::vector<CampaignController> controllers;  // in file order
+  std::vector<CampaignCase> cases;              // in file order
+  // The shared scenario keys (every key of docs/scenarios.md but controller and payload),
+  // each `key: value` as flow YAML in file order; `robot` is resolved to an absolute path.
+  std::vector<std::pair<std::string, std::string>> scenario;
+  std::vector<std::string> paper_set;    // cases of the RMSE bars and the RMSE claims (one per payload)
+  std::vector<std::string> table_set;    // cases of the trot table
+  std::string headline;                  // case of the time-series figures and the convergence claim
+  std::string identification_case;       // case of the `pinnpc identify` run (identification figure)
+  ConvergenceBand convergence;
+  std::optional<CampaignVideo> video;
+  std::vector<std::string> figures;      // names from kCampaignFigures, in file order
+  double log_rate_hz = 50.0;             // log.csv rows per second of every run
+  std::string retrain_datagen, retrain_train;  // configs of --retrain (resolved paths)
+
+  const CampaignController* controller(const std::string& label) const;
+  const CampaignCase* find_case(const std::string& name) const;
+};
+
+// Reads and validates a campaign file (see the header comment); `text_name` is the name its
+// errors carry (default: `file`). A relative path in it (scenario.robot, a controller's model,
+// the retrain configs) resolves against the working directory, then the file's folder and its
+// parents, as in scenario files.
+Campaign load_campaign(const std::string& file);
+Campaign parse_campaign(const ConfigNode& root, const std::string& text);
+
+enum class JobKind { sim, identify };
+
+// One run of the plan.
+struct CampaignJob {
+  std::string name;          // "LABEL/CASE" (sim) or "identify/CASE"; the folder under DIR/runs
+  JobKind kind = JobKind::sim;
+  std::string controller;    // label (sim), empty (identify)
+  std::string case_name;
+  std::string scenario_yaml; // the run's scenario.yaml, complete (absolute paths)
+  bool video = false;        // render it (the campaign's video run)
+};
+
+// The runs of the campaign in plan order (controllers × cases in file order, then the identify
+// run); `model` is the PINN file of every opi-pinnpc controller with predictor pinn that names
+// none (absolute or relative to the working directory). Each scenario is checked with
+// parse_scenario (a failure is a bug: std::logic_error).
+std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::string& model);
+
+// The jobs of shard `index` of `count`: every count-th job of the plan from `index` on.
+std::vector<CampaignJob> shard_jobs(const std::vector<CampaignJob>& plan, int index, int count);
+
+}  // namespace pinnpc::experiments

@@ -1,0 +1,31 @@
+#pragma once
+// Child processes of the campaign commands (`pinnpc reproduce` runs `pinnpc sim`, `pinnpc
+// identify`, `pinnpc datagen`, `pinnpc train` and the report script as children): started with
+// posix_spawnp (no shell), stdin from /dev/null, stdout and stderr together into a log file.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pinnpc::experiments {
+
+struct ProcessResult {
+  int exit_code = 0;       // the child's exit status; 128 + N if signal N ended it
+  bool signaled = false;   // a signal ended it
+  bool ok() const { return exit_code == 0 && !signaled; }
+};
+
+// Runs argv (argv[0] looked up on PATH when it has no '/') and waits for it; its stdout and
+// stderr go to `log` (created or truncated). Throws std::runtime_error "cannot run PROGRAM (…)"
+// if it cannot be started (e.g. not found) or `log` cannot be opened.
+ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+// The last non-empty line of a text file (a child's error), at most 300 characters; "" if none.
+std::string last_line(const std::filesystem::path& file);
+
+// The running executable (/proc/self/exe).
+std::string self_executable();
+
+// argv as one line a shell would run (arguments with spaces or shell characters single-quoted).
+std::string command_line(const std::vector<std::string>& argv);
+
+}  // namespace pinnpc::experiments
