@@ -14,6 +14,9 @@ foreach(m experiments control mpc trainer pinn ident locomotion sim qp dynamics 
 endforeach()
 target_link_libraries(pinnpc_cli PRIVATE ${cli_libs} CLI11::CLI11)
 target_include_directories(pinnpc_cli PRIVATE ${CMAKE_SOURCE_DIR})
+# Where `pinnpc reproduce` finds the checkout's files (the report script, campaign files, the
+# shipped model) when they are not under the working directory.
+target_compile_definitions(pinnpc_cli PRIVATE PINNPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(TARGET pinnpc_trainer)
   target_compile_definitions(pinnpc_cli PRIVATE PINNPC_HAVE_TRAINER=1)
 endif()

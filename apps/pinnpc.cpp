@@ -8,13 +8,17 @@
 namespace pinnpc::cli {
 namespace {
 int g_exit_code = 0;
+std::vector<std::string> g_invocation;
 }
 void set_command(CLI::App* sub, std::function<int()> fn) {
   sub->callback([fn = std::move(fn)] { g_exit_code = fn(); });
 }
+int current_exit_code() { return g_exit_code; }
+const std::vector<std::string>& invocation() { return g_invocation; }
 }  // namespace pinnpc::cli
 
 int main(int argc, char** argv) {
+  pinnpc::cli::g_invocation.assign(argv, argv + argc);
   CLI::App app{"pinnpc: OPI-PINNPC — payload identification, PINN and NMPC for quadrupeds"};
   app.require_subcommand(1);
   pinnpc::cli::add_qp_commands(app);
@@ -24,6 +28,7 @@ int main(int argc, char** argv) {
 #endif
   pinnpc::cli::add_data_commands(app);
   pinnpc::cli::add_identify_commands(app);
+  pinnpc::cli::add_reproduce_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
