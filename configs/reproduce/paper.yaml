@@ -1,0 +1,49 @@
+# The paper's experiments (Li et al., OPI-PINNPC): `pinnpc reproduce --out DIR` runs this file
+# (docs/reproduce.md). Every controller runs every case: the same scenario but for the
+# controller line. Adding a controller is one line under `controllers:`; it then gets its runs,
+# its bars, its row of the tables, its error-norm curve and its claims entries.
+title: "OPI-PINNPC: quadruped trotting with unknown 25-100 kg payloads"
+method: opi-pinnpc        # the paper's method (a label below)
+baseline: acql            # the paper's baseline: claims are gains of `method` over it
+compare: [opi-pinnpc, acql]   # the per-axis error figures (the paper's Fig. 3) show these
+controllers:              # label: a scenario `controller:` value (docs/scenarios.md)
+  acql: acql
+  cmpc: {name: cmpc, mass_model: nominal}
+  opi-cmpc: {name: cmpc, mass_model: identified}
+  cmpc-true: {name: cmpc, mass_model: true}
+  opi-srb: {name: opi-pinnpc, predictor: srb-rk4}
+  opi-pinnpc: {name: opi-pinnpc, predictor: pinn}
+scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
+  robot: models/kirin/kirin.xml
+  duration: 13.5          # s: OPI (<= 3 s) + 0.5 s stand + >= 10 s of trot
+  seed: 1
+  identification: {enabled: true, max_time: 3.0}
+  reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}   # the paper's trot
+  gait: {type: trot, period: 0.4, duty: 0.5}
+cases:                    # payload mass (kg) and CoM offset (m, torso frame): scripts/cases.py STANDARD
+  - {name: m25, mass: 25.0}
+  - {name: m25_x+0.05, mass: 25.0, com_offset: [0.05, 0.0, 0.0]}
+  - {name: m25_y-0.04, mass: 25.0, com_offset: [0.0, -0.04, 0.0]}
+  - {name: m25_x-0.05_y+0.03, mass: 25.0, com_offset: [-0.05, 0.03, 0.0]}
+  - {name: m50, mass: 50.0}
+  - {name: m50_x+0.05, mass: 50.0, com_offset: [0.05, 0.0, 0.0]}
+  - {name: m50_y-0.04, mass: 50.0, com_offset: [0.0, -0.04, 0.0]}
+  - {name: m50_x-0.05_y+0.03, mass: 50.0, com_offset: [-0.05, 0.03, 0.0]}
+  - {name: m75, mass: 75.0}
+  - {name: m75_x+0.05, mass: 75.0, com_offset: [0.05, 0.0, 0.0]}
+  - {name: m75_y-0.04, mass: 75.0, com_offset: [0.0, -0.04, 0.0]}
+  - {name: m75_x-0.05_y+0.03, mass: 75.0, com_offset: [-0.05, 0.03, 0.0]}
+  - {name: m100, mass: 100.0}
+  - {name: m100_x+0.05, mass: 100.0, com_offset: [0.05, 0.0, 0.0]}
+  - {name: m100_y-0.04, mass: 100.0, com_offset: [0.0, -0.04, 0.0]}
+  - {name: m100_x-0.05_y+0.03, mass: 100.0, com_offset: [-0.05, 0.03, 0.0]}
+sets:
+  paper: [m25, m50, m75, m100]   # the paper's Fig. 5 and its 35 % claim: one case per payload
+  # trot_table: every case (the default)
+headline: m50             # the paper's 50 kg trot: Figs. 3-4, the convergence claim
+identification_case: m50_x-0.05_y+0.03   # pinnpc identify of this case: the identification figure
+convergence: {position_m: 0.005, orientation_rad: 0.01, window_s: 0.4}
+video: {controller: opi-pinnpc, case: m50, file: opi-pinnpc-50kg.mp4}
+figures: [pos_error, ori_error, error_norm, rmse_vs_payload, identification, losses]
+log_rate_hz: 50
+retrain: {datagen: configs/datagen/onpolicy.yaml, train: configs/pinn/default.yaml}
