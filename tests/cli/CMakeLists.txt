@@ -11,3 +11,12 @@ set_tests_properties(cli.edges PROPERTIES TIMEOUT 120)
 add_test(NAME cli.sim_video COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_video.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_video PROPERTIES TIMEOUT 300)
+# pinnpc reproduce --quick end to end (report, figures, metrics.json, video, rerun, errors), then its
+# shards and merge against it (the fixture: the quick campaign's folder).
+set(reproduce_quick_out ${CMAKE_BINARY_DIR}/test-reproduce-quick)
+add_test(NAME cli.reproduce_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce.sh $<TARGET_FILE:pinnpc_cli>
+         ${reproduce_quick_out} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.reproduce_quick PROPERTIES TIMEOUT 300 FIXTURES_SETUP reproduce_quick)
+add_test(NAME cli.reproduce_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_shards.sh
+         $<TARGET_FILE:pinnpc_cli> ${reproduce_quick_out} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.reproduce_shards PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED reproduce_quick)
