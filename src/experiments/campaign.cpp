@@ -202,7 +202,9 @@ void parse_outputs(const ConfigNode& root, Campaign& c) {
 std::string scenario_text(const Campaign& c, const std::string& controller_yaml, const std::string& payload_yaml,
                           const std::string& what) {
   std::ostringstream s;
-  s << "# pinnpc reproduce: " << what << " of " << c.file << " (docs/reproduce.md)\n";
+  // No campaign file name here: a run depends on its scenario only, so a copy of the campaign with
+  // one more controller keeps every finished run.
+  s << "# pinnpc reproduce: " << what << " (docs/reproduce.md)\n";
   for (const auto& [key, value] : c.scenario) {
     s << key << ": " << value << '\n';
     if (key == "robot") s << "controller: " << controller_yaml << '\n';

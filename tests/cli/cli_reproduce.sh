@@ -159,6 +159,27 @@ grep -q "4 runs: 3 finished runs kept in .*, 1 to run" "$work/stderr3" || fail "
 [ "$(find "$OUT" -name '*.tmp*' | wc -l)" -eq 0 ] || fail "temporary files left: $(find "$OUT" -name '*.tmp*')"
 echo "ok   resume: $(head -n 1 "$work/stderr3")"
 
+# One more controller is one line of the campaign: the finished runs are kept, the new one runs,
+# and it has its entries in metrics.json and its columns and rows in the report's tables.
+cp -r "$OUT" "$work/plus"
+rm "$work/plus/report.html"
+sed 's/^  cmpc: {name: cmpc, mass_model: nominal}$/&\n  opi-srb: {name: opi-pinnpc, predictor: srb-rk4}/' configs/reproduce/quick.yaml > "$work/plus.yaml"
+"$PINNPC" reproduce --config "$work/plus.yaml" --jobs 2 --out "$work/plus" > /dev/null 2> "$work/stderr4" ||
+  fail "one more controller: exit code $?: $(tail -n 2 "$work/stderr4")"
+grep -q "5 runs: 4 finished runs kept in .*, 1 to run" "$work/stderr4" || fail "one more controller: $(head -n 1 "$work/stderr4")"
+/usr/bin/python3 - "$work/plus" <<'PY' || fails=$((fails + 1))
+import json, sys
+d = sys.argv[1]
+m = json.load(open(d + "/metrics.json"))
+c = m["claims"]
+for key in ("convergence_time_s", "rmse_gain_of_method_pct", "rmse_paper", "rmse_table", "falls", "mpc_ms_median"):
+    assert "opi-srb" in c[key], f"claims.{key} has no opi-srb"
+md = open(d + "/report.md").read()
+assert "| case | acql | cmpc | opi-srb | opi-pinnpc |" in md, "the trot table has no opi-srb column"
+assert "| opi-srb |" in md and "`runs/opi-srb/m50`" in md, "no opi-srb rows"
+print("ok   one more controller line: its run, its claims entries, its table column and rows")
+PY
+
 check_error() {  # name, expected exit code, expected error text, reproduce arguments...
   local name=$1 want_rc=$2 want=$3
   shift 3

@@ -88,7 +88,7 @@ TEST(Campaign, RunScenarioIsTheSharedKeysWithTheControllerAndThePayloadAsWritten
   const std::string robot = fs::absolute("models/kirin/kirin.xml").lexically_normal().string();
   const std::string model = fs::absolute(kModel).lexically_normal().string();
   EXPECT_EQ(plan[1].scenario_yaml,
-            "# pinnpc reproduce: run acql/m50_x+0.05 of c.yaml (docs/reproduce.md)\n"
+            "# pinnpc reproduce: run acql/m50_x+0.05 (docs/reproduce.md)\n"
             "robot: " + robot + "\n"
             "controller: acql\n"
             "duration: 5.0\n"
