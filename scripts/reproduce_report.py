@@ -93,13 +93,12 @@ ORI = [("yaw", "yaw"), ("pitch", "pitch"), ("roll", "roll")]
 
 
 def tracked_errors(path):
-    """Per-axis errors (m, rad) and their norms over the tracked phase, times from the trot start."""
+    """Per-axis errors (m, rad) and their norms over the tracked phase, times from the trot start
+    (empty lists for a run that fell before its trot started)."""
     keys = [k for _, k in POS + ORI]
     cols = read_csv_columns(path, ["t", "tracking"] + keys + ["ref_" + k for k in keys])
-    rows = [i for i, on in enumerate(cols["tracking"]) if on > 0.5]
-    if not rows:
-        fail(f"{path}: expected tracked rows (tracking = 1), got none")
-    t0 = cols["t"][rows[0]]
+    rows = [i for i, on in enumerate(cols["tracking"]) if on > 0.5]  # none: the run fell before the trot
+    t0 = cols["t"][rows[0]] if rows else 0.0
     out = {"t": [cols["t"][i] - t0 for i in rows]}
     for _, k in POS:
         out[k] = [cols[k][i] - cols["ref_" + k][i] for i in rows]
@@ -404,8 +403,8 @@ def claim_rows_model(r, paper):
     ori = [r.run(m, c)["rmse_orientation_rad"] for c in paper]
     rows.append([f"{m} keeps its accuracy across the payloads (25–100 kg)", "adaptive across 25–100 kg",
                  f"position RMSE {mm(min(pos))}–{mm(max(pos))} mm, orientation {mm(min(ori))}–{mm(max(ori))} mrad "
-                 f"over {len(paper)} payloads; {cl['falls'][m]} falls in {len(r.cases)} cases",
-                 verdict(cl["falls"][m] == 0, "no fall"), runs_ref([m], paper)])
+                 f"over {len(paper)} payloads; it fell in {cl['falls'][m]} of {len(r.cases)} cases",
+                 verdict(cl["falls"][m] == 0, "no fall" if cl["falls"][m] == 0 else "it fell"), runs_ref([m], paper)])
     idn = cl.get("identification")
     if idn:
         ok = idn["mass_error_rel"] is not None and abs(idn["mass_error_rel"]) <= 0.02 and idn["offset_error_xy_m"] <= 0.01
@@ -450,7 +449,7 @@ def ablation_blocks(r):
         t = r.claims["rmse_table"][r.method]
         note += (f" **This campaign retrained the model (--retrain): the stored table does not describe it.** The "
                  f"retrained model in closed loop here ({r.method}, trot table cases): {mm(t['position_m'])} mm / "
-                 f"{mm(t['orientation_rad'])} mrad, {t['fell']} falls.")
+                 f"{mm(t['orientation_rad'])} mrad, fell in {t['fell']} of {len(r.c['sets']['trot_table'])} cases.")
     return [("h2", "The PINN ablation (stored)"), ("p", note), ("table", table[0], table[2:])]
 
 

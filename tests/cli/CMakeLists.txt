@@ -20,3 +20,8 @@ set_tests_properties(cli.reproduce_quick PROPERTIES TIMEOUT 300 FIXTURES_SETUP r
 add_test(NAME cli.reproduce_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_shards.sh
          $<TARGET_FILE:pinnpc_cli> ${reproduce_quick_out} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.reproduce_shards PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED reproduce_quick)
+if(TARGET pinnpc_trainer)
+  add_test(NAME cli.reproduce_retrain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_retrain.sh
+           $<TARGET_FILE:pinnpc_cli> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.reproduce_retrain PROPERTIES TIMEOUT 600)
+endif()
