@@ -453,6 +453,17 @@ def ablation_blocks(r):
     return [("h2", "The PINN ablation (stored)"), ("p", note), ("table", table[0], table[2:])]
 
 
+def gain_blocks(r):
+    """The method's gain over every other controller (the baseline's is the claim above)."""
+    gains = r.claims["rmse_gain_of_method_pct"]
+    rows = [[k, pct(gains[k]["position"]), pct(gains[k]["orientation"])] for k in r.labels if k in gains]
+    text = (f"{r.method}'s RMSE gain over every controller: the mean over the paper set "
+            f"({', '.join(r.c['sets']['paper'])}) of 100 (1 − RMSE_{r.method} / RMSE_other) per payload, as the "
+            f"claim against {r.baseline} above.")
+    return [("h3", f"{r.method} against every controller"), ("p", text),
+            ("table", ["controller", "position gain", "orientation gain"], rows)]
+
+
 def table_blocks(r):
     paper, table = r.c["sets"]["paper"], r.c["sets"]["trot_table"]
     rows = []
@@ -485,14 +496,15 @@ def convergence_blocks(r):
             f"{1e3 * band['orientation_rad']:g} mrad for ‖Θ − Θ_ref‖, the same for every controller; \"both\" is the "
             f"later of the two (docs/reproduce.md \"Convergence\"). A run that falls or ends outside the band has "
             f"none (—).")
+    cases = paper if head in paper else [head] + paper  # "both" per case, the headline's among them
     rows = []
     for k in r.labels:
         n = cl["convergence_time_by_norm_s"][k]
-        rows.append([k, fmt_s(n["position"]), fmt_s(n["orientation"]), fmt_s(cl["convergence_time_s"][k])]
-                    + [fmt_s(cl["convergence_time_s_by_case"][k][c]) for c in paper])
-    return [("h2", "Convergence"), ("p", text),
-            ("table", ["controller", f"position, {head}", f"orientation, {head}", f"both, {head}"]
-             + [f"both, {c}" for c in paper], rows)]
+        both = {c: cl["convergence_time_s_by_case"][k].get(c) for c in paper}
+        both[head] = cl["convergence_time_s"][k]
+        rows.append([k, fmt_s(n["position"]), fmt_s(n["orientation"])] + [fmt_s(both[c]) for c in cases])
+    return [("h2", "Convergence (s after the start of the trot)"), ("p", text),
+            ("table", ["controller", f"position, {head}", f"orientation, {head}"] + [f"both, {c}" for c in cases], rows)]
 
 
 def fmt_s(v):
@@ -531,6 +543,7 @@ def document(r, figures, command):
                     f"these runs are MuJoCo simulations of a Kirin-like robot (docs/robot.md)."),
               ("h2", "The paper's claims and this campaign's measurement"),
               ("table", ["the paper claims", "paper", "this campaign", "holds here", "made by"], claim_rows(r))]
+    blocks += gain_blocks(r)
     for name in c["figures"]:
         file, caption = figures[name]
         blocks += [("h3", file), ("img", f"figures/{file}", caption)]
