@@ -1,8 +1,10 @@
 // pinnpc reproduce | reproduce merge — the paper's experiments as one resumable, shardable
 // campaign and its report (docs/reproduce.md).
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/commands.hpp"
@@ -47,7 +49,8 @@ void add_reproduce_commands(CLI::App& app) {
   sub->add_flag("--quick", *quick, "the CI-sized campaign, configs/reproduce/quick.yaml");
   sub->add_option("--config", *config, "campaign file (default configs/reproduce/paper.yaml; docs/reproduce.md)");
   sub->add_option("--out", *out, "output directory (runs/, figures/, report.md, report.html, metrics.json, video/)");
-  sub->add_option("--jobs", opts->jobs, "runs at a time (default 1)");
+  opts->jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sub->add_option("--jobs", opts->jobs, "runs at a time (default: the hardware's concurrency)");
   sub->add_option("--shard", *shard, "run runs i, i+n, i+2n, ... of the plan (i/n, 0 <= i < n, default 0/1)");
   sub->add_flag("--retrain", opts->retrain, "generate the dataset and train the PINN first (the campaign's retrain configs)");
   sub->add_option("--model", opts->model, "PINN model for opi-pinnpc controllers that name none (default models/pinn/kirin-default.h5)");

@@ -31,7 +31,7 @@ struct ReportTools {
 struct ReproduceOptions {
   std::string config;                 // the campaign file
   std::filesystem::path out;          // DIR
-  int jobs = 1;                       // runs at a time, in [1, 256]
+  int jobs = 1;                       // runs at a time, in [1, 256] (the CLI's default: the hardware's concurrency)
   Shard shard;                        // this invocation runs every count-th run from index on
   bool retrain = false;               // datagen + train (the campaign's `retrain` configs) first
   std::string model;                  // --model: the PINN of opi-pinnpc controllers that name none; empty: default_model
