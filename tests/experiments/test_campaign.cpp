@@ -126,7 +126,7 @@ TEST(Campaign, BadKeysNameTheFileAndTheField) {
   EXPECT_EQ(error_of(replace(kCampaign, "predictor: pinn", "predictor: lstm")),
             "c.yaml: controllers.opi.predictor: expected pinn or srb-rk4, got 'lstm'");
   EXPECT_EQ(error_of(replace(kCampaign, "  acql: acql\n", "  acql: pid9000\n")),
-            "c.yaml: controllers.acql: expected one of stand | cmpc | acql | opi-pinnpc, got 'pid9000'");
+            "c.yaml: controllers.acql: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'pid9000'");
   EXPECT_EQ(error_of(replace(kCampaign, "duration: 5.0", "duration: -1")),
             "c.yaml: scenario.duration: expected a number in [0.001, 3600], got -1");
   EXPECT_EQ(error_of(replace(kCampaign, "speed: 0.2,", "speed: 0.2, sped: 1,")),
