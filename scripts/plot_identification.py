@@ -9,26 +9,20 @@ p = I⁻¹ (r_p × m_p g) and their truth (rad/s², world), (c) the CoM offset e
 and its truth (m, torso frame). The time the estimate settled (column `settled` turning 1)
 is marked. Needs matplotlib (Debian: python3-matplotlib; run with /usr/bin/python3).
 """
-import csv
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from csv_rows import fail, read_rows  # noqa: E402
 
 NEED = ["t", "mass_est", "mass_true", "p_est_x", "p_est_y", "p_est_z", "p_true_x", "p_true_y", "p_true_z",
         "offset_est_x", "offset_est_y", "offset_true_x", "offset_true_y", "settled"]
 
 
-def fail(msg):
-    print(f"error: {msg}", file=sys.stderr)
-    sys.exit(2)
 
 
 def read(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows:
-        fail(f"{path}: expected a header row, got an empty file")
+    rows = read_rows(path)
     header = rows[0]
     missing = [c for c in NEED if c not in header]
     if missing:

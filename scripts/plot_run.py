@@ -9,24 +9,16 @@ truth minus the controller's reference (angles wrapped to (-pi, pi]). The tracke
 (column `tracking` = 1, the RMSE window) is shaded. Needs matplotlib (Debian:
 python3-matplotlib; run with /usr/bin/python3).
 """
-import csv
 import math
+import os
 import sys
 
-
-def fail(msg):
-    print(f"error: {msg}", file=sys.stderr)
-    sys.exit(2)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from csv_rows import fail, read_rows  # noqa: E402
 
 
 def read_log(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows:
-        fail(f"{path}: expected a header row, got an empty file")
+    rows = read_rows(path)
     header = rows[0]
     need = ["t", "tracking", "px", "py", "pz", "roll", "pitch", "yaw",
             "ref_px", "ref_py", "ref_pz", "ref_roll", "ref_pitch", "ref_yaw"]

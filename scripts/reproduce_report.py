@@ -17,7 +17,6 @@ exit code 2.
 """
 import argparse
 import base64
-import csv
 import html
 import json
 import math
@@ -25,13 +24,11 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from csv_rows import fail, read_rows  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PINN_DOC = os.path.join(HERE, "..", "docs", "pinn.md")
-
-
-def fail(msg):
-    print(f"error: {msg}", file=sys.stderr)
-    sys.exit(2)
 
 
 def write_atomic(path, data):
@@ -63,13 +60,7 @@ def save(plt, fig, path):
 # inputs
 
 def read_csv_columns(path, need):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows:
-        fail(f"{path}: expected a header row, got an empty file")
+    rows = read_rows(path)
     missing = [c for c in need if c not in rows[0]]
     if missing:
         fail(f"{path}: header: expected columns {', '.join(missing)}, got a header without them")
