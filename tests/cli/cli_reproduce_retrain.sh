@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # pinnpc reproduce --quick --retrain: the quick dataset and model (the campaign's `retrain`
 # configs) under DIR/model, the opi-pinnpc runs on that model, metrics.json and the report say so;
-# a rerun keeps the dataset, the model and the runs; --retrain with --model is bad input.
+# the retrained opi-pinnpc does not fall; a rerun keeps the dataset, the model and the runs; --retrain with --model is bad input.
 # Usage: cli_reproduce_retrain.sh PINNPC (repo root; a build with the trainer).
 set -u
 PINNPC=$1
@@ -17,7 +17,7 @@ for f in model/dataset.h5 model/model.h5 model/model.losses.csv model/datagen.lo
   [ -f "$out/$f" ] || fail "$f missing"
 done
 grep -q "reproduce: datagen: .* datagen --config .*configs/datagen/quick.yaml" "$work/stderr" || fail "no datagen step"
-grep -q "reproduce: train: .* train --config .*configs/pinn/quick.yaml" "$work/stderr" || fail "no train step"
+grep -q "reproduce: train: .* train --config .*configs/pinn/quick-residual.yaml" "$work/stderr" || fail "no train step"
 grep -qF "model: $out/model/model.h5}" "$out/runs/opi-pinnpc/m50/scenario.yaml" ||
   fail "runs/opi-pinnpc/m50 does not run the retrained model: $(grep controller "$out/runs/opi-pinnpc/m50/scenario.yaml")"
 /usr/bin/python3 - "$out" <<'PY' || fails=$((fails + 1))
@@ -27,7 +27,9 @@ m = json.load(open(d + "/metrics.json"))
 assert m["complete"] and m["campaign"]["model"] == {"file": d + "/model/model.h5", "retrained": True}, m["campaign"]["model"]
 md = open(d + "/report.md").read()
 assert "retrained by --retrain" in md and "the stored table does not describe it" in md, "the report does not say so"
-print("ok   --retrain: dataset, model, runs on it; metrics.json and the report say so")
+# The quick residual model carries the NMPC through the quick trot (measured: 0.95 mm / 0.81 mrad).
+assert m["claims"]["falls"]["opi-pinnpc"] == 0, m["claims"]["falls"]
+print("ok   --retrain: dataset, model, runs on it (no fall); metrics.json and the report say so")
 PY
 "$PINNPC" reproduce --quick --retrain --out "$out" > /dev/null 2> "$work/stderr2" || fail "rerun: exit code $?"
 grep -q "datagen: .*dataset.h5 exists, kept" "$work/stderr2" && grep -q "train: .*model.h5 exists, kept" "$work/stderr2" &&
