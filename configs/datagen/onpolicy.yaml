@@ -1,4 +1,5 @@
-# The default PINN's training data (docs/pinn.md, "The shipped default model"): the excited trots
+# The on-policy data of the ablation (docs/pinn.md; the shipped default's until session 6, now
+# models/pinn/kirin-residual-100kg.h5; the default's data is default.yaml): the excited trots
 # of excited.yaml (headings over the full circle, new speed commands every 2-4 s, a 40 N / 10 Hz
 # band-limited force dither on the stance feet, two pushes) recorded under the controller as it
 # runs — OPI, then cmpc with ω̂ and its tuned defaults (`defaults: tuned`: the CoM footholds, the

@@ -1,13 +1,15 @@
 # The shipped default PINN, models/pinn/kirin-default.h5 (docs/pinn.md, "The shipped default
 # model"): the residual form (one RK4 step of the composite rigid body of robot and identified
 # payload, plus the network's term), no contact inputs, trained on the on-policy excited data
+# with payload draws of 25-150 kg (configs/datagen/default.yaml; the same recipe on the 25-100 kg
+# draws of onpolicy.yaml is models/pinn/kirin-residual-100kg.h5, the default until session 6)
 # with the data loss alone (λ = 0: the physics enters through the residual form; a physics loss
 # on top did worse in closed loop, docs/pinn.md's ablation), weights kept at the lowest rollout +
 # force-response error. The ablation's short schedule. The same network with the planned stance
 # flags as inputs (configs/pinn/ablation/default-contact.yaml, the default before) did slightly
 # worse on the tuning cases (docs/pinn.md).
-# Run: build/pinnpc datagen --config configs/datagen/onpolicy.yaml --out data/onpolicy.h5
-#      build/pinnpc train --config configs/pinn/default.yaml --data data/onpolicy.h5 --out models/pinn/kirin-default.h5
+# Run: build/pinnpc datagen --config configs/datagen/default.yaml --out data/default.h5
+#      build/pinnpc train --config configs/pinn/default.yaml --data data/default.h5 --out models/pinn/kirin-default.h5
 network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: residual, inputs: {contact: false}}
 selection: {criterion: combined, every: 5, rollout_steps: 10, rollout_starts: 500, force_points: 500}
 loss: {physics_weight: 0.0, collocation_fraction: 0.25, t_max: 0.03, collocation_jitter_forces: 0.1}

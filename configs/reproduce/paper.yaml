@@ -47,4 +47,4 @@ convergence: {position_m: 0.005, orientation_rad: 0.01, window_s: 0.4}
 video: {controller: opi-pinnpc, case: m50, file: opi-pinnpc-50kg.mp4}
 figures: [pos_error, ori_error, error_norm, rmse_vs_payload, identification, losses]
 log_rate_hz: 50
-retrain: {datagen: configs/datagen/onpolicy.yaml, train: configs/pinn/default.yaml}
+retrain: {datagen: configs/datagen/default.yaml, train: configs/pinn/default.yaml}

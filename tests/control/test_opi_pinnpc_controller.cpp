@@ -29,9 +29,9 @@ const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-p
 // The shipped default model (residual form; docs/pinn.md).
 const std::string kDefaultPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
 // m, rad: twice the RMSE of the shipped opi-pinnpc (tuned defaults) on the 50 kg (0.05, 0)
-// headline case, configs/scenarios/opi-pinnpc-50kg.yaml (0.85 mm / 0.60 mrad, docs/opi-pinnpc.md).
-constexpr double kHeadlinePositionBound = 2.0 * 0.00085;
-constexpr double kHeadlineOrientationBound = 2.0 * 0.0006;
+// headline case, configs/scenarios/opi-pinnpc-50kg.yaml (0.84 mm / 0.57 mrad, docs/opi-pinnpc.md).
+constexpr double kHeadlinePositionBound = 2.0 * 0.00084;
+constexpr double kHeadlineOrientationBound = 2.0 * 0.00057;
 
 std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
