@@ -1,6 +1,7 @@
 // The MPC step (N = 10, dt = 0.03 s) with each predictor — the cmpc controller's convex SRB
 // (range(1) = 0), the NMPC's SRB-RK4 (1) and PINN (2: the shipped default model with the rigid
-// body's Jacobians, its default; 3: with the network's; 4: the paper's PINN): building the horizon data
+// body's Jacobians, its default; 3: with the network's; 4: the paper's PINN; 5: 2 with the float32
+// network): building the horizon data
 // (reference knots, trot contact schedule, contact points), the predictor's linearization,
 // the QP update and the warm-started solve. A synthetic closed loop at 100 Hz: the plant is
 // the convex model itself stepped 10 ms with the first input, so every solve sees a new
@@ -96,6 +97,7 @@ BENCHMARK(BM_MpcStep)
     ->Args({50, 2})
     ->Args({50, 3})
     ->Args({50, 4})
+    ->Args({50, 5})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);

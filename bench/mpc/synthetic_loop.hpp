@@ -57,7 +57,8 @@ inline void build_horizon(mpc::HorizonData& d, int N, double dt, double t, const
 
 // 0: convex SRB (cmpc), 1: SRB-RK4, 2: PINN — the shipped default model (residual form) with
 // the rigid body's Jacobians (its default), 3: the same model with the network's Jacobians,
-// 4: the paper's PINN (models/pinn/kirin-paper.h5, direct form, network Jacobians).
+// 4: the paper's PINN (models/pinn/kirin-paper.h5, direct form, network Jacobians), 5: the
+// shipped default with the rigid body's Jacobians and the float32 network (pinn::Precision).
 inline std::shared_ptr<const mpc::Predictor> make_predictor(int which) {
   const auto load = [](const char* file) {
     return std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(std::string(PINNPC_SOURCE_DIR) + file));
@@ -69,6 +70,9 @@ inline std::shared_ptr<const mpc::Predictor> make_predictor(int which) {
       return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-default.h5"),
                                                         mpc::JacobianSource::rigid_body);
     case 3: return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-default.h5"));
+    case 5:
+      return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-default.h5"),
+                                                        mpc::JacobianSource::rigid_body, pinn::Precision::float32);
     default: return std::make_shared<const mpc::PinnPredictor>(load("/models/pinn/kirin-paper.h5"));
   }
 }

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "dynamics/rk4.hpp"
@@ -105,6 +106,35 @@ void BM_pinn_horizon10_jacobians(benchmark::State& st) {
   }
 }
 
+// The MPC's default linearization of a residual model: the horizon of N = 10 points in one
+// batch (the network's value, the rigid body's Jacobians), shipped default model, in the
+// arithmetic range(0) (0: float64, 1: float32).
+void BM_pinn_horizon10_body_batch(benchmark::State& st) {
+  const PinnModel m = PinnModel::load(std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5");
+  const Precision precision = st.range(0) == 1 ? Precision::float32 : Precision::float64;
+  PinnWorkspace ws(m);
+  const Args a = make_args();
+  constexpr int N = 10;
+  std::vector<State> x0(N), x(N);
+  std::vector<Input> u(N);
+  std::vector<FootVecs> r(N);
+  std::vector<StepContext> c(N);
+  std::vector<PinnJacobians> J(N);
+  int k = 0;
+  for (auto _ : st) {
+    for (int i = 0; i < N; ++i) {
+      x0[i] = a.x[(k + i) % kSamples];
+      u[i] = a.u[(k + i) % kSamples];
+      r[i] = a.r[(k + i) % kSamples];
+    }
+    m.predict_body_jacobians_batch(ws, x0, u, r, 0.03, a.w, c, x, J, precision);
+    benchmark::DoNotOptimize(x.data());
+    benchmark::DoNotOptimize(J.data());
+    k = (k + 1) % kSamples;
+  }
+  st.SetLabel(precision == Precision::float32 ? "float32" : "float64");
+}
+
 void BM_srb_rk4_step(benchmark::State& st) {
   const dynamics::SrbModel model(test_util::kirin_like_srb());
   const Args a = make_args();
@@ -136,6 +166,7 @@ BENCHMARK(BM_pinn_forward)->Args({96, 0})->Args({96, 1})->Args({96, 2})->Args({6
 BENCHMARK(BM_pinn_forward_jacobians)->Args({96, 0})->Args({96, 1})->Args({96, 2})->Args({64, 0})->Args({128, 0});
 BENCHMARK(BM_pinn_options_jacobians)->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_pinn_horizon10_jacobians);
+BENCHMARK(BM_pinn_horizon10_body_batch)->Arg(0)->Arg(1);
 BENCHMARK(BM_srb_rk4_step);
 BENCHMARK(BM_srb_rk4_step_jacobians);
 

@@ -139,8 +139,13 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
         throw InputError(sc.file, "controller.jacobians",
                          "expected network for the direct-form model " + sc.controller.model +
                              " (rigid_body needs a residual model), got rigid_body");
+      const bool float32 = sc.controller.precision == "float32";
+      if (float32 && jac != "rigid_body")
+        throw InputError(sc.file, "controller.precision",
+                         "expected float64 with the network's Jacobians (float32 is the rigid_body path's), got float32");
       predictor = std::make_shared<const mpc::PinnPredictor>(
-          std::move(model), jac == "rigid_body" ? mpc::JacobianSource::rigid_body : mpc::JacobianSource::network);
+          std::move(model), jac == "rigid_body" ? mpc::JacobianSource::rigid_body : mpc::JacobianSource::network,
+          float32 ? pinn::Precision::float32 : pinn::Precision::float64);
     }
     auto c = std::make_unique<control::OpiPinnpcController>(robot, s, std::move(predictor));
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);

@@ -171,6 +171,12 @@ ControllerConfig parse_controller(const ConfigNode& n) {
         if (*c.jacobians != "network" && *c.jacobians != "rigid_body")
           opts->fail("jacobians", "expected network or rigid_body, got '" + *c.jacobians + "'");
       }
+      if (opts->has("precision")) {
+        if (c.predictor != "pinn") opts->fail("precision", "expected no precision option with predictor srb-rk4");
+        c.precision = opts->get_string("precision");
+        if (c.precision != "float64" && c.precision != "float32")
+          opts->fail("precision", "expected float64 or float32, got '" + c.precision + "'");
+      }
       c.composite = opts->get_string("composite", c.composite);
       if (c.composite != "nmpc" && c.composite != "nmpc+qp" && c.composite != "nmpc+pid+qp")
         opts->fail("composite", "expected nmpc, nmpc+qp or nmpc+pid+qp, got '" + c.composite + "'");

@@ -37,6 +37,9 @@ struct ControllerConfig {
   // opi-pinnpc with predictor pinn: the Jacobians of the NMPC's affine models (mpc::JacobianSource):
   // network | rigid_body. Default: rigid_body for a residual model, network for a direct one.
   std::optional<std::string> jacobians;
+  // opi-pinnpc with predictor pinn and rigid_body Jacobians: the arithmetic of the network's
+  // batched forward pass (pinn::Precision): float64 (default) | float32.
+  std::string precision = "float64";
   // opi-pinnpc only: SQP iterations per MPC update (1: the real-time iteration), in [1, 10].
   int sqp_iterations = 1;
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.

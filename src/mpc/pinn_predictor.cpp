@@ -7,9 +7,11 @@
 
 namespace pinnpc::mpc {
 
-PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model, JacobianSource jacobians)
+PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model, JacobianSource jacobians,
+                             pinn::Precision precision)
     : model_(std::move(model)),
       jacobians_(jacobians),
+      precision_(precision),
       needs_r_p_(model_->form() == pinn::ModelForm::residual &&
                  model_->file().payload.model == dynamics::PayloadModel::composite),
       ws_(*model_),
@@ -20,6 +22,9 @@ PinnPredictor::PinnPredictor(std::shared_ptr<const pinn::PinnModel> model, Jacob
   if (jacobians_ == JacobianSource::rigid_body && model_->form() != pinn::ModelForm::residual)
     throw InputError("pinn predictor", "jacobians",
                      "expected network for a direct-form model (rigid_body needs a residual model), got rigid_body");
+  if (precision_ == pinn::Precision::float32 && jacobians_ != JacobianSource::rigid_body)
+    throw InputError("pinn predictor", "precision",
+                     "expected float64 with the network's Jacobians (float32 is the rigid_body path's), got float32");
 }
 
 ModelStructure PinnPredictor::structure() const {
@@ -73,7 +78,7 @@ void PinnPredictor::linearize_horizon(const HorizonData& data, double dt, std::s
   }
   const std::span<const FootVecs> r_c(data.r_c.data(), n);
   model_->predict_body_jacobians_batch(ws_, x_bar, u_bar, r_c, dt, data.payload, {ctx_.data(), n},
-                                       {x_next_.data(), n}, {J_.data(), n});
+                                       {x_next_.data(), n}, {J_.data(), n}, precision_);
   for (std::size_t k = 0; k < n; ++k) {
     out[k].A = J_[k].A;
     out[k].B = J_[k].B;

@@ -29,9 +29,13 @@ enum class JacobianSource { network, rigid_body };
 
 class PinnPredictor final : public Predictor {
  public:
-  // Throws InputError("pinn predictor", "jacobians", …) for rigid_body with a direct-form model.
+  // Throws InputError("pinn predictor", "jacobians", …) for rigid_body with a direct-form model
+  // and InputError("pinn predictor", "precision", …) for float32 without rigid_body.
+  // precision: the arithmetic of the network's batched forward pass over the horizon
+  // (pinn::Precision; rigid_body only, where the network is evaluated for its value alone).
   explicit PinnPredictor(std::shared_ptr<const pinn::PinnModel> model,
-                         JacobianSource jacobians = JacobianSource::network);
+                         JacobianSource jacobians = JacobianSource::network,
+                         pinn::Precision precision = pinn::Precision::float64);
 
   std::string name() const override { return "pinn"; }
   // network: A's position columns are the identity on p (Φ is translation invariant: p₀
@@ -54,10 +58,12 @@ class PinnPredictor final : public Predictor {
 
   const pinn::PinnModel& model() const noexcept { return *model_; }
   JacobianSource jacobians() const noexcept { return jacobians_; }
+  pinn::Precision precision() const noexcept { return precision_; }
 
  private:
   std::shared_ptr<const pinn::PinnModel> model_;
   JacobianSource jacobians_ = JacobianSource::network;
+  pinn::Precision precision_ = pinn::Precision::float64;
   bool needs_r_p_ = false;          // residual form with the composite payload
   mutable pinn::PinnWorkspace ws_;  // the network's scratch (linearize is logically const)
   // linearize_horizon's scratch (kMaxHorizon entries each): step contexts, predictions, Jacobians.

@@ -51,6 +51,22 @@ void activate(Activation act, Z&& z, S* slope) {
   }
 }
 
+// The activation in float (the batched float32 pass; no slopes).
+template <class Z>
+void activate_float(Activation act, Z&& z) {
+  switch (act) {
+    case Activation::relu:
+      z = z.cwiseMax(0.0f);
+      break;
+    case Activation::tanh:
+      z.array() = 1.0f - 2.0f / (1.0f + (2.0f * z.array()).exp());
+      break;
+    case Activation::silu:
+      z.array() *= (1.0f + (-z.array()).exp()).inverse();
+      break;
+  }
+}
+
 }  // namespace
 
 PinnModel PinnModel::load(const std::string& path) { return PinnModel(read_model_file(path), path); }
@@ -76,6 +92,12 @@ PinnModel::PinnModel(ModelFile model, const std::string& source) : file_(std::mo
   b_[0] -= W_[0] * mu_in;
   W_[n - 1] = sd_out.asDiagonal() * W_[n - 1];
   b_[n - 1] = sd_out.cwiseProduct(b_[n - 1]) + mu_out;
+  W32_.resize(n);
+  b32_.resize(n);
+  for (std::size_t l = 0; l < n; ++l) {
+    W32_[l] = W_[l].cast<float>();
+    b32_[l] = b_[l].cast<float>();
+  }
 }
 
 PinnWorkspace::PinnWorkspace(const PinnModel& model) {
@@ -93,6 +115,10 @@ PinnWorkspace::PinnWorkspace(const PinnModel& model) {
   h_batch.resize(L);
   for (int l = 0; l < L; ++l) h_batch[l].setZero(model.W_[l].rows(), kMaxBatch);
   rate_batch.setZero(kNumOutputs, kMaxBatch);
+  phi_batch32.setZero(model.file().num_features(), kMaxBatch);
+  h_batch32.resize(L);
+  for (int l = 0; l < L; ++l) h_batch32[l].setZero(model.W_[l].rows(), kMaxBatch);
+  rate_batch32.setZero(kNumOutputs, kMaxBatch);
   M0.setZero(kNumOutputs, H);
   M1.setZero(kNumOutputs, H);
   G.setZero();
@@ -152,8 +178,25 @@ void PinnModel::forward(PinnWorkspace& ws, bool keep_slopes) const noexcept {
   ws.rate += b_[L];
 }
 
-void PinnModel::forward_batch(PinnWorkspace& ws, int n) const noexcept {
+void PinnModel::forward_batch(PinnWorkspace& ws, int n, Precision precision) const noexcept {
   const int L = hidden_layers();
+  if (precision == Precision::float32) {
+    ws.phi_batch32.leftCols(n) = ws.phi_batch.leftCols(n).cast<float>();
+    for (int l = 0; l < L; ++l) {
+      auto Z = ws.h_batch32[l].leftCols(n);
+      if (l == 0)
+        Z.noalias() = W32_[0] * ws.phi_batch32.leftCols(n);
+      else
+        Z.noalias() = W32_[l] * ws.h_batch32[l - 1].leftCols(n);
+      Z.colwise() += b32_[l];
+      activate_float(file_.activation, Z);
+    }
+    auto R = ws.rate_batch32.leftCols(n);
+    R.noalias() = W32_[L] * ws.h_batch32[L - 1].leftCols(n);
+    R.colwise() += b32_[L];
+    ws.rate_batch.leftCols(n) = R.cast<double>();
+    return;
+  }
   for (int l = 0; l < L; ++l) {
     auto Z = ws.h_batch[l].leftCols(n);
     if (l == 0)
@@ -207,12 +250,12 @@ State PinnModel::predict_body_jacobians(PinnWorkspace& ws, const State& x0, cons
 void PinnModel::predict_body_jacobians_batch(PinnWorkspace& ws, std::span<const State> x0, std::span<const Input> u,
                                              std::span<const FootVecs> r_c, double T, const dynamics::Payload& w,
                                              std::span<const StepContext> ctx, std::span<State> x,
-                                             std::span<PinnJacobians> J) const noexcept {
+                                             std::span<PinnJacobians> J, Precision precision) const noexcept {
   if (file_.form != ModelForm::residual) return;
   const int n = static_cast<int>(std::min<std::size_t>(x0.size(), kMaxBatch));
   const int F = file_.num_features();
   for (int k = 0; k < n; ++k) ws.phi_batch.col(k) = features(x0[k], u[k], r_c[k], T, w, ctx[k]).head(F);
-  forward_batch(ws, n);
+  forward_batch(ws, n, precision);
   for (int k = 0; k < n; ++k) {
     dynamics::Payload w_body;
     const dynamics::SrbModel& body = residual_body(ws, w, ctx[k], w_body);

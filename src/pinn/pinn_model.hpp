@@ -16,8 +16,10 @@
 // physics loss: paper — through ω̂; composite — as the rigid body of the robot and the payload
 // of mass m̂_p at r̂_p) to the network's term, and its exact discrete Jacobians to the network's.
 //
-// Arithmetic is double precision throughout (weights stored as double; the float32
-// libtorch network they come from agrees to ~1e-7 relative). Constant model + mutable
+// Arithmetic is double precision (weights stored as double; the float32 libtorch network they
+// come from agrees to ~1e-7 relative), except the batched forward pass with
+// Precision::float32, which runs the layers on float copies of the folded weights (docs/pinn.md,
+// "float32 inference"). Constant model + mutable
 // workspace: PinnModel is immutable after construction and may be shared; each thread uses
 // its own PinnWorkspace. predict*/rollout allocate nothing, do no I/O and never throw.
 // With ReLU the map is piecewise linear in the inputs: the Jacobians are those of the
@@ -55,6 +57,11 @@ class PinnWorkspace;
 // Most points of one batched call (predict_body_jacobians_batch); ≥ the MPC's kMaxHorizon.
 inline constexpr int kMaxBatch = 64;
 
+// Arithmetic of the network's layers in the batched forward pass: float64 (the default), or
+// float32 (the features and the network's rates converted at the ends; the SRB step and its
+// Jacobians stay double). docs/pinn.md "float32 inference" has the measured accuracy and time.
+enum class Precision { float64, float32 };
+
 class PinnModel {
  public:
   // Reads and validates the model file (throws InputError naming file and object).
@@ -88,11 +95,13 @@ class PinnModel {
   // entries each): the network's layers as one matrix product each for all n points (the
   // MPC's horizon), the SRB steps one by one. Equal to n calls of predict_body_jacobians up to
   // the rounding of the products' summation order (docs/pinn.md). Residual form only; a
-  // direct-form model leaves x and J untouched (the caller checks form()).
+  // direct-form model leaves x and J untouched (the caller checks form()). `precision`: the
+  // layers' arithmetic (Precision; float32 differs from float64 by the float rounding).
   void predict_body_jacobians_batch(PinnWorkspace& ws, std::span<const State> x0, std::span<const Input> u,
                                     std::span<const FootVecs> r_c, double T, const dynamics::Payload& w,
                                     std::span<const StepContext> ctx, std::span<State> x,
-                                    std::span<PinnJacobians> J) const noexcept;
+                                    std::span<PinnJacobians> J,
+                                    Precision precision = Precision::float64) const noexcept;
   // Open-loop horizon of N = x.size() steps of length T: x[k] = Φ(x[k−1], u[k], r_c[k], T, w, ctx[k])
   // with x[−1] = x0. u and r_c hold N entries each, ctx N or none (the default context). If J
   // is non-empty (N entries), J[k] gets the one-step Jacobians at (x[k−1], u[k]) (the MPC
@@ -110,10 +119,12 @@ class PinnModel {
  private:
   friend class PinnWorkspace;
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using RowMatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   // Rates g(φ) = μ_out + σ_out ⊙ N((φ − μ_in)/σ_in); keeps per-layer activation slopes in ws.
   void forward(PinnWorkspace& ws, bool keep_slopes) const noexcept;
-  // The same for the first n columns of ws.phi_batch into ws.rate_batch (no slopes).
-  void forward_batch(PinnWorkspace& ws, int n) const noexcept;
+  // The same for the first n columns of ws.phi_batch into ws.rate_batch (no slopes), in the
+  // given arithmetic (float32: through ws's float buffers and W32_, b32_).
+  void forward_batch(PinnWorkspace& ws, int n, Precision precision) const noexcept;
   // x += Q(ψ₀) T·rate: the network's term (rate: a forward pass's output), mapped to the world.
   static void add_network_term(const Eigen::Matrix<double, kNumOutputs, 1>& rate, const State& x0, double T,
                                State& x) noexcept;
@@ -128,6 +139,9 @@ class PinnModel {
   // the last layer returns rates in units of x per s.
   std::vector<RowMat> W_;
   std::vector<Eigen::VectorXd> b_;
+  // The same folded layers rounded to float (Precision::float32).
+  std::vector<RowMatF> W32_;
+  std::vector<Eigen::VectorXf> b32_;
 };
 
 // Preallocated buffers of one evaluation (sized from the model; reusable for any point).
@@ -146,6 +160,10 @@ class PinnWorkspace {
   Eigen::MatrixXd phi_batch;
   std::vector<Eigen::MatrixXd> h_batch;
   Eigen::MatrixXd rate_batch;
+  // Their float counterparts (Precision::float32).
+  Eigen::MatrixXf phi_batch32;
+  std::vector<Eigen::MatrixXf> h_batch32;
+  Eigen::MatrixXf rate_batch32;
   PinnModel::RowMat M0, M1;             // 12 × width reverse-mode sweeps
   Eigen::Matrix<double, kNumOutputs, kMaxFeatures, Eigen::RowMajor> G;  // ∂rate/∂φ (first num_features() columns)
   // Residual form: the composite body of (body_m kg, body_r m) and the SRB step's Jacobians.

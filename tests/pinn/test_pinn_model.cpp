@@ -388,6 +388,50 @@ TEST_P(PinnModelOptions, BodyJacobiansAreTheSrbStepsAndTheBatchIsTheSingleEvalua
   }
 }
 
+// The float32 batch: the same J (the SRB step's, double), the network's term to float rounding
+// (relative to the term's own size), allocation-free; a direct-form model is left untouched.
+TEST_P(PinnModelOptions, Float32BatchIsTheFloat64BatchToFloatRounding) {
+  if (GetParam().form != ModelForm::residual) return;
+  for (Activation act : {Activation::relu, Activation::tanh, Activation::silu}) {
+    const PinnModel model(model_file(4, 96, act, 33));
+    PinnWorkspace ws(model);
+    Sampler s(34);
+    constexpr int N = 10;
+    std::vector<State> x0(N), x64(N), x32(N);
+    std::vector<Input> u(N);
+    std::vector<FootVecs> r(N);
+    std::vector<StepContext> c(N);
+    std::vector<PinnJacobians> J64(N), J32(N);
+    const Point p = random_point(s);
+    for (int k = 0; k < N; ++k) {
+      x0[k] = s.state();
+      u[k] = s.forces(900.0, x0[k](sx::theta + 2));
+      r[k] = s.feet(x0[k](sx::theta + 2));
+      c[k] = random_context(s);
+    }
+    model.predict_body_jacobians_batch(ws, x0, u, r, p.T, p.w, c, x64, J64, Precision::float64);
+    {
+      test_support::AllocationCounter counter;
+      model.predict_body_jacobians_batch(ws, x0, u, r, p.T, p.w, c, x32, J32, Precision::float32);
+      EXPECT_EQ(counter.count(), 0);
+    }
+    ModelFile fd = model.file();
+    fd.form = ModelForm::direct;
+    const PinnModel direct(fd);
+    PinnWorkspace wd(direct);
+    for (int k = 0; k < N; ++k) {
+      EXPECT_EQ(J32[k].A, J64[k].A);
+      EXPECT_EQ(J32[k].B, J64[k].B);
+      // The network's term of step k (the direct model of the same weights minus x₀).
+      const double term = max_abs(direct.predict(wd, x0[k], u[k], r[k], p.T, p.w, c[k]) - x0[k]);
+      ASSERT_GT(term, 0.0);
+      const double rel = max_abs(x32[k] - x64[k]) / term;
+      EXPECT_LT(rel, 1e-5) << activation_name(act) << " " << k;
+      EXPECT_GT(max_abs(x32[k] - x64[k]), 0.0) << "float32 must round somewhere";
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     All, PinnModelOptions,
     ::testing::Values(Options{"contact", ModelForm::direct, true, dynamics::PayloadModel::paper},
