@@ -24,6 +24,9 @@ struct ControllerTelemetry {
   // s, time at which the payload estimate settled (e ≤ e_threshold, docs/ident.md); < 0 if it
   // has not (yet) or the controller does not identify.
   double identification_settled_s = -1.0;
+  // s, the last payload change detected during the trot by a continuous identification
+  // (docs/ident.md "Continuous identification during the trot"); < 0 if none.
+  double identification_change_s = -1.0;
 };
 
 class Controller {

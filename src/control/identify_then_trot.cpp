@@ -71,6 +71,7 @@ void IdentifyThenTrot::fill_telemetry(ControllerTelemetry& t) const noexcept {
   const bool id = phase_runs();
   t.identification_done = id && identification_.identifier().done();
   t.identification_settled_s = id ? identification_.identifier().settled_time() : -1.0;
+  t.identification_change_s = id ? identification_.identifier().change_time() : -1.0;
 }
 
 }  // namespace pinnpc::control

@@ -31,6 +31,8 @@ class IdentifyingController : public Controller {
   // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
   void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
   bool trotting() const { return phase_.trotting(); }
+  // The payload phase (its identifier: the running estimate, change detection).
+  const IdentifyThenTrot& payload_phase() const { return phase_; }
   // s, the gait's start (stand_time after the hand-over); valid once trotting()
   double trot_start_time() const { return legs_.gait().start_time(); }
 

@@ -52,6 +52,9 @@ control::IdentificationControllerSettings identification_settings(const Scenario
   s.ident.max_time = sc.identification.max_time;
   s.ident.e_threshold = sc.identification.e_threshold;
   s.ident.continuous = sc.identification.continuous;
+  // The continuous estimate's mass window is one gait period (docs/ident.md); gait period ∈
+  // [0.1, 2] s is within the window's range.
+  s.ident.trot_mass.window = sc.gait.period;
   return s;
 }
 
@@ -68,6 +71,8 @@ nlohmann::json identification_metrics(const sim::PayloadSpec& truth, const contr
   id["converged_s"] =
       tel.identification_settled_s >= 0.0 ? nlohmann::json(tel.identification_settled_s) : nlohmann::json(nullptr);
   id["done"] = tel.identification_done;
+  id["change_detected_s"] =
+      tel.identification_change_s >= 0.0 ? nlohmann::json(tel.identification_change_s) : nlohmann::json(nullptr);
   return id;
 }
 

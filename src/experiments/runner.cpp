@@ -25,7 +25,7 @@ constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw
                                          "vx", "vy", "vz", "wx", "wy", "wz"};
 
 // One log row, fixed layout (see docs/outputs.md).
-constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6;
+constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6 + 3;
 
 std::string log_header() {
   std::ostringstream h;
@@ -41,12 +41,13 @@ std::string log_header() {
   for (int l = 0; l < 4; ++l) h << ",stance_" << kLegNames[l];
   h << ",mass_est,offset_est_x,offset_est_y,offset_est_z,mass_true,mpc_ms";
   h << ",est_px,est_py,est_pz,est_vx,est_vy,est_vz";
+  h << ",offset_true_x,offset_true_y,offset_true_z";
   return h.str();
 }
 
 // The log row of one tick.
 std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, const control::ControllerTelemetry& tel,
-                                     const Vec12& tau, double payload_mass_kg) {
+                                     const Vec12& tau, const sim::PayloadSpec& payload) {
   std::array<double, kLogCols> row{};
   int c = 0;
   row[c++] = m.t;
@@ -61,10 +62,11 @@ std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, 
   for (int l = 0; l < 4; ++l) row[c++] = tel.stance[l] ? 1.0 : 0.0;
   row[c++] = tel.mass_est_kg;
   for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
-  row[c++] = payload_mass_kg;
+  row[c++] = payload.mass_kg;
   row[c++] = tel.mpc_ms;
   for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::p + i);
   for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::v + i);
+  for (int a = 0; a < 3; ++a) row[c++] = payload.com_offset_B[a];
   return row;
 }
 
@@ -128,7 +130,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     }
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
-    if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload().mass_kg));
+    if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
     if (video) video->record_if_due();
     return LoopControl::next;
   });

@@ -35,6 +35,17 @@ void IdentificationSettings::validate() const {
   require(std::isfinite(min_payload_mass) && min_payload_mass > 0.0, "min_payload_mass", "a mass > 0 kg",
           min_payload_mass);
   require(std::isfinite(offset_z) && std::abs(offset_z) <= 1.0, "offset_z", "a height within ±1 m", offset_z);
+  trot_mass.validate();
+  require(std::isfinite(trot_calibration_delay) && trot_calibration_delay >= 0.0, "trot_calibration_delay",
+          "a time ≥ 0 s", trot_calibration_delay);
+  require(std::isfinite(trot_calibration_time) && trot_calibration_time > 0.0, "trot_calibration_time", "a time > 0 s",
+          trot_calibration_time);
+  require(std::isfinite(change_threshold) && change_threshold > 0.0, "change_threshold", "a mass > 0 kg",
+          change_threshold);
+  require(std::isfinite(reconverge_gain) && reconverge_gain >= 1.0, "reconverge_gain", "a factor ≥ 1",
+          reconverge_gain);
+  require(std::isfinite(reconverge_time) && reconverge_time >= 0.0, "reconverge_time", "a time ≥ 0 s",
+          reconverge_time);
 }
 
 Vec3 offset_from_payload_p(const Vec3& p, double m_p, const Mat3& R, const Mat3& I_W, const Vec3& com_B,
@@ -62,6 +73,7 @@ PayloadIdentifier::PayloadIdentifier(const RobotDescription& robot, const Identi
       inertia_B_(robot.inertia_B),
       com_B_(robot.com_B),
       mass_(robot.mass_total, settings.mass),
+      trot_mass_(robot.mass_total, settings.trot_mass),
       torque_(settings.law) {
   settings_.validate();
   if (!(inertia_B_.allFinite() && std::abs(inertia_B_.determinant()) > 0.0))
@@ -98,6 +110,65 @@ void PayloadIdentifier::reset(const RobotMeasurement& m) noexcept {
   z_est_.setZero();
   e_ = std::numeric_limits<double>::infinity();
   offset_B_.setZero();
+  trot_ = calibrated_ = false;
+  t_end_ = m_end_ = cal_sum_ = bias_ = m_trot_ = m_acc_ = 0.0;
+  cal_n_ = 0;
+  change_time_ = boost_until_ = -1.0;
+  trot_mass_.reset();
+  torque_.set_gain(settings_.law.K);
+}
+
+double PayloadIdentifier::payload_mass() const noexcept {
+  if (!trot_) return mass_.payload_mass();
+  return calibrated_ ? m_trot_ : m_end_;
+}
+
+void PayloadIdentifier::start_trot(double t) noexcept {
+  trot_ = true;
+  calibrated_ = false;
+  t_end_ = t;
+  m_end_ = m_acc_ = m_trot_ = mass_.payload_mass();
+  cal_sum_ = 0.0;
+  cal_n_ = 0;
+  bias_ = 0.0;
+  trot_mass_.reset();
+}
+
+void PayloadIdentifier::update_trot(double t, double sum_Fz, double f_z, double dt, bool counted) noexcept {
+  if (boost_until_ >= 0.0 && t >= boost_until_ - 1e-9) {  // re-converged: back to K
+    torque_.set_gain(settings_.law.K);
+    boost_until_ = -1.0;
+    m_acc_ = m_trot_;
+  }
+  if (counted) trot_mass_.update(sum_Fz, f_z, dt, settings_.mass.min_specific_force);
+  if (!trot_mass_.block_completed() || !trot_mass_.full()) return;
+  const double raw = trot_mass_.payload_mass();
+  const double since = t - t_end_;
+  if (!calibrated_) {
+    if (std::abs(raw - m_end_) > settings_.change_threshold) {
+      calibrated_ = true;  // a change during the calibration: no bias, follow at once
+      bias_ = 0.0;
+    } else if (since >= settings_.trot_calibration_delay + settings_.trot_calibration_time - 1e-9) {
+      calibrated_ = true;
+      bias_ = cal_n_ > 0 ? cal_sum_ / cal_n_ - m_end_ : 0.0;
+    } else {
+      if (since >= settings_.trot_calibration_delay - 1e-9) {
+        cal_sum_ += raw;
+        ++cal_n_;
+      }
+      return;
+    }
+  }
+  m_trot_ = raw - bias_;
+  if (boost_until_ < 0.0 && std::abs(m_trot_ - m_acc_) > settings_.change_threshold) {
+    change_time_ = t;
+    if (settings_.reconverge_time > 0.0) {
+      torque_.set_gain(settings_.reconverge_gain * settings_.law.K);
+      boost_until_ = t + settings_.reconverge_time;
+    } else {
+      m_acc_ = m_trot_;
+    }
+  }
 }
 
 void PayloadIdentifier::update(const RobotMeasurement& m) noexcept {
@@ -109,18 +180,21 @@ void PayloadIdentifier::update(const RobotMeasurement& m) noexcept {
   measure_terms(m);
   int counted = 0;
   for (bool c : forces_.counted) counted += c ? 1 : 0;
+  const double sum_Fz = forces_.sum().z(), f_z = (R_WB_ * m.imu_acc).z();
+  if (trot_) update_trot(m.t, sum_Fz, f_z, dt, counted > 0);
   if (counted > 0) {
-    mass_.update(forces_.sum().z(), (R_WB_ * m.imu_acc).z(), dt);
+    mass_.update(sum_Fz, f_z, dt);
     torque_.update(u_, k_, omega_W_, dt);
   } else {
     support_since_ = m.t;
   }
   update_offset();
   update_settling(m.t, dt);
+  if (done_ && settings_.continuous && !trot_) start_trot(m.t);
 }
 
 void PayloadIdentifier::update_offset() noexcept {
-  const double m_p = mass_.payload_mass();
+  const double m_p = payload_mass();
   if (!(m_p >= settings_.min_payload_mass)) {
     offset_B_.setZero();
     return;

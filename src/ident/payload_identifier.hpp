@@ -18,7 +18,18 @@
 // e = ‖I_W ẑ‖ ≤ e_threshold (N·m) and |Δm̂_p| ≤ mass_threshold — or at t − t₀ = max_time. ẑ, the estimate's remaining error,
 // follows from ż = −K z: two means of p̂ + Ψ one window T apart differ by z (1 − e^{K T}).
 // After the phase the estimates are frozen unless settings.continuous (then they keep
-// following the measurements, e.g. a payload change during the trot).
+// following the measurements, e.g. a payload change during the trot; docs/ident.md
+// "Continuous identification during the trot"):
+//   mass  the ratio over one gait period (WindowMassEstimator, trot_mass.window) instead of
+//         the 0.2 s low-pass, minus a bias b calibrated once against the phase's estimate m_end:
+//         b = mean of the window estimate over [t_end + trot_calibration_delay,
+//         + trot_calibration_time] − m_end (the payload assumed unchanged there; until then
+//         m̂_p = m_end). If the window estimate leaves m_end by more than change_threshold
+//         during the calibration, it stops with b = 0 (a change; the estimate follows at once).
+//   change detection: once calibrated, |m̂_p − m_acc| > change_threshold (m_acc: the estimate
+//         accepted at the hand-over or at the end of the last re-convergence) is a payload
+//         change at that tick: the update law's gain becomes reconverge_gain × K for
+//         reconverge_time (p̂ + Ψ continuous across the switches), then K again and m_acc = m̂_p.
 //
 // Offset (m, torso frame, from the torso origin): from I_W p̂ = (R r) × (−m̂_p g e_z) with
 // r = offset − com_B. Only the components of R r across gravity are identifiable from the
@@ -44,6 +55,13 @@ struct IdentificationSettings {
   double min_payload_mass = 1.0;  // kg, below this m̂_p the offset is reported as 0, > 0
   double offset_z = 0.0;        // m, payload CoM height assumed in the offset (torso frame)
   bool continuous = false;      // keep estimating after the phase (beyond the paper)
+  // Continuous identification during the trot (above); only used with continuous.
+  WindowMassSettings trot_mass;           // the gait-period window of the mass estimate
+  double trot_calibration_delay = 1.0;    // s after the phase end: the calibration starts, ≥ 0
+  double trot_calibration_time = 0.8;     // s, its length (two 0.4 s gait periods), > 0
+  double change_threshold = 3.0;          // kg, |m̂_p − m_acc| that is a payload change, > 0
+  double reconverge_gain = 3.0;           // × K after a change, ≥ 1 (1: no faster re-convergence)
+  double reconverge_time = 1.0;           // s, how long, ≥ 0
   // Throws InputError("", "identification.<field>", "expected …, got …").
   void validate() const;
 };
@@ -78,7 +96,16 @@ class PayloadIdentifier {
   double settled_time() const noexcept { return settled_time_; }  // s (absolute), < 0 if not
   double done_time() const noexcept { return done_time_; }        // s (absolute), < 0 if not
 
-  double payload_mass() const noexcept { return mass_.payload_mass(); }  // kg, m̂_p
+  // kg, m̂_p: the low-pass ratio during the phase; with continuous after it, the trot's
+  // calibrated window estimate (m_end until calibrated).
+  double payload_mass() const noexcept;
+  // Continuous identification during the trot: the mass bias b subtracted (kg; 0 until
+  // calibrated or when the calibration stopped at a change), whether it was calibrated, and
+  // the time of the last detected payload change (s, absolute; < 0 if none).
+  double trot_mass_bias() const noexcept { return bias_; }
+  bool trot_calibrated() const noexcept { return calibrated_; }
+  double change_time() const noexcept { return change_time_; }
+  bool reconverging() const noexcept { return boost_until_ >= 0.0; }
   Vec3 payload_p() const noexcept { return torque_.estimate(); }         // rad/s², world, p̂ + Ψ
   // N·m, world: I_W (p̂ + Ψ), the estimated moment of the payload's weight about the CoM.
   Vec3 payload_moment() const noexcept { return inertia_W_ * torque_.estimate(); }
@@ -100,6 +127,8 @@ class PayloadIdentifier {
   void measure_terms(const RobotMeasurement& m) noexcept;
   void update_settling(double t, double dt) noexcept;
   void update_offset() noexcept;
+  void start_trot(double t) noexcept;
+  void update_trot(double t, double sum_Fz, double f_z, double dt, bool counted) noexcept;
 
   IdentificationSettings settings_;
   double robot_mass_ = 0.0;
@@ -108,6 +137,7 @@ class PayloadIdentifier {
   double gravity_ = kGravity;
 
   MassEstimator mass_;
+  WindowMassEstimator trot_mass_;
   TorqueEstimator torque_;
   FootForces forces_;
   Mat3 R_WB_ = Mat3::Identity(), inertia_W_ = Mat3::Identity(), inertia_W_inv_ = Mat3::Identity();
@@ -126,6 +156,14 @@ class PayloadIdentifier {
   double acc_m_ = 0.0, acc_t_ = 0.0, acc_t0_ = 0.0;  // sums over the open block; its start time
   Vec3 z_est_ = Vec3::Zero();
   double e_ = 0.0;
+
+  // Continuous identification during the trot.
+  bool trot_ = false, calibrated_ = false;
+  double t_end_ = 0.0, m_end_ = 0.0;       // s, kg: the phase end and its estimate
+  double cal_sum_ = 0.0;                   // kg, Σ of the window estimates in the calibration
+  int cal_n_ = 0;
+  double bias_ = 0.0, m_trot_ = 0.0, m_acc_ = 0.0;  // kg
+  double change_time_ = -1.0, boost_until_ = -1.0;  // s (absolute), < 0: none
 };
 
 }  // namespace pinnpc::ident

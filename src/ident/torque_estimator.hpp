@@ -46,9 +46,14 @@ class TorqueEstimator {
   // velocity at the end of the step. Allocation-free, never throws.
   void update(const Vec3& u, const Vec3& k, const Vec3& x22_next, double dt) noexcept;
 
+  // Changes the update gain K (1/s, > 0 per axis) keeping the estimate p̂ + K x₂₂ unchanged
+  // (p̂ moves by (K_old − K) x₂₂). Allocation-free.
+  void set_gain(const Vec3& K) noexcept;
+  const Vec3& gain() const noexcept { return K_; }
+
   const Vec3& p_hat() const noexcept { return p_hat_; }  // the internal state p̂ (rad/s²)
   // rad/s², the estimate of p: p̂ + Ψ = p̂ + K x₂₂.
-  Vec3 estimate() const noexcept { return p_hat_ + settings_.K.cwiseProduct(x22_); }
+  Vec3 estimate() const noexcept { return p_hat_ + K_.cwiseProduct(x22_); }
 
   // rad/s², the auxiliary control law u = −k − (p̂ + Ψ) − W x₂₂ + V r with r = −(x₂₂ + W e₁),
   // e1 (rad) the orientation error, x22 (rad/s) the angular velocity, k (rad/s²) the legs'
@@ -57,6 +62,7 @@ class TorqueEstimator {
 
  private:
   AdaptiveLawSettings settings_;
+  Vec3 K_ = Vec3::Constant(1.7);  // 1/s, the gain in use (settings.K unless set_gain())
   Vec3 p_hat_ = Vec3::Zero();
   Vec3 x22_ = Vec3::Zero();
 };

@@ -7,6 +7,8 @@
 #include <cstdlib>
 
 #include "hand_over_run.hpp"
+#include "payload_change_run.hpp"
+#include "control/tuned_defaults.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/acql_controller.hpp"
@@ -156,6 +158,48 @@ TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot)
   EXPECT_NEAR(r.mass_at[2], 50.0, 0.05 * 50.0);
   EXPECT_LT(r.rmse_pos, 0.04);
   EXPECT_LT(r.rmse_ori, 0.04);
+}
+
+// The issue's payload changes mid-trot with the tuned acql and identification continuous:
+// 50 kg (0.05, 0) → 100 kg (−0.03, 0.02) and 100 kg → 25 kg at t = 4.5 s, run to 6.5 s. The mass
+// estimate is within 5 % from ≤ 2 s after the change to the end, the change is detected, the
+// new weight moment reaches the desired wrench, and the trot goes on. Measured (branch contid,
+// this test's printout): within 5 % after 0.370 s / 0.400 s (up / down); RMSE before the change
+// 4.55 / 5.29 mm and 9.15 / 15.44 mrad, after it 6.15 / 1.42 mm and 16.49 / 3.25 mrad; the
+// RMSE bounds are 1.5× those.
+TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {
+  for (const test_util::PayloadChangeCase& pc : {test_util::kChangeUp, test_util::kChangeDown}) {
+    const bool up = pc.mass_after_kg > pc.mass_before_kg;
+    AcqlSettings st = control::default_acql_settings();
+    st.payload.identification.ident.continuous = true;
+    test_support::Robot rig(2.95, pc.mass_before_kg, pc.offset_before_B);
+    AcqlController c(rig.sim.description(), st);
+    const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5);
+    std::printf("acql %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset error "
+                "%.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
+                pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
+                1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
+                1e3 * r.rmse_ori_after);
+    EXPECT_FALSE(r.fell) << pc.mass_after_kg;
+    EXPECT_GE(r.mass_within_s, 0.0) << pc.mass_after_kg;
+    EXPECT_LE(r.mass_within_s, 2.0) << pc.mass_after_kg;
+    EXPECT_GT(r.change_detected_s, 4.5) << pc.mass_after_kg;
+    EXPECT_LT(r.change_detected_s, 4.5 + 0.5) << pc.mass_after_kg;
+    EXPECT_LT(r.offset_error_end_m, 0.005) << pc.mass_after_kg;
+    // The new estimate is the one the wrench uses: the controller's moment of the payload's weight
+    // against the truth's at the current attitude, within the moment of the 5 mm offset bound
+    // (m_p g · 5 mm).
+    const RobotMeasurement& m = rig.sim.measure();
+    const Vec3 tau_true = (m.quat_WB.toRotationMatrix() * (pc.offset_after_B - rig.sim.description().com_B))
+                              .cross(Vec3(0.0, 0.0, -pc.mass_after_kg * kGravity));
+    EXPECT_NEAR(c.payload_mass(), pc.mass_after_kg, 0.05 * pc.mass_after_kg);
+    EXPECT_LT((c.payload_moment_W() - tau_true).head<2>().norm(), pc.mass_after_kg * kGravity * 0.005)
+        << c.payload_moment_W().transpose() << " vs " << tau_true.transpose();
+    EXPECT_LT(r.rmse_pos_before, 1.5 * (up ? 0.00455 : 0.00529));
+    EXPECT_LT(r.rmse_pos_after, 1.5 * (up ? 0.00615 : 0.00142));
+    EXPECT_LT(r.rmse_ori_before, 1.5 * (up ? 0.00915 : 0.01544));
+    EXPECT_LT(r.rmse_ori_after, 1.5 * (up ? 0.01649 : 0.00325));
+  }
 }
 
 TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {

@@ -4,7 +4,10 @@
 // settings validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "hand_over_run.hpp"
+#include "payload_change_run.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/opi_pinnpc_controller.hpp"
@@ -104,6 +107,59 @@ TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   EXPECT_GT(r.mpc_updates, 1000);
   EXPECT_EQ(r.mpc_failures, 0);
   EXPECT_EQ(r.qp_failures, 0);
+}
+
+// The issue's payload changes mid-trot with the shipped opi-pinnpc (default PINN, tuned) and
+// identification continuous: 50 kg (0.05, 0) → 100 kg (−0.03, 0.02) and 100 kg → 25 kg at
+// t = 4.5 s, run to 6.5 s. The mass estimate is within 5 % from ≤ 2 s after the change to the
+// end, the change is detected, the new ω̂ is the NMPC's (mass and p̂ in its horizon data, what
+// the PINN and its rigid-body step predict with) and the trot goes on. Measured (branch contid,
+// this test's printout): within 5 % after 0.360 s / 0.400 s (up / down); RMSE before the change
+// 1.94 / 0.74 mm and 0.85 / 0.85 mrad, after it 5.27 / 1.00 mm and 3.50 / 0.59 mrad; the RMSE
+// bounds are 1.5× those.
+TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {
+  const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kDefaultPinn));
+  for (const test_util::PayloadChangeCase& pc : {test_util::kChangeUp, test_util::kChangeDown}) {
+    const bool up = pc.mass_after_kg > pc.mass_before_kg;
+    control::OpiPinnpcSettings st = control::default_opi_pinnpc_settings(control::NmpcModel::pinn);
+    st.payload.identification.ident.continuous = true;
+    test_support::Robot rig(2.95, pc.mass_before_kg, pc.offset_before_B);
+    const RobotDescription& d = rig.sim.description();
+    OpiPinnpcController c(d, st, std::make_shared<const mpc::PinnPredictor>(model, mpc::JacobianSource::rigid_body));
+    // At every MPC update after the change: the horizon's payload is the running estimate.
+    double worst_data_gap = 0.0;
+    const auto check = [&](const experiments::LoopTick& t) {
+      if (t.m.t > 4.5 && t.telemetry.mpc_ms >= 0.0)
+        worst_data_gap = std::max(worst_data_gap, std::abs(c.mpc().data().payload(0) - t.telemetry.mass_est_kg));
+    };
+    const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5, check);
+    std::printf("opi-pinnpc %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset "
+                "error %.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
+                pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
+                1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
+                1e3 * r.rmse_ori_after);
+    EXPECT_FALSE(r.fell) << pc.mass_after_kg;
+    EXPECT_GE(r.mass_within_s, 0.0) << pc.mass_after_kg;
+    EXPECT_LE(r.mass_within_s, 2.0) << pc.mass_after_kg;
+    EXPECT_GT(r.change_detected_s, 4.5) << pc.mass_after_kg;
+    EXPECT_LT(r.change_detected_s, 4.5 + 0.5) << pc.mass_after_kg;
+    EXPECT_LT(r.offset_error_end_m, 0.005) << pc.mass_after_kg;
+    EXPECT_EQ(worst_data_gap, 0.0);  // the MPC's m_p is the estimate of that tick
+    // The NMPC's payload parameters against the truth's ω at the attitude of its last update.
+    const mpc::HorizonData& hd = c.mpc().data();
+    const dynamics::SrbModel srb(dynamics::srb_params_from_robot(d));
+    const Vec3 rpy = c.telemetry().x.segment<3>(sx::theta);
+    const Vec3 p_true = srb.payload_params(rpy, pc.mass_after_kg, pc.offset_after_B - d.com_B).tail<3>();
+    EXPECT_NEAR(hd.payload(0), pc.mass_after_kg, 0.05 * pc.mass_after_kg);
+    EXPECT_LT((hd.payload.tail<3>() - p_true).norm(), 0.1 * std::max(1.0, p_true.norm()))
+        << hd.payload.tail<3>().transpose() << " vs " << p_true.transpose();
+    EXPECT_LT(r.rmse_pos_before, 1.5 * (up ? 0.00194 : 0.00074));
+    EXPECT_LT(r.rmse_pos_after, 1.5 * (up ? 0.00527 : 0.00100));
+    EXPECT_LT(r.rmse_ori_before, 1.5 * 0.00085);
+    EXPECT_LT(r.rmse_ori_after, 1.5 * (up ? 0.00350 : 0.00059));
+    EXPECT_EQ(c.mpc_failures(), 0);
+    EXPECT_EQ(c.qp_failures(), 0);
+  }
 }
 
 // Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm

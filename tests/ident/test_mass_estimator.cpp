@@ -1,6 +1,7 @@
 // The mass estimator of the vertical dynamics (ident/mass_estimator.hpp) on synthetic data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -69,5 +70,60 @@ TEST(MassEstimator, SettingsAreValidated) {
   EXPECT_THROW(MassEstimator(-1.0), InputError);
   s = MassEstimatorSettings{};
   s.min_specific_force = -1.0;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
+// The gait-period window (continuous identification during the trot): a force and an
+// acceleration that carry a periodic part of the window's period — here the legs' reaction
+// m_leg a_rel(t) with zero mean, which the ratio of low-passed signals leaves as a ripple — give
+// the payload exactly once a full window has been summed; a step of the payload is fully in the
+// estimate one window after it.
+TEST(WindowMassEstimator, OnePeriodWindowRemovesTheGaitsRippleAndFollowsAStepInOneWindow) {
+  using pinnpc::ident::WindowMassEstimator;
+  using pinnpc::ident::WindowMassSettings;
+  WindowMassSettings s;
+  s.window = 0.4;
+  WindowMassEstimator est(50.0, s);
+  MassEstimator lp(50.0);
+  const double dt = 1e-3, kTwoPi = 2.0 * 3.14159265358979323846;
+  const auto f_z = [&](int k) { return kGravity + 2.0 * std::sin(kTwoPi * k * dt / 0.2); };  // 5 Hz, m/s²
+  const auto a_rel = [&](int k) { return 30.0 * std::cos(kTwoPi * k * dt / 0.2 + 0.3); };   // N: zero mean
+  double lp_ripple = 0.0;
+  for (int k = 0; k < 1200; ++k) {
+    est.update(150.0 * f_z(k) + a_rel(k), f_z(k), dt, 2.0);
+    lp.update(150.0 * f_z(k) + a_rel(k), f_z(k), dt);
+    if (k >= 800) lp_ripple = std::max(lp_ripple, std::abs(lp.payload_mass() - 100.0));
+    if (k >= 399) {
+      ASSERT_TRUE(est.full()) << k;
+      ASSERT_NEAR(est.payload_mass(), 100.0, 1e-9) << k;
+    }
+  }
+  EXPECT_GT(lp_ripple, 0.1);  // what the window removes: the 0.2 s low-pass's ripple (kg)
+  // Step 100 → 25 kg at k = 1200: the window's estimate reaches 25 kg one window (400 ticks) later.
+  for (int k = 1200; k < 1700; ++k) {
+    est.update(75.0 * f_z(k) + a_rel(k), f_z(k), dt, 2.0);
+    if (k >= 1599) ASSERT_NEAR(est.payload_mass(), 25.0, 1e-9) << k;
+    if (k >= 1200 && k < 1590) ASSERT_GT(est.payload_mass(), 25.5) << k;
+  }
+  est.reset();
+  EXPECT_FALSE(est.full());
+  EXPECT_DOUBLE_EQ(est.payload_mass(), 0.0);
+}
+
+TEST(WindowMassEstimator, SettingsAreValidated) {
+  using pinnpc::ident::WindowMassSettings;
+  WindowMassSettings s;
+  s.window = 0.001;  // shorter than a block
+  try {
+    s.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "identification.trot_window");
+  }
+  s = WindowMassSettings{};
+  s.block_time = 0.0;
+  EXPECT_THROW(s.validate(), InputError);
+  s = WindowMassSettings{};
+  s.window = 4.01;  // beyond the ring of 400 blocks of 10 ms
   EXPECT_THROW(s.validate(), InputError);
 }

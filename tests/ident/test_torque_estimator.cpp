@@ -193,3 +193,31 @@ TEST(TorqueEstimator, ResetStartsTheEstimateAtP0AndGainsAreValidated) {
   bad.V.z() = std::nan("");
   EXPECT_THROW(bad.validate(), InputError);
 }
+
+// The faster re-convergence after a detected payload change (docs/ident.md): set_gain keeps the
+// estimate p̂ + K x₂₂ where it is, and from then on the error decays with the new gain —
+// z⁺ = (1 − K' dt) z with Euler-consistent data — and with K again after switching back.
+TEST(TorqueEstimator, SetGainKeepsTheEstimateAndChangesTheRate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-5.0, 5.0);
+  AdaptiveLawSettings law;
+  TorqueEstimator est(law);
+  const Vec3 p(-3.0, 4.0, 0.5);
+  Vec3 x22(0.2, -0.1, 0.03);
+  est.reset(x22);
+  const double dt = 1e-3;
+  Vec3 z = est.estimate() - p;
+  for (const double factor : {3.0, 1.0}) {
+    const Vec3 before = est.estimate();
+    est.set_gain(factor * law.K);
+    EXPECT_LT((est.estimate() - before).norm(), 1e-12) << factor;
+    EXPECT_EQ(est.gain(), factor * law.K);
+    for (int k = 0; k < 500; ++k) {
+      const Vec3 u(U(rng), U(rng), U(rng)), kk(U(rng), U(rng), U(rng));
+      x22 += dt * (u + kk + p);
+      est.update(u, kk, x22, dt);
+      z = (Vec3::Ones() - dt * factor * law.K).cwiseProduct(z);
+      ASSERT_LT((est.estimate() - p - z).norm(), 1e-9) << factor << " " << k;
+    }
+  }
+}
