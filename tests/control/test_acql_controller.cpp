@@ -209,6 +209,30 @@ TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithi
   }
 }
 
+// A change during the trot's bias calibration (docs/ident.md: [t_end + 1.0, t_end + 1.8] s):
+// 100 kg centred settles at ≈ 1.15 s, the payload becomes 25 kg at 2.4 s. The calibration stops
+// without a bias (the payload changed under it), the change is detected and followed at once.
+TEST(AcqlController, APayloadChangeDuringTheBiasCalibrationIsFollowedWithoutTheBias) {
+  AcqlSettings st = control::default_acql_settings();
+  st.payload.identification.ident.continuous = true;
+  test_support::Robot rig(2.95, 100.0, Vec3::Zero());
+  AcqlController c(rig.sim.description(), st);
+  const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, test_util::kChangeDown, 2.4, 4.4);
+  const ident::PayloadIdentifier& id = c.payload_phase().identifier();
+  std::printf("acql 100 -> 25 kg at 2.4 s (phase end %.3f s): within 5 %% after %.3f s, detected at %.3f s, m_p %.2f kg\n",
+              id.done_time(), r.mass_within_s, r.change_detected_s, r.mass_end_kg);
+  ASSERT_GT(2.4, id.done_time() + st.payload.identification.ident.trot_calibration_delay);
+  ASSERT_LT(2.4, id.done_time() + st.payload.identification.ident.trot_calibration_delay +
+                     st.payload.identification.ident.trot_calibration_time);
+  EXPECT_FALSE(r.fell);
+  EXPECT_TRUE(id.trot_calibrated());
+  EXPECT_EQ(id.trot_mass_bias(), 0.0);
+  EXPECT_GT(r.change_detected_s, 2.4);
+  EXPECT_LT(r.change_detected_s, 2.4 + 0.5);
+  EXPECT_GE(r.mass_within_s, 0.0);
+  EXPECT_LE(r.mass_within_s, 2.0);
+}
+
 // configs/scenarios/acql-payload-change-50-100.yaml through the factory and the runner, shortened
 // to 10 s (2 s after the change at 8 s), into a folder: metrics.json's identification block holds
 // the payload at the end (100 kg at (−0.03, 0.02) m; the top-level keys keep the initial one)
