@@ -3,10 +3,19 @@
 // following a payload change, and the allocation-free tick.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "hand_over_run.hpp"
+#include "payload_change_run.hpp"
+#include "control/tuned_defaults.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/acql_controller.hpp"
@@ -156,6 +165,133 @@ TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot)
   EXPECT_NEAR(r.mass_at[2], 50.0, 0.05 * 50.0);
   EXPECT_LT(r.rmse_pos, 0.04);
   EXPECT_LT(r.rmse_ori, 0.04);
+}
+
+// The issue's payload changes mid-trot with the tuned acql and identification continuous:
+// 50 kg (0.05, 0) → 100 kg (−0.03, 0.02) and 100 kg → 25 kg at t = 4.5 s, run to 6.5 s. The mass
+// estimate is within 5 % from ≤ 2 s after the change to the end, the change is detected, the
+// new weight moment reaches the desired wrench, and the trot goes on. Measured (branch contid,
+// this test's printout): within 5 % after 0.370 s / 0.400 s (up / down); RMSE before the change
+// 4.55 / 5.29 mm and 9.15 / 15.44 mrad, after it 6.15 / 1.42 mm and 16.49 / 3.25 mrad; the
+// RMSE bounds are 1.5× those.
+TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {
+  for (const test_util::PayloadChangeCase& pc : {test_util::kChangeUp, test_util::kChangeDown}) {
+    const bool up = pc.mass_after_kg > pc.mass_before_kg;
+    AcqlSettings st = control::default_acql_settings();
+    st.payload.identification.ident.continuous = true;
+    test_support::Robot rig(2.95, pc.mass_before_kg, pc.offset_before_B);
+    AcqlController c(rig.sim.description(), st);
+    const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5);
+    std::printf("acql %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset error "
+                "%.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
+                pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
+                1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
+                1e3 * r.rmse_ori_after);
+    EXPECT_FALSE(r.fell) << pc.mass_after_kg;
+    EXPECT_GE(r.mass_within_s, 0.0) << pc.mass_after_kg;
+    EXPECT_LE(r.mass_within_s, 2.0) << pc.mass_after_kg;
+    EXPECT_GT(r.change_detected_s, 4.5) << pc.mass_after_kg;
+    EXPECT_LT(r.change_detected_s, 4.5 + 0.5) << pc.mass_after_kg;
+    EXPECT_LT(r.offset_error_end_m, 0.005) << pc.mass_after_kg;
+    // The new estimate is the one the wrench uses: the controller's moment of the payload's weight
+    // against the truth's at the current attitude, within the moment of the 5 mm offset bound
+    // (m_p g · 5 mm).
+    const RobotMeasurement& m = rig.sim.measure();
+    const Vec3 tau_true = (m.quat_WB.toRotationMatrix() * (pc.offset_after_B - rig.sim.description().com_B))
+                              .cross(Vec3(0.0, 0.0, -pc.mass_after_kg * kGravity));
+    EXPECT_NEAR(c.payload_mass(), pc.mass_after_kg, 0.05 * pc.mass_after_kg);
+    EXPECT_LT((c.payload_moment_W() - tau_true).head<2>().norm(), pc.mass_after_kg * kGravity * 0.005)
+        << c.payload_moment_W().transpose() << " vs " << tau_true.transpose();
+    EXPECT_LT(r.rmse_pos_before, 1.5 * (up ? 0.00455 : 0.00529));
+    EXPECT_LT(r.rmse_pos_after, 1.5 * (up ? 0.00615 : 0.00142));
+    EXPECT_LT(r.rmse_ori_before, 1.5 * (up ? 0.00915 : 0.01544));
+    EXPECT_LT(r.rmse_ori_after, 1.5 * (up ? 0.01649 : 0.00325));
+  }
+}
+
+// A change during the trot's bias calibration (docs/ident.md: [t_end + 1.0, t_end + 1.8] s):
+// 100 kg centred settles at ≈ 1.15 s, the payload becomes 25 kg at 2.4 s. The calibration stops
+// without a bias (the payload changed under it), the change is detected and followed at once.
+TEST(AcqlController, APayloadChangeDuringTheBiasCalibrationIsFollowedWithoutTheBias) {
+  AcqlSettings st = control::default_acql_settings();
+  st.payload.identification.ident.continuous = true;
+  test_support::Robot rig(2.95, 100.0, Vec3::Zero());
+  AcqlController c(rig.sim.description(), st);
+  const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, test_util::kChangeDown, 2.4, 4.4);
+  const ident::PayloadIdentifier& id = c.payload_phase().identifier();
+  std::printf("acql 100 -> 25 kg at 2.4 s (phase end %.3f s): within 5 %% after %.3f s, detected at %.3f s, m_p %.2f kg\n",
+              id.done_time(), r.mass_within_s, r.change_detected_s, r.mass_end_kg);
+  ASSERT_GT(2.4, id.done_time() + st.payload.identification.ident.trot_calibration_delay);
+  ASSERT_LT(2.4, id.done_time() + st.payload.identification.ident.trot_calibration_delay +
+                     st.payload.identification.ident.trot_calibration_time);
+  EXPECT_FALSE(r.fell);
+  EXPECT_TRUE(id.trot_calibrated());
+  EXPECT_EQ(id.trot_mass_bias(), 0.0);
+  EXPECT_GT(r.change_detected_s, 2.4);
+  EXPECT_LT(r.change_detected_s, 2.4 + 0.5);
+  EXPECT_GE(r.mass_within_s, 0.0);
+  EXPECT_LE(r.mass_within_s, 2.0);
+}
+
+// configs/scenarios/acql-payload-change-50-100.yaml through the factory and the runner, shortened
+// to 10 s (2 s after the change at 8 s), into a folder: metrics.json's identification block holds
+// the payload at the end (100 kg at (−0.03, 0.02) m; the top-level keys keep the initial one)
+// and the final estimate, with the detection time; log.csv has the estimate's and the truth's
+// time series (mass_est, offset_est_*, mass_true, offset_true_*; docs/outputs.md).
+TEST(AcqlController, ScenarioWithAPayloadEventReportsTheFinalPayloadAndItsTimeSeries) {
+  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/acql-payload-change-50-100.yaml");
+  ASSERT_TRUE(sc.identification.continuous);
+  sc.duration = 10.0;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("pinnpc_contid_" + std::to_string(::getpid()));
+  experiments::RunOptions opt;
+  opt.out_dir = dir.string();
+  const experiments::RunResult r = experiments::run_scenario(sc, opt);
+  EXPECT_FALSE(r.fell);
+  EXPECT_DOUBLE_EQ(r.metrics["payload_mass_kg"].get<double>(), 50.0);
+  const nlohmann::json& id = r.metrics["identification"];
+  EXPECT_DOUBLE_EQ(id["mass_true_kg"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(id["offset_true_m"][0].get<double>(), -0.03);
+  EXPECT_DOUBLE_EQ(id["offset_true_m"][1].get<double>(), 0.02);
+  EXPECT_NEAR(id["mass_est_kg"].get<double>(), 100.0, 0.05 * 100.0);
+  EXPECT_LT(id["mass_error_rel"].get<double>(), 0.05);
+  EXPECT_LT(id["offset_error_xy_m"].get<double>(), 0.005);
+  ASSERT_TRUE(id["change_detected_s"].is_number());
+  EXPECT_GT(id["change_detected_s"].get<double>(), 8.0);
+  EXPECT_LT(id["change_detected_s"].get<double>(), 8.5);
+  // log.csv: the header's payload columns and the rows before and after the change.
+  std::ifstream log(dir / "log.csv");
+  std::string header, line, last, before;
+  std::getline(log, header);
+  std::vector<std::string> names;
+  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
+  const auto col = [&](const std::string& n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    EXPECT_NE(it, names.end()) << n;
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t t_c = col("t"), m_true = col("mass_true"), m_est = col("mass_est"), ox = col("offset_true_x"),
+                    oy = col("offset_true_y"), oz = col("offset_true_z");
+  EXPECT_EQ(oz, names.size() - 1);  // the last three columns
+  const auto fields = [](const std::string& row) {
+    std::vector<double> v;
+    std::string f;
+    for (std::stringstream s(row); std::getline(s, f, ',');) v.push_back(std::stod(f));
+    return v;
+  };
+  while (std::getline(log, line)) {
+    if (fields(line)[t_c] < 7.99) before = line;
+    last = line;
+  }
+  const std::vector<double> b = fields(before), e = fields(last);
+  EXPECT_DOUBLE_EQ(b[m_true], 50.0);
+  EXPECT_DOUBLE_EQ(b[ox], 0.05);
+  EXPECT_DOUBLE_EQ(b[oy], 0.0);
+  EXPECT_NEAR(b[m_est], 50.0, 0.02 * 50.0);
+  EXPECT_DOUBLE_EQ(e[m_true], 100.0);
+  EXPECT_DOUBLE_EQ(e[ox], -0.03);
+  EXPECT_DOUBLE_EQ(e[oy], 0.02);
+  EXPECT_NEAR(e[m_est], 100.0, 0.05 * 100.0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
