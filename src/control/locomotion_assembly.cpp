@@ -29,6 +29,16 @@ locomotion::LegControllerSettings default_cmpc_leg_settings() {
   return s;
 }
 
+void set_gait(LocomotionAssemblySettings& s, const locomotion::GaitSettings& gait) noexcept {
+  s.gait = gait;
+  if (gait.type == locomotion::GaitType::pace) {
+    s.foothold.lateral_offset = 0.0;  // m
+    s.swing.apex_height = 0.05;       // m
+  } else if (gait.type == locomotion::GaitType::bound) {
+    s.swing.apex_height = 0.05;  // m
+  }
+}
+
 void LocomotionAssemblySettings::validate() const {
   gait.validate();
   foothold.validate();

@@ -54,6 +54,18 @@ struct LocomotionAssemblySettings {
   void validate() const;
 };
 
+// The gait of a controller's locomotion settings, with the gait's departures from the
+// trotting defaults above (docs/locomotion.md "Gaits": each measured with cmpc, Kirin, 30 kg):
+//   pace:  foothold.lateral_offset 0 m (the feet under the hips: the lateral support line of
+//          a pace passes 0.15 m instead of 0.23 m from the CoM) and swing.apex_height 0.05 m;
+//   bound: swing.apex_height 0.05 m;
+//   (the pace's and bound's swings last 0.1 and 0.075 s against the trot's 0.2 s: a lower
+//   apex keeps the swing legs' accelerations, which the rigid-body MPC does not model, down);
+//   stand, trot, walk: none.
+// Sets s.gait = gait and the departing fields; every other field of s is left as it is.
+// Every controller the scenario factory builds takes its gait through this.
+void set_gait(LocomotionAssemblySettings& s, const locomotion::GaitSettings& gait) noexcept;
+
 class LocomotionAssembly {
  public:
   // `robot` supplies the hips, the foot radius and the effort limits. Validates (throws).

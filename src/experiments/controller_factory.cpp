@@ -16,10 +16,11 @@ namespace pinnpc::experiments {
 
 namespace {
 
-// The scenario's gait and trot reference, as every trotting controller takes them.
+// The scenario's gait (its per-gait locomotion departures: control::set_gait) and reference,
+// as every locomotion controller takes them.
 locomotion::GaitSettings gait_of(const Scenario& sc) {
   locomotion::GaitSettings g;
-  g.type = sc.gait.type == "stand" ? locomotion::GaitType::stand : locomotion::GaitType::trot;
+  g.type = locomotion::gait_type_from_string(sc.gait.type).value_or(locomotion::GaitType::trot);  // parse-checked
   g.period = sc.gait.period;
   g.duty = sc.gait.duty;
   return g;
@@ -81,7 +82,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
       s.locomotion.com_footholds = false;
     }
     s.payload = payload_of(sc);
-    s.locomotion.gait = gait_of(sc);
+    control::set_gait(s.locomotion, gait_of(sc));
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
@@ -92,7 +93,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   if (sc.controller.name == "acql") {
     control::AcqlSettings s = tuned ? control::default_acql_settings() : control::AcqlSettings{};
     s.payload = payload_of(sc);
-    s.locomotion.gait = gait_of(sc);
+    control::set_gait(s.locomotion, gait_of(sc));
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_pid_gains(s.pid, gains);
@@ -102,7 +103,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   }
   if (sc.controller.name == "l1-mpc") {
     control::L1MpcSettings s = tuned ? control::default_l1_mpc_settings() : control::L1MpcSettings{};
-    s.locomotion.gait = gait_of(sc);
+    control::set_gait(s.locomotion, gait_of(sc));
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
     control::scale_l1_gains(s.adaptation, gains);
@@ -119,7 +120,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                                          : control::Composite::nmpc_pid_qp;
-    s.locomotion.gait = gait_of(sc);
+    control::set_gait(s.locomotion, gait_of(sc));
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);

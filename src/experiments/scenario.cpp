@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 #include <filesystem>
+#include <optional>
+
+#include "locomotion/gait_scheduler.hpp"
 
 namespace pinnpc::experiments {
 
@@ -232,11 +235,19 @@ Scenario parse_scenario(const ConfigNode& root) {
     r->finish();
   }
   if (auto g = root.child_opt("gait")) {
+    // Each gait's own period and duty unless given (locomotion::default_gait_settings).
     s.gait.type = g->get_string("type", s.gait.type);
-    if (s.gait.type != "trot" && s.gait.type != "stand")
-      g->fail("type", "expected trot or stand, got '" + s.gait.type + "'");
-    s.gait.period = g->get_double_in("period", 0.1, 2.0, s.gait.period);
-    s.gait.duty = g->get_double_in("duty", 0.3, 0.9, s.gait.duty);
+    const std::optional<locomotion::GaitType> type = locomotion::gait_type_from_string(s.gait.type);
+    if (!type) g->fail("type", std::string("expected ") + locomotion::gait_type_names() + ", got '" + s.gait.type + "'");
+    const locomotion::GaitSettings d = locomotion::default_gait_settings(*type);
+    s.gait.period = g->get_double_in("period", 0.1, 2.0, d.period);
+    s.gait.duty = g->get_double_in("duty", 0.3, 0.9, d.duty);
+    if (s.gait.duty < locomotion::min_duty(*type)) {  // walk: one leg in swing at a time
+      std::ostringstream os;
+      os << "expected a number in [" << locomotion::min_duty(*type) << ", 0.9] for " << s.gait.type
+         << " (one leg in swing at a time), got " << s.gait.duty;
+      g->fail("duty", os.str());
+    }
     g->finish();
   }
   if (auto ev = root.node_opt("events")) parse_events(*ev, s);

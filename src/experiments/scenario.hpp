@@ -78,9 +78,9 @@ struct ReferenceConfig {
 };
 
 struct GaitConfig {
-  std::string type = "trot";  // trot | stand
-  double period = 0.4;        // s
-  double duty = 0.5;          // stance fraction
+  std::string type = "trot";  // stand | trot | pace | bound | walk (locomotion::gait_type_from_string)
+  double period = 0.4;        // s; default per gait (locomotion::default_gait_settings)
+  double duty = 0.5;          // stance fraction; default per gait
 };
 
 struct PushEventConfig {

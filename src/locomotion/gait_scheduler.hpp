@@ -8,11 +8,19 @@
 // every leg is in stance (the robot stands, e.g. during payload identification). Intervals
 // are half-open: at the exact switch time the leg already has its new state.
 //
-// Gaits. trot: diagonal pairs, offsets LF 0, RH 0, RF 0.5, LH 0.5. With duty 0.5 the pair
-// RF+LH lifts off at t_start and LF+RH lifts off half a period later. stand: every leg in
-// stance at every time.
+// Gaits (offsets LF, RF, LH, RH; docs/locomotion.md "Gaits" has the reasoning):
+//   trot  0, 0.5, 0.5, 0       diagonal pairs; with duty 0.5 RF+LH lift off at t_start,
+//                              LF+RH half a period later.
+//   pace  0, 0.5, 0, 0.5       lateral pairs; the right pair (RF+RH) lifts off first, at
+//                              (duty − 0.5) T after t_start.
+//   bound 0, 0, 0.5, 0.5       front and rear pairs; the rear pair (LH+RH) lifts off first.
+//   walk  0.5, 0, 0.75, 0.25   4-beat, lift-offs a quarter period apart in the order
+//                              LH, LF, RH, RF; duty ≥ 0.75, so at most one leg swings at a time.
+//   stand                      every leg in stance at every time.
+// Each gait has its own default period and duty (default_gait_settings, the one source).
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "common/types.hpp"
@@ -23,7 +31,17 @@ namespace pinnpc::locomotion {
 // Largest MPC horizon the fixed-size schedule and reference tables hold.
 inline constexpr int kMaxHorizon = 50;
 
-enum class GaitType { stand, trot };
+enum class GaitType { stand, trot, pace, bound, walk };
+
+// The scenario name of a gait ("stand", "trot", "pace", "bound", "walk").
+const char* to_string(GaitType type) noexcept;
+// The gait of a scenario name; nullopt for an unknown name.
+std::optional<GaitType> gait_type_from_string(const std::string& name);
+// "stand, trot, pace, bound or walk": the accepted names, for error messages.
+const char* gait_type_names() noexcept;
+// Smallest duty the gait accepts: walk 0.75 (below it two legs would swing at once, the
+// walk's defining property lost); every other gait any fraction > 0.
+double min_duty(GaitType type) noexcept;
 
 // How a horizon step [t0 + k dt, t0 + (k+1) dt) that straddles a switch is classified.
 enum class HorizonSampling {
@@ -33,8 +51,8 @@ enum class HorizonSampling {
 
 struct GaitSettings {
   GaitType type = GaitType::trot;  // gait pattern
-  double period = 0.4;             // s, duration of one gait cycle, > 0 (trot)
-  double duty = 0.5;               // stance fraction of the cycle, in (0, 1) (trot)
+  double period = 0.4;             // s, duration of one gait cycle, > 0 (trot's default)
+  double duty = 0.5;               // stance fraction of the cycle, in [min_duty(type), 1) (trot's default)
   double t_start = 0.0;            // s, time the gait starts; every leg is in stance before it
   HorizonSampling sampling = HorizonSampling::step_start;  // classification of horizon steps
 
@@ -42,9 +60,14 @@ struct GaitSettings {
   void validate() const;
 };
 
-// Reads a scenario's `gait:` mapping, {type: trot|stand, period: s, duty: fraction};
-// period and duty are optional (defaults above). Unknown keys are rejected. Throws
-// InputError naming the file and the field.
+// The default period and duty of each gait (the one source of them; docs/locomotion.md):
+// trot 0.4 s / 0.5, pace 0.25 s / 0.6, bound 0.25 s / 0.7, walk 0.8 s / 0.75; stand: trot's
+// values (unused). t_start 0, sampling step_start.
+GaitSettings default_gait_settings(GaitType type) noexcept;
+
+// Reads a scenario's `gait:` mapping, {type: stand|trot|pace|bound|walk, period: s, duty:
+// fraction}; period and duty are optional (default_gait_settings(type)). Unknown keys are
+// rejected. Throws InputError naming the file and the field.
 GaitSettings gait_settings_from_config(const ConfigNode& gait);
 
 // One leg's timing at a time t.
