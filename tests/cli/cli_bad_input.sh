@@ -37,6 +37,8 @@ check unknown-controller "${base/controller: stand/controller: pid9000}" "contro
 check missing-mjcf "${base/models\/kirin\/kirin.xml/models/kirin/nope.xml}" "robot: file not found: models/kirin/nope.xml"
 check unknown-key "$base
 colour: red" "colour: unknown key"
+check unknown-gait "${base/gait: \{type: stand\}/gait: {type: gallop\}}" "gait.type: expected stand, trot, pace, bound or walk, got 'gallop'"
+check walk-duty "${base/gait: \{type: stand\}/gait: {type: walk, duty: 0.5\}}" "gait.duty: expected a number in [0.75, 0.9] for walk (one leg in swing at a time), got 0.5"
 check opi-predictor "${base/controller: stand/controller: {name: opi-pinnpc, predictor: lstm\}}" "controller.predictor: expected pinn or srb-rk4, got 'lstm'"
 check opi-model "${base/controller: stand/controller: {name: opi-pinnpc, model: models/pinn/none.h5\}}" "controller.model: file not found: models/pinn/none.h5"
 check push-force "$base

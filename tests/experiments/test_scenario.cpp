@@ -213,3 +213,38 @@ TEST(Scenario, EstimatorKey) {
   EXPECT_NE(e.find("s.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("estimator: expected kf or ground_truth, got 'ekf'"), std::string::npos) << e;
 }
+
+// gait: {type, period, duty}: stand, trot, pace, bound, walk, each with its own default period
+// and duty (locomotion::default_gait_settings); walk needs duty ≥ 0.75.
+TEST(Scenario, GaitTypesTakeTheirOwnDefaults) {
+  const std::string trot = "gait: {type: trot, period: 0.4, duty: 0.5}";
+  auto gait_of = [&](const std::string& g) { return parse_scenario(ConfigNode::from_string(replace(kBase, trot, g), "s.yaml")).gait; };
+  const GaitConfig pace = gait_of("gait: {type: pace}");
+  EXPECT_EQ(pace.type, "pace");
+  EXPECT_DOUBLE_EQ(pace.period, 0.25);
+  EXPECT_DOUBLE_EQ(pace.duty, 0.6);
+  const GaitConfig bound = gait_of("gait: {type: bound, period: 0.3}");
+  EXPECT_EQ(bound.type, "bound");
+  EXPECT_DOUBLE_EQ(bound.period, 0.3);
+  EXPECT_DOUBLE_EQ(bound.duty, 0.7);
+  const GaitConfig walk = gait_of("gait: {type: walk, duty: 0.8}");
+  EXPECT_EQ(walk.type, "walk");
+  EXPECT_DOUBLE_EQ(walk.period, 0.8);
+  EXPECT_DOUBLE_EQ(walk.duty, 0.8);
+  const GaitConfig trot_default = gait_of("gait: {type: trot}");
+  EXPECT_DOUBLE_EQ(trot_default.period, 0.4);
+  EXPECT_DOUBLE_EQ(trot_default.duty, 0.5);
+  const GaitConfig none = parse_scenario(ConfigNode::from_string(replace(kBase, trot + "\n", ""), "s.yaml")).gait;
+  EXPECT_EQ(none.type, "trot");
+  EXPECT_DOUBLE_EQ(none.period, 0.4);
+
+  EXPECT_EQ(error_of(replace(kBase, trot, "gait: {type: gallop}")),
+            "s.yaml: gait.type: expected stand, trot, pace, bound or walk, got 'gallop'");
+  EXPECT_EQ(error_of(replace(kBase, trot, "gait: {type: walk, duty: 0.6}")),
+            "s.yaml: gait.duty: expected a number in [0.75, 0.9] for walk (one leg in swing at a time), got 0.6");
+  EXPECT_EQ(error_of(replace(kBase, trot, "gait: {type: pace, duty: 0.95}")),
+            "s.yaml: gait.duty: expected a number in [0.3, 0.9], got 0.95");
+  EXPECT_EQ(error_of(replace(kBase, trot, "gait: {type: bound, period: 0.05}")),
+            "s.yaml: gait.period: expected a number in [0.1, 2], got 0.05");
+  EXPECT_EQ(error_of(replace(kBase, trot, "gait: {type: pace, offsets: [0, 0.5]}")), "s.yaml: gait.offsets: unknown key");
+}

@@ -228,8 +228,182 @@ TEST(GaitScheduler, SettingsFromScenarioConfig) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error("gait: {type: gallop}"), "scn.yaml: gait.type: expected trot or stand, got 'gallop'");
+  EXPECT_EQ(error("gait: {type: gallop}"),
+            "scn.yaml: gait.type: expected stand, trot, pace, bound or walk, got 'gallop'");
+  EXPECT_EQ(error("gait: {type: walk, duty: 0.7}"),
+            "scn.yaml: gait.duty: expected a fraction in [0.75, 1) for walk, got 0.7");
   EXPECT_EQ(error("gait: {type: trot, duty: 1.5}"), "scn.yaml: gait.duty: expected a fraction in (0, 1), got 1.5");
   EXPECT_EQ(error("gait: {type: trot, period: 0}"), "scn.yaml: gait.period: expected a period > 0 s, got 0");
   EXPECT_NE(error("gait: {type: trot, dutty: 0.5}").find("dutty"), std::string::npos);
+}
+
+// ---- pace, bound, walk ----------------------------------------------------------------------
+
+namespace {
+
+GaitSettings gait(GaitType type, double period, double duty, double t_start) {
+  GaitSettings s = default_gait_settings(type);
+  s.period = period;
+  s.duty = duty;
+  s.t_start = t_start;
+  return s;
+}
+
+// Independent model of a two-beat gait: pair A stands during [0, duty T) of each cycle, pair B
+// during [T/2, T/2 + duty T) (mod T), after t_start; every leg stands before.
+bool expected_pair_stance(bool pair_a, double t, double t_start, double period, double duty) {
+  if (t < t_start) return true;
+  double c = std::fmod((t - t_start) / period + (pair_a ? 0.0 : 0.5), 1.0);
+  return c < duty;
+}
+
+// The walk's lift-off order LH, LF, RH, RF, a quarter period apart; with duty 0.75 each leg
+// swings during the quarter after its lift-off: LH first at t_start.
+int expected_walk_swing_leg(double t, double t_start, double period) {
+  const int quarter = static_cast<int>(std::floor((t - t_start) / (0.25 * period))) % 4;
+  constexpr int order[4] = {LH, LF, RH, RF};
+  return order[quarter];
+}
+
+}  // namespace
+
+TEST(GaitScheduler, NamesAndDefaultsPerGait) {
+  for (GaitType t : {GaitType::stand, GaitType::trot, GaitType::pace, GaitType::bound, GaitType::walk}) {
+    ASSERT_TRUE(gait_type_from_string(to_string(t)).has_value()) << to_string(t);
+    EXPECT_EQ(*gait_type_from_string(to_string(t)), t);
+    const GaitSettings d = default_gait_settings(t);
+    EXPECT_EQ(d.type, t);
+    EXPECT_NO_THROW(d.validate());
+    EXPECT_GE(d.duty, min_duty(t));
+  }
+  EXPECT_FALSE(gait_type_from_string("gallop").has_value());
+  EXPECT_FALSE(gait_type_from_string("Trot").has_value());
+  // The trot's defaults are GaitSettings{}'s (the shared trotting defaults).
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::trot).period, GaitSettings{}.period);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::trot).duty, GaitSettings{}.duty);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::pace).period, 0.25);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::pace).duty, 0.6);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::bound).period, 0.25);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::bound).duty, 0.7);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::walk).period, 0.8);
+  EXPECT_DOUBLE_EQ(default_gait_settings(GaitType::walk).duty, 0.75);
+  EXPECT_DOUBLE_EQ(min_duty(GaitType::walk), 0.75);
+  EXPECT_DOUBLE_EQ(min_duty(GaitType::pace), 0.0);
+}
+
+TEST(GaitScheduler, PaceMovesLateralPairsTogether) {
+  for (double duty : {0.5, 0.6}) {
+    const GaitScheduler g(gait(GaitType::pace, 0.25, duty, 1.0));
+    for (double t = 0.0005; t < 3.0; t += 0.001) {
+      // left pair LF+LH is pair A, the right pair RF+RH pair B
+      ASSERT_EQ(g.stance(LF, t), expected_pair_stance(true, t, 1.0, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(LH, t), expected_pair_stance(true, t, 1.0, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(RF, t), expected_pair_stance(false, t, 1.0, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(RH, t), expected_pair_stance(false, t, 1.0, 0.25, duty)) << t;
+      if (t >= 1.0 && duty == 0.5) ASSERT_NE(g.stance(LF, t), g.stance(RF, t)) << t;
+    }
+  }
+  // The right pair lifts off first, (duty − 0.5) T after the start.
+  const GaitScheduler g(gait(GaitType::pace, 0.25, 0.6, 1.0));
+  EXPECT_NEAR(g.leg_phase(RF, 1.0).remaining, 0.025, 1e-12);
+  EXPECT_NEAR(g.leg_phase(RH, 1.0).remaining, 0.025, 1e-12);
+  EXPECT_NEAR(g.leg_phase(LF, 1.0).remaining, 0.15, 1e-12);
+  EXPECT_DOUBLE_EQ(g.stance_duration(), 0.15);
+  EXPECT_NEAR(g.swing_duration(), 0.1, 1e-15);
+}
+
+TEST(GaitScheduler, BoundMovesFrontAndRearPairsTogether) {
+  for (double duty : {0.5, 0.7}) {
+    const GaitScheduler g(gait(GaitType::bound, 0.25, duty, 0.5));
+    int rear_only = 0, front_only = 0, all = 0, n = 0;
+    for (double t = 0.50025; t < 3.0; t += 0.0005, ++n) {
+      ASSERT_EQ(g.stance(LF, t), expected_pair_stance(true, t, 0.5, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(RF, t), expected_pair_stance(true, t, 0.5, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(LH, t), expected_pair_stance(false, t, 0.5, 0.25, duty)) << t;
+      ASSERT_EQ(g.stance(RH, t), expected_pair_stance(false, t, 0.5, 0.25, duty)) << t;
+      const bool f = g.stance(LF, t), h = g.stance(LH, t);
+      rear_only += !f && h;
+      front_only += f && !h;
+      all += f && h;
+    }
+    // Each pair alone for (1 − duty) of the cycle, all four for 2 duty − 1.
+    EXPECT_NEAR(static_cast<double>(front_only) / n, 1.0 - duty, 2e-3);
+    EXPECT_NEAR(static_cast<double>(rear_only) / n, 1.0 - duty, 2e-3);
+    EXPECT_NEAR(static_cast<double>(all) / n, 2.0 * duty - 1.0, 2e-3);
+  }
+  // With duty 0.5 the rear pair lifts off at the start.
+  const GaitScheduler g(gait(GaitType::bound, 0.25, 0.5, 0.5));
+  EXPECT_FALSE(g.stance(LH, 0.5));
+  EXPECT_FALSE(g.stance(RH, 0.5));
+  EXPECT_TRUE(g.stance(LF, 0.5));
+}
+
+TEST(GaitScheduler, WalkSwingsOneLegAtATimeInTheOrderLhLfRhRf) {
+  const GaitScheduler g(gait(GaitType::walk, 0.8, 0.75, 1.0));
+  for (double t = 1.0005; t < 5.0; t += 0.001) {
+    int swinging = 0;
+    for (int leg = 0; leg < kNumLegs; ++leg) swinging += !g.stance(leg, t);
+    ASSERT_EQ(swinging, 1) << t;
+    ASSERT_FALSE(g.stance(expected_walk_swing_leg(t, 1.0, 0.8), t)) << t;
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_TRUE(g.stance(leg, 0.9995));
+  EXPECT_DOUBLE_EQ(g.stance_duration(), 0.6);
+  EXPECT_NEAR(g.swing_duration(), 0.2, 1e-15);
+  // Above 0.75 the swings no longer abut: four-leg support between them, never two in swing.
+  const GaitScheduler slow(gait(GaitType::walk, 1.0, 0.8, 0.0));
+  int none = 0, n = 0;
+  for (double t = 0.00025; t < 4.0; t += 0.0005, ++n) {
+    int swinging = 0;
+    for (int leg = 0; leg < kNumLegs; ++leg) swinging += !slow.stance(leg, t);
+    ASSERT_LE(swinging, 1) << t;
+    none += swinging == 0;
+  }
+  EXPECT_NEAR(static_cast<double>(none) / n, 1.0 - 4 * 0.2, 2e-3);
+  // Below 0.75 two legs would swing at once: rejected.
+  GaitSettings bad = gait(GaitType::walk, 0.8, 0.7, 0.0);
+  try {
+    bad.validate();
+    FAIL() << "walk duty 0.7 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "GaitSettings: duty: expected a fraction in [0.75, 1) for walk, got 0.7");
+  }
+  EXPECT_THROW(GaitScheduler{bad}, InputError);
+}
+
+TEST(GaitScheduler, HorizonTablesOfTheNewGaitsMatchPointQueries) {
+  // The MPC's planned contacts over its horizon come from the same schedule for every gait.
+  for (GaitType type : {GaitType::pace, GaitType::bound, GaitType::walk}) {
+    GaitSettings s = default_gait_settings(type);
+    s.t_start = 0.5;
+    s.sampling = HorizonSampling::step_midpoint;
+    const GaitScheduler g(s);
+    ContactSchedule cs;
+    int swing_steps = 0;
+    for (double t0 = 0.3; t0 < 2.0; t0 += 0.0071) {
+      g.contact_schedule(t0, 0.03, 10, cs);
+      for (int k = 0; k < cs.N; ++k)
+        for (int leg = 0; leg < kNumLegs; ++leg) {
+          ASSERT_EQ(cs(k, leg), g.stance(leg, t0 + (k + 0.5) * 0.03)) << to_string(type) << " " << t0;
+          swing_steps += !cs(k, leg);
+        }
+    }
+    EXPECT_GT(swing_steps, 0) << to_string(type);
+  }
+}
+
+TEST(GaitScheduler, SettingsFromConfigTakeEachGaitsDefaults) {
+  auto read = [](const std::string& yaml) {
+    return gait_settings_from_config(ConfigNode::from_string(yaml, "scn.yaml").child("gait"));
+  };
+  const GaitSettings pace = read("gait: {type: pace}");
+  EXPECT_EQ(pace.type, GaitType::pace);
+  EXPECT_DOUBLE_EQ(pace.period, 0.25);
+  EXPECT_DOUBLE_EQ(pace.duty, 0.6);
+  const GaitSettings walk = read("gait: {type: walk, period: 1.2}");
+  EXPECT_EQ(walk.type, GaitType::walk);
+  EXPECT_DOUBLE_EQ(walk.period, 1.2);
+  EXPECT_DOUBLE_EQ(walk.duty, 0.75);
+  const GaitSettings bound = read("gait: {type: bound, duty: 0.55}");
+  EXPECT_DOUBLE_EQ(bound.period, 0.25);
+  EXPECT_DOUBLE_EQ(bound.duty, 0.55);
 }

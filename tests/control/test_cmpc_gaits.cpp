@@ -1,0 +1,146 @@
+// Closed-loop pace, bound and walk of OPI + cMPC ({name: cmpc, mass_model: identified}) through
+// the scenario runner: configs/scenarios/cmpc-<gait>-30kg.yaml (Kirin, 30 kg at the torso
+// origin, 0.2 m/s, each gait's default period and duty) shortened to 4 s of gait after the OPI
+// phase (0.7 s) and the 0.5 s stand. Each asserts no fall, the planned contact pattern of the
+// gait in log.csv (what the legs and the MPC's horizon were given), and RMSE bounds set from
+// the measured values (docs/gaits.md) with a margin of about 1.5×.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "experiments/runner.hpp"
+#include "experiments/scenario.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+constexpr int LF = 0, RF = 1, LH = 2, RH = 3;
+
+struct GaitRun {
+  nlohmann::json metrics;
+  // Planned stance flags (LF, RF, LH, RH) of the log rows in the tracked phase (1 kHz).
+  std::vector<std::array<bool, 4>> stance;
+};
+
+GaitRun run_gait(const std::string& gait, double gait_seconds) {
+  Scenario sc = load_scenario("configs/scenarios/cmpc-" + gait + "-30kg.yaml");
+  EXPECT_EQ(sc.gait.type, gait);
+  EXPECT_EQ(sc.controller.mass_model, ControllerConfig::MassModel::Identified);
+  sc.duration = 0.7 + 0.5 + gait_seconds;  // the OPI phase converges at 0.7 s with 30 kg
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("pinnpc_test_gait_" + gait + "_" + std::to_string(::getpid()));
+  RunOptions opt;
+  opt.out_dir = dir.string();
+  opt.log_rate_hz = 1000.0;
+  GaitRun r;
+  r.metrics = run_scenario(sc, opt).metrics;
+
+  std::ifstream in(dir / "log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
+  }
+  auto col = [&](const std::string& name) {
+    for (std::size_t i = 0; i < head.size(); ++i)
+      if (head[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  };
+  const int tracking = col("tracking");
+  const int st[4] = {col("stance_LF"), col("stance_RF"), col("stance_LH"), col("stance_RH")};
+  while (std::getline(in, line)) {
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    if (std::stod(v[tracking]) < 0.5) continue;
+    std::array<bool, 4> s{};
+    for (int leg = 0; leg < 4; ++leg) s[leg] = std::stod(v[st[leg]]) > 0.5;
+    r.stance.push_back(s);
+  }
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+void expect_tracks(const nlohmann::json& j, double pos_bound, double ori_bound, const char* gait) {
+  EXPECT_FALSE(j["fell"].get<bool>()) << gait;
+  EXPECT_EQ(j["tracked_samples"].get<int>(), 4000) << gait;
+  const double pos = j["rmse_position_m"].get<double>(), ori = j["rmse_orientation_rad"].get<double>();
+  std::printf("%s: rmse position %.4f m, orientation %.4f rad\n", gait, pos, ori);
+  EXPECT_LE(pos, pos_bound) << gait;
+  EXPECT_LE(ori, ori_bound) << gait;
+  EXPECT_NEAR(j["identification"]["mass_est_kg"].get<double>(), 30.0, 0.02 * 30.0) << gait;
+}
+
+}  // namespace
+
+TEST(CmpcGaits, PaceWithThirtyKilograms) {
+  const GaitRun r = run_gait("pace", 4.0);
+  // measured: 0.0047 m, 0.0022 rad (4 s of pace)
+  expect_tracks(r.metrics, 0.007, 0.0035, "pace");
+  ASSERT_GT(r.stance.size(), 3900u);
+  int left_swing = 0, right_swing = 0;
+  for (const auto& s : r.stance) {
+    ASSERT_EQ(s[LF], s[LH]);  // lateral pairs
+    ASSERT_EQ(s[RF], s[RH]);
+    ASSERT_TRUE(s[LF] || s[RF]);  // never both sides in swing (duty 0.6)
+    left_swing += !s[LF];
+    right_swing += !s[RF];
+  }
+  // each side swings (1 − duty) = 40 % of the time
+  EXPECT_NEAR(left_swing / static_cast<double>(r.stance.size()), 0.4, 0.01);
+  EXPECT_NEAR(right_swing / static_cast<double>(r.stance.size()), 0.4, 0.01);
+}
+
+TEST(CmpcGaits, BoundWithThirtyKilograms) {
+  const GaitRun r = run_gait("bound", 4.0);
+  // measured: 0.0058 m, 0.0059 rad (4 s of bound)
+  expect_tracks(r.metrics, 0.009, 0.009, "bound");
+  ASSERT_GT(r.stance.size(), 3900u);
+  int front_swing = 0, rear_swing = 0;
+  for (const auto& s : r.stance) {
+    ASSERT_EQ(s[LF], s[RF]);  // front and rear pairs
+    ASSERT_EQ(s[LH], s[RH]);
+    ASSERT_TRUE(s[LF] || s[LH]);
+    front_swing += !s[LF];
+    rear_swing += !s[LH];
+  }
+  EXPECT_NEAR(front_swing / static_cast<double>(r.stance.size()), 0.3, 0.01);  // 1 − duty 0.7
+  EXPECT_NEAR(rear_swing / static_cast<double>(r.stance.size()), 0.3, 0.01);
+}
+
+TEST(CmpcGaits, WalkWithThirtyKilograms) {
+  const GaitRun r = run_gait("walk", 4.0);
+  // measured: 0.0011 m, 0.0021 rad (4 s of walk)
+  expect_tracks(r.metrics, 0.002, 0.0035, "walk");
+  ASSERT_GT(r.stance.size(), 3900u);
+  int changes = 0, prev = -1;
+  for (const auto& s : r.stance) {
+    int swinging = 0, leg_in_swing = -1;
+    for (int leg = 0; leg < 4; ++leg)
+      if (!s[leg]) ++swinging, leg_in_swing = leg;
+    ASSERT_EQ(swinging, 1);  // duty 0.75: always exactly one leg in swing
+    if (leg_in_swing != prev) {
+      // the order LH → LF → RH → RF → LH
+      if (prev >= 0) {
+        const int next = prev == LH ? LF : prev == LF ? RH : prev == RH ? RF : LH;
+        EXPECT_EQ(leg_in_swing, next);
+      }
+      prev = leg_in_swing;
+      ++changes;
+    }
+  }
+  EXPECT_EQ(changes, 20);  // 4 s of a 0.8 s walk: five cycles of four swings
+}
