@@ -3,7 +3,9 @@
 // origin, 0.2 m/s, each gait's default period and duty) shortened to 4 s of gait after the OPI
 // phase (0.7 s) and the 0.5 s stand. Each asserts no fall, the planned contact pattern of the
 // gait in log.csv (what the legs and the MPC's horizon were given), and RMSE bounds set from
-// the measured values (docs/gaits.md) with a margin of about 1.5×.
+// the measured values (docs/gaits.md) with a margin of about 1.5×. Then acql and opi-pinnpc
+// (the shipped PINN) in the same scenarios, 3 s of each gait: no fall and RMSE bounds ≈ 1.5×
+// their measured values (regression guards; acql's bound is poor, docs/gaits.md).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -32,10 +34,11 @@ struct GaitRun {
   std::vector<std::array<bool, 4>> stance;
 };
 
-GaitRun run_gait(const std::string& gait, double gait_seconds) {
+GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string& controller = "cmpc") {
   Scenario sc = load_scenario("configs/scenarios/cmpc-" + gait + "-30kg.yaml");
   EXPECT_EQ(sc.gait.type, gait);
   EXPECT_EQ(sc.controller.mass_model, ControllerConfig::MassModel::Identified);
+  sc.controller.name = controller;  // acql and opi-pinnpc identify the payload by default too
   sc.duration = 0.7 + 0.5 + gait_seconds;  // the OPI phase converges at 0.7 s with 30 kg
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("pinnpc_test_gait_" + gait + "_" + std::to_string(::getpid()));
@@ -74,9 +77,10 @@ GaitRun run_gait(const std::string& gait, double gait_seconds) {
   return r;
 }
 
-void expect_tracks(const nlohmann::json& j, double pos_bound, double ori_bound, const char* gait) {
+void expect_tracks(const nlohmann::json& j, double pos_bound, double ori_bound, const char* gait,
+                   int samples = 4000) {
   EXPECT_FALSE(j["fell"].get<bool>()) << gait;
-  EXPECT_EQ(j["tracked_samples"].get<int>(), 4000) << gait;
+  EXPECT_EQ(j["tracked_samples"].get<int>(), samples) << gait;
   const double pos = j["rmse_position_m"].get<double>(), ori = j["rmse_orientation_rad"].get<double>();
   std::printf("%s: rmse position %.4f m, orientation %.4f rad\n", gait, pos, ori);
   EXPECT_LE(pos, pos_bound) << gait;
@@ -143,4 +147,18 @@ TEST(CmpcGaits, WalkWithThirtyKilograms) {
     }
   }
   EXPECT_EQ(changes, 20);  // 4 s of a 0.8 s walk: five cycles of four swings
+}
+
+TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGait) {
+  // measured (3 s of gait): pace 0.0053 m / 0.0048 rad, bound 0.0047 / 0.0059, walk 0.0015 / 0.0023
+  expect_tracks(run_gait("pace", 3.0, "opi-pinnpc").metrics, 0.008, 0.0075, "opi-pinnpc pace", 3000);
+  expect_tracks(run_gait("bound", 3.0, "opi-pinnpc").metrics, 0.007, 0.009, "opi-pinnpc bound", 3000);
+  expect_tracks(run_gait("walk", 3.0, "opi-pinnpc").metrics, 0.0025, 0.0035, "opi-pinnpc walk", 3000);
+}
+
+TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
+  // measured (3 s of gait): pace 0.0270 m / 0.0452 rad, bound 0.0314 / 0.1199, walk 0.0070 / 0.0116
+  expect_tracks(run_gait("pace", 3.0, "acql").metrics, 0.04, 0.07, "acql pace", 3000);
+  expect_tracks(run_gait("bound", 3.0, "acql").metrics, 0.047, 0.18, "acql bound", 3000);
+  expect_tracks(run_gait("walk", 3.0, "acql").metrics, 0.011, 0.018, "acql walk", 3000);
 }
