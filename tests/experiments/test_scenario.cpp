@@ -90,6 +90,8 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_FALSE(controller_of("{name: opi-pinnpc}").jacobians.has_value());
   EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: network}").jacobians, "network");
   EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: rigid_body}").jacobians, "rigid_body");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc}").precision, "float64");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, precision: float32}").precision, "float32");
   EXPECT_EQ(controller_of("{name: opi-pinnpc}").sqp_iterations, 1);
   EXPECT_EQ(controller_of("{name: opi-pinnpc, sqp_iterations: 3}").sqp_iterations, 3);
   // l1-mpc is told no payload; it takes the MPC's gains and the adaptation's.
@@ -157,6 +159,11 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, jacobians: network}")),
             "s.yaml: controller.jacobians: expected no jacobians option with predictor srb-rk4");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, precision: float16}")),
+            "s.yaml: controller.precision: expected float64 or float32, got 'float16'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
+                             "controller: {name: opi-pinnpc, predictor: srb-rk4, precision: float32}")),
+            "s.yaml: controller.precision: expected no precision option with predictor srb-rk4");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, sqp_iterations: 0}")),
             "s.yaml: controller.sqp_iterations: expected an integer in [1, 10], got 0");
   EXPECT_EQ(error_of(replace(kBase, "enabled: true", "enabled: 3")),
