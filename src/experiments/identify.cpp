@@ -1,5 +1,6 @@
 #include "experiments/identify.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -33,6 +34,20 @@ sim::SensorNoise sensor_noise(const NoiseConfig& n) {
   s.imu_gyro = n.imu_gyro;
   s.imu_acc = n.imu_acc;
   s.imu_orientation = n.imu_orientation;
+  return s;
+}
+
+sim::SimSettings sim_settings(const Scenario& sc) {
+  sim::SimSettings s;
+  const TerrainConfig& t = sc.terrain;
+  s.terrain.type = t.type == "rough"   ? sim::TerrainSpec::Type::rough
+                   : t.type == "slope" ? sim::TerrainSpec::Type::slope
+                                       : sim::TerrainSpec::Type::flat;
+  s.terrain.height_m = t.height;
+  s.terrain.seed = static_cast<unsigned long long>(static_cast<unsigned int>(t.seed));
+  s.terrain.angle_rad = t.angle;
+  s.terrain.heading_rad = sc.reference.yaw;
+  s.terrain.half_extent_m = std::clamp(4.0 + std::abs(sc.reference.speed) * sc.duration, 6.0, 50.0);
   return s;
 }
 
@@ -84,7 +99,7 @@ std::string csv_header() {
 }  // namespace
 
 IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt) {
-  sim::Simulator simulator(sc.robot);
+  sim::Simulator simulator(sc.robot, sim_settings(sc));
   prepare_simulator(sc, simulator);
   const RobotDescription& robot = simulator.description();
   control::IdentificationControllerSettings settings = identification_settings(sc);

@@ -17,6 +17,9 @@ namespace pinnpc::experiments {
 // Scenario → simulator conversions shared by the runners.
 sim::PayloadSpec payload_spec(const PayloadConfig& p);
 sim::SensorNoise sensor_noise(const NoiseConfig& n);
+// The simulator settings of a scenario: its terrain (a slope rises along reference.yaw; the
+// terrain extends E = clamp(4 + |reference.speed| · duration, 6, 50) m around the start).
+sim::SimSettings sim_settings(const Scenario& sc);
 // Puts `simulator` in the scenario's initial condition: standing at the reference heading,
 // the payload, the sensor noise and the events of the scenario.
 void prepare_simulator(const Scenario& sc, sim::Simulator& simulator);

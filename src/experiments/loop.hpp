@@ -28,8 +28,9 @@ namespace pinnpc::experiments {
 // diverged simulator (Simulator::diverged) are always falls. The defaults are the scenario
 // runner's (pinnpc sim) with the paper's 0.38 m reference height.
 struct FallCriteria {
-  // Fell if the base height (world z of the torso origin, m) < height_fraction ×
-  // reference_height_m (0: only a base below z = 0).
+  // Fell if the base height above the ground under it (world z of the torso origin minus
+  // Simulator::ground_height there, m; the world z on flat ground) < height_fraction ×
+  // reference_height_m (0: only a base below the ground).
   double height_fraction = 0.5;
   double reference_height_m = 0.38;  // m, > 0 (the runner: the scenario's reference.height)
   // rad, fell if |roll| or |pitch| (ZYX Euler of the base, wrapped to (−π, π]) > this;

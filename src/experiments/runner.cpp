@@ -95,7 +95,7 @@ void RunOptions::validate() const {
 
 RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   opt.validate();
-  sim::Simulator simulator(sc.robot);
+  sim::Simulator simulator(sc.robot, sim_settings(sc));
   prepare_simulator(sc, simulator);
   std::unique_ptr<control::Controller> controller =
       make_controller(sc, simulator.description(), payload_spec(sc.payload));

@@ -91,6 +91,32 @@ void parse_events(const ConfigNode& list, Scenario& s) {
   }
 }
 
+}  // namespace
+
+// `terrain:` {type: flat} | {type: rough, height: H, seed: S} | {type: slope, angle: A}; a key of
+// another type is an error (it would be ignored).
+TerrainConfig parse_terrain(const ConfigNode& n, int default_seed) {
+  if (!n.is_map()) n.fail("", "expected a mapping {type: flat | rough | slope, ...}");
+  TerrainConfig t;
+  t.seed = default_seed;
+  t.type = n.get_string("type");
+  if (t.type == "rough") {
+    t.height = n.get_double_in("height", 1e-6, 0.1);
+    t.seed = n.get_int("seed", t.seed);
+  } else if (t.type == "slope") {
+    t.angle = n.get_double_in("angle", -0.3, 0.3);
+  } else if (t.type != "flat") {
+    n.fail("type", "expected flat, rough or slope, got '" + t.type + "'");
+  }
+  for (const char* key : {"height", "seed", "angle"})
+    if (n.has(key) && !((t.type == "rough" && std::string(key) != "angle") || (t.type == "slope" && std::string(key) == "angle")))
+      n.fail(key, "expected no '" + std::string(key) + "' for terrain type " + t.type);
+  n.finish();
+  return t;
+}
+
+namespace {
+
 std::string resolve_robot(const ConfigNode& root, const std::string& scenario_file) {
   return resolve_path(root, "robot", root.get_string("robot"), scenario_file);
 }
@@ -240,6 +266,8 @@ Scenario parse_scenario(const ConfigNode& root) {
     g->finish();
   }
   if (auto ev = root.node_opt("events")) parse_events(*ev, s);
+  s.terrain.seed = s.seed;
+  if (auto t = root.node_opt("terrain")) s.terrain = parse_terrain(*t, s.seed);
   root.finish();
   return s;
 }

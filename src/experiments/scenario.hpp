@@ -94,6 +94,14 @@ struct PayloadEventConfig {
   PayloadConfig payload;      // the new payload from `time` on
 };
 
+// The ground (docs/scenarios.md "Terrain", sim/terrain.hpp); the controllers are not told it.
+struct TerrainConfig {
+  std::string type = "flat";  // flat | rough | slope
+  double height = 0.0;        // rough: m, peak-to-peak bound, in (0, 0.1]
+  int seed = 1;               // rough: seed of the bumps (default: the scenario's seed)
+  double angle = 0.0;         // slope: rad, in [−0.3, 0.3], rising along the initial heading
+};
+
 struct Scenario {
   std::string file;           // the YAML it was read from
   std::string robot;          // MJCF path as resolved (exists)
@@ -110,6 +118,7 @@ struct Scenario {
   GaitConfig gait;
   std::vector<PushEventConfig> pushes;
   std::vector<PayloadEventConfig> payload_events;
+  TerrainConfig terrain;
 };
 
 inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum
@@ -126,6 +135,9 @@ Scenario parse_scenario(const ConfigNode& root);
 // mapping. Both throw InputError as parse_scenario does.
 ControllerConfig parse_controller(const ConfigNode& value);
 PayloadConfig parse_payload(const ConfigNode& payload);
+// A `terrain:` mapping (docs/scenarios.md "Terrain"); `default_seed` is the rough terrain's seed
+// when it names none (the scenario's seed).
+TerrainConfig parse_terrain(const ConfigNode& terrain, int default_seed);
 
 const char* to_string(ControllerConfig::MassModel m);
 

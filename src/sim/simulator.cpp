@@ -5,9 +5,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <random>
+#include <regex>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -34,6 +37,46 @@ void silent_warning(const char*) {}
 void install_warning_handler() {
   static std::once_flag once;
   std::call_once(once, [] { mju_user_warning = silent_warning; });
+}
+
+constexpr const char* kTerrainHfield = "pinnpc_terrain";
+constexpr double kTerrainBase = 0.1;  // m, thickness of the height field's solid base below its lowest point
+
+// The model text with its `floor` plane replaced by the terrain's height field (a geom of the
+// same name and attributes but type, size and pos) and the hfield asset declared before
+// <worldbody>. Throws InputError(path, "", …) for a model whose floor is not such a plane.
+std::string terrain_model_text(const std::string& path, const Terrain& terrain) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  std::string text = buf.str();
+  auto fail = [&](const std::string& what) { throw InputError(path, "floor", what); };
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(R"(<geom\b[^>]*\bname\s*=\s*"floor"[^>]*/>)")))
+    fail("expected a self-closing <geom name=\"floor\" type=\"plane\" .../> to replace with the terrain, not found");
+  std::string tag = match.str();
+  const std::regex type_re(R"(\btype\s*=\s*"plane")"), size_re(R"(\s+size\s*=\s*"[^"]*")"),
+      pos_re(R"(\s(pos|quat|euler|axisangle|xyaxes|zaxis)\s*=)");
+  if (!std::regex_search(tag, type_re)) fail("expected the floor geom to be a plane (type=\"plane\"), got another type");
+  if (std::regex_search(tag, pos_re)) fail("expected the floor plane at the origin (no pos or orientation) to build the terrain");
+  tag = std::regex_replace(tag, type_re, std::string("type=\"hfield\" hfield=\"") + kTerrainHfield + "\"");
+  tag = std::regex_replace(tag, size_re, "");
+  std::ostringstream pos;
+  pos.precision(17);
+  pos << "<geom pos=\"0 0 " << terrain.min_height() << "\"";
+  tag.replace(0, 5, pos.str());
+  const std::size_t at = static_cast<std::size_t>(match.position(0));
+  text.replace(at, static_cast<std::size_t>(match.length(0)), tag);
+  const std::size_t world = text.find("<worldbody");
+  if (world == std::string::npos) fail("expected a <worldbody>, not found");
+  std::ostringstream asset;
+  asset.precision(17);
+  const double E = terrain.spec().half_extent_m;
+  asset << "<asset><hfield name=\"" << kTerrainHfield << "\" nrow=\"" << terrain.nodes() << "\" ncol=\""
+        << terrain.nodes() << "\" size=\"" << E << ' ' << E << ' '
+        << std::max(terrain.max_height() - terrain.min_height(), 1e-6) << ' ' << kTerrainBase << "\"/></asset>\n  ";
+  text.insert(world, asset.str());
+  return text;
 }
 
 }  // namespace
@@ -89,6 +132,7 @@ void SensorNoise::validate() const {
 void SimSettings::validate() const {
   if (!std::isfinite(timestep) || timestep <= 0.0 || timestep > 0.0025)
     throw InputError("", "sim.timestep", "expected a value in (0, 0.0025] s, got " + fmt(timestep));
+  terrain.validate();
 }
 
 struct Simulator::Impl {
@@ -107,6 +151,8 @@ struct Simulator::Impl {
   Vec12 effort_limit = Vec12::Zero();
 
   RobotDescription desc;
+  std::optional<Terrain> terrain;  // built from settings.terrain before load()
+  int hfield = -1;                 // the terrain's height field (-1: flat, the model's plane)
   PayloadSpec payload;
   std::vector<PushEvent> pushes;
   std::vector<PayloadEvent> payload_events;  // sorted by time
@@ -140,8 +186,24 @@ struct Simulator::Impl {
     if (!std::filesystem::exists(path)) fail("file not found");
     install_warning_handler();
     char err[1000] = "";
-    m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
-    if (!m) fail(std::string("MuJoCo could not load the model: ") + err);
+    if (terrain->spec().flat()) {
+      m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+    } else {
+      // The edited text is loaded from memory (MuJoCo's virtual file system), never written.
+      const std::string text = terrain_model_text(path, *terrain);
+      auto vfs = std::make_unique<mjVFS>();
+      mj_defaultVFS(vfs.get());
+      const std::string name = "pinnpc_terrain_model.xml";
+      if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(text.size())) != 0)
+        fail("MuJoCo's virtual file system refused the terrain model");
+      const int file = mj_findFileVFS(vfs.get(), name.c_str());
+      std::memcpy(vfs->filedata[file], text.data(), text.size());
+      m = mj_loadXML(name.c_str(), vfs.get(), err, sizeof(err));
+      mj_deleteVFS(vfs.get());
+    }
+    if (!m) fail(std::string("MuJoCo could not load the model") + (terrain->spec().flat() ? "" : " with the terrain") +
+                 ": " + err);
+    if (!terrain->spec().flat()) fill_hfield();
     d = mj_makeData(m);
     if (!settings.clamp_torques) m->opt.disableflags |= mjDSBL_CLAMPCTRL;
 
@@ -197,6 +259,19 @@ struct Simulator::Impl {
                        "expected " + fmt(settings.timestep) + " s (the simulation and control step), got " +
                            fmt(m->opt.timestep) + (std::abs(m->opt.timestep - 0.002) < 1e-15 ? " (MuJoCo's default)" : ""));
     jacp.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
+  }
+
+  // The terrain's heights into the height field, normalized to [0, 1] of its elevation range
+  // (MuJoCo: z = geom z + data · size[2]; the geom sits at the lowest height).
+  void fill_hfield() {
+    hfield = mj_name2id(m, mjOBJ_HFIELD, kTerrainHfield);
+    const int n = terrain->nodes();
+    if (hfield < 0 || m->hfield_nrow[hfield] != n || m->hfield_ncol[hfield] != n) fail("the terrain's height field did not load");
+    float* data = m->hfield_data + m->hfield_adr[hfield];
+    const double lo = terrain->min_height(), range = m->hfield_size[4 * hfield + 2];
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c)
+        data[r * n + c] = static_cast<float>((terrain->node_height(r, c) - lo) / range);
   }
 
   // Nominal parameters at the standing pose, payload excluded (its mass is 0 after load).
@@ -445,6 +520,7 @@ Simulator::Simulator(const std::string& mjcf_path, const SimSettings& settings)
   settings.validate();
   impl_->path = mjcf_path;
   impl_->settings = settings;
+  impl_->terrain.emplace(settings.terrain);
   impl_->load();
   impl_->describe();
   impl_->apply_payload(PayloadSpec{});
@@ -573,6 +649,21 @@ double Simulator::max_foot_penetration() const {
     if (s.foot_of_contact(s.d->contact[i], foot_first) >= 0) depth = std::max(depth, -s.d->contact[i].dist);
   }
   return depth;
+}
+
+const Terrain& Simulator::terrain() const { return *impl_->terrain; }
+
+double Simulator::ground_height(double x, double y) const noexcept { return impl_->terrain->height(x, y); }
+
+double Simulator::ray_ground_height(double x, double y) const {
+  const Impl& s = *impl_;
+  const mjtNum top = s.terrain->max_height() + 1.0;
+  const mjtNum pnt[3] = {x, y, top}, vec[3] = {0.0, 0.0, -1.0};
+  const int g = s.floor_geom;
+  const mjtNum dist = s.hfield >= 0 ? mj_rayHfield(s.m, s.d, g, pnt, vec)
+                                    : mju_rayGeom(s.d->geom_xpos + 3 * g, s.d->geom_xmat + 9 * g, s.m->geom_size + 3 * g,
+                                                  pnt, vec, s.m->geom_type[g]);
+  return dist < 0.0 ? std::nan("") : top - dist;
 }
 
 bool Simulator::torso_contact() const {

@@ -21,6 +21,7 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
+#include "sim/terrain.hpp"
 
 namespace pinnpc::sim {
 
@@ -66,7 +67,10 @@ struct SimSettings {
   // true: efforts are clamped to the actuator limits (the model's ctrlrange) before they are
   // applied; false: applied as commanded (for model-ablation runs only).
   bool clamp_torques = true;
-  // Throws InputError("", "sim.<field>", "expected …, got …").
+  // The ground (sim/terrain.hpp): flat keeps the model's `floor` plane; rough and slope replace
+  // it with a height field of the same name and contact settings, built at load.
+  TerrainSpec terrain;
+  // Throws InputError("", "sim.<field>" | "terrain.<field>", "expected …, got …").
   void validate() const;
 };
 
@@ -148,6 +152,15 @@ class Simulator {
   // m, max over the current foot–floor contacts of the penetration depth (0 if none), at the
   // last position evaluation (measure(), reset, set_state, set_payload).
   double max_foot_penetration() const;
+  // The ground the simulator was built with, and its height (m) at world (x, y): 0 on flat
+  // ground; the terrain's height map otherwise (Terrain::height, allocation-free). The fall
+  // check measures the base height above it.
+  const Terrain& terrain() const;
+  double ground_height(double x, double y) const noexcept;
+  // m, the height of the physics' own floor surface at (x, y), by a vertical ray cast onto the
+  // floor geom (MuJoCo's plane or its triangulated height field): for tests of the terrain;
+  // NaN where the ray misses the floor (beyond the terrain's extent).
+  double ray_ground_height(double x, double y) const;
   // Whether the torso box touches the floor (a fall).
   bool torso_contact() const;
   // Whether MuJoCo met a non-finite or diverging state since the last reset (it then resets

@@ -53,6 +53,14 @@ check opi-step-weight "${base/controller: stand/controller: {name: opi-pinnpc, s
 check l1-mass-model "${base/controller: stand/controller: {name: l1-mpc, mass_model: true\}}" "controller.mass_model: expected nominal (l1-mpc adapts to a payload it is not told), got 'true'"
 check l1-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {omega_c: 0\}\}}" "controller.gains.omega_c: expected a number in [0.001, 1000], got 0"
 check l1-pid-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {ki: 2\}\}}" "controller.gains.ki: expected no 'ki' gain for controller l1-mpc"
+check terrain-type "$base
+terrain: {type: hills}" "terrain.type: expected flat, rough or slope, got 'hills'"
+check terrain-height "$base
+terrain: {type: rough, height: 0.2}" "terrain.height: expected a number in [1e-06, 0.1], got 0.2"
+check terrain-angle "$base
+terrain: {type: slope, angle: -0.5}" "terrain.angle: expected a number in [-0.3, 0.3], got -0.5"
+check terrain-key "$base
+terrain: {type: slope, angle: 0.1, seed: 3}" "terrain.seed: expected no 'seed' for terrain type slope"
 check l1-option "${base/controller: stand/controller: {name: l1-mpc, composite: nmpc\}}" "controller.composite: unknown key"
 
 # A missing scenario file.

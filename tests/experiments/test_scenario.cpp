@@ -213,3 +213,30 @@ TEST(Scenario, EstimatorKey) {
   EXPECT_NE(e.find("s.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("estimator: expected kf or ground_truth, got 'ekf'"), std::string::npos) << e;
 }
+
+TEST(Scenario, TerrainKey) {
+  const Scenario flat = parse_scenario(ConfigNode::from_string(kBase, "s.yaml"));
+  EXPECT_EQ(flat.terrain.type, "flat");
+  const Scenario rough = parse_scenario(ConfigNode::from_string(kBase + "terrain: {type: rough, height: 0.03}\n", "s.yaml"));
+  EXPECT_EQ(rough.terrain.type, "rough");
+  EXPECT_DOUBLE_EQ(rough.terrain.height, 0.03);
+  EXPECT_EQ(rough.terrain.seed, rough.seed);  // the scenario's seed by default
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "terrain: {type: rough, height: 0.03, seed: 9}\n", "s.yaml"))
+                .terrain.seed,
+            9);
+  const Scenario slope = parse_scenario(ConfigNode::from_string(kBase + "terrain: {type: slope, angle: -0.1}\n", "s.yaml"));
+  EXPECT_EQ(slope.terrain.type, "slope");
+  EXPECT_DOUBLE_EQ(slope.terrain.angle, -0.1);
+  for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
+           {"terrain: {type: hills}", "s.yaml: terrain.type: expected flat, rough or slope, got 'hills'"},
+           {"terrain: {type: rough}", "s.yaml: terrain.height: required key is missing"},
+           {"terrain: {type: rough, height: 0.5}", "s.yaml: terrain.height: expected a number in [1e-06, 0.1], got 0.5"},
+           {"terrain: {type: slope, angle: 0.4}", "s.yaml: terrain.angle: expected a number in [-0.3, 0.3], got 0.4"},
+           {"terrain: {type: slope, angle: 0.1, height: 0.03}", "s.yaml: terrain.height: expected no 'height' for terrain type slope"},
+           {"terrain: {type: flat, seed: 2}", "s.yaml: terrain.seed: expected no 'seed' for terrain type flat"},
+           {"terrain: {type: rough, height: 0.03, size: 3}", "s.yaml: terrain.size: unknown key"},
+           {"terrain: rough", "s.yaml: terrain: expected a mapping {type: flat | rough | slope, ...}"}}) {
+    const std::string e = error_of(kBase + text + "\n");
+    EXPECT_NE(e.find(want), std::string::npos) << "got: " << e << "\nwant: " << want;
+  }
+}
