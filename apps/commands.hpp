@@ -20,5 +20,6 @@ void add_train_commands(CLI::App& app);  // pinnpc train | eval-model     (cmd_t
 void add_data_commands(CLI::App& app);  // pinnpc datagen | data merge | data check (cmd_data.cpp)
 void add_identify_commands(CLI::App& app);  // pinnpc identify          (cmd_identify.cpp)
 void add_reproduce_commands(CLI::App& app);  // pinnpc reproduce | reproduce merge (cmd_reproduce.cpp)
+void add_trials_commands(CLI::App& app);  // pinnpc trials                 (cmd_trials.cpp)
 
 }  // namespace pinnpc::cli

@@ -2,6 +2,8 @@ add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp loop.cpp runner.c
             force_dither.cpp)
 # pinnpc reproduce: campaign files, the runs as child processes, the summary and claims (docs/reproduce.md).
 target_sources(pinnpc_experiments PRIVATE campaign.cpp campaign_runs.cpp campaign_summary.cpp process.cpp reproduce.cpp)
+# pinnpc trials: seeded randomized campaigns on the same runs (docs/trials.md).
+target_sources(pinnpc_experiments PRIVATE trials.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_common pinnpc_sim pinnpc_control pinnpc_mpc pinnpc_locomotion pinnpc_ident pinnpc_dynamics)
 # The training dataset generator (docs/data.md).
 target_sources(pinnpc_experiments PRIVATE datagen_config.cpp datagen_draw.cpp datagen_episode.cpp datagen_pool.cpp

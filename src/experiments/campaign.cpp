@@ -13,13 +13,13 @@ namespace pinnpc::experiments {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 std::string flow_yaml(const YAML::Node& node) {
   YAML::Emitter e;
   e << YAML::Flow << node;
   return e.c_str();
 }
+
+namespace {
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -213,21 +213,6 @@ std::string scenario_text(const Campaign& c, const std::string& controller_yaml,
   return s.str();
 }
 
-// The controller value of a run: as written, with the PINN model made absolute (the campaign's
-// model when the value names none), so that the scenario runs from any folder.
-std::string run_controller_yaml(const CampaignController& k, const std::string& model) {
-  if (k.config.name != "opi-pinnpc" || k.config.predictor != "pinn") return k.value_yaml;
-  YAML::Node v = YAML::Load(k.value_yaml);
-  if (!v.IsMap()) {
-    const std::string name = v.as<std::string>();
-    v = YAML::Node(YAML::NodeType::Map);
-    v["name"] = name;
-  }
-  const std::string file = v["model"] ? k.config.model : model;
-  v["model"] = fs::absolute(file).lexically_normal().string();
-  return flow_yaml(v);
-}
-
 }  // namespace
 
 const CampaignController* Campaign::controller(const std::string& label) const {
@@ -266,10 +251,23 @@ Campaign load_campaign(const std::string& file) {
   return parse_campaign(root, text.str());
 }
 
+std::string controller_run_yaml(const CampaignController& k, const std::string& model) {
+  if (k.config.name != "opi-pinnpc" || k.config.predictor != "pinn") return k.value_yaml;
+  YAML::Node v = YAML::Load(k.value_yaml);
+  if (!v.IsMap()) {
+    const std::string name = v.as<std::string>();
+    v = YAML::Node(YAML::NodeType::Map);
+    v["name"] = name;
+  }
+  const std::string file = v["model"] ? k.config.model : model;
+  v["model"] = fs::absolute(file).lexically_normal().string();
+  return flow_yaml(v);
+}
+
 std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::string& model) {
   std::vector<CampaignJob> plan;
   for (const CampaignController& k : c.controllers) {
-    const std::string controller = run_controller_yaml(k, model);
+    const std::string controller = controller_run_yaml(k, model);
     for (const CampaignCase& cs : c.cases) {
       CampaignJob j;
       j.name = k.label + "/" + cs.name;
@@ -286,7 +284,7 @@ std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::string& mod
     j.name = "identify/" + cs.name;
     j.kind = JobKind::identify;
     j.case_name = cs.name;
-    j.scenario_yaml = scenario_text(c, run_controller_yaml(*c.controller(c.method), model), cs.payload_yaml,
+    j.scenario_yaml = scenario_text(c, controller_run_yaml(*c.controller(c.method), model), cs.payload_yaml,
                                     "the identification run (pinnpc identify) of case " + cs.name);
     plan.push_back(j);
   }

@@ -100,6 +100,14 @@ struct CampaignJob {
 // parse_scenario (a failure is a bug: std::logic_error).
 std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::string& model);
 
+// A YAML value as one line of flow YAML (`{name: cmpc, mass_model: true}`, `[1, 2]`).
+std::string flow_yaml(const YAML::Node& node);
+
+// The `controller:` value of a run of controller `k`: as written, with the PINN model made
+// absolute (`model` when the value names none), so that the scenario runs from any folder.
+// Shared with `pinnpc trials` (experiments/trials.hpp).
+std::string controller_run_yaml(const CampaignController& k, const std::string& model);
+
 // The jobs of shard `index` of `count`: every count-th job of the plan from `index` on.
 std::vector<CampaignJob> shard_jobs(const std::vector<CampaignJob>& plan, int index, int count);
 

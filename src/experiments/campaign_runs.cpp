@@ -116,12 +116,12 @@ RunJobsResult run_jobs(const std::vector<CampaignJob>& jobs, const RunJobsOption
   }
   std::stable_partition(todo.begin(), todo.end(), [](const CampaignJob* j) { return j->video; });
   const int workers = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
-  std::fprintf(stderr, "reproduce: %zu runs: %d finished runs kept in %s, %zu to run (%d stale) on %d jobs\n",
-               jobs.size(), res.kept, (o.out / "runs").c_str(), todo.size(), res.stale, todo.empty() ? 0 : workers);
+  std::fprintf(stderr, "%s: %zu runs: %d finished runs kept in %s, %zu to run (%d stale) on %d jobs\n",
+               o.label.c_str(), jobs.size(), res.kept, (o.out / "runs").c_str(), todo.size(), res.stale, todo.empty() ? 0 : workers);
   if (todo.empty()) return res;
 
   ProgressSettings ps;
-  ps.label = "reproduce";
+  ps.label = o.label;
   ps.unit = "runs";
   std::unique_ptr<Progress> bar;
   if (o.progress) bar = std::make_unique<Progress>(ps, static_cast<double>(todo.size()));

@@ -39,6 +39,7 @@ struct RunJobsOptions {
   int jobs = 1;                // children at a time, ≥ 1
   double log_rate_hz = 50.0;   // log.csv rate of the sim runs
   bool progress = true;        // the progress line on stderr
+  std::string label = "reproduce";  // the command's name on its stderr lines (reproduce | trials)
 };
 
 struct RunJobsResult {
@@ -48,7 +49,7 @@ struct RunJobsResult {
 };
 
 // Runs the jobs that are not done (the video run first, then in the given order) and prints
-// "reproduce: N runs (…): K finished runs kept in DIR/runs, M to run on J jobs" first.
+// "LABEL: N runs (…): K finished runs kept in DIR/runs, M to run on J jobs" first.
 // A failed run does not stop the others; its message is in the result.
 RunJobsResult run_jobs(const std::vector<CampaignJob>& jobs, const RunJobsOptions& options);
 

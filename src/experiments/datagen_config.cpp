@@ -42,7 +42,8 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-// A range key: a number (lo = hi) or [lo, hi] with lo ≤ hi, inside [min, max].
+}  // namespace
+
 Range get_range(const ConfigNode& n, const std::string& key, double min, double max, const Range& fallback) {
   if (!n.has(key)) {
     n.node_opt(key);
@@ -63,6 +64,8 @@ Range get_range(const ConfigNode& n, const std::string& key, double min, double 
                     ", " + short_num(r.hi) + "]");
   return r;
 }
+
+namespace {
 
 std::string resolve_robot(const ConfigNode& root, const std::string& robot) {
   const fs::path p(robot);

@@ -19,6 +19,10 @@ struct Range {
   double at(double u) const { return lo + (hi - lo) * u; }  // u ∈ [0, 1)
 };
 
+// A range key of a config: absent → fallback; a number (lo = hi) or [lo, hi] with lo ≤ hi, inside
+// [min, max] (InputError naming the file and key otherwise). Shared with the trials config.
+Range get_range(const ConfigNode& n, const std::string& key, double min, double max, const Range& fallback);
+
 struct DatagenPayloadConfig {
   Range mass_kg{25.0, 100.0};         // kg, uniform (paper: 25–100)
   Range com_offset_xy_m{-0.05, 0.05};  // m, x and y of the CoM offset, torso frame, uniform each

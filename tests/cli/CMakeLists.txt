@@ -25,3 +25,7 @@ if(TARGET pinnpc_trainer)
            $<TARGET_FILE:pinnpc_cli> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.reproduce_retrain PROPERTIES TIMEOUT 600)
 endif()
+# pinnpc trials: a tiny seeded campaign twice (the same CSV bytes), rerun, shards, bad configs.
+add_test(NAME cli.trials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_trials.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.trials PROPERTIES TIMEOUT 300)

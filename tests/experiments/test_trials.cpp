@@ -1,0 +1,123 @@
+// The trials config, its draws and plan (src/experiments/trials.{hpp,cpp}, docs/trials.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "experiments/trials.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+const std::string kConfig =
+    "robot: models/kirin/kirin.xml\n"
+    "trials: 50\n"
+    "seed: 3\n"
+    "controllers: [acql, {name: opi-pinnpc, predictor: srb-rk4}]\n"
+    "duration: 13.0\n"
+    "payload: {mass: [25, 225], com_offset_xy: [-0.06, 0.06]}\n"
+    "reference: {speed: [0.0, 0.3], yaw: [-3.14, 3.14], height: 0.38, pitch: -0.05}\n"
+    "pushes: {count: [0, 2], force: [0, 150], duration: [0.1, 0.2]}\n"
+    "payload_change: {probability: 0.3, mass: [0, 150]}\n"
+    "noise: true\n"
+    "estimator: kf\n"
+    "terrain: {type: rough, height: 0.03}\n";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
+}
+
+TrialsConfig config(const std::string& text = kConfig) {
+  return parse_trials_config(ConfigNode::from_string(text, "t.yaml"), text);
+}
+
+}  // namespace
+
+TEST(Trials, DrawsStayWithinTheRangesAndDependOnSeedAndIndexOnly) {
+  const TrialsConfig c = config();
+  ASSERT_EQ(c.controllers.size(), 2u);
+  EXPECT_EQ(c.controllers[1].value_yaml, "{name: opi-pinnpc, predictor: srb-rk4}");
+  EXPECT_EQ(c.controllers[1].label, "c1-opi-pinnpc");
+  EXPECT_DOUBLE_EQ(c.event_window.lo, 4.0);
+  EXPECT_DOUBLE_EQ(c.event_window.hi, 12.0);
+  int changes = 0, pushes = 0;
+  double mass_min = 1e9, mass_max = -1e9;
+  for (int t = 0; t < c.trials; ++t) {
+    const TrialDraw d = draw_trial(c, t);
+    EXPECT_GE(d.mass, 25.0);
+    EXPECT_LE(d.mass, 225.0);
+    EXPECT_LE(std::abs(d.com_x), 0.06);
+    EXPECT_LE(std::abs(d.com_y), 0.06);
+    EXPECT_GE(d.speed, 0.0);
+    EXPECT_LE(d.speed, 0.3);
+    EXPECT_LE(std::abs(d.yaw), 3.14);
+    EXPECT_DOUBLE_EQ(d.height, 0.38);
+    EXPECT_DOUBLE_EQ(d.pitch, -0.05);
+    EXPECT_LE(d.pushes.size(), 2u);
+    for (const TrialPush& p : d.pushes) {
+      EXPECT_GE(p.time, 4.0);
+      EXPECT_LE(p.time, 12.0);
+      EXPECT_LE(std::hypot(p.fx, p.fy), 150.01);
+      EXPECT_GE(p.duration, 0.1);
+      EXPECT_LE(p.duration, 0.2);
+    }
+    pushes += static_cast<int>(d.pushes.size());
+    if (d.change) {
+      ++changes;
+      EXPECT_GE(d.change_time, 4.0);
+      EXPECT_LE(d.change_mass, 150.0);
+    }
+    mass_min = std::min(mass_min, d.mass);
+    mass_max = std::max(mass_max, d.mass);
+    const TrialDraw again = draw_trial(c, t);
+    EXPECT_EQ(again.mass, d.mass);
+    EXPECT_EQ(again.seed, d.seed);
+    EXPECT_EQ(again.pushes.size(), d.pushes.size());
+  }
+  // 50 trials: about 30 % with a change, about one push each, masses over the range.
+  EXPECT_GT(changes, 5);
+  EXPECT_LT(changes, 28);
+  EXPECT_GT(pushes, 25);
+  EXPECT_LT(pushes, 75);
+  EXPECT_LT(mass_min, 60.0);
+  EXPECT_GT(mass_max, 190.0);
+  // Another index, another draw; another number of trials or controllers: the same draw.
+  EXPECT_NE(draw_trial(c, 0).mass, draw_trial(c, 1).mass);
+  const TrialsConfig fewer = config(replace(replace(kConfig, "trials: 50", "trials: 7"),
+                                             "controllers: [acql, {name: opi-pinnpc, predictor: srb-rk4}]",
+                                             "controllers: [cmpc]"));
+  EXPECT_EQ(draw_trial(fewer, 4).mass, draw_trial(c, 4).mass);
+  EXPECT_EQ(draw_trial(fewer, 4).yaw, draw_trial(c, 4).yaw);
+  // Another seed, another campaign.
+  const TrialsConfig other = config(replace(kConfig, "seed: 3", "seed: 4"));
+  EXPECT_NE(draw_trial(other, 4).mass, draw_trial(c, 4).mass);
+}
+
+TEST(Trials, PlanIsTrialMajorAndItsScenariosHoldTheDraw) {
+  const TrialsConfig c = config();
+  const std::vector<CampaignJob> plan = plan_trials(c);  // parses every scenario (logic_error otherwise)
+  ASSERT_EQ(plan.size(), 100u);
+  EXPECT_EQ(plan[0].name, "c0-acql/t0000");
+  EXPECT_EQ(plan[1].name, "c1-opi-pinnpc/t0000");
+  EXPECT_EQ(plan[99].name, "c1-opi-pinnpc/t0049");
+  for (int t = 0; t < c.trials; ++t) {
+    const TrialDraw d = draw_trial(c, t);
+    const Scenario s = parse_scenario(ConfigNode::from_string(plan[2 * t].scenario_yaml, "s.yaml"));
+    EXPECT_NEAR(s.payload.mass_kg, d.mass, 1e-9);
+    EXPECT_NEAR(s.reference.yaw, d.yaw, 1e-9);
+    EXPECT_EQ(s.seed, d.seed);
+    EXPECT_EQ(s.terrain.type, "rough");
+    EXPECT_EQ(s.terrain.seed, d.seed);  // a new ground per trial
+    EXPECT_EQ(s.estimator, "kf");
+    EXPECT_DOUBLE_EQ(s.noise.joint_torque, 0.02);
+    EXPECT_EQ(s.pushes.size(), d.pushes.size());
+    EXPECT_EQ(s.payload_events.size(), d.change ? 1u : 0u);
+    EXPECT_EQ(s.identification.continuous, d.change);  // a change is only followed with continuous identification
+    // Every controller of a trial runs the same draw.
+    EXPECT_EQ(plan[2 * t].scenario_yaml.substr(plan[2 * t].scenario_yaml.find("duration:")),
+              plan[2 * t + 1].scenario_yaml.substr(plan[2 * t + 1].scenario_yaml.find("duration:")));
+  }
+}
