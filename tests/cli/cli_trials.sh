@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# pinnpc trials end to end: a tiny campaign (2 trials x 1 controller, 5 s, every draw exercised:
-# a push, a payload change, noise, the KF, 3 cm rough ground) run twice gives the same trials.csv
-# bytes; a rerun runs nothing; two shards into one folder give the same CSV; metrics.json's
+# pinnpc trials end to end: a tiny campaign (2 trials x 1 controller, 4.6 s, every draw exercised:
+# a push, a payload change, noise, the KF, 3 cm rough ground); a rerun runs nothing; the same
+# config again, as two shards into another folder, gives the same trials.csv bytes; metrics.json's
 # numbers match the CSV; bad configs fail with one line naming the file and the key, exit 2,
 # nothing written. Usage: cli_trials.sh PINNPC (repo root).
 set -u
@@ -16,24 +16,20 @@ robot: models/kirin/kirin.xml
 trials: 2
 seed: 7
 controllers: [acql]
-duration: 5.0
+duration: 4.6
 payload: {mass: [25, 100], com_offset_xy: [-0.04, 0.04]}
 reference: {speed: [0.1, 0.2], yaw: [-3.14, 3.14], height: 0.38, pitch: -0.05}
 pushes: {count: [1, 1], force: [50, 100], duration: [0.1, 0.2]}
 payload_change: {probability: 1.0, mass: [0, 50]}
-event_window: [3.5, 4.5]
+event_window: [3.5, 4.2]
 noise: true
 estimator: kf
 terrain: {type: rough, height: 0.03}
 YAML
 
-for run in a b; do
-  if ! "$PINNPC" trials --config "$cfg" --out "$work/$run" --jobs 2 --no-progress > /dev/null 2> "$work/stderr-$run"; then
-    fail "run $run: $(tail -n 3 "$work/stderr-$run")"
-  fi
-done
-if cmp -s "$work/a/trials.csv" "$work/b/trials.csv"; then echo "ok   the same config twice: the same trials.csv bytes"
-else fail "trials.csv differs between two runs of the same config"; diff "$work/a/trials.csv" "$work/b/trials.csv" | head; fi
+"$PINNPC" trials --config "$cfg" --out "$work/a" --jobs 2 --no-progress > /dev/null 2> "$work/stderr-a" ||
+  fail "run: $(tail -n 3 "$work/stderr-a")"
+cp "$work/a/metrics.json" "$work/first-metrics.json"
 "$PINNPC" trials --config "$cfg" --out "$work/a" --jobs 2 --no-progress > /dev/null 2> "$work/stderr-rerun" || fail "rerun"
 grep -q "trials: 2 runs: 2 finished runs kept in $work/a/runs, 0 to run" "$work/stderr-rerun" && echo "ok   a rerun keeps both runs" ||
   fail "rerun: $(head -n 1 "$work/stderr-rerun")"
@@ -42,8 +38,9 @@ for i in 0 1; do
     fail "shard $i/2: $(tail -n 2 "$work/stderr-sh$i")"
   grep -q "trials: shard $i/2: 1 of the 2 runs" "$work/stderr-sh$i" || fail "shard $i/2 does not say its runs"
 done
-cmp -s "$work/a/trials.csv" "$work/sh/trials.csv" && echo "ok   shards 0/2 and 1/2 into one folder: the same trials.csv" ||
-  fail "sharded trials.csv differs"
+if cmp -s "$work/a/trials.csv" "$work/sh/trials.csv"; then
+  echo "ok   the same config again (shards 0/2 and 1/2 into another folder): the same trials.csv bytes"
+else fail "trials.csv differs between two runs of the same config"; diff "$work/a/trials.csv" "$work/sh/trials.csv" | head; fi
 
 /usr/bin/python3 - "$work" <<'PY' || fails=$((fails + 1))
 import csv, json, math, sys
@@ -54,7 +51,7 @@ for r in rows:
     assert 25 <= float(r["payload_mass_kg"]) <= 100, r
     assert all(abs(float(r[k])) <= 0.04 for k in ("com_offset_x_m", "com_offset_y_m")), r
     assert 0.1 <= float(r["speed_mps"]) <= 0.2 and abs(float(r["yaw_rad"])) <= 3.14, r
-    assert r["pushes"] == "1" and 3.5 <= float(r["push1_time_s"]) <= 4.5, r
+    assert r["pushes"] == "1" and 3.5 <= float(r["push1_time_s"]) <= 4.2, r
     assert 50 - 0.01 <= math.hypot(float(r["push1_fx_n"]), float(r["push1_fy_n"])) <= 100 + 0.01, r
     assert r["payload_change"] == "1" and 0 <= float(r["change_mass_kg"]) <= 50, r
     run = json.load(open(f"{w}/a/runs/c0-acql/t000{r['trial']}/metrics.json"))
@@ -74,7 +71,7 @@ if ok:
     median = ok[0] if len(ok) == 1 else 0.5 * (ok[0] + ok[1])
     assert abs(c["rmse_position_m"]["median"] - median) < 1e-9 * max(1, median), (c, ok)
 assert m["runs_ran"] == 0 and m["runs_kept"] == 2, m  # a's last invocation: the rerun
-mb = json.load(open(f"{w}/b/metrics.json"))
+mb = json.load(open(f"{w}/first-metrics.json"))
 assert mb["wall_time_s"] > 0 and mb["jobs"] == 2 and mb["runs_ran"] == 2 and mb["controllers"] == m["controllers"], mb
 print(f"ok   trials.csv rows within the ranges and equal to the runs' metrics; metrics.json: {c['trials']} trials, {c['fell']} fell, "
       f"rmse_position_m {c['rmse_position_m']}")
@@ -108,7 +105,7 @@ check noise "${base/noise: true/noise: loud}" "noise: expected true or false, go
 check estimator "${base/estimator: kf/estimator: ekf}" "estimator: expected kf or ground_truth, got 'ekf'"
 check terrain "${base/height: 0.03\}/height: 0.5\}}" "terrain.height: expected a number in [1e-06, 0.1], got 0.5"
 check terrain-type "${base/type: rough, height: 0.03/type: hills}" "terrain.type: expected flat, rough or slope, got 'hills'"
-check window "${base/event_window: \[3.5, 4.5\]/event_window: [3.5, 9]}" "event_window: expected a range inside [0, 5], got [3.5, 9]"
+check window "${base/event_window: \[3.5, 4.2\]/event_window: [3.5, 9]}" "event_window: expected a range inside [0, 4.6], got [3.5, 9]"
 check robot "${base/models\/kirin\/kirin.xml/models/kirin/nope.xml}" "robot: file not found: models/kirin/nope.xml"
 "$PINNPC" trials --config "$cfg" --out "$work/x" --jobs 0 > /dev/null 2> "$work/stderr"
 [ $? -eq 2 ] && grep -qF "error: --jobs: expected a number of jobs in [1, 256], got 0" "$work/stderr" && echo "ok   --jobs 0" ||
