@@ -13,7 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from csv_rows import fail, read_rows  # noqa: E402
+from csv_rows import fail, read_columns  # noqa: E402
 
 NEED = ["t", "mass_est", "mass_true", "p_est_x", "p_est_y", "p_est_z", "p_true_x", "p_true_y", "p_true_z",
         "offset_est_x", "offset_est_y", "offset_true_x", "offset_true_y", "settled"]
@@ -22,24 +22,7 @@ NEED = ["t", "mass_est", "mass_true", "p_est_x", "p_est_y", "p_est_z", "p_true_x
 
 
 def read(path):
-    rows = read_rows(path)
-    header = rows[0]
-    missing = [c for c in NEED if c not in header]
-    if missing:
-        fail(f"{path}: header: expected columns {', '.join(missing)}, got none of them")
-    idx = {c: header.index(c) for c in NEED}
-    cols = {c: [] for c in NEED}
-    for n, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            fail(f"{path}: line {n}: expected {len(header)} values, got {len(row)}")
-        for c in NEED:
-            try:
-                cols[c].append(float(row[idx[c]]))
-            except ValueError:
-                fail(f"{path}: line {n}: {c}: expected a number, got '{row[idx[c]]}'")
-    if not cols["t"]:
-        fail(f"{path}: expected at least one data row, got none")
-    return cols
+    return read_columns(path, NEED)
 
 
 def main(argv):

@@ -21,7 +21,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from csv_rows import fail, read_rows  # noqa: E402
+from csv_rows import fail, read_columns  # noqa: E402
 
 NEED = ["t", "tracking", "px", "py", "pz", "roll", "pitch", "yaw", "ref_px", "ref_py", "ref_pz", "ref_roll",
         "ref_pitch", "ref_yaw", "mass_est", "mass_true", "offset_est_x", "offset_est_y", "offset_true_x",
@@ -29,24 +29,7 @@ NEED = ["t", "tracking", "px", "py", "pz", "roll", "pitch", "yaw", "ref_px", "re
 
 
 def read(path):
-    rows = read_rows(path)
-    header = rows[0]
-    missing = [c for c in NEED if c not in header]
-    if missing:
-        fail(f"{path}: header: expected the columns {', '.join(missing)}, got a header without them")
-    idx = {c: header.index(c) for c in NEED}
-    cols = {c: [] for c in NEED}
-    for n, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            fail(f"{path}: line {n}: expected {len(header)} values, got {len(row)}")
-        for c in NEED:
-            try:
-                cols[c].append(float(row[idx[c]]))
-            except ValueError:
-                fail(f"{path}: line {n}: {c}: expected a number, got '{row[idx[c]]}'")
-    if not cols["t"]:
-        fail(f"{path}: expected at least one data row, got none")
-    return cols
+    return read_columns(path, NEED)
 
 
 def wrap(a):
