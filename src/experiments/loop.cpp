@@ -27,7 +27,8 @@ State truth_state(const RobotMeasurement& m) noexcept {
 bool FallCriteria::fell(const sim::Simulator& simulator, const RobotMeasurement& m) const noexcept {
   const State x = truth_state(m);
   return !x.allFinite() || simulator.diverged() || (torso_contact && simulator.torso_contact()) ||
-         x[sx::p + 2] - simulator.ground_height(x[sx::p], x[sx::p + 1]) < height_fraction * reference_height_m || std::abs(wrap_angle(x[sx::theta])) > max_tilt_rad ||
+         x[sx::p + 2] - simulator.ground_height(x[sx::p], x[sx::p + 1]) < height_fraction * reference_height_m ||
+         std::abs(wrap_angle(x[sx::theta])) > max_tilt_rad ||
          std::abs(wrap_angle(x[sx::theta + 1])) > max_tilt_rad;
 }
 

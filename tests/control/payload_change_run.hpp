@@ -4,7 +4,10 @@
 // identification continuous, the payload replaced at `change_s` (a simulator payload event), the
 // run to `duration_s`; what the closed-loop tests assert (docs/ident.md "Continuous
 // identification during the trot").
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "common/types.hpp"
@@ -75,6 +78,24 @@ inline PayloadChangeRun run_payload_change(test_support::Robot& rig, control::Id
   r.rmse_pos_after = after_rmse.position_m();
   r.rmse_ori_after = after_rmse.orientation_rad();
   return r;
+}
+
+// What every controller's payload-change test prints and asserts: no fall; the mass within 5 %
+// within 2 s of the change `change_s` and from then on; the change detected within 0.5 s; the
+// offset within 5 mm at the end.
+inline void print_and_expect_followed(const char* name, const PayloadChangeCase& pc, const PayloadChangeRun& r,
+                                      double change_s) {
+  std::printf("%s %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset error "
+              "%.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
+              name, pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
+              1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
+              1e3 * r.rmse_ori_after);
+  EXPECT_FALSE(r.fell) << name << " " << pc.mass_after_kg;
+  EXPECT_GE(r.mass_within_s, 0.0) << name << " " << pc.mass_after_kg;
+  EXPECT_LE(r.mass_within_s, 2.0) << name << " " << pc.mass_after_kg;
+  EXPECT_GT(r.change_detected_s, change_s) << name << " " << pc.mass_after_kg;
+  EXPECT_LT(r.change_detected_s, change_s + 0.5) << name << " " << pc.mass_after_kg;
+  EXPECT_LT(r.offset_error_end_m, 0.005) << name << " " << pc.mass_after_kg;
 }
 
 // The two changes of the issue: 50 kg 5 cm forward → 100 kg at (−0.03, 0.02) m (mass doubled,

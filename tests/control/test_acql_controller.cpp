@@ -182,17 +182,7 @@ TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithi
     test_support::Robot rig(2.95, pc.mass_before_kg, pc.offset_before_B);
     AcqlController c(rig.sim.description(), st);
     const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5);
-    std::printf("acql %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset error "
-                "%.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
-                pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
-                1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
-                1e3 * r.rmse_ori_after);
-    EXPECT_FALSE(r.fell) << pc.mass_after_kg;
-    EXPECT_GE(r.mass_within_s, 0.0) << pc.mass_after_kg;
-    EXPECT_LE(r.mass_within_s, 2.0) << pc.mass_after_kg;
-    EXPECT_GT(r.change_detected_s, 4.5) << pc.mass_after_kg;
-    EXPECT_LT(r.change_detected_s, 4.5 + 0.5) << pc.mass_after_kg;
-    EXPECT_LT(r.offset_error_end_m, 0.005) << pc.mass_after_kg;
+    test_util::print_and_expect_followed("acql", pc, r, 4.5);
     // The new estimate is the one the wrench uses: the controller's moment of the payload's weight
     // against the truth's at the current attitude, within the moment of the 5 mm offset bound
     // (m_p g · 5 mm).

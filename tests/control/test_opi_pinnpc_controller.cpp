@@ -133,17 +133,7 @@ TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChanges
         worst_data_gap = std::max(worst_data_gap, std::abs(c.mpc().data().payload(0) - t.telemetry.mass_est_kg));
     };
     const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5, check);
-    std::printf("opi-pinnpc %g -> %g kg: within 5 %% after %.3f s (change detected at %.3f s), m_p %.2f kg, offset "
-                "error %.2f mm; rmse before %.2f mm %.2f mrad, after %.2f mm %.2f mrad\n",
-                pc.mass_before_kg, pc.mass_after_kg, r.mass_within_s, r.change_detected_s, r.mass_end_kg,
-                1e3 * r.offset_error_end_m, 1e3 * r.rmse_pos_before, 1e3 * r.rmse_ori_before, 1e3 * r.rmse_pos_after,
-                1e3 * r.rmse_ori_after);
-    EXPECT_FALSE(r.fell) << pc.mass_after_kg;
-    EXPECT_GE(r.mass_within_s, 0.0) << pc.mass_after_kg;
-    EXPECT_LE(r.mass_within_s, 2.0) << pc.mass_after_kg;
-    EXPECT_GT(r.change_detected_s, 4.5) << pc.mass_after_kg;
-    EXPECT_LT(r.change_detected_s, 4.5 + 0.5) << pc.mass_after_kg;
-    EXPECT_LT(r.offset_error_end_m, 0.005) << pc.mass_after_kg;
+    test_util::print_and_expect_followed("opi-pinnpc", pc, r, 4.5);
     EXPECT_EQ(worst_data_gap, 0.0);  // the MPC's m_p is the estimate of that tick
     // The NMPC's payload parameters against the truth's ω at the attitude of its last update.
     const mpc::HorizonData& hd = c.mpc().data();
