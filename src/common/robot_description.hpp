@@ -8,14 +8,19 @@
 
 namespace pinnpc {
 
+// The knee joints (KFE): hinges (rad, N·m) or slides along the shank (m, N).
+enum class KneeType { prismatic, revolute };
+
 struct RobotDescription {
   std::string model_file;               // the MJCF it was read from
+  std::string map_file;                 // its robot map (sim/robot_map.hpp), "" for none
   double mass_total = 0.0;              // kg, whole robot without payload
   double mass_torso = 0.0;              // kg
   std::array<double, kNumLegs> mass_leg{};  // kg, each leg's links
   Mat3 inertia_B = Mat3::Identity();    // kg·m², whole robot about its CoM, standing, torso frame
   Vec3 com_B = Vec3::Zero();            // m, whole-robot CoM at standing, torso frame
   std::array<Vec3, kNumLegs> hip_B = zero_per_leg<Vec3>();   // m, HAA joint origin in torso frame
+  std::array<Vec3, kNumLegs> foot_B = zero_per_leg<Vec3>();  // m, foot sphere centre at q_stand, torso frame
   double stand_height = 0.38;           // m, base (torso origin) height when standing
   double foot_radius = 0.0;             // m
   Vec12 q_stand = Vec12::Zero();        // standing joint posture (rad | m)
@@ -23,6 +28,9 @@ struct RobotDescription {
   Vec12 q_max = Vec12::Zero();          // joint range upper limits
   Vec12 effort_limit = Vec12::Zero();   // |τ| limits, N·m | N
   double friction = 0.8;                // foot–floor friction coefficient in the model
+  KneeType knee = KneeType::prismatic;  // every leg's KFE
+  double payload_mass_max = 225.0;      // kg, the largest payload a scenario may load (robot map)
+  Vec3 payload_box = Vec3(0.4, 0.3, 0.2);  // m, the solid box a payload's default inertia is of (robot map)
 };
 
 }  // namespace pinnpc

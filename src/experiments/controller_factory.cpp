@@ -5,6 +5,7 @@
 #include "control/cmpc_controller.hpp"
 #include "control/l1_mpc_controller.hpp"
 #include "control/opi_pinnpc_controller.hpp"
+#include "control/robot_scale.hpp"
 #include "dynamics/srb_params.hpp"
 #include "mpc/pinn_predictor.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
@@ -52,11 +53,12 @@ control::PayloadKnowledge knowledge_of(ControllerConfig::MassModel m) {
 }
 
 // The scenario's payload knowledge and identification phase.
-control::IdentifyThenTrotSettings payload_of(const Scenario& sc) {
+control::IdentifyThenTrotSettings payload_of(const Scenario& sc, const control::RobotScale& k) {
   control::IdentifyThenTrotSettings p;
   p.knowledge = knowledge_of(sc.controller.mass_model);
   p.identify = sc.identification.enabled;
   p.identification = identification_settings(sc);
+  control::fit_to_robot(p.identification, k);
   return p;
 }
 
@@ -67,8 +69,12 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   const bool tuned = defaults == ControllerDefaults::tuned;
   const bool oracle = sc.controller.mass_model == ControllerConfig::MassModel::True;
   const control::GainMultipliers& gains = sc.controller.gains;
+  // Every default was tuned on Kirin: on another robot its dimensional ones are scaled to it
+  // (control/robot_scale.hpp; on Kirin nothing changes).
+  const control::RobotScale k = control::RobotScale::of(robot);
   if (sc.controller.name == "stand") {
     control::StandSettings s;
+    control::fit_to_robot(s, k);
     s.mass_model = oracle;
     auto c = std::make_unique<control::StandController>(robot, s);
     if (oracle) c->set_payload_mass(payload_truth.mass_kg);
@@ -81,8 +87,10 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     } else {
       s.locomotion.com_footholds = false;
     }
-    s.payload = payload_of(sc);
+    s.payload = payload_of(sc, k);
     control::set_gait(s.locomotion, gait_of(sc));
+    control::fit_to_robot(s.locomotion, k);
+    control::fit_to_robot(s.mpc, k);
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
@@ -92,8 +100,11 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   }
   if (sc.controller.name == "acql") {
     control::AcqlSettings s = tuned ? control::default_acql_settings() : control::AcqlSettings{};
-    s.payload = payload_of(sc);
+    s.payload = payload_of(sc, k);
     control::set_gait(s.locomotion, gait_of(sc));
+    control::fit_to_robot(s.locomotion, k);
+    control::fit_to_robot(s.pid, k);
+    control::fit_to_robot(s.qp, k);
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_pid_gains(s.pid, gains);
@@ -104,6 +115,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   if (sc.controller.name == "l1-mpc") {
     control::L1MpcSettings s = tuned ? control::default_l1_mpc_settings() : control::L1MpcSettings{};
     control::set_gait(s.locomotion, gait_of(sc));
+    control::fit_to_robot(s.locomotion, k);
+    control::fit_to_robot(s.mpc, k);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);
     control::scale_l1_gains(s.adaptation, gains);
@@ -114,13 +127,17 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::OpiPinnpcSettings s =
         tuned ? control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn)
               : control::OpiPinnpcSettings{};
-    s.payload = payload_of(sc);
+    s.payload = payload_of(sc, k);
     if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
     s.sqp_iterations = sc.controller.sqp_iterations;
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                                          : control::Composite::nmpc_pid_qp;
     control::set_gait(s.locomotion, gait_of(sc));
+    control::fit_to_robot(s.locomotion, k);
+    control::fit_to_robot(s.mpc, k);
+    control::fit_to_robot(s.pid, k);
+    control::fit_to_robot(s.qp, k);
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, gains);

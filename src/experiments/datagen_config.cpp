@@ -161,7 +161,7 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
   c.duration = root.get_double_in("duration", 0.01, 3600.0);
   c.sample_rate = root.get_double_in("sample_rate", 1.0, 1000.0, c.sample_rate);
   if (auto p = root.child_opt("payload")) {
-    c.payload.mass_kg = get_range(*p, "mass", 0.0, kMaxPayloadKg, c.payload.mass_kg);
+    c.payload.mass_kg = get_range(*p, "mass", 0.0, robot_description(c.robot_path).payload_mass_max, c.payload.mass_kg);
     c.payload.com_offset_xy_m = get_range(*p, "com_offset_xy", -0.5, 0.5, c.payload.com_offset_xy_m);
     c.payload.com_offset_z_m = p->get_double_in("com_offset_z", -0.5, 0.5, c.payload.com_offset_z_m);
     p->finish();

@@ -10,6 +10,7 @@
 
 #include "common/file_util.hpp"
 #include "common/rotation.hpp"
+#include "control/robot_scale.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/csv.hpp"
@@ -108,6 +109,7 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
   prepare_simulator(sc, simulator);
   const RobotDescription& robot = simulator.description();
   control::IdentificationControllerSettings settings = identification_settings(sc);
+  control::fit_to_robot(settings, control::RobotScale::of(robot));
   settings.ident.continuous = false;
   control::IdentificationController controller(robot, settings);
   const dynamics::SrbModel srb(dynamics::srb_params_from_robot(robot), robot.model_file);

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <sstream>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <optional>
 
 #include "locomotion/gait_scheduler.hpp"
+#include "sim/simulator.hpp"
 
 namespace pinnpc::experiments {
 
@@ -64,7 +67,7 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& con
   return g;
 }
 
-void parse_events(const ConfigNode& list, Scenario& s) {
+void parse_events(const ConfigNode& list, Scenario& s, double max_mass_kg) {
   if (!list.is_sequence()) list.fail("", "expected a list of events");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode e = list.element(i);
@@ -82,7 +85,7 @@ void parse_events(const ConfigNode& list, Scenario& s) {
     } else if (type == "payload") {
       PayloadEventConfig p;
       p.time = time;
-      p.payload.mass_kg = e.get_double_in("mass", 0.0, kMaxPayloadKg);
+      p.payload.mass_kg = e.get_double_in("mass", 0.0, max_mass_kg);
       p.payload.com_offset_B = e.get_vec3("com_offset", Vec3::Zero());
       for (int k = 0; k < 3; ++k)
         if (std::abs(p.payload.com_offset_B[k]) > 0.5) e.fail("com_offset", "expected offsets within ±0.5 m");
@@ -134,9 +137,18 @@ const char* to_string(ControllerConfig::MassModel m) {
   }
 }
 
-PayloadConfig parse_payload(const ConfigNode& n) {
+const RobotDescription& robot_description(const std::string& robot) {
+  static std::mutex mutex;
+  static std::map<std::string, RobotDescription> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(robot);
+  if (it == cache.end()) it = cache.emplace(robot, sim::Simulator(robot).description()).first;
+  return it->second;
+}
+
+PayloadConfig parse_payload(const ConfigNode& n, double max_mass_kg) {
   PayloadConfig p;
-  p.mass_kg = n.get_double_in("mass", 0.0, kMaxPayloadKg);
+  p.mass_kg = n.get_double_in("mass", 0.0, max_mass_kg);
   p.com_offset_B = n.get_vec3("com_offset", Vec3::Zero());
   for (int i = 0; i < 3; ++i)
     if (std::abs(p.com_offset_B[i]) > 0.5)
@@ -232,11 +244,14 @@ Scenario parse_scenario(const ConfigNode& root) {
   Scenario s;
   s.file = root.file();
   s.robot = resolve_robot(root, root.file());
+  // The robot's own errors name its MJCF (or robot map) and the part.
+  const RobotDescription* robot = &robot_description(s.robot);
+  s.reference.height = robot->stand_height;
   s.controller = parse_controller(root.node("controller"));
   s.duration = root.get_double_in("duration", 1e-3, 3600.0);
   s.seed = root.get_int("seed", 1);
 
-  if (auto p = root.child_opt("payload")) s.payload = parse_payload(*p);
+  if (auto p = root.child_opt("payload")) s.payload = parse_payload(*p, robot->payload_mass_max);
 
   if (auto id = root.child_opt("identification")) {
     s.identification.enabled = id->get_bool("enabled", s.identification.enabled);
@@ -282,7 +297,7 @@ Scenario parse_scenario(const ConfigNode& root) {
     }
     g->finish();
   }
-  if (auto ev = root.node_opt("events")) parse_events(*ev, s);
+  if (auto ev = root.node_opt("events")) parse_events(*ev, s, robot->payload_mass_max);
   s.terrain.seed = s.seed;
   if (auto t = root.node_opt("terrain")) s.terrain = parse_terrain(*t, s.seed);
   root.finish();

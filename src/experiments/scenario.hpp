@@ -3,6 +3,8 @@
 // validated; unknown keys are an error naming the file and the key.
 #include <optional>
 #include <string>
+
+#include "common/robot_description.hpp"
 #include <vector>
 
 #include "common/types.hpp"
@@ -71,7 +73,7 @@ struct NoiseConfig {
 
 struct ReferenceConfig {
   double speed = 0.2;        // m/s, forward along the initial heading
-  double height = 0.38;      // m, base height
+  double height = 0.38;      // m, base height (parse_scenario: the robot's standing height unless given)
   double pitch = -0.05;      // rad
   double roll = 0.0;         // rad
   double yaw = 2.95;         // rad, initial heading (the robot starts with this yaw)
@@ -124,7 +126,12 @@ struct Scenario {
   TerrainConfig terrain;
 };
 
-inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum
+inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum (its robot's payload_mass_max)
+
+// The robot's description as the simulator reads it from the MJCF at `robot` (and its robot
+// map): the robot-dependent scenario defaults and bounds (reference height, payload bound)
+// come from it. Loaded once per path and process. Throws InputError(robot, …).
+const RobotDescription& robot_description(const std::string& robot);
 
 // Reads and validates a scenario file; throws InputError("FILE", "key", "expected …, got …").
 // A relative `robot` path is resolved against the working directory, then against the
@@ -137,7 +144,7 @@ Scenario parse_scenario(const ConfigNode& root);
 // and a relative model path is resolved like `robot`, against the node's file) and a `payload:`
 // mapping. Both throw InputError as parse_scenario does.
 ControllerConfig parse_controller(const ConfigNode& value);
-PayloadConfig parse_payload(const ConfigNode& payload);
+PayloadConfig parse_payload(const ConfigNode& payload, double max_mass_kg = kMaxPayloadKg);
 // A `terrain:` mapping (docs/scenarios.md "Terrain"); `default_seed` is the rough terrain's seed
 // when it names none (the scenario's seed).
 TerrainConfig parse_terrain(const ConfigNode& terrain, int default_seed);

@@ -107,6 +107,10 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   c.file = root.file();
   c.text = text;
   c.robot = parse_robot(root);
+  const RobotDescription& robot = robot_description(c.robot);
+  // Robot-dependent defaults (Kirin: [25, 225] kg, 0.38 m).
+  c.payload_mass = {0.5 * robot.mass_total, robot.payload_mass_max};
+  c.height = {robot.stand_height, robot.stand_height};
   c.trials = root.get_int("trials");
   if (c.trials < 1 || c.trials > 100000)
     root.fail("trials", "expected a number of trials in [1, 100000], got " + std::to_string(c.trials));
@@ -114,7 +118,7 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   parse_controllers(root, c);
   c.duration = root.get_double_in("duration", 1e-3, 3600.0);
   if (auto p = root.child_opt("payload")) {
-    c.payload_mass = get_range(*p, "mass", 0.0, kMaxPayloadKg, c.payload_mass);
+    c.payload_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.payload_mass);
     c.com_offset_xy = get_range(*p, "com_offset_xy", -0.5, 0.5, c.com_offset_xy);
     p->finish();
   }
@@ -139,7 +143,7 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   }
   if (auto p = root.child_opt("payload_change")) {
     c.change_probability = p->get_double_in("probability", 0.0, 1.0);
-    c.change_mass = get_range(*p, "mass", 0.0, kMaxPayloadKg, c.change_mass);
+    c.change_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.change_mass);
     p->finish();
     events = events || c.change_probability > 0.0;
   }

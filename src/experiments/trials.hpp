@@ -35,17 +35,17 @@ struct TrialsConfig {
   int seed = 1;                       // the campaign's seed
   std::vector<CampaignController> controllers;  // label = the folder name cI-NAME; value_yaml = NAME of metrics.json
   double duration = 13.0;             // s, each run's (identification included), (0, 3600]
-  Range payload_mass{25.0, 225.0};    // kg, within [0, 225]
+  Range payload_mass{25.0, 225.0};    // kg, within [0, the robot's payload_mass_max]; default [m/2, max]
   Range com_offset_xy{0.0, 0.0};      // m, x and y drawn independently, within ±0.5
   Range speed{0.2, 0.2};              // m/s, within [−1, 1]
   Range yaw{2.95, 2.95};              // rad, within [−π, π]
-  Range height{0.38, 0.38};           // m, within [0.2, 0.5]
+  Range height{0.38, 0.38};           // m, within [0.2, 0.5]; default the robot's standing height
   Range pitch{-0.05, -0.05};          // rad, within [−0.3, 0.3]
   std::pair<int, int> push_count{0, 0};  // pushes per trial, integers within [0, 20]
   Range push_force{0.0, 0.0};         // N, horizontal magnitude, within [0, 5000]
   Range push_duration{0.1, 0.1};      // s, within [0.001, 10]
   double change_probability = 0.0;    // of one payload change per trial, [0, 1]
-  Range change_mass{0.0, 0.0};        // kg, the new mass, within [0, 225]
+  Range change_mass{0.0, 0.0};        // kg, the new mass, within [0, the robot's payload_mass_max]
   Range event_window{4.0, 12.0};      // s, when pushes and the change happen (default [4, duration − 1])
   bool noise = false;                 // docs/ident.md's sensor noise
   std::string estimator = "ground_truth";  // kf | ground_truth

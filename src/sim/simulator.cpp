@@ -12,9 +12,11 @@
 #include <random>
 #include <regex>
 #include <sstream>
+#include <string_view>
 
 #include "common/error.hpp"
 #include "sim/mujoco_view.hpp"
+#include "sim/robot_map.hpp"
 
 namespace pinnpc::sim {
 
@@ -27,8 +29,6 @@ std::string fmt(double v) {
   s << v;
   return s.str();
 }
-
-std::string joint_name(int leg, int j) { return std::string(kLegNames[leg]) + "_" + kJointSuffix[j]; }
 
 // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; the
 // simulator reports the conditions that matter through diverged() instead.
@@ -45,15 +45,20 @@ constexpr double kTerrainBase = 0.1;  // m, thickness of the height field's soli
 // The model text with its `floor` plane replaced by the terrain's height field (a geom of the
 // same name and attributes but type, size and pos) and the hfield asset declared before
 // <worldbody>. Throws InputError(path, "", …) for a model whose floor is not such a plane.
-std::string terrain_model_text(const std::string& path, const Terrain& terrain) {
+std::string terrain_model_text(const std::string& path, const std::string& floor, const Terrain& terrain) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buf;
   buf << in.rdbuf();
   std::string text = buf.str();
-  auto fail = [&](const std::string& what) { throw InputError(path, "floor", what); };
+  auto fail = [&](const std::string& what) { throw InputError(path, floor, what); };
   std::smatch match;
-  if (!std::regex_search(text, match, std::regex(R"(<geom\b[^>]*\bname\s*=\s*"floor"[^>]*/>)")))
-    fail("expected a self-closing <geom name=\"floor\" type=\"plane\" .../> to replace with the terrain, not found");
+  std::string quoted;
+  for (const char c : floor) {
+    if (std::string_view(".[]{}()*+?^$|\\").find(c) != std::string_view::npos) quoted.push_back('\\');
+    quoted.push_back(c);
+  }
+  if (!std::regex_search(text, match, std::regex(R"(<geom\b[^>]*\bname\s*=\s*")" + quoted + R"("[^>]*/>)")))
+    fail("expected a self-closing <geom name=\"" + floor + "\" type=\"plane\" .../> to replace with the terrain, not found");
   std::string tag = match.str();
   const std::regex type_re(R"(\btype\s*=\s*"plane")"), size_re(R"(\s+size\s*=\s*"[^"]*")"),
       pos_re(R"(\s(pos|quat|euler|axisangle|xyaxes|zaxis)\s*=)");
@@ -143,11 +148,14 @@ struct Simulator::Impl {
 
   // Model indices, resolved by name once.
   int torso_body = -1, payload_body = -1, floor_geom = -1, torso_geom = -1, key_stand = -1;
+  RobotMap map;  // the model's names (its .robot.yaml or the defaults)
+  // foot_geom's body (the KFE joint's body or one below it) per leg, and each leg's bodies
+  // (the subtree of its HAA joint's body).
   std::array<int, kNumLegs> foot_geom{}, shank_body{};
-  std::array<std::array<int, kJointsPerLeg>, kNumLegs> leg_body{};  // hip, thigh, shank
+  std::array<std::vector<int>, kNumLegs> leg_bodies;
   std::array<int, kNumJoints> jnt_id{}, qpos_adr{}, dof_adr{}, act_id{};
-  std::array<int, kNumJoints> sens_q{}, sens_qd{}, sens_tau{};
   int sens_quat = -1, sens_gyro = -1, sens_acc = -1;
+  KneeType knee = KneeType::prismatic;
   Vec12 effort_limit = Vec12::Zero();
 
   RobotDescription desc;
@@ -176,21 +184,97 @@ struct Simulator::Impl {
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path, "", what); }
 
-  int id(int type, const std::string& name, const char* kind) const {
+  int id(int type, const std::string& name, const std::string& kind) const {
     const int i = mj_name2id(m, type, name.c_str());
-    if (i < 0) fail(std::string("expected ") + kind + " '" + name + "' in the model, not found");
+    if (i < 0) fail("expected " + kind + " '" + name + "' in the model, not found");
     return i;
+  }
+
+  // Leg l's joints, motors, bodies and foot by the map's names, checked against the conventions.
+  void resolve_leg(int l) {
+    const RobotMap& n = map;
+    const LegNames& L = n.legs[l];
+    const std::string leg = kLegNames[l];
+    foot_geom[l] = id(mjOBJ_GEOM, L.foot, "foot geom of leg " + leg);
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const int k = l * kJointsPerLeg + j;
+      const std::string& jn = L.joints[j];
+      jnt_id[k] = id(mjOBJ_JOINT, jn, std::string(kJointSuffix[j]) + " joint of leg " + leg);
+      const int type = m->jnt_type[jnt_id[k]];
+      if (j < 2 && type != mjJNT_HINGE) fail("expected joint '" + jn + "' (" + kJointSuffix[j] + ") to be a hinge");
+      if (j == 2 && type != mjJNT_HINGE && type != mjJNT_SLIDE)
+        fail("expected joint '" + jn + "' (KFE) to be a hinge or a slide");
+      if (!m->jnt_limited[jnt_id[k]]) fail("expected joint '" + jn + "' to have a range");
+      qpos_adr[k] = m->jnt_qposadr[jnt_id[k]];
+      dof_adr[k] = m->jnt_dofadr[jnt_id[k]];
+      act_id[k] = -1;
+      for (int a = 0; a < m->nu; ++a)
+        if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == jnt_id[k]) {
+          if (act_id[k] >= 0) fail("expected one actuator on joint '" + jn + "', got several");
+          act_id[k] = a;
+        }
+      if (act_id[k] < 0) fail("expected an actuator on joint '" + jn + "', not found");
+      if (!m->actuator_ctrllimited[act_id[k]] || m->actuator_gaintype[act_id[k]] != mjGAIN_FIXED ||
+          m->actuator_biastype[act_id[k]] != mjBIAS_NONE)
+        fail("expected the actuator on joint '" + jn + "' to be a ctrl-limited motor");
+      const double* cr = m->actuator_ctrlrange + 2 * act_id[k];
+      effort_limit(k) = std::min(-cr[0], cr[1]) * std::abs(m->actuator_gear[6 * act_id[k]]);
+    }
+    // The chain torso → HAA's body → HFE's body → KFE's body → the foot's body, each a
+    // descendant of the one before (a leg's bodies: the subtree of its HAA body).
+    const int hip = m->jnt_bodyid[jnt_id[l * kJointsPerLeg]];
+    const int thigh = m->jnt_bodyid[jnt_id[l * kJointsPerLeg + 1]];
+    const int shank = m->jnt_bodyid[jnt_id[l * kJointsPerLeg + 2]];
+    auto below = [&](int b, int ancestor) {
+      for (int p = m->body_parentid[b]; p > 0; p = m->body_parentid[p])
+        if (p == ancestor) return true;
+      return false;
+    };
+    if (m->body_parentid[hip] != torso_body)
+      fail("expected joint '" + L.joints[0] + "' (HAA of leg " + leg + ") on a child body of the torso '" + n.torso + "'");
+    if (!below(thigh, hip) || !below(shank, thigh))
+      fail("expected leg " + leg + "'s joints HAA, HFE, KFE in that order down one chain of bodies");
+    const int foot_body = m->geom_bodyid[foot_geom[l]];
+    if (m->geom_type[foot_geom[l]] != mjGEOM_SPHERE || (foot_body != shank && !below(foot_body, shank)))
+      fail("expected geom '" + L.foot + "' (foot of leg " + leg + ") to be a sphere on the body of joint '" +
+           L.joints[2] + "' or below it");
+    shank_body[l] = foot_body;
+    leg_bodies[l].clear();
+    for (int b = 1; b < m->nbody; ++b)
+      if (b == hip || below(b, hip)) leg_bodies[l].push_back(b);
+  }
+
+  // The IMU site (on the torso, at its origin, its axes) and its three sensors.
+  void resolve_imu() {
+    const RobotMap& n = map;
+    const int imu = id(mjOBJ_SITE, n.imu, "IMU site");
+    if (m->site_bodyid[imu] != torso_body) fail("expected the IMU site '" + n.imu + "' on the torso '" + n.torso + "'");
+    for (int i = 0; i < m->nsensor; ++i) {
+      const int type = m->sensor_type[i];
+      const bool on_site = m->sensor_objid[i] == imu && m->sensor_objtype[i] == mjOBJ_SITE;
+      if (!on_site) continue;
+      if (type == mjSENS_FRAMEQUAT && sens_quat < 0) sens_quat = m->sensor_adr[i];
+      if (type == mjSENS_GYRO && sens_gyro < 0) sens_gyro = m->sensor_adr[i];
+      if (type == mjSENS_ACCELEROMETER && sens_acc < 0) sens_acc = m->sensor_adr[i];
+    }
+    if (sens_quat < 0 || sens_gyro < 0 || sens_acc < 0)
+      fail("expected a framequat, a gyro and an accelerometer sensor on the IMU site '" + n.imu + "', missing " +
+           std::string(sens_quat < 0 ? "framequat" : sens_gyro < 0 ? "gyro" : "accelerometer"));
+    if (m->site_pos[3 * imu] != 0.0 || m->site_pos[3 * imu + 1] != 0.0 || m->site_pos[3 * imu + 2] != 0.0 ||
+        m->site_quat[4 * imu] != 1.0)
+      fail("expected the IMU site '" + n.imu + "' at the torso origin with the torso's axes (pos 0 0 0, no rotation)");
   }
 
   void load() {
     if (!std::filesystem::exists(path)) fail("file not found");
+    map = load_robot_map(path);
     install_warning_handler();
     char err[1000] = "";
     if (terrain->spec().flat()) {
       m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
     } else {
       // The edited text is loaded from memory (MuJoCo's virtual file system), never written.
-      const std::string text = terrain_model_text(path, *terrain);
+      const std::string text = terrain_model_text(path, map.floor, *terrain);
       auto vfs = std::make_unique<mjVFS>();
       mj_defaultVFS(vfs.get());
       const std::string name = "pinnpc_terrain_model.xml";
@@ -207,50 +291,28 @@ struct Simulator::Impl {
     d = mj_makeData(m);
     if (!settings.clamp_torques) m->opt.disableflags |= mjDSBL_CLAMPCTRL;
 
-    torso_body = id(mjOBJ_BODY, "torso", "body");
-    payload_body = id(mjOBJ_BODY, "payload", "body");
-    floor_geom = id(mjOBJ_GEOM, "floor", "geom");
-    torso_geom = id(mjOBJ_GEOM, "torso", "geom");
-    key_stand = id(mjOBJ_KEY, "stand", "keyframe");
+    const RobotMap& n = map;
+    torso_body = id(mjOBJ_BODY, n.torso, "body");
+    payload_body = id(mjOBJ_BODY, n.payload, "body");
+    floor_geom = id(mjOBJ_GEOM, n.floor, "geom");
+    key_stand = id(mjOBJ_KEY, n.keyframe, "keyframe");
     if (m->body_jntnum[torso_body] != 1 || m->jnt_type[m->body_jntadr[torso_body]] != mjJNT_FREE ||
         m->jnt_qposadr[m->body_jntadr[torso_body]] != 0)
-      fail("expected the torso to have a single free joint first in qpos");
+      fail("expected the torso '" + n.torso + "' to have a single free joint first in qpos");
+    if (m->body_geomnum[torso_body] < 1) fail("expected the torso '" + n.torso + "' to have a geom (its collision body)");
+    torso_geom = m->body_geomadr[torso_body];
     if (m->body_parentid[payload_body] != torso_body || m->body_jntnum[payload_body] != 0)
-      fail("expected body 'payload' to be a child of 'torso' without joints");
+      fail("expected body '" + n.payload + "' to be a child of '" + n.torso + "' without joints");
     if (m->nq != 7 + kNumJoints || m->nv != 6 + kNumJoints)
-      fail("expected 12 joints besides the free joint, got nv = " + std::to_string(m->nv));
+      fail("expected four legs of 3 joints (12 joints) besides the free joint, got " + std::to_string(m->nv - 6) +
+           " joint DoF");
 
-    for (int l = 0; l < kNumLegs; ++l) {
-      const std::string L = kLegNames[l];
-      foot_geom[l] = id(mjOBJ_GEOM, L + "_foot", "geom");
-      shank_body[l] = id(mjOBJ_BODY, L + "_shank", "body");
-      leg_body[l] = {id(mjOBJ_BODY, L + "_hip", "body"), id(mjOBJ_BODY, L + "_thigh", "body"), shank_body[l]};
-      if (m->geom_type[foot_geom[l]] != mjGEOM_SPHERE || m->geom_bodyid[foot_geom[l]] != shank_body[l])
-        fail("expected geom '" + L + "_foot' to be a sphere on body '" + L + "_shank'");
-      for (int j = 0; j < kJointsPerLeg; ++j) {
-        const int k = l * kJointsPerLeg + j;
-        const std::string n = joint_name(l, j);
-        jnt_id[k] = id(mjOBJ_JOINT, n, "joint");
-        const int want = j == 2 ? mjJNT_SLIDE : mjJNT_HINGE;
-        if (m->jnt_type[jnt_id[k]] != want)
-          fail("expected joint '" + n + "' to be a " + (j == 2 ? "slide" : "hinge"));
-        if (!m->jnt_limited[jnt_id[k]]) fail("expected joint '" + n + "' to have a range");
-        qpos_adr[k] = m->jnt_qposadr[jnt_id[k]];
-        dof_adr[k] = m->jnt_dofadr[jnt_id[k]];
-        act_id[k] = id(mjOBJ_ACTUATOR, n, "actuator");
-        if (m->actuator_trntype[act_id[k]] != mjTRN_JOINT || m->actuator_trnid[2 * act_id[k]] != jnt_id[k] ||
-            !m->actuator_ctrllimited[act_id[k]])
-          fail("expected actuator '" + n + "' to be a ctrl-limited motor on joint '" + n + "'");
-        const double* cr = m->actuator_ctrlrange + 2 * act_id[k];
-        effort_limit(k) = std::min(-cr[0], cr[1]) * std::abs(m->actuator_gear[6 * act_id[k]]);
-        sens_q[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_q", "sensor")];
-        sens_qd[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_qd", "sensor")];
-        sens_tau[k] = m->sensor_adr[id(mjOBJ_SENSOR, n + "_tau", "sensor")];
-      }
-    }
-    sens_quat = m->sensor_adr[id(mjOBJ_SENSOR, "imu_quat", "sensor")];
-    sens_gyro = m->sensor_adr[id(mjOBJ_SENSOR, "imu_gyro", "sensor")];
-    sens_acc = m->sensor_adr[id(mjOBJ_SENSOR, "imu_acc", "sensor")];
+    for (int l = 0; l < kNumLegs; ++l) resolve_leg(l);
+    knee = m->jnt_type[jnt_id[2]] == mjJNT_SLIDE ? KneeType::prismatic : KneeType::revolute;
+    for (int l = 1; l < kNumLegs; ++l)
+      if ((m->jnt_type[jnt_id[l * kJointsPerLeg + 2]] == mjJNT_SLIDE) != (knee == KneeType::prismatic))
+        fail("expected every KFE joint of one kind (all hinges or all slides), got both");
+    resolve_imu();
     // The MJCF's <option timestep> (checked once the model is the robot expected) must be the
     // step the simulation runs at (settings.timestep, the control rate): overriding it
     // silently would run a model tuned for one step at another.
@@ -305,10 +367,10 @@ struct Simulator::Impl {
     desc.inertia_B = R_WB.transpose() * I_W * R_WB;
     desc.com_B = R_WB.transpose() * (com_W - p_WB);
     for (int l = 0; l < kNumLegs; ++l) {
-      const std::string L = kLegNames[l];
-      desc.mass_leg[l] = m->body_mass[id(mjOBJ_BODY, L + "_hip", "body")] +
-                         m->body_mass[id(mjOBJ_BODY, L + "_thigh", "body")] + m->body_mass[shank_body[l]];
+      desc.mass_leg[l] = 0.0;
+      for (const int b : leg_bodies[l]) desc.mass_leg[l] += m->body_mass[b];
       desc.hip_B[l] = R_WB.transpose() * (Vec3(d->xanchor + 3 * jnt_id[l * kJointsPerLeg]) - p_WB);
+      desc.foot_B[l] = R_WB.transpose() * (Vec3(d->geom_xpos + 3 * foot_geom[l]) - p_WB);
     }
     desc.stand_height = key[2];
     desc.foot_radius = m->geom_size[3 * foot_geom[0]];
@@ -319,6 +381,10 @@ struct Simulator::Impl {
     }
     desc.effort_limit = effort_limit;
     desc.friction = std::max(m->geom_friction[3 * foot_geom[0]], m->geom_friction[3 * floor_geom]);
+    desc.knee = knee;
+    desc.payload_mass_max = map.payload_mass_max.value_or(kDefaultPayloadRatio * mass);
+    desc.map_file = map.file;
+    desc.payload_box = map.payload_box.value_or(default_payload_box_size());
   }
 
   int foot_of_contact(const mjContact& c, bool& foot_is_geom1) const {
@@ -365,7 +431,7 @@ struct Simulator::Impl {
 
   void apply_payload(const PayloadSpec& p) noexcept {
     payload = p;
-    const Mat3 I = p.effective_inertia();
+    const Mat3 I = p.inertia ? *p.inertia : solid_box_inertia(p.mass_kg, desc.payload_box);
     Eigen::SelfAdjointEigenSolver<Mat3> es(I);
     Mat3 V = es.eigenvectors();
     if (V.determinant() < 0) V.col(0) = -V.col(0);
@@ -416,9 +482,9 @@ struct Simulator::Impl {
     const mjtNum* s = d->sensordata;
     r.t = d->time;
     for (int k = 0; k < kNumJoints; ++k) {
-      r.q(k) = s[sens_q[k]];
-      r.qd(k) = s[sens_qd[k]];
-      r.tau(k) = s[sens_tau[k]];
+      r.q(k) = d->qpos[qpos_adr[k]];
+      r.qd(k) = d->qvel[dof_adr[k]];
+      r.tau(k) = d->actuator_force[act_id[k]] * m->actuator_gear[6 * act_id[k]];
     }
     r.imu_quat = Quat(s[sens_quat], s[sens_quat + 1], s[sens_quat + 2], s[sens_quat + 3]).normalized();
     r.imu_gyro = Vec3(s + sens_gyro);
@@ -454,7 +520,7 @@ struct Simulator::Impl {
       mc += m->body_mass[b] * Vec3(d->xipos + 3 * b);
     }
     for (int l = 0; l < kNumLegs; ++l) {
-      for (const int b : leg_body[l]) {
+      for (const int b : leg_bodies[l]) {
         mj_jacBodyCom(m, d, jacp.data(), nullptr, b);
         for (int j = 0; j < kJointsPerLeg; ++j) {
           const int k = l * kJointsPerLeg + j;
@@ -670,8 +736,8 @@ bool Simulator::torso_contact() const {
   const Impl& s = *impl_;
   for (int i = 0; i < s.d->ncon; ++i) {
     const mjContact& c = s.d->contact[i];
-    if ((c.geom1 == s.torso_geom && c.geom2 == s.floor_geom) || (c.geom2 == s.torso_geom && c.geom1 == s.floor_geom))
-      return true;
+    const int other = c.geom1 == s.floor_geom ? c.geom2 : c.geom2 == s.floor_geom ? c.geom1 : -1;
+    if (other >= 0 && s.m->geom_bodyid[other] == s.torso_body) return true;
   }
   return false;
 }

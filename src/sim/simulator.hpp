@@ -32,12 +32,13 @@ struct PayloadSpec {
   double mass_kg = 0.0;              // kg, ≥ 0 (0: no payload; represented exactly)
   Vec3 com_offset_B = Vec3::Zero();  // m, payload CoM in the torso frame (from the torso origin)
   // kg·m², about the payload CoM, torso-frame axes; symmetric positive semi-definite with
-  // principal moments satisfying the triangle inequality. Unset: a solid box of
-  // default_payload_box_size() with mass_kg.
+  // principal moments satisfying the triangle inequality. Unset: a solid box of the robot's
+  // payload box (RobotDescription::payload_box; Kirin's default_payload_box_size()) with mass_kg.
   std::optional<Mat3> inertia;
   // Throws InputError("", "payload.<field>", "expected …, got …").
   void validate() const;
-  // The inertia the simulator uses: `inertia` if set, else the default box's.
+  // `inertia` if set, else the inertia of a default_payload_box_size() box (the simulator uses
+  // its robot's payload box instead: RobotDescription::payload_box).
   Mat3 effective_inertia() const;
 };
 

@@ -1,0 +1,52 @@
+#pragma once
+// Which parts of an MJCF model are the torso, the IMU, the legs and the feet (docs/robots.md).
+// A model that uses pinnpc's names needs no file; any other quadruped maps its names in
+// `<model stem>.robot.yaml` beside the MJCF (e.g. models/revolute/revolute.robot.yaml), which
+// also holds the robot's per-robot settings (the payload mass bound). Every key is optional:
+//
+//   torso: torso          # body with the free joint (first in qpos)
+//   payload: payload      # body, child of the torso, no joint (the simulator sets its mass)
+//   imu: imu              # site carrying a framequat, a gyro and an accelerometer sensor
+//   floor: floor          # the ground geom (a plane at the origin)
+//   keyframe: stand       # keyframe of the standing posture
+//   legs:                 # each of LF, RF, LH, RH; a leg not listed keeps the default names
+//     LF: {joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_foot}
+//   payload_mass_max: 225 # kg, the largest payload a scenario may put on the robot
+//   payload_box: [0.4, 0.3, 0.2]  # m, the solid box whose inertia a payload gets by default
+//
+// Defaults: the names above, legs <L>_HAA, <L>_HFE, <L>_KFE and <L>_foot (L ∈ LF, RF, LH,
+// RH), payload_mass_max = kDefaultPayloadRatio × the robot's mass, payload_box Kirin's
+// 0.4 × 0.3 × 0.2 m (sim::default_payload_box_size()).
+#include <array>
+#include <optional>
+#include <string>
+
+#include "common/types.hpp"
+
+namespace pinnpc::sim {
+
+// Payload bound of a robot whose map does not set one, per kg of robot (Kirin: 225 kg / 50 kg).
+inline constexpr double kDefaultPayloadRatio = 4.5;
+
+struct LegNames {
+  std::array<std::string, kJointsPerLeg> joints;  // HAA (hinge), HFE (hinge), KFE (hinge | slide)
+  std::string foot;                               // sphere geom on the KFE joint's body or below it
+};
+
+struct RobotMap {
+  std::string file;  // the map file read ("" when the model has none)
+  std::string torso = "torso", payload = "payload", imu = "imu", floor = "floor", keyframe = "stand";
+  std::array<LegNames, kNumLegs> legs;
+  std::optional<double> payload_mass_max;  // kg, > 0
+  std::optional<Vec3> payload_box;         // m, each > 0
+
+  RobotMap();
+};
+
+// `<dir>/<stem>.robot.yaml` for the MJCF `<dir>/<stem>.xml`.
+std::string robot_map_path(const std::string& mjcf_path);
+// The map of the MJCF at mjcf_path: its map file if there is one, else the defaults. A bad
+// key or value throws InputError(map file, key, "expected …, got …"); unknown keys too.
+RobotMap load_robot_map(const std::string& mjcf_path);
+
+}  // namespace pinnpc::sim
