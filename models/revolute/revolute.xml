@@ -2,7 +2,7 @@
      Dimensions, masses, joint ranges and motor torques from the A1's public specification
      (trunk 0.267 x 0.194 x 0.114 m; hips at (+-0.183, +-0.047) m; thigh offset 0.085 m; thigh
      and calf 0.2 m; 33.5 N m per joint; joint ranges HAA +-0.80, HFE -1.05..4.19, KFE
-     -2.70..-0.92 rad); about 12 kg. docs/robots.md lists every value and its source.
+     -2.70..-0.92 rad); 12.45 kg. docs/robots.md lists every value and its source.
      pinnpc's names (docs/robot.md): bodies torso, payload, <L>_hip, <L>_thigh, <L>_shank;
      joints and their motors <L>_HAA, <L>_HFE, <L>_KFE (the knee a hinge about y); feet
      <L>_foot; site imu with framequat, gyro, accelerometer; keyframe stand. -->

@@ -76,6 +76,27 @@ printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/kirin-halfms.xml}" > "$work
 expect mjcf-timestep-fine "error: $work/kirin-halfms.xml: option.timestep: expected 0.001 s (the simulation and control step), got 0.0005" \
   "$PINNPC" sim --scenario "$work/ts2.yaml" --out "$work/out-ts2"
 
+# --- a robot that breaks the conventions (docs/robots.md): the MJCF and the missing part
+grep -v 'name="RH_foot"' models/kirin/kirin.xml > "$work/nofoot.xml"
+printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/nofoot.xml}" > "$work/nofoot.yaml"
+expect robot-missing-foot "error: $work/nofoot.xml: expected foot geom of leg RH 'RH_foot' in the model, not found" \
+  "$PINNPC" sim --scenario "$work/nofoot.yaml" --out "$work/out-nofoot"
+absent robot-missing-foot "$work/out-nofoot"
+grep -v '<site name="imu"\|name="imu_' models/kirin/kirin.xml > "$work/noimu.xml"
+printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/noimu.xml}" > "$work/noimu.yaml"
+expect robot-no-imu "error: $work/noimu.xml: expected IMU site 'imu' in the model, not found" \
+  "$PINNPC" sim --scenario "$work/noimu.yaml" --out "$work/out-noimu"
+cp models/revolute/revolute.xml "$work/rev.xml"
+printf 'payload_mass_max: [1, 2]\n' > "$work/rev.robot.yaml"
+printf '%s\n' "${base/models\/kirin\/kirin.xml/$work/rev.xml}" > "$work/rev.yaml"
+expect robot-bad-map "error: $work/rev.robot.yaml: payload_mass_max: expected a number, got a list" \
+  "$PINNPC" sim --scenario "$work/rev.yaml" --out "$work/out-rev"
+# the payload bound is the robot's (revolute: 25 kg)
+printf '%s\n' "${base/models\/kirin\/kirin.xml/models/revolute/revolute.xml}" > "$work/rev-heavy.yaml"
+expect robot-payload-bound "error: $work/rev-heavy.yaml: payload.mass: expected a number in [0, 25], got 50" \
+  "$PINNPC" sim --scenario "$work/rev-heavy.yaml" --out "$work/out-rev-heavy"
+absent robot-payload-bound "$work/out-rev-heavy"
+
 # --- CLI11 usage errors: one line, exit 2 (no "Run with --help" hint line)
 expect usage-missing-option "error: --out is required" "$PINNPC" sim --scenario "$work/good.yaml"
 expect usage-unknown-option "error: The following arguments were not expected: red --colour" \

@@ -1,4 +1,4 @@
 pinnpc_add_test(test_control SOURCES test_stand_controller.cpp LIBS pinnpc_control pinnpc_experiments pinnpc_sim pinnpc_test_support)
-pinnpc_add_test(test_cmpc SOURCES test_cmpc_controller.cpp test_cmpc_trot.cpp test_cmpc_gaits.cpp LIBS pinnpc_control pinnpc_experiments pinnpc_sim pinnpc_test_support)
+pinnpc_add_test(test_cmpc SOURCES test_cmpc_controller.cpp test_cmpc_trot.cpp test_cmpc_gaits.cpp test_robots.cpp LIBS pinnpc_control pinnpc_experiments pinnpc_sim pinnpc_test_support)
 pinnpc_add_test(test_control_acql SOURCES test_ident_controller.cpp test_identify_then_trot.cpp test_acql_controller.cpp test_opi_pinnpc_controller.cpp LIBS pinnpc_control pinnpc_experiments pinnpc_sim pinnpc_test_support)
 pinnpc_add_test(test_control_l1 SOURCES test_l1_adaptation.cpp test_l1_mpc_controller.cpp LIBS pinnpc_control pinnpc_experiments pinnpc_sim pinnpc_test_support)

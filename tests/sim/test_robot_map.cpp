@@ -85,6 +85,24 @@ TEST(RobotMap, RevoluteRobotLoadsWithItsKneesMassAndPayloadSettings) {
   EXPECT_NEAR(k.mass, d.mass_total / 50.0, 1e-12);
   EXPECT_NEAR(k.length, 0.3 / 0.38, 1e-12);
   EXPECT_NEAR(k.lateral_offset, 0.0851, 1e-12);
+  EXPECT_NEAR(k.leg_mass, d.mass_leg[0] / 3.0, 1e-12);
+  // Each default by the factor of its units (control/robot_scale.hpp).
+  mpc::MpcSettings kirin_mpc, mpc;
+  control::fit_to_robot(mpc, k);
+  EXPECT_NEAR(mpc.fz_max, kirin_mpc.fz_max * k.mass, 1e-9);
+  EXPECT_NEAR(mpc.r_weights.x(), kirin_mpc.r_weights.x() / (k.mass * k.mass), 1e-15);
+  EXPECT_NEAR(mpc.q_weights(0), kirin_mpc.q_weights(0) / (k.length * k.length), 1e-6);
+  EXPECT_EQ(mpc.q_weights(3), kirin_mpc.q_weights(3));  // angles stay
+  control::StandSettings kirin_stand, stand;
+  control::fit_to_robot(stand, k);
+  const double hinge = k.mass * k.length * k.length;
+  EXPECT_NEAR(stand.kp(1), kirin_stand.kp(1) * hinge, 1e-9);
+  EXPECT_NEAR(stand.kp(2), kirin_stand.kp(1) * hinge, 1e-9);  // the revolute knee: the HFE's hinge gain
+  control::LocomotionAssemblySettings kirin_loco, loco;
+  control::fit_to_robot(loco, k);
+  EXPECT_NEAR(loco.foothold.lateral_offset, 0.0851, 1e-12);
+  EXPECT_NEAR(loco.swing.apex_height, kirin_loco.swing.apex_height * k.length, 1e-12);
+  EXPECT_NEAR(loco.legs.kp_swing.x(), kirin_loco.legs.kp_swing.x() * k.leg_mass, 1e-9);
 }
 
 TEST(RobotMap, KirinAndItsLightLegVariantKeepKirinsSettingsAndAUnitScale) {

@@ -1,8 +1,8 @@
 # The revolute robot's PINN training data (docs/robots.md): configs/datagen/default.yaml's
 # recipe (on-policy excited trots: OPI, then cmpc with ω̂ and its tuned defaults, here fitted
 # to the robot by control/robot_scale.hpp) on models/revolute/revolute.xml, with every
-# dimensional value scaled as the controllers' are: payloads up to the robot's 25 kg bound
-# (Kirin: 25-150 kg of 50 kg; here 3-25 kg of 12.2 kg) and offsets to 0.02 m, base heights
+# dimensional value scaled as the controllers' are: payloads to 1.5x the robot's mass
+# (Kirin: 25-150 kg of 50 kg; here 3-18 kg of 12.45 kg) and offsets to 0.02 m, base heights
 # around its 0.3 m, pushes and the force dither in proportion to its mass (x 0.25).
 # Run: build/pinnpc datagen --config configs/datagen/robots/revolute.yaml --out data/revolute.h5
 # Keys and layout: docs/data.md.
@@ -12,7 +12,7 @@ instances: 100
 duration: 10.0            # s recorded per instance (from the trot start): 1000 samples
 sample_rate: 100.0        # Hz
 payload:
-  mass: [3.0, 25.0]       # kg, uniform
+  mass: [3.0, 18.0]       # kg, uniform (the excited trots fall from about 24 kg: 2x is for standing)
   com_offset_xy: [-0.02, 0.02]  # m, x and y independently uniform, torso frame
   com_offset_z: 0.0       # m
 identification: {method: opi, max_time: 3.0}
