@@ -50,6 +50,34 @@ TUNING = [
 
 SETS = {"standard": STANDARD, "hard": HARD, "tuning": TUNING}
 
+# The shipped robots (docs/robots.md): MJCF, its PINN, mass (kg, payload excluded), standing
+# height (m).
+ROBOTS = {
+    "kirin": ("models/kirin/kirin.xml", "models/pinn/kirin-default.h5", 50.0, 0.38),
+    "kirin-light": ("models/kirin-light/kirin-light.xml", "models/pinn/kirin-light.h5", 50.0, 0.38),
+    "revolute": ("models/revolute/revolute.xml", "models/pinn/revolute.h5", 12.453, 0.30),
+}
+# The trotting payload range of each robot as a multiple of its mass: Kirin's cases go to 150 kg
+# (3x); the revolute robot's excited trots fell from 2x (docs/robots.md), its data go to 1.5x.
+TROT_PAYLOAD_RATIO = {"kirin": 3.0, "kirin-light": 3.0, "revolute": 1.5}
+# s: the speed ramp of the robots' cases other than Kirin's (a step to 0.3 m/s throws the light
+# revolute robot under acql; Kirin's sets keep the paper's step).
+ROBOT_RAMP_TIME = 0.5
+
+
+def robot_cases(case_list, robot):
+    """A case set scaled to another robot than Kirin (docs/robots.md): payload masses onto the
+    robot's trotting payload range (× (r m) / 150 kg, r = TROT_PAYLOAD_RATIO: Kirin's 150 kg is 3x
+    its mass), push forces × m / 50 kg, CoM offsets × h / 0.38 m; speeds, headings and times
+    unchanged."""
+    if robot == "kirin":
+        return case_list
+    _, _, mass, height = ROBOTS[robot]
+    kp, km, kl = TROT_PAYLOAD_RATIO[robot] * mass / 150.0, mass / 50.0, height / 0.38
+    return [dict(c, mass=round(c["mass"] * kp, 3), offset=(round(c["offset"][0] * kl, 4), round(c["offset"][1] * kl, 4)),
+                 pushes=[(t, (round(f[0] * km, 2), round(f[1] * km, 2)), d) for (t, f, d) in c["pushes"]])
+            for c in case_list]
+
 # variant → (scenario controller mapping without gains, latest trot start s): the trot lasts 10 s
 # after it. OPI takes ≤ 3 s; every controller then stands 0.5 s under its own control.
 VARIANTS = {
@@ -109,10 +137,11 @@ KIRIN = "models/kirin/kirin.xml"
 
 
 def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None, gait=TROT,
-                  robot=KIRIN):
+                  robot=KIRIN, ramp_time=None):
     """estimator: None (the scenario default, ground_truth) | "kf" | "ground_truth"; gait: the
     scenario's `gait:` mapping (docs/locomotion.md "Gaits"); robot: the MJCF (another robot than
-    Kirin trots at its own standing height, docs/robots.md)."""
+    Kirin trots at its own standing height, docs/robots.md); ramp_time: s, the speed's ramp at the
+    trot start (None: the scenario default, a step)."""
     _, t_start = VARIANTS[variant]
     height = "height: 0.38, " if robot == KIRIN else ""
     lines = [
@@ -123,7 +152,8 @@ def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10
         "seed: 1",
         f"payload: {{mass: {case['mass']}, com_offset: [{case['offset'][0]}, {case['offset'][1]}, 0.0]}}",
         "identification: {enabled: true, max_time: 3.0}",
-        f"reference: {{speed: {case['speed']}, {height}pitch: -0.05, yaw: {case['yaw']}}}",
+        f"reference: {{speed: {case['speed']}, {height}pitch: -0.05, yaw: {case['yaw']}"
+        + (f", ramp_time: {ramp_time}" if ramp_time is not None else "") + "}",
         f"gait: {gait}",
     ]
     if estimator:
@@ -138,14 +168,14 @@ def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10
 
 
 def run_case(pinnpc, out_dir, variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None,
-             gait=TROT, robot=KIRIN):
+             gait=TROT, robot=KIRIN, ramp_time=None):
     """Runs one case (kept if its metrics.json exists) and returns the metrics we compare."""
     os.makedirs(out_dir, exist_ok=True)
     metrics = os.path.join(out_dir, "metrics.json")
     if not os.path.exists(metrics):
         sc = os.path.join(out_dir, "scenario.yaml")
         with open(sc, "w") as f:
-            f.write(scenario_text(variant, case, params, model, noise, trot_s, estimator, gait, robot))
+            f.write(scenario_text(variant, case, params, model, noise, trot_s, estimator, gait, robot, ramp_time))
         subprocess.run([pinnpc, "sim", "--scenario", sc, "--out", out_dir, "--log-rate", "10"], check=True,
                        stdout=subprocess.DEVNULL)
     with open(metrics) as f:

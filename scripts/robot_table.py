@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The shipped robots' table (docs/robots.md): for each robot, `pinnpc sim` of
   stand   the stand controller with a payload of twice the robot's mass, 10 s
-  trot    0.3 m/s with a payload of the robot's mass, unknown to the controllers (identified),
+  trot    0.3 m/s (reached over a 0.5 s ramp at the trot start: a step to 0.3 m/s throws the
+          light revolute robot under acql, docs/robots.md) with a payload of the robot's mass,
+          unknown to the controllers (identified),
           at three CoM offsets (0, 0), (+0.05 k, 0), (−0.05 k, +0.03 k) m (k = the robot's
           standing height / Kirin's 0.38 m), 10 s of trot after each controller's start phase,
           every controller with its tuned defaults fitted to the robot (control/robot_scale.hpp),
@@ -20,12 +22,10 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 
-# robot → (MJCF, its PINN, mass kg (the model's, payload excluded), standing height m)
-ROBOTS = {
-    "kirin": ("models/kirin/kirin.xml", "models/pinn/kirin-default.h5", 50.0, 0.38),
-    "kirin-light": ("models/kirin-light/kirin-light.xml", "models/pinn/kirin-light.h5", 50.0, 0.38),
-    "revolute": ("models/revolute/revolute.xml", "models/pinn/revolute.h5", 12.453, 0.30),
-}
+ROBOTS = cases.ROBOTS
+
+
+RAMP_TIME = cases.ROBOT_RAMP_TIME  # s
 
 
 def trot_cases(mass, height):
@@ -74,7 +74,7 @@ def main():
         for case in trot_cases(mass, height):
             for c in ctrls:
                 tasks.append(dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, r, c, case["name"]), variant=c,
-                                  case=case, model=model, robot=mjcf))
+                                  case=case, model=model, robot=mjcf, ramp_time=RAMP_TIME))
     results = cases.run_many(a.jobs, tasks)
     stands = {r: run_stand(a.pinnpc, os.path.join(a.out, r, "stand"), ROBOTS[r][0], round(2 * ROBOTS[r][2], 3))
               for r in robots}
@@ -87,7 +87,7 @@ def main():
         s = stands[r]
         lines.append(f"| {r} | {round(2 * ROBOTS[r][2], 3)} | {'yes' if s['fell'] else 'no'} | "
                      f"{1e3 * s['rmse_position_m']:.2f} | {1e3 * s['rmse_orientation_rad']:.2f} |")
-    lines += ["", "Trot 0.3 m/s, payload 1× the robot's mass (identified), 10 s: pos (mm) / ori (mrad)", "",
+    lines += ["", f"Trot 0.3 m/s ({RAMP_TIME} s ramp), payload 1× the robot's mass (identified), 10 s: pos (mm) / ori (mrad)", "",
               "| robot | case | " + " | ".join(ctrls) + " |", "|---|---|" + "---|" * len(ctrls)]
     by = {(t["robot"], t["variant"], t["case"]["name"]): x for t, x in zip(tasks, results)}
     for r in robots:

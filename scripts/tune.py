@@ -12,7 +12,11 @@ mm + mrad, a fall costs 200).
 
 Run from the repository root after building:
     /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 12] [--jobs 2]
-        [--pinnpc build/pinnpc] [--out out/tune]
+        [--robot kirin|kirin-light|revolute] [--pinnpc build/pinnpc] [--out out/tune]
+--robot: another shipped robot than Kirin (docs/robots.md) — the tuning cases scaled to it
+(cases.robot_cases), its PINN, the speed ramp of its cases; the multipliers found are on top
+of the robot's fitted defaults and go into its robot map's `tuned_gains` (opi-pinnpc's step
+weight is not searched there: its fitted default is kept).
 Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost),
 OUT/summary.json (each variant's default and best cost and parameters), OUT/sweep.md (every
 evaluation of every variant as Markdown tables), prints a table.
@@ -36,15 +40,20 @@ def point_key(params):
 
 def evaluate(a, variant, params):
     tasks = []
-    for case in cases.TUNING:
+    mjcf, model, _, _ = cases.ROBOTS[a.robot]
+    extra = {} if a.robot == "kirin" else dict(robot=mjcf, model=model, ramp_time=cases.ROBOT_RAMP_TIME)
+    for case in cases.robot_cases(cases.TUNING, a.robot):
         out = os.path.join(a.out, variant, point_key(params), case["name"])
-        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params, trot_s=TUNING_TROT_S))
+        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params, trot_s=TUNING_TROT_S,
+                          **extra))
     res = cases.run_many(a.jobs, tasks)
     return cases.cost(res), res
 
 
 def tune(a, variant):
-    names = cases.TUNED_PARAMS[variant]
+    # On another robot the proximal step weight is not searched: its default is Kirin's tuned
+    # value fitted to the robot (absolute, 1/N²), not the 1e-4 start of Kirin's protocol.
+    names = [n for n in cases.TUNED_PARAMS[variant] if a.robot == "kirin" or n != "step_weight"]
     start = {k: 1.0 for k in names}
     if "step_weight" in start:
         start["step_weight"] = STEP_WEIGHT_DEFAULT
@@ -91,6 +100,7 @@ def main():
     ap.add_argument("--variants", default=",".join(cases.TUNED_PARAMS))
     ap.add_argument("--budget", type=int, default=12, help="evaluations (each: every tuning case) per variant")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--robot", default="kirin", choices=list(cases.ROBOTS))
     a = ap.parse_args()
     variants = a.variants.split(",")
     for v in variants:

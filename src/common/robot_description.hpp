@@ -2,6 +2,7 @@
 // The robot's nominal parameters as a controller knows them (what a robot's URDF/spec sheet
 // gives). Filled by the simulator layer from the loaded model; controllers receive it and
 // never see MuJoCo. Payload excluded.
+#include <map>
 #include <string>
 
 #include "common/types.hpp"
@@ -31,6 +32,9 @@ struct RobotDescription {
   KneeType knee = KneeType::prismatic;  // every leg's KFE
   double payload_mass_max = 225.0;      // kg, the largest payload a scenario may load (robot map)
   Vec3 payload_box = Vec3(0.4, 0.3, 0.2);  // m, the solid box a payload's default inertia is of (robot map)
+  // The controllers' gain multipliers tuned on this robot (robot map `tuned_gains`): controller
+  // variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc) → multiplier name → value.
+  std::map<std::string, std::map<std::string, double>> tuned_gains;
 };
 
 }  // namespace pinnpc

@@ -45,6 +45,7 @@ void fit_to_robot(mpc::MpcSettings& s, const RobotScale& k) noexcept {
   s.q_weights.segment<3>(0) *= len2;  // position
   s.q_weights.segment<3>(6) *= len2;  // velocity
   s.r_weights /= k.mass * k.mass;
+  s.step_weight /= k.mass * k.mass;
   s.fz_min *= k.mass;
   s.fz_max *= k.mass;
   s.du_max *= k.mass;

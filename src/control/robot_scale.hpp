@@ -6,7 +6,7 @@
 // units call for, so that the closed loop is Kirin's in units of that robot:
 //
 //   forces, force limits, kg thresholds     × m / 50 kg                (mass)
-//   force weights (1/N²)                     × (50 kg / m)²
+//   force weights (1/N²: R, the NMPC's step weight, the force QP's)  × (50 kg / m)²
 //   lengths (apex, depths, step, clamps)     × h / 0.38 m               (length)
 //   position and velocity weights (1/m²)     × (0.38 m / h)²
 //   moments (N·m), hinge joint gains         × mass · length²  (moment weights: its inverse²)

@@ -33,6 +33,7 @@ locomotion::ReferenceSettings reference_of(const Scenario& sc) {
   r.height = sc.reference.height;
   r.pitch = sc.reference.pitch;
   r.roll = sc.reference.roll;
+  r.ramp_time = sc.reference.ramp_time;
   r.speed_changes = sc.reference.speed_changes;
   return r;
 }
@@ -62,6 +63,33 @@ control::IdentifyThenTrotSettings payload_of(const Scenario& sc, const control::
   return p;
 }
 
+// The controller variant's name as the robot map's `tuned_gains` (and scripts/cases.py) name it.
+std::string variant_of(const Scenario& sc) {
+  const std::string& n = sc.controller.name;
+  if (n == "cmpc") {
+    switch (sc.controller.mass_model) {
+      case ControllerConfig::MassModel::Identified: return "opi-cmpc";
+      case ControllerConfig::MassModel::True: return "cmpc-true";
+      default: return "cmpc";
+    }
+  }
+  if (n == "opi-pinnpc") return sc.controller.predictor == "srb-rk4" ? "opi-srb" : "opi-pinnpc";
+  return n;
+}
+
+// The multipliers tuned on this robot for the scenario's variant (1 where none).
+control::GainMultipliers robot_tuned_gains(const Scenario& sc, const RobotDescription& robot) {
+  control::GainMultipliers g;
+  const auto it = robot.tuned_gains.find(variant_of(sc));
+  if (it == robot.tuned_gains.end()) return g;
+  for (const auto& [k, v] : it->second) {
+    double* f = k == "q_pose" ? &g.q_pose : k == "q_twist" ? &g.q_twist : k == "r" ? &g.r : k == "kp" ? &g.kp
+              : k == "kd" ? &g.kd : k == "ki" ? &g.ki : k == "omega_c" ? &g.omega_c : k == "a_m" ? &g.a_m : nullptr;
+    if (f) *f = v;  // names checked by the robot map
+  }
+  return g;
+}
+
 }  // namespace
 
 std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const RobotDescription& robot,
@@ -72,6 +100,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   // Every default was tuned on Kirin: on another robot its dimensional ones are scaled to it
   // (control/robot_scale.hpp; on Kirin nothing changes).
   const control::RobotScale k = control::RobotScale::of(robot);
+  const control::GainMultipliers robot_gains = robot_tuned_gains(sc, robot);  // 1 on Kirin
   if (sc.controller.name == "stand") {
     control::StandSettings s;
     control::fit_to_robot(s, k);
@@ -93,6 +122,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.mpc, k);
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, robot_gains);
     control::scale_mpc_weights(s.mpc, gains);
     auto c = std::make_unique<control::CmpcController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
@@ -107,6 +137,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.qp, k);
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
+    control::scale_pid_gains(s.pid, robot_gains);
     control::scale_pid_gains(s.pid, gains);
     auto c = std::make_unique<control::AcqlController>(robot, s);
     if (oracle) c->set_payload(payload_truth.mass_kg, payload_truth.com_offset_B);
@@ -118,6 +149,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.locomotion, k);
     control::fit_to_robot(s.mpc, k);
     s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, robot_gains);
+    control::scale_l1_gains(s.adaptation, robot_gains);
     control::scale_mpc_weights(s.mpc, gains);
     control::scale_l1_gains(s.adaptation, gains);
     return std::make_unique<control::L1MpcController>(robot, s);
@@ -128,7 +161,6 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
         tuned ? control::default_opi_pinnpc_settings(srb ? control::NmpcModel::srb_rk4 : control::NmpcModel::pinn)
               : control::OpiPinnpcSettings{};
     s.payload = payload_of(sc, k);
-    if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;
     s.sqp_iterations = sc.controller.sqp_iterations;
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
@@ -138,8 +170,11 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.mpc, k);
     control::fit_to_robot(s.pid, k);
     control::fit_to_robot(s.qp, k);
+    if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;  // as given, the robot's units
     s.locomotion.estimator = estimator_of(sc);
     s.reference = reference_of(sc);
+    control::scale_mpc_weights(s.mpc, robot_gains);
+    control::scale_pid_gains(s.pid, robot_gains);
     control::scale_mpc_weights(s.mpc, gains);
     control::scale_pid_gains(s.pid, gains);
     std::shared_ptr<const mpc::Predictor> predictor;

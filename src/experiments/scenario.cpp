@@ -279,6 +279,7 @@ Scenario parse_scenario(const ConfigNode& root) {
     s.reference.pitch = r->get_double_in("pitch", -0.3, 0.3, s.reference.pitch);
     s.reference.roll = r->get_double_in("roll", -0.3, 0.3, s.reference.roll);
     s.reference.yaw = r->get_double_in("yaw", -M_PI, M_PI, s.reference.yaw);
+    s.reference.ramp_time = r->get_double_in("ramp_time", 0.0, 10.0, s.reference.ramp_time);
     r->finish();
   }
   if (auto g = root.child_opt("gait")) {

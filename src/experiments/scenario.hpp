@@ -77,6 +77,7 @@ struct ReferenceConfig {
   double pitch = -0.05;      // rad
   double roll = 0.0;         // rad
   double yaw = 2.95;         // rad, initial heading (the robot starts with this yaw)
+  double ramp_time = 0.0;    // s, the speed ramps linearly from 0 over this time at the trot start (0: a step, the paper)
   // New speed commands during the trot (s after its start, m/s; datagen's in-episode
   // excitation, not a scenario-file key). Empty: the one speed above.
   std::vector<locomotion::SpeedChange> speed_changes;

@@ -1,5 +1,6 @@
 #include "sim/robot_map.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/error.hpp"
@@ -77,6 +78,22 @@ RobotMap load_robot_map(const std::string& mjcf_path) {
       root.fail("payload_box", "expected three sizes > 0 m, got " + std::to_string(b.x()) + ", " + std::to_string(b.y()) +
                                    ", " + std::to_string(b.z()));
     map.payload_box = b;
+  }
+  if (const auto tuned = root.child_opt("tuned_gains")) {
+    static const std::array<const char*, 7> variants = {"acql", "cmpc", "opi-cmpc", "cmpc-true", "opi-pinnpc", "opi-srb", "l1-mpc"};
+    static const std::array<const char*, 8> gains = {"q_pose", "q_twist", "r", "kp", "kd", "ki", "omega_c", "a_m"};
+    for (const std::string& v : tuned->keys()) {
+      if (std::find(variants.begin(), variants.end(), v) == variants.end())
+        tuned->fail(v, "expected a controller variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), got '" + v + "'");
+      const ConfigNode g = tuned->child(v);
+      for (const std::string& k : g.keys()) {
+        if (std::find(gains.begin(), gains.end(), k) == gains.end())
+          g.fail(k, "expected a gain multiplier (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m), got '" + k + "'");
+        map.tuned_gains[v][k] = g.get_double_in(k, 1e-6, 1e6);
+      }
+      g.finish();
+    }
+    tuned->finish();
   }
   root.finish();
   return map;

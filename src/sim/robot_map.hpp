@@ -13,11 +13,16 @@
 //     LF: {joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_foot}
 //   payload_mass_max: 225 # kg, the largest payload a scenario may put on the robot
 //   payload_box: [0.4, 0.3, 0.2]  # m, the solid box whose inertia a payload gets by default
+//   tuned_gains:          # the controllers' gain multipliers tuned on this robot (scripts/tune.py
+//     acql: {kd: 4}       # --robot), on top of its fitted defaults; per variant (acql, cmpc,
+//                         # opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), per multiplier of
+//                         # control::GainMultipliers (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m)
 //
 // Defaults: the names above, legs <L>_HAA, <L>_HFE, <L>_KFE and <L>_foot (L ∈ LF, RF, LH,
 // RH), payload_mass_max = kDefaultPayloadRatio × the robot's mass, payload_box Kirin's
 // 0.4 × 0.3 × 0.2 m (sim::default_payload_box_size()).
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -39,6 +44,7 @@ struct RobotMap {
   std::array<LegNames, kNumLegs> legs;
   std::optional<double> payload_mass_max;  // kg, > 0
   std::optional<Vec3> payload_box;         // m, each > 0
+  std::map<std::string, std::map<std::string, double>> tuned_gains;  // variant → multiplier → value > 0
 
   RobotMap();
 };

@@ -180,7 +180,7 @@ TEST(Scenario, MissingFile) {
 }
 
 TEST(Scenario, ShippedScenariosLoad) {
-  for (const auto& f : std::filesystem::directory_iterator("configs/scenarios")) {
+  for (const auto& f : std::filesystem::recursive_directory_iterator("configs/scenarios")) {
     if (f.path().extension() != ".yaml") continue;
     EXPECT_NO_THROW(load_scenario(f.path().string())) << f.path();
   }
@@ -281,4 +281,21 @@ TEST(Scenario, TerrainKey) {
     const std::string e = error_of(kBase + text + "\n");
     EXPECT_NE(e.find(want), std::string::npos) << "got: " << e << "\nwant: " << want;
   }
+}
+
+// Robot-dependent defaults come from the robot (docs/robots.md): the reference height is its
+// standing height, the payload bound its payload_mass_max; the speed ramp is a reference key.
+TEST(Scenario, RobotDependentDefaultsAndTheSpeedRamp) {
+  const std::string base = "controller: stand\nduration: 1.0\n";
+  const Scenario kirin = parse_scenario(ConfigNode::from_string("robot: models/kirin/kirin.xml\n" + base, "k.yaml"));
+  EXPECT_DOUBLE_EQ(kirin.reference.height, 0.38);
+  EXPECT_DOUBLE_EQ(kirin.reference.ramp_time, 0.0);
+  const Scenario rev = parse_scenario(ConfigNode::from_string(
+      "robot: models/revolute/revolute.xml\n" + base + "reference: {ramp_time: 0.5}\npayload: {mass: 24.9}\n", "r.yaml"));
+  EXPECT_DOUBLE_EQ(rev.reference.height, 0.3);
+  EXPECT_DOUBLE_EQ(rev.reference.ramp_time, 0.5);
+  EXPECT_EQ(error_of("robot: models/revolute/revolute.xml\n" + base + "payload: {mass: 26}\n"),
+            "s.yaml: payload.mass: expected a number in [0, 25], got 26");
+  EXPECT_EQ(error_of("robot: models/kirin/kirin.xml\n" + base + "reference: {ramp_time: -1}\n"),
+            "s.yaml: reference.ramp_time: expected a number in [0, 10], got -1");
 }

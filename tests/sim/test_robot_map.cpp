@@ -113,7 +113,6 @@ TEST(RobotMap, KirinAndItsLightLegVariantKeepKirinsSettingsAndAUnitScale) {
     EXPECT_NEAR(d.mass_total, 50.0, 1e-9) << model;
     EXPECT_DOUBLE_EQ(d.payload_mass_max, 225.0) << model;
     EXPECT_EQ(d.payload_box, sim::default_payload_box_size()) << model;
-    EXPECT_TRUE(d.map_file.empty()) << model;
     const control::RobotScale k = control::RobotScale::of(d);
     EXPECT_EQ(k.length, 1.0) << model;
     EXPECT_EQ(k.lateral_offset, 0.08) << model;
@@ -121,7 +120,9 @@ TEST(RobotMap, KirinAndItsLightLegVariantKeepKirinsSettingsAndAUnitScale) {
   const control::RobotScale kirin = control::RobotScale::of(Simulator(kModels + "kirin/kirin.xml").description());
   EXPECT_EQ(kirin.mass, 1.0);
   EXPECT_EQ(kirin.leg_mass, 1.0);
+  EXPECT_TRUE(Simulator(kModels + "kirin/kirin.xml").description().map_file.empty());
   const RobotDescription light = Simulator(kModels + "kirin-light/kirin-light.xml").description();
+  EXPECT_FALSE(light.tuned_gains.empty());  // its map holds only its tuned multipliers
   for (double ml : light.mass_leg) EXPECT_NEAR(ml, 1.0, 1e-12);
   // Every default is left bit for bit on Kirin.
   control::LocomotionAssemblySettings a, b;
@@ -165,8 +166,11 @@ TEST(RobotMap, MappedNamesLoadTheSameRobot) {
   xml = replace_all(xml, "name=\"stand\"", "name=\"home\"");
   ASSERT_EQ(xml.find("LF_"), std::string::npos);
   const std::string path = tmp.write("renamed.xml", xml);
-  tmp.write("renamed.robot.yaml", map.str());
+  tmp.write("renamed.robot.yaml", map.str() + "tuned_gains: {acql: {kd: 4, ki: 2}, opi-pinnpc: {r: 0.5}}\n");
   Simulator mapped(path), kirin(kModels + "kirin/kirin.xml");
+  EXPECT_DOUBLE_EQ(mapped.description().tuned_gains.at("acql").at("kd"), 4.0);
+  EXPECT_DOUBLE_EQ(mapped.description().tuned_gains.at("opi-pinnpc").at("r"), 0.5);
+  EXPECT_TRUE(kirin.description().tuned_gains.empty());
   EXPECT_EQ(mapped.description().map_file, sim::robot_map_path(path));
   EXPECT_DOUBLE_EQ(mapped.description().payload_mass_max, 150.0);
   EXPECT_DOUBLE_EQ(mapped.description().mass_total, kirin.description().mass_total);
@@ -223,6 +227,9 @@ TEST(RobotMap, BrokenRobotsGetAnErrorNamingTheFileAndThePart) {
       {"payload_mass_max: -3", "payload_mass_max: expected a number in"},
       {"payload_box: [0.1, 0, 0.1]", "payload_box: expected three sizes > 0 m"},
       {"colour: red", "colour: unknown key"},
+      {"tuned_gains: {pid9000: {kp: 2}}", "tuned_gains.pid9000: expected a controller variant"},
+      {"tuned_gains: {acql: {gain: 2}}", "tuned_gains.acql.gain: expected a gain multiplier"},
+      {"tuned_gains: {acql: {kp: 0}}", "tuned_gains.acql.kp: expected a number in"},
       {"legs: {LF: {foot: nope}}", "expected foot geom of leg LF 'nope' in the model, not found"},
   };
   for (const auto& [text, want] : maps) {

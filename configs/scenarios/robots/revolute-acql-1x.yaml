@@ -1,5 +1,5 @@
-# Trot 0.3 m/s for 10 s with a payload of the robot's mass at (0.02, 0) m, unknown to the
-# controller (acql: OPI, then the trot): the A1-class revolute-knee robot
+# Trot 0.3 m/s (reached over a 0.5 s ramp) for 10 s with a payload of the robot's mass at (0.02,
+# 0) m, unknown to the controller (acql: OPI, then the trot): the A1-class revolute-knee robot
 # (models/revolute/revolute.xml, 12.45 kg). The reference height is the robot's standing height
 # (the scenario default); the controller's defaults are fitted to the robot
 # (control/robot_scale.hpp). docs/robots.md.
@@ -9,5 +9,5 @@ duration: 13.5
 seed: 1
 payload: {mass: 12.45, com_offset: [0.02, 0.0, 0.0]}
 identification: {enabled: true, max_time: 3.0}
-reference: {speed: 0.3, pitch: -0.05, yaw: 2.95}
+reference: {speed: 0.3, pitch: -0.05, yaw: 2.95, ramp_time: 0.5}
 gait: {type: trot, period: 0.4, duty: 0.5}
