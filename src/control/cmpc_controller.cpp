@@ -38,6 +38,7 @@ void CmpcController::begin(const RobotMeasurement& m) noexcept {
 }
 
 void CmpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->set_planned_stance(trot_.legs().planned_stance_at(m_in.t));
   estimator_->update(m_in);
   const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);

@@ -67,6 +67,7 @@ void L1MpcController::fill_adaptation_telemetry() noexcept {
 }
 
 void L1MpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->set_planned_stance(trot_.legs().planned_stance_at(m_in.t));
   estimator_->update(m_in);
   const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   const State& x = estimator_->state();

@@ -80,9 +80,16 @@ double LocomotionAssembly::begin(double t_now) noexcept {
 
 void LocomotionAssembly::reset(double t_start) noexcept {
   gait_.set_start_time(t_start);
+  begun_ = true;
   legs_.reset();
   planned_stance_.fill(true);
   for (auto& p : phase_) p = locomotion::LegPhase{};
+}
+
+std::array<bool, kNumLegs> LocomotionAssembly::planned_stance_at(double t) const noexcept {
+  std::array<bool, kNumLegs> s;
+  for (int leg = 0; leg < kNumLegs; ++leg) s[leg] = !begun_ || gait_.stance(leg, t);
+  return s;
 }
 
 Vec3 LocomotionAssembly::foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept {

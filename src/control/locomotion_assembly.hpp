@@ -86,6 +86,10 @@ class LocomotionAssembly {
   // measured foot, re-targeted after). Returns true if a leg's planned contact switched.
   bool plan(const RobotMeasurement& m, const State& x, const State& x_ref) noexcept;
   bool stance(int leg) const noexcept { return phase_[leg].stance; }
+  // The gait's planned stance flags at time t (s): every leg before the first reset()/begin()
+  // (the robot stands, e.g. while identifying) and before the gait's start; the state
+  // estimator's contact trust reads them (StateEstimator::set_planned_stance). Allocation-free.
+  std::array<bool, kNumLegs> planned_stance_at(double t) const noexcept;
   // m, world: the touchdown point (foot-sphere centre) of `leg` for a touchdown t_td s ahead:
   // the Raibert foothold plus the foothold shift (below) rotated by the torso's yaw.
   Vec3 foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept;
@@ -107,6 +111,7 @@ class LocomotionAssembly {
   locomotion::LegController legs_;
   std::array<locomotion::LegPhase, kNumLegs> phase_{};
   std::array<bool, kNumLegs> planned_stance_{};
+  bool begun_ = false;  // reset() has set the gait's start
   locomotion::LegCommands commands_{};
   Vec3 shift_B_ = Vec3::Zero();
 };

@@ -1,6 +1,7 @@
 #include "locomotion/kinematic_inertial_estimator.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -32,8 +33,9 @@ constexpr int kRowPos = 0;                      // measurement rows: R r_BF per 
 constexpr int kRowVel = 3 * kNumLegs;           // stance velocity per leg (12)
 constexpr int kRowHeight = 6 * kNumLegs;        // stance foot height per leg (4)
 
-// m/s, world: the velocity of a rolling foot sphere's centre (radius ρ) whose contact point is at
-// rest, ω_shank × ρ e_z; ω_shank = ω_B + HAA rate about the torso x + HFE rate about the hip y.
+// m/s, world: the velocity of a rolling foot sphere's centre whose contact point, `radius` below
+// it, is at rest: ω_shank × radius e_z; ω_shank = ω_B + HAA rate about the torso x + HFE rate
+// about the hip y.
 Vec3 rolling_centre_velocity(const RobotMeasurement& m, const Mat3& R_WB, int leg, double radius) {
   const double q_haa = m.q(kJointsPerLeg * leg), qd_haa = m.qd(kJointsPerLeg * leg);
   const double qd_hfe = m.qd(kJointsPerLeg * leg + 1);
@@ -62,6 +64,9 @@ void KinematicInertialSettings::validate() const {
   require(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
   require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
   require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
+  require(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
+  require(rolling_compression_fraction >= 0.0 && rolling_compression_fraction <= 1.0, "rolling_compression_fraction",
+          "a fraction in [0, 1]", rolling_compression_fraction);
 }
 
 KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings)
@@ -83,18 +88,39 @@ void KinematicInertialEstimator::reset(const RobotMeasurement& m) {
     P_.diagonal().segment<3>(kFoot + 3 * l).setConstant(settings_.init_foot * settings_.init_foot);
     contact_time_[l] = m.contact[l] ? settings_.trust_ramp_time : 0.0;
     trust_[l] = m.contact[l] ? 1.0 : 0.0;
+    compression_[l] = 0.0;
   }
+  planned_.fill(true);  // the robot stands at a reset
   t_prev_ = m.t;
   initialized_ = false;
   fill_outputs(m, R_WB);
   initialized_ = true;
 }
 
+bool KinematicInertialEstimator::supported(const RobotMeasurement& m, int leg) const noexcept {
+  return m.contact[leg] && (planned_[leg] || !settings_.use_planned_stance);
+}
+
 void KinematicInertialEstimator::update_trust(const RobotMeasurement& m, double dt) noexcept {
   const double ramp = settings_.trust_ramp_time;
   for (int l = 0; l < kNumLegs; ++l) {
-    contact_time_[l] = m.contact[l] ? std::min(contact_time_[l] + dt, ramp) : 0.0;
-    trust_[l] = !m.contact[l] ? 0.0 : ramp > 0.0 ? contact_time_[l] / ramp : 1.0;
+    const bool on = supported(m, l);
+    contact_time_[l] = on ? std::min(contact_time_[l] + dt, ramp) : 0.0;
+    trust_[l] = !on ? 0.0 : ramp > 0.0 ? contact_time_[l] / ramp : 1.0;
+  }
+}
+
+void KinematicInertialEstimator::update_compression(const RobotMeasurement& m, const Mat3& R_WB) noexcept {
+  for (int l = 0; l < kNumLegs; ++l) {
+    compression_[l] = 0.0;
+    if (!supported(m, l) || !std::isfinite(settings_.foot_stiffness)) continue;
+    // quasi-static leg: J_BFᵀ F_B = τ_gravity − τ (F: the ground's force on the foot, torso frame)
+    const Mat3& J = m.J_BF_B[l];
+    const double det = J.determinant();
+    if (!(std::abs(det) > 1e-9)) continue;  // a singular leg: no force estimate
+    const Vec3 rhs = m.tau_gravity.segment<3>(kJointsPerLeg * l) - m.tau.segment<3>(kJointsPerLeg * l);
+    const Vec3 F_W = R_WB * (J.transpose().inverse() * rhs);
+    compression_[l] = std::max(F_W.z(), 0.0) / settings_.foot_stiffness;
   }
 }
 
@@ -110,7 +136,7 @@ void KinematicInertialEstimator::predict(const RobotMeasurement& m, const Mat3& 
   P_.diagonal().segment<3>(kVel).array() += k.process_velocity * k.process_velocity * dt;
   for (int l = 0; l < kNumLegs; ++l) {
     // a rolling stance foot's centre moves with the sphere (its contact point stays)
-    if (k.rolling_foot && m.contact[l]) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, foot_radius_) * dt;
+    if (k.rolling_foot && supported(m, l)) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l)) * dt;
     const double w = trust_[l];
     const double q = w * k.process_foot_stance * k.process_foot_stance +
                      (1.0 - w) * k.process_foot_swing * k.process_foot_swing;
@@ -138,12 +164,12 @@ void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& 
     // instead, its centre moving at ω_shank × ρ e_z (ω_shank = ω + HAA (x) and HFE (y) rates)
     H_.block<3, 3>(kRowVel + 3 * l, kVel) = Mat3::Identity();
     y_.segment<3>(kRowVel + 3 * l) = -R_WB * (m.imu_gyro.cross(r_B) + rd_B);
-    if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, foot_radius_);
+    if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l));
     r_var_.segment<3>(kRowVel + 3 * l).setConstant(var_vel * suspect);
-    // p_F,z = ground + foot radius (a weak prior that makes the height observable)
+    // p_F,z = ground + foot radius − compression (a weak prior that makes the height observable)
     if (k.meas_foot_height > 0.0) {
       H_(kRowHeight + l, kFoot + 3 * l + 2) = 1.0;
-      y_(kRowHeight + l) = k.ground_height + foot_radius_;
+      y_(kRowHeight + l) = k.ground_height + foot_radius_ - compression_[l];
       r_var_(kRowHeight + l) = var_h * suspect;
     } else {
       r_var_(kRowHeight + l) = 1.0;  // a zero row: no information
@@ -197,6 +223,7 @@ void KinematicInertialEstimator::update(const RobotMeasurement& m) noexcept {
   t_prev_ = m.t;
   const Mat3 R_WB = m.imu_quat.toRotationMatrix();
   update_trust(m, dt);
+  update_compression(m, R_WB);
   if (dt > 0.0) predict(m, R_WB, dt);
   correct(m, R_WB);
   fill_outputs(m, R_WB);

@@ -10,11 +10,16 @@
 //             sphere, rolling_foot)
 //   measure   per leg i:  p_WF,i − p = R_WB r_BF,i(q)                           (3, always)
 //             per stance leg: v_roll,i = v_WF,i ⇒ v = v_roll,i − R_WB (ω_B × r_BF,i + J_BF,i q̇_i) (3)
-//             per stance leg: p_WF,i,z = ground_height + foot_radius               (1, optional)
+//             per stance leg: p_WF,i,z = ground_height + foot_radius − δ_i          (1, optional)
+// δ_i = F_n,i / foot_stiffness is the loaded foot's compression (F_n,i: the leg's normal ground
+// force from its joint efforts, J_BF⁻ᵀ (τ_gravity − τ)); the rolling sphere's contact point lies
+// foot_radius − rolling_compression_fraction · δ_i below its centre.
 // The velocity and height rows of a leg and its foot's random walk are scaled by the leg's
-// contact trust ∈ [0, 1]: 0 in swing, ramping linearly to 1 over trust_ramp_time after the
-// measured touchdown (RobotMeasurement::contact), so that a touching-down foot (impact, slip)
-// enters the fusion gradually. Orientation Θ (ZYX, yaw unwrapped) and ω_W come from the IMU
+// contact trust ∈ [0, 1]: 0 unless the foot switch is closed (RobotMeasurement::contact) and
+// the gait plan has the leg in stance (set_planned_stance; use_planned_stance), ramping linearly
+// to 1 over trust_ramp_time after the later of the two, so that a touching-down foot (impact,
+// slip) enters the fusion gradually and a lifting foot (planned swing, switch still closed)
+// leaves it at once. Orientation Θ (ZYX, yaw unwrapped) and ω_W come from the IMU
 // (imu_quat, imu_gyro). The base truth of RobotMeasurement is read only by reset(), which
 // anchors the odometry frame at the start pose (p_WB; the velocity starts at 0).
 #include <array>
@@ -44,6 +49,17 @@ struct KinematicInertialSettings {
   // the contact point is at rest, the centre moves at ω_shank × ρ e_z, ω_shank from the gyro and
   // the HAA (torso x) and HFE (hip y) rates (docs/robot.md's legs). false: the centre is at rest.
   bool rolling_foot = true;
+  // The trust needs the gait plan's stance as well as the foot switch (set_planned_stance): the
+  // swing controller lifts the foot at the planned lift-off while the switch stays closed ≈ 13 ms
+  // more (the loaded foot sphere rises out of its compression). false: the switch alone.
+  bool use_planned_stance = true;
+  // N/m, > 0 (+inf: rigid): the loaded foot's normal stiffness, compression δ = F_n / k. The
+  // Kirin foot in MuJoCo (soft contact, solref 0.005 1, solimp 0.9 0.99 0.001) sinks ≈ 1–2 mm
+  // under 400–850 N; docs/estimator.md "Foot compliance" has the calibration.
+  double foot_stiffness = 4.1e5;
+  // ∈ [0, 1]: the rolling contact point lies foot_radius − fraction · δ below the sphere's
+  // centre (MuJoCo puts a contact at the middle of the penetration: 0.5).
+  double rolling_compression_fraction = 0.5;
   double max_dt = 0.01;                // s, > 0, a longer tick (or a time step back) predicts this far at most
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;
@@ -68,11 +84,18 @@ class KinematicInertialEstimator final : public StateEstimator {
   const Vec18& filter_state() const { return s_; }    // [p, v, p_F (4×3)], world, m | m/s
   const Mat18& covariance() const { return P_; }      // of filter_state()
   double trust(int leg) const { return trust_[leg]; }  // ∈ [0, 1]
+  double compression(int leg) const { return compression_[leg]; }  // m, δ of the last update (0 at zero trust)
+  void set_planned_stance(const std::array<bool, kNumLegs>& stance) noexcept override { planned_ = stance; }
 
  private:
   void predict(const RobotMeasurement& m, const Mat3& R_WB, double dt) noexcept;
   void correct(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
   void update_trust(const RobotMeasurement& m, double dt) noexcept;
+  void update_compression(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
+  bool supported(const RobotMeasurement& m, int leg) const noexcept;  // switch closed (and planned stance)
+  double rolling_radius(int leg) const noexcept {  // m, centre to the rolling contact point
+    return foot_radius_ - settings_.rolling_compression_fraction * compression_[leg];
+  }
   void fill_outputs(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
 
   double foot_radius_ = 0.0;
@@ -80,7 +103,9 @@ class KinematicInertialEstimator final : public StateEstimator {
   Vec18 s_ = Vec18::Zero();
   Mat18 P_ = Mat18::Identity();
   std::array<double, kNumLegs> trust_{};
-  std::array<double, kNumLegs> contact_time_{};  // s since the measured touchdown (0 in swing)
+  std::array<double, kNumLegs> contact_time_{};  // s since the leg became supported (0 in swing)
+  std::array<double, kNumLegs> compression_{};   // m, δ_i (0 unless supported)
+  std::array<bool, kNumLegs> planned_{true, true, true, true};  // the plan's stance flags
   double t_prev_ = 0.0;
   double yaw_prev_ = 0.0;
   bool initialized_ = false;

@@ -1,6 +1,8 @@
 #pragma once
 // Base state estimation: x ∈ R¹² = [p_W (3) m, Θ = (roll, pitch, yaw) ZYX (3) rad, v_W (3) m/s,
 // ω_W (3) rad/s] of the torso frame origin (docs/design.md), plus helpers for the foot vectors r_c.
+#include <array>
+
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 
@@ -20,6 +22,11 @@ class StateEstimator {
   // omega_W, omega_B) and world foot kinematics (p_WF, v_WF, J_F) come from its estimate and
   // the joint encoders; the ground truth returns m itself. Valid until the next update().
   virtual const RobotMeasurement& measurement(const RobotMeasurement& m) const noexcept { return m; }
+  // The gait plan's stance flags for the next update() (legs LF, RF, LH, RH): a controller that
+  // runs a gait calls it before every update() with the plan at the measurement's time (every
+  // leg in stance while it stands). An estimator that does not use the plan ignores it; without
+  // a call every leg counts as planned in stance. Allocation-free, never throws.
+  virtual void set_planned_stance(const std::array<bool, kNumLegs>& stance) noexcept { (void)stance; }
 };
 
 // Reads the simulator's base truth: p_WB, quat_WB (→ Θ by rpy_from_quat), v_WB, omega_W.
