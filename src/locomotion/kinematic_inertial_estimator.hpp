@@ -33,16 +33,16 @@ namespace pinnpc::locomotion {
 
 struct KinematicInertialSettings {
   double process_position = 0.002;     // m/√s, random walk of p beyond ∫ v dt (discretization)
-  double process_velocity = 0.03;      // m/s/√s, random walk of v (accelerometer noise, attitude error)
-  double process_foot_stance = 0.002;  // m/√s, random walk of a stance foot (slip, rolling sphere)
+  double process_velocity = 0.005;     // m/s/√s, random walk of v (accelerometer noise 0.0013, attitude error × g, discretization)
+  double process_foot_stance = 0.005;  // m/√s, random walk of a stance foot (slip, rolling and compression model error)
   double process_foot_swing = 20.0;    // m/√s, random walk of a swing foot (it moves freely)
   double meas_foot_position = 0.005;   // m, σ of R r_BF per axis (kinematics, IMU attitude)
   double meas_foot_velocity = 0.03;    // m/s, σ of a stance leg's velocity measurement per axis
-  double meas_foot_height = 0.01;      // m, σ of a stance foot's height measurement; 0: no height rows
+  double meas_foot_height = 0.003;     // m, σ of a stance foot's height measurement; 0: no height rows
   double swing_variance_scale = 1e4;   // ≥ 1, a zero-trust leg's measurement variance factor
   double trust_ramp_time = 0.03;       // s, ≥ 0, contact trust ramp after a touchdown (0: a step)
   double ground_height = 0.0;          // m, world z of the (flat) ground under stance feet
-  double init_position = 0.01;         // m, σ of p at reset (start pose)
+  double init_position = 1e-4;         // m, σ of p at reset (the start pose defines the odometry frame)
   double init_velocity = 0.1;          // m/s, σ of v at reset
   double init_foot = 0.01;             // m, σ of the feet at reset (from the kinematics)
   // The foot sphere rolls on the ground (MuJoCo's condim-3 contact has no rolling friction):
