@@ -171,3 +171,24 @@ TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
     EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos);
   }
 }
+
+// The plan the state estimator's contact trust reads (StateEstimator::set_planned_stance):
+// every leg in stance before the first begin() (the OPI / stand phase) and during the
+// stand_time after it, then the trot's diagonal pairs.
+TEST(LocomotionAssembly, PlannedStanceForTheEstimatorFollowsTheGait) {
+  sim::Simulator sim{kModel};
+  control::LocomotionAssemblySettings s;
+  control::LocomotionAssembly legs(sim.description(), s);
+  const std::array<bool, kNumLegs> all{true, true, true, true};
+  EXPECT_EQ(legs.planned_stance_at(0.0), all);
+  EXPECT_EQ(legs.planned_stance_at(5.0), all);  // not begun: the robot stands
+  const double t_start = legs.begin(1.0);
+  EXPECT_NEAR(t_start, 1.0 + s.stand_time, 1e-6);
+  EXPECT_EQ(legs.planned_stance_at(t_start - 0.01), all);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const double t = t_start + 0.05;  // RF + LH lift off at the start (trot offsets 0, 0.5, 0.5, 0)
+    EXPECT_EQ(legs.planned_stance_at(t)[leg], legs.gait().stance(leg, t)) << leg;
+  }
+  const std::array<bool, kNumLegs> first{true, false, false, true};
+  EXPECT_EQ(legs.planned_stance_at(t_start + 0.05), first);
+}

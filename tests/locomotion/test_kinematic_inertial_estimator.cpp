@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -57,7 +58,9 @@ bool in_stance(int leg, double t) {
 // position); a swing foot follows the base's nominal point plus a lift arc.
 class SyntheticTrot {
  public:
-  SyntheticTrot() {
+  // switch_lag: s, the foot switch stays closed this long after the planned lift-off (the
+  // loaded foot rising out of its compression) while the foot already follows its swing.
+  explicit SyntheticTrot(double switch_lag = 0.0) : switch_lag_(switch_lag) {
     for (int l = 0; l < kNumLegs; ++l) {
       anchor_[l] = touchdown_point(l, 0.0);
       was_stance_[l] = true;
@@ -95,10 +98,13 @@ class SyntheticTrot {
       m.J_BF_B[l] = Mat3::Identity();
       m.qd.segment<3>(3 * l) = R.transpose() * (vF - v) - w_B.cross(r_B);  // ṙ_B
       m.p_WF[l] = pF;
-      m.contact[l] = st;
+      m.contact[l] = st || (t >= switch_lag_ && in_stance(l, t - switch_lag_));
+      planned_[l] = st;
     }
     return m;
   }
+  // The gait plan's stance flags of the last at().
+  const std::array<bool, kNumLegs>& planned() const { return planned_; }
 
  private:
   static Vec3 touchdown_point(int leg, double t) {
@@ -106,8 +112,10 @@ class SyntheticTrot {
     p.z() = kRadius;
     return p;
   }
+  double switch_lag_ = 0.0;
   std::array<Vec3, kNumLegs> anchor_ = zero_per_leg<Vec3>();
   std::array<bool, kNumLegs> was_stance_{};
+  std::array<bool, kNumLegs> planned_{};
 };
 
 // Sensor noise as the simulator adds it (docs/ident.md values; q̇ noise here is ṙ noise, J = I).
@@ -237,6 +245,116 @@ TEST(KinematicInertialEstimator, TrustRampsInAfterTouchdown) {
   EXPECT_DOUBLE_EQ(est.trust(0), 1.0);
 }
 
+TEST(KinematicInertialEstimator, TrustFollowsThePlannedStanceWhileTheSwitchStaysClosed) {
+  KinematicInertialSettings s;
+  s.trust_ramp_time = 0.02;
+  KinematicInertialEstimator est(kRadius, s);
+  RobotMeasurement m = test::zero_measurement();
+  m.contact.fill(true);
+  est.reset(m);
+  std::array<bool, kNumLegs> plan{false, true, true, true};  // leg 0 planned in swing, switch closed
+  est.set_planned_stance(plan);
+  m.t = 0.001;
+  est.update(m);
+  EXPECT_DOUBLE_EQ(est.trust(0), 0.0);
+  EXPECT_DOUBLE_EQ(est.trust(1), 1.0);
+  // back in planned stance, the switch closed throughout: the ramp starts at the planned touchdown
+  plan[0] = true;
+  for (int k = 2; k <= 11; ++k) {
+    m.t = k * 0.001;
+    est.set_planned_stance(plan);
+    est.update(m);
+  }
+  EXPECT_NEAR(est.trust(0), 0.5, 1e-9);  // 10 ms of 20 ms
+  // planned stance but the switch open (a late touchdown): no trust
+  m.contact[2] = false;
+  m.t = 0.012;
+  est.update(m);
+  EXPECT_DOUBLE_EQ(est.trust(2), 0.0);
+  // use_planned_stance = false: the switch alone
+  s.use_planned_stance = false;
+  KinematicInertialEstimator sw(kRadius, s);
+  m.contact.fill(true);
+  sw.reset(m);
+  plan[0] = false;
+  sw.set_planned_stance(plan);
+  m.t = 0.013;
+  sw.update(m);
+  EXPECT_DOUBLE_EQ(sw.trust(0), 1.0);
+}
+
+// The foot switch stays closed 13 ms after the planned lift-off while the foot rises (as the
+// Kirin's loaded foot does in MuJoCo): with the plan the filter drops the leg at the planned
+// lift-off and keeps the noise-free velocity error at the discretization's; on the switch alone
+// the lifting foot is taken for a stance foot.
+TEST(KinematicInertialEstimator, PlannedLiftOffRemovesTheLiftingFootsVelocityBias) {
+  const auto max_v_error = [](bool use_plan) {
+    SyntheticTrot robot(0.013);
+    KinematicInertialSettings s;
+    s.rolling_foot = false;
+    s.use_planned_stance = use_plan;
+    KinematicInertialEstimator est(kRadius, s);
+    est.reset(robot.at(0.0));
+    double max_err = 0.0;
+    for (int k = 1; k <= 4000; ++k) {
+      const RobotMeasurement m = robot.at(k * kDt);
+      est.set_planned_stance(robot.planned());
+      est.update(m);
+      if (k * kDt >= 1.0) max_err = std::max(max_err, (est.state().segment<3>(sx::v) - m.v_WB).norm());
+    }
+    return max_err;
+  };
+  const double with_plan = max_v_error(true), switch_only = max_v_error(false);
+  std::printf("max |v error| from 1 s: with the plan %.5f m/s, switch only %.5f m/s\n", with_plan, switch_only);
+  EXPECT_LT(with_plan, 2e-3);
+  EXPECT_GT(switch_only, 10.0 * with_plan);  // the lag matters: the test exercises the plan
+}
+
+// A standing robot whose loaded feet sink δ = F_n / k into the ground: the leg forces come from
+// the joint efforts (J_BF = I: τ = −F_B), and the height rows read the compressed foot.
+TEST(KinematicInertialEstimator, HeightRowsReadTheLoadedFootsCompression) {
+  constexpr double k_foot = 4e5, F_n = 800.0;  // N/m, N per foot
+  const double delta = F_n / k_foot;           // 2 mm
+  const Mat3 R = rotation_from_rpy(Vec3(0.02, -0.05, 2.95));
+  const Vec3 p(0.3, -0.2, 0.38);
+  RobotMeasurement m = test::zero_measurement();
+  m.p_WB = p;
+  m.quat_WB = Quat(R);
+  m.imu_quat = m.quat_WB;
+  m.imu_acc = R.transpose() * Vec3(0.0, 0.0, kGravity);
+  for (int l = 0; l < kNumLegs; ++l) {
+    Vec3 pF = p + R * kFootNominal_B[l];
+    pF.z() = kRadius - delta;
+    m.p_WF[l] = pF;
+    m.r_BF_B[l] = R.transpose() * (pF - p);
+    m.J_BF_B[l] = Mat3::Identity();
+    m.tau.segment<3>(3 * l) = -R.transpose() * Vec3(0.0, 0.0, F_n);  // J_BFᵀ F_B = τ_gravity − τ
+    m.contact[l] = true;
+  }
+  const auto z_error = [&](double stiffness, double& compression) {
+    KinematicInertialSettings s;
+    s.foot_stiffness = stiffness;
+    KinematicInertialEstimator est(kRadius, s);
+    RobotMeasurement m0 = m;
+    m0.p_WB.z() += 0.005;  // start 5 mm off, so that the height rows must bring z in
+    est.reset(m0);
+    for (int k = 1; k <= 3000; ++k) {
+      m.t = k * kDt;
+      est.update(m);
+    }
+    compression = est.compression(0);
+    return est.state()(sx::p + 2) - p.z();
+  };
+  double c_model = 0.0, c_rigid = 0.0;
+  const double e_model = z_error(k_foot, c_model);
+  const double e_rigid = z_error(std::numeric_limits<double>::infinity(), c_rigid);
+  std::printf("z error after 3 s: compression model %.6f m, rigid foot %.6f m (delta %.4f m)\n", e_model, e_rigid, delta);
+  EXPECT_NEAR(c_model, delta, 1e-12);
+  EXPECT_EQ(c_rigid, 0.0);
+  EXPECT_LT(std::abs(e_model), 1e-4);
+  EXPECT_NEAR(e_rigid, delta, 2e-4);  // a rigid-foot filter reads the base δ too high
+}
+
 TEST(KinematicInertialEstimator, UpdateAllocatesNothing) {
   SyntheticTrot robot;
   std::vector<RobotMeasurement> ms;
@@ -268,6 +386,29 @@ TEST(KinematicInertialEstimator, BadSettingsNameTheField) {
   s = {};
   s.process_foot_swing = 1e-6;  // below the stance value
   EXPECT_THROW(s.validate(), InputError);
+  for (double k : {0.0, -1.0, std::nan("")}) {
+    s = {};
+    s.foot_stiffness = k;
+    try {
+      s.validate();
+      FAIL() << "expected InputError for foot_stiffness " << k;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "foot_stiffness");
+    }
+  }
+  s = {};
+  s.foot_stiffness = std::numeric_limits<double>::infinity();  // rigid
+  EXPECT_NO_THROW(s.validate());
+  for (double f : {-0.1, 1.5}) {
+    s = {};
+    s.rolling_compression_fraction = f;
+    try {
+      s.validate();
+      FAIL() << "expected InputError for rolling_compression_fraction " << f;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "rolling_compression_fraction");
+    }
+  }
   EXPECT_THROW(KinematicInertialEstimator(-0.01), InputError);
 }
 
