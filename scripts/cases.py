@@ -106,7 +106,7 @@ TROT = "{type: trot, period: 0.4, duty: 0.5}"
 
 
 def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None, gait=TROT):
-    """estimator: None (the scenario default, ground_truth) | "kf" | "ground_truth"; gait: the
+    """estimator: None (the scenario default, kf) | "kf" | "ground_truth"; gait: the
     scenario's `gait:` mapping (docs/locomotion.md "Gaits")."""
     _, t_start = VARIANTS[variant]
     lines = [

@@ -37,7 +37,7 @@ def main():
     ap.add_argument("--model", default=None, help="PINN model file for opi-pinnpc (default: the shipped one)")
     ap.add_argument("--noise", action="store_true", help="sensor noise on (docs/ident.md values)")
     ap.add_argument("--estimator", default=None, choices=["kf", "ground_truth"],
-                    help="the scenarios' state estimator (default: the scenario default, ground_truth)")
+                    help="the scenarios' state estimator (default: the scenario default, kf)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
     ctrls = a.controllers.split(",")

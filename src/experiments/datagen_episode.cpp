@@ -78,6 +78,7 @@ Scenario trot_scenario(const DatagenConfig& c, const InstanceDraw& d) {
   sc.seed = static_cast<int>(c.seed);
   sc.payload = d.payload;
   sc.identification.enabled = false;
+  sc.estimator = "ground_truth";  // the datasets were generated on the base truth (docs/data.md)
   sc.reference.speed = d.speed;
   sc.reference.height = d.height;
   sc.reference.pitch = d.pitch;

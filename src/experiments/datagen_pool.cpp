@@ -93,6 +93,7 @@ void probe_controller(const DatagenConfig& c) {
   Scenario sc;
   sc.file = c.file;
   sc.controller.name = c.controller.name;
+  sc.estimator = "ground_truth";  // as the episodes (datagen_episode.cpp)
   make_controller(sc, probe.description(), sim::PayloadSpec{});
 }
 

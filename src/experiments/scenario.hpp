@@ -113,9 +113,10 @@ struct Scenario {
   int seed = 1;
   PayloadConfig payload;
   IdentificationConfig identification;
-  // The trotting controllers' base state estimator: ground_truth (the simulator's base truth)
-  // | kf (the kinematic-inertial Kalman filter, IMU + leg kinematics; docs/estimator.md).
-  std::string estimator = "ground_truth";
+  // The trotting controllers' base state estimator: kf (the kinematic-inertial Kalman filter,
+  // IMU + leg kinematics; docs/estimator.md; the default since it met issue 14's bounds) |
+  // ground_truth (the simulator's base truth).
+  std::string estimator = "kf";
   NoiseConfig noise;
   ReferenceConfig reference;
   GaitConfig gait;

@@ -48,7 +48,7 @@ struct TrialsConfig {
   Range change_mass{0.0, 0.0};        // kg, the new mass, within [0, 225]
   Range event_window{4.0, 12.0};      // s, when pushes and the change happen (default [4, duration − 1])
   bool noise = false;                 // docs/ident.md's sensor noise
-  std::string estimator = "ground_truth";  // kf | ground_truth
+  std::string estimator = "kf";       // kf | ground_truth (the scenarios' default, docs/estimator.md)
   TerrainConfig terrain;              // seed: the trial's unless the config names one
   bool terrain_seed_given = false;
 };

@@ -80,15 +80,16 @@ TEST(CmpcTrot, IdentifiedPayloadIsOpiPlusCmpc) {
 
 // The kinematic-inertial Kalman filter in the loop (docs/estimator.md): cmpc with the true
 // mass trots 50 kg with sensor noise on (docs/ident.md's values) on `estimator: kf`: no fall,
-// the estimate's velocity RMSE ≤ 0.05 m/s, and the tracking RMSE (on the truth) at most the
-// ground truth's plus the estimator's position RMSE (‖p − p_ref‖ ≤ ‖p̂ − p_ref‖ + ‖p̂ − p‖: the
-// controller tracks its estimate; x, y are unobservable, so their odometry drift shows in full),
-// and the orientation RMSE within 1.3× of the ground truth's.
+// the estimate's velocity RMSE ≤ 0.05 m/s, and the tracking RMSE (on the truth) within issue
+// 14's 1.3× of the ground truth's (the controller tracks its estimate, so the estimator's
+// position error shows in full: ‖p − p_ref‖ ≤ ‖p̂ − p_ref‖ + ‖p̂ − p‖), and the orientation RMSE
+// within 1.3× of the ground truth's (+ 2 mrad).
 TEST(CmpcTrot, KalmanFilterEstimatorTracksLikeTheGroundTruth) {
   Scenario sc = trot(50.0, ControllerConfig::MassModel::True, 6.5);
   sc.noise = {1, 0.02, 0.02, 0.0055, 0.04, 0.001};
+  sc.estimator = "ground_truth";
   const RunResult truth = run_scenario(sc, RunOptions{});
-  sc.estimator = "kf";
+  sc.estimator = "kf";  // the default
   const RunResult kf = run_scenario(sc, RunOptions{});
   const nlohmann::json& j = kf.metrics;
   EXPECT_FALSE(j["fell"].get<bool>());
@@ -100,7 +101,7 @@ TEST(CmpcTrot, KalmanFilterEstimatorTracksLikeTheGroundTruth) {
               rmse_kf, rmse_gt);
   EXPECT_LE(v_err, 0.05);
   EXPECT_GT(v_err, 0.0);
-  EXPECT_LE(rmse_kf, 1.3 * rmse_gt + p_err);
+  EXPECT_LE(rmse_kf, 1.3 * rmse_gt);  // issue 14's bound
   EXPECT_LE(p_err, 0.05);
   EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 1.3 * truth.metrics["rmse_orientation_rad"].get<double>() + 0.002);
 }

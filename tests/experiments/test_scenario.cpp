@@ -212,7 +212,7 @@ TEST(Scenario, NoiseAndIdentificationThreshold) {
 }
 
 TEST(Scenario, EstimatorKey) {
-  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase, "s.yaml")).estimator, "ground_truth");
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase, "s.yaml")).estimator, "kf");  // the default
   EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "estimator: kf\n", "s.yaml")).estimator, "kf");
   EXPECT_EQ(parse_scenario(ConfigNode::from_string(kBase + "estimator: ground_truth\n", "s.yaml")).estimator,
             "ground_truth");
