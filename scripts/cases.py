@@ -132,13 +132,20 @@ def controller_text(variant, params=None, model=None):
 
 TROT = "{type: trot, period: 0.4, duty: 0.5}"
 
+# The estimator of the tables' runs unless a script is told another (--estimator): the
+# simulator's base truth, with which every table in docs/ (tuning.md, opi-pinnpc.md, gaits.md,
+# robots.md, …) was measured. The scenario default is the Kalman filter (`kf`, docs/estimator.md:
+# within 1.03-1.20x of these tables' tracking on the standard cases); the tables were not rerun
+# with it.
+TABLE_ESTIMATOR = "ground_truth"
+
 
 KIRIN = "models/kirin/kirin.xml"
 
 
 def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None, gait=TROT,
                   robot=KIRIN, ramp_time=None):
-    """estimator: None (the scenario default, ground_truth) | "kf" | "ground_truth"; gait: the
+    """estimator: None (TABLE_ESTIMATOR) | "kf" | "ground_truth"; gait: the
     scenario's `gait:` mapping (docs/locomotion.md "Gaits"); robot: the MJCF (another robot than
     Kirin trots at its own standing height, docs/robots.md); ramp_time: s, the speed's ramp at the
     trot start (None: the scenario default, a step)."""
@@ -156,8 +163,7 @@ def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10
         + (f", ramp_time: {ramp_time}" if ramp_time is not None else "") + "}",
         f"gait: {gait}",
     ]
-    if estimator:
-        lines.append(f"estimator: {estimator}")
+    lines.append(f"estimator: {estimator or TABLE_ESTIMATOR}")
     if noise:
         lines.append("noise: {" + ", ".join(f"{k}: {v}" for k, v in NOISE_ON.items()) + "}")
     if case["pushes"]:
