@@ -56,13 +56,13 @@ TEST_P(ShippedRobot, HoldsItsPayloadWithoutFalling) {
   }
 }
 
-// Measured (docs/robots.md; each robot's tuned_gains): stand revolute 4.1 mm / 1.1 mrad,
-// kirin-light 2.2 / 0.3; acql trot revolute 2.2 / 17.1, kirin-light 2.8 / 7.7; opi-pinnpc trot
-// revolute (its own PINN) 1.5 / 3.4, kirin-light 2.7 / 2.4.
+// Measured (each robot's tuned_gains; the scenarios' default estimator, kf: docs/robots.md):
+// stand revolute 4.1 mm / 1.1 mrad, kirin-light 2.2 / 0.3; acql trot revolute 2.3 / 16.5,
+// kirin-light 3.9 / 7.7; opi-pinnpc trot revolute (its own PINN) 1.9 / 3.5, kirin-light 4.2 / 2.3.
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                          ::testing::Values(Case{"revolute-stand-2x", 0.0062, 0.0017},
                                            Case{"kirin-light-stand-2x", 0.0033, 0.00045},
-                                           Case{"revolute-acql-1x", 0.0033, 0.026},
-                                           Case{"kirin-light-acql-1x", 0.0042, 0.0116},
-                                           Case{"revolute-opi-pinnpc-1x", 0.0023, 0.0051},
-                                           Case{"kirin-light-opi-pinnpc-1x", 0.0041, 0.0036}));
+                                           Case{"revolute-acql-1x", 0.0035, 0.025},
+                                           Case{"kirin-light-acql-1x", 0.0059, 0.0116},
+                                           Case{"revolute-opi-pinnpc-1x", 0.0029, 0.0053},
+                                           Case{"kirin-light-opi-pinnpc-1x", 0.0063, 0.0035}));
