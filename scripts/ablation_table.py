@@ -93,11 +93,7 @@ def main():
                      f"{1e3 * c['rmse_orientation_rad']:.2f} | {c['fell']} | {fmt(c['mpc_ms_median'], '.3f')} |")
     table = "\n".join(lines) + "\n"
     print(table)
-    os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "ablation.md"), "w") as f:
-        f.write(table)
-    with open(os.path.join(a.out, "ablation.json"), "w") as f:
-        json.dump(rows, f, indent=1)
+    cases.write_table(a.out, "ablation", table, rows)
     return 0
 
 

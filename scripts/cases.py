@@ -193,6 +193,15 @@ def run_case(pinnpc, out_dir, variant, case, params=None, model=None, noise=Fals
             "estimator_rmse_velocity_mps": j.get("estimator_rmse_velocity_mps")}
 
 
+def write_table(out_dir, name, text, data):
+    """Writes a table script's Markdown (OUT/NAME.md) and figures (OUT/NAME.json)."""
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, name + ".md"), "w") as f:
+        f.write(text)
+    with open(os.path.join(out_dir, name + ".json"), "w") as f:
+        json.dump(data, f, indent=1)
+
+
 def run_many(jobs, tasks):
     """tasks: list of kwargs of run_case; results in the same order."""
     with ThreadPoolExecutor(max_workers=jobs) as ex:

@@ -109,11 +109,7 @@ def main():
             lines.append(f"| {r} | {name} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     print(text)
-    os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "table.md"), "w") as f:
-        f.write(text)
-    with open(os.path.join(a.out, "table.json"), "w") as f:
-        json.dump(out, f, indent=1)
+    cases.write_table(a.out, "table", text, out)
     sys.exit(1 if fell else 0)
 
 
