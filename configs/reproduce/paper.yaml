@@ -21,6 +21,8 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
   identification: {enabled: true, max_time: 3.0}
   reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}   # the paper's trot
   gait: {type: trot, period: 0.4, duty: 0.5}
+  estimator: ground_truth  # the base truth docs/reproduce.md's figures were measured with (the
+                           # scenario default is the Kalman filter, `kf`: docs/estimator.md)
 cases:                    # payload mass (kg) and CoM offset (m, torso frame): scripts/cases.py STANDARD
   - {name: m25, mass: 25.0}
   - {name: m25_x+0.05, mass: 25.0, com_offset: [0.05, 0.0, 0.0]}

@@ -15,6 +15,8 @@ scenario:
   identification: {enabled: true, max_time: 3.0}
   reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}
   gait: {type: trot, period: 0.4, duty: 0.5}
+  estimator: ground_truth  # the base truth docs/reproduce.md's figures were measured with (the
+                           # scenario default is the Kalman filter, `kf`: docs/estimator.md)
 cases:
   - {name: m50, mass: 50.0}
 sets:
