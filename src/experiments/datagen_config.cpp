@@ -201,6 +201,10 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
     c.gait.duty = g->get_double_in("duty", 0.3, 0.9, c.gait.duty);
     g->finish();
   }
+  {  // the base height commands default to the robot's standing height ± 0.02 m (Kirin: [0.36, 0.40])
+    const double h = robot_description(c.robot_path).stand_height;
+    c.excitation.height_m = {h - 0.02, h + 0.02};
+  }
   if (auto e = root.child_opt("excitation")) {
     ExcitationConfig& x = c.excitation;
     x.yaw_rad = get_range(*e, "yaw", -M_PI, M_PI, x.yaw_rad);

@@ -55,7 +55,7 @@ struct ExcitationConfig {
   Range speed_mps{0.0, 0.3};      // m/s, forward speed command of the trot
   // s between in-episode speed commands, each drawn from speed_mps; [0, 0]: one speed per instance
   Range speed_interval_s{0.0, 0.0};
-  Range height_m{0.36, 0.40};     // m, base height command
+  Range height_m{0.36, 0.40};     // m, base height command (parse: the robot's standing height ± 0.02)
   Range pitch_rad{-0.10, 0.0};    // rad, pitch command
   int pushes = 2;                 // pushes per instance, ≥ 0, one per equal slot of the record
   Range push_force_N{40.0, 120.0};   // N, horizontal magnitude (direction uniform)
