@@ -220,13 +220,23 @@ TEST(KinematicInertialEstimator, MeasurementViewComesFromTheEstimateAndKinematic
   }
 }
 
-TEST(KinematicInertialEstimator, TrustRampsInAfterTouchdown) {
-  KinematicInertialSettings s;
-  s.trust_ramp_time = 0.02;
-  KinematicInertialEstimator est(kRadius, s);
+// An estimator with a 20 ms trust ramp, reset at rest with every foot switch closed.
+struct TrustRamp : ::testing::Test {
+  static KinematicInertialSettings ramp_settings() {
+    KinematicInertialSettings s;
+    s.trust_ramp_time = 0.02;
+    return s;
+  }
+  KinematicInertialSettings s = ramp_settings();
+  KinematicInertialEstimator est{kRadius, s};
   RobotMeasurement m = test::zero_measurement();
-  m.contact.fill(true);
-  est.reset(m);
+  TrustRamp() {
+    m.contact.fill(true);
+    est.reset(m);
+  }
+};
+
+TEST_F(TrustRamp, RampsInAfterTouchdown) {
   EXPECT_DOUBLE_EQ(est.trust(0), 1.0);
   m.contact[0] = false;
   m.t = 0.001;
@@ -245,13 +255,7 @@ TEST(KinematicInertialEstimator, TrustRampsInAfterTouchdown) {
   EXPECT_DOUBLE_EQ(est.trust(0), 1.0);
 }
 
-TEST(KinematicInertialEstimator, TrustFollowsThePlannedStanceWhileTheSwitchStaysClosed) {
-  KinematicInertialSettings s;
-  s.trust_ramp_time = 0.02;
-  KinematicInertialEstimator est(kRadius, s);
-  RobotMeasurement m = test::zero_measurement();
-  m.contact.fill(true);
-  est.reset(m);
+TEST_F(TrustRamp, FollowsThePlannedStanceWhileTheSwitchStaysClosed) {
   std::array<bool, kNumLegs> plan{false, true, true, true};  // leg 0 planned in swing, switch closed
   est.set_planned_stance(plan);
   m.t = 0.001;
