@@ -30,6 +30,8 @@ using FootVecs = Vec12;  // r_c: foot positions minus base origin, world frame, 
 
 enum class Leg : int { LF = 0, RF = 1, LH = 2, RH = 3 };
 inline constexpr std::array<const char*, 4> kLegNames = {"LF", "RF", "LH", "RH"};
+// A leg's joints in order (pinnpc's default joint names are <leg>_<joint>, docs/robots.md).
+inline constexpr std::array<const char*, kJointsPerLeg> kLegJointNames = {"HAA", "HFE", "KFE"};
 
 // A per-leg array of zero-initialized Eigen values (std::array{} leaves Eigen types
 // uninitialized).

@@ -2,6 +2,8 @@
 // Multipliers of a controller's default gains: what the tuning protocol searches over
 // (docs/tuning.md) and what a scenario's `controller: {…, gains: {…}}` sets.
 
+#include <string_view>
+
 namespace pinnpc::control {
 
 struct GainMultipliers {  // all > 0; 1 keeps a gain
@@ -14,5 +16,19 @@ struct GainMultipliers {  // all > 0; 1 keeps a gain
   double omega_c = 1.0;  // L1 filter cut-offs ω_c, all six axes (l1-mpc)
   double a_m = 1.0;      // L1 state predictor's poles a (A_s = −diag(a)), all six axes (l1-mpc)
 };
+
+// The multiplier named `name` (the field names above, as scenarios and robot maps spell them),
+// nullptr for another name.
+inline double* gain_field(GainMultipliers& g, std::string_view name) noexcept {
+  if (name == "q_pose") return &g.q_pose;
+  if (name == "q_twist") return &g.q_twist;
+  if (name == "r") return &g.r;
+  if (name == "kp") return &g.kp;
+  if (name == "kd") return &g.kd;
+  if (name == "ki") return &g.ki;
+  if (name == "omega_c") return &g.omega_c;
+  if (name == "a_m") return &g.a_m;
+  return nullptr;
+}
 
 }  // namespace pinnpc::control

@@ -82,11 +82,8 @@ control::GainMultipliers robot_tuned_gains(const Scenario& sc, const RobotDescri
   control::GainMultipliers g;
   const auto it = robot.tuned_gains.find(variant_of(sc));
   if (it == robot.tuned_gains.end()) return g;
-  for (const auto& [k, v] : it->second) {
-    double* f = k == "q_pose" ? &g.q_pose : k == "q_twist" ? &g.q_twist : k == "r" ? &g.r : k == "kp" ? &g.kp
-              : k == "kd" ? &g.kd : k == "ki" ? &g.ki : k == "omega_c" ? &g.omega_c : k == "a_m" ? &g.a_m : nullptr;
-    if (f) *f = v;  // names checked by the robot map
-  }
+  for (const auto& [k, v] : it->second)
+    if (double* f = control::gain_field(g, k)) *f = v;  // names checked by the robot map
   return g;
 }
 

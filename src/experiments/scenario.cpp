@@ -50,19 +50,14 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& con
   const bool mpc = controller == "cmpc" || controller == "opi-pinnpc" || controller == "l1-mpc";
   const bool pid = controller == "acql" || controller == "opi-pinnpc";
   const bool l1 = controller == "l1-mpc";
-  auto scale = [&](const char* key, bool allowed, double& v) {
+  auto scale = [&](const char* key, bool allowed) {
     if (!n.has(key)) return;
     if (!allowed) n.fail(key, "expected no '" + std::string(key) + "' gain for controller " + controller);
-    v = n.get_double_in(key, 1e-3, 1e3);
+    *control::gain_field(g, key) = n.get_double_in(key, 1e-3, 1e3);
   };
-  scale("q_pose", mpc, g.q_pose);
-  scale("q_twist", mpc, g.q_twist);
-  scale("r", mpc, g.r);
-  scale("kp", pid, g.kp);
-  scale("kd", pid, g.kd);
-  scale("ki", pid, g.ki);
-  scale("omega_c", l1, g.omega_c);
-  scale("a_m", l1, g.a_m);
+  for (const char* k : {"q_pose", "q_twist", "r"}) scale(k, mpc);
+  for (const char* k : {"kp", "kd", "ki"}) scale(k, pid);
+  for (const char* k : {"omega_c", "a_m"}) scale(k, l1);
   n.finish();
   return g;
 }

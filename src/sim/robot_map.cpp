@@ -10,7 +10,6 @@ namespace pinnpc::sim {
 
 namespace {
 
-constexpr std::array<const char*, kJointsPerLeg> kJointSuffix = {"HAA", "HFE", "KFE"};
 
 std::string name_at(const ConfigNode& n, const std::string& key, const std::string& fallback) {
   const std::string v = n.get_string(key, fallback);
@@ -22,7 +21,7 @@ std::string name_at(const ConfigNode& n, const std::string& key, const std::stri
 
 RobotMap::RobotMap() {
   for (int l = 0; l < kNumLegs; ++l) {
-    for (int j = 0; j < kJointsPerLeg; ++j) legs[l].joints[j] = std::string(kLegNames[l]) + "_" + kJointSuffix[j];
+    for (int j = 0; j < kJointsPerLeg; ++j) legs[l].joints[j] = std::string(kLegNames[l]) + "_" + kLegJointNames[j];
     legs[l].foot = std::string(kLegNames[l]) + "_foot";
   }
 }

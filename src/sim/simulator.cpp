@@ -22,7 +22,6 @@ namespace pinnpc::sim {
 
 namespace {
 
-constexpr std::array<const char*, kJointsPerLeg> kJointSuffix = {"HAA", "HFE", "KFE"};
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -199,9 +198,9 @@ struct Simulator::Impl {
     for (int j = 0; j < kJointsPerLeg; ++j) {
       const int k = l * kJointsPerLeg + j;
       const std::string& jn = L.joints[j];
-      jnt_id[k] = id(mjOBJ_JOINT, jn, std::string(kJointSuffix[j]) + " joint of leg " + leg);
+      jnt_id[k] = id(mjOBJ_JOINT, jn, std::string(kLegJointNames[j]) + " joint of leg " + leg);
       const int type = m->jnt_type[jnt_id[k]];
-      if (j < 2 && type != mjJNT_HINGE) fail("expected joint '" + jn + "' (" + kJointSuffix[j] + ") to be a hinge");
+      if (j < 2 && type != mjJNT_HINGE) fail("expected joint '" + jn + "' (" + kLegJointNames[j] + ") to be a hinge");
       if (j == 2 && type != mjJNT_HINGE && type != mjJNT_SLIDE)
         fail("expected joint '" + jn + "' (KFE) to be a hinge or a slide");
       if (!m->jnt_limited[jnt_id[k]]) fail("expected joint '" + jn + "' to have a range");
