@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "control/identification_controller.hpp"
+#include "control/robot_scale.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/controller_factory.hpp"
@@ -47,6 +48,9 @@ IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceD
   if (c.identification.method != PayloadKnowledge::identified) return ph;
   const RobotDescription& robot = simulator.description();
   control::IdentificationControllerSettings s;
+  // Kirin's thresholds and stand gains fitted to the robot, as `pinnpc identify` and the
+  // controllers' identification phases do (without it a lighter robot's labels are biased).
+  control::fit_to_robot(s, control::RobotScale::of(robot));
   s.ident.max_time = c.identification.max_time;
   s.ident.offset_z = c.payload.com_offset_z_m;
   control::IdentificationController ident(robot, s);
