@@ -18,7 +18,11 @@ void add_identify_commands(CLI::App& app) {
   sub->add_option("--out", *out, "output directory")->required();
   set_command(sub, [=] {
     const experiments::Scenario sc = experiments::load_scenario(*scenario);
-    require_output_dir(*out);
+    OutputCheck()
+        .input("--scenario", *scenario)
+        .input("robot", sc.robot)
+        .dir("--out", *out, {"metrics.json", "identification.csv"})
+        .check();
     experiments::IdentifyOptions o;
     o.out_dir = *out;
     const experiments::IdentifyResult r = experiments::run_identification(sc, o);

@@ -109,6 +109,7 @@ qp::Result timed_solve(const qp::QpData& d, const qp::QpData* warm_from, const q
 int run_solve(const std::string& file, const QpFlags& flags, const std::string& warm_file, int repeat) {
   const qp::Settings s = settings_of(flags);
   if (repeat < 1) throw InputError("qp solve", "--repeat", "expected an integer ≥ 1, got " + std::to_string(repeat));
+  OutputCheck().input("file", file).input("--warm-from", warm_file).dir("--out", flags.out, {"metrics.json"}).check();
   const qp::QpsProblem prob = qp::read_qps(file);
   const qp::QpData d = qp::to_qp_data(prob);
   qp::QpData d0;
@@ -149,7 +150,6 @@ int run_solve(const std::string& file, const QpFlags& flags, const std::string& 
       {"warm_start", warm != nullptr},
       {"settings", settings_json(s)},
   };
-  ensure_dir(flags.out);
   write_file_atomic(fs::path(flags.out) / "metrics.json", j.dump(2) + "\n");
   std::printf("qp solve: %s%s: %s in %d iterations, objective %.8g, setup %.3f ms, solve %.3f ms%s\n",
               file.c_str(), warm ? " (warm)" : "", std::string(qp::status_name(r.status)).c_str(), r.iterations,
@@ -170,6 +170,9 @@ int run_bench(const std::string& dir, const QpFlags& flags) {
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError(dir, "", "expected .qps files, got none");
+  OutputCheck check;
+  for (const auto& f : files) check.input("dir", f);
+  check.dir("--out", flags.out, {"results.csv", "metrics.json"}).check();
   std::vector<qp::QpsProblem> problems;
   for (const auto& f : files) problems.push_back(qp::read_qps(f.string()));
   std::map<std::string, double> opt;
@@ -217,9 +220,7 @@ int run_bench(const std::string& dir, const QpFlags& flags) {
       {"settings", settings_json(s)},
   };
   if (!opt.empty()) j["solved_within_1e-4_of_opt"] = within_opt;
-  ensure_dir(flags.out);
-  write_file_atomic(fs::path(flags.out) / "results.csv", csv.str());
-  write_file_atomic(fs::path(flags.out) / "metrics.json", j.dump(2) + "\n");
+  write_files_atomic({{fs::path(flags.out) / "results.csv", csv.str()}, {fs::path(flags.out) / "metrics.json", j.dump(2) + "\n"}});
   std::printf("qp bench: %d of %zu solved; wrote %s/results.csv and %s/metrics.json\n", solved, problems.size(),
               flags.out.c_str(), flags.out.c_str());
   return 0;

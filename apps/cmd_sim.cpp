@@ -22,11 +22,10 @@ void add_sim_commands(CLI::App& app) {
                   "also render the run to this MP4 (H.264, 640x360, 30 fps of simulated time; needs ffmpeg and EGL)");
   set_command(sub, [=] {
     const experiments::Scenario sc = experiments::load_scenario(*scenario);
-    require_output_dir(*out);
-    if (!opts->video_path.empty()) {
-      const std::filesystem::path dir = std::filesystem::path(opts->video_path).parent_path();
-      require_output_dir(dir.empty() ? std::filesystem::path(".") : dir);
-    }
+    OutputCheck check;
+    check.input("--scenario", *scenario).input("robot", sc.robot).dir("--out", *out, {"log.csv", "metrics.json"});
+    if (!opts->video_path.empty()) check.file("--video", opts->video_path);
+    check.check();
     experiments::RunOptions o = *opts;
     o.out_dir = *out;
     const experiments::RunResult r = experiments::run_scenario(sc, o);

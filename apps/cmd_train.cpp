@@ -53,6 +53,10 @@ void add_train(CLI::App& app) {
   set_command(sub, [=] {
     pinn::TrainConfig c = pinn::load_train_config(*config);
     if (*no_baseline) c.baseline = false;
+    OutputCheck check;
+    check.input("--config", *config).input("--data", *data).file("--out", *out);
+    if (c.baseline) check.file("--out", pinn::data_only_path(*out));
+    check.file("--out", pinn::losses_csv_path(*out)).file("--out", pinn::metrics_json_path(*out)).check();
     const dynamics::SrbParams srb = robot_srb(*data);
     const auto r = pinn::run_training(c, *data, srb, *out, [](const std::string& name, const pinn::HistoryRow& h) {
       std::fprintf(stderr,
@@ -97,8 +101,13 @@ void add_eval(CLI::App& app) {
   sub->add_option("--stride", *stride, "samples between successive starts (default 1)");
   set_command(sub, [=] {
     const pinn::PinnModel pinn = pinn::PinnModel::load(*model);
-    require_output_dir(*out);
     const std::string base = baseline->empty() ? pinn::data_only_path(*model) : *baseline;
+    OutputCheck()
+        .input("--model", *model)
+        .input("--baseline", base)
+        .input("--data", *data)
+        .dir("--out", *out, {"metrics.json", "summary.csv", "rollout_steps.csv"})
+        .check();
     if (!fs::exists(base))
       throw InputError(*model, "", "expected the data-only baseline '" + base +
                                        "' beside it (train with baseline: true) or --baseline FILE");
@@ -127,8 +136,12 @@ void add_eval(CLI::App& app) {
     const double k = *step * reader.header().sample_rate_hz;
     if (!(k >= 0.5) || std::abs(k - std::round(k)) > 1e-9)
       throw InputError("--step", "", "expected a multiple of the sample period " +
-                                         std::to_string(1.0 / reader.header().sample_rate_hz) + " s, got " +
-                                         std::to_string(*step));
+                                         format_value(1.0 / reader.header().sample_rate_hz) + " s, got " +
+                                         format_value(*step));
+    // The model predicts windows up to its t_max only (its physics was trained there).
+    if (*step > pinn.t_max() + 1e-12)
+      throw InputError("--step", "", "expected a step of at most the model's t_max " + format_value(pinn.t_max()) +
+                                         " s (" + *model + "), got " + format_value(*step));
     es.step_samples = static_cast<int>(std::lround(k));
     es.rollout_steps = *steps;
     es.stride = *stride;
@@ -192,10 +205,9 @@ void add_eval(CLI::App& app) {
                 << ',' << num(e.orientation_rad) << ',' << num(e.velocity_mps) << '\n';
       }
     }
-    ensure_dir(*out);
-    write_file_atomic(fs::path(*out) / "summary.csv", summary.str());
-    write_file_atomic(fs::path(*out) / "rollout_steps.csv", by_step.str());
-    write_file_atomic(fs::path(*out) / "metrics.json", j.dump(2) + "\n");
+    write_files_atomic({{fs::path(*out) / "summary.csv", summary.str()},
+                        {fs::path(*out) / "rollout_steps.csv", by_step.str()},
+                        {fs::path(*out) / "metrics.json", j.dump(2) + "\n"}});
 
     std::printf("eval-model: %zu %s instances, %lld one-step predictions, %lld rollouts of %d × %.3f s\n",
                 instances.size(), part->c_str(), static_cast<long long>(r.one_step_count),

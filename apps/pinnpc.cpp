@@ -4,6 +4,8 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
+#include "common/file_util.hpp"
+#include "common/interrupt.hpp"
 
 namespace pinnpc::cli {
 namespace {
@@ -17,7 +19,11 @@ int current_exit_code() { return g_exit_code; }
 const std::vector<std::string>& invocation() { return g_invocation; }
 }  // namespace pinnpc::cli
 
+// Exit codes: 0 done, 2 bad input (pinnpc::InputError, a usage error), 1 a runtime failure;
+// a failed command leaves no directory it created empty. SIGINT/SIGTERM/SIGHUP: the interrupt
+// cleanup (common/interrupt.hpp), then death by the signal.
 int main(int argc, char** argv) {
+  pinnpc::install_interrupt_cleanup();
   pinnpc::cli::g_invocation.assign(argv, argv + argc);
   CLI::App app{"pinnpc: OPI-PINNPC — payload identification, PINN and NMPC for quadrupeds"};
   app.require_subcommand(1);
@@ -39,11 +45,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", pinnpc::printable(e.what()).c_str());
     return pinnpc::kExitBadInput;
   } catch (const pinnpc::InputError& e) {
+    pinnpc::remove_created_empty_dirs();
     std::fprintf(stderr, "error: %s\n", e.what());
     return pinnpc::kExitBadInput;
   } catch (const std::exception& e) {
+    pinnpc::remove_created_empty_dirs();
     std::fprintf(stderr, "error: %s\n", pinnpc::printable(e.what()).c_str());
-    return 1;
+    return pinnpc::kExitRuntime;
+  } catch (...) {
+    pinnpc::remove_created_empty_dirs();
+    std::fprintf(stderr, "error: an unknown failure\n");
+    return pinnpc::kExitRuntime;
   }
+  if (pinnpc::cli::g_exit_code != 0) pinnpc::remove_created_empty_dirs();
   return pinnpc::cli::g_exit_code;
 }

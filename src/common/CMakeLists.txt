@@ -3,7 +3,8 @@ add_library(pinnpc_common STATIC
   error.cpp
   yaml_util.cpp
   file_util.cpp
+  interrupt.cpp
   progress.cpp
 )
 target_include_directories(pinnpc_common PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pinnpc_common PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(pinnpc_common PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,6 +1,7 @@
 #include "common/error.hpp"
 
-#include <sstream>
+#include <charconv>
+#include <cmath>
 
 namespace pinnpc {
 
@@ -62,11 +63,12 @@ std::string printable(const std::string& text) {
 InputError::InputError(const std::string& file, const std::string& field, const std::string& what)
     : std::runtime_error(compose(file, field, what)), file_(file), field_(field) {}
 
-std::string format_value(double v, int precision) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
+std::string format_value(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[32];
+  const auto [end, ec] = std::to_chars(b, b + sizeof b, v);  // shortest round-trip form
+  return ec == std::errc() ? std::string(b, end) : std::string("?");
 }
 
 void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got) {

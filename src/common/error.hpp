@@ -22,13 +22,17 @@ class InputError : public std::runtime_error {
 // Every InputError message goes through it, so input bytes echoed into an error (a QPS
 // name, a YAML value, a file name) cannot drive the terminal.
 std::string printable(const std::string& text);
-// v as settings errors print it (`precision` significant digits).
-std::string format_value(double v, int precision = 6);
+// v as every error prints it: the shortest text that reads back as the same double (225.0001
+// is "225.0001", 225 is "225", 0.1 is "0.1"), so a refusal never looks self-contradictory;
+// "nan", "inf" and "-inf" for the non-finite values.
+std::string format_value(double v);
 // Throws InputError(source, field, "expected <expected>, got <got>") unless ok: the check of
 // a settings struct's validate().
 void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got);
 
 // Exit code of the CLI for bad input (usage, files, fields).
 inline constexpr int kExitBadInput = 2;
+// Exit code of the CLI for a runtime failure (a full disk, a failed child run, a diverged model).
+inline constexpr int kExitRuntime = 1;
 
 }  // namespace pinnpc

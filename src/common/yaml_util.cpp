@@ -1,8 +1,15 @@
 #include "common/yaml_util.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 namespace pinnpc {
 
@@ -17,7 +24,8 @@ std::string describe(const YAML::Node& n) {
 std::string join_path(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 // yaml-cpp keeps every entry of a mapping, duplicates included, and a lookup returns the first:
-// a repeated key would silently lose the later value. Throws InputError(file, "PATH.KEY", …).
+// a repeated key would silently lose the later value. Keys must be scalars (the getters look
+// keys up by name). Throws InputError(file, "PATH.KEY", …).
 void require_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
   if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) require_unique_keys(n[i], file, path + "[" + std::to_string(i) + "]");
@@ -26,8 +34,11 @@ void require_unique_keys(const YAML::Node& n, const std::string& file, const std
   if (!n.IsMap()) return;
   std::map<std::string, int> line_of;  // key → 1-based line of its first occurrence
   for (const auto& kv : n) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
     const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar())
+      throw InputError(file, path.empty() ? "line " + std::to_string(line) : path + " (line " + std::to_string(line) + ")",
+                       "expected a scalar key, got " + describe(kv.first));
+    const std::string key = kv.first.Scalar();
     const auto [it, inserted] = line_of.emplace(key, line);
     if (!inserted)
       throw InputError(file, join_path(path, key),
@@ -38,22 +49,86 @@ void require_unique_keys(const YAML::Node& n, const std::string& file, const std
     require_unique_keys(kv.second, file, join_path(path, key));
   }
 }
-}  // namespace
 
-ConfigNode ConfigNode::load_file(const std::string& file) {
-  if (!std::filesystem::exists(file)) throw InputError(file, "", "file not found");
-  if (std::filesystem::is_directory(file)) throw InputError(file, "", "expected a YAML file, got a directory");
-  try {
-    YAML::Node root = YAML::LoadFile(file);
-    require_unique_keys(root, file, "");
-    return ConfigNode(root, file, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
+// The alias guard: one pass over the parser's events, before any node is built. Counts the
+// nodes with every alias expanded (an alias adds the size of the node it names) and refuses a
+// text over kMaxYamlNodes, an alias inside the node it names (a cycle: yaml-cpp would build a
+// node that contains itself) and a second document.
+class AliasGuard : public YAML::EventHandler {
+ public:
+  explicit AliasGuard(std::string file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      throw InputError(file_, "line " + std::to_string(mark.line + 1),
+                       "expected one YAML document, got a second one (after '---')");
   }
-}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& o : open_)
+      if (o.anchor == anchor)
+        throw InputError(file_, "line " + std::to_string(mark.line + 1),
+                         "expected an alias to a node defined before it, got an alias inside the node it names (a cycle)");
+    const auto it = size_.find(anchor);
+    add(mark, it == size_.end() ? 1 : it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnMapEnd() override { end(); }
 
-ConfigNode ConfigNode::from_string(const std::string& text, const std::string& name) {
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::size_t nodes_before;
+  };
+  void add(const YAML::Mark& mark, std::size_t n) {
+    nodes_ += n;
+    if (nodes_ > kMaxYamlNodes)
+      throw InputError(file_, "line " + std::to_string(mark.line + 1),
+                       "expected at most " + std::to_string(kMaxYamlNodes) +
+                           " YAML nodes with the aliases expanded, got more (an alias blow-up)");
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(mark, 1);
+    if (anchor) size_[anchor] = 1;
+  }
+  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(mark, 1);
+    open_.push_back({anchor, nodes_ - 1});
+  }
+  void end() {
+    const Open o = open_.back();
+    open_.pop_back();
+    if (o.anchor) size_[o.anchor] = nodes_ - o.nodes_before;
+  }
+
+  std::string file_;
+  int documents_ = 0;
+  std::size_t nodes_ = 0;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, std::size_t> size_;
+};
+
+// The one loader: the alias guard, then yaml-cpp's node tree, then the key checks.
+ConfigNode parse_yaml(const std::string& text, const std::string& name) {
   try {
+    {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      AliasGuard guard(name);
+      while (parser.HandleNextDocument(guard)) {
+      }
+    }
     YAML::Node root = YAML::Load(text);
     require_unique_keys(root, name, "");
     return ConfigNode(root, name, "");
@@ -61,6 +136,22 @@ ConfigNode ConfigNode::from_string(const std::string& text, const std::string& n
     throw InputError(name, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
   }
 }
+}  // namespace
+
+ConfigNode ConfigNode::load_file(const std::string& file) {
+  std::error_code ec;
+  if (file.empty()) throw InputError("", "", "expected a YAML file name, got an empty one");
+  if (!std::filesystem::exists(file, ec)) throw InputError(file, "", "file not found");
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file, "", "expected a YAML file, got a directory");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "", std::string("expected a readable YAML file, got ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(file, "", std::string("expected a readable YAML file, got ") + std::strerror(errno));
+  return parse_yaml(text.str(), file);
+}
+
+ConfigNode ConfigNode::from_string(const std::string& text, const std::string& name) { return parse_yaml(text, name); }
 
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
@@ -93,11 +184,14 @@ YAML::Node ConfigNode::at(const std::string& key) const {
 double ConfigNode::get_double(const std::string& key) const {
   const YAML::Node n = at(key);
   if (!n.IsScalar()) fail(key, "expected a number, got " + describe(n));
+  double v = 0.0;
   try {
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     fail(key, "expected a number, got " + describe(n));
   }
+  if (!std::isfinite(v)) fail(key, "expected a finite number, got " + describe(n));
+  return v;
 }
 double ConfigNode::get_double(const std::string& key, double fallback) const {
   if (!has(key)) {
@@ -160,12 +254,16 @@ std::vector<double> ConfigNode::get_doubles(const std::string& key, std::optiona
   if (!s.IsSequence() || (n && s.size() != *n)) fail(key, "expected " + want + ", got " + describe(s) +
                                                       (s.IsSequence() ? " of " + std::to_string(s.size()) : ""));
   std::vector<double> out;
-  for (const auto& e : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const YAML::Node e = s[i];
+    double v = 0.0;
     try {
-      out.push_back(e.as<double>());
+      v = e.as<double>();
     } catch (const YAML::Exception&) {
       fail(key, "expected " + want + ", got element " + describe(e));
     }
+    if (!std::isfinite(v)) fail(key + "[" + std::to_string(i) + "]", "expected a finite number, got " + describe(e));
+    out.push_back(v);
   }
   return out;
 }
@@ -185,9 +283,7 @@ Vec3 ConfigNode::get_vec3(const std::string& key, const Vec3& fallback) const {
 double ConfigNode::get_double_in(const std::string& key, double lo, double hi) const {
   const double v = get_double(key);
   if (!(v >= lo && v <= hi)) {
-    std::ostringstream os;
-    os << "expected a number in [" << lo << ", " << hi << "], got " << v;
-    fail(key, os.str());
+    fail(key, "expected a number in [" + format_value(lo) + ", " + format_value(hi) + "], got " + format_value(v));
   }
   return v;
 }

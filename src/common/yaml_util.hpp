@@ -1,6 +1,13 @@
 #pragma once
 // Typed, validated access to YAML configs. Every read names the file and the dotted key
 // path in its error; finish() rejects keys that were never read (unknown keys).
+//
+// Every YAML text of the project is parsed by one loader (load_file, from_string), which
+// refuses, as InputError(FILE, "line N" or KEY.PATH, …): invalid YAML; more than one document
+// (a `---` after the first); an alias inside the node it names (`x: &a [*a]`, a cycle); more
+// than kMaxYamlNodes nodes with the aliases expanded (a "billion laughs" blow-up, refused while
+// parsing, before any node is built); a key that is not a scalar (`? [a, b]`, `~: 1`); a key
+// twice in one mapping.
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
@@ -15,9 +22,13 @@
 
 namespace pinnpc {
 
+// The most nodes a YAML text may hold with its aliases expanded (the largest shipped config
+// has a few hundred).
+inline constexpr std::size_t kMaxYamlNodes = 100000;
+
 class ConfigNode {
  public:
-  // Loads FILE; throws InputError if it is missing or not valid YAML.
+  // Loads FILE; throws InputError if it is missing, unreadable or refused (above).
   static ConfigNode load_file(const std::string& file);
   static ConfigNode from_string(const std::string& text, const std::string& name);
   ConfigNode(YAML::Node node, std::string file, std::string path);

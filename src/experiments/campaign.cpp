@@ -253,7 +253,7 @@ Campaign load_campaign(const std::string& file) {
 
 std::string controller_run_yaml(const CampaignController& k, const std::string& model) {
   if (k.config.name != "opi-pinnpc" || k.config.predictor != "pinn") return k.value_yaml;
-  YAML::Node v = YAML::Load(k.value_yaml);
+  YAML::Node v = ConfigNode::from_string(k.value_yaml, "controller").yaml();
   if (!v.IsMap()) {
     const std::string name = v.as<std::string>();
     v = YAML::Node(YAML::NodeType::Map);

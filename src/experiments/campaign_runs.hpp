@@ -6,19 +6,34 @@
 // absent or complete: an interrupted campaign resumes by running what is missing. A finished run
 // is kept when its scenario.yaml is the one the campaign now generates (and its outputs exist);
 // otherwise it is stale and run again. A failed run's folder is kept as DIR/runs/…/.CASE.failed.
+// One campaign at a time writes DIR (lock_campaign_folder); a child run never outlives the
+// campaign (experiments/process.hpp) and an interrupted campaign removes its temporary folders
+// (common/interrupt.hpp); the next one removes those a killed campaign left.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "common/file_util.hpp"
 
 #include "experiments/campaign.hpp"
 
 namespace pinnpc::experiments {
 
-enum class RunState { done, stale, missing };
+// done: the finished job; stale: another job's run (its scenario.yaml differs); incomplete: the
+// job's scenario but an output missing or unreadable; missing: no run.
+enum class RunState { done, stale, incomplete, missing };
 
-// Whether DIR/runs/NAME holds the finished job: scenario.yaml equal to the job's, metrics.json,
-// and log.csv (sim) or identification.csv (identify), and video.mp4 for the video run.
-RunState run_state(const std::filesystem::path& out, const CampaignJob& job);
+// Whether DIR/runs/NAME holds the finished job: scenario.yaml equal to the job's, metrics.json
+// holding a JSON object, a non-empty log.csv (sim) or identification.csv (identify), and
+// video.mp4 for the video run. `problem` (if given) receives what is wrong, e.g. "no log.csv".
+RunState run_state(const std::filesystem::path& out, const CampaignJob& job, std::string* problem = nullptr);
+
+// The folder DIR of a campaign of kind `kind` ("reproduce" | "trials"), locked for the life of
+// the returned object (common/file_util.hpp DirLock). Throws InputError(DIR, "--out", …) if DIR
+// holds the other kind's campaign (campaign.yaml | trials.yaml), std::runtime_error if another
+// pinnpc run holds the lock.
+std::unique_ptr<DirLock> lock_campaign_folder(const std::filesystem::path& out, const std::string& kind);
 
 // The folder of a job's run, DIR/runs/NAME.
 std::filesystem::path run_dir(const std::filesystem::path& out, const CampaignJob& job);
@@ -48,7 +63,9 @@ struct RunJobsResult {
   double wall_time_s = 0.0;
 };
 
-// Runs the jobs that are not done (the video run first, then in the given order) and prints
+// Removes the temporary folders a killed campaign left in DIR/runs (call it under
+// lock_campaign_folder), then runs the jobs that are not done (the video run first, then in the
+// given order; none once interrupted) and prints
 // "LABEL: N runs (…): K finished runs kept in DIR/runs, M to run on J jobs" first.
 // A failed run does not stop the others; its message is in the result.
 RunJobsResult run_jobs(const std::vector<CampaignJob>& jobs, const RunJobsOptions& options);

@@ -181,8 +181,15 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
       auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(sc.controller.model));
       if (s.mpc.dt > model->t_max() + 1e-12)
         throw InputError(sc.file, "controller.model",
-                         "expected a PINN trained for the MPC step " + std::to_string(s.mpc.dt) + " s, got t_max " +
-                             std::to_string(model->t_max()) + " s");
+                         "expected a PINN trained for the MPC step " + format_value(s.mpc.dt) + " s, got t_max " +
+                             format_value(model->t_max()) + " s");
+      // The model's physics is its robot's: another robot's PINN would predict another body.
+      const double robot_mass = dynamics::srb_params_from_robot(robot).mass, model_mass = model->file().srb.mass;
+      if (!(std::abs(model_mass - robot_mass) <= 0.01 * robot_mass))
+        throw InputError(sc.file, "controller.model",
+                         "expected a PINN of the robot " + sc.robot + " (SRB mass " + format_value(robot_mass) +
+                             " kg), got one trained for a robot of " + format_value(model_mass) + " kg (" +
+                             sc.controller.model + ")");
       const bool residual = model->form() == pinn::ModelForm::residual;
       const std::string jac = sc.controller.jacobians.value_or(residual ? "rigid_body" : "network");
       if (jac == "rigid_body" && !residual)

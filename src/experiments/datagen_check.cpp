@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 nlohmann::json check_dataset(const std::string& dataset, const std::string& out_dir, const std::vector<int>& windows,
                              bool gyroscopic, const std::string& robot_mjcf, const dynamics::PayloadPhysics& payload) {
   payload.validate("payload");
-  if (out_dir.empty()) throw InputError("", "--out", "expected an output directory, got nothing");
+  OutputCheck().input("dataset", dataset).input("--robot", robot_mjcf).dir("--out", out_dir, {"metrics.json"}).check();
   const pinn::DatasetReader rd(dataset);
   const std::string robot = robot_mjcf.empty() ? rd.header().robot : robot_mjcf;
   if (!fs::exists(robot))

@@ -69,6 +69,8 @@ namespace {
 
 std::string resolve_robot(const ConfigNode& root, const std::string& robot) {
   const fs::path p(robot);
+  if (robot.empty()) root.fail("robot", "expected a file name, got an empty one");
+  if (fs::is_directory(p)) root.fail("robot", "expected a file, got the directory '" + robot + "'");
   if (p.is_absolute()) {
     if (!fs::exists(p)) root.fail("robot", "file not found: " + robot);
     return robot;

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 nlohmann::json merge_datasets(const std::vector<std::string>& inputs, const std::string& out,
                               const std::string& metrics_out) {
   if (inputs.empty()) throw InputError("", "merge", "expected at least one input file, got none");
-  if (out.empty()) throw InputError("", "--out", "expected an output file, got nothing");
+  OutputCheck check;
+  for (const std::string& f : inputs) check.input("input", f);
+  check.file("--out", out).file("--metrics", metrics_path(out, metrics_out)).check();
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<pinn::DatasetReader>> readers;
   for (const std::string& f : inputs) readers.push_back(std::make_unique<pinn::DatasetReader>(f));

@@ -303,11 +303,16 @@ class Generation {
 
 DatagenResult generate_dataset(const DatagenConfig& c, const DatagenOptions& o) {
   c.validate();
-  if (o.out.empty()) throw InputError("", "--out", "expected an output file, got nothing");
   if (o.threads < 0) throw InputError("", "--threads", "expected a count >= 0, got " + std::to_string(o.threads));
   if (o.shard.count < 1 || o.shard.index < 0 || o.shard.index >= o.shard.count)
     throw InputError("", "--shard", "expected i/n with 0 <= i < n");
   const std::string metrics_file = metrics_path(o.out, o.metrics_out);
+  OutputCheck()
+      .input("--config", c.file)
+      .input("robot", c.robot_path)
+      .file("--out", o.out)
+      .file("--metrics", metrics_file)
+      .check();
 
   std::vector<std::int64_t> todo;
   for (std::int64_t i = o.shard.index; i < c.instances; i += o.shard.count) todo.push_back(i);

@@ -174,9 +174,7 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);
-    ensure_dir(out);
-    write_csv_atomic(out / "identification.csv", csv_header(), rows);
-    write_file_atomic(out / "metrics.json", j.dump(2) + "\n");
+    write_files_atomic({{out / "identification.csv", csv_text(csv_header(), rows)}, {out / "metrics.json", j.dump(2) + "\n"}});
   }
   return res;
 }

@@ -1,7 +1,11 @@
 #pragma once
 // Child processes of the campaign commands (`pinnpc reproduce` runs `pinnpc sim`, `pinnpc
 // identify`, `pinnpc datagen`, `pinnpc train` and the report script as children): started with
-// posix_spawnp (no shell), stdin from /dev/null, stdout and stderr together into a log file.
+// fork + execve (no shell), stdin from /dev/null, stdout and stderr together into a log file.
+// A child never outlives its campaign: it gets SIGTERM when the thread that started it ends
+// (the parent-death signal, so also when the campaign is killed with SIGKILL), it is registered
+// with the interrupt cleanup (common/interrupt.hpp: SIGINT/SIGTERM to the campaign stop it) and
+// it starts with an empty signal mask.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,7 +20,8 @@ struct ProcessResult {
 
 // Runs argv (argv[0] looked up on PATH when it has no '/') and waits for it; its stdout and
 // stderr go to `log` (created or truncated). Throws std::runtime_error "cannot run PROGRAM (…)"
-// if it cannot be started (e.g. not found) or `log` cannot be opened.
+// if it cannot be started (e.g. not found) or `log` cannot be opened, and "interrupted" if the
+// process is being interrupted (no child is started then).
 ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log);
 
 // The last non-empty line of a text file (a child's error), at most 300 characters; "" if none.

@@ -9,10 +9,12 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/interrupt.hpp"
 #include "experiments/campaign.hpp"
 #include "experiments/campaign_runs.hpp"
 #include "experiments/campaign_summary.hpp"
 #include "experiments/process.hpp"
+#include "pinn/pinn_model.hpp"
 
 namespace pinnpc::experiments {
 
@@ -142,8 +144,14 @@ void check_options(const Campaign& c, const ReproduceOptions& o) {
     throw InputError("", "--retrain", "expected a build with the trainer (PINNPC_BUILD_TRAINER=ON), got one without");
   if (o.retrain && (c.retrain_datagen.empty() || c.retrain_train.empty()))
     throw InputError(c.file, "retrain", "required key is missing (--retrain needs its datagen and train configs)");
-  if (!o.model.empty() && !fs::is_regular_file(o.model))
-    throw InputError("", "--model", "expected a PINN model file, got '" + o.model + "' (not found)");
+  if (!o.model.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(o.model, ec))
+      throw InputError(o.model, "--model", "expected a PINN model file, got a directory");
+    if (!fs::is_regular_file(o.model, ec)) throw InputError(o.model, "--model", "expected a PINN model file, got none (not found)");
+    // The whole model, before any run: its format, its layers, its values (as a controller loads it).
+    pinn::PinnModel::load(o.model);
+  }
 }
 
 }  // namespace
@@ -151,8 +159,12 @@ void check_options(const Campaign& c, const ReproduceOptions& o) {
 int reproduce(const ReproduceOptions& o) {
   const Campaign c = load_campaign(o.config);
   check_options(c, o);
-  require_output_dir(o.out);
-  ensure_dir(o.out);
+  OutputCheck()
+      .input("--config", o.config)
+      .input("--model", o.model)
+      .dir("--out", o.out, {"campaign.yaml", "campaign.json", "metrics.json", "report.md", "report.html"})
+      .check();
+  const auto lock = lock_campaign_folder(o.out, "reproduce");
   const std::string model =
       o.retrain ? retrain(c, o) : fs::absolute(o.model.empty() ? o.default_model : o.model).lexically_normal().string();
   const std::vector<CampaignJob> plan = plan_campaign(c, model);
@@ -198,7 +210,9 @@ int merge_campaign(const MergeOptions& o) {
   const std::string model = meta.value("model", std::string());
   const bool retrained = meta.value("retrained", false);
   const std::vector<CampaignJob> plan = plan_campaign(c, model);
-  require_output_dir(o.out);
+  OutputCheck()
+      .dir("--out", o.out, {"campaign.yaml", "campaign.json", "metrics.json", "report.md", "report.html"})
+      .check();
   // Where each run comes from, all checked before anything is written.
   std::vector<std::string> missing;
   std::vector<std::pair<fs::path, fs::path>> copies;  // from, to
@@ -206,11 +220,17 @@ int merge_campaign(const MergeOptions& o) {
     if (run_state(o.out, j) == RunState::done) continue;
     std::optional<fs::path> source;
     for (const fs::path& s : shards) {
-      const RunState st = run_state(s, j);
+      std::string problem;
+      const RunState st = run_state(s, j, &problem);
       if (st == RunState::stale)
         throw InputError((run_dir(s, j) / "scenario.yaml").string(), "",
                          "expected the scenario the campaign generates, got another (a run of another campaign or checkout)");
-      if (st == RunState::done && !source) source = run_dir(s, j);
+      if (st == RunState::incomplete)
+        throw InputError(run_dir(s, j).string(), "", "expected a complete run of " + j.name + ", got " + problem);
+      if (st == RunState::done && !source) {
+        summarize_run(s, j, c);  // its metrics read as the report will (InputError before any copy)
+        source = run_dir(s, j);
+      }
     }
     if (source) copies.emplace_back(*source, run_dir(o.out, j));
     else missing.push_back(j.name);
@@ -220,13 +240,20 @@ int merge_campaign(const MergeOptions& o) {
                      "expected all " + std::to_string(plan.size()) + " runs of the campaign, got " +
                          std::to_string(plan.size() - missing.size()) + " (missing: " + missing.front() +
                          (missing.size() > 1 ? " and " + std::to_string(missing.size() - 1) + " more" : "") + ")");
+  const auto lock = lock_campaign_folder(o.out, "reproduce");
   for (const auto& [from, to] : copies) {
     const fs::path tmp = run_temp_dir(to);
+    const TempPathGuard guard(tmp);
     ensure_dir(to.parent_path());
-    fs::copy(from, tmp, fs::copy_options::recursive);
     std::error_code ec;
-    fs::remove_all(to, ec);
-    fs::rename(tmp, to);
+    try {
+      fs::copy(from, tmp, fs::copy_options::recursive);
+      fs::remove_all(to, ec);
+      fs::rename(tmp, to);
+    } catch (const fs::filesystem_error& e) {
+      fs::remove_all(tmp, ec);
+      throw WriteError(to.string() + ": cannot write: " + e.code().message());
+    }
   }
   write_campaign_files(o.out, c, model, retrained);
   std::fprintf(stderr, "reproduce merge: %zu runs from %zu folders in %s\n", plan.size(), shards.size(),

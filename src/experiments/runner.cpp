@@ -170,9 +170,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);
-    ensure_dir(out);
-    write_csv_atomic(out / "log.csv", log_header(), log);
-    write_file_atomic(out / "metrics.json", j.dump(2) + "\n");
+    write_files_atomic({{out / "log.csv", csv_text(log_header(), log)}, {out / "metrics.json", j.dump(2) + "\n"}});
   }
   return r;
 }

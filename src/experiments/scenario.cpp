@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -29,6 +30,8 @@ std::string join(const std::vector<std::string>& v) {
 std::string resolve_path(const ConfigNode& node, const std::string& key, const std::string& path,
                          const std::string& scenario_file) {
   const fs::path p(path);
+  if (path.empty()) node.fail(key, "expected a file name, got an empty one");
+  if (fs::is_directory(p)) node.fail(key, "expected a file, got the directory '" + path + "'");
   if (p.is_absolute()) {
     if (!fs::exists(p)) node.fail(key, "file not found: " + path);
     return path;
@@ -43,23 +46,41 @@ std::string resolve_path(const ConfigNode& node, const std::string& key, const s
   node.fail(key, "file not found: " + path);
 }
 
-// The gain multipliers a controller takes: MPC weights (cmpc, opi-pinnpc, l1-mpc), PID gains
-// (acql, opi-pinnpc), the L1 adaptation's cut-offs and predictor poles (l1-mpc).
+// Whether `controller` takes the gain multiplier `gain` (a control::gain_field name): MPC
+// weights (cmpc, opi-pinnpc, l1-mpc), PID gains (acql, opi-pinnpc), the L1 adaptation's
+// cut-offs and predictor poles (l1-mpc).
+bool takes_gain(const std::string& controller, std::string_view gain) {
+  if (gain == "q_pose" || gain == "q_twist" || gain == "r")
+    return controller == "cmpc" || controller == "opi-pinnpc" || controller == "l1-mpc";
+  if (gain == "kp" || gain == "kd" || gain == "ki") return controller == "acql" || controller == "opi-pinnpc";
+  return (gain == "omega_c" || gain == "a_m") && controller == "l1-mpc";
+}
+
 control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& controller) {
   control::GainMultipliers g;
-  const bool mpc = controller == "cmpc" || controller == "opi-pinnpc" || controller == "l1-mpc";
-  const bool pid = controller == "acql" || controller == "opi-pinnpc";
-  const bool l1 = controller == "l1-mpc";
-  auto scale = [&](const char* key, bool allowed) {
-    if (!n.has(key)) return;
-    if (!allowed) n.fail(key, "expected no '" + std::string(key) + "' gain for controller " + controller);
-    *control::gain_field(g, key) = n.get_double_in(key, 1e-3, 1e3);
-  };
-  for (const char* k : {"q_pose", "q_twist", "r"}) scale(k, mpc);
-  for (const char* k : {"kp", "kd", "ki"}) scale(k, pid);
-  for (const char* k : {"omega_c", "a_m"}) scale(k, l1);
+  for (const std::string& key : n.keys()) {
+    double* field = control::gain_field(g, key);
+    if (!field) continue;  // finish() refuses it
+    if (!takes_gain(controller, key)) n.fail(key, "expected no '" + key + "' gain for controller " + controller);
+    *field = n.get_double_in(key, 1e-3, 1e3);
+  }
   n.finish();
   return g;
+}
+
+// The robot map's tuned_gains, per variant (its controller: cmpc for opi-cmpc and cmpc-true,
+// opi-pinnpc for opi-srb), only with gains that controller takes.
+void check_tuned_gains(const RobotDescription& robot) {
+  for (const auto& [variant, gains] : robot.tuned_gains) {
+    const std::string controller = variant == "opi-cmpc" || variant == "cmpc-true" ? "cmpc"
+                                   : variant == "opi-srb"                          ? "opi-pinnpc"
+                                                                                   : variant;
+    control::GainMultipliers g;
+    for (const auto& [name, value] : gains)
+      if (!control::gain_field(g, name) || !takes_gain(controller, name))
+        throw InputError(robot.map_file, "tuned_gains." + variant + "." + name,
+                         "expected no '" + name + "' gain for controller " + controller + " (" + variant + ")");
+  }
 }
 
 void parse_events(const ConfigNode& list, Scenario& s, double max_mass_kg) {
@@ -241,6 +262,7 @@ Scenario parse_scenario(const ConfigNode& root) {
   s.robot = resolve_robot(root, root.file());
   // The robot's own errors name its MJCF (or robot map) and the part.
   const RobotDescription* robot = &robot_description(s.robot);
+  check_tuned_gains(*robot);
   s.reference.height = robot->stand_height;
   s.controller = parse_controller(root.node("controller"));
   s.duration = root.get_double_in("duration", 1e-3, 3600.0);

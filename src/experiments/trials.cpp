@@ -355,9 +355,12 @@ int run_trials(const TrialsOptions& o) {
   if (o.jobs < 1 || o.jobs > 256)
     throw InputError("", "--jobs", "expected a number of jobs in [1, 256], got " + std::to_string(o.jobs));
   const TrialsConfig c = load_trials_config(o.config);
-  require_output_dir(o.out);
+  OutputCheck()
+      .input("--config", o.config)
+      .dir("--out", o.out, {"trials.yaml", "trials.csv", "metrics.json"})
+      .check();
   const std::vector<CampaignJob> plan = plan_trials(c);
-  ensure_dir(o.out);
+  const auto lock = lock_campaign_folder(o.out, "trials");
   write_file_atomic(o.out / "trials.yaml", c.text);
   // Shards by trial (every controller of a trial in the same shard).
   std::vector<CampaignJob> mine;
@@ -380,8 +383,7 @@ int run_trials(const TrialsOptions& o) {
   sum.metrics["jobs"] = o.jobs;
   sum.metrics["runs_ran"] = r.ran;
   sum.metrics["runs_kept"] = r.kept;
-  write_file_atomic(o.out / "trials.csv", sum.csv);
-  write_file_atomic(o.out / "metrics.json", sum.metrics.dump(2) + "\n");
+  write_files_atomic({{o.out / "trials.csv", sum.csv}, {o.out / "metrics.json", sum.metrics.dump(2) + "\n"}});
   for (const auto& [name, v] : sum.metrics["controllers"].items())
     std::fprintf(stderr, "trials: %s: %d trials, %d fell\n", name.c_str(), v["trials"].get<int>(), v["fell"].get<int>());
   std::fprintf(stderr, "trials: %d of %zu runs present; wrote %s and %s\n", sum.present, plan.size(),

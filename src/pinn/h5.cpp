@@ -1,8 +1,11 @@
 #include "pinn/h5.hpp"
 
+#include "common/file_util.hpp"
+
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -10,9 +13,15 @@ namespace pinnpc::h5 {
 
 namespace {
 
-// Silences HDF5's own error printing; errors are reported through InputError.
+// Before any other HDF5 call: no library shutdown at exit (every file is closed by its owner;
+// after a close that failed, e.g. on a full disk, HDF5 1.10's shutdown would close the
+// half-closed file again and crash in H5F__close_cb). Then silences HDF5's own error printing;
+// errors are reported through InputError and WriteError.
 struct QuietErrors {
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  QuietErrors() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const QuietErrors kQuiet;
 
@@ -34,7 +43,27 @@ Handle untimed_plist(hid_t cls) {
   return p;
 }
 
+// The system's reason for the failure on HDF5's error stack: the file driver records the errno of
+// a failed write or flush ("…, errno = 28, error message = 'No space left on device', …").
+std::string system_errno_on_stack() {
+  int found = 0;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        const char* at = e->desc ? std::strstr(e->desc, "errno = ") : nullptr;
+        if (at && *static_cast<int*>(out) == 0) *static_cast<int*>(out) = std::atoi(at + 8);
+        return 0;
+      },
+      &found);
+  return found > 0 ? system_error_text(found) : std::string();
+}
+
 }  // namespace
+
+std::string system_reason(const std::string& what) {
+  const std::string why = system_errno_on_stack();
+  return why.empty() ? what : what + " (" + why + ")";
+}
 
 Group::Group(Group&& o) noexcept : id_(o.id_), file_(std::move(o.file_)), path_(std::move(o.path_)) { o.id_ = -1; }
 Group& Group::operator=(Group&& o) noexcept {
@@ -55,10 +84,14 @@ void Group::fail(const std::string& name, const std::string& what) const {
   throw InputError(file_, name.empty() ? path_ : child_path(name), what);
 }
 
+void Group::write_fail(const std::string& name, const std::string& what) const {
+  throw WriteError(file_ + ": cannot write: " + (name.empty() ? path_ : child_path(name)) + ": " + system_reason(what));
+}
+
 Group Group::create_group(const std::string& name) const {
   const Handle gcpl = untimed_plist(H5P_GROUP_CREATE);
   const hid_t g = H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, gcpl.id, H5P_DEFAULT);
-  if (g < 0) fail(name, "cannot create group");
+  if (g < 0) write_fail(name, "cannot create group");
   return Group(g, file_, child_path(name));
 }
 
@@ -92,10 +125,10 @@ void write_dataset(const Group& group, hid_t parent, const std::string& name, in
   Handle space{H5Screate_simple(rank, dims, nullptr), H5Sclose};
   const Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
   Handle ds{H5Dcreate2(parent, name.c_str(), file_type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) group.fail(name, "cannot create dataset");
+  if (ds.id < 0) group.write_fail(name, "cannot create dataset");
   const hsize_t count = rank == 1 ? dims[0] : dims[0] * dims[1];
   if (count > 0 && H5Dwrite(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    group.fail(name, "cannot write dataset");
+    group.write_fail(name, "cannot write dataset");
 }
 }  // namespace
 
@@ -187,7 +220,7 @@ void write_attr(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_t
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle space{n == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose};
   Handle a{H5Acreate2(obj, name.c_str(), file_type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  if (a.id < 0 || H5Awrite(a.id, mem_type, data) < 0) g.fail("", "cannot write attribute '" + name + "'");
+  if (a.id < 0 || H5Awrite(a.id, mem_type, data) < 0) g.write_fail("", "cannot write attribute '" + name + "'");
 }
 
 void write_string_attr(hid_t obj, const std::string& name, const std::string& v, const Group& g) {
@@ -199,7 +232,7 @@ void write_string_attr(hid_t obj, const std::string& name, const std::string& v,
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   Handle a{H5Acreate2(obj, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   const std::string padded = v.empty() ? std::string(1, '\0') : v;
-  if (a.id < 0 || H5Awrite(a.id, type.id, padded.data()) < 0) g.fail("", "cannot write attribute '" + name + "'");
+  if (a.id < 0 || H5Awrite(a.id, type.id, padded.data()) < 0) g.write_fail("", "cannot write attribute '" + name + "'");
 }
 
 std::string read_string_attr(hid_t obj, const std::string& name, const Group& g, const std::string& where) {
@@ -281,7 +314,7 @@ std::string Group::dataset_attr_string(const std::string& dataset, const std::st
 File File::create(const std::string& path) {
   const Handle fcpl = untimed_plist(H5P_FILE_CREATE);
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id, H5P_DEFAULT);
-  if (f < 0) throw InputError(path, "", "cannot create HDF5 file");
+  if (f < 0) throw WriteError(path + ": cannot write: " + system_reason("cannot create the HDF5 file"));
   return File(f, path, "/");
 }
 
@@ -297,7 +330,7 @@ void File::close() {
   if (id_ < 0) return;
   const herr_t rc = H5Fclose(id_);
   id_ = -1;
-  if (rc < 0) throw InputError(file_, "", "cannot close HDF5 file");
+  if (rc < 0) throw WriteError(file_ + ": cannot write: " + system_reason("cannot close the HDF5 file"));
 }
 
 File::~File() {

@@ -1,7 +1,7 @@
 #pragma once
 // A small RAII layer over the HDF5 C API for the project's self-describing files
-// (datasets and PINN models, readable with h5py). Errors throw InputError naming the file
-// and the object path. Arrays are stored row-major (C order) as h5py reads them. Objects are
+// (datasets and PINN models, readable with h5py). Errors of a file read throw InputError naming
+// the file and the object path; errors of a write throw WriteError with the system's reason. Arrays are stored row-major (C order) as h5py reads them. Objects are
 // created without HDF5's object timestamps, so the same content gives byte-identical files.
 #include <cstdint>
 #include <string>
@@ -60,11 +60,18 @@ class Group {
   const std::string& path() const { return path_; }
   std::string child_path(const std::string& name) const;
   [[noreturn]] void fail(const std::string& name, const std::string& what) const;
+  // A failed write (a full disk, a file too large): throws WriteError (common/file_util.hpp)
+  // "FILE: cannot write: PATH: WHAT (the system's reason)" — a runtime failure, not bad input.
+  [[noreturn]] void write_fail(const std::string& name, const std::string& what) const;
 
  protected:
   hid id_ = -1;
   std::string file_, path_;
 };
+
+// `what` with the system's reason of the last failed HDF5 call appended when the error stack
+// holds one: "cannot write dataset (No space left on device)".
+std::string system_reason(const std::string& what);
 
 class File : public Group {
  public:

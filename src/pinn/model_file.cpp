@@ -182,6 +182,13 @@ ModelFile read_model_file(const std::string& path) {
     L.b = net.read_vector("b" + std::to_string(l));
     m.layers.push_back(std::move(L));
   }
+  // The shape attributes (for h5py readers) must be the weights' own.
+  if (f.has_attr("hidden_layers") && f.attr_int("hidden_layers") != static_cast<std::int64_t>(m.layers.size()) - 1)
+    f.fail("", "expected attribute hidden_layers = " + std::to_string(m.layers.size() - 1) +
+                   " (the weights' hidden layers), got " + std::to_string(f.attr_int("hidden_layers")));
+  if (f.has_attr("hidden_width") && f.attr_int("hidden_width") != m.layers.front().rows)
+    f.fail("", "expected attribute hidden_width = " + std::to_string(m.layers.front().rows) +
+                   " (the rows of network/W0), got " + std::to_string(f.attr_int("hidden_width")));
   const auto nrm = f.open_group("normalization");
   m.norm.input_mean = nrm.read_vector("input_mean");
   m.norm.input_std = nrm.read_vector("input_std");
@@ -239,8 +246,13 @@ ModelFile read_model_file(const std::string& path) {
 
 void write_model_file(const std::string& path, const ModelFile& m) {
   m.validate(path);
-  write_atomic_with(path, [&](const std::filesystem::path& tmp) {
-    auto f = h5::File::create(tmp.string());
+  write_atomic_with(path, [&](const std::filesystem::path& tmp) { write_model_to(tmp.string(), m); });
+}
+
+void write_model_to(const std::string& file, const ModelFile& m) {
+  m.validate(file);
+  {
+    auto f = h5::File::create(file);
     f.set_attr("format", std::string(kModelFormatName));
     f.set_attr("version", m.version);
     f.set_attr("activation", std::string(activation_name(m.activation)));
@@ -305,7 +317,7 @@ void write_model_file(const std::string& path, const ModelFile& m) {
     const std::size_t cols = t.history_columns.size();
     tr.write_matrix("history", t.history.data(), cols ? t.history.size() / cols : 0, cols);
     f.close();
-  });
+  }
 }
 
 }  // namespace pinnpc::pinn

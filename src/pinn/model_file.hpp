@@ -94,5 +94,8 @@ ModelFile read_model_file(const std::string& path);
 
 // Writes the model atomically (temporary file + rename). Validates first (InputError).
 void write_model_file(const std::string& path, const ModelFile& model);
+// Writes the model to `file` itself, no rename (a writer of common/file_util.hpp
+// write_files_atomic_with, which renames it with the files written beside it). Validates first.
+void write_model_to(const std::string& file, const ModelFile& model);
 
 }  // namespace pinnpc::pinn

@@ -1,5 +1,7 @@
 #include "pinn/pinn_model.hpp"
 
+#include "common/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -98,6 +100,16 @@ PinnModel::PinnModel(ModelFile model, const std::string& source) : file_(std::mo
     W32_[l] = W_[l].cast<float>();
     b32_[l] = b_[l].cast<float>();
   }
+  // Finite weights can still overflow (e.g. 1e308): such a network predicts nothing, and the
+  // controllers would only find out inside their solvers. Its output at the mean of its
+  // training inputs must be finite.
+  PinnWorkspace ws(*this);
+  ws.phi.head(n_in) = mu_in;
+  forward(ws, false);
+  if (!ws.rate.allFinite())
+    throw pinnpc::InputError(source, "network",
+                     "expected finite outputs at the mean of the training inputs, got non-finite ones (the layers "
+                     "overflow: weights too large)");
 }
 
 PinnWorkspace::PinnWorkspace(const PinnModel& model) {

@@ -72,7 +72,11 @@ void write_history_rows(std::ostringstream& csv, const std::string& name, const 
   csv.precision(10);
   for (std::size_t r = 0; cols && r < m.training.history.size() / cols; ++r) {
     csv << name;
-    for (std::size_t c = 0; c < cols; ++c) csv << ',' << m.training.history[r * cols + c];
+    for (std::size_t c = 0; c < cols; ++c) {
+      const double v = m.training.history[r * cols + c];
+      csv << ',';
+      if (std::isfinite(v)) csv << v;  // empty: not measured on this row (val_rollout, val_force)
+    }
     csv << '\n';
   }
 }
@@ -160,6 +164,9 @@ TrainRunResult run_training(const TrainConfig& config, const std::string& datase
                      "expected at least one validation instance, got none of " + std::to_string(reader.size()));
   const TrainingPairs train = read_pairs(reader, split.train, config.pairs);
   const TrainingPairs val = read_pairs(reader, split.validation, config.pairs);
+  // The test split is never trained on, but it is the evaluation's (pinnpc eval-model): its
+  // pairs are read and checked now, so that a bad test instance fails the training, not later.
+  const TrainingPairs test = read_pairs(reader, split.test, config.pairs);
   if (train.size() == 0 || val.size() == 0)
     throw InputError(dataset, "", "expected training and validation pairs, got " + std::to_string(train.size()) +
                                       " and " + std::to_string(val.size()));
@@ -188,28 +195,32 @@ TrainRunResult run_training(const TrainConfig& config, const std::string& datase
     res.has_data_only = true;
   }
 
-  write_model_file(out_model, res.pinn);
   std::ostringstream csv;
   csv << "model";
   for (const auto& c : history_columns()) csv << ',' << c;
   csv << '\n';
   write_history_rows(csv, "pinn", res.pinn);
-  if (res.has_data_only) {
-    write_model_file(data_only_path(out_model), res.data_only);
-    write_history_rows(csv, "nn_data_only", res.data_only);
-  }
-  write_file_atomic(losses_csv_path(out_model), csv.str());
+  if (res.has_data_only) write_history_rows(csv, "nn_data_only", res.data_only);
 
   nlohmann::json j;
   j["config"] = config.file;
   j["dataset"] = dataset;
   j["instances"] = {{"train", split.train.size()}, {"validation", split.validation.size()}, {"test", split.test.size()}};
-  j["pairs"] = {{"train", train.size()}, {"validation", val.size()}};
+  j["pairs"] = {{"train", train.size()}, {"validation", val.size()}, {"test", test.size()}};
   j["pinn"] = summary(res.pinn, out_model);
   if (res.has_data_only) j["nn_data_only"] = summary(res.data_only, data_only_path(out_model));
   j["losses_csv"] = losses_csv_path(out_model);
   res.metrics = j;
-  write_file_atomic(metrics_json_path(out_model), j.dump(2) + "\n");
+  // Every output or none (a full disk leaves none of them).
+  const std::string metrics_text = j.dump(2) + "\n", csv_text = csv.str();
+  std::vector<std::pair<std::filesystem::path, FileWriter>> files;
+  files.emplace_back(out_model, [&](const std::filesystem::path& tmp) { write_model_to(tmp.string(), res.pinn); });
+  if (res.has_data_only)
+    files.emplace_back(data_only_path(out_model),
+                       [&](const std::filesystem::path& tmp) { write_model_to(tmp.string(), res.data_only); });
+  files.emplace_back(losses_csv_path(out_model), text_writer(csv_text));
+  files.emplace_back(metrics_json_path(out_model), text_writer(metrics_text));
+  write_files_atomic_with(files);
   return res;
 }
 

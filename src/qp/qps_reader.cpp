@@ -257,6 +257,8 @@ class QpsParser {
       const int i = row(tok[k], true);
       const double v = ps_.number(tok[k + 1]);
       if (!std::isfinite(v)) ps_.fail("a finite coefficient", quoted(tok[k + 1]));
+      // A repeated (column, row) entry is refused, not summed: a file means one value.
+      if (i >= 0 || tok[k] == objective_row_) once(entry_line_, (static_cast<std::int64_t>(j) << 32) + (i + 1), "(column, row) entry");
       if (i < 0) {
         if (tok[k] == objective_row_) c_[j] += v;
       } else {
@@ -279,6 +281,9 @@ class QpsParser {
       const int i = row(tok[k], is_rhs);
       const double v = ps_.number(tok[k + 1]);
       if (std::isnan(v)) ps_.fail("a number", quoted(tok[k + 1]));
+      // A repeated row is refused, not last-wins (the objective row's constant too).
+      if (i >= 0 || tok[k] == objective_row_)
+        once(is_rhs ? rhs_line_ : range_line_, i, is_rhs ? "RHS entry per row" : "RANGES entry per row");
       if (i < 0) {
         if (tok[k] == objective_row_) prob_.objective_constant = -v;
         continue;
@@ -290,6 +295,12 @@ class QpsParser {
         range_[i] = v;
       }
     }
+  }
+
+  // Records `key` at the current line; a second time: "expected each WHAT once, got a repeat of line N".
+  void once(std::unordered_map<std::int64_t, int>& seen, std::int64_t key, const char* what) {
+    const auto [it, inserted] = seen.emplace(key, ps_.line_no);
+    if (!inserted) ps_.fail(std::string("each ") + what + " once", "a repeat of line " + std::to_string(it->second));
   }
 
   void bounds_line(const std::vector<std::string_view>& tok) {
@@ -422,6 +433,8 @@ class QpsParser {
   std::string objective_row_;
   std::vector<RowType> types_;
   std::unordered_map<std::string, int> col_index_;
+  std::unordered_map<std::int64_t, int> entry_line_;  // (column << 32) + row + 1 → line (row 0: the objective)
+  std::unordered_map<std::int64_t, int> rhs_line_, range_line_;  // row (−1: the objective) → line
   std::vector<Eigen::Triplet<double, int>> a_trips_;
   std::vector<double> c_;
   std::vector<double> rhs_;

@@ -38,6 +38,7 @@ RobotMap load_robot_map(const std::string& mjcf_path) {
   if (!std::filesystem::exists(file)) return map;
   map.file = file;
   const ConfigNode root = ConfigNode::load_file(file);
+  if (root.yaml().IsNull()) return map;  // an empty map: every key is optional
   if (!root.is_map()) throw InputError(file, "", "expected a mapping of robot map keys, got another YAML kind");
   map.torso = name_at(root, "torso", map.torso);
   map.payload = name_at(root, "payload", map.payload);

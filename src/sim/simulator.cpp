@@ -23,11 +23,7 @@ namespace pinnpc::sim {
 namespace {
 
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return format_value(v); }
 
 // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; the
 // simulator reports the conditions that matter through diverged() instead.
@@ -218,6 +214,9 @@ struct Simulator::Impl {
         fail("expected the actuator on joint '" + jn + "' to be a ctrl-limited motor");
       const double* cr = m->actuator_ctrlrange + 2 * act_id[k];
       effort_limit(k) = std::min(-cr[0], cr[1]) * std::abs(m->actuator_gear[6 * act_id[k]]);
+      if (!(effort_limit(k) > 0.0))
+        fail("expected the motor on joint '" + jn + "' to give efforts of both signs (gear ≠ 0, ctrlrange around 0), got gear " +
+             fmt(m->actuator_gear[6 * act_id[k]]) + ", ctrlrange [" + fmt(cr[0]) + ", " + fmt(cr[1]) + "]");
     }
     // The chain torso → HAA's body → HFE's body → KFE's body → the foot's body, each a
     // descendant of the one before (a leg's bodies: the subtree of its HAA body).
@@ -241,6 +240,50 @@ struct Simulator::Impl {
     leg_bodies[l].clear();
     for (int b = 1; b < m->nbody; ++b)
       if (b == hip || below(b, hip)) leg_bodies[l].push_back(b);
+  }
+
+  // The conventions the controllers rely on beyond the names (docs/robots.md): each leg its own
+  // joints and foot, its hip on its side of the torso (LF left front: x > 0, y > 0 in the torso
+  // frame); the payload body at the torso origin with the torso's axes and no mass of its own
+  // (the simulator sets it: the identification's truth is about the torso origin); the floor a
+  // plane at the world origin (a box or a raised floor is not the ground the controllers assume).
+  void check_conventions() {
+    const RobotMap& n = map;
+    for (int a = 0; a < kNumJoints; ++a)
+      for (int b = 0; b < a; ++b)
+        if (jnt_id[a] == jnt_id[b])
+          fail("expected each joint in one leg, got '" + n.legs[a / kJointsPerLeg].joints[a % kJointsPerLeg] +
+               "' in legs " + kLegNames[b / kJointsPerLeg] + " and " + kLegNames[a / kJointsPerLeg]);
+    for (int l = 0; l < kNumLegs; ++l) {
+      for (int k = 0; k < l; ++k)
+        if (foot_geom[k] == foot_geom[l])
+          fail("expected each foot in one leg, got '" + n.legs[l].foot + "' in legs " + kLegNames[k] + " and " + kLegNames[l]);
+      const int hip = m->jnt_bodyid[jnt_id[l * kJointsPerLeg]];
+      const double x = m->body_pos[3 * hip], y = m->body_pos[3 * hip + 1];
+      const bool front = l < 2, left = l % 2 == 0;
+      if ((x > 0.0) != front || (y > 0.0) != left || y == 0.0)
+        fail("expected leg " + std::string(kLegNames[l]) + "'s hip at the torso's " + (front ? "front" : "hind") + " " +
+             (left ? "left" : "right") + " (x " + (front ? ">" : "<") + " 0, y " + (left ? ">" : "<") +
+             " 0, torso frame), got x = " + fmt(x) + ", y = " + fmt(y) + " m (body of joint '" + n.legs[l].joints[0] + "')");
+    }
+    const double* pp = m->body_pos + 3 * payload_body;
+    const double* pq = m->body_quat + 4 * payload_body;
+    if (pp[0] != 0.0 || pp[1] != 0.0 || pp[2] != 0.0 || pq[0] != 1.0)
+      fail("expected body '" + n.payload + "' at the torso origin with the torso's axes (pos 0 0 0, no rotation), got pos " +
+           fmt(pp[0]) + " " + fmt(pp[1]) + " " + fmt(pp[2]));
+    if (m->body_mass[payload_body] != 0.0 || m->body_geomnum[payload_body] != 0)
+      fail("expected body '" + n.payload + "' without mass or geoms (the simulator sets the payload), got mass " +
+           fmt(m->body_mass[payload_body]) + " kg and " + std::to_string(m->body_geomnum[payload_body]) + " geoms");
+    if (terrain->spec().flat()) {
+      const double* fp = m->geom_pos + 3 * floor_geom;
+      const double* fq = m->geom_quat + 4 * floor_geom;
+      if (m->geom_type[floor_geom] != mjGEOM_PLANE || m->geom_bodyid[floor_geom] != 0 || fp[0] != 0.0 || fp[1] != 0.0 ||
+          fp[2] != 0.0 || fq[0] != 1.0)
+        throw InputError(path, map.floor,
+                         "expected the floor geom to be a plane of the world body at the origin (no pos or orientation), "
+                         "got " + std::string(m->geom_type[floor_geom] == mjGEOM_PLANE ? "a plane" : "another type") +
+                             " at z = " + fmt(fp[2]) + " m");
+    }
   }
 
   // The IMU site (on the torso, at its origin, its axes) and its three sensors.
@@ -312,6 +355,7 @@ struct Simulator::Impl {
       if ((m->jnt_type[jnt_id[l * kJointsPerLeg + 2]] == mjJNT_SLIDE) != (knee == KneeType::prismatic))
         fail("expected every KFE joint of one kind (all hinges or all slides), got both");
     resolve_imu();
+    check_conventions();
     // The MJCF's <option timestep> (checked once the model is the robot expected) must be the
     // step the simulation runs at (settings.timestep, the control rate): overriding it
     // silently would run a model tuned for one step at another.

@@ -129,9 +129,19 @@ void VideoEncoder::start() {
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, err_fd_, STDERR_FILENO);
-  const int rc = posix_spawnp(&child_, "ffmpeg", &actions, nullptr, argv.data(), environ);
+  // ffmpeg starts with no signal blocked (pinnpc blocks SIGINT/SIGTERM for its interrupt
+  // cleanup, common/interrupt.hpp; an exec'd program would inherit the mask).
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+  const int rc = posix_spawnp(&child_, "ffmpeg", &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   close(fds[0]);
+  if (rc == 0 && !register_child(child_)) kill(child_, SIGTERM);  // an interrupt under way
   if (rc != 0) {
     child_ = -1;
     close(fds[1]);
@@ -190,6 +200,10 @@ void VideoEncoder::finish() {
 }
 
 int VideoEncoder::wait_child() {
+  siginfo_t info{};  // wait without reaping, unregister, then reap (the pid stays ours till then)
+  while (waitid(P_PID, static_cast<id_t>(child_), &info, WEXITED | WNOWAIT) < 0 && errno == EINTR) {
+  }
+  unregister_child(child_);
   int status = 0;
   pid_t r;
   do {

@@ -17,6 +17,8 @@
 #include <string>
 #include <sys/types.h>
 
+#include "common/interrupt.hpp"
+
 namespace pinnpc::sim {
 
 struct EncoderSettings {
@@ -57,6 +59,7 @@ class VideoEncoder {
   void abandon() noexcept;
 
   std::filesystem::path path_, tmp_;
+  TempPathGuard tmp_guard_{tmp_};  // removed by an interrupt (common/interrupt.hpp)
   EncoderSettings settings_;
   pid_t child_ = -1;
   int in_fd_ = -1;        // write end of ffmpeg's stdin

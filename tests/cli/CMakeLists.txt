@@ -29,3 +29,7 @@ endif()
 add_test(NAME cli.trials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_trials.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.trials PROPERTIES TIMEOUT 300)
+# Issue 25's edges, one section per item (needs unshare -rm for the full-disk cases).
+add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.faults PROPERTIES TIMEOUT 300)
