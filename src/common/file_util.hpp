@@ -68,8 +68,8 @@ std::filesystem::path temp_sibling(const std::filesystem::path& path);
 // Writes `content` to `path` atomically (temporary file + rename). Throws WriteError.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 // Writes every (path, content) atomically and together: all the temporaries first, then the
-// renames; if one write fails none of the files appears (the temporaries are removed) and the
-// earlier targets keep their previous content. Throws WriteError.
+// renames in order. If a write fails (a full disk) no target changes and the temporaries are
+// removed; a rename that fails (the target is a directory) stops there. Throws WriteError.
 void write_files_atomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 // The same for files each produced by a writer called with its temporary path (writers'
 // exceptions as write_atomic_with's).

@@ -1,5 +1,7 @@
 #include "experiments/controller_factory.hpp"
 
+#include <cmath>
+
 #include "common/error.hpp"
 #include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
@@ -8,6 +10,7 @@
 #include "control/robot_scale.hpp"
 #include "dynamics/srb_params.hpp"
 #include "mpc/pinn_predictor.hpp"
+#include "pinn/pinn_model.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
 #include "control/stand_controller.hpp"
 #include "control/tuned_defaults.hpp"
@@ -75,6 +78,17 @@ std::string variant_of(const Scenario& sc) {
   }
   if (n == "opi-pinnpc") return sc.controller.predictor == "srb-rk4" ? "opi-srb" : "opi-pinnpc";
   return n;
+}
+
+// The model's physics is its robot's: another robot's PINN (its SRB mass more than 1 % off the
+// robot's) would predict another body.
+void require_robots_model(const Scenario& sc, const RobotDescription& robot, const pinn::PinnModel& model) {
+  const double robot_mass = dynamics::srb_params_from_robot(robot).mass, model_mass = model.file().srb.mass;
+  if (!(std::abs(model_mass - robot_mass) <= 0.01 * robot_mass))
+    throw InputError(sc.file, "controller.model",
+                     "expected a PINN of the robot " + sc.robot + " (SRB mass " + format_value(robot_mass) +
+                         " kg), got one trained for a robot of " + format_value(model_mass) + " kg (" +
+                         sc.controller.model + ")");
 }
 
 // The multipliers tuned on this robot for the scenario's variant (1 where none).
@@ -183,13 +197,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
         throw InputError(sc.file, "controller.model",
                          "expected a PINN trained for the MPC step " + format_value(s.mpc.dt) + " s, got t_max " +
                              format_value(model->t_max()) + " s");
-      // The model's physics is its robot's: another robot's PINN would predict another body.
-      const double robot_mass = dynamics::srb_params_from_robot(robot).mass, model_mass = model->file().srb.mass;
-      if (!(std::abs(model_mass - robot_mass) <= 0.01 * robot_mass))
-        throw InputError(sc.file, "controller.model",
-                         "expected a PINN of the robot " + sc.robot + " (SRB mass " + format_value(robot_mass) +
-                             " kg), got one trained for a robot of " + format_value(model_mass) + " kg (" +
-                             sc.controller.model + ")");
+      require_robots_model(sc, robot, *model);
       const bool residual = model->form() == pinn::ModelForm::residual;
       const std::string jac = sc.controller.jacobians.value_or(residual ? "rigid_body" : "network");
       if (jac == "rigid_body" && !residual)

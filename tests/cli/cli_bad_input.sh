@@ -48,7 +48,7 @@ check push-duration "$base
 events:
   - {time: 0.5, type: push, force: [0, 100, 0], duration: 20}" "events[0].duration: expected a number in [0.001, 10], got 20"
 check yaw-range "$base
-reference: {yaw: 4.0}" "reference.yaw: expected a number in [-3.14159, 3.14159], got 4"
+reference: {yaw: 4.0}" "reference.yaw: expected a number in [-3.141592653589793, 3.141592653589793], got 4"
 check estimator-value "$base
 estimator: ekf" "estimator: expected kf or ground_truth, got 'ekf'"
 check opi-step-weight "${base/controller: stand/controller: {name: opi-pinnpc, step_weight: -1\}}" "controller.step_weight: expected a weight >= 0, got -1"

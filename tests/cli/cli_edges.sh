@@ -36,16 +36,16 @@ absent() {  # NAME PATH: the failed command wrote nothing there
 
 # --- an unusable --out (sim and identify check it before running, naming the user's path)
 touch "$work/afile"
-expect out-regular-file "error: $work/afile: expected a writable directory, got a regular file" \
+expect out-regular-file "error: $work/afile: --out: expected a writable directory, got a regular file" \
   "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/afile"
 [ -s "$work/afile" ] && { echo "FAIL out-regular-file: the file was written"; fails=$((fails + 1)); }
-expect out-under-file "error: $work/afile/run: expected a writable directory, got a path under a regular file ($work/afile)" \
+expect out-under-file "error: $work/afile/run: --out: expected a writable directory, got a path under a regular file ($work/afile)" \
   "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/afile/run"
-expect identify-out-regular-file "error: $work/afile: expected a writable directory, got a regular file" \
+expect identify-out-regular-file "error: $work/afile: --out: expected a writable directory, got a regular file" \
   "$PINNPC" identify --scenario configs/scenarios/identify-50kg.yaml --out "$work/afile"
 if [ "$(id -u)" -ne 0 ]; then  # root writes anywhere: permissions cannot be tested as root
   mkdir -p "$work/ro" && chmod 555 "$work/ro"
-  expect out-read-only "error: $work/ro/run: expected a writable directory, got a path that cannot be created in $work/ro (Permission denied)" \
+  expect out-read-only "error: $work/ro/run: --out: expected a writable directory, got a path that cannot be created in $work/ro (Permission denied)" \
     "$PINNPC" sim --scenario "$work/good.yaml" --out "$work/ro/run"
 fi
 

@@ -74,3 +74,49 @@ TEST(InputErrorText, ControlBytesAreEscapedAndUtf8Kept) {
   // Every InputError goes through it, file and field included.
   EXPECT_STREQ(InputError("f\x1b.yaml", "k\x1b", "got '\x1b'").what(), "f\\x1b.yaml: k\\x1b: got '\\x1b'");
 }
+
+// Issue 25: the one loader refuses cycles, alias blow-ups, a second document and complex keys.
+TEST(ConfigNodeLoader, RefusesASelfReferencingAlias) {
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("a: 1\nx: &a [*a]\n", "c.yaml"); }),
+            "c.yaml: line 2: expected an alias to a node defined before it, got an alias inside the node it names (a cycle)");
+  EXPECT_NE(error_of([] { ConfigNode::from_string("m: &m {k: {j: *m}}\n", "c.yaml"); }).find("(a cycle)"), std::string::npos);
+}
+
+TEST(ConfigNodeLoader, RefusesAnAliasBlowUpAndKeepsOrdinaryAliases) {
+  std::string text = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";  // 10^6 nodes expanded from 6 lines
+  for (char k = 'b'; k <= 'f'; ++k) {
+    text += std::string(1, k) + ": &" + k + " [";
+    for (int i = 0; i < 10; ++i) text += std::string(i ? ", *" : "*") + char(k - 1);
+    text += "]\n";
+  }
+  EXPECT_NE(error_of([&] { ConfigNode::from_string(text, "l.yaml"); }).find("expected at most 100000 YAML nodes"),
+            std::string::npos);
+  const auto c = ConfigNode::from_string("base: &b {x: 1.5}\nuse: *b\n", "ok.yaml");
+  EXPECT_DOUBLE_EQ(c.child("use").get_double("x"), 1.5);
+}
+
+TEST(ConfigNodeLoader, RefusesASecondDocumentAndComplexKeys) {
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("a: 1\n---\na: 2\n", "d.yaml"); }),
+            "d.yaml: line 2: expected one YAML document, got a second one (after '---')");
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("a: 1\n? [x, y]\n: 2\n", "k.yaml"); }),
+            "k.yaml: line 2: expected a scalar key, got a list");
+  EXPECT_EQ(error_of([] { ConfigNode::from_string("m: {~: 1}\n", "k.yaml"); }), "k.yaml: m (line 1): expected a scalar key, got nothing");
+  EXPECT_NO_THROW(ConfigNode::from_string("", "empty.yaml"));
+}
+
+TEST(ConfigNodeLoader, RefusesNonFiniteNumbersNamingTheElement) {
+  const auto c = ConfigNode::from_string("v: [0, .nan, 1]\nd: .inf\n", "n.yaml");
+  EXPECT_EQ(error_of([&] { c.get_vec3("v"); }), "n.yaml: v[1]: expected a finite number, got '.nan'");
+  EXPECT_EQ(error_of([&] { c.get_double("d"); }), "n.yaml: d: expected a finite number, got '.inf'");
+}
+
+TEST(FormatValue, PrintsTheShortestTextThatReadsBackTheSameDouble) {
+  EXPECT_EQ(format_value(225.0001), "225.0001");
+  EXPECT_EQ(format_value(225.0), "225");
+  EXPECT_EQ(format_value(0.1), "0.1");
+  EXPECT_EQ(format_value(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(format_value(std::nan("")), "nan");
+  EXPECT_EQ(format_value(-INFINITY), "-inf");
+  const auto c = ConfigNode::from_string("m: 225.0001\n", "r.yaml");
+  EXPECT_EQ(error_of([&] { c.get_double_in("m", 0.0, 225.0); }), "r.yaml: m: expected a number in [0, 225], got 225.0001");
+}

@@ -358,3 +358,32 @@ TEST(RunJobs, RunsWhatIsMissingIntoCompleteFoldersKeepsFinishedOnesAndFailures) 
   EXPECT_FALSE(fs::exists(o.out / "runs/b/.c1.tmp123"));
   fs::remove_all(dir);
 }
+
+// Issue 25: a run with its scenario but an output missing or unreadable is incomplete (run again
+// by trials and reproduce; named by reproduce merge), not "a run of another campaign".
+TEST(RunJobs, RunStateNamesWhatAFinishedRunLacks) {
+  const fs::path dir = fs::temp_directory_path() / ("pinnpc_test_run_state_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const CampaignJob j = job("a/c1", "one\n");
+  const fs::path run = dir / "runs/a/c1";
+  fs::create_directories(run);
+  std::string why;
+  EXPECT_EQ(run_state(dir, j, &why), RunState::missing);
+  std::ofstream(run / "scenario.yaml") << "one\n";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::incomplete);
+  EXPECT_EQ(why, "no metrics.json");
+  std::ofstream(run / "metrics.json") << "";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::incomplete);
+  EXPECT_EQ(why, "a metrics.json that is not a JSON object");
+  std::ofstream(run / "metrics.json") << "{\"fell\": false}\n";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::incomplete);
+  EXPECT_EQ(why, "no log.csv");
+  std::ofstream(run / "log.csv") << "";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::incomplete);
+  EXPECT_EQ(why, "an empty log.csv");
+  std::ofstream(run / "log.csv") << "t\n";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::done);
+  std::ofstream(run / "scenario.yaml") << "other\n";
+  EXPECT_EQ(run_state(dir, j, &why), RunState::stale);
+  fs::remove_all(dir);
+}
