@@ -12,3 +12,5 @@ tuned_gains:
   opi-cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
   opi-srb: {q_pose: 2, q_twist: 0.5, r: 0.5, kp: 2}
   opi-pinnpc: {q_pose: 2, q_twist: 0.5, r: 0.5, kp: 2, kd: 2, ki: 2}
+# The robot's PINN (docs/robots.md "Each robot's PINN"): opi-pinnpc's model when a scenario names none.
+pinn: ../pinn/kirin-light.h5

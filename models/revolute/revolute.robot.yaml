@@ -15,3 +15,5 @@ tuned_gains:
   opi-cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
   opi-srb: {r: 2, kp: 0.5, kd: 0.5}
   opi-pinnpc: {q_pose: 2, q_twist: 0.5, kp: 0.5, ki: 2}
+# The robot's PINN (docs/robots.md "Each robot's PINN"): opi-pinnpc's model when a scenario names none.
+pinn: ../pinn/revolute.h5

@@ -35,6 +35,9 @@ struct RobotDescription {
   // The controllers' gain multipliers tuned on this robot (robot map `tuned_gains`): controller
   // variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc) → multiplier name → value.
   std::map<std::string, std::map<std::string, double>> tuned_gains;
+  // The robot's PINN (robot map `pinn`, absolute path): opi-pinnpc's model when a scenario names
+  // none; "" when the map names none (then models/pinn/kirin-default.h5).
+  std::string pinn_model;
 };
 
 }  // namespace pinnpc

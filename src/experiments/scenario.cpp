@@ -159,8 +159,9 @@ PayloadConfig parse_payload(const ConfigNode& n, double max_mass_kg) {
   return p;
 }
 
-ControllerConfig parse_controller(const ConfigNode& n) {
+ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_model) {
   ControllerConfig c;
+  if (!robot_model.empty()) c.model = robot_model;
   std::optional<ConfigNode> opts;
   if (n.is_map()) {
     opts = n;
@@ -242,7 +243,7 @@ Scenario parse_scenario(const ConfigNode& root) {
   // The robot's own errors name its MJCF (or robot map) and the part.
   const RobotDescription* robot = &robot_description(s.robot);
   s.reference.height = robot->stand_height;
-  s.controller = parse_controller(root.node("controller"));
+  s.controller = parse_controller(root.node("controller"), robot->pinn_model);
   s.duration = root.get_double_in("duration", 1e-3, 3600.0);
   s.seed = root.get_int("seed", 1);
 

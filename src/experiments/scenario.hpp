@@ -31,7 +31,7 @@ struct ControllerConfig {
   // adapts to the payload).
   enum class MassModel { Nominal, Identified, True } mass_model = MassModel::Nominal;
   // opi-pinnpc only: the NMPC's predictor (pinn | srb-rk4), the PINN model file (resolved
-  // like `robot`; default models/pinn/kirin-default.h5) and the MPC's proximal step weight
+  // like `robot`; default the robot map's `pinn`, else models/pinn/kirin-default.h5) and the MPC's proximal step weight
   // (default: the tuned value of the predictor, control::default_opi_pinnpc_settings).
   std::string predictor = "pinn";
   std::string model = "models/pinn/kirin-default.h5";
@@ -144,8 +144,10 @@ Scenario parse_scenario(const ConfigNode& root);
 // The parts of a scenario that other files embed (campaigns, docs/reproduce.md): a
 // `controller:` value (a name or a mapping; errors name the node's path, e.g. "controller.name",
 // and a relative model path is resolved like `robot`, against the node's file) and a `payload:`
-// mapping. Both throw InputError as parse_scenario does.
-ControllerConfig parse_controller(const ConfigNode& value);
+// mapping. Both throw InputError as parse_scenario does. `robot_model`: the robot's PINN
+// (RobotDescription::pinn_model, absolute), opi-pinnpc's model when the value names none; ""
+// keeps models/pinn/kirin-default.h5.
+ControllerConfig parse_controller(const ConfigNode& value, const std::string& robot_model = "");
 PayloadConfig parse_payload(const ConfigNode& payload, double max_mass_kg = kMaxPayloadKg);
 // A `terrain:` mapping (docs/scenarios.md "Terrain"); `default_seed` is the rough terrain's seed
 // when it names none (the scenario's seed).

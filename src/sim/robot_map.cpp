@@ -94,6 +94,14 @@ RobotMap load_robot_map(const std::string& mjcf_path) {
     }
     tuned->finish();
   }
+  if (root.has("pinn")) {
+    const std::string p = root.get_string("pinn");
+    if (p.empty()) root.fail("pinn", "expected a PINN model file, got an empty name");
+    std::filesystem::path abs(p);
+    if (abs.is_relative()) abs = std::filesystem::absolute(std::filesystem::path(file).parent_path() / abs);
+    if (!std::filesystem::is_regular_file(abs)) root.fail("pinn", "expected a PINN model file, got '" + p + "' (not found)");
+    map.pinn = abs.lexically_normal().string();
+  }
   root.finish();
   return map;
 }

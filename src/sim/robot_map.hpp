@@ -17,6 +17,8 @@
 //     acql: {kd: 4}       # --robot), on top of its fitted defaults; per variant (acql, cmpc,
 //                         # opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), per multiplier of
 //                         # control::GainMultipliers (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m)
+//   pinn: robot.pinn.h5   # the robot's PINN (relative to the map's folder, or absolute): the
+//                         # model of opi-pinnpc when a scenario names none (`pinnpc adopt` writes it)
 //
 // Defaults: the names above, legs <L>_HAA, <L>_HFE, <L>_KFE and <L>_foot (L ∈ LF, RF, LH,
 // RH), payload_mass_max = kDefaultPayloadRatio × the robot's mass, payload_box Kirin's
@@ -45,6 +47,7 @@ struct RobotMap {
   std::optional<double> payload_mass_max;  // kg, > 0
   std::optional<Vec3> payload_box;         // m, each > 0
   std::map<std::string, std::map<std::string, double>> tuned_gains;  // variant → multiplier → value > 0
+  std::string pinn;  // the robot's PINN file as resolved (absolute); "" when the map names none
 
   RobotMap();
 };

@@ -281,6 +281,27 @@ TEST(Datagen, CompositePayloadModelExplainsTheRotationOfAHeavyPayload) {
   remove_with_metrics(out);
 }
 
+// The payload labels of another robot than Kirin: the identification phase runs with the
+// settings fitted to the robot (as `pinnpc identify` and the controllers' phases do), so the
+// labels are within OPI's accuracy there too (with Kirin's thresholds and stand gains the
+// 12.45 kg revolute robot's labels were 3.4-4.6 kg high).
+TEST(Datagen, LabelsOfAnotherRobotAreWithinTheIdentificationsAccuracy) {
+  DatagenConfig c = load_datagen_config(std::string(PINNPC_SOURCE_DIR) + "/configs/datagen/robots/revolute.yaml");
+  c.instances = 4;
+  c.duration = 0.5;
+  c.excitation.pushes = 0;
+  const std::string out = tmp_path("revolute_labels");
+  generate_dataset(c, options(out, 2));
+  const pinn::DatasetReader rd(out);
+  ASSERT_EQ(rd.size(), 4u);
+  const double offset_tol = kOffsetTolM * 0.30 / 0.38;  // the robot's standing height against Kirin's
+  for (const pinn::InstanceSummary& s : rd.summaries()) {
+    EXPECT_NEAR(s.mass_est_kg, s.payload_mass_kg, kMassTolRel * s.payload_mass_kg) << "instance " << s.index;
+    EXPECT_LT((s.offset_est_m - s.payload_com_offset_m).head<2>().norm(), offset_tol) << "instance " << s.index;
+  }
+  remove_with_metrics(out);
+}
+
 TEST(Datagen, FallenAttemptsAreLoggedAndReplacedNeverKept) {
   // Pushes of up to 3 kN for 0.2–0.3 s topple a standing robot for some draws and not others.
   DatagenConfig c = standing_config(50.0);
