@@ -3,7 +3,7 @@
 # controller line. Adding a controller is one line under `controllers:`; it then gets its runs,
 # its bars, its row of the tables, its error-norm curve and its claims entries.
 title: "OPI-PINNPC: quadruped trotting with unknown 25-100 kg payloads"
-method: opi-pinnpc        # the paper's method (a label below)
+method: opi-pinnpc        # the method: OPI + NMPC + PID with the default PINN (the residual form; docs/pinn.md)
 baseline: acql            # the paper's baseline: claims are gains of `method` over it
 compare: [opi-pinnpc, acql]   # the per-axis error figures (the paper's Fig. 3) show these
 controllers:              # label: a scenario `controller:` value (docs/scenarios.md)
