@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "common/estimator_calibration.hpp"
 #include "common/types.hpp"
 
 namespace pinnpc {
@@ -35,6 +36,8 @@ struct RobotDescription {
   // The controllers' gain multipliers tuned on this robot (robot map `tuned_gains`): controller
   // variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc) → multiplier name → value.
   std::map<std::string, std::map<std::string, double>> tuned_gains;
+  // The filter's calibration for this robot (robot map `estimator:`; empty: the code defaults).
+  EstimatorCalibration estimator;
 };
 
 }  // namespace pinnpc

@@ -38,10 +38,12 @@ locomotion::ReferenceSettings reference_of(const Scenario& sc) {
   return r;
 }
 
-// The scenario's state estimator (the filter's settings are its defaults).
-locomotion::EstimatorSettings estimator_of(const Scenario& sc) {
+// The scenario's state estimator: the filter's code defaults, with the robot's calibration (its
+// map's `estimator:`, none on Kirin) over them; the scenario picks the kind.
+locomotion::EstimatorSettings estimator_of(const Scenario& sc, const RobotDescription& robot) {
   locomotion::EstimatorSettings e;
   e.kind = sc.estimator == "kf" ? locomotion::EstimatorKind::kf : locomotion::EstimatorKind::ground_truth;
+  locomotion::apply_calibration(robot.estimator, e.kf);
   return e;
 }
 
@@ -117,7 +119,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::set_gait(s.locomotion, gait_of(sc));
     control::fit_to_robot(s.locomotion, k);
     control::fit_to_robot(s.mpc, k);
-    s.locomotion.estimator = estimator_of(sc);
+    s.locomotion.estimator = estimator_of(sc, robot);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, robot_gains);
     control::scale_mpc_weights(s.mpc, gains);
@@ -132,7 +134,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.locomotion, k);
     control::fit_to_robot(s.pid, k);
     control::fit_to_robot(s.qp, k);
-    s.locomotion.estimator = estimator_of(sc);
+    s.locomotion.estimator = estimator_of(sc, robot);
     s.reference = reference_of(sc);
     control::scale_pid_gains(s.pid, robot_gains);
     control::scale_pid_gains(s.pid, gains);
@@ -168,7 +170,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::fit_to_robot(s.pid, k);
     control::fit_to_robot(s.qp, k);
     if (sc.controller.step_weight) s.mpc.step_weight = *sc.controller.step_weight;  // as given, the robot's units
-    s.locomotion.estimator = estimator_of(sc);
+    s.locomotion.estimator = estimator_of(sc, robot);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, robot_gains);
     control::scale_pid_gains(s.pid, robot_gains);

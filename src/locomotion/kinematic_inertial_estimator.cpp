@@ -65,8 +65,41 @@ void KinematicInertialSettings::validate() const {
   require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
   require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
   require(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
+  require(std::isfinite(foot_compression_offset) && foot_compression_offset >= 0.0, "foot_compression_offset",
+          "a finite offset ≥ 0 m", foot_compression_offset);
   require(rolling_compression_fraction >= 0.0 && rolling_compression_fraction <= 1.0, "rolling_compression_fraction",
           "a fraction in [0, 1]", rolling_compression_fraction);
+}
+
+bool leg_ground_force_W(const RobotMeasurement& m, const Mat3& R_WB, int leg, Vec3& F_W) noexcept {
+  // quasi-static leg: J_BFᵀ F_B = τ_gravity − τ (F: the ground's force on the foot, torso frame)
+  const Mat3& J = m.J_BF_B[leg];
+  const double det = J.determinant();
+  if (!(std::abs(det) > 1e-9)) return false;
+  const Vec3 rhs = m.tau_gravity.segment<3>(kJointsPerLeg * leg) - m.tau.segment<3>(kJointsPerLeg * leg);
+  F_W = R_WB * (J.transpose().inverse() * rhs);
+  return true;
+}
+
+double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view name) noexcept {
+  if (name == "process_position") return &s.process_position;
+  if (name == "process_velocity") return &s.process_velocity;
+  if (name == "process_foot_stance") return &s.process_foot_stance;
+  if (name == "process_foot_swing") return &s.process_foot_swing;
+  if (name == "meas_foot_position") return &s.meas_foot_position;
+  if (name == "meas_foot_velocity") return &s.meas_foot_velocity;
+  if (name == "meas_foot_height") return &s.meas_foot_height;
+  if (name == "trust_ramp_time") return &s.trust_ramp_time;
+  if (name == "foot_stiffness") return &s.foot_stiffness;
+  if (name == "foot_compression_offset") return &s.foot_compression_offset;
+  if (name == "rolling_compression_fraction") return &s.rolling_compression_fraction;
+  return nullptr;
+}
+
+void apply_calibration(const EstimatorCalibration& c, KinematicInertialSettings& s) noexcept {
+  for (const auto& f : kEstimatorCalibrationFields)
+    if (const auto& v = c.*f.member)
+      if (double* field = kinematic_inertial_field(s, f.name)) *field = *v;  // every key has a field (tested)
 }
 
 KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings)
@@ -114,13 +147,9 @@ void KinematicInertialEstimator::update_compression(const RobotMeasurement& m, c
   for (int l = 0; l < kNumLegs; ++l) {
     compression_[l] = 0.0;
     if (!supported(m, l) || !std::isfinite(settings_.foot_stiffness)) continue;
-    // quasi-static leg: J_BFᵀ F_B = τ_gravity − τ (F: the ground's force on the foot, torso frame)
-    const Mat3& J = m.J_BF_B[l];
-    const double det = J.determinant();
-    if (!(std::abs(det) > 1e-9)) continue;  // a singular leg: no force estimate
-    const Vec3 rhs = m.tau_gravity.segment<3>(kJointsPerLeg * l) - m.tau.segment<3>(kJointsPerLeg * l);
-    const Vec3 F_W = R_WB * (J.transpose().inverse() * rhs);
-    compression_[l] = std::max(F_W.z(), 0.0) / settings_.foot_stiffness;
+    Vec3 F_W;
+    if (!leg_ground_force_W(m, R_WB, l, F_W)) continue;  // a singular leg: no force estimate
+    compression_[l] = std::max(F_W.z(), 0.0) / settings_.foot_stiffness + (F_W.z() > 0.0 ? settings_.foot_compression_offset : 0.0);
   }
 }
 

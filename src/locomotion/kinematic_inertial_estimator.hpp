@@ -11,7 +11,7 @@
 //   measure   per leg i:  p_WF,i − p = R_WB r_BF,i(q)                           (3, always)
 //             per stance leg: v_roll,i = v_WF,i ⇒ v = v_roll,i − R_WB (ω_B × r_BF,i + J_BF,i q̇_i) (3)
 //             per stance leg: p_WF,i,z = ground_height + foot_radius − δ_i          (1, optional)
-// δ_i = F_n,i / foot_stiffness is the loaded foot's compression (F_n,i: the leg's normal ground
+// δ_i = F_n,i / foot_stiffness (+ foot_compression_offset if F_n,i > 0) is the loaded foot's compression (F_n,i: the leg's normal ground
 // force from its joint efforts, J_BF⁻ᵀ (τ_gravity − τ)); the rolling sphere's contact point lies
 // foot_radius − rolling_compression_fraction · δ_i below its centre.
 // The velocity and height rows of a leg and its foot's random walk are scaled by the leg's
@@ -25,6 +25,9 @@
 #include <array>
 #include <memory>
 
+#include <string_view>
+
+#include "common/estimator_calibration.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 #include "locomotion/state_estimator.hpp"
@@ -57,6 +60,9 @@ struct KinematicInertialSettings {
   // Kirin foot in MuJoCo (soft contact, solref 0.005 1, solimp 0.9 0.99 0.001) sinks ≈ 1–2 mm
   // under 400–850 N; docs/estimator.md "Foot compliance" has the calibration.
   double foot_stiffness = 4.1e5;
+  // m, ≥ 0: a loaded foot's compression at zero force, δ = offset + F_n / k for F_n > 0 (an affine
+  // fit of a soft foot whose contact stiffens as it sinks; 0: proportional, Kirin's).
+  double foot_compression_offset = 0.0;
   // ∈ [0, 1]: the rolling contact point lies foot_radius − fraction · δ below the sphere's
   // centre (MuJoCo puts a contact at the middle of the penetration: 0.5).
   double rolling_compression_fraction = 0.5;
@@ -64,6 +70,19 @@ struct KinematicInertialSettings {
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;
 };
+
+// N, world frame: the ground's force on leg `leg`'s foot from its joint efforts, the quasi-static
+// leg J_BF,iᵀ F_B = τ_gravity,i − τ_i (m's J_BF_B, tau_gravity and measured tau), F_W = R_WB F_B —
+// the force the filter's compression model reads. false (F_W untouched) for a singular leg
+// (|det J_BF| ≤ 1e-9). Allocation-free.
+bool leg_ground_force_W(const RobotMeasurement& m, const Mat3& R_WB, int leg, Vec3& F_W) noexcept;
+
+// The settings' field named `name` (a double field of KinematicInertialSettings: the names of
+// kEstimatorCalibrationFields, among others), nullptr for any other name.
+double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view name) noexcept;
+// s with each field that `calibration` sets replaced by its value (a robot's calibration over
+// the code defaults; docs/estimator.md "Calibration on another robot"). Does not validate.
+void apply_calibration(const EstimatorCalibration& calibration, KinematicInertialSettings& s) noexcept;
 
 class KinematicInertialEstimator final : public StateEstimator {
  public:

@@ -1,9 +1,13 @@
 #include "sim/robot_map.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 
 #include "common/error.hpp"
+#include "common/file_util.hpp"
 #include "common/yaml_util.hpp"
 
 namespace pinnpc::sim {
@@ -32,12 +36,30 @@ std::string robot_map_path(const std::string& mjcf_path) {
   return p.string();
 }
 
-RobotMap load_robot_map(const std::string& mjcf_path) {
+namespace {
+
+// The `estimator:` section: each key of kEstimatorCalibrationFields within its range.
+void read_estimator(const ConfigNode& root, EstimatorCalibration& c) {
+  const auto e = root.child_opt("estimator");
+  if (!e) return;
+  for (const std::string& k : e->keys()) {
+    const auto known = std::find_if(kEstimatorCalibrationFields.begin(), kEstimatorCalibrationFields.end(),
+                                    [&](const EstimatorCalibrationField& f) { return k == f.name; });
+    if (known == kEstimatorCalibrationFields.end()) {
+      std::string names;
+      for (const auto& f : kEstimatorCalibrationFields) names += std::string(names.empty() ? "" : ", ") + f.name;
+      e->fail(k, "expected an estimator calibration key (" + names + "), got '" + k + "'");
+    }
+    c.*(known->member) = e->get_double_in(k, known->lo, known->hi);
+  }
+  e->finish();
+}
+
+// The map of the YAML mapping `root` (its file: root.file()).
+RobotMap parse_robot_map(const ConfigNode& root) {
   RobotMap map;
-  const std::string file = robot_map_path(mjcf_path);
-  if (!std::filesystem::exists(file)) return map;
+  const std::string& file = root.file();
   map.file = file;
-  const ConfigNode root = ConfigNode::load_file(file);
   if (!root.is_map()) throw InputError(file, "", "expected a mapping of robot map keys, got another YAML kind");
   map.torso = name_at(root, "torso", map.torso);
   map.payload = name_at(root, "payload", map.payload);
@@ -94,8 +116,77 @@ RobotMap load_robot_map(const std::string& mjcf_path) {
     }
     tuned->finish();
   }
+  read_estimator(root, map.estimator);
   root.finish();
   return map;
+}
+
+// The shortest decimal text that reads back as exactly v.
+std::string exact(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string emit_robot_map(const RobotMap& map) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "torso" << YAML::Value << map.torso << YAML::Key << "payload" << YAML::Value << map.payload;
+  out << YAML::Key << "imu" << YAML::Value << map.imu << YAML::Key << "floor" << YAML::Value << map.floor;
+  out << YAML::Key << "keyframe" << YAML::Value << map.keyframe;
+  out << YAML::Key << "legs" << YAML::Value << YAML::BeginMap;
+  for (int l = 0; l < kNumLegs; ++l) {
+    out << YAML::Key << kLegNames[l] << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "joints" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& j : map.legs[l].joints) out << j;
+    out << YAML::EndSeq << YAML::Key << "foot" << YAML::Value << map.legs[l].foot << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  if (map.payload_mass_max) out << YAML::Key << "payload_mass_max" << YAML::Value << exact(*map.payload_mass_max);
+  if (map.payload_box) {
+    out << YAML::Key << "payload_box" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < 3; ++i) out << exact((*map.payload_box)(i));
+    out << YAML::EndSeq;
+  }
+  if (!map.tuned_gains.empty()) {
+    out << YAML::Key << "tuned_gains" << YAML::Value << YAML::BeginMap;
+    for (const auto& [variant, gains] : map.tuned_gains) {
+      out << YAML::Key << variant << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const auto& [k, v] : gains) out << YAML::Key << k << YAML::Value << exact(v);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  if (!map.estimator.empty()) {
+    out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
+    for (const auto& f : kEstimatorCalibrationFields)
+      if (const auto& v = map.estimator.*f.member) out << YAML::Key << f.name << YAML::Value << exact(*v);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string("# Robot map (src/sim/robot_map.hpp, docs/robots.md), written by pinnpc.\n") + out.c_str() + "\n";
+}
+
+}  // namespace
+
+bool RobotMap::operator==(const RobotMap& o) const {
+  for (int l = 0; l < kNumLegs; ++l)
+    if (legs[l].joints != o.legs[l].joints || legs[l].foot != o.legs[l].foot) return false;
+  const bool box_equal = payload_box.has_value() == o.payload_box.has_value() && (!payload_box || *payload_box == *o.payload_box);
+  return torso == o.torso && payload == o.payload && imu == o.imu && floor == o.floor && keyframe == o.keyframe &&
+         payload_mass_max == o.payload_mass_max && box_equal && tuned_gains == o.tuned_gains && estimator == o.estimator;
+}
+
+RobotMap load_robot_map(const std::string& mjcf_path) {
+  const std::string file = robot_map_path(mjcf_path);
+  if (!std::filesystem::exists(file)) return RobotMap{};
+  return parse_robot_map(ConfigNode::load_file(file));
+}
+
+void save_robot_map(const RobotMap& map, const std::string& path) {
+  const std::string text = emit_robot_map(map);
+  (void)parse_robot_map(ConfigNode::from_string(text, path));  // refuses what load_robot_map would
+  write_file_atomic(path, text);
 }
 
 }  // namespace pinnpc::sim

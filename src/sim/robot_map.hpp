@@ -17,6 +17,13 @@
 //     acql: {kd: 4}       # --robot), on top of its fitted defaults; per variant (acql, cmpc,
 //                         # opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), per multiplier of
 //                         # control::GainMultipliers (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m)
+//   estimator:            # the Kalman filter's calibration on this robot (common/
+//     foot_stiffness: 4.1e5   # estimator_calibration.hpp, docs/estimator.md); each key replaces
+//     meas_foot_height: 0.003 # the filter's code default of the same name (N/m, m, m/s, m/√s …)
+//                         # for this robot: foot_stiffness, foot_compression_offset,
+//                         # rolling_compression_fraction,
+//                         # process_position, process_velocity, process_foot_stance,
+//                         # meas_foot_position, meas_foot_velocity, meas_foot_height
 //
 // Defaults: the names above, legs <L>_HAA, <L>_HFE, <L>_KFE and <L>_foot (L ∈ LF, RF, LH,
 // RH), payload_mass_max = kDefaultPayloadRatio × the robot's mass, payload_box Kirin's
@@ -26,6 +33,7 @@
 #include <optional>
 #include <string>
 
+#include "common/estimator_calibration.hpp"
 #include "common/types.hpp"
 
 namespace pinnpc::sim {
@@ -45,8 +53,12 @@ struct RobotMap {
   std::optional<double> payload_mass_max;  // kg, > 0
   std::optional<Vec3> payload_box;         // m, each > 0
   std::map<std::string, std::map<std::string, double>> tuned_gains;  // variant → multiplier → value > 0
+  EstimatorCalibration estimator;  // the filter's calibration (each set field within its key's range)
 
   RobotMap();
+  // Every key compared (names, legs, payload settings, tuned_gains, estimator); `file` (where
+  // the map was read from) is not.
+  bool operator==(const RobotMap& other) const;
 };
 
 // `<dir>/<stem>.robot.yaml` for the MJCF `<dir>/<stem>.xml`.
@@ -54,5 +66,13 @@ std::string robot_map_path(const std::string& mjcf_path);
 // The map of the MJCF at mjcf_path: its map file if there is one, else the defaults. A bad
 // key or value throws InputError(map file, key, "expected …, got …"); unknown keys too.
 RobotMap load_robot_map(const std::string& mjcf_path);
+// Writes `map` as a robot map YAML file at `path` (normally robot_map_path(the MJCF)), replacing
+// any file there atomically (a temporary file beside it, then a rename: a reader sees the old
+// map or the new one, never a partial one). Every key is written, the names and legs included
+// (defaults too), numbers with enough digits to read back exactly: load_robot_map of the MJCF
+// beside `path` returns a map == `map`. Comments of an older file are not kept. map.file is
+// ignored. Throws std::runtime_error if the file cannot be written; InputError(path, key, …) for
+// a map that load_robot_map would refuse (an empty name, a value out of its key's range).
+void save_robot_map(const RobotMap& map, const std::string& path);
 
 }  // namespace pinnpc::sim

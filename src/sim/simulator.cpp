@@ -385,6 +385,7 @@ struct Simulator::Impl {
     desc.map_file = map.file;
     desc.payload_box = map.payload_box.value_or(default_payload_box_size());
     desc.tuned_gains = map.tuned_gains;
+    desc.estimator = map.estimator;
   }
 
   int foot_of_contact(const mjContact& c, bool& foot_is_geom1) const {

@@ -421,3 +421,28 @@ TEST(KinematicInertialEstimator, FactoryMakesTheKindAsked) {
   EXPECT_NE(dynamic_cast<KinematicInertialEstimator*>(make_state_estimator({EstimatorKind::kf, {}}, kRadius).get()),
             nullptr);
 }
+
+// A robot's calibration (robot map `estimator:`) replaces exactly the fields it sets: every key
+// of the section names a field of the settings, and an empty calibration changes nothing.
+TEST(KinematicInertialEstimator, CalibrationReplacesTheFieldsItSets) {
+  KinematicInertialSettings defaults, s;
+  apply_calibration(EstimatorCalibration{}, s);
+  for (const auto& f : kEstimatorCalibrationFields)
+    EXPECT_EQ(*kinematic_inertial_field(s, f.name), *kinematic_inertial_field(defaults, f.name))
+        << f.name;
+  double value = 0.25;
+  for (const auto& f : kEstimatorCalibrationFields) {
+    ASSERT_NE(kinematic_inertial_field(s, f.name), nullptr) << f.name;
+    EstimatorCalibration c;
+    c.*f.member = value;
+    KinematicInertialSettings t;
+    apply_calibration(c, t);
+    EXPECT_EQ(*kinematic_inertial_field(t, f.name), value) << f.name;
+    int changed = 0;
+    for (const auto& g : kEstimatorCalibrationFields)
+      changed += *kinematic_inertial_field(t, g.name) != *kinematic_inertial_field(s, g.name);
+    EXPECT_EQ(changed, 1) << f.name;
+    value += 0.01;
+  }
+  EXPECT_EQ(kinematic_inertial_field(s, "no_such_field"), nullptr);
+}

@@ -3,10 +3,12 @@
 // (sim/robot_map.hpp, docs/robots.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
 #include "common/error.hpp"
 #include "control/robot_scale.hpp"
@@ -231,6 +233,11 @@ TEST(RobotMap, BrokenRobotsGetAnErrorNamingTheFileAndThePart) {
       {"tuned_gains: {acql: {gain: 2}}", "tuned_gains.acql.gain: expected a gain multiplier"},
       {"tuned_gains: {acql: {kp: 0}}", "tuned_gains.acql.kp: expected a number in"},
       {"legs: {LF: {foot: nope}}", "expected foot geom of leg LF 'nope' in the model, not found"},
+      {"estimator: {foot_stiffness: -1}", "estimator.foot_stiffness: expected a number in [100, 1e+10], got -1"},
+      {"estimator: {rolling_compression_fraction: 1.5}", "estimator.rolling_compression_fraction: expected a number in [0, 1]"},
+      {"estimator: {meas_foot_velocity: 0}", "estimator.meas_foot_velocity: expected a number in"},
+      {"estimator: {stiffness: 4e5}", "estimator.stiffness: expected an estimator calibration key (foot_stiffness, "},
+      {"estimator: 4e5", "estimator: expected a mapping"},
   };
   for (const auto& [text, want] : maps) {
     tmp.write("mapped.robot.yaml", text + "\n");
@@ -238,3 +245,71 @@ TEST(RobotMap, BrokenRobotsGetAnErrorNamingTheFileAndThePart) {
     EXPECT_NE(err.find(want), std::string::npos) << text << ": " << err;
   }
 }
+
+// The `estimator:` section: read, carried into the description, absent on the shipped robots
+// that have none (Kirin: the filter's code defaults).
+TEST(RobotMap, EstimatorSectionIsCarriedIntoTheDescription) {
+  Scratch tmp;
+  const std::string model = tmp.write("soft.xml", read(kModels + "kirin/kirin.xml"));
+  tmp.write("soft.robot.yaml", "estimator: {foot_stiffness: 8.5e4, rolling_compression_fraction: 0.4, meas_foot_height: 0.004}\n");
+  const Simulator sim(model);
+  const EstimatorCalibration& c = sim.description().estimator;
+  EXPECT_EQ(c.foot_stiffness, 8.5e4);
+  EXPECT_EQ(c.rolling_compression_fraction, 0.4);
+  EXPECT_EQ(c.meas_foot_height, 0.004);
+  EXPECT_FALSE(c.process_velocity.has_value());
+  EXPECT_FALSE(c.empty());
+  EXPECT_TRUE(Simulator(kModels + "kirin/kirin.xml").description().estimator.empty());
+}
+
+// save_robot_map writes every key so that load_robot_map reads the same map back, replaces an
+// older file atomically (no temporary left), and refuses a map the loader would refuse with
+// the old file intact.
+TEST(RobotMap, SavedMapReadsBackEqual) {
+  Scratch tmp;
+  sim::RobotMap map;
+  map.torso = "trunk";
+  map.imu = "imu site";
+  map.keyframe = "home";
+  map.legs[1] = {{"FR_hip_joint", "FR_thigh_joint", "FR_calf_joint"}, "FR_foot"};
+  map.payload_mass_max = 1.0 / 3.0 * 77.0;
+  map.payload_box = Vec3(0.2, 0.15, 0.1);
+  map.tuned_gains["acql"] = {{"kp", 2.0}, {"kd", 4.0}};
+  map.tuned_gains["opi-pinnpc"] = {{"q_pose", 0.1}, {"omega_c", 1e-5}};
+  map.estimator.foot_stiffness = 1.2345678901234567e5;
+  map.estimator.rolling_compression_fraction = 0.5;
+  map.estimator.process_velocity = 0.005;
+  map.estimator.meas_foot_height = 0.0;
+  const std::string mjcf = (tmp.dir / "robot.xml").string(), path = sim::robot_map_path(mjcf);
+  std::ofstream(path) << "# an older map\npayload_mass_max: 3\n";
+  sim::save_robot_map(map, path);
+  const sim::RobotMap back = sim::load_robot_map(mjcf);
+  EXPECT_TRUE(back == map) << read(path);
+  EXPECT_EQ(back.file, path);
+  EXPECT_EQ(back.estimator.foot_stiffness, map.estimator.foot_stiffness);  // exact, not rounded
+  EXPECT_EQ(back.payload_mass_max, map.payload_mass_max);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(tmp.dir), {}), 1);  // only the map
+  // Each difference is seen by the comparison.
+  sim::RobotMap other = back;
+  other.estimator.meas_foot_height.reset();
+  EXPECT_FALSE(other == map);
+  other = back;
+  other.legs[3].foot = "x";
+  EXPECT_FALSE(other == map);
+  // The defaults round-trip too (every name written).
+  sim::save_robot_map(sim::RobotMap{}, path);
+  EXPECT_TRUE(sim::load_robot_map(mjcf) == sim::RobotMap{});
+  // Refused: the old file stays.
+  const std::string before = read(path);
+  sim::RobotMap bad = map;
+  bad.estimator.rolling_compression_fraction = 2.0;
+  try {
+    sim::save_robot_map(bad, path);
+    ADD_FAILURE() << "saved a map with a fraction of 2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": estimator.rolling_compression_fraction: expected a number in [0, 1]"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read(path), before);
+}
+

@@ -1,0 +1,39 @@
+// The scenario factory's estimator defaults: the filter's code defaults, the robot map's
+// calibration over them (control::LocomotionAssemblySettings::estimator of the controller built).
+#include <gtest/gtest.h>
+
+#include "control/acql_controller.hpp"
+#include "control/cmpc_controller.hpp"
+#include "experiments/controller_factory.hpp"
+#include "sim/simulator.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+TEST(ControllerFactory, RobotCalibrationIsTheFiltersDefault) {
+  const sim::Simulator kirin(std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml");
+  RobotDescription robot = kirin.description();
+  Scenario sc;
+  sc.robot = robot.model_file;
+  sc.controller.name = "cmpc";
+  sc.estimator = "kf";
+  const locomotion::KinematicInertialSettings code;
+  {
+    const auto c = make_controller(sc, robot, sim::PayloadSpec{});
+    const auto& e = dynamic_cast<const control::CmpcController&>(*c).settings().locomotion.estimator;
+    EXPECT_EQ(e.kind, locomotion::EstimatorKind::kf);
+    EXPECT_EQ(e.kf.foot_stiffness, code.foot_stiffness);  // Kirin: no calibration, the code defaults
+    EXPECT_EQ(e.kf.meas_foot_height, code.meas_foot_height);
+  }
+  robot.estimator.foot_stiffness = 9.0e4;
+  robot.estimator.meas_foot_velocity = 0.05;
+  for (const std::string name : {"cmpc", "acql"}) {
+    sc.controller.name = name;
+    const auto c = make_controller(sc, robot, sim::PayloadSpec{});
+    const auto& e = name == "cmpc" ? dynamic_cast<const control::CmpcController&>(*c).settings().locomotion.estimator
+                                   : dynamic_cast<const control::AcqlController&>(*c).settings().locomotion.estimator;
+    EXPECT_EQ(e.kf.foot_stiffness, 9.0e4) << name;
+    EXPECT_EQ(e.kf.meas_foot_velocity, 0.05) << name;
+    EXPECT_EQ(e.kf.process_velocity, code.process_velocity) << name;  // not set: the code default
+  }
+}
