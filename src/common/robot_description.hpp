@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "common/estimator_calibration.hpp"
 #include "common/types.hpp"
 
 namespace pinnpc {
@@ -38,6 +39,8 @@ struct RobotDescription {
   // The robot's PINN (robot map `pinn`, absolute path): opi-pinnpc's model when a scenario names
   // none; "" when the map names none (then models/pinn/kirin-default.h5).
   std::string pinn_model;
+  // The filter's calibration for this robot (robot map `estimator:`; empty: the code defaults).
+  EstimatorCalibration estimator;
 };
 
 }  // namespace pinnpc
