@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "common/estimator_calibration.hpp"
 #include "common/types.hpp"
 
 namespace pinnpc {
@@ -35,6 +36,11 @@ struct RobotDescription {
   // The controllers' gain multipliers tuned on this robot (robot map `tuned_gains`): controller
   // variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc) → multiplier name → value.
   std::map<std::string, std::map<std::string, double>> tuned_gains;
+  // The robot's PINN (robot map `pinn`, absolute path): opi-pinnpc's model when a scenario names
+  // none; "" when the map names none (then models/pinn/kirin-default.h5).
+  std::string pinn_model;
+  // The filter's calibration for this robot (robot map `estimator:`; empty: the code defaults).
+  EstimatorCalibration estimator;
 };
 
 }  // namespace pinnpc
