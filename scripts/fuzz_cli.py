@@ -39,7 +39,6 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIMEOUT_S = 60
 TMP_NAME = re.compile(r"\.tmp[0-9]+")
-NON_FINITE_CSV = re.compile(r"(^|,)\s*[-+]?(nan|inf|infinity)\s*(,|$)", re.IGNORECASE | re.MULTILINE)
 NUMBER = re.compile(r"(?<![\w.])-?\d+(\.\d+)?([eE][-+]?\d+)?(?![\w.])")
 NASTY_NUMBERS = ["nan", ".nan", ".inf", "-.inf", "inf", "-1", "0", "1e308", "-1e308", "1e-320", "225.0001",
                  "99999999999", "-0", "0x10", "1_000", "3.", "abc", '""', "[1, 2]", "{a: 1}", "~", "true"]
@@ -380,9 +379,16 @@ def non_finite_in(path):
         except ValueError as e:
             return f"{e} in {path}"
     elif path.endswith(".csv"):
-        m = NON_FINITE_CSV.search(text)
-        if m:
-            return f"{m.group(0).strip(',')} in {path}"
+        # NaN never; an infinity only where the format documents one (identification.csv's `e`:
+        # inf until a window has passed, docs/ident.md).
+        lines = text.splitlines()
+        header = lines[0].split(",") if lines else []
+        allowed = {"e"} if os.path.basename(path) == "identification.csv" else set()
+        for row in lines[1:]:
+            for name, cell in zip(header, row.split(",")):
+                v = cell.strip().lower()
+                if v in ("nan", "-nan", "+nan") or (v in ("inf", "-inf", "+inf", "infinity") and name not in allowed):
+                    return f"{cell} ({name}) in {path}"
     return None
 
 

@@ -72,7 +72,13 @@ std::vector<TrotCase> scaled(const std::vector<KirinCase>& kirin, const CaseScal
   return out;
 }
 
-std::string num(double v) { return format_value(v, 10); }
+// v with `digits` significant digits (common/error.hpp's format_value prints the round-trip form).
+std::string num(double v, int digits = 10) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
 
 }  // namespace
 
@@ -96,7 +102,7 @@ const std::vector<Variant>& variants() {
 std::string point_key(const std::map<std::string, double>& gains) {
   if (gains.empty()) return "defaults";
   std::string s;
-  for (const auto& [k, v] : gains) s += (s.empty() ? "" : "_") + k + format_value(v, 4);
+  for (const auto& [k, v] : gains) s += (s.empty() ? "" : "_") + k + num(v, 4);
   return s;
 }
 

@@ -330,6 +330,12 @@ struct Simulator::Impl {
     if (!m) fail(std::string("MuJoCo could not load the model") + (terrain->spec().flat() ? "" : " with the terrain") +
                  ": " + err);
     if (!terrain->spec().flat()) fill_hfield();
+    // MuJoCo accepts any number in <option>: a NaN or an infinity there makes the first step diverge.
+    const mjOption& o = m->opt;
+    const double opts[] = {o.timestep, o.impratio, o.tolerance, o.gravity[0], o.gravity[1], o.gravity[2],
+                           o.density, o.viscosity, o.wind[0], o.wind[1], o.wind[2], o.o_margin};
+    for (const double v : opts)
+      if (!std::isfinite(v)) throw InputError(path, "option", "expected finite simulation options, got " + fmt(v));
     d = mj_makeData(m);
     if (!settings.clamp_torques) m->opt.disableflags |= mjDSBL_CLAMPCTRL;
 
