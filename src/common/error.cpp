@@ -1,7 +1,9 @@
 #include "common/error.hpp"
 
-#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 namespace pinnpc {
 
@@ -67,8 +69,11 @@ std::string format_value(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char b[32];
-  const auto [end, ec] = std::to_chars(b, b + sizeof b, v);  // shortest round-trip form
-  return ec == std::errc() ? std::string(b, end) : std::string("?");
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
 }
 
 void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got) {
