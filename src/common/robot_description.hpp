@@ -23,7 +23,12 @@ struct RobotDescription {
   Vec3 com_B = Vec3::Zero();            // m, whole-robot CoM at standing, torso frame
   std::array<Vec3, kNumLegs> hip_B = zero_per_leg<Vec3>();   // m, HAA joint origin in torso frame
   std::array<Vec3, kNumLegs> foot_B = zero_per_leg<Vec3>();  // m, foot sphere centre at q_stand, torso frame
-  double stand_height = 0.38;           // m, base (torso origin) height when standing
+  double stand_height = 0.38;           // m, base (torso origin) height when standing (feet on the floor)
+  // m, signed: the lowest foot sphere's bottom above the floor (the plane z = 0) in the MJCF's
+  // standing keyframe as written (negative: below it). Beyond sim::kKeyframeClearanceTolerance
+  // the simulator stands the robot on its feet instead (keyframe_height_shift) and says so.
+  double keyframe_foot_clearance = 0.0;
+  double keyframe_height_shift = 0.0;   // m, added to the keyframe's base height (0: the keyframe as written)
   double foot_radius = 0.0;             // m
   Vec12 q_stand = Vec12::Zero();        // standing joint posture (rad | m)
   Vec12 q_min = Vec12::Zero();          // joint range lower limits

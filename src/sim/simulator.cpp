@@ -8,9 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string_view>
 
@@ -174,6 +178,7 @@ struct Simulator::Impl {
   std::normal_distribution<double> normal{0.0, 1.0};
   std::vector<mjtNum> jacp;                     // 3 × nv, row-major, for mj_jac
   std::array<Vec3, kNumLegs> F_contact_W = zero_per_leg<Vec3>();  // N, from the last constraint solve
+  std::array<double, kNumLegs> Fn_contact{};                      // N, its normal components (≥ 0)
   RobotMeasurement meas;
 
   ~Impl() {
@@ -371,7 +376,14 @@ struct Simulator::Impl {
       desc.hip_B[l] = R_WB.transpose() * (Vec3(d->xanchor + 3 * jnt_id[l * kJointsPerLeg]) - p_WB);
       desc.foot_B[l] = R_WB.transpose() * (Vec3(d->geom_xpos + 3 * foot_geom[l]) - p_WB);
     }
-    desc.stand_height = key[2];
+    // The keyframe's lowest foot against the floor plane z = 0 (the base level at the keyframe's height).
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < kNumLegs; ++l)
+      lowest = std::min(lowest, d->geom_xpos[3 * foot_geom[l] + 2] - m->geom_size[3 * foot_geom[l]]);
+    desc.keyframe_foot_clearance = lowest;
+    desc.keyframe_height_shift = std::abs(lowest) > kKeyframeClearanceTolerance ? -lowest : 0.0;
+    if (desc.keyframe_height_shift != 0.0) report_keyframe_shift(lowest, key[2]);
+    desc.stand_height = key[2] + desc.keyframe_height_shift;
     desc.foot_radius = m->geom_size[3 * foot_geom[0]];
     for (int k = 0; k < kNumJoints; ++k) {
       desc.q_stand(k) = key[qpos_adr[k]];
@@ -386,6 +398,20 @@ struct Simulator::Impl {
     desc.payload_box = map.payload_box.value_or(default_payload_box_size());
     desc.tuned_gains = map.tuned_gains;
     desc.estimator = map.estimator;
+  }
+
+  // One line on stderr per model file and process: the keyframe was off and is corrected.
+  void report_keyframe_shift(double clearance, double key_height) const {
+    static std::mutex mutex;
+    static std::set<std::string> reported;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!reported.insert(path).second) return;
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(1) << "pinnpc: " << path << ": keyframe '" << map.keyframe
+         << "' puts the lowest foot " << std::abs(clearance) * 1e3 << " mm " << (clearance < 0.0 ? "below" : "above")
+         << " the floor; standing the robot on its feet: base height " << std::setprecision(4) << key_height << " → "
+         << key_height - clearance << " m\n";
+    std::cerr << line.str();
   }
 
   int foot_of_contact(const mjContact& c, bool& foot_is_geom1) const {
@@ -405,6 +431,7 @@ struct Simulator::Impl {
   // Contact forces of the ground on each foot from the constraint solve in d (world, N).
   void collect_contact_forces() {
     for (auto& f : F_contact_W) f.setZero();
+    Fn_contact.fill(0.0);
     for (int i = 0; i < d->ncon; ++i) {
       bool foot_first = false;
       const int l = foot_of_contact(d->contact[i], foot_first);
@@ -415,6 +442,7 @@ struct Simulator::Impl {
       const mjtNum* fr = d->contact[i].frame;
       const Vec3 f_W = f6[0] * Vec3(fr) + f6[1] * Vec3(fr + 3) + f6[2] * Vec3(fr + 6);
       F_contact_W[l] += foot_first ? Vec3(-f_W) : f_W;
+      Fn_contact[l] += f6[0];
     }
   }
 
@@ -572,6 +600,7 @@ struct Simulator::Impl {
     mju_copy(d->qpos, key, m->nq);
     d->qpos[0] = xy.x();
     d->qpos[1] = xy.y();
+    d->qpos[2] += desc.keyframe_height_shift;  // 0 unless the keyframe was off the floor
     d->qpos[3] = std::cos(0.5 * yaw);
     d->qpos[4] = 0.0;
     d->qpos[5] = 0.0;
@@ -716,6 +745,20 @@ double Simulator::max_foot_penetration() const {
     if (s.foot_of_contact(s.d->contact[i], foot_first) >= 0) depth = std::max(depth, -s.d->contact[i].dist);
   }
   return depth;
+}
+
+std::array<FootContactTruth, kNumLegs> Simulator::foot_contacts() const {
+  const Impl& s = *impl_;
+  std::array<FootContactTruth, kNumLegs> out{};
+  for (int i = 0; i < s.d->ncon; ++i) {
+    bool foot_first = false;
+    const int l = s.foot_of_contact(s.d->contact[i], foot_first);
+    if (l < 0) continue;
+    out[l].touching = true;
+    out[l].penetration_m = std::max(out[l].penetration_m, -s.d->contact[i].dist);
+  }
+  for (int l = 0; l < kNumLegs; ++l) out[l].normal_force_N = std::max(s.Fn_contact[l], 0.0);
+  return out;
 }
 
 const Terrain& Simulator::terrain() const { return *impl_->terrain; }

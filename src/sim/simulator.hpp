@@ -98,6 +98,20 @@ struct Momentum {
   Vec3 angular_W = Vec3::Zero();  // kg·m²/s, about the whole-robot CoM
 };
 
+// m: a standing keyframe whose lowest foot sphere is further than this above or below the floor
+// (plane z = 0) is corrected at load: the base height is shifted to put that foot on the floor
+// (RobotDescription::keyframe_height_shift; one line on stderr per model and process). 100× the
+// feet's error from keyframe joint angles rounded to 6 digits; Kirin's keyframe is 4e-8 m off.
+inline constexpr double kKeyframeClearanceTolerance = 1e-4;
+
+// The floor's contact with one foot, from the simulator (truth, not a sensor: a survey of the
+// robot's contact model reads it; controllers never do).
+struct FootContactTruth {
+  bool touching = false;        // the foot sphere has at least one contact with the floor
+  double penetration_m = 0.0;   // m, ≥ 0: depth of the foot's deepest contact (MuJoCo's −dist), 0 if none
+  double normal_force_N = 0.0;  // N, ≥ 0: the floor's force on the foot along the contact normal(s)
+};
+
 class Simulator {
  public:
   // Loads the MJCF (each Simulator owns its own mjModel/mjData: payload edits change the
@@ -123,7 +137,8 @@ class Simulator {
   const PayloadSpec& payload() const;  // the truth currently in the simulation
 
   // Standing pose of the "stand" keyframe: base at (xy, stand height), level, heading `yaw`
-  // (rad), joints at q_stand, feet touching the floor, zero velocity, t = 0, no applied
+  // (rad), joints at q_stand, feet touching the floor (a keyframe off by more than
+  // kKeyframeClearanceTolerance is shifted: RobotDescription::keyframe_height_shift), zero velocity, t = 0, no applied
   // forces. Keeps the current payload; re-arms all events and re-seeds the sensor noise.
   void reset_standing(double yaw, const Eigen::Vector2d& xy = Eigen::Vector2d::Zero());
 
@@ -153,6 +168,11 @@ class Simulator {
   // m, max over the current foot–floor contacts of the penetration depth (0 if none), at the
   // last position evaluation (measure(), reset, set_state, set_payload).
   double max_foot_penetration() const;
+  // Per leg (LF, RF, LH, RH): the contacts of the last position evaluation (penetration; after
+  // step(): those the step's constraint solve used) and the normal force of the last constraint
+  // solve (after step(); after reset / set_state / set_payload: a static evaluation). Read right
+  // after step() both belong to the same solve.
+  std::array<FootContactTruth, kNumLegs> foot_contacts() const;
   // The ground the simulator was built with, and its height (m) at world (x, y): 0 on flat
   // ground; the terrain's height map otherwise (Terrain::height, allocation-free). The fall
   // check measures the base height above it.

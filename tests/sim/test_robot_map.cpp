@@ -313,3 +313,39 @@ TEST(RobotMap, SavedMapReadsBackEqual) {
   EXPECT_EQ(read(path), before);
 }
 
+// The standing keyframe: the shipped robots' feet are on the floor as written (nothing is
+// corrected); a keyframe 17.8 mm too low or 12 mm too high is corrected at load, said on stderr
+// once, and every reset stands the robot on its feet.
+TEST(RobotMap, KeyframeOffTheFloorIsPutOnTheFeet) {
+  for (const char* robot : {"kirin/kirin.xml", "kirin-light/kirin-light.xml", "revolute/revolute.xml", "go-class/go-class.xml"}) {
+    const RobotDescription d = Simulator(kModels + robot).description();
+    EXPECT_LT(std::abs(d.keyframe_foot_clearance), 1e-6) << robot;  // measured: |gap| ≤ 4e-8 m
+    EXPECT_EQ(d.keyframe_height_shift, 0.0) << robot;
+  }
+  Scratch tmp;
+  const std::string xml = read(kModels + "go-class/go-class.xml");
+  const std::string height = "0 0 0.284806 1 0 0 0";
+  ASSERT_NE(xml.find(height), std::string::npos);
+  tmp.write("low.robot.yaml", read(kModels + "go-class/go-class.robot.yaml"));
+  tmp.write("high.robot.yaml", read(kModels + "go-class/go-class.robot.yaml"));
+  for (const auto& [name, z, clearance] : {std::tuple{"low", "0.267006", -0.0178}, std::tuple{"high", "0.296806", 0.012}}) {
+    const std::string path = tmp.write(std::string(name) + ".xml", replace_all(xml, height, std::string("0 0 ") + z + " 1 0 0 0"));
+    testing::internal::CaptureStderr();
+    Simulator sim(path);
+    Simulator again(path);
+    const std::string said = testing::internal::GetCapturedStderr();
+    const RobotDescription& d = sim.description();
+    EXPECT_NEAR(d.keyframe_foot_clearance, clearance, 2e-6) << name;
+    EXPECT_NEAR(d.keyframe_height_shift, -clearance, 2e-6) << name;
+    EXPECT_NEAR(d.stand_height, 0.284806, 2e-6) << name;
+    EXPECT_NE(said.find(path + ": keyframe 'home' puts the lowest foot " + (clearance < 0 ? "17.8 mm below" : "12.0 mm above")),
+              std::string::npos) << said;
+    EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 1) << said;  // once per model and process
+    sim.reset_standing(0.7, Eigen::Vector2d(1.0, -2.0));
+    const RobotMeasurement& m = sim.measure();
+    double lowest = 1.0;
+    for (int l = 0; l < kNumLegs; ++l) lowest = std::min(lowest, m.p_WF[l].z() - d.foot_radius);
+    EXPECT_NEAR(lowest, 0.0, 1e-9) << name;
+    EXPECT_NEAR(m.p_WB.z(), d.stand_height, 1e-12) << name;
+  }
+}
