@@ -9,3 +9,5 @@ target_link_libraries(pinnpc_experiments PUBLIC pinnpc_common pinnpc_sim pinnpc_
 target_sources(pinnpc_experiments PRIVATE datagen_config.cpp datagen_draw.cpp datagen_episode.cpp datagen_pool.cpp
                                           datagen_merge.cpp datagen_check.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_pinn)
+# A new robot measured and its estimator calibrated (pinnpc adopt's first steps; docs/robots.md).
+target_sources(pinnpc_experiments PRIVATE robot_survey.cpp robot_survey_calibration.cpp)

@@ -1,0 +1,103 @@
+// survey_robot and calibrate_estimator (experiments/robot_survey.hpp) on Kirin (hard feet, the
+// hand calibration of docs/estimator.md) and the go-class robot (soft feet, revolute knees).
+// Bounds are the measured figures with the margins stated beside them (docs/estimator.md
+// "Calibration on another robot" has the measurements and their commands).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "common/error.hpp"
+#include "experiments/robot_survey.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+const std::string kModels = std::string(PINNPC_SOURCE_DIR) + "/models/";
+}  // namespace
+
+// go-class (measured: penetration 17.6 mm unloaded, 22.9 mm with the 26 kg bound; the calves
+// the least headroom, 0.54; stands at most 60.1 kg, stopped by the RL calf motor).
+TEST(RobotSurvey, GoClassIsMeasured) {
+  const RobotSurvey s = survey_robot(kModels + "go-class/go-class.xml");
+  std::printf("%s\n", s.to_json().dump().c_str());
+  EXPECT_NEAR(s.mass_kg, 12.984, 1e-9);  // 5.204 + 4 × (0.68 + 1.009 + 0.256)
+  EXPECT_NEAR(s.leg_mass_kg, 1.945, 1e-9);
+  EXPECT_EQ(s.knee, "revolute");
+  EXPECT_FALSE(s.keyframe_corrected);
+  EXPECT_LT(std::abs(s.keyframe_foot_clearance_m), 1e-6);
+  EXPECT_DOUBLE_EQ(s.payload_bound_kg, 26.0);
+  // soft feet: tens of mm under load (± 25 % of the measured), softer per newton as they sink
+  EXPECT_NEAR(s.penetration_unloaded_m, 0.0176, 0.25 * 0.0176);
+  EXPECT_NEAR(s.penetration_at_bound_m, 0.0229, 0.25 * 0.0229);
+  EXPECT_GT(s.contact_stiffness_tangent_N_per_m, 2.0 * s.contact_stiffness_secant_N_per_m);
+  // standing with the bound: the weight on the feet, the calves the most loaded joints
+  EXPECT_NEAR(4.0 * s.normal_force_at_bound_N, (12.984 + 26.0) * 9.81, 0.01 * (12.984 + 26.0) * 9.81);
+  EXPECT_TRUE(s.bound_standable);
+  EXPECT_NEAR(s.min_headroom, 0.54, 0.05);
+  EXPECT_NE(s.min_headroom_joint.find("calf"), std::string::npos) << s.min_headroom_joint;
+  // the largest standing payload: above the bound, found (not the search's cap), to 5 % of the bound
+  EXPECT_GT(s.max_standing_payload_kg, 26.0);
+  EXPECT_LT(s.max_standing_payload_kg, 3.0 * 26.0);
+  EXPECT_NE(s.max_standing_payload_limit.find("effort limit of"), std::string::npos) << s.max_standing_payload_limit;
+}
+
+// Kirin: hard feet (≈ 1 mm), its bound 225 kg within the motors.
+TEST(RobotSurvey, KirinIsMeasured) {
+  SurveyOptions o;
+  o.search_factor = 1.0;  // the ladder only
+  const RobotSurvey s = survey_robot(kModels + "kirin/kirin.xml", o);
+  EXPECT_EQ(s.knee, "prismatic");
+  EXPECT_LT(s.penetration_at_bound_m, 0.003);  // docs/robot.md: < 3 mm under 275 kg
+  EXPECT_TRUE(s.bound_standable);
+  EXPECT_GT(s.min_headroom, 0.6);  // docs/robot.md: at most 26 % of any limit with 225 kg centred
+  EXPECT_DOUBLE_EQ(s.max_standing_payload_kg, 225.0);
+  EXPECT_EQ(s.max_standing_payload_limit, "none within 225 kg");
+}
+
+TEST(RobotSurvey, OptionsAreValidated) {
+  SurveyOptions o;
+  o.stand_time = 0.2;
+  try {
+    o.validate();
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("survey options: stand_time: expected a time > average_time s, got 0.2"),
+              std::string::npos) << e.what();
+  }
+  EstimatorCalibrationOptions c;
+  c.search_factor = 1.0;
+  EXPECT_THROW(c.validate(), InputError);
+}
+
+// Kirin: the proportional fit is the hand calibration of docs/estimator.md (4.1e5 N/m from
+// per-run F/δ of 3.6–4.2e5: ± 10 %; measured 3.95e5, runs 3.57e5 and 4.14e5), the affine one
+// its 0.30–0.43 mm + 1.5–1.9 µm/N (measured 0.36 mm + 1.59 µm/N, chosen by the replay), and the
+// calibrated filter is no worse than the hand-calibrated one on the held-out run (measured
+// 0.233 against 0.241 mm, 1.21 against 1.23 mm/s; 2 % margin).
+TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
+  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "kirin/kirin.xml");
+  std::printf("%s\n", r.to_json().dump().c_str());
+  EXPECT_NEAR(r.proportional_stiffness_N_per_m, 4.1e5, 0.1 * 4.1e5);
+  for (const double k : r.run_stiffness_N_per_m) EXPECT_NEAR(k, 3.9e5, 0.1 * 3.9e5);
+  EXPECT_GT(r.affine_offset_m, 0.0002);
+  EXPECT_LT(r.affine_offset_m, 0.0005);
+  EXPECT_NEAR(1e6 / r.affine_stiffness_N_per_m, 1.7, 0.3);  // µm/N
+  EXPECT_NEAR(*r.calibration.rolling_compression_fraction, 0.5, 0.1);
+  EXPECT_LE(r.holdout_after.position_rmse_m, 1.02 * r.holdout_before.position_rmse_m);
+  EXPECT_LE(r.holdout_after.velocity_rmse_mps, 1.02 * r.holdout_before.velocity_rmse_mps);
+}
+
+// go-class: with Kirin's constants the filter reads the base 24 mm high (the feet sink ≈ 23 mm);
+// calibrated, on the held-out run: position 24.7 → 5.1 mm, velocity 27.7 → 6.0 mm/s, height
+// bias 24.2 → 2.1 mm (measured factors 4.8, 4.6, 11; asserted ≥ 3, 3, 6).
+TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
+  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml");
+  std::printf("%s\n", r.to_json().dump().c_str());
+  EXPECT_GT(r.holdout_before.height_bias_m, 0.015);
+  EXPECT_GT(r.holdout_before.position_rmse_m, 3.0 * r.holdout_after.position_rmse_m);
+  EXPECT_GT(r.holdout_before.velocity_rmse_mps, 3.0 * r.holdout_after.velocity_rmse_mps);
+  EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 6.0 * std::abs(r.holdout_after.height_bias_m));
+  EXPECT_NEAR(r.holdout_after.forward_speed_ratio, 1.0, 0.03);
+  for (const auto& f : kEstimatorCalibrationFields) EXPECT_TRUE((r.calibration.*f.member).has_value()) << f.name;
+}
