@@ -43,6 +43,7 @@ void LegController::reset() noexcept {
   mode_.fill(LegMode::stance);
   for (auto& t : target_) t.setZero();
   for (auto& t : late_origin_) t.setZero();
+  effort_ratio_.setZero();
   late_t0_.fill(0.0);
 }
 
@@ -84,6 +85,11 @@ void LegController::update_mode(int leg, const RobotMeasurement& m, const LegCom
   }
 }
 
+void LegController::stance_effort_map(const RobotMeasurement& m, int leg, Mat3& M, Vec3& tau_0) const noexcept {
+  M = -m.J_F[leg].transpose();
+  tau_0 = -settings_.joint_damping.cwiseProduct(m.qd.segment<3>(kJointsPerLeg * leg));
+}
+
 void LegController::step(const RobotMeasurement& m, const LegCommands& cmd, Vec12& tau) noexcept {
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const LegCommand& c = cmd[leg];
@@ -91,7 +97,10 @@ void LegController::step(const RobotMeasurement& m, const LegCommands& cmd, Vec1
     const Mat3& J = m.J_F[leg];
     Vec3 tau_leg;
     if (bears_load(mode_[leg])) {
-      tau_leg = -J.transpose() * c.F;
+      Mat3 M;
+      Vec3 tau_0;
+      stance_effort_map(m, leg, M, tau_0);
+      tau_leg = M * c.F + tau_0;
     } else {
       Vec3 v_des = c.v_des, a_des = c.a_des;
       if (mode_[leg] == LegMode::swing) {
@@ -106,10 +115,10 @@ void LegController::step(const RobotMeasurement& m, const LegCommands& cmd, Vec1
       const Vec3 F_foot = settings_.kp_swing.cwiseProduct(target_[leg] - m.p_WF[leg]) +
                           settings_.kd_swing.cwiseProduct(v_des - m.v_WF[leg]) +
                           settings_.ff_mass * (a_des + Vec3(0.0, 0.0, kGravity));
-      tau_leg = J.transpose() * F_foot;
+      tau_leg = J.transpose() * F_foot - settings_.joint_damping.cwiseProduct(m.qd.segment<3>(kJointsPerLeg * leg));
     }
-    tau_leg -= settings_.joint_damping.cwiseProduct(m.qd.segment<3>(kJointsPerLeg * leg));
     const Vec3 lim = effort_limit_.segment<3>(kJointsPerLeg * leg);
+    effort_ratio_.segment<3>(kJointsPerLeg * leg) = tau_leg.cwiseAbs().cwiseQuotient(lim);
     tau.segment<3>(kJointsPerLeg * leg) = tau_leg.cwiseMax(-lim).cwiseMin(lim);
   }
 }

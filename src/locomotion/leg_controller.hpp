@@ -6,6 +6,9 @@
 //   stance:  τ = −Jᵀ F            F: force of the ground on the robot, world, N (binding sign)
 //   swing:   τ = Jᵀ (Kp (p_des − p) + Kd (v_des − v) + m_ff (a_des + g e_z))
 //   all:     τ −= D q̇ (optional joint damping), then |τ_j| ≤ effort_limit_j
+// The stance law is affine in F, τ_leg = M F + τ_0 with M = −Jᵀ and τ_0 = −D q̇_leg
+// (stance_effort_map): the controllers bound their stance forces with it (docs/mpc.md "Motor
+// limits"), and effort_ratio() reports what the last step() asked of each motor before the clip.
 //
 // Touchdown logic (per leg, from the plan and the foot's contact flag):
 //   stance  → swing            when the plan switches to swing (lift-off; the flag is ignored
@@ -78,6 +81,17 @@ class LegController {
   // Allocation-free, never throws.
   void step(const RobotMeasurement& m, const LegCommands& cmd, Vec12& tau) noexcept;
 
+  // The stance law of `leg` at the measurement m as an affine map of its foot force F (N, world,
+  // on the robot): τ_leg = M F + tau_0 before the effort clip, with M = −J_F,legᵀ (3×3; m for
+  // the hinges' rows, dimensionless for a slide's) and tau_0 = −D q̇_leg (N·m | N). step() applies
+  // exactly this to a load-bearing leg. Allocation-free, never throws.
+  void stance_effort_map(const RobotMeasurement& m, int leg, Mat3& M, Vec3& tau_0) const noexcept;
+  // |τ_j| limits (12, N·m | N) the efforts are clipped to.
+  const Vec12& effort_limit() const noexcept { return effort_limit_; }
+  // Per joint (12, order of q): |τ_j| of the last step() before the clip over effort_limit_j
+  // (> 1: the command was clipped, by that factor). Zero before the first step().
+  const Vec12& effort_ratio() const noexcept { return effort_ratio_; }
+
   LegMode mode(int leg) const noexcept { return mode_[leg]; }
   const std::array<LegMode, kNumLegs>& modes() const noexcept { return mode_; }
   // Per leg: applies the stance law this tick (stance or early touchdown).
@@ -91,6 +105,7 @@ class LegController {
 
   LegControllerSettings settings_;
   Vec12 effort_limit_ = Vec12::Zero();
+  Vec12 effort_ratio_ = Vec12::Zero();        // |τ| demanded / effort_limit, last step()
   std::array<LegMode, kNumLegs> mode_{};
   std::array<Vec3, kNumLegs> target_{};       // PD target of this tick
   std::array<Vec3, kNumLegs> late_origin_{};  // last swing target before a late touchdown

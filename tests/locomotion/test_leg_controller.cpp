@@ -253,3 +253,47 @@ TEST(LegController, ValidateNamesTheField) {
   lim[4] = 0.0;
   EXPECT_THROW(LegController({}, lim), InputError);
 }
+
+// The stance law as the force QPs see it (stance_effort_map): τ = M F + τ0 with M = −Jᵀ and
+// τ0 = −D q̇, exactly what step() applies; a force whose effort row sits at a motor's limit gives
+// that joint exactly the limit (unclipped, effort_ratio 1), and 10 % more is clipped (ratio 1.1).
+TEST(LegController, StanceEffortMapIsTheStanceLawAndMeetsTheLimit) {
+  LegControllerSettings st;
+  st.joint_damping = Vec3(0.5, 0.8, 2.0);
+  const Vec12 limits = (Vec12() << 30, 40, 50, 31, 41, 51, 32, 42, 52, 33, 43, 53).finished();
+  LegController lc(st, limits);
+  RobotMeasurement m = test::zero_measurement();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int leg = 0; leg < kNumLegs; ++leg) m.J_F[leg] = random_jacobian(rng);
+  for (int j = 0; j < kNumJoints; ++j) m.qd[j] = u(rng);
+  LegCommands cmd = all_stance();
+  for (int leg = 0; leg < kNumLegs; ++leg) cmd[leg].F = Vec3(10.0 * u(rng), 10.0 * u(rng), 60.0 + leg);
+  Vec12 tau;
+  lc.step(m, cmd, tau);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Mat3 M;
+    Vec3 tau_0;
+    lc.stance_effort_map(m, leg, M, tau_0);
+    EXPECT_EQ((M + m.J_F[leg].transpose()).cwiseAbs().maxCoeff(), 0.0) << "M = −Jᵀ exactly, leg " << leg;
+    EXPECT_LT((tau_0 + st.joint_damping.cwiseProduct(m.qd.segment<3>(3 * leg))).norm(), 1e-15);
+    const Vec3 want = M * cmd[leg].F + tau_0;
+    ASSERT_LT(want.cwiseAbs().cwiseQuotient(limits.segment<3>(3 * leg)).maxCoeff(), 1.0) << "inside the limits";
+    EXPECT_LT((tau.segment<3>(3 * leg) - want).norm(), 1e-12) << leg;
+    EXPECT_LT((lc.effort_ratio().segment<3>(3 * leg) - want.cwiseAbs().cwiseQuotient(limits.segment<3>(3 * leg))).norm(),
+              1e-12);
+  }
+  // Leg 2, joint HFE: scale F so that M F + τ0 reaches +limit on that joint (the effort row's bound).
+  for (const double over : {1.0, 1.1}) {
+    Mat3 M;
+    Vec3 tau_0;
+    lc.stance_effort_map(m, 2, M, tau_0);
+    const Vec3 F0 = cmd[2].F;
+    const double s = (over * limits[7] - tau_0[1]) / M.row(1).dot(F0);
+    LegCommands c = cmd;
+    c[2].F = s * F0;
+    lc.step(m, c, tau);
+    EXPECT_NEAR(lc.effort_ratio()[7], over, 1e-12);
+    EXPECT_NEAR(std::abs(tau[7]), limits[7], 1e-12) << "at the bound: the limit; beyond: clipped to it";
+  }
+}
