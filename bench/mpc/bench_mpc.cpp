@@ -13,6 +13,9 @@
 // (Mpc::step_times(): medians of the predictor's linearization, of writing the QP data, of the
 // QP's data update — equilibration and KKT factorization — and of its ADMM solve), the mean
 // QP iterations and the mean KKT factorizations per step (data update + ρ updates).
+// range(2): MpcSettings::effort_steps, the steps with the motors' effort rows (Kirin-like legs
+// and limits, inactive: synthetic_loop.hpp) — all (kMaxHorizon, the default), the first only,
+// none (the problem before the rows).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -38,7 +41,8 @@ double thread_cpu_s() {
 
 void BM_MpcStep(benchmark::State& state) {
   const double payload = static_cast<double>(state.range(0));
-  const MpcSettings s;
+  MpcSettings s;
+  s.effort_steps = static_cast<int>(state.range(2));
   SyntheticLoop loop(s, make_predictor(static_cast<int>(state.range(1))), payload);
   const Mpc& mpc = loop.mpc();
   state.SetLabel(loop.predictor().name());
@@ -91,13 +95,17 @@ void BM_MpcStep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_MpcStep)
-    ->Args({0, 0})
-    ->Args({100, 0})
-    ->Args({50, 1})
-    ->Args({50, 2})
-    ->Args({50, 3})
-    ->Args({50, 4})
-    ->Args({50, 5})
+    ->Args({0, 0, kMaxHorizon})
+    ->Args({100, 0, kMaxHorizon})
+    ->Args({50, 1, kMaxHorizon})
+    ->Args({50, 2, kMaxHorizon})
+    ->Args({50, 3, kMaxHorizon})
+    ->Args({50, 4, kMaxHorizon})
+    ->Args({50, 5, kMaxHorizon})
+    ->Args({100, 0, 1})
+    ->Args({50, 2, 1})
+    ->Args({100, 0, 0})
+    ->Args({50, 2, 0})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);

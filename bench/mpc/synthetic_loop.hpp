@@ -53,6 +53,18 @@ inline void build_horizon(mpc::HorizonData& d, int N, double dt, double t, const
       d.r_c[k].segment<3>(3 * leg) = foot - base;
     }
   }
+  // The effort rows of a Kirin-like leg standing under its hip (HAA about x, HFE about y, the
+  // KFE slide along the leg; 350, 350, 3500 N·m | N): inactive in this trot, as on Kirin.
+  const Vec3 r_leg(0.0, 0.0, -kHeight);
+  Mat3 J_B;
+  J_B.col(0) = Vec3::UnitX().cross(r_leg);
+  J_B.col(1) = Vec3::UnitY().cross(r_leg);
+  J_B.col(2) = r_leg.normalized();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    d.efforts.M[leg] = -(Rz * J_B).transpose();
+    d.efforts.tau_max.segment<3>(3 * leg) = Vec3(350.0, 350.0, 3500.0);
+  }
+  d.efforts.tau_0.setZero();
 }
 
 // 0: convex SRB (cmpc), 1: SRB-RK4, 2: PINN — the shipped default model (residual form) with

@@ -30,6 +30,11 @@ int value_index(const qp::SparseMatrix& M, int r, int c) {
   return static_cast<int>(it - inner);
 }
 
+// The effort rows are written in units of the motor's limit: row (M F)_j / τ_max,j (1 for a free row).
+double effort_scale(const LegEffortLimits& e, int q) {
+  return e.tau_max[q] < qp::kInfinity ? 1.0 / e.tau_max[q] : 1.0;
+}
+
 }  // namespace
 
 std::string_view mpc_status_name(MpcStatus s) {
@@ -51,7 +56,8 @@ Mpc::Mpc(const MpcSettings& settings, std::shared_ptr<const Predictor> predictor
   if (!predictor_) throw InputError("mpc", "predictor", "expected a predictor, got none");
   N_ = settings_.horizon;
   n_ = 24 * N_;
-  m_ = 44 * N_ + (settings_.state_bounds ? 12 * N_ : 0);
+  E_ = std::min(settings_.effort_steps, N_);
+  m_ = 44 * N_ + (settings_.state_bounds ? 12 * N_ : 0) + 12 * E_;
   structure_ = predictor_->structure();
   models_.assign(N_, AffineModel{});
   x_bar_.assign(N_, State::Zero());
@@ -125,6 +131,10 @@ void Mpc::build_pattern() {
   if (s.state_bounds)
     for (int i = 1; i <= N; ++i)
       for (int c = 0; c < 12; ++c) at.emplace_back(state_row(i) + c, x_index(i) + c, 1.0);
+  for (int k = 0; k < E_; ++k)  // M_leg per foot and step: 3 rows × the foot's 3 force columns
+      for (int leg = 0; leg < kNumLegs; ++leg)
+        for (int j = 0; j < 3; ++j)
+          for (int a = 0; a < 3; ++a) at.emplace_back(effort_row(k, leg) + j, u_index(k) + 3 * leg + a, 0.0);
   A_.resize(m_, n_);
   A_.setFromTriplets(at.begin(), at.end());
   A_.makeCompressed();
@@ -137,6 +147,12 @@ void Mpc::build_pattern() {
       for (const auto& [r, c] : a_entries_) a_value_.push_back(value_index(A_, row + r, x_index(k) + c));
     for (const auto& [r, c] : b_entries_) b_value_.push_back(value_index(A_, row + r, u_index(k) + c));
   }
+  effort_value_.clear();
+  for (int k = 0; k < E_; ++k)
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 3; ++a)
+          effort_value_.push_back(value_index(A_, effort_row(k, leg) + j, u_index(k) + 3 * leg + a));
 
   // Set up with the predictor's model of neutral data (all feet in stance under the base) so
   // that the first equilibration sees representative magnitudes; solve() rewrites everything.
@@ -147,6 +163,7 @@ void Mpc::build_pattern() {
   for (int k = 0; k < N; ++k) predictor_->linearize(data_, k, s.dt, State::Zero(), Input::Zero(), models_[k]);
   fill_bounds_and_cost(State::Zero(), Input::Zero());
   write_model_values();
+  write_effort_values();
   solver_.setup(P_, q_, A_, l_, u_, s.qp);
 }
 
@@ -159,6 +176,21 @@ void Mpc::write_model_values() noexcept {
       for (int e = 0; e < nA; ++e) v[a_value_[(k - 1) * nA + e]] = -mk.A(a_entries_[e].first, a_entries_[e].second);
     for (int e = 0; e < nB; ++e) v[b_value_[k * nB + e]] = -kForceUnit * mk.B(b_entries_[e].first, b_entries_[e].second);
   }
+}
+
+void Mpc::write_effort_values() noexcept {
+  // Row j of leg l, step k: (M_l F_l)_j / τ_max,j = kForceUnit Σ_a M_l(j, a) ũ_a / τ_max,j (the
+  // same maps every step).
+  double* v = A_.valuePtr();
+  int e = 0;
+  for (int k = 0; k < E_; ++k)
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Mat3& M = data_.efforts.M[leg];
+      for (int j = 0; j < 3; ++j) {
+        const double w = kForceUnit * effort_scale(data_.efforts, 3 * leg + j);
+        for (int a = 0; a < 3; ++a) v[effort_value_[e++]] = w * M(j, a);
+      }
+    }
 }
 
 void Mpc::add_accel_disturbance(double dt) noexcept {
@@ -211,6 +243,17 @@ void Mpc::fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept {
         u_[row] = finite ? (shift + s.du_max[a]) / kForceUnit : inf;
       }
     }
+  // Effort rows: the motors' limits less the margin and τ0 in stance, ±(1 − ε) τ_max in swing.
+  for (int k = 0; k < E_; ++k)
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      for (int j = 0; j < 3; ++j)
+      {
+        const int r = effort_row(k, leg) + j;
+        effort_row_bounds(data_.efforts, s.effort_margin, leg, j, data_.stance[k][leg], l_[r], u_[r]);
+        const double w = effort_scale(data_.efforts, 3 * leg + j);
+        if (l_[r] > -inf) l_[r] *= w;
+        if (u_[r] < inf) u_[r] *= w;
+      }
   if (s.state_bounds)
     for (int i = 1; i <= N; ++i) {
       for (int c = 0; c < 12; ++c) {
@@ -249,6 +292,7 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   times_.linearize_ms = ms_between(t0, t1);
 
   write_model_values();
+  write_effort_values();
   fill_bounds_and_cost(x0, u_prev);
   times_.build_ms = ms_between(t1, Clock::now());
 

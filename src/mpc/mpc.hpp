@@ -12,6 +12,9 @@
 //                           f = 0 in swing (per the gait schedule)
 //        |Δu_j| ≤ du_max while the foot stays in stance (free across a contact switch)
 //        x_min ≤ x_i ≤ x_max                        (only if settings.state_bounds)
+//        per foot and step k < E = min(settings.effort_steps, N): |M_leg f + τ0|_j ≤ (1 − ε) τ_max,j,
+//                           j = HAA, HFE, KFE, with the maps of HorizonData::efforts held over
+//                           the horizon (the motors' limits, mpc/effort_limits.hpp)
 //
 // Variables z = [δx_1 … δx_N, ũ_0 … ũ_{N−1}] (n = 24 N) with δx_i = x_i − x_ref,i and
 // ũ_j = u_j / kForceUnit. In deviations the tracking cost has no linear term, so the solver's
@@ -20,7 +23,7 @@
 // the ADMM iteration. Δu is eliminated (Δu_j = u_j − u_{j−1}). The rows below are written in
 // x and u; in the QP each force column is multiplied by kForceUnit (A, P, q accordingly) and
 // force bounds divided by it.
-// Rows (m = 44 N, + 12 N with state bounds), in this order:
+// Rows (m = 44 N, + 12 N with state bounds, + 12 E effort rows), in this order:
 //   dynamics     12 N   row 12 k + i:       δx_{k+1} − A_k δx_k − B_k u_k
 //                                           = c_k + A_k x_ref,k − x_ref,k+1 (x_ref,0 := x_0)
 //   forces       20 N   row 12 N + 20 k + 5 leg + r, r = 0..4:
@@ -28,6 +31,12 @@
 //                       fz_min ≤ f_z ≤ fz_max (stance); every row = 0 (swing)
 //   rates        12 N   row 32 N + 12 j + c: u_j − u_{j−1} (u_0 for j = 0, bounds shifted by u_prev)
 //   states       12 N   row 44 N + 12 (i−1) + c: δx_i ∈ [x_min − x_ref,i, x_max − x_ref,i] (optional)
+//   efforts      12 E   row 44 N (+ 12 N with states) + 12 k + 3 leg + j, k < E, j = 0..2 (HAA, HFE, KFE):
+//                       (M_leg f_leg)_j ∈ [−(1 − ε) τ_max,j − τ0_j, (1 − ε) τ_max,j − τ0_j] (stance),
+//                       ∈ ±(1 − ε) τ_max,j (swing, where f = 0); free for an infinite τ_max.
+//                       Each row is divided by its τ_max,j (entries kForceUnit M / τ_max, bounds
+//                       ±(1 − ε) − τ0/τ_max): in units of the motor's limit the rows are of order
+//                       one, which kept ADMM at its iteration count (docs/mpc.md "Motor limits")
 // The sparsity pattern (P, A) is fixed at setup from the predictor's ModelStructure whatever
 // the contact schedule; solve() only writes values (update_A_values / update_bounds /
 // update_q) and warm starts from the previous solution.
@@ -117,6 +126,10 @@ class Mpc {
   int force_row(int k, int leg) const { return 12 * N_ + 20 * k + 5 * leg; }
   int rate_row(int j) const { return 32 * N_ + 12 * j; }
   int state_row(int i) const { return 44 * N_ + 12 * (i - 1); }  // only with state bounds
+  // Steps with effort rows (E), and the first of the three effort rows (HAA, HFE, KFE) of `leg`
+  // at step k < E.
+  int effort_steps() const { return E_; }
+  int effort_row(int k, int leg) const { return 44 * N_ + (settings_.state_bounds ? 12 * N_ : 0) + 12 * k + 3 * leg; }
   // The QP data of the last solve (P upper triangle, constant; A; q; l; u).
   const qp::SparseMatrix& P() const { return P_; }
   const qp::SparseMatrix& A() const { return A_; }
@@ -129,15 +142,17 @@ class Mpc {
   void fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept;
   void write_model_values() noexcept;  // −A_k, −B_k·kForceUnit of models_ into A_
   void add_accel_disturbance(double dt) noexcept;  // data_.accel_disturbance into every c_k
+  void write_effort_values() noexcept;  // kForceUnit·M_leg of data_.efforts into the effort rows
 
   MpcSettings settings_;
   std::shared_ptr<const Predictor> predictor_;
-  int N_ = 0, n_ = 0, m_ = 0;
+  int N_ = 0, n_ = 0, m_ = 0, E_ = 0;  // E_: steps with effort rows
   HorizonData data_;
 
   ModelStructure structure_;
   std::vector<std::pair<int, int>> a_entries_, b_entries_;  // (row, col) of the masks
   std::vector<int> a_value_, b_value_;  // value index in A_ of −A_k (k ≥ 1) and −B_k entries
+  std::vector<int> effort_value_;       // value index in A_ of the effort rows' M entries
 
   qp::SparseMatrix P_, A_;
   VecX q_, l_, u_;

@@ -15,6 +15,7 @@
 
 #include "common/types.hpp"
 #include "dynamics/srb_model.hpp"
+#include "mpc/effort_limits.hpp"
 #include "mpc/settings.hpp"
 
 namespace pinnpc::mpc {
@@ -52,6 +53,10 @@ struct HorizonData {
   // [d_v (3) m/s² on v̇, d_ω (3) rad/s² on ω̇], world (l1-mpc's adaptive estimate). Not read by
   // the predictors: Mpc::solve adds it to every step's affine model (mpc/mpc.hpp). Zero: none.
   Vec6 accel_disturbance = Vec6::Zero();
+  // The stance legs' effort maps and motor limits (mpc/effort_limits.hpp), held over the
+  // horizon (the configuration is known only now). Not read by the predictors: Mpc's effort
+  // rows (MpcSettings::effort_steps). Default: no limit.
+  LegEffortLimits efforts;
 };
 
 class Predictor {

@@ -62,6 +62,10 @@ void MpcSettings::validate() const {
   require(std::isfinite(fz_min) && fz_min >= 0.0, "fz_min", "a force >= 0 N", fz_min);
   require(std::isfinite(fz_max) && fz_max > fz_min, "fz_max", "a finite force > fz_min (" + num(fz_min) + " N)",
           fz_max);
+  require(effort_steps >= 0 && effort_steps <= kMaxHorizon, "effort_steps",
+          "an integer in [0, " + std::to_string(kMaxHorizon) + "]", effort_steps);
+  require(std::isfinite(effort_margin) && effort_margin >= 0.0 && effort_margin < 1.0, "effort_margin",
+          "a share in [0, 1)", effort_margin);
   // Δu is eliminated: the cost must still be strictly convex in u (R > 0 or α > 0).
   require(u_regularization > 0.0 || r_weights.minCoeff() > 0.0, "r_weights",
           "weights > 0 when u_regularization is 0 (the cost must be strictly convex in u)", r_weights.minCoeff());

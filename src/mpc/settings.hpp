@@ -40,6 +40,15 @@ struct MpcSettings {
   // N per step, |Δu| bound per axis while a foot stays in stance (relaxed across a contact
   // switch, where the force must jump to or from zero), > 0 (may be +inf).
   Vec3 du_max = Vec3(400.0, 400.0, 800.0);
+  // The motors' effort rows per foot on the first min(effort_steps, horizon) steps (mpc/
+  // effort_limits.hpp, docs/mpc.md "Motor limits"; pattern fixed at setup), in [0, kMaxHorizon];
+  // 0: none. |M_leg F_leg + τ0|_j ≤ (1 − effort_margin) τ_max,j with the horizon's maps
+  // (HorizonData::efforts; rows free while its τ_max is infinite).
+  int effort_steps = kMaxHorizon;
+  // Share of each motor's limit the effort rows keep free, in [0, 1): for what the planned force
+  // does not carry — the Jacobian's change while a force is held between updates, the composite
+  // PID forces, the estimate's attitude error (docs/mpc.md "Motor limits").
+  double effort_margin = 0.05;
   bool state_bounds = false;  // add the rows x_min ≤ x_i ≤ x_max, i = 1..N (pattern fixed at setup)
   State x_min = State::Constant(-qp::kInfinity);  // lower state bounds (used if state_bounds)
   State x_max = State::Constant(qp::kInfinity);   // upper state bounds (used if state_bounds), ≥ x_min

@@ -1,5 +1,5 @@
-// The MPC step (data update, linearization, QP update and solve) allocates nothing after
-// setup: a test_support::AllocationCounter counts heap allocations over a trot of solves.
+// The MPC step (data update, linearization, QP update and solve; effort rows included) allocates
+// nothing after setup: a test_support::AllocationCounter counts heap allocations over a trot of solves.
 #include <gtest/gtest.h>
 
 #include "mpc/convex_predictor.hpp"
@@ -19,6 +19,11 @@ TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
     Mpc mpc(s, std::make_shared<const ConvexSrbPredictor>(kirin_params()));
     State x = standing_state();
     fill_trot(mpc.data(), s.horizon, s.dt, 0.0);
+    // Effort rows with finite limits (the knees' active while the payload grows).
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      mpc.data().efforts.M[leg] = -Mat3::Identity();
+      mpc.data().efforts.tau_max.segment<3>(3 * leg) = Vec3(300.0, 300.0, 400.0);
+    }
     Input u = weight_split(mpc.data(), 50.0);
     int usable_count = 0;
     test_support::AllocationCounter counter;

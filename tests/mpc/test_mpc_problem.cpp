@@ -64,11 +64,14 @@ TEST(MpcProblem, DimensionsAndRowLayout) {
   const int N = 10;
   ASSERT_EQ(mpc.horizon(), N);
   EXPECT_EQ(mpc.num_variables(), 24 * N);
-  EXPECT_EQ(mpc.num_constraints(), 44 * N);
-  EXPECT_EQ(mpc.A().rows(), 44 * N);
+  EXPECT_EQ(mpc.num_constraints(), 56 * N);  // 44 N + the 12 N effort rows (on by default)
+  EXPECT_EQ(mpc.A().rows(), 56 * N);
   EXPECT_EQ(mpc.A().cols(), 24 * N);
   EXPECT_EQ(mpc.qp_solver().n(), 24 * N);
-  EXPECT_EQ(mpc.qp_solver().m(), 44 * N);
+  EXPECT_EQ(mpc.qp_solver().m(), 56 * N);
+  MpcSettings no_efforts = s;
+  no_efforts.effort_steps = 0;
+  EXPECT_EQ(Mpc(no_efforts, kirin_predictor()).num_constraints(), 44 * N);
 
   fill_trot(mpc.data(), N, s.dt, 0.05);
   ASSERT_TRUE(usable(mpc.solve(standing_state(), weight_split(mpc.data(), 50.0))));
@@ -123,10 +126,13 @@ TEST(MpcProblem, DimensionsAndRowLayout) {
   MpcSettings sb = s;
   sb.state_bounds = true;
   Mpc with_bounds(sb, kirin_predictor());
-  EXPECT_EQ(with_bounds.num_constraints(), 56 * N);
+  EXPECT_EQ(with_bounds.num_constraints(), 68 * N);
   const Eigen::MatrixXd Ab = dense(with_bounds.A());
   for (int i = 1; i <= N; ++i)
     EXPECT_TRUE(Ab.block(with_bounds.state_row(i), with_bounds.x_index(i), 12, 12).isIdentity(0.0));
+  EXPECT_EQ(with_bounds.effort_row(0, 0), 56 * N);  // after the state rows
+  EXPECT_EQ(mpc.effort_row(0, 0), 44 * N);
+  EXPECT_EQ(mpc.effort_row(N - 1, 3), 56 * N - 3);
 }
 
 TEST(MpcProblem, SparsityPatternIsFixedWhateverTheSchedule) {
@@ -651,4 +657,86 @@ TEST(MpcProblem, StepWeightDampsTheForcesTowardsTheLinearizationPoint) {
   }
   EXPECT_GT(moved_free, 20.0);   // N
   EXPECT_LT(moved_damped, 1.0);  // N
+}
+
+namespace {
+
+// The effort map of a Kirin-like leg whose foot is at r (m, torso frame, from the HAA joint):
+// HAA about x, HFE about y, the KFE slide along the leg; turned by the heading; M = −J_Fᵀ.
+Mat3 leg_effort_map(const Vec3& r) {
+  Mat3 J_B;
+  J_B.col(0) = Vec3::UnitX().cross(r);
+  J_B.col(1) = Vec3::UnitY().cross(r);
+  J_B.col(2) = r.normalized();
+  return -(rotation_from_rpy(Vec3(0.0, 0.0, kYaw)) * J_B).transpose();
+}
+
+void set_efforts(HorizonData& d, const Vec3& tau_max) {
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    d.efforts.M[leg] = leg_effort_map(Vec3(leg < 2 ? 0.05 : -0.04, leg % 2 == 0 ? 0.02 : -0.03, -kHeight));
+    d.efforts.tau_max.segment<3>(3 * leg) = tau_max;
+    d.efforts.tau_0.segment<3>(3 * leg) = Vec3(0.5, -1.0, 2.0) * (leg + 1);
+  }
+}
+
+}  // namespace
+
+// The effort rows, in units of the motor's limit: kForceUnit·M_leg row j / τ_max,j on the foot's
+// force columns of every step, nothing else in the row; stance bounds ±(1 − ε) − τ0_j/τ_max,j,
+// swing bounds ±(1 − ε); an infinite limit leaves its row free (entries kForceUnit·M).
+TEST(MpcProblem, EffortRowsCarryTheLegMapsAndTheMotorLimits) {
+  MpcSettings s;
+  Mpc mpc(s, kirin_predictor());
+  fill_trot(mpc.data(), s.horizon, s.dt, 0.13);
+  set_efforts(mpc.data(), Vec3(300.0, 320.0, 3000.0));
+  mpc.data().efforts.tau_max[4] = qp::kInfinity;  // RF HFE: no limit
+  ASSERT_TRUE(usable(mpc.solve(standing_state(), weight_split(mpc.data(), 50.0))));
+  const Eigen::MatrixXd A = dense(mpc.A());
+  const HorizonData& d = mpc.data();
+  const double b = 1.0 - s.effort_margin;
+  for (int k = 0; k < s.horizon; ++k)
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const int r = mpc.effort_row(k, leg), c = mpc.u_index(k) + 3 * leg;
+      for (int j = 0; j < 3; ++j) {
+        const int q = 3 * leg + j;
+        const double w = q == 4 ? 1.0 : 1.0 / d.efforts.tau_max[q];
+        EXPECT_LT((A.block(r + j, c, 1, 3) - kF * w * d.efforts.M[leg].row(j)).cwiseAbs().maxCoeff(), 1e-13)
+            << k << " " << leg << " " << j;
+        EXPECT_EQ(row_entries(A, r + j).size(), 3u);
+        if (q == 4) {
+          EXPECT_LE(mpc.lower()[r + j], -qp::kInfinity);
+          EXPECT_GE(mpc.upper()[r + j], qp::kInfinity);
+          continue;
+        }
+        const double off = d.stance[k][leg] ? d.efforts.tau_0[q] : 0.0;
+        EXPECT_DOUBLE_EQ(mpc.lower()[r + j], (-b * d.efforts.tau_max[q] - off) * w);
+        EXPECT_DOUBLE_EQ(mpc.upper()[r + j], (b * d.efforts.tau_max[q] - off) * w);
+      }
+    }
+}
+
+// Standing on four feet with knees (KFE slides) of 110 N against a weight of 122.6 N per foot:
+// with the effort rows every stance effort M f + τ0 stays within (1 − ε) τ_max and the knee rows
+// are active; without them the knees are asked beyond their motors' 110 N.
+TEST(MpcProblem, EffortRowsHoldTheStanceEffortsWithinTheMotors) {
+  const Vec3 tau_max(350.0, 350.0, 110.0);
+  double knee_max[2] = {0.0, 0.0};
+  for (const bool rows : {true, false}) {
+    MpcSettings s = tight(MpcSettings{});
+    s.effort_steps = rows ? kMaxHorizon : 0;
+    Mpc mpc(s, kirin_predictor());
+    fill_trot(mpc.data(), s.horizon, s.dt, 0.05, 0.0, false);
+    set_efforts(mpc.data(), tau_max);
+    ASSERT_EQ(mpc.solve(standing_state(), weight_split(mpc.data(), 50.0)), MpcStatus::solved);
+    const HorizonData& d = mpc.data();
+    for (int k = 0; k < s.horizon; ++k)
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        const Vec3 tau = d.efforts.M[leg] * mpc.input(k).segment<3>(3 * leg) + d.efforts.tau_0.segment<3>(3 * leg);
+        knee_max[rows ? 0 : 1] = std::max(knee_max[rows ? 0 : 1], std::abs(tau.z()));
+        if (rows)
+          for (int j = 0; j < 3; ++j) EXPECT_LE(std::abs(tau[j]), (1.0 - s.effort_margin) * tau_max[j] + 1e-6);
+      }
+  }
+  EXPECT_NEAR(knee_max[0], 0.95 * 110.0, 1e-6);  // active: the knees at their bound
+  EXPECT_GT(knee_max[1], 115.0);                 // the weight needs ≈ 122.6 N per knee
 }
