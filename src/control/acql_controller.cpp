@@ -91,6 +91,7 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
       contact.z() -= robot_.foot_radius;
       r.segment<3>(3 * l) = contact - x.segment<3>(sx::p) - c_W;
     }
+    legs_.effort_limits(m, qp_.efforts());
     const ForceQpStatus st = qp_.solve(stance, r, w);
     ++qp_solves_;
     if (st == ForceQpStatus::failed) ++qp_failures_;
@@ -108,6 +109,8 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   }
   telemetry_.tracking = m.t >= legs_.gait().start_time();
   telemetry_.mpc_ms = -1.0;
+  telemetry_.effort_ratio = legs_.effort_ratio();
+  telemetry_.effort_bound_share = qp_.settings().effort_limits ? 1.0 - qp_.settings().effort_margin : 1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = phase_.identifies() ? phase_.identifier().payload_p() : Vec3(I_W.inverse() * tau_p_W_);
 }

@@ -27,6 +27,14 @@ struct ControllerTelemetry {
   // s, the last payload change detected during the trot by a continuous identification
   // (docs/ident.md "Continuous identification during the trot"); < 0 if none.
   double identification_change_s = -1.0;
+  // Per joint (12, order of q): |τ| the leg controller asked of the motor this tick, before the
+  // clip to the effort limit, over that limit (> 1: the command was clipped by that factor;
+  // docs/outputs.md "motor_saturation"). Meaningful when effort_bound_share > 0.
+  Vec12 effort_ratio = Vec12::Zero();
+  // The share of each motor's limit the controller's force QP bounds the stance efforts to
+  // (1 − the QP's effort_margin; 1 without effort rows); 0: the controller reports no
+  // effort_ratio (stand, the identification phase).
+  double effort_bound_share = 0.0;
 };
 
 class Controller {

@@ -54,6 +54,7 @@ void ConvexMpcTrot::update_mpc(const RobotMeasurement& m, const State& x, double
   const auto t0 = std::chrono::steady_clock::now();
   mpc::HorizonData& d = mpc_->data();
   fill_horizon(legs_, ref_, foot_radius_, m, x, t, mpc_dt_, mpc_->horizon(), d);
+  legs_.effort_limits(m, d.efforts);
   d.payload = payload_w_;
   d.accel_disturbance = accel_disturbance_;
 
@@ -95,6 +96,9 @@ void ConvexMpcTrot::step(const RobotMeasurement& m, const State& x, Vec12& tau,
       telemetry.u_cmd.segment<3>(3 * leg).setZero();
   }
   telemetry.tracking = t >= legs_.gait().start_time();
+  telemetry.effort_ratio = legs_.effort_ratio();
+  const mpc::MpcSettings& s = mpc_->settings();
+  telemetry.effort_bound_share = s.effort_steps > 0 ? 1.0 - s.effort_margin : 1.0;
 }
 
 }  // namespace pinnpc::control

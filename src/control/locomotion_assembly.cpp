@@ -83,6 +83,7 @@ void LocomotionAssembly::reset(double t_start) noexcept {
   begun_ = true;
   legs_.reset();
   planned_stance_.fill(true);
+  have_stance_J_.fill(false);
   for (auto& p : phase_) p = locomotion::LegPhase{};
 }
 
@@ -135,6 +136,25 @@ void LocomotionAssembly::apply(const RobotMeasurement& m, const Input& F, Vec12&
     }
   }
   legs_.step(m, commands_, tau);
+}
+
+void LocomotionAssembly::effort_limits(const RobotMeasurement& m, mpc::LegEffortLimits& out) noexcept {
+  const Mat3 R_WB = m.quat_WB.toRotationMatrix();
+  out.tau_max = legs_.effort_limit();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Vec3 tau_0;
+    if (phase_[leg].stance || !have_stance_J_[leg]) {  // (a swing leg with no stance yet: its map now)
+      legs_.stance_effort_map(m, leg, out.M[leg], tau_0);
+      if (phase_[leg].stance) {
+        J_stance_B_[leg] = m.J_BF_B[leg];
+        have_stance_J_[leg] = true;
+      }
+    } else {
+      out.M[leg] = -(R_WB * J_stance_B_[leg]).transpose();
+      tau_0.setZero();
+    }
+    out.tau_0.segment<3>(kJointsPerLeg * leg) = tau_0;
+  }
 }
 
 }  // namespace pinnpc::control

@@ -23,6 +23,7 @@
 #include "locomotion/kinematic_inertial_estimator.hpp"
 #include "locomotion/leg_controller.hpp"
 #include "locomotion/swing_trajectory.hpp"
+#include "mpc/effort_limits.hpp"
 
 namespace pinnpc::control {
 
@@ -101,6 +102,16 @@ class LocomotionAssembly {
   // Leg commands from the plan (stance legs get F's segment, N, world) and the joint efforts.
   void apply(const RobotMeasurement& m, const Input& F, Vec12& tau) noexcept;
 
+  // The motors' limits as maps of the foot forces for the force QPs (mpc/effort_limits.hpp,
+  // docs/mpc.md "Motor limits"): a leg in planned stance gets the leg controller's stance map
+  // at m (locomotion::LegController::stance_effort_map), which is recorded; a swing leg gets
+  // the map of its last recorded stance (its torso-frame Jacobian, turned by the attitude of m;
+  // τ0 = 0): the configuration it last bore load in, about the mirror of the one it lands in.
+  // τ_max: the robot's effort limits. Allocation-free.
+  void effort_limits(const RobotMeasurement& m, mpc::LegEffortLimits& out) noexcept;
+  // Per joint (12): |τ| the last apply() asked of each motor before the clip over its limit.
+  const Vec12& effort_ratio() const noexcept { return legs_.effort_ratio(); }
+
  private:
   LocomotionAssemblySettings settings_;
   double robot_mass_ = 0.0;      // kg, the robot without payload
@@ -114,6 +125,8 @@ class LocomotionAssembly {
   bool begun_ = false;  // reset() has set the gait's start
   locomotion::LegCommands commands_{};
   Vec3 shift_B_ = Vec3::Zero();
+  std::array<Mat3, kNumLegs> J_stance_B_ = zero_per_leg<Mat3>();  // J_BF_B at the last recorded stance
+  std::array<bool, kNumLegs> have_stance_J_{};                   // J_stance_B_ recorded
 };
 
 }  // namespace pinnpc::control

@@ -87,6 +87,7 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   const auto t0 = std::chrono::steady_clock::now();
   mpc::HorizonData& d = mpc_->data();
   fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
+  legs_.effort_limits(m, d.efforts);
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
   // training data's w_est).
   d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
@@ -146,6 +147,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
       w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
       w.tail<3>() += I_W * (R * alpha_B);
     }
+    legs_.effort_limits(m, qp_.efforts());
     if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
   }
   Input& F = F_;
@@ -165,6 +167,10 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     telemetry_.u_cmd.segment<3>(3 * l) = stance[l] ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
   telemetry_.tracking = m.t >= legs_.gait().start_time();
+  telemetry_.effort_ratio = legs_.effort_ratio();
+  const bool nmpc = settings_.composite == Composite::nmpc;
+  const bool rows = nmpc ? settings_.mpc.effort_steps > 0 : qp_.settings().effort_limits;
+  telemetry_.effort_bound_share = rows ? 1.0 - (nmpc ? settings_.mpc.effort_margin : qp_.settings().effort_margin) : 1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = mpc_->data().payload.tail<3>();
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "common/error.hpp"
@@ -21,6 +22,13 @@ void require_gains(const Vec3& g, const char* field, bool positive) {
   for (int i = 0; i < 3; ++i)
     require(std::isfinite(g(i)) && (positive ? g(i) > 0.0 : g(i) >= 0.0), std::string(field) + "[" + std::to_string(i) + "]",
             positive ? "a finite value > 0" : "a finite value ≥ 0", g(i));
+}
+
+// Index of entry (r, c) in the values of a compressed column-major matrix (it must exist).
+int value_index(const qp::SparseMatrix& M, int r, int c) {
+  for (int i = M.outerIndexPtr()[c]; i < M.outerIndexPtr()[c + 1]; ++i)
+    if (M.innerIndexPtr()[i] == r) return i;
+  throw std::logic_error("stance force qp: no entry (" + std::to_string(r) + ", " + std::to_string(c) + ")");
 }
 
 Eigen::Matrix<double, 6, 12> build_wrench_matrix(const FootVecs& r) {
@@ -53,6 +61,8 @@ void StanceForceQpSettings::validate() const {
   require(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "qp.mu", "a friction coefficient in (0, 2]", mu);
   require(std::isfinite(fz_min) && fz_min >= 0.0, "qp.fz_min", "a force ≥ 0 N", fz_min);
   require(std::isfinite(fz_max) && fz_max > fz_min, "qp.fz_max", "a force > fz_min = " + format_value(fz_min) + " N", fz_max);
+  require(std::isfinite(effort_margin) && effort_margin >= 0.0 && effort_margin < 1.0, "qp.effort_margin",
+          "a share in [0, 1)", effort_margin);
   qp.validate();
 }
 
@@ -71,11 +81,11 @@ StanceForceQp::StanceForceQp(const StanceForceQpSettings& settings) : settings_(
   P_.resize(12, 12);
   P_.setFromTriplets(tp.begin(), tp.end());
   P_.makeCompressed();
-  // Constraints: per foot 5 rows (pyramid ×4, normal force).
+  // Constraints: per foot 5 rows (pyramid ×4, normal force), then per foot 3 effort rows.
   std::vector<Eigen::Triplet<double, int>> tc;
   const double mu = settings_.mu;
   for (int l = 0; l < kNumLegs; ++l) {
-    const int r = 5 * l, c = 3 * l;
+    const int r = force_row(l), c = 3 * l;
     tc.emplace_back(r + 0, c + 0, 1.0);
     tc.emplace_back(r + 0, c + 2, -mu);
     tc.emplace_back(r + 1, c + 0, 1.0);
@@ -86,17 +96,42 @@ StanceForceQp::StanceForceQp(const StanceForceQpSettings& settings) : settings_(
     tc.emplace_back(r + 3, c + 2, mu);
     tc.emplace_back(r + 4, c + 2, 1.0);
   }
-  C_.resize(5 * kNumLegs, 12);
+  const int m = 5 * kNumLegs + (settings_.effort_limits ? 3 * kNumLegs : 0);
+  if (settings_.effort_limits)  // M_leg's entries, written per solve (−I at setup: a representative scale)
+    for (int l = 0; l < kNumLegs; ++l)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 3; ++a) tc.emplace_back(effort_row(l) + j, 3 * l + a, j == a ? -1.0 : 0.0);
+  C_.resize(m, 12);
   C_.setFromTriplets(tc.begin(), tc.end());
   C_.makeCompressed();
+  if (settings_.effort_limits)
+    for (int l = 0; l < kNumLegs; ++l)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 3; ++a) effort_value_[9 * l + 3 * j + a] = value_index(C_, effort_row(l) + j, 3 * l + a);
   q_ = Eigen::VectorXd::Zero(12);
-  l_ = Eigen::VectorXd::Zero(5 * kNumLegs);
-  u_ = Eigen::VectorXd::Zero(5 * kNumLegs);
+  l_ = Eigen::VectorXd::Constant(m, -qp::kInfinity);
+  u_ = Eigen::VectorXd::Constant(m, qp::kInfinity);
   for (int l = 0; l < kNumLegs; ++l) {
-    l_.segment<5>(5 * l) << -qp::kInfinity, 0.0, -qp::kInfinity, 0.0, settings_.fz_min;
-    u_.segment<5>(5 * l) << 0.0, qp::kInfinity, 0.0, qp::kInfinity, settings_.fz_max;
+    l_.segment<5>(force_row(l)) << -qp::kInfinity, 0.0, -qp::kInfinity, 0.0, settings_.fz_min;
+    u_.segment<5>(force_row(l)) << 0.0, qp::kInfinity, 0.0, qp::kInfinity, settings_.fz_max;
   }
   solver_.setup(P_, q_, C_, l_, u_, settings_.qp);
+}
+
+void StanceForceQp::write_effort_rows(const std::array<bool, kNumLegs>& stance) noexcept {
+  double* v = C_.valuePtr();
+  for (int l = 0; l < kNumLegs; ++l) {
+    const Mat3& M = efforts_.M[l];
+    for (int j = 0; j < 3; ++j) {
+      // In units of the motor's limit (as the MPC's rows): (M F)_j / τ_max,j; 1 for a free row.
+      const int q = kJointsPerLeg * l + j, r = effort_row(l) + j;
+      const double w = efforts_.tau_max[q] < qp::kInfinity ? 1.0 / efforts_.tau_max[q] : 1.0;
+      for (int a = 0; a < 3; ++a) v[effort_value_[9 * l + 3 * j + a]] = w * M(j, a);
+      mpc::effort_row_bounds(efforts_, settings_.effort_margin, l, j, stance[l], l_[r], u_[r]);
+      if (l_[r] > -qp::kInfinity) l_[r] *= w;
+      if (u_[r] < qp::kInfinity) u_[r] *= w;
+    }
+  }
 }
 
 void StanceForceQp::reset(const Input& F) noexcept {
@@ -120,15 +155,17 @@ ForceQpStatus StanceForceQp::solve(const std::array<bool, kNumLegs>& stance, con
   for (int i = 0; i < 12; ++i) q_(i) = qv(i);
   for (int l = 0; l < kNumLegs; ++l) {
     if (stance[l]) {
-      l_.segment<5>(5 * l) << -qp::kInfinity, 0.0, -qp::kInfinity, 0.0, settings_.fz_min;
-      u_.segment<5>(5 * l) << 0.0, qp::kInfinity, 0.0, qp::kInfinity, settings_.fz_max;
+      l_.segment<5>(force_row(l)) << -qp::kInfinity, 0.0, -qp::kInfinity, 0.0, settings_.fz_min;
+      u_.segment<5>(force_row(l)) << 0.0, qp::kInfinity, 0.0, qp::kInfinity, settings_.fz_max;
     } else {
-      l_.segment<5>(5 * l).setZero();
-      u_.segment<5>(5 * l).setZero();
+      l_.segment<5>(force_row(l)).setZero();
+      u_.segment<5>(force_row(l)).setZero();
     }
   }
+  if (settings_.effort_limits) write_effort_rows(stance);
   if (solver_.update_P_values(P_) != qp::UpdateStatus::ok || solver_.update_q(q_) != qp::UpdateStatus::ok ||
-      solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok)
+      solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok ||
+      (settings_.effort_limits && solver_.update_A_values(C_) != qp::UpdateStatus::ok))
     return ForceQpStatus::failed;
   const qp::Result& res = solver_.solve();
   if (res.status != qp::Status::solved && res.status != qp::Status::solved_inaccurate) return ForceQpStatus::failed;
