@@ -5,6 +5,7 @@
 
 #include "apps/commands.hpp"
 #include "common/file_util.hpp"
+#include "experiments/metrics.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/scenario.hpp"
 
@@ -35,6 +36,8 @@ void add_sim_commands(CLI::App& app) {
                 r.metrics["rmse_position_m"].get<double>(), r.metrics["rmse_orientation_rad"].get<double>(),
                 r.metrics["realtime_factor"].get<double>());
     std::printf("sim: wrote %s/log.csv and %s/metrics.json\n", out->c_str(), out->c_str());
+    const std::string warning = experiments::motor_saturation_warning(r.metrics);
+    if (!warning.empty()) std::fprintf(stderr, "sim: %s\n", warning.c_str());
     if (!o.video_path.empty())
       std::printf("sim: wrote %s (%ld frames)\n", o.video_path.c_str(), r.metrics["video"]["frames"].get<long>());
     return 0;

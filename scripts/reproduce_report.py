@@ -508,19 +508,21 @@ def runs_blocks(r):
     for run in r.m["runs"]:
         if run["kind"] == "identify":
             i = run["identification"]
-            rows.append([f"`{run['dir']}`", "identify", "", "", "", f"m̂_p {i['mass_est_kg']:.2f} kg", ""])
+            rows.append([f"`{run['dir']}`", "identify", "", "", "", f"m̂_p {i['mass_est_kg']:.2f} kg", "", ""])
             continue
         c = run["convergence_s"]["both"]
         ms = run["mpc_ms_median"]
+        sat = run.get("motor_saturation_share")
         rows.append([f"`{run['dir']}`", "sim", "yes" if run["fell"] else "no", mm(run["rmse_position_m"]),
-                     mm(run["rmse_orientation_rad"]), fmt_s(c), "—" if ms is None else f"{ms:.2f}"])
+                     mm(run["rmse_orientation_rad"]), fmt_s(c), "—" if ms is None else f"{ms:.2f}",
+                     "—" if sat is None else f"{100.0 * sat:.1f}"])
     text = (f"Each run was made by `pinnpc sim --scenario RUN/scenario.yaml --out RUN --log-rate {rate:g}` "
             f"(the video run with `--video RUN/video.mp4`; the identification run by `pinnpc identify --scenario "
             f"RUN/scenario.yaml --out RUN`), RUN the folder below; rerunning that command reproduces its log.csv and "
             f"metrics.json (timing keys aside).")
     return [("h2", "Runs"), ("p", text),
-            ("table", ["run", "kind", "fell", "pos RMSE (mm)", "ori RMSE (mrad)", "convergence (s)", "MPC median (ms)"],
-             rows)]
+            ("table", ["run", "kind", "fell", "pos RMSE (mm)", "ori RMSE (mrad)", "convergence (s)", "MPC median (ms)",
+                       "motors at limit (% of stance)"], rows)]
 
 
 def document(r, figures, command):

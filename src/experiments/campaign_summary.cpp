@@ -195,6 +195,7 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
     r[key] = m.at(key);
   const json& mpc = m.at("mpc_ms");
   r["mpc_ms_median"] = mpc.is_object() ? mpc.value("median", json(nullptr)) : json(nullptr);
+  r["motor_saturation_share"] = m.contains("motor_saturation") ? m.at("motor_saturation").at("share") : json(nullptr);
   r["identification"] = m.contains("identification") ? m.at("identification") : json(nullptr);
   const TrackedErrors e = read_tracked_errors(dir / "log.csv");
   r["trot_start_s"] = e.t.empty() ? json(nullptr) : json(e.trot_start_s);

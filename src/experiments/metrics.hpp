@@ -2,6 +2,7 @@
 // Metrics of docs/design.md: position RMSE = sqrt(mean_t ‖p − p_ref‖²) over the tracked phase,
 // orientation RMSE likewise on wrapped Euler errors, per-axis RMSEs, timing statistics.
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "common/types.hpp"
@@ -37,6 +38,36 @@ class EstimatorMetrics {
   std::size_t n_ = 0;
   double sum_sq_pos_ = 0.0, sum_sq_vel_ = 0.0;
 };
+
+// The motors at their effort limits over the legs' samples (docs/outputs.md "motor_saturation"):
+// a sample is one leg at one tick; a joint is at its limit when the applied |τ_j| ≥ (1 − 1e-9)
+// τ_max,j (the command was clipped, or asked exactly the limit). Stance samples are the legs in
+// planned stance (telemetry), the others swing samples.
+class MotorSaturation {
+ public:
+  // One tick: tau (12, N·m | N) the efforts applied, limit (12) the motors' limits, stance per
+  // leg; effort_ratio (12) |τ| asked before the clip / limit and effort_bound_share the share
+  // of the limit the controller's force QP plans to (ControllerTelemetry; 0: not reported).
+  void add(const Vec12& tau, const Vec12& limit, const std::array<bool, kNumLegs>& stance, const Vec12& effort_ratio,
+           double effort_bound_share);
+  std::size_t stance_samples() const { return n_stance_; }
+  double share() const;           // stance samples with some joint at its limit / stance samples
+  Vec3 share_by_joint() const;    // per joint type (HAA, HFE, KFE), the same share
+  double swing_share() const;     // swing samples with some joint at its limit / swing samples
+  // {stance_samples, share, share_by_joint {HAA, HFE, KFE}, swing_share, at_effort_bound_share,
+  // demand_max}: the last two null without reported samples (docs/outputs.md).
+  nlohmann::json to_json() const;
+
+ private:
+  std::size_t n_stance_ = 0, n_swing_ = 0, n_reported_ = 0;
+  std::size_t at_limit_ = 0, swing_at_limit_ = 0, at_bound_ = 0;
+  std::array<std::size_t, kJointsPerLeg> joint_at_limit_{};
+  double demand_max_ = 0.0;
+};
+
+// The one-line warning of `pinnpc sim` when metrics.json's motor_saturation share exceeds
+// `threshold` (docs/outputs.md: 0.05), else "".
+std::string motor_saturation_warning(const nlohmann::json& metrics, double threshold = 0.05);
 
 struct TimingStats {
   std::size_t count = 0;

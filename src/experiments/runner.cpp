@@ -111,6 +111,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
 
   TrackingMetrics tracking, all;
+  MotorSaturation saturation_tracked, saturation_all;  // over the tracked phase, over the run
+  const Vec12 effort_limit = simulator.description().effort_limit;
   EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
   double max_penetration = 0.0;
   FallCriteria fall = opt.fall;
@@ -124,9 +126,11 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     const control::ControllerTelemetry& tel = tick.telemetry;
     const State x = truth_state(m);
     all.add(x, tel.x_ref);
+    saturation_all.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
     if (tel.tracking) {
       tracking.add(x, tel.x_ref);
       estimator.add(tel.x, x);
+      saturation_tracked.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
     }
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
@@ -160,6 +164,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["wall_time_s"] = wall;
   j["mpc_ms"] = to_json(timing_stats(mpc_ms));
   j["max_foot_penetration_m"] = max_penetration;
+  j["motor_saturation"] = (tracking.count() > 0 ? saturation_tracked : saturation_all).to_json();
   j["payload_mass_kg"] = sc.payload.mass_kg;
   j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
 

@@ -107,7 +107,8 @@ check(names == ["acql/m50", "cmpc/m50", "opi-pinnpc/m50", "identify/m50"], f"run
 for r in m["runs"][:3]:
     for key in ("name", "kind", "controller", "case", "dir", "payload_mass_kg", "payload_com_offset_m", "fell",
                 "fell_time_s", "rmse_position_m", "rmse_orientation_rad", "rmse_xyz_m", "rmse_rpy_rad",
-                "max_position_error_m", "trot_start_s", "convergence_s", "mpc_ms_median", "identification"):
+                "max_position_error_m", "trot_start_s", "convergence_s", "mpc_ms_median", "motor_saturation_share",
+                "identification"):
         check(key in r, f"runs[{r['name']}].{key} missing")
 
 # The video: H.264, >= 2 s, 30 fps of the 5 s run, the frame count metrics.json gives.

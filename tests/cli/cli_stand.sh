@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # The shipped standing scenario through the CLI: both files written, fell false, a
-# realtime_factor, and the docs/design.md keys that apply. Usage: cli_stand.sh PINNPC (repo root).
+# realtime_factor, and the docs/design.md keys that apply; the motors never at their limit (no
+# motor_saturation warning, and scripts/motor_saturation.py on the log agrees). Usage:
+# cli_stand.sh PINNPC (repo root).
 set -eu
 PINNPC=$1
 out=$(mktemp -d)/stand
 trap 'rm -rf "$(dirname "$out")"' EXIT
-"$PINNPC" sim --scenario configs/scenarios/stand-100kg.yaml --out "$out"
+"$PINNPC" sim --scenario configs/scenarios/stand-100kg.yaml --out "$out" 2> "$out.stderr"
+! grep -q "warning: motors" "$out.stderr"
+/usr/bin/python3 scripts/motor_saturation.py "$out/log.csv" --limit 350,350,3500 | grep -q " share 0.0000 "
 test -s "$out/log.csv"
 test -s "$out/metrics.json"
 /usr/bin/python3 - "$out" <<'PY'
@@ -17,6 +21,9 @@ for k in ["fell", "rmse_position_m", "rmse_orientation_rad", "rmse_xyz_m", "rmse
 assert m["fell"] is False, "the robot fell"
 assert m["realtime_factor"] > 0
 assert len(m["rmse_xyz_m"]) == 3 and len(m["rmse_rpy_rad"]) == 3
+s = m["motor_saturation"]
+assert s["share"] == 0.0 and s["stance_samples"] == 4 * m["tracked_samples"], s
+assert s["demand_max"] is None, "stand reports no effort ratio"
 rows = list(csv.DictReader(open(out + "/log.csv")))
 assert abs(float(rows[-1]["t"]) - 10.0) < 0.01, "log does not reach 10 s"
 # After settling (t >= 2 s) the base holds 0.38 m within 1 cm and stays level within 0.02 rad.
