@@ -66,3 +66,20 @@ INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                                            Case{"kirin-light-acql-1x", 0.0059, 0.0116},
                                            Case{"revolute-opi-pinnpc-1x", 0.0029, 0.0053},
                                            Case{"kirin-light-opi-pinnpc-1x", 0.0063, 0.0035}));
+
+// The motors respected (docs/robots.md "Motor limits"): acql trotting the revolute robot with
+// 22 kg (1.77× its mass, the scenario's default kf estimator). Before the effort rows its knees
+// were clipped in 61 % of stance samples (KFE 56 %) and it fell at 4.2 s; with them no joint
+// reached its limit (share 0.0, demand_max 0.950, the force QP at its bound in 11.7 % of stance
+// samples) and it tracked to 2.50 mm / 19.4 mrad. Bounds: no fall, share ≤ 0.01 (a tenth of a percent of clipping
+// would already show the rows missing their target), RMSE 1.5× the measured values.
+TEST(ShippedRobotMotors, RevoluteTrotsTwiceItsPayloadWithinItsMotors) {
+  const nlohmann::json j = run("revolute-acql-22kg");
+  EXPECT_FALSE(j["fell"].get<bool>());
+  const nlohmann::json& s = j["motor_saturation"];
+  EXPECT_LE(s["share"].get<double>(), 0.01);
+  EXPECT_LE(s["demand_max"].get<double>(), 1.0) << "no command clipped";
+  EXPECT_GT(s["at_effort_bound_share"].get<double>(), 0.01) << "the trot needs the motors' limit";
+  EXPECT_LE(j["rmse_position_m"].get<double>(), 0.0038);
+  EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 0.029);
+}
