@@ -11,3 +11,18 @@ legs:
 payload_box: [0.19, 0.1, 0.1]
 # Payloads up to twice the robot's 12.98 kg (as the revolute robot).
 payload_mass_max: 26.0
+# The Kalman filter's calibration on this robot (docs/estimator.md "Calibration on another robot"):
+# experiments::calibrate_estimator with its default options (printed by tests/experiments/
+# test_robot_survey.cpp EstimatorCalibration.GoClassCalibrationBeatsKirinsConstants); on its
+# held-out run position RMSE 24.7 -> 1.8 mm, velocity 27.7 -> 7.0 mm/s, height bias 24.2 -> -0.4 mm
+# against Kirin's constants. pinnpc adopt rewrites this section.
+estimator:
+  foot_stiffness: 30077.769515025313
+  foot_compression_offset: 0.02005561377339785
+  rolling_compression_fraction: 0.5
+  process_position: 0.002
+  process_velocity: 0.00125
+  process_foot_stance: 0.00125
+  meas_foot_position: 0.0025
+  meas_foot_velocity: 0.12
+  meas_foot_height: 0.012

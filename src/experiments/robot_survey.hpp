@@ -114,7 +114,7 @@ struct EstimatorCalibrationResult {
   // The compression fit: stance samples of the fit runs, normal force from the legs' efforts
   // (the filter's, locomotion::leg_ground_force_W) against the true compression δ = foot radius −
   // foot-centre height.
-  std::string compression_model;         // "proportional" (δ = F / k) | "affine" (δ₀ + F / k): the one chosen
+  std::string compression_model;         // "proportional" (δ = F / k) | "affine" (δ₀ + F / k): the better fit
   double proportional_stiffness_N_per_m = 0.0;  // N/m, k of the proportional fit δ = F / k
   long stance_samples = 0;
   double mean_normal_force_N = 0.0;     // N, over the samples
@@ -122,9 +122,12 @@ struct EstimatorCalibrationResult {
   double stiffness_fit_r2 = 0.0;        // R² of δ = F / k
   double affine_offset_m = 0.0;         // m, δ₀ of the affine fit δ = δ₀ + F / k_affine
   double affine_stiffness_N_per_m = 0.0;  // N/m, k_affine
+  double affine_fit_r2 = 0.0;           // R² of the affine fit (the model with the larger R² is chosen)
   std::vector<double> run_stiffness_N_per_m;  // N/m, the proportional fit per fit run
-  // rolling fraction fit: the stance feet's true centre velocities against the rolling model
+  // The rolling fraction's fit: the stance feet's true centre velocities against the filter's
+  // rolling model (reported; the calibration keeps the code default 0.5, MuJoCo's contact point)
   long rolling_samples = 0;
+  double rolling_fraction_fit = 0.0;
   int search_evaluations = 0;           // replays of the fit runs in the covariance search
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated
@@ -135,9 +138,9 @@ struct EstimatorCalibrationResult {
 // Calibrates the Kalman filter on the robot at `mjcf` from its own stance data: closed-loop trots
 // (cmpc with the true payload mass, ground-truth estimator, sensor noise) at the fit payloads,
 // recorded at 1 kHz; the filter is then replayed on the recorded sensor streams (exactly what it
-// would compute on that run). Fits the compression model (proportional, or affine when the
-// filter's replay prefers it: foot_stiffness, foot_compression_offset) and the
-// rolling_compression_fraction, then the
+// would compute on that run). Fits the compression model (proportional, or affine when it fits
+// the compression better: foot_stiffness, foot_compression_offset; the rolling fraction is fitted
+// and reported, the code default kept), then the
 // covariances by a coordinate search (× / ÷ search_factor) on the replays' estimator position and
 // velocity RMSE, each relative to the code defaults'; evaluates on a held-out run. Deterministic.
 // Throws InputError for a bad model or options, std::runtime_error if a calibration run falls.

@@ -147,6 +147,8 @@ double fit_stiffness(const std::vector<Recording>& runs, double radius, const Es
   const double slope = (all.n * all.fd - all.f * all.d) / (all.n * all.ff - all.f * all.f);
   res.affine_stiffness_N_per_m = slope > 0.0 ? 1.0 / slope : 0.0;
   res.affine_offset_m = (all.d - slope * all.f) / all.n;
+  const double ss_res_affine = (all.dd - all.d * all.d / all.n) - slope * (all.fd - all.f * all.d / all.n);
+  res.affine_fit_r2 = ss_tot > 0.0 ? 1.0 - ss_res_affine / ss_tot : 0.0;
   return k;
 }
 
@@ -258,28 +260,19 @@ KinematicInertialSettings search_covariances(const std::vector<Recording>& runs,
   return s;
 }
 
-// The compression model the filter explains its own fit runs best with (the cost of the search,
-// default covariances): proportional δ = F / k, or affine δ₀ + F / k_affine when its offset is > 0.
+// The compression model that fits the compression data better (R² of δ on F): proportional
+// δ = F / k, or affine δ₀ + F / k_affine (δ₀ > 0), and the rolling fraction's fit for it.
 void choose_compression_model(const std::vector<Recording>& fit, double radius, const EstimatorCalibrationOptions& o,
                               EstimatorCalibrationResult& res, KinematicInertialSettings& s) {
-  const auto cost = [&](const KinematicInertialSettings& t) {
-    const EstimatorErrors e = replay_all(fit, t, radius);
-    return e.position_rmse_m / res.fit_before.position_rmse_m + e.velocity_rmse_mps / res.fit_before.velocity_rmse_mps;
-  };
-  s.foot_stiffness = res.proportional_stiffness_N_per_m;
-  s.foot_compression_offset = 0.0;
-  s.rolling_compression_fraction = fit_rolling_fraction(fit, radius, s.foot_stiffness, 0.0, o, res);
-  res.compression_model = "proportional";
-  if (!(res.affine_offset_m > 0.0 && res.affine_stiffness_N_per_m > 0.0)) return;
-  KinematicInertialSettings affine = s;
-  affine.foot_stiffness = res.affine_stiffness_N_per_m;
-  affine.foot_compression_offset = res.affine_offset_m;
-  affine.rolling_compression_fraction =
-      fit_rolling_fraction(fit, radius, affine.foot_stiffness, affine.foot_compression_offset, o, res);
-  if (cost(affine) < cost(s)) {
-    s = affine;
-    res.compression_model = "affine";
-  }
+  const bool affine = res.affine_offset_m > 0.0 && res.affine_stiffness_N_per_m > 0.0 &&
+                      res.affine_fit_r2 > res.stiffness_fit_r2;
+  res.compression_model = affine ? "affine" : "proportional";
+  s.foot_stiffness = affine ? res.affine_stiffness_N_per_m : res.proportional_stiffness_N_per_m;
+  s.foot_compression_offset = affine ? res.affine_offset_m : 0.0;
+  // The fitted fraction is reported, not applied: the filter keeps MuJoCo's contact point at the
+  // middle of the penetration (0.5). On go-class the fit gives 0.93, which the 3 s replays accept
+  // but a 10 s closed-loop trot does not (estimator 38 against 9 mm; docs/estimator.md).
+  res.rolling_fraction_fit = fit_rolling_fraction(fit, radius, s.foot_stiffness, s.foot_compression_offset, o, res);
 }
 
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
@@ -327,8 +320,10 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"stiffness_fit_r2", stiffness_fit_r2},
           {"affine_offset_m", affine_offset_m},
           {"affine_stiffness_N_per_m", affine_stiffness_N_per_m},
+          {"affine_fit_r2", affine_fit_r2},
           {"run_stiffness_N_per_m", run_stiffness_N_per_m},
           {"rolling_samples", rolling_samples},
+          {"rolling_fraction_fit", rolling_fraction_fit},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
           {"fit_after", fit_after.to_json()},

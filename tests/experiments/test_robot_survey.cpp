@@ -72,7 +72,7 @@ TEST(RobotSurvey, OptionsAreValidated) {
 
 // Kirin: the proportional fit is the hand calibration of docs/estimator.md (4.1e5 N/m from
 // per-run F/δ of 3.6–4.2e5: ± 10 %; measured 3.95e5, runs 3.57e5 and 4.14e5), the affine one
-// its 0.30–0.43 mm + 1.5–1.9 µm/N (measured 0.36 mm + 1.59 µm/N, chosen by the replay), and the
+// its 0.30–0.43 mm + 1.5–1.9 µm/N (measured 0.36 mm + 1.59 µm/N, R² 0.92 against 0.58: chosen), and the
 // calibrated filter is no worse than the hand-calibrated one on the held-out run (measured
 // 0.233 against 0.241 mm, 1.21 against 1.23 mm/s; 2 % margin).
 TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
@@ -83,21 +83,23 @@ TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
   EXPECT_GT(r.affine_offset_m, 0.0002);
   EXPECT_LT(r.affine_offset_m, 0.0005);
   EXPECT_NEAR(1e6 / r.affine_stiffness_N_per_m, 1.7, 0.3);  // µm/N
-  EXPECT_NEAR(*r.calibration.rolling_compression_fraction, 0.5, 0.1);
+  EXPECT_NEAR(r.rolling_fraction_fit, 0.5, 0.05);  // measured 0.51: MuJoCo's contact point, the code default
   EXPECT_LE(r.holdout_after.position_rmse_m, 1.02 * r.holdout_before.position_rmse_m);
   EXPECT_LE(r.holdout_after.velocity_rmse_mps, 1.02 * r.holdout_before.velocity_rmse_mps);
 }
 
 // go-class: with Kirin's constants the filter reads the base 24 mm high (the feet sink ≈ 23 mm);
-// calibrated, on the held-out run: position 24.7 → 5.1 mm, velocity 27.7 → 6.0 mm/s, height
-// bias 24.2 → 2.1 mm (measured factors 4.8, 4.6, 11; asserted ≥ 3, 3, 6).
+// calibrated (the affine compression model: R² 0.12 against −4.4 for the proportional one), on
+// the held-out run: position 24.7 → 1.8 mm, velocity 27.7 → 7.0 mm/s, height bias 24.2 → −0.4 mm
+// (measured factors 14, 4.0, 68; asserted ≥ 7, 2.5, 20).
 TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml");
   std::printf("%s\n", r.to_json().dump().c_str());
   EXPECT_GT(r.holdout_before.height_bias_m, 0.015);
-  EXPECT_GT(r.holdout_before.position_rmse_m, 3.0 * r.holdout_after.position_rmse_m);
-  EXPECT_GT(r.holdout_before.velocity_rmse_mps, 3.0 * r.holdout_after.velocity_rmse_mps);
-  EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 6.0 * std::abs(r.holdout_after.height_bias_m));
+  EXPECT_EQ(r.compression_model, "affine");
+  EXPECT_GT(r.holdout_before.position_rmse_m, 7.0 * r.holdout_after.position_rmse_m);
+  EXPECT_GT(r.holdout_before.velocity_rmse_mps, 2.5 * r.holdout_after.velocity_rmse_mps);
+  EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 20.0 * std::abs(r.holdout_after.height_bias_m));
   EXPECT_NEAR(r.holdout_after.forward_speed_ratio, 1.0, 0.03);
   for (const auto& f : kEstimatorCalibrationFields) EXPECT_TRUE((r.calibration.*f.member).has_value()) << f.name;
 }
