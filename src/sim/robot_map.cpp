@@ -117,6 +117,14 @@ RobotMap parse_robot_map(const ConfigNode& root) {
     tuned->finish();
   }
   read_estimator(root, map.estimator);
+  if (root.has("pinn")) {
+    const std::string p = root.get_string("pinn");
+    if (p.empty()) root.fail("pinn", "expected a PINN model file, got an empty name");
+    std::filesystem::path abs(p);
+    if (abs.is_relative()) abs = std::filesystem::absolute(std::filesystem::path(file).parent_path() / abs);
+    if (!std::filesystem::is_regular_file(abs)) root.fail("pinn", "expected a PINN model file, got '" + p + "' (not found)");
+    map.pinn = abs.lexically_normal().string();
+  }
   root.finish();
   return map;
 }
@@ -128,7 +136,7 @@ std::string exact(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string emit_robot_map(const RobotMap& map) {
+std::string emit_robot_map(const RobotMap& map, const std::string& path) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "torso" << YAML::Value << map.torso << YAML::Key << "payload" << YAML::Value << map.payload;
@@ -163,6 +171,11 @@ std::string emit_robot_map(const RobotMap& map) {
       if (const auto& v = map.estimator.*f.member) out << YAML::Key << f.name << YAML::Value << exact(*v);
     out << YAML::EndMap;
   }
+  if (!map.pinn.empty()) {
+    // relative to the map's folder, so that the robot's folder can move with its PINN
+    const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+    out << YAML::Key << "pinn" << YAML::Value << std::filesystem::path(map.pinn).lexically_relative(dir).string();
+  }
   out << YAML::EndMap;
   return std::string("# Robot map (src/sim/robot_map.hpp, docs/robots.md), written by pinnpc.\n") + out.c_str() + "\n";
 }
@@ -174,7 +187,8 @@ bool RobotMap::operator==(const RobotMap& o) const {
     if (legs[l].joints != o.legs[l].joints || legs[l].foot != o.legs[l].foot) return false;
   const bool box_equal = payload_box.has_value() == o.payload_box.has_value() && (!payload_box || *payload_box == *o.payload_box);
   return torso == o.torso && payload == o.payload && imu == o.imu && floor == o.floor && keyframe == o.keyframe &&
-         payload_mass_max == o.payload_mass_max && box_equal && tuned_gains == o.tuned_gains && estimator == o.estimator;
+         payload_mass_max == o.payload_mass_max && box_equal && tuned_gains == o.tuned_gains && estimator == o.estimator &&
+         pinn == o.pinn;
 }
 
 RobotMap load_robot_map(const std::string& mjcf_path) {
@@ -184,7 +198,7 @@ RobotMap load_robot_map(const std::string& mjcf_path) {
 }
 
 void save_robot_map(const RobotMap& map, const std::string& path) {
-  const std::string text = emit_robot_map(map);
+  const std::string text = emit_robot_map(map, path);
   (void)parse_robot_map(ConfigNode::from_string(text, path));  // refuses what load_robot_map would
   write_file_atomic(path, text);
 }

@@ -17,6 +17,8 @@
 //     acql: {kd: 4}       # --robot), on top of its fitted defaults; per variant (acql, cmpc,
 //                         # opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), per multiplier of
 //                         # control::GainMultipliers (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m)
+//   pinn: robot.pinn.h5   # the robot's PINN (relative to the map's folder, or absolute): the
+//                         # model of opi-pinnpc when a scenario names none (`pinnpc adopt` writes it)
 //   estimator:            # the Kalman filter's calibration on this robot (common/
 //     foot_stiffness: 4.1e5   # estimator_calibration.hpp, docs/estimator.md); each key replaces
 //     meas_foot_height: 0.003 # the filter's code default of the same name (N/m, m, m/s, m/√s …)
@@ -53,10 +55,11 @@ struct RobotMap {
   std::optional<double> payload_mass_max;  // kg, > 0
   std::optional<Vec3> payload_box;         // m, each > 0
   std::map<std::string, std::map<std::string, double>> tuned_gains;  // variant → multiplier → value > 0
+  std::string pinn;  // the robot's PINN file as resolved (absolute); "" when the map names none
   EstimatorCalibration estimator;  // the filter's calibration (each set field within its key's range)
 
   RobotMap();
-  // Every key compared (names, legs, payload settings, tuned_gains, estimator); `file` (where
+  // Every key compared (names, legs, payload settings, tuned_gains, estimator, pinn); `file` (where
   // the map was read from) is not.
   bool operator==(const RobotMap& other) const;
 };
