@@ -21,5 +21,6 @@ void add_data_commands(CLI::App& app);  // pinnpc datagen | data merge | data ch
 void add_identify_commands(CLI::App& app);  // pinnpc identify          (cmd_identify.cpp)
 void add_reproduce_commands(CLI::App& app);  // pinnpc reproduce | reproduce merge (cmd_reproduce.cpp)
 void add_trials_commands(CLI::App& app);  // pinnpc trials                 (cmd_trials.cpp)
+void add_adopt_commands(CLI::App& app);   // pinnpc adopt                  (cmd_adopt.cpp)
 
 }  // namespace pinnpc::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   pinnpc::cli::add_identify_commands(app);
   pinnpc::cli::add_reproduce_commands(app);
   pinnpc::cli::add_trials_commands(app);
+  pinnpc::cli::add_adopt_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

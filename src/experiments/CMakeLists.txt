@@ -6,8 +6,8 @@ target_sources(pinnpc_experiments PRIVATE campaign.cpp campaign_runs.cpp campaig
 target_sources(pinnpc_experiments PRIVATE trials.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_common pinnpc_sim pinnpc_control pinnpc_mpc pinnpc_locomotion pinnpc_ident pinnpc_dynamics)
 # pinnpc adopt: a new robot measured, calibrated, learned, tuned and evaluated (docs/adopt.md).
-target_sources(pinnpc_experiments PRIVATE adopt_cases.cpp adopt_tune.cpp
-)
+target_sources(pinnpc_experiments PRIVATE adopt.cpp adopt_cases.cpp adopt_tune.cpp adopt_survey.cpp adopt_data.cpp
+                                          adopt_evaluate.cpp adopt_report.cpp)
 # The training dataset generator (docs/data.md).
 target_sources(pinnpc_experiments PRIVATE datagen_config.cpp datagen_draw.cpp datagen_episode.cpp datagen_pool.cpp
                                           datagen_merge.cpp datagen_check.cpp)

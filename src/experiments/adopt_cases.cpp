@@ -72,7 +72,7 @@ std::vector<TrotCase> scaled(const std::vector<KirinCase>& kirin, const CaseScal
   return out;
 }
 
-std::string num(double v) { return format_value(v, 10); }
+std::string num(double v) { return format_value(v); }
 
 }  // namespace
 
@@ -96,7 +96,12 @@ const std::vector<Variant>& variants() {
 std::string point_key(const std::map<std::string, double>& gains) {
   if (gains.empty()) return "defaults";
   std::string s;
-  for (const auto& [k, v] : gains) s += (s.empty() ? "" : "_") + k + format_value(v, 4);
+  for (const auto& [k, v] : gains) {
+    std::ostringstream x;
+    x.precision(4);
+    x << v;
+    s += (s.empty() ? "" : "_") + k + x.str();
+  }
   return s;
 }
 
@@ -127,9 +132,13 @@ std::string scenario_yaml(const Variant& variant, const TrotCase& c, const CaseR
     << ", ramp_time: " << num(run.ramp_time_s) << "}\n"
     << "gait: {type: trot, period: 0.4, duty: 0.5}\n"
     << "estimator: " << run.estimator << "\n";
-  if (!c.pushes.empty()) {
+  // pushes that end in the trot's last half second or after it are dropped (a shortened trot)
+  std::vector<CasePush> pushes;
+  for (const CasePush& p : c.pushes)
+    if (p.after_start_s + p.duration_s <= run.trot_s - 0.5) pushes.push_back(p);
+  if (!pushes.empty()) {
     y << "events:\n";
-    for (const CasePush& p : c.pushes)
+    for (const CasePush& p : pushes)
       y << "  - {time: " << num(variant.trot_start_s + p.after_start_s) << ", type: push, force: ["
         << num(p.force_W_N.x()) << ", " << num(p.force_W_N.y()) << ", 0.0], duration: " << num(p.duration_s) << "}\n";
   }

@@ -64,7 +64,7 @@ struct CaseRun {
   std::string model;                          // PINN, absolute, for variants with uses_pinn ("" : the map's)
   std::map<std::string, double> gains;        // multipliers (a scenario's `gains:`), only those ≠ 1
   std::string estimator = "kf";               // kf | ground_truth
-  double trot_s = 10.0;                       // s of trot after trot_start_s
+  double trot_s = 10.0;                       // s of trot after trot_start_s (pushes ending later than 0.5 s before its end are dropped)
   double ramp_time_s = 0.5;                   // s, the speed's ramp
   double payload_override_kg = -1.0;          // ≥ 0: this payload instead of the case's
 };

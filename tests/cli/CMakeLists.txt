@@ -38,3 +38,9 @@ set_tests_properties(cli.faults PROPERTIES TIMEOUT 300)
 add_test(NAME fuzz.cli COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fuzz_cli.py --pinnpc $<TARGET_FILE:pinnpc_cli>
          --seed 1 --count 520 --jobs 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(fuzz.cli PROPERTIES TIMEOUT 900 LABELS fuzz)
+# pinnpc adopt: input errors, and its first stages (survey, calibrate, bound) on a copy of the revolute robot.
+if(TARGET pinnpc_trainer)
+  add_test(NAME cli.adopt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adopt.sh $<TARGET_FILE:pinnpc_cli>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.adopt PROPERTIES TIMEOUT 600)
+endif()

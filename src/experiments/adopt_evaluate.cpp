@@ -1,0 +1,171 @@
+// `pinnpc adopt` stages 6-7: every controller tuned with the same budget on the robot-scaled
+// tuning cases, then evaluated on the disjoint evaluation cases with kf and with the truth.
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "common/error.hpp"
+#include "experiments/adopt_stages.hpp"
+#include "experiments/campaign_runs.hpp"
+#include "sim/robot_map.hpp"
+
+namespace pinnpc::experiments::adoption {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kTuningTrotS = 6.0;       // s of trot per tuning case (scripts/tune.py)
+constexpr double kEvaluationTrotS = 10.0;  // s of trot per evaluation case
+
+json point_json(const GainPoint& p) {
+  json j = json::object();
+  for (const auto& [k, v] : p) j[k] = v;
+  return j;
+}
+
+// The jobs of one point of `v` over the tuning cases.
+std::vector<CampaignJob> point_jobs(const Context& ctx, const Variant& v, const GainPoint& p,
+                                    const std::vector<TrotCase>& cases) {
+  std::vector<CampaignJob> jobs;
+  CaseRun run;
+  run.robot = ctx.mjcf;
+  run.gains = CoordinateSearch::shown(p);
+  run.trot_s = ctx.trot_s(kTuningTrotS);
+  for (const TrotCase& c : cases)
+    jobs.push_back(sim_job(v.name + "/" + point_key(run.gains) + "/" + c.name, scenario_yaml(v, c, run)));
+  return jobs;
+}
+
+json search_json(const Variant& v, const CoordinateSearch& s, int budget) {
+  json hist = json::array();
+  for (const auto& [p, c] : s.history()) hist.push_back({{"params", point_json(CoordinateSearch::shown(p))}, {"cost", c}});
+  return {{"variant", v.name},          {"budget", budget},
+          {"default_cost", s.default_cost()}, {"best_cost", s.best_cost()},
+          {"best", point_json(CoordinateSearch::shown(s.best()))}, {"history", hist}};
+}
+
+// The tuned multipliers of every variant whose search is in DIR/tune/VARIANT.json.
+std::map<std::string, std::map<std::string, double>> tuned_gains(const Context& ctx) {
+  std::map<std::string, std::map<std::string, double>> g;
+  for (const Variant& v : variants()) {
+    const fs::path f = ctx.out / "tune" / (v.name + ".json");
+    if (!fs::exists(f)) continue;
+    const json j = read_json_file(f);
+    for (const auto& [k, x] : j["best"].items()) g[v.name][k] = x.get<double>();
+  }
+  return g;
+}
+
+bool all_present(const Context& ctx, const std::string& folder) {
+  for (const Variant& v : variants())
+    if (!fs::exists(ctx.out / folder / (v.name + ".json"))) return false;
+  return true;
+}
+
+}  // namespace
+
+void stage_tune(Context& ctx) {
+  const fs::path result = ctx.out / "tune.json";
+  if (fs::exists(result)) return;
+  const std::vector<TrotCase> cases = tuning_cases(ctx.case_scale());
+  const int budget = ctx.options.budget;
+  std::vector<const Variant*> mine;
+  for (const Variant* v : ctx.my_variants())
+    if (!fs::exists(ctx.out / "tune" / (v->name + ".json"))) mine.push_back(v);
+  ctx.stage(6, std::to_string(mine.size()) + " controllers, budget " + std::to_string(budget) + " x " +
+                   std::to_string(cases.size()) + " tuning cases each, in lockstep");
+  std::vector<CoordinateSearch> searches;
+  for (const Variant* v : mine) searches.emplace_back(v->gains, budget);
+  for (int round = 1;; ++round) {
+    std::vector<CampaignJob> jobs;
+    std::vector<std::size_t> owner;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (const auto p = searches[i].next()) {
+        for (CampaignJob& j : point_jobs(ctx, *mine[i], *p, cases)) jobs.push_back(std::move(j));
+        owner.push_back(i);
+      }
+    }
+    if (jobs.empty()) break;
+    run_batch(ctx, ctx.out / "tune", jobs, "tune " + std::to_string(round) + "/" + std::to_string(budget));
+    for (std::size_t k = 0; k < owner.size(); ++k) {
+      std::vector<RunFigures> figs;
+      for (std::size_t c = 0; c < cases.size(); ++c)
+        figs.push_back(run_figures(run_dir(ctx.out / "tune", jobs[k * cases.size() + c])));
+      searches[owner[k]].report(tuning_cost(figs));
+    }
+  }
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    write_json_file(ctx.out / "tune" / (mine[i]->name + ".json"), search_json(*mine[i], searches[i], budget));
+    ctx.say("tune: " + mine[i]->name + ": cost " + digits(searches[i].default_cost(), 4) + " -> " +
+            digits(searches[i].best_cost(), 4));
+  }
+  if (!all_present(ctx, "tune")) {
+    ctx.say("tune: this shard's controllers are done; the others' come from the other shards (docs/adopt.md)");
+    ctx.waiting = true;
+    return;
+  }
+  const auto gains = tuned_gains(ctx);
+  ctx.update_map([&](sim::RobotMap& m) { m.tuned_gains = gains; });
+  json all = json::object();
+  for (const Variant& v : variants()) all[v.name] = read_json_file(ctx.out / "tune" / (v.name + ".json"));
+  write_json_file(result, all);
+}
+
+void stage_evaluate(Context& ctx) {
+  const fs::path result = ctx.out / "evaluation.json";
+  if (fs::exists(result)) return;
+  const std::vector<TrotCase> cases = evaluation_cases(ctx.case_scale());
+  // --quick: the default estimator only (the kf / truth ratio is the full run's)
+  const std::vector<std::string> estimators =
+      ctx.options.quick ? std::vector<std::string>{"kf"} : std::vector<std::string>{"kf", "ground_truth"};
+  ctx.stage(7, std::to_string(ctx.my_variants().size()) + " controllers x " + std::to_string(cases.size()) +
+                   " evaluation cases x " + std::to_string(estimators.size()) + " estimators");
+  std::vector<CampaignJob> jobs;
+  for (const std::string& est : estimators)
+    for (const Variant* v : ctx.my_variants())
+      for (const TrotCase& c : cases) {
+        CaseRun run;
+        run.robot = ctx.mjcf;
+        run.estimator = est;
+        run.trot_s = ctx.trot_s(kEvaluationTrotS);
+        CampaignJob j = sim_job(est + "/" + v->name + "/" + c.name, scenario_yaml(*v, c, run));
+        // the report's video: opi-pinnpc with the default estimator on the fourth case
+        j.video = ctx.options.video && est == "kf" && v->name == "opi-pinnpc" && c.name == cases[3].name;
+        jobs.push_back(std::move(j));
+      }
+  run_batch(ctx, ctx.out / "eval", jobs, "evaluate");
+  for (const Variant* v : ctx.my_variants()) {
+    json per = json::object();
+    for (const std::string& est : estimators) {
+      json rows = json::array();
+      for (const TrotCase& c : cases) {
+        const fs::path run = ctx.out / "eval" / "runs" / est / v->name / c.name;
+        const json m = read_json_file(run / "metrics.json");
+        json row = {{"case", c.name}, {"payload_kg", c.mass_kg}, {"fell", m.value("fell", true)},
+                    {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
+        for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "motor_saturation", "mpc_ms",
+                              "realtime_factor"})
+          if (m.contains(k)) row[k] = m[k];
+        rows.push_back(row);
+      }
+      per[est] = rows;
+    }
+    write_json_file(ctx.out / "eval" / (v->name + ".json"), per);
+  }
+  if (!all_present(ctx, "eval")) {
+    ctx.say("evaluate: this shard's controllers are done; the report waits for the other shards");
+    ctx.waiting = true;
+    return;
+  }
+  json all = json::object();
+  for (const Variant& v : variants()) all[v.name] = read_json_file(ctx.out / "eval" / (v.name + ".json"));
+  json cj = json::array();
+  for (const TrotCase& c : cases)
+    cj.push_back({{"name", c.name}, {"payload_kg", c.mass_kg}, {"offset_m", {c.offset_B_m.x(), c.offset_B_m.y()}},
+                  {"speed_mps", c.speed_mps}, {"yaw_rad", c.yaw_rad}, {"pushes", c.pushes.size()}});
+  write_json_file(result, {{"cases", cj}, {"controllers", all}});
+}
+
+}  // namespace pinnpc::experiments::adoption
