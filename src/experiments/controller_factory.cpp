@@ -161,6 +161,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
     control::set_gait(s.locomotion, gait_of(sc));
     control::fit_to_robot(s.locomotion, k);
     control::fit_to_robot(s.mpc, k);
+    s.locomotion.estimator = estimator_of(sc, robot);
     s.reference = reference_of(sc);
     control::scale_mpc_weights(s.mpc, robot_gains);
     control::scale_l1_gains(s.adaptation, robot_gains);
