@@ -59,10 +59,15 @@ TEST_P(ShippedRobot, HoldsItsPayloadWithoutFalling) {
 // Measured (each robot's tuned_gains; the scenarios' default estimator, kf: docs/robots.md):
 // stand revolute 4.1 mm / 1.1 mrad, kirin-light 2.2 / 0.3; acql trot revolute 2.3 / 16.5,
 // kirin-light 3.9 / 7.7; opi-pinnpc trot revolute (its own PINN) 1.9 / 3.5, kirin-light 4.2 / 2.3.
+// With the motors' effort rows (docs/robots.md "Motor limits") acql on revolute no longer clips
+// its knees (14 % of stance samples before) and tracks 6.9 mm / 13.5 mrad: orientation better,
+// position worse through the kf's position drift (its estimate's RMSE 0.93 → 6.5 mm; with the
+// simulator's truth the same trot, payload at the origin, is 2.27 → 2.34 mm): the bound is
+// 1.5× the 6.9 mm until the filter is calibrated for the robot.
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                          ::testing::Values(Case{"revolute-stand-2x", 0.0062, 0.0017},
                                            Case{"kirin-light-stand-2x", 0.0033, 0.00045},
-                                           Case{"revolute-acql-1x", 0.0035, 0.025},
+                                           Case{"revolute-acql-1x", 0.0104, 0.025},
                                            Case{"kirin-light-acql-1x", 0.0059, 0.0116},
                                            Case{"revolute-opi-pinnpc-1x", 0.0029, 0.0053},
                                            Case{"kirin-light-opi-pinnpc-1x", 0.0063, 0.0035}));
