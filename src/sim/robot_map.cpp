@@ -60,6 +60,7 @@ RobotMap parse_robot_map(const ConfigNode& root) {
   RobotMap map;
   const std::string& file = root.file();
   map.file = file;
+  if (root.yaml().IsNull()) return map;  // an empty map: every key is optional
   if (!root.is_map()) throw InputError(file, "", "expected a mapping of robot map keys, got another YAML kind");
   map.torso = name_at(root, "torso", map.torso);
   map.payload = name_at(root, "payload", map.payload);

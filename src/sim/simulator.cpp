@@ -8,9 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string_view>
 
@@ -23,11 +27,7 @@ namespace pinnpc::sim {
 namespace {
 
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return format_value(v); }
 
 // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; the
 // simulator reports the conditions that matter through diverged() instead.
@@ -174,6 +174,7 @@ struct Simulator::Impl {
   std::normal_distribution<double> normal{0.0, 1.0};
   std::vector<mjtNum> jacp;                     // 3 × nv, row-major, for mj_jac
   std::array<Vec3, kNumLegs> F_contact_W = zero_per_leg<Vec3>();  // N, from the last constraint solve
+  std::array<double, kNumLegs> Fn_contact{};                      // N, its normal components (≥ 0)
   RobotMeasurement meas;
 
   ~Impl() {
@@ -218,6 +219,9 @@ struct Simulator::Impl {
         fail("expected the actuator on joint '" + jn + "' to be a ctrl-limited motor");
       const double* cr = m->actuator_ctrlrange + 2 * act_id[k];
       effort_limit(k) = std::min(-cr[0], cr[1]) * std::abs(m->actuator_gear[6 * act_id[k]]);
+      if (!(effort_limit(k) > 0.0))
+        fail("expected the motor on joint '" + jn + "' to give efforts of both signs (gear ≠ 0, ctrlrange around 0), got gear " +
+             fmt(m->actuator_gear[6 * act_id[k]]) + ", ctrlrange [" + fmt(cr[0]) + ", " + fmt(cr[1]) + "]");
     }
     // The chain torso → HAA's body → HFE's body → KFE's body → the foot's body, each a
     // descendant of the one before (a leg's bodies: the subtree of its HAA body).
@@ -241,6 +245,50 @@ struct Simulator::Impl {
     leg_bodies[l].clear();
     for (int b = 1; b < m->nbody; ++b)
       if (b == hip || below(b, hip)) leg_bodies[l].push_back(b);
+  }
+
+  // The conventions the controllers rely on beyond the names (docs/robots.md): each leg its own
+  // joints and foot, its hip on its side of the torso (LF left front: x > 0, y > 0 in the torso
+  // frame); the payload body at the torso origin with the torso's axes and no mass of its own
+  // (the simulator sets it: the identification's truth is about the torso origin); the floor a
+  // plane at the world origin (a box or a raised floor is not the ground the controllers assume).
+  void check_conventions() {
+    const RobotMap& n = map;
+    for (int a = 0; a < kNumJoints; ++a)
+      for (int b = 0; b < a; ++b)
+        if (jnt_id[a] == jnt_id[b])
+          fail("expected each joint in one leg, got '" + n.legs[a / kJointsPerLeg].joints[a % kJointsPerLeg] +
+               "' in legs " + kLegNames[b / kJointsPerLeg] + " and " + kLegNames[a / kJointsPerLeg]);
+    for (int l = 0; l < kNumLegs; ++l) {
+      for (int k = 0; k < l; ++k)
+        if (foot_geom[k] == foot_geom[l])
+          fail("expected each foot in one leg, got '" + n.legs[l].foot + "' in legs " + kLegNames[k] + " and " + kLegNames[l]);
+      const int hip = m->jnt_bodyid[jnt_id[l * kJointsPerLeg]];
+      const double x = m->body_pos[3 * hip], y = m->body_pos[3 * hip + 1];
+      const bool front = l < 2, left = l % 2 == 0;
+      if ((x > 0.0) != front || (y > 0.0) != left || y == 0.0)
+        fail("expected leg " + std::string(kLegNames[l]) + "'s hip at the torso's " + (front ? "front" : "hind") + " " +
+             (left ? "left" : "right") + " (x " + (front ? ">" : "<") + " 0, y " + (left ? ">" : "<") +
+             " 0, torso frame), got x = " + fmt(x) + ", y = " + fmt(y) + " m (body of joint '" + n.legs[l].joints[0] + "')");
+    }
+    const double* pp = m->body_pos + 3 * payload_body;
+    const double* pq = m->body_quat + 4 * payload_body;
+    if (pp[0] != 0.0 || pp[1] != 0.0 || pp[2] != 0.0 || pq[0] != 1.0)
+      fail("expected body '" + n.payload + "' at the torso origin with the torso's axes (pos 0 0 0, no rotation), got pos " +
+           fmt(pp[0]) + " " + fmt(pp[1]) + " " + fmt(pp[2]));
+    if (m->body_mass[payload_body] != 0.0 || m->body_geomnum[payload_body] != 0)
+      fail("expected body '" + n.payload + "' without mass or geoms (the simulator sets the payload), got mass " +
+           fmt(m->body_mass[payload_body]) + " kg and " + std::to_string(m->body_geomnum[payload_body]) + " geoms");
+    if (terrain->spec().flat()) {
+      const double* fp = m->geom_pos + 3 * floor_geom;
+      const double* fq = m->geom_quat + 4 * floor_geom;
+      if (m->geom_type[floor_geom] != mjGEOM_PLANE || m->geom_bodyid[floor_geom] != 0 || fp[0] != 0.0 || fp[1] != 0.0 ||
+          fp[2] != 0.0 || fq[0] != 1.0)
+        throw InputError(path, map.floor,
+                         "expected the floor geom to be a plane of the world body at the origin (no pos or orientation), "
+                         "got " + std::string(m->geom_type[floor_geom] == mjGEOM_PLANE ? "a plane" : "another type") +
+                             " at z = " + fmt(fp[2]) + " m");
+    }
   }
 
   // The IMU site (on the torso, at its origin, its axes) and its three sensors.
@@ -312,6 +360,7 @@ struct Simulator::Impl {
       if ((m->jnt_type[jnt_id[l * kJointsPerLeg + 2]] == mjJNT_SLIDE) != (knee == KneeType::prismatic))
         fail("expected every KFE joint of one kind (all hinges or all slides), got both");
     resolve_imu();
+    check_conventions();
     // The MJCF's <option timestep> (checked once the model is the robot expected) must be the
     // step the simulation runs at (settings.timestep, the control rate): overriding it
     // silently would run a model tuned for one step at another.
@@ -371,7 +420,14 @@ struct Simulator::Impl {
       desc.hip_B[l] = R_WB.transpose() * (Vec3(d->xanchor + 3 * jnt_id[l * kJointsPerLeg]) - p_WB);
       desc.foot_B[l] = R_WB.transpose() * (Vec3(d->geom_xpos + 3 * foot_geom[l]) - p_WB);
     }
-    desc.stand_height = key[2];
+    // The keyframe's lowest foot against the floor plane z = 0 (the base level at the keyframe's height).
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < kNumLegs; ++l)
+      lowest = std::min(lowest, d->geom_xpos[3 * foot_geom[l] + 2] - m->geom_size[3 * foot_geom[l]]);
+    desc.keyframe_foot_clearance = lowest;
+    desc.keyframe_height_shift = std::abs(lowest) > kKeyframeClearanceTolerance ? -lowest : 0.0;
+    if (desc.keyframe_height_shift != 0.0) report_keyframe_shift(lowest, key[2]);
+    desc.stand_height = key[2] + desc.keyframe_height_shift;
     desc.foot_radius = m->geom_size[3 * foot_geom[0]];
     for (int k = 0; k < kNumJoints; ++k) {
       desc.q_stand(k) = key[qpos_adr[k]];
@@ -387,6 +443,20 @@ struct Simulator::Impl {
     desc.tuned_gains = map.tuned_gains;
     desc.pinn_model = map.pinn;
     desc.estimator = map.estimator;
+  }
+
+  // One line on stderr per model file and process: the keyframe was off and is corrected.
+  void report_keyframe_shift(double clearance, double key_height) const {
+    static std::mutex mutex;
+    static std::set<std::string> reported;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!reported.insert(path).second) return;
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(1) << "pinnpc: " << path << ": keyframe '" << map.keyframe
+         << "' puts the lowest foot " << std::abs(clearance) * 1e3 << " mm " << (clearance < 0.0 ? "below" : "above")
+         << " the floor; standing the robot on its feet: base height " << std::setprecision(4) << key_height << " → "
+         << key_height - clearance << " m\n";
+    std::cerr << line.str();
   }
 
   int foot_of_contact(const mjContact& c, bool& foot_is_geom1) const {
@@ -406,6 +476,7 @@ struct Simulator::Impl {
   // Contact forces of the ground on each foot from the constraint solve in d (world, N).
   void collect_contact_forces() {
     for (auto& f : F_contact_W) f.setZero();
+    Fn_contact.fill(0.0);
     for (int i = 0; i < d->ncon; ++i) {
       bool foot_first = false;
       const int l = foot_of_contact(d->contact[i], foot_first);
@@ -416,6 +487,7 @@ struct Simulator::Impl {
       const mjtNum* fr = d->contact[i].frame;
       const Vec3 f_W = f6[0] * Vec3(fr) + f6[1] * Vec3(fr + 3) + f6[2] * Vec3(fr + 6);
       F_contact_W[l] += foot_first ? Vec3(-f_W) : f_W;
+      Fn_contact[l] += f6[0];
     }
   }
 
@@ -573,6 +645,7 @@ struct Simulator::Impl {
     mju_copy(d->qpos, key, m->nq);
     d->qpos[0] = xy.x();
     d->qpos[1] = xy.y();
+    d->qpos[2] += desc.keyframe_height_shift;  // 0 unless the keyframe was off the floor
     d->qpos[3] = std::cos(0.5 * yaw);
     d->qpos[4] = 0.0;
     d->qpos[5] = 0.0;
@@ -717,6 +790,20 @@ double Simulator::max_foot_penetration() const {
     if (s.foot_of_contact(s.d->contact[i], foot_first) >= 0) depth = std::max(depth, -s.d->contact[i].dist);
   }
   return depth;
+}
+
+std::array<FootContactTruth, kNumLegs> Simulator::foot_contacts() const {
+  const Impl& s = *impl_;
+  std::array<FootContactTruth, kNumLegs> out{};
+  for (int i = 0; i < s.d->ncon; ++i) {
+    bool foot_first = false;
+    const int l = s.foot_of_contact(s.d->contact[i], foot_first);
+    if (l < 0) continue;
+    out[l].touching = true;
+    out[l].penetration_m = std::max(out[l].penetration_m, -s.d->contact[i].dist);
+  }
+  for (int l = 0; l < kNumLegs; ++l) out[l].normal_force_N = std::max(s.Fn_contact[l], 0.0);
+  return out;
 }
 
 const Terrain& Simulator::terrain() const { return *impl_->terrain; }
