@@ -92,6 +92,21 @@ def figure_tuning(m, path):
     plt.close(fig)
 
 
+def short(v):
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(short(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return ", ".join(f"{k} {short(x)}" for k, x in v.items())
+    return fmt(v)
+
+
+def figure_rows(d):
+    """A stage's figures as rows; lists of records (the survey's stand runs) are left to its JSON."""
+    return [[k, short(v)] for k, v in d.items() if not (isinstance(v, list) and v and isinstance(v[0], dict))]
+
+
 def section_robot(m):
     r = m["robot"]
     lines = ["## The robot", "", table(["property", "value"], [
@@ -101,12 +116,10 @@ def section_robot(m):
         lines += ["", f"The old map was kept as `{m['map_files']['backup']}`."]
     s = m.get("survey")
     if s:
-        rows = [[k, v if not isinstance(v, (list, dict)) else json.dumps(v)] for k, v in s.items()]
-        lines += ["", "### Measured (survey)", "", table(["figure", "value"], rows)]
+        lines += ["", "### Measured (survey)", "", table(["figure", "value"], figure_rows(s))]
     c = m.get("calibration")
     if c:
-        rows = [[k, v if not isinstance(v, (list, dict)) else json.dumps(v)] for k, v in c.items()]
-        lines += ["", "### The estimator's calibration", "", table(["figure", "value"], rows)]
+        lines += ["", "### The estimator's calibration", "", table(["figure", "value"], figure_rows(c))]
     return lines
 
 
