@@ -326,8 +326,11 @@ TEST(RobotMap, KeyframeOffTheFloorIsPutOnTheFeet) {
   const std::string xml = read(kModels + "go-class/go-class.xml");
   const std::string height = "0 0 0.284806 1 0 0 0";
   ASSERT_NE(xml.find(height), std::string::npos);
-  tmp.write("low.robot.yaml", read(kModels + "go-class/go-class.robot.yaml"));
-  tmp.write("high.robot.yaml", read(kModels + "go-class/go-class.robot.yaml"));
+  // the map without its PINN (a file beside the shipped model, not beside these copies)
+  std::string map = read(kModels + "go-class/go-class.robot.yaml");
+  if (const auto at = map.find("\npinn:"); at != std::string::npos) map.erase(at + 1, map.find('\n', at + 1) - at);
+  tmp.write("low.robot.yaml", map);
+  tmp.write("high.robot.yaml", map);
   for (const auto& [name, z, clearance] : {std::tuple{"low", "0.267006", -0.0178}, std::tuple{"high", "0.296806", 0.012}}) {
     const std::string path = tmp.write(std::string(name) + ".xml", replace_all(xml, height, std::string("0 0 ") + z + " 1 0 0 0"));
     testing::internal::CaptureStderr();
