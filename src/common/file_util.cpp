@@ -67,9 +67,9 @@ void check_output(const std::string& option, const fs::path& path, bool is_dir) 
   for (bool own = true;; own = false) {
     std::error_code ec;
     const fs::file_status st = fs::status(p, ec);
-    if (ec && ec.value() != ENOENT) {
+    // ENOTDIR: a component is a file; the walk up names it.
+    if (ec && ec.value() != ENOENT && ec.value() != ENOTDIR) {
       if (ec.value() == ELOOP) fail("a symbolic-link loop" + (own ? std::string() : " (" + p.string() + ")"));
-      if (ec.value() == ENOTDIR) fail("a path under a file that is not a directory");
       fail("a path the system cannot resolve (" + ec.message() + ")");
     }
     if (fs::exists(st)) {

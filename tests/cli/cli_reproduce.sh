@@ -202,7 +202,7 @@ check_error bad-case 2 "error: $work/bad-case.yaml: headline: expected a case of
   --config "$work/bad-case.yaml" --out "$work/bad-case"
 check_error bad-shard 2 "error: --shard: expected i/n with 0 <= i < n, got '2/2'" --quick --shard 2/2 --out "$work/bad-shard"
 check_error both-configs 2 "error: --config: expected either --quick or --config, got both" --quick --config configs/reproduce/paper.yaml --out "$work/both-configs"
-check_error bad-model 2 "error: --model: expected a PINN model file, got 'none.h5' (not found)" --quick --model none.h5 --out "$work/bad-model"
+check_error bad-model 2 "error: none.h5: --model: expected a PINN model file, got none (not found)" --quick --model none.h5 --out "$work/bad-model"
 
 # The report without Python, or without matplotlib: one line, exit code 1 (the runs are kept).
 rm "$OUT/report.html"

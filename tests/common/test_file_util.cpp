@@ -77,7 +77,8 @@ TEST(OutputCheck, RefusesPathsThatCannotHoldTheOutput) {
             std::string::npos);
   EXPECT_NE(check_error(OutputCheck().dir("--out", t.path / std::string(241, 'a'))).find("a name of 241 bytes (at most 240)"),
             std::string::npos);
-  EXPECT_FALSE(fs::exists(t.path / "loop" / "x.h5"));
+  std::error_code ec;
+  EXPECT_FALSE(fs::exists(t.path / "loop" / "x.h5", ec));
 }
 
 TEST(AtomicFiles, WriteAllOrNoneAndNameTheTargetOnFailure) {
