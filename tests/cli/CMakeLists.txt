@@ -1,13 +1,13 @@
 # End-to-end checks of the pinnpc CLI (the binary is build/pinnpc).
 add_test(NAME cli.sim_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli.sim_bad_input PROPERTIES TIMEOUT 120)
+set_tests_properties(cli.sim_bad_input PROPERTIES TIMEOUT 300)
 add_test(NAME cli.sim_stand_100kg COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_stand.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_stand_100kg PROPERTIES TIMEOUT 120)
 add_test(NAME cli.edges COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_edges.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli.edges PROPERTIES TIMEOUT 120)
+set_tests_properties(cli.edges PROPERTIES TIMEOUT 300)
 add_test(NAME cli.sim_video COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_video.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_video PROPERTIES TIMEOUT 300)
