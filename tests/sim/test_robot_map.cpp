@@ -233,7 +233,7 @@ TEST(RobotMap, BrokenRobotsGetAnErrorNamingTheFileAndThePart) {
       {"tuned_gains: {acql: {gain: 2}}", "tuned_gains.acql.gain: expected a gain multiplier"},
       {"tuned_gains: {acql: {kp: 0}}", "tuned_gains.acql.kp: expected a number in"},
       {"legs: {LF: {foot: nope}}", "expected foot geom of leg LF 'nope' in the model, not found"},
-      {"estimator: {foot_stiffness: -1}", "estimator.foot_stiffness: expected a number in [100, 1e+10], got -1"},
+      {"estimator: {foot_stiffness: -1}", "estimator.foot_stiffness: expected a number in [100, 10000000000], got -1"},
       {"estimator: {rolling_compression_fraction: 1.5}", "estimator.rolling_compression_fraction: expected a number in [0, 1]"},
       {"estimator: {meas_foot_velocity: 0}", "estimator.meas_foot_velocity: expected a number in"},
       {"estimator: {stiffness: 4e5}", "estimator.stiffness: expected an estimator calibration key (foot_stiffness, "},
