@@ -68,10 +68,13 @@ InputError::InputError(const std::string& file, const std::string& field, const 
 std::string format_value(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // The fewest significant digits that read back as v, in fixed notation for 1e-4 ≤ |v| < 1e17
+  // (230, not 2.3e+02): 0.0005, 225.0001, 0.3333333333333333; 1e-05 and 1e+20 outside.
   char b[32];
-  for (int digits = 6; digits <= 17; ++digits) {
+  const bool fixed = std::abs(v) >= 1e-4 && std::abs(v) < 1e17;
+  for (int digits = 1; digits <= 17; ++digits) {
     std::snprintf(b, sizeof b, "%.*g", digits, v);
-    if (std::strtod(b, nullptr) == v) break;
+    if (std::strtod(b, nullptr) == v && !(fixed && std::strchr(b, 'e'))) break;
   }
   return b;
 }

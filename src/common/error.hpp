@@ -22,9 +22,9 @@ class InputError : public std::runtime_error {
 // Every InputError message goes through it, so input bytes echoed into an error (a QPS
 // name, a YAML value, a file name) cannot drive the terminal.
 std::string printable(const std::string& text);
-// v as every error prints it: %.6g if that reads back as the same double (225, 0.0005, 1e+10),
-// else the fewest more digits that do (225.0001, 0.3333333333333333), so a refusal never looks
-// self-contradictory (the 6 digits alone printed 225.0001 as 225);
+// v as every error prints it: the fewest digits that read back as the same double, fixed
+// notation for 1e-4 ≤ |v| < 1e17 (225.0001, 225, 230, 0.0005), so a refusal never looks
+// self-contradictory;
 // "nan", "inf" and "-inf" for the non-finite values.
 std::string format_value(double v);
 // Throws InputError(source, field, "expected <expected>, got <got>") unless ok: the check of
