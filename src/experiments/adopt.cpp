@@ -50,6 +50,12 @@ json read_json_file(const fs::path& p) {
   }
 }
 
+fs::path backup_path(const fs::path& file) {
+  fs::path b = file.string() + ".bak";
+  for (int i = 1; fs::exists(b); ++i) b = file.string() + ".bak." + std::to_string(i);
+  return b;
+}
+
 void write_json_file(const fs::path& p, const json& j) { write_file_atomic(p, j.dump(1) + "\n"); }
 
 void Context::say(const std::string& text) const {
@@ -128,22 +134,16 @@ void init_map(Context& ctx) {
   if (fs::exists(state)) return;
   std::string backup;
   if (fs::exists(ctx.map_path)) {
-    fs::path b = ctx.map_path + ".bak";
-    for (int i = 1; fs::exists(b); ++i) b = ctx.map_path + ".bak." + std::to_string(i);
+    const fs::path b = backup_path(ctx.map_path);
     fs::copy_file(ctx.map_path, b);
     backup = b.string();
     ctx.say("kept the robot's map as " + backup);
   }
-  const sim::RobotMap old = sim::load_robot_map(ctx.mjcf);
-  sim::RobotMap fresh;
-  fresh.torso = old.torso;
-  fresh.payload = old.payload;
-  fresh.imu = old.imu;
-  fresh.floor = old.floor;
-  fresh.keyframe = old.keyframe;
-  fresh.legs = old.legs;
-  fresh.payload_box = old.payload_box;
-  fresh.payload_mass_max = old.payload_mass_max;
+  // the old map without what an adoption writes (names, legs and payload settings stay)
+  sim::RobotMap fresh = sim::load_robot_map(ctx.mjcf);
+  fresh.tuned_gains.clear();
+  fresh.estimator = {};
+  fresh.pinn.clear();
   sim::save_robot_map(fresh, ctx.map_path);
   write_json_file(state, {{"map", ctx.map_path}, {"backup", backup}});
 }

@@ -225,11 +225,7 @@ void stage_train(Context& ctx) {
   // Installed beside the MJCF (an older one kept as .bak), named by the map.
   fs::path installed = fs::path(ctx.mjcf);
   installed.replace_extension(".pinn.h5");
-  if (fs::exists(installed)) {
-    fs::path b = installed.string() + ".bak";
-    for (int i = 1; fs::exists(b); ++i) b = installed.string() + ".bak." + std::to_string(i);
-    fs::rename(installed, b);
-  }
+  if (fs::exists(installed)) fs::rename(installed, backup_path(installed));
   write_atomic_with(installed, [&](const fs::path& tmp) {
     fs::copy_file(dir / "model.h5", tmp, fs::copy_options::overwrite_existing);
   });

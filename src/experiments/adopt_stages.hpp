@@ -41,6 +41,8 @@ struct Context {
 
 // v to `n` significant digits (progress lines and messages; files get every digit).
 std::string digits(double v, int n);
+// FILE.bak, or FILE.bak.1, .bak.2, … when that exists: the name an older file is kept under.
+std::filesystem::path backup_path(const std::filesystem::path& file);
 nlohmann::json read_json_file(const std::filesystem::path& p);
 void write_json_file(const std::filesystem::path& p, const nlohmann::json& j);
 RunFigures run_figures(const std::filesystem::path& run);  // a run folder's metrics.json
