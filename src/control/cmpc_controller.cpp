@@ -19,7 +19,7 @@ void CmpcSettings::validate() const {
 
 CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings& settings)
     : settings_(settings), phase_(robot, validated_payload_settings(settings)), trot_(robot, settings),
-      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot.foot_radius)) {
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)) {
   telemetry_.stance.fill(true);
 }
 

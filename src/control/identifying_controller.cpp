@@ -10,7 +10,7 @@ IdentifyingController::IdentifyingController(const RobotDescription& robot, cons
       phase_(robot, payload),
       legs_(robot, locomotion),
       ref_(reference),
-      estimator_(locomotion::make_state_estimator(locomotion.estimator, robot.foot_radius)),
+      estimator_(locomotion::make_state_estimator(locomotion.estimator, robot)),
       qp_(qp),
       pid_(pid) {
   telemetry_.stance.fill(true);

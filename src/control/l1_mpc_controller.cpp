@@ -28,7 +28,7 @@ L1MpcController::L1MpcController(const RobotDescription& robot, const L1MpcSetti
       foot_radius_(robot.foot_radius),
       trot_(robot, settings),
       l1_(settings.adaptation),
-      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot.foot_radius)) {
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)) {
   telemetry_.stance.fill(true);
 }
 

@@ -139,8 +139,9 @@ void init_map(Context& ctx) {
     backup = b.string();
     ctx.say("kept the robot's map as " + backup);
   }
-  // the old map without what an adoption writes (names, legs and payload settings stay)
-  sim::RobotMap fresh = sim::load_robot_map(ctx.mjcf);
+  // the old map without what an adoption writes (names, legs and payload settings stay; a PINN
+  // the old map names but that is not there — a copied robot folder — is replaced too)
+  sim::RobotMap fresh = sim::load_robot_map(ctx.mjcf, sim::MissingPinn::drop);
   fresh.tuned_gains.clear();
   fresh.estimator = {};
   fresh.pinn.clear();
@@ -170,7 +171,9 @@ int adopt(const AdoptOptions& o) {
   Context ctx{o};
   ctx.mjcf = fs::absolute(o.robot).lexically_normal().string();
   ctx.map_path = sim::robot_map_path(ctx.mjcf);
-  ctx.robot = sim::Simulator(ctx.mjcf).description();  // the robot's own errors: InputError, exit 2
+  sim::SimSettings load;
+  load.missing_pinn = sim::MissingPinn::drop;  // a copied robot folder: its map's PINN is replaced
+  ctx.robot = sim::Simulator(ctx.mjcf, load).description();  // the robot's own errors: InputError, exit 2
   ctx.out = fs::absolute(o.out);
   ctx.started = std::chrono::steady_clock::now();
   OutputCheck()

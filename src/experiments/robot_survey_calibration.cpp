@@ -154,8 +154,9 @@ double fit_stiffness(const std::vector<Recording>& runs, double radius, const Es
 
 // Fits the rolling contact point's depth: the stance feet's true centre velocities (horizontal)
 // against the filter's rolling model v = ω_shank × (ρ − f δ) e_z, δ = offset + F / k, for f.
-double fit_rolling_fraction(const std::vector<Recording>& runs, double radius, double k, double offset,
+double fit_rolling_fraction(const std::vector<Recording>& runs, const RobotDescription& robot, double k, double offset,
                             const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
+  const double radius = robot.foot_radius;
   double num = 0.0, den = 0.0;
   long n = 0;
   for (const Recording& r : runs) {
@@ -167,9 +168,7 @@ double fit_rolling_fraction(const std::vector<Recording>& runs, double radius, d
         Vec3 F_W;
         if (!settled_stance(r, i, l, o) || !locomotion::leg_ground_force_W(m, m.imu_quat.toRotationMatrix(), l, F_W))
           continue;
-        const double q_haa = m.q(kJointsPerLeg * l), qd_haa = t.qd_true(kJointsPerLeg * l);
-        const double qd_hfe = t.qd_true(kJointsPerLeg * l + 1);
-        const Vec3 w_W = R_true * (m.omega_B + Vec3(qd_haa, 0.0, 0.0) + qd_hfe * Vec3(0.0, std::cos(q_haa), std::sin(q_haa)));
+        const Vec3 w_W = R_true * locomotion::shank_angular_velocity_B(m.omega_B, m.q, t.qd_true, l, robot.knee);
         const Vec3 a = w_W.cross(Vec3(0.0, 0.0, radius));
         const double delta = std::max(F_W.z(), 0.0) / k + (F_W.z() > 0.0 ? offset : 0.0);  // the filter's model
         const Vec3 b = w_W.cross(Vec3(0.0, 0.0, delta));
@@ -185,8 +184,8 @@ double fit_rolling_fraction(const std::vector<Recording>& runs, double radius, d
 }
 
 // The filter with settings s replayed on run r: its errors against the truth while tracking.
-EstimatorErrors replay(const Recording& r, const KinematicInertialSettings& s, double radius) {
-  KinematicInertialEstimator kf(radius, s);
+EstimatorErrors replay(const Recording& r, const KinematicInertialSettings& s, const RobotDescription& robot) {
+  KinematicInertialEstimator kf(robot.foot_radius, s, robot.knee);
   kf.reset(r.ticks.front().m);
   double n = 0, ep = 0, ev = 0, ez = 0, vx_est = 0, vx_true = 0;
   for (const RecordedTick& t : r.ticks) {
@@ -209,11 +208,11 @@ EstimatorErrors replay(const Recording& r, const KinematicInertialSettings& s, d
 
 // The errors over several runs (RMSE over all their tracked samples, equal-length runs: the mean
 // of squares; biases and ratios averaged).
-EstimatorErrors replay_all(const std::vector<Recording>& runs, const KinematicInertialSettings& s, double radius) {
+EstimatorErrors replay_all(const std::vector<Recording>& runs, const KinematicInertialSettings& s, const RobotDescription& robot) {
   EstimatorErrors sum;
   double p2 = 0, v2 = 0;
   for (const Recording& r : runs) {
-    const EstimatorErrors e = replay(r, s, radius);
+    const EstimatorErrors e = replay(r, s, robot);
     p2 += e.position_rmse_m * e.position_rmse_m, v2 += e.velocity_rmse_mps * e.velocity_rmse_mps;
     sum.height_bias_m += e.height_bias_m / runs.size();
     sum.forward_speed_ratio += e.forward_speed_ratio / runs.size();
@@ -225,13 +224,13 @@ EstimatorErrors replay_all(const std::vector<Recording>& runs, const KinematicIn
 
 // Coordinate search of the covariances on the fit runs: cost = position RMSE / the code
 // defaults' + velocity RMSE / the code defaults'.
-KinematicInertialSettings search_covariances(const std::vector<Recording>& runs, KinematicInertialSettings s, double radius,
+KinematicInertialSettings search_covariances(const std::vector<Recording>& runs, KinematicInertialSettings s, const RobotDescription& robot,
                                              const EstimatorErrors& ref, const EstimatorCalibrationOptions& o, int& evals) {
   static constexpr std::array<const char*, 5> kSearched = {"process_velocity", "process_foot_stance", "meas_foot_position",
                                                           "meas_foot_velocity", "meas_foot_height"};
   const auto cost = [&](const KinematicInertialSettings& t) {
     ++evals;
-    const EstimatorErrors e = replay_all(runs, t, radius);
+    const EstimatorErrors e = replay_all(runs, t, robot);
     return e.position_rmse_m / ref.position_rmse_m + e.velocity_rmse_mps / ref.velocity_rmse_mps;
   };
   KinematicInertialSettings defaults;  // the code defaults: the centre of each covariance's window
@@ -262,7 +261,7 @@ KinematicInertialSettings search_covariances(const std::vector<Recording>& runs,
 
 // The compression model that fits the compression data better (R² of δ on F): proportional
 // δ = F / k, or affine δ₀ + F / k_affine (δ₀ > 0), and the rolling fraction's fit for it.
-void choose_compression_model(const std::vector<Recording>& fit, double radius, const EstimatorCalibrationOptions& o,
+void choose_compression_model(const std::vector<Recording>& fit, const RobotDescription& robot, const EstimatorCalibrationOptions& o,
                               EstimatorCalibrationResult& res, KinematicInertialSettings& s) {
   const bool affine = res.affine_offset_m > 0.0 && res.affine_stiffness_N_per_m > 0.0 &&
                       res.affine_fit_r2 > res.stiffness_fit_r2;
@@ -272,7 +271,7 @@ void choose_compression_model(const std::vector<Recording>& fit, double radius, 
   // The fitted fraction is reported, not applied: the filter keeps MuJoCo's contact point at the
   // middle of the penetration (0.5). On go-class the fit gives 0.93, which the 3 s replays accept
   // but a 10 s closed-loop trot does not (estimator 38 against 9 mm; docs/estimator.md).
-  res.rolling_fraction_fit = fit_rolling_fraction(fit, radius, s.foot_stiffness, s.foot_compression_offset, o, res);
+  res.rolling_fraction_fit = fit_rolling_fraction(fit, robot, s.foot_stiffness, s.foot_compression_offset, o, res);
 }
 
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
@@ -346,13 +345,13 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   EstimatorCalibrationResult res;
   const KinematicInertialSettings code;  // the code defaults (Kirin's calibration)
   KinematicInertialSettings s = code;
-  res.fit_before = replay_all(fit, code, radius);
+  res.fit_before = replay_all(fit, code, robot);
   res.proportional_stiffness_N_per_m = fit_stiffness(fit, radius, o, res);
-  choose_compression_model(fit, radius, o, res, s);
-  s = search_covariances(fit, s, radius, res.fit_before, o, res.search_evaluations);
-  res.fit_after = replay_all(fit, s, radius);
-  res.holdout_before = replay_all(holdout, code, radius);
-  res.holdout_after = replay_all(holdout, s, radius);
+  choose_compression_model(fit, robot, o, res, s);
+  s = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
+  res.fit_after = replay_all(fit, s, robot);
+  res.holdout_before = replay_all(holdout, code, robot);
+  res.holdout_after = replay_all(holdout, s, robot);
   res.calibration = calibration_of(s);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -34,16 +34,19 @@ constexpr int kRowVel = 3 * kNumLegs;           // stance velocity per leg (12)
 constexpr int kRowHeight = 6 * kNumLegs;        // stance foot height per leg (4)
 
 // m/s, world: the velocity of a rolling foot sphere's centre whose contact point, `radius` below
-// it, is at rest: ω_shank × radius e_z; ω_shank = ω_B + HAA rate about the torso x + HFE rate
-// about the hip y.
-Vec3 rolling_centre_velocity(const RobotMeasurement& m, const Mat3& R_WB, int leg, double radius) {
-  const double q_haa = m.q(kJointsPerLeg * leg), qd_haa = m.qd(kJointsPerLeg * leg);
-  const double qd_hfe = m.qd(kJointsPerLeg * leg + 1);
-  const Vec3 w_shank_B = m.imu_gyro + Vec3(qd_haa, 0.0, 0.0) + qd_hfe * Vec3(0.0, std::cos(q_haa), std::sin(q_haa));
-  return (R_WB * w_shank_B).cross(Vec3(0.0, 0.0, radius));
+// it, is at rest: ω_shank × radius e_z (shank_angular_velocity_B from the gyro and the joint rates).
+Vec3 rolling_centre_velocity(const RobotMeasurement& m, const Mat3& R_WB, int leg, double radius, KneeType knee) {
+  return (R_WB * shank_angular_velocity_B(m.imu_gyro, m.q, m.qd, leg, knee)).cross(Vec3(0.0, 0.0, radius));
 }
 
 }  // namespace
+
+Vec3 shank_angular_velocity_B(const Vec3& omega_B, const Vec12& q, const Vec12& qd, int leg, KneeType knee) noexcept {
+  const int j = kJointsPerLeg * leg;
+  const double q_haa = q(j);
+  const double pitch_rate = qd(j + 1) + (knee == KneeType::revolute ? qd(j + 2) : 0.0);
+  return omega_B + Vec3(qd(j), 0.0, 0.0) + pitch_rate * Vec3(0.0, std::cos(q_haa), std::sin(q_haa));
+}
 
 void KinematicInertialSettings::validate() const {
   const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -102,8 +105,9 @@ void apply_calibration(const EstimatorCalibration& c, KinematicInertialSettings&
       if (double* field = kinematic_inertial_field(s, f.name)) *field = *v;  // every key has a field (tested)
 }
 
-KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings)
-    : foot_radius_(foot_radius), settings_(settings) {
+KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings,
+                                                       KneeType knee)
+    : foot_radius_(foot_radius), knee_(knee), settings_(settings) {
   settings_.validate();
   if (!(std::isfinite(foot_radius) && foot_radius >= 0.0))
     throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + num(foot_radius));
@@ -165,7 +169,7 @@ void KinematicInertialEstimator::predict(const RobotMeasurement& m, const Mat3& 
   P_.diagonal().segment<3>(kVel).array() += k.process_velocity * k.process_velocity * dt;
   for (int l = 0; l < kNumLegs; ++l) {
     // a rolling stance foot's centre moves with the sphere (its contact point stays)
-    if (k.rolling_foot && supported(m, l)) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l)) * dt;
+    if (k.rolling_foot && supported(m, l)) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l), knee_) * dt;
     const double w = trust_[l];
     const double q = w * k.process_foot_stance * k.process_foot_stance +
                      (1.0 - w) * k.process_foot_swing * k.process_foot_swing;
@@ -190,10 +194,10 @@ void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& 
     y_.segment<3>(kRowPos + 3 * l) = R_WB * r_B;
     r_var_.segment<3>(kRowPos + 3 * l).setConstant(var_pos);
     // v = −R (ω × r + ṙ) for a foot centre at rest; a rolling sphere's contact point is at rest
-    // instead, its centre moving at ω_shank × ρ e_z (ω_shank = ω + HAA (x) and HFE (y) rates)
+    // instead, its centre moving at ω_shank × ρ e_z (shank_angular_velocity_B)
     H_.block<3, 3>(kRowVel + 3 * l, kVel) = Mat3::Identity();
     y_.segment<3>(kRowVel + 3 * l) = -R_WB * (m.imu_gyro.cross(r_B) + rd_B);
-    if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l));
+    if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l), knee_);
     r_var_.segment<3>(kRowVel + 3 * l).setConstant(var_vel * suspect);
     // p_F,z = ground + foot radius − compression (a weak prior that makes the height observable)
     if (k.meas_foot_height > 0.0) {
@@ -262,10 +266,10 @@ const RobotMeasurement& KinematicInertialEstimator::measurement(const RobotMeasu
   return view_;
 }
 
-std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, double foot_radius) {
+std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, const RobotDescription& robot) {
   settings.validate();
   if (settings.kind == EstimatorKind::kf)
-    return std::make_unique<KinematicInertialEstimator>(foot_radius, settings.kf);
+    return std::make_unique<KinematicInertialEstimator>(robot.foot_radius, settings.kf, robot.knee);
   return std::make_unique<GroundTruthEstimator>(true);
 }
 

@@ -28,6 +28,7 @@
 #include <string_view>
 
 #include "common/estimator_calibration.hpp"
+#include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 #include "locomotion/state_estimator.hpp"
@@ -50,7 +51,8 @@ struct KinematicInertialSettings {
   double init_foot = 0.01;             // m, σ of the feet at reset (from the kinematics)
   // The foot sphere rolls on the ground (MuJoCo's condim-3 contact has no rolling friction):
   // the contact point is at rest, the centre moves at ω_shank × ρ e_z, ω_shank from the gyro and
-  // the HAA (torso x) and HFE (hip y) rates (docs/robot.md's legs). false: the centre is at rest.
+  // the HAA (torso x), HFE (hip y) and, for a revolute knee, KFE (hip y) rates (docs/robot.md's
+  // legs; shank_angular_velocity_B). false: the centre is at rest.
   bool rolling_foot = true;
   // The trust needs the gait plan's stance as well as the foot switch (set_planned_stance): the
   // swing controller lifts the foot at the planned lift-off while the switch stays closed ≈ 13 ms
@@ -77,6 +79,12 @@ struct KinematicInertialSettings {
 // (|det J_BF| ≤ 1e-9). Allocation-free.
 bool leg_ground_force_W(const RobotMeasurement& m, const Mat3& R_WB, int leg, Vec3& F_W) noexcept;
 
+// rad/s, torso frame: the angular velocity of leg `leg`'s shank (the body that carries the foot
+// sphere), ω_B + q̇_HAA e_x + (q̇_HFE + q̇_KFE) e_y' with e_y' = (0, cos q_HAA, sin q_HAA) the hip's
+// y axis after the HAA rotation; the KFE term for a revolute knee only (a prismatic knee slides
+// along the shank without turning it). q, qd: the 12 joint positions (rad | m) and rates.
+Vec3 shank_angular_velocity_B(const Vec3& omega_B, const Vec12& q, const Vec12& qd, int leg, KneeType knee) noexcept;
+
 // The settings' field named `name` (a double field of KinematicInertialSettings: the names of
 // kEstimatorCalibrationFields, among others), nullptr for any other name.
 double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view name) noexcept;
@@ -92,8 +100,10 @@ class KinematicInertialEstimator final : public StateEstimator {
   using Mat18 = Eigen::Matrix<double, kN, kN>;
 
   // foot_radius: m, ≥ 0, the foot sphere's radius (its centre's height over the ground in
-  // stance). Validates `settings` (throws InputError).
-  explicit KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings = {});
+  // stance); knee: the legs' knee joints (a revolute knee turns the shank, and so rolls the foot).
+  // Validates `settings` (throws InputError).
+  explicit KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings = {},
+                                      KneeType knee = KneeType::prismatic);
   void reset(const RobotMeasurement& m) override;
   void update(const RobotMeasurement& m) noexcept override;
   const State& state() const override { return x_; }
@@ -118,6 +128,7 @@ class KinematicInertialEstimator final : public StateEstimator {
   void fill_outputs(const RobotMeasurement& m, const Mat3& R_WB) noexcept;
 
   double foot_radius_ = 0.0;
+  KneeType knee_ = KneeType::prismatic;
   KinematicInertialSettings settings_;
   Vec18 s_ = Vec18::Zero();
   Mat18 P_ = Mat18::Identity();
@@ -151,7 +162,8 @@ struct EstimatorSettings {
   void validate() const { kf.validate(); }
 };
 
-// The estimator of `settings` (foot_radius: m, the robot's foot sphere). Allocates (setup only).
-std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, double foot_radius);
+// The estimator of `settings` for `robot` (its foot sphere's radius and knee type). Allocates
+// (setup only).
+std::unique_ptr<StateEstimator> make_state_estimator(const EstimatorSettings& settings, const RobotDescription& robot);
 
 }  // namespace pinnpc::locomotion

@@ -56,7 +56,7 @@ void read_estimator(const ConfigNode& root, EstimatorCalibration& c) {
 }
 
 // The map of the YAML mapping `root` (its file: root.file()).
-RobotMap parse_robot_map(const ConfigNode& root) {
+RobotMap parse_robot_map(const ConfigNode& root, MissingPinn missing = MissingPinn::refuse) {
   RobotMap map;
   const std::string& file = root.file();
   map.file = file;
@@ -123,8 +123,10 @@ RobotMap parse_robot_map(const ConfigNode& root) {
     if (p.empty()) root.fail("pinn", "expected a PINN model file, got an empty name");
     std::filesystem::path abs(p);
     if (abs.is_relative()) abs = std::filesystem::absolute(std::filesystem::path(file).parent_path() / abs);
-    if (!std::filesystem::is_regular_file(abs)) root.fail("pinn", "expected a PINN model file, got '" + p + "' (not found)");
-    map.pinn = abs.lexically_normal().string();
+    const bool found = std::filesystem::is_regular_file(abs);
+    if (!found && missing == MissingPinn::refuse)
+      root.fail("pinn", "expected a PINN model file, got '" + p + "' (not found)");
+    if (found) map.pinn = abs.lexically_normal().string();
   }
   root.finish();
   return map;
@@ -192,10 +194,10 @@ bool RobotMap::operator==(const RobotMap& o) const {
          pinn == o.pinn;
 }
 
-RobotMap load_robot_map(const std::string& mjcf_path) {
+RobotMap load_robot_map(const std::string& mjcf_path, MissingPinn missing) {
   const std::string file = robot_map_path(mjcf_path);
   if (!std::filesystem::exists(file)) return RobotMap{};
-  return parse_robot_map(ConfigNode::load_file(file));
+  return parse_robot_map(ConfigNode::load_file(file), missing);
 }
 
 void save_robot_map(const RobotMap& map, const std::string& path) {

@@ -66,9 +66,12 @@ struct RobotMap {
 
 // `<dir>/<stem>.robot.yaml` for the MJCF `<dir>/<stem>.xml`.
 std::string robot_map_path(const std::string& mjcf_path);
+// What load_robot_map does with a `pinn:` file that does not exist: refuse it (InputError), or
+// drop it (map.pinn empty: `pinnpc adopt` replaces the PINN of a copied robot folder anyway).
+enum class MissingPinn { refuse, drop };
 // The map of the MJCF at mjcf_path: its map file if there is one, else the defaults. A bad
 // key or value throws InputError(map file, key, "expected …, got …"); unknown keys too.
-RobotMap load_robot_map(const std::string& mjcf_path);
+RobotMap load_robot_map(const std::string& mjcf_path, MissingPinn missing = MissingPinn::refuse);
 // Writes `map` as a robot map YAML file at `path` (normally robot_map_path(the MJCF)), replacing
 // any file there atomically (a temporary file beside it, then a rename: a reader sees the old
 // map or the new one, never a partial one). Every key is written, the names and legs included

@@ -314,7 +314,7 @@ struct Simulator::Impl {
 
   void load() {
     if (!std::filesystem::exists(path)) fail("file not found");
-    map = load_robot_map(path);
+    map = load_robot_map(path, settings.missing_pinn);
     install_warning_handler();
     char err[1000] = "";
     if (terrain->spec().flat()) {

@@ -21,6 +21,7 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
+#include "sim/robot_map.hpp"
 #include "sim/terrain.hpp"
 
 namespace pinnpc::sim {
@@ -71,6 +72,9 @@ struct SimSettings {
   // The ground (sim/terrain.hpp): flat keeps the model's `floor` plane; rough and slope replace
   // it with a height field of the same name and contact settings, built at load.
   TerrainSpec terrain;
+  // What the robot map's loader does with a `pinn:` file that is not there (sim/robot_map.hpp):
+  // refuse (InputError naming the map), or drop it (`pinnpc adopt`, which replaces the PINN).
+  MissingPinn missing_pinn = MissingPinn::refuse;
   // Throws InputError("", "sim.<field>" | "terrain.<field>", "expected …, got …").
   void validate() const;
 };

@@ -28,11 +28,11 @@ expect2 bad-jobs "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$wo
 expect2 bad-shard "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$work/o4" --shard 2/2
 for d in o1 o2 o3 o4; do [ -e "$work/$d" ] && fail "$d was written"; done
 
-# the robot copied (its map and PINN too), so that the shipped one is not touched
+# the robot folder copied as a user would (the map names ../pinn/revolute.h5, which is not there:
+# a sim refuses such a map, adopt replaces its PINN), so that the shipped one is not touched
 mkdir -p "$work/robot"
 cp models/revolute/revolute.xml "$work/robot/r.xml"
 cp models/revolute/revolute.robot.yaml "$work/robot/r.robot.yaml"
-sed -i 's|^pinn: .*|pinn: '"$PWD"'/models/pinn/revolute.h5|' "$work/robot/r.robot.yaml"
 if ! "$PINNPC" adopt --robot "$work/robot/r.xml" --out "$work/adopt" --quick --jobs 2 --stop-after bound --no-progress \
     2> "$work/adopt.log"; then
   fail "adopt --stop-after bound:"; cat "$work/adopt.log"
@@ -41,8 +41,8 @@ for f in map.json survey.json calibration.json bound.json; do
   [ -s "$work/adopt/$f" ] || fail "adopt did not write $f"
 done
 [ -s "$work/robot/r.robot.yaml.bak" ] || fail "the old map was not kept as r.robot.yaml.bak"
-cmp -s models/revolute/revolute.robot.yaml <(sed 's|^pinn: .*|pinn: ../pinn/revolute.h5|' "$work/robot/r.robot.yaml.bak") \
-  || fail "the backup is not the old map"
+cmp -s models/revolute/revolute.robot.yaml "$work/robot/r.robot.yaml.bak" || fail "the backup is not the old map"
+grep -q '^pinn:' "$work/robot/r.robot.yaml" && fail "the new map kept the old map's missing PINN"
 grep -q '^estimator:' "$work/robot/r.robot.yaml" || fail "the new map has no estimator calibration"
 grep -q '^payload_mass_max:' "$work/robot/r.robot.yaml" || fail "the new map has no payload bound"
 grep -q '^tuned_gains:' "$work/robot/r.robot.yaml" && grep -A1 '^tuned_gains:' "$work/robot/r.robot.yaml" | grep -q acql \

@@ -90,8 +90,9 @@ TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
 
 // go-class: with Kirin's constants the filter reads the base 24 mm high (the feet sink ≈ 23 mm);
 // calibrated (the affine compression model: R² 0.12 against −4.4 for the proportional one), on
-// the held-out run: position 24.7 → 1.8 mm, velocity 27.7 → 7.0 mm/s, height bias 24.2 → −0.4 mm
-// (measured factors 14, 4.0, 68; asserted ≥ 7, 2.5, 20).
+// the held-out run: position 27.0 → 1.3 mm, velocity 28.2 → 6.9 mm/s, height bias 24.2 → −0.3 mm
+// (measured factors 21, 4.1, 75; asserted ≥ 7, 2.5, 20). The rolling fit is MuJoCo's contact
+// point (measured 0.537) once the shank rate has the revolute knee's rate (0.93 without it).
 TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml");
   std::printf("%s\n", r.to_json().dump().c_str());
@@ -101,5 +102,6 @@ TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   EXPECT_GT(r.holdout_before.velocity_rmse_mps, 2.5 * r.holdout_after.velocity_rmse_mps);
   EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 20.0 * std::abs(r.holdout_after.height_bias_m));
   EXPECT_NEAR(r.holdout_after.forward_speed_ratio, 1.0, 0.03);
+  EXPECT_NEAR(r.rolling_fraction_fit, 0.5, 0.1);
   for (const auto& f : kEstimatorCalibrationFields) EXPECT_TRUE((r.calibration.*f.member).has_value()) << f.name;
 }

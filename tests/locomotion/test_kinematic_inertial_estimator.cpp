@@ -45,6 +45,13 @@ Vec3 base_rate_B(double t) {
   return Vec3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
 }
 
+// The robot description the factory reads (its foot sphere and knees).
+RobotDescription synthetic_robot() {
+  RobotDescription r;
+  r.foot_radius = kRadius;
+  return r;
+}
+
 const Vec3 kFootNominal_B[kNumLegs] = {Vec3(0.3, 0.15, -0.36), Vec3(0.3, -0.15, -0.36), Vec3(-0.3, 0.15, -0.36),
                                        Vec3(-0.3, -0.15, -0.36)};
 
@@ -363,7 +370,7 @@ TEST(KinematicInertialEstimator, UpdateAllocatesNothing) {
   SyntheticTrot robot;
   std::vector<RobotMeasurement> ms;
   for (int k = 0; k <= 300; ++k) ms.push_back(robot.at(k * kDt));
-  auto est = make_state_estimator({EstimatorKind::kf, {}}, kRadius);
+  auto est = make_state_estimator({EstimatorKind::kf, {}}, synthetic_robot());
   est->reset(ms[0]);
   test_support::AllocationCounter counter;
   for (int k = 1; k <= 300; ++k) {
@@ -416,9 +423,35 @@ TEST(KinematicInertialEstimator, BadSettingsNameTheField) {
   EXPECT_THROW(KinematicInertialEstimator(-0.01), InputError);
 }
 
+// The shank turns with the hip joints and, for a revolute knee, with the knee; the knee axis is
+// the hip's y after the HAA rotation. Checked against the composition of the joint rotations
+// R_x(q_HAA) R_y(q_HFE) R_y(q_KFE) differentiated numerically.
+TEST(KinematicInertialEstimator, ShankRateHasTheKneeOnlyForARevoluteKnee) {
+  Vec12 q = Vec12::Zero(), qd = Vec12::Zero();
+  const int leg = 2, j = 3 * leg;
+  q(j) = 0.31, q(j + 1) = 0.7, q(j + 2) = -1.4;
+  qd(j) = 0.9, qd(j + 1) = -2.1, qd(j + 2) = 3.3;
+  const Vec3 w_B(0.05, -0.2, 0.1);
+  const auto R_leg = [&](double h, bool knee) {
+    const Vec12 qh = q + h * qd;
+    Mat3 R = (Eigen::AngleAxisd(qh(j), Vec3::UnitX()) * Eigen::AngleAxisd(qh(j + 1), Vec3::UnitY())).toRotationMatrix();
+    if (knee) R = R * Eigen::AngleAxisd(qh(j + 2), Vec3::UnitY()).toRotationMatrix();
+    return R;
+  };
+  for (const bool revolute : {false, true}) {
+    constexpr double h = 1e-6;
+    const Mat3 R = R_leg(0.0, revolute);
+    const Mat3 W = (R_leg(h, revolute) - R_leg(-h, revolute)) / (2.0 * h) * R.transpose();  // [ω_leg]× in the torso
+    const Vec3 expected = w_B + Vec3(W(2, 1), W(0, 2), W(1, 0));
+    const Vec3 got = shank_angular_velocity_B(w_B, q, qd, leg, revolute ? KneeType::revolute : KneeType::prismatic);
+    EXPECT_LT((got - expected).norm(), 1e-8) << (revolute ? "revolute" : "prismatic") << ": " << got.transpose()
+                                             << " vs " << expected.transpose();
+  }
+}
+
 TEST(KinematicInertialEstimator, FactoryMakesTheKindAsked) {
-  EXPECT_NE(dynamic_cast<GroundTruthEstimator*>(make_state_estimator({}, kRadius).get()), nullptr);
-  EXPECT_NE(dynamic_cast<KinematicInertialEstimator*>(make_state_estimator({EstimatorKind::kf, {}}, kRadius).get()),
+  EXPECT_NE(dynamic_cast<GroundTruthEstimator*>(make_state_estimator({}, synthetic_robot()).get()), nullptr);
+  EXPECT_NE(dynamic_cast<KinematicInertialEstimator*>(make_state_estimator({EstimatorKind::kf, {}}, synthetic_robot()).get()),
             nullptr);
 }
 
