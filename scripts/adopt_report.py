@@ -146,8 +146,26 @@ def section_bound_data(m):
     return lines
 
 
+def section_pinn(m):
+    tr = m.get("train")
+    if not tr or "candidates" not in tr:
+        return []
+    rows = []
+    for k, c in enumerate(tr["candidates"]):
+        p = c.get("training", {}).get("pinn", {})
+        rows.append([os.path.basename(c["model"]), "yes" if c["force_inputs"] else "no", p.get("best_epoch", "—"),
+                     p.get("epochs_adam", "—"), c["tuning_cost"], "**chosen**" if k == tr["chosen"] else ""])
+    return ["## The PINN: candidates chosen in closed loop", "",
+            "opi-pinnpc at its fitted defaults on the tuning cases with each candidate (mean of pos mm + ori mrad; "
+            "a fall costs 200); the lower is installed. The choice's extra runs come out of opi-pinnpc's tuning budget.", "",
+            table(["model", "force inputs", "kept epoch", "Adam epochs", "tuning cost", ""], rows), ""]
+
+
 def section_tuning(m):
-    rows = [[n, t["budget"], t["default_cost"], t["best_cost"],
+    def budget(t):
+        sb = t.get("search_budget", t["budget"])
+        return str(t["budget"]) if sb == t["budget"] else f"{t['budget']} ({t['budget'] - sb} to the PINN's choice)"
+    rows = [[n, budget(t), t["default_cost"], t["best_cost"],
              ", ".join(f"{k} {fmt(v)}" for k, v in t["best"].items()) or "defaults"] for n, t in m["tuning"].items()]
     return ["## Tuning (the same budget for every controller)", "",
             table(["controller", "budget", "cost, fitted defaults", "cost, tuned", "multipliers"], rows), "",
@@ -242,7 +260,7 @@ def main():
              f"Wall time {m['wall_time_s'] / 60:.1f} min{' (--quick)' if m['quick'] else ''}; tuning budget {m['budget']}.", ""]
     lines += section_robot(m) + [""] + section_bound_data(m)
     if m.get("tuning"):
-        lines += section_tuning(m)
+        lines += section_pinn(m) + section_tuning(m)
     lines += section_evaluation(m)
     if os.path.exists(os.path.join(a.dir, "video", "opi-pinnpc.mp4")):
         lines += ["## Video", "", "opi-pinnpc on the fourth evaluation case: [video/opi-pinnpc.mp4](video/opi-pinnpc.mp4)", ""]

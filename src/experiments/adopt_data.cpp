@@ -92,11 +92,23 @@ std::string datagen_yaml(const Context& ctx, double trot_max) {
 }
 
 // configs/pinn/default.yaml's recipe with the robot's payload box (quick: 60 epochs).
-std::string train_yaml(const Context& ctx) {
+// The PINN candidates: configs/pinn/default.yaml's recipe (the network sees the feet's forces
+// beside the state) and the same without force inputs (its force response is the rigid body's
+// by construction, docs/pinn.md "No force inputs"). Which one a robot gets is decided in closed
+// loop on the tuning cases (stage_train).
+struct Candidate {
+  const char* name;        // file stem under DIR/data
+  bool force_inputs;
+};
+constexpr Candidate kCandidates[] = {{"model", true}, {"model-noforce", false}};
+
+std::string train_yaml(const Context& ctx, const Candidate& cand) {
   const Vec3 b = ctx.robot.payload_box;
   std::ostringstream y;
-  y << "# written by pinnpc adopt (docs/adopt.md): configs/pinn/default.yaml's recipe with the robot's payload box\n"
-    << "network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: residual, inputs: {contact: false}}\n"
+  y << "# written by pinnpc adopt (docs/adopt.md): configs/pinn/default.yaml's recipe with the robot's payload box"
+    << (cand.force_inputs ? "" : ", without force inputs") << "\n"
+    << "network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: residual, inputs: {contact: false"
+    << (cand.force_inputs ? "" : ", forces: false") << "}}\n"
     << "selection: {criterion: combined, every: 5, rollout_steps: 10, rollout_starts: 500, force_points: 500}\n"
     << "loss: {physics_weight: 0.0, collocation_fraction: 0.25, t_max: 0.03, collocation_jitter_forces: 0.1}\n"
     << "adam: {epochs: " << (ctx.options.quick ? 60 : 400) << ", lr: 1.0e-3, lr_final: 1.0e-4, batch_size: 512}\n"
@@ -216,25 +228,48 @@ void stage_data(Context& ctx) {
 void stage_train(Context& ctx) {
   const fs::path dir = ctx.out / "data", result = ctx.out / "train.json";
   if (fs::exists(result)) return;
-  ctx.stage(5, "train the PINN (" + std::string(ctx.options.quick ? "60" : "400") + " epochs)");
-  write_file_atomic(dir / "train.yaml", train_yaml(ctx));
-  run_child("train",
-            {ctx.options.pinnpc, "train", "--config", (dir / "train.yaml").string(), "--data",
-             (dir / "dataset.h5").string(), "--out", (dir / "model.h5").string()},
-            dir / "model.h5", dir / "train.log");
+  ctx.stage(5, "train the PINN candidates (" + std::string(ctx.options.quick ? "60" : "400") +
+                   " epochs each), choose one on the tuning cases");
+  json candidates = json::array();
+  std::vector<std::string> models;
+  for (const Candidate& c : kCandidates) {
+    const fs::path config = dir / (std::string(c.name) + ".yaml"), model = dir / (std::string(c.name) + ".h5");
+    write_file_atomic(config, train_yaml(ctx, c));
+    run_child("train " + std::string(c.name),
+              {ctx.options.pinnpc, "train", "--config", config.string(), "--data", (dir / "dataset.h5").string(), "--out",
+               model.string()},
+              model, dir / (std::string(c.name) + ".train.log"));
+    json j = {{"model", model.string()}, {"force_inputs", c.force_inputs}};
+    const fs::path metrics = dir / (std::string(c.name) + ".metrics.json");
+    if (fs::exists(metrics)) j["training"] = read_json_file(metrics);
+    candidates.push_back(j);
+    models.push_back(model.string());
+  }
+  // The closed loop decides (the tuning cases only: the evaluation cases never choose anything)
+  const std::vector<double> costs = pinn_candidate_costs(ctx, models);
+  std::size_t best = 0;
+  for (std::size_t k = 0; k < costs.size(); ++k) {
+    candidates[k]["tuning_cost"] = costs[k];
+    if (costs[k] < costs[best]) best = k;
+  }
   // Installed beside the MJCF (an older one kept as .bak), named by the map.
   fs::path installed = fs::path(ctx.mjcf);
   installed.replace_extension(".pinn.h5");
   if (fs::exists(installed)) fs::rename(installed, backup_path(installed));
   write_atomic_with(installed, [&](const fs::path& tmp) {
-    fs::copy_file(dir / "model.h5", tmp, fs::copy_options::overwrite_existing);
+    fs::copy_file(models[best], tmp, fs::copy_options::overwrite_existing);
   });
   ctx.update_map([&](sim::RobotMap& m) { m.pinn = installed.string(); });
-  json j = {{"model", (dir / "model.h5").string()}, {"installed", installed.string()}};
-  const fs::path train_metrics = dir / "model.metrics.json";
-  if (fs::exists(train_metrics)) j["training"] = read_json_file(train_metrics);
+  json j = {{"model", models[best]}, {"installed", installed.string()}, {"chosen", best}, {"candidates", candidates}};
+  if (candidates[best].contains("training")) j["training"] = candidates[best]["training"];
   write_json_file(result, j);
-  ctx.say("train: installed " + installed.string());
+  std::string said;
+  for (std::size_t k = 0; k < costs.size(); ++k)
+    said += std::string(k ? ", " : "") + kCandidates[k].name + " " + digits(costs[k], 4);
+  ctx.say("train: tuning cost " + said + "; installed " + std::string(kCandidates[best].name) + " as " +
+          installed.string());
 }
+
+int pinn_candidate_count() { return static_cast<int>(std::size(kCandidates)); }
 
 }  // namespace pinnpc::experiments::adoption

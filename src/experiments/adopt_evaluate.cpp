@@ -64,7 +64,36 @@ bool all_present(const Context& ctx, const std::string& folder) {
   return true;
 }
 
+const Variant& pinn_variant() {
+  for (const Variant& v : variants())
+    if (v.uses_pinn) return v;
+  throw std::logic_error("adopt: no variant predicts with the PINN");
+}
+
 }  // namespace
+
+std::vector<double> pinn_candidate_costs(const Context& ctx, const std::vector<std::string>& models) {
+  const std::vector<TrotCase> cases = tuning_cases(ctx.case_scale());
+  const Variant& v = pinn_variant();
+  std::vector<CampaignJob> jobs;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    CaseRun run;
+    run.robot = ctx.mjcf;
+    run.model = models[k];
+    run.trot_s = ctx.trot_s(kTuningTrotS);
+    for (const TrotCase& c : cases)
+      jobs.push_back(sim_job("candidate" + std::to_string(k) + "/" + c.name, scenario_yaml(v, c, run)));
+  }
+  run_batch(ctx, ctx.out / "choose", jobs, "choose the PINN");
+  std::vector<double> costs;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    std::vector<RunFigures> figs;
+    for (std::size_t c = 0; c < cases.size(); ++c)
+      figs.push_back(run_figures(run_dir(ctx.out / "choose", jobs[k * cases.size() + c])));
+    costs.push_back(tuning_cost(figs));
+  }
+  return costs;
+}
 
 void stage_tune(Context& ctx) {
   const fs::path result = ctx.out / "tune.json";
@@ -76,8 +105,12 @@ void stage_tune(Context& ctx) {
     if (!fs::exists(ctx.out / "tune" / (v->name + ".json"))) mine.push_back(v);
   ctx.stage(6, std::to_string(mine.size()) + " controllers, budget " + std::to_string(budget) + " x " +
                    std::to_string(cases.size()) + " tuning cases each, in lockstep");
+  // opi-pinnpc's choice among the PINN candidates (train stage) spent evaluations of its budget
+  const auto budget_of = [&](const Variant& v) {
+    return v.uses_pinn ? std::max(1, budget - (pinn_candidate_count() - 1)) : budget;
+  };
   std::vector<CoordinateSearch> searches;
-  for (const Variant* v : mine) searches.emplace_back(v->gains, budget);
+  for (const Variant* v : mine) searches.emplace_back(v->gains, budget_of(*v));
   for (int round = 1;; ++round) {
     std::vector<CampaignJob> jobs;
     std::vector<std::size_t> owner;
@@ -97,7 +130,10 @@ void stage_tune(Context& ctx) {
     }
   }
   for (std::size_t i = 0; i < mine.size(); ++i) {
-    write_json_file(ctx.out / "tune" / (mine[i]->name + ".json"), search_json(*mine[i], searches[i], budget));
+    json j = search_json(*mine[i], searches[i], budget);
+    // the budget's evaluations the gain search had (opi-pinnpc: the rest went to the PINN's choice)
+    j["search_budget"] = budget_of(*mine[i]);
+    write_json_file(ctx.out / "tune" / (mine[i]->name + ".json"), j);
     ctx.say("tune: " + mine[i]->name + ": cost " + digits(searches[i].default_cost(), 4) + " -> " +
             digits(searches[i].best_cost(), 4));
   }

@@ -42,5 +42,5 @@ set_tests_properties(fuzz.cli PROPERTIES TIMEOUT 900 LABELS fuzz)
 if(TARGET pinnpc_trainer)
   add_test(NAME cli.adopt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adopt.sh $<TARGET_FILE:pinnpc_cli>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli.adopt PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli.adopt PROPERTIES TIMEOUT 1200)
 endif()

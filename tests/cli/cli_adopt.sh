@@ -2,7 +2,8 @@
 # pinnpc adopt: its input errors (one line, exit 2, nothing written), then its first three stages
 # on a copy of the revolute robot (--quick --stop-after bound): the old map kept as a backup, the
 # new map with the estimator's calibration and the payload bound, the stages' files, a rerun
-# that keeps them.
+# that keeps them; then the rest of the quick adoption resumed from there (every controller
+# trots without a fall, the PINN chosen by its tuning cost, the new map used by a scenario).
 # Usage: cli_adopt.sh PINNPC_BINARY (run from the repo root).
 set -u
 PINNPC=$1
@@ -60,5 +61,44 @@ before=$(stat -c %Y "$work/adopt/calibration.json")
   2> "$work/rerun.log" || fail "rerun"
 [ "$(stat -c %Y "$work/adopt/calibration.json")" = "$before" ] || fail "the rerun redid the calibration"
 [ -e "$work/robot/r.robot.yaml.bak.1" ] && fail "the rerun made a second backup"
+
+# the adoption resumed to its end (--quick, no video): a robot that trots with every controller,
+# its map naming its calibration, gains and chosen PINN, which a scenario then gets by default
+if ! "$PINNPC" adopt --robot "$work/robot/r.xml" --out "$work/adopt" --quick --jobs 2 --no-video --no-progress \
+    2> "$work/full.log"; then
+  fail "adopt --quick to the end:"; tail -5 "$work/full.log"
+fi
+for f in train.json tune.json evaluation.json metrics.json report.md report.html; do
+  [ -s "$work/adopt/$f" ] || fail "adopt did not write $f"
+done
+/usr/bin/python3 - "$work/adopt" <<'PY' || fail "the adoption's figures"
+import json, os, sys
+d = sys.argv[1]
+m = json.load(open(os.path.join(d, "metrics.json")))
+bad = [f"{c}: {e['kf']['falls']} falls" for c, e in m["summary"]["means"].items() if e["kf"]["falls"] != 0]
+assert not bad, bad
+assert len(m["summary"]["means"]) == 6, sorted(m["summary"]["means"])
+t = json.load(open(os.path.join(d, "train.json")))
+assert len(t["candidates"]) == 2 and all(c["tuning_cost"] > 0 for c in t["candidates"]), t["candidates"]
+assert t["model"] == t["candidates"][t["chosen"]]["model"]
+assert t["candidates"][t["chosen"]]["tuning_cost"] == min(c["tuning_cost"] for c in t["candidates"])
+p = json.load(open(os.path.join(d, "tune", "opi-pinnpc.json")))
+assert p["budget"] == 3 and p["search_budget"] == 2 and len(p["history"]) == 2, (p["budget"], p["search_budget"], len(p["history"]))
+a = json.load(open(os.path.join(d, "tune", "acql.json")))
+assert a["search_budget"] == 3 and len(a["history"]) == 3
+print("ok   quick adoption: no fall with kf; PINN chosen by tuning cost "
+      + ", ".join(f"{os.path.basename(c['model'])} {c['tuning_cost']:.3f}" for c in t["candidates"]))
+PY
+grep -q '^pinn: r.pinn.h5' "$work/robot/r.robot.yaml" || fail "the map does not name the installed PINN"
+[ -s "$work/robot/r.pinn.h5" ] || fail "no installed PINN"
+grep -q '^tuned_gains:' "$work/robot/r.robot.yaml" || fail "the map has no tuned gains"
+printf '%s\n' "robot: '$work/robot/r.xml'" "controller: opi-pinnpc" "duration: 4.0" "payload: {mass: 6.0}" \
+  "reference: {speed: 0.2, ramp_time: 0.5}" > "$work/s.yaml"
+if "$PINNPC" sim --scenario "$work/s.yaml" --out "$work/s" > /dev/null 2> "$work/s.log"; then
+  grep -q '"fell": false' "$work/s/metrics.json" || fail "opi-pinnpc with the map's PINN fell"
+  echo "ok   a scenario naming the adopted robot runs opi-pinnpc with its PINN"
+else
+  fail "sim with the adopted robot:"; cat "$work/s.log"
+fi
 echo "failures: $fails"
 [ "$fails" -eq 0 ]
