@@ -1,6 +1,7 @@
 // `pinnpc adopt` stages 3-5: the trotting payload bound, the dataset and its labels, the PINN.
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <sstream>
 #include <stdexcept>
 
@@ -232,13 +233,26 @@ void stage_train(Context& ctx) {
                    " epochs each), choose one on the tuning cases");
   json candidates = json::array();
   std::vector<std::string> models;
-  for (const Candidate& c : kCandidates) {
+  // each training runs on one thread: with --jobs ≥ 2 the candidates train side by side
+  const auto train = [&](const Candidate& c) {
     const fs::path config = dir / (std::string(c.name) + ".yaml"), model = dir / (std::string(c.name) + ".h5");
     write_file_atomic(config, train_yaml(ctx, c));
     run_child("train " + std::string(c.name),
               {ctx.options.pinnpc, "train", "--config", config.string(), "--data", (dir / "dataset.h5").string(), "--out",
                model.string()},
               model, dir / (std::string(c.name) + ".train.log"));
+  };
+  std::vector<std::future<void>> running;
+  for (const Candidate& c : kCandidates) {
+    if (static_cast<int>(running.size()) >= std::max(1, ctx.options.jobs)) {
+      running.front().get();
+      running.erase(running.begin());
+    }
+    running.push_back(std::async(std::launch::async, train, std::cref(c)));
+  }
+  for (auto& f : running) f.get();  // rethrows a training's failure
+  for (const Candidate& c : kCandidates) {
+    const fs::path model = dir / (std::string(c.name) + ".h5");
     json j = {{"model", model.string()}, {"force_inputs", c.force_inputs}};
     const fs::path metrics = dir / (std::string(c.name) + ".metrics.json");
     if (fs::exists(metrics)) j["training"] = read_json_file(metrics);
