@@ -54,8 +54,8 @@ SETS = {"standard": STANDARD, "hard": HARD, "tuning": TUNING}
 # height (m).
 ROBOTS = {
     "kirin": ("models/kirin/kirin.xml", "models/pinn/kirin-default.h5", 50.0, 0.38),
-    "kirin-light": ("models/kirin-light/kirin-light.xml", "models/pinn/kirin-light.h5", 50.0, 0.38),
-    "revolute": ("models/revolute/revolute.xml", "models/pinn/revolute.h5", 12.453, 0.30),
+    "kirin-light": ("models/kirin-light/kirin-light.xml", "models/kirin-light/kirin-light.pinn.h5", 50.0, 0.38),
+    "revolute": ("models/revolute/revolute.xml", "models/revolute/revolute.pinn.h5", 12.453, 0.30),
 }
 # The trotting payload range of each robot as a multiple of its mass: Kirin's cases go to 150 kg
 # (3x); the revolute robot's excited trots fell from 2x (docs/robots.md), its data go to 1.5x.

@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {kp: 0.5}
-  cmpc: {q_pose: 2}
-  l1-mpc: {q_pose: 0.5}
-  opi-cmpc: {q_pose: 2}
-  opi-pinnpc: {q_pose: 2}
-  opi-srb: {q_pose: 2}
+  acql: {ki: 0.5, kp: 0.5}
+  cmpc: {q_pose: 4, q_twist: 0.25, r: 4}
+  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 0.25, q_twist: 0.5, r: 2}
+  opi-cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
+  opi-pinnpc: {kd: 2, q_pose: 2, q_twist: 0.5, r: 0.5}
+  opi-srb: {kd: 2, ki: 2, kp: 2, q_pose: 4, q_twist: 0.25, r: 0.5}
 estimator:
   foot_stiffness: 29784.576618441657
   foot_compression_offset: 0.020020910012002197

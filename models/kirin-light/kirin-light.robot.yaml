@@ -1,16 +1,29 @@
-# The light-leg Kirin's map (sim/robot_map.hpp, docs/robots.md): Kirin's names, Kirin's payload
-# bound (the default 4.5 x 50 kg = 225 kg) and payload box; only the controllers' multipliers
-# tuned on this robot are here, on top of Kirin's tuned defaults fitted to it
-# (control/robot_scale.hpp): `scripts/tune.py --robot kirin-light --budget 12 --jobs 2`, one
-# round, the same budget for every controller, on Kirin's tuning cases (disjoint from
-# scripts/robot_table.py's evaluation cases). Costs (mm + mrad, default → tuned):
-# acql 14.01 → 13.86, cmpc 68.26 → 67.95, opi-cmpc 9.01 → 8.50, opi-srb 7.33 → 6.85, opi-pinnpc
-# 5.63 → 5.32.
+# Robot map (src/sim/robot_map.hpp, docs/robots.md), written by pinnpc.
+torso: torso
+payload: payload
+imu: imu
+floor: floor
+keyframe: stand
+legs:
+  LF: {joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_foot}
+  RF: {joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_foot}
+  LH: {joints: [LH_HAA, LH_HFE, LH_KFE], foot: LH_foot}
+  RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
+payload_mass_max: 225
 tuned_gains:
-  acql: {ki: 0.5}
-  cmpc: {q_pose: 2, q_twist: 0.5}
-  opi-cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
-  opi-srb: {q_pose: 2, q_twist: 0.5, r: 0.5, kp: 2}
-  opi-pinnpc: {q_pose: 2, q_twist: 0.5, r: 0.5, kp: 2, kd: 2, ki: 2}
-# The robot's PINN (docs/robots.md "Each robot's PINN"): opi-pinnpc's model when a scenario names none.
-pinn: ../pinn/kirin-light.h5
+  cmpc: {q_pose: 2, q_twist: 0.25}
+  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 4, q_twist: 0.5, r: 0.5}
+  opi-cmpc: {q_pose: 4, q_twist: 0.5, r: 2}
+  opi-pinnpc: {kd: 2, ki: 2, kp: 2, q_twist: 0.5, r: 0.5}
+  opi-srb: {kd: 2, kp: 2, q_pose: 2, q_twist: 0.5}
+estimator:
+  foot_stiffness: 223220.597594565
+  foot_compression_offset: 0.0001047972131892315
+  rolling_compression_fraction: 0.5
+  process_position: 0.002
+  process_velocity: 0.005
+  process_foot_stance: 0.02
+  meas_foot_position: 0.00125
+  meas_foot_velocity: 0.12
+  meas_foot_height: 0.003
+pinn: kirin-light.pinn.h5

@@ -1,19 +1,31 @@
-# The revolute robot's map (sim/robot_map.hpp, docs/robots.md): it uses pinnpc's names, so only
-# its per-robot settings are here. Payloads up to twice the robot's 12.45 kg.
-payload_mass_max: 25.0
-# A payload's default inertia: a solid box of 0.2 x 0.15 x 0.1 m (Kirin's is 0.4 x 0.3 x 0.2 m:
-# half its torso's length, as here).
+# Robot map (src/sim/robot_map.hpp, docs/robots.md), written by pinnpc.
+torso: torso
+payload: payload
+imu: imu
+floor: floor
+keyframe: stand
+legs:
+  LF: {joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_foot}
+  RF: {joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_foot}
+  LH: {joints: [LH_HAA, LH_HFE, LH_KFE], foot: LH_foot}
+  RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
+payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
-# The controllers' multipliers tuned on this robot, on top of Kirin's tuned defaults fitted to it
-# (control/robot_scale.hpp): `scripts/tune.py --robot revolute --budget 12 --jobs 2`, one round,
-# the same budget for every controller, on the tuning cases scaled to the robot (disjoint from
-# scripts/robot_table.py's evaluation cases). Costs (mm + mrad, default → tuned): acql 43.10 →
-# 20.63, cmpc 22.03 → 21.75, opi-cmpc 7.19 → 6.64, opi-srb 9.00 → 7.93, opi-pinnpc 7.38 → 6.76.
 tuned_gains:
-  acql: {kp: 2, kd: 4, ki: 2}
-  cmpc: {q_twist: 0.5}
-  opi-cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
-  opi-srb: {r: 2, kp: 0.5, kd: 0.5}
-  opi-pinnpc: {q_pose: 2, q_twist: 0.5, kp: 0.5, ki: 2}
-# The robot's PINN (docs/robots.md "Each robot's PINN"): opi-pinnpc's model when a scenario names none.
-pinn: ../pinn/revolute.h5
+  acql: {ki: 0.5, kp: 0.5}
+  cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
+  l1-mpc: {omega_c: 2, q_pose: 0.5, q_twist: 0.5}
+  opi-cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
+  opi-pinnpc: {ki: 2, q_pose: 2, q_twist: 0.5}
+  opi-srb: {ki: 2, q_pose: 4, q_twist: 0.5, r: 0.5}
+estimator:
+  foot_stiffness: 281076.9980570341
+  foot_compression_offset: 0.0004970065409072342
+  rolling_compression_fraction: 0.5
+  process_position: 0.002
+  process_velocity: 0.01
+  process_foot_stance: 0.0025
+  meas_foot_position: 0.005
+  meas_foot_velocity: 0.12
+  meas_foot_height: 0.003
+pinn: revolute.pinn.h5

@@ -56,28 +56,30 @@ TEST_P(ShippedRobot, HoldsItsPayloadWithoutFalling) {
   }
 }
 
-// Measured (each robot's tuned_gains; the scenarios' default estimator, kf: docs/robots.md):
-// stand revolute 4.1 mm / 1.1 mrad, kirin-light 2.2 / 0.3; acql trot revolute 2.3 / 16.5,
-// kirin-light 3.9 / 7.7; opi-pinnpc trot revolute (its own PINN) 1.9 / 3.5, kirin-light 4.2 / 2.3.
-// With the motors' effort rows (docs/robots.md "Motor limits") acql on revolute no longer clips
-// its knees (14 % of stance samples before) and tracks 6.9 mm / 13.5 mrad: orientation better,
-// position worse through the kf's position drift (its estimate's RMSE 0.93 → 6.5 mm; with the
-// simulator's truth the same trot, payload at the origin, is 2.27 → 2.34 mm): the bound is
-// 1.5× the 6.9 mm until the filter is calibrated for the robot.
+// Measured (each robot's map as `pinnpc adopt` wrote it: its tuned_gains, its estimator
+// calibration, its PINN; the scenarios' default estimator, kf: docs/robots.md):
+// stand revolute 4.1 mm / 1.1 mrad, kirin-light 2.2 / 0.3; acql trot revolute 2.7 / 16.0,
+// kirin-light 2.7 / 7.6; opi-pinnpc trot revolute (its own PINN) 1.0 / 1.8, kirin-light 2.5 / 2.6.
+// Before the adoption (scripts/tune.py gains, Kirin's estimator constants, whose rolling foot
+// ignored the revolute knee's rate) acql on revolute tracked 6.9 mm / 13.5 mrad and opi-pinnpc
+// 1.9 / 3.5, on kirin-light 3.9 / 7.7 and 4.2 / 2.3. Bounds ≈ 1.5× the measured values (at most
+// the earlier bounds).
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                          ::testing::Values(Case{"revolute-stand-2x", 0.0062, 0.0017},
                                            Case{"kirin-light-stand-2x", 0.0033, 0.00045},
-                                           Case{"revolute-acql-1x", 0.0104, 0.025},
-                                           Case{"kirin-light-acql-1x", 0.0059, 0.0116},
-                                           Case{"revolute-opi-pinnpc-1x", 0.0029, 0.0053},
-                                           Case{"kirin-light-opi-pinnpc-1x", 0.0063, 0.0035}));
+                                           Case{"revolute-acql-1x", 0.0041, 0.024},
+                                           Case{"kirin-light-acql-1x", 0.0041, 0.0114},
+                                           Case{"revolute-opi-pinnpc-1x", 0.0015, 0.0027},
+                                           Case{"kirin-light-opi-pinnpc-1x", 0.0038, 0.0035}));
 
 // The motors respected (docs/robots.md "Motor limits"): acql trotting the revolute robot with
 // 22 kg (1.77× its mass, the scenario's default kf estimator). Before the effort rows its knees
 // were clipped in 61 % of stance samples (KFE 56 %) and it fell at 4.2 s; with them no joint
 // reached its limit (share 0.0, demand_max 0.950, the force QP at its bound in 11.7 % of stance
-// samples) and it tracked to 2.50 mm / 19.4 mrad. Bounds: no fall, share ≤ 0.01 (a tenth of a percent of clipping
-// would already show the rows missing their target), RMSE 1.5× the measured values.
+// samples) and it tracked to 2.50 mm / 19.4 mrad; with the adopted map (its gains and
+// calibration) 2.6 mm / 22.2 mrad, the force QP at its bound in 7.9 %. Bounds: no fall, share ≤
+// 0.01 (a tenth of a percent of clipping would already show the rows missing their target), RMSE
+// 1.5× the first measured values (the adopted map's are within them).
 TEST(ShippedRobotMotors, RevoluteTrotsTwiceItsPayloadWithinItsMotors) {
   const nlohmann::json j = run("revolute-acql-22kg");
   EXPECT_FALSE(j["fell"].get<bool>());

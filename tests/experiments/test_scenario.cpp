@@ -301,8 +301,8 @@ TEST(Scenario, RobotDependentDefaultsAndTheSpeedRamp) {
 }
 
 // A robot map's `pinn` is opi-pinnpc's model when a scenario names none (the shipped revolute
-// robot's map names models/pinn/revolute.h5); a scenario's own model wins; Kirin (no map) keeps
-// models/pinn/kirin-default.h5.
+// robot's map names revolute.pinn.h5 beside its MJCF, which `pinnpc adopt` installed); a
+// scenario's own model wins; Kirin (no map) keeps models/pinn/kirin-default.h5.
 TEST(Scenario, RobotMapsPinnIsTheDefaultModel) {
   const std::string src = PINNPC_SOURCE_DIR;
   const std::string rev = "robot: " + src + "/models/revolute/revolute.xml\nduration: 1.0\n";
@@ -310,10 +310,10 @@ TEST(Scenario, RobotMapsPinnIsTheDefaultModel) {
     return parse_scenario(ConfigNode::from_string(text, "map_pinn.yaml")).controller.model;
   };
   EXPECT_EQ(std::filesystem::path(model_of(rev + "controller: opi-pinnpc\n")),
-            std::filesystem::path(src + "/models/pinn/revolute.h5").lexically_normal());
+            std::filesystem::path(src + "/models/revolute/revolute.pinn.h5").lexically_normal());
   EXPECT_EQ(std::filesystem::path(model_of(rev + "controller: {name: opi-pinnpc, model: " + src +
-                                           "/models/pinn/kirin-light.h5}\n")),
-            std::filesystem::path(src + "/models/pinn/kirin-light.h5"));
+                                           "/models/go-class/go-class.pinn.h5}\n")),
+            std::filesystem::path(src + "/models/go-class/go-class.pinn.h5"));
   const std::string kirin = model_of("robot: " + src + "/models/kirin/kirin.xml\nduration: 1.0\ncontroller: opi-pinnpc\n");
   EXPECT_EQ(std::filesystem::path(kirin).filename(), "kirin-default.h5");
 }

@@ -4,7 +4,7 @@
 # height (the scenario default); the controller's defaults are fitted to the robot
 # (control/robot_scale.hpp); the NMPC predicts with the robot's own PINN. docs/robots.md.
 robot: models/revolute/revolute.xml
-controller: {name: opi-pinnpc, predictor: pinn}   # the robot map's PINN, models/pinn/revolute.h5
+controller: {name: opi-pinnpc, predictor: pinn}   # the robot map's PINN, models/revolute/revolute.pinn.h5 (pinnpc adopt)
 duration: 13.5
 seed: 1
 payload: {mass: 12.45, com_offset: [0.02, 0.0, 0.0]}
