@@ -78,7 +78,7 @@ std::vector<const Variant*> Context::my_variants() const {
 }
 
 void Context::update_map(const std::function<void(sim::RobotMap&)>& edit) const {
-  sim::RobotMap m = sim::load_robot_map(mjcf);
+  sim::RobotMap m = sim::load_robot_map(mjcf, sim::MissingPinn::drop);  // a stage writes its own PINN
   edit(m);
   sim::save_robot_map(m, map_path);
 }

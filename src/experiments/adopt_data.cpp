@@ -284,6 +284,4 @@ void stage_train(Context& ctx) {
           installed.string());
 }
 
-int pinn_candidate_count() { return static_cast<int>(std::size(kCandidates)); }
-
 }  // namespace pinnpc::experiments::adoption

@@ -105,10 +105,12 @@ void stage_tune(Context& ctx) {
     if (!fs::exists(ctx.out / "tune" / (v->name + ".json"))) mine.push_back(v);
   ctx.stage(6, std::to_string(mine.size()) + " controllers, budget " + std::to_string(budget) + " x " +
                    std::to_string(cases.size()) + " tuning cases each, in lockstep");
-  // opi-pinnpc's choice among the PINN candidates (train stage) spent evaluations of its budget
-  const auto budget_of = [&](const Variant& v) {
-    return v.uses_pinn ? std::max(1, budget - (pinn_candidate_count() - 1)) : budget;
-  };
+  // opi-pinnpc's choice among the PINN candidates (train stage) spent evaluations of its budget:
+  // as many as train.json says were run (none for a folder trained before the choice existed)
+  const json trained = read_json_file(ctx.out / "train.json");
+  const int choice_runs =
+      trained.contains("candidates") ? std::max(0, static_cast<int>(trained["candidates"].size()) - 1) : 0;
+  const auto budget_of = [&](const Variant& v) { return v.uses_pinn ? std::max(1, budget - choice_runs) : budget; };
   std::vector<CoordinateSearch> searches;
   for (const Variant* v : mine) searches.emplace_back(v->gains, budget_of(*v));
   for (int round = 1;; ++round) {

@@ -56,10 +56,6 @@ void run_batch(const Context& ctx, const std::filesystem::path& dir, const std::
 // one model per candidate (absolute paths), runs under DIR/choose/; the tuning objective
 // (tuning_cost), in the candidates' order. adopt_evaluate.cpp.
 std::vector<double> pinn_candidate_costs(const Context& ctx, const std::vector<std::string>& models);
-// The PINN candidates the train stage trains (adopt_data.cpp), and so the evaluations the
-// choice among them costs opi-pinnpc's tuning budget: every candidate but the chosen one
-// (whose defaults run is the search's first point).
-int pinn_candidate_count();
 
 void stage_survey(Context& ctx);     // adopt_survey.cpp
 void stage_calibrate(Context& ctx);  // adopt_survey.cpp

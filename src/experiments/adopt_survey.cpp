@@ -18,13 +18,10 @@ void stage_survey(Context& ctx) {
   ctx.stage(1, "masses, keyframe, foot compliance, torque headroom, the largest standing payload");
   const RobotSurvey s = survey_robot(ctx.mjcf);
   json j = s.to_json();
-  // The scenario bound: the largest payload it stands with, below the map's own bound if it set
-  // one; when the search found no limit (it stood with its cap, search_factor × the bound) the
-  // map's bound (its own or the default) stays: a cap is not a measured limit.
-  const bool user_bound = sim::load_robot_map(ctx.mjcf, sim::MissingPinn::drop).payload_mass_max.has_value();
+  // The scenario bound: the largest payload it stands with, never above the map's bound (its own
+  // or the default 4.5 × the robot's mass): a search that stood to its cap found no limit there.
   const double stand_max = s.max_standing_payload_kg;
-  const bool limit_found = s.max_standing_payload_limit.rfind("none within", 0) != 0;
-  const double bound = user_bound || !limit_found ? std::min(ctx.robot.payload_mass_max, stand_max) : stand_max;
+  const double bound = std::min(ctx.robot.payload_mass_max, stand_max);
   j["payload_stand_max_kg"] = bound;
   if (bound > 0.0) ctx.update_map([&](sim::RobotMap& m) { m.payload_mass_max = bound; });
   write_json_file(result, j);
