@@ -269,8 +269,8 @@ void choose_compression_model(const std::vector<Recording>& fit, const RobotDesc
   s.foot_stiffness = affine ? res.affine_stiffness_N_per_m : res.proportional_stiffness_N_per_m;
   s.foot_compression_offset = affine ? res.affine_offset_m : 0.0;
   // The fitted fraction is reported, not applied: the filter keeps MuJoCo's contact point at the
-  // middle of the penetration (0.5). On go-class the fit gives 0.93, which the 3 s replays accept
-  // but a 10 s closed-loop trot does not (estimator 38 against 9 mm; docs/estimator.md).
+  // middle of the penetration (0.5), which the fit confirms once the shank rate has the revolute
+  // knee's rate (go-class 0.54, Kirin 0.51; 0.93 on go-class without it: docs/estimator.md).
   res.rolling_fraction_fit = fit_rolling_fraction(fit, robot, s.foot_stiffness, s.foot_compression_offset, o, res);
 }
 
