@@ -89,6 +89,10 @@ struct EstimatorCalibrationOptions {
   double stance_settle = 0.03;          // s, ≥ 0: stance samples from this long after the planned touchdown …
   double stance_margin = 0.02;          // s, ≥ 0: … to this long before the planned lift-off
   bool sensor_noise = true;             // docs/ident.md's sensor noise on (the filter sees what a robot's sensors give)
+  // The touchdown trust ramp's scan: ramps from ramp_scan_step to ramp_scan_max_fraction × the
+  // planned stance time, in steps of ramp_scan_step (s, > 0; fraction in (0, 1])
+  double ramp_scan_step = 0.01;
+  double ramp_scan_max_fraction = 0.75;
   int search_passes = 2;                // ≥ 0: coordinate-search passes over the covariances
   double search_factor = 2.0;           // > 1: each trial multiplies or divides a covariance by this
   // ≥ 1: each covariance stays within [code default / range, code default × range] (4: the
@@ -128,6 +132,13 @@ struct EstimatorCalibrationResult {
   // rolling model (reported; the calibration keeps the code default 0.5, MuJoCo's contact point)
   long rolling_samples = 0;
   double rolling_fraction_fit = 0.0;
+  // The touchdown trust ramp (trust_ramp_time): the ramp of the scan with the lowest cost (the
+  // covariance search's) on the fit runs, scanned before and again after the search. A soft foot
+  // sinks and rebounds for tens of ms after touchdown while the filter's rows assume it at rest.
+  double planned_stance_s = 0.0;        // s, the fit runs' planned stance time
+  std::vector<double> ramp_scan_s, ramp_scan_cost;  // the final scan: ramps and costs
+  // m/s, the stance feet's mean |vertical speed| (truth) per 10 ms since the planned touchdown
+  std::vector<double> settle_speed_mps;
   int search_evaluations = 0;           // replays of the fit runs in the covariance search
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated

@@ -50,7 +50,7 @@ void stance_timing(Recording& r, double dt) {
     }
     double until = inf;
     for (std::size_t i = n; i-- > 0;) {
-      until = !r.ticks[i].planned[l] ? inf : (i + 1 < n && r.ticks[i + 1].planned[l] ? until + dt : inf);
+      until = !r.ticks[i].planned[l] ? inf : (i + 1 == n ? inf : (r.ticks[i + 1].planned[l] ? until + dt : 0.0));
       r.until_liftoff[i][l] = until;
     }
   }
@@ -274,6 +274,54 @@ void choose_compression_model(const std::vector<Recording>& fit, const RobotDesc
   res.rolling_fraction_fit = fit_rolling_fraction(fit, robot, s.foot_stiffness, s.foot_compression_offset, o, res);
 }
 
+// The fit runs' planned stance time (s): the median over the stance samples of since-touchdown +
+// until-lift-off (complete stances only).
+double planned_stance_time(const std::vector<Recording>& runs, double dt) {
+  std::vector<double> d;
+  for (const Recording& r : runs)
+    for (std::size_t i = 0; i < r.ticks.size(); ++i)
+      for (int l = 0; l < kNumLegs; ++l)
+        if (std::isfinite(r.since_touchdown[i][l]) && std::isfinite(r.until_liftoff[i][l]))
+          d.push_back(r.since_touchdown[i][l] + r.until_liftoff[i][l] + dt);
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+// The stance feet's mean |vertical speed| (truth) per 10 ms bin since the planned touchdown.
+std::vector<double> settle_speed(const std::vector<Recording>& runs, double stance_s) {
+  const int bins = std::max(1, static_cast<int>(std::ceil(stance_s / 0.01)));
+  std::vector<double> sum(bins, 0.0), n(bins, 0.0);
+  for (const Recording& r : runs)
+    for (std::size_t i = 0; i < r.ticks.size(); ++i)
+      for (int l = 0; l < kNumLegs; ++l) {
+        const RecordedTick& t = r.ticks[i];
+        if (!t.tracking || !t.planned[l] || !t.m.contact[l] || !std::isfinite(r.since_touchdown[i][l])) continue;
+        const int b = static_cast<int>(r.since_touchdown[i][l] / 0.01);
+        if (b < bins) sum[b] += std::abs(t.m.v_WF[l].z()), n[b] += 1;
+      }
+  for (int b = 0; b < bins; ++b) sum[b] = n[b] > 0 ? sum[b] / n[b] : 0.0;
+  return sum;
+}
+
+// Scans the touchdown trust ramp on the fit runs with the covariance search's cost (the scan
+// replaces s.trust_ramp_time with the best ramp; the scan's figures into res).
+void scan_trust_ramp(const std::vector<Recording>& runs, KinematicInertialSettings& s, const RobotDescription& robot,
+                     const EstimatorErrors& ref, const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
+  res.ramp_scan_s.clear(), res.ramp_scan_cost.clear();
+  const double top = o.ramp_scan_max_fraction * res.planned_stance_s;
+  double best = std::numeric_limits<double>::infinity(), best_ramp = s.trust_ramp_time;
+  for (int j = 1; j * o.ramp_scan_step <= top + 1e-12; ++j) {
+    KinematicInertialSettings t = s;
+    t.trust_ramp_time = j * o.ramp_scan_step;
+    const EstimatorErrors e = replay_all(runs, t, robot);
+    const double c = e.position_rmse_m / ref.position_rmse_m + e.velocity_rmse_mps / ref.velocity_rmse_mps;
+    res.ramp_scan_s.push_back(t.trust_ramp_time), res.ramp_scan_cost.push_back(c);
+    if (c < best) best = c, best_ramp = t.trust_ramp_time;
+  }
+  s.trust_ramp_time = best_ramp;
+}
+
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
   EstimatorCalibration c;
   KinematicInertialSettings copy = s;
@@ -294,6 +342,9 @@ void EstimatorCalibrationOptions::validate() const {
   require_setting(std::isfinite(speed_froude) && speed_froude > 0.0, src, "speed_froude", "a Froude speed > 0", speed_froude);
   require_setting(std::isfinite(stance_settle) && stance_settle >= 0.0, src, "stance_settle", "a time ≥ 0 s", stance_settle);
   require_setting(std::isfinite(stance_margin) && stance_margin >= 0.0, src, "stance_margin", "a time ≥ 0 s", stance_margin);
+  require_setting(std::isfinite(ramp_scan_step) && ramp_scan_step > 0.0, src, "ramp_scan_step", "a time > 0 s", ramp_scan_step);
+  require_setting(std::isfinite(ramp_scan_max_fraction) && ramp_scan_max_fraction > 0.0 && ramp_scan_max_fraction <= 1.0, src,
+                  "ramp_scan_max_fraction", "a fraction in (0, 1]", ramp_scan_max_fraction);
   require_setting(search_passes >= 0 && search_passes <= 10, src, "search_passes", "an integer in [0, 10]", search_passes);
   require_setting(std::isfinite(search_factor) && search_factor > 1.0, src, "search_factor", "a factor > 1", search_factor);
   require_setting(std::isfinite(search_range) && search_range >= 1.0, src, "search_range", "a factor ≥ 1", search_range);
@@ -323,6 +374,10 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"run_stiffness_N_per_m", run_stiffness_N_per_m},
           {"rolling_samples", rolling_samples},
           {"rolling_fraction_fit", rolling_fraction_fit},
+          {"planned_stance_s", planned_stance_s},
+          {"ramp_scan_s", ramp_scan_s},
+          {"ramp_scan_cost", ramp_scan_cost},
+          {"settle_speed_mps", settle_speed_mps},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
           {"fit_after", fit_after.to_json()},
@@ -348,7 +403,12 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   res.fit_before = replay_all(fit, code, robot);
   res.proportional_stiffness_N_per_m = fit_stiffness(fit, radius, o, res);
   choose_compression_model(fit, robot, o, res, s);
+  const double dt = sim::Simulator(mjcf).timestep();
+  res.planned_stance_s = planned_stance_time(fit, dt);
+  res.settle_speed_mps = settle_speed(fit, res.planned_stance_s);
+  scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
   s = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
+  scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
   res.fit_after = replay_all(fit, s, robot);
   res.holdout_before = replay_all(holdout, code, robot);
   res.holdout_after = replay_all(holdout, s, robot);

@@ -1,3 +1,4 @@
+#include <algorithm>
 // survey_robot and calibrate_estimator (experiments/robot_survey.hpp) on Kirin (hard feet, the
 // hand calibration of docs/estimator.md) and the go-class robot (soft feet, revolute knees).
 // Bounds are the measured figures with the margins stated beside them (docs/estimator.md
@@ -89,17 +90,27 @@ TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
 }
 
 // go-class: with Kirin's constants the filter reads the base 24 mm high (the feet sink ≈ 23 mm);
-// calibrated (the affine compression model: R² 0.12 against −4.4 for the proportional one), on
-// the held-out run: position 27.0 → 1.3 mm, velocity 28.2 → 6.9 mm/s, height bias 24.2 → −0.3 mm
-// (measured factors 21, 4.1, 75; asserted ≥ 7, 2.5, 20). The rolling fit is MuJoCo's contact
-// point (measured 0.537) once the shank rate has the revolute knee's rate (0.93 without it).
+// calibrated (the affine compression model: R² 0.11 against −4.2 for the proportional one, and a
+// touchdown ramp of 0.14 s: the soft foot sinks at up to 0.9 m/s for 40 ms after touchdown and
+// rebounds until ≈ 0.14 s), on the held-out run: position 27.0 → 0.77 mm, velocity 28.2 → 2.0 mm/s,
+// height bias 24.2 → −0.2 mm (measured factors 35, 14, 108; asserted ≥ 20, 8, 20; with the code's
+// 0.03 s ramp they were 21, 4.1, 75). The rolling fit is MuJoCo's contact point (measured 0.537)
+// once the shank rate has the revolute knee's rate (0.93 without it).
 TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml");
   std::printf("%s\n", r.to_json().dump().c_str());
   EXPECT_GT(r.holdout_before.height_bias_m, 0.015);
   EXPECT_EQ(r.compression_model, "affine");
-  EXPECT_GT(r.holdout_before.position_rmse_m, 7.0 * r.holdout_after.position_rmse_m);
-  EXPECT_GT(r.holdout_before.velocity_rmse_mps, 2.5 * r.holdout_after.velocity_rmse_mps);
+  EXPECT_GT(r.holdout_before.position_rmse_m, 20.0 * r.holdout_after.position_rmse_m);
+  EXPECT_GT(r.holdout_before.velocity_rmse_mps, 8.0 * r.holdout_after.velocity_rmse_mps);
+  // The foot's settling, measured: fast in the first 50 ms, at rest (< 5 cm/s) from 150 ms; the
+  // scan's ramp lies beyond the sinking (the code's 0.03 s ramp trusts a foot still sinking).
+  ASSERT_GE(r.settle_speed_mps.size(), 16u);
+  EXPECT_GT(*std::max_element(r.settle_speed_mps.begin(), r.settle_speed_mps.begin() + 5), 0.5);
+  EXPECT_LT(r.settle_speed_mps[15], 0.05);
+  ASSERT_TRUE(r.calibration.trust_ramp_time.has_value());
+  EXPECT_GE(*r.calibration.trust_ramp_time, 0.07);
+  EXPECT_NEAR(r.planned_stance_s, 0.2, 1e-6);
   EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 20.0 * std::abs(r.holdout_after.height_bias_m));
   EXPECT_NEAR(r.holdout_after.forward_speed_ratio, 1.0, 0.03);
   EXPECT_NEAR(r.rolling_fraction_fit, 0.5, 0.1);
