@@ -13,19 +13,20 @@ payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
   acql: {ki: 0.5, kp: 0.5}
-  cmpc: {q_pose: 4, q_twist: 0.25, r: 4}
-  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 0.25, q_twist: 0.5, r: 2}
-  opi-cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
-  opi-pinnpc: {kd: 2, q_pose: 2, q_twist: 0.5, r: 0.5}
-  opi-srb: {kd: 2, ki: 2, kp: 2, q_pose: 4, q_twist: 0.25, r: 0.5}
+  cmpc: {q_pose: 8, q_twist: 0.25, r: 2}
+  l1-mpc: {a_m: 0.5, omega_c: 2, q_pose: 0.5, r: 2}
+  opi-cmpc: {q_twist: 0.25, r: 4}
+  opi-pinnpc: {kd: 2, ki: 0.5, kp: 0.5, q_pose: 2, q_twist: 0.5, r: 0.5}
+  opi-srb: {kd: 2, ki: 2, kp: 0.5, q_twist: 0.5, r: 2}
 estimator:
-  foot_stiffness: 29784.576618441657
-  foot_compression_offset: 0.020020910012002197
+  foot_stiffness: 29777.909307113012
+  foot_compression_offset: 0.020061825606517484
   rolling_compression_fraction: 0.5
   process_position: 0.002
-  process_velocity: 0.00125
-  process_foot_stance: 0.00125
-  meas_foot_position: 0.0025
+  process_velocity: 0.005
+  process_foot_stance: 0.005
+  meas_foot_position: 0.00125
   meas_foot_velocity: 0.12
-  meas_foot_height: 0.012
+  meas_foot_height: 0.003
+  trust_ramp_time: 0.14
 pinn: go-class.pinn.h5

@@ -13,19 +13,20 @@ payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
 tuned_gains:
   acql: {ki: 0.5, kp: 0.5}
-  cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
-  l1-mpc: {omega_c: 2, q_pose: 0.5, q_twist: 0.5}
+  cmpc: {q_pose: 2, q_twist: 0.25, r: 0.5}
+  l1-mpc: {a_m: 0.5, omega_c: 2, q_pose: 0.5, q_twist: 0.5}
   opi-cmpc: {q_pose: 8, q_twist: 0.25, r: 0.25}
-  opi-pinnpc: {ki: 2, q_pose: 2, q_twist: 0.5}
-  opi-srb: {ki: 2, q_pose: 4, q_twist: 0.5, r: 0.5}
+  opi-pinnpc: {kd: 0.5, ki: 2, q_pose: 2, q_twist: 0.5}
+  opi-srb: {kd: 0.5, ki: 2, q_pose: 4, q_twist: 0.5, r: 0.5}
 estimator:
-  foot_stiffness: 281076.9980570341
-  foot_compression_offset: 0.0004970065409072342
+  foot_stiffness: 264999.9767893868
+  foot_compression_offset: 0.00047166029476334063
   rolling_compression_fraction: 0.5
   process_position: 0.002
-  process_velocity: 0.01
-  process_foot_stance: 0.0025
-  meas_foot_position: 0.005
-  meas_foot_velocity: 0.12
-  meas_foot_height: 0.003
+  process_velocity: 0.005
+  process_foot_stance: 0.005
+  meas_foot_position: 0.0025
+  meas_foot_velocity: 0.03
+  meas_foot_height: 0.0015
+  trust_ramp_time: 0.04
 pinn: revolute.pinn.h5

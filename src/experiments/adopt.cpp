@@ -142,11 +142,14 @@ void init_map(Context& ctx) {
   // the old map without what an adoption writes (names, legs and payload settings stay; a PINN
   // the old map names but that is not there — a copied robot folder — is replaced too)
   sim::RobotMap fresh = sim::load_robot_map(ctx.mjcf, sim::MissingPinn::drop);
+  nlohmann::json previous = nlohmann::json::object();  // the calibration the robot had (the calibrate stage's incumbent)
+  for (const auto& f : kEstimatorCalibrationFields)
+    if (const auto& v = fresh.estimator.*f.member) previous[f.name] = *v;
   fresh.tuned_gains.clear();
   fresh.estimator = {};
   fresh.pinn.clear();
   sim::save_robot_map(fresh, ctx.map_path);
-  write_json_file(state, {{"map", ctx.map_path}, {"backup", backup}});
+  write_json_file(state, {{"map", ctx.map_path}, {"backup", backup}, {"previous_estimator", previous}});
 }
 
 void check_options(const AdoptOptions& o) {

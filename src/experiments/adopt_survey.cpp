@@ -39,10 +39,14 @@ void stage_calibrate(Context& ctx) {
   ctx.stage(2, "the Kalman filter's contact model and covariances from the robot's stance data");
   EstimatorCalibrationOptions o;
   if (ctx.options.quick) o.search_passes = 1;
+  const json state = read_json_file(ctx.out / "map.json");
+  if (state.contains("previous_estimator"))
+    for (const auto& f : kEstimatorCalibrationFields)
+      if (state["previous_estimator"].contains(f.name)) o.incumbent.*f.member = state["previous_estimator"][f.name].get<double>();
   const EstimatorCalibrationResult r = calibrate_estimator(ctx.mjcf, o);
   ctx.update_map([&](sim::RobotMap& m) { m.estimator = r.calibration; });
   write_json_file(result, r.to_json());
-  ctx.say("calibrate: held-out estimator position RMSE " + digits(r.holdout_before.position_rmse_m * 1e3, 3) +
+  ctx.say("calibrate: " + r.to_json()["closed_loop_choice"].get<std::string>() + " taken by the closed-loop check; held-out estimator position RMSE " + digits(r.holdout_before.position_rmse_m * 1e3, 3) +
           " -> " + digits(r.holdout_after.position_rmse_m * 1e3, 3) + " mm, velocity " +
           digits(r.holdout_before.velocity_rmse_mps * 1e3, 3) + " -> " +
           digits(r.holdout_after.velocity_rmse_mps * 1e3, 3) + " mm/s");

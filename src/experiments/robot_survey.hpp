@@ -93,6 +93,11 @@ struct EstimatorCalibrationOptions {
   // planned stance time, in steps of ramp_scan_step (s, > 0; fraction in (0, 1])
   double ramp_scan_step = 0.01;
   double ramp_scan_max_fraction = 0.75;
+  double closed_loop_time = 10.0;       // s, > 0: the closed-loop check's trot per fit payload (the evaluation's length)
+  // The calibration the robot has (its map's, `pinnpc adopt` on a robot adopted before): a third
+  // candidate of the closed-loop check, so that calibrating again never installs a filter the
+  // check finds worse. Empty: none.
+  EstimatorCalibration incumbent;
   int search_passes = 2;                // ≥ 0: coordinate-search passes over the covariances
   double search_factor = 2.0;           // > 1: each trial multiplies or divides a covariance by this
   // ≥ 1: each covariance stays within [code default / range, code default × range] (4: the
@@ -139,7 +144,14 @@ struct EstimatorCalibrationResult {
   std::vector<double> ramp_scan_s, ramp_scan_cost;  // the final scan: ramps and costs
   // m/s, the stance feet's mean |vertical speed| (truth) per 10 ms since the planned touchdown
   std::vector<double> settle_speed_mps;
-  int search_evaluations = 0;           // replays of the fit runs in the covariance search
+  int search_evaluations = 0;           // replays of the fit runs in the covariance searches
+  // The closed-loop check: the fit runs' trots again (closed_loop_time each) with the filter in the
+  // loop (cmpc told the true mass), tracking position RMSE (m, mean over the runs) of the
+  // candidates — [0] the covariance search with the code's ramp, [1] the scanned ramp with its
+  // search, [2] the robot map's calibration if it has one (a re-adoption) — and the one taken
+  // (the lowest). The ramp scan's figures above are candidate [1]'s.
+  std::vector<double> closed_loop_position_rmse_m;
+  int closed_loop_choice = 1;
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated
   double wall_time_s = 0.0;             // s

@@ -1,6 +1,7 @@
 // calibrate_estimator (experiments/robot_survey.hpp): the Kalman filter's contact model and
 // covariances from the robot's own trots, docs/estimator.md "Calibration on another robot".
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -56,17 +57,16 @@ void stance_timing(Recording& r, double dt) {
   }
 }
 
-// A closed-loop trot of the robot with `payload_kg` (cmpc told the true mass, ground truth),
-// recorded at every tick. Throws std::runtime_error if the robot falls.
-Recording record_trot(const std::string& mjcf, double payload_kg, int seed, const EstimatorCalibrationOptions& o) {
-  sim::Simulator sim(mjcf);
-  const RobotDescription& robot = sim.description();
+// The scenario of a calibration trot with `payload_kg`: cmpc told the true mass, the estimator
+// `estimator` ("ground_truth": the recordings; "kf": the closed-loop check).
+Scenario calibration_scenario(const std::string& mjcf, const RobotDescription& robot, double payload_kg, int seed,
+                              const EstimatorCalibrationOptions& o, const std::string& estimator) {
   Scenario sc;
   sc.file = "estimator calibration";
   sc.robot = mjcf;
   sc.controller.name = "cmpc";
   sc.controller.mass_model = ControllerConfig::MassModel::True;
-  sc.estimator = "ground_truth";
+  sc.estimator = estimator;
   sc.identification.enabled = false;
   sc.payload.mass_kg = payload_kg;
   sc.seed = seed;
@@ -78,6 +78,15 @@ Recording record_trot(const std::string& mjcf, double payload_kg, int seed, cons
   if (o.sensor_noise) {  // docs/ident.md's values
     sc.noise = {seed, 0.02, 0.02, 0.0055, 0.04, 0.001};
   }
+  return sc;
+}
+
+// A closed-loop trot of the robot with `payload_kg` (cmpc told the true mass, ground truth),
+// recorded at every tick. Throws std::runtime_error if the robot falls.
+Recording record_trot(const std::string& mjcf, double payload_kg, int seed, const EstimatorCalibrationOptions& o) {
+  sim::Simulator sim(mjcf);
+  const RobotDescription& robot = sim.description();
+  const Scenario sc = calibration_scenario(mjcf, robot, payload_kg, seed, o, "ground_truth");
   prepare_simulator(sc, sim);
   const auto controller = make_controller(sc, robot, payload_spec(sc.payload));
   Recording rec;
@@ -99,6 +108,28 @@ Recording record_trot(const std::string& mjcf, double payload_kg, int seed, cons
                              " kg fell at " + format_value(loop.fell_time_s) + " s");
   stance_timing(rec, sim.timestep());
   return rec;
+}
+
+// The same trot with the filter in the loop (calibration `cal` over the code defaults): the
+// tracking position RMSE (truth against the reference) while trotting, m; a fall counts as 1 m.
+double closed_loop_position_rmse(const std::string& mjcf, double payload_kg, int seed, const EstimatorCalibrationOptions& o,
+                                 const EstimatorCalibration& cal) {
+  sim::Simulator sim(mjcf);
+  RobotDescription robot = sim.description();
+  robot.estimator = cal;
+  Scenario sc = calibration_scenario(mjcf, robot, payload_kg, seed, o, "kf");
+  sc.duration = 0.5 + o.closed_loop_time;
+  prepare_simulator(sc, sim);
+  const auto controller = make_controller(sc, robot, payload_spec(sc.payload));
+  FallCriteria fall;
+  fall.reference_height_m = robot.stand_height;
+  double e2 = 0.0;
+  long n = 0;
+  const LoopResult loop = run_loop(sim, *controller, sc.duration, fall, [&](LoopTick& t) {
+    if (t.telemetry.tracking) e2 += (t.m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm(), ++n;
+    return LoopControl::next;
+  });
+  return loop.fell || n == 0 ? 1.0 : std::sqrt(e2 / n);
 }
 
 // Whether leg l's sample at tick i is a settled stance sample.
@@ -345,6 +376,8 @@ void EstimatorCalibrationOptions::validate() const {
   require_setting(std::isfinite(ramp_scan_step) && ramp_scan_step > 0.0, src, "ramp_scan_step", "a time > 0 s", ramp_scan_step);
   require_setting(std::isfinite(ramp_scan_max_fraction) && ramp_scan_max_fraction > 0.0 && ramp_scan_max_fraction <= 1.0, src,
                   "ramp_scan_max_fraction", "a fraction in (0, 1]", ramp_scan_max_fraction);
+  require_setting(std::isfinite(closed_loop_time) && closed_loop_time > 0.0, src, "closed_loop_time", "a time > 0 s",
+                  closed_loop_time);
   require_setting(search_passes >= 0 && search_passes <= 10, src, "search_passes", "an integer in [0, 10]", search_passes);
   require_setting(std::isfinite(search_factor) && search_factor > 1.0, src, "search_factor", "a factor > 1", search_factor);
   require_setting(std::isfinite(search_range) && search_range >= 1.0, src, "search_range", "a factor ≥ 1", search_range);
@@ -378,6 +411,8 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"ramp_scan_s", ramp_scan_s},
           {"ramp_scan_cost", ramp_scan_cost},
           {"settle_speed_mps", settle_speed_mps},
+          {"closed_loop_position_rmse_m", closed_loop_position_rmse_m},
+          {"closed_loop_choice", closed_loop_choice == 0 ? "code_ramp" : closed_loop_choice == 1 ? "scanned_ramp" : "incumbent"},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
           {"fit_after", fit_after.to_json()},
@@ -406,9 +441,32 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   const double dt = sim::Simulator(mjcf).timestep();
   res.planned_stance_s = planned_stance_time(fit, dt);
   res.settle_speed_mps = settle_speed(fit, res.planned_stance_s);
+  // Two candidates from the replays: the covariance search with the code's touchdown ramp, and
+  // the ramp scanned, the search, the ramp scanned again. The closed loop decides between them
+  // (a replay does not feed the estimate back into the controller).
+  KinematicInertialSettings with_code_ramp = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
   scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
   s = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
   scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
+  // The calibration the robot has (o.incumbent) is the third candidate: calibrating again never
+  // installs a filter its own check finds worse than the one the robot has.
+  const bool has_map = !o.incumbent.empty();
+  KinematicInertialSettings from_map = code;
+  locomotion::apply_calibration(o.incumbent, from_map);
+  const KinematicInertialSettings* cand[3] = {&with_code_ramp, &s, &from_map};
+  const int n_cand = has_map ? 3 : 2;
+  res.closed_loop_position_rmse_m.assign(n_cand, 0.0);
+  int best = 1;
+  for (int k = 0; k < n_cand; ++k) {
+    double sum = 0.0;
+    int run_seed = 1;
+    for (const double r : o.fit_payload_ratios)
+      sum += closed_loop_position_rmse(mjcf, payload(r), run_seed++, o, calibration_of(*cand[k]));
+    res.closed_loop_position_rmse_m[k] = sum / static_cast<double>(o.fit_payload_ratios.size());
+    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = k;
+  }
+  res.closed_loop_choice = best;
+  s = *cand[best];
   res.fit_after = replay_all(fit, s, robot);
   res.holdout_before = replay_all(holdout, code, robot);
   res.holdout_after = replay_all(holdout, s, robot);
