@@ -6,10 +6,16 @@ variant's latest start (OPI ≤ 3 s, then the 0.5 s stand; the RMSE window is th
 so it is longer than 10 s when the OPI phase ends early): the scenario of
 configs/scenarios/cmpc-<gait>-30kg.yaml with the variant's controller.
 
+With --set NAME (tuning, standard or hard of scripts/cases.py) every gait runs that case set
+instead (the trot cases' payloads, offsets, speeds, headings and pushes in each gait) and the
+table gives each gait's mean over the set and its falls (docs/gaits.md "One model for every
+gait"); --model overrides opi-pinnpc's PINN, --estimator the estimator (default: the tables'
+ground truth).
+
 Run from the repository root after building:
     /usr/bin/python3 scripts/gait_table.py [--gaits trot,pace,bound,walk]
         [--controllers opi-cmpc,cmpc,acql,opi-pinnpc] [--mass 30] [--jobs 2] [--pinnpc build/pinnpc]
-        [--out out/gait-table]
+        [--set tuning|standard|hard] [--model M.h5] [--estimator kf|ground_truth] [--out out/gait-table]
 Writes one output folder per run under OUT (kept: a rerun reuses finished runs — delete OUT
 after a rebuild that changes the controllers), prints a Markdown table (position and
 orientation RMSE, per-axis RMSEs, falls) and writes it to OUT/table.md and the figures to
@@ -33,6 +39,9 @@ def main():
     ap.add_argument("--controllers", default="opi-cmpc,cmpc,acql,opi-pinnpc")
     ap.add_argument("--mass", type=float, default=30.0, help="payload kg at the torso origin")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--set", choices=sorted(cases.SETS), help="run this case set in every gait (means per gait)")
+    ap.add_argument("--model", help="opi-pinnpc's PINN (default: the robot map's)")
+    ap.add_argument("--estimator", choices=["kf", "ground_truth"])
     a = ap.parse_args()
     gaits, ctrls = a.gaits.split(","), a.controllers.split(",")
     for g in gaits:
@@ -41,9 +50,11 @@ def main():
     for c in ctrls:
         if c not in cases.VARIANTS:
             sys.exit(f"error: --controllers: expected names from {', '.join(cases.VARIANTS)}, got '{c}'")
+    if a.set:
+        return case_set_table(a, gaits, ctrls)
     case = {"name": f"m{a.mass:g}", "mass": a.mass, "offset": (0.0, 0.0), "speed": 0.2, "yaw": 2.95, "pushes": []}
     tasks = [dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, c, g), variant=c, case=case,
-                  gait=f"{{type: {g}}}") for g in gaits for c in ctrls]
+                  gait=f"{{type: {g}}}", model=a.model, estimator=a.estimator) for g in gaits for c in ctrls]
     results = cases.run_many(a.jobs, tasks)
 
     def f3(v):
@@ -65,6 +76,38 @@ def main():
         f.write(table)
     with open(os.path.join(a.out, "table.json"), "w") as f:
         json.dump({"mass_kg": a.mass, "rows": rows}, f, indent=1)
+    return 0 if ok else 1
+
+
+def case_set_table(a, gaits, ctrls):
+    """Every gait × controller × case of the set: mean position / orientation RMSE (mm / mrad) per
+    gait and controller, falls, and each gait's per-case figures in OUT/table.json."""
+    tasks = [dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, c, g, k["name"]), variant=c, case=k,
+                  gait=f"{{type: {g}}}", model=a.model, estimator=a.estimator)
+             for g in gaits for c in ctrls for k in cases.SETS[a.set]]
+    results = cases.run_many(a.jobs, tasks)
+    by = {}
+    for t, r in zip(tasks, results):
+        by.setdefault((t["gait"][7:-1], t["variant"]), []).append(r)
+    lines = [f"Set `{a.set}` ({len(cases.SETS[a.set])} cases) in each gait, estimator "
+             f"`{a.estimator or cases.TABLE_ESTIMATOR}`; mean over the cases, position mm / orientation mrad.", "",
+             "| gait | " + " | ".join(ctrls) + " |", "|---|" + "---|" * len(ctrls)]
+    ok, rows = True, []
+    for g in gaits:
+        cells = []
+        for c in ctrls:
+            rs = by[(g, c)]
+            falls = sum(bool(r["fell"]) for r in rs)
+            ok &= falls == 0
+            pos = sum(r["rmse_position_m"] for r in rs) / len(rs) * 1e3
+            ori = sum(r["rmse_orientation_rad"] for r in rs) / len(rs) * 1e3
+            cells.append(f"{pos:.2f} / {ori:.2f}" + (f" ({falls} fell)" if falls else ""))
+            rows.append({"gait": g, "variant": c, "position_mm": pos, "orientation_mrad": ori, "falls": falls,
+                         "cases": rs})
+        lines.append(f"| {g} | " + " | ".join(cells) + " |")
+    table = "\n".join(lines) + "\n"
+    print(table)
+    cases.write_table(a.out, "table", table, {"set": a.set, "model": a.model, "estimator": a.estimator, "rows": rows})
     return 0 if ok else 1
 
 

@@ -195,13 +195,12 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
       n.fail("", "expected a controller name or a mapping {name: ..., mass_model: ...}");
     }
   }
-  if (auto g = root.child_opt("gait")) {
-    c.gait.type = g->get_string("type", c.gait.type);
-    if (c.gait.type != "trot" && c.gait.type != "stand")
-      g->fail("type", "expected trot or stand, got '" + c.gait.type + "'");
-    c.gait.period = g->get_double_in("period", 0.1, 2.0, c.gait.period);
-    c.gait.duty = g->get_double_in("duty", 0.3, 0.9, c.gait.duty);
-    g->finish();
+  if (root.has("gait") && root.has("gaits")) root.fail("gaits", "expected either gait or gaits, got both");
+  if (auto g = root.child_opt("gait")) c.gaits = {parse_gait_config(*g)};
+  if (auto g = root.node_opt("gaits")) {
+    if (!g->is_sequence() || g->size() == 0) root.fail("gaits", "expected a list of gait mappings {type, period, duty}");
+    c.gaits.clear();
+    for (std::size_t i = 0; i < g->size(); ++i) c.gaits.push_back(parse_gait_config(g->element(i)));
   }
   {  // the base height commands default to the robot's standing height ± 0.02 m (Kirin: [0.36, 0.40])
     const double h = robot_description(c.robot_path).stand_height;
@@ -249,6 +248,19 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
 
 DatagenConfig load_datagen_config(const std::string& file) { return parse_datagen_config(ConfigNode::load_file(file)); }
 
+namespace {
+// `gait: {…}` for one gait (the text of the configurations before several existed), `gaits: [{…}, …]`.
+std::string gaits_yaml(const std::vector<GaitConfig>& gaits) {
+  const auto one = [](const GaitConfig& g) {
+    return "{type: " + g.type + ", period: " + num(g.period) + ", duty: " + num(g.duty) + "}";
+  };
+  if (gaits.size() == 1) return "gait: " + one(gaits.front()) + "\n";
+  std::string y = "gaits: [";
+  for (std::size_t i = 0; i < gaits.size(); ++i) y += (i ? ", " : "") + one(gaits[i]);
+  return y + "]\n";
+}
+}  // namespace
+
 std::string DatagenConfig::to_yaml() const {
   std::ostringstream y;
   const auto range = [](const Range& r) { return "[" + num(r.lo) + ", " + num(r.hi) + "]"; };
@@ -262,7 +274,7 @@ std::string DatagenConfig::to_yaml() const {
     << "identification: {method: " << identification_method_to_string(identification.method) << ", max_time: " << num(identification.max_time) << "}\n"
     << "controller: {name: " << controller.name << ", mass_model: " << mass_model_to_string(controller.mass_model)
     << (controller.defaults == ControllerDefaults::tuned ? ", defaults: tuned" : "") << "}\n"
-    << "gait: {type: " << gait.type << ", period: " << num(gait.period) << ", duty: " << num(gait.duty) << "}\n"
+    << gaits_yaml(gaits)
     << "excitation: {yaw: " << range(excitation.yaw_rad) << ", speed: " << range(excitation.speed_mps)
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)
     << ", pushes: " << excitation.pushes << ", push_force: " << range(excitation.push_force_N)

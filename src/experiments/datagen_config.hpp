@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "control/identify_then_trot.hpp"
 #include "experiments/controller_factory.hpp"
@@ -75,7 +76,10 @@ struct DatagenConfig {
   DatagenPayloadConfig payload;
   DatagenIdentificationConfig identification;
   DatagenControllerConfig controller;
-  GaitConfig gait;                 // the trot
+  // The gaits recorded (`gait: {…}` one, or `gaits: [{…}, …]` several): with several, each
+  // instance draws one uniformly (InstanceDraw::gait). The locomotion defaults of each gait
+  // (control::set_gait) apply as in a scenario.
+  std::vector<GaitConfig> gaits = {GaitConfig{}};
   ExcitationConfig excitation;
   int max_attempts = 10;           // per instance, ≥ 1 (replacement.max_attempts)
   // The fall criteria (`fall: {height_fraction, tilt}`); reference_height_m is set per phase:

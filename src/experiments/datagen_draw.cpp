@@ -17,6 +17,7 @@ constexpr std::uint32_t kPayloadStream = 0x7061796cU;  // "payl"
 constexpr std::uint32_t kCommandStream = 0x636d6473U;  // "cmds"
 constexpr std::uint32_t kDitherStream = 0x64697468U;   // "dith"
 constexpr std::uint32_t kSpeedStream = 0x73706564U;    // "sped"
+constexpr std::uint32_t kGaitStream = 0x67616974U;     // "gait"
 
 std::mt19937_64 stream(std::int64_t seed, std::int64_t index, std::int64_t attempt, std::uint32_t tag) {
   const auto s = static_cast<std::uint64_t>(seed);
@@ -62,6 +63,11 @@ InstanceDraw draw_instance(const DatagenConfig& c, std::int64_t index, std::int6
     std::mt19937_64 sp = stream(c.seed, index, attempt, kSpeedStream);
     for (double t = e.speed_interval_s.at(uniform01(sp)); t < c.duration; t += e.speed_interval_s.at(uniform01(sp)))
       d.speed_changes.push_back({t, e.speed_mps.at(uniform01(sp))});
+  }
+  if (c.gaits.size() > 1) {
+    std::mt19937_64 g = stream(c.seed, index, 0, kGaitStream);  // kept by a replacement attempt, as the payload
+    d.gait = std::min(static_cast<int>(uniform01(g) * static_cast<double>(c.gaits.size())),
+                      static_cast<int>(c.gaits.size()) - 1);
   }
   return d;
 }

@@ -20,6 +20,10 @@ struct InstanceDraw {
   // stream (seed, index, attempt, "sped"): the other draws do not depend on them.
   std::vector<locomotion::SpeedChange> speed_changes;
   std::vector<pinn::PushRecord> pushes;  // times relative to the record start
+  // The gait (index into DatagenConfig::gaits), uniform from the stream (seed, index, "gait")
+  // when the config has several — the instance's, kept by its replacement attempts as its
+  // payload is (0 otherwise: one-gait configurations draw what they did).
+  int gait = 0;
 };
 InstanceDraw draw_instance(const DatagenConfig& config, std::int64_t index, std::int64_t attempt);
 // The seed of the attempt's force dither (its own stream (seed, index, attempt, "dith")).

@@ -89,7 +89,7 @@ Scenario trot_scenario(const DatagenConfig& c, const InstanceDraw& d) {
   sc.reference.roll = 0.0;
   sc.reference.yaw = d.yaw0;
   sc.reference.speed_changes = d.speed_changes;
-  sc.gait = c.gait;
+  sc.gait = c.gaits.at(static_cast<std::size_t>(d.gait));
   return sc;
 }
 
@@ -122,6 +122,7 @@ class TrotRecorder {
     r_.speed_mps = d.speed;
     r_.height_m = d.height;
     r_.pitch_rad = d.pitch;
+    if (c.gaits.size() > 1) r_.gait = c.gaits.at(static_cast<std::size_t>(d.gait)).type;
     r_.resize(n_);
     // The force dither (off: nothing below changes what is recorded or applied).
     const ForceDitherConfig& fdc = c.excitation.force_dither;

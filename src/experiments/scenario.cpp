@@ -256,6 +256,24 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
   return c;
 }
 
+GaitConfig parse_gait_config(const ConfigNode& g) {
+  GaitConfig c;
+  c.type = g.get_string("type", c.type);
+  const std::optional<locomotion::GaitType> type = locomotion::gait_type_from_string(c.type);
+  if (!type) g.fail("type", std::string("expected ") + locomotion::gait_type_names() + ", got '" + c.type + "'");
+  const locomotion::GaitSettings d = locomotion::default_gait_settings(*type);
+  c.period = g.get_double_in("period", 0.1, 2.0, d.period);
+  c.duty = g.get_double_in("duty", 0.3, 0.9, d.duty);
+  if (c.duty < locomotion::min_duty(*type)) {  // walk: one leg in swing at a time
+    std::ostringstream os;
+    os << "expected a number in [" << locomotion::min_duty(*type) << ", 0.9] for " << c.type
+       << " (one leg in swing at a time), got " << c.duty;
+    g.fail("duty", os.str());
+  }
+  g.finish();
+  return c;
+}
+
 Scenario parse_scenario(const ConfigNode& root) {
   if (!root.is_map()) root.fail("", "expected a mapping of scenario keys");
   Scenario s;
@@ -300,22 +318,7 @@ Scenario parse_scenario(const ConfigNode& root) {
     s.reference.ramp_time = r->get_double_in("ramp_time", 0.0, 10.0, s.reference.ramp_time);
     r->finish();
   }
-  if (auto g = root.child_opt("gait")) {
-    // Each gait's own period and duty unless given (locomotion::default_gait_settings).
-    s.gait.type = g->get_string("type", s.gait.type);
-    const std::optional<locomotion::GaitType> type = locomotion::gait_type_from_string(s.gait.type);
-    if (!type) g->fail("type", std::string("expected ") + locomotion::gait_type_names() + ", got '" + s.gait.type + "'");
-    const locomotion::GaitSettings d = locomotion::default_gait_settings(*type);
-    s.gait.period = g->get_double_in("period", 0.1, 2.0, d.period);
-    s.gait.duty = g->get_double_in("duty", 0.3, 0.9, d.duty);
-    if (s.gait.duty < locomotion::min_duty(*type)) {  // walk: one leg in swing at a time
-      std::ostringstream os;
-      os << "expected a number in [" << locomotion::min_duty(*type) << ", 0.9] for " << s.gait.type
-         << " (one leg in swing at a time), got " << s.gait.duty;
-      g->fail("duty", os.str());
-    }
-    g->finish();
-  }
+  if (auto g = root.child_opt("gait")) s.gait = parse_gait_config(*g);
   if (auto ev = root.node_opt("events")) parse_events(*ev, s, robot->payload_mass_max);
   s.terrain.seed = s.seed;
   if (auto t = root.node_opt("terrain")) s.terrain = parse_terrain(*t, s.seed);

@@ -141,6 +141,10 @@ const RobotDescription& robot_description(const std::string& robot);
 // from their own folder).
 Scenario load_scenario(const std::string& file);
 Scenario parse_scenario(const ConfigNode& root);
+// A `gait:` mapping {type, period, duty} (a scenario's, a datagen config's): each gait's own
+// period and duty unless given (locomotion::default_gait_settings), the duty at least the gait's
+// minimum. Throws InputError naming the file and key.
+GaitConfig parse_gait_config(const ConfigNode& g);
 // The parts of a scenario that other files embed (campaigns, docs/reproduce.md): a
 // `controller:` value (a name or a mapping; errors name the node's path, e.g. "controller.name",
 // and a relative model path is resolved like `robot`, against the node's file) and a `payload:`

@@ -181,6 +181,7 @@ void DatasetWriter::append(const InstanceRecord& r) {
   g.set_attr("height_m", r.height_m);
   g.set_attr("pitch_rad", r.pitch_rad);
   g.set_attr("record_start_s", r.record_start_s);
+  if (!r.gait.empty()) g.set_attr("gait", r.gait);
 
   g.write_vector("t", r.t);
   g.set_dataset_attr("t", "units", "s");
@@ -299,6 +300,7 @@ InstanceRecord DatasetReader::read(std::size_t i) const {
   r.height_m = finite_attr(g, "height_m");
   r.pitch_rad = finite_attr(g, "pitch_rad");
   r.record_start_s = finite_attr(g, "record_start_s");
+  if (g.has_attr("gait")) r.gait = g.attr_string("gait");
   const auto n = static_cast<std::size_t>(s.samples);
   const auto shape = [&](const std::string& ds, std::size_t rows, std::size_t cols, std::size_t want_cols) {
     if (rows != n || cols != want_cols)

@@ -69,6 +69,9 @@ struct InstanceRecord {
   double height_m = 0.0;         // m, commanded base height
   double pitch_rad = 0.0;        // rad, commanded pitch
   double record_start_s = 0.0;   // s, simulation time of sample 0
+  // The instance's gait (stand | trot | pace | bound | walk) when its dataset draws among several
+  // (datagen `gaits:`); empty — and no attribute — for a one-gait dataset (its config names it).
+  std::string gait;
   std::vector<PushRecord> pushes;
 
   std::vector<double> t;         // (n) s, simulation time of each sample

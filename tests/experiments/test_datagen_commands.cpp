@@ -3,6 +3,7 @@
 // by the trot's reference; headings over the full circle.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "common/yaml_util.hpp"
 #include "experiments/datagen.hpp"
+#include "locomotion/gait_scheduler.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;
@@ -116,4 +118,105 @@ TEST(DatagenCommands, BadSpeedIntervalNamesTheFileAndKey) {
   EXPECT_EQ(parse("[0, 4]"), dir + "/bad.yaml: excitation.speed_interval: expected 0 (one speed per instance) or a "
                                    "range with lo >= 0.1 s, got [0, 4]");
   EXPECT_EQ(parse("[4, 2]"), dir + "/bad.yaml: excitation.speed_interval: expected [lo, hi] with lo <= hi, got [4, 2]");
+}
+
+// Several gaits (`gaits:`): each instance draws one, uniformly, from its own stream — the other
+// draws are a one-gait configuration's, and a replacement attempt keeps the instance's gait.
+TEST(DatagenCommands, GaitsAreDrawnPerInstanceFromTheirOwnStream) {
+  const DatagenConfig one = load_datagen_config(kQuick);
+  DatagenConfig four = one;
+  four.gaits.clear();
+  for (const char* g : {"trot", "pace", "bound", "walk"}) {
+    GaitConfig c;
+    c.type = g;
+    four.gaits.push_back(c);
+  }
+  std::array<int, 4> count{};
+  for (int i = 0; i < 400; ++i) {
+    const InstanceDraw a = draw_instance(one, i, 0), b = draw_instance(four, i, 0);
+    EXPECT_EQ(a.gait, 0);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.speed, b.speed);
+    EXPECT_EQ(a.payload.mass_kg, b.payload.mass_kg);
+    EXPECT_EQ(a.pushes.back().force_W, b.pushes.back().force_W);
+    ASSERT_GE(b.gait, 0);
+    ASSERT_LT(b.gait, 4);
+    EXPECT_EQ(draw_instance(four, i, 3).gait, b.gait);  // a replacement keeps the gait
+    ++count[static_cast<std::size_t>(b.gait)];
+  }
+  for (int k = 0; k < 4; ++k) {  // binomial(400, 1/4): mean 100, σ 8.7
+    EXPECT_GT(count[k], 65) << k;
+    EXPECT_LT(count[k], 135) << k;
+  }
+  // The canonical text: one gait as before, several as a list.
+  EXPECT_NE(one.to_yaml().find("gait: {type: trot, period: 0.4, duty: 0.5}\n"), std::string::npos);
+  EXPECT_NE(four.to_yaml().find("gaits: [{type: trot, "), std::string::npos);
+  EXPECT_NE(four.to_yaml().find("{type: walk, "), std::string::npos);
+}
+
+TEST(DatagenCommands, GaitsParseWithEachGaitsDefaultsAndBadOnesNameTheKey) {
+  const std::string dir = std::filesystem::path(kQuick).parent_path().string();
+  std::ifstream f(kQuick);
+  const std::string base((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string line = "gait: {type: trot, period: 0.4, duty: 0.5}";
+  const auto with = [&](const std::string& gaits, bool keep_gait) {
+    std::string text = base;
+    text.replace(text.find(line), line.size(), (keep_gait ? line + "\n" : std::string()) + gaits);
+    return text;
+  };
+  const DatagenConfig c = parse_datagen_config(
+      ConfigNode::from_string(with("gaits: [{type: pace}, {type: bound, period: 0.3}]", false), dir + "/g.yaml"));
+  ASSERT_EQ(c.gaits.size(), 2u);
+  const locomotion::GaitSettings pace = locomotion::default_gait_settings(locomotion::GaitType::pace);
+  EXPECT_EQ(c.gaits[0].type, "pace");
+  EXPECT_EQ(c.gaits[0].period, pace.period);
+  EXPECT_EQ(c.gaits[0].duty, pace.duty);
+  EXPECT_EQ(c.gaits[1].period, 0.3);
+  const auto error = [&](const std::string& gaits, bool keep_gait) {
+    return error_of([&] { parse_datagen_config(ConfigNode::from_string(with(gaits, keep_gait), dir + "/bad.yaml")); });
+  };
+  EXPECT_EQ(error("gaits: [{type: pace}]", true), dir + "/bad.yaml: gaits: expected either gait or gaits, got both");
+  EXPECT_EQ(error("gaits: []", false), dir + "/bad.yaml: gaits: expected a list of gait mappings {type, period, duty}");
+  const std::string hop = error("gaits: [{type: trot}, {type: hop}]", false);
+  EXPECT_NE(hop.find(dir + "/bad.yaml: "), std::string::npos) << hop;
+  EXPECT_NE(hop.find("type: expected stand, trot, pace, bound or walk, got 'hop'"), std::string::npos) << hop;
+}
+
+// A pace and a bound recorded: the instance says its gait, and the planned stance in its record
+// is that gait's (pace: the legs of a side together; bound: the front pair and the hind pair).
+TEST(DatagenCommands, ADrawnGaitIsTheOneRecorded) {
+  DatagenConfig c = load_datagen_config(kQuick);
+  c.duration = 2.0;
+  c.identification.method = pinnpc::control::PayloadKnowledge::oracle;
+  c.excitation.push_margin_s = 0.5;
+  c.gaits.clear();
+  for (const char* g : {"pace", "bound"}) {
+    GaitConfig gc;
+    gc.type = g;
+    const locomotion::GaitSettings d = locomotion::default_gait_settings(*locomotion::gait_type_from_string(g));
+    gc.period = d.period, gc.duty = d.duty;
+    c.gaits.push_back(gc);
+  }
+  std::array<bool, 2> seen{};
+  for (int i = 0; i < 8 && !(seen[0] && seen[1]); ++i) {
+    const InstanceDraw d = draw_instance(c, i, 0);
+    if (seen[static_cast<std::size_t>(d.gait)]) continue;
+    seen[static_cast<std::size_t>(d.gait)] = true;
+    sim::Simulator simulator(c.robot_path);
+    const InstanceOutcome o = simulate_instance(c, d, simulator);
+    ASSERT_FALSE(o.fell) << i;
+    const pinn::InstanceRecord& r = o.record;
+    EXPECT_EQ(r.gait, c.gaits[static_cast<std::size_t>(d.gait)].type);
+    // legs LF, RF, LH, RH: pace pairs LF–LH and RF–RH, bound LF–RF and LH–RH
+    const bool pace = r.gait == "pace";
+    long same = 0, switches = 0;
+    for (std::size_t k = 0; k < r.samples(); ++k) {
+      const std::int64_t* s = &r.stance[4 * k];
+      same += pace ? (s[0] == s[2] && s[1] == s[3]) : (s[0] == s[1] && s[2] == s[3]);
+      if (k > 0) switches += s[0] != r.stance[4 * (k - 1)];
+    }
+    EXPECT_EQ(same, static_cast<long>(r.samples())) << r.gait;
+    EXPECT_GE(switches, 4) << r.gait;  // it steps
+  }
+  EXPECT_TRUE(seen[0] && seen[1]);
 }
