@@ -34,11 +34,13 @@ struct GaitRun {
   std::vector<std::array<bool, 4>> stance;
 };
 
-GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string& controller = "cmpc") {
+GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string& controller = "cmpc",
+                 const std::string& model = "") {
   Scenario sc = load_scenario("configs/scenarios/cmpc-" + gait + "-30kg.yaml");
   EXPECT_EQ(sc.gait.type, gait);
   EXPECT_EQ(sc.controller.mass_model, ControllerConfig::MassModel::Identified);
   sc.controller.name = controller;  // acql and opi-pinnpc identify the payload by default too
+  if (!model.empty()) sc.controller.model = model;
   sc.duration = 0.7 + 0.5 + gait_seconds;  // the OPI phase converges at 0.7 s with 30 kg
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("pinnpc_test_gait_" + gait + "_" + std::to_string(::getpid()));
@@ -164,4 +166,28 @@ TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
   expect_tracks(run_gait("pace", 3.0, "acql").metrics, 0.04, 0.07, "acql pace", 3000);
   expect_tracks(run_gait("bound", 3.0, "acql").metrics, 0.047, 0.18, "acql bound", 3000);
   expect_tracks(run_gait("walk", 3.0, "acql").metrics, 0.011, 0.018, "acql walk", 3000);
+}
+
+// The multi-gait model (docs/gaits.md "One model for every gait": trained on trots, paces, bounds
+// and walks, the planned stance flags as inputs) against the trot-trained default in the same
+// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0063 / 0.0179), bound
+// 0.0037 / 0.0035 (0.0050 / 0.0110), walk 0.0009 / 0.0008 (0.0015 / 0.0028). Asserted: no fall,
+// bounds ≈ 1.5× the measured values, and the orientation at most half the default's in each gait.
+TEST(GaitsOtherControllers, TheMultiGaitModelTracksEveryGaitBetterThanTheTrotModel) {
+  struct Bound {
+    const char* gait;
+    double pos_m, ori_rad;
+  };
+  for (const Bound b : {Bound{"pace", 0.007, 0.0026}, Bound{"bound", 0.0056, 0.0053}, Bound{"walk", 0.0014, 0.0012}}) {
+    const std::string gait = b.gait;
+    const nlohmann::json mg = run_gait(gait, 3.0, "opi-pinnpc", "models/pinn/kirin-multigait.h5").metrics;
+    const nlohmann::json def = run_gait(gait, 3.0, "opi-pinnpc").metrics;
+    std::printf("%s: multigait %.4f m / %.4f rad, default %.4f / %.4f\n", gait.c_str(), mg["rmse_position_m"].get<double>(),
+                mg["rmse_orientation_rad"].get<double>(), def["rmse_position_m"].get<double>(),
+                def["rmse_orientation_rad"].get<double>());
+    EXPECT_FALSE(mg["fell"].get<bool>()) << gait;
+    EXPECT_LE(mg["rmse_position_m"].get<double>(), b.pos_m) << gait;
+    EXPECT_LE(mg["rmse_orientation_rad"].get<double>(), b.ori_rad) << gait;
+    EXPECT_LT(mg["rmse_orientation_rad"].get<double>(), 0.5 * def["rmse_orientation_rad"].get<double>()) << gait;
+  }
 }
