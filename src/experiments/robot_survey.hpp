@@ -146,7 +146,8 @@ struct EstimatorCalibrationResult {
   std::vector<double> settle_speed_mps;
   int search_evaluations = 0;           // replays of the fit runs in the covariance searches
   // The closed-loop check: the fit runs' trots again (closed_loop_time each) with the filter in the
-  // loop (cmpc told the true mass), tracking position RMSE (m, mean over the runs) of the
+  // loop, under cmpc told the true mass and under acql identifying the payload; the tracking
+  // position RMSE (m: each controller's mean over the runs, summed over the two) of the
   // candidates — [0] the covariance search with the code's ramp, [1] the scanned ramp with its
   // search, [2] the robot map's calibration if it has one (a re-adoption) — and the one taken
   // (the lowest). The ramp scan's figures above are candidate [1]'s.

@@ -110,22 +110,31 @@ Recording record_trot(const std::string& mjcf, double payload_kg, int seed, cons
   return rec;
 }
 
-// The same trot with the filter in the loop (calibration `cal` over the code defaults): the
-// tracking position RMSE (truth against the reference) while trotting, m; a fall counts as 1 m.
-double closed_loop_position_rmse(const std::string& mjcf, double payload_kg, int seed, const EstimatorCalibrationOptions& o,
-                                 const EstimatorCalibration& cal) {
+// The same trot with the filter in the loop (calibration `cal` over the code defaults) under
+// `controller`: cmpc told the true mass, or acql identifying the payload (its OPI phase first,
+// then closed_loop_time of trot). The tracking position RMSE (truth against the reference) while
+// trotting, m; a fall counts as 1 m.
+double closed_loop_position_rmse(const std::string& mjcf, const std::string& controller, double payload_kg, int seed,
+                                 const EstimatorCalibrationOptions& o, const EstimatorCalibration& cal) {
   sim::Simulator sim(mjcf);
   RobotDescription robot = sim.description();
   robot.estimator = cal;
   Scenario sc = calibration_scenario(mjcf, robot, payload_kg, seed, o, "kf");
   sc.duration = 0.5 + o.closed_loop_time;
+  if (controller == "acql") {
+    sc.controller.name = "acql";
+    sc.controller.mass_model = ControllerConfig::MassModel::Identified;
+    sc.identification.enabled = true;
+    sc.identification.max_time = 3.0;
+    sc.duration += sc.identification.max_time;
+  }
   prepare_simulator(sc, sim);
-  const auto controller = make_controller(sc, robot, payload_spec(sc.payload));
+  const auto ctrl = make_controller(sc, robot, payload_spec(sc.payload));
   FallCriteria fall;
   fall.reference_height_m = robot.stand_height;
   double e2 = 0.0;
   long n = 0;
-  const LoopResult loop = run_loop(sim, *controller, sc.duration, fall, [&](LoopTick& t) {
+  const LoopResult loop = run_loop(sim, *ctrl, sc.duration, fall, [&](LoopTick& t) {
     if (t.telemetry.tracking) e2 += (t.m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm(), ++n;
     return LoopControl::next;
   });
@@ -443,7 +452,8 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   res.settle_speed_mps = settle_speed(fit, res.planned_stance_s);
   // Two candidates from the replays: the covariance search with the code's touchdown ramp, and
   // the ramp scanned, the search, the ramp scanned again. The closed loop decides between them
-  // (a replay does not feed the estimate back into the controller).
+  // (a replay does not feed the estimate back into the controller), with two controllers of
+  // different families: a filter can suit one and not the other (kirin-light: docs/estimator.md).
   KinematicInertialSettings with_code_ramp = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
   scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
   s = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
@@ -456,15 +466,19 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   const KinematicInertialSettings* cand[3] = {&with_code_ramp, &s, &from_map};
   const int n_cand = has_map ? 3 : 2;
   res.closed_loop_position_rmse_m.assign(n_cand, 0.0);
-  int best = 1;
   for (int k = 0; k < n_cand; ++k) {
-    double sum = 0.0;
-    int run_seed = 1;
-    for (const double r : o.fit_payload_ratios)
-      sum += closed_loop_position_rmse(mjcf, payload(r), run_seed++, o, calibration_of(*cand[k]));
-    res.closed_loop_position_rmse_m[k] = sum / static_cast<double>(o.fit_payload_ratios.size());
-    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = k;
+    // the sum over the check's controllers of their mean over the fit payloads
+    for (const char* controller : {"cmpc", "acql"}) {
+      double sum = 0.0;
+      int run_seed = 1;
+      for (const double r : o.fit_payload_ratios)
+        sum += closed_loop_position_rmse(mjcf, controller, payload(r), run_seed++, o, calibration_of(*cand[k]));
+      res.closed_loop_position_rmse_m[k] += sum / static_cast<double>(o.fit_payload_ratios.size());
+    }
   }
+  int best = 1;  // the scanned ramp unless another candidate is strictly better
+  for (int k = 0; k < n_cand; ++k)
+    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = k;
   res.closed_loop_choice = best;
   s = *cand[best];
   res.fit_after = replay_all(fit, s, robot);

@@ -111,9 +111,9 @@ TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   ASSERT_TRUE(r.calibration.trust_ramp_time.has_value());
   EXPECT_GE(*r.calibration.trust_ramp_time, 0.07);
   EXPECT_NEAR(r.planned_stance_s, 0.2, 1e-6);
-  // The closed-loop check (10 s trots, the filter in the loop) takes the scanned ramp: tracking
-  // 2.52 mm against 3.40 with the code's 0.03 s ramp (measured; asserted: the lower one is taken,
-  // and the scanned ramp is at least 15 % better here).
+  // The closed-loop check (10 s trots, the filter in the loop, cmpc + acql) takes the scanned ramp:
+  // tracking 9.55 mm against 18.47 with the code's 0.03 s ramp (the two controllers' sums,
+  // measured; asserted: the scanned ramp is taken and at least 15 % better here).
   EXPECT_EQ(r.closed_loop_choice, 1);
   EXPECT_LT(r.closed_loop_position_rmse_m[1], 0.85 * r.closed_loop_position_rmse_m[0]);
   EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 20.0 * std::abs(r.holdout_after.height_bias_m));
