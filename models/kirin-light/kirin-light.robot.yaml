@@ -11,14 +11,14 @@ legs:
   RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
 payload_mass_max: 225
 tuned_gains:
-  cmpc: {q_pose: 2, q_twist: 0.25}
-  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 4, q_twist: 0.5, r: 0.5}
-  opi-cmpc: {q_pose: 4, q_twist: 0.5, r: 2}
-  opi-pinnpc: {kd: 2, ki: 2, kp: 2, q_twist: 0.5, r: 0.5}
-  opi-srb: {kd: 2, kp: 2, q_pose: 2, q_twist: 0.5}
+  cmpc: {q_pose: 4, q_twist: 0.5}
+  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 2, r: 0.5}
+  opi-cmpc: {q_pose: 2, q_twist: 0.25, r: 2}
+  opi-pinnpc: {kd: 0.5, ki: 2, kp: 2, q_pose: 2, r: 0.5}
+  opi-srb: {kd: 2, ki: 2, kp: 2, q_pose: 2, q_twist: 0.5}
 estimator:
-  foot_stiffness: 223220.597594565
-  foot_compression_offset: 0.0001047972131892315
+  foot_stiffness: 225681.04148297745
+  foot_compression_offset: 0.00018149263349971542
   rolling_compression_fraction: 0.5
   process_position: 0.002
   process_velocity: 0.005
@@ -26,4 +26,5 @@ estimator:
   meas_foot_position: 0.00125
   meas_foot_velocity: 0.12
   meas_foot_height: 0.003
+  trust_ramp_time: 0.03
 pinn: kirin-light.pinn.h5

@@ -59,7 +59,9 @@ TEST_P(ShippedRobot, HoldsItsPayloadWithoutFalling) {
 // Measured (each robot's map as `pinnpc adopt` wrote it: its tuned_gains, its estimator
 // calibration, its PINN; the scenarios' default estimator, kf: docs/robots.md):
 // stand revolute 4.1 mm / 1.1 mrad, kirin-light 2.2 / 0.3; acql trot revolute 2.7 / 16.0,
-// kirin-light 2.7 / 7.6; opi-pinnpc trot revolute (its own PINN) 1.0 / 1.8, kirin-light 2.5 / 2.6.
+// kirin-light 2.7 / 7.6; opi-pinnpc trot revolute (its own PINN) 1.0 / 1.8, kirin-light 2.5 / 2.6
+// (the re-adoptions with the calibrated touchdown ramp: revolute 4.1 / 1.1, 2.7 / 16.1, 1.0 / 1.8;
+// kirin-light 2.2 / 0.3, 2.8 / 7.6, 2.5 / 2.9).
 // Before the adoption (scripts/tune.py gains, Kirin's estimator constants, whose rolling foot
 // ignored the revolute knee's rate) acql on revolute tracked 6.9 mm / 13.5 mrad and opi-pinnpc
 // 1.9 / 3.5, on kirin-light 3.9 / 7.7 and 4.2 / 2.3. Bounds ≈ 1.5× the measured values (at most
