@@ -46,7 +46,8 @@ void stage_calibrate(Context& ctx) {
   const EstimatorCalibrationResult r = calibrate_estimator(ctx.mjcf, o);
   ctx.update_map([&](sim::RobotMap& m) { m.estimator = r.calibration; });
   write_json_file(result, r.to_json());
-  ctx.say("calibrate: " + r.to_json()["closed_loop_choice"].get<std::string>() + " taken by the closed-loop check; held-out estimator position RMSE " + digits(r.holdout_before.position_rmse_m * 1e3, 3) +
+  ctx.say("calibrate: " + std::string(r.closed_loop_choice_name()) + " taken by the closed-loop check; held-out estimator "
+          "position RMSE " + digits(r.holdout_before.position_rmse_m * 1e3, 3) +
           " -> " + digits(r.holdout_after.position_rmse_m * 1e3, 3) + " mm, velocity " +
           digits(r.holdout_before.velocity_rmse_mps * 1e3, 3) + " -> " +
           digits(r.holdout_after.velocity_rmse_mps * 1e3, 3) + " mm/s");

@@ -153,6 +153,7 @@ struct EstimatorCalibrationResult {
   // (the lowest). The ramp scan's figures above are candidate [1]'s.
   std::vector<double> closed_loop_position_rmse_m;
   int closed_loop_choice = 1;
+  const char* closed_loop_choice_name() const;  // "code_ramp" | "scanned_ramp" | "incumbent"
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated
   double wall_time_s = 0.0;             // s

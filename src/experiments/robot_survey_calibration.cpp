@@ -399,6 +399,10 @@ nlohmann::json EstimatorErrors::to_json() const {
           {"forward_speed_ratio", forward_speed_ratio}};
 }
 
+const char* EstimatorCalibrationResult::closed_loop_choice_name() const {
+  return closed_loop_choice == 0 ? "code_ramp" : closed_loop_choice == 1 ? "scanned_ramp" : "incumbent";
+}
+
 nlohmann::json EstimatorCalibrationResult::to_json() const {
   nlohmann::json cal;
   for (const auto& f : kEstimatorCalibrationFields)
@@ -421,7 +425,7 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"ramp_scan_cost", ramp_scan_cost},
           {"settle_speed_mps", settle_speed_mps},
           {"closed_loop_position_rmse_m", closed_loop_position_rmse_m},
-          {"closed_loop_choice", closed_loop_choice == 0 ? "code_ramp" : closed_loop_choice == 1 ? "scanned_ramp" : "incumbent"},
+          {"closed_loop_choice", closed_loop_choice_name()},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
           {"fit_after", fit_after.to_json()},
@@ -433,7 +437,9 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
 EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const EstimatorCalibrationOptions& o) {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const RobotDescription robot = sim::Simulator(mjcf).description();
+  const sim::Simulator probe(mjcf);  // the description and the time step, loaded once
+  const RobotDescription robot = probe.description();
+  const double dt = probe.timestep();
   const double radius = robot.foot_radius;
   const auto payload = [&](double ratio) { return std::min(ratio * robot.mass_total, robot.payload_mass_max); };
   std::vector<Recording> fit;
@@ -447,7 +453,6 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   res.fit_before = replay_all(fit, code, robot);
   res.proportional_stiffness_N_per_m = fit_stiffness(fit, radius, o, res);
   choose_compression_model(fit, robot, o, res, s);
-  const double dt = sim::Simulator(mjcf).timestep();
   res.planned_stance_s = planned_stance_time(fit, dt);
   res.settle_speed_mps = settle_speed(fit, res.planned_stance_s);
   // Two candidates from the replays: the covariance search with the code's touchdown ramp, and
