@@ -53,6 +53,8 @@ void add_reproduce_commands(CLI::App& app) {
   sub->add_option("--jobs", opts->jobs, "runs at a time (default: the hardware's concurrency)");
   sub->add_option("--shard", *shard, "run runs i, i+n, i+2n, ... of the plan (i/n, 0 <= i < n, default 0/1)");
   sub->add_flag("--retrain", opts->retrain, "generate the dataset and train the PINN first (the campaign's retrain configs)");
+  sub->add_option("--seeds", opts->seeds,
+                  "runs per controller x case, seed K with the PINN STEM-seedK.h5 and scenario seed + K - 1 (default 1)");
   sub->add_option("--model", opts->model, "PINN model for opi-pinnpc controllers that name none (default models/pinn/kirin-default.h5)");
   sub->add_option("--python", *python, "Python 3 with matplotlib and h5py for the report (default /usr/bin/python3)");
   sub->add_flag("--no-progress", *no_progress, "no progress line on stderr");

@@ -50,9 +50,17 @@ void add_train(CLI::App& app) {
   sub->add_option("--out", *out, "model file to write (.h5); M.data-only.h5, M.losses.csv, M.metrics.json beside it")
       ->required();
   sub->add_flag("--no-baseline", *no_baseline, "do not train the data-only network (overrides `baseline`)");
+  auto seed = std::make_shared<long long>(0);
+  auto* seed_opt = sub->add_option("--seed", *seed, "training seed: weights, shuffling, collocation (overrides `seed`; the "
+                                                    "data split keeps data.split.seed)");
   set_command(sub, [=] {
     pinn::TrainConfig c = pinn::load_train_config(*config);
     if (*no_baseline) c.baseline = false;
+    if (seed_opt->count() > 0) {
+      if (*seed < 0 || *seed > 2147483647)
+        throw InputError("", "--seed", "expected a seed in [0, 2147483647], got " + std::to_string(*seed));
+      c.trainer.seed = static_cast<int>(*seed);
+    }
     OutputCheck check;
     check.input("--config", *config).input("--data", *data).file("--out", *out);
     if (c.baseline) check.file("--out", pinn::data_only_path(*out));

@@ -119,6 +119,7 @@ class Report:
         self.cases = {k["name"]: k for k in self.c["cases"]}
         self.runs = {r["name"]: r for r in self.m["runs"]}
         self.method, self.baseline = self.c["method"], self.c["baseline"]
+        self.seeds = self.c.get("seeds", 1)
         self._errors = {}
         self.losses = None  # the model's training figures, once the losses figure is drawn
 
@@ -209,8 +210,16 @@ def fig_rmse_bars(plt, r):
                                              ("rmse_orientation_rad", "mrad", "orientation RMSE")]):
         for j, label in enumerate(r.labels):
             xs = [i + (j - (len(r.labels) - 1) / 2) * width for i in range(len(cases))]
-            vals = [1e3 * r.run(label, c)[key] for c in cases]
-            bars = ax.bar(xs, vals, width, label=label, color=r.color(label))
+            if r.seeds > 1:  # the mean over the seeds and its 95 % interval
+                name = "position" if key == "rmse_position_m" else "orientation"
+                e = [r.m["seeds"]["by_case"][c]["controllers"][label][name] for c in cases]
+                vals = [1e3 * v["mean"] for v in e]
+                err = [[1e3 * (v["mean"] - v["ci95"][0]) for v in e], [1e3 * (v["ci95"][1] - v["mean"]) for v in e]]
+                bars = ax.bar(xs, vals, width, label=label, color=r.color(label), yerr=err, capsize=1.5,
+                              error_kw={"lw": 0.6})
+            else:
+                vals = [1e3 * r.run(label, c)[key] for c in cases]
+                bars = ax.bar(xs, vals, width, label=label, color=r.color(label))
             for b, c in zip(bars, cases):
                 if r.run(label, c)["fell"]:
                     ax.annotate("fell", (b.get_x() + b.get_width() / 2, b.get_height()), ha="center", fontsize=6)
@@ -223,8 +232,10 @@ def fig_rmse_bars(plt, r):
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     save(plt, fig, os.path.join(r.dir, "figures", "rmse_vs_payload.png"))
+    seeds = (f" Bars: the mean over {r.seeds} seeds, whiskers its 95 % interval (Student t); \"fell\" marks "
+             f"seed 1's falls." if r.seeds > 1 else "")
     return "rmse_vs_payload.png", ("Position and orientation RMSE over the trot for every payload of the paper set "
-                                   "and every controller (log scale).")
+                                   "and every controller (log scale)." + seeds)
 
 
 def fig_identification(plt, r):
@@ -479,6 +490,63 @@ def table_blocks(r):
     return blocks
 
 
+def interval_cell(e, scale=1e3):
+    """'1.23 [1.10, 1.36]' of a {mean, ci95} entry, in mm or mrad."""
+    if e is None or e.get("mean") is None:
+        return "—"
+    if e.get("ci95") is None:
+        return f"{scale * e['mean']:.2f}"
+    return f"{scale * e['mean']:.2f} [{scale * e['ci95'][0]:.2f}, {scale * e['ci95'][1]:.2f}]"
+
+
+def paired_cell(p):
+    """The method's difference to another controller: Δ [bootstrap interval], ratio, lead."""
+    if p["difference"] is None:
+        return "—"
+    b = p["difference_bootstrap_ci95"]
+    lead = {"method": "**leads**", "other": "**trails**", "none": "no lead"}[p["lead"]]
+    ci = f" [{1e3 * b[0]:+.2f}, {1e3 * b[1]:+.2f}]" if b else ""
+    ratio = f", ×{p['ratio']:.3f}" if p["ratio"] is not None else ""
+    return f"{1e3 * p['difference']:+.2f}{ci}{ratio}: {lead}"
+
+
+def seed_blocks(r):
+    """Means over the seeds with their intervals, and the method's paired differences (docs/reproduce.md "Seeds")."""
+    st = r.m.get("seeds")
+    if r.seeds < 2 or not st:
+        return []
+    n = r.seeds
+    text = (f"Every controller ran every case with {n} seeds. Seed K runs the PINN trained with training seed K "
+            f"(the same data and recipe; `{r.c['model']['file']}` is seed 1, its siblings `…-seedK.h5` the others) "
+            f"and the scenario seed + K − 1 (sensor noise, identification), for every controller. Intervals: "
+            f"{st['intervals']}. The claims above are seed 1's runs. The cases are a fixed design: an interval says "
+            f"how far other seeds would move a figure on these cases.")
+    blocks = [("h2", f"Over {n} seeds: means, 95 % intervals, and which leads hold"), ("p", text)]
+    for set_name, title in (("trot_table", "trot table cases"), ("paper", "paper set")):
+        s = st["sets"][set_name]
+        rows = [[k, interval_cell(s["controllers"][k]["position"]), interval_cell(s["controllers"][k]["orientation"]),
+                 f"{s['controllers'][k]['falls']} of {n * len(s['cases'])}"] for k in r.labels]
+        blocks += [("h3", f"Mean RMSE over the {title} ({len(s['cases'])} cases), mean over seeds [95 % interval]"),
+                   ("table", ["controller", "position (mm)", "orientation (mrad)", "falls (runs)"], rows)]
+        rows = [[k, paired_cell(s["method_vs"][k]["position"]), paired_cell(s["method_vs"][k]["orientation"])]
+                for k in r.labels if k in s["method_vs"]]
+        blocks += [("p", f"{r.method} − other on the {title}: mean paired difference (mm, mrad) [95 % bootstrap "
+                         f"interval over seeds], the ratio of the means; a lead is claimed only where the bootstrap "
+                         f"and the t-interval of the seeds' differences both exclude zero."),
+                   ("table", ["other controller", "position", "orientation"], rows)]
+    others = [k for k in r.labels if k != r.method]
+    rows = []
+    for c in r.c["sets"]["trot_table"]:
+        s = st["by_case"][c]["method_vs"]
+        short = {"method": "✓", "other": "✗", "none": "·"}
+        rows.append([c] + [f"{1e3 * s[k]['position']['difference']:+.2f} {short[s[k]['position']['lead']]} / "
+                           f"{1e3 * s[k]['orientation']['difference']:+.2f} {short[s[k]['orientation']['lead']]}"
+                           if s[k]["position"]["difference"] is not None else "—" for k in others])
+    blocks += [("h3", f"Per case: {r.method} − other (mm / mrad; ✓ lead holds, ✗ the other leads, · neither)"),
+               ("table", ["case"] + others, rows)]
+    return blocks
+
+
 def convergence_blocks(r):
     band, cl = r.c["convergence"], r.claims
     head, paper = r.c["headline"], r.c["sets"]["paper"]
@@ -540,7 +608,7 @@ def document(r, figures, command):
     for name in c["figures"]:
         file, caption = figures[name]
         blocks += [("h3", file), ("img", f"figures/{file}", caption)]
-    blocks += convergence_blocks(r) + table_blocks(r) + ablation_blocks(r)
+    blocks += seed_blocks(r) + convergence_blocks(r) + table_blocks(r) + ablation_blocks(r)
     if c.get("video"):
         v = c["video"]
         blocks += [("h2", "Video"), ("video", v["file"], f"{v['controller']} on case {v['case']} (`runs/"

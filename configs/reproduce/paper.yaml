@@ -21,8 +21,9 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
   identification: {enabled: true, max_time: 3.0}
   reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}   # the paper's trot
   gait: {type: trot, period: 0.4, duty: 0.5}
-  estimator: ground_truth  # the base truth docs/reproduce.md's figures were measured with (the
-                           # scenario default is the Kalman filter, `kf`: docs/estimator.md)
+  estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
+  noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
+                           # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
 cases:                    # payload mass (kg) and CoM offset (m, torso frame): scripts/cases.py STANDARD
   - {name: m25, mass: 25.0}
   - {name: m25_x+0.05, mass: 25.0, com_offset: [0.05, 0.0, 0.0]}

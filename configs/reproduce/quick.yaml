@@ -15,8 +15,9 @@ scenario:
   identification: {enabled: true, max_time: 3.0}
   reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}
   gait: {type: trot, period: 0.4, duty: 0.5}
-  estimator: ground_truth  # the base truth docs/reproduce.md's figures were measured with (the
-                           # scenario default is the Kalman filter, `kf`: docs/estimator.md)
+  estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
+  noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
+                           # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
 cases:
   - {name: m50, mass: 50.0}
 sets:

@@ -1,7 +1,7 @@
 add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp loop.cpp runner.cpp controller_factory.cpp identify.cpp
             force_dither.cpp)
 # pinnpc reproduce: campaign files, the runs as child processes, the summary and claims (docs/reproduce.md).
-target_sources(pinnpc_experiments PRIVATE campaign.cpp campaign_runs.cpp campaign_summary.cpp process.cpp reproduce.cpp)
+target_sources(pinnpc_experiments PRIVATE campaign.cpp campaign_runs.cpp campaign_summary.cpp campaign_statistics.cpp process.cpp reproduce.cpp)
 # pinnpc trials: seeded randomized campaigns on the same runs (docs/trials.md).
 target_sources(pinnpc_experiments PRIVATE trials.cpp)
 target_link_libraries(pinnpc_experiments PUBLIC pinnpc_common pinnpc_sim pinnpc_control pinnpc_mpc pinnpc_locomotion pinnpc_ident pinnpc_dynamics)

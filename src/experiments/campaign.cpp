@@ -56,10 +56,28 @@ void parse_controllers(const ConfigNode& root, Campaign& c) {
   for (const std::string& label : list.keys()) {
     require_name(list, label, label, false);
     if (label == "identify") list.fail(label, "expected a label other than 'identify' (the folder of the identify run)");
+    if (label.size() > 4 && label.rfind("seed", 0) == 0 &&
+        std::all_of(label.begin() + 4, label.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }))
+      list.fail(label, "expected a label other than seedN (the folder of seed N's runs)");
     const ConfigNode value = list.node(label);
     c.controllers.push_back({label, flow_yaml(value.yaml()), parse_controller(value)});
   }
   if (c.controllers.empty()) list.fail("", "expected at least one controller");
+}
+
+// A case's `scenario`: shared scenario keys it replaces or adds (not robot, controller, payload),
+// checked by the scenario parser on the shared keys with the case's in their place.
+void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, CampaignCase& k) {
+  for (const char* key : {"robot", "controller", "payload"})
+    if (over.has(key)) over.fail(key, std::string("expected no ") + key + " in a case (one robot per campaign; the " +
+                                          "controller from `controllers`, the payload from the case's own keys)");
+  YAML::Node composed = YAML::Clone(root.child("scenario").yaml());
+  for (const std::string& key : over.keys()) {
+    composed[key] = YAML::Clone(over.yaml()[key]);
+    k.scenario.emplace_back(key, flow_yaml(over.yaml()[key]));
+  }
+  composed["controller"] = "stand";
+  parse_scenario(ConfigNode(composed, root.file(), over.key_path("").empty() ? "scenario" : over.key_path("")));
 }
 
 void parse_cases(const ConfigNode& root, Campaign& c) {
@@ -72,12 +90,15 @@ void parse_cases(const ConfigNode& root, Campaign& c) {
     k.name = e.get_string("name");
     require_name(e, "name", k.name, true);
     if (c.find_case(k.name)) e.fail("name", "expected each case name once, got '" + k.name + "' twice");
+    const std::optional<ConfigNode> over = e.child_opt("scenario");  // (marks the key as read)
     const PayloadConfig p = parse_payload(e);  // reads mass, com_offset, box_size; rejects other keys
     k.mass_kg = p.mass_kg;
     k.com_offset_B = p.com_offset_B;
     YAML::Node payload = YAML::Clone(e.yaml());
     payload.remove("name");
+    payload.remove("scenario");
     k.payload_yaml = flow_yaml(payload);
+    if (over) parse_case_scenario(root, *over, k);
     c.cases.push_back(k);
   }
 }
@@ -199,17 +220,32 @@ void parse_outputs(const ConfigNode& root, Campaign& c) {
   }
 }
 
-std::string scenario_text(const Campaign& c, const std::string& controller_yaml, const std::string& payload_yaml,
-                          const std::string& what) {
+// The run's scenario: the shared keys with the case's in their place (the `seed` advanced by
+// seed_index − 1), its controller after `robot`, the case's payload.
+std::string scenario_text(const Campaign& c, const std::string& controller_yaml, const CampaignCase& cs,
+                          const std::string& what, int seed_index = 1) {
   std::ostringstream s;
   // No campaign file name here: a run depends on its scenario only, so a copy of the campaign with
   // one more controller keeps every finished run.
   s << "# pinnpc reproduce: " << what << " (docs/reproduce.md)\n";
-  for (const auto& [key, value] : c.scenario) {
-    s << key << ": " << value << '\n';
+  std::vector<std::pair<std::string, std::string>> keys = c.scenario;  // the case's keys replace or follow them
+  for (const auto& [key, value] : cs.scenario) {
+    const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it != keys.end()) it->second = value;
+    else keys.emplace_back(key, value);
+  }
+  bool seeded = false;
+  for (const auto& [key, value] : keys) {
+    if (key == "seed" && seed_index > 1) {
+      s << key << ": " << std::stoll(value) + seed_index - 1 << '\n';
+      seeded = true;
+    } else {
+      s << key << ": " << value << '\n';
+    }
     if (key == "robot") s << "controller: " << controller_yaml << '\n';
   }
-  s << "payload: " << payload_yaml << '\n';
+  if (!seeded && seed_index > 1) s << "seed: " << seed_index << '\n';  // the scenario default seed is 1
+  s << "payload: " << cs.payload_yaml << '\n';
   return s.str();
 }
 
@@ -264,18 +300,32 @@ std::string controller_run_yaml(const CampaignController& k, const std::string& 
   return flow_yaml(v);
 }
 
-std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::string& model) {
+std::string seed_model_file(const std::string& model, int seed) {
+  if (seed == 1) return model;
+  const fs::path p(model);
+  return (p.parent_path() / (p.stem().string() + "-seed" + std::to_string(seed) + p.extension().string())).string();
+}
+
+std::string seed_prefix(int seed) { return seed == 1 ? "" : "seed" + std::to_string(seed) + "/"; }
+
+std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::vector<std::string>& models) {
+  if (models.empty()) throw std::logic_error("plan_campaign: no model (seed 1's is required)");
+  const std::string& model = models.front();
   std::vector<CampaignJob> plan;
-  for (const CampaignController& k : c.controllers) {
-    const std::string controller = controller_run_yaml(k, model);
-    for (const CampaignCase& cs : c.cases) {
-      CampaignJob j;
-      j.name = k.label + "/" + cs.name;
-      j.controller = k.label;
-      j.case_name = cs.name;
-      j.scenario_yaml = scenario_text(c, controller, cs.payload_yaml, "run " + j.name);
-      j.video = c.video && c.video->controller == k.label && c.video->case_name == cs.name;
-      plan.push_back(j);
+  for (std::size_t seed = 1; seed <= models.size(); ++seed) {
+    const int k_seed = static_cast<int>(seed);
+    for (const CampaignController& k : c.controllers) {
+      const std::string controller = controller_run_yaml(k, models[seed - 1]);
+      for (const CampaignCase& cs : c.cases) {
+        CampaignJob j;
+        j.name = seed_prefix(k_seed) + k.label + "/" + cs.name;
+        j.seed = k_seed;
+        j.controller = k.label;
+        j.case_name = cs.name;
+        j.scenario_yaml = scenario_text(c, controller, cs, "run " + j.name, k_seed);
+        j.video = k_seed == 1 && c.video && c.video->controller == k.label && c.video->case_name == cs.name;
+        plan.push_back(j);
+      }
     }
   }
   if (std::find(c.figures.begin(), c.figures.end(), "identification") != c.figures.end()) {
@@ -284,7 +334,7 @@ std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::string& mod
     j.name = "identify/" + cs.name;
     j.kind = JobKind::identify;
     j.case_name = cs.name;
-    j.scenario_yaml = scenario_text(c, controller_run_yaml(*c.controller(c.method), model), cs.payload_yaml,
+    j.scenario_yaml = scenario_text(c, controller_run_yaml(*c.controller(c.method), model), cs,
                                     "the identification run (pinnpc identify) of case " + cs.name);
     plan.push_back(j);
   }

@@ -30,7 +30,10 @@ struct CampaignCase {
   std::string name;        // [A-Za-z0-9._+-]+, not starting with '.'; the run folder runs/LABEL/NAME
   double mass_kg = 0.0;    // payload truth, kg
   Vec3 com_offset_B = Vec3::Zero();  // m, torso frame
-  std::string payload_yaml;          // the run's `payload:` value: the case's keys but name, as written
+  std::string payload_yaml;          // the run's `payload:` value: the case's keys but name and scenario, as written
+  // The case's `scenario:` keys (flow YAML, file order): they replace the shared key of that name
+  // or follow the shared keys (e.g. the case's reference speed and heading, its pushes as events).
+  std::vector<std::pair<std::string, std::string>> scenario;
 };
 
 // Convergence of a run (docs/reproduce.md "Convergence"): the time from the start of the
@@ -86,7 +89,9 @@ enum class JobKind { sim, identify };
 
 // One run of the plan.
 struct CampaignJob {
-  std::string name;          // "LABEL/CASE" (sim) or "identify/CASE"; the folder under DIR/runs
+  std::string name;          // "LABEL/CASE" (sim, seed 1), "seedK/LABEL/CASE" (sim, seed K ≥ 2) or
+                             // "identify/CASE"; the folder under DIR/runs
+  int seed = 1;              // the run's seed index K (docs/reproduce.md "Seeds")
   JobKind kind = JobKind::sim;
   std::string controller;    // label (sim), empty (identify)
   std::string case_name;
@@ -94,11 +99,24 @@ struct CampaignJob {
   bool video = false;        // render it (the campaign's video run)
 };
 
-// The runs of the campaign in plan order (controllers × cases in file order, then the identify
-// run); `model` is the PINN file of every opi-pinnpc controller with predictor pinn that names
-// none (absolute or relative to the working directory). Each scenario is checked with
-// parse_scenario (a failure is a bug: std::logic_error).
-std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::string& model);
+// The runs of the campaign in plan order: for each seed K = 1 … models.size(), controllers ×
+// cases in file order; then the identify run (seed 1). `models[K − 1]` is seed K's PINN file of
+// every opi-pinnpc controller with predictor pinn that names none (absolute or relative to the
+// working directory); seed K's runs have the scenario seed `scenario.seed + K − 1` (the campaign's
+// seed, default 1), so their sensor noise differs too. Seed 1's runs are those of a campaign
+// without seeds. Each scenario is checked with parse_scenario (a failure is a bug:
+// std::logic_error).
+std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::vector<std::string>& models);
+inline std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::string& model) {
+  return plan_campaign(campaign, std::vector<std::string>{model});
+}
+
+// The PINN of seed K when seed 1's is `model`: `model` itself for K = 1, else its sibling
+// STEM-seedK.EXT (models/pinn/kirin-default.h5 → models/pinn/kirin-default-seed2.h5).
+std::string seed_model_file(const std::string& model, int seed);
+
+// The folder prefix of seed K's runs under DIR/runs: "" for K = 1, "seedK/" otherwise.
+std::string seed_prefix(int seed);
 
 // A YAML value as one line of flow YAML (`{name: cmpc, mass_model: true}`, `[1, 2]`).
 std::string flow_yaml(const YAML::Node& node);

@@ -76,7 +76,7 @@ using RunIndex = std::map<std::string, std::map<std::string, const json*>>;
 RunIndex index_runs(const Campaign& c, const std::vector<json>& runs) {
   RunIndex idx;
   for (const json& r : runs)
-    if (r.at("kind") == "sim") idx[r.at("controller").get<std::string>()][r.at("case").get<std::string>()] = &r;
+    if (r.at("kind") == "sim" && r.value("seed", 1) == 1) idx[r.at("controller").get<std::string>()][r.at("case").get<std::string>()] = &r;
   for (const auto& k : c.controllers)
     for (const auto& cs : c.cases)
       if (!idx[k.label].count(cs.name))
@@ -181,6 +181,7 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
   json r = {{"name", job.name},
             {"kind", job.kind == JobKind::sim ? "sim" : "identify"},
             {"case", cs.name},
+            {"seed", job.seed},
             {"dir", "runs/" + job.name},
             {"payload_mass_kg", cs.mass_kg},
             {"payload_com_offset_m", to_json(cs.com_offset_B)}};
@@ -249,7 +250,7 @@ json campaign_claims(const Campaign& c, const std::vector<json>& runs) {
   return claims;
 }
 
-json campaign_json(const Campaign& c, const std::string& model, bool retrained) {
+json campaign_json(const Campaign& c, const std::vector<std::string>& models, bool retrained) {
   json controllers = json::array(), cases = json::array();
   for (const auto& k : c.controllers) controllers.push_back({{"label", k.label}, {"controller", k.value_yaml}});
   for (const auto& k : c.cases)
@@ -270,7 +271,8 @@ json campaign_json(const Campaign& c, const std::string& model, bool retrained) 
               {"window_s", c.convergence.window_s}}},
             {"figures", c.figures},
             {"log_rate_hz", c.log_rate_hz},
-            {"model", {{"file", model}, {"retrained", retrained}}}};
+            {"seeds", models.size()},
+            {"model", {{"file", models.front()}, {"seed_files", models}, {"retrained", retrained}}}};
   j["video"] = c.video ? json{{"controller", c.video->controller}, {"case", c.video->case_name},
                               {"file", "video/" + c.video->file}}
                        : json(nullptr);

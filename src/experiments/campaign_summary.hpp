@@ -35,12 +35,14 @@ TrackedErrors read_tracked_errors(const std::filesystem::path& log_csv);
 // missing or malformed).
 nlohmann::json summarize_run(const std::filesystem::path& out, const CampaignJob& job, const Campaign& campaign);
 
-// The `claims` block from the runs' entries (every sim run of the campaign present).
+// The `claims` block from the runs' entries of seed 1 (every sim run of seed 1 present; the
+// `seeds` block, experiments/campaign_statistics.hpp, has every seed).
 nlohmann::json campaign_claims(const Campaign& campaign, const std::vector<nlohmann::json>& runs);
 
 // The `campaign` block: the campaign's structure as the report script needs it (title,
 // controllers in order with their values, cases, sets, headline, compare, convergence band,
 // figures, video, model, log rate).
-nlohmann::json campaign_json(const Campaign& campaign, const std::string& model, bool retrained);
+// `models`: the PINN of each seed (seed 1's first).
+nlohmann::json campaign_json(const Campaign& campaign, const std::vector<std::string>& models, bool retrained);
 
 }  // namespace pinnpc::experiments

@@ -12,6 +12,7 @@
 #include "common/interrupt.hpp"
 #include "experiments/campaign.hpp"
 #include "experiments/campaign_runs.hpp"
+#include "experiments/campaign_statistics.hpp"
 #include "experiments/campaign_summary.hpp"
 #include "experiments/process.hpp"
 #include "pinn/pinn_model.hpp"
@@ -30,10 +31,13 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// DIR/campaign.yaml (the campaign file's text) and DIR/campaign.json (its name, the model).
-void write_campaign_files(const fs::path& out, const Campaign& c, const std::string& model, bool retrained) {
+// DIR/campaign.yaml (the campaign file's text) and DIR/campaign.json (its name, the models of
+// the seeds: seed 1's is `model`).
+void write_campaign_files(const fs::path& out, const Campaign& c, const std::vector<std::string>& models,
+                          bool retrained) {
   write_file_atomic(out / "campaign.yaml", c.text);
-  const json j = {{"config", c.file}, {"model", model}, {"retrained", retrained}};
+  const json j = {{"config", c.file}, {"model", models.front()}, {"models", models},
+                  {"seeds", models.size()}, {"retrained", retrained}};
   write_file_atomic(out / "campaign.json", j.dump(2) + "\n");
 }
 
@@ -51,18 +55,41 @@ void retrain_step(const std::string& what, const std::vector<std::string>& cmd, 
                              "): " + last_line(log));
 }
 
-// --retrain: the dataset of the campaign's datagen config, then the model of its train config.
-std::string retrain(const Campaign& c, const ReproduceOptions& o) {
+// --retrain: the dataset of the campaign's datagen config, then the model of its train config
+// for each seed K (model.h5, model-seed2.h5, …). Returns the models by seed.
+std::vector<std::string> retrain(const Campaign& c, const ReproduceOptions& o) {
   const fs::path dir = fs::absolute(o.out / "model");
   ensure_dir(dir);
-  const fs::path data = dir / "dataset.h5", model = dir / "model.h5";
+  const fs::path data = dir / "dataset.h5";
   retrain_step("datagen",
                {o.pinnpc, "datagen", "--config", c.retrain_datagen, "--out", data.string(), "--threads",
                 std::to_string(o.jobs), "--no-progress"},
                data, dir / "datagen.log");
-  retrain_step("train", {o.pinnpc, "train", "--config", c.retrain_train, "--data", data.string(), "--out", model.string()},
-               model, dir / "train.log");
-  return model.string();
+  // Seed K trains with the config's seed + K − 1 (its `seed`, default 1): seed 1 is the plain retrain.
+  const ConfigNode train_config = ConfigNode::load_file(c.retrain_train);
+  const long long seed0 = train_config.yaml()["seed"] ? train_config.yaml()["seed"].as<long long>() : 1;
+  std::vector<std::string> models;
+  for (int k = 1; k <= o.seeds; ++k) {
+    const fs::path model = seed_model_file((dir / "model.h5").string(), k);
+    std::vector<std::string> cmd = {o.pinnpc, "train", "--config", c.retrain_train, "--data", data.string(),
+                                    "--out", model.string()};
+    if (k > 1) {
+      cmd.push_back("--seed");
+      cmd.push_back(std::to_string(seed0 + k - 1));
+    }
+    const std::string log = k == 1 ? "train.log" : "train-seed" + std::to_string(k) + ".log";
+    retrain_step(k == 1 ? std::string("train") : "train (seed " + std::to_string(k) + ")", cmd, model, dir / log);
+    models.push_back(model.string());
+  }
+  return models;
+}
+
+// The PINN of each seed: --model (or the default) for seed 1, its STEM-seedK siblings after it.
+std::vector<std::string> seed_models(const ReproduceOptions& o) {
+  const std::string model = fs::absolute(o.model.empty() ? o.default_model : o.model).lexically_normal().string();
+  std::vector<std::string> models;
+  for (int k = 1; k <= o.seeds; ++k) models.push_back(seed_model_file(model, k));
+  return models;
 }
 
 // Copies `from` to `to` atomically unless `to` has the same size already.
@@ -91,8 +118,8 @@ void run_report(const fs::path& out, const ReportTools& t) {
 
 // metrics.json and the report once every run is present; a partial metrics.json otherwise.
 // Returns whether the campaign is complete.
-bool finish(const Campaign& c, const std::vector<CampaignJob>& plan, const fs::path& out, const std::string& model,
-            bool retrained, const ReportTools& tools) {
+bool finish(const Campaign& c, const std::vector<CampaignJob>& plan, const fs::path& out,
+            const std::vector<std::string>& models, bool retrained, const ReportTools& tools) {
   std::vector<std::string> missing;
   json runs = json::array();
   std::vector<json> entries;
@@ -104,7 +131,7 @@ bool finish(const Campaign& c, const std::vector<CampaignJob>& plan, const fs::p
     entries.push_back(summarize_run(out, j, c));
     runs.push_back(entries.back());
   }
-  json m = {{"complete", missing.empty()}, {"campaign", campaign_json(c, model, retrained)}};
+  json m = {{"complete", missing.empty()}, {"campaign", campaign_json(c, models, retrained)}};
   if (!missing.empty()) {
     m["claims"] = nullptr;
     m["missing"] = missing;
@@ -116,6 +143,7 @@ bool finish(const Campaign& c, const std::vector<CampaignJob>& plan, const fs::p
     return false;
   }
   m["claims"] = campaign_claims(c, entries);
+  m["seeds"] = seed_statistics(c, entries, static_cast<int>(models.size()));
   m["runs"] = runs;
   const std::string text = m.dump(2) + "\n";
   if (c.video) {
@@ -140,6 +168,8 @@ void check_options(const Campaign& c, const ReproduceOptions& o) {
     throw InputError("", "--jobs", "expected a number of jobs in [1, 256], got " + std::to_string(o.jobs));
   if (o.retrain && !o.model.empty())
     throw InputError("", "--model", "expected no --model with --retrain (it trains the model), got '" + o.model + "'");
+  if (o.seeds < 1 || o.seeds > 100)
+    throw InputError("", "--seeds", "expected a number of seeds in [1, 100], got " + std::to_string(o.seeds));
   if (o.retrain && !o.trainer_available)
     throw InputError("", "--retrain", "expected a build with the trainer (PINNPC_BUILD_TRAINER=ON), got one without");
   if (o.retrain && (c.retrain_datagen.empty() || c.retrain_train.empty()))
@@ -151,6 +181,16 @@ void check_options(const Campaign& c, const ReproduceOptions& o) {
     if (!fs::is_regular_file(o.model, ec)) throw InputError(o.model, "--model", "expected a PINN model file, got none (not found)");
     // The whole model, before any run: its format, its layers, its values (as a controller loads it).
     pinn::PinnModel::load(o.model);
+  }
+  if (o.retrain) return;
+  const std::vector<std::string> models = seed_models(o);
+  for (int k = 2; k <= o.seeds; ++k) {
+    const std::string& m = models[static_cast<std::size_t>(k - 1)];
+    std::error_code ec;
+    if (!fs::is_regular_file(m, ec))
+      throw InputError(m, "--seeds", "expected the PINN of seed " + std::to_string(k) +
+                                         " beside seed 1's (STEM-seedK.h5, docs/reproduce.md \"Seeds\"), got none (not found)");
+    pinn::PinnModel::load(m);
   }
 }
 
@@ -165,10 +205,9 @@ int reproduce(const ReproduceOptions& o) {
       .dir("--out", o.out, {"campaign.yaml", "campaign.json", "metrics.json", "report.md", "report.html"})
       .check();
   const auto lock = lock_campaign_folder(o.out, "reproduce");
-  const std::string model =
-      o.retrain ? retrain(c, o) : fs::absolute(o.model.empty() ? o.default_model : o.model).lexically_normal().string();
-  const std::vector<CampaignJob> plan = plan_campaign(c, model);
-  write_campaign_files(o.out, c, model, o.retrain);
+  const std::vector<std::string> models = o.retrain ? retrain(c, o) : seed_models(o);
+  const std::vector<CampaignJob> plan = plan_campaign(c, models);
+  write_campaign_files(o.out, c, models, o.retrain);
   const std::vector<CampaignJob> mine = shard_jobs(plan, o.shard.index, o.shard.count);
   if (o.shard.count > 1)
     std::fprintf(stderr, "reproduce: shard %d/%d: %zu of the %zu runs of %s\n", o.shard.index, o.shard.count,
@@ -184,7 +223,7 @@ int reproduce(const ReproduceOptions& o) {
   if (!r.failed.empty())
     throw std::runtime_error("reproduce: " + std::to_string(r.failed.size()) + " of " + std::to_string(r.ran) +
                              " runs failed (above); no report");
-  finish(c, plan, o.out, model, o.retrain, o.tools);
+  finish(c, plan, o.out, models, o.retrain, o.tools);
   return 0;
 }
 
@@ -207,9 +246,10 @@ int merge_campaign(const MergeOptions& o) {
                        "expected the campaign of " + (shards[0] / "campaign.yaml").string() + ", got another one");
   const std::string config = meta.value("config", std::string());
   const Campaign c = parse_campaign(ConfigNode::from_string(text, config), text);
-  const std::string model = meta.value("model", std::string());
+  std::vector<std::string> models = meta.value("models", std::vector<std::string>());
+  if (models.empty()) models.push_back(meta.value("model", std::string()));
   const bool retrained = meta.value("retrained", false);
-  const std::vector<CampaignJob> plan = plan_campaign(c, model);
+  const std::vector<CampaignJob> plan = plan_campaign(c, models);
   OutputCheck()
       .dir("--out", o.out, {"campaign.yaml", "campaign.json", "metrics.json", "report.md", "report.html"})
       .check();
@@ -255,10 +295,10 @@ int merge_campaign(const MergeOptions& o) {
       throw WriteError(to.string() + ": cannot write: " + e.code().message());
     }
   }
-  write_campaign_files(o.out, c, model, retrained);
+  write_campaign_files(o.out, c, models, retrained);
   std::fprintf(stderr, "reproduce merge: %zu runs from %zu folders in %s\n", plan.size(), shards.size(),
                (o.out / "runs").c_str());
-  finish(c, plan, o.out, model, retrained, o.tools);
+  finish(c, plan, o.out, models, retrained, o.tools);
   return 0;
 }
 

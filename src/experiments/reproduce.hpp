@@ -4,7 +4,7 @@
 //
 //   DIR/campaign.yaml, DIR/campaign.json   the campaign file's text; its name, the PINN model used
 //   DIR/model/                             --retrain: dataset.h5, model.h5 (+ logs of datagen, train)
-//   DIR/runs/NAME/                         one run each (scenario.yaml, log.csv | identification.csv,
+//   DIR/runs/NAME/                         one run each (seed K ≥ 2: DIR/runs/seedK/LABEL/CASE) (scenario.yaml, log.csv | identification.csv,
 //                                          metrics.json, pinnpc.log; the video run's video.mp4)
 //   DIR/metrics.json                       campaign, runs, claims (docs/outputs.md); `complete`
 //   DIR/report.md, report.html, figures/   by the report script, once every run is present
@@ -33,7 +33,9 @@ struct ReproduceOptions {
   std::filesystem::path out;          // DIR
   int jobs = 1;                       // runs at a time, in [1, 256] (the CLI's default: the hardware's concurrency)
   Shard shard;                        // this invocation runs every count-th run from index on
-  bool retrain = false;               // datagen + train (the campaign's `retrain` configs) first
+  int seeds = 1;                      // --seeds: runs per controller × case, in [1, 100] (docs/reproduce.md "Seeds")
+  bool retrain = false;               // datagen + train (the campaign's `retrain` configs) first; with
+                                      // seeds, one model per seed (`pinnpc train --seed K`)
   std::string model;                  // --model: the PINN of opi-pinnpc controllers that name none; empty: default_model
   std::string default_model;          // models/pinn/kirin-default.h5 as found
   std::string pinnpc;                 // the binary the runs execute (this one)

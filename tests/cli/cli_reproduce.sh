@@ -181,6 +181,36 @@ assert "| opi-srb |" in md and "`runs/opi-srb/m50`" in md, "no opi-srb rows"
 print("ok   one more controller line: its run, its claims entries, its table column and rows")
 PY
 
+# Seeds: --seeds 2 keeps seed 1's runs (they are the campaign's without seeds) and runs seed 2's on
+# the shipped seed-2 model with the scenario seed + 1; metrics.json's `seeds` block and the report's
+# seed section.
+cp -r "$OUT" "$work/seeds"
+rm "$work/seeds/report.html"
+"$PINNPC" reproduce --quick --seeds 2 --jobs 2 --out "$work/seeds" > /dev/null 2> "$work/stderr5" ||
+  fail "--seeds 2: exit code $?: $(tail -n 2 "$work/stderr5")"
+grep -q "7 runs: 4 finished runs kept in .*, 3 to run" "$work/stderr5" || fail "--seeds 2: $(head -n 1 "$work/stderr5")"
+/usr/bin/python3 - "$work/seeds" <<'PY' || fails=$((fails + 1))
+import json, math, sys
+d = sys.argv[1]
+m = json.load(open(d + "/metrics.json"))
+s = m["seeds"]
+assert s["count"] == 2 and m["campaign"]["seeds"] == 2, f"seeds: {s['count']}"
+sc = open(d + "/runs/seed2/opi-pinnpc/m50/scenario.yaml").read()
+assert "kirin-default-seed2.h5" in sc and "\nseed: 2\n" in sc, sc
+one = json.load(open(d + "/runs/opi-pinnpc/m50/metrics.json"))["rmse_position_m"]
+two = json.load(open(d + "/runs/seed2/opi-pinnpc/m50/metrics.json"))["rmse_position_m"]
+assert one != two, "seed 2's run is seed 1's"
+e = s["sets"]["trot_table"]["controllers"]["opi-pinnpc"]["position"]
+assert abs(e["mean"] - (one + two) / 2) < 1e-12, (e, one, two)
+assert e["ci95"][0] <= e["mean"] <= e["ci95"][1], e
+p = s["sets"]["trot_table"]["method_vs"]["acql"]["position"]
+assert p["lead"] in ("method", "other", "none") and len(p["per_seed_difference"]) == 2, p
+md = open(d + "/report.md").read()
+assert "## Over 2 seeds" in md, "no seed section in the report"
+print(f"ok   --seeds 2: opi-pinnpc {1e3 * one:.2f} / {1e3 * two:.2f} mm, mean {1e3 * e['mean']:.2f} "
+      f"[{1e3 * e['ci95'][0]:.2f}, {1e3 * e['ci95'][1]:.2f}]; vs acql {1e3 * p['difference']:+.2f} mm: {p['lead']}")
+PY
+
 check_error() {  # name, expected exit code, expected error text, reproduce arguments...
   local name=$1 want_rc=$2 want=$3
   shift 3
@@ -192,6 +222,10 @@ check_error() {  # name, expected exit code, expected error text, reproduce argu
   if [ -e "$work/$name" ]; then fail "$name: something was written ($(ls -R "$work/$name"))"; return; fi
   echo "ok   $name: $(cat "$work/stderr")"
 }
+cp models/pinn/kirin-default.h5 "$work/lonely.h5"
+check_error no-seed-model 2 "error: $work/lonely-seed2.h5: --seeds: expected the PINN of seed 2 beside seed 1's" \
+  --quick --seeds 2 --model "$work/lonely.h5" --out "$work/no-seed-model"
+check_error bad-seeds 2 "error: --seeds: expected a number of seeds in [1, 100], got 0" --quick --seeds 0 --out "$work/bad-seeds"
 sed 's/predictor: pinn}/predictor: lstm}/' configs/reproduce/quick.yaml > "$work/bad-predictor.yaml"
 check_error bad-predictor 2 "error: $work/bad-predictor.yaml: controllers.opi-pinnpc.predictor: expected pinn or srb-rk4, got 'lstm'" \
   --config "$work/bad-predictor.yaml" --out "$work/bad-predictor"

@@ -24,7 +24,8 @@ grep -qF "model: $out/model/model.h5}" "$out/runs/opi-pinnpc/m50/scenario.yaml" 
 import json, sys
 d = sys.argv[1]
 m = json.load(open(d + "/metrics.json"))
-assert m["complete"] and m["campaign"]["model"] == {"file": d + "/model/model.h5", "retrained": True}, m["campaign"]["model"]
+assert m["complete"] and m["campaign"]["model"] == {"file": d + "/model/model.h5", "retrained": True,
+                                                    "seed_files": [d + "/model/model.h5"]}, m["campaign"]["model"]
 md = open(d + "/report.md").read()
 assert "retrained by --retrain" in md and "the stored table does not describe it" in md, "the report does not say so"
 # The quick residual model carries the NMPC through the quick trot (measured: 0.95 mm / 0.81 mrad).

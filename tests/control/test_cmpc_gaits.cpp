@@ -151,14 +151,22 @@ TEST(CmpcGaits, WalkWithThirtyKilograms) {
   EXPECT_EQ(changes, 20);  // 4 s of a 0.8 s walk: five cycles of four swings
 }
 
-TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGait) {
-  // measured (3 s of gait) with the shipped default of session 6 (trained on trots with 25-150 kg):
-  // pace 0.0060 m / 0.0182 rad, bound 0.0049 / 0.0105, walk 0.0015 / 0.0028; the model before
-  // (25-100 kg, models/pinn/kirin-residual-100kg.h5) had pace 0.0053 / 0.0048, bound 0.0047 / 0.0059,
-  // walk 0.0015 / 0.0023 (docs/gaits.md: the trot-trained networks generalize unevenly to pace and bound).
-  expect_tracks(run_gait("pace", 3.0, "opi-pinnpc").metrics, 0.009, 0.027, "opi-pinnpc pace", 3000);
-  expect_tracks(run_gait("bound", 3.0, "opi-pinnpc").metrics, 0.0075, 0.016, "opi-pinnpc bound", 3000);
-  expect_tracks(run_gait("walk", 3.0, "opi-pinnpc").metrics, 0.0025, 0.0035, "opi-pinnpc walk", 3000);
+// The trot-trained default recipe on the other gaits, every one of its five training seeds
+// (models/pinn/kirin-default.h5 and its -seedK siblings; docs/reproduce.md "Seeds"): how well a
+// network trained on trots carries to pace and bound depends on its seed. Measured (3 s of gait,
+// pos m / ori rad), seeds 1-5: pace 0.0074 / 0.0112, 0.0051 / 0.0077, 0.0051 / 0.0054,
+// 0.0052 / 0.0049, 0.0055 / 0.0085; bound 0.0050 / 0.0173, 0.0048 / 0.0070, 0.0046 / 0.0062,
+// 0.0048 / 0.0091, 0.0050 / 0.0094; walk 0.0016 / 0.0034, 0.0015 / 0.0023, 0.0016 / 0.0021,
+// 0.0015 / 0.0025, 0.0015 / 0.0028. Bounds: 1.3x the worst seed.
+TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGaitWithEverySeedOfTheDefaultRecipe) {
+  for (const char* model : {"models/pinn/kirin-default.h5", "models/pinn/kirin-default-seed2.h5",
+                            "models/pinn/kirin-default-seed3.h5", "models/pinn/kirin-default-seed4.h5",
+                            "models/pinn/kirin-default-seed5.h5"}) {
+    const std::string m = model;
+    expect_tracks(run_gait("pace", 3.0, "opi-pinnpc", m).metrics, 0.0096, 0.0146, ("pace " + m).c_str(), 3000);
+    expect_tracks(run_gait("bound", 3.0, "opi-pinnpc", m).metrics, 0.0065, 0.0225, ("bound " + m).c_str(), 3000);
+    expect_tracks(run_gait("walk", 3.0, "opi-pinnpc", m).metrics, 0.0021, 0.0044, ("walk " + m).c_str(), 3000);
+  }
 }
 
 TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
@@ -170,8 +178,8 @@ TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
 
 // The multi-gait model (docs/gaits.md "One model for every gait": trained on trots, paces, bounds
 // and walks, the planned stance flags as inputs) against the trot-trained default in the same
-// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0063 / 0.0179), bound
-// 0.0037 / 0.0035 (0.0050 / 0.0110), walk 0.0009 / 0.0008 (0.0015 / 0.0028). Asserted: no fall,
+// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0074 / 0.0112), bound
+// 0.0037 / 0.0035 (0.0050 / 0.0173), walk 0.0009 / 0.0008 (0.0016 / 0.0034). Asserted: no fall,
 // bounds ≈ 1.5× the measured values, and the orientation at most half the default's in each gait.
 TEST(GaitsOtherControllers, TheMultiGaitModelTracksEveryGaitBetterThanTheTrotModel) {
   struct Bound {

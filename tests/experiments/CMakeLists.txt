@@ -4,6 +4,6 @@ pinnpc_add_test(test_datagen_dither SOURCES test_datagen_dither.cpp LIBS pinnpc_
 pinnpc_add_test(test_datagen_commands SOURCES test_datagen_commands.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_loop SOURCES test_loop.cpp LIBS pinnpc_experiments pinnpc_test_support)
 pinnpc_add_test(test_robot_survey SOURCES test_robot_survey.cpp LIBS pinnpc_experiments)
-pinnpc_add_test(test_campaign SOURCES test_campaign.cpp test_trials.cpp LIBS pinnpc_experiments)
+pinnpc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_statistics.cpp test_trials.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_metrics SOURCES test_metrics.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_adopt SOURCES test_adopt.cpp LIBS pinnpc_experiments)

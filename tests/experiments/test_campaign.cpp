@@ -387,3 +387,27 @@ TEST(RunJobs, RunStateNamesWhatAFinishedRunLacks) {
   EXPECT_EQ(run_state(dir, j, &why), RunState::stale);
   fs::remove_all(dir);
 }
+
+TEST(Campaign, ACaseScenarioReplacesOrAddsSharedKeysAndIsCheckedAsOne) {
+  const std::string text = replace(kCampaign, "  - {name: m25, mass: 25.0}\n",
+                                   "  - {name: m25, mass: 25.0, scenario: {reference: {speed: 0.3, yaw: 0.5}, events: "
+                                   "[{time: 4.0, type: push, force: [0, 60, 0], duration: 0.2}]}}\n");
+  const Campaign c = parse(text);
+  ASSERT_EQ(c.cases[0].scenario.size(), 2u);
+  EXPECT_EQ(c.cases[0].payload_yaml, "{mass: 25.0}");
+  const auto plan = plan_campaign(c, kModel);
+  const std::string& s = plan[0].scenario_yaml;  // acql/m25
+  EXPECT_NE(s.find("\nreference: {speed: 0.3, yaw: 0.5}\n"), std::string::npos) << s;
+  EXPECT_EQ(s.find("speed: 0.2"), std::string::npos) << s;  // replaced, not repeated
+  EXPECT_NE(s.find("\nevents: [{time: 4.0, type: push"), std::string::npos) << s;
+  const Scenario sc = parse_scenario(ConfigNode::from_string(s, "s.yaml"));
+  EXPECT_DOUBLE_EQ(sc.reference.speed, 0.3);
+  EXPECT_EQ(sc.pushes.size(), 1u);
+  EXPECT_EQ(plan[1].scenario_yaml.find("events"), std::string::npos);  // the other case keeps the shared keys
+  EXPECT_EQ(error_of(replace(text, "speed: 0.3", "speed: -9")).rfind("c.yaml: cases[0].scenario.reference.speed: ", 0),
+            0u)
+      << error_of(replace(text, "speed: 0.3", "speed: -9"));
+  EXPECT_EQ(error_of(replace(text, "scenario: {reference", "scenario: {robot: x.xml, reference")),
+            "c.yaml: cases[0].scenario.robot: expected no robot in a case (one robot per campaign; the controller from "
+            "`controllers`, the payload from the case's own keys)");
+}
