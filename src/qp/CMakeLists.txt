@@ -2,6 +2,8 @@ add_library(pinnpc_qp STATIC
   settings.cpp
   ldl.cpp
   solver.cpp
+  scaling.cpp
+  kkt.cpp
   qps_reader.cpp
 )
 target_include_directories(pinnpc_qp PUBLIC ${CMAKE_SOURCE_DIR}/src)
