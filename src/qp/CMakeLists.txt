@@ -4,6 +4,9 @@ add_library(pinnpc_qp STATIC
   solver.cpp
   scaling.cpp
   kkt.cpp
+  updates.cpp
+  termination.cpp
+  polish.cpp
   qps_reader.cpp
 )
 target_include_directories(pinnpc_qp PUBLIC ${CMAKE_SOURCE_DIR}/src)

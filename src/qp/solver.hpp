@@ -69,30 +69,41 @@ class Solver {
   };
   // The parts of setup(), in order (OSQP's osqp_setup: validate, store, scale, KKT, factor).
   static void validate_data(const SparseMatrix& P, const Eigen::VectorXd& q, const SparseMatrix& A,
-                            const Eigen::VectorXd& l, const Eigen::VectorXd& u);
+                            const Eigen::VectorXd& l, const Eigen::VectorXd& u);           // solver.cpp
   void store_data(const SparseMatrix& P, const Eigen::VectorXd& q, const SparseMatrix& A, const Eigen::VectorXd& l,
-                  const Eigen::VectorXd& u);
-  void scale_data();                  // allocates the scaled copies, then rescale()
-  void form_kkt();                    // the KKT pattern and its symbolic factorization
-  void init_rho_and_factor();         // ρ per row, KKT values, numeric factorization
-  void allocate_iterates();           // ADMM iterates, polish work, the result
+                  const Eigen::VectorXd& u);  // solver.cpp
+  void scale_data();                  // scaling.cpp: allocates the scaled copies, then rescale()
+  void form_kkt();                    // kkt.cpp: the KKT pattern and its symbolic factorization
+  void init_rho_and_factor();         // kkt.cpp: ρ per row, KKT values, numeric factorization
+  void allocate_iterates();           // solver.cpp: ADMM iterates, polish work, the result
+
+  // solver.cpp: the end of solve()
+  void store_result();
+
+  // scaling.cpp: Ruiz equilibration
   void rescale();                     // equilibration from the unscaled data
   void apply_scaling();               // the unscaled values scaled by the D, E, c in force
+
+  // kkt.cpp: ρ and the KKT matrix
   bool set_rho_vector();              // constraint types and ρ per row; true if types changed
   void assemble_kkt_values();         // ADMM KKT values from P̂, Â, σ, ρ
   void refactor();                    // numeric factorization + inertia check
+  void update_rho(double rho_new);
+
+  // updates.cpp: new matrix values (also setup's) and the rescaling after them
   bool load_P_values(const SparseMatrix& P, UpdateStatus& st);
   bool load_A_values(const SparseMatrix& A, UpdateStatus& st);
   void after_matrix_update();
 
+  // termination.cpp: residuals, termination, infeasibility, the ρ estimate
   void compute_residuals();           // Ax, Px, Aᵀy, residuals, objective and gap
   bool check_termination(bool approximate);
   bool is_primal_infeasible(double eps);
   bool is_dual_infeasible(double eps);
   double rho_estimate() const;
-  void update_rho(double rho_new);
+
+  // polish.cpp
   void polish();
-  void store_result();
 
   bool set_up_ = false;
   Settings settings_;
