@@ -200,70 +200,18 @@ const Result& Solver::solve() {
   }
   if (!settings_.warm_start) cold_start();
 
-  const int n = n_, m = m_;
-  const double alpha = settings_.alpha, sigma = settings_.sigma;
-  const int check_every = settings_.check_termination;
-  const int check_from = settings_.check_termination_from;
-  const int adapt_every = settings_.adaptive_rho_interval;
   const double time_limit_ms = settings_.time_limit * 1e3;
   bool residuals_current = false;
   bool time_out = false;
   int iter = 0;
   for (iter = 1; iter <= settings_.max_iter; ++iter) {
-    x_.swap(x_prev_);
-    z_.swap(z_prev_);
-    double* b = xz_tilde_.data();
-    const double* xp = x_prev_.data();
-    const double* zp = z_prev_.data();
-    const double* q = q_.data();
-    double* y = y_.data();
-    const double* rinv = rho_inv_vec_.data();
-    const double* rv = rho_vec_.data();
-    for (int j = 0; j < n; ++j) b[j] = sigma * xp[j] - q[j];
-    for (int i = 0; i < m; ++i) b[n + i] = zp[i] - rinv[i] * y[i];
-    ldl_.solve(b);
-    double* x = x_.data();
-    double* dx = delta_x_.data();
-    for (int j = 0; j < n; ++j) {
-      x[j] = alpha * b[j] + (1.0 - alpha) * xp[j];
-      dx[j] = x[j] - xp[j];
-    }
-    double* z = z_.data();
-    double* dy = delta_y_.data();
-    const double* lo = l_.data();
-    const double* up = u_.data();
-    for (int i = 0; i < m; ++i) {
-      const double z_tilde = zp[i] + rinv[i] * (b[n + i] - y[i]);
-      const double z_relax = alpha * z_tilde + (1.0 - alpha) * zp[i];
-      const double zi = std::min(std::max(z_relax + rinv[i] * y[i], lo[i]), up[i]);
-      const double d = rv[i] * (z_relax - zi);
-      dy[i] = d;
-      y[i] += d;
-      z[i] = zi;
-    }
+    admm_iteration();
     residuals_current = false;
     if (time_limit_ms > 0.0 && ms_since(t0) >= time_limit_ms) {
       time_out = true;
       break;
     }
-    const bool can_check = check_every > 0 && iter % check_every == 0 && iter >= check_from;
-    const bool can_adapt = settings_.adaptive_rho && iter % adapt_every == 0;
-    if (can_check || can_adapt) {
-      compute_residuals();
-      residuals_current = true;
-    }
-    if (can_check && check_termination(false)) break;
-    if (can_adapt) {
-      const double rho_new = rho_estimate();
-      if (rho_new > rho_ * settings_.adaptive_rho_tolerance || rho_new < rho_ / settings_.adaptive_rho_tolerance) {
-        update_rho(rho_new);
-        ++r.rho_updates;
-        if (!kkt_ok_) {
-          r.status = Status::non_convex;
-          break;
-        }
-      }
-    }
+    if (check_and_adapt(iter, residuals_current)) break;
   }
   r.iterations = std::min(iter, settings_.max_iter);
   if (r.status == Status::unsolved) {
@@ -284,6 +232,76 @@ const Result& Solver::solve() {
   }
   store_result();
   return r;
+}
+
+// One ADMM iteration (OSQP's Algorithm 1): the KKT solve for (x̃, ν) with the right-hand side
+// [σx − q; z − ρ⁻¹y] of the previous iterates, then x = αx̃ + (1 − α)x_prev,
+// z̃ = z_prev + ρ⁻¹(ν − y), z = Π_[l,u](αz̃ + (1 − α)z_prev + ρ⁻¹y) and
+// y += ρ(αz̃ + (1 − α)z_prev − z); δx = x − x_prev and δy (the change of y) on the way, for the
+// infeasibility tests. x_prev_ and z_prev_ hold the previous iterates afterwards.
+void Solver::admm_iteration() {
+  const int n = n_, m = m_;
+  const double alpha = settings_.alpha, sigma = settings_.sigma;
+  x_.swap(x_prev_);
+  z_.swap(z_prev_);
+  double* b = xz_tilde_.data();
+  const double* xp = x_prev_.data();
+  const double* zp = z_prev_.data();
+  const double* q = q_.data();
+  double* y = y_.data();
+  const double* rinv = rho_inv_vec_.data();
+  const double* rv = rho_vec_.data();
+  for (int j = 0; j < n; ++j) b[j] = sigma * xp[j] - q[j];
+  for (int i = 0; i < m; ++i) b[n + i] = zp[i] - rinv[i] * y[i];
+  ldl_.solve(b);
+  double* x = x_.data();
+  double* dx = delta_x_.data();
+  for (int j = 0; j < n; ++j) {
+    x[j] = alpha * b[j] + (1.0 - alpha) * xp[j];
+    dx[j] = x[j] - xp[j];
+  }
+  double* z = z_.data();
+  double* dy = delta_y_.data();
+  const double* lo = l_.data();
+  const double* up = u_.data();
+  for (int i = 0; i < m; ++i) {
+    const double z_tilde = zp[i] + rinv[i] * (b[n + i] - y[i]);
+    const double z_relax = alpha * z_tilde + (1.0 - alpha) * zp[i];
+    const double zi = std::min(std::max(z_relax + rinv[i] * y[i], lo[i]), up[i]);
+    const double d = rv[i] * (z_relax - zi);
+    dy[i] = d;
+    y[i] += d;
+    z[i] = zi;
+  }
+}
+
+// What follows ADMM iteration `iter`, each step at its interval: the residuals (when either
+// next step needs them; then `residuals_current` is set), the termination check
+// (settings.check_termination, from check_termination_from) and the ρ adaptation
+// (settings.adaptive_rho_interval; ρ is refactored only if it changes by more than
+// adaptive_rho_tolerance). Returns true if the solve ends here, with result_.status set: solved
+// or infeasible, or non_convex after a refactorization of the wrong inertia.
+bool Solver::check_and_adapt(int iter, bool& residuals_current) {
+  const int check_every = settings_.check_termination;
+  const bool can_check = check_every > 0 && iter % check_every == 0 && iter >= settings_.check_termination_from;
+  const bool can_adapt = settings_.adaptive_rho && iter % settings_.adaptive_rho_interval == 0;
+  if (can_check || can_adapt) {
+    compute_residuals();
+    residuals_current = true;
+  }
+  if (can_check && check_termination(false)) return true;
+  if (can_adapt) {
+    const double rho_new = rho_estimate();
+    if (rho_new > rho_ * settings_.adaptive_rho_tolerance || rho_new < rho_ / settings_.adaptive_rho_tolerance) {
+      update_rho(rho_new);
+      ++result_.rho_updates;
+      if (!kkt_ok_) {
+        result_.status = Status::non_convex;
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 void Solver::store_result() {

@@ -77,11 +77,15 @@ class Solver {
   void init_rho_and_factor();         // kkt.cpp: ρ per row, KKT values, numeric factorization
   void allocate_iterates();           // solver.cpp: ADMM iterates, polish work, the result
 
-  // solver.cpp: the end of solve()
-  void store_result();
+  // solver.cpp: the parts of solve()
+  void admm_iteration();              // one ADMM iteration: x, z, y and δx, δy
+  bool check_and_adapt(int iter, bool& residuals_current);  // termination check, ρ adaptation
+  void store_result();                // the unscaled solution or certificate into result_
 
   // scaling.cpp: Ruiz equilibration
   void rescale();                     // equilibration from the unscaled data
+  void unscaled_column_norms();       // the first pass's column norms
+  void ruiz_pass();                   // one equilibration pass with its cost scaling
   void apply_scaling();               // the unscaled values scaled by the D, E, c in force
 
   // kkt.cpp: ρ and the KKT matrix
