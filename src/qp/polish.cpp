@@ -3,7 +3,8 @@
 // inactive rows decoupled) with settings.polish_refine_iter steps of iterative refinement
 // against the unregularized system, make (z, y) consistent, and keep the polished point only
 // if its residuals improve on ADMM's (then result_.polished and its residuals and objective).
-// It allocates nothing; a failed factorization or no active row leaves the ADMM solution.
+// It allocates nothing. No active row, or a polishing factorization that fails or has the
+// wrong inertia, leaves the ADMM solution.
 #include <algorithm>
 
 #include "qp/solver.hpp"
