@@ -48,7 +48,9 @@ void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
 
 void AcqlController::update_payload_terms() noexcept {
   const double m_p = phase_.mass_kg();
-  if (phase_.identifies()) {
+  if (payload_model_ == dynamics::PayloadModel::composite) {
+    tau_p_W_.setZero();  // gravity acts at the composite CoM (wrench_body())
+  } else if (phase_.identifies()) {
     // The identifier's own weight moment (what its laws estimated).
     tau_p_W_ = phase_.identifier().payload_moment();
   } else {
@@ -74,9 +76,10 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
   Vec3 a_des, alpha_B;
   pid_.update(x, x_ref, dt, a_des, alpha_B);
-  // Desired wrench of the feet about the nominal CoM.
-  const Mat3 I_W = R * robot_.inertia_B * R.transpose();
-  const Vec3 c_W = R * robot_.com_B;
+  // Desired wrench of the feet about the body's CoM (the robot's, or the composite's).
+  const WrenchBody& body = wrench_body();
+  const Mat3 I_W = R * body.inertia_B * R.transpose();
+  const Vec3 c_W = R * body.com_B;
   const Vec3 tau_legs = ident::legs_weight_moment(robot_.mass_total, R, m.com_robot_B, robot_.com_B);
   Eigen::Matrix<double, 6, 1> w;
   w.head<3>() = (robot_.mass_total + phase_.mass_kg()) * (a_des + Vec3(0.0, 0.0, kGravity));

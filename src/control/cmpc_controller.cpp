@@ -20,6 +20,7 @@ void CmpcSettings::validate() const {
 CmpcController::CmpcController(const RobotDescription& robot, const CmpcSettings& settings)
     : settings_(settings), phase_(robot, validated_payload_settings(settings)), trot_(robot, settings),
       estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)) {
+  trot_.set_payload_model(settings.payload.payload_model);
   telemetry_.stance.fill(true);
 }
 

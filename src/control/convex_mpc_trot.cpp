@@ -4,6 +4,7 @@
 
 #include "common/error.hpp"
 #include "control/mpc_horizon.hpp"
+#include "control/payload.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
@@ -23,7 +24,8 @@ ConvexMpcTrot::ConvexMpcTrot(const RobotDescription& robot, const ConvexMpcTrotS
       mpc_dt_(settings.mpc.dt),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file),
       legs_(robot, settings.locomotion),
-      ref_(settings.reference) {
+      ref_(settings.reference),
+      payload_box_(robot.payload_box) {
   predictor_ = std::make_shared<mpc::ConvexSrbPredictor>(srb_.params());
   mpc_ = std::make_unique<mpc::Mpc>(settings.mpc, predictor_);
 }
@@ -31,6 +33,7 @@ ConvexMpcTrot::ConvexMpcTrot(const RobotDescription& robot, const ConvexMpcTrotS
 void ConvexMpcTrot::set_payload(double m_p, const Vec3& r_p_B, const State& x_at) noexcept {
   // Payload parameters ω = [m_p, p] at the attitude x_at; r_p relative to the robot CoM.
   payload_w_ = srb_.payload_params(x_at.segment<3>(sx::theta), m_p, r_p_B - robot_com_B_);
+  payload_body_ = payload_body(payload_model_, payload_box_, m_p, r_p_B);
   legs_.set_payload(m_p, r_p_B);
 }
 
@@ -56,6 +59,7 @@ void ConvexMpcTrot::update_mpc(const RobotMeasurement& m, const State& x, double
   fill_horizon(legs_, ref_, foot_radius_, m, x, t, mpc_dt_, mpc_->horizon(), d);
   legs_.effort_limits(m, d.efforts);
   d.payload = payload_w_;
+  d.payload_body = payload_body_;
   d.accel_disturbance = accel_disturbance_;
 
   const mpc::MpcStatus st = mpc_->solve(x, u_hold_);

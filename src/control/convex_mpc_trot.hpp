@@ -59,6 +59,9 @@ class ConvexMpcTrot {
              ControllerTelemetry& telemetry) noexcept;
   // A new payload in use (as begin()), its moment at the attitude of x_at.
   void set_payload(double m_p, const Vec3& r_p_B, const State& x_at) noexcept;
+  // How the MPC's model carries the payload from the next set_payload() on (control/payload.hpp
+  // payload_body; paper until set).
+  void set_payload_model(dynamics::PayloadModel model) noexcept { payload_model_ = model; }
   // The known acceleration disturbance of the MPC's model from the next MPC update on:
   // [d_v m/s², d_ω rad/s²], world (mpc::HorizonData::accel_disturbance).
   void set_accel_disturbance(const Vec6& d) noexcept { accel_disturbance_ = d; }
@@ -95,6 +98,9 @@ class ConvexMpcTrot {
   locomotion::ReferenceTrajectory ref_;
 
   dynamics::Payload payload_w_ = dynamics::Payload::Zero();  // ω the MPC uses
+  dynamics::PayloadModel payload_model_ = dynamics::PayloadModel::paper;
+  Vec3 payload_box_ = Vec3::Zero();                      // m, the robot's payload_box
+  mpc::HorizonData::PayloadBody payload_body_;           // the payload as part of the body (composite)
   Vec6 accel_disturbance_ = Vec6::Zero();  // the MPC's known acceleration disturbance
   Input u_hold_ = Input::Zero();            // N, world: the MPC force being applied
   int ticks_to_mpc_ = 0;

@@ -22,6 +22,7 @@
 #include "common/types.hpp"
 #include "control/controller.hpp"
 #include "control/identification_controller.hpp"
+#include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
 
@@ -31,6 +32,14 @@ struct IdentifyThenTrotSettings {
   PayloadKnowledge knowledge = PayloadKnowledge::identified;
   bool identify = true;  // with identified: run the OPI phase (false: trot at once, ω̂ = 0)
   IdentificationControllerSettings identification;  // the OPI phase (stand PID, laws, max_time)
+  // How the controller's rigid-body model carries the payload it knows (control/payload.hpp
+  // payload_body): paper (the paper's SRB: its mass and weight moment, no inertia) or composite
+  // (robot + payload one rigid body, the payload a box of the robot's payload_box, as the
+  // PINN's residual body). cmpc: the convex MPC's model; acql, opi-pinnpc: the desired wrench
+  // (IdentifyingController::wrench_body) and the srb-rk4 NMPC's model (the PINN's is its file's).
+  // Default composite: every model-based controller with the PINN's payload knowledge
+  // (docs/opi-pinnpc.md "One payload knowledge"; paper is the paper's SRB, kept as an option).
+  dynamics::PayloadModel payload_model = dynamics::PayloadModel::composite;
   // Throws InputError("", "controller.<field>" | "identification.<field>", "expected …, got …").
   void validate() const { identification.validate(); }
 };

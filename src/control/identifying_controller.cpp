@@ -1,5 +1,8 @@
 #include "control/identifying_controller.hpp"
 
+#include "control/payload.hpp"
+#include "dynamics/srb_params.hpp"
+
 namespace pinnpc::control {
 
 IdentifyingController::IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& payload,
@@ -12,8 +15,32 @@ IdentifyingController::IdentifyingController(const RobotDescription& robot, cons
       ref_(reference),
       estimator_(locomotion::make_state_estimator(locomotion.estimator, robot)),
       qp_(qp),
-      pid_(pid) {
+      pid_(pid),
+      payload_model_(payload.payload_model),
+      robot_srb_(dynamics::srb_params_from_robot(robot)) {
+  body_.com_B = robot.com_B;
+  body_.inertia_B = robot.inertia_B;
   telemetry_.stance.fill(true);
+}
+
+const IdentifyingController::WrenchBody& IdentifyingController::wrench_body() noexcept {
+  const double m_p = phase_.mass_kg();
+  const Vec3& r_p = phase_.com_B();
+  if (m_p == body_m_p_ && r_p == body_r_p_B_) return body_;
+  body_m_p_ = m_p;
+  body_r_p_B_ = r_p;
+  const mpc::HorizonData::PayloadBody b = payload_body(payload_model_, robot_.payload_box, m_p, r_p);
+  if (b.composite && b.mass_kg > 0.0) {
+    // A valid robot plus a payload of mass > 0 with a box's inertia: composite_srb_params does not throw.
+    const dynamics::SrbParams c =
+        dynamics::composite_srb_params(robot_srb_, b.mass_kg, b.com_B, b.inertia_B);
+    body_.com_B = c.com_B;
+    body_.inertia_B = c.inertia_B;
+  } else {
+    body_.com_B = robot_.com_B;
+    body_.inertia_B = robot_.inertia_B;
+  }
+  return body_;
 }
 
 void IdentifyingController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {

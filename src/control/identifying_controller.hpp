@@ -36,6 +36,18 @@ class IdentifyingController : public Controller {
   // s, the gait's start (stand_time after the hand-over); valid once trotting()
   double trot_start_time() const { return legs_.gait().start_time(); }
 
+  // The rigid body the desired wrench is taken about: the robot's nominal CoM and inertia
+  // (payload_model paper) or the composite of the robot and the payload in use (composite: the
+  // payload a box of the robot's payload_box with the estimated mass, control/payload.hpp;
+  // recomputed when the payload changes). CoM in m, torso frame, from the torso origin; inertia in
+  // kg·m² about that CoM, torso axes.
+  struct WrenchBody {
+    Vec3 com_B = Vec3::Zero();
+    Mat3 inertia_B = Mat3::Zero();
+  };
+  // The body of the last desired wrench (the robot's before any).
+  const WrenchBody& wrench_body_used() const noexcept { return body_; }
+
  protected:
   IdentifyingController(const RobotDescription& robot, const IdentifyThenTrotSettings& payload,
                         const LocomotionAssemblySettings& locomotion, const locomotion::ReferenceSettings& reference,
@@ -46,6 +58,10 @@ class IdentifyingController : public Controller {
   virtual void begin_trot(const RobotMeasurement& m) noexcept = 0;
   virtual void payload_changed_in_trot() noexcept {}
   virtual void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept = 0;
+
+
+  // wrench_body_used() for the payload in use now (computed when it changed).
+  const WrenchBody& wrench_body() noexcept;
 
   // The shared part of reset(): estimator, initial yaw, payload phase, time, PID, telemetry.
   void reset_common(const RobotMeasurement& m);
@@ -61,9 +77,16 @@ class IdentifyingController : public Controller {
   std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   StanceForceQp qp_;
   PosePid pid_;
+  dynamics::PayloadModel payload_model_;  // IdentifyThenTrotSettings::payload_model
   double yaw0_ = 0.0;    // rad, yaw at reset (the reference's heading)
   double t_prev_ = 0.0;  // s, time of the previous tick
   ControllerTelemetry telemetry_;
+
+ private:
+  dynamics::SrbParams robot_srb_;   // the robot's SRB (wrench_body()'s composite starts from it)
+  WrenchBody body_;                 // wrench_body() for the payload below
+  double body_m_p_ = -1.0;          // kg, the payload body_ was computed for (< 0: none yet)
+  Vec3 body_r_p_B_ = Vec3::Zero();  // m, its CoM
 };
 
 }  // namespace pinnpc::control

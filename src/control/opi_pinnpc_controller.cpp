@@ -91,6 +91,9 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
   // training data's w_est).
   d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
+  // The rigid-body predictor's payload body (composite: a box of the robot's payload_box; the
+  // PINN predictor ignores it, its model file says how it treats the payload).
+  d.payload_body = payload_body(settings_.payload.payload_model, robot_.payload_box, phase_.mass_kg(), phase_.com_B());
   // SQP iterations: each solve re-linearizes about the previous one's trajectory (the first
   // about the last update's: the real-time iteration), all from the same x and u_prev.
   mpc::MpcStatus st = mpc_->solve(x, u_opt_);
@@ -129,8 +132,9 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   if (settings_.composite != Composite::nmpc) {
     // Composite forces: the wrench of u_opt about the CoM (plus the PID wrench), distributed
     // over the stance feet within the friction pyramid.
-    const Mat3 I_W = R * robot_.inertia_B * R.transpose();
-    const Vec3 c_W = R * robot_.com_B;
+    const WrenchBody& body = wrench_body();  // the robot, or robot + payload (payload_model)
+    const Mat3 I_W = R * body.inertia_B * R.transpose();
+    const Vec3 c_W = R * body.com_B;
     FootVecs r;
     Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
     for (int l = 0; l < kNumLegs; ++l) {

@@ -23,4 +23,15 @@ Vec3 payload_com_shift(double robot_mass, const Vec3& robot_com_B, double m_p, c
   return shift;
 }
 
+mpc::HorizonData::PayloadBody payload_body(dynamics::PayloadModel model, const Vec3& box_m, double m_p,
+                                           const Vec3& r_p_B) noexcept {
+  mpc::HorizonData::PayloadBody b;
+  b.composite = model == dynamics::PayloadModel::composite;
+  if (!b.composite || !(m_p > 0.0)) return b;
+  b.mass_kg = m_p;
+  b.com_B = r_p_B;
+  b.inertia_B = m_p * dynamics::box_inertia_per_kg(box_m);
+  return b;
+}
+
 }  // namespace pinnpc::control

@@ -65,6 +65,8 @@ control::IdentifyThenTrotSettings payload_of(const Scenario& sc, const control::
   p.identify = sc.identification.enabled;
   p.identification = identification_settings(sc);
   control::fit_to_robot(p.identification, k);
+  if (sc.controller.payload_model)
+    dynamics::parse_payload_model(*sc.controller.payload_model, p.payload_model);  // checked by the parser
   return p;
 }
 

@@ -248,6 +248,13 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
         c.step_weight = w;
       }
     }
+    if (opts->has("payload_model")) {
+      if (!(c.name == "cmpc" || c.name == "acql" || c.name == "opi-pinnpc"))
+        opts->fail("payload_model", "expected no payload_model for " + c.name + " (only cmpc, acql and opi-pinnpc take one)");
+      c.payload_model = opts->get_string("payload_model");
+      if (*c.payload_model != "paper" && *c.payload_model != "composite")
+        opts->fail("payload_model", "expected paper or composite, got '" + *c.payload_model + "'");
+    }
     if (auto g = opts->child_opt("gains")) c.gains = parse_gains(*g, c.name);
     opts->finish();
   }

@@ -46,6 +46,12 @@ struct ControllerConfig {
   int sqp_iterations = 1;
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
   std::string composite = "nmpc+pid+qp";
+  // cmpc, acql, opi-pinnpc: how the rigid-body model carries the payload
+  // (IdentifyThenTrotSettings::payload_model): paper | composite (robot + payload one rigid body,
+  // the payload a box of the robot's payload_box, as the PINN's residual body) — the convex MPC's
+  // and the srb-rk4 NMPC's model, and acql's and opi-pinnpc's desired wrench (with predictor pinn
+  // the NMPC's model is the PINN file's). Unset: the controller's default.
+  std::optional<std::string> payload_model;
   // Multipliers (> 0) of the controller's default gains, for tuning (docs/tuning.md): the MPC
   // weights of the pose (p, Θ) and twist (v, ω) rows of Q and of R (cmpc, opi-pinnpc, l1-mpc),
   // the pose PID's proportional, derivative and integral gains (acql, opi-pinnpc), and the L1

@@ -29,12 +29,20 @@ void ConvexSrbPredictor::linearize(const HorizonData& data, int k, double dt, co
   const double cy = std::cos(yaw), sy = std::sin(yaw);
   Mat3 Rz;
   Rz << cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0;
-  const Mat3 Iinv_W = Rz * inertia_inv_B_ * Rz.transpose();
-  const Vec3 c = Rz * params_.com_B;
+  // The body: the robot with the paper's payload terms (m_p in the mass, p its weight's angular
+  // acceleration), or the composite of robot and payload (gravity at the composite CoM).
+  const HorizonData::PayloadBody& pb = data.payload_body;
+  const bool composite = pb.composite && pb.mass_kg > 0.0;
+  const dynamics::SrbParams composite_body =
+      composite ? dynamics::composite_srb_params(params_, pb.mass_kg, pb.com_B, pb.inertia_B) : dynamics::SrbParams{};
+  const dynamics::SrbParams& body = composite ? composite_body : params_;
+  const Mat3 inertia_inv_B = composite ? Mat3(body.inertia_B.inverse()) : inertia_inv_B_;
+  const Mat3 Iinv_W = Rz * inertia_inv_B * Rz.transpose();
+  const Vec3 c = Rz * body.com_B;
   const Mat3 Sc = skew(c);
-  const double m_p = data.payload(0);
-  const Vec3 p = data.payload.segment<3>(1);
-  const double inv_mass = 1.0 / (params_.mass + m_p);
+  const double m_p = pb.composite ? 0.0 : data.payload(0);
+  const Vec3 p = pb.composite ? Vec3::Zero() : Vec3(data.payload.segment<3>(1));
+  const double inv_mass = 1.0 / (body.mass + m_p);
   const FootVecs& r = data.r_c[k];
 
   // Continuous B_c rows of v̇ and ω̇, and the affine term g_c.
@@ -46,7 +54,7 @@ void ConvexSrbPredictor::linearize(const HorizonData& data, int k, double dt, co
     Bv.block<3, 3>(0, 3 * i).diagonal().array() += inv_mass;
   }
   const Vec3 gw = p;
-  const Vec3 gv = Vec3(0.0, 0.0, -params_.gravity) + Sc * p;
+  const Vec3 gv = Vec3(0.0, 0.0, -body.gravity) + Sc * p;
 
   // Discretization: rows of p and Θ pick up the dt²/2 A_c terms (A_c maps v → ṗ, ω → Θ̇).
   const double h2 = 0.5 * dt * dt;

@@ -49,6 +49,16 @@ struct HorizonData {
   std::array<std::array<bool, kNumLegs>, kMaxHorizon> stance{};
   // Payload parameters ω = [m_p kg, p (3) rad/s², world] the model uses (zero: nominal robot).
   dynamics::Payload payload = dynamics::Payload::Zero();
+  // The payload as part of the body (dynamics/srb_params.hpp PayloadModel::composite): with
+  // `composite`, the rigid-body predictors (srb-rk4, convex) predict with the composite body of the
+  // robot and this payload, gravity at the composite CoM, and ignore `payload`. The PINN predictor
+  // does not read it (its model file says how it treats the payload; it reads `payload`).
+  struct PayloadBody {
+    bool composite = false;
+    double mass_kg = 0.0;             // kg, ≥ 0
+    Vec3 com_B = Vec3::Zero();        // m, the payload's CoM, torso frame, from the torso origin
+    Mat3 inertia_B = Mat3::Zero();    // kg·m², about the payload's CoM, torso axes (symmetric PSD)
+  } payload_body;
   // A known additive disturbance of the model's accelerations, held over the horizon:
   // [d_v (3) m/s² on v̇, d_ω (3) rad/s² on ω̇], world (l1-mpc's adaptive estimate). Not read by
   // the predictors: Mpc::solve adds it to every step's affine model (mpc/mpc.hpp). Zero: none.

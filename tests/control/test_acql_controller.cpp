@@ -183,15 +183,16 @@ TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithi
     AcqlController c(rig.sim.description(), st);
     const test_util::PayloadChangeRun r = test_util::run_payload_change(rig, c, pc, 4.5, 6.5);
     test_util::print_and_expect_followed("acql", pc, r, 4.5);
-    // The new estimate is the one the wrench uses: the controller's moment of the payload's weight
-    // against the truth's at the current attitude, within the moment of the 5 mm offset bound
-    // (m_p g · 5 mm).
-    const RobotMeasurement& m = rig.sim.measure();
-    const Vec3 tau_true = (m.quat_WB.toRotationMatrix() * (pc.offset_after_B - rig.sim.description().com_B))
-                              .cross(Vec3(0.0, 0.0, -pc.mass_after_kg * kGravity));
+    // The new estimate is the one the wrench uses (the composite payload model, the default): the
+    // wrench's body is the composite of the robot and the estimate, within the CoM shift of the
+    // 5 mm offset bound (m_p · 5 mm / (m + m_p)) of the truth's composite; no separate weight moment.
+    const RobotDescription& d = rig.sim.description();
+    const double m = d.mass_total;
+    const Vec3 com_true = (m * d.com_B + pc.mass_after_kg * pc.offset_after_B) / (m + pc.mass_after_kg);
     EXPECT_NEAR(c.payload_mass(), pc.mass_after_kg, 0.05 * pc.mass_after_kg);
-    EXPECT_LT((c.payload_moment_W() - tau_true).head<2>().norm(), pc.mass_after_kg * kGravity * 0.005)
-        << c.payload_moment_W().transpose() << " vs " << tau_true.transpose();
+    EXPECT_LT((c.wrench_body_used().com_B - com_true).head<2>().norm(), 0.005 * pc.mass_after_kg / (m + pc.mass_after_kg))
+        << c.wrench_body_used().com_B.transpose() << " vs " << com_true.transpose();
+    EXPECT_EQ(c.payload_moment_W().norm(), 0.0);
     EXPECT_LT(r.rmse_pos_before, 1.5 * (up ? 0.00455 : 0.00529));
     EXPECT_LT(r.rmse_pos_after, 1.5 * (up ? 0.00615 : 0.00142));
     EXPECT_LT(r.rmse_ori_before, 1.5 * (up ? 0.00915 : 0.01544));
@@ -287,6 +288,7 @@ TEST(AcqlController, ScenarioWithAPayloadEventReportsTheFinalPayloadAndItsTimeSe
 TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   AcqlSettings st;
   st.payload.knowledge = pinnpc::control::PayloadKnowledge::oracle;
+  st.payload.payload_model = dynamics::PayloadModel::paper;  // the paper's SRB: the weight moment
   sim::Simulator s(kModel);
   AcqlController c(s.description(), st);
   c.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
@@ -295,6 +297,21 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   EXPECT_DOUBLE_EQ(c.payload_mass(), 50.0);
   EXPECT_NEAR(c.payload_moment_W().y(), 50.0 * kGravity * (0.05 - s.description().com_B.x()), 1e-9);
   EXPECT_THROW(c.set_payload(-1.0, Vec3::Zero()), InputError);
+  // The composite payload model (the default): the wrench about the composite body of robot and
+  // the true payload (a box of the robot's payload_box), no separate weight moment.
+  AcqlSettings comp = st;
+  comp.payload.payload_model = dynamics::PayloadModel::composite;
+  AcqlController k(s.description(), comp);
+  k.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
+  k.reset(s.measure());
+  Vec12 tau;
+  k.step(s.measure(), tau);
+  const dynamics::SrbParams body =
+      dynamics::composite_srb_params(dynamics::srb_params_from_robot(s.description()), 50.0, Vec3(0.05, 0.0, 0.0),
+                                     50.0 * dynamics::box_inertia_per_kg(s.description().payload_box));
+  EXPECT_LT((k.wrench_body_used().com_B - body.com_B).norm(), 1e-12);
+  EXPECT_LT((k.wrench_body_used().inertia_B - body.inertia_B).norm(), 1e-9);
+  EXPECT_EQ(k.payload_moment_W().norm(), 0.0);
 }
 
 // Every tick is counted, from the first after reset(): the OPI standing phase (50 kg, 5 cm

@@ -154,23 +154,24 @@ TEST(CmpcGaits, WalkWithThirtyKilograms) {
 // The trot-trained default recipe on the other gaits, every one of its five training seeds
 // (models/pinn/kirin-default.h5 and its -seedK siblings; docs/reproduce.md "Seeds"): how well a
 // network trained on trots carries to pace and bound depends on its seed. Measured (3 s of gait,
-// pos m / ori rad), seeds 1-5: pace 0.0074 / 0.0112, 0.0051 / 0.0077, 0.0051 / 0.0054,
-// 0.0052 / 0.0049, 0.0055 / 0.0085; bound 0.0050 / 0.0173, 0.0048 / 0.0070, 0.0046 / 0.0062,
-// 0.0048 / 0.0091, 0.0050 / 0.0094; walk 0.0016 / 0.0034, 0.0015 / 0.0023, 0.0016 / 0.0021,
-// 0.0015 / 0.0025, 0.0015 / 0.0028. Bounds: 1.3x the worst seed.
+// pos m / ori rad), seeds 1-5: pace 0.0055 / 0.0122, 0.0052 / 0.0103, 0.0052 / 0.0104,
+// 0.0054 / 0.0086, 0.0055 / 0.0082; bound 0.0048 / 0.0082, 0.0051 / 0.0087, 0.0046 / 0.0087,
+// 0.0049 / 0.0098, 0.0048 / 0.0069; walk 0.0016 / 0.0032, 0.0015 / 0.0027, 0.0016 / 0.0038,
+// 0.0014 / 0.0027, 0.0016 / 0.0024. Bounds: 1.3x the worst seed.
 TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGaitWithEverySeedOfTheDefaultRecipe) {
   for (const char* model : {"models/pinn/kirin-default.h5", "models/pinn/kirin-default-seed2.h5",
                             "models/pinn/kirin-default-seed3.h5", "models/pinn/kirin-default-seed4.h5",
                             "models/pinn/kirin-default-seed5.h5"}) {
     const std::string m = model;
-    expect_tracks(run_gait("pace", 3.0, "opi-pinnpc", m).metrics, 0.0096, 0.0146, ("pace " + m).c_str(), 3000);
-    expect_tracks(run_gait("bound", 3.0, "opi-pinnpc", m).metrics, 0.0065, 0.0225, ("bound " + m).c_str(), 3000);
-    expect_tracks(run_gait("walk", 3.0, "opi-pinnpc", m).metrics, 0.0021, 0.0044, ("walk " + m).c_str(), 3000);
+    expect_tracks(run_gait("pace", 3.0, "opi-pinnpc", m).metrics, 0.0072, 0.0159, ("pace " + m).c_str(), 3000);
+    expect_tracks(run_gait("bound", 3.0, "opi-pinnpc", m).metrics, 0.0066, 0.0127, ("bound " + m).c_str(), 3000);
+    expect_tracks(run_gait("walk", 3.0, "opi-pinnpc", m).metrics, 0.0021, 0.0049, ("walk " + m).c_str(), 3000);
   }
 }
 
 TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
-  // measured (3 s of gait): pace 0.0270 m / 0.0452 rad, bound 0.0314 / 0.1199, walk 0.0070 / 0.0116
+  // measured (3 s of gait; the composite payload model): pace 0.0258 m / 0.0346 rad, bound 0.0307 / 0.1075,
+  // walk 0.0073 / 0.0094 (the paper's SRB terms before: 0.0270 / 0.0452, 0.0314 / 0.1199, 0.0070 / 0.0116)
   expect_tracks(run_gait("pace", 3.0, "acql").metrics, 0.04, 0.07, "acql pace", 3000);
   expect_tracks(run_gait("bound", 3.0, "acql").metrics, 0.047, 0.18, "acql bound", 3000);
   expect_tracks(run_gait("walk", 3.0, "acql").metrics, 0.011, 0.018, "acql walk", 3000);
@@ -178,8 +179,8 @@ TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
 
 // The multi-gait model (docs/gaits.md "One model for every gait": trained on trots, paces, bounds
 // and walks, the planned stance flags as inputs) against the trot-trained default in the same
-// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0074 / 0.0112), bound
-// 0.0037 / 0.0035 (0.0050 / 0.0173), walk 0.0009 / 0.0008 (0.0016 / 0.0034). Asserted: no fall,
+// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0055 / 0.0122), bound
+// 0.0038 / 0.0034 (0.0048 / 0.0082), walk 0.0009 / 0.0008 (0.0016 / 0.0032). Asserted: no fall,
 // bounds ≈ 1.5× the measured values, and the orientation at most half the default's in each gait.
 TEST(GaitsOtherControllers, TheMultiGaitModelTracksEveryGaitBetterThanTheTrotModel) {
   struct Bound {

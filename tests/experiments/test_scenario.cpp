@@ -86,6 +86,11 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").composite, "nmpc+pid+qp");
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}").composite, "nmpc");
   EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
+  // payload_model: unset means the controller's default (composite, control::IdentifyThenTrotSettings).
+  EXPECT_FALSE(controller_of("{name: cmpc}").payload_model.has_value());
+  EXPECT_EQ(*controller_of("{name: cmpc, mass_model: identified, payload_model: paper}").payload_model, "paper");
+  EXPECT_EQ(*controller_of("{name: acql, payload_model: composite}").payload_model, "composite");
+  EXPECT_EQ(*controller_of("{name: opi-pinnpc, payload_model: paper}").payload_model, "paper");
   // jacobians: unset means the model's default (rigid_body for residual models, network else).
   EXPECT_FALSE(controller_of("{name: opi-pinnpc}").jacobians.has_value());
   EXPECT_EQ(*controller_of("{name: opi-pinnpc, jacobians: network}").jacobians, "network");
@@ -154,6 +159,10 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, composite: pid}")),
             "s.yaml: controller.composite: expected nmpc, nmpc+qp or nmpc+pid+qp, got 'pid'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, payload_model: box}")),
+            "s.yaml: controller.payload_model: expected paper or composite, got 'box'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, payload_model: paper}")),
+            "s.yaml: controller.payload_model: expected no payload_model for l1-mpc (only cmpc, acql and opi-pinnpc take one)");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, jacobians: exact}")),
             "s.yaml: controller.jacobians: expected network or rigid_body, got 'exact'");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",

@@ -8,6 +8,8 @@
 
 #include "common/error.hpp"
 #include "dynamics/rk4.hpp"
+#include "dynamics/srb_params.hpp"
+#include "mpc/convex_predictor.hpp"
 #include "mpc/mpc.hpp"
 #include "mpc/pinn_predictor.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
@@ -333,4 +335,58 @@ TEST(PinnPredictor, ShippedModelRespondsToTheForcesAsTheRigidBody) {
   EXPECT_LT(ratio, 2.0);
   EXPECT_LT(err_v, 0.5);
   EXPECT_LT(err_w, 0.5);
+}
+
+// The payload as part of the body (HorizonData::payload_body, composite): the rigid-body
+// predictors' affine models are those of predictors built on the composite body itself with no
+// payload terms (exactly: the same arithmetic), `payload` is ignored, a zero mass is the robot,
+// and it allocates nothing.
+TEST(NonlinearPredictors, ACompositePayloadBodyIsThePredictorOfTheCompositeBody) {
+  const dynamics::SrbParams robot = params_with(true);
+  HorizonData d;
+  fill_trot(d, 10, 0.03, 0.0);
+  d.payload = dynamics::Payload(70.0, 1.5, -0.8, 0.2);  // ignored with a composite body
+  d.payload_body.composite = true;
+  d.payload_body.mass_kg = 70.0;
+  d.payload_body.com_B = Vec3(0.04, -0.03, 0.12);
+  d.payload_body.inertia_B = 70.0 * dynamics::box_inertia_per_kg(Vec3(0.4, 0.3, 0.2));
+  const dynamics::SrbParams body =
+      dynamics::composite_srb_params(robot, 70.0, d.payload_body.com_B, d.payload_body.inertia_B);
+  HorizonData plain = d;
+  plain.payload.setZero();
+  plain.payload_body = HorizonData::PayloadBody{};
+  const SrbRk4Predictor srb(robot), srb_body(body);
+  const ConvexSrbPredictor convex(robot), convex_body(body);
+  const auto pts = random_points(d, 120.0, 77, 6);
+  for (const Point& p : pts) {
+    AffineModel a, b;
+    srb.linearize(d, 2, 0.03, p.x, p.u, a);
+    srb_body.linearize(plain, 2, 0.03, p.x, p.u, b);
+    EXPECT_EQ((a.A - b.A).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((a.B - b.B).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((a.c - b.c).cwiseAbs().maxCoeff(), 0.0);
+    convex.linearize(d, 2, 0.03, p.x, p.u, a);
+    convex_body.linearize(plain, 2, 0.03, p.x, p.u, b);
+    EXPECT_LE((a.B - b.B).cwiseAbs().maxCoeff(), 1e-12 * b.B.cwiseAbs().maxCoeff());
+    EXPECT_LE((a.c - b.c).cwiseAbs().maxCoeff(), 1e-12 * b.c.cwiseAbs().maxCoeff());
+  }
+  // The composite body differs from the paper's terms (the payload's inertia and the CoM shift).
+  AffineModel a, b;
+  HorizonData paper = d;
+  paper.payload_body = HorizonData::PayloadBody{};
+  srb.linearize(d, 2, 0.03, pts[0].x, pts[0].u, a);
+  srb.linearize(paper, 2, 0.03, pts[0].x, pts[0].u, b);
+  EXPECT_GT((a.B - b.B).cwiseAbs().maxCoeff(), 1e-6);
+  // A zero mass: the robot with no payload terms.
+  HorizonData empty = d;
+  empty.payload_body.mass_kg = 0.0;
+  srb.linearize(empty, 2, 0.03, pts[0].x, pts[0].u, a);
+  srb.linearize(plain, 2, 0.03, pts[0].x, pts[0].u, b);  // plain: the robot, payload zero
+  EXPECT_EQ((a.c - b.c).cwiseAbs().maxCoeff(), 0.0);
+  test_support::AllocationCounter counter;
+  for (const Point& p : pts) {
+    srb.linearize(d, 1, 0.03, p.x, p.u, a);
+    convex.linearize(d, 1, 0.03, p.x, p.u, a);
+  }
+  EXPECT_EQ(counter.count(), 0);
 }
