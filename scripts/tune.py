@@ -12,12 +12,23 @@ mm + mrad, a fall costs 200).
 
 Run from the repository root after building:
     /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 12] [--jobs 2]
-        [--robot kirin|kirin-light|revolute] [--pinnpc build/pinnpc] [--out out/tune]
+        [--robot kirin|kirin-light|revolute] [--model F.h5 [--label NAME]] [--start K=V,...]
+        [--pinnpc build/pinnpc] [--out out/tune]
 --robot: another shipped robot than Kirin (docs/robots.md) — the tuning cases scaled to it
 (cases.robot_cases), its PINN, the speed ramp of its cases; the multipliers found are on top
 of the robot's fitted defaults and go into its robot map's `tuned_gains` (opi-pinnpc's step
 weight is not searched there: its fitted default is kept).
-Writes OUT/VARIANT/sweep.json (every evaluation: parameters, per-case results, cost),
+--model: opi-pinnpc's PINN (`controller.model`) instead of the robot's default one, e.g.
+models/pinn/kirin-paper.h5 (the paper's direct-form PINN; its NMPC then takes the network's
+Jacobians, the scenario default for a direct model). The protocol is unchanged (the same start,
+the variant's tuned defaults; the same budget, cases and cost); the tuned variant is named LABEL
+(default: VARIANT-MODEL, the model file's name without .h5, e.g. opi-pinnpc-kirin-paper) in
+OUT/LABEL/, summary.json and the tables.
+--start: a further round from an earlier round's best without baking it into the defaults, e.g.
+`--start q_pose=2,q_twist=2,ki=0.5` (multipliers of the defaults, step_weight absolute, the
+others 1): the search starts there (its first evaluation) and every multiplier it writes stays
+relative to the defaults.
+Writes OUT/LABEL/sweep.json (every evaluation: parameters, per-case results, cost),
 OUT/summary.json (each variant's default and best cost and parameters), OUT/sweep.md (every
 evaluation of every variant as Markdown tables), prints a table.
 Finished runs are kept: a rerun continues where it stopped."""
@@ -30,7 +41,10 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 
-STEP_WEIGHT_DEFAULT = 1e-4  # 1/N², opi-pinnpc's proximal step weight before tuning
+# 1/N²: opi-pinnpc's proximal step weight at its tuned defaults (both predictors,
+# src/control/tuned_defaults.cpp kStepWeightPinn, kStepWeightSrb), the start of its search.
+# Rounds 1-3 started from 1e-4, the default of their time.
+STEP_WEIGHT_DEFAULT = 5e-5
 TUNING_TROT_S = 6.0  # s of trot per tuning case (the evaluation cases trot 10 s)
 
 
@@ -38,12 +52,21 @@ def point_key(params):
     return "_".join(f"{k}{v:.4g}" for k, v in sorted(params.items())) or "defaults"
 
 
+def label(a, variant):
+    """The tuned variant's name in the outputs: the variant, or with --model its own name."""
+    if not a.model:
+        return variant
+    return a.label or f"{variant}-{os.path.splitext(os.path.basename(a.model))[0]}"
+
+
 def evaluate(a, variant, params):
     tasks = []
     mjcf, model, _, _ = cases.ROBOTS[a.robot]
     extra = {} if a.robot == "kirin" else dict(robot=mjcf, model=model, ramp_time=cases.ROBOT_RAMP_TIME)
+    if a.model:
+        extra["model"] = a.model
     for case in cases.robot_cases(cases.TUNING, a.robot):
-        out = os.path.join(a.out, variant, point_key(params), case["name"])
+        out = os.path.join(a.out, label(a, variant), point_key(params), case["name"])
         tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params, trot_s=TUNING_TROT_S,
                           **extra))
     res = cases.run_many(a.jobs, tasks)
@@ -52,19 +75,23 @@ def evaluate(a, variant, params):
 
 def tune(a, variant):
     # On another robot the proximal step weight is not searched: its default is Kirin's tuned
-    # value fitted to the robot (absolute, 1/N²), not the 1e-4 start of Kirin's protocol.
+    # value fitted to the robot (absolute, 1/N²), not Kirin's STEP_WEIGHT_DEFAULT.
     names = [n for n in cases.TUNED_PARAMS[variant] if a.robot == "kirin" or n != "step_weight"]
-    start = {k: 1.0 for k in names}
-    if "step_weight" in start:
-        start["step_weight"] = STEP_WEIGHT_DEFAULT
+    defaults = {k: 1.0 for k in names}
+    if "step_weight" in defaults:
+        defaults["step_weight"] = STEP_WEIGHT_DEFAULT
+    for k in a.start:
+        if k not in defaults:
+            sys.exit(f"error: --start: '{k}' is not a tuned parameter of {variant} ({', '.join(names)})")
+    start = dict(defaults, **a.start)
     sweep = []
 
     def run(p):
         # a point is stored with the parameters that differ from the defaults only
-        shown = {k: v for k, v in p.items() if not math.isclose(v, start[k], rel_tol=1e-9)}
+        shown = {k: v for k, v in p.items() if not math.isclose(v, defaults[k], rel_tol=1e-9)}
         c, res = evaluate(a, variant, shown)
         sweep.append({"params": dict(p), "cost": c, "results": res})
-        print(f"  {variant} [{len(sweep)}/{a.budget}] cost {c:7.3f}  {point_key(shown)}", flush=True)
+        print(f"  {label(a, variant)} [{len(sweep)}/{a.budget}] cost {c:7.3f}  {point_key(shown)}", flush=True)
         return c
 
     best, best_cost = dict(start), run(start)
@@ -83,10 +110,11 @@ def tune(a, variant):
                     break  # keep moving this parameter's way in the next pass
         if not improved_any:
             f = math.sqrt(f)
-    result = {"variant": variant, "budget": a.budget, "cases": [c["name"] for c in cases.TUNING],
+    result = {"variant": variant, "label": label(a, variant), "model": a.model, "budget": a.budget,
+              "cases": [c["name"] for c in cases.TUNING],
               "default": {"params": start, "cost": sweep[0]["cost"]},
               "best": {"params": best, "cost": best_cost}, "sweep": sweep}
-    path = os.path.join(a.out, variant, "sweep.json")
+    path = os.path.join(a.out, label(a, variant), "sweep.json")
     with open(path + ".tmp", "w") as fh:
         json.dump(result, fh, indent=1)
     os.replace(path + ".tmp", path)
@@ -101,18 +129,39 @@ def main():
     ap.add_argument("--budget", type=int, default=12, help="evaluations (each: every tuning case) per variant")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--robot", default="kirin", choices=list(cases.ROBOTS))
+    ap.add_argument("--model", default=None, help="opi-pinnpc's PINN file (controller.model); default: the robot's")
+    ap.add_argument("--label", default=None, help="with --model: the tuned variant's name (default VARIANT-MODEL)")
+    ap.add_argument("--start", default="", help="K=V,...: the search's start (default: the defaults, all 1)")
     a = ap.parse_args()
+    try:
+        a.start = {k.strip(): float(v) for k, v in (kv.split("=") for kv in a.start.split(",") if kv.strip())}
+    except ValueError:
+        sys.exit(f"error: --start: expected K=V,... with numbers V, got '{a.start}'")
+    for k, v in a.start.items():
+        if not v > 0:
+            sys.exit(f"error: --start: {k} must be > 0, got {v}")
     variants = a.variants.split(",")
     for v in variants:
         if v not in cases.TUNED_PARAMS:
             sys.exit(f"error: --variants: expected names from {', '.join(cases.TUNED_PARAMS)}, got '{v}'")
+    if a.label and not a.model:
+        sys.exit("error: --label: names a --model's variant; no --model given")
+    if a.model:
+        if not os.path.isfile(a.model):
+            sys.exit(f"error: --model: no file '{a.model}'")
+        for v in variants:
+            if not cases.controller_text(v, model=a.model).count("model:"):
+                sys.exit(f"error: --model: variant '{v}' takes no PINN (only opi-pinnpc does)")
+        if a.label and len(variants) > 1:
+            sys.exit("error: --label: names one variant; got --variants with several")
     if a.budget < 1:
         sys.exit(f"error: --budget: expected an integer >= 1, got {a.budget}")
     os.makedirs(a.out, exist_ok=True)
     summary = {}
     for v in variants:
         r = tune(a, v)
-        summary[v] = {"default": r["default"], "best": r["best"], "budget": r["budget"]}
+        summary[label(a, v)] = {"default": r["default"], "best": r["best"], "budget": r["budget"],
+                                **({"variant": v, "model": a.model} if a.model else {})}
     path = os.path.join(a.out, "summary.json")
     old = {}
     if os.path.exists(path):
