@@ -119,6 +119,13 @@ TEST(Campaign, ShippedCampaignsParse) {
   EXPECT_EQ(plan_campaign(quick, kModel).size(), quick.controllers.size() + 1u);
   ASSERT_TRUE(quick.video.has_value());
   EXPECT_EQ(quick.video->file, "opi-pinnpc-50kg.mp4");
+  // Every shipped campaign parses and plans (each case's scenario keys through the scenario parser).
+  for (const char* f : {"hard", "tuning", "shapes", "paper-pinn", "paper-pinn-hard"}) {
+    const Campaign c = load_campaign(std::string("configs/reproduce/") + f + ".yaml");
+    EXPECT_GE(plan_campaign(c, kModel).size(), c.controllers.size() * c.cases.size()) << f;
+  }
+  EXPECT_EQ(load_campaign("configs/reproduce/hard.yaml").cases.size(), 10u);
+  EXPECT_EQ(load_campaign("configs/reproduce/tuning.yaml").cases.size(), 6u);
 }
 
 TEST(Campaign, BadKeysNameTheFileAndTheField) {
