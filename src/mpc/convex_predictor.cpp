@@ -33,10 +33,14 @@ void ConvexSrbPredictor::linearize(const HorizonData& data, int k, double dt, co
   // acceleration), or the composite of robot and payload (gravity at the composite CoM).
   const HorizonData::PayloadBody& pb = data.payload_body;
   const bool composite = pb.composite && pb.mass_kg > 0.0;
-  const dynamics::SrbParams composite_body =
-      composite ? dynamics::composite_srb_params(params_, pb.mass_kg, pb.com_B, pb.inertia_B) : dynamics::SrbParams{};
-  const dynamics::SrbParams& body = composite ? composite_body : params_;
-  const Mat3 inertia_inv_B = composite ? Mat3(body.inertia_B.inverse()) : inertia_inv_B_;
+  if (composite && (!composite_valid_ || !pb.same_as(composite_key_))) {
+    composite_ = dynamics::composite_srb_params(params_, pb.mass_kg, pb.com_B, pb.inertia_B);
+    composite_inertia_inv_B_ = composite_.inertia_B.inverse();
+    composite_key_ = pb;
+    composite_valid_ = true;
+  }
+  const dynamics::SrbParams& body = composite ? composite_ : params_;
+  const Mat3& inertia_inv_B = composite ? composite_inertia_inv_B_ : inertia_inv_B_;
   const Mat3 Iinv_W = Rz * inertia_inv_B * Rz.transpose();
   const Vec3 c = Rz * body.com_B;
   const Mat3 Sc = skew(c);

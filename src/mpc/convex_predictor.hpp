@@ -37,6 +37,12 @@ class ConvexSrbPredictor final : public Predictor {
  private:
   dynamics::SrbParams params_;
   Mat3 inertia_inv_B_;  // I_B⁻¹
+  // The composite body of the last data.payload_body and its inverse inertia, built when it
+  // changes (not per step; linearize is logically const: one predictor serves one MPC at a time).
+  mutable HorizonData::PayloadBody composite_key_;
+  mutable dynamics::SrbParams composite_;
+  mutable Mat3 composite_inertia_inv_B_ = Mat3::Zero();
+  mutable bool composite_valid_ = false;
 };
 
 }  // namespace pinnpc::mpc

@@ -58,6 +58,9 @@ struct HorizonData {
     double mass_kg = 0.0;             // kg, ≥ 0
     Vec3 com_B = Vec3::Zero();        // m, the payload's CoM, torso frame, from the torso origin
     Mat3 inertia_B = Mat3::Zero();    // kg·m², about the payload's CoM, torso axes (symmetric PSD)
+    bool same_as(const PayloadBody& o) const noexcept {
+      return composite == o.composite && mass_kg == o.mass_kg && com_B == o.com_B && inertia_B == o.inertia_B;
+    }
   } payload_body;
   // A known additive disturbance of the model's accelerations, held over the horizon:
   // [d_v (3) m/s² on v̇, d_ω (3) rad/s² on ω̇], world (l1-mpc's adaptive estimate). Not read by

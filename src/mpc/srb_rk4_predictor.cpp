@@ -23,17 +23,24 @@ ModelStructure srb_rk4_structure() {
   return s;
 }
 
+const dynamics::SrbModel& SrbRk4Predictor::composite_model(const HorizonData::PayloadBody& pb) const noexcept {
+  if (!composite_ || !pb.same_as(composite_key_)) {
+    // A valid robot plus a payload of mass > 0 with a valid inertia is a valid body: the
+    // constructor's validation does not throw here.
+    composite_.emplace(dynamics::composite_srb_params(model_.params(), pb.mass_kg, pb.com_B, pb.inertia_B), "composite");
+    composite_key_ = pb;
+  }
+  return *composite_;
+}
+
 void SrbRk4Predictor::linearize(const HorizonData& data, int k, double dt, const State& x_bar, const Input& u_bar,
                                 AffineModel& out) const noexcept {
   dynamics::SrbJacobians J;
   const HorizonData::PayloadBody& pb = data.payload_body;
   State x_next;
   if (pb.composite && pb.mass_kg > 0.0) {
-    // A valid robot plus a payload of mass > 0 with a valid inertia is a valid body: the
-    // constructor's validation does not throw here.
-    const dynamics::SrbModel body(dynamics::composite_srb_params(model_.params(), pb.mass_kg, pb.com_B, pb.inertia_B),
-                                  "composite");
-    x_next = dynamics::rk4_step_jacobians(body, x_bar, u_bar, data.r_c[k], dynamics::Payload::Zero(), dt, J);
+    x_next = dynamics::rk4_step_jacobians(composite_model(pb), x_bar, u_bar, data.r_c[k], dynamics::Payload::Zero(),
+                                          dt, J);
   } else {
     const dynamics::Payload w = pb.composite ? dynamics::Payload::Zero() : data.payload;
     x_next = dynamics::rk4_step_jacobians(model_, x_bar, u_bar, data.r_c[k], w, dt, J);

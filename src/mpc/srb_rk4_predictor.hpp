@@ -6,6 +6,7 @@
 //   A_k = ∂x⁺/∂x, B_k = ∂x⁺/∂u, c_k = x⁺(x̄_k, ū_k) − A_k x̄_k − B_k ū_k,
 // so the affine model is exact at the point and first-order accurate around it. The MPC
 // re-linearizes along its previous solution at every solve (a real-time iteration).
+#include <optional>
 #include <string>
 
 #include "dynamics/srb_model.hpp"
@@ -32,7 +33,13 @@ class SrbRk4Predictor final : public Predictor {
   const dynamics::SrbModel& model() const noexcept { return model_; }
 
  private:
+  // The composite body of data.payload_body, built when it changes (not per step; linearize is
+  // logically const: one predictor serves one MPC at a time).
+  const dynamics::SrbModel& composite_model(const HorizonData::PayloadBody& pb) const noexcept;
+
   dynamics::SrbModel model_;
+  mutable std::optional<dynamics::SrbModel> composite_;
+  mutable HorizonData::PayloadBody composite_key_;
 };
 
 }  // namespace pinnpc::mpc
