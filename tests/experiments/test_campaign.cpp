@@ -120,7 +120,7 @@ TEST(Campaign, ShippedCampaignsParse) {
   ASSERT_TRUE(quick.video.has_value());
   EXPECT_EQ(quick.video->file, "opi-pinnpc-50kg.mp4");
   // Every shipped campaign parses and plans (each case's scenario keys through the scenario parser).
-  for (const char* f : {"hard", "tuning", "shapes", "gaits", "paper-pinn", "paper-pinn-hard"}) {
+  for (const char* f : {"hard", "tuning", "shapes", "gaits", "paper-pinn", "paper-pinn-hard", "revolute-payload-model"}) {
     const Campaign c = load_campaign(std::string("configs/reproduce/") + f + ".yaml");
     EXPECT_GE(plan_campaign(c, kModel).size(), c.controllers.size() * c.cases.size()) << f;
   }
