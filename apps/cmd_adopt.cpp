@@ -42,6 +42,9 @@ void add_adopt_commands(CLI::App& app) {
   sub->add_option("--jobs", opts->jobs, "runs (and datagen threads) at a time (default: the hardware's concurrency)");
   sub->add_option("--budget", *budget, "tuning evaluations per controller (default 12; --quick 3)");
   sub->add_flag("--quick", opts->quick, "a small dataset, 60 epochs, budget 3, trots of 6 s");
+  sub->add_option("--seeds", opts->seeds,
+                  "evaluation seeds: seed K >= 2 trains the chosen PINN recipe with seed K and evaluates every "
+                  "controller with kf and scenario seed K (default 1; docs/adopt.md \"Seeds\")");
   sub->add_option("--shard", *shard, "tune and evaluate controllers i, i+n, ... only (i/n; docs/adopt.md)");
   sub->add_option("--stop-after", opts->stop_after, "the last stage to run (survey, calibrate, bound, data, train, tune, evaluate)");
   sub->add_option("--python", opts->python, "Python 3 with matplotlib for the report (default /usr/bin/python3)");

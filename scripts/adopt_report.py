@@ -187,14 +187,39 @@ def section_evaluation(m):
                      checks["kf_over_ground_truth_position"].get(n)] for n, e in means.items()]),
              "", "![rmse](figures/rmse.png)", "", "### The targets (docs/adopt.md)", ""]
     worst = checks["kf_over_ground_truth_position_max"]
-    t = [["no fall with kf", "0", str(checks["falls_kf"]), checks["falls_kf"] == 0],
-         ["kf / truth position, worst controller", "≤ 1.3", fmt(worst), "not measured (--quick)" if worst is None else worst <= 1.3]]
-    for base in ("opi-cmpc", "opi-srb"):
-        r = checks[f"opi-pinnpc_over_{base}"]
-        for key, label in (("rmse_position_m", "position"), ("rmse_orientation_rad", "orientation")):
-            t.append([f"opi-pinnpc / {base}, {label}", "≤ 0.9", fmt(r[key]), r[key] <= 0.9])
-    lines += [table(["target", "bound", "measured", "met"], t), ""]
-    lines += ["Per case (kf):", "", table(["case", "payload (kg)"] + list(means),
+    seeds = checks.get("seeds")
+    if seeds is None:
+        t = [["no fall with kf", "0", str(checks["falls_kf"]), checks["falls_kf"] == 0],
+             ["kf / truth position, worst controller", "≤ 1.3", fmt(worst), "not measured (--quick)" if worst is None else worst <= 1.3]]
+        for base in ("opi-cmpc", "opi-srb"):
+            r = checks[f"opi-pinnpc_over_{base}"]
+            for key, label in (("rmse_position_m", "position"), ("rmse_orientation_rad", "orientation")):
+                t.append([f"opi-pinnpc / {base}, {label}", "≤ 0.9", fmt(r[key]), r[key] <= 0.9])
+        lines += [table(["target", "bound", "measured", "met"], t), ""]
+    else:
+        n = seeds["count"]
+        lines += [f"Over {n} seeds (kf; the ratios of the means over the seeds, with the 95 % bootstrap interval "
+                  "over seeds; a lead holds when the bootstrap and t intervals of the difference both exclude 0):", ""]
+        t = [[f"no fall with kf, {n} seeds", "0", str(seeds["falls_kf"]), "", seeds["falls_kf"] == 0],
+             ["kf / truth position, worst controller (seed 1)", "≤ 1.3", fmt(worst), "",
+              "not measured (--quick)" if worst is None else worst <= 1.3]]
+        for base in ("opi-cmpc", "opi-srb"):
+            for q in ("position", "orientation"):
+                r = seeds["ratios"][f"opi-pinnpc_over_{base}"][q]
+                ci = r["ratio_ci95"]
+                t.append([f"opi-pinnpc / {base}, {q}", "≤ 0.9", fmt(r["ratio"]),
+                          f"[{fmt(ci[0])}, {fmt(ci[1])}] lead: {r['lead']}" if ci else "—",
+                          r["ratio"] is not None and r["ratio"] <= 0.9])
+        lines += [table(["target", "bound", "measured", "95 % interval", "met"], t), "",
+                  f"Every ratio's interval below 0.9 as well: {checks.get('targets_met_at_95')}.", ""]
+        st = m["evaluation"]["seeds"]["set"]["controllers"]
+        def ci(e):
+            if e["ci95"] is None:
+                return f"{e['mean'] * 1e3:.2f}" if e["mean"] is not None else "—"
+            return f"{e['mean'] * 1e3:.2f} [{e['ci95'][0] * 1e3:.2f}, {e['ci95'][1] * 1e3:.2f}]"
+        lines += [table(["controller", f"kf pos (mm), mean of {n} seeds [95 %]", "kf ori (mrad) [95 %]", "falls"],
+                        [[NAMES.get(k, k), ci(e["position"]), ci(e["orientation"]), e["falls"]] for k, e in st.items()]), ""]
+    lines += ["Per case (kf" + (", seed 1" if seeds else "") + "):", "", table(["case", "payload (kg)"] + list(means),
               [[c["name"], c["payload_kg"]] + [
                   ("FELL " if m["evaluation"]["controllers"][n]["kf"][i]["fell"] else "") +
                   f"{m['evaluation']['controllers'][n]['kf'][i]['rmse_position_m'] * 1e3:.2f} / "

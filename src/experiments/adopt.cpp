@@ -155,6 +155,8 @@ void init_map(Context& ctx) {
 void check_options(const AdoptOptions& o) {
   if (o.jobs < 1 || o.jobs > 256)
     throw InputError("", "--jobs", "expected a number of jobs in [1, 256], got " + std::to_string(o.jobs));
+  if (o.seeds < 1 || o.seeds > 20)
+    throw InputError("", "--seeds", "expected a number of seeds in [1, 20], got " + std::to_string(o.seeds));
   if (o.budget < 1 || o.budget > 1000)
     throw InputError("", "--budget", "expected a number of evaluations in [1, 1000], got " + std::to_string(o.budget));
   const auto& st = adopt_stages();

@@ -17,7 +17,9 @@
 //   6 tune       DIR/tune.json          every controller, the same budget, on the robot-scaled
 //                                       tuning cases (docs/tuning.md's protocol) → map `tuned_gains`
 //   7 evaluate   DIR/evaluation.json    every controller on the 13 evaluation cases (disjoint from
-//                                       the tuning cases), the default estimator kf and the truth
+//                                       the tuning cases), the default estimator kf and the truth;
+//                                       with --seeds N, seeds 2…N with kf too (their PINNs trained
+//                                       in stage 5 as <stem>.pinn-seedK.h5) and the intervals
 //   8 report     DIR/metrics.json, report.md, report.html, figures/, video/
 //
 // The robot's map `<stem>.robot.yaml` beside the MJCF is where the results go: the first stage
@@ -42,6 +44,8 @@ struct AdoptOptions {
   int jobs = 1;                      // runs (and datagen threads) at a time, in [1, 256]
   int budget = 12;                   // tuning evaluations (each: every tuning case) per controller, ≥ 1
   bool quick = false;                // a small dataset and training, budget 3 unless given, trots of 6 s
+  int seeds = 1;                     // evaluation seeds, in [1, 20]: seed K ≥ 2 trains the chosen PINN recipe with
+                                     // training seed K and evaluates every controller with kf and scenario seed K
   Shard shard;                       // tune and evaluate the controllers i, i + n, … only (docs/adopt.md)
   std::string stop_after;            // "": every stage; else the last stage to run (survey … evaluate)
   std::string pinnpc;                // the binary the runs execute (this one)

@@ -124,14 +124,15 @@ std::string scenario_yaml(const Variant& variant, const TrotCase& c, const CaseR
     << "robot: '" << run.robot << "'\n"
     << "controller: " << controller << "\n"
     << "duration: " << num(variant.trot_start_s + run.trot_s) << "\n"
-    << "seed: 1\n"
+    << "seed: " << run.seed << "\n"
     << "payload: {mass: " << num(mass) << ", com_offset: [" << num(c.offset_B_m.x()) << ", " << num(c.offset_B_m.y())
     << ", 0.0]}\n"
     << "identification: {enabled: true, max_time: 3.0}\n"
     << "reference: {speed: " << num(c.speed_mps) << ", pitch: -0.05, yaw: " << num(c.yaw_rad)
     << ", ramp_time: " << num(run.ramp_time_s) << "}\n"
     << "gait: {type: trot, period: 0.4, duty: 0.5}\n"
-    << "estimator: " << run.estimator << "\n";
+    << "estimator: " << run.estimator << "\n"
+    << "noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}\n";
   // pushes that end in the trot's last half second or after it are dropped (a shortened trot)
   std::vector<CasePush> pushes;
   for (const CasePush& p : c.pushes)

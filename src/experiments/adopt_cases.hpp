@@ -64,13 +64,15 @@ struct CaseRun {
   std::string model;                          // PINN, absolute, for variants with uses_pinn ("" : the map's)
   std::map<std::string, double> gains;        // multipliers (a scenario's `gains:`), only those ≠ 1
   std::string estimator = "kf";               // kf | ground_truth
+  int seed = 1;                               // the scenario's seed (sensor noise, identification), ≥ 1
   double trot_s = 10.0;                       // s of trot after trot_start_s (pushes ending later than 0.5 s before its end are dropped)
   double ramp_time_s = 0.5;                   // s, the speed's ramp
   double payload_override_kg = -1.0;          // ≥ 0: this payload instead of the case's
 };
 
-// The scenario of `variant` on `c` (docs/scenarios.md keys; seed 1, identification max 3 s,
-// pitch −0.05 rad, the robot's standing height, trot 0.4 s / 0.5).
+// The scenario of `variant` on `c` (docs/scenarios.md keys; `run.seed`, identification max 3 s,
+// pitch −0.05 rad, the robot's standing height, trot 0.4 s / 0.5, the sensor noise of Kirin's
+// campaigns — docs/ident.md's "noise on" values, configs/reproduce/paper.yaml).
 std::string scenario_yaml(const Variant& variant, const TrotCase& c, const CaseRun& run);
 
 // The point's folder name: "defaults" or "kd4_kp0.5" (sorted, 4 significant digits).

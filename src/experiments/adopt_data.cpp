@@ -226,9 +226,54 @@ void stage_data(Context& ctx) {
           digits(check["max_abs_error_kg"].get<double>(), 3) + " kg");
 }
 
+namespace {
+
+// --seeds N: the chosen recipe trained again with training seeds 2…N (its config with `--seed K`),
+// installed beside seed 1's as <stem>.pinn-seedK.h5 (seed_model_file). A seed whose installed file
+// exists is kept. Each training runs on one thread, --jobs of them side by side.
+void train_seeds(Context& ctx) {
+  if (ctx.options.seeds < 2) return;
+  const fs::path dir = ctx.out / "data";
+  const json trained = read_json_file(ctx.out / "train.json");
+  const fs::path chosen = trained["model"].get<std::string>();
+  const fs::path config = fs::path(chosen).replace_extension(".yaml");
+  const std::string installed = trained["installed"].get<std::string>();
+  std::vector<int> todo;
+  for (int k = 2; k <= ctx.options.seeds; ++k)
+    if (!fs::exists(seed_model_file(installed, k))) todo.push_back(k);
+  if (todo.empty()) return;
+  ctx.say("train: seeds " + std::to_string(todo.front()) + "-" + std::to_string(todo.back()) + " of the chosen recipe (" +
+          chosen.filename().string() + ")");
+  const auto train = [&](int k) {
+    const fs::path model = seed_model_file(chosen.string(), k);
+    const fs::path log = dir / (model.stem().string() + ".train.log");
+    run_child("train (seed " + std::to_string(k) + ")",
+              {ctx.options.pinnpc, "train", "--config", config.string(), "--data", (dir / "dataset.h5").string(), "--out",
+               model.string(), "--seed", std::to_string(k)},
+              model, log);
+    write_atomic_with(seed_model_file(installed, k), [&](const fs::path& tmp) {
+      fs::copy_file(model, tmp, fs::copy_options::overwrite_existing);
+    });
+  };
+  std::vector<std::future<void>> running;
+  for (int k : todo) {
+    if (static_cast<int>(running.size()) >= std::max(1, ctx.options.jobs)) {
+      running.front().get();
+      running.erase(running.begin());
+    }
+    running.push_back(std::async(std::launch::async, train, k));
+  }
+  for (auto& f : running) f.get();
+}
+
+}  // namespace
+
 void stage_train(Context& ctx) {
   const fs::path dir = ctx.out / "data", result = ctx.out / "train.json";
-  if (fs::exists(result)) return;
+  if (fs::exists(result)) {
+    train_seeds(ctx);
+    return;
+  }
   ctx.stage(5, "train the PINN candidates (" + std::string(ctx.options.quick ? "60" : "400") +
                    " epochs each), choose one on the tuning cases");
   json candidates = json::array();
@@ -282,6 +327,7 @@ void stage_train(Context& ctx) {
     said += std::string(k ? ", " : "") + kCandidates[k].name + " " + digits(costs[k], 4);
   ctx.say("train: tuning cost " + said + "; installed " + std::string(kCandidates[best].name) + " as " +
           installed.string());
+  train_seeds(ctx);
 }
 
 }  // namespace pinnpc::experiments::adoption

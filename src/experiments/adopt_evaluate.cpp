@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "experiments/adopt_stages.hpp"
 #include "experiments/campaign_runs.hpp"
+#include "experiments/campaign_statistics.hpp"
 #include "sim/robot_map.hpp"
 
 namespace pinnpc::experiments::adoption {
@@ -151,59 +152,132 @@ void stage_tune(Context& ctx) {
   write_json_file(result, all);
 }
 
+namespace {
+
+// A run's row of DIR/eval/VARIANT.json.
+json eval_row(const TrotCase& c, const fs::path& run) {
+  const json m = read_json_file(run / "metrics.json");
+  json row = {{"case", c.name}, {"payload_kg", c.mass_kg}, {"fell", m.value("fell", true)},
+              {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
+  for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "motor_saturation", "mpc_ms",
+                        "realtime_factor"})
+    if (m.contains(k)) row[k] = m[k];
+  return row;
+}
+
+// The run folder's name under DIR/eval/runs/ of a case: seed 1 "EST/VARIANT/CASE" (the layout
+// without seeds), seed K "seedK/kf/VARIANT/CASE".
+std::string eval_name(int seed, const std::string& est, const Variant& v, const TrotCase& c) {
+  return seed_prefix(seed) + est + "/" + v.name + "/" + c.name;
+}
+
+// The variant's evaluation file holds every seed asked for.
+bool has_seeds(const fs::path& file, int seeds) {
+  if (!fs::exists(file)) return false;
+  const json j = read_json_file(file);
+  return seeds < 2 || (j.contains("seeds") && static_cast<int>(j["seeds"].size()) >= seeds - 1);
+}
+
+// The seeds' statistics (campaign_statistics.hpp) of the kf runs: seed 1 and seeds 2…N.
+json seeds_block(const json& all, const std::vector<TrotCase>& cases, int seeds) {
+  SeedTables t;
+  t.method = pinn_variant().name;
+  std::vector<std::string> names;
+  for (const TrotCase& c : cases) names.push_back(c.name);
+  for (const Variant& v : variants()) {
+    t.labels.push_back(v.name);
+    const json& per = all[v.name];
+    auto& pos = t.position[v.name];
+    auto& ori = t.orientation[v.name];
+    int falls = 0;
+    for (int k = 1; k <= seeds; ++k) {
+      const json& rows = k == 1 ? per["kf"] : per["seeds"][std::to_string(k)];
+      std::vector<double> p, o;
+      for (const json& r : rows) {
+        p.push_back(r["rmse_position_m"].is_number() ? r["rmse_position_m"].get<double>() : NAN);
+        o.push_back(r["rmse_orientation_rad"].is_number() ? r["rmse_orientation_rad"].get<double>() : NAN);
+        falls += r["fell"].get<bool>() ? 1 : 0;
+      }
+      pos.push_back(p);
+      ori.push_back(o);
+    }
+    t.falls[v.name] = falls;
+  }
+  return {{"count", seeds}, {"estimator", "kf"}, {"method", t.method}, {"intervals", seed_intervals_text()},
+          {"set", seed_set_statistics(t, names)}};
+}
+
+}  // namespace
+
 void stage_evaluate(Context& ctx) {
   const fs::path result = ctx.out / "evaluation.json";
-  if (fs::exists(result)) return;
+  const int seeds = ctx.options.seeds;
+  if (fs::exists(result) && (seeds < 2 || read_json_file(result).value("seeds", json::object()).value("count", 1) >= seeds))
+    return;
   const std::vector<TrotCase> cases = evaluation_cases(ctx.case_scale());
   // --quick: the default estimator only (the kf / truth ratio is the full run's)
   const std::vector<std::string> estimators =
       ctx.options.quick ? std::vector<std::string>{"kf"} : std::vector<std::string>{"kf", "ground_truth"};
   ctx.stage(7, std::to_string(ctx.my_variants().size()) + " controllers x " + std::to_string(cases.size()) +
-                   " evaluation cases x " + std::to_string(estimators.size()) + " estimators");
+                   " evaluation cases x " + std::to_string(estimators.size()) + " estimators" +
+                   (seeds > 1 ? ", and seeds 2-" + std::to_string(seeds) + " with kf" : ""));
+  const std::string seed1_model = read_json_file(ctx.out / "train.json")["installed"].get<std::string>();
   std::vector<CampaignJob> jobs;
-  for (const std::string& est : estimators)
-    for (const Variant* v : ctx.my_variants())
-      for (const TrotCase& c : cases) {
-        CaseRun run;
-        run.robot = ctx.mjcf;
-        run.estimator = est;
-        run.trot_s = ctx.trot_s(kEvaluationTrotS);
-        CampaignJob j = sim_job(est + "/" + v->name + "/" + c.name, scenario_yaml(*v, c, run));
-        // the report's video: opi-pinnpc with the default estimator on the fourth case
-        j.video = ctx.options.video && est == "kf" && v->name == "opi-pinnpc" && c.name == cases[3].name;
-        jobs.push_back(std::move(j));
-      }
+  for (int k = 1; k <= seeds; ++k)
+    for (const std::string& est : estimators) {
+      if (k > 1 && est != "kf") continue;
+      for (const Variant* v : ctx.my_variants())
+        for (const TrotCase& c : cases) {
+          CaseRun run;
+          run.robot = ctx.mjcf;
+          run.estimator = est;
+          run.seed = k;
+          if (k > 1) run.model = seed_model_file(seed1_model, k);
+          run.trot_s = ctx.trot_s(kEvaluationTrotS);
+          CampaignJob j = sim_job(eval_name(k, est, *v, c), scenario_yaml(*v, c, run));
+          // the report's video: opi-pinnpc with the default estimator on the fourth case
+          j.video = ctx.options.video && k == 1 && est == "kf" && v->name == "opi-pinnpc" && c.name == cases[3].name;
+          jobs.push_back(std::move(j));
+        }
+    }
+  for (int k = 2; k <= seeds; ++k)
+    if (!fs::exists(seed_model_file(seed1_model, k)))
+      throw std::runtime_error("adopt: evaluate: the PINN of seed " + std::to_string(k) + " is missing (" +
+                               seed_model_file(seed1_model, k) + "; the train stage makes it)");
   run_batch(ctx, ctx.out / "eval", jobs, "evaluate");
+  const fs::path runs = ctx.out / "eval" / "runs";
   for (const Variant* v : ctx.my_variants()) {
     json per = json::object();
     for (const std::string& est : estimators) {
       json rows = json::array();
-      for (const TrotCase& c : cases) {
-        const fs::path run = ctx.out / "eval" / "runs" / est / v->name / c.name;
-        const json m = read_json_file(run / "metrics.json");
-        json row = {{"case", c.name}, {"payload_kg", c.mass_kg}, {"fell", m.value("fell", true)},
-                    {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
-        for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "motor_saturation", "mpc_ms",
-                              "realtime_factor"})
-          if (m.contains(k)) row[k] = m[k];
-        rows.push_back(row);
-      }
+      for (const TrotCase& c : cases) rows.push_back(eval_row(c, runs / eval_name(1, est, *v, c)));
       per[est] = rows;
+    }
+    if (seeds > 1) {
+      per["seeds"] = json::object();  // seed K's kf rows, K = 2…N
+      for (int k = 2; k <= seeds; ++k) {
+        json rows = json::array();
+        for (const TrotCase& c : cases) rows.push_back(eval_row(c, runs / eval_name(k, "kf", *v, c)));
+        per["seeds"][std::to_string(k)] = rows;
+      }
     }
     write_json_file(ctx.out / "eval" / (v->name + ".json"), per);
   }
-  if (!all_present(ctx, "eval")) {
-    ctx.say("evaluate: this shard's controllers are done; the report waits for the other shards");
-    ctx.waiting = true;
-    return;
-  }
+  for (const Variant& v : variants())
+    if (!has_seeds(ctx.out / "eval" / (v.name + ".json"), seeds)) {
+      ctx.say("evaluate: this shard's controllers are done; the report waits for the other shards");
+      ctx.waiting = true;
+      return;
+    }
   json all = json::object();
   for (const Variant& v : variants()) all[v.name] = read_json_file(ctx.out / "eval" / (v.name + ".json"));
   json cj = json::array();
   for (const TrotCase& c : cases)
     cj.push_back({{"name", c.name}, {"payload_kg", c.mass_kg}, {"offset_m", {c.offset_B_m.x(), c.offset_B_m.y()}},
                   {"speed_mps", c.speed_mps}, {"yaw_rad", c.yaw_rad}, {"pushes", c.pushes.size()}});
-  write_json_file(result, {{"cases", cj}, {"controllers", all}});
+  json e = {{"cases", cj}, {"controllers", all}};
+  if (seeds > 1) e["seeds"] = seeds_block(all, cases, seeds);
+  write_json_file(result, e);
 }
 
 }  // namespace pinnpc::experiments::adoption

@@ -37,7 +37,8 @@ double ratio(const json& a, const json& b, const char* key) { return a[key].get<
 json summary(const json& evaluation) {
   json s = json::object();
   for (const auto& [name, per] : evaluation["controllers"].items())
-    for (const auto& [est, rows] : per.items()) s[name][est] = means(rows);
+    for (const auto& [est, rows] : per.items())
+      if (est != "seeds") s[name][est] = means(rows);
   json checks = json::object();
   int falls = 0;
   for (const auto& [name, per] : s.items()) falls += per["kf"]["falls"].get<int>();
@@ -57,10 +58,33 @@ json summary(const json& evaluation) {
   for (const char* base : {"opi-cmpc", "opi-srb"})
     for (const char* key : {"rmse_position_m", "rmse_orientation_rad"})
       checks[std::string("opi-pinnpc_over_") + base][key] = ratio(pinn, s[base]["kf"], key);
-  bool pass = falls == 0 && with_truth && worst <= 1.3;
-  for (const char* base : {"opi-cmpc", "opi-srb"})
-    for (const char* key : {"rmse_position_m", "rmse_orientation_rad"})
-      pass = pass && checks[std::string("opi-pinnpc_over_") + base][key].get<double>() <= 0.9;
+  bool pass = with_truth && worst <= 1.3;
+  if (!evaluation.contains("seeds")) {
+    pass = pass && falls == 0;
+    for (const char* base : {"opi-cmpc", "opi-srb"})
+      for (const char* key : {"rmse_position_m", "rmse_orientation_rad"})
+        pass = pass && checks[std::string("opi-pinnpc_over_") + base][key].get<double>() <= 0.9;
+  } else {
+    // --seeds N: the falls of every seed's kf runs; the ratios are the ratios of the means over the
+    // seeds (seed 1's alone stay above), each with its bootstrap interval and which one leads;
+    // `targets_met_at_95`: every ratio's interval below 0.9 as well
+    const json& set = evaluation["seeds"]["set"];
+    int all_falls = 0;
+    for (const auto& [name, c] : set["controllers"].items()) all_falls += c["falls"].get<int>();
+    json over = json::object();
+    bool sure = true;
+    for (const char* base : {"opi-cmpc", "opi-srb"})
+      for (const char* q : {"position", "orientation"}) {
+        const json& p = set["method_vs"][base][q];
+        over[std::string("opi-pinnpc_over_") + base][q] = {
+            {"ratio", p["ratio"]}, {"ratio_ci95", p["ratio_bootstrap_ci95"]}, {"lead", p["lead"]}};
+        pass = pass && p["ratio"].is_number() && p["ratio"].get<double>() <= 0.9;
+        sure = sure && p["ratio_bootstrap_ci95"].is_array() && p["ratio_bootstrap_ci95"][1].get<double>() <= 0.9;
+      }
+    pass = pass && all_falls == 0;
+    checks["seeds"] = {{"count", evaluation["seeds"]["count"]}, {"falls_kf", all_falls}, {"ratios", over}};
+    checks["targets_met_at_95"] = pass && sure;
+  }
   checks["all_targets_met"] = pass;
   return {{"means", s}, {"checks", checks}};
 }

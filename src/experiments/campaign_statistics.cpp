@@ -103,13 +103,11 @@ json interval_json(const std::optional<Interval>& i) {
 }
 
 // values[label][seed − 1][case index] of `key` over `cases`; NaN where a value is null.
-using SeedTable = std::map<std::string, std::vector<std::vector<double>>>;
-
-SeedTable seed_table(const Campaign& c, const std::vector<json>& runs, int seeds, const std::vector<std::string>& cases,
+SeedValues seed_table(const Campaign& c, const std::vector<json>& runs, int seeds, const std::vector<std::string>& cases,
                      const char* key) {
   std::map<std::string, std::size_t> case_index;
   for (std::size_t i = 0; i < cases.size(); ++i) case_index[cases[i]] = i;
-  SeedTable t;
+  SeedValues t;
   for (const auto& k : c.controllers)
     t[k.label].assign(static_cast<std::size_t>(seeds), std::vector<double>(cases.size(), NAN));
   std::map<std::string, int> seen;
@@ -178,25 +176,43 @@ int falls_of(const std::vector<json>& runs, const std::string& label, const std:
   return n;
 }
 
-// One set's block: controllers' means and intervals, the method's paired comparisons.
+// One set's block of a campaign: its runs' tables, then seed_set_statistics.
 json set_json(const Campaign& c, const std::vector<json>& runs, int seeds, const std::vector<std::string>& cases) {
-  json controllers, paired;
-  for (int q = 0; q < 2; ++q) {
-    const SeedTable t = seed_table(c, runs, seeds, cases, kKeys[q]);
-    for (const auto& k : c.controllers) {
-      const std::vector<double> means = seed_means(t.at(k.label));
-      json e = interval_json(t_interval(means));
-      if (e.is_null()) e = {{"mean", std::isfinite(means[0]) ? json(means[0]) : json(nullptr)}, {"ci95", nullptr}};
-      e["per_seed"] = per_seed_json(means);
-      controllers[k.label][kNames[q]] = e;
-      if (k.label != c.method) paired[k.label][kNames[q]] = paired_json(t.at(c.method), t.at(k.label));
-    }
-  }
-  for (const auto& k : c.controllers) controllers[k.label]["falls"] = falls_of(runs, k.label, cases);
-  return {{"cases", cases}, {"controllers", controllers}, {"method_vs", paired}};
+  SeedTables t;
+  t.method = c.method;
+  for (const auto& k : c.controllers) t.labels.push_back(k.label);
+  t.position = seed_table(c, runs, seeds, cases, kKeys[0]);
+  t.orientation = seed_table(c, runs, seeds, cases, kKeys[1]);
+  for (const auto& k : c.controllers) t.falls[k.label] = falls_of(runs, k.label, cases);
+  return seed_set_statistics(t, cases);
 }
 
 }  // namespace
+
+std::string seed_intervals_text() {
+  return "mean: Student t over the seeds' means (95 %); method − other: percentile bootstrap over seeds (10000 "
+         "resamples, mt19937_64(1)) and Student t on the seeds' mean differences; a lead holds when both exclude 0";
+}
+
+json seed_set_statistics(const SeedTables& t, const std::vector<std::string>& cases) {
+  json controllers, paired;
+  for (int q = 0; q < 2; ++q) {
+    const SeedValues& v = q == 0 ? t.position : t.orientation;
+    for (const std::string& label : t.labels) {
+      const std::vector<double> means = seed_means(v.at(label));
+      json e = interval_json(t_interval(means));
+      if (e.is_null()) e = {{"mean", std::isfinite(means[0]) ? json(means[0]) : json(nullptr)}, {"ci95", nullptr}};
+      e["per_seed"] = per_seed_json(means);
+      controllers[label][kNames[q]] = e;
+      if (label != t.method) paired[label][kNames[q]] = paired_json(v.at(t.method), v.at(label));
+    }
+  }
+  for (const std::string& label : t.labels) {
+    const auto f = t.falls.find(label);
+    controllers[label]["falls"] = f == t.falls.end() ? 0 : f->second;
+  }
+  return {{"cases", cases}, {"controllers", controllers}, {"method_vs", paired}};
+}
 
 json seed_statistics(const Campaign& c, const std::vector<json>& runs, int seeds) {
   json sets = {{"paper", set_json(c, runs, seeds, c.paper_set)}, {"trot_table", set_json(c, runs, seeds, c.table_set)}};
@@ -204,9 +220,7 @@ json seed_statistics(const Campaign& c, const std::vector<json>& runs, int seeds
   for (const auto& cs : c.cases) by_case[cs.name] = set_json(c, runs, seeds, {cs.name});
   return {{"count", seeds},
           {"method", c.method},
-          {"intervals",
-           "mean: Student t over the seeds' means (95 %); method − other: percentile bootstrap over seeds (10000 "
-           "resamples, mt19937_64(1)) and Student t on the seeds' mean differences; a lead holds when both exclude 0"},
+          {"intervals", seed_intervals_text()},
           {"sets", sets},
           {"by_case", by_case}};
 }

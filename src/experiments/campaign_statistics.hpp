@@ -8,7 +8,9 @@
 // controller. The cases are a fixed design, not a sample: an interval says how much another set of
 // seeds would move the figure on these cases, not how it carries to other cases.
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -48,6 +50,25 @@ double mean_difference(const std::vector<std::vector<double>>& a, const std::vec
                        const std::vector<int>& seeds);
 double ratio_of_means(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b,
                       const std::vector<int>& seeds);
+
+// One set of cases over seeds, wherever its figures came from (a campaign's runs, an adoption's
+// evaluation): per controller label, values[label][seed − 1][case index] (NaN where a run gave
+// none), every label × seed × case present.
+using SeedValues = std::map<std::string, std::vector<std::vector<double>>>;
+struct SeedTables {
+  std::vector<std::string> labels;     // report order
+  std::string method;                  // compared with every other label (method − other)
+  SeedValues position;                 // m, position RMSE
+  SeedValues orientation;              // rad, orientation RMSE
+  std::map<std::string, int> falls;    // runs that fell, over every seed (absent: 0)
+};
+
+// The set's block: {cases, controllers: {LABEL: {position, orientation: {mean, ci95, per_seed},
+// falls}}, method_vs: {LABEL: {position, orientation: the paired comparison}}} — the intervals
+// and the lead as described below.
+nlohmann::json seed_set_statistics(const SeedTables& tables, const std::vector<std::string>& cases);
+// The one-line description of those intervals that a `seeds` block carries as `intervals`.
+std::string seed_intervals_text();
 
 // The `seeds` block of DIR/metrics.json from every sim run's entry (each with its `seed`; every
 // controller × case × seed present): per set (paper, trot_table) and per case, each controller's

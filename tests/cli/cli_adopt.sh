@@ -27,7 +27,8 @@ expect2 no-out "$PINNPC" adopt --robot models/revolute/revolute.xml
 expect2 bad-stage "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$work/o2" --stop-after nothing
 expect2 bad-jobs "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$work/o3" --jobs 0
 expect2 bad-shard "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$work/o4" --shard 2/2
-for d in o1 o2 o3 o4; do [ -e "$work/$d" ] && fail "$d was written"; done
+expect2 bad-seeds "$PINNPC" adopt --robot models/revolute/revolute.xml --out "$work/o5" --seeds 0
+for d in o1 o2 o3 o4 o5; do [ -e "$work/$d" ] && fail "$d was written"; done
 
 # the robot folder copied as a user would (the map names ../pinn/revolute.h5, which is not there:
 # a sim refuses such a map, adopt replaces its PINN), so that the shipped one is not touched
@@ -100,5 +101,46 @@ if "$PINNPC" sim --scenario "$work/s.yaml" --out "$work/s" > /dev/null 2> "$work
 else
   fail "sim with the adopted robot:"; cat "$work/s.log"
 fi
+
+# --seeds 2 on the finished folder: seed 1's runs kept, the chosen recipe trained with seed 2 and
+# installed beside seed 1's PINN, every controller evaluated with kf and scenario seed 2, the
+# intervals in evaluation.json and the checks
+seed1_run=$(ls -d "$work"/adopt/eval/runs/kf/opi-pinnpc/* | head -1)
+before=$(stat -c %Y "$seed1_run/metrics.json")
+if ! "$PINNPC" adopt --robot "$work/robot/r.xml" --out "$work/adopt" --quick --jobs 2 --no-video --no-progress \
+    --seeds 2 2> "$work/seeds.log"; then
+  fail "adopt --seeds 2:"; tail -5 "$work/seeds.log"
+fi
+[ "$(stat -c %Y "$seed1_run/metrics.json")" = "$before" ] || fail "--seeds 2 redid a run of seed 1"
+[ -s "$work/robot/r.pinn-seed2.h5" ] || fail "no PINN of seed 2 beside the map's"
+cmp -s "$work/robot/r.pinn.h5" "$work/robot/r.pinn-seed2.h5" && fail "seed 2's PINN is seed 1's"
+/usr/bin/python3 - "$work/adopt" <<'PY' || fail "the seeds' figures"
+import json, os, sys
+d = sys.argv[1]
+e = json.load(open(os.path.join(d, "evaluation.json")))
+s = e["seeds"]
+assert s["count"] == 2 and s["method"] == "opi-pinnpc", (s["count"], s["method"])
+cs = s["set"]["controllers"]
+assert len(cs) == 6, sorted(cs)
+for name, c in cs.items():
+    seed2 = e["controllers"][name]["seeds"]["2"]
+    assert len(seed2) == 13 and os.path.exists(os.path.join(d, "eval", "runs", "seed2", "kf", name, seed2[0]["case"], "metrics.json"))
+    # the mean over seeds is the mean of the two seeds' case means
+    m1 = sum(r["rmse_position_m"] for r in e["controllers"][name]["kf"]) / 13
+    m2 = sum(r["rmse_position_m"] for r in seed2) / 13
+    assert abs(c["position"]["mean"] - (m1 + m2) / 2) < 1e-12 * max(1.0, m1), (name, c["position"], m1, m2)
+    lo, hi = c["position"]["ci95"]
+    assert lo <= c["position"]["mean"] <= hi
+# opi-pinnpc's seeds differ (another PINN); the noise's seed differs for every controller
+p = e["controllers"]["opi-pinnpc"]
+assert [r["rmse_position_m"] for r in p["kf"]] != [r["rmse_position_m"] for r in p["seeds"]["2"]]
+a = e["controllers"]["acql"]
+assert [r["rmse_position_m"] for r in a["kf"]] != [r["rmse_position_m"] for r in a["seeds"]["2"]]
+m = json.load(open(os.path.join(d, "metrics.json")))
+r = m["summary"]["checks"]["seeds"]["ratios"]["opi-pinnpc_over_opi-srb"]["position"]
+assert r["lead"] in ("method", "other", "none") and r["ratio"] > 0
+print(f"ok   --seeds 2: opi-pinnpc / opi-srb position {r['ratio']:.3f} {r['ratio_ci95']} lead {r['lead']}")
+PY
+grep -q "Over 2 seeds" "$work/adopt/report.md" || fail "the report has no seeds' table"
 echo "failures: $fails"
 [ "$fails" -eq 0 ]
