@@ -16,6 +16,15 @@ struct ControllerTelemetry {
   std::array<bool, kNumLegs> stance{};  // planned stance per leg
   bool tracking = false;            // true during the tracked (trotting) phase
   double mpc_ms = -1.0;             // wall time of the MPC update done this tick, ms; <0 if none
+  // Online adaptation of the MPC's model (opi-pinnpc's `adaptation: rls`): the wall time of its
+  // update this tick (ms, within mpc_ms; < 0 if none), the residual acceleration in use
+  // [d_v m/s², d_ω rad/s²] world, and the monitor's resets so far.
+  double adaptation_ms = -1.0;
+  Vec6 accel_residual = Vec6::Zero();
+  int adaptation_resets = 0;
+  // its monitor: the exponentially weighted RMS of the model's one-step residual acceleration,
+  // and of the residual left after the adaptation's correction (OnlineResidual's mean squares)
+  double adaptation_model_rms = 0.0, adaptation_adapted_rms = 0.0;
   // Payload estimate ω̂ = [m̂_p, p̂] and derived CoM offset estimate (torso frame).
   double mass_est_kg = 0.0;
   Vec3 p_est = Vec3::Zero();

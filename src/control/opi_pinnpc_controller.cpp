@@ -50,6 +50,7 @@ void OpiPinnpcSettings::validate() const {
   reference.validate();
   pid.validate(kSource);
   qp.validate();
+  if (adaptation == Adaptation::rls) residual.validate();
 }
 
 OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
@@ -61,6 +62,7 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
   settings_.validate();
   if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
+  if (settings_.adaptation == Adaptation::rls) residual_.emplace(settings_.residual);
 }
 
 void OpiPinnpcController::reset(const RobotMeasurement& m) {
@@ -74,6 +76,8 @@ void OpiPinnpcController::reset(const RobotMeasurement& m) {
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
   start_common(m, u_opt_);  // stand_time of standing under the NMPC first
   ticks_to_mpc_ = 0;
+  if (residual_) residual_->reset();
+  have_before_ = false;
 }
 
 void OpiPinnpcController::begin_trot(const RobotMeasurement& m) noexcept {
@@ -81,11 +85,57 @@ void OpiPinnpcController::begin_trot(const RobotMeasurement& m) noexcept {
   start_trot(m);
 }
 
-void OpiPinnpcController::payload_changed_in_trot() noexcept { legs_.set_payload(phase_.mass_kg(), phase_.com_B()); }
+void OpiPinnpcController::payload_changed_in_trot() noexcept {
+  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+  if (residual_) residual_->reset();  // what it learned was about another payload
+  have_before_ = false;
+}
+
+void OpiPinnpcController::adapt_before_fill(const State& x, double t) noexcept {
+  // The shortest interval an update uses: at a contact switch right after an update the
+  // velocity difference over a few ms is mostly the estimate's noise.
+  constexpr double kMinInterval = 0.005;  // s
+  const double interval = t - t_before_;
+  if (!have_before_ || F_count_ == 0 || interval < kMinInterval || interval > 2.0 * settings_.mpc.dt) return;
+  // The model's prediction from the last update's state with the mean of the forces applied
+  // since, over the interval (the previous update's data: its contacts, payload and stance).
+  const Input u = F_sum_ / static_cast<double>(F_count_);
+  predictor_->linearize(mpc_->data(), 0, interval, before_.x, u, measured_);
+  State x_pred = measured_.c;
+  x_pred.noalias() += measured_.A * before_.x;
+  x_pred.noalias() += measured_.B * u;
+  residual_->update(before_, d_applied_, x, x_pred, interval);
+}
+
+void OpiPinnpcController::adapt_after_fill(const State& x, double t) noexcept {
+  mpc::HorizonData& d = mpc_->data();
+  before_.x = x;
+  before_.F_W = F_;
+  for (int l = 0; l < kNumLegs; ++l) before_.stance[l] = d.stance[0][l];
+  before_.weight_N = (robot_.mass_total + phase_.mass_kg()) * 9.81;
+  d_applied_ = residual_->residual(before_);
+  // Along the horizon: each step's residual at the MPC's linearization point of that step (its
+  // last solution, as Mpc::solve takes it) and the step's planned stance.
+  const int N = mpc_->horizon();
+  d.accel_residual[0] = d_applied_;
+  mpc::ResidualInput step = before_;
+  for (int k = 1; k < N; ++k) {
+    step.x = mpc_->has_solution() ? mpc_->state(k) : d.x_ref[k];
+    step.F_W = mpc_->has_solution() ? mpc_->input(k) : u_opt_;
+    for (int l = 0; l < kNumLegs; ++l) step.stance[l] = d.stance[k][l];
+    d.accel_residual[k] = residual_->residual(step);
+  }
+  d.accel_residual_steps = N;
+  t_before_ = t;
+  have_before_ = true;
+  F_sum_.setZero();
+  F_count_ = 0;
+}
 
 void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   mpc::HorizonData& d = mpc_->data();
+  if (residual_) adapt_before_fill(x, t);
   fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
   legs_.effort_limits(m, d.efforts);
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
@@ -94,6 +144,11 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   // The rigid-body predictor's payload body (composite: a box of the robot's payload_box; the
   // PINN predictor ignores it, its model file says how it treats the payload).
   d.payload_body = payload_body(settings_.payload.payload_model, robot_.payload_box, phase_.mass_kg(), phase_.com_B());
+  if (residual_) {
+    const auto ta = std::chrono::steady_clock::now();
+    adapt_after_fill(x, t);
+    telemetry_.adaptation_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ta).count();
+  }
   // SQP iterations: each solve re-linearizes about the previous one's trajectory (the first
   // about the last update's: the real-time iteration), all from the same x and u_prev.
   mpc::MpcStatus st = mpc_->solve(x, u_opt_);
@@ -116,6 +171,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   const bool switched = legs_.plan(m, x, x_ref);
 
   telemetry_.mpc_ms = -1.0;
+  telemetry_.adaptation_ms = -1.0;
   if (ticks_to_mpc_ <= 0 || switched) {
     update_mpc(m, x, m.t);
     ticks_to_mpc_ = settings_.mpc_decimation;
@@ -163,6 +219,10 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     F = qp_.forces();
   }
   legs_.apply(m, F, tau);
+  if (residual_) {
+    F_sum_ += F;
+    ++F_count_;
+  }
 
   telemetry_.x = x;
   telemetry_.x_ref = x_ref;
@@ -177,6 +237,12 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   telemetry_.effort_bound_share = rows ? 1.0 - (nmpc ? settings_.mpc.effort_margin : qp_.settings().effort_margin) : 1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = mpc_->data().payload.tail<3>();
+  if (residual_) {
+    telemetry_.accel_residual = d_applied_;
+    telemetry_.adaptation_resets = residual_->resets();
+    telemetry_.adaptation_model_rms = std::sqrt(residual_->model_mean_square());
+    telemetry_.adaptation_adapted_rms = std::sqrt(residual_->adapted_mean_square());
+  }
 }
 
 }  // namespace pinnpc::control

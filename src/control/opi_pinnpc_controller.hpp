@@ -20,6 +20,7 @@
 //     [(m + m̂_p) a_pid; I_W α_pid] about the CoM, within the friction pyramid (the acql
 //     force QP); then the legs (LocomotionAssembly: stance τ = −J_Fᵀ F, swing PD).
 #include <memory>
+#include <optional>
 
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
@@ -32,6 +33,7 @@
 #include "locomotion/reference_trajectory.hpp"
 #include "locomotion/state_estimator.hpp"
 #include "mpc/mpc.hpp"
+#include "mpc/online_residual.hpp"
 
 namespace pinnpc::control {
 
@@ -48,6 +50,12 @@ PosePidSettings default_opi_pinnpc_pid_settings();
 //   nmpc_pid_qp   the force QP realizes u_opt's wrench plus the PID wrench (the paper's composite)
 enum class Composite { nmpc, nmpc_qp, nmpc_pid_qp };
 
+// Online adaptation of the NMPC's model while walking (mpc/online_residual.hpp; docs/pinn.md
+// "Online adaptation"): none (the offline model as trained), or rls — a residual acceleration
+// learned by recursive least squares from the model's one-step prediction error at every MPC
+// update, added to every step of the horizon.
+enum class Adaptation { none, rls };
+
 struct OpiPinnpcSettings {
   // What the controller knows of the payload and its OPI phase (control/identify_then_trot.hpp):
   // identified by default — the paper's method.
@@ -63,6 +71,8 @@ struct OpiPinnpcSettings {
   // PID feedback of the composite controller (acql's law; a zero gain switches a term off).
   PosePidSettings pid = default_opi_pinnpc_pid_settings();
   StanceForceQpSettings qp;          // the force QP of the composite forces
+  Adaptation adaptation = Adaptation::none;  // online adaptation of the model (above)
+  mpc::OnlineResidualSettings residual;      // its settings (rls)
   // Throws InputError("opi-pinnpc settings" or the sub-settings' source, field, …).
   void validate() const;
 };
@@ -86,6 +96,8 @@ class OpiPinnpcController final : public IdentifyingController {
   int mpc_updates() const { return mpc_updates_; }
   int mpc_failures() const { return mpc_failures_; }
   int qp_failures() const { return qp_failures_; }
+  // The online adaptation (null: none).
+  const mpc::OnlineResidual* online_residual() const { return residual_ ? &*residual_ : nullptr; }
 
  private:
   void start_trot(const RobotMeasurement& m) noexcept;
@@ -93,6 +105,10 @@ class OpiPinnpcController final : public IdentifyingController {
   void payload_changed_in_trot() noexcept override;
   void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
+  // rls: the model's prediction error over the interval since the last MPC update into the
+  // residual, then the residual of now into the horizon's data (after fill_horizon).
+  void adapt_before_fill(const State& x, double t) noexcept;
+  void adapt_after_fill(const State& x, double t) noexcept;
 
   OpiPinnpcSettings settings_;
   std::shared_ptr<const mpc::Predictor> predictor_;
@@ -101,6 +117,16 @@ class OpiPinnpcController final : public IdentifyingController {
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
   Input F_ = Input::Zero();      // N, world: the stance forces of this tick
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
+  // rls adaptation: the residual, the last MPC update's input and time, the residual it used, the
+  // forces applied since (their sum over F_count_ ticks), the affine model of the measurement.
+  std::optional<mpc::OnlineResidual> residual_;
+  mpc::ResidualInput before_;
+  Vec6 d_applied_ = Vec6::Zero();
+  Input F_sum_ = Input::Zero();
+  int F_count_ = 0;
+  double t_before_ = 0.0;
+  bool have_before_ = false;
+  mpc::AffineModel measured_;
 };
 
 }  // namespace pinnpc::control

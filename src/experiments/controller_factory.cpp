@@ -178,6 +178,8 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
               : control::OpiPinnpcSettings{};
     s.payload = payload_of(sc, k);
     s.sqp_iterations = sc.controller.sqp_iterations;
+    s.adaptation = sc.controller.adaptation == "rls" ? control::Adaptation::rls : control::Adaptation::none;
+    s.residual = sc.controller.residual;
     s.composite = sc.controller.composite == "nmpc"      ? control::Composite::nmpc
                   : sc.controller.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                                          : control::Composite::nmpc_pid_qp;

@@ -180,6 +180,36 @@ PayloadConfig parse_payload(const ConfigNode& n, double max_mass_kg) {
   return p;
 }
 
+// opi-pinnpc's `adaptation:` — a scalar (none | rls) or a mapping {type, and the
+// OnlineResidualSettings fields}; the settings are validated here so that the message names
+// the scenario's field.
+static void parse_adaptation(const ConfigNode& a, ControllerConfig& c) {
+  const bool map = a.is_map();
+  c.adaptation = map ? a.get_string("type") : a.as_string();
+  if (c.adaptation != "none" && c.adaptation != "rls")
+    a.fail(map ? "type" : "", "expected none or rls, got '" + c.adaptation + "'");
+  if (!map) return;
+  mpc::OnlineResidualSettings& r = c.residual;
+  r.features = a.get_int("features", r.features);
+  r.length_scale = a.get_double("length_scale", r.length_scale);
+  r.forgetting = a.get_double("forgetting", r.forgetting);
+  r.prior_variance = a.get_double("prior_variance", r.prior_variance);
+  r.trace_max = a.get_double("trace_max", r.trace_max);
+  r.innovation_clip = a.get_double("innovation_clip", r.innovation_clip);
+  r.max_linear = a.get_double("max_linear", r.max_linear);
+  r.max_angular = a.get_double("max_angular", r.max_angular);
+  r.warmup = a.get_int("warmup", r.warmup);
+  r.reset_ratio = a.get_double("reset_ratio", r.reset_ratio);
+  r.seed = static_cast<unsigned>(a.get_int("seed", static_cast<int>(r.seed)));
+  a.finish();
+  try {
+    r.validate();
+  } catch (const InputError& e) {  // "online residual: FIELD: MESSAGE" → the scenario's field
+    const std::string prefix = e.file() + ": " + e.field() + ": ", what = e.what();
+    a.fail(e.field(), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
+}
+
 ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_model) {
   ControllerConfig c;
   if (!robot_model.empty()) c.model = robot_model;
@@ -238,6 +268,7 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
       c.composite = opts->get_string("composite", c.composite);
       if (c.composite != "nmpc" && c.composite != "nmpc+qp" && c.composite != "nmpc+pid+qp")
         opts->fail("composite", "expected nmpc, nmpc+qp or nmpc+pid+qp, got '" + c.composite + "'");
+      if (auto a = opts->node_opt("adaptation")) parse_adaptation(*a, c);
       if (opts->has("step_weight")) {
         const double w = opts->get_double("step_weight");
         if (!(std::isfinite(w) && w >= 0.0)) {

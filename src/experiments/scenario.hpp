@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "mpc/online_residual.hpp"
 #include "common/robot_description.hpp"
 #include <vector>
 
@@ -46,6 +47,11 @@ struct ControllerConfig {
   int sqp_iterations = 1;
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
   std::string composite = "nmpc+pid+qp";
+  // opi-pinnpc only: online adaptation of the NMPC's model (control::Adaptation): none | rls,
+  // `adaptation: rls` or `adaptation: {type: rls, features, length_scale, forgetting, …}` with
+  // mpc::OnlineResidualSettings' fields (docs/scenarios.md).
+  std::string adaptation = "none";
+  mpc::OnlineResidualSettings residual;
   // cmpc, acql, opi-pinnpc: how the rigid-body model carries the payload
   // (IdentifyThenTrotSettings::payload_model): paper | composite (robot + payload one rigid body,
   // the payload a box of the robot's payload_box, as the PINN's residual body) — the convex MPC's

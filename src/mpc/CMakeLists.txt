@@ -2,6 +2,7 @@ add_library(pinnpc_mpc STATIC
   settings.cpp
   convex_predictor.cpp
   srb_rk4_predictor.cpp
+  online_residual.cpp
   pinn_predictor.cpp
   mpc.cpp
 )

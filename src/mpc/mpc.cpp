@@ -197,8 +197,9 @@ void Mpc::add_accel_disturbance(double dt) noexcept {
   // A constant acceleration g_d = [0; 0; d_v; d_ω] over a step of a model x⁺ = A x + …: with
   // A = I + A_c dt and A_c² = 0 its zero-order hold is (dt I + dt²/2 A_c) g_d = dt/2 (I + A) g_d.
   State g_d = State::Zero();
-  g_d.tail<6>() = data_.accel_disturbance;
   for (int k = 0; k < N_; ++k) {
+    g_d.tail<6>() = data_.accel_disturbance;
+    if (k < data_.accel_residual_steps) g_d.tail<6>() += data_.accel_residual[k];
     State dc = g_d;
     dc.noalias() += models_[k].A * g_d;
     models_[k].c += (0.5 * dt) * dc;
@@ -287,7 +288,7 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   for (int k = 0; k < N; ++k) u_bar_[k] = has_solution_ ? u_sol_[k] : u_prev;
   predictor_->linearize_horizon(data_, dt, std::span<const State>(x_bar_.data(), N),
                                 std::span<const Input>(u_bar_.data(), N), std::span<AffineModel>(models_.data(), N));
-  if ((data_.accel_disturbance.array() != 0.0).any()) add_accel_disturbance(dt);
+  if ((data_.accel_disturbance.array() != 0.0).any() || data_.accel_residual_steps > 0) add_accel_disturbance(dt);
   const auto t1 = Clock::now();
   times_.linearize_ms = ms_between(t0, t1);
 

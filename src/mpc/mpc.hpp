@@ -4,7 +4,8 @@
 //   min  Σ_{i=1..N} ‖x_i − x_ref,i‖²_Q + Σ_{j=0..N−1} ‖Δu_j‖²_R + α Σ_j ‖u_j‖²
 //   s.t. x_{k+1} = A_k x_k + B_k u_k + c_k          (predictor, k = 0..N−1; x_0 given)
 //        with c_k += dt/2 (I + A_k) [0; 0; d_v; d_ω] for a known additive acceleration
-//        disturbance d = HorizonData::accel_disturbance (when non-zero): the zero-order hold of
+//        disturbance d = HorizonData::accel_disturbance (+ accel_residual[k] per step; when
+//        non-zero): the zero-order hold of
 //        a constant acceleration, exact for a model with A_k = I + A_c dt, A_c² = 0 (the convex
 //        predictor), the trapezoidal rule on the step's transition matrix otherwise
 //        u_j = u_{j−1} + Δu_j,  u_{−1} = u_prev     (the input applied since the last solve)
@@ -141,7 +142,7 @@ class Mpc {
   void build_pattern();
   void fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept;
   void write_model_values() noexcept;  // −A_k, −B_k·kForceUnit of models_ into A_
-  void add_accel_disturbance(double dt) noexcept;  // data_.accel_disturbance into every c_k
+  void add_accel_disturbance(double dt) noexcept;  // data_.accel_disturbance (+ accel_residual[k]) into every c_k
   void write_effort_values() noexcept;  // kForceUnit·M_leg of data_.efforts into the effort rows
 
   MpcSettings settings_;

@@ -66,6 +66,12 @@ struct HorizonData {
   // [d_v (3) m/s² on v̇, d_ω (3) rad/s² on ω̇], world (l1-mpc's adaptive estimate). Not read by
   // the predictors: Mpc::solve adds it to every step's affine model (mpc/mpc.hpp). Zero: none.
   Vec6 accel_disturbance = Vec6::Zero();
+  // Known additive accelerations per step, [d_v; d_ω] world (the online adaptation's residual
+  // along the horizon, mpc/online_residual.hpp): step k < accel_residual_steps gets
+  // accel_residual[k] on top of accel_disturbance, the same zero-order hold. Not read by the
+  // predictors. 0 steps: none.
+  std::array<Vec6, kMaxHorizon> accel_residual{};
+  int accel_residual_steps = 0;
   // The stance legs' effort maps and motor limits (mpc/effort_limits.hpp), held over the
   // horizon (the configuration is known only now). Not read by the predictors: Mpc's effort
   // rows (MpcSettings::effort_steps). Default: no limit.

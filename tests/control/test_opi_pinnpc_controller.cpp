@@ -10,6 +10,7 @@
 #include "payload_change_run.hpp"
 #include "common/error.hpp"
 #include "common/rotation.hpp"
+#include "common/yaml_util.hpp"
 #include "control/opi_pinnpc_controller.hpp"
 #include "control/tuned_defaults.hpp"
 #include "dynamics/srb_params.hpp"
@@ -24,6 +25,7 @@
 using namespace pinnpc;
 using pinnpc::control::OpiPinnpcController;
 using pinnpc::control::OpiPinnpcSettings;
+using pinnpc::control::Adaptation;
 
 namespace {
 
@@ -161,20 +163,25 @@ TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChanges
 // the MPC started) and the trot's lift-offs, touchdowns and MPC updates; with both predictors.
 TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
-  for (int which = 0; which < 2; ++which) {
+  for (int which = 0; which < 3; ++which) {
     sim::Simulator s(kModel);
     test_util::stand_with_50kg_forward(s);
-    const OpiPinnpcSettings st;  // payload.identify: true, the default
+    OpiPinnpcSettings st;  // payload.identify: true, the default
+    if (which == 2) st.adaptation = Adaptation::rls;  // the PINN with its online adaptation
     OpiPinnpcController c(s.description(), st,
                           which == 0 ? srb_rk4(s.description())
                                      : std::shared_ptr<const mpc::Predictor>(std::make_shared<const mpc::PinnPredictor>(model)));
-    const char* name = which == 0 ? "srb-rk4" : "pinn";
+    const char* name = which == 0 ? "srb-rk4" : which == 1 ? "pinn" : "pinn + rls";
     const test_util::HandOverRun r = test_util::run_through_hand_over(s, c, 400);
     EXPECT_EQ(r.allocations, 0) << name;
     EXPECT_GT(r.handover, 100) << name;  // an identification phase did run
     EXPECT_EQ(r.ticks, r.handover + 400) << name;
     EXPECT_GT(c.mpc_updates(), 30) << name;
     EXPECT_NEAR(c.telemetry().mass_est_kg, 50.0, 0.05 * 50.0) << name;
+    if (which == 2) {
+      ASSERT_NE(c.online_residual(), nullptr);
+      EXPECT_GT(c.online_residual()->updates(), 20);  // it learned during these ticks
+    }
   }
 }
 
@@ -203,4 +210,37 @@ TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
   EXPECT_FALSE(r.fell);
   EXPECT_NEAR(r.metrics["identification"]["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
   EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
+}
+
+// The online adaptation in the closed loop (docs/pinn.md "Online adaptation"): the trot-trained
+// default PINN in a bound it was not trained on (Kirin, 50 kg, kf, sensor noise, 6 s of bound
+// after the OPI phase and the stand), with and without `adaptation: rls`. Measured here (main,
+// 13.5 s runs): orientation 7.83 → 3.84 mrad, position 5.13 → 4.04 mm, no reset. The test asserts
+// no fall, no monitor reset, the adapted orientation RMSE below 0.75× the offline one, and the
+// monitor's adapted one-step residual below the model's.
+TEST(OpiPinnpcController, OnlineAdaptationImprovesTheTrotModelInABound) {
+  const auto run = [](const std::string& adaptation) {
+    experiments::Scenario sc = experiments::parse_scenario(ConfigNode::from_string(
+        "robot: models/kirin/kirin.xml\n"
+        "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, adaptation: " +
+            adaptation +
+            "}\n"
+            "duration: 9.5\nseed: 1\npayload: {mass: 50.0}\n"
+            "identification: {enabled: true, max_time: 3.0}\n"
+            "reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"
+            "gait: {type: bound}\nestimator: kf\n"
+            "noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}\n",
+        "bound.yaml"));
+    return experiments::run_scenario(sc, experiments::RunOptions{}).metrics;
+  };
+  const nlohmann::json off = run("none"), on = run("rls");
+  ASSERT_FALSE(off["fell"].get<bool>());
+  ASSERT_FALSE(on["fell"].get<bool>());
+  ASSERT_TRUE(on.contains("adaptation"));
+  EXPECT_FALSE(off.contains("adaptation"));
+  const double ori_off = off["rmse_orientation_rad"].get<double>(), ori_on = on["rmse_orientation_rad"].get<double>();
+  EXPECT_LT(ori_on, 0.75 * ori_off) << "orientation RMSE " << ori_off << " -> " << ori_on;
+  EXPECT_EQ(on["adaptation"]["resets"].get<int>(), 0);
+  EXPECT_LT(on["adaptation"]["adapted_residual_rms"].get<double>(), on["adaptation"]["model_residual_rms"].get<double>());
+  EXPECT_GT(on["adaptation"]["updates_ms"]["count"].get<int>(), 500);
 }

@@ -99,6 +99,15 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_EQ(controller_of("{name: opi-pinnpc, precision: float32}").precision, "float32");
   EXPECT_EQ(controller_of("{name: opi-pinnpc}").sqp_iterations, 1);
   EXPECT_EQ(controller_of("{name: opi-pinnpc, sqp_iterations: 3}").sqp_iterations, 3);
+  // adaptation: none by default; rls as a word or a mapping with the residual's settings
+  EXPECT_EQ(controller_of("{name: opi-pinnpc}").adaptation, "none");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, adaptation: rls}").adaptation, "rls");
+  const ControllerConfig a =
+      controller_of("{name: opi-pinnpc, predictor: srb-rk4, adaptation: {type: rls, features: 16, forgetting: 0.99}}");
+  EXPECT_EQ(a.adaptation, "rls");
+  EXPECT_EQ(a.residual.features, 16);
+  EXPECT_DOUBLE_EQ(a.residual.forgetting, 0.99);
+  EXPECT_DOUBLE_EQ(a.residual.length_scale, mpc::OnlineResidualSettings{}.length_scale);
   // l1-mpc is told no payload; it takes the MPC's gains and the adaptation's.
   EXPECT_EQ(controller_of("l1-mpc").mass_model, ControllerConfig::MassModel::Nominal);
   const ControllerConfig l1 = controller_of("{name: l1-mpc, mass_model: nominal, gains: {q_pose: 2, omega_c: 0.5, a_m: 3}}");
@@ -110,6 +119,13 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
 }
 
 TEST(Scenario, BadInputNamesFileAndKey) {
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, adaptation: lms}")),
+            "s.yaml: controller.adaptation: expected none or rls, got 'lms'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
+                             "controller: {name: opi-pinnpc, adaptation: {type: rls, forgetting: 0.5}}")),
+            "s.yaml: controller.adaptation.forgetting: expected a forgetting factor in [0.9, 1], got 0.5");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, adaptation: {type: rls, rate: 2}}")),
+            "s.yaml: controller.adaptation.rate: unknown key");
   EXPECT_EQ(error_of(replace(kBase, "duration: 12.0\n", "")), "s.yaml: duration: required key is missing");
   EXPECT_EQ(error_of(replace(kBase, "duration: 12.0", "duration: long")),
             "s.yaml: duration: expected a number, got 'long'");
