@@ -20,10 +20,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include <time.h>
 
+#include "mpc/online_residual.hpp"
 #include "synthetic_loop.hpp"
 
 using namespace pinnpc;
@@ -92,7 +94,35 @@ void BM_MpcStep(benchmark::State& state) {
   state.counters["kkt_nnz_L"] = mpc.qp_solver().kkt_factor().nnz_L();
 }
 
+// The online adaptation's part of an MPC update (opi-pinnpc `adaptation: rls`,
+// mpc/online_residual.hpp): one RLS update and the residuals of the N = 10 horizon steps, with
+// range(0) features. (The prediction it compares with is one more linearization of the step's
+// model: BM_MpcStep's linearize_median_ms / N.)
+void BM_OnlineResidualStep(benchmark::State& state) {
+  OnlineResidualSettings s;
+  s.features = static_cast<int>(state.range(0));
+  OnlineResidual r(s);
+  ResidualInput in;
+  in.weight_N = 1000.0;
+  State xm = State::Zero(), xp = State::Zero();
+  long k = 0;
+  for (auto _ : state) {
+    const double t = 0.01 * static_cast<double>(k++);
+    in.x(sx::v) = 0.2 + 0.01 * std::sin(7.0 * t);
+    in.x(sx::w) = 0.1 * std::sin(15.7 * t);
+    in.stance = {k % 40 < 20, k % 40 >= 20, k % 40 >= 20, k % 40 < 20};
+    xm(9) = 0.001 * std::sin(15.7 * t);
+    const Vec6 applied = r.residual(in);
+    r.update(in, applied, xm, xp, 0.01);
+    Vec6 sum = Vec6::Zero();
+    for (int step = 0; step < 10; ++step) sum += r.residual(in);
+    benchmark::DoNotOptimize(sum);
+  }
+}
+
 }  // namespace
+
+BENCHMARK(BM_OnlineResidualStep)->Arg(0)->Arg(48)->Arg(128)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MpcStep)
     ->Args({0, 0, kMaxHorizon})
