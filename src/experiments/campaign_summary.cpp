@@ -152,6 +152,12 @@ TrackedErrors read_tracked_errors(const fs::path& log_csv) {
     col.push_back(static_cast<std::size_t>(it - header.begin()));
   }
   TrackedErrors out;
+  // the payload's columns, when the log has them
+  const auto mt = std::find(header.begin(), header.end(), "mass_true");
+  const auto me = std::find(header.begin(), header.end(), "mass_est");
+  const bool masses = mt != header.end() && me != header.end();
+  const std::size_t col_mt = masses ? static_cast<std::size_t>(mt - header.begin()) : 0;
+  const std::size_t col_me = masses ? static_cast<std::size_t>(me - header.begin()) : 0;
   bool started = false;
   for (int row = 2; std::getline(in, line); ++row) {
     const std::vector<std::string> cells = split_csv_line(line);
@@ -170,8 +176,40 @@ TrackedErrors read_tracked_errors(const fs::path& log_csv) {
     out.t.push_back(v[0] - out.trot_start_s);
     out.position_m.push_back(dp.norm());
     out.orientation_rad.push_back(dth.norm());
+    if (masses) {
+      const auto number = [&](std::size_t c, const char* name) {
+        char* end = nullptr;
+        const char* s = c < cells.size() ? cells[c].c_str() : "";
+        const double v = std::strtod(s, &end);
+        if (end == s) throw InputError(log_csv.string(), "line " + std::to_string(row) + ": " + name, "expected a number");
+        return v;
+      };
+      out.mass_true_kg.push_back(number(col_mt, "mass_true"));
+      out.mass_est_kg.push_back(number(col_me, "mass_est"));
+    }
   }
   return out;
+}
+
+std::optional<double> payload_change_time(const TrackedErrors& e) {
+  for (std::size_t i = 1; i < e.mass_true_kg.size(); ++i)
+    if (std::abs(e.mass_true_kg[i] - e.mass_true_kg[0]) > 1e-9) return e.t[i];
+  return std::nullopt;
+}
+
+std::optional<double> estimate_settling_time(const TrackedErrors& e, double from, double share, double floor_kg) {
+  const std::size_t n = std::min(e.mass_true_kg.size(), e.mass_est_kg.size());
+  std::optional<std::size_t> first, last_outside;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (e.t[i] < from) continue;
+    if (!first) first = i;
+    const double band = std::max(share * e.mass_true_kg[i], floor_kg);
+    if (!(std::abs(e.mass_est_kg[i] - e.mass_true_kg[i]) <= band)) last_outside = i;
+  }
+  if (!first) return std::nullopt;
+  if (!last_outside) return 0.0;
+  if (*last_outside + 1 >= n) return std::nullopt;
+  return e.t[*last_outside + 1] - from;
 }
 
 json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& c) {
@@ -207,6 +245,26 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
   json both = nullptr;  // both norms inside their bands: the later of the two
   if (pos && ori) both = std::max(pos.value(), ori.value());
   r["convergence_s"] = {{"position", optional_json(pos)}, {"orientation", optional_json(ori)}, {"both", both}};
+  // A payload changed during the trot (an event): the convergence from the change on, and when
+  // the controller's payload estimate settled within 5 % of the new truth (docs/reproduce.md
+  // "Convergence after a payload change")
+  if (const auto change = payload_change_time(e)) {
+    TrackedErrors after;
+    for (std::size_t i = 0; i < e.t.size(); ++i)
+      if (e.t[i] >= *change) {
+        after.t.push_back(e.t[i] - *change);
+        after.position_m.push_back(e.position_m[i]);
+        after.orientation_rad.push_back(e.orientation_rad[i]);
+      }
+    const auto p2 = fell ? std::nullopt : convergence_time(after.t, after.position_m, c.convergence.position_m, c.convergence.window_s);
+    const auto o2 =
+        fell ? std::nullopt : convergence_time(after.t, after.orientation_rad, c.convergence.orientation_rad, c.convergence.window_s);
+    json both2 = nullptr;
+    if (p2 && o2) both2 = std::max(p2.value(), o2.value());
+    r["payload_change_s"] = *change;
+    r["convergence_after_change_s"] = {{"position", optional_json(p2)}, {"orientation", optional_json(o2)}, {"both", both2}};
+    r["estimate_settled_after_change_s"] = fell ? json(nullptr) : optional_json(estimate_settling_time(e, *change));
+  }
   if (job.video) r["video"] = {{"file", "runs/" + job.name + "/video.mp4"}, {"frames", m.at("video").at("frames")}};
   return r;
 }

@@ -27,7 +27,20 @@ struct TrackedErrors {
   double trot_start_s = 0.0;          // t of the first tracked row (s of simulated time)
   std::vector<double> t;              // s after trot_start_s
   std::vector<double> position_m, orientation_rad;
+  // kg, the simulator's payload mass and the controller's estimate per row (the log's mass_true,
+  // mass_est; empty for a log without them)
+  std::vector<double> mass_true_kg, mass_est_kg;
 };
+
+// The first time (s after the trot start) at which the payload's true mass differs from its
+// value at the trot start by more than 1e-9 kg: a payload event during the trot; none if none.
+std::optional<double> payload_change_time(const TrackedErrors& e);
+
+// From `from` (s after the trot start) on: the time after `from` from which |estimate − truth|
+// stays within `share` × truth (and at least `floor_kg`) to the end; none if the last sample is
+// outside, or there are no samples after `from`.
+std::optional<double> estimate_settling_time(const TrackedErrors& e, double from, double share = 0.05,
+                                             double floor_kg = 0.5);
 // Throws InputError(FILE, COLUMN, …) for a missing column or a row that is not numbers.
 TrackedErrors read_tracked_errors(const std::filesystem::path& log_csv);
 

@@ -120,10 +120,14 @@ TEST(Campaign, ShippedCampaignsParse) {
   ASSERT_TRUE(quick.video.has_value());
   EXPECT_EQ(quick.video->file, "opi-pinnpc-50kg.mp4");
   // Every shipped campaign parses and plans (each case's scenario keys through the scenario parser).
-  for (const char* f : {"hard", "tuning", "shapes", "gaits", "paper-pinn", "paper-pinn-hard", "revolute-payload-model"}) {
-    const Campaign c = load_campaign(std::string("configs/reproduce/") + f + ".yaml");
-    EXPECT_GE(plan_campaign(c, kModel).size(), c.controllers.size() * c.cases.size()) << f;
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("configs/reproduce")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Campaign c = load_campaign(entry.path().string());
+    EXPECT_GE(plan_campaign(c, kModel).size(), c.controllers.size() * c.cases.size()) << entry.path();
+    ++files;
   }
+  EXPECT_GE(files, 11);
   EXPECT_EQ(load_campaign("configs/reproduce/hard.yaml").cases.size(), 10u);
   EXPECT_EQ(load_campaign("configs/reproduce/tuning.yaml").cases.size(), 6u);
 }
@@ -183,6 +187,40 @@ TEST(Campaign, ShardsTakeEveryNthRunAndTogetherThePlan) {
   EXPECT_EQ(all.size(), plan.size());
   for (const auto& j : plan) EXPECT_EQ(all.count(j.name), 1u) << j.name;
   EXPECT_EQ(shard_jobs(plan, 0, 1).size(), plan.size());
+}
+
+TEST(ConvergenceTime, APayloadChangeAndTheEstimatesSettlingAfterIt) {
+  // 100 Hz over 6 s: 50 kg until 3.00 s, then 100 kg; the estimate follows with a lag and settles
+  // within 5 % (5 kg) of 100 kg at 3.42 s, after an overshoot to 106 kg at 3.30 s.
+  TrackedErrors e;
+  for (int i = 0; i < 600; ++i) {
+    const double t = 0.01 * i;
+    e.t.push_back(t);
+    e.position_m.push_back(0.001);
+    e.orientation_rad.push_back(0.001);
+    e.mass_true_kg.push_back(t < 3.0 - 1e-9 ? 50.0 : 100.0);
+    double est = 50.0;
+    if (t >= 3.0 - 1e-9) est = t < 3.3 - 1e-9 ? 50.0 + 56.0 * (t - 3.0) / 0.3 : (t < 3.42 - 1e-9 ? 106.0 : 100.5);
+    e.mass_est_kg.push_back(est);
+  }
+  ASSERT_TRUE(payload_change_time(e).has_value());
+  EXPECT_NEAR(*payload_change_time(e), 3.0, 1e-9);
+  const auto settled = estimate_settling_time(e, 3.0);
+  ASSERT_TRUE(settled.has_value());
+  EXPECT_NEAR(*settled, 0.42, 1e-9);
+  // counted from the trot start, the settling is the same instant: 3.42 s
+  EXPECT_NEAR(*estimate_settling_time(e, 0.0), 3.42, 1e-9);
+  // a constant payload: no change; an estimate outside at the end: none
+  TrackedErrors flat = e;
+  std::fill(flat.mass_true_kg.begin(), flat.mass_true_kg.end(), 50.0);
+  EXPECT_FALSE(payload_change_time(flat).has_value());
+  TrackedErrors off = e;
+  off.mass_est_kg.back() = 80.0;
+  EXPECT_FALSE(estimate_settling_time(off, 3.0).has_value());
+  // a log without the payload's columns: no change
+  TrackedErrors none;
+  none.t = e.t;
+  EXPECT_FALSE(payload_change_time(none).has_value());
 }
 
 TEST(ConvergenceTime, IsWhenEveryLaterWindowRmsIsInsideTheBand) {
