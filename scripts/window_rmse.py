@@ -5,7 +5,10 @@ over its cases of the position / orientation RMSE over the whole tracked phase a
 tracked phase after its first SKIP seconds. The logs are written at 10 Hz by
 scripts/cases.py, so these RMSEs are sampled more coarsely than metrics.json's (1 kHz).
 
-    /usr/bin/python3 scripts/window_rmse.py out/eval/standard [--skip 3]"""
+    /usr/bin/python3 scripts/window_rmse.py out/eval/standard [--skip 3] [--match PREFIX]
+
+Works on a `pinnpc reproduce` folder's runs/ too (ROOT = DIR/runs; its logs are at the campaign's
+log_rate_hz); --match keeps the cases whose folder name starts with PREFIX (e.g. pace_)."""
 import argparse
 import csv
 import glob
@@ -33,10 +36,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("root")
     ap.add_argument("--skip", type=float, default=3.0, help="s of trot left out at its start")
+    ap.add_argument("--match", default="", help="only the cases whose folder name starts with this")
     a = ap.parse_args()
     print(f"| controller | whole trot (mm / mrad) | after the first {a.skip:g} s (mm / mrad) | runs |\n|---|---|---|---|")
     for d in sorted(glob.glob(os.path.join(a.root, "*", ""))):
-        files = sorted(glob.glob(os.path.join(d, "*", "log.csv")))
+        files = sorted(f for f in glob.glob(os.path.join(d, "*", "log.csv"))
+                       if os.path.basename(os.path.dirname(f)).startswith(a.match))
         if not files:
             continue
         whole = [rmse(f, 0.0) for f in files]
