@@ -13,10 +13,10 @@ payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
   acql: {ki: 0.5, kp: 0.5}
-  cmpc: {q_pose: 8, q_twist: 0.25, r: 2}
-  l1-mpc: {a_m: 0.5, omega_c: 2, q_pose: 0.5, r: 2}
-  opi-cmpc: {q_twist: 0.25, r: 4}
-  opi-pinnpc: {kd: 2, ki: 0.5, kp: 0.5, q_pose: 2, q_twist: 0.5, r: 0.5}
+  cmpc: {q_pose: 4, q_twist: 0.25, r: 0.5}
+  l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
+  opi-cmpc: {q_pose: 0.5, q_twist: 0.25, r: 2}
+  opi-pinnpc: {kd: 2, kp: 0.5, q_pose: 2, q_twist: 0.5, r: 0.5}
   opi-srb: {kd: 2, ki: 2, kp: 0.5, q_twist: 0.5, r: 2}
 estimator:
   foot_stiffness: 29777.909307113012
