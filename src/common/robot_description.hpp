@@ -39,7 +39,7 @@ struct RobotDescription {
   double payload_mass_max = 225.0;      // kg, the largest payload a scenario may load (robot map)
   Vec3 payload_box = Vec3(0.4, 0.3, 0.2);  // m, the solid box a payload's default inertia is of (robot map)
   // The controllers' gain multipliers tuned on this robot (robot map `tuned_gains`): controller
-  // variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc) → multiplier name → value.
+  // variant (a name of experiments' controller registry) → multiplier name → value.
   std::map<std::string, std::map<std::string, double>> tuned_gains;
   // The robot's PINN (robot map `pinn`, absolute path): opi-pinnpc's model when a scenario names
   // none; "" when the map names none (then models/pinn/kirin-default.h5).

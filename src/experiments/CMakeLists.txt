@@ -1,4 +1,4 @@
-add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp loop.cpp runner.cpp controller_factory.cpp identify.cpp
+add_library(pinnpc_experiments STATIC scenario.cpp metrics.cpp loop.cpp runner.cpp controller_registry.cpp controller_factory.cpp identify.cpp
             force_dither.cpp)
 # pinnpc reproduce: campaign files, the runs as child processes, the summary and claims (docs/reproduce.md).
 target_sources(pinnpc_experiments PRIVATE campaign.cpp campaign_runs.cpp campaign_summary.cpp campaign_statistics.cpp process.cpp reproduce.cpp)

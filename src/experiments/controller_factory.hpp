@@ -1,22 +1,16 @@
 #pragma once
-// Builds the controller a scenario names, with its options.
+// Builds the controller a scenario names, with its options: a lookup in the controller registry
+// (experiments/controller_registry.hpp) and the steps every controller shares, in the registry's
+// one resolution order (defaults → robot scale → robot map tuned gains → scenario gains).
 #include <memory>
 
 #include "common/robot_description.hpp"
 #include "control/controller.hpp"
+#include "experiments/controller_registry.hpp"
 #include "experiments/scenario.hpp"
 #include "sim/simulator.hpp"
 
 namespace pinnpc::experiments {
-
-// The settings a controller starts from:
-//   tuned      each controller's tuned defaults (control/tuned_defaults.hpp, docs/tuning.md):
-//              every comparison, `pinnpc sim`
-//   recording  the settings the shipped dataset was recorded with (datagen; docs/data.md):
-//              each controller's untuned in-class settings, and cmpc's footholds not shifted
-//              under the payload — so that retuning a comparison does not change the training
-//              data of the shipped PINN
-enum class ControllerDefaults { tuned, recording };
 
 // `payload_truth` is handed to the controller only when the scenario asks for
 // `mass_model: true` (an oracle). Throws InputError("FILE", "controller", …) for a

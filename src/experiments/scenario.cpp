@@ -1,9 +1,7 @@
 #include "experiments/scenario.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <string_view>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -17,14 +15,6 @@ namespace pinnpc::experiments {
 namespace fs = std::filesystem;
 
 namespace {
-
-const std::vector<std::string> kControllers = {"stand", "cmpc", "acql", "opi-pinnpc", "l1-mpc"};
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " | " : "") + v[i];
-  return s;
-}
 
 // A relative path against the working directory, then the scenario's folder and its parents.
 std::string resolve_path(const ConfigNode& node, const std::string& key, const std::string& path,
@@ -46,41 +36,25 @@ std::string resolve_path(const ConfigNode& node, const std::string& key, const s
   node.fail(key, "file not found: " + path);
 }
 
-// Whether `controller` takes the gain multiplier `gain` (a control::gain_field name): MPC
-// weights (cmpc, opi-pinnpc, l1-mpc), PID gains (acql, opi-pinnpc), the L1 adaptation's
-// cut-offs and predictor poles (l1-mpc).
-bool takes_gain(const std::string& controller, std::string_view gain) {
-  if (gain == "q_pose" || gain == "q_twist" || gain == "r")
-    return controller == "cmpc" || controller == "opi-pinnpc" || controller == "l1-mpc";
-  if (gain == "kp" || gain == "kd" || gain == "ki") return controller == "acql" || controller == "opi-pinnpc";
-  return (gain == "omega_c" || gain == "a_m") && controller == "l1-mpc";
-}
-
-control::GainMultipliers parse_gains(const ConfigNode& n, const std::string& controller) {
+// The `gains:` of a controller mapping: only multipliers the controller takes (its registry entry).
+control::GainMultipliers parse_gains(const ConfigNode& n, const ControllerEntry& controller) {
   control::GainMultipliers g;
   for (const std::string& key : n.keys()) {
     double* field = control::gain_field(g, key);
     if (!field) continue;  // finish() refuses it
-    if (!takes_gain(controller, key)) n.fail(key, "expected no '" + key + "' gain for controller " + controller);
+    if (!controller.takes_gain(key)) n.fail(key, "expected no '" + key + "' gain for controller " + controller.name);
     *field = n.get_double_in(key, 1e-3, 1e3);
   }
   n.finish();
   return g;
 }
 
-// The robot map's tuned_gains, per variant (its controller: cmpc for opi-cmpc and cmpc-true,
-// opi-pinnpc for opi-srb), only with gains that controller takes.
-void check_tuned_gains(const RobotDescription& robot) {
-  for (const auto& [variant, gains] : robot.tuned_gains) {
-    const std::string controller = variant == "opi-cmpc" || variant == "cmpc-true" ? "cmpc"
-                                   : variant == "opi-srb"                          ? "opi-pinnpc"
-                                                                                   : variant;
-    control::GainMultipliers g;
-    for (const auto& [name, value] : gains)
-      if (!control::gain_field(g, name) || !takes_gain(controller, name))
-        throw InputError(robot.map_file, "tuned_gains." + variant + "." + name,
-                         "expected no '" + name + "' gain for controller " + controller + " (" + variant + ")");
-  }
+// `mass_model:` of a controller mapping: one of the controller's payload knowledge options.
+MassModel parse_mass_model(const ConfigNode& n, const ControllerEntry& controller, MassModel fallback) {
+  const std::string mm = n.get_string("mass_model", to_string(fallback));
+  for (const MassModel m : controller.mass_models)
+    if (mm == to_string(m)) return m;
+  n.fail("mass_model", "expected " + controller.mass_model_choices() + ", got '" + mm + "'");
 }
 
 void parse_events(const ConfigNode& list, Scenario& s, double max_mass_kg) {
@@ -180,36 +154,6 @@ PayloadConfig parse_payload(const ConfigNode& n, double max_mass_kg) {
   return p;
 }
 
-// opi-pinnpc's `adaptation:` — a scalar (none | rls) or a mapping {type, and the
-// OnlineResidualSettings fields}; the settings are validated here so that the message names
-// the scenario's field.
-static void parse_adaptation(const ConfigNode& a, ControllerConfig& c) {
-  const bool map = a.is_map();
-  c.adaptation = map ? a.get_string("type") : a.as_string();
-  if (c.adaptation != "none" && c.adaptation != "rls")
-    a.fail(map ? "type" : "", "expected none or rls, got '" + c.adaptation + "'");
-  if (!map) return;
-  mpc::OnlineResidualSettings& r = c.residual;
-  r.features = a.get_int("features", r.features);
-  r.length_scale = a.get_double("length_scale", r.length_scale);
-  r.forgetting = a.get_double("forgetting", r.forgetting);
-  r.prior_variance = a.get_double("prior_variance", r.prior_variance);
-  r.trace_max = a.get_double("trace_max", r.trace_max);
-  r.innovation_clip = a.get_double("innovation_clip", r.innovation_clip);
-  r.max_linear = a.get_double("max_linear", r.max_linear);
-  r.max_angular = a.get_double("max_angular", r.max_angular);
-  r.warmup = a.get_int("warmup", r.warmup);
-  r.reset_ratio = a.get_double("reset_ratio", r.reset_ratio);
-  r.seed = static_cast<unsigned>(a.get_int("seed", static_cast<int>(r.seed)));
-  a.finish();
-  try {
-    r.validate();
-  } catch (const InputError& e) {  // "online residual: FIELD: MESSAGE" → the scenario's field
-    const std::string prefix = e.file() + ": " + e.field() + ": ", what = e.what();
-    a.fail(e.field(), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
-  }
-}
-
 ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_model) {
   ControllerConfig c;
   if (!robot_model.empty()) c.model = robot_model;
@@ -222,74 +166,24 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
   } else {
     n.fail("", "expected a controller name or a mapping {name: ..., options}");
   }
-  if (std::find(kControllers.begin(), kControllers.end(), c.name) == kControllers.end())
-    n.fail(opts ? "name" : "", "expected one of " + join(kControllers) + ", got '" + c.name + "'");
-  const bool identifies = c.name == "acql" || c.name == "opi-pinnpc";
-  c.mass_model = identifies ? ControllerConfig::MassModel::Identified : ControllerConfig::MassModel::Nominal;
+  const ControllerEntry* entry = find_controller(c.name);
+  if (!entry) n.fail(opts ? "name" : "", "expected one of " + controller_names(" | ") + ", got '" + c.name + "'");
+  c.mass_model = entry->default_mass_model;
   if (opts) {
-    // l1-mpc is told no payload and identifies none: it adapts (docs/l1-mpc.md).
-    const bool adaptive = c.name == "l1-mpc";
-    const bool can_identify = c.name != "stand" && !adaptive;
-    const std::string choices = adaptive       ? "nominal (l1-mpc adapts to a payload it is not told)"
-                                : can_identify ? "nominal, identified or true"
-                                               : "nominal or true";
-    const std::string mm = opts->get_string("mass_model", to_string(c.mass_model));
-    if (mm == "nominal") {
-      c.mass_model = ControllerConfig::MassModel::Nominal;
-    } else if (mm == "identified" && can_identify) {
-      c.mass_model = ControllerConfig::MassModel::Identified;
-    } else if (mm == "true" && !adaptive) {
-      c.mass_model = ControllerConfig::MassModel::True;
-    } else {
-      opts->fail("mass_model", "expected " + choices + ", got '" + mm + "'");
-    }
-    if (c.name == "opi-pinnpc") {
-      c.predictor = opts->get_string("predictor", c.predictor);
-      if (c.predictor != "pinn" && c.predictor != "srb-rk4")
-        opts->fail("predictor", "expected pinn or srb-rk4, got '" + c.predictor + "'");
-      if (c.predictor == "pinn") c.model = opts->get_string("model", c.model);
-      else if (opts->has("model"))
-        opts->fail("model", "expected no model file with predictor srb-rk4 (it is the rigid-body model)");
-      c.sqp_iterations = opts->get_int("sqp_iterations", c.sqp_iterations);
-      if (c.sqp_iterations < 1 || c.sqp_iterations > 10)
-        opts->fail("sqp_iterations", "expected an integer in [1, 10], got " + std::to_string(c.sqp_iterations));
-      if (opts->has("jacobians")) {
-        if (c.predictor != "pinn") opts->fail("jacobians", "expected no jacobians option with predictor srb-rk4");
-        c.jacobians = opts->get_string("jacobians");
-        if (*c.jacobians != "network" && *c.jacobians != "rigid_body")
-          opts->fail("jacobians", "expected network or rigid_body, got '" + *c.jacobians + "'");
-      }
-      if (opts->has("precision")) {
-        if (c.predictor != "pinn") opts->fail("precision", "expected no precision option with predictor srb-rk4");
-        c.precision = opts->get_string("precision");
-        if (c.precision != "float64" && c.precision != "float32")
-          opts->fail("precision", "expected float64 or float32, got '" + c.precision + "'");
-      }
-      c.composite = opts->get_string("composite", c.composite);
-      if (c.composite != "nmpc" && c.composite != "nmpc+qp" && c.composite != "nmpc+pid+qp")
-        opts->fail("composite", "expected nmpc, nmpc+qp or nmpc+pid+qp, got '" + c.composite + "'");
-      if (auto a = opts->node_opt("adaptation")) parse_adaptation(*a, c);
-      if (opts->has("step_weight")) {
-        const double w = opts->get_double("step_weight");
-        if (!(std::isfinite(w) && w >= 0.0)) {
-          std::ostringstream v;
-          v << w;
-          opts->fail("step_weight", "expected a weight >= 0, got " + v.str());
-        }
-        c.step_weight = w;
-      }
-    }
+    c.mass_model = parse_mass_model(*opts, *entry, c.mass_model);
+    if (entry->parse_options) entry->parse_options(*opts, c);
     if (opts->has("payload_model")) {
-      if (!(c.name == "cmpc" || c.name == "acql" || c.name == "opi-pinnpc"))
-        opts->fail("payload_model", "expected no payload_model for " + c.name + " (only cmpc, acql and opi-pinnpc take one)");
+      if (!entry->takes_payload_model)
+        opts->fail("payload_model", "expected no payload_model for " + c.name + " (only " + payload_model_controllers() +
+                                        " take one)");
       c.payload_model = opts->get_string("payload_model");
       if (*c.payload_model != "paper" && *c.payload_model != "composite")
         opts->fail("payload_model", "expected paper or composite, got '" + *c.payload_model + "'");
     }
-    if (auto g = opts->child_opt("gains")) c.gains = parse_gains(*g, c.name);
+    if (auto g = opts->child_opt("gains")) c.gains = parse_gains(*g, *entry);
     opts->finish();
   }
-  if (c.name == "opi-pinnpc" && c.predictor == "pinn")
+  if (uses_pinn(c))
     c.model = opts ? resolve_path(*opts, "model", c.model, n.file()) : resolve_path(n, "", c.model, n.file());
   return c;
 }
@@ -319,7 +213,7 @@ Scenario parse_scenario(const ConfigNode& root) {
   s.robot = resolve_robot(root, root.file());
   // The robot's own errors name its MJCF (or robot map) and the part.
   const RobotDescription* robot = &robot_description(s.robot);
-  check_tuned_gains(*robot);
+  check_tuned_gains(*robot);  // the registry's variants and gains
   s.reference.height = robot->stand_height;
   s.controller = parse_controller(root.node("controller"), robot->pinn_model);
   s.duration = root.get_double_in("duration", 1e-3, 3600.0);

@@ -4,14 +4,15 @@
 #include <optional>
 #include <string>
 
-#include "mpc/online_residual.hpp"
-#include "common/robot_description.hpp"
 #include <vector>
 
+#include "common/robot_description.hpp"
 #include "common/types.hpp"
-#include "control/gain_multipliers.hpp"
 #include "common/yaml_util.hpp"
+#include "control/gain_multipliers.hpp"
+#include "experiments/controller_registry.hpp"
 #include "locomotion/reference_trajectory.hpp"
+#include "mpc/online_residual.hpp"
 
 namespace pinnpc::experiments {
 
@@ -22,15 +23,16 @@ struct PayloadConfig {
   std::optional<Vec3> box_size;          // m, solid box whose inertia the payload gets (default in sim)
 };
 
-// Controller choice and its options. `name` is one of stand | cmpc | acql | opi-pinnpc | l1-mpc.
+// Controller choice and its options. `name` is a controller of the registry
+// (experiments/controller_registry.hpp: `pinnpc controllers` lists them with their options).
 struct ControllerConfig {
-  std::string name = "stand";
+  std::string name = controller_name(ControllerId::stand);
   // What the controller's model knows of the payload (control::PayloadKnowledge): nominal
   // (robot only; the payload is unknown), identified (the OPI phase, then ω̂) or true (the
-  // simulator's payload, an oracle for comparisons). Default: identified for acql and
-  // opi-pinnpc (the paper's controllers), nominal for stand and cmpc; l1-mpc: nominal only (it
-  // adapts to the payload).
-  enum class MassModel { Nominal, Identified, True } mass_model = MassModel::Nominal;
+  // simulator's payload, an oracle for comparisons). Each controller's options and default are
+  // its registry entry's (ControllerEntry::mass_models, default_mass_model).
+  using MassModel = experiments::MassModel;
+  MassModel mass_model = MassModel::Nominal;
   // opi-pinnpc only: the NMPC's predictor (pinn | srb-rk4), the PINN model file (resolved
   // like `robot`; default the robot map's `pinn`, else models/pinn/kirin-default.h5) and the MPC's proximal step weight
   // (default: the tuned value of the predictor, control::default_opi_pinnpc_settings).

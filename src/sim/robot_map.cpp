@@ -102,11 +102,10 @@ RobotMap parse_robot_map(const ConfigNode& root, MissingPinn missing = MissingPi
     map.payload_box = b;
   }
   if (const auto tuned = root.child_opt("tuned_gains")) {
-    static const std::array<const char*, 7> variants = {"acql", "cmpc", "opi-cmpc", "cmpc-true", "opi-pinnpc", "opi-srb", "l1-mpc"};
+    // the variant keys are the controller registry's, checked where a scenario uses them
+    // (experiments::check_tuned_gains)
     static const std::array<const char*, 8> gains = {"q_pose", "q_twist", "r", "kp", "kd", "ki", "omega_c", "a_m"};
     for (const std::string& v : tuned->keys()) {
-      if (std::find(variants.begin(), variants.end(), v) == variants.end())
-        tuned->fail(v, "expected a controller variant (acql, cmpc, opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), got '" + v + "'");
       const ConfigNode g = tuned->child(v);
       for (const std::string& k : g.keys()) {
         if (std::find(gains.begin(), gains.end(), k) == gains.end())

@@ -14,9 +14,10 @@
 //   payload_mass_max: 225 # kg, the largest payload a scenario may put on the robot
 //   payload_box: [0.4, 0.3, 0.2]  # m, the solid box whose inertia a payload gets by default
 //   tuned_gains:          # the controllers' gain multipliers tuned on this robot (scripts/tune.py
-//     acql: {kd: 4}       # --robot), on top of its fitted defaults; per variant (acql, cmpc,
-//                         # opi-cmpc, cmpc-true, opi-pinnpc, opi-srb, l1-mpc), per multiplier of
-//                         # control::GainMultipliers (q_pose, q_twist, r, kp, kd, ki, omega_c, a_m)
+//     acql: {kd: 4}       # --robot), on top of its fitted defaults; per controller variant (the
+//                         # controller registry's, `pinnpc controllers`; checked by the scenario
+//                         # parser), per multiplier of control::GainMultipliers (q_pose, q_twist,
+//                         # r, kp, kd, ki, omega_c, a_m)
 //   pinn: robot.pinn.h5   # the robot's PINN (relative to the map's folder, or absolute): the
 //                         # model of opi-pinnpc when a scenario names none (`pinnpc adopt` writes it)
 //   estimator:            # the Kalman filter's calibration on this robot (common/

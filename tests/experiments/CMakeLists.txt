@@ -1,4 +1,4 @@
-pinnpc_add_test(test_experiments SOURCES test_scenario.cpp test_controller_factory.cpp LIBS pinnpc_experiments)
+pinnpc_add_test(test_experiments SOURCES test_scenario.cpp test_controller_factory.cpp test_controller_registry.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_force_dither SOURCES test_force_dither.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_datagen_dither SOURCES test_datagen_dither.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_datagen_commands SOURCES test_datagen_commands.cpp LIBS pinnpc_experiments)

@@ -229,7 +229,6 @@ TEST(RobotMap, BrokenRobotsGetAnErrorNamingTheFileAndThePart) {
       {"payload_mass_max: -3", "payload_mass_max: expected a number in"},
       {"payload_box: [0.1, 0, 0.1]", "payload_box: expected three sizes > 0 m"},
       {"colour: red", "colour: unknown key"},
-      {"tuned_gains: {pid9000: {kp: 2}}", "tuned_gains.pid9000: expected a controller variant"},
       {"tuned_gains: {acql: {gain: 2}}", "tuned_gains.acql.gain: expected a gain multiplier"},
       {"tuned_gains: {acql: {kp: 0}}", "tuned_gains.acql.kp: expected a number in"},
       {"legs: {LF: {foot: nope}}", "expected foot geom of leg LF 'nope' in the model, not found"},
