@@ -9,6 +9,7 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
+#include "experiments/controller_registry.hpp"
 #include "experiments/process.hpp"
 #include "experiments/reproduce.hpp"
 
@@ -55,7 +56,9 @@ void add_reproduce_commands(CLI::App& app) {
   sub->add_flag("--retrain", opts->retrain, "generate the dataset and train the PINN first (the campaign's retrain configs)");
   sub->add_option("--seeds", opts->seeds,
                   "runs per controller x case, seed K with the PINN STEM-seedK.h5 and scenario seed + K - 1 (default 1)");
-  sub->add_option("--model", opts->model, "PINN model for opi-pinnpc controllers that name none (default models/pinn/kirin-default.h5)");
+  sub->add_option("--model", opts->model,
+                  "PINN model for " + experiments::controller_name(experiments::ControllerId::opi_pinnpc) +
+                      " controllers that name none (default models/pinn/kirin-default.h5)");
   sub->add_option("--python", *python, "Python 3 with matplotlib and h5py for the report (default /usr/bin/python3)");
   sub->add_flag("--no-progress", *no_progress, "no progress line on stderr");
   auto* merge = sub->add_subcommand("merge", "Merge the runs of shard folders into --out and write the report");

@@ -12,7 +12,7 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "acql settings";
+constexpr const char* kSource = "AcqlSettings";
 
 }  // namespace
 

@@ -43,7 +43,7 @@ struct AcqlSettings {
   PosePidSettings pid;  // the pose PID (gains per axis, integral clamps; control/pose_pid.hpp)
   int qp_decimation = 1;       // control ticks between force-QP solves (1: 1 kHz), ≥ 1
   StanceForceQpSettings qp;    // the stance-force QP
-  // Throws InputError("acql settings" or the sub-settings' source, field, "expected …, got …").
+  // Throws InputError("AcqlSettings" or the sub-settings' source, field, "expected …, got …").
   void validate() const;
 };
 
@@ -52,7 +52,6 @@ class AcqlController final : public IdentifyingController {
   // Validates (throws InputError); sets the force QP up.
   explicit AcqlController(const RobotDescription& robot, const AcqlSettings& settings = {});
 
-  std::string name() const override { return "acql"; }
   void reset(const RobotMeasurement& m) override;
   // step(): IdentifyingController's (the hooks below).
   // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),

@@ -13,7 +13,7 @@ const IdentifyThenTrotSettings& validated_payload_settings(const CmpcSettings& s
 }  // namespace
 
 void CmpcSettings::validate() const {
-  ConvexMpcTrotSettings::validate("cmpc settings");
+  ConvexMpcTrotSettings::validate("CmpcSettings");
   payload.validate();
 }
 

@@ -39,7 +39,7 @@ struct CmpcSettings : ConvexMpcTrotSettings {
   // What the MPC's model knows of the payload: none by default (the classical cMPC).
   IdentifyThenTrotSettings payload = {PayloadKnowledge::none};
 
-  // Throws InputError("cmpc settings" or the sub-settings' source, field, "expected …, got …").
+  // Throws InputError("CmpcSettings" or the sub-settings' source, field, "expected …, got …").
   void validate() const;
 };
 
@@ -49,7 +49,6 @@ class CmpcController final : public Controller {
   // radius and the effort limits. Validates (throws InputError); allocates the MPC.
   explicit CmpcController(const RobotDescription& robot, const CmpcSettings& settings = {});
 
-  std::string name() const override { return "cmpc"; }
   // Starts at m.t: the OPI phase (identified), then — or at once — the stand phase: gait and
   // reference start stand_time later from the measured base position and yaw. Resets the legs
   // and the held forces (weight / 4 per foot).

@@ -1,6 +1,8 @@
 #pragma once
 // The controller interface. A controller sees only RobotMeasurement (as a real robot's
 // hardware layer gives it) and returns joint efforts; it never sees MuJoCo.
+// It carries no scenario name: the controller registry of experiments/ names each
+// controller and builds it (experiments/controller_registry.hpp).
 #include <string>
 
 #include "common/robot_measurement.hpp"
@@ -49,7 +51,6 @@ struct ControllerTelemetry {
 class Controller {
  public:
   virtual ~Controller() = default;
-  virtual std::string name() const = 0;
   // Called once before the first step, outside the real-time loop (may allocate).
   virtual void reset(const RobotMeasurement& m) = 0;
   // Called at 1 kHz: joint efforts (N·m for hinges, N for slides), joint order of

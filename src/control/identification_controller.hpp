@@ -34,7 +34,6 @@ class IdentificationController final : public Controller {
   // Validates (throws InputError).
   explicit IdentificationController(const RobotDescription& robot, const IdentificationControllerSettings& settings = {});
 
-  std::string name() const override { return "identify"; }
   // Starts the phase at m.t: posture reference of the stand controller (reset position,
   // stand height, level, yaw of the reset), identifier reset.
   void reset(const RobotMeasurement& m) override;

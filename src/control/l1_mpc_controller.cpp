@@ -18,7 +18,7 @@ Vec6 velocities(const State& x) { return x.tail<6>(); }
 }  // namespace
 
 void L1MpcSettings::validate() const {
-  ConvexMpcTrotSettings::validate("l1-mpc settings");
+  ConvexMpcTrotSettings::validate("L1MpcSettings");
   adaptation.validate();
 }
 

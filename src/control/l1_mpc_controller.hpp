@@ -49,7 +49,7 @@ struct L1MpcSettings : ConvexMpcTrotSettings {
 
   L1AdaptationSettings adaptation;
 
-  // Throws InputError("l1-mpc settings" or the sub-settings' source, field, "expected …, got …").
+  // Throws InputError("L1MpcSettings" or the sub-settings' source, field, "expected …, got …").
   void validate() const;
 };
 
@@ -60,7 +60,6 @@ class L1MpcController final : public Controller {
   // allocates the MPC.
   explicit L1MpcController(const RobotDescription& robot, const L1MpcSettings& settings = {});
 
-  std::string name() const override { return "l1-mpc"; }
   // Starts at m.t: the stand phase (gait and reference start stand_time later from the measured
   // base position and yaw), the held forces at the nominal weight / 4 per foot, the adaptation at
   // the measured velocities with σ̂ = σ_f = 0.

@@ -15,7 +15,7 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "opi-pinnpc settings";
+constexpr const char* kSource = "OpiPinnpcSettings";
 
 }  // namespace
 

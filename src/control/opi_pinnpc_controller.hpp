@@ -73,7 +73,7 @@ struct OpiPinnpcSettings {
   StanceForceQpSettings qp;          // the force QP of the composite forces
   Adaptation adaptation = Adaptation::none;  // online adaptation of the model (above)
   mpc::OnlineResidualSettings residual;      // its settings (rls)
-  // Throws InputError("opi-pinnpc settings" or the sub-settings' source, field, …).
+  // Throws InputError("OpiPinnpcSettings" or the sub-settings' source, field, …).
   void validate() const;
 };
 
@@ -85,7 +85,6 @@ class OpiPinnpcController final : public IdentifyingController {
   OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
                       std::shared_ptr<const mpc::Predictor> predictor);
 
-  std::string name() const override { return "opi-pinnpc"; }
   void reset(const RobotMeasurement& m) override;
   // step(): IdentifyingController's (the hooks below).
   // identifies_payload(), telemetry(), set_payload() (the oracle's payload), trotting(),

@@ -30,7 +30,6 @@ class StandController final : public Controller {
   // settings.
   explicit StandController(const RobotDescription& robot, const StandSettings& settings = {});
 
-  std::string name() const override { return "stand"; }
   // Reference: base at (p_xy at reset, stand_height), roll = pitch = 0, yaw at reset; zero
   // velocity. Clears the integral.
   void reset(const RobotMeasurement& m) override;

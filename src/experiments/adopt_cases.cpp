@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "experiments/controller_registry.hpp"
 
 namespace pinnpc::experiments::adoption {
 
@@ -80,16 +81,16 @@ std::vector<TrotCase> tuning_cases(const CaseScale& scale) { return scaled(kirin
 std::vector<TrotCase> evaluation_cases(const CaseScale& scale) { return scaled(kirin_evaluation(), scale); }
 
 const std::vector<Variant>& variants() {
-  static const std::vector<std::string> mpc = {"q_pose", "q_twist", "r"}, pid = {"kp", "kd", "ki"};
-  static const std::vector<std::string> mpc_pid = {"q_pose", "q_twist", "r", "kp", "kd", "ki"};
-  static const std::vector<Variant> v = {
-      {"acql", "{name: acql}", 3.5, pid, false},
-      {"cmpc", "{name: cmpc, mass_model: nominal}", 0.5, mpc, false},
-      {"opi-cmpc", "{name: cmpc, mass_model: identified}", 3.5, mpc, false},
-      {"opi-srb", "{name: opi-pinnpc, predictor: srb-rk4}", 3.5, mpc_pid, false},
-      {"opi-pinnpc", "{name: opi-pinnpc, predictor: pinn}", 3.5, mpc_pid, true},
-      {"l1-mpc", "{name: l1-mpc}", 0.5, {"q_pose", "q_twist", "r", "omega_c", "a_m"}, false},
-  };
+  static const std::vector<Variant> v = [] {
+    std::vector<Variant> out;
+    for (const VariantId id : {VariantId::acql, VariantId::cmpc, VariantId::opi_cmpc, VariantId::opi_srb,
+                               VariantId::opi_pinnpc, VariantId::l1_mpc}) {
+      const ControllerVariant& r = variant_entry(id);
+      const bool identifies = mass_model_of(r) == MassModel::Identified;  // OPI ≤ 3 s first
+      out.push_back({r.name, experiments::scenario_yaml(r), identifies ? 3.5 : 0.5, controller_entry(r.controller).gains, r.uses_pinn});
+    }
+    return out;
+  }();
   return v;
 }
 

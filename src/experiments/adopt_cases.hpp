@@ -54,8 +54,8 @@ struct Variant {
   bool uses_pinn = false;            // predicts with the robot's PINN
 };
 
-// The controllers adopt tunes and evaluates, in report order: acql, cmpc, opi-cmpc, opi-srb,
-// opi-pinnpc, l1-mpc.
+// The controllers adopt tunes and evaluates, in report order: the registry's variants acql,
+// cmpc, opi-cmpc, opi-srb, opi-pinnpc, l1-mpc (each with every gain its controller takes).
 const std::vector<Variant>& variants();
 
 // How a case is run.

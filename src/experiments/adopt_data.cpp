@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "experiments/adopt_stages.hpp"
+#include "experiments/controller_registry.hpp"
 #include "experiments/campaign_runs.hpp"
 #include "experiments/process.hpp"
 #include "pinn/dataset.hpp"
@@ -74,7 +75,7 @@ std::string datagen_yaml(const Context& ctx, double trot_max) {
     << "payload: {mass: [" << num(lo) << ", " << num(hi) << "], com_offset_xy: [" << num(-0.05 * kl) << ", "
     << num(0.05 * kl) << "], com_offset_z: 0.0}\n"
     << "identification: {method: opi, max_time: 3.0}\n"
-    << "controller: {name: cmpc, mass_model: estimate, defaults: tuned}\n"
+    << "controller: {name: " << controller_name(ControllerId::cmpc) << ", mass_model: estimate, defaults: tuned}\n"
     << "gait: {type: trot, period: 0.4, duty: 0.5}\n"
     << "excitation:\n"
     << "  yaw: [-3.141592653589793, 3.141592653589793]\n"
@@ -154,7 +155,7 @@ void stage_bound(Context& ctx) {
   const std::vector<double> payloads = bound_payloads(ctx.robot.mass_total, cap);
   ctx.stage(3, "OPI + cMPC trotting 0.3 m/s with " + std::to_string(payloads.size()) + " payloads up to " +
                    digits(cap, 4) + " kg");
-  const Variant& v = variant_named("opi-cmpc");
+  const Variant& v = variant_named(variant_name(VariantId::opi_cmpc));
   TrotCase c;
   c.name = "bound";
   c.speed_mps = 0.3;
@@ -185,7 +186,7 @@ void stage_bound(Context& ctx) {
     if (carried && monotone) trot_max = payloads[i];
     if (!carried) monotone = false;
   }
-  json j = {{"controller", "opi-cmpc"},   {"speed_mps", 0.3},  {"payload_cap_kg", cap},
+  json j = {{"controller", variant_name(VariantId::opi_cmpc)},   {"speed_mps", 0.3},  {"payload_cap_kg", cap},
             {"saturation_share_max", kSaturationShare},
             {"runs", rows},               {"can_trot", trot_max >= 0.0},
             {"payload_trot_max_kg", std::max(trot_max, 0.0)}, {"can_carry", trot_max > 0.0}};

@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "experiments/adopt_stages.hpp"
+#include "experiments/controller_registry.hpp"
 #include "experiments/campaign_runs.hpp"
 #include "experiments/campaign_statistics.hpp"
 #include "sim/robot_map.hpp"
@@ -236,7 +237,8 @@ void stage_evaluate(Context& ctx) {
           run.trot_s = ctx.trot_s(kEvaluationTrotS);
           CampaignJob j = sim_job(eval_name(k, est, *v, c), scenario_yaml(*v, c, run));
           // the report's video: opi-pinnpc with the default estimator on the fourth case
-          j.video = ctx.options.video && k == 1 && est == "kf" && v->name == "opi-pinnpc" && c.name == cases[3].name;
+          j.video = ctx.options.video && k == 1 && est == "kf" && v->name == variant_name(VariantId::opi_pinnpc) &&
+                    c.name == cases[3].name;
           jobs.push_back(std::move(j));
         }
     }

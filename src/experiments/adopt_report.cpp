@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "experiments/adopt_stages.hpp"
+#include "experiments/controller_registry.hpp"
 #include "experiments/process.hpp"
 
 namespace pinnpc::experiments::adoption {
@@ -35,6 +36,8 @@ double ratio(const json& a, const json& b, const char* key) { return a[key].get<
 
 // Means per controller and estimator, the ratios the acceptance reads, and the checks.
 json summary(const json& evaluation) {
+  const std::string& method = variant_name(VariantId::opi_pinnpc);
+  const std::vector<std::string> bases = {variant_name(VariantId::opi_cmpc), variant_name(VariantId::opi_srb)};
   json s = json::object();
   for (const auto& [name, per] : evaluation["controllers"].items())
     for (const auto& [est, rows] : per.items())
@@ -45,7 +48,7 @@ json summary(const json& evaluation) {
   checks["falls_kf"] = falls;
   json kf_gt = json::object();
   double worst = 0.0;
-  const bool with_truth = s["opi-pinnpc"].contains("ground_truth");  // not with --quick
+  const bool with_truth = s[method].contains("ground_truth");  // not with --quick
   for (const auto& [name, per] : s.items()) {
     if (!with_truth) break;
     const double r = ratio(per["kf"], per["ground_truth"], "rmse_position_m");
@@ -54,16 +57,16 @@ json summary(const json& evaluation) {
   }
   checks["kf_over_ground_truth_position"] = kf_gt;
   checks["kf_over_ground_truth_position_max"] = with_truth ? json(worst) : json(nullptr);
-  const json& pinn = s["opi-pinnpc"]["kf"];
-  for (const char* base : {"opi-cmpc", "opi-srb"})
+  const json& pinn = s[method]["kf"];
+  for (const std::string& base : bases)
     for (const char* key : {"rmse_position_m", "rmse_orientation_rad"})
-      checks[std::string("opi-pinnpc_over_") + base][key] = ratio(pinn, s[base]["kf"], key);
+      checks[method + "_over_" + base][key] = ratio(pinn, s[base]["kf"], key);
   bool pass = with_truth && worst <= 1.3;
   if (!evaluation.contains("seeds")) {
     pass = pass && falls == 0;
-    for (const char* base : {"opi-cmpc", "opi-srb"})
+    for (const std::string& base : bases)
       for (const char* key : {"rmse_position_m", "rmse_orientation_rad"})
-        pass = pass && checks[std::string("opi-pinnpc_over_") + base][key].get<double>() <= 0.9;
+        pass = pass && checks[method + "_over_" + base][key].get<double>() <= 0.9;
   } else {
     // --seeds N: the falls of every seed's kf runs; the ratios are the ratios of the means over the
     // seeds (seed 1's alone stay above), each with its bootstrap interval and which one leads;
@@ -73,10 +76,10 @@ json summary(const json& evaluation) {
     for (const auto& [name, c] : set["controllers"].items()) all_falls += c["falls"].get<int>();
     json over = json::object();
     bool sure = true;
-    for (const char* base : {"opi-cmpc", "opi-srb"})
+    for (const std::string& base : bases)
       for (const char* q : {"position", "orientation"}) {
         const json& p = set["method_vs"][base][q];
-        over[std::string("opi-pinnpc_over_") + base][q] = {
+        over[method + "_over_" + base][q] = {
             {"ratio", p["ratio"]}, {"ratio_ci95", p["ratio_bootstrap_ci95"]}, {"lead", p["lead"]}};
         pass = pass && p["ratio"].is_number() && p["ratio"].get<double>() <= 0.9;
         sure = sure && p["ratio_bootstrap_ci95"].is_array() && p["ratio_bootstrap_ci95"][1].get<double>() <= 0.9;
@@ -117,10 +120,11 @@ void stage_report(Context& ctx) {
   m["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.started).count();
   write_json_file(ctx.out / "metrics.json", m);
   const std::string case4 = evaluation["cases"][3]["name"].get<std::string>();
-  const fs::path video = ctx.out / "eval" / "runs" / "kf" / "opi-pinnpc" / case4 / "video.mp4";
+  const std::string& method = variant_name(VariantId::opi_pinnpc);
+  const fs::path video = ctx.out / "eval" / "runs" / "kf" / method / case4 / "video.mp4";
   if (fs::exists(video)) {
     ensure_dir(ctx.out / "video");
-    write_atomic_with(ctx.out / "video" / "opi-pinnpc.mp4", [&](const fs::path& tmp) {
+    write_atomic_with(ctx.out / "video" / (method + ".mp4"), [&](const fs::path& tmp) {
       fs::copy_file(video, tmp, fs::copy_options::overwrite_existing);
     });
   }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "experiments/controller_registry.hpp"
 
 namespace pinnpc::experiments {
 
@@ -76,7 +77,7 @@ void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, Campaig
     composed[key] = YAML::Clone(over.yaml()[key]);
     k.scenario.emplace_back(key, flow_yaml(over.yaml()[key]));
   }
-  composed["controller"] = "stand";
+  composed["controller"] = controller_name(ControllerId::stand);
   parse_scenario(ConfigNode(composed, root.file(), over.key_path("").empty() ? "scenario" : over.key_path("")));
 }
 
@@ -148,7 +149,7 @@ void parse_shared_scenario(const ConfigNode& root, Campaign& c) {
       block.fail(key, std::string("expected no ") + key + " here (they come from `" +
                           (std::string(key) == "controller" ? "controllers" : "cases") + "`)");
   YAML::Node composed = YAML::Clone(block.yaml());
-  composed["controller"] = "stand";
+  composed["controller"] = controller_name(ControllerId::stand);
   const Scenario s = parse_scenario(ConfigNode(composed, root.file(), "scenario"));
   for (const std::string& key : block.keys()) {
     const std::string value =
@@ -288,7 +289,7 @@ Campaign load_campaign(const std::string& file) {
 }
 
 std::string controller_run_yaml(const CampaignController& k, const std::string& model) {
-  if (k.config.name != "opi-pinnpc" || k.config.predictor != "pinn") return k.value_yaml;
+  if (!uses_pinn(k.config)) return k.value_yaml;
   YAML::Node v = ConfigNode::from_string(k.value_yaml, "controller").yaml();
   if (!v.IsMap()) {
     const std::string name = v.as<std::string>();

@@ -39,7 +39,7 @@ struct DatagenIdentificationConfig {
 };
 
 struct DatagenControllerConfig {
-  std::string name = "cmpc";  // a controller experiments::make_controller provides
+  std::string name = controller_name(ControllerId::cmpc);  // a controller of the registry
   // What the trotting controller's model knows of the payload: none ("nominal": nothing),
   // identified ("estimate": the ω̂ of the identification phase, as an adaptive controller
   // would) or oracle ("true": the simulator's payload).

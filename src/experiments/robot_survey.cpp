@@ -41,7 +41,7 @@ Scenario base_scenario(const std::string& mjcf, const RobotDescription& robot) {
 StandRun stand_run(sim::Simulator& sim, const std::string& mjcf, double payload_kg, const SurveyOptions& o) {
   const RobotDescription& robot = sim.description();
   Scenario sc = base_scenario(mjcf, robot);
-  sc.controller.name = "stand";
+  sc.controller.name = controller_name(ControllerId::stand);
   sc.controller.mass_model = ControllerConfig::MassModel::True;
   sc.payload.mass_kg = payload_kg;
   sc.duration = o.stand_time;

@@ -64,7 +64,7 @@ Scenario calibration_scenario(const std::string& mjcf, const RobotDescription& r
   Scenario sc;
   sc.file = "estimator calibration";
   sc.robot = mjcf;
-  sc.controller.name = "cmpc";
+  sc.controller.name = controller_name(ControllerId::cmpc);
   sc.controller.mass_model = ControllerConfig::MassModel::True;
   sc.estimator = estimator;
   sc.identification.enabled = false;
@@ -114,15 +114,15 @@ Recording record_trot(const std::string& mjcf, double payload_kg, int seed, cons
 // `controller`: cmpc told the true mass, or acql identifying the payload (its OPI phase first,
 // then closed_loop_time of trot). The tracking position RMSE (truth against the reference) while
 // trotting, m; a fall counts as 1 m.
-double closed_loop_position_rmse(const std::string& mjcf, const std::string& controller, double payload_kg, int seed,
+double closed_loop_position_rmse(const std::string& mjcf, ControllerId controller, double payload_kg, int seed,
                                  const EstimatorCalibrationOptions& o, const EstimatorCalibration& cal) {
   sim::Simulator sim(mjcf);
   RobotDescription robot = sim.description();
   robot.estimator = cal;
   Scenario sc = calibration_scenario(mjcf, robot, payload_kg, seed, o, "kf");
   sc.duration = 0.5 + o.closed_loop_time;
-  if (controller == "acql") {
-    sc.controller.name = "acql";
+  if (controller == ControllerId::acql) {
+    sc.controller.name = controller_name(controller);
     sc.controller.mass_model = ControllerConfig::MassModel::Identified;
     sc.identification.enabled = true;
     sc.identification.max_time = 3.0;
@@ -473,7 +473,7 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   res.closed_loop_position_rmse_m.assign(n_cand, 0.0);
   for (int k = 0; k < n_cand; ++k) {
     // the sum over the check's controllers of their mean over the fit payloads
-    for (const char* controller : {"cmpc", "acql"}) {
+    for (const ControllerId controller : {ControllerId::cmpc, ControllerId::acql}) {
       double sum = 0.0;
       int run_seed = 1;
       for (const double r : o.fit_payload_ratios)

@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "experiments/campaign_runs.hpp"
+#include "experiments/controller_registry.hpp"
 
 namespace pinnpc::experiments {
 
@@ -52,7 +53,8 @@ double round_to(double v, int decimals) {
 void parse_controllers(const ConfigNode& root, TrialsConfig& c) {
   const ConfigNode list = root.node("controllers");
   if (!list.is_sequence() || list.size() == 0)
-    list.fail("", "expected a list of scenario controller values, e.g. [acql, {name: opi-pinnpc, predictor: pinn}]");
+    list.fail("", "expected a list of scenario controller values, e.g. [" + controller_name(ControllerId::acql) + ", " +
+                      scenario_yaml(variant_entry(VariantId::opi_pinnpc)) + "]");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode e = list.element(i);
     CampaignController k;
@@ -69,7 +71,7 @@ void parse_controllers(const ConfigNode& root, TrialsConfig& c) {
 std::string parse_robot(const ConfigNode& root) {
   YAML::Node probe(YAML::NodeType::Map);
   probe["robot"] = root.get_string("robot");
-  probe["controller"] = "stand";
+  probe["controller"] = controller_name(ControllerId::stand);
   probe["duration"] = 1.0;
   const Scenario s = parse_scenario(ConfigNode(probe, root.file(), ""));
   return fs::absolute(s.robot).lexically_normal().string();

@@ -96,7 +96,6 @@ TEST(L1MpcController, AdaptationCarriesAnUnknownPayloadWhileStanding) {
 TEST(L1MpcController, StandsThenTrotsWithTheMpcAt100Hz) {
   test_support::Robot rig(kYaw, 50.0, Vec3(0.05, 0.0, 0.0));
   L1MpcController c(rig.sim.description(), control::default_l1_mpc_settings());
-  EXPECT_EQ(c.name(), "l1-mpc");
   EXPECT_FALSE(c.identifies_payload());
   int updates = 0, k = 0;
   const auto observe = [&](experiments::LoopTick& t) {

@@ -21,7 +21,6 @@ namespace {
 // Zero efforts: the robot collapses.
 class LimpController final : public control::Controller {
  public:
-  std::string name() const override { return "limp"; }
   void reset(const RobotMeasurement&) override {}
   void step(const RobotMeasurement&, Vec12& tau) noexcept override { tau.setZero(); }
   const control::ControllerTelemetry& telemetry() const override { return tel_; }
