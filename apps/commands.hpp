@@ -22,5 +22,6 @@ void add_identify_commands(CLI::App& app);  // pinnpc identify          (cmd_ide
 void add_reproduce_commands(CLI::App& app);  // pinnpc reproduce | reproduce merge (cmd_reproduce.cpp)
 void add_trials_commands(CLI::App& app);  // pinnpc trials                 (cmd_trials.cpp)
 void add_adopt_commands(CLI::App& app);   // pinnpc adopt                  (cmd_adopt.cpp)
+void add_controllers_commands(CLI::App& app);  // pinnpc controllers      (cmd_controllers.cpp)
 
 }  // namespace pinnpc::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   pinnpc::cli::add_reproduce_commands(app);
   pinnpc::cli::add_trials_commands(app);
   pinnpc::cli::add_adopt_commands(app);
+  pinnpc::cli::add_controllers_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,10 @@
 add_test(NAME cli.sim_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_bad_input PROPERTIES TIMEOUT 300)
+# pinnpc controllers: the registry's listing (text, --json for scripts/cases.py) and bad names.
+add_test(NAME cli.controllers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_controllers.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.controllers PROPERTIES TIMEOUT 120)
 add_test(NAME cli.sim_stand_100kg COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_stand.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sim_stand_100kg PROPERTIES TIMEOUT 120)
