@@ -1,7 +1,10 @@
 // pinnpc controllers — the controller registry (experiments/controller_registry.hpp): every
 // controller a scenario can name, its variants, payload knowledge options, gain multipliers and
-// further options; text for a reader, --json for scripts (scripts/cases.py). Reads no file and
-// writes none.
+// further options; text for a reader, --json for scripts (scripts/cases.py): {"controllers":
+// [{name, summary, mass_models, default_mass_model, payload_model, gains, uses_pinn, options,
+// variants (names)}], "variants": [{name, controller, gains, scenario, mass_model, predictor,
+// uses_pinn}]} in the registry's order. Reads no file and writes none.
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -39,7 +42,10 @@ bool uses_pinn(const ControllerEntry& e) {
 }
 
 json variant_json(const ControllerVariant& v) {
+  const ControllerEntry& c = experiments::controller_entry(v.controller);
   return {{"name", v.name},
+          {"controller", c.name},
+          {"gains", c.gains},
           {"scenario", experiments::scenario_yaml(v)},
           {"mass_model", experiments::to_string(experiments::mass_model_of(v))},
           {"predictor", v.predictor.empty() ? json(nullptr) : json(v.predictor)},
@@ -51,7 +57,7 @@ json controller_json(const ControllerEntry& e) {
   for (const experiments::ControllerOption& o : e.options)
     options.push_back({{"name", o.name}, {"values", o.values}, {"description", o.description}});
   json variants = json::array();
-  for (const ControllerVariant* v : experiments::variants_of(e.id)) variants.push_back(variant_json(*v));
+  for (const ControllerVariant* v : experiments::variants_of(e.id)) variants.push_back(v->name);
   return {{"name", e.name},
           {"summary", e.summary},
           {"mass_models", mass_models(e)},
@@ -78,8 +84,8 @@ void print_text(const ControllerEntry& e) {
                 v->uses_pinn ? " (the PINN)" : "");
 }
 
-// The controllers `names` asks for (a controller's name or a variant's: its controller), all
-// when empty. Throws InputError for another name.
+// The controllers `names` asks for (a controller's name or a variant's: its controller), each
+// once, all when empty. Throws InputError for another name.
 std::vector<const ControllerEntry*> selected(const std::vector<std::string>& names) {
   std::vector<const ControllerEntry*> out;
   if (names.empty())
@@ -91,7 +97,7 @@ std::vector<const ControllerEntry*> selected(const std::vector<std::string>& nam
       throw InputError("", "controllers",
                        "expected a controller (" + experiments::controller_names(" | ") + ") or a variant, got '" + n +
                            "'");
-    out.push_back(e);
+    if (std::find(out.begin(), out.end(), e) == out.end()) out.push_back(e);
   }
   return out;
 }
@@ -108,8 +114,11 @@ void add_controllers_commands(CLI::App& app) {
   set_command(sub, [=] {
     const std::vector<const ControllerEntry*> list = selected(*names);
     if (*as_json) {
-      json j = {{"controllers", json::array()}};
+      json j = {{"controllers", json::array()}, {"variants", json::array()}};
       for (const ControllerEntry* e : list) j["controllers"].push_back(controller_json(*e));
+      for (const ControllerVariant& v : experiments::controller_variants())  // the registry's order
+        if (std::find(list.begin(), list.end(), &experiments::controller_entry(v.controller)) != list.end())
+          j["variants"].push_back(variant_json(v));
       std::printf("%s\n", j.dump(1).c_str());
       return 0;
     }

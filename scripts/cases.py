@@ -1,5 +1,6 @@
 """The closed-loop case sets and controller variants of the comparisons (docs/tuning.md), and a
 parallel runner of `pinnpc sim` over them. Used by scripts/tune.py and scripts/trot_table.py.
+The variants are the controller registry's (`pinnpc controllers --json`, load_controllers).
 
 Case sets (payload unknown to every controller but the oracle `cmpc-true`):
   standard  the paper's: 25/50/75/100 kg × CoM offsets (0, 0), (0.05, 0), (0, −0.04),
@@ -78,40 +79,55 @@ def robot_cases(case_list, robot):
                  pushes=[(t, (round(f[0] * km, 2), round(f[1] * km, 2)), d) for (t, f, d) in c["pushes"]])
             for c in case_list]
 
-# variant → (scenario controller mapping without gains, latest trot start s): the trot lasts 10 s
-# after it. OPI takes ≤ 3 s; every controller then stands 0.5 s under its own control.
-VARIANTS = {
-    "acql": ("{name: acql}", 3.5),
-    "cmpc": ("{name: cmpc, mass_model: nominal}", 0.5),
-    "opi-cmpc": ("{name: cmpc, mass_model: identified}", 3.5),
-    "cmpc-true": ("{name: cmpc, mass_model: true}", 0.5),
-    "opi-pinnpc": ("{name: opi-pinnpc, predictor: pinn}", 3.5),
-    "opi-srb": ("{name: opi-pinnpc, predictor: srb-rk4}", 3.5),
-    # the composite's parts (ablation; docs/opi-pinnpc.md): the NMPC's forces alone, their
-    # wrench through the force QP, and (the variants above) plus the PID
-    "opi-srb-nmpc": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}", 3.5),
-    "opi-srb-nmpc-qp": ("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc+qp}", 3.5),
-    "opi-pinnpc-nmpc": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc}", 3.5),
-    "opi-pinnpc-nmpc-qp": ("{name: opi-pinnpc, predictor: pinn, composite: nmpc+qp}", 3.5),
-    # the L1-adaptive convex MPC (docs/l1-mpc.md): no identification, the payload never told
-    "l1-mpc": ("{name: l1-mpc}", 0.5),
-}
+# The controller variants, read from `pinnpc controllers --json` (the controller registry,
+# src/experiments/controller_registry.hpp) by load_controllers(PINNPC), which every script calls
+# with its --pinnpc before it uses them:
+#   VARIANTS      variant → (scenario controller mapping without gains, latest trot start s): the
+#                 trot lasts 10 s after it. OPI takes ≤ 3 s; every controller then stands 0.5 s
+#                 under its own control (a variant that identifies the payload starts by 3.5 s).
+#   TUNED_PARAMS  variant → what the tuning searches: the gain multipliers its controller takes
+#                 (src/control/gain_multipliers.hpp), and the proximal step weight (absolute,
+#                 1/N²) where the controller takes `step_weight`
+#   PINN_VARIANTS the variants that predict with a PINN (controller.model)
+# Besides the registry's variants, VARIANTS has the composite's parts of every variant of the
+# controller with a `composite:` option (ablation; docs/opi-pinnpc.md): the NMPC's forces alone
+# (VARIANT-nmpc) and their wrench through the force QP (VARIANT-nmpc-qp); the registry's
+# variants are the full composite (nmpc+pid+qp).
+VARIANTS = {}
+TUNED_PARAMS = {}
+PINN_VARIANTS = set()
+ABLATION_COMPOSITES = ("nmpc", "nmpc+qp")
+IDENTIFIED_TROT_START = 3.5  # s: OPI ≤ 3 s, then 0.5 s standing
+NOMINAL_TROT_START = 0.5     # s: 0.5 s standing
 
-# The gain multipliers each variant takes (src/control/gain_multipliers.hpp) and what the tuning
-# searches over; opi-pinnpc also its proximal step weight (absolute, 1/N²), l1-mpc its L1
-# filter cut-offs and predictor poles.
-MPC_GAINS = ["q_pose", "q_twist", "r"]
-PID_GAINS = ["kp", "kd", "ki"]
-L1_GAINS = ["omega_c", "a_m"]
-TUNED_PARAMS = {
-    "acql": PID_GAINS,
-    "cmpc": MPC_GAINS,
-    "opi-cmpc": MPC_GAINS,
-    "cmpc-true": MPC_GAINS,
-    "opi-pinnpc": MPC_GAINS + PID_GAINS + ["step_weight"],
-    "opi-srb": MPC_GAINS + PID_GAINS + ["step_weight"],
-    "l1-mpc": MPC_GAINS + L1_GAINS,
-}
+
+def load_controllers(pinnpc):
+    """Fills VARIANTS, TUNED_PARAMS and PINN_VARIANTS from `PINNPC controllers --json`."""
+    try:
+        out = subprocess.run([pinnpc, "controllers", "--json"], check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        raise SystemExit(f"error: {pinnpc} controllers --json: {e}")
+    j = json.loads(out)
+    controllers = {c["name"]: c for c in j["controllers"]}
+    VARIANTS.clear()
+    TUNED_PARAMS.clear()
+    PINN_VARIANTS.clear()
+    for v in j["variants"]:
+        options = {o["name"]: o for o in controllers[v["controller"]]["options"]}
+        start = IDENTIFIED_TROT_START if v["mass_model"] == "identified" else NOMINAL_TROT_START
+        VARIANTS[v["name"]] = (v["scenario"], start)
+        TUNED_PARAMS[v["name"]] = v["gains"] + (["step_weight"] if "step_weight" in options else [])
+        if v["uses_pinn"]:
+            PINN_VARIANTS.add(v["name"])
+        if "composite" in options:
+            for composite in ABLATION_COMPOSITES:
+                assert composite in options["composite"]["values"], (composite, options["composite"])
+                name = v["name"] + "-" + composite.replace("+", "-")
+                VARIANTS[name] = (v["scenario"][:-1] + f", composite: {composite}}}", start)
+                if v["uses_pinn"]:
+                    PINN_VARIANTS.add(name)
+
+
 NOISE_ON = {"joint_torque": 0.02, "joint_velocity": 0.02, "imu_gyro": 0.0055, "imu_acc": 0.04,
             "imu_orientation": 0.001}
 
@@ -119,7 +135,7 @@ NOISE_ON = {"joint_torque": 0.02, "joint_velocity": 0.02, "imu_gyro": 0.0055, "i
 def controller_text(variant, params=None, model=None):
     base, _ = VARIANTS[variant]
     extra = []
-    if model and variant.startswith("opi-pinnpc"):
+    if model and variant in PINN_VARIANTS:
         extra.append(f"model: {model}")
     params = params or {}
     if "step_weight" in params:

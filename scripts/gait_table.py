@@ -43,6 +43,7 @@ def main():
     ap.add_argument("--model", help="opi-pinnpc's PINN (default: the robot map's)")
     ap.add_argument("--estimator", choices=["kf", "ground_truth"])
     a = ap.parse_args()
+    cases.load_controllers(a.pinnpc)  # the registry's variants
     gaits, ctrls = a.gaits.split(","), a.controllers.split(",")
     for g in gaits:
         if g not in GAITS:

@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--controllers", default="acql,cmpc,opi-cmpc,opi-srb,opi-pinnpc")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
+    cases.load_controllers(a.pinnpc)  # the registry's variants
     robots = a.robots.split(",")
     ctrls = a.controllers.split(",")
     for r in robots:

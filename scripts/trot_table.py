@@ -40,6 +40,7 @@ def main():
                     help="the scenarios' state estimator (default: cases.TABLE_ESTIMATOR, ground_truth: the docs' tables)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
+    cases.load_controllers(a.pinnpc)  # the registry's variants
     ctrls = a.controllers.split(",")
     for c in ctrls:
         if c not in cases.VARIANTS:

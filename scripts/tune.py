@@ -3,7 +3,8 @@
 closed-loop evaluations on the tuning cases (scripts/cases.py TUNING, disjoint from the
 standard and hard evaluation cases), searching its own gains with the same method.
 
-Method: coordinate search on log-scale multipliers of the variant's defaults (cases.TUNED_PARAMS),
+Method: coordinate search on log-scale multipliers of the variant's defaults (cases.TUNED_PARAMS:
+the gains its controller takes, from the controller registry through `pinnpc controllers --json`),
 starting from the defaults (multipliers 1): for each parameter in turn, try the current best
 × f, then ÷ f, and move to the first that lowers the cost; a full pass without a move halves
 the step on the log scale, f ← √f (f = 2 first). Stops when
@@ -125,7 +126,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--out", default="out/tune")
-    ap.add_argument("--variants", default=",".join(cases.TUNED_PARAMS))
+    ap.add_argument("--variants", default=None, help="default: every variant of the controller registry")
     ap.add_argument("--budget", type=int, default=12, help="evaluations (each: every tuning case) per variant")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--robot", default="kirin", choices=list(cases.ROBOTS))
@@ -140,7 +141,8 @@ def main():
     for k, v in a.start.items():
         if not v > 0:
             sys.exit(f"error: --start: {k} must be > 0, got {v}")
-    variants = a.variants.split(",")
+    cases.load_controllers(a.pinnpc)  # the registry's variants
+    variants = a.variants.split(",") if a.variants else list(cases.TUNED_PARAMS)
     for v in variants:
         if v not in cases.TUNED_PARAMS:
             sys.exit(f"error: --variants: expected names from {', '.join(cases.TUNED_PARAMS)}, got '{v}'")
@@ -151,7 +153,7 @@ def main():
             sys.exit(f"error: --model: no file '{a.model}'")
         for v in variants:
             if not cases.controller_text(v, model=a.model).count("model:"):
-                sys.exit(f"error: --model: variant '{v}' takes no PINN (only opi-pinnpc does)")
+                sys.exit(f"error: --model: variant '{v}' takes no PINN (only {', '.join(sorted(cases.PINN_VARIANTS))} do)")
         if a.label and len(variants) > 1:
             sys.exit("error: --label: names one variant; got --variants with several")
     if a.budget < 1:

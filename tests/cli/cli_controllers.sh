@@ -24,18 +24,23 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 c = {e["name"]: e for e in j["controllers"]}
 assert list(c) == ["stand", "cmpc", "acql", "opi-pinnpc", "l1-mpc"], list(c)
-variants = [v["name"] for e in j["controllers"] for v in e["variants"]]
-assert sorted(variants) == sorted(["acql", "cmpc", "opi-cmpc", "cmpc-true", "opi-pinnpc", "opi-srb", "l1-mpc"]), variants
+variants = {v["name"]: v for v in j["variants"]}
+assert list(variants) == ["acql", "cmpc", "opi-cmpc", "cmpc-true", "opi-pinnpc", "opi-srb", "l1-mpc"], list(variants)
+assert [n for e in j["controllers"] for n in e["variants"]] == ["cmpc", "opi-cmpc", "cmpc-true", "acql", "opi-pinnpc",
+                                                                "opi-srb", "l1-mpc"]
+for v in variants.values():
+    assert v["gains"] == c[v["controller"]]["gains"] and v["name"] in c[v["controller"]]["variants"], v
+assert variants["opi-cmpc"]["scenario"] == "{name: cmpc, mass_model: identified}"
+assert variants["acql"]["mass_model"] == "identified" and variants["cmpc-true"]["mass_model"] == "true"
 assert c["stand"]["gains"] == [] and c["stand"]["variants"] == [] and c["stand"]["mass_models"] == ["nominal", "true"]
 assert c["acql"]["gains"] == ["kp", "kd", "ki"] and c["acql"]["default_mass_model"] == "identified"
 assert c["opi-pinnpc"]["gains"] == ["q_pose", "q_twist", "r", "kp", "kd", "ki"] and c["opi-pinnpc"]["uses_pinn"]
 assert c["l1-mpc"]["gains"] == ["q_pose", "q_twist", "r", "omega_c", "a_m"] and c["l1-mpc"]["mass_models"] == ["nominal"]
-assert [v["name"] for v in c["opi-pinnpc"]["variants"] if v["uses_pinn"]] == ["opi-pinnpc"]
+assert [v["name"] for v in j["variants"] if v["uses_pinn"]] == ["opi-pinnpc"]
 assert {o["name"] for o in c["opi-pinnpc"]["options"]} >= {"predictor", "model", "step_weight", "composite"}
 assert not c["l1-mpc"]["payload_model"] and c["cmpc"]["payload_model"]
-for e in j["controllers"]:
-    for v in e["variants"]:
-        print(v["name"], v["scenario"])
+for v in j["variants"]:
+    print(v["name"], v["scenario"])
 PY
 
 # every variant's scenario value is one `pinnpc sim` takes
@@ -46,9 +51,13 @@ while read -r name value; do
     || fail "variant $name ($value): $(cat "$work/stderr")"
 done < "$work/variants"
 
-"$PINNPC" controllers opi-cmpc l1-mpc --json > "$work/some.json" || fail "names: exit code $?"
-/usr/bin/python3 -c "import json, sys; n = [e['name'] for e in json.load(open(sys.argv[1]))['controllers']]; assert n == ['cmpc', 'l1-mpc'], n" \
-  "$work/some.json" || fail "names: a variant lists its controller"
+"$PINNPC" controllers opi-cmpc l1-mpc cmpc --json > "$work/some.json" || fail "names: exit code $?"
+/usr/bin/python3 - "$work/some.json" <<'PY' || fail "names: a variant lists its controller, once"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert [e["name"] for e in j["controllers"]] == ["cmpc", "l1-mpc"], j["controllers"]
+assert [v["name"] for v in j["variants"]] == ["cmpc", "opi-cmpc", "cmpc-true", "l1-mpc"], j["variants"]
+PY
 
 # bad input: exit 2, one line
 expect() {  # name, wanted stderr line, command...
