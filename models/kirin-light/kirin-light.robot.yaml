@@ -11,14 +11,15 @@ legs:
   RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
 payload_mass_max: 225
 tuned_gains:
-  cmpc: {q_pose: 4, q_twist: 0.5}
-  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 2, r: 0.5}
-  opi-cmpc: {q_pose: 2, q_twist: 0.25, r: 2}
-  opi-pinnpc: {kd: 0.5, ki: 2, kp: 2, q_pose: 2, r: 0.5}
-  opi-srb: {kd: 2, ki: 2, kp: 2, q_pose: 2, q_twist: 0.5}
+  acql: {ki: 0.5}
+  cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
+  l1-mpc: {omega_c: 0.5, q_pose: 2, q_twist: 2, r: 0.5}
+  opi-cmpc: {q_pose: 2, q_twist: 0.25, r: 4}
+  opi-pinnpc: {kd: 0.5, ki: 2, kp: 2, q_pose: 0.5, q_twist: 0.5, r: 0.5}
+  opi-srb: {kd: 2, ki: 2, kp: 2, q_twist: 0.5, r: 0.5}
 estimator:
-  foot_stiffness: 225681.04148297745
-  foot_compression_offset: 0.00018149263349971542
+  foot_stiffness: 224970.6436684431
+  foot_compression_offset: 0.00017662902105980533
   rolling_compression_fraction: 0.5
   process_position: 0.002
   process_velocity: 0.005
