@@ -95,6 +95,47 @@ void RunOptions::validate() const {
   if (!video_path.empty()) video.validate();
 }
 
+namespace {
+
+// metrics.json `adaptation` (docs/outputs.md): the online adaptation's update times over the run
+// and, over the trot, the mean norms of the correction in use and the monitor's mean squares.
+struct AdaptationStats {
+  bool enabled = false;
+  std::vector<double> update_ms;
+  double linear_sum = 0.0, angular_sum = 0.0, model_ms_sum = 0.0, adapted_ms_sum = 0.0;
+  long samples = 0;
+
+  void start(long steps) {
+    enabled = true;
+    update_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
+  }
+  void add(const control::ControllerTelemetry& tel) {
+    if (!enabled) return;
+    if (tel.adaptation_ms >= 0.0) update_ms.push_back(tel.adaptation_ms);
+    if (!tel.tracking) return;
+    linear_sum += tel.accel_residual.head<3>().norm();
+    angular_sum += tel.accel_residual.tail<3>().norm();
+    model_ms_sum += tel.adaptation_model_rms * tel.adaptation_model_rms;
+    adapted_ms_sum += tel.adaptation_adapted_rms * tel.adaptation_adapted_rms;
+    ++samples;
+  }
+  nlohmann::json to_json(const std::string& type, const control::ControllerTelemetry& last) const {
+    const double n = static_cast<double>(std::max(1L, samples));
+    return {{"type", type},
+            {"updates_ms", experiments::to_json(timing_stats(update_ms))},
+            {"resets", last.adaptation_resets},
+            {"residual_linear_mean_mps2", linear_sum / n},
+            {"residual_angular_mean_radps2", angular_sum / n},
+            // the monitor's RMS of the one-step residual acceleration (6 components), the model's
+            // and after the correction, over the trot
+            {"model_residual_rms", std::sqrt(model_ms_sum / n)},
+            {"adapted_residual_rms", std::sqrt(adapted_ms_sum / n)},
+            {"residual_final", std::vector<double>(last.accel_residual.data(), last.accel_residual.data() + 6)}};
+  }
+};
+
+}  // namespace
+
 RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   opt.validate();
   sim::Simulator simulator(sc.robot, sim_settings(sc));
@@ -107,13 +148,10 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   const long log_every = std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt)));
   std::vector<std::array<double, kLogCols>> log;
   log.reserve(static_cast<std::size_t>(steps / log_every + 2));
-  std::vector<double> mpc_ms, adaptation_ms;
+  std::vector<double> mpc_ms;
   mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
-  // opi-pinnpc's online adaptation: its update times and the residual's norms over the trot
-  const bool adapts = sc.controller.adaptation != "none";
-  if (adapts) adaptation_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
-  double residual_linear_sum = 0.0, residual_angular_sum = 0.0, model_ms_sum = 0.0, adapted_ms_sum = 0.0;
-  long residual_samples = 0;
+  AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
+  if (sc.controller.adaptation != "none") adaptation.start(steps);
 
   TrackingMetrics tracking, all;
   MotorSaturation saturation_tracked, saturation_all;  // over the tracked phase, over the run
@@ -138,14 +176,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
       saturation_tracked.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
     }
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
-    if (adapts && tel.adaptation_ms >= 0.0) adaptation_ms.push_back(tel.adaptation_ms);
-    if (adapts && tel.tracking) {
-      residual_linear_sum += tel.accel_residual.head<3>().norm();
-      residual_angular_sum += tel.accel_residual.tail<3>().norm();
-      model_ms_sum += tel.adaptation_model_rms * tel.adaptation_model_rms;
-      adapted_ms_sum += tel.adaptation_adapted_rms * tel.adaptation_adapted_rms;
-      ++residual_samples;
-    }
+    adaptation.add(tel);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
     if (video) video->record_if_due();
@@ -182,19 +213,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
 
   const control::ControllerTelemetry& tel = controller->telemetry();
-  if (adapts) {
-    const double n = static_cast<double>(std::max(1L, residual_samples));
-    j["adaptation"] = {{"type", sc.controller.adaptation},
-                       {"updates_ms", to_json(timing_stats(adaptation_ms))},
-                       {"resets", tel.adaptation_resets},
-                       {"residual_linear_mean_mps2", residual_linear_sum / n},
-                       {"residual_angular_mean_radps2", residual_angular_sum / n},
-                       // the monitor's RMS of the one-step residual acceleration (6 components), the
-                       // model's and after the correction, over the trot
-                       {"model_residual_rms", std::sqrt(model_ms_sum / n)},
-                       {"adapted_residual_rms", std::sqrt(adapted_ms_sum / n)},
-                       {"residual_final", std::vector<double>(tel.accel_residual.data(), tel.accel_residual.data() + 6)}};
-  }
+  if (adaptation.enabled) j["adaptation"] = adaptation.to_json(sc.controller.adaptation, tel);
   if (controller->identifies_payload() && sc.identification.enabled)
     j["identification"] = identification_metrics(simulator.payload(), tel);
   if (video) j["video"] = video_metrics(*video, opt);
