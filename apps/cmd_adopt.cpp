@@ -8,8 +8,8 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
-#include "experiments/adopt.hpp"
-#include "experiments/process.hpp"
+#include "experiments/adopt/adopt.hpp"
+#include "experiments/campaigns/process.hpp"
 
 namespace pinnpc::cli {
 

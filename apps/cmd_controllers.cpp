@@ -1,4 +1,4 @@
-// pinnpc controllers — the controller registry (experiments/controller_registry.hpp): every
+// pinnpc controllers — the controller registry (experiments/scenario/controller_registry.hpp): every
 // controller a scenario can name, its variants, payload knowledge options, gain multipliers and
 // further options; text for a reader, --json for scripts (scripts/cases.py): {"controllers":
 // [{name, summary, mass_models, default_mass_model, payload_model, gains, uses_pinn, options,
@@ -12,8 +12,8 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
-#include "experiments/controller_registry.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/controller_registry.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::cli {
 

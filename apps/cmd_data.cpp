@@ -8,7 +8,7 @@
 #include "apps/commands.hpp"
 #include "common/error.hpp"
 #include "dynamics/srb_params.hpp"
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 
 namespace pinnpc::cli {
 

@@ -4,8 +4,8 @@
 
 #include "apps/commands.hpp"
 #include "common/file_util.hpp"
-#include "experiments/identify.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::cli {
 

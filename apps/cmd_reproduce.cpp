@@ -9,9 +9,9 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
-#include "experiments/controller_registry.hpp"
-#include "experiments/process.hpp"
-#include "experiments/reproduce.hpp"
+#include "experiments/scenario/controller_registry.hpp"
+#include "experiments/campaigns/process.hpp"
+#include "experiments/campaigns/reproduce.hpp"
 
 namespace pinnpc::cli {
 

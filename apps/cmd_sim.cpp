@@ -5,9 +5,9 @@
 
 #include "apps/commands.hpp"
 #include "common/file_util.hpp"
-#include "experiments/metrics.hpp"
-#include "experiments/runner.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/metrics.hpp"
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::cli {
 

@@ -6,8 +6,8 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
-#include "experiments/process.hpp"
-#include "experiments/trials.hpp"
+#include "experiments/campaigns/process.hpp"
+#include "experiments/campaigns/trials.hpp"
 
 namespace pinnpc::cli {
 

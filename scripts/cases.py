@@ -80,7 +80,7 @@ def robot_cases(case_list, robot):
             for c in case_list]
 
 # The controller variants, read from `pinnpc controllers --json` (the controller registry,
-# src/experiments/controller_registry.hpp) by load_controllers(PINNPC), which every script calls
+# src/experiments/scenario/controller_registry.hpp) by load_controllers(PINNPC), which every script calls
 # with its --pinnpc before it uses them:
 #   VARIANTS      variant → (scenario controller mapping without gains, latest trot start s): the
 #                 trot lasts 10 s after it. OPI takes ≤ 3 s; every controller then stands 0.5 s

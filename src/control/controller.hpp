@@ -2,7 +2,7 @@
 // The controller interface. A controller sees only RobotMeasurement (as a real robot's
 // hardware layer gives it) and returns joint efforts; it never sees MuJoCo.
 // It carries no scenario name: the controller registry of experiments/ names each
-// controller and builds it (experiments/controller_registry.hpp).
+// controller and builds it (experiments/scenario/controller_registry.hpp).
 #include <string>
 
 #include "common/robot_measurement.hpp"

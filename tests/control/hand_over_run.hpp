@@ -9,8 +9,8 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/identifying_controller.hpp"
-#include "experiments/runner.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 

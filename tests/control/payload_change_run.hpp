@@ -12,7 +12,7 @@
 
 #include "common/types.hpp"
 #include "control/identifying_controller.hpp"
-#include "experiments/loop.hpp"
+#include "experiments/scenario/loop.hpp"
 #include "hand_over_run.hpp"
 #include "sim/simulator.hpp"
 #include "support/robot_fixture.hpp"

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runner.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

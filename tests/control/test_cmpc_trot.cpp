@@ -4,8 +4,8 @@
 // 100 kg survives a 150 N lateral push of 0.2 s.
 #include <gtest/gtest.h>
 
-#include "experiments/runner.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <string>
 
-#include "experiments/runner.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "experiments/force_dither.hpp"
+#include "experiments/datagen/force_dither.hpp"
 
 namespace pinnpc::test {
 

@@ -1,4 +1,4 @@
-// `pinnpc adopt`'s parts (experiments/adopt_cases.hpp, adopt_tune.hpp): the coordinate search's
+// `pinnpc adopt`'s parts (experiments/adopt/cases.hpp, adopt_tune.hpp): the coordinate search's
 // sequence of points against docs/tuning.md's protocol on a known cost, the cases' scaling and
 // disjointness, and the scenarios they generate parsed by the scenario parser.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <set>
 
 #include "common/yaml_util.hpp"
-#include "experiments/adopt_cases.hpp"
-#include "experiments/adopt_tune.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/adopt/cases.hpp"
+#include "experiments/adopt/tune.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

@@ -10,9 +10,9 @@
 
 #include <unistd.h>
 
-#include "experiments/campaign.hpp"
-#include "experiments/campaign_runs.hpp"
-#include "experiments/campaign_summary.hpp"
+#include "experiments/campaigns/campaign.hpp"
+#include "experiments/campaigns/runs.hpp"
+#include "experiments/campaigns/summary.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

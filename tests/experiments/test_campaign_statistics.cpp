@@ -5,8 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "experiments/campaign.hpp"
-#include "experiments/campaign_statistics.hpp"
+#include "experiments/campaigns/campaign.hpp"
+#include "experiments/campaigns/statistics.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

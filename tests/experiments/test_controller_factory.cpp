@@ -4,7 +4,7 @@
 
 #include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
-#include "experiments/controller_factory.hpp"
+#include "experiments/scenario/controller_factory.hpp"
 #include "sim/simulator.hpp"
 
 using namespace pinnpc;

@@ -10,8 +10,8 @@
 #include "control/cmpc_controller.hpp"
 #include "control/l1_mpc_controller.hpp"
 #include "control/opi_pinnpc_controller.hpp"
-#include "experiments/controller_factory.hpp"
-#include "experiments/controller_registry.hpp"
+#include "experiments/scenario/controller_factory.hpp"
+#include "experiments/scenario/controller_registry.hpp"
 #include "sim/simulator.hpp"
 
 using namespace pinnpc;

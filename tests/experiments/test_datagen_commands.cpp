@@ -1,4 +1,4 @@
-// Datagen's command randomization (experiments/datagen.hpp, docs/data.md "Excitation"):
+// Datagen's command randomization (experiments/datagen/datagen.hpp, docs/data.md "Excitation"):
 // in-episode speed commands (excitation.speed_interval) drawn from their own stream, followed
 // by the trot's reference; headings over the full circle.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <iterator>
 
 #include "common/yaml_util.hpp"
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 #include "locomotion/gait_scheduler.hpp"
 
 using namespace pinnpc;

@@ -1,4 +1,4 @@
-// The datagen force dither (experiments/datagen.hpp, docs/data.md "Force dither"): off, the
+// The datagen force dither (experiments/datagen/datagen.hpp, docs/data.md "Force dither"): off, the
 // stored configuration and the files are those of before the dither existed; on, the
 // recorded u_cmd minus the controller's own command has the configured σ and a band-limited
 // spectrum, acts on the feet (the contact forces follow it), is absent on swing legs, and
@@ -14,7 +14,7 @@
 
 #include "common/yaml_util.hpp"
 #include "dither_test_util.hpp"
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 #include "../support/datagen_test_util.hpp"
 
 using namespace pinnpc;

@@ -1,4 +1,4 @@
-// The force dither (experiments/force_dither.hpp): the Butterworth response, the stationary
+// The force dither (experiments/datagen/force_dither.hpp): the Butterworth response, the stationary
 // σ (from the first tick on), the band limit of the spectrum, determinism. Statistical
 // tolerances are derived from the filter's own spectrum (dither_test_util.hpp).
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dither_test_util.hpp"
-#include "experiments/force_dither.hpp"
+#include "experiments/datagen/force_dither.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

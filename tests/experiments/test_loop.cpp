@@ -1,4 +1,4 @@
-// experiments::run_loop and FallCriteria (experiments/loop.hpp): the tick protocol (stop,
+// experiments::run_loop and FallCriteria (experiments/scenario/loop.hpp): the tick protocol (stop,
 // step_and_stop, edited efforts), the fall rules and their defaults, and that the loop is the
 // hand-written one of the simulator's protocol bit for bit.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "control/stand_controller.hpp"
-#include "experiments/loop.hpp"
+#include "experiments/scenario/loop.hpp"
 #include "support/robot_fixture.hpp"
 
 using namespace pinnpc;

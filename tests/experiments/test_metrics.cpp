@@ -3,7 +3,7 @@
 // warning of `pinnpc sim`.
 #include <gtest/gtest.h>
 
-#include "experiments/metrics.hpp"
+#include "experiments/scenario/metrics.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

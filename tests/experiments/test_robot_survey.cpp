@@ -1,5 +1,5 @@
 #include <algorithm>
-// survey_robot and calibrate_estimator (experiments/robot_survey.hpp) on Kirin (hard feet, the
+// survey_robot and calibrate_estimator (experiments/adopt/robot_survey.hpp) on Kirin (hard feet, the
 // hand calibration of docs/estimator.md) and the go-class robot (soft feet, revolute knees).
 // Bounds are the measured figures with the margins stated beside them (docs/estimator.md
 // "Calibration on another robot" has the measurements and their commands).
@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "common/error.hpp"
-#include "experiments/robot_survey.hpp"
+#include "experiments/adopt/robot_survey.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/scenario.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

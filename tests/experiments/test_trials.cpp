@@ -1,9 +1,9 @@
-// The trials config, its draws and plan (src/experiments/trials.{hpp,cpp}, docs/trials.md).
+// The trials config, its draws and plan (src/experiments/campaigns/trials.{hpp,cpp}, docs/trials.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "experiments/trials.hpp"
+#include "experiments/campaigns/trials.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

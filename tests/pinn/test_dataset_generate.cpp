@@ -1,4 +1,4 @@
-// The dataset generator (experiments/datagen.hpp) end to end: the quick config's layout and
+// The dataset generator (experiments/datagen/datagen.hpp) end to end: the quick config's layout and
 // records, identified payloads against the truth, pairs against the logged transitions,
 // recorded forces against the motion (SRB model), determinism over thread counts and
 // shards, falls, and configuration errors.
@@ -14,7 +14,7 @@
 
 #include "common/yaml_util.hpp"
 #include "dynamics/srb_params.hpp"
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 #include "../support/datagen_test_util.hpp"
 
 using namespace pinnpc;

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 #include "pinn/evaluation.hpp"
 #include "pinn/pinn_model.hpp"
 

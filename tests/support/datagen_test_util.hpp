@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "experiments/datagen.hpp"
+#include "experiments/datagen/datagen.hpp"
 
 namespace pinnpc::testing {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "control/controller.hpp"
-#include "experiments/loop.hpp"
+#include "experiments/scenario/loop.hpp"
 #include "sim/simulator.hpp"
 
 namespace pinnpc::test_support {

@@ -1,0 +1,67 @@
+#include "experiments/adopt/tune.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pinnpc::experiments::adoption {
+
+CoordinateSearch::CoordinateSearch(std::vector<std::string> params, int budget)
+    : params_(std::move(params)), budget_(budget) {
+  if (budget_ < 1) throw std::invalid_argument("CoordinateSearch: budget must be >= 1");
+  for (const std::string& p : params_) best_[p] = 1.0;
+  candidate_ = best_;
+}
+
+std::optional<GainPoint> CoordinateSearch::next() const {
+  if (static_cast<int>(history_.size()) >= budget_) return std::nullopt;
+  if (!history_.empty() && params_.empty()) return std::nullopt;
+  return candidate_;
+}
+
+void CoordinateSearch::report(double cost) {
+  if (!next()) throw std::logic_error("CoordinateSearch::report: no point was pending");
+  history_.emplace_back(candidate_, cost);
+  if (history_.size() == 1) {
+    best_ = candidate_;
+    best_cost_ = cost;
+  } else if (cost < best_cost_ - 1e-9) {
+    best_ = candidate_;
+    best_cost_ = cost;
+    moved_in_pass_ = true;
+    ++param_;  // keep the move; the next parameter
+    sign_ = 0;
+  } else if (sign_ == 0) {
+    sign_ = 1;
+  } else {
+    ++param_;
+    sign_ = 0;
+  }
+  advance();
+}
+
+void CoordinateSearch::advance() {
+  if (params_.empty()) return;
+  if (history_.size() > 1 && param_ >= params_.size()) {
+    if (!moved_in_pass_) factor_ = std::sqrt(factor_);
+    moved_in_pass_ = false;
+    param_ = 0;
+  }
+  candidate_ = best_;
+  candidate_[params_[param_]] *= sign_ == 0 ? factor_ : 1.0 / factor_;
+}
+
+GainPoint CoordinateSearch::shown(const GainPoint& p) {
+  GainPoint s;
+  for (const auto& [k, v] : p)
+    if (std::abs(v - 1.0) > 1e-9) s[k] = v;
+  return s;
+}
+
+double tuning_cost(const std::vector<RunFigures>& runs) {
+  if (runs.empty()) throw std::invalid_argument("tuning_cost: no runs");
+  double c = 0.0;
+  for (const RunFigures& r : runs) c += r.fell ? 200.0 : 1000.0 * (r.rmse_position_m + r.rmse_orientation_rad);
+  return c / static_cast<double>(runs.size());
+}
+
+}  // namespace pinnpc::experiments::adoption

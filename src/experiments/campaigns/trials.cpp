@@ -1,0 +1,396 @@
+#include "experiments/campaigns/trials.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/error.hpp"
+#include "common/file_util.hpp"
+#include "experiments/campaigns/runs.hpp"
+#include "experiments/scenario/controller_registry.hpp"
+
+namespace pinnpc::experiments {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// docs/ident.md's "noise on" values (noise: true).
+constexpr const char* kNoiseYaml =
+    "{joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}";
+constexpr double kLogRateHz = 10.0;  // log.csv of the runs: kept small (the summary reads metrics.json)
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string fixed(double v, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string general(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+double round_to(double v, int decimals) {
+  const double s = std::pow(10.0, decimals);
+  const double r = std::round(v * s) / s;
+  return r == 0.0 ? 0.0 : r;  // no "-0.000"
+}
+
+void parse_controllers(const ConfigNode& root, TrialsConfig& c) {
+  const ConfigNode list = root.node("controllers");
+  if (!list.is_sequence() || list.size() == 0)
+    list.fail("", "expected a list of scenario controller values, e.g. [" + controller_name(ControllerId::acql) + ", " +
+                      scenario_yaml(variant_entry(VariantId::opi_pinnpc)) + "]");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode e = list.element(i);
+    CampaignController k;
+    k.config = parse_controller(e);
+    k.value_yaml = flow_yaml(e.yaml());
+    k.label = "c" + std::to_string(i) + "-" + k.config.name;
+    for (const CampaignController& other : c.controllers)
+      if (other.value_yaml == k.value_yaml) e.fail("", "expected each controller once, got '" + k.value_yaml + "' twice");
+    c.controllers.push_back(k);
+  }
+}
+
+// pinnpc sim's scenario parser checks `robot` (it resolves it like a scenario's).
+std::string parse_robot(const ConfigNode& root) {
+  YAML::Node probe(YAML::NodeType::Map);
+  probe["robot"] = root.get_string("robot");
+  probe["controller"] = controller_name(ControllerId::stand);
+  probe["duration"] = 1.0;
+  const Scenario s = parse_scenario(ConfigNode(probe, root.file(), ""));
+  return fs::absolute(s.robot).lexically_normal().string();
+}
+
+double uniform(std::mt19937_64& rng, const Range& r) {
+  return r.at(static_cast<double>(rng() >> 11) * 0x1.0p-53);  // u in [0, 1), the same on every platform
+}
+
+std::string run_name(const TrialsConfig& c, const CampaignController& k, int trial) {
+  const int width = std::max(4, static_cast<int>(std::to_string(c.trials - 1).size()));
+  char b[32];
+  std::snprintf(b, sizeof b, "t%0*d", width, trial);
+  return k.label + "/" + b;
+}
+
+json stats(std::vector<double> v) {
+  if (v.empty()) return json{{"median", nullptr}, {"p90", nullptr}, {"max", nullptr}};
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) {  // linear interpolation between order statistics (numpy's default)
+    const double pos = p * static_cast<double>(v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(pos);
+    return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+  };
+  return json{{"median", q(0.5)}, {"p90", q(0.9)}, {"max", v.back()}};
+}
+
+std::string csv_number(const json& j) { return j.is_number() ? general(j.get<double>()) : ""; }
+
+}  // namespace
+
+TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text) {
+  if (!root.is_map()) root.fail("", "expected a mapping of trials keys (docs/trials.md)");
+  TrialsConfig c;
+  c.file = root.file();
+  c.text = text;
+  c.robot = parse_robot(root);
+  const RobotDescription& robot = robot_description(c.robot);
+  // Robot-dependent defaults (Kirin: [25, 225] kg, 0.38 m).
+  c.payload_mass = {0.5 * robot.mass_total, robot.payload_mass_max};
+  c.height = {robot.stand_height, robot.stand_height};
+  c.trials = root.get_int("trials");
+  if (c.trials < 1 || c.trials > 100000)
+    root.fail("trials", "expected a number of trials in [1, 100000], got " + std::to_string(c.trials));
+  c.seed = root.get_int("seed", c.seed);
+  parse_controllers(root, c);
+  c.duration = root.get_double_in("duration", 1e-3, 3600.0);
+  if (auto p = root.child_opt("payload")) {
+    c.payload_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.payload_mass);
+    c.com_offset_xy = get_range(*p, "com_offset_xy", -0.5, 0.5, c.com_offset_xy);
+    p->finish();
+  }
+  if (auto r = root.child_opt("reference")) {
+    c.speed = get_range(*r, "speed", -1.0, 1.0, c.speed);
+    c.yaw = get_range(*r, "yaw", -M_PI, M_PI, c.yaw);
+    c.height = get_range(*r, "height", 0.2, 0.5, c.height);
+    c.pitch = get_range(*r, "pitch", -0.3, 0.3, c.pitch);
+    r->finish();
+  }
+  bool events = false;
+  if (auto p = root.child_opt("pushes")) {
+    const Range count = get_range(*p, "count", 0.0, 20.0, Range{0.0, 0.0});
+    if (count.lo != std::floor(count.lo) || count.hi != std::floor(count.hi))
+      p->fail("count", "expected integers, got [" + format_value(count.lo) + ", " + format_value(count.hi) + "]");
+    c.push_count = {static_cast<int>(count.lo), static_cast<int>(count.hi)};
+    // |force| of a scenario push: at most 5000 N.
+    c.push_force = get_range(*p, "force", 0.0, 5000.0, c.push_force);
+    c.push_duration = get_range(*p, "duration", 1e-3, 10.0, c.push_duration);
+    p->finish();
+    events = events || c.push_count.second > 0;
+  }
+  if (auto p = root.child_opt("payload_change")) {
+    c.change_probability = p->get_double_in("probability", 0.0, 1.0);
+    c.change_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.change_mass);
+    p->finish();
+    events = events || c.change_probability > 0.0;
+  }
+  c.event_window = {std::min(4.0, c.duration), c.duration - 1.0};
+  if (root.has("event_window")) {
+    c.event_window = get_range(root, "event_window", 0.0, c.duration, c.event_window);
+  } else {
+    root.node_opt("event_window");
+    if (events && c.event_window.hi < c.event_window.lo)
+      root.fail("duration", "expected at least 5 s for pushes or a payload change in the default event_window "
+                            "[4, duration - 1] s (or an event_window), got " + format_value(c.duration));
+  }
+  c.noise = root.get_bool("noise", c.noise);
+  c.estimator = root.get_string("estimator", c.estimator);
+  if (c.estimator != "kf" && c.estimator != "ground_truth")
+    root.fail("estimator", "expected kf or ground_truth, got '" + c.estimator + "'");
+  if (auto t = root.node_opt("terrain")) {
+    c.terrain = parse_terrain(*t, 1);
+    c.terrain_seed_given = t->has("seed");
+  }
+  root.finish();
+  return c;
+}
+
+TrialsConfig load_trials_config(const std::string& file) {
+  const ConfigNode root = ConfigNode::load_file(file);
+  return parse_trials_config(root, read_text(file));
+}
+
+TrialDraw draw_trial(const TrialsConfig& c, int index) {
+  // std::seed_seq and mt19937_64 are specified to the bit by the standard; the values are drawn
+  // in this order whatever the ranges (a fixed number of draws per push slot), so a trial's
+  // values depend on (seed, index) and the ranges only.
+  std::seed_seq seq{static_cast<std::uint32_t>(c.seed), static_cast<std::uint32_t>(index), 0x74726961u};
+  std::mt19937_64 rng(seq);
+  TrialDraw d;
+  d.index = index;
+  d.mass = round_to(uniform(rng, c.payload_mass), 3);
+  d.com_x = round_to(uniform(rng, c.com_offset_xy), 4);
+  d.com_y = round_to(uniform(rng, c.com_offset_xy), 4);
+  d.speed = round_to(uniform(rng, c.speed), 4);
+  d.yaw = round_to(uniform(rng, c.yaw), 4);
+  d.height = round_to(uniform(rng, c.height), 4);
+  d.pitch = round_to(uniform(rng, c.pitch), 4);
+  const Range count{c.push_count.first, c.push_count.second + 1.0};
+  const int n = std::min(c.push_count.second, static_cast<int>(std::floor(uniform(rng, count))));
+  for (int i = 0; i < c.push_count.second; ++i) {
+    TrialPush p;
+    p.time = round_to(uniform(rng, c.event_window), 3);
+    p.duration = round_to(uniform(rng, c.push_duration), 3);
+    const double force = uniform(rng, c.push_force);
+    const double angle = uniform(rng, Range{-M_PI, M_PI});
+    p.fx = round_to(force * std::cos(angle), 2);
+    p.fy = round_to(force * std::sin(angle), 2);
+    if (i < n) d.pushes.push_back(p);
+  }
+  std::stable_sort(d.pushes.begin(), d.pushes.end(), [](const TrialPush& a, const TrialPush& b) { return a.time < b.time; });
+  d.change = uniform(rng, Range{0.0, 1.0}) < c.change_probability;
+  const double change_time = round_to(uniform(rng, c.event_window), 3);
+  const double change_mass = round_to(uniform(rng, c.change_mass), 3);
+  if (d.change) {
+    d.change_time = change_time;
+    d.change_mass = change_mass;
+  }
+  d.seed = static_cast<int>(rng() >> 34) + 1;  // in [1, 2^30]
+  return d;
+}
+
+std::string trial_scenario(const TrialsConfig& c, const TrialDraw& d, const CampaignController& k) {
+  std::ostringstream s;
+  s << "# pinnpc trials: trial " << d.index << ", controller " << k.value_yaml << " (docs/trials.md)\n";
+  s << "robot: " << flow_yaml(YAML::Node(c.robot)) << '\n';
+  s << "controller: " << controller_run_yaml(k, k.config.model) << '\n';
+  s << "duration: " << general(c.duration) << '\n';
+  s << "seed: " << d.seed << '\n';
+  const std::string offset = "[" + fixed(d.com_x, 4) + ", " + fixed(d.com_y, 4) + ", 0]";
+  s << "payload: {mass: " << fixed(d.mass, 3) << ", com_offset: " << offset << "}\n";
+  // A payload change is followed only by continuous identification (docs/trials.md).
+  if (d.change) s << "identification: {continuous: true}\n";
+  s << "reference: {speed: " << fixed(d.speed, 4) << ", yaw: " << fixed(d.yaw, 4) << ", height: " << fixed(d.height, 4)
+    << ", pitch: " << fixed(d.pitch, 4) << "}\n";
+  if (c.noise) s << "noise: " << kNoiseYaml << '\n';
+  s << "estimator: " << c.estimator << '\n';
+  if (c.terrain.type == "rough")
+    s << "terrain: {type: rough, height: " << general(c.terrain.height)
+      << ", seed: " << (c.terrain_seed_given ? c.terrain.seed : d.seed) << "}\n";
+  else if (c.terrain.type == "slope")
+    s << "terrain: {type: slope, angle: " << general(c.terrain.angle) << "}\n";
+  if (!d.pushes.empty() || d.change) {
+    s << "events:\n";
+    for (const TrialPush& p : d.pushes)
+      s << "  - {time: " << fixed(p.time, 3) << ", type: push, force: [" << fixed(p.fx, 2) << ", " << fixed(p.fy, 2)
+        << ", 0], duration: " << fixed(p.duration, 3) << "}\n";
+    if (d.change)
+      s << "  - {time: " << fixed(d.change_time, 3) << ", type: payload, mass: " << fixed(d.change_mass, 3)
+        << ", com_offset: " << offset << "}\n";
+  }
+  return s.str();
+}
+
+std::vector<CampaignJob> plan_trials(const TrialsConfig& c) {
+  std::vector<CampaignJob> plan;
+  for (int t = 0; t < c.trials; ++t) {
+    const TrialDraw d = draw_trial(c, t);
+    for (const CampaignController& k : c.controllers) {
+      CampaignJob j;
+      j.name = run_name(c, k, t);
+      j.controller = k.label;
+      j.case_name = std::to_string(t);
+      j.scenario_yaml = trial_scenario(c, d, k);
+      try {
+        parse_scenario(ConfigNode::from_string(j.scenario_yaml, "runs/" + j.name + "/scenario.yaml"));
+      } catch (const InputError& e) {
+        throw std::logic_error(std::string("trials: the generated scenario does not parse: ") + e.what());
+      }
+      plan.push_back(std::move(j));
+    }
+  }
+  return plan;
+}
+
+TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<CampaignJob>& plan, const fs::path& out) {
+  TrialsSummary sum;
+  std::ostringstream csv;
+  csv << "trial,controller,seed,payload_mass_kg,com_offset_x_m,com_offset_y_m,speed_mps,yaw_rad,height_m,pitch_rad,pushes";
+  for (int i = 1; i <= c.push_count.second; ++i)
+    csv << ",push" << i << "_time_s,push" << i << "_fx_n,push" << i << "_fy_n,push" << i << "_duration_s";
+  csv << ",payload_change,change_time_s,change_mass_kg,fell,fell_time_s,rmse_position_m,rmse_orientation_rad,"
+         "max_position_error_m,mass_error_kg,offset_error_xy_m,estimator_rmse_position_m\n";
+  struct Acc {
+    int trials = 0, fell = 0;
+    std::vector<double> pos, ori, mass_err, offset_err;
+  };
+  std::vector<Acc> acc(c.controllers.size());
+  std::vector<std::string> missing;
+  TrialDraw d;
+  for (const CampaignJob& j : plan) {
+    const int t = std::stoi(j.case_name);
+    if (d.index != t || &j == &plan.front()) d = draw_trial(c, t);
+    if (run_state(out, j) != RunState::done) {
+      missing.push_back(j.name);
+      continue;
+    }
+    const fs::path file = run_dir(out, j) / "metrics.json";
+    json m;
+    try {
+      m = json::parse(read_text(file));
+    } catch (const json::exception& e) {
+      throw InputError(file.string(), "", std::string("expected the JSON of a pinnpc sim run: ") + e.what());
+    }
+    std::size_t ci = 0;
+    while (c.controllers[ci].label != j.controller) ++ci;
+    const CampaignController& k = c.controllers[ci];
+    const bool fell = m.value("fell", false);
+    const json none;
+    const json& id = m.contains("identification") ? m["identification"] : none;
+    const json mass_err = id.is_object() ? id.value("mass_error_kg", json()) : json();
+    const json offset_err = id.is_object() ? id.value("offset_error_xy_m", json()) : json();
+    Acc& a = acc[ci];
+    ++a.trials;
+    if (fell) ++a.fell;
+    if (!fell && m["rmse_position_m"].is_number()) a.pos.push_back(m["rmse_position_m"].get<double>());
+    if (!fell && m["rmse_orientation_rad"].is_number()) a.ori.push_back(m["rmse_orientation_rad"].get<double>());
+    if (mass_err.is_number()) a.mass_err.push_back(std::abs(mass_err.get<double>()));
+    if (offset_err.is_number()) a.offset_err.push_back(offset_err.get<double>());
+    ++sum.present;
+
+    csv << t << ",\"" << k.value_yaml << "\"," << d.seed << ',' << fixed(d.mass, 3) << ',' << fixed(d.com_x, 4) << ','
+        << fixed(d.com_y, 4) << ',' << fixed(d.speed, 4) << ',' << fixed(d.yaw, 4) << ',' << fixed(d.height, 4) << ','
+        << fixed(d.pitch, 4) << ',' << d.pushes.size();
+    for (int i = 0; i < c.push_count.second; ++i) {
+      if (i < static_cast<int>(d.pushes.size())) {
+        const TrialPush& p = d.pushes[static_cast<std::size_t>(i)];
+        csv << ',' << fixed(p.time, 3) << ',' << fixed(p.fx, 2) << ',' << fixed(p.fy, 2) << ',' << fixed(p.duration, 3);
+      } else {
+        csv << ",,,,";
+      }
+    }
+    csv << ',' << (d.change ? 1 : 0) << ',' << (d.change ? fixed(d.change_time, 3) : "") << ','
+        << (d.change ? fixed(d.change_mass, 3) : "") << ',' << (fell ? 1 : 0) << ',' << csv_number(m.value("fell_time_s", json()))
+        << ',' << csv_number(m.value("rmse_position_m", json())) << ',' << csv_number(m.value("rmse_orientation_rad", json()))
+        << ',' << csv_number(m.value("max_position_error_m", json())) << ',' << csv_number(mass_err) << ','
+        << csv_number(offset_err) << ',' << csv_number(m.value("estimator_rmse_position_m", json())) << '\n';
+  }
+  sum.csv = csv.str();
+  sum.missing = static_cast<int>(missing.size());
+  json controllers = json::object();
+  for (std::size_t i = 0; i < c.controllers.size(); ++i) {
+    const Acc& a = acc[i];
+    controllers[c.controllers[i].value_yaml] = {
+        {"folder", c.controllers[i].label},  {"trials", a.trials},
+        {"fell", a.fell},                    {"rmse_position_m", stats(a.pos)},
+        {"rmse_orientation_rad", stats(a.ori)}, {"identification_mass_error_abs_kg", stats(a.mass_err)},
+        {"identification_offset_error_xy_m", stats(a.offset_err)}};
+  }
+  sum.metrics = {{"complete", missing.empty()},
+                 {"config", c.file},
+                 {"trials", c.trials},
+                 {"seed", c.seed},
+                 {"runs", plan.size()},
+                 {"runs_present", sum.present},
+                 {"missing", missing.size() > 20 ? json(std::vector<std::string>(missing.begin(), missing.begin() + 20))
+                                                 : json(missing)},
+                 {"controllers", controllers}};
+  return sum;
+}
+
+int run_trials(const TrialsOptions& o) {
+  if (o.jobs < 1 || o.jobs > 256)
+    throw InputError("", "--jobs", "expected a number of jobs in [1, 256], got " + std::to_string(o.jobs));
+  const TrialsConfig c = load_trials_config(o.config);
+  OutputCheck()
+      .input("--config", o.config)
+      .dir("--out", o.out, {"trials.yaml", "trials.csv", "metrics.json"})
+      .check();
+  const std::vector<CampaignJob> plan = plan_trials(c);
+  const auto lock = lock_campaign_folder(o.out, "trials");
+  write_file_atomic(o.out / "trials.yaml", c.text);
+  // Shards by trial (every controller of a trial in the same shard).
+  std::vector<CampaignJob> mine;
+  for (const CampaignJob& j : plan)
+    if (std::stoi(j.case_name) % o.shard.count == o.shard.index) mine.push_back(j);
+  if (o.shard.count > 1)
+    std::fprintf(stderr, "trials: shard %d/%d: %zu of the %zu runs of %s\n", o.shard.index, o.shard.count, mine.size(),
+                 plan.size(), c.file.c_str());
+  RunJobsOptions ro;
+  ro.out = o.out;
+  ro.pinnpc = o.pinnpc;
+  ro.jobs = o.jobs;
+  ro.log_rate_hz = kLogRateHz;
+  ro.progress = o.progress;
+  ro.label = "trials";
+  const RunJobsResult r = run_jobs(mine, ro);
+  for (const std::string& f : r.failed) std::fprintf(stderr, "trials: run failed: %s\n", f.c_str());
+  TrialsSummary sum = summarize_trials(c, plan, o.out);
+  sum.metrics["wall_time_s"] = r.wall_time_s;  // this invocation's runs (not in trials.csv)
+  sum.metrics["jobs"] = o.jobs;
+  sum.metrics["runs_ran"] = r.ran;
+  sum.metrics["runs_kept"] = r.kept;
+  write_files_atomic({{o.out / "trials.csv", sum.csv}, {o.out / "metrics.json", sum.metrics.dump(2) + "\n"}});
+  for (const auto& [name, v] : sum.metrics["controllers"].items())
+    std::fprintf(stderr, "trials: %s: %d trials, %d fell\n", name.c_str(), v["trials"].get<int>(), v["fell"].get<int>());
+  std::fprintf(stderr, "trials: %d of %zu runs present; wrote %s and %s\n", sum.present, plan.size(),
+               (o.out / "trials.csv").c_str(), (o.out / "metrics.json").c_str());
+  return r.failed.empty() ? 0 : 1;
+}
+
+}  // namespace pinnpc::experiments

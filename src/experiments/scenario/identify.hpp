@@ -1,0 +1,53 @@
+#pragma once
+// `pinnpc identify`: the identification phase of a scenario alone (docs/ident.md). The robot
+// stands with the payload of the scenario under control::IdentificationController until the
+// payload estimate settles or identification.max_time; the run writes metrics.json (the
+// `identification` block of docs/design.md plus errors) and identification.csv (estimate and
+// truth over time).
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "control/controller.hpp"
+#include "control/identification_controller.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace pinnpc::experiments {
+
+// Scenario → simulator conversions shared by the runners.
+sim::PayloadSpec payload_spec(const PayloadConfig& p);
+sim::SensorNoise sensor_noise(const NoiseConfig& n);
+// The simulator settings of a scenario: its terrain (a slope rises along reference.yaw; the
+// terrain extends E = clamp(4 + |reference.speed| · duration, 6, 50) m around the start).
+sim::SimSettings sim_settings(const Scenario& sc);
+// Puts `simulator` in the scenario's initial condition: standing at the reference heading,
+// the payload, the sensor noise and the events of the scenario.
+void prepare_simulator(const Scenario& sc, sim::Simulator& simulator);
+// The identification-phase settings a scenario asks for (identification.max_time,
+// e_threshold, continuous; defaults otherwise).
+control::IdentificationControllerSettings identification_settings(const Scenario& sc);
+
+// The `identification` block of metrics.json: truth (the simulator's payload at the end of
+// the run), the controller's estimate and their errors:
+//   mass_true_kg, mass_est_kg, mass_error_kg (est − true), mass_error_rel (|error| / true;
+//   null for a zero payload), offset_true_m [3], offset_est_m [3], offset_error_xy_m (norm of
+//   the x, y error), converged_s (time the estimate settled, e ≤ e_threshold; null if not),
+//   done (the phase is over).
+nlohmann::json identification_metrics(const sim::PayloadSpec& truth, const control::ControllerTelemetry& tel);
+
+struct IdentifyOptions {
+  std::string out_dir;  // where metrics.json and identification.csv go; empty: write nothing
+};
+
+struct IdentifyResult {
+  nlohmann::json metrics;    // what metrics.json holds
+  double sim_time = 0.0;     // s simulated
+  double wall_time = 0.0;    // s of wall clock
+};
+
+// Runs the identification phase of `scenario` (its robot, payload, noise, events, seed and
+// identification settings; controller, gait and reference are not used). Throws InputError
+// for an unusable scenario, before any write.
+IdentifyResult run_identification(const Scenario& scenario, const IdentifyOptions& options);
+
+}  // namespace pinnpc::experiments

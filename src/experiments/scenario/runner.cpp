@@ -1,0 +1,228 @@
+#include "experiments/scenario/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/file_util.hpp"
+#include "common/rotation.hpp"
+#include "experiments/scenario/controller_factory.hpp"
+#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/csv.hpp"
+#include "experiments/scenario/loop.hpp"
+#include "experiments/scenario/metrics.hpp"
+#include "sim/simulator.hpp"
+
+namespace pinnpc::experiments {
+
+namespace {
+
+constexpr const char* kJointNames[12] = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                                         "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw",
+                                         "vx", "vy", "vz", "wx", "wy", "wz"};
+
+// One log row, fixed layout (see docs/outputs.md).
+constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6 + 3;
+
+std::string log_header() {
+  std::ostringstream h;
+  h << "t,tracking";
+  for (auto n : kStateNames) h << ',' << n;
+  for (auto n : kStateNames) h << ",ref_" << n;
+  for (auto n : kJointNames) h << ",tau_" << n;
+  for (int l = 0; l < 4; ++l)
+    for (char a : {'x', 'y', 'z'}) h << ",Fcmd_" << kLegNames[l] << '_' << a;
+  for (int l = 0; l < 4; ++l)
+    for (char a : {'x', 'y', 'z'}) h << ",Ftrue_" << kLegNames[l] << '_' << a;
+  for (int l = 0; l < 4; ++l) h << ",contact_" << kLegNames[l];
+  for (int l = 0; l < 4; ++l) h << ",stance_" << kLegNames[l];
+  h << ",mass_est,offset_est_x,offset_est_y,offset_est_z,mass_true,mpc_ms";
+  h << ",est_px,est_py,est_pz,est_vx,est_vy,est_vz";
+  h << ",offset_true_x,offset_true_y,offset_true_z";
+  return h.str();
+}
+
+// The log row of one tick.
+std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, const control::ControllerTelemetry& tel,
+                                     const Vec12& tau, const sim::PayloadSpec& payload) {
+  std::array<double, kLogCols> row{};
+  int c = 0;
+  row[c++] = m.t;
+  row[c++] = tel.tracking ? 1.0 : 0.0;
+  for (int i = 0; i < 12; ++i) row[c++] = x[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tel.x_ref[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tau[i];
+  for (int i = 0; i < 12; ++i) row[c++] = tel.u_cmd[i];
+  for (int l = 0; l < 4; ++l)
+    for (int a = 0; a < 3; ++a) row[c++] = m.F_contact_W[l][a];
+  for (int l = 0; l < 4; ++l) row[c++] = m.contact[l] ? 1.0 : 0.0;
+  for (int l = 0; l < 4; ++l) row[c++] = tel.stance[l] ? 1.0 : 0.0;
+  row[c++] = tel.mass_est_kg;
+  for (int a = 0; a < 3; ++a) row[c++] = tel.offset_est_m[a];
+  row[c++] = payload.mass_kg;
+  row[c++] = tel.mpc_ms;
+  for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::p + i);
+  for (int i = 0; i < 3; ++i) row[c++] = tel.x(sx::v + i);
+  for (int a = 0; a < 3; ++a) row[c++] = payload.com_offset_B[a];
+  return row;
+}
+
+// metrics.json's `video` block (docs/outputs.md).
+nlohmann::json video_metrics(const sim::VideoRecorder& video, const RunOptions& opt) {
+  const sim::VideoStats& st = video.stats();
+  nlohmann::json j;
+  j["frames"] = video.frames();
+  j["fps"] = opt.video.encoder.fps;
+  j["width_px"] = opt.video.encoder.width;
+  j["height_px"] = opt.video.encoder.height;
+  j["render_ms"] = to_json(timing_stats(st.render_ms));
+  j["write_ms"] = to_json(timing_stats(st.write_ms));
+  j["finish_ms"] = st.finish_ms;
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(opt.video_path, ec);
+  j["file_bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+  return j;
+}
+
+}  // namespace
+
+void RunOptions::validate() const {
+  if (!(log_rate_hz > 0.0 && log_rate_hz <= 1000.0))
+    throw InputError("", "--log-rate", "expected a rate in (0, 1000] Hz, got " + std::to_string(log_rate_hz));
+  if (!video_path.empty()) video.validate();
+}
+
+namespace {
+
+// metrics.json `adaptation` (docs/outputs.md): the online adaptation's update times over the run
+// and, over the trot, the mean norms of the correction in use and the monitor's mean squares.
+struct AdaptationStats {
+  bool enabled = false;
+  std::vector<double> update_ms;
+  double linear_sum = 0.0, angular_sum = 0.0, model_ms_sum = 0.0, adapted_ms_sum = 0.0;
+  long samples = 0;
+
+  void start(long steps) {
+    enabled = true;
+    update_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
+  }
+  void add(const control::ControllerTelemetry& tel) {
+    if (!enabled) return;
+    if (tel.adaptation_ms >= 0.0) update_ms.push_back(tel.adaptation_ms);
+    if (!tel.tracking) return;
+    linear_sum += tel.accel_residual.head<3>().norm();
+    angular_sum += tel.accel_residual.tail<3>().norm();
+    model_ms_sum += tel.adaptation_model_rms * tel.adaptation_model_rms;
+    adapted_ms_sum += tel.adaptation_adapted_rms * tel.adaptation_adapted_rms;
+    ++samples;
+  }
+  nlohmann::json to_json(const std::string& type, const control::ControllerTelemetry& last) const {
+    const double n = static_cast<double>(std::max(1L, samples));
+    return {{"type", type},
+            {"updates_ms", experiments::to_json(timing_stats(update_ms))},
+            {"resets", last.adaptation_resets},
+            {"residual_linear_mean_mps2", linear_sum / n},
+            {"residual_angular_mean_radps2", angular_sum / n},
+            // the monitor's RMS of the one-step residual acceleration (6 components), the model's
+            // and after the correction, over the trot
+            {"model_residual_rms", std::sqrt(model_ms_sum / n)},
+            {"adapted_residual_rms", std::sqrt(adapted_ms_sum / n)},
+            {"residual_final", std::vector<double>(last.accel_residual.data(), last.accel_residual.data() + 6)}};
+  }
+};
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
+  opt.validate();
+  sim::Simulator simulator(sc.robot, sim_settings(sc));
+  prepare_simulator(sc, simulator);
+  std::unique_ptr<control::Controller> controller =
+      make_controller(sc, simulator.description(), payload_spec(sc.payload));
+
+  const double dt = simulator.timestep();
+  const auto steps = static_cast<long>(std::llround(sc.duration / dt));
+  const long log_every = std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt)));
+  std::vector<std::array<double, kLogCols>> log;
+  log.reserve(static_cast<std::size_t>(steps / log_every + 2));
+  std::vector<double> mpc_ms;
+  mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
+  AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
+  if (sc.controller.adaptation != "none") adaptation.start(steps);
+
+  TrackingMetrics tracking, all;
+  MotorSaturation saturation_tracked, saturation_all;  // over the tracked phase, over the run
+  const Vec12 effort_limit = simulator.description().effort_limit;
+  EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
+  double max_penetration = 0.0;
+  FallCriteria fall = opt.fall;
+  fall.reference_height_m = sc.reference.height;
+  std::unique_ptr<sim::VideoRecorder> video;
+  if (!opt.video_path.empty()) video = std::make_unique<sim::VideoRecorder>(simulator, opt.video_path, opt.video);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
+    const RobotMeasurement& m = tick.m;
+    const control::ControllerTelemetry& tel = tick.telemetry;
+    const State x = truth_state(m);
+    all.add(x, tel.x_ref);
+    saturation_all.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
+    if (tel.tracking) {
+      tracking.add(x, tel.x_ref);
+      estimator.add(tel.x, x);
+      saturation_tracked.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
+    }
+    if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
+    adaptation.add(tel);
+    max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
+    if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
+    if (video) video->record_if_due();
+    return LoopControl::next;
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (video) video->finish();
+  const bool fell = loop.fell;
+  const double fell_time = loop.fell_time_s;
+
+  RunResult r;
+  r.fell = fell;
+  r.sim_time = loop.ticks * dt;
+  r.wall_time = wall;
+  const TrackingMetrics& tm = tracking.count() > 0 ? tracking : all;
+  nlohmann::json& j = r.metrics;
+  j["fell"] = fell;
+  j["fell_time_s"] = fell ? nlohmann::json(fell_time) : nlohmann::json(nullptr);
+  j["rmse_position_m"] = tm.rmse_position();
+  j["rmse_orientation_rad"] = tm.rmse_orientation();
+  j["rmse_xyz_m"] = to_json(tm.rmse_xyz());
+  j["rmse_rpy_rad"] = to_json(tm.rmse_rpy());
+  j["max_position_error_m"] = tm.max_position_error();
+  j["tracked_samples"] = tm.count();
+  j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
+  j["estimator_rmse_velocity_mps"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_velocity()) : nlohmann::json(nullptr);
+  j["realtime_factor"] = wall > 0.0 ? r.sim_time / wall : 0.0;
+  j["sim_time_s"] = r.sim_time;
+  j["wall_time_s"] = wall;
+  j["mpc_ms"] = to_json(timing_stats(mpc_ms));
+  j["max_foot_penetration_m"] = max_penetration;
+  j["motor_saturation"] = (tracking.count() > 0 ? saturation_tracked : saturation_all).to_json();
+  j["payload_mass_kg"] = sc.payload.mass_kg;
+  j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
+
+  const control::ControllerTelemetry& tel = controller->telemetry();
+  if (adaptation.enabled) j["adaptation"] = adaptation.to_json(sc.controller.adaptation, tel);
+  if (controller->identifies_payload() && sc.identification.enabled)
+    j["identification"] = identification_metrics(simulator.payload(), tel);
+  if (video) j["video"] = video_metrics(*video, opt);
+
+  if (!opt.out_dir.empty()) {
+    const std::filesystem::path out(opt.out_dir);
+    write_files_atomic({{out / "log.csv", csv_text(log_header(), log)}, {out / "metrics.json", j.dump(2) + "\n"}});
+  }
+  return r;
+}
+
+}  // namespace pinnpc::experiments

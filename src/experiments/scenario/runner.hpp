@@ -1,0 +1,42 @@
+#pragma once
+// The scenario runner: simulator + controller at 1 kHz, scenario events, logging and
+// the metrics of docs/design.md ("metrics.json of pinnpc sim").
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "experiments/scenario/loop.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "sim/video_recorder.hpp"
+
+namespace pinnpc::experiments {
+
+struct RunOptions {
+  std::string out_dir;          // where log.csv and metrics.json go; empty: write nothing
+  double log_rate_hz = 200.0;   // rows per second in log.csv (≤ 1000, the control rate)
+  // When the run counts as a fall; its reference_height_m is replaced by the scenario's
+  // reference.height (the defaults: below half the reference height, |roll| or |pitch| > 0.8 rad).
+  FallCriteria fall;
+  // Where the run's video goes (an .mp4; docs/outputs.md "Video"); empty: no video, and the
+  // loop runs exactly as without this option (one test of an empty pointer per tick).
+  std::string video_path;
+  sim::VideoSettings video;     // camera, size, fps, quality of the video
+  void validate() const;
+};
+
+struct RunResult {
+  nlohmann::json metrics;       // what metrics.json holds
+  bool fell = false;
+  double sim_time = 0.0;        // s simulated
+  double wall_time = 0.0;       // s of wall clock for the loop
+};
+
+// Runs the scenario; writes OUT/log.csv and OUT/metrics.json (each atomically) when
+// options.out_dir is set. Throws InputError for an unusable scenario (before any write).
+// With options.video_path: the recorder is made before the loop (so that a missing ffmpeg or
+// EGL fails before the run, std::runtime_error, nothing written), records a frame at the
+// ticks it is due (sim::VideoRecorder, after the controller's step: never inside it), and
+// the video is complete before log.csv and metrics.json are written; metrics.json then also
+// has a `video` block (frames, size, fps, timings, file size).
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+}  // namespace pinnpc::experiments
