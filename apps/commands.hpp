@@ -16,7 +16,9 @@ const std::vector<std::string>& invocation();
 
 void add_qp_commands(CLI::App& app);   // pinnpc qp solve | qp bench     (cmd_qp.cpp)
 void add_sim_commands(CLI::App& app);  // pinnpc sim                     (cmd_sim.cpp)
-void add_train_commands(CLI::App& app);  // pinnpc train | eval-model     (cmd_train.cpp)
+void add_train_commands(CLI::App& app);  // pinnpc train | eval-model     (cmd_train.cpp, in pinnpc-train)
+// pinnpc train | eval-model in pinnpc: exec pinnpc-train with the same arguments (train_forward.cpp).
+void add_train_forwarders(CLI::App& app);
 void add_data_commands(CLI::App& app);  // pinnpc datagen | data merge | data check (cmd_data.cpp)
 void add_identify_commands(CLI::App& app);  // pinnpc identify          (cmd_identify.cpp)
 void add_reproduce_commands(CLI::App& app);  // pinnpc reproduce | reproduce merge (cmd_reproduce.cpp)

@@ -1,4 +1,6 @@
-// pinnpc — command-line entry point. See `pinnpc --help` and README.md.
+// pinnpc — command-line entry point. See `pinnpc --help` and README.md. The same main builds
+// pinnpc-train (PINNPC_TRAINER_BINARY: `train` and `eval-model`, linked with libtorch), which
+// pinnpc's own `train` and `eval-model` exec, so that no other command loads libtorch.
 #include <cstdio>
 #include <exception>
 
@@ -27,10 +29,14 @@ int main(int argc, char** argv) {
   pinnpc::cli::g_invocation.assign(argv, argv + argc);
   CLI::App app{"pinnpc: OPI-PINNPC — payload identification, PINN and NMPC for quadrupeds"};
   app.require_subcommand(1);
+#ifdef PINNPC_TRAINER_BINARY
+  // pinnpc-train: the two commands that need libtorch (pinnpc forwards them here).
+  pinnpc::cli::add_train_commands(app);
+#else
   pinnpc::cli::add_qp_commands(app);
   pinnpc::cli::add_sim_commands(app);
 #ifdef PINNPC_HAVE_TRAINER
-  pinnpc::cli::add_train_commands(app);
+  pinnpc::cli::add_train_forwarders(app);
 #endif
   pinnpc::cli::add_data_commands(app);
   pinnpc::cli::add_identify_commands(app);
@@ -38,6 +44,7 @@ int main(int argc, char** argv) {
   pinnpc::cli::add_trials_commands(app);
   pinnpc::cli::add_adopt_commands(app);
   pinnpc::cli::add_controllers_commands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -29,9 +29,10 @@ from concurrent.futures import ThreadPoolExecutor
 # Keys of wall-clock quantities (and of where a file was written), ignored at any depth; with
 # TIMING_SUFFIXES every "*_ms" / "*_ms_min" key (e.g. pinnpc qp solve's setup_ms, solve_ms).
 TIMING_KEYS = {"mpc_ms", "realtime_factor", "wall_time_s", "instance_realtime_factor",
-               "aggregate_realtime_factor", "file", "seconds"}
+               "aggregate_realtime_factor", "file", "seconds", "losses_csv"}
 TIMING_SUFFIXES = ("_ms", "_ms_min")
-TIMING_COLUMNS = {"mpc_ms"}
+# CSV columns (log.csv's solve time; a model's loss curves' wall time, also in its HDF5 history)
+TIMING_COLUMNS = {"mpc_ms", "seconds"}
 
 
 def run(cmd, log):
@@ -127,10 +128,20 @@ def compare_h5(a, b):
         with h5py.File(path, "r") as f:
             def visit(name, obj):
                 for k, v in obj.attrs.items():
+                    if k in TIMING_KEYS:
+                        continue
                     out["%s@%s" % (name, k)] = np.asarray(v).tobytes()
                 if isinstance(obj, h5py.Dataset):
-                    out[name] = (obj.dtype.str, obj.shape, obj[()].tobytes() if obj.shape != () else
-                                 np.asarray(obj[()]).tobytes())
+                    value = obj[()]
+                    # a trained model's loss history: its wall-time column is timing
+                    cols = obj.parent.attrs.get("history_columns") if name.endswith("history") else None
+                    if cols is not None and value.ndim == 2:
+                        names = (cols.decode() if isinstance(cols, bytes) else str(cols)).split(",")
+                        keep = [i for i, n in enumerate(names) if n.strip() not in TIMING_COLUMNS]
+                        if len(names) == value.shape[1]:
+                            value = value[:, keep]
+                    out[name] = (obj.dtype.str, obj.shape, value.tobytes() if obj.shape != () else
+                                 np.asarray(value).tobytes())
             for k, v in f.attrs.items():
                 out["@" + k] = np.asarray(v).tobytes()
             f.visititems(visit)
