@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Seeded fuzzing of the pinnpc CLI against its input/output contract (issue 25).
+"""Seeded fuzzing of the pinnpc CLI against its input/output contract (docs/testing.md).
 
 usage: scripts/fuzz_cli.py --pinnpc build/pinnpc [--seed S] [--count N] [--jobs J] [--work DIR]
                            [--report FILE.json] [--keep]

@@ -6,7 +6,7 @@ Run from the repository root after building:
     python3 scripts/identification_table.py [--pinnpc build/pinnpc] [--out out/identification-table]
 Writes one scenario and one `pinnpc identify` output folder per case under --out, prints a
 Markdown table and writes it to OUT/table.md and the figures to OUT/table.json. Exits 1 if a
-case misses the issue's bounds (noise off: |m̂_p − m_p| ≤ 2 % m_p and offset error ≤ 1 cm;
+case misses the identification's bounds (docs/ident.md) (noise off: |m̂_p − m_p| ≤ 2 % m_p and offset error ≤ 1 cm;
 noise on: 4 % and 2 cm)."""
 import argparse
 import json

@@ -1,6 +1,6 @@
 # The paper's training dataset (paper.yaml: 100 payload instances of 25-100 kg, 10 s of trot
 # at 100 Hz, OPI identification, the convex MPC trot, two pushes) with persistent excitation
-# (issue 11): headings over the full circle, a new random speed command every 2-4 s, and a
+# : headings over the full circle, a new random speed command every 2-4 s, and a
 # band-limited random force dither added to the stance feet's commanded forces, so that the
 # forces vary independently of the state and a model can learn the response to them.
 # Run: build/pinnpc datagen --config configs/datagen/excited.yaml --out /work/data/excited.h5

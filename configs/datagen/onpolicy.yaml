@@ -1,4 +1,4 @@
-# The on-policy data of the ablation (docs/pinn.md; the shipped default's until session 6, now
+# The on-policy data of the ablation (docs/pinn.md; formerly the shipped default's, now
 # models/pinn/kirin-residual-100kg.h5; the default's data is default.yaml): the excited trots
 # of excited.yaml (headings over the full circle, new speed commands every 2-4 s, a 40 N / 10 Hz
 # band-limited force dither on the stance feet, two pushes) recorded under the controller as it

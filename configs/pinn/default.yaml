@@ -2,7 +2,7 @@
 # model"): the residual form (one RK4 step of the composite rigid body of robot and identified
 # payload, plus the network's term), no contact inputs, trained on the on-policy excited data
 # with payload draws of 25-150 kg (configs/datagen/default.yaml; the same recipe on the 25-100 kg
-# draws of onpolicy.yaml is models/pinn/kirin-residual-100kg.h5, the default until session 6)
+# draws of onpolicy.yaml is models/pinn/kirin-residual-100kg.h5, formerly the default)
 # with the data loss alone (λ = 0: the physics enters through the residual form; a physics loss
 # on top did worse in closed loop, docs/pinn.md's ablation), weights kept at the lowest rollout +
 # force-response error. The ablation's short schedule. The same network with the planned stance

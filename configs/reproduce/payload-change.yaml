@@ -1,4 +1,4 @@
-# Convergence after a payload change (issue 24 item 6; docs/reproduce.md "Convergence after a
+# Convergence after a payload change (docs/reproduce.md "Convergence after a
 # payload change"): the payload loaded, unloaded or swapped 8 s into the run (after the OPI phase,
 # the stand and >= 4.5 s of trot), every identifying controller with the continuous
 # identification (docs/ident.md "Continuous identification during the trot"); l1-mpc adapts on

@@ -1,4 +1,4 @@
-# ACQL with continuous identification (beyond the paper; issue 14): the same payload change as
+# ACQL with continuous identification (beyond the paper; docs/ident.md): the same payload change as
 # opi-pinnpc-payload-change-100-25.yaml — 100 kg centred, then at t = 8 s 25 kg centred. The new
 # ω̂ goes to the desired wrench, the force QP and the footholds. docs/ident.md.
 robot: models/kirin/kirin.xml

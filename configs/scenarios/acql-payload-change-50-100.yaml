@@ -1,4 +1,4 @@
-# ACQL with continuous identification (beyond the paper; issue 14): the same payload change as
+# ACQL with continuous identification (beyond the paper; docs/ident.md): the same payload change as
 # opi-pinnpc-payload-change-50-100.yaml — 50 kg at (0.05, 0) m, then at t = 8 s 100 kg at
 # (−0.03, 0.02) m. The new ω̂ goes to the desired wrench (mass and the payload's moment), the
 # force QP and the footholds. docs/ident.md "Continuous identification during the trot".

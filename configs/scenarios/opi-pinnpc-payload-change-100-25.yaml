@@ -1,4 +1,4 @@
-# OPI-PINNPC with continuous identification (beyond the paper; issue 14): 100 kg centred during
+# OPI-PINNPC with continuous identification (beyond the paper; docs/ident.md): 100 kg centred during
 # the identification (≤ 3 s standing) and the first part of the trot, then at t = 8 s the payload
 # becomes 25 kg centred (three quarters dropped). The identifier keeps running on the stance
 # feet, detects the change from its residual and re-converges; the new ω̂ goes to the NMPC's PINN

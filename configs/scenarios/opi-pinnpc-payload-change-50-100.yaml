@@ -1,4 +1,4 @@
-# OPI-PINNPC with continuous identification (beyond the paper; issue 14): 50 kg at (0.05, 0) m
+# OPI-PINNPC with continuous identification (beyond the paper; docs/ident.md): 50 kg at (0.05, 0) m
 # during the identification (≤ 3 s standing) and the first part of the trot, then at t = 8 s the
 # payload becomes 100 kg at (−0.03, 0.02) m — mass doubled and the CoM moved. The identifier
 # keeps running on the stance feet, detects the change from its residual and re-converges; the

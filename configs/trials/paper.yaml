@@ -1,4 +1,4 @@
-# The randomized campaign of issue 14 (docs/trials.md): 200 trials of acql and opi-pinnpc with
+# A randomized campaign (docs/trials.md): 200 trials of acql and opi-pinnpc with
 # random payloads, references, pushes and a payload change in 30 % of the trials, sensor noise
 # and the Kalman filter, on flat ground.
 #   build/pinnpc trials --config configs/trials/paper.yaml --out out/trials-paper --jobs 2

@@ -1,4 +1,4 @@
-# The randomized campaign of issue 14 (docs/trials.md): 200 trials of acql and opi-pinnpc with
+# A randomized campaign (docs/trials.md): 200 trials of acql and opi-pinnpc with
 # random payloads, references, pushes and a payload change in 30 % of the trials, sensor noise
 # and the Kalman filter, on rough ground: bumps within ±1.5 cm (3 cm peak to peak), a new ground
 # per trial (its seed is the trial's), flat within 0.5 m of the start (docs/scenarios.md "Terrain").

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Edges a fuzzing pass found (issue 12), one section each: every one is a single line
+# Edges the fuzzing harness found (docs/testing.md "Fuzzing"), one section each: every one is a single line
 # "error: …" on stderr with exit code 2, and nothing is written.
 # Usage: cli_edges.sh PINNPC_BINARY (run from the repo root).
 set -u

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The edges of issue 25, one section per numbered item: bad input is one line "error: FILE: KEY:
+# The CLI's input/output contract at its edges (docs/testing.md), one section each: bad input is one line "error: FILE: KEY:
 # expected …, got …" with exit 2 and nothing written; a runtime failure (a full disk, a killed
 # campaign) is exit 1 (or the signal) with the system's reason, no temporary name, nothing
 # partial and no orphan. Usage: cli_faults.sh PINNPC_BINARY (run from the repo root).

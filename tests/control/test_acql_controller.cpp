@@ -167,11 +167,11 @@ TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot)
   EXPECT_LT(r.rmse_ori, 0.04);
 }
 
-// The issue's payload changes mid-trot with the tuned acql and identification continuous:
+// Payload changes mid-trot with the tuned acql and identification continuous:
 // 50 kg (0.05, 0) → 100 kg (−0.03, 0.02) and 100 kg → 25 kg at t = 4.5 s, run to 6.5 s. The mass
 // estimate is within 5 % from ≤ 2 s after the change to the end, the change is detected, the
-// new weight moment reaches the desired wrench, and the trot goes on. Measured (branch contid,
-// this test's printout): within 5 % after 0.370 s / 0.400 s (up / down); RMSE before the change
+// new weight moment reaches the desired wrench, and the trot goes on. Measured (this
+// test's printout): within 5 % after 0.370 s / 0.400 s (up / down); RMSE before the change
 // 4.55 / 5.29 mm and 9.15 / 15.44 mrad, after it 6.15 / 1.42 mm and 16.49 / 3.25 mrad; the
 // RMSE bounds are 1.5× those.
 TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {

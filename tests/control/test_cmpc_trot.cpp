@@ -101,7 +101,7 @@ TEST(CmpcTrot, KalmanFilterEstimatorTracksLikeTheGroundTruth) {
               rmse_kf, rmse_gt);
   EXPECT_LE(v_err, 0.05);
   EXPECT_GT(v_err, 0.0);
-  EXPECT_LE(rmse_kf, 1.3 * rmse_gt);  // issue 14's bound
+  EXPECT_LE(rmse_kf, 1.3 * rmse_gt);  // the estimator's acceptance bound (docs/estimator.md)
   EXPECT_LE(p_err, 0.05);
   EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 1.3 * truth.metrics["rmse_orientation_rad"].get<double>() + 0.002);
 }

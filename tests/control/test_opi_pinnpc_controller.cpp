@@ -111,12 +111,12 @@ TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   EXPECT_EQ(r.qp_failures, 0);
 }
 
-// The issue's payload changes mid-trot with the shipped opi-pinnpc (default PINN, tuned) and
+// Payload changes mid-trot with the shipped opi-pinnpc (default PINN, tuned) and
 // identification continuous: 50 kg (0.05, 0) → 100 kg (−0.03, 0.02) and 100 kg → 25 kg at
 // t = 4.5 s, run to 6.5 s. The mass estimate is within 5 % from ≤ 2 s after the change to the
 // end, the change is detected, the new ω̂ is the NMPC's (mass and p̂ in its horizon data, what
-// the PINN and its rigid-body step predict with) and the trot goes on. Measured (branch contid,
-// this test's printout): within 5 % after 0.360 s / 0.400 s (up / down); RMSE before the change
+// the PINN and its rigid-body step predict with) and the trot goes on. Measured (this
+// test's printout): within 5 % after 0.360 s / 0.400 s (up / down); RMSE before the change
 // 1.94 / 0.74 mm and 0.85 / 0.85 mrad, after it 5.27 / 1.00 mm and 3.50 / 0.59 mrad; the RMSE
 // bounds are 1.5× those.
 TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {

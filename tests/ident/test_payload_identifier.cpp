@@ -1,5 +1,5 @@
 // The payload identifier (ident/payload_identifier.hpp): the offset inversion against the
-// SRB model's payload parameters, the settling logic, and the acceptance table of issue 5 on
+// SRB model's payload parameters, the settling logic, and the acceptance table of docs/ident.md on
 // the MuJoCo robot (identification phase of control::IdentificationController), noise off
 // and on.
 #include <gtest/gtest.h>

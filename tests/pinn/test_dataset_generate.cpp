@@ -24,7 +24,7 @@ namespace {
 
 const std::string kQuick = std::string(PINNPC_SOURCE_DIR) + "/configs/datagen/quick.yaml";
 
-// OPI's tolerances without sensor noise (docs/ident.md, acceptance of issue 5): mass within
+// OPI's tolerances without sensor noise (docs/ident.md's acceptance): mass within
 // 2 %, the CoM offset across gravity within 1 cm.
 constexpr double kMassTolRel = 0.02;
 constexpr double kOffsetTolM = 0.01;

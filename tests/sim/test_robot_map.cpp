@@ -70,7 +70,7 @@ TEST(RobotMap, RevoluteRobotLoadsWithItsKneesMassAndPayloadSettings) {
   EXPECT_GT(d.mass_total, 12.0);
   EXPECT_LT(d.mass_total, 15.0);
   EXPECT_DOUBLE_EQ(d.payload_mass_max, 25.0);
-  EXPECT_GE(d.payload_mass_max, 2.0 * d.mass_total);  // the 2× its mass
+  EXPECT_GE(d.payload_mass_max, 2.0 * d.mass_total);  // the map's bound: 2× its mass
   EXPECT_EQ(d.payload_box, Vec3(0.2, 0.15, 0.1));
   EXPECT_DOUBLE_EQ(d.stand_height, 0.3);
   for (int l = 0; l < kNumLegs; ++l) {

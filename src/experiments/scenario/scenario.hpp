@@ -131,7 +131,7 @@ struct Scenario {
   PayloadConfig payload;
   IdentificationConfig identification;
   // The trotting controllers' base state estimator: kf (the kinematic-inertial Kalman filter,
-  // IMU + leg kinematics; docs/estimator.md; the default since it met issue 14's bounds) |
+  // IMU + leg kinematics; docs/estimator.md; the default: within 1.3× the ground truth's tracking) |
   // ground_truth (the simulator's base truth).
   std::string estimator = "kf";
   NoiseConfig noise;
