@@ -12,7 +12,7 @@
 
 #include "common/types.hpp"
 #include "control/identifying_controller.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "hand_over_run.hpp"
 #include "sim/simulator.hpp"
 #include "support/robot_fixture.hpp"
@@ -43,7 +43,7 @@ struct PayloadChangeRun {
 // `change_s`. `on_tick` (optional) sees every tick after the controller's step.
 inline PayloadChangeRun run_payload_change(test_support::Robot& rig, control::IdentifyingController& c,
                                            const PayloadChangeCase& pc, double change_s, double duration_s,
-                                           const std::function<void(const experiments::LoopTick&)>& on_tick = {}) {
+                                           const std::function<void(const closed_loop::LoopTick&)>& on_tick = {}) {
   sim::PayloadSpec after;
   after.mass_kg = pc.mass_after_kg;
   after.com_offset_B = pc.offset_after_B;
@@ -51,7 +51,7 @@ inline PayloadChangeRun run_payload_change(test_support::Robot& rig, control::Id
   TrackingRmse before_rmse, after_rmse;
   double last_out = -1.0;  // s, the last tick after the change out of the 5 % band
   double last_t = 0.0;
-  const auto observe = [&](experiments::LoopTick& t) {
+  const auto observe = [&](closed_loop::LoopTick& t) {
     const RobotMeasurement& m = t.m;
     last_t = m.t;
     if (m.t < change_s - 0.5e-3) {
@@ -61,7 +61,7 @@ inline PayloadChangeRun run_payload_change(test_support::Robot& rig, control::Id
       if (std::abs(t.telemetry.mass_est_kg - pc.mass_after_kg) > 0.05 * pc.mass_after_kg) last_out = m.t;
     }
     if (on_tick) on_tick(t);
-    return experiments::LoopControl::next;
+    return closed_loop::LoopControl::next;
   };
   PayloadChangeRun r;
   r.fell = rig.run(c, duration_s, observe, test_support::torso_or_height_fall()).fell;

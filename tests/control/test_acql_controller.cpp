@@ -72,12 +72,12 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings
   AcqlController c(rig.sim.description(), st);
   TrotRun r;
   test_util::TrackingRmse rmse;
-  const auto observe = [&](experiments::LoopTick& t) {
+  const auto observe = [&](closed_loop::LoopTick& t) {
     const RobotMeasurement& m = t.m;
     for (int i = 0; i < 3; ++i)
       if (probes[i] > 0.0 && std::abs(m.t - probes[i]) < 0.5e-3) r.mass_at[i] = c.identifier().payload_mass();
     rmse.add(m, t.telemetry);
-    return experiments::LoopControl::next;
+    return closed_loop::LoopControl::next;
   };
   r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = rmse.position_m();

@@ -27,10 +27,10 @@ StandRun stand(bool feedforward) {
   IdentificationController c(rig.sim.description(), st);
   StandRun r;
   // Until the phase is done (its last efforts applied) or 3 s.
-  rig.run(c, 3.0, [&](experiments::LoopTick& t) {
+  rig.run(c, 3.0, [&](closed_loop::LoopTick& t) {
     const Vec3 rpy = rpy_from_quat(t.m.quat_WB);
     if (t.m.t > 0.5) r.max_tilt = std::max(r.max_tilt, std::max(std::abs(rpy.x()), std::abs(rpy.y())));
-    return c.done() ? experiments::LoopControl::step_and_stop : experiments::LoopControl::next;
+    return c.done() ? closed_loop::LoopControl::step_and_stop : closed_loop::LoopControl::next;
   });
   r.mass = c.identifier().payload_mass();
   r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();

@@ -73,13 +73,13 @@ TEST(L1MpcController, AdaptationCarriesAnUnknownPayloadWhileStanding) {
     L1MpcController c(rig.sim.description(), s);
     double z_err = 0.0;
     int n = 0;
-    const auto observe = [&](experiments::LoopTick& t) {
+    const auto observe = [&](closed_loop::LoopTick& t) {
       if (t.m.t >= 1.5) {
         z_err = std::max(z_err, std::abs(t.m.p_WB.z() - t.telemetry.x_ref(sx::p + 2)));
         implied[i] += t.telemetry.mass_est_kg;
         ++n;
       }
-      return experiments::LoopControl::next;
+      return closed_loop::LoopControl::next;
     };
     ASSERT_FALSE(rig.run(c, 2.0, observe, test_support::torso_or_height_fall()).fell);
     implied[i] /= n;
@@ -98,7 +98,7 @@ TEST(L1MpcController, StandsThenTrotsWithTheMpcAt100Hz) {
   L1MpcController c(rig.sim.description(), control::default_l1_mpc_settings());
   EXPECT_FALSE(c.identifies_payload());
   int updates = 0, k = 0;
-  const auto observe = [&](experiments::LoopTick& t) {
+  const auto observe = [&](closed_loop::LoopTick& t) {
     const control::ControllerTelemetry& tel = t.telemetry;
     if (tel.mpc_ms >= 0.0) {
       ++updates;
@@ -118,7 +118,7 @@ TEST(L1MpcController, StandsThenTrotsWithTheMpcAt100Hz) {
     }
     EXPECT_EQ(stance, k < 500 ? 4 : 2) << k;
     ++k;
-    return experiments::LoopControl::next;
+    return closed_loop::LoopControl::next;
   };
   ASSERT_FALSE(rig.run(c, 2.0, observe, test_support::torso_or_height_fall()).fell);
   EXPECT_NEAR(c.trot_start_time(), 0.5, 1e-8);

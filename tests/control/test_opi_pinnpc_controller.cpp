@@ -55,9 +55,9 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSet
   OpiPinnpcController c(d, st, predictor ? std::move(predictor) : srb_rk4(d));
   TrotRun r;
   test_util::TrackingRmse rmse;
-  const auto observe = [&](experiments::LoopTick& t) {
+  const auto observe = [&](closed_loop::LoopTick& t) {
     rmse.add(t.m, t.telemetry);
-    return experiments::LoopControl::next;
+    return closed_loop::LoopControl::next;
   };
   r.fell = rig.run(c, duration, observe, test_support::torso_or_height_fall()).fell;
   r.rmse_pos = rmse.position_m();
@@ -130,7 +130,7 @@ TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChanges
     OpiPinnpcController c(d, st, std::make_shared<const mpc::PinnPredictor>(model, mpc::JacobianSource::rigid_body));
     // At every MPC update after the change: the horizon's payload is the running estimate.
     double worst_data_gap = 0.0;
-    const auto check = [&](const experiments::LoopTick& t) {
+    const auto check = [&](const closed_loop::LoopTick& t) {
       if (t.m.t > 4.5 && t.telemetry.mpc_ms >= 0.0)
         worst_data_gap = std::max(worst_data_gap, std::abs(c.mpc().data().payload(0) - t.telemetry.mass_est_kg));
     };

@@ -10,7 +10,7 @@
 #include "support/robot_fixture.hpp"
 #include "support/alloc_counter.hpp"
 
-using pinnpc::experiments::FallCriteria;
+using pinnpc::closed_loop::FallCriteria;
 
 using namespace pinnpc;
 using pinnpc::control::StandController;
@@ -173,11 +173,11 @@ TEST_P(StandWithPayload, HoldsHeightAndAttitude) {
       for (int l = 0; l < kNumLegs; ++l) EXPECT_TRUE(m.contact[l]);
     }
   };
-  FallCriteria torso = test_support::no_fall_check();
+  closed_loop::FallCriteria torso = test_support::no_fall_check();
   torso.torso_contact = true;
-  const experiments::LoopResult r = rig.run(c, 10.0, [&](experiments::LoopTick& t) {
+  const closed_loop::LoopResult r = rig.run(c, 10.0, [&](closed_loop::LoopTick& t) {
     check(t.m);
-    return experiments::LoopControl::next;
+    return closed_loop::LoopControl::next;
   }, torso);
   ASSERT_FALSE(r.fell) << "t = " << r.fell_time_s;
   ASSERT_FALSE(s.torso_contact()) << "t = " << s.time();
@@ -223,9 +223,9 @@ TEST(StandController, KnownPayloadRemovesTheInitialSag) {
     StandController c(rig.sim.description(), st);
     c.set_payload_mass(225.0);
     double sag = 0.0;
-    rig.run(c, 2.0, [&](experiments::LoopTick& t) {
+    rig.run(c, 2.0, [&](closed_loop::LoopTick& t) {
       sag = std::max(sag, 0.38 - t.m.p_WB.z());
-      return experiments::LoopControl::next;
+      return closed_loop::LoopControl::next;
     });
     return sag;
   };

@@ -15,7 +15,7 @@
 #include "common/yaml_util.hpp"
 #include "dither_test_util.hpp"
 #include "experiments/datagen/datagen.hpp"
-#include "../support/datagen_test_util.hpp"
+#include "datagen_test_util.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;

@@ -39,10 +39,10 @@ Outcome identify(double m_p, const Vec3& offset, const sim::SensorNoise& noise) 
   Outcome o;
   // Until the phase is done (its last efforts not applied), at most 3001 ticks; a torso
   // contact is a fall.
-  experiments::FallCriteria torso = test_support::no_fall_check();
+  closed_loop::FallCriteria torso = test_support::no_fall_check();
   torso.torso_contact = true;
-  o.fell = rig.run(c, 3.001, [&](experiments::LoopTick&) {
-    return c.done() ? experiments::LoopControl::stop : experiments::LoopControl::next;
+  o.fell = rig.run(c, 3.001, [&](closed_loop::LoopTick&) {
+    return c.done() ? closed_loop::LoopControl::stop : closed_loop::LoopControl::next;
   }, torso).fell || rig.sim.torso_contact();
   o.mass_est = c.identifier().payload_mass();
   o.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();

@@ -11,11 +11,8 @@ if(TARGET pinnpc_trainer)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.train PROPERTIES TIMEOUT 300)
 endif()
-# The shipped default model on a fresh trot with a payload outside its training draws.
-pinnpc_add_test(test_pinn_default SOURCES test_default_model.cpp LIBS pinnpc_experiments)
-# The dataset: layout, pairs, split, progress (fast), and the generator end to end.
+# The dataset: layout, pairs, split, progress (the generator end to end is datagen's: tests/experiments).
 pinnpc_add_test(test_dataset SOURCES test_dataset.cpp test_dataset_progress.cpp LIBS pinnpc_pinn HDF5::HDF5)
-pinnpc_add_test(test_dataset_generate SOURCES test_dataset_generate.cpp LIBS pinnpc_experiments)
 add_test(NAME cli.dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_dataset_cli.sh $<TARGET_FILE:pinnpc_cli>
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.dataset PROPERTIES TIMEOUT 300)

@@ -1,12 +1,12 @@
 #pragma once
 // The robot of the closed-loop tests: the MuJoCo Kirin standing at a heading with a payload,
-// run under a controller with experiments::run_loop (the loop of the runner, identify and
+// run under a controller with closed_loop::run_loop (the loop of the runner, identify and
 // datagen). Link pinnpc_experiments.
 #include <limits>
 #include <string>
 
 #include "control/controller.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "sim/simulator.hpp"
 
 namespace pinnpc::test_support {
@@ -15,8 +15,8 @@ inline const std::string kRobotModel = std::string(PINNPC_SOURCE_DIR) + "/models
 
 // No fall check but the ones run_loop always makes (non-finite state, divergence) and a base
 // below z = 0.
-inline experiments::FallCriteria no_fall_check() {
-  experiments::FallCriteria f;
+inline closed_loop::FallCriteria no_fall_check() {
+  closed_loop::FallCriteria f;
   f.height_fraction = 0.0;
   f.max_tilt_rad = std::numeric_limits<double>::infinity();
   f.torso_contact = false;
@@ -25,8 +25,8 @@ inline experiments::FallCriteria no_fall_check() {
 
 // The criteria of the controller tests: torso contact or the base below 0.19 m (half the
 // 0.38 m reference height); no tilt limit.
-inline experiments::FallCriteria torso_or_height_fall() {
-  experiments::FallCriteria f;
+inline closed_loop::FallCriteria torso_or_height_fall() {
+  closed_loop::FallCriteria f;
   f.max_tilt_rad = std::numeric_limits<double>::infinity();
   return f;
 }
@@ -43,11 +43,11 @@ struct Robot {
     sim.set_payload(p);
   }
 
-  // controller.reset, then `duration_s` of closed loop (experiments::run_loop).
-  experiments::LoopResult run(control::Controller& controller, double duration_s,
-                              const experiments::LoopObserver& observer = {},
-                              const experiments::FallCriteria& fall = no_fall_check()) {
-    return experiments::run_loop(sim, controller, duration_s, fall, observer);
+  // controller.reset, then `duration_s` of closed loop (closed_loop::run_loop).
+  closed_loop::LoopResult run(control::Controller& controller, double duration_s,
+                              const closed_loop::LoopObserver& observer = {},
+                              const closed_loop::FallCriteria& fall = no_fall_check()) {
+    return closed_loop::run_loop(sim, controller, duration_s, fall, observer);
   }
 };
 

@@ -9,7 +9,7 @@
 #include "common/error.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/scenario/identify.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "locomotion/kinematic_inertial_estimator.hpp"
 #include "sim/robot_map.hpp"
 #include "sim/simulator.hpp"
@@ -47,14 +47,14 @@ StandRun stand_run(sim::Simulator& sim, const std::string& mjcf, double payload_
   sc.duration = o.stand_time;
   prepare_simulator(sc, sim);
   const auto controller = make_controller(sc, robot, payload_spec(sc.payload));
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   fall.reference_height_m = robot.stand_height;
   StandRun r;
   r.payload_kg = payload_kg;
   const long window_start = std::lround((o.stand_time - o.average_time) / sim.timestep());
   long n = 0;
-  const LoopResult loop = run_loop(sim, *controller, o.stand_time, fall, [&](LoopTick& t) {
-    if (t.k < window_start) return LoopControl::next;
+  const closed_loop::LoopResult loop = closed_loop::run_loop(sim, *controller, o.stand_time, fall, [&](closed_loop::LoopTick& t) {
+    if (t.k < window_start) return closed_loop::LoopControl::next;
     const auto contacts = sim.foot_contacts();
     for (int l = 0; l < kNumLegs; ++l) {
       r.penetration_m[l] += contacts[l].penetration_m;
@@ -65,7 +65,7 @@ StandRun stand_run(sim::Simulator& sim, const std::string& mjcf, double payload_
       if (std::abs(t.m.tau(j)) >= o.saturation * robot.effort_limit(j)) r.first_saturated_joint = j;
     r.base_height_m += t.m.p_WB.z();
     ++n;
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   });
   r.fell = loop.fell;
   if (n > 0) {

@@ -34,7 +34,7 @@ struct SurveyOptions {
 // standing for stand_time; contacts and efforts over the last average_time.
 struct StandRun {
   double payload_kg = 0.0;                  // kg
-  bool fell = false;                        // the fall check of the runner (experiments/scenario/loop.hpp)
+  bool fell = false;                        // the fall check of the runner (closed_loop/loop.hpp)
   bool saturated = false;                   // a joint's peak |τ| reached saturation × its limit
   std::array<double, kNumLegs> penetration_m{};   // m, mean per foot (simulator truth)
   std::array<double, kNumLegs> normal_force_N{};  // N, mean per foot (simulator truth)

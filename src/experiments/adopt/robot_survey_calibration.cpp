@@ -10,7 +10,7 @@
 #include "common/error.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/scenario/identify.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "experiments/adopt/robot_survey.hpp"
 #include "locomotion/kinematic_inertial_estimator.hpp"
 #include "sim/simulator.hpp"
@@ -92,16 +92,16 @@ Recording record_trot(const std::string& mjcf, double payload_kg, int seed, cons
   Recording rec;
   rec.payload_kg = payload_kg;
   rec.ticks.reserve(static_cast<std::size_t>(std::lround(sc.duration / sim.timestep())) + 1);
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   fall.reference_height_m = robot.stand_height;
-  const LoopResult loop = run_loop(sim, *controller, sc.duration, fall, [&](LoopTick& t) {
+  const closed_loop::LoopResult loop = closed_loop::run_loop(sim, *controller, sc.duration, fall, [&](closed_loop::LoopTick& t) {
     RecordedTick r;
     r.m = t.m;
     r.planned = t.telemetry.stance;
     r.tracking = t.telemetry.tracking;
     r.qd_true = sim.qvel().tail<kNumJoints>();
     rec.ticks.push_back(r);
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   });
   if (loop.fell)
     throw std::runtime_error(mjcf + ": the estimator calibration's trot with " + format_value(payload_kg) +
@@ -130,13 +130,13 @@ double closed_loop_position_rmse(const std::string& mjcf, ControllerId controlle
   }
   prepare_simulator(sc, sim);
   const auto ctrl = make_controller(sc, robot, payload_spec(sc.payload));
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   fall.reference_height_m = robot.stand_height;
   double e2 = 0.0;
   long n = 0;
-  const LoopResult loop = run_loop(sim, *ctrl, sc.duration, fall, [&](LoopTick& t) {
+  const closed_loop::LoopResult loop = closed_loop::run_loop(sim, *ctrl, sc.duration, fall, [&](closed_loop::LoopTick& t) {
     if (t.telemetry.tracking) e2 += (t.m.p_WB - t.telemetry.x_ref.segment<3>(sx::p)).squaredNorm(), ++n;
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   });
   return loop.fell || n == 0 ? 1.0 : std::sqrt(e2 / n);
 }

@@ -10,7 +10,7 @@
 #include "control/identify_then_trot.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/datagen/force_dither.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::experiments {
@@ -84,7 +84,7 @@ struct DatagenConfig {
   int max_attempts = 10;           // per instance, ≥ 1 (replacement.max_attempts)
   // The fall criteria (`fall: {height_fraction, tilt}`); reference_height_m is set per phase:
   // the robot's standing height while identifying, the commanded height during the trot.
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   double start_timeout = 5.0;      // s, longest wait for the controller to start tracking
 
   // Throws InputError(file, "<key>", "expected …, got …").

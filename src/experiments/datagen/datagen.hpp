@@ -19,7 +19,7 @@
 //             truth) → the trotting controller (experiments::make_controller, its model given
 //             ω̂, the truth or nothing per controller.mass_model) → `duration` s recorded at
 //             `sample_rate` from the first tick the controller reports tracking.
-//   A fall (experiments::FallCriteria, config.fall: height, tilt, torso contact, divergence) discards the
+//   A fall (closed_loop::FallCriteria, config.fall: height, tilt, torso contact, divergence) discards the
 //   attempt; it is logged and the next attempt runs, up to replacement.max_attempts.
 //
 // Determinism: each instance depends only on (config, i, a); workers (one Simulator and
@@ -28,7 +28,7 @@
 // and merging the shards of a run gives the unsharded file byte for byte.
 //
 // The parts, one file each: datagen_config (the YAML keys), datagen_draw (the seeded draws),
-// datagen_episode (one attempt on experiments::run_loop), datagen_pool (the parallel
+// datagen_episode (one attempt on closed_loop::run_loop), datagen_pool (the parallel
 // generation and its metrics), datagen_merge (shards into one file), datagen_check (the SRB
 // model's residual on a dataset; the residual is pinn::pair_model_residual).
 #include "experiments/datagen/check.hpp"

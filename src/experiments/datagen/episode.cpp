@@ -13,7 +13,7 @@
 #include "dynamics/srb_params.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/datagen/force_dither.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "locomotion/state_estimator.hpp"
 
 namespace pinnpc::experiments {
@@ -54,14 +54,14 @@ IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceD
   s.ident.max_time = c.identification.max_time;
   s.ident.offset_z = c.payload.com_offset_z_m;
   control::IdentificationController ident(robot, s);
-  FallCriteria fall = c.fall;
+  closed_loop::FallCriteria fall = c.fall;
   fall.reference_height_m = robot.stand_height;
   const double dt = simulator.timestep();
   const long max_ticks = std::lround((c.identification.max_time + 1.0) / dt);
-  const LoopResult loop =
-      run_loop(simulator, ident, static_cast<double>(max_ticks) * dt, fall, [&](LoopTick& tick) {
+  const closed_loop::LoopResult loop =
+      closed_loop::run_loop(simulator, ident, static_cast<double>(max_ticks) * dt, fall, [&](closed_loop::LoopTick& tick) {
         if (tick.k % 100 == 0) report(tick.m.t);
-        return ident.done() ? LoopControl::step_and_stop : LoopControl::next;
+        return ident.done() ? closed_loop::LoopControl::step_and_stop : closed_loop::LoopControl::next;
       });
   ph.fell = loop.fell;
   ph.fell_time_s = loop.fell_time_s;
@@ -309,7 +309,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
   const std::unique_ptr<control::Controller> controller =
       make_controller(trot_scenario(c, d), simulator.description(), model_payload, c.controller.defaults);
   TrotRecorder rec(c, d, simulator, ph, out);
-  FallCriteria fall = c.fall;
+  closed_loop::FallCriteria fall = c.fall;
   fall.reference_height_m = d.height;
   locomotion::GroundTruthEstimator truth(true);
   truth.reset(simulator.measure());
@@ -318,8 +318,8 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
   long j0 = -1;  // tick of sample 0
   // The loop ends (step_and_stop) after the last record tick, at most wait_ticks + record_ticks.
   const double bound_s = static_cast<double>(wait_ticks + rec.record_ticks() + 1) * dt;
-  const LoopResult loop = run_loop(simulator, *controller, bound_s, fall, [&](LoopTick& tick) {
-    if (tick.fell) return LoopControl::stop;
+  const closed_loop::LoopResult loop = closed_loop::run_loop(simulator, *controller, bound_s, fall, [&](closed_loop::LoopTick& tick) {
+    if (tick.fell) return closed_loop::LoopControl::stop;
     const RobotMeasurement& m = tick.m;
     truth.update(m);
     if (j0 >= 0 && tick.k - j0 >= 1) rec.add_step(tick.k - j0, m);
@@ -330,7 +330,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
     if (j0 < 0 && tick.k >= wait_ticks)
       throw InputError(c.file, "controller", "expected '" + c.controller.name + "' to start tracking within " +
                                                  format_value(c.start_timeout) + " s (start_timeout), it did not");
-    if (j0 < 0) return LoopControl::next;
+    if (j0 < 0) return closed_loop::LoopControl::next;
     const long q = tick.k - j0;
     const auto k = static_cast<std::size_t>(q / decim);
     if (q % decim == 0) {
@@ -338,7 +338,7 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
       if (k % 100 == 0) report(m.t);
     }
     rec.command(k, m, tick.telemetry, tick.tau);
-    return q + 1 == rec.record_ticks() ? LoopControl::step_and_stop : LoopControl::next;
+    return q + 1 == rec.record_ticks() ? closed_loop::LoopControl::step_and_stop : closed_loop::LoopControl::next;
   });
   if (loop.fell) return finish(true, loop.fell_time_s, "locomotion");
   if (!loop.stopped) throw std::logic_error("datagen: the record did not complete within its tick bound");

@@ -1,6 +1,6 @@
 #pragma once
 // One datagen episode (an attempt of an instance, docs/data.md): identification phase, then
-// the trot recorded at the sample rate, both on experiments::run_loop.
+// the trot recorded at the sample rate, both on closed_loop::run_loop.
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>

@@ -14,7 +14,7 @@
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/scenario/csv.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "experiments/scenario/metrics.hpp"
 
 namespace pinnpc::experiments {
@@ -119,13 +119,13 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
   std::vector<std::array<double, kCols>> rows;
   rows.reserve(static_cast<std::size_t>(max_steps));
   // The runner's fall criteria without the tilt check, against the standing height.
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   fall.reference_height_m = robot.stand_height;
   fall.max_tilt_rad = std::numeric_limits<double>::infinity();
 
   const auto t0 = std::chrono::steady_clock::now();
   const double duration = static_cast<double>(max_steps) * dt;
-  const LoopResult loop = run_loop(simulator, controller, duration, fall, [&](LoopTick& tick) {
+  const closed_loop::LoopResult loop = closed_loop::run_loop(simulator, controller, duration, fall, [&](closed_loop::LoopTick& tick) {
     const RobotMeasurement& m = tick.m;
     const control::ControllerTelemetry& tel = tick.telemetry;
     const sim::PayloadSpec& truth = simulator.payload();
@@ -144,7 +144,7 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
     r[c++] = controller.identifier().settled() ? 1.0 : 0.0;
     r[c++] = controller.done() ? 1.0 : 0.0;
     rows.push_back(r);
-    return controller.done() ? LoopControl::stop : LoopControl::next;
+    return controller.done() ? closed_loop::LoopControl::stop : closed_loop::LoopControl::next;
   });
   const bool fell = loop.fell;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

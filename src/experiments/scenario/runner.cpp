@@ -11,7 +11,7 @@
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/scenario/identify.hpp"
 #include "experiments/scenario/csv.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "experiments/scenario/metrics.hpp"
 #include "sim/simulator.hpp"
 
@@ -158,16 +158,16 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   const Vec12 effort_limit = simulator.description().effort_limit;
   EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
   double max_penetration = 0.0;
-  FallCriteria fall = opt.fall;
+  closed_loop::FallCriteria fall = opt.fall;
   fall.reference_height_m = sc.reference.height;
   std::unique_ptr<sim::VideoRecorder> video;
   if (!opt.video_path.empty()) video = std::make_unique<sim::VideoRecorder>(simulator, opt.video_path, opt.video);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
+  const closed_loop::LoopResult loop = closed_loop::run_loop(simulator, *controller, sc.duration, fall, [&](closed_loop::LoopTick& tick) {
     const RobotMeasurement& m = tick.m;
     const control::ControllerTelemetry& tel = tick.telemetry;
-    const State x = truth_state(m);
+    const State x = closed_loop::truth_state(m);
     all.add(x, tel.x_ref);
     saturation_all.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
     if (tel.tracking) {
@@ -180,7 +180,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
     if (video) video->record_if_due();
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (video) video->finish();

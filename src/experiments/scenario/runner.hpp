@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "sim/video_recorder.hpp"
 
@@ -15,7 +15,7 @@ struct RunOptions {
   double log_rate_hz = 200.0;   // rows per second in log.csv (≤ 1000, the control rate)
   // When the run counts as a fall; its reference_height_m is replaced by the scenario's
   // reference.height (the defaults: below half the reference height, |roll| or |pitch| > 0.8 rad).
-  FallCriteria fall;
+  closed_loop::FallCriteria fall;
   // Where the run's video goes (an .mp4; docs/outputs.md "Video"); empty: no video, and the
   // loop runs exactly as without this option (one test of an empty pointer per tick).
   std::string video_path;

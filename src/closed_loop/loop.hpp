@@ -1,5 +1,5 @@
 #pragma once
-// The one closed loop of the experiments (docs/design.md, "The closed loop"): measure → controller →
+// The one closed loop (docs/design.md, "The closed loop"): measure → controller →
 // torques → step, with one fall check. The scenario runner, `pinnpc identify`, datagen's
 // episodes and the closed-loop tests all run it; what each does per tick (logging, events,
 // recording, dithering the torques, stopping early) is its Observer.
@@ -22,7 +22,7 @@
 #include "control/controller.hpp"
 #include "sim/simulator.hpp"
 
-namespace pinnpc::experiments {
+namespace pinnpc::closed_loop {
 
 // When a run counts as a fall. A non-finite truth state (p, Θ, v, ω of the base) and a
 // diverged simulator (Simulator::diverged) are always falls. The defaults are the scenario
@@ -77,4 +77,4 @@ LoopResult run_loop(sim::Simulator& simulator, control::Controller& controller, 
 // The truth state of the base, x = [p, Θ (ZYX, wrapped), v, ω] of m, world frame.
 State truth_state(const RobotMeasurement& m) noexcept;
 
-}  // namespace pinnpc::experiments
+}  // namespace pinnpc::closed_loop

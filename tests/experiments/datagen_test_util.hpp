@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the datagen tests (tests/pinn/test_dataset_generate.cpp,
+// Helpers of the datagen tests (tests/experiments/test_dataset_generate.cpp,
 // tests/experiments/test_datagen_dither.cpp): quiet options, removing a dataset with its
 // metrics file, and the message of an expected error.
 #include <exception>

@@ -1,4 +1,4 @@
-// experiments::run_loop and FallCriteria (experiments/scenario/loop.hpp): the tick protocol (stop,
+// closed_loop::run_loop and FallCriteria (closed_loop/loop.hpp): the tick protocol (stop,
 // step_and_stop, edited efforts), the fall rules and their defaults, and that the loop is the
 // hand-written one of the simulator's protocol bit for bit.
 #include <gtest/gtest.h>
@@ -8,13 +8,13 @@
 
 #include "common/error.hpp"
 #include "control/stand_controller.hpp"
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 #include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
-using experiments::FallCriteria;
-using experiments::LoopControl;
-using experiments::LoopTick;
+using closed_loop::FallCriteria;
+using closed_loop::LoopControl;
+using closed_loop::LoopTick;
 
 namespace {
 
@@ -32,12 +32,12 @@ class LimpController final : public control::Controller {
 }  // namespace
 
 TEST(FallCriteria, DefaultsAreTheRunnersAndBadValuesAreInputErrors) {
-  const FallCriteria f;
+  const closed_loop::FallCriteria f;
   EXPECT_EQ(f.height_fraction, 0.5);
   EXPECT_EQ(f.reference_height_m, 0.38);
   EXPECT_EQ(f.max_tilt_rad, 0.8);
   EXPECT_TRUE(f.torso_contact);
-  FallCriteria bad;
+  closed_loop::FallCriteria bad;
   bad.height_fraction = 1.5;
   try {
     bad.validate();
@@ -45,7 +45,7 @@ TEST(FallCriteria, DefaultsAreTheRunnersAndBadValuesAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "fall.height_fraction: expected a fraction in [0, 1], got 1.5");
   }
-  bad = FallCriteria{};
+  bad = closed_loop::FallCriteria{};
   bad.reference_height_m = 0.0;
   EXPECT_THROW(bad.validate(), InputError);
 }
@@ -54,11 +54,11 @@ TEST(RunLoop, StandingRobotRunsTheWholeDurationAndMatchesTheHandWrittenLoop) {
   test_support::Robot a(0.3, 50.0), b(0.3, 50.0);
   control::StandController ca(a.sim.description()), cb(b.sim.description());
   long observed = 0;
-  const experiments::LoopResult r = a.run(ca, 0.5, [&](LoopTick& t) {
+  const closed_loop::LoopResult r = a.run(ca, 0.5, [&](closed_loop::LoopTick& t) {
     EXPECT_EQ(t.k, observed++);
     EXPECT_FALSE(t.fell);
-    return LoopControl::next;
-  }, FallCriteria{});
+    return closed_loop::LoopControl::next;
+  }, closed_loop::FallCriteria{});
   EXPECT_EQ(r.ticks, 500);
   EXPECT_EQ(observed, 500);
   EXPECT_FALSE(r.fell);
@@ -77,15 +77,15 @@ TEST(RunLoop, StandingRobotRunsTheWholeDurationAndMatchesTheHandWrittenLoop) {
 }
 
 TEST(RunLoop, StopEndsBeforeTheStepAndStepAndStopAfterIt) {
-  for (const LoopControl c : {LoopControl::stop, LoopControl::step_and_stop}) {
+  for (const closed_loop::LoopControl c : {closed_loop::LoopControl::stop, closed_loop::LoopControl::step_and_stop}) {
     test_support::Robot rig;
     control::StandController sc(rig.sim.description());
-    const auto r = rig.run(sc, 1.0, [&](LoopTick& t) { return t.k == 10 ? c : LoopControl::next; });
+    const auto r = rig.run(sc, 1.0, [&](closed_loop::LoopTick& t) { return t.k == 10 ? c : closed_loop::LoopControl::next; });
     EXPECT_EQ(r.ticks, 11);
     EXPECT_TRUE(r.stopped);
     EXPECT_FALSE(r.fell);
     const double dt = rig.sim.timestep();
-    EXPECT_NEAR(rig.sim.time(), (c == LoopControl::stop ? 10 : 11) * dt, 1e-12);
+    EXPECT_NEAR(rig.sim.time(), (c == closed_loop::LoopControl::stop ? 10 : 11) * dt, 1e-12);
   }
 }
 
@@ -93,9 +93,9 @@ TEST(RunLoop, TheObserversEffortsAreTheOnesApplied) {
   test_support::Robot a, b;
   control::StandController sc(a.sim.description());
   LimpController limp;
-  a.run(sc, 0.2, [](LoopTick& t) {
+  a.run(sc, 0.2, [](closed_loop::LoopTick& t) {
     t.tau.setZero();
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   });
   b.run(limp, 0.2);
   EXPECT_EQ(a.sim.qpos(), b.sim.qpos());
@@ -106,13 +106,13 @@ TEST(RunLoop, ALimpRobotFallsOnTheFirstTickBelowHalfTheReferenceHeight) {
   LimpController limp;
   double last_z = 0.0;
   bool seen_fall = false;
-  FallCriteria f;
+  closed_loop::FallCriteria f;
   f.max_tilt_rad = std::numeric_limits<double>::infinity();
   f.torso_contact = false;
-  const auto r = rig.run(limp, 3.0, [&](LoopTick& t) {
+  const auto r = rig.run(limp, 3.0, [&](closed_loop::LoopTick& t) {
     last_z = t.m.p_WB.z();
     seen_fall = t.fell;
-    return LoopControl::next;
+    return closed_loop::LoopControl::next;
   }, f);
   ASSERT_TRUE(r.fell);
   EXPECT_TRUE(seen_fall);  // the observer sees the falling tick

@@ -1,11 +1,11 @@
-#include "experiments/scenario/loop.hpp"
+#include "closed_loop/loop.hpp"
 
 #include <cmath>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 
-namespace pinnpc::experiments {
+namespace pinnpc::closed_loop {
 
 void FallCriteria::validate() const {
   require_setting(height_fraction >= 0.0 && height_fraction <= 1.0, "", "fall.height_fraction", "a fraction in [0, 1]",
@@ -65,4 +65,4 @@ LoopResult run_loop(sim::Simulator& simulator, control::Controller& controller, 
   return r;
 }
 
-}  // namespace pinnpc::experiments
+}  // namespace pinnpc::closed_loop
