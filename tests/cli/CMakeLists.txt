@@ -41,10 +41,12 @@ set_tests_properties(cli.faults PROPERTIES TIMEOUT 300)
 # 520 mutated inputs against the contract (about 3 min on 2 idle cores). `ctest -L fuzz`.
 add_test(NAME fuzz.cli COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fuzz_cli.py --pinnpc $<TARGET_FILE:pinnpc_cli>
          --seed 1 --count 520 --jobs 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(fuzz.cli PROPERTIES TIMEOUT 900 LABELS fuzz)
+set_tests_properties(fuzz.cli PROPERTIES TIMEOUT 900 LABELS fuzz COST 100)
 # pinnpc adopt: input errors, and its first stages (survey, calibrate, bound) on a copy of the revolute robot.
 if(TARGET pinnpc_trainer)
   add_test(NAME cli.adopt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adopt.sh $<TARGET_FILE:pinnpc_cli>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli.adopt PROPERTIES TIMEOUT 1200)
+  # COST: a fresh build has no timing history; the longest test starts first so that it runs beside
+  # the others, not after them.
+  set_tests_properties(cli.adopt PROPERTIES TIMEOUT 1200 COST 300)
 endif()
