@@ -38,7 +38,7 @@ add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults.sh 
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.faults PROPERTIES TIMEOUT 300)
 # The seeded fuzzing harness (scripts/fuzz_cli.py, docs/testing.md "Fuzzing"): the CI seed set,
-# 520 mutated inputs against the contract (about 3 min on 2 idle cores). `ctest -L fuzz`.
+# 520 mutated inputs against the contract (about 90 s on 2 cores). `ctest -L fuzz`.
 add_test(NAME fuzz.cli COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fuzz_cli.py --pinnpc $<TARGET_FILE:pinnpc_cli>
          --seed 1 --count 520 --jobs 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(fuzz.cli PROPERTIES TIMEOUT 900 LABELS fuzz COST 100)
