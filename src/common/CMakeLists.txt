@@ -2,6 +2,8 @@ add_library(pinnpc_common STATIC
   rotation.cpp
   error.cpp
   yaml_util.cpp
+  range.cpp
+  shard.cpp
   file_util.cpp
   interrupt.cpp
   progress.cpp

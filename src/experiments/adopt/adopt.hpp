@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/datagen/pool.hpp"
+#include "common/shard.hpp"
 
 namespace pinnpc::experiments {
 

@@ -22,8 +22,8 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/campaigns/campaign.hpp"
-#include "experiments/datagen/config.hpp"
-#include "experiments/datagen/pool.hpp"
+#include "common/range.hpp"
+#include "common/shard.hpp"
 
 namespace pinnpc::experiments {
 

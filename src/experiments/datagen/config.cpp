@@ -44,27 +44,6 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-Range get_range(const ConfigNode& n, const std::string& key, double min, double max, const Range& fallback) {
-  if (!n.has(key)) {
-    n.node_opt(key);
-    return fallback;
-  }
-  Range r;
-  if (n.node(key).is_scalar()) {
-    r.lo = r.hi = n.get_double(key);
-  } else {
-    const std::vector<double> v = n.get_doubles(key, 2);
-    r.lo = v[0];
-    r.hi = v[1];
-  }
-  if (!(r.lo <= r.hi))
-    n.fail(key, "expected [lo, hi] with lo <= hi, got [" + short_num(r.lo) + ", " + short_num(r.hi) + "]");
-  if (!(r.lo >= min && r.hi <= max))
-    n.fail(key, "expected a range inside [" + short_num(min) + ", " + short_num(max) + "], got [" + short_num(r.lo) +
-                    ", " + short_num(r.hi) + "]");
-  return r;
-}
-
 namespace {
 
 std::string resolve_robot(const ConfigNode& root, const std::string& robot) {

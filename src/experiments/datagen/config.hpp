@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/range.hpp"
 #include "control/identify_then_trot.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/datagen/force_dither.hpp"
@@ -14,15 +15,6 @@
 #include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::experiments {
-
-struct Range {
-  double lo = 0.0, hi = 0.0;  // closed interval, lo ≤ hi
-  double at(double u) const { return lo + (hi - lo) * u; }  // u ∈ [0, 1)
-};
-
-// A range key of a config: absent → fallback; a number (lo = hi) or [lo, hi] with lo ≤ hi, inside
-// [min, max] (InputError naming the file and key otherwise). Shared with the trials config.
-Range get_range(const ConfigNode& n, const std::string& key, double min, double max, const Range& fallback);
 
 struct DatagenPayloadConfig {
   Range mass_kg{25.0, 100.0};         // kg, uniform (paper: 25–100)

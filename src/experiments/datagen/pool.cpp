@@ -27,27 +27,6 @@ namespace pinnpc::experiments {
 
 namespace fs = std::filesystem;
 
-Shard parse_shard(const std::string& text) {
-  const auto bad = [&] {
-    throw InputError("", "--shard", "expected i/n with 0 <= i < n, got '" + text + "'");
-  };
-  const auto slash = text.find('/');
-  if (slash == std::string::npos) bad();
-  Shard s;
-  try {
-    std::size_t used = 0;
-    s.index = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) bad();
-    const std::string rest = text.substr(slash + 1);
-    s.count = std::stoi(rest, &used);
-    if (used != rest.size()) bad();
-  } catch (const std::logic_error&) {
-    bad();
-  }
-  if (s.count < 1 || s.index < 0 || s.index >= s.count) bad();
-  return s;
-}
-
 std::string metrics_path(const std::string& out, const std::string& metrics_out) {
   if (!metrics_out.empty()) return metrics_out;
   fs::path p(out);

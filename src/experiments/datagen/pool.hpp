@@ -6,16 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "common/shard.hpp"
 #include "experiments/datagen/config.hpp"
 
 namespace pinnpc::experiments {
-
-// "i/n" of --shard: this run does the instances i, i + n, i + 2n, …
-struct Shard {
-  int index = 0, count = 1;
-};
-// Throws InputError("", "--shard", "expected i/n with 0 <= i < n, got '…'").
-Shard parse_shard(const std::string& text);
 
 struct DatagenOptions {
   std::string out;            // the .h5 written (atomically)
