@@ -56,7 +56,7 @@ void add_adopt_commands(CLI::App& app) {
     o.out = *out;
     o.budget = *budget > 0 ? *budget : (o.quick ? 3 : 12);
     if (*budget < 0) throw InputError("", "--budget", "expected a number of evaluations >= 1, got " + std::to_string(*budget));
-    o.shard = experiments::parse_shard(*shard);
+    o.shard = parse_shard(*shard);
     o.pinnpc = experiments::self_executable();
 #ifdef PINNPC_HAVE_TRAINER
     o.trainer_available = true;

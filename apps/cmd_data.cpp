@@ -29,7 +29,7 @@ void add_data_commands(CLI::App& app) {
     set_command(sub, [=] {
       const experiments::DatagenConfig c = experiments::load_datagen_config(*config);
       experiments::DatagenOptions o = *opts;
-      o.shard = experiments::parse_shard(*shard);
+      o.shard = parse_shard(*shard);
       o.progress = !*no_progress;
       const experiments::DatagenResult r = experiments::generate_dataset(c, o);
       std::printf("datagen: %lld instances (%lld fallen attempts replaced) in %.1f s, %d threads, %.1fx real time per instance (median)\n",

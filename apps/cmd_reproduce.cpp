@@ -84,7 +84,7 @@ void add_reproduce_commands(CLI::App& app) {
     experiments::ReproduceOptions o = *opts;
     o.config = repo_file(*quick ? "configs/reproduce/quick.yaml" : config->empty() ? "configs/reproduce/paper.yaml" : *config);
     o.out = *out;
-    o.shard = experiments::parse_shard(*shard);
+    o.shard = parse_shard(*shard);
     o.default_model = repo_file("models/pinn/kirin-default.h5");
     o.pinnpc = experiments::self_executable();
 #ifdef PINNPC_HAVE_TRAINER

@@ -30,7 +30,7 @@ void add_trials_commands(CLI::App& app) {
     experiments::TrialsOptions o = *opts;
     o.config = *config;
     o.out = *out;
-    o.shard = experiments::parse_shard(*shard);
+    o.shard = parse_shard(*shard);
     o.pinnpc = experiments::self_executable();
     o.progress = !*no_progress;
     return experiments::run_trials(o);
