@@ -1,6 +1,8 @@
 """The closed-loop case sets and controller variants of the comparisons (docs/tuning.md), and a
 parallel runner of `pinnpc sim` over them. Used by scripts/tune.py and scripts/trot_table.py.
-The variants are the controller registry's (`pinnpc controllers --json`, load_controllers).
+The variants are the controller registry's (`pinnpc controllers --json`, load_controllers); the
+case sets are configs/cases/*.yaml (their one definition: `pinnpc reproduce` and `pinnpc adopt`
+embed the same files; docs/reproduce.md "Case sets").
 
 Case sets (payload unknown to every controller but the oracle `cmpc-true`):
   standard  the paper's: 25/50/75/100 kg × CoM offsets (0, 0), (0.05, 0), (0, −0.04),
@@ -13,41 +15,28 @@ start."""
 import json
 import os
 import subprocess
+
+import yaml
 from concurrent.futures import ThreadPoolExecutor
 
-STANDARD = [
-    {"name": f"m{int(m)}_x{x:+.2f}_y{y:+.2f}", "mass": m, "offset": (x, y), "speed": 0.2, "yaw": 2.95, "pushes": []}
-    for m in (25.0, 50.0, 75.0, 100.0)
-    for (x, y) in ((0.0, 0.0), (0.05, 0.0), (0.0, -0.04), (-0.05, 0.03))
-]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def _case(name, mass, offset, speed, yaw, pushes=()):
-    # pushes: (seconds after the trot start, force [N] world (x, y), duration s)
-    return {"name": name, "mass": mass, "offset": offset, "speed": speed, "yaw": yaw, "pushes": list(pushes)}
+def load_case_set(name):
+    """The case set configs/cases/NAME.yaml (the one definition the binary embeds too): a list of
+    {name, mass, offset (x, y), speed, yaw, pushes [(s after the trot start, (Fx, Fy) N world, s)]}."""
+    with open(os.path.join(ROOT, "configs", "cases", name + ".yaml")) as f:
+        cases = yaml.safe_load(f)["cases"]
+    return [{"name": c["name"], "mass": float(c["mass"]), "offset": (float(c["com_offset"][0]), float(c["com_offset"][1])),
+             "speed": float(c["speed"]), "yaw": float(c["yaw"]),
+             "pushes": [(float(p["after_trot_start"]), (float(p["force"][0]), float(p["force"][1])), float(p["duration"]))
+                        for p in c.get("pushes", [])]}
+            for c in cases]
 
 
-HARD = [
-    _case("h01_m25_fast", 25.0, (0.0, 0.0), 0.30, 2.95),
-    _case("h02_m150", 150.0, (0.0, 0.0), 0.20, 2.95),
-    _case("h03_m125_yaw0.5", 125.0, (0.04, -0.03), 0.25, 0.5),
-    _case("h04_m60_yaw-1.5_fast", 60.0, (-0.04, 0.04), 0.30, -1.5),
-    _case("h05_m50_push100", 50.0, (0.05, 0.0), 0.20, 2.95, [(4.0, (0.0, 100.0), 0.2)]),
-    _case("h06_m100_push150", 100.0, (0.0, 0.0), 0.20, 2.95, [(4.0, (90.0, 120.0), 0.2)]),
-    _case("h07_m75_yaw1.5_2push", 75.0, (0.0, -0.04), 0.30, 1.5, [(3.0, (60.0, 0.0), 0.15), (7.0, (0.0, -120.0), 0.2)]),
-    _case("h08_m140_slow", 140.0, (-0.05, 0.03), 0.10, -2.5),
-    _case("h09_m35_yaw3_push80", 35.0, (0.03, 0.03), 0.30, 3.0, [(5.0, (-80.0, 0.0), 0.2)]),
-    _case("h10_m110_yaw-0.5_fast", 110.0, (0.05, 0.0), 0.30, -0.5),
-]
-
-TUNING = [
-    _case("t1_m40", 40.0, (0.02, 0.02), 0.15, 2.0),
-    _case("t2_m65", 65.0, (-0.02, -0.03), 0.25, -1.0),
-    _case("t3_m90", 90.0, (0.04, -0.02), 0.20, 0.3),
-    _case("t4_m130", 130.0, (-0.03, 0.01), 0.10, 2.95),
-    _case("t5_m55_push90", 55.0, (0.0, 0.03), 0.28, -2.8, [(4.0, (0.0, 90.0), 0.2)]),
-    _case("t6_m115_push120", 115.0, (0.03, 0.03), 0.22, 1.2, [(5.0, (-70.0, -100.0), 0.2)]),
-]
+STANDARD = load_case_set("standard")
+HARD = load_case_set("hard")
+TUNING = load_case_set("tuning")
 
 SETS = {"standard": STANDARD, "hard": HARD, "tuning": TUNING}
 

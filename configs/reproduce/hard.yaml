@@ -1,7 +1,7 @@
-# The hard evaluation set (scripts/cases.py HARD, docs/tuning.md): speeds to 0.3 m/s, other headings, one or two
+# The hard evaluation set (configs/cases/hard.yaml, docs/tuning.md): speeds to 0.3 m/s, other headings, one or two
 # 60-150 N pushes (at 3.5 s + the case's time after the trot start: OPI's latest trot start), 25-150 kg.
 # `pinnpc reproduce --config configs/reproduce/hard.yaml --seeds 5 --out DIR` (docs/reproduce.md).
-# Each case's `scenario:` replaces the shared reference (and adds its pushes as events).
+# Each case of the set runs the shared reference with its own speed and heading (and its pushes as events).
 title: "OPI-PINNPC, the hard set: faster, other headings, pushes, 25-150 kg"
 method: opi-pinnpc        # the method: OPI + NMPC + PID with the default PINN (the residual form; docs/pinn.md)
 baseline: acql            # the paper's baseline: claims are gains of `method` over it
@@ -24,17 +24,7 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
   estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
   noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
                            # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
-cases:
-  - {name: h01_m25_fast, mass: 25.0, scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: 2.95}}}
-  - {name: h02_m150, mass: 150.0, scenario: {reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}}}
-  - {name: h03_m125_yaw0.5, mass: 125.0, com_offset: [0.04, -0.03, 0.0], scenario: {reference: {speed: 0.25, height: 0.38, pitch: -0.05, yaw: 0.5}}}
-  - {name: h04_m60_yaw-1.5_fast, mass: 60.0, com_offset: [-0.04, 0.04, 0.0], scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: -1.5}}}
-  - {name: h05_m50_push100, mass: 50.0, com_offset: [0.05, 0.0, 0.0], scenario: {reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}, events: [{time: 7.5, type: push, force: [0, 100, 0.0], duration: 0.2}]}}
-  - {name: h06_m100_push150, mass: 100.0, scenario: {reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}, events: [{time: 7.5, type: push, force: [90, 120, 0.0], duration: 0.2}]}}
-  - {name: h07_m75_yaw1.5_2push, mass: 75.0, com_offset: [0.0, -0.04, 0.0], scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: 1.5}, events: [{time: 6.5, type: push, force: [60, 0, 0.0], duration: 0.15}, {time: 10.5, type: push, force: [0, -120, 0.0], duration: 0.2}]}}
-  - {name: h08_m140_slow, mass: 140.0, com_offset: [-0.05, 0.03, 0.0], scenario: {reference: {speed: 0.1, height: 0.38, pitch: -0.05, yaw: -2.5}}}
-  - {name: h09_m35_yaw3_push80, mass: 35.0, com_offset: [0.03, 0.03, 0.0], scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: 3.0}, events: [{time: 8.5, type: push, force: [-80, 0, 0.0], duration: 0.2}]}}
-  - {name: h10_m110_yaw-0.5_fast, mass: 110.0, com_offset: [0.05, 0.0, 0.0], scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: -0.5}}}
+cases: {set: hard, trot_start: 3.5}   # configs/cases/hard.yaml (pushes at 3.5 s + their time after the trot start)
 sets:
   paper: [h01_m25_fast, h02_m150, h03_m125_yaw0.5, h04_m60_yaw-1.5_fast, h05_m50_push100, h06_m100_push150, h07_m75_yaw1.5_2push, h08_m140_slow, h09_m35_yaw3_push80, h10_m110_yaw-0.5_fast]   # the RMSE bars: every case
 headline: h01_m25_fast

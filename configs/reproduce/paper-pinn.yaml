@@ -30,23 +30,7 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
   estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
   noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
                            # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
-cases:                    # payload mass (kg) and CoM offset (m, torso frame): scripts/cases.py STANDARD
-  - {name: m25, mass: 25.0}
-  - {name: m25_x+0.05, mass: 25.0, com_offset: [0.05, 0.0, 0.0]}
-  - {name: m25_y-0.04, mass: 25.0, com_offset: [0.0, -0.04, 0.0]}
-  - {name: m25_x-0.05_y+0.03, mass: 25.0, com_offset: [-0.05, 0.03, 0.0]}
-  - {name: m50, mass: 50.0}
-  - {name: m50_x+0.05, mass: 50.0, com_offset: [0.05, 0.0, 0.0]}
-  - {name: m50_y-0.04, mass: 50.0, com_offset: [0.0, -0.04, 0.0]}
-  - {name: m50_x-0.05_y+0.03, mass: 50.0, com_offset: [-0.05, 0.03, 0.0]}
-  - {name: m75, mass: 75.0}
-  - {name: m75_x+0.05, mass: 75.0, com_offset: [0.05, 0.0, 0.0]}
-  - {name: m75_y-0.04, mass: 75.0, com_offset: [0.0, -0.04, 0.0]}
-  - {name: m75_x-0.05_y+0.03, mass: 75.0, com_offset: [-0.05, 0.03, 0.0]}
-  - {name: m100, mass: 100.0}
-  - {name: m100_x+0.05, mass: 100.0, com_offset: [0.05, 0.0, 0.0]}
-  - {name: m100_y-0.04, mass: 100.0, com_offset: [0.0, -0.04, 0.0]}
-  - {name: m100_x-0.05_y+0.03, mass: 100.0, com_offset: [-0.05, 0.03, 0.0]}
+cases: {set: standard, trot_start: 3.5}   # configs/cases/standard.yaml (pushes at 3.5 s + their time after the trot start)
 sets:
   paper: [m25, m50, m75, m100]   # the paper's Fig. 5 and its 35 % claim: one case per payload
   # trot_table: every case (the default)

@@ -1,7 +1,7 @@
-# The tuning cases (scripts/cases.py TUNING, docs/tuning.md): disjoint from the standard and hard sets; every
+# The tuning cases (configs/cases/tuning.yaml, docs/tuning.md): disjoint from the standard and hard sets; every
 # decision (recipe, range, selection, gains) is taken on these, the evaluation sets run once at the end.
 # `pinnpc reproduce --config configs/reproduce/tuning.yaml --seeds 5 --out DIR` (docs/reproduce.md).
-# Each case's `scenario:` replaces the shared reference (and adds its pushes as events).
+# Each case of the set runs the shared reference with its own speed and heading (and its pushes as events).
 title: "OPI-PINNPC, the tuning cases"
 method: opi-pinnpc        # the method: OPI + NMPC + PID with the default PINN (the residual form; docs/pinn.md)
 baseline: acql            # the paper's baseline: claims are gains of `method` over it
@@ -24,13 +24,7 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
   estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
   noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
                            # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
-cases:
-  - {name: t1_m40, mass: 40.0, com_offset: [0.02, 0.02, 0.0], scenario: {reference: {speed: 0.15, height: 0.38, pitch: -0.05, yaw: 2.0}}}
-  - {name: t2_m65, mass: 65.0, com_offset: [-0.02, -0.03, 0.0], scenario: {reference: {speed: 0.25, height: 0.38, pitch: -0.05, yaw: -1.0}}}
-  - {name: t3_m90, mass: 90.0, com_offset: [0.04, -0.02, 0.0], scenario: {reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 0.3}}}
-  - {name: t4_m130, mass: 130.0, com_offset: [-0.03, 0.01, 0.0], scenario: {reference: {speed: 0.1, height: 0.38, pitch: -0.05, yaw: 2.95}}}
-  - {name: t5_m55_push90, mass: 55.0, com_offset: [0.0, 0.03, 0.0], scenario: {reference: {speed: 0.28, height: 0.38, pitch: -0.05, yaw: -2.8}, events: [{time: 7.5, type: push, force: [0, 90, 0.0], duration: 0.2}]}}
-  - {name: t6_m115_push120, mass: 115.0, com_offset: [0.03, 0.03, 0.0], scenario: {reference: {speed: 0.22, height: 0.38, pitch: -0.05, yaw: 1.2}, events: [{time: 8.5, type: push, force: [-70, -100, 0.0], duration: 0.2}]}}
+cases: {set: tuning, trot_start: 3.5}   # configs/cases/tuning.yaml (pushes at 3.5 s + their time after the trot start)
 sets:
   paper: [t1_m40, t2_m65, t3_m90, t4_m130, t5_m55_push90, t6_m115_push120]   # the RMSE bars: every case
 headline: t1_m40

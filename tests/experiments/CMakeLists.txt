@@ -3,7 +3,7 @@ pinnpc_add_test(test_force_dither SOURCES test_force_dither.cpp LIBS pinnpc_expe
 pinnpc_add_test(test_datagen_dither SOURCES test_datagen_dither.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_datagen_commands SOURCES test_datagen_commands.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_robot_survey SOURCES test_robot_survey.cpp LIBS pinnpc_experiments)
-pinnpc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_statistics.cpp test_trials.cpp LIBS pinnpc_experiments)
+pinnpc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_statistics.cpp test_trials.cpp test_case_sets.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_metrics SOURCES test_metrics.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_adopt SOURCES test_adopt.cpp LIBS pinnpc_experiments)
 # The controllers on shipped scenarios through the runner: cmpc's trot and gaits, every gait of

@@ -98,7 +98,7 @@ TEST(AdoptCases, ScenariosParseWithTheCasesPayloadGainsAndPushes) {
     EXPECT_NEAR(sc.payload.mass_kg, c.mass_kg, 1e-9) << v.name;
     EXPECT_NEAR(sc.duration, v.trot_start_s + 10.0, 1e-9) << v.name;
     ASSERT_EQ(sc.pushes.size(), 1u) << v.name;
-    EXPECT_NEAR(sc.pushes[0].time, v.trot_start_s + c.pushes[0].after_start_s, 1e-9);
+    EXPECT_NEAR(sc.pushes[0].time, v.trot_start_s + c.pushes[0].after_trot_start_s, 1e-9);
     EXPECT_EQ(sc.estimator, "kf");
     EXPECT_NEAR(sc.reference.ramp_time, 0.5, 1e-12);
   }

@@ -10,64 +10,25 @@ namespace pinnpc::experiments::adoption {
 
 namespace {
 
-// Kirin's cases (scripts/cases.py), in Kirin's units: payload kg, offset m, speed m/s, yaw rad,
-// pushes (s after the trot start, N world x, y, s).
-struct KirinCase {
-  const char* name;
-  double mass, x, y, speed, yaw;
-  std::vector<CasePush> pushes;
-};
-
-CasePush push(double t, double fx, double fy, double d) { return {t, Eigen::Vector2d(fx, fy), d}; }
-
-const std::vector<KirinCase>& kirin_tuning() {
-  static const std::vector<KirinCase> c = {
-      {"t1", 40.0, 0.02, 0.02, 0.15, 2.0, {}},
-      {"t2", 65.0, -0.02, -0.03, 0.25, -1.0, {}},
-      {"t3", 90.0, 0.04, -0.02, 0.20, 0.3, {}},
-      {"t4", 130.0, -0.03, 0.01, 0.10, 2.95, {}},
-      {"t5_push", 55.0, 0.0, 0.03, 0.28, -2.8, {push(4.0, 0.0, 90.0, 0.2)}},
-      {"t6_push", 115.0, 0.03, 0.03, 0.22, 1.2, {push(5.0, -70.0, -100.0, 0.2)}},
-  };
-  return c;
-}
-
-// Four of the paper's standard cases (the four offsets, one payload each) and the hard set.
-const std::vector<KirinCase>& kirin_evaluation() {
-  static const std::vector<KirinCase> c = {
-      {"e01", 25.0, 0.0, 0.0, 0.20, 2.95, {}},
-      {"e02", 50.0, 0.05, 0.0, 0.20, 2.95, {}},
-      {"e03", 75.0, 0.0, -0.04, 0.20, 2.95, {}},
-      {"e04", 100.0, -0.05, 0.03, 0.20, 2.95, {}},
-      {"e05_fast", 25.0, 0.0, 0.0, 0.30, 2.95, {}},
-      {"e06_max", 150.0, 0.0, 0.0, 0.20, 2.95, {}},
-      {"e07_yaw", 125.0, 0.04, -0.03, 0.25, 0.5, {}},
-      {"e08_yaw_fast", 60.0, -0.04, 0.04, 0.30, -1.5, {}},
-      {"e09_push", 50.0, 0.05, 0.0, 0.20, 2.95, {push(4.0, 0.0, 100.0, 0.2)}},
-      {"e10_push", 100.0, 0.0, 0.0, 0.20, 2.95, {push(4.0, 90.0, 120.0, 0.2)}},
-      {"e11_2push", 75.0, 0.0, -0.04, 0.30, 1.5, {push(3.0, 60.0, 0.0, 0.15), push(7.0, 0.0, -120.0, 0.2)}},
-      {"e12_slow", 140.0, -0.05, 0.03, 0.10, -2.5, {}},
-      {"e13_push", 35.0, 0.03, 0.03, 0.30, 3.0, {push(5.0, -80.0, 0.0, 0.2)}},
-  };
+// Kirin's evaluation cases: four of the standard set (the four CoM offsets, one payload each)
+// and the hard set but its last case.
+std::vector<TrotCase> kirin_evaluation() {
+  std::vector<TrotCase> c;
+  for (const char* name : {"m25", "m50_x+0.05", "m75_y-0.04", "m100_x-0.05_y+0.03"}) c.push_back(find_case("standard", name));
+  const std::vector<TrotCase>& hard = case_set("hard");
+  c.insert(c.end(), hard.begin(), hard.end() - 1);
   return c;
 }
 
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
 
-std::vector<TrotCase> scaled(const std::vector<KirinCase>& kirin, const CaseScale& s) {
+std::vector<TrotCase> scaled(const std::vector<TrotCase>& kirin, const CaseScale& s) {
   const double km = 0.8 * s.payload_trot_max_kg / 150.0, kf = s.robot_mass_kg / 50.0, kl = s.stand_height_m / 0.38;
   std::vector<TrotCase> out;
-  for (const KirinCase& k : kirin) {
-    TrotCase c;
-    c.name = k.name;
-    c.mass_kg = round_to(k.mass * km, 1e-3);
-    c.offset_B_m = Eigen::Vector2d(round_to(k.x * kl, 1e-4), round_to(k.y * kl, 1e-4));
-    c.speed_mps = k.speed;
-    c.yaw_rad = k.yaw;
-    for (CasePush p : k.pushes) {
-      p.force_W_N = (p.force_W_N * kf).unaryExpr([](double f) { return round_to(f, 0.01); });
-      c.pushes.push_back(p);
-    }
+  for (TrotCase c : kirin) {
+    c.mass_kg = round_to(c.mass_kg * km, 1e-3);
+    c.offset_B_m = Eigen::Vector2d(round_to(c.offset_B_m.x() * kl, 1e-4), round_to(c.offset_B_m.y() * kl, 1e-4));
+    for (CasePush& p : c.pushes) p.force_W_N = (p.force_W_N * kf).unaryExpr([](double f) { return round_to(f, 0.01); });
     out.push_back(std::move(c));
   }
   return out;
@@ -77,7 +38,7 @@ std::string num(double v) { return format_value(v); }
 
 }  // namespace
 
-std::vector<TrotCase> tuning_cases(const CaseScale& scale) { return scaled(kirin_tuning(), scale); }
+std::vector<TrotCase> tuning_cases(const CaseScale& scale) { return scaled(case_set("tuning"), scale); }
 std::vector<TrotCase> evaluation_cases(const CaseScale& scale) { return scaled(kirin_evaluation(), scale); }
 
 const std::vector<Variant>& variants() {
@@ -137,11 +98,11 @@ std::string scenario_yaml(const Variant& variant, const TrotCase& c, const CaseR
   // pushes that end in the trot's last half second or after it are dropped (a shortened trot)
   std::vector<CasePush> pushes;
   for (const CasePush& p : c.pushes)
-    if (p.after_start_s + p.duration_s <= run.trot_s - 0.5) pushes.push_back(p);
+    if (p.after_trot_start_s + p.duration_s <= run.trot_s - 0.5) pushes.push_back(p);
   if (!pushes.empty()) {
     y << "events:\n";
     for (const CasePush& p : pushes)
-      y << "  - {time: " << num(variant.trot_start_s + p.after_start_s) << ", type: push, force: ["
+      y << "  - {time: " << num(variant.trot_start_s + p.after_trot_start_s) << ", type: push, force: ["
         << num(p.force_W_N.x()) << ", " << num(p.force_W_N.y()) << ", 0.0], duration: " << num(p.duration_s) << "}\n";
   }
   return y.str();

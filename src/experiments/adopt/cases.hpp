@@ -1,7 +1,8 @@
 #pragma once
 // The closed-loop cases and controller variants of `pinnpc adopt` (docs/adopt.md): Kirin's
-// tuning cases and evaluation cases (scripts/cases.py TUNING; STANDARD and HARD) scaled to the
-// robot being adopted, the way docs/robots.md scales the controllers' defaults —
+// tuning cases and evaluation cases (the case sets of configs/cases: tuning; four of standard,
+// one per CoM offset, and h01–h09 of hard) scaled to the robot being adopted, the way
+// docs/robots.md scales the controllers' defaults —
 //
 //   payload masses  × 0.8 · payload_trot_max / 150 kg   (Kirin's cases reach 150 kg; the robot's
 //                                                         found trotting bound, with a 20 % margin,
@@ -18,23 +19,9 @@
 #include <vector>
 
 #include "common/types.hpp"
+#include "experiments/campaigns/case_sets.hpp"
 
 namespace pinnpc::experiments::adoption {
-
-struct CasePush {
-  double after_start_s = 0.0;        // s after the trot start
-  Eigen::Vector2d force_W_N = Eigen::Vector2d::Zero();     // N, world x, y
-  double duration_s = 0.2;           // s
-};
-
-struct TrotCase {
-  std::string name;                  // [a-z0-9_.+-]+, the run folder
-  double mass_kg = 0.0;              // payload, kg (unknown to every controller)
-  Eigen::Vector2d offset_B_m = Eigen::Vector2d::Zero();    // m, payload CoM x, y in the torso frame (from the torso origin)
-  double speed_mps = 0.2;            // m/s, forward
-  double yaw_rad = 0.0;              // rad, heading
-  std::vector<CasePush> pushes;
-};
 
 // What the cases are scaled by.
 struct CaseScale {
@@ -43,8 +30,8 @@ struct CaseScale {
   double payload_trot_max_kg = 150;  // kg, the largest payload it trots with (adopt's bound stage)
 };
 
-std::vector<TrotCase> tuning_cases(const CaseScale& scale);      // 6
-std::vector<TrotCase> evaluation_cases(const CaseScale& scale);  // 13
+std::vector<TrotCase> tuning_cases(const CaseScale& scale);      // 6: the tuning set
+std::vector<TrotCase> evaluation_cases(const CaseScale& scale);  // 13: m25, m50_x+0.05, m75_y-0.04, m100_x-0.05_y+0.03, h01–h09
 
 struct Variant {
   std::string name;                  // the robot map's tuned_gains key (acql, cmpc, opi-cmpc, …)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "experiments/campaigns/case_sets.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 
 namespace pinnpc::experiments {
@@ -81,9 +82,54 @@ void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, Campaig
   parse_scenario(ConfigNode(composed, root.file(), over.key_path("").empty() ? "scenario" : over.key_path("")));
 }
 
+// `cases: {set: NAME, trot_start: S}`: the named case set (configs/cases/NAME.yaml) written out
+// as a list of cases — each with its payload, the shared reference with the case's speed and
+// heading, and its pushes as push events at S + after_trot_start (S: s, when the campaign's
+// controllers trot at the latest; OPI ≤ 3 s and 0.5 s standing: 3.5).
+ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec) {
+  const std::string name = spec.get_string("set");
+  const std::vector<TrotCase>* set = nullptr;
+  try {
+    set = &case_set(name);
+  } catch (const InputError& e) {
+    spec.fail("set", "expected a case set of configs/cases (" + join(case_set_names()) + "), got '" + name + "'");
+  }
+  const double trot_start = spec.get_double_in("trot_start", 0.0, 100.0, 3.5);
+  spec.finish();
+  const ConfigNode shared = root.child("scenario");
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const TrotCase& k : *set) {
+    YAML::Node e(YAML::NodeType::Map);
+    e["name"] = k.name;
+    e["mass"] = format_value(k.mass_kg);
+    YAML::Node offset(YAML::NodeType::Sequence);
+    for (const double v : {k.offset_B_m.x(), k.offset_B_m.y(), 0.0}) offset.push_back(format_value(v));
+    offset.SetStyle(YAML::EmitterStyle::Flow);
+    e["com_offset"] = offset;
+    YAML::Node reference = shared.has("reference") ? YAML::Clone(shared.yaml()["reference"]) : YAML::Node(YAML::NodeType::Map);
+    reference["speed"] = format_value(k.speed_mps);
+    reference["yaw"] = format_value(k.yaw_rad);
+    e["scenario"]["reference"] = reference;
+    for (const CasePush& p : k.pushes) {
+      YAML::Node push(YAML::NodeType::Map);
+      push["time"] = format_value(trot_start + p.after_trot_start_s);
+      push["type"] = "push";
+      YAML::Node force(YAML::NodeType::Sequence);
+      for (const double v : {p.force_W_N.x(), p.force_W_N.y(), 0.0}) force.push_back(format_value(v));
+      push["force"] = force;
+      push["duration"] = format_value(p.duration_s);
+      e["scenario"]["events"].push_back(push);
+    }
+    list.push_back(e);
+  }
+  return ConfigNode(list, root.file(), spec.key_path(""));
+}
+
 void parse_cases(const ConfigNode& root, Campaign& c) {
-  const ConfigNode list = root.node("cases");
-  if (!list.is_sequence() || list.size() == 0) list.fail("", "expected a list of cases {name, mass, com_offset}");
+  const ConfigNode given = root.node("cases");
+  const ConfigNode list = given.is_map() ? set_cases(root, given) : given;
+  if (!list.is_sequence() || list.size() == 0)
+    list.fail("", "expected a list of cases {name, mass, com_offset} or a case set {set: NAME, trot_start: S}");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode e = list.element(i);
     if (!e.is_map()) e.fail("", "expected a case mapping {name: ..., mass: ..., com_offset: [x, y, z]}");
