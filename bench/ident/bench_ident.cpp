@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "control/acql_controller.hpp"
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "ident/payload_identifier.hpp"
 #include "sim/simulator.hpp"
 
@@ -33,7 +33,7 @@ std::vector<RobotMeasurement> record(control::Controller& c, sim::Simulator& s, 
 // ident::PayloadIdentifier::update (continuous, so every call does the full update).
 void BM_PayloadIdentifierUpdate(benchmark::State& state) {
   sim::Simulator s(kModel);
-  control::IdentificationController c(s.description());
+  control::OpiStandController c(s.description());
   const std::vector<RobotMeasurement> ms = record(c, s, 1.0);
   ident::IdentificationSettings st;
   st.continuous = true;

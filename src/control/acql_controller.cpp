@@ -26,29 +26,49 @@ void AcqlSettings::validate() const {
 }
 
 AcqlController::AcqlController(const RobotDescription& robot, const AcqlSettings& settings)
-    : IdentifyingController(robot, settings.payload, settings.locomotion, settings.reference, settings.qp, settings.pid),
+    : robot_(robot),
+      phase_(robot, settings.payload),
+      trot_(robot, settings.locomotion, settings.reference, settings.qp, settings.pid, settings.payload.payload_model),
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)),
       settings_(settings) {
   settings_.validate();
+  telemetry_.stance.fill(true);
 }
 
-void AcqlController::reset(const RobotMeasurement& m) {
-  reset_common(m);
+void AcqlController::reset(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);
+  yaw0_ = estimator_->state()(sx::theta + 2);
+  phase_.reset(m);
+  t_prev_ = m.t;
+  trot_.pid().reset();
+  telemetry_ = phase_.identification_telemetry();
+  telemetry_.tracking = false;
   qp_failures_ = qp_solves_ = 0;
   ticks_to_qp_ = 0;
   tau_p_W_.setZero();
   update_payload_terms();
-  if (phase_.trotting()) start_trot(estimator_->measurement(m));
+  if (phase_.trotting()) start_trot(estimator_->measurement(m_in));
+}
+
+void AcqlController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->set_planned_stance(trot_.legs().planned_stance_at(m_in.t));
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
+  phase_.step(m, tau, telemetry_, *this);
+  t_prev_ = m.t;
 }
 
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
   Input F0;
-  start_common(m, F0);  // stand_time of standing under the QP first
+  // stand_time of standing under the QP first
+  trot_.begin(m, estimator_->state(), yaw0_, phase_.mass_kg(), F0);
   ticks_to_qp_ = 0;
 }
 
 void AcqlController::update_payload_terms() noexcept {
   const double m_p = phase_.mass_kg();
-  if (payload_model_ == dynamics::PayloadModel::composite) {
+  if (trot_.payload_model() == dynamics::PayloadModel::composite) {
     tau_p_W_.setZero();  // gravity acts at the composite CoM (wrench_body())
   } else if (phase_.identifies()) {
     // The identifier's own weight moment (what its laws estimated).
@@ -57,7 +77,7 @@ void AcqlController::update_payload_terms() noexcept {
     const Mat3 R = rotation_from_rpy(estimator_->state().segment<3>(sx::theta));
     tau_p_W_ = (R * (phase_.com_B() - robot_.com_B)).cross(Vec3(0.0, 0.0, -m_p * kGravity));
   }
-  legs_.set_payload(m_p, phase_.com_B());
+  trot_.legs().set_payload(m_p, phase_.com_B());
 }
 
 void AcqlController::begin_trot(const RobotMeasurement& m) noexcept {
@@ -68,16 +88,18 @@ void AcqlController::begin_trot(const RobotMeasurement& m) noexcept {
 void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double dt = std::max(0.0, m.t - t_prev_);
   const State& x = estimator_->state();
-  const State x_ref = ref_.at(m.t);
-  const bool switched = legs_.plan(m, x, x_ref);
+  LocomotionAssembly& legs = trot_.legs();
+  StanceForceQp& qp = trot_.qp();
+  const State x_ref = trot_.reference().at(m.t);
+  const bool switched = legs.plan(m, x, x_ref);
   // The oracle's weight moment turns with the torso; a continuous estimate moves.
   if (!phase_.identifies() || phase_.payload_changed()) update_payload_terms();
 
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
   Vec3 a_des, alpha_B;
-  pid_.update(x, x_ref, dt, a_des, alpha_B);
+  trot_.pid().update(x, x_ref, dt, a_des, alpha_B);
   // Desired wrench of the feet about the body's CoM (the robot's, or the composite's).
-  const WrenchBody& body = wrench_body();
+  const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.mass_kg(), phase_.com_B());
   const Mat3 I_W = R * body.inertia_B * R.transpose();
   const Vec3 c_W = R * body.com_B;
   const Vec3 tau_legs = ident::legs_weight_moment(robot_.mass_total, R, m.com_robot_B, robot_.com_B);
@@ -89,31 +111,31 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
     std::array<bool, kNumLegs> stance{};
     FootVecs r;
     for (int l = 0; l < kNumLegs; ++l) {
-      stance[l] = legs_.stance(l);
+      stance[l] = legs.stance(l);
       Vec3 contact = m.p_WF[l];
       contact.z() -= robot_.foot_radius;
       r.segment<3>(3 * l) = contact - x.segment<3>(sx::p) - c_W;
     }
-    legs_.effort_limits(m, qp_.efforts());
-    const ForceQpStatus st = qp_.solve(stance, r, w);
+    legs.effort_limits(m, qp.efforts());
+    const ForceQpStatus st = qp.solve(stance, r, w);
     ++qp_solves_;
     if (st == ForceQpStatus::failed) ++qp_failures_;
     ticks_to_qp_ = settings_.qp_decimation;
   }
   --ticks_to_qp_;
-  const Input& F = qp_.forces();
-  legs_.apply(m, F, tau);
+  const Input& F = qp.forces();
+  legs.apply(m, F, tau);
 
   telemetry_.x = x;
   telemetry_.x_ref = x_ref;
   for (int l = 0; l < kNumLegs; ++l) {
-    telemetry_.stance[l] = legs_.stance(l);
-    telemetry_.u_cmd.segment<3>(3 * l) = legs_.stance(l) ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
+    telemetry_.stance[l] = legs.stance(l);
+    telemetry_.u_cmd.segment<3>(3 * l) = legs.stance(l) ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
-  telemetry_.tracking = m.t >= legs_.gait().start_time();
+  telemetry_.tracking = m.t >= legs.gait().start_time();
   telemetry_.mpc_ms = -1.0;
-  telemetry_.effort_ratio = legs_.effort_ratio();
-  telemetry_.effort_bound_share = qp_.settings().effort_limits ? 1.0 - qp_.settings().effort_margin : 1.0;
+  telemetry_.effort_ratio = legs.effort_ratio();
+  telemetry_.effort_bound_share = qp.settings().effort_limits ? 1.0 - qp.settings().effort_margin : 1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = phase_.identifies() ? phase_.identifier().payload_p() : Vec3(I_W.inverse() * tau_p_W_);
 }

@@ -42,14 +42,19 @@ void CmpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
   estimator_->set_planned_stance(trot_.legs().planned_stance_at(m_in.t));
   estimator_->update(m_in);
   const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
-  const IdentifyThenTrot::Tick tick = phase_.step(m, tau, telemetry_);
-  if (tick == IdentifyThenTrot::Tick::identifying) return;
-  if (tick == IdentifyThenTrot::Tick::started) {
-    telemetry_.tracking = false;
-    begin(m);
-  } else if (phase_.payload_changed()) {
-    trot_.set_payload(phase_.mass_kg(), phase_.com_B(), estimator_->state());
-  }
+  phase_.step(m, tau, telemetry_, *this);
+}
+
+void CmpcController::begin_trot(const RobotMeasurement& m) noexcept {
+  telemetry_.tracking = false;
+  begin(m);
+}
+
+void CmpcController::payload_changed_in_trot() noexcept {
+  trot_.set_payload(phase_.mass_kg(), phase_.com_B(), estimator_->state());
+}
+
+void CmpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   trot_.step(m, estimator_->state(), tau, telemetry_);
   phase_.fill_telemetry(telemetry_);
 }

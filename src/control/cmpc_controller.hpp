@@ -43,7 +43,7 @@ struct CmpcSettings : ConvexMpcTrotSettings {
   void validate() const;
 };
 
-class CmpcController final : public Controller {
+class CmpcController final : public Controller, private IdentifyThenTrot::Trot {
  public:
   // `robot` supplies the nominal mass, inertia and CoM (the SRB model), the hips, the foot
   // radius and the effort limits. Validates (throws InputError); allocates the MPC.
@@ -53,6 +53,8 @@ class CmpcController final : public Controller {
   // reference start stand_time later from the measured base position and yaw. Resets the legs
   // and the held forces (weight / 4 per foot).
   void reset(const RobotMeasurement& m) override;
+  // One tick: the state estimate, then the payload phase with this controller's trot (the
+  // convex-MPC trot from the hand-over on).
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
 
@@ -73,6 +75,9 @@ class CmpcController final : public Controller {
 
  private:
   void begin(const RobotMeasurement& m) noexcept;  // the stand phase, then the trot
+  void begin_trot(const RobotMeasurement& m) noexcept override;
+  void payload_changed_in_trot() noexcept override;
+  void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
 
   CmpcSettings settings_;
   IdentifyThenTrot phase_;

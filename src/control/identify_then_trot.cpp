@@ -65,6 +65,17 @@ IdentifyThenTrot::Tick IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& 
   return Tick::started;
 }
 
+void IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& tau, ControllerTelemetry& telemetry,
+                            Trot& trot) noexcept {
+  const Tick tick = step(m, tau, telemetry);
+  if (tick == Tick::identifying) return;
+  if (tick == Tick::started)
+    trot.begin_trot(m);
+  else if (changed_)
+    trot.payload_changed_in_trot();
+  trot.trot_step(m, tau);
+}
+
 void IdentifyThenTrot::fill_telemetry(ControllerTelemetry& t) const noexcept {
   t.mass_est_kg = m_p_;
   t.offset_est_m = r_p_B_;

@@ -4,7 +4,7 @@
 // that identifies it, and the hand-over to the trot.
 //
 //   PayloadKnowledge::none        the payload is unknown and ignored: ω̂ = 0, the trot at once
-//   PayloadKnowledge::identified  the OPI phase (control::IdentificationController: stand, hold
+//   PayloadKnowledge::identified  the OPI phase (control::OpiStandController: stand, hold
 //                                 the orientation, run the identifier) until its estimate
 //                                 settles or max_time, then ω̂ = the estimate, frozen — or, with
 //                                 identification continuous, the running estimate every tick
@@ -12,16 +12,20 @@
 //   PayloadKnowledge::oracle      ω̂ = the payload given with set_oracle() (the simulator's
 //                                 truth; a bound for comparisons), the trot at once
 //
-// Use: reset(m) at the start; every tick step(m, tau, telemetry): while it returns identifying,
-// tau holds the identification controller's efforts and telemetry its report; `started` marks
-// the hand-over tick (trot_start_time() = m.t, the payload in use updated, telemetry the
-// phase's last report), from then on `trotting` (telemetry untouched). Allocation-free and non-throwing
-// after construction (reset and set_oracle aside).
+// Every identifying controller (cmpc, acql, opi-pinnpc) composes one and hands it its trot
+// (IdentifyThenTrot::Trot) every tick: step(m, tau, telemetry, trot) runs the phase while it
+// identifies (tau the OPI stand controller's efforts, telemetry its report), calls
+// trot.begin_trot(m) at the hand-over tick (trot_start_time() = m.t, the payload in use updated,
+// telemetry the phase's last report), trot.payload_changed_in_trot() when a continuous estimate
+// changes, and trot.trot_step(m, tau) on every tick from the hand-over on. The identification
+// phase alone (`pinnpc identify`, datagen) is control::IdentifyOnlyController, which runs this
+// part with no trot. Allocation-free and non-throwing after construction (reset and set_oracle
+// aside).
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 #include "control/controller.hpp"
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
@@ -31,12 +35,12 @@ enum class PayloadKnowledge { none, identified, oracle };
 struct IdentifyThenTrotSettings {
   PayloadKnowledge knowledge = PayloadKnowledge::identified;
   bool identify = true;  // with identified: run the OPI phase (false: trot at once, ω̂ = 0)
-  IdentificationControllerSettings identification;  // the OPI phase (stand PID, laws, max_time)
+  OpiStandSettings identification;  // the OPI phase (stand PID, laws, max_time)
   // How the controller's rigid-body model carries the payload it knows (control/payload.hpp
   // payload_body): paper (the paper's SRB: its mass and weight moment, no inertia) or composite
   // (robot + payload one rigid body, the payload a box of the robot's payload_box, as the
   // PINN's residual body). cmpc: the convex MPC's model; acql, opi-pinnpc: the desired wrench
-  // (IdentifyingController::wrench_body) and the srb-rk4 NMPC's model (the PINN's is its file's).
+  // (ForceQpTrot::wrench_body) and the srb-rk4 NMPC's model (the PINN's is its file's).
   // Default composite: every model-based controller with the PINN's payload knowledge
   // (docs/opi-pinnpc.md "One payload knowledge"; paper is the paper's SRB, kept as an option).
   dynamics::PayloadModel payload_model = dynamics::PayloadModel::composite;
@@ -48,6 +52,20 @@ class IdentifyThenTrot {
  public:
   enum class Tick { identifying, started, trotting };
 
+  // What the phase hands over to: the composing controller's trot.
+  class Trot {
+   public:
+    // At the hand-over tick, the payload in use final (or, continuous, the estimate of now).
+    virtual void begin_trot(const RobotMeasurement& m) noexcept = 0;
+    // A continuous estimate changed the payload in use this tick (before trot_step()).
+    virtual void payload_changed_in_trot() noexcept {}
+    // Every tick from the hand-over on: the trot's efforts into tau.
+    virtual void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept = 0;
+
+   protected:
+    ~Trot() = default;
+  };
+
   // Validates (throws InputError).
   IdentifyThenTrot(const RobotDescription& robot, const IdentifyThenTrotSettings& settings);
 
@@ -56,6 +74,10 @@ class IdentifyThenTrot {
   void set_oracle(double mass_kg, const Vec3& com_offset_B);
   // Starts at m.t: the OPI phase, or (no phase) the trot at once (trotting() is then true).
   void reset(const RobotMeasurement& m);
+  // One tick of the controller composed of this phase and `trot` (above).
+  void step(const RobotMeasurement& m, Vec12& tau, ControllerTelemetry& telemetry, Trot& trot) noexcept;
+  // One tick of the phase alone: identifying (tau, telemetry the OPI stand controller's), started
+  // (the hand-over tick, as identifying), trotting (nothing written; the continuous estimate follows).
   Tick step(const RobotMeasurement& m, Vec12& tau, ControllerTelemetry& telemetry) noexcept;
 
   bool identifies() const noexcept { return phase_runs(); }  // the OPI phase runs
@@ -80,7 +102,7 @@ class IdentifyThenTrot {
   void update_payload() noexcept;
 
   IdentifyThenTrotSettings settings_;
-  IdentificationController identification_;
+  OpiStandController identification_;
   double oracle_mass_ = 0.0;
   Vec3 oracle_com_B_ = Vec3::Zero();
   bool trotting_ = false, changed_ = false;

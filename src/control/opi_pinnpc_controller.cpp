@@ -55,7 +55,10 @@ void OpiPinnpcSettings::validate() const {
 
 OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
                                          std::shared_ptr<const mpc::Predictor> predictor)
-    : IdentifyingController(robot, settings.payload, settings.locomotion, settings.reference, settings.qp, settings.pid),
+    : robot_(robot),
+      phase_(robot, settings.payload),
+      trot_(robot, settings.locomotion, settings.reference, settings.qp, settings.pid, settings.payload.payload_model),
+      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)),
       settings_(settings),
       predictor_(std::move(predictor)),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file) {
@@ -63,30 +66,47 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
   if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
   if (settings_.adaptation == Adaptation::rls) residual_.emplace(settings_.residual);
+  telemetry_.stance.fill(true);
 }
 
-void OpiPinnpcController::reset(const RobotMeasurement& m) {
-  reset_common(m);
+void OpiPinnpcController::reset(const RobotMeasurement& m_in) {
+  estimator_->reset(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);
+  yaw0_ = estimator_->state()(sx::theta + 2);
+  phase_.reset(m);
+  t_prev_ = m.t;
+  trot_.pid().reset();
+  telemetry_ = phase_.identification_telemetry();
+  telemetry_.tracking = false;
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
-  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
-  if (phase_.trotting()) start_trot(estimator_->measurement(m));
+  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
+  if (phase_.trotting()) start_trot(estimator_->measurement(m_in));
+}
+
+void OpiPinnpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
+  estimator_->set_planned_stance(trot_.legs().planned_stance_at(m_in.t));
+  estimator_->update(m_in);
+  const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
+  phase_.step(m, tau, telemetry_, *this);
+  t_prev_ = m.t;
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
-  start_common(m, u_opt_);  // stand_time of standing under the NMPC first
+  // stand_time of standing under the NMPC first
+  trot_.begin(m, estimator_->state(), yaw0_, phase_.mass_kg(), u_opt_);
   ticks_to_mpc_ = 0;
   if (residual_) residual_->reset();
   have_before_ = false;
 }
 
 void OpiPinnpcController::begin_trot(const RobotMeasurement& m) noexcept {
-  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
   start_trot(m);
 }
 
 void OpiPinnpcController::payload_changed_in_trot() noexcept {
-  legs_.set_payload(phase_.mass_kg(), phase_.com_B());
+  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
   if (residual_) residual_->reset();  // what it learned was about another payload
   have_before_ = false;
 }
@@ -136,8 +156,8 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   const auto t0 = std::chrono::steady_clock::now();
   mpc::HorizonData& d = mpc_->data();
   if (residual_) adapt_before_fill(x, t);
-  fill_horizon(legs_, ref_, robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
-  legs_.effort_limits(m, d.efforts);
+  fill_horizon(trot_.legs(), trot_.reference(), robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
+  trot_.legs().effort_limits(m, d.efforts);
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
   // training data's w_est).
   d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
@@ -167,8 +187,10 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
 void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double dt = std::max(0.0, m.t - t_prev_);
   const State& x = estimator_->state();
-  const State x_ref = ref_.at(m.t);
-  const bool switched = legs_.plan(m, x, x_ref);
+  LocomotionAssembly& legs = trot_.legs();
+  StanceForceQp& qp = trot_.qp();
+  const State x_ref = trot_.reference().at(m.t);
+  const bool switched = legs.plan(m, x, x_ref);
 
   telemetry_.mpc_ms = -1.0;
   telemetry_.adaptation_ms = -1.0;
@@ -181,14 +203,14 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   // PID feedback (acql's law without its feed-forward).
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
   Vec3 a_pid, alpha_B;
-  pid_.update(x, x_ref, dt, a_pid, alpha_B);
+  trot_.pid().update(x, x_ref, dt, a_pid, alpha_B);
 
   std::array<bool, kNumLegs> stance{};
-  for (int l = 0; l < kNumLegs; ++l) stance[l] = legs_.stance(l);
+  for (int l = 0; l < kNumLegs; ++l) stance[l] = legs.stance(l);
   if (settings_.composite != Composite::nmpc) {
     // Composite forces: the wrench of u_opt about the CoM (plus the PID wrench), distributed
     // over the stance feet within the friction pyramid.
-    const WrenchBody& body = wrench_body();  // the robot, or robot + payload (payload_model)
+    const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.mass_kg(), phase_.com_B());  // the robot, or robot + payload (payload_model)
     const Mat3 I_W = R * body.inertia_B * R.transpose();
     const Vec3 c_W = R * body.com_B;
     FootVecs r;
@@ -207,8 +229,8 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
       w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
       w.tail<3>() += I_W * (R * alpha_B);
     }
-    legs_.effort_limits(m, qp_.efforts());
-    if (qp_.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
+    legs.effort_limits(m, qp.efforts());
+    if (qp.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
   }
   Input& F = F_;
   if (settings_.composite == Composite::nmpc) {
@@ -216,9 +238,9 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     for (int l = 0; l < kNumLegs; ++l)
       if (!stance[l]) F.segment<3>(3 * l).setZero();
   } else {
-    F = qp_.forces();
+    F = qp.forces();
   }
-  legs_.apply(m, F, tau);
+  legs.apply(m, F, tau);
   if (residual_) {
     F_sum_ += F;
     ++F_count_;
@@ -230,11 +252,11 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     telemetry_.stance[l] = stance[l];
     telemetry_.u_cmd.segment<3>(3 * l) = stance[l] ? Vec3(F.segment<3>(3 * l)) : Vec3::Zero();
   }
-  telemetry_.tracking = m.t >= legs_.gait().start_time();
-  telemetry_.effort_ratio = legs_.effort_ratio();
+  telemetry_.tracking = m.t >= legs.gait().start_time();
+  telemetry_.effort_ratio = legs.effort_ratio();
   const bool nmpc = settings_.composite == Composite::nmpc;
-  const bool rows = nmpc ? settings_.mpc.effort_steps > 0 : qp_.settings().effort_limits;
-  telemetry_.effort_bound_share = rows ? 1.0 - (nmpc ? settings_.mpc.effort_margin : qp_.settings().effort_margin) : 1.0;
+  const bool rows = nmpc ? settings_.mpc.effort_steps > 0 : qp.settings().effort_limits;
+  telemetry_.effort_bound_share = rows ? 1.0 - (nmpc ? settings_.mpc.effort_margin : qp.settings().effort_margin) : 1.0;
   phase_.fill_telemetry(telemetry_);
   telemetry_.p_est = mpc_->data().payload.tail<3>();
   if (residual_) {

@@ -80,7 +80,7 @@ void fit_to_robot(StandSettings& s, const RobotScale& k) noexcept {
       Vec3(k.mass * k.length, k.mass * k.length, k.knee == KneeType::prismatic ? k.mass : k.mass * k.length));
 }
 
-void fit_to_robot(IdentificationControllerSettings& s, const RobotScale& k) noexcept {
+void fit_to_robot(OpiStandSettings& s, const RobotScale& k) noexcept {
   fit_to_robot(s.stand, k);
   s.ident.e_threshold *= k.mass * k.length;
   s.ident.mass_threshold *= k.mass;

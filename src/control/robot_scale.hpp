@@ -19,7 +19,7 @@
 // gain is per joint type. On Kirin every factor is exactly 1 and every setting is unchanged
 // bit for bit.
 #include "common/robot_description.hpp"
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
@@ -49,6 +49,6 @@ void fit_to_robot(StanceForceQpSettings& s, const RobotScale& k) noexcept;
 void fit_to_robot(PosePidSettings& s, const RobotScale& k) noexcept;
 void fit_to_robot(StandSettings& s, const RobotScale& k) noexcept;
 // The OPI phase: its stand PID and the identifier's thresholds (N·m, kg).
-void fit_to_robot(IdentificationControllerSettings& s, const RobotScale& k) noexcept;
+void fit_to_robot(OpiStandSettings& s, const RobotScale& k) noexcept;
 
 }  // namespace pinnpc::control

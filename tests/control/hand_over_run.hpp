@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
-#include "control/identifying_controller.hpp"
+#include "control/controller.hpp"
 #include "experiments/scenario/runner.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -69,8 +69,9 @@ struct HandOverRun {
 };
 
 // Resets `c` on `s`'s measurement and runs it until `trot_ticks` after the hand-over (at most
-// 8000 ticks in all).
-inline HandOverRun run_through_hand_over(sim::Simulator& s, control::IdentifyingController& c, int trot_ticks) {
+// 8000 ticks in all). `c`: a controller composing the payload phase (acql, opi-pinnpc).
+template <class IdentifyingController>
+HandOverRun run_through_hand_over(sim::Simulator& s, IdentifyingController& c, int trot_ticks) {
   c.reset(s.measure());
   HandOverRun r;
   Vec12 tau;

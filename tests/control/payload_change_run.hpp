@@ -11,7 +11,7 @@
 #include <functional>
 
 #include "common/types.hpp"
-#include "control/identifying_controller.hpp"
+#include "control/controller.hpp"
 #include "experiments/scenario/loop.hpp"
 #include "hand_over_run.hpp"
 #include "sim/simulator.hpp"
@@ -38,10 +38,11 @@ struct PayloadChangeRun {
   double rmse_pos_after = 0.0, rmse_ori_after = 0.0;    // m, rad: tracked ticks from the change on
 };
 
-// Runs `c` (an IdentifyingController with identification continuous) on `rig` (standing with
+// Runs `c` (AcqlController or OpiPinnpcController, identification continuous) on `rig` (standing with
 // the case's first payload) for `duration_s`, the payload becoming the case's second at
 // `change_s`. `on_tick` (optional) sees every tick after the controller's step.
-inline PayloadChangeRun run_payload_change(test_support::Robot& rig, control::IdentifyingController& c,
+template <class IdentifyingController>
+PayloadChangeRun run_payload_change(test_support::Robot& rig, IdentifyingController& c,
                                            const PayloadChangeCase& pc, double change_s, double duration_s,
                                            const std::function<void(const experiments::LoopTick&)>& on_tick = {}) {
   sim::PayloadSpec after;

@@ -1,6 +1,6 @@
 // The payload identifier (ident/payload_identifier.hpp): the offset inversion against the
 // SRB model's payload parameters, the settling logic, and the acceptance table of issue 5 on
-// the MuJoCo robot (identification phase of control::IdentificationController), noise off
+// the MuJoCo robot (identification phase of control::OpiStandController), noise off
 // and on.
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "ident/payload_identifier.hpp"
@@ -35,7 +35,7 @@ struct Outcome {
 Outcome identify(double m_p, const Vec3& offset, const sim::SensorNoise& noise) {
   test_support::Robot rig(2.95, m_p, offset);
   rig.sim.set_sensor_noise(noise);
-  control::IdentificationController c(rig.sim.description());
+  control::OpiStandController c(rig.sim.description());
   Outcome o;
   // Until the phase is done (its last efforts not applied), at most 3001 ticks; a torso
   // contact is a fall.
@@ -150,10 +150,10 @@ TEST(PayloadIdentifier, ResidualEstimateTracksTheTrueError) {
   test_support::Robot rig(0.0, 100.0, offset);
   const RobotDescription& d = rig.sim.description();
   const dynamics::SrbModel srb(dynamics::srb_params_from_robot(d));
-  control::IdentificationControllerSettings st;
+  control::OpiStandSettings st;
   st.ident.max_time = 10.0;
   st.ident.e_threshold = 1e-3;  // keep running
-  control::IdentificationController c(d, st);
+  control::OpiStandController c(d, st);
   rig.run(c, 1.5);
   Vec12 tau;
   const RobotMeasurement& m = rig.sim.measure();
@@ -167,9 +167,9 @@ TEST(PayloadIdentifier, ResidualEstimateTracksTheTrueError) {
 TEST(PayloadIdentifier, UpdateDoesNotAllocate) {
   sim::Simulator s(kModel);
   s.set_sensor_noise(mems_noise(3));
-  control::IdentificationControllerSettings st;
+  control::OpiStandSettings st;
   st.ident.continuous = true;
-  control::IdentificationController c(s.description(), st);
+  control::OpiStandController c(s.description(), st);
   c.reset(s.measure());
   Vec12 tau;
   for (int k = 0; k < 10; ++k) {

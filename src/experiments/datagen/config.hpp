@@ -32,7 +32,7 @@ struct DatagenPayloadConfig {
 
 struct DatagenIdentificationConfig {
   // How ω̂ is obtained before the trot (file spelling in quotes, see to_string below):
-  // identified ("opi"): the paper's OPI phase (control::IdentificationController); oracle
+  // identified ("opi"): the paper's OPI phase (control::IdentifyOnlyController); oracle
   // ("truth"): ω̂ = ω (e.g. for ablations or when OPI is not the subject). none is invalid.
   control::PayloadKnowledge method = control::PayloadKnowledge::identified;
   double max_time = 3.0;  // s, longest identification phase (identified)

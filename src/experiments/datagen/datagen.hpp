@@ -15,7 +15,7 @@
 //             the controller has in stance and in contact, as joint efforts −J_Fᵀ d (the leg
 //             controller's stance law); the recorded u_cmd includes it;
 //   run       a fresh robot standing at heading yaw₀ with the payload → identification phase
-//             (OPI: control::IdentificationController until its identifier is done; or the
+//             (OPI: control::IdentifyOnlyController until it hands over; or the
 //             truth) → the trotting controller (experiments::make_controller, its model given
 //             ω̂, the truth or nothing per controller.mass_model) → `duration` s recorded at
 //             `sample_rate` from the first tick the controller reports tracking.

@@ -7,11 +7,11 @@
 #include <optional>
 
 #include "common/error.hpp"
-#include "control/identification_controller.hpp"
-#include "control/robot_scale.hpp"
+#include "control/identify_only_controller.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/scenario/controller_factory.hpp"
+#include "experiments/scenario/identify.hpp"
 #include "experiments/datagen/force_dither.hpp"
 #include "experiments/scenario/loop.hpp"
 #include "locomotion/state_estimator.hpp"
@@ -47,13 +47,11 @@ IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceD
   ph.offset_est_B = d.payload.com_offset_B;
   if (c.identification.method != PayloadKnowledge::identified) return ph;
   const RobotDescription& robot = simulator.description();
-  control::IdentificationControllerSettings s;
-  // Kirin's thresholds and stand gains fitted to the robot, as `pinnpc identify` and the
-  // controllers' identification phases do (without it a lighter robot's labels are biased).
-  control::fit_to_robot(s, control::RobotScale::of(robot));
-  s.ident.max_time = c.identification.max_time;
-  s.ident.offset_z = c.payload.com_offset_z_m;
-  control::IdentificationController ident(robot, s);
+  IdentificationConfig phase;
+  phase.max_time = c.identification.max_time;
+  const double gait_period = c.gaits.at(static_cast<std::size_t>(d.gait)).period;
+  control::IdentifyOnlyController ident(
+      robot, identification_settings(phase, gait_period, c.payload.com_offset_z_m, robot));
   FallCriteria fall = c.fall;
   fall.reference_height_m = robot.stand_height;
   const double dt = simulator.timestep();
@@ -65,8 +63,8 @@ IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceD
       });
   ph.fell = loop.fell;
   ph.fell_time_s = loop.fell_time_s;
-  ph.mass_est_kg = ident.identifier().payload_mass();
-  ph.offset_est_B = ident.identifier().offset_B();
+  ph.mass_est_kg = ident.payload_mass();
+  ph.offset_est_B = ident.payload_com_B();
   return ph;
 }
 

@@ -41,12 +41,11 @@ locomotion::EstimatorSettings estimator_of(const Scenario& sc, const RobotDescri
 }
 
 // The scenario's payload knowledge and identification phase.
-control::IdentifyThenTrotSettings payload_of(const Scenario& sc, const control::RobotScale& k) {
+control::IdentifyThenTrotSettings payload_of(const Scenario& sc, const RobotDescription& robot) {
   control::IdentifyThenTrotSettings p;
   p.knowledge = knowledge_of(sc.controller.mass_model);
   p.identify = sc.identification.enabled;
-  p.identification = identification_settings(sc);
-  control::fit_to_robot(p.identification, k);
+  p.identification = identification_settings(sc, robot);  // fitted to the robot
   if (sc.controller.payload_model)
     dynamics::parse_payload_model(*sc.controller.payload_model, p.payload_model);  // checked by the parser
   return p;
@@ -77,7 +76,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   // scaled to it (control/robot_scale.hpp; on Kirin nothing changes). Then the scenario's own
   // options (as given), estimator and reference.
   const control::RobotScale k = control::RobotScale::of(robot);
-  if (control::IdentifyThenTrotSettings* p = recipe->payload()) *p = payload_of(sc, k);
+  if (control::IdentifyThenTrotSettings* p = recipe->payload()) *p = payload_of(sc, robot);
   control::LocomotionAssemblySettings* legs = recipe->locomotion();
   if (legs) {
     control::set_gait(*legs, gait_of(sc));

@@ -10,6 +10,7 @@
 
 #include "common/file_util.hpp"
 #include "common/rotation.hpp"
+#include "control/identify_only_controller.hpp"
 #include "control/robot_scale.hpp"
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
@@ -63,15 +64,22 @@ void prepare_simulator(const Scenario& sc, sim::Simulator& simulator) {
   simulator.set_events(std::move(pushes), std::move(loads));
 }
 
-control::IdentificationControllerSettings identification_settings(const Scenario& sc) {
-  control::IdentificationControllerSettings s;
-  s.ident.max_time = sc.identification.max_time;
-  s.ident.e_threshold = sc.identification.e_threshold;
-  s.ident.continuous = sc.identification.continuous;
+control::OpiStandSettings identification_settings(const IdentificationConfig& id, double gait_period, double offset_z,
+                                                  const RobotDescription& robot) {
+  control::OpiStandSettings s;
+  s.ident.max_time = id.max_time;
+  s.ident.e_threshold = id.e_threshold;
+  s.ident.continuous = id.continuous;
   // The continuous estimate's mass window is one gait period (docs/ident.md); gait period ∈
   // [0.1, 2] s is within the window's range.
-  s.ident.trot_mass.window = sc.gait.period;
+  s.ident.trot_mass.window = gait_period;
+  s.ident.offset_z = offset_z;
+  control::fit_to_robot(s, control::RobotScale::of(robot));
   return s;
+}
+
+control::OpiStandSettings identification_settings(const Scenario& sc, const RobotDescription& robot) {
+  return identification_settings(sc.identification, sc.gait.period, 0.0, robot);
 }
 
 nlohmann::json identification_metrics(const sim::PayloadSpec& truth, const control::ControllerTelemetry& tel) {
@@ -108,10 +116,8 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
   sim::Simulator simulator(sc.robot, sim_settings(sc));
   prepare_simulator(sc, simulator);
   const RobotDescription& robot = simulator.description();
-  control::IdentificationControllerSettings settings = identification_settings(sc);
-  control::fit_to_robot(settings, control::RobotScale::of(robot));
-  settings.ident.continuous = false;
-  control::IdentificationController controller(robot, settings);
+  const control::OpiStandSettings settings = identification_settings(sc, robot);
+  control::IdentifyOnlyController controller(robot, settings);
   const dynamics::SrbModel srb(dynamics::srb_params_from_robot(robot), robot.model_file);
 
   const double dt = simulator.timestep();

@@ -1,6 +1,6 @@
 #pragma once
 // `pinnpc identify`: the identification phase of a scenario alone (docs/ident.md). The robot
-// stands with the payload of the scenario under control::IdentificationController until the
+// stands with the payload of the scenario under control::IdentifyOnlyController until the
 // payload estimate settles or identification.max_time; the run writes metrics.json (the
 // `identification` block of docs/design.md plus errors) and identification.csv (estimate and
 // truth over time).
@@ -8,7 +8,8 @@
 #include <string>
 
 #include "control/controller.hpp"
-#include "control/identification_controller.hpp"
+#include "common/robot_description.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 
@@ -23,9 +24,15 @@ sim::SimSettings sim_settings(const Scenario& sc);
 // Puts `simulator` in the scenario's initial condition: standing at the reference heading,
 // the payload, the sensor noise and the events of the scenario.
 void prepare_simulator(const Scenario& sc, sim::Simulator& simulator);
-// The identification-phase settings a scenario asks for (identification.max_time,
-// e_threshold, continuous; defaults otherwise).
-control::IdentificationControllerSettings identification_settings(const Scenario& sc);
+// The OPI phase's settings on `robot`, the one construction `pinnpc identify`, datagen and the
+// controllers' payload phase (make_controller) use: the defaults with the phase options of `id`
+// (max_time, e_threshold, continuous), the continuous estimate's mass window of one gait period
+// (s) and the payload CoM height the offset assumes (offset_z, m, torso frame), then fitted to the
+// robot (control::fit_to_robot: the stand gains and the thresholds; nothing changes on Kirin).
+control::OpiStandSettings identification_settings(const IdentificationConfig& id, double gait_period, double offset_z,
+                                                  const RobotDescription& robot);
+// A scenario's: its identification block and gait period, the height 0.
+control::OpiStandSettings identification_settings(const Scenario& sc, const RobotDescription& robot);
 
 // The `identification` block of metrics.json: truth (the simulator's payload at the end of
 // the run), the controller's estimate and their errors:

@@ -1,16 +1,16 @@
-// The identification-phase controller (control/identification_controller.hpp) on the MuJoCo
+// The identification-phase controller (control/opi_stand_controller.hpp) on the MuJoCo
 // robot: its foot-force feed-forward realizes the estimated weight and the auxiliary law.
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 #include "sim/simulator.hpp"
 #include "support/robot_fixture.hpp"
 
 using namespace pinnpc;
-using pinnpc::control::IdentificationController;
-using pinnpc::control::IdentificationControllerSettings;
+using pinnpc::control::OpiStandController;
+using pinnpc::control::OpiStandSettings;
 
 namespace {
 const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
@@ -22,9 +22,9 @@ struct StandRun {
 StandRun stand(bool feedforward) {
   const Vec3 offset(-0.05, 0.03, 0.0);
   test_support::Robot rig(2.95, 75.0, offset);
-  IdentificationControllerSettings st;
+  OpiStandSettings st;
   st.feedforward = feedforward;
-  IdentificationController c(rig.sim.description(), st);
+  OpiStandController c(rig.sim.description(), st);
   StandRun r;
   // Until the phase is done (its last efforts applied) or 3 s.
   rig.run(c, 3.0, [&](experiments::LoopTick& t) {
@@ -39,11 +39,11 @@ StandRun stand(bool feedforward) {
 
 }  // namespace
 
-TEST(IdentificationController, FeedForwardCarriesTheEstimatedWeightAndTheAuxiliaryMoment) {
+TEST(OpiStandController, FeedForwardCarriesTheEstimatedWeightAndTheAuxiliaryMoment) {
   test_support::Robot rig(1.0, 50.0, Vec3(0.05, 0.0, 0.0));
   sim::Simulator& s = rig.sim;
   const RobotDescription& d = s.description();
-  IdentificationController c(d);
+  OpiStandController c(d);
   rig.run(c, 0.8);
   Vec12 tau;
   const RobotMeasurement& m = s.measure();
@@ -66,7 +66,7 @@ TEST(IdentificationController, FeedForwardCarriesTheEstimatedWeightAndTheAuxilia
   EXPECT_GT(target.head<2>().norm(), 0.6 * 50.0 * kGravity * (0.05 - d.com_B.x()));
 }
 
-TEST(IdentificationController, FeedForwardKeepsTheTorsoLevelerWithTheSameEstimates) {
+TEST(OpiStandController, FeedForwardKeepsTheTorsoLevelerWithTheSameEstimates) {
   const StandRun with = stand(true), without = stand(false);
   EXPECT_NEAR(with.mass, 75.0, 0.02 * 75.0);
   EXPECT_NEAR(without.mass, 75.0, 0.02 * 75.0);
@@ -75,12 +75,12 @@ TEST(IdentificationController, FeedForwardKeepsTheTorsoLevelerWithTheSameEstimat
   EXPECT_LT(with.max_tilt, without.max_tilt);
 }
 
-TEST(IdentificationController, SettingsAreValidated) {
+TEST(OpiStandController, SettingsAreValidated) {
   sim::Simulator s(kModel);
-  IdentificationControllerSettings st;
+  OpiStandSettings st;
   st.ident.settle_window = 0.0;
-  EXPECT_THROW(IdentificationController(s.description(), st), InputError);
-  st = IdentificationControllerSettings{};
+  EXPECT_THROW(OpiStandController(s.description(), st), InputError);
+  st = OpiStandSettings{};
   st.stand.kp.x() = -1.0;
   EXPECT_THROW(st.validate(), InputError);
 }

@@ -1,7 +1,9 @@
 #pragma once
-// The identification phase of OPI (the paper's Algorithm 1, lines 2–10; docs/ident.md): the
-// robot stands on all four feet holding its posture and orientation while the payload
-// identifier (ident::PayloadIdentifier) runs, until the estimate settles or max_time.
+// The stand controller of the OPI identification phase (the paper's Algorithm 1, lines 2–10;
+// docs/ident.md): the robot stands on all four feet holding its posture and orientation while
+// the payload identifier (ident::PayloadIdentifier) runs, until the estimate settles or
+// max_time. It only stands and identifies; control::IdentifyThenTrot composes it and sequences
+// the hand-over to a trot (control::IdentifyOnlyController: the phase alone).
 //
 // Torques: the `stand` controller's joint PID around the standing posture (the stiffness
 // that holds the torso level and at height — the paper's "constant orientation" condition),
@@ -20,7 +22,7 @@
 
 namespace pinnpc::control {
 
-struct IdentificationControllerSettings {
+struct OpiStandSettings {
   StandSettings stand;                    // posture PID (mass_model is ignored: the estimate is used)
   ident::IdentificationSettings ident;    // the identifier (laws, thresholds, max_time, continuous)
   bool feedforward = true;                // feet carry (m + m̂_p) g and I_W u_aux (false: the
@@ -29,10 +31,10 @@ struct IdentificationControllerSettings {
   void validate() const;
 };
 
-class IdentificationController final : public Controller {
+class OpiStandController final : public Controller {
  public:
   // Validates (throws InputError).
-  explicit IdentificationController(const RobotDescription& robot, const IdentificationControllerSettings& settings = {});
+  explicit OpiStandController(const RobotDescription& robot, const OpiStandSettings& settings = {});
 
   // Starts the phase at m.t: posture reference of the stand controller (reset position,
   // stand height, level, yaw of the reset), identifier reset.
@@ -45,11 +47,11 @@ class IdentificationController final : public Controller {
   // with identification continuous after the phase). Allocation-free, never throws.
   void observe(const RobotMeasurement& m) noexcept { identifier_.update(m); }
   bool done() const { return identifier_.done(); }
-  const IdentificationControllerSettings& settings() const { return settings_; }
+  const OpiStandSettings& settings() const { return settings_; }
 
  private:
   RobotDescription robot_;
-  IdentificationControllerSettings settings_;
+  OpiStandSettings settings_;
   StandController stand_;
   ident::PayloadIdentifier identifier_;
   Mat3 R_ref_ = Mat3::Identity();  // reference attitude (level, yaw of the reset)

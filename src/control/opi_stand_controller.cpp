@@ -1,4 +1,4 @@
-#include "control/identification_controller.hpp"
+#include "control/opi_stand_controller.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -7,7 +7,7 @@
 
 namespace pinnpc::control {
 
-void IdentificationControllerSettings::validate() const {
+void OpiStandSettings::validate() const {
   stand.validate();
   ident.validate();
 }
@@ -19,8 +19,8 @@ StandSettings nominal(StandSettings s) {
 }
 }  // namespace
 
-IdentificationController::IdentificationController(const RobotDescription& robot,
-                                                   const IdentificationControllerSettings& settings)
+OpiStandController::OpiStandController(const RobotDescription& robot,
+                                                   const OpiStandSettings& settings)
     : robot_(robot),
       settings_(settings),
       stand_(robot, nominal(settings.stand)),
@@ -29,7 +29,7 @@ IdentificationController::IdentificationController(const RobotDescription& robot
   telemetry_.stance.fill(true);
 }
 
-void IdentificationController::reset(const RobotMeasurement& m) {
+void OpiStandController::reset(const RobotMeasurement& m) {
   stand_.reset(m);
   identifier_.reset(m);
   R_ref_ = rotation_from_rpy(Vec3(0.0, 0.0, stand_.telemetry().x_ref(sx::theta + 2)));
@@ -40,7 +40,7 @@ void IdentificationController::reset(const RobotMeasurement& m) {
   telemetry_.identification_settled_s = -1.0;
 }
 
-void IdentificationController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
+void OpiStandController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   identifier_.update(m);
   stand_.step(m, tau);
   const ident::PayloadIdentifier& id = identifier_;
