@@ -62,12 +62,11 @@ void AcqlController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {
   Input F0;
   // stand_time of standing under the QP first
-  trot_.begin(m, estimator_->state(), yaw0_, phase_.mass_kg(), F0);
+  trot_.begin(m, estimator_->state(), yaw0_, phase_.payload(), F0);
   ticks_to_qp_ = 0;
 }
 
 void AcqlController::update_payload_terms() noexcept {
-  const double m_p = phase_.mass_kg();
   if (trot_.payload_model() == dynamics::PayloadModel::composite) {
     tau_p_W_.setZero();  // gravity acts at the composite CoM (wrench_body())
   } else if (phase_.identifies()) {
@@ -75,9 +74,9 @@ void AcqlController::update_payload_terms() noexcept {
     tau_p_W_ = phase_.identifier().payload_moment();
   } else {
     const Mat3 R = rotation_from_rpy(estimator_->state().segment<3>(sx::theta));
-    tau_p_W_ = (R * (phase_.com_B() - robot_.com_B)).cross(Vec3(0.0, 0.0, -m_p * kGravity));
+    tau_p_W_ = phase_.payload().gravity_moment_W(R, robot_.com_B);
   }
-  trot_.legs().set_payload(m_p, phase_.com_B());
+  trot_.legs().set_payload(phase_.payload());
 }
 
 void AcqlController::begin_trot(const RobotMeasurement& m) noexcept {
@@ -99,12 +98,12 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   Vec3 a_des, alpha_B;
   trot_.pid().update(x, x_ref, dt, a_des, alpha_B);
   // Desired wrench of the feet about the body's CoM (the robot's, or the composite's).
-  const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.mass_kg(), phase_.com_B());
+  const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.payload());
   const Mat3 I_W = R * body.inertia_B * R.transpose();
   const Vec3 c_W = R * body.com_B;
   const Vec3 tau_legs = ident::legs_weight_moment(robot_.mass_total, R, m.com_robot_B, robot_.com_B);
   Eigen::Matrix<double, 6, 1> w;
-  w.head<3>() = (robot_.mass_total + phase_.mass_kg()) * (a_des + Vec3(0.0, 0.0, kGravity));
+  w.head<3>() = (robot_.mass_total + phase_.payload().mass_kg) * (a_des + Vec3(0.0, 0.0, kGravity));
   w.tail<3>() = I_W * (R * alpha_B) - tau_p_W_ - tau_legs;
 
   if (ticks_to_qp_ <= 0 || switched) {

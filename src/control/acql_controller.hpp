@@ -58,9 +58,9 @@ class AcqlController final : public Controller, private IdentifyThenTrot::Trot {
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
   bool identifies_payload() const override { return true; }
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
-  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  // The oracle's payload (used with PayloadKnowledge::oracle; mass ≥ 0). Throws
+  // InputError("", "payload.<field>", …). Takes effect at the next reset().
+  void set_payload(const dynamics::PayloadEstimate& payload) { phase_.set_oracle(payload); }
   bool trotting() const { return phase_.trotting(); }
   // The payload phase (its identifier: the running estimate, change detection).
   const IdentifyThenTrot& payload_phase() const { return phase_; }
@@ -75,7 +75,7 @@ class AcqlController final : public Controller, private IdentifyThenTrot::Trot {
   int qp_failures() const { return qp_failures_; }
   int qp_solves() const { return qp_solves_; }
   // The payload terms in use: kg, and N·m (world) of the payload weight about the CoM.
-  double payload_mass() const { return phase_.mass_kg(); }
+  double payload_mass() const { return phase_.payload().mass_kg; }
   const Vec3& payload_moment_W() const { return tau_p_W_; }
 
  private:

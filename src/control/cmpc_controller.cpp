@@ -34,7 +34,7 @@ void CmpcController::reset(const RobotMeasurement& m_in) {
 }
 
 void CmpcController::begin(const RobotMeasurement& m) noexcept {
-  trot_.begin(m, estimator_->state(), phase_.mass_kg(), phase_.com_B(), telemetry_);
+  trot_.begin(m, estimator_->state(), phase_.payload(), telemetry_);
   phase_.fill_telemetry(telemetry_);
 }
 
@@ -51,7 +51,7 @@ void CmpcController::begin_trot(const RobotMeasurement& m) noexcept {
 }
 
 void CmpcController::payload_changed_in_trot() noexcept {
-  trot_.set_payload(phase_.mass_kg(), phase_.com_B(), estimator_->state());
+  trot_.set_payload(phase_.payload(), estimator_->state());
 }
 
 void CmpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {

@@ -58,10 +58,9 @@ class CmpcController final : public Controller, private IdentifyThenTrot::Trot {
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
 
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM (m, torso
-  // frame, from the torso origin). Throws InputError("", "payload.<field>", …). Takes effect at
-  // the next reset().
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  // The oracle's payload (used with PayloadKnowledge::oracle; mass ≥ 0). Throws
+  // InputError("", "payload.<field>", …). Takes effect at the next reset().
+  void set_payload(const dynamics::PayloadEstimate& payload) { phase_.set_oracle(payload); }
   bool identifies_payload() const override { return phase_.identifies(); }
 
   const CmpcSettings& settings() const { return settings_; }

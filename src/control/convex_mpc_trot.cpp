@@ -18,7 +18,6 @@ void ConvexMpcTrotSettings::validate(const char* source) const {
 
 ConvexMpcTrot::ConvexMpcTrot(const RobotDescription& robot, const ConvexMpcTrotSettings& settings)
     : robot_mass_(robot.mass_total),
-      robot_com_B_(robot.com_B),
       foot_radius_(robot.foot_radius),
       mpc_decimation_(settings.mpc_decimation),
       mpc_dt_(settings.mpc.dt),
@@ -30,24 +29,24 @@ ConvexMpcTrot::ConvexMpcTrot(const RobotDescription& robot, const ConvexMpcTrotS
   mpc_ = std::make_unique<mpc::Mpc>(settings.mpc, predictor_);
 }
 
-void ConvexMpcTrot::set_payload(double m_p, const Vec3& r_p_B, const State& x_at) noexcept {
-  // Payload parameters ω = [m_p, p] at the attitude x_at; r_p relative to the robot CoM.
-  payload_w_ = srb_.payload_params(x_at.segment<3>(sx::theta), m_p, r_p_B - robot_com_B_);
-  payload_body_ = payload_body(payload_model_, payload_box_, m_p, r_p_B);
-  legs_.set_payload(m_p, r_p_B);
+void ConvexMpcTrot::set_payload(const dynamics::PayloadEstimate& payload, const State& x_at) noexcept {
+  // Payload parameters ω = [m_p, p] at the attitude x_at.
+  payload_w_ = srb_.payload_params(x_at.segment<3>(sx::theta), payload);
+  payload_body_ = payload_body(payload_model_, payload_box_, payload);
+  legs_.set_payload(payload);
 }
 
-void ConvexMpcTrot::begin(const RobotMeasurement& m, const State& x, double m_p, const Vec3& r_p_B,
+void ConvexMpcTrot::begin(const RobotMeasurement& m, const State& x, const dynamics::PayloadEstimate& payload,
                           ControllerTelemetry& telemetry) noexcept {
   const double t_start = legs_.begin(m.t);  // stand_time of standing under the MPC first
   ref_.start(t_start, x(sx::p), x(sx::p + 1), x(sx::theta + 2));
   ticks_to_mpc_ = 0;
   mpc_failures_ = 0;
   mpc_updates_ = 0;
-  set_payload(m_p, r_p_B, ref_.at(t_start));
+  set_payload(payload, ref_.at(t_start));
   u_hold_.setZero();
   for (int leg = 0; leg < kNumLegs; ++leg)
-    u_hold_(3 * leg + 2) = (robot_mass_ + m_p) * srb_.params().gravity / kNumLegs;
+    u_hold_(3 * leg + 2) = (robot_mass_ + payload.mass_kg) * srb_.params().gravity / kNumLegs;
   telemetry.stance.fill(true);
   telemetry.u_cmd = u_hold_;
 }

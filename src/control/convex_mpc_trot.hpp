@@ -51,14 +51,13 @@ class ConvexMpcTrot {
   ConvexMpcTrot(const RobotDescription& robot, const ConvexMpcTrotSettings& settings);
 
   // The stand phase from m.t, then the trot: the gait starts stand_time later, the reference
-  // there from x's position and yaw; the payload (m_p kg ≥ 0 at r_p_B m, torso frame, from the
-  // torso origin) enters the MPC's model at the reference attitude of the start and shifts the
-  // footholds; the held forces become the robot's and payload's weight / 4 per foot. Fills the
-  // telemetry's stance (all) and u_cmd.
-  void begin(const RobotMeasurement& m, const State& x, double m_p, const Vec3& r_p_B,
+  // there from x's position and yaw; the payload (mass ≥ 0) enters the MPC's model at the
+  // reference attitude of the start and shifts the footholds; the held forces become the robot's
+  // and payload's weight / 4 per foot. Fills the telemetry's stance (all) and u_cmd.
+  void begin(const RobotMeasurement& m, const State& x, const dynamics::PayloadEstimate& payload,
              ControllerTelemetry& telemetry) noexcept;
   // A new payload in use (as begin()), its moment at the attitude of x_at.
-  void set_payload(double m_p, const Vec3& r_p_B, const State& x_at) noexcept;
+  void set_payload(const dynamics::PayloadEstimate& payload, const State& x_at) noexcept;
   // How the MPC's model carries the payload from the next set_payload() on (control/payload.hpp
   // payload_body; paper until set).
   void set_payload_model(dynamics::PayloadModel model) noexcept { payload_model_ = model; }
@@ -87,13 +86,12 @@ class ConvexMpcTrot {
   void update_mpc(const RobotMeasurement& m, const State& x, double t, ControllerTelemetry& telemetry) noexcept;
 
   double robot_mass_ = 0.0;   // kg, the robot without payload
-  Vec3 robot_com_B_ = Vec3::Zero();  // m, torso frame
   double foot_radius_ = 0.0;  // m
   int mpc_decimation_ = 1;
   double mpc_dt_ = 0.0;       // s, the MPC's prediction step
   std::shared_ptr<mpc::ConvexSrbPredictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;
-  dynamics::SrbModel srb_;    // payload parameters p from (m_p, r_p)
+  dynamics::SrbModel srb_;    // payload parameters ω from the payload estimate
   LocomotionAssembly legs_;   // gait, footholds, swing, leg torques (constructed validated)
   locomotion::ReferenceTrajectory ref_;
 

@@ -18,11 +18,10 @@ ForceQpTrot::ForceQpTrot(const RobotDescription& robot, const LocomotionAssembly
   body_.inertia_B = robot.inertia_B;
 }
 
-const ForceQpTrot::WrenchBody& ForceQpTrot::wrench_body(double m_p, const Vec3& r_p) noexcept {
-  if (m_p == body_m_p_ && r_p == body_r_p_B_) return body_;
-  body_m_p_ = m_p;
-  body_r_p_B_ = r_p;
-  const mpc::HorizonData::PayloadBody b = payload_body(payload_model_, robot_.payload_box, m_p, r_p);
+const ForceQpTrot::WrenchBody& ForceQpTrot::wrench_body(const dynamics::PayloadEstimate& payload) noexcept {
+  if (payload == body_payload_) return body_;
+  body_payload_ = payload;
+  const mpc::HorizonData::PayloadBody b = payload_body(payload_model_, robot_.payload_box, payload);
   if (b.composite && b.mass_kg > 0.0) {
     // A valid robot plus a payload of mass > 0 with a box's inertia: composite_srb_params does not throw.
     const dynamics::SrbParams c =
@@ -36,12 +35,13 @@ const ForceQpTrot::WrenchBody& ForceQpTrot::wrench_body(double m_p, const Vec3& 
   return body_;
 }
 
-void ForceQpTrot::begin(const RobotMeasurement& m, const State& x, double yaw0, double m_p, Input& F0) noexcept {
+void ForceQpTrot::begin(const RobotMeasurement& m, const State& x, double yaw0,
+                        const dynamics::PayloadEstimate& payload, Input& F0) noexcept {
   const double t_start = legs_.begin(m.t);  // stand_time of standing under the controller first
   ref_.start(t_start, x(sx::p), x(sx::p + 1), yaw0);
   pid_.reset();
   F0.setZero();
-  const double weight = (robot_.mass_total + m_p) * kGravity;
+  const double weight = (robot_.mass_total + payload.mass_kg) * kGravity;
   for (int l = 0; l < kNumLegs; ++l) F0(3 * l + 2) = weight / kNumLegs;
   qp_.reset(F0);
 }

@@ -10,6 +10,7 @@
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "dynamics/srb_params.hpp"
 #include "locomotion/reference_trajectory.hpp"
 
@@ -34,12 +35,13 @@ class ForceQpTrot {
 
   // The start of the trot at m.t with the state x: the legs begin (stand_time of standing
   // first), the reference starts there at x's position and the heading yaw0 (rad), the PID
-  // resets, and F0 (N, world) becomes the robot's and a payload of m_p kg's weight split over
-  // the four feet, the force QP's start.
-  void begin(const RobotMeasurement& m, const State& x, double yaw0, double m_p, Input& F0) noexcept;
+  // resets, and F0 (N, world) becomes the robot's and the payload's weight split over the four
+  // feet, the force QP's start.
+  void begin(const RobotMeasurement& m, const State& x, double yaw0, const dynamics::PayloadEstimate& payload,
+             Input& F0) noexcept;
 
-  // wrench_body_used() for a payload of m_p kg at r_p_B (computed when it changed).
-  const WrenchBody& wrench_body(double m_p, const Vec3& r_p_B) noexcept;
+  // wrench_body_used() for `payload` (computed when it changed).
+  const WrenchBody& wrench_body(const dynamics::PayloadEstimate& payload) noexcept;
   // The body of the last desired wrench (the robot's before any).
   const WrenchBody& wrench_body_used() const noexcept { return body_; }
 
@@ -60,8 +62,7 @@ class ForceQpTrot {
   dynamics::PayloadModel payload_model_;
   dynamics::SrbParams robot_srb_;   // the robot's SRB (wrench_body()'s composite starts from it)
   WrenchBody body_;                 // wrench_body() for the payload below
-  double body_m_p_ = -1.0;          // kg, the payload body_ was computed for (< 0: none yet)
-  Vec3 body_r_p_B_ = Vec3::Zero();  // m, its CoM
+  dynamics::PayloadEstimate body_payload_{-1.0, Vec3::Zero()};  // the payload body_ is for (mass < 0: none yet)
 };
 
 }  // namespace pinnpc::control

@@ -2,8 +2,7 @@
 // The identification phase alone (`pinnpc identify`, datagen's episodes; docs/ident.md): the
 // payload phase every identifying controller composes (control::IdentifyThenTrot, identified,
 // the OPI phase on) with no trot after it. The robot stands under the OPI stand controller until
-// the estimate settles or max_time; done() then, and payload_mass() / payload_com_B() are what a
-// trot would be handed. Identification continuous is off (the run ends at the hand-over).
+// the estimate settles or max_time; done() then, and payload() is what a trot would be handed. Identification continuous is off (the run ends at the hand-over).
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "control/controller.hpp"
@@ -27,9 +26,8 @@ class IdentifyOnlyController final : public Controller {
   // The phase handed over (the estimate settled or max_time).
   bool done() const noexcept { return phase_.trotting(); }
   const ident::PayloadIdentifier& identifier() const { return phase_.identifier(); }
-  // The payload handed over (valid once done()): kg (≥ 0) and m, torso frame, from the torso origin.
-  double payload_mass() const noexcept { return phase_.mass_kg(); }
-  const Vec3& payload_com_B() const noexcept { return phase_.com_B(); }
+  // The payload handed over (valid once done()).
+  const dynamics::PayloadEstimate& payload() const noexcept { return phase_.payload(); }
 
  private:
   IdentifyThenTrot phase_;

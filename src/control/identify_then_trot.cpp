@@ -11,10 +11,9 @@ IdentifyThenTrot::IdentifyThenTrot(const RobotDescription& robot, const Identify
   settings_.validate();
 }
 
-void IdentifyThenTrot::set_oracle(double mass_kg, const Vec3& com_offset_B) {
-  validate_payload(mass_kg, com_offset_B);
-  oracle_mass_ = mass_kg;
-  oracle_com_B_ = com_offset_B;
+void IdentifyThenTrot::set_oracle(const dynamics::PayloadEstimate& payload) {
+  validate_payload(payload);
+  oracle_ = payload;
 }
 
 void IdentifyThenTrot::reset(const RobotMeasurement& m) {
@@ -22,8 +21,7 @@ void IdentifyThenTrot::reset(const RobotMeasurement& m) {
   trotting_ = false;
   changed_ = false;
   trot_start_ = m.t;
-  m_p_ = 0.0;
-  r_p_B_.setZero();
+  payload_ = {};
   if (!phase_runs()) {
     update_payload();
     trotting_ = true;
@@ -31,19 +29,13 @@ void IdentifyThenTrot::reset(const RobotMeasurement& m) {
 }
 
 void IdentifyThenTrot::update_payload() noexcept {
-  double m = 0.0;
-  Vec3 r = Vec3::Zero();
-  if (settings_.knowledge == PayloadKnowledge::oracle) {
-    m = oracle_mass_;
-    r = oracle_com_B_;
-  } else if (phase_runs()) {
-    const ident::PayloadIdentifier& id = identification_.identifier();
-    m = std::max(0.0, id.payload_mass());
-    r = id.offset_B();
-  }
-  changed_ = m != m_p_ || r != r_p_B_;
-  m_p_ = m;
-  r_p_B_ = r;
+  dynamics::PayloadEstimate p;
+  if (settings_.knowledge == PayloadKnowledge::oracle)
+    p = oracle_;
+  else if (phase_runs())
+    p = identification_.identifier().estimate();
+  changed_ = p != payload_;
+  payload_ = p;
 }
 
 IdentifyThenTrot::Tick IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& tau,
@@ -77,8 +69,8 @@ void IdentifyThenTrot::step(const RobotMeasurement& m, Vec12& tau, ControllerTel
 }
 
 void IdentifyThenTrot::fill_telemetry(ControllerTelemetry& t) const noexcept {
-  t.mass_est_kg = m_p_;
-  t.offset_est_m = r_p_B_;
+  t.mass_est_kg = payload_.mass_kg;
+  t.offset_est_m = payload_.p_BP_B;
   const bool id = phase_runs();
   t.identification_done = id && identification_.identifier().done();
   t.identification_settled_s = id ? identification_.identifier().settled_time() : -1.0;

@@ -26,6 +26,7 @@
 #include "common/types.hpp"
 #include "control/controller.hpp"
 #include "control/opi_stand_controller.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::control {
@@ -69,9 +70,9 @@ class IdentifyThenTrot {
   // Validates (throws InputError).
   IdentifyThenTrot(const RobotDescription& robot, const IdentifyThenTrotSettings& settings);
 
-  // The oracle's payload: mass (kg, ≥ 0) and CoM (m, torso frame, from the torso origin).
-  // Throws InputError("", "payload.<field>", …). Takes effect at the next reset().
-  void set_oracle(double mass_kg, const Vec3& com_offset_B);
+  // The oracle's payload (mass ≥ 0). Throws InputError("", "payload.<field>", …). Takes effect
+  // at the next reset().
+  void set_oracle(const dynamics::PayloadEstimate& payload);
   // Starts at m.t: the OPI phase, or (no phase) the trot at once (trotting() is then true).
   void reset(const RobotMeasurement& m);
   // One tick of the controller composed of this phase and `trot` (above).
@@ -83,9 +84,8 @@ class IdentifyThenTrot {
   bool identifies() const noexcept { return phase_runs(); }  // the OPI phase runs
   bool trotting() const noexcept { return trotting_; }
   double trot_start_time() const noexcept { return trot_start_; }  // s, valid once trotting()
-  // The payload in use: kg (≥ 0) and m, torso frame, from the torso origin.
-  double mass_kg() const noexcept { return m_p_; }
-  const Vec3& com_B() const noexcept { return r_p_B_; }
+  // The payload in use (mass ≥ 0): none, the oracle's, or the identifier's estimate.
+  const dynamics::PayloadEstimate& payload() const noexcept { return payload_; }
   // True when the payload in use changed at the last step() (continuous identification).
   bool payload_changed() const noexcept { return changed_; }
   const ident::PayloadIdentifier& identifier() const { return identification_.identifier(); }
@@ -103,12 +103,10 @@ class IdentifyThenTrot {
 
   IdentifyThenTrotSettings settings_;
   OpiStandController identification_;
-  double oracle_mass_ = 0.0;
-  Vec3 oracle_com_B_ = Vec3::Zero();
+  dynamics::PayloadEstimate oracle_;
   bool trotting_ = false, changed_ = false;
   double trot_start_ = 0.0;
-  double m_p_ = 0.0;
-  Vec3 r_p_B_ = Vec3::Zero();
+  dynamics::PayloadEstimate payload_;
 };
 
 }  // namespace pinnpc::control

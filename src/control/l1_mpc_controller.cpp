@@ -37,7 +37,7 @@ void L1MpcController::reset(const RobotMeasurement& m_in) {
   const RobotMeasurement& m = estimator_->measurement(m_in);  // base and feet as estimated
   telemetry_ = ControllerTelemetry{};
   telemetry_.stance.fill(true);
-  trot_.begin(m, estimator_->state(), 0.0, Vec3::Zero(), telemetry_);
+  trot_.begin(m, estimator_->state(), dynamics::PayloadEstimate{}, telemetry_);
   trot_.set_accel_disturbance(Vec6::Zero());
   l1_.reset(velocities(estimator_->state()));
   fill_adaptation_telemetry();

@@ -67,8 +67,8 @@ LocomotionAssembly::LocomotionAssembly(const RobotDescription& robot, const Loco
   planned_stance_.fill(true);
 }
 
-void LocomotionAssembly::set_payload(double m_p, const Vec3& r_p_B) noexcept {
-  shift_B_ = settings_.com_footholds ? payload_com_shift(robot_mass_, robot_com_B_, m_p, r_p_B) : Vec3::Zero();
+void LocomotionAssembly::set_payload(const dynamics::PayloadEstimate& payload) noexcept {
+  shift_B_ = settings_.com_footholds ? payload_com_shift(robot_mass_, robot_com_B_, payload) : Vec3::Zero();
 }
 
 double LocomotionAssembly::begin(double t_now) noexcept {

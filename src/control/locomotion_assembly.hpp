@@ -18,6 +18,7 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "locomotion/foothold_planner.hpp"
 #include "locomotion/gait_scheduler.hpp"
 #include "locomotion/kinematic_inertial_estimator.hpp"
@@ -94,9 +95,9 @@ class LocomotionAssembly {
   // m, world: the touchdown point (foot-sphere centre) of `leg` for a touchdown t_td s ahead:
   // the Raibert foothold plus the foothold shift (below) rotated by the torso's yaw.
   Vec3 foothold(int leg, const State& x, const State& x_ref, double t_td) const noexcept;
-  // The payload the controller uses (kg ≥ 0; m, torso frame, from the torso origin): with
+  // The payload the controller uses (its mass ≥ 0): with
   // com_footholds, every foothold shifts under the loaded CoM (above). Allocation-free.
-  void set_payload(double m_p, const Vec3& r_p_B) noexcept;
+  void set_payload(const dynamics::PayloadEstimate& payload) noexcept;
   const Vec3& foothold_shift() const noexcept { return shift_B_; }  // m, torso frame
 
   // Leg commands from the plan (stance legs get F's segment, N, world) and the joint efforts.

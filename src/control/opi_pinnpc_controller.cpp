@@ -80,7 +80,7 @@ void OpiPinnpcController::reset(const RobotMeasurement& m_in) {
   telemetry_.tracking = false;
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
-  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
+  trot_.legs().set_payload(phase_.payload());
   if (phase_.trotting()) start_trot(estimator_->measurement(m_in));
 }
 
@@ -94,19 +94,19 @@ void OpiPinnpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcep
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {
   // stand_time of standing under the NMPC first
-  trot_.begin(m, estimator_->state(), yaw0_, phase_.mass_kg(), u_opt_);
+  trot_.begin(m, estimator_->state(), yaw0_, phase_.payload(), u_opt_);
   ticks_to_mpc_ = 0;
   if (residual_) residual_->reset();
   have_before_ = false;
 }
 
 void OpiPinnpcController::begin_trot(const RobotMeasurement& m) noexcept {
-  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
+  trot_.legs().set_payload(phase_.payload());
   start_trot(m);
 }
 
 void OpiPinnpcController::payload_changed_in_trot() noexcept {
-  trot_.legs().set_payload(phase_.mass_kg(), phase_.com_B());
+  trot_.legs().set_payload(phase_.payload());
   if (residual_) residual_->reset();  // what it learned was about another payload
   have_before_ = false;
 }
@@ -132,7 +132,7 @@ void OpiPinnpcController::adapt_after_fill(const State& x, double t) noexcept {
   before_.x = x;
   before_.F_W = F_;
   for (int l = 0; l < kNumLegs; ++l) before_.stance[l] = d.stance[0][l];
-  before_.weight_N = (robot_.mass_total + phase_.mass_kg()) * 9.81;
+  before_.weight_N = (robot_.mass_total + phase_.payload().mass_kg) * 9.81;
   d_applied_ = residual_->residual(before_);
   // Along the horizon: each step's residual at the MPC's linearization point of that step (its
   // last solution, as Mpc::solve takes it) and the step's planned stance.
@@ -158,12 +158,11 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   if (residual_) adapt_before_fill(x, t);
   fill_horizon(trot_.legs(), trot_.reference(), robot_.foot_radius, m, x, t, settings_.mpc.dt, mpc_->horizon(), d);
   trot_.legs().effort_limits(m, d.efforts);
-  // ω̂ = [m̂_p, p̂] with p̂ at the current attitude, r̂_p relative to the robot's CoM (as the
-  // training data's w_est).
-  d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.mass_kg(), phase_.com_B() - robot_.com_B);
+  // ω̂ = [m̂_p, p̂] with p̂ at the current attitude (as the training data's w_est).
+  d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.payload());
   // The rigid-body predictor's payload body (composite: a box of the robot's payload_box; the
   // PINN predictor ignores it, its model file says how it treats the payload).
-  d.payload_body = payload_body(settings_.payload.payload_model, robot_.payload_box, phase_.mass_kg(), phase_.com_B());
+  d.payload_body = payload_body(settings_.payload.payload_model, robot_.payload_box, phase_.payload());
   if (residual_) {
     const auto ta = std::chrono::steady_clock::now();
     adapt_after_fill(x, t);
@@ -210,7 +209,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   if (settings_.composite != Composite::nmpc) {
     // Composite forces: the wrench of u_opt about the CoM (plus the PID wrench), distributed
     // over the stance feet within the friction pyramid.
-    const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.mass_kg(), phase_.com_B());  // the robot, or robot + payload (payload_model)
+    const ForceQpTrot::WrenchBody& body = trot_.wrench_body(phase_.payload());  // the robot, or robot + payload (payload_model)
     const Mat3 I_W = R * body.inertia_B * R.transpose();
     const Vec3 c_W = R * body.com_B;
     FootVecs r;
@@ -226,7 +225,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
       }
     }
     if (settings_.composite == Composite::nmpc_pid_qp) {
-      w.head<3>() += (robot_.mass_total + phase_.mass_kg()) * a_pid;
+      w.head<3>() += (robot_.mass_total + phase_.payload().mass_kg) * a_pid;
       w.tail<3>() += I_W * (R * alpha_B);
     }
     legs.effort_limits(m, qp.efforts());

@@ -91,9 +91,9 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
   void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   const ControllerTelemetry& telemetry() const override { return telemetry_; }
   bool identifies_payload() const override { return true; }
-  // The oracle's payload (used with PayloadKnowledge::oracle): mass (kg, ≥ 0) and CoM
-  // (m, torso frame, from the torso origin). Throws InputError("", "payload.<field>", …).
-  void set_payload(double mass_kg, const Vec3& com_offset_B) { phase_.set_oracle(mass_kg, com_offset_B); }
+  // The oracle's payload (used with PayloadKnowledge::oracle; mass ≥ 0). Throws
+  // InputError("", "payload.<field>", …). Takes effect at the next reset().
+  void set_payload(const dynamics::PayloadEstimate& payload) { phase_.set_oracle(payload); }
   bool trotting() const { return phase_.trotting(); }
   // The payload phase (its identifier: the running estimate, change detection).
   const IdentifyThenTrot& payload_phase() const { return phase_; }

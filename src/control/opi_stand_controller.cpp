@@ -74,7 +74,7 @@ void OpiStandController::step(const RobotMeasurement& m, Vec12& tau) noexcept {
   telemetry_.tracking = false;
   telemetry_.mass_est_kg = id.payload_mass();
   telemetry_.p_est = id.payload_p();
-  telemetry_.offset_est_m = id.offset_B();
+  telemetry_.offset_est_m = id.estimate().p_BP_B;
   telemetry_.identification_done = id.done();
   telemetry_.identification_settled_s = id.settled_time();
 }

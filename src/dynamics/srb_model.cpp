@@ -125,4 +125,13 @@ Payload SrbModel::payload_params(const Vec3& rpy, double m_p, const Vec3& r_p_B)
   return pl;
 }
 
+Payload SrbModel::payload_params(const Vec3& rpy, const PayloadEstimate& payload) const noexcept {
+  const Mat3 R = rotation_from_rpy(rpy);
+  const Vec3 torque = payload.gravity_moment_W(R, params_.com_B, params_.gravity);
+  Payload pl;
+  pl(0) = payload.mass_kg;
+  pl.segment<3>(1) = R * (inertia_inv_B_ * (R.transpose() * torque));
+  return pl;
+}
+
 }  // namespace pinnpc::dynamics

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "common/types.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "dynamics/srb_params.hpp"
 
 namespace pinnpc::dynamics {
@@ -62,6 +63,9 @@ class SrbModel {
   // The payload parameters w for a payload of mass m_p (kg) whose CoM is r_p_B (m, torso
   // frame, relative to the robot's CoM) at orientation Θ: p = I_W⁻¹ (R r_p_B × (−m_p g e_z)).
   Payload payload_params(const Vec3& rpy, double m_p, const Vec3& r_p_B) const noexcept;
+  // The same for a payload estimate (its CoM from the torso origin; the reference point C is this
+  // model's com_B): p = I_W⁻¹ payload.gravity_moment_W(R, com_B).
+  Payload payload_params(const Vec3& rpy, const PayloadEstimate& payload) const noexcept;
 
  private:
   SrbParams params_;

@@ -5,4 +5,4 @@ add_library(pinnpc_ident STATIC
   payload_identifier.cpp
 )
 target_include_directories(pinnpc_ident PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pinnpc_ident PUBLIC pinnpc_common)
+target_link_libraries(pinnpc_ident PUBLIC pinnpc_common pinnpc_dynamics)

@@ -1,6 +1,7 @@
 #include "ident/payload_identifier.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -109,7 +110,7 @@ void PayloadIdentifier::reset(const RobotMeasurement& m) noexcept {
   acc_t0_ = m.t;
   z_est_.setZero();
   e_ = std::numeric_limits<double>::infinity();
-  offset_B_.setZero();
+  p_BP_B_.setZero();
   trot_ = calibrated_ = false;
   t_end_ = m_end_ = cal_sum_ = bias_ = m_trot_ = m_acc_ = 0.0;
   cal_n_ = 0;
@@ -121,6 +122,10 @@ void PayloadIdentifier::reset(const RobotMeasurement& m) noexcept {
 double PayloadIdentifier::payload_mass() const noexcept {
   if (!trot_) return mass_.payload_mass();
   return calibrated_ ? m_trot_ : m_end_;
+}
+
+dynamics::PayloadEstimate PayloadIdentifier::estimate() const noexcept {
+  return {std::max(0.0, payload_mass()), p_BP_B_};
 }
 
 void PayloadIdentifier::start_trot(double t) noexcept {
@@ -196,10 +201,10 @@ void PayloadIdentifier::update(const RobotMeasurement& m) noexcept {
 void PayloadIdentifier::update_offset() noexcept {
   const double m_p = payload_mass();
   if (!(m_p >= settings_.min_payload_mass)) {
-    offset_B_.setZero();
+    p_BP_B_.setZero();
     return;
   }
-  offset_B_ = offset_from_payload_p(torque_.estimate(), m_p, R_WB_, inertia_W_, com_B_, settings_.offset_z, gravity_);
+  p_BP_B_ = offset_from_payload_p(torque_.estimate(), m_p, R_WB_, inertia_W_, com_B_, settings_.offset_z, gravity_);
 }
 
 void PayloadIdentifier::update_settling(double t, double dt) noexcept {

@@ -37,6 +37,7 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "ident/foot_forces.hpp"
 #include "ident/mass_estimator.hpp"
 #include "ident/torque_estimator.hpp"
@@ -96,9 +97,12 @@ class PayloadIdentifier {
   double settled_time() const noexcept { return settled_time_; }  // s (absolute), < 0 if not
   double done_time() const noexcept { return done_time_; }        // s (absolute), < 0 if not
 
-  // kg, m̂_p: the low-pass ratio during the phase; with continuous after it, the trot's
-  // calibrated window estimate (m_end until calibrated).
+  // kg, m̂_p as estimated (it may be < 0 for a light payload): the low-pass ratio during the
+  // phase; with continuous after it, the trot's calibrated window estimate (m_end until calibrated).
   double payload_mass() const noexcept;
+  // The payload estimate a controller uses: max(0, m̂_p) and the CoM from the torso origin
+  // (torso frame; 0 while m̂_p < min_payload_mass).
+  dynamics::PayloadEstimate estimate() const noexcept;
   // Continuous identification during the trot: the mass bias b subtracted (kg; 0 until
   // calibrated or when the calibration stopped at a change), whether it was calibrated, and
   // the time of the last detected payload change (s, absolute; < 0 if none).
@@ -109,8 +113,6 @@ class PayloadIdentifier {
   Vec3 payload_p() const noexcept { return torque_.estimate(); }         // rad/s², world, p̂ + Ψ
   // N·m, world: I_W (p̂ + Ψ), the estimated moment of the payload's weight about the CoM.
   Vec3 payload_moment() const noexcept { return inertia_W_ * torque_.estimate(); }
-  // m, torso frame: the offset estimate (0 while m̂_p < min_payload_mass).
-  const Vec3& offset_B() const noexcept { return offset_B_; }
   // rad/s², world: ẑ, the estimated remaining error of p̂ + Ψ (0 until a window has passed).
   const Vec3& residual() const noexcept { return z_est_; }
   double e() const noexcept { return e_; }  // N·m, ‖I_W ẑ‖ (+inf until a window has passed)
@@ -141,7 +143,8 @@ class PayloadIdentifier {
   TorqueEstimator torque_;
   FootForces forces_;
   Mat3 R_WB_ = Mat3::Identity(), inertia_W_ = Mat3::Identity(), inertia_W_inv_ = Mat3::Identity();
-  Vec3 omega_W_ = Vec3::Zero(), u_ = Vec3::Zero(), k_ = Vec3::Zero(), offset_B_ = Vec3::Zero();
+  Vec3 omega_W_ = Vec3::Zero(), u_ = Vec3::Zero(), k_ = Vec3::Zero();
+  Vec3 p_BP_B_ = Vec3::Zero();  // m, torso frame: the payload CoM from the torso origin
 
   double t0_ = 0.0, t_prev_ = 0.0;
   double support_since_ = 0.0;  // s, time of the last tick without any counted foot

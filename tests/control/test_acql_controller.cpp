@@ -84,7 +84,7 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const AcqlSettings
   r.rmse_ori = rmse.orientation_rad();
   r.trot_start = c.trot_start_time();
   r.mass_est = c.identifier().payload_mass();
-  r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
+  r.offset_err = (c.identifier().estimate().p_BP_B - offset).head<2>().norm();
   EXPECT_EQ(c.qp_failures(), 0);
   return r;
 }
@@ -291,18 +291,18 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   st.payload.payload_model = dynamics::PayloadModel::paper;  // the paper's SRB: the weight moment
   sim::Simulator s(kModel);
   AcqlController c(s.description(), st);
-  c.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
+  c.set_payload({50.0, Vec3(0.05, 0.0, 0.0)});
   c.reset(s.measure());
   EXPECT_TRUE(c.trotting());
   EXPECT_DOUBLE_EQ(c.payload_mass(), 50.0);
   EXPECT_NEAR(c.payload_moment_W().y(), 50.0 * kGravity * (0.05 - s.description().com_B.x()), 1e-9);
-  EXPECT_THROW(c.set_payload(-1.0, Vec3::Zero()), InputError);
+  EXPECT_THROW(c.set_payload({-1.0, Vec3::Zero()}), InputError);
   // The composite payload model (the default): the wrench about the composite body of robot and
   // the true payload (a box of the robot's payload_box), no separate weight moment.
   AcqlSettings comp = st;
   comp.payload.payload_model = dynamics::PayloadModel::composite;
   AcqlController k(s.description(), comp);
-  k.set_payload(50.0, Vec3(0.05, 0.0, 0.0));
+  k.set_payload({50.0, Vec3(0.05, 0.0, 0.0)});
   k.reset(s.measure());
   Vec12 tau;
   k.step(s.measure(), tau);

@@ -28,7 +28,7 @@ struct Rig {
     p.mass_kg = payload;
     sim.set_payload(p);
     c = std::make_unique<CmpcController>(sim.description(), s);
-    c->set_payload(payload, Vec3::Zero());
+    c->set_payload({payload, Vec3::Zero()});
     c->reset(sim.measure());
   }
   // One control tick; returns the telemetry of it.
@@ -164,7 +164,7 @@ TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
   EXPECT_EQ(field_of(s), "duty");
   CmpcController c(sim.description());
   try {
-    c.set_payload(-5.0, Vec3::Zero());
+    c.set_payload({-5.0, Vec3::Zero()});
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "payload.mass");

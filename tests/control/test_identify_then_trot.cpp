@@ -24,14 +24,14 @@ TEST(IdentifyThenTrot, KnowledgeWithoutAPhaseTrotsAtOnce) {
     st.knowledge = k;
     st.identify = false;  // only matters for identified: ω̂ = 0 without the phase
     IdentifyThenTrot p(s.description(), st);
-    p.set_oracle(40.0, Vec3(0.02, -0.01, 0.1));
+    p.set_oracle({40.0, Vec3(0.02, -0.01, 0.1)});
     p.reset(s.measure());
     EXPECT_TRUE(p.trotting());
     EXPECT_FALSE(p.identifies());
     EXPECT_DOUBLE_EQ(p.trot_start_time(), s.measure().t);
     const bool oracle = k == PayloadKnowledge::oracle;
-    EXPECT_DOUBLE_EQ(p.mass_kg(), oracle ? 40.0 : 0.0);
-    EXPECT_DOUBLE_EQ(p.com_B().x(), oracle ? 0.02 : 0.0);
+    EXPECT_DOUBLE_EQ(p.payload().mass_kg, oracle ? 40.0 : 0.0);
+    EXPECT_DOUBLE_EQ(p.payload().p_BP_B.x(), oracle ? 0.02 : 0.0);
     Vec12 tau = Vec12::Constant(7.0);
     control::ControllerTelemetry t;
     t.mass_est_kg = 3.0;
@@ -40,7 +40,7 @@ TEST(IdentifyThenTrot, KnowledgeWithoutAPhaseTrotsAtOnce) {
     EXPECT_DOUBLE_EQ(t.mass_est_kg, 3.0);
   }
   IdentifyThenTrot p(s.description(), IdentifyThenTrotSettings{});
-  EXPECT_THROW(p.set_oracle(-1.0, Vec3::Zero()), InputError);
+  EXPECT_THROW(p.set_oracle({-1.0, Vec3::Zero()}), InputError);
 }
 
 TEST(IdentifyThenTrot, TheOpiPhaseIdentifiesThenHandsOver) {
@@ -73,11 +73,11 @@ TEST(IdentifyThenTrot, TheOpiPhaseIdentifiesThenHandsOver) {
   EXPECT_TRUE(p.trotting());
   EXPECT_DOUBLE_EQ(p.trot_start_time(), t_start);
   EXPECT_LE(t_start, 0.5 + st.identification.ident.max_time + 1e-9);  // reset at 0.5 s
-  EXPECT_NEAR(p.mass_kg(), 60.0, 0.02 * 60.0);
-  EXPECT_NEAR(p.com_B().x(), 0.03, 0.01);
-  EXPECT_DOUBLE_EQ(p.mass_kg(), std::max(0.0, p.identifier().payload_mass()));
+  EXPECT_NEAR(p.payload().mass_kg, 60.0, 0.02 * 60.0);
+  EXPECT_NEAR(p.payload().p_BP_B.x(), 0.03, 0.01);
+  EXPECT_DOUBLE_EQ(p.payload().mass_kg, std::max(0.0, p.identifier().payload_mass()));
   control::ControllerTelemetry t;
   p.fill_telemetry(t);
-  EXPECT_DOUBLE_EQ(t.mass_est_kg, p.mass_kg());
+  EXPECT_DOUBLE_EQ(t.mass_est_kg, p.payload().mass_kg);
   EXPECT_TRUE(t.identification_done);
 }

@@ -33,7 +33,7 @@ StandRun stand(bool feedforward) {
     return c.done() ? experiments::LoopControl::step_and_stop : experiments::LoopControl::next;
   });
   r.mass = c.identifier().payload_mass();
-  r.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
+  r.offset_err = (c.identifier().estimate().p_BP_B - offset).head<2>().norm();
   return r;
 }
 

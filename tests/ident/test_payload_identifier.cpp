@@ -45,7 +45,7 @@ Outcome identify(double m_p, const Vec3& offset, const sim::SensorNoise& noise) 
     return c.done() ? experiments::LoopControl::stop : experiments::LoopControl::next;
   }, torso).fell || rig.sim.torso_contact();
   o.mass_est = c.identifier().payload_mass();
-  o.offset_err = (c.identifier().offset_B() - offset).head<2>().norm();
+  o.offset_err = (c.identifier().estimate().p_BP_B - offset).head<2>().norm();
   o.settled = c.identifier().settled_time();
   o.done = c.identifier().done_time();
   return o;

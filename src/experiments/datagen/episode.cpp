@@ -29,13 +29,12 @@ sim::PayloadSpec to_spec(const PayloadConfig& p) {
   return s;
 }
 
-// What the identification phase gives the trot: ω̂ as mass and CoM offset (the truth with
-// the oracle), or a fall.
+// What the identification phase gives the trot: the payload estimate (the truth with the
+// oracle), or a fall.
 struct IdentificationPhase {
   bool fell = false;
   double fell_time_s = -1.0;
-  double mass_est_kg = 0.0;
-  Vec3 offset_est_B = Vec3::Zero();
+  dynamics::PayloadEstimate estimate;
 };
 
 // The OPI standing phase (identification.method identified) until the identifier is done or
@@ -43,8 +42,7 @@ struct IdentificationPhase {
 IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceDraw& d, sim::Simulator& simulator,
                                          const std::function<void(double)>& report) {
   IdentificationPhase ph;
-  ph.mass_est_kg = d.payload.mass_kg;
-  ph.offset_est_B = d.payload.com_offset_B;
+  ph.estimate = {d.payload.mass_kg, d.payload.com_offset_B};
   if (c.identification.method != PayloadKnowledge::identified) return ph;
   const RobotDescription& robot = simulator.description();
   IdentificationConfig phase;
@@ -63,8 +61,7 @@ IdentificationPhase identification_phase(const DatagenConfig& c, const InstanceD
       });
   ph.fell = loop.fell;
   ph.fell_time_s = loop.fell_time_s;
-  ph.mass_est_kg = ident.payload_mass();
-  ph.offset_est_B = ident.payload_com_B();
+  ph.estimate = ident.payload();
   return ph;
 }
 
@@ -113,8 +110,8 @@ class TrotRecorder {
     r_.attempt = d.attempt;
     r_.payload_mass_kg = d.payload.mass_kg;
     r_.payload_com_offset_m = d.payload.com_offset_B;
-    r_.mass_est_kg = ph.mass_est_kg;
-    r_.offset_est_m = ph.offset_est_B;
+    r_.mass_est_kg = ph.estimate.mass_kg;
+    r_.offset_est_m = ph.estimate.p_BP_B;
     r_.identification_time_s = simulator.time();
     r_.yaw0_rad = d.yaw0;
     r_.speed_mps = d.speed;
@@ -174,9 +171,8 @@ class TrotRecorder {
       r_.contact[4 * k + l] = m.contact[l] ? 1 : 0;
       r_.stance[4 * k + l] = tel.stance[l] ? 1 : 0;
     }
-    const dynamics::Payload w_est =
-        srb_.payload_params(rpy, std::max(0.0, ph_.mass_est_kg), ph_.offset_est_B - robot_.com_B);
-    const dynamics::Payload w_true = srb_.payload_params(rpy, d_.payload.mass_kg, d_.payload.com_offset_B - robot_.com_B);
+    const dynamics::Payload w_est = srb_.payload_params(rpy, ph_.estimate);
+    const dynamics::Payload w_true = srb_.payload_params(rpy, {d_.payload.mass_kg, d_.payload.com_offset_B});
     for (int i = 0; i < 4; ++i) {
       r_.w_est[4 * k + i] = w_est[i];
       r_.w_true[4 * k + i] = w_true[i];
@@ -301,8 +297,8 @@ InstanceOutcome simulate_instance(const DatagenConfig& c, const InstanceDraw& d,
 
   sim::PayloadSpec model_payload = to_spec(d.payload);
   if (c.controller.mass_model == PayloadKnowledge::identified) {
-    model_payload.mass_kg = std::max(0.0, ph.mass_est_kg);
-    model_payload.com_offset_B = ph.offset_est_B;
+    model_payload.mass_kg = ph.estimate.mass_kg;
+    model_payload.com_offset_B = ph.estimate.p_BP_B;
   }
   const std::unique_ptr<control::Controller> controller =
       make_controller(trot_scenario(c, d), simulator.description(), model_payload, c.controller.defaults);

@@ -76,7 +76,7 @@ class TrotRecipe : public ControllerRecipe {
   // `c` told the oracle's payload, if any.
   template <class C>
   static std::unique_ptr<control::Controller> told(std::unique_ptr<C> c, const sim::PayloadSpec* oracle) {
-    if (oracle) c->set_payload(oracle->mass_kg, oracle->com_offset_B);
+    if (oracle) c->set_payload({oracle->mass_kg, oracle->com_offset_B});
     return c;
   }
 

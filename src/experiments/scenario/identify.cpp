@@ -136,7 +136,7 @@ IdentifyResult run_identification(const Scenario& sc, const IdentifyOptions& opt
     const control::ControllerTelemetry& tel = tick.telemetry;
     const sim::PayloadSpec& truth = simulator.payload();
     const Vec3 rpy = rpy_from_quat(m.quat_WB);
-    const Vec3 p_true = srb.payload_params(rpy, truth.mass_kg, truth.com_offset_B - robot.com_B).tail<3>();
+    const Vec3 p_true = srb.payload_params(rpy, {truth.mass_kg, truth.com_offset_B}).tail<3>();
     std::array<double, kCols> r{};
     int c = 0;
     r[c++] = m.t;
