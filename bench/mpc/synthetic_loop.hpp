@@ -105,6 +105,7 @@ class SyntheticLoop {
     mpc::HorizonData& d = mpc_.data();
     build_horizon(d, mpc_.horizon(), mpc_.settings().dt, t_, x_);
     d.payload = dynamics::Payload(payload_, 0.0, 0.0, 0.0);
+    d.payload_estimate.mass_kg = payload_;  // at the torso origin (the PINN's r̂_p)
     const mpc::MpcStatus st = mpc_.solve(x_, u_);
     if (mpc::usable(st)) u_ = mpc_.input(0);
     return st;

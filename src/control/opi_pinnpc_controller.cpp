@@ -160,6 +160,7 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   trot_.legs().effort_limits(m, d.efforts);
   // ω̂ = [m̂_p, p̂] with p̂ at the current attitude (as the training data's w_est).
   d.payload = srb_.payload_params(x.segment<3>(sx::theta), phase_.payload());
+  d.payload_estimate = phase_.payload();  // the PINN's r̂_p
   // The rigid-body predictor's payload body (composite: a box of the robot's payload_box; the
   // PINN predictor ignores it, its model file says how it treats the payload).
   d.payload_body = payload_body(settings_.payload.payload_model, robot_.payload_box, phase_.payload());

@@ -1,9 +1,7 @@
 #include "mpc/pinn_predictor.hpp"
 
 #include "common/error.hpp"
-#include "common/rotation.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
-#include "ident/payload_identifier.hpp"
 
 namespace pinnpc::mpc {
 
@@ -40,13 +38,9 @@ ModelStructure PinnPredictor::structure() const {
 pinn::StepContext PinnPredictor::context(const HorizonData& data, int k) const noexcept {
   pinn::StepContext c;
   c.stance = data.stance[k];
-  const double m_p = data.payload(0);
-  if (needs_r_p_ && m_p >= 1.0) {
-    const dynamics::SrbParams& srb = model_->file().srb;
-    const Mat3 R = rotation_from_rpy(data.x_ref[0].segment<3>(sx::theta));
-    const Mat3 I_W = R * srb.inertia_B * R.transpose();
-    c.r_p_B = ident::offset_from_payload_p(data.payload.tail<3>(), m_p, R, I_W, srb.com_B,
-                                           model_->file().payload_offset_z, srb.gravity);
+  if (needs_r_p_ && data.payload_estimate.mass_kg >= 1.0) {
+    c.r_p_B = data.payload_estimate.p_BP_B;
+    c.r_p_B.z() = model_->file().payload_offset_z;  // the height the model was trained with
   }
   return c;
 }

@@ -50,10 +50,9 @@ class PinnPredictor final : public Predictor {
                          std::span<const Input> u_bar, std::span<AffineModel> out) const noexcept override;
 
   // The step context of step k: the planned stance data.stance[k] and r̂_p (m, torso frame,
-  // from the base origin) = the payload CoM whose weight's moment gives data.payload's p̂ at the
-  // attitude of the first reference knot data.x_ref[0], with the height the model's
-  // payload_offset_z (ident::offset_from_payload_p; the controller forms p̂ at the current
-  // attitude, which the reference tracks); r̂_p = 0 below 1 kg, where the offset is undefined.
+  // from the base origin) = data.payload_estimate's CoM p_BP_B with the height the model's
+  // payload_offset_z (the height its training data assumed); r̂_p = 0 below 1 kg, where the
+  // identifier reports no offset.
   pinn::StepContext context(const HorizonData& data, int k) const noexcept;
 
   const pinn::PinnModel& model() const noexcept { return *model_; }

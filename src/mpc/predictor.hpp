@@ -14,6 +14,7 @@
 #include <string>
 
 #include "common/types.hpp"
+#include "dynamics/payload_estimate.hpp"
 #include "dynamics/srb_model.hpp"
 #include "mpc/effort_limits.hpp"
 #include "mpc/settings.hpp"
@@ -49,6 +50,9 @@ struct HorizonData {
   std::array<std::array<bool, kNumLegs>, kMaxHorizon> stance{};
   // Payload parameters ω = [m_p kg, p (3) rad/s², world] the model uses (zero: nominal robot).
   dynamics::Payload payload = dynamics::Payload::Zero();
+  // The payload estimate ω is formed from (dynamics::SrbModel::payload_params at the controller's
+  // attitude): the PINN predictor's payload CoM r̂_p (its composite residual body) is its p_BP_B.
+  dynamics::PayloadEstimate payload_estimate;
   // The payload as part of the body (dynamics/srb_params.hpp PayloadModel::composite): with
   // `composite`, the rigid-body predictors (srb-rk4, convex) predict with the composite body of the
   // robot and this payload, gravity at the composite CoM, and ignore `payload`. The PINN predictor

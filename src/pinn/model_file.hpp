@@ -77,7 +77,7 @@ struct ModelFile {
   dynamics::PayloadPhysics payload; // … and how the payload enters it (absent in a file: paper)
   // m, the height (torso frame) of the identified payload CoM of the training pairs: the
   // offset OPI reports has this z (not identifiable; ident offset_z). A residual model with the
-  // composite payload recovers r̂_p from p̂ with it (mpc::PinnPredictor).
+  // composite payload takes r̂_p at this height (mpc::PinnPredictor).
   double payload_offset_z = 0.0;
   TrainingRecord training;
 

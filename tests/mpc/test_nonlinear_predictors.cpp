@@ -137,6 +137,7 @@ TEST(PinnPredictor, ResidualContactModelIsExactAtThePointWithTheStepsContext) {
   const Vec3 r_p(0.04, -0.03, 0.1);
   const dynamics::SrbModel srb(f.srb);
   d.payload = srb.payload_params(d.x_ref[0].segment<3>(sx::theta), 60.0, r_p - f.srb.com_B);
+  d.payload_estimate = {60.0, Vec3(r_p.x(), r_p.y(), 0.0)};  // the height is the model's
   const pinn::StepContext c = pred.context(d, 3);
   EXPECT_LT((c.r_p_B - r_p).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(c.stance, d.stance[3]);
@@ -156,6 +157,7 @@ TEST(PinnPredictor, ResidualContactModelIsExactAtThePointWithTheStepsContext) {
   }
   // Below 1 kg the offset is undefined: r̂_p = 0.
   d.payload << 0.5, 0.0, 0.0, 0.0;
+  d.payload_estimate.mass_kg = 0.5;
   EXPECT_EQ(pred.context(d, 0).r_p_B, Vec3::Zero());
 
   // Allocation-free like the paper's model (the composite body is cached per payload).
@@ -184,6 +186,7 @@ TEST(PinnPredictor, RigidBodyJacobiansAreTheCompositeBodysAndTheHorizonIsTheStep
   const double m_p = 60.0;
   const Vec3 r_p(0.04, -0.03, 0.1);
   d.payload = dynamics::SrbModel(f.srb).payload_params(d.x_ref[0].segment<3>(sx::theta), m_p, r_p - f.srb.com_B);
+  d.payload_estimate = {m_p, r_p};
   const SrbRk4Predictor body(dynamics::composite_srb_params(f.srb, m_p, r_p, m_p * f.payload.inertia_per_kg));
   HorizonData d_body = d;
   d_body.payload.setZero();  // the composite body carries the payload
