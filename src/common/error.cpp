@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "common/text.hpp"
+
 namespace pinnpc {
 
 namespace {
@@ -79,8 +81,22 @@ std::string format_value(double v) {
   return b;
 }
 
-void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got) {
+void require_setting(bool ok, const std::string& source, const std::string& field, const std::string& expected,
+                     double got) {
   if (!ok) throw InputError(source, field, "expected " + expected + ", got " + format_value(got));
+}
+
+void require_setting(bool ok, const std::string& source, const std::string& field, const std::string& expected,
+                     double got, int digits) {
+  if (!ok) throw InputError(source, field, "expected " + expected + ", got " + format_general(got, digits));
+}
+
+void SettingCheck::operator()(bool ok, const std::string& field, const std::string& expected, double got) const {
+  if (ok) return;
+  if (digits > 0)
+    require_setting(false, source, prefix + field, expected, got, digits);
+  else
+    require_setting(false, source, prefix + field, expected, got);
 }
 
 }  // namespace pinnpc

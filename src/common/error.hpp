@@ -29,7 +29,21 @@ std::string printable(const std::string& text);
 std::string format_value(double v);
 // Throws InputError(source, field, "expected <expected>, got <got>") unless ok: the check of
 // a settings struct's validate().
-void require_setting(bool ok, const char* source, const std::string& field, const std::string& expected, double got);
+void require_setting(bool ok, const std::string& source, const std::string& field, const std::string& expected,
+                     double got);
+// The same with got printed as format_general(got, digits) (common/text.hpp) instead.
+void require_setting(bool ok, const std::string& source, const std::string& field, const std::string& expected,
+                     double got, int digits);
+
+// The checks of one settings struct's validate(), its source and field prefix bound:
+// check(ok, field, expected, got) is require_setting(ok, source, prefix + field, expected, got)
+// with got printed by format_value (digits 0) or with `digits` significant digits.
+struct SettingCheck {
+  std::string source;
+  std::string prefix;
+  int digits = 0;
+  void operator()(bool ok, const std::string& field, const std::string& expected, double got) const;
+};
 
 // Exit code of the CLI for bad input (usage, files, fields).
 inline constexpr int kExitBadInput = 2;

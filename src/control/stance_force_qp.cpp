@@ -14,9 +14,8 @@ namespace {
 
 constexpr const char* kSource = "stance force qp settings";
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  require_setting(ok, kSource, field, expected, got);
-}
+const SettingCheck require{kSource, "", 0};
+
 
 void require_gains(const Vec3& g, const char* field, bool positive) {
   for (int i = 0; i < 3; ++i)

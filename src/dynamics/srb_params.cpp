@@ -5,17 +5,11 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::dynamics {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
 
 std::string mat(const Mat3& m) {
   std::ostringstream s;
@@ -33,7 +27,7 @@ std::string mat(const Mat3& m) {
 
 void SrbParams::validate(const std::string& source) const {
   if (!std::isfinite(mass) || mass <= 0.0)
-    throw InputError(source, "mass", "expected a finite mass > 0 kg, got " + num(mass));
+    throw InputError(source, "mass", "expected a finite mass > 0 kg, got " + format_general(mass, 9));
   if (!inertia_B.allFinite())
     throw InputError(source, "inertia_B", "expected finite entries, got " + mat(inertia_B));
   const double scale = inertia_B.cwiseAbs().maxCoeff();
@@ -43,16 +37,16 @@ void SrbParams::validate(const std::string& source) const {
   if (!(moments.minCoeff() > 0.0))
     throw InputError(source, "inertia_B",
                      "expected a positive definite matrix, got smallest principal moment " +
-                         num(moments.minCoeff()) + " kg·m²");
+                         format_general(moments.minCoeff(), 9) + " kg·m²");
   // Principal moments of a rigid body satisfy I_a ≤ I_b + I_c (the largest is the one to check).
   if (moments(2) > (moments(0) + moments(1)) * (1.0 + 1e-9))
     throw InputError(source, "inertia_B",
                      "expected principal moments satisfying the triangle inequality, got " +
-                         num(moments(0)) + ", " + num(moments(1)) + ", " + num(moments(2)) + " kg·m²");
+                         format_general(moments(0), 9) + ", " + format_general(moments(1), 9) + ", " + format_general(moments(2), 9) + " kg·m²");
   if (!com_B.allFinite())
     throw InputError(source, "com_B", "expected finite entries, got a non-finite offset");
   if (!std::isfinite(gravity) || gravity < 0.0)
-    throw InputError(source, "gravity", "expected a finite value >= 0 m/s², got " + num(gravity));
+    throw InputError(source, "gravity", "expected a finite value >= 0 m/s², got " + format_general(gravity, 9));
 }
 
 SrbParams srb_params_from_robot(const RobotDescription& robot) {
@@ -85,11 +79,11 @@ void PayloadPhysics::validate(const std::string& source) const {
   const Vec3 k = Eigen::SelfAdjointEigenSolver<Mat3>(K, Eigen::EigenvaluesOnly).eigenvalues();
   if (k.minCoeff() < -1e-12)
     throw InputError(source, "inertia_per_kg",
-                     "expected a positive semi-definite matrix, got smallest principal value " + num(k.minCoeff()));
+                     "expected a positive semi-definite matrix, got smallest principal value " + format_general(k.minCoeff(), 9));
   if (k(2) > (k(0) + k(1)) * (1.0 + 1e-9) + 1e-15)
     throw InputError(source, "inertia_per_kg",
-                     "expected principal values satisfying the triangle inequality, got " + num(k(0)) + ", " +
-                         num(k(1)) + ", " + num(k(2)) + " m²");
+                     "expected principal values satisfying the triangle inequality, got " + format_general(k(0), 9) + ", " +
+                         format_general(k(1), 9) + ", " + format_general(k(2), 9) + " m²");
 }
 
 Mat3 box_inertia_per_kg(const Vec3& s) {

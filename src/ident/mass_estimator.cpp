@@ -2,33 +2,28 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::ident {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 }  // namespace
 
 void MassEstimatorSettings::validate() const {
   if (!(std::isfinite(time_constant) && time_constant > 0.0))
-    throw InputError("", "identification.mass_time_constant", "expected a time > 0 s, got " + num(time_constant));
+    throw InputError("", "identification.mass_time_constant", "expected a time > 0 s, got " + format_general(time_constant, 6));
   if (!(std::isfinite(min_specific_force) && min_specific_force > 0.0))
     throw InputError("", "identification.min_specific_force",
-                     "expected an acceleration > 0 m/s², got " + num(min_specific_force));
+                     "expected an acceleration > 0 m/s², got " + format_general(min_specific_force, 6));
 }
 
 MassEstimator::MassEstimator(double robot_mass, const MassEstimatorSettings& settings)
     : settings_(settings), robot_mass_(robot_mass) {
   settings_.validate();
   if (!(std::isfinite(robot_mass) && robot_mass > 0.0))
-    throw InputError("", "mass_total", "expected a robot mass > 0 kg, got " + num(robot_mass));
+    throw InputError("", "mass_total", "expected a robot mass > 0 kg, got " + format_general(robot_mass, 6));
 }
 
 void MassEstimator::reset() noexcept {
@@ -53,19 +48,19 @@ void MassEstimator::update(double sum_Fz, double f_z, double dt) noexcept {
 
 void WindowMassSettings::validate() const {
   if (!(std::isfinite(block_time) && block_time > 0.0))
-    throw InputError("", "identification.trot_block_time", "expected a time > 0 s, got " + num(block_time));
+    throw InputError("", "identification.trot_block_time", "expected a time > 0 s, got " + format_general(block_time, 6));
   if (!(std::isfinite(window) && window >= block_time * (1.0 - 1e-9) &&
         window <= WindowMassEstimator::kMaxBlocks * block_time * (1.0 + 1e-9)))
     throw InputError("", "identification.trot_window",
-                     "expected a time in [" + num(block_time) + ", " + num(WindowMassEstimator::kMaxBlocks * block_time) +
-                         "] s, got " + num(window));
+                     "expected a time in [" + format_general(block_time, 6) + ", " + format_general(WindowMassEstimator::kMaxBlocks * block_time, 6) +
+                         "] s, got " + format_general(window, 6));
 }
 
 WindowMassEstimator::WindowMassEstimator(double robot_mass, const WindowMassSettings& settings)
     : settings_(settings), robot_mass_(robot_mass) {
   settings_.validate();
   if (!(std::isfinite(robot_mass) && robot_mass > 0.0))
-    throw InputError("", "mass_total", "expected a robot mass > 0 kg, got " + num(robot_mass));
+    throw InputError("", "mass_total", "expected a robot mass > 0 kg, got " + format_general(robot_mass, 6));
   blocks_ = std::max(1, std::min(kMaxBlocks, static_cast<int>(std::lround(settings_.window / settings_.block_time))));
 }
 

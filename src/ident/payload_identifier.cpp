@@ -3,7 +3,6 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "common/error.hpp"
 
@@ -11,15 +10,7 @@ namespace pinnpc::ident {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-void require(bool ok, const char* field, const char* expected, double got) {
-  if (!ok) throw InputError("", std::string("identification.") + field, std::string("expected ") + expected + ", got " + num(got));
-}
+const SettingCheck require{"", "identification.", 6};
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/text.hpp"
 #include "locomotion/check.hpp"
 
 namespace pinnpc::locomotion {
@@ -75,7 +76,7 @@ void GaitSettings::validate() const {
   require(finite(duty) && duty > 0.0 && duty < 1.0, "GaitSettings", "duty", "a fraction in (0, 1)", duty);
   if (min_duty(type) > 0.0)
     require(duty >= min_duty(type), "GaitSettings", "duty",
-            (std::string("a fraction in [") + detail::number(min_duty(type)) + ", 1) for " + to_string(type)).c_str(),
+            (std::string("a fraction in [") + format_general(min_duty(type), 6) + ", 1) for " + to_string(type)).c_str(),
             duty);
   require(finite(t_start), "GaitSettings", "t_start", "a finite time", t_start);
   require(sampling == HorizonSampling::step_start || sampling == HorizonSampling::step_midpoint,
@@ -89,13 +90,13 @@ GaitSettings gait_settings_from_config(const ConfigNode& gait) {
   GaitSettings s = default_gait_settings(*type);
   s.period = gait.get_double("period", s.period);
   if (!(std::isfinite(s.period) && s.period > 0.0))
-    gait.fail("period", "expected a period > 0 s, got " + detail::number(s.period));
+    gait.fail("period", "expected a period > 0 s, got " + format_general(s.period, 6));
   s.duty = gait.get_double("duty", s.duty);
   if (!(std::isfinite(s.duty) && s.duty > 0.0 && s.duty < 1.0))
-    gait.fail("duty", "expected a fraction in (0, 1), got " + detail::number(s.duty));
+    gait.fail("duty", "expected a fraction in (0, 1), got " + format_general(s.duty, 6));
   if (s.duty < min_duty(s.type))
-    gait.fail("duty", "expected a fraction in [" + detail::number(min_duty(s.type)) + ", 1) for " + name +
-                          ", got " + detail::number(s.duty));
+    gait.fail("duty", "expected a fraction in [" + format_general(min_duty(s.type), 6) + ", 1) for " + name +
+                          ", got " + format_general(s.duty, 6));
   gait.finish();
   s.validate();
   return s;

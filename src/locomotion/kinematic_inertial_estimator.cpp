@@ -5,26 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <string>
 
 #include "common/error.hpp"
 #include "common/rotation.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::locomotion {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
-void require(bool ok, const char* field, const char* expected, double got) {
-  if (!ok) throw InputError("estimator settings", field, std::string("expected ") + expected + ", got " + num(got));
-}
+const SettingCheck require{"estimator settings", "", 9};
 
 constexpr int kPos = 0;   // filter-state offset of p
 constexpr int kVel = 3;   // of v
@@ -110,7 +101,7 @@ KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const
     : foot_radius_(foot_radius), knee_(knee), settings_(settings) {
   settings_.validate();
   if (!(std::isfinite(foot_radius) && foot_radius >= 0.0))
-    throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + num(foot_radius));
+    throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + format_general(foot_radius, 9));
 }
 
 void KinematicInertialEstimator::reset(const RobotMeasurement& m) {

@@ -1,10 +1,10 @@
 #include "mpc/settings.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::mpc {
 
@@ -12,16 +12,8 @@ namespace {
 
 constexpr const char* kSource = "mpc settings";
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
+const SettingCheck require{kSource, "", 9};
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  if (!ok) throw InputError(kSource, field, "expected " + expected + ", got " + num(got));
-}
 
 std::string indexed(const char* field, int i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
 
@@ -60,7 +52,7 @@ void MpcSettings::validate() const {
   require(std::isfinite(step_weight) && step_weight >= 0.0, "step_weight", "a finite weight >= 0", step_weight);
   require(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "mu", "a friction coefficient in (0, 2]", mu);
   require(std::isfinite(fz_min) && fz_min >= 0.0, "fz_min", "a force >= 0 N", fz_min);
-  require(std::isfinite(fz_max) && fz_max > fz_min, "fz_max", "a finite force > fz_min (" + num(fz_min) + " N)",
+  require(std::isfinite(fz_max) && fz_max > fz_min, "fz_max", "a finite force > fz_min (" + format_general(fz_min, 9) + " N)",
           fz_max);
   require(effort_steps >= 0 && effort_steps <= kMaxHorizon, "effort_steps",
           "an integer in [0, " + std::to_string(kMaxHorizon) + "]", effort_steps);
@@ -73,7 +65,7 @@ void MpcSettings::validate() const {
     for (int i = 0; i < 12; ++i) {
       require(!std::isnan(x_min[i]), indexed("x_min", i), "a bound (may be -inf)", x_min[i]);
       require(!std::isnan(x_max[i]) && x_max[i] >= x_min[i], indexed("x_max", i),
-              "a bound >= x_min (" + num(x_min[i]) + ")", x_max[i]);
+              "a bound >= x_min (" + format_general(x_min[i], 9) + ")", x_max[i]);
     }
   }
   qp.validate();

@@ -1,4 +1,5 @@
 #include "pinn/dataset.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,12 +55,6 @@ auto& series(Record& r, int i) {
 }
 constexpr int kNumSeries = static_cast<int>(sizeof(kSeries) / sizeof(kSeries[0]));
 
-std::string num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
 Vec3 vec3_attr(const h5::Group& g, const std::string& name) {
   const std::vector<double> v = g.attr_doubles(name);
   if (v.size() != 3) g.fail("", "expected attribute '" + name + "' of 3 numbers, got " + std::to_string(v.size()));
@@ -70,7 +65,7 @@ std::vector<double> to_vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 double finite_attr(const h5::Group& g, const std::string& name) {
   const double v = g.attr_double(name);
-  if (!std::isfinite(v)) g.fail("", "expected attribute '" + name + "' to be finite, got " + num(v));
+  if (!std::isfinite(v)) g.fail("", "expected attribute '" + name + "' to be finite, got " + format_general(v, 9));
   return v;
 }
 
@@ -102,7 +97,7 @@ void DatasetHeader::validate(const std::string& file) const {
     bad("shard_index", "expected an index in [0, " + std::to_string(shard_count - 1) + "], got " +
                            std::to_string(shard_index));
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0))
-    bad("sample_rate_hz", "expected a rate > 0 Hz, got " + num(sample_rate_hz));
+    bad("sample_rate_hz", "expected a rate > 0 Hz, got " + format_general(sample_rate_hz, 9));
   if (seed < 0) bad("seed", "expected a seed >= 0, got " + std::to_string(seed));
 }
 
@@ -125,11 +120,11 @@ void InstanceRecord::check(const std::string& file, const std::string& group) co
                                std::to_string(s.size()));
     for (std::size_t j = 0; j < s.size(); ++j)
       if (!std::isfinite(s[j]))
-        bad(kSeries[i].name, "expected finite values, got " + num(s[j]) + " at row " +
+        bad(kSeries[i].name, "expected finite values, got " + format_general(s[j], 9) + " at row " +
                                  std::to_string(j / kSeries[i].cols));
   }
   for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(t[k])) bad("t", "expected finite times, got " + num(t[k]) + " at row " + std::to_string(k));
+    if (!std::isfinite(t[k])) bad("t", "expected finite times, got " + format_general(t[k], 9) + " at row " + std::to_string(k));
     if (k > 0 && !(t[k] > t[k - 1])) bad("t", "expected increasing times, got a decrease at row " + std::to_string(k));
   }
   for (const auto* flags : {&contact, &stance}) {
@@ -398,12 +393,12 @@ TrainingPairs read_pairs(const DatasetReader& reader, const std::vector<std::int
 void SplitSettings::validate() const {
   const auto fraction = [](const char* field, double v) {
     if (!(std::isfinite(v) && v >= 0.0 && v < 1.0))
-      throw InputError("", std::string("split.") + field, "expected a fraction in [0, 1), got " + num(v));
+      throw InputError("", std::string("split.") + field, "expected a fraction in [0, 1), got " + format_general(v, 9));
   };
   fraction("validation", validation);
   fraction("test", test);
   if (!(validation + test < 1.0))
-    throw InputError("", "split.test", "expected validation + test < 1, got " + num(validation + test));
+    throw InputError("", "split.test", "expected validation + test < 1, got " + format_general(validation + test, 9));
   if (seed < 0) throw InputError("", "split.seed", "expected a seed >= 0, got " + std::to_string(seed));
   if (train_payloads < 0)
     throw InputError("", "split.train_payloads", "expected a count >= 0 (0: all), got " + std::to_string(train_payloads));

@@ -1,23 +1,17 @@
 #include "qp/settings.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::qp {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void reject(const char* field, const std::string& expected, double got) {
-  throw InputError("qp settings", field, "expected " + expected + ", got " + fmt(got));
+  throw InputError("qp settings", field, "expected " + expected + ", got " + format_general(got, 6));
 }
 
 void require_positive(const char* field, double v) {
@@ -36,7 +30,7 @@ void Settings::validate() const {
   if (!(alpha > 0.0 && alpha < 2.0)) reject("alpha", "a number in (0, 2)", alpha);
   require_positive("rho_min", rho_min);
   require_positive("rho_max", rho_max);
-  if (rho_max < rho_min) reject("rho_max", "≥ rho_min (" + fmt(rho_min) + ")", rho_max);
+  if (rho_max < rho_min) reject("rho_max", "≥ rho_min (" + format_general(rho_min, 6) + ")", rho_max);
   if (!(rho_eq_over_rho_ineq >= 1.0) || !std::isfinite(rho_eq_over_rho_ineq))
     reject("rho_eq_over_rho_ineq", "a finite number ≥ 1", rho_eq_over_rho_ineq);
   if (scaling < 0) reject("scaling", "an integer ≥ 0", scaling);

@@ -15,6 +15,7 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/text.hpp"
 
 extern char** environ;
 
@@ -23,12 +24,6 @@ namespace pinnpc::sim {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 // Creates the missing directories up to `dir`; returns those it created, deepest first.
 std::vector<fs::path> create_missing_dirs(const fs::path& dir) {
@@ -116,7 +111,7 @@ void VideoEncoder::start() {
 
   const std::string size = std::to_string(settings_.width) + "x" + std::to_string(settings_.height);
   std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-nostats", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", number(settings_.fps),
+                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", format_general(settings_.fps, 6),
                                    "-i", "-", "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p",
                                    "-preset", "veryfast", "-crf", std::to_string(settings_.crf),
                                    "-movflags", "+faststart", "-f", "mp4", tmp_.string()};

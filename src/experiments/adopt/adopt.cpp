@@ -6,12 +6,12 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "common/progress.hpp"
+#include "common/text.hpp"
 #include "experiments/adopt/cases.hpp"
 #include "experiments/adopt/stages.hpp"
 #include "experiments/adopt/tune.hpp"
@@ -32,13 +32,6 @@ const std::vector<std::string>& adopt_stages() {
 }
 
 namespace adoption {
-
-std::string digits(double v, int n) {
-  std::ostringstream s;
-  s.precision(n);
-  s << v;
-  return s.str();
-}
 
 json read_json_file(const fs::path& p) {
   std::ifstream in(p);

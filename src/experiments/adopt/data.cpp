@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/text.hpp"
 #include "experiments/adopt/stages.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 #include "experiments/campaigns/runs.hpp"
@@ -20,8 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string num(double v) { return digits(v, 10); }
 
 const Variant& variant_named(const std::string& name) {
   for (const Variant& v : variants())
@@ -72,8 +71,8 @@ std::string datagen_yaml(const Context& ctx, double trot_max) {
     << "instances: " << (ctx.options.quick ? 24 : 100) << "\n"
     << "duration: " << (ctx.options.quick ? 5.0 : 10.0) << "\n"
     << "sample_rate: 100.0\n"
-    << "payload: {mass: [" << num(lo) << ", " << num(hi) << "], com_offset_xy: [" << num(-0.05 * kl) << ", "
-    << num(0.05 * kl) << "], com_offset_z: 0.0}\n"
+    << "payload: {mass: [" << format_general(lo, 10) << ", " << format_general(hi, 10) << "], com_offset_xy: [" << format_general(-0.05 * kl, 10) << ", "
+    << format_general(0.05 * kl, 10) << "], com_offset_z: 0.0}\n"
     << "identification: {method: opi, max_time: 3.0}\n"
     << "controller: {name: " << controller_name(ControllerId::cmpc) << ", mass_model: estimate, defaults: tuned}\n"
     << "gait: {type: trot, period: 0.4, duty: 0.5}\n"
@@ -81,13 +80,13 @@ std::string datagen_yaml(const Context& ctx, double trot_max) {
     << "  yaw: [-3.141592653589793, 3.141592653589793]\n"
     << "  speed: [0.0, 0.3]\n"
     << "  speed_interval: [2.0, 4.0]\n"
-    << "  height: [" << num(h - 0.02 * kl) << ", " << num(h + 0.02 * kl) << "]\n"
+    << "  height: [" << format_general(h - 0.02 * kl, 10) << ", " << format_general(h + 0.02 * kl, 10) << "]\n"
     << "  pitch: [-0.10, 0.0]\n"
     << "  pushes: 2\n"
-    << "  push_force: [" << num(40.0 * km) << ", " << num(120.0 * km) << "]\n"
+    << "  push_force: [" << format_general(40.0 * km, 10) << ", " << format_general(120.0 * km, 10) << "]\n"
     << "  push_duration: [0.1, 0.2]\n"
     << "  push_margin: 1.0\n"
-    << "  force_dither: {amplitude: " << num(40.0 * km) << ", bandwidth: 10.0}\n"
+    << "  force_dither: {amplitude: " << format_general(40.0 * km, 10) << ", bandwidth: 10.0}\n"
     << "replacement: {max_attempts: 10}\n"
     << "fall: {height_fraction: 0.5, tilt: 0.8}\n";
   return y.str();
@@ -117,8 +116,8 @@ std::string train_yaml(const Context& ctx, const Candidate& cand) {
     << "lbfgs: {iterations: 40, round: 20, history: 50}\n"
     << "data:\n  windows: [3]\n  stride: 3\n  input: commanded\n  hold: mean\n  exclude_pushes: true\n"
     << "  split: {validation: 0.1, test: 0.1, seed: 1}\n"
-    << "physics: {gyroscopic: false, com_offset: true, payload_model: composite, payload_box: [" << num(b.x()) << ", "
-    << num(b.y()) << ", " << num(b.z()) << "]}\n"
+    << "physics: {gyroscopic: false, com_offset: true, payload_model: composite, payload_box: [" << format_general(b.x(), 10) << ", "
+    << format_general(b.y(), 10) << ", " << format_general(b.z(), 10) << "]}\n"
     << "baseline: false\nseed: 1\nthreads: 1\nlog_every: 50\n";
   return y.str();
 }
@@ -154,7 +153,7 @@ void stage_bound(Context& ctx) {
   const double cap = standing_cap(ctx);
   const std::vector<double> payloads = bound_payloads(ctx.robot.mass_total, cap);
   ctx.stage(3, "OPI + cMPC trotting 0.3 m/s with " + std::to_string(payloads.size()) + " payloads up to " +
-                   digits(cap, 4) + " kg");
+                   format_general(cap, 4) + " kg");
   const Variant& v = variant_named(variant_name(VariantId::opi_cmpc));
   TrotCase c;
   c.name = "bound";
@@ -165,7 +164,7 @@ void stage_bound(Context& ctx) {
     run.robot = ctx.mjcf;
     run.trot_s = ctx.trot_s(8.0);
     run.payload_override_kg = p;
-    jobs.push_back(sim_job("m" + num(p), scenario_yaml(v, c, run)));
+    jobs.push_back(sim_job("m" + format_general(p, 10), scenario_yaml(v, c, run)));
   }
   run_batch(ctx, ctx.out / "bound", jobs, "bound");
   // A payload is carried when the trot does not fall and its motors are at their effort limit in
@@ -195,17 +194,17 @@ void stage_bound(Context& ctx) {
     throw std::runtime_error("adopt: bound: with no payload the robot falls or its motors saturate (over 5 % of stance "
                              "samples) trotting under OPI + cMPC; nothing to tune (" + result.string() + ")");
   if (trot_max <= 0.0)
-    ctx.say("bound: the robot trots with no payload but falls with " + digits(payloads[1], 4) +
+    ctx.say("bound: the robot trots with no payload but falls with " + format_general(payloads[1], 4) +
             " kg: it cannot carry a payload under its motor limits; its cases run without one");
   else
-    ctx.say("bound: trots with up to " + digits(trot_max, 4) + " kg");
+    ctx.say("bound: trots with up to " + format_general(trot_max, 4) + " kg");
 }
 
 void stage_data(Context& ctx) {
   const fs::path dir = ctx.out / "data", labels = dir / "labels.json";
   if (fs::exists(labels)) return;
   const double trot_max = ctx.case_scale().payload_trot_max_kg;
-  ctx.stage(4, "datagen (robot-scaled recipe, payloads to " + digits(0.8 * trot_max, 4) + " kg)");
+  ctx.stage(4, "datagen (robot-scaled recipe, payloads to " + format_general(0.8 * trot_max, 4) + " kg)");
   ensure_dir(dir);
   write_file_atomic(dir / "datagen.yaml", datagen_yaml(ctx, trot_max));
   run_child("datagen",
@@ -216,15 +215,15 @@ void stage_data(Context& ctx) {
   if (check["refused"].get<bool>()) {
     write_json_file(dir / "labels-refused.json", check);
     throw std::runtime_error("adopt: data: the dataset's payload labels are biased: mean error " +
-                             digits(check["mean_error_kg"].get<double>(), 3) + " kg over " +
+                             format_general(check["mean_error_kg"].get<double>(), 3) + " kg over " +
                              std::to_string(check["instances"].get<int>()) + " instances (bound " +
-                             digits(check["mean_error_bound_kg"].get<double>(), 3) + " kg), max |error| " +
-                             digits(check["max_abs_error_kg"].get<double>(), 3) + " kg; refused (" +
+                             format_general(check["mean_error_bound_kg"].get<double>(), 3) + " kg), max |error| " +
+                             format_general(check["max_abs_error_kg"].get<double>(), 3) + " kg; refused (" +
                              (dir / "labels-refused.json").string() + ")");
   }
   write_json_file(labels, check);
-  ctx.say("data: labels mean error " + digits(check["mean_error_kg"].get<double>(), 3) + " kg, max |error| " +
-          digits(check["max_abs_error_kg"].get<double>(), 3) + " kg");
+  ctx.say("data: labels mean error " + format_general(check["mean_error_kg"].get<double>(), 3) + " kg, max |error| " +
+          format_general(check["max_abs_error_kg"].get<double>(), 3) + " kg");
 }
 
 namespace {
@@ -325,7 +324,7 @@ void stage_train(Context& ctx) {
   write_json_file(result, j);
   std::string said;
   for (std::size_t k = 0; k < costs.size(); ++k)
-    said += std::string(k ? ", " : "") + kCandidates[k].name + " " + digits(costs[k], 4);
+    said += std::string(k ? ", " : "") + kCandidates[k].name + " " + format_general(costs[k], 4);
   ctx.say("train: tuning cost " + said + "; installed " + std::string(kCandidates[best].name) + " as " +
           installed.string());
   train_seeds(ctx);

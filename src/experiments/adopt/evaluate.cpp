@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "experiments/adopt/stages.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 #include "experiments/campaigns/runs.hpp"
@@ -138,8 +139,8 @@ void stage_tune(Context& ctx) {
     // the budget's evaluations the gain search had (opi-pinnpc: the rest went to the PINN's choice)
     j["search_budget"] = budget_of(*mine[i]);
     write_json_file(ctx.out / "tune" / (mine[i]->name + ".json"), j);
-    ctx.say("tune: " + mine[i]->name + ": cost " + digits(searches[i].default_cost(), 4) + " -> " +
-            digits(searches[i].best_cost(), 4));
+    ctx.say("tune: " + mine[i]->name + ": cost " + format_general(searches[i].default_cost(), 4) + " -> " +
+            format_general(searches[i].best_cost(), 4));
   }
   if (!all_present(ctx, "tune")) {
     ctx.say("tune: this shard's controllers are done; the others' come from the other shards (docs/adopt.md)");

@@ -39,8 +39,6 @@ struct Context {
   double trot_s(double full_s) const { return options.quick ? 6.0 : full_s; }
 };
 
-// v to `n` significant digits (progress lines and messages; files get every digit).
-std::string digits(double v, int n);
 // FILE.bak, or FILE.bak.1, .bak.2, … when that exists: the name an older file is kept under.
 std::filesystem::path backup_path(const std::filesystem::path& file);
 nlohmann::json read_json_file(const std::filesystem::path& p);

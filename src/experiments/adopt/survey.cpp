@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "experiments/adopt/stages.hpp"
 #include "experiments/adopt/robot_survey.hpp"
 #include "sim/robot_map.hpp"
@@ -26,11 +27,11 @@ void stage_survey(Context& ctx) {
   if (bound > 0.0) ctx.update_map([&](sim::RobotMap& m) { m.payload_mass_max = bound; });
   write_json_file(result, j);
   if (s.keyframe_corrected)
-    ctx.say("survey: the keyframe put the feet " + digits(s.keyframe_foot_clearance_m * 1e3, 3) +
-            " mm off the floor; the robot stands with them on it, base height " + digits(s.stand_height_m, 4) + " m");
-  ctx.say("survey: stands with up to " + digits(stand_max, 4) + " kg (" + s.max_standing_payload_limit +
-          "); foot penetration " + digits(s.penetration_at_bound_m * 1e3, 3) + " mm at the bound; least torque headroom " +
-          digits(s.min_headroom, 3) + " (" + s.min_headroom_joint + ")");
+    ctx.say("survey: the keyframe put the feet " + format_general(s.keyframe_foot_clearance_m * 1e3, 3) +
+            " mm off the floor; the robot stands with them on it, base height " + format_general(s.stand_height_m, 4) + " m");
+  ctx.say("survey: stands with up to " + format_general(stand_max, 4) + " kg (" + s.max_standing_payload_limit +
+          "); foot penetration " + format_general(s.penetration_at_bound_m * 1e3, 3) + " mm at the bound; least torque headroom " +
+          format_general(s.min_headroom, 3) + " (" + s.min_headroom_joint + ")");
 }
 
 void stage_calibrate(Context& ctx) {
@@ -47,10 +48,10 @@ void stage_calibrate(Context& ctx) {
   ctx.update_map([&](sim::RobotMap& m) { m.estimator = r.calibration; });
   write_json_file(result, r.to_json());
   ctx.say("calibrate: " + std::string(r.closed_loop_choice_name()) + " taken by the closed-loop check; held-out estimator "
-          "position RMSE " + digits(r.holdout_before.position_rmse_m * 1e3, 3) +
-          " -> " + digits(r.holdout_after.position_rmse_m * 1e3, 3) + " mm, velocity " +
-          digits(r.holdout_before.velocity_rmse_mps * 1e3, 3) + " -> " +
-          digits(r.holdout_after.velocity_rmse_mps * 1e3, 3) + " mm/s");
+          "position RMSE " + format_general(r.holdout_before.position_rmse_m * 1e3, 3) +
+          " -> " + format_general(r.holdout_after.position_rmse_m * 1e3, 3) + " mm, velocity " +
+          format_general(r.holdout_before.velocity_rmse_mps * 1e3, 3) + " -> " +
+          format_general(r.holdout_after.velocity_rmse_mps * 1e3, 3) + " mm/s");
 }
 
 }  // namespace pinnpc::experiments::adoption

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 
 namespace pinnpc::experiments {
@@ -282,10 +282,7 @@ Campaign parse_campaign(const ConfigNode& root, const std::string& text) {
 
 Campaign load_campaign(const std::string& file) {
   const ConfigNode root = ConfigNode::load_file(file);
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_campaign(root, text.str());
+  return parse_campaign(root, read_text(file));
 }
 
 std::string controller_run_yaml(const CampaignController& k, const std::string& model) {

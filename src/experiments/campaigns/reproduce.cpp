@@ -1,15 +1,14 @@
 #include "experiments/campaigns/reproduce.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <optional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "common/interrupt.hpp"
+#include "common/text.hpp"
 #include "experiments/campaigns/campaign.hpp"
 #include "experiments/campaigns/runs.hpp"
 #include "experiments/campaigns/statistics.hpp"
@@ -23,13 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // DIR/campaign.yaml (the campaign file's text) and DIR/campaign.json (its name, the models of
 // the seeds: seed 1's is `model`).

@@ -4,9 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -18,6 +16,7 @@
 #include "common/file_util.hpp"
 #include "common/interrupt.hpp"
 #include "common/progress.hpp"
+#include "common/text.hpp"
 #include "experiments/campaigns/process.hpp"
 
 namespace pinnpc::experiments {
@@ -25,19 +24,6 @@ namespace pinnpc::experiments {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 fs::path hidden_sibling(const fs::path& run, const std::string& suffix) {
   std::string name(1, '.');
@@ -142,7 +128,7 @@ std::vector<std::string> job_command(const std::string& pinnpc, const CampaignJo
   const std::string scenario = (dir / "scenario.yaml").string();
   if (job.kind == JobKind::identify) return {pinnpc, "identify", "--scenario", scenario, "--out", dir.string()};
   std::vector<std::string> cmd = {pinnpc, "sim", "--scenario", scenario, "--out", dir.string(), "--log-rate",
-                                  number(log_rate_hz)};
+                                  format_general(log_rate_hz, 6)};
   if (job.video) {
     cmd.push_back("--video");
     cmd.push_back((dir / "video.mp4").string());
