@@ -153,44 +153,45 @@ void Group::write_int_matrix(const std::string& name, const std::int64_t* data, 
   write_dataset(*this, id_, name, 2, dims, H5T_STD_I64LE, H5T_NATIVE_INT64, data);
 }
 
-std::vector<std::int64_t> Group::read_int_matrix(const std::string& name, std::size_t& rows,
-                                                 std::size_t& cols) const {
-  if (!has(name)) fail(name, "expected a dataset, got nothing");
-  Handle ds{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "expected a dataset");
+namespace {
+
+// Dataset `name` of `g` (group id `gid`) read as `mem_type` into T values, row-major; `rows`,
+// `cols` receive its shape (cols = 1 for rank 1). Fails with `type_error` unless
+// accepts(its type class).
+template <typename T, typename AcceptsClass>
+std::vector<T> read_dataset(const Group& g, hid_t gid, const std::string& name, hid_t mem_type, AcceptsClass accepts,
+                            const char* type_error, std::size_t& rows, std::size_t& cols) {
+  if (!g.has(name)) g.fail(name, "expected a dataset, got nothing");
+  Handle ds{H5Dopen2(gid, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) g.fail(name, "expected a dataset");
   Handle type{H5Dget_type(ds.id), H5Tclose};
-  if (H5Tget_class(type.id) != H5T_INTEGER) fail(name, "expected an integer dataset");
+  if (!accepts(H5Tget_class(type.id))) g.fail(name, type_error);
   Handle space{H5Dget_space(ds.id), H5Sclose};
   const int rank = H5Sget_simple_extent_ndims(space.id);
-  if (rank < 1 || rank > 2) fail(name, "expected a 1- or 2-dimensional dataset, got rank " + std::to_string(rank));
+  if (rank < 1 || rank > 2) g.fail(name, "expected a 1- or 2-dimensional dataset, got rank " + std::to_string(rank));
   hsize_t dims[2] = {0, 1};
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   rows = dims[0];
   cols = rank == 2 ? dims[1] : 1;
-  std::vector<std::int64_t> out(rows * cols);
-  if (!out.empty() && H5Dread(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    fail(name, "cannot read dataset");
+  std::vector<T> out(rows * cols);
+  if (!out.empty() && H5Dread(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    g.fail(name, "cannot read dataset");
   return out;
 }
 
+}  // namespace
+
+std::vector<std::int64_t> Group::read_int_matrix(const std::string& name, std::size_t& rows,
+                                                 std::size_t& cols) const {
+  return read_dataset<std::int64_t>(
+      *this, id_, name, H5T_NATIVE_INT64, [](H5T_class_t c) { return c == H5T_INTEGER; }, "expected an integer dataset",
+      rows, cols);
+}
+
 std::vector<double> Group::read_matrix(const std::string& name, std::size_t& rows, std::size_t& cols) const {
-  if (!has(name)) fail(name, "expected a dataset, got nothing");
-  Handle ds{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(name, "expected a dataset");
-  Handle type{H5Dget_type(ds.id), H5Tclose};
-  if (H5Tget_class(type.id) != H5T_FLOAT && H5Tget_class(type.id) != H5T_INTEGER)
-    fail(name, "expected a numeric dataset");
-  Handle space{H5Dget_space(ds.id), H5Sclose};
-  const int rank = H5Sget_simple_extent_ndims(space.id);
-  if (rank < 1 || rank > 2) fail(name, "expected a 1- or 2-dimensional dataset, got rank " + std::to_string(rank));
-  hsize_t dims[2] = {0, 1};
-  H5Sget_simple_extent_dims(space.id, dims, nullptr);
-  rows = dims[0];
-  cols = rank == 2 ? dims[1] : 1;
-  std::vector<double> out(rows * cols);
-  if (!out.empty() && H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    fail(name, "cannot read dataset");
-  return out;
+  return read_dataset<double>(
+      *this, id_, name, H5T_NATIVE_DOUBLE, [](H5T_class_t c) { return c == H5T_FLOAT || c == H5T_INTEGER; },
+      "expected a numeric dataset", rows, cols);
 }
 
 std::vector<double> Group::read_vector(const std::string& name) const {
