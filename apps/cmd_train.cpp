@@ -1,11 +1,8 @@
 // pinnpc train | eval-model — the PINN: training on a dataset and its prediction errors
 // against the data-only network and the SRB model (docs/pinn.md, docs/model.md).
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "apps/commands.hpp"
@@ -13,7 +10,7 @@
 #include "common/file_util.hpp"
 #include "dynamics/srb_params.hpp"
 #include "pinn/dataset.hpp"
-#include "pinn/evaluation.hpp"
+#include "pinn/eval_run.hpp"
 #include "pinn/pinn_model.hpp"
 #include "pinn/train_run.hpp"
 #include "sim/simulator.hpp"
@@ -33,10 +30,6 @@ dynamics::SrbParams robot_srb(const std::string& dataset) {
                      "expected the robot model '" + robot + "' to exist (run from the repository root)");
   const sim::Simulator s(robot);
   return dynamics::srb_params_from_robot(s.description());
-}
-
-nlohmann::json errors_json(const pinn::StateErrors& e) {
-  return {{"position_m", e.position_m}, {"orientation_rad", e.orientation_rad}, {"velocity_mps", e.velocity_mps}};
 }
 
 void add_train(CLI::App& app) {
@@ -109,125 +102,34 @@ void add_eval(CLI::App& app) {
   sub->add_option("--stride", *stride, "samples between successive starts (default 1)");
   set_command(sub, [=] {
     const pinn::PinnModel pinn = pinn::PinnModel::load(*model);
-    const std::string base = baseline->empty() ? pinn::data_only_path(*model) : *baseline;
+    pinn::ModelEvalOptions o;
+    o.model = *model;
+    o.baseline = baseline->empty() ? pinn::data_only_path(*model) : *baseline;
+    o.data = *data;
+    o.out = *out;
+    o.instances = *part;
+    o.step = *step;
+    o.rollout_steps = *steps;
+    o.stride = *stride;
     OutputCheck()
-        .input("--model", *model)
-        .input("--baseline", base)
-        .input("--data", *data)
-        .dir("--out", *out, {"metrics.json", "summary.csv", "rollout_steps.csv"})
+        .input("--model", o.model)
+        .input("--baseline", o.baseline)
+        .input("--data", o.data)
+        .dir("--out", o.out, {"metrics.json", "summary.csv", "rollout_steps.csv"})
         .check();
-    if (!fs::exists(base))
-      throw InputError(*model, "", "expected the data-only baseline '" + base +
-                                       "' beside it (train with baseline: true) or --baseline FILE");
-    const pinn::PinnModel data_only = pinn::PinnModel::load(base);
-    pinn::PairSettings pairs;
-    pinn::SplitSettings split;
-    pinn::read_data_settings(pinn.file().training.config_yaml, *model + ": training/config_yaml", pairs, split);
-
-    const pinn::DatasetReader reader(*data);
-    const pinn::DatasetSplit parts = pinn::split_instances(reader.summaries(), split);
-    std::vector<std::int64_t> instances;
-    if (*part == "test") {
-      instances = parts.test;
-    } else if (*part == "validation") {
-      instances = parts.validation;
-    } else if (*part == "train") {
-      instances = parts.train;
-    } else if (*part == "all") {
-      for (const auto& s : reader.summaries()) instances.push_back(s.index);
-    } else {
-      throw InputError("--instances", "", "expected test, validation, train or all, got '" + *part + "'");
-    }
-    if (instances.empty()) throw InputError(*data, "", "expected " + *part + " instances in the model's split, got none");
-
-    pinn::EvalSettings es;
-    const double k = *step * reader.header().sample_rate_hz;
-    if (!(k >= 0.5) || std::abs(k - std::round(k)) > 1e-9)
-      throw InputError("--step", "", "expected a multiple of the sample period " +
-                                         format_value(1.0 / reader.header().sample_rate_hz) + " s, got " +
-                                         format_value(*step));
-    // The model predicts windows up to its t_max only (its physics was trained there).
-    if (*step > pinn.t_max() + 1e-12)
-      throw InputError("--step", "", "expected a step of at most the model's t_max " + format_value(pinn.t_max()) +
-                                         " s (" + *model + "), got " + format_value(*step));
-    es.step_samples = static_cast<int>(std::lround(k));
-    es.rollout_steps = *steps;
-    es.stride = *stride;
-    es.input = pairs.input;
-    es.hold = pairs.hold;
-    es.exclude_pushes = pairs.exclude_pushes;
-    const pinn::EvalResult r = pinn::evaluate_predictors(reader, instances, pinn, data_only, pinn.file().srb, es, pinn.file().payload);
-
-    nlohmann::json one, roll, force;
-    for (int i = 0; i < pinn::kNumPredictors; ++i) {
-      one[pinn::kPredictorNames[i]] = errors_json(r.one_step[i]);
-      roll[pinn::kPredictorNames[i]] = errors_json(r.rollout[i]);
-      force[pinn::kPredictorNames[i]] = {{"v_rows", r.force_response[i].v_rows},
-                                         {"w_rows", r.force_response[i].w_rows}};
-    }
-    const std::string rollout_key = "rollout" + std::to_string(*steps);
-    nlohmann::json j = {{"one_step", one},
-                        {rollout_key, roll},
-                        {"force_response", force},
-                        {"force_response_reference", "srb_true"},
-                        {"form", pinn::model_form_name(pinn.file().form)},
-                        {"contact_inputs", pinn.file().contact_inputs},
-                        {"force_inputs", pinn.file().force_inputs},
-                        {"T_s", r.T_s},
-                        {"rollout_steps", *steps},
-                        {"one_step_predictions", r.one_step_count},
-                        {"rollouts", r.rollout_count},
-                        {"instances", instances},
-                        {"model", *model},
-                        {"baseline", base},
-                        {"srb_payload_model", dynamics::to_string(pinn.file().payload.model)},
-                        {"dataset", *data}};
-    // A figure that is not finite (a predictor whose output overflowed, e.g. a model with
-    // finite but huge weights) is an empty CSV field, as it is null in metrics.json.
-    bool non_finite = false;
-    const auto num = [&non_finite](double v) {
-      if (!std::isfinite(v)) {
-        non_finite = true;
-        return std::string();
-      }
-      std::ostringstream s;
-      s.precision(10);
-      s << v;
-      return s.str();
-    };
-    std::ostringstream summary, by_step;
-    by_step.precision(10);
-    summary << "metric,predictor,position_m,orientation_rad,velocity_mps,force_v_rows,force_w_rows\n";
-    by_step << "step,time_s,predictor,position_m,orientation_rad,velocity_mps\n";
-    for (int i = 0; i < pinn::kNumPredictors; ++i) {
-      const auto& a = r.one_step[i];
-      const auto& b = r.rollout[i];
-      const auto& f = r.force_response[i];
-      summary << "one_step," << pinn::kPredictorNames[i] << ',' << num(a.position_m) << ',' << num(a.orientation_rad)
-              << ',' << num(a.velocity_mps) << ',' << num(f.v_rows) << ',' << num(f.w_rows) << '\n';
-      summary << rollout_key << ',' << pinn::kPredictorNames[i] << ',' << num(b.position_m) << ','
-              << num(b.orientation_rad) << ',' << num(b.velocity_mps) << ",,\n";
-      for (std::size_t s = 0; s < r.rollout_by_step[i].size(); ++s) {
-        const auto& e = r.rollout_by_step[i][s];
-        by_step << s + 1 << ',' << (s + 1) * r.T_s << ',' << pinn::kPredictorNames[i] << ',' << num(e.position_m)
-                << ',' << num(e.orientation_rad) << ',' << num(e.velocity_mps) << '\n';
-      }
-    }
-    write_files_atomic({{fs::path(*out) / "summary.csv", summary.str()},
-                        {fs::path(*out) / "rollout_steps.csv", by_step.str()},
-                        {fs::path(*out) / "metrics.json", j.dump(2) + "\n"}});
-
+    const pinn::ModelEvalReport rep = pinn::evaluate_model(pinn, o);
+    const pinn::EvalResult& r = rep.result;
     std::printf("eval-model: %zu %s instances, %lld one-step predictions, %lld rollouts of %d × %.3f s\n",
-                instances.size(), part->c_str(), static_cast<long long>(r.one_step_count),
+                rep.instances.size(), part->c_str(), static_cast<long long>(r.one_step_count),
                 static_cast<long long>(r.rollout_count), *steps, r.T_s);
     std::printf("  %-16s %12s %12s %12s | %12s %12s %12s | %9s %9s\n", "RMSE", "1-step p m", "Θ rad", "v m/s",
-                (rollout_key + " p").c_str(), "Θ", "v", "B err v", "B err ω");
+                (rep.rollout_key + " p").c_str(), "Θ", "v", "B err v", "B err ω");
     for (int i = 0; i < pinn::kNumPredictors; ++i)
       std::printf("  %-16s %12.3e %12.3e %12.3e | %12.3e %12.3e %12.3e | %9.3f %9.3f\n", pinn::kPredictorNames[i],
                   r.one_step[i].position_m, r.one_step[i].orientation_rad, r.one_step[i].velocity_mps,
                   r.rollout[i].position_m, r.rollout[i].orientation_rad, r.rollout[i].velocity_mps,
                   r.force_response[i].v_rows, r.force_response[i].w_rows);
-    if (non_finite)
+    if (rep.non_finite)
       std::printf("eval-model: some errors are not finite (a prediction overflowed): null in metrics.json, "
                   "empty in the CSVs\n");
     std::printf("eval-model: wrote %s/metrics.json, summary.csv, rollout_steps.csv (figure: python3 "

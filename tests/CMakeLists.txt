@@ -24,6 +24,6 @@ foreach(d ${test_dirs})
   endif()
 endforeach()
 
-# No function in src/ longer than 120 lines (scripts/long_functions.py; README "Function length").
-add_test(NAME long_functions COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/long_functions.py --max 120
-         ${CMAKE_SOURCE_DIR}/src)
+# No function in src/ or apps/ longer than 80 lines (scripts/long_functions.py; README "Function length").
+add_test(NAME long_functions COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/long_functions.py --max 80
+         ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/apps)

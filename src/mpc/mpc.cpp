@@ -76,7 +76,7 @@ Mpc::Mpc(const MpcSettings& settings, std::shared_ptr<const Predictor> predictor
   build_pattern();
 }
 
-void Mpc::build_pattern() {
+void Mpc::build_cost() {
   const int N = N_;
   const MpcSettings& s = settings_;
 
@@ -94,6 +94,11 @@ void Mpc::build_pattern() {
   P_.resize(n_, n_);
   P_.setFromTriplets(pt.begin(), pt.end());
   P_.makeCompressed();
+}
+
+void Mpc::build_constraints() {
+  const int N = N_;
+  const MpcSettings& s = settings_;
 
   // A: explicit entries for every structural non-zero (values are written per solve).
   for (int r = 0; r < 12; ++r)
@@ -138,7 +143,10 @@ void Mpc::build_pattern() {
   A_.resize(m_, n_);
   A_.setFromTriplets(at.begin(), at.end());
   A_.makeCompressed();
+}
 
+void Mpc::index_values() {
+  const int N = N_;
   a_value_.clear();
   b_value_.clear();
   for (int k = 0; k < N; ++k) {
@@ -153,6 +161,14 @@ void Mpc::build_pattern() {
       for (int j = 0; j < 3; ++j)
         for (int a = 0; a < 3; ++a)
           effort_value_.push_back(value_index(A_, effort_row(k, leg) + j, u_index(k) + 3 * leg + a));
+}
+
+void Mpc::build_pattern() {
+  const int N = N_;
+  const MpcSettings& s = settings_;
+  build_cost();
+  build_constraints();
+  index_values();
 
   // Set up with the predictor's model of neutral data (all feet in stance under the base) so
   // that the first equilibration sees representative magnitudes; solve() rewrites everything.

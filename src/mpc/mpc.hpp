@@ -139,7 +139,12 @@ class Mpc {
   const VecX& upper() const { return u_; }
 
  private:
+  // The QP's sparsity pattern and first values, then the solver's setup: build_cost (P),
+  // build_constraints (A's structural entries), index_values (where the per-solve values go).
   void build_pattern();
+  void build_cost();
+  void build_constraints();
+  void index_values();
   void fill_bounds_and_cost(const State& x0, const Input& u_prev) noexcept;
   void write_model_values() noexcept;  // −A_k, −B_k·kForceUnit of models_ into A_
   void add_accel_disturbance(double dt) noexcept;  // data_.accel_disturbance (+ accel_residual[k]) into every c_k

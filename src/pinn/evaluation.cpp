@@ -188,6 +188,121 @@ void EvalSettings::validate() const {
   if (stride < 1) throw InputError("", "stride", "expected an integer >= 1, got " + std::to_string(stride));
 }
 
+namespace {
+
+// The five predictors of evaluate_predictors (kPredictorNames' order) over one step of T.
+class Predictors {
+ public:
+  Predictors(const PinnModel& pinn, const PinnModel& data_only, const dynamics::SrbParams& srb,
+             const dynamics::PayloadPhysics& payload, double T)
+      : pinn_(pinn), data_only_(data_only), srb_(srb), payload_(payload), T_(T), ws_pinn_(pinn), ws_data_(data_only) {}
+
+  // The instance's payload CoMs: identified (r̂_p) and true.
+  void set_payload_coms(const Vec3& r_p_est, const Vec3& r_p_true) {
+    r_p_est_ = r_p_est;
+    r_p_true_ = r_p_true;
+  }
+
+  // x⁺ of predictor i from x over one step (B != nullptr: and ∂x⁺/∂u).
+  State step(int i, const State& x, const Input& u, const FootVecs& r_c, const dynamics::Payload& w_est,
+             const dynamics::Payload& w_true, const StepContext& ctx, Mat12* B) {
+    PinnJacobians J;
+    switch (i) {
+      case 0:
+        if (!B) return pinn_.predict(ws_pinn_, x, u, r_c, T_, w_est, ctx);
+        {
+          const State xn = pinn_.predict_jacobians(ws_pinn_, x, u, r_c, T_, w_est, J, ctx);
+          *B = J.B;
+          return xn;
+        }
+      case 1:
+        if (!B) return data_only_.predict(ws_data_, x, u, r_c, T_, w_est, ctx);
+        {
+          const State xn = data_only_.predict_jacobians(ws_data_, x, u, r_c, T_, w_est, J, ctx);
+          *B = J.B;
+          return xn;
+        }
+      case 2: return srb_step(srb_, {}, dynamics::Payload::Zero(), Vec3::Zero(), x, u, r_c, T_, B);
+      case 3: return srb_step(srb_, payload_, w_est, r_p_est_, x, u, r_c, T_, B);
+      default: return srb_step(srb_, payload_, w_true, r_p_true_, x, u, r_c, T_, B);
+    }
+  }
+
+ private:
+  const PinnModel& pinn_;
+  const PinnModel& data_only_;
+  const dynamics::SrbParams& srb_;
+  const dynamics::PayloadPhysics& payload_;
+  const double T_;
+  PinnWorkspace ws_pinn_, ws_data_;
+  Vec3 r_p_est_ = Vec3::Zero(), r_p_true_ = Vec3::Zero();
+};
+
+// The squared errors of every predictor: one step, the rollout (and per rollout step), B.
+struct ErrorSums {
+  std::array<SqSums, kNumPredictors> one, roll;
+  std::array<std::vector<SqSums>, kNumPredictors> by_step;
+  std::array<ForceResponseAccumulator, kNumPredictors> force;
+
+  explicit ErrorSums(int rollout_steps) {
+    for (auto& v : by_step) v.assign(rollout_steps, SqSums{});
+  }
+
+  EvalResult result(double T, int R) const {
+    EvalResult res;
+    res.T_s = T;
+    res.one_step_count = one[0].n;
+    res.rollout_count = roll[0].n / R;
+    for (int i = 0; i < kNumPredictors; ++i) {
+      res.one_step[i] = one[i].rmse();
+      res.rollout[i] = roll[i].rmse();
+      for (int j = 0; j < R; ++j) res.rollout_by_step[i].push_back(by_step[i][j].rmse());
+      res.force_response[i] = force[i].result();
+    }
+    return res;
+  }
+};
+
+// Adds the one-step, force-response and rollout errors of every start of instance r (every
+// st.stride samples, windows clear of pushes unless asked otherwise).
+void add_instance(const InstanceRecord& r, const EvalSettings& st, Predictors& predictors, ErrorSums& sums) {
+  const int k = st.step_samples, R = st.rollout_steps;
+  const std::size_t n = r.samples();
+  predictors.set_payload_coms(r.offset_est_m, r.payload_com_offset_m);
+  const auto context = [&](std::size_t q) {
+    StepContext c;
+    for (int leg = 0; leg < kNumLegs; ++leg) c.stance[leg] = r.stance[kNumLegs * q + leg] != 0;
+    c.r_p_B = r.offset_est_m;
+    return c;
+  };
+  for (std::size_t s = 0; s + k < n; s += st.stride) {
+    if (st.exclude_pushes && overlaps_push(r, s, s + k)) continue;
+    const State x0 = row<12>(r.x, s), x1 = row<12>(r.x, s + k);
+    const Input u = held_force(r, st, s);
+    const FootVecs r_c = row<12>(r.r_c, s);
+    const dynamics::Payload w_est = row<4>(r.w_est, s), w_true = row<4>(r.w_true, s);
+    const StepContext c0 = context(s);
+    std::array<Mat12, kNumPredictors> B;
+    for (int i = 0; i < kNumPredictors; ++i) sums.one[i].add(predictors.step(i, x0, u, r_c, w_est, w_true, c0, &B[i]), x1);
+    for (int i = 0; i < kNumPredictors; ++i) sums.force[i].add(B[i], B[kNumPredictors - 1], c0.stance);
+
+    const std::size_t end = s + static_cast<std::size_t>(k) * R;
+    if (end >= n || (st.exclude_pushes && overlaps_push(r, s, end))) continue;
+    for (int i = 0; i < kNumPredictors; ++i) {
+      State x = x0;
+      for (int j = 0; j < R; ++j) {
+        const std::size_t q = s + static_cast<std::size_t>(j) * k;
+        x = predictors.step(i, x, held_force(r, st, q), row<12>(r.r_c, q), w_est, w_true, context(q), nullptr);
+        const State truth = row<12>(r.x, q + k);
+        sums.roll[i].add(x, truth);
+        sums.by_step[i][j].add(x, truth);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<std::int64_t>& instances,
                                const PinnModel& pinn, const PinnModel& data_only, const dynamics::SrbParams& srb,
                                const EvalSettings& st, const dynamics::PayloadPhysics& payload) {
@@ -195,91 +310,12 @@ EvalResult evaluate_predictors(const DatasetReader& reader, const std::vector<st
   payload.validate(reader.path() + ": payload");
   srb.validate(reader.path() + ": srb");
   const double T = st.step_samples / reader.header().sample_rate_hz;
-  const int k = st.step_samples, R = st.rollout_steps;
-  PinnWorkspace ws_pinn(pinn), ws_data(data_only);
-
-  std::array<SqSums, kNumPredictors> one, roll;
-  std::array<std::vector<SqSums>, kNumPredictors> by_step;
-  for (auto& v : by_step) v.assign(R, SqSums{});
-  std::array<ForceResponseAccumulator, kNumPredictors> force;
-
-  // The instance's payloads: identified (ω̂ of the sample, r̂_p) and true.
-  Vec3 r_p_est = Vec3::Zero(), r_p_true = Vec3::Zero();
-  // x⁺ of predictor i from x over one step (B != nullptr: and ∂x⁺/∂u).
-  auto step = [&](int i, const State& x, const Input& u, const FootVecs& r_c, const dynamics::Payload& w_est,
-                  const dynamics::Payload& w_true, const StepContext& ctx, Mat12* B) -> State {
-    PinnJacobians J;
-    switch (i) {
-      case 0:
-        if (!B) return pinn.predict(ws_pinn, x, u, r_c, T, w_est, ctx);
-        {
-          const State xn = pinn.predict_jacobians(ws_pinn, x, u, r_c, T, w_est, J, ctx);
-          *B = J.B;
-          return xn;
-        }
-      case 1:
-        if (!B) return data_only.predict(ws_data, x, u, r_c, T, w_est, ctx);
-        {
-          const State xn = data_only.predict_jacobians(ws_data, x, u, r_c, T, w_est, J, ctx);
-          *B = J.B;
-          return xn;
-        }
-      case 2: return srb_step(srb, {}, dynamics::Payload::Zero(), Vec3::Zero(), x, u, r_c, T, B);
-      case 3: return srb_step(srb, payload, w_est, r_p_est, x, u, r_c, T, B);
-      default: return srb_step(srb, payload, w_true, r_p_true, x, u, r_c, T, B);
-    }
-  };
-
-  for (std::int64_t index : instances) {
-    const InstanceRecord r = reader.read_index(index);
-    const std::size_t n = r.samples();
-    r_p_est = r.offset_est_m;
-    r_p_true = r.payload_com_offset_m;
-    const auto context = [&](std::size_t q) {
-      StepContext c;
-      for (int leg = 0; leg < kNumLegs; ++leg) c.stance[leg] = r.stance[kNumLegs * q + leg] != 0;
-      c.r_p_B = r_p_est;
-      return c;
-    };
-    for (std::size_t s = 0; s + k < n; s += st.stride) {
-      if (st.exclude_pushes && overlaps_push(r, s, s + k)) continue;
-      const State x0 = row<12>(r.x, s), x1 = row<12>(r.x, s + k);
-      const Input u = held_force(r, st, s);
-      const FootVecs r_c = row<12>(r.r_c, s);
-      const dynamics::Payload w_est = row<4>(r.w_est, s), w_true = row<4>(r.w_true, s);
-      const StepContext c0 = context(s);
-      std::array<Mat12, kNumPredictors> B;
-      for (int i = 0; i < kNumPredictors; ++i) one[i].add(step(i, x0, u, r_c, w_est, w_true, c0, &B[i]), x1);
-      for (int i = 0; i < kNumPredictors; ++i) force[i].add(B[i], B[kNumPredictors - 1], c0.stance);
-
-      const std::size_t end = s + static_cast<std::size_t>(k) * R;
-      if (end >= n || (st.exclude_pushes && overlaps_push(r, s, end))) continue;
-      for (int i = 0; i < kNumPredictors; ++i) {
-        State x = x0;
-        for (int j = 0; j < R; ++j) {
-          const std::size_t q = s + static_cast<std::size_t>(j) * k;
-          x = step(i, x, held_force(r, st, q), row<12>(r.r_c, q), w_est, w_true, context(q), nullptr);
-          const State truth = row<12>(r.x, q + k);
-          roll[i].add(x, truth);
-          by_step[i][j].add(x, truth);
-        }
-      }
-    }
-  }
-  if (one[0].n == 0)
+  Predictors predictors(pinn, data_only, srb, payload, T);
+  ErrorSums sums(st.rollout_steps);
+  for (std::int64_t index : instances) add_instance(reader.read_index(index), st, predictors, sums);
+  if (sums.one[0].n == 0)
     throw InputError(reader.path(), "", "expected prediction windows clear of pushes in the evaluated instances, got none");
-
-  EvalResult res;
-  res.T_s = T;
-  res.one_step_count = one[0].n;
-  res.rollout_count = roll[0].n / R;
-  for (int i = 0; i < kNumPredictors; ++i) {
-    res.one_step[i] = one[i].rmse();
-    res.rollout[i] = roll[i].rmse();
-    for (int j = 0; j < R; ++j) res.rollout_by_step[i].push_back(by_step[i][j].rmse());
-    res.force_response[i] = force[i].result();
-  }
-  return res;
+  return sums.result(T, st.rollout_steps);
 }
 
 PairResidual pair_model_residual(const TrainingPairs& p, const dynamics::SrbModel& model,

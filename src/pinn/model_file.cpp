@@ -136,9 +136,11 @@ void ModelFile::validate(const std::string& source) const {
     throw InputError(source, "training/history", "expected a whole number of rows");
 }
 
-ModelFile read_model_file(const std::string& path) {
-  auto f = h5::File::open(path);
-  ModelFile m;
+namespace {
+
+// The root attributes: format and version, form and inputs, activation, the feature and output
+// names, the t and payload ranges.
+void read_root_attributes(const h5::Group& f, ModelFile& m) {
   const std::string format = f.attr_string("format");
   if (format != kModelFormatName)
     f.fail("", "expected attribute format = '" + std::string(kModelFormatName) + "', got '" + format + "'");
@@ -169,7 +171,10 @@ ModelFile read_model_file(const std::string& path) {
   if (pr.size() != 6) f.fail("", "expected attribute payload_p_range with 6 values, got " + std::to_string(pr.size()));
   std::copy(mr.begin(), mr.end(), m.payload_mass_range.begin());
   std::copy(pr.begin(), pr.end(), m.payload_p_range.begin());
+}
 
+// /network's layers (with the root's shape attributes checked against them) and /normalization.
+void read_network(const h5::Group& f, ModelFile& m) {
   const auto net = f.open_group("network");
   const std::int64_t n_layers = net.attr_int("layers");
   if (n_layers < 2 || n_layers > 64) net.fail("", "expected attribute layers in [2, 64], got " + std::to_string(n_layers));
@@ -195,8 +200,10 @@ ModelFile read_model_file(const std::string& path) {
   m.norm.output_mean = nrm.read_vector("output_mean");
   m.norm.output_std = nrm.read_vector("output_std");
   m.norm.data_scale = nrm.read_vector("data_scale");
+}
 
-  const auto srb = f.open_group("srb");
+// /srb: the SRB parameters and the payload physics (absent in a file: paper).
+void read_srb(const h5::Group& srb, ModelFile& m) {
   m.srb.mass = srb.attr_double("mass");
   const auto I = srb.attr_doubles("inertia_B");
   const auto c = srb.attr_doubles("com_B");
@@ -216,9 +223,10 @@ ModelFile read_model_file(const std::string& path) {
     for (int i = 0; i < 9; ++i) m.payload.inertia_per_kg(i / 3, i % 3) = K[i];
   }
   if (srb.has_attr("payload_offset_z")) m.payload_offset_z = srb.attr_double("payload_offset_z");
+}
 
-  const auto tr = f.open_group("training");
-  TrainingRecord& t = m.training;
+// /training: the record of the training run.
+void read_training(const h5::Group& tr, TrainingRecord& t) {
   t.config_yaml = tr.attr_string("config_yaml");
   t.data_source = tr.attr_string("data_source");
   t.physics_weight = tr.attr_double("physics_weight");
@@ -239,7 +247,17 @@ ModelFile read_model_file(const std::string& path) {
   t.history = tr.read_matrix("history", hr, hc);
   if (hr > 0 && hc != t.history_columns.size())
     tr.fail("history", "expected " + std::to_string(t.history_columns.size()) + " columns, got " + std::to_string(hc));
+}
 
+}  // namespace
+
+ModelFile read_model_file(const std::string& path) {
+  auto f = h5::File::open(path);
+  ModelFile m;
+  read_root_attributes(f, m);
+  read_network(f, m);
+  read_srb(f.open_group("srb"), m);
+  read_training(f.open_group("training"), m.training);
   m.validate(path);
   return m;
 }

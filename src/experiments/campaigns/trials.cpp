@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/text.hpp"
 #include "experiments/campaigns/runs.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 
@@ -24,25 +24,6 @@ namespace {
 constexpr const char* kNoiseYaml =
     "{joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}";
 constexpr double kLogRateHz = 10.0;  // log.csv of the runs: kept small (the summary reads metrics.json)
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string fixed(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
-std::string general(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
 
 double round_to(double v, int decimals) {
   const double s = std::pow(10.0, decimals);
@@ -99,7 +80,7 @@ json stats(std::vector<double> v) {
   return json{{"median", q(0.5)}, {"p90", q(0.9)}, {"max", v.back()}};
 }
 
-std::string csv_number(const json& j) { return j.is_number() ? general(j.get<double>()) : ""; }
+std::string csv_number(const json& j) { return j.is_number() ? format_general(j.get<double>(), 9) : ""; }
 
 }  // namespace
 
@@ -219,29 +200,29 @@ std::string trial_scenario(const TrialsConfig& c, const TrialDraw& d, const Camp
   s << "# pinnpc trials: trial " << d.index << ", controller " << k.value_yaml << " (docs/trials.md)\n";
   s << "robot: " << flow_yaml(YAML::Node(c.robot)) << '\n';
   s << "controller: " << controller_run_yaml(k, k.config.model) << '\n';
-  s << "duration: " << general(c.duration) << '\n';
+  s << "duration: " << format_general(c.duration, 9) << '\n';
   s << "seed: " << d.seed << '\n';
-  const std::string offset = "[" + fixed(d.com_x, 4) + ", " + fixed(d.com_y, 4) + ", 0]";
-  s << "payload: {mass: " << fixed(d.mass, 3) << ", com_offset: " << offset << "}\n";
+  const std::string offset = "[" + format_fixed(d.com_x, 4) + ", " + format_fixed(d.com_y, 4) + ", 0]";
+  s << "payload: {mass: " << format_fixed(d.mass, 3) << ", com_offset: " << offset << "}\n";
   // A payload change is followed only by continuous identification (docs/trials.md).
   if (d.change) s << "identification: {continuous: true}\n";
-  s << "reference: {speed: " << fixed(d.speed, 4) << ", yaw: " << fixed(d.yaw, 4) << ", height: " << fixed(d.height, 4)
-    << ", pitch: " << fixed(d.pitch, 4) << "}\n";
+  s << "reference: {speed: " << format_fixed(d.speed, 4) << ", yaw: " << format_fixed(d.yaw, 4)
+    << ", height: " << format_fixed(d.height, 4) << ", pitch: " << format_fixed(d.pitch, 4) << "}\n";
   if (c.noise) s << "noise: " << kNoiseYaml << '\n';
   s << "estimator: " << c.estimator << '\n';
   if (c.terrain.type == "rough")
-    s << "terrain: {type: rough, height: " << general(c.terrain.height)
+    s << "terrain: {type: rough, height: " << format_general(c.terrain.height, 9)
       << ", seed: " << (c.terrain_seed_given ? c.terrain.seed : d.seed) << "}\n";
   else if (c.terrain.type == "slope")
-    s << "terrain: {type: slope, angle: " << general(c.terrain.angle) << "}\n";
+    s << "terrain: {type: slope, angle: " << format_general(c.terrain.angle, 9) << "}\n";
   if (!d.pushes.empty() || d.change) {
     s << "events:\n";
     for (const TrialPush& p : d.pushes)
-      s << "  - {time: " << fixed(p.time, 3) << ", type: push, force: [" << fixed(p.fx, 2) << ", " << fixed(p.fy, 2)
-        << ", 0], duration: " << fixed(p.duration, 3) << "}\n";
+      s << "  - {time: " << format_fixed(p.time, 3) << ", type: push, force: [" << format_fixed(p.fx, 2) << ", "
+        << format_fixed(p.fy, 2) << ", 0], duration: " << format_fixed(p.duration, 3) << "}\n";
     if (d.change)
-      s << "  - {time: " << fixed(d.change_time, 3) << ", type: payload, mass: " << fixed(d.change_mass, 3)
-        << ", com_offset: " << offset << "}\n";
+      s << "  - {time: " << format_fixed(d.change_time, 3) << ", type: payload, mass: "
+        << format_fixed(d.change_mass, 3) << ", com_offset: " << offset << "}\n";
   }
   return s.str();
 }
@@ -267,19 +248,79 @@ std::vector<CampaignJob> plan_trials(const TrialsConfig& c) {
   return plan;
 }
 
-TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<CampaignJob>& plan, const fs::path& out) {
-  TrialsSummary sum;
+namespace {
+
+// One controller's tally over its trials: runs, falls, and the figures of its runs.
+struct ControllerTally {
+  int trials = 0, fell = 0;
+  std::vector<double> pos, ori, mass_err, offset_err;
+};
+
+// trials.csv's header line: the draws (with up to c.push_count.second pushes) and the results.
+std::string trials_csv_header(const TrialsConfig& c) {
   std::ostringstream csv;
   csv << "trial,controller,seed,payload_mass_kg,com_offset_x_m,com_offset_y_m,speed_mps,yaw_rad,height_m,pitch_rad,pushes";
   for (int i = 1; i <= c.push_count.second; ++i)
     csv << ",push" << i << "_time_s,push" << i << "_fx_n,push" << i << "_fy_n,push" << i << "_duration_s";
   csv << ",payload_change,change_time_s,change_mass_kg,fell,fell_time_s,rmse_position_m,rmse_orientation_rad,"
          "max_position_error_m,mass_error_kg,offset_error_xy_m,estimator_rmse_position_m\n";
-  struct Acc {
-    int trials = 0, fell = 0;
-    std::vector<double> pos, ori, mass_err, offset_err;
-  };
-  std::vector<Acc> acc(c.controllers.size());
+  return csv.str();
+}
+
+// The metrics.json of a finished run; throws InputError if it is not JSON.
+json read_run_metrics(const fs::path& file) {
+  try {
+    return json::parse(read_text(file));
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "", std::string("expected the JSON of a pinnpc sim run: ") + e.what());
+  }
+}
+
+// One trials.csv row: trial t's draw d with controller k and its run's metrics m.
+void write_trials_csv_row(std::ostringstream& csv, const TrialsConfig& c, int t, const CampaignController& k,
+                          const TrialDraw& d, const json& m, bool fell, const json& mass_err, const json& offset_err) {
+  csv << t << ",\"" << k.value_yaml << "\"," << d.seed << ',' << format_fixed(d.mass, 3) << ','
+      << format_fixed(d.com_x, 4) << ',' << format_fixed(d.com_y, 4) << ',' << format_fixed(d.speed, 4) << ','
+      << format_fixed(d.yaw, 4) << ',' << format_fixed(d.height, 4) << ',' << format_fixed(d.pitch, 4) << ','
+      << d.pushes.size();
+  for (int i = 0; i < c.push_count.second; ++i) {
+    if (i < static_cast<int>(d.pushes.size())) {
+      const TrialPush& p = d.pushes[static_cast<std::size_t>(i)];
+      csv << ',' << format_fixed(p.time, 3) << ',' << format_fixed(p.fx, 2) << ',' << format_fixed(p.fy, 2) << ','
+          << format_fixed(p.duration, 3);
+    } else {
+      csv << ",,,,";
+    }
+  }
+  csv << ',' << (d.change ? 1 : 0) << ',' << (d.change ? format_fixed(d.change_time, 3) : "") << ','
+      << (d.change ? format_fixed(d.change_mass, 3) : "") << ',' << (fell ? 1 : 0) << ','
+      << csv_number(m.value("fell_time_s", json())) << ',' << csv_number(m.value("rmse_position_m", json())) << ','
+      << csv_number(m.value("rmse_orientation_rad", json())) << ','
+      << csv_number(m.value("max_position_error_m", json())) << ',' << csv_number(mass_err) << ',' << csv_number(offset_err) << ','
+      << csv_number(m.value("estimator_rmse_position_m", json())) << '\n';
+}
+
+// metrics.json's `controllers`: per controller its folder, trials, falls and the statistics.
+json controllers_json(const TrialsConfig& c, const std::vector<ControllerTally>& acc) {
+  json controllers = json::object();
+  for (std::size_t i = 0; i < c.controllers.size(); ++i) {
+    const ControllerTally& a = acc[i];
+    controllers[c.controllers[i].value_yaml] = {
+        {"folder", c.controllers[i].label},  {"trials", a.trials},
+        {"fell", a.fell},                    {"rmse_position_m", stats(a.pos)},
+        {"rmse_orientation_rad", stats(a.ori)}, {"identification_mass_error_abs_kg", stats(a.mass_err)},
+        {"identification_offset_error_xy_m", stats(a.offset_err)}};
+  }
+  return controllers;
+}
+
+}  // namespace
+
+TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<CampaignJob>& plan, const fs::path& out) {
+  TrialsSummary sum;
+  std::ostringstream csv;
+  csv << trials_csv_header(c);
+  std::vector<ControllerTally> acc(c.controllers.size());
   std::vector<std::string> missing;
   TrialDraw d;
   for (const CampaignJob& j : plan) {
@@ -289,22 +330,15 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
       missing.push_back(j.name);
       continue;
     }
-    const fs::path file = run_dir(out, j) / "metrics.json";
-    json m;
-    try {
-      m = json::parse(read_text(file));
-    } catch (const json::exception& e) {
-      throw InputError(file.string(), "", std::string("expected the JSON of a pinnpc sim run: ") + e.what());
-    }
+    json m = read_run_metrics(run_dir(out, j) / "metrics.json");  // non-const: [] of a missing key is null
     std::size_t ci = 0;
     while (c.controllers[ci].label != j.controller) ++ci;
-    const CampaignController& k = c.controllers[ci];
     const bool fell = m.value("fell", false);
     const json none;
     const json& id = m.contains("identification") ? m["identification"] : none;
     const json mass_err = id.is_object() ? id.value("mass_error_kg", json()) : json();
     const json offset_err = id.is_object() ? id.value("offset_error_xy_m", json()) : json();
-    Acc& a = acc[ci];
+    ControllerTally& a = acc[ci];
     ++a.trials;
     if (fell) ++a.fell;
     if (!fell && m["rmse_position_m"].is_number()) a.pos.push_back(m["rmse_position_m"].get<double>());
@@ -312,35 +346,10 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
     if (mass_err.is_number()) a.mass_err.push_back(std::abs(mass_err.get<double>()));
     if (offset_err.is_number()) a.offset_err.push_back(offset_err.get<double>());
     ++sum.present;
-
-    csv << t << ",\"" << k.value_yaml << "\"," << d.seed << ',' << fixed(d.mass, 3) << ',' << fixed(d.com_x, 4) << ','
-        << fixed(d.com_y, 4) << ',' << fixed(d.speed, 4) << ',' << fixed(d.yaw, 4) << ',' << fixed(d.height, 4) << ','
-        << fixed(d.pitch, 4) << ',' << d.pushes.size();
-    for (int i = 0; i < c.push_count.second; ++i) {
-      if (i < static_cast<int>(d.pushes.size())) {
-        const TrialPush& p = d.pushes[static_cast<std::size_t>(i)];
-        csv << ',' << fixed(p.time, 3) << ',' << fixed(p.fx, 2) << ',' << fixed(p.fy, 2) << ',' << fixed(p.duration, 3);
-      } else {
-        csv << ",,,,";
-      }
-    }
-    csv << ',' << (d.change ? 1 : 0) << ',' << (d.change ? fixed(d.change_time, 3) : "") << ','
-        << (d.change ? fixed(d.change_mass, 3) : "") << ',' << (fell ? 1 : 0) << ',' << csv_number(m.value("fell_time_s", json()))
-        << ',' << csv_number(m.value("rmse_position_m", json())) << ',' << csv_number(m.value("rmse_orientation_rad", json()))
-        << ',' << csv_number(m.value("max_position_error_m", json())) << ',' << csv_number(mass_err) << ','
-        << csv_number(offset_err) << ',' << csv_number(m.value("estimator_rmse_position_m", json())) << '\n';
+    write_trials_csv_row(csv, c, t, c.controllers[ci], d, m, fell, mass_err, offset_err);
   }
   sum.csv = csv.str();
   sum.missing = static_cast<int>(missing.size());
-  json controllers = json::object();
-  for (std::size_t i = 0; i < c.controllers.size(); ++i) {
-    const Acc& a = acc[i];
-    controllers[c.controllers[i].value_yaml] = {
-        {"folder", c.controllers[i].label},  {"trials", a.trials},
-        {"fell", a.fell},                    {"rmse_position_m", stats(a.pos)},
-        {"rmse_orientation_rad", stats(a.ori)}, {"identification_mass_error_abs_kg", stats(a.mass_err)},
-        {"identification_offset_error_xy_m", stats(a.offset_err)}};
-  }
   sum.metrics = {{"complete", missing.empty()},
                  {"config", c.file},
                  {"trials", c.trials},
@@ -349,7 +358,7 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
                  {"runs_present", sum.present},
                  {"missing", missing.size() > 20 ? json(std::vector<std::string>(missing.begin(), missing.begin() + 20))
                                                  : json(missing)},
-                 {"controllers", controllers}};
+                 {"controllers", controllers_json(c, acc)}};
   return sum;
 }
 

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace pinnpc::experiments {
 
@@ -23,18 +23,6 @@ const std::vector<std::string> kMassModels = {"nominal", "estimate", "true"};
 const std::vector<std::string> kDefaults = {"recording", "tuned"};
 
 constexpr double kControlRateHz = 1000.0;  // Hz, the simulator's and the controllers' rate
-
-// The shortest decimal that reads back as exactly v (canonical and exact).
-std::string num(double v) {
-  char b[64];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(b, sizeof b, "%.*g", precision, v);
-    if (std::strtod(b, nullptr) == v) break;
-  }
-  return b;
-}
-
-std::string short_num(double v) { return format_value(v); }
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -58,10 +46,10 @@ Range get_range(const ConfigNode& n, const std::string& key, double min, double 
     r.hi = v[1];
   }
   if (!(r.lo <= r.hi))
-    n.fail(key, "expected [lo, hi] with lo <= hi, got [" + short_num(r.lo) + ", " + short_num(r.hi) + "]");
+    n.fail(key, "expected [lo, hi] with lo <= hi, got [" + format_value(r.lo) + ", " + format_value(r.hi) + "]");
   if (!(r.lo >= min && r.hi <= max))
-    n.fail(key, "expected a range inside [" + short_num(min) + ", " + short_num(max) + "], got [" + short_num(r.lo) +
-                    ", " + short_num(r.hi) + "]");
+    n.fail(key, "expected a range inside [" + format_value(min) + ", " + format_value(max) + "], got [" + format_value(r.lo) +
+                    ", " + format_value(r.hi) + "]");
   return r;
 }
 
@@ -120,34 +108,93 @@ void DatagenConfig::validate() const {
   const auto bad = [&](const std::string& key, const std::string& what) { throw InputError(file, key, what); };
   if (seed < 0) bad("seed", "expected a seed >= 0, got " + std::to_string(seed));
   if (instances < 1) bad("instances", "expected a count >= 1, got " + std::to_string(instances));
-  if (!(duration > 0.0 && std::isfinite(duration))) bad("duration", "expected a duration > 0 s, got " + short_num(duration));
+  if (!(duration > 0.0 && std::isfinite(duration))) bad("duration", "expected a duration > 0 s, got " + format_value(duration));
   if (!(sample_rate > 0.0 && sample_rate <= 1000.0))
-    bad("sample_rate", "expected a rate in (0, 1000] Hz, got " + short_num(sample_rate));
+    bad("sample_rate", "expected a rate in (0, 1000] Hz, got " + format_value(sample_rate));
   const double per = 1000.0 / sample_rate;
   if (std::abs(per - std::round(per)) > 1e-9)
-    bad("sample_rate", "expected a rate that divides the 1000 Hz control rate, got " + short_num(sample_rate));
+    bad("sample_rate", "expected a rate that divides the 1000 Hz control rate, got " + format_value(sample_rate));
   if (*identification_method_to_string(identification.method) == '\0')
     bad("identification.method", "expected one of " + join(kIdentMethods) + " (identified | oracle), got none");
   if (excitation.pushes < 0) bad("excitation.pushes", "expected a count >= 0, got " + std::to_string(excitation.pushes));
   if (excitation.pushes > 0 && !(2.0 * excitation.push_margin_s < duration))
-    bad("excitation.push_margin", "expected 2 × margin < duration, got margin " + short_num(excitation.push_margin_s));
+    bad("excitation.push_margin", "expected 2 × margin < duration, got margin " + format_value(excitation.push_margin_s));
   const Range& si = excitation.speed_interval_s;
   if (si.hi > 0.0 && !(si.lo >= 0.1))
     bad("excitation.speed_interval", "expected 0 (one speed per instance) or a range with lo >= 0.1 s, got [" +
-                                         short_num(si.lo) + ", " + short_num(si.hi) + "]");
+                                         format_value(si.lo) + ", " + format_value(si.hi) + "]");
   const ForceDitherConfig& fd = excitation.force_dither;
   for (int a = 0; a < 3; ++a)
     if (!(std::isfinite(fd.amplitude_N[a]) && fd.amplitude_N[a] >= 0.0 && fd.amplitude_N[a] <= 1000.0))
       bad("excitation.force_dither.amplitude",
-          "expected amplitudes in [0, 1000] N, got " + short_num(fd.amplitude_N[a]));
+          "expected amplitudes in [0, 1000] N, got " + format_value(fd.amplitude_N[a]));
   const double nyquist = 0.5 * kControlRateHz;
   if (!(fd.bandwidth_hz > 0.0 && fd.bandwidth_hz < nyquist))
-    bad("excitation.force_dither.bandwidth", "expected a bandwidth in (0, " + short_num(nyquist) +
+    bad("excitation.force_dither.bandwidth", "expected a bandwidth in (0, " + format_value(nyquist) +
                                                  ") Hz (below the Nyquist frequency of the " +
-                                                 short_num(kControlRateHz) + " Hz control rate), got " +
-                                                 short_num(fd.bandwidth_hz));
+                                                 format_value(kControlRateHz) + " Hz control rate), got " +
+                                                 format_value(fd.bandwidth_hz));
   if (max_attempts < 1) bad("replacement.max_attempts", "expected a count >= 1, got " + std::to_string(max_attempts));
 }
+
+namespace {
+
+// `controller:` — a name, or a mapping {name, mass_model, defaults}.
+void parse_controller(const ConfigNode& n, DatagenControllerConfig& controller) {
+  if (n.is_map()) {
+    controller.name = n.get_string("name");
+    const std::string mass_model = n.get_string("mass_model", mass_model_to_string(controller.mass_model));
+    const auto k = mass_model_from_string(mass_model);
+    if (!k) n.fail("mass_model", "expected one of " + join(kMassModels) + ", got '" + mass_model + "'");
+    controller.mass_model = *k;
+    const std::string defaults = n.get_string("defaults", "recording");
+    if (defaults != "recording" && defaults != "tuned")
+      n.fail("defaults", "expected one of " + join(kDefaults) + ", got '" + defaults + "'");
+    controller.defaults = defaults == "tuned" ? ControllerDefaults::tuned : ControllerDefaults::recording;
+    n.finish();
+  } else if (n.is_scalar()) {
+    controller.name = n.as_string();
+  } else {
+    n.fail("", "expected a controller name or a mapping {name: ..., mass_model: ...}");
+  }
+}
+
+// `gait: {…}` or `gaits: [{…}, …]` (not both); neither keeps `gaits`.
+void parse_gaits(const ConfigNode& root, std::vector<GaitConfig>& gaits) {
+  if (root.has("gait") && root.has("gaits")) root.fail("gaits", "expected either gait or gaits, got both");
+  if (auto g = root.child_opt("gait")) gaits = {parse_gait_config(*g)};
+  if (auto g = root.node_opt("gaits")) {
+    if (!g->is_sequence() || g->size() == 0) root.fail("gaits", "expected a list of gait mappings {type, period, duty}");
+    gaits.clear();
+    for (std::size_t i = 0; i < g->size(); ++i) gaits.push_back(parse_gait_config(g->element(i)));
+  }
+}
+
+// `excitation:` — the reference commands, pushes and force dither drawn per instance.
+void parse_excitation(const ConfigNode& e, ExcitationConfig& x) {
+  x.yaw_rad = get_range(e, "yaw", -M_PI, M_PI, x.yaw_rad);
+  x.speed_mps = get_range(e, "speed", -1.0, 1.0, x.speed_mps);
+  x.speed_interval_s = get_range(e, "speed_interval", 0.0, 3600.0, x.speed_interval_s);
+  x.height_m = get_range(e, "height", 0.2, 0.5, x.height_m);
+  x.pitch_rad = get_range(e, "pitch", -0.3, 0.3, x.pitch_rad);
+  x.pushes = e.get_int("pushes", x.pushes);
+  if (x.pushes < 0 || x.pushes > 100) e.fail("pushes", "expected a count in [0, 100], got " + std::to_string(x.pushes));
+  x.push_force_N = get_range(e, "push_force", 0.0, 5000.0, x.push_force_N);
+  x.push_duration_s = get_range(e, "push_duration", 1e-3, 10.0, x.push_duration_s);
+  x.push_margin_s = e.get_double_in("push_margin", 0.0, 3600.0, x.push_margin_s);
+  if (auto fd = e.child_opt("force_dither")) {
+    // Ranges are checked by validate() (below), with the same message for a file and code.
+    ForceDitherConfig& f = x.force_dither;
+    if (fd->has("amplitude"))
+      f.amplitude_N = fd->node("amplitude").is_scalar() ? Vec3::Constant(fd->get_double("amplitude"))
+                                                        : fd->get_vec3("amplitude");
+    f.bandwidth_hz = fd->get_double("bandwidth", f.bandwidth_hz);
+    fd->finish();
+  }
+  e.finish();
+}
+
+}  // namespace
 
 DatagenConfig parse_datagen_config(const ConfigNode& root) {
   if (!root.is_map()) root.fail("", "expected a mapping of datagen keys");
@@ -176,59 +223,13 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
     c.identification.max_time = id->get_double_in("max_time", 0.1, 60.0, c.identification.max_time);
     id->finish();
   }
-  {
-    const ConfigNode n = root.node("controller");
-    if (n.is_map()) {
-      c.controller.name = n.get_string("name");
-      const std::string mass_model = n.get_string("mass_model", mass_model_to_string(c.controller.mass_model));
-      const auto k = mass_model_from_string(mass_model);
-      if (!k) n.fail("mass_model", "expected one of " + join(kMassModels) + ", got '" + mass_model + "'");
-      c.controller.mass_model = *k;
-      const std::string defaults = n.get_string("defaults", "recording");
-      if (defaults != "recording" && defaults != "tuned")
-        n.fail("defaults", "expected one of " + join(kDefaults) + ", got '" + defaults + "'");
-      c.controller.defaults = defaults == "tuned" ? ControllerDefaults::tuned : ControllerDefaults::recording;
-      n.finish();
-    } else if (n.is_scalar()) {
-      c.controller.name = n.as_string();
-    } else {
-      n.fail("", "expected a controller name or a mapping {name: ..., mass_model: ...}");
-    }
-  }
-  if (root.has("gait") && root.has("gaits")) root.fail("gaits", "expected either gait or gaits, got both");
-  if (auto g = root.child_opt("gait")) c.gaits = {parse_gait_config(*g)};
-  if (auto g = root.node_opt("gaits")) {
-    if (!g->is_sequence() || g->size() == 0) root.fail("gaits", "expected a list of gait mappings {type, period, duty}");
-    c.gaits.clear();
-    for (std::size_t i = 0; i < g->size(); ++i) c.gaits.push_back(parse_gait_config(g->element(i)));
-  }
+  parse_controller(root.node("controller"), c.controller);
+  parse_gaits(root, c.gaits);
   {  // the base height commands default to the robot's standing height ± 0.02 m (Kirin: [0.36, 0.40])
     const double h = robot_description(c.robot_path).stand_height;
     c.excitation.height_m = {h - 0.02, h + 0.02};
   }
-  if (auto e = root.child_opt("excitation")) {
-    ExcitationConfig& x = c.excitation;
-    x.yaw_rad = get_range(*e, "yaw", -M_PI, M_PI, x.yaw_rad);
-    x.speed_mps = get_range(*e, "speed", -1.0, 1.0, x.speed_mps);
-    x.speed_interval_s = get_range(*e, "speed_interval", 0.0, 3600.0, x.speed_interval_s);
-    x.height_m = get_range(*e, "height", 0.2, 0.5, x.height_m);
-    x.pitch_rad = get_range(*e, "pitch", -0.3, 0.3, x.pitch_rad);
-    x.pushes = e->get_int("pushes", x.pushes);
-    if (x.pushes < 0 || x.pushes > 100) e->fail("pushes", "expected a count in [0, 100], got " + std::to_string(x.pushes));
-    x.push_force_N = get_range(*e, "push_force", 0.0, 5000.0, x.push_force_N);
-    x.push_duration_s = get_range(*e, "push_duration", 1e-3, 10.0, x.push_duration_s);
-    x.push_margin_s = e->get_double_in("push_margin", 0.0, 3600.0, x.push_margin_s);
-    if (auto fd = e->child_opt("force_dither")) {
-      // Ranges are checked by validate() (below), with the same message for a file and code.
-      ForceDitherConfig& f = x.force_dither;
-      if (fd->has("amplitude"))
-        f.amplitude_N = fd->node("amplitude").is_scalar() ? Vec3::Constant(fd->get_double("amplitude"))
-                                                          : fd->get_vec3("amplitude");
-      f.bandwidth_hz = fd->get_double("bandwidth", f.bandwidth_hz);
-      fd->finish();
-    }
-    e->finish();
-  }
+  if (auto e = root.child_opt("excitation")) parse_excitation(*e, c.excitation);
   if (auto r = root.child_opt("replacement")) {
     c.max_attempts = r->get_int("max_attempts", c.max_attempts);
     if (c.max_attempts < 1 || c.max_attempts > 1000)
@@ -252,7 +253,7 @@ namespace {
 // `gait: {…}` for one gait (the text of the configurations before several existed), `gaits: [{…}, …]`.
 std::string gaits_yaml(const std::vector<GaitConfig>& gaits) {
   const auto one = [](const GaitConfig& g) {
-    return "{type: " + g.type + ", period: " + num(g.period) + ", duty: " + num(g.duty) + "}";
+    return "{type: " + g.type + ", period: " + format_shortest(g.period) + ", duty: " + format_shortest(g.duty) + "}";
   };
   if (gaits.size() == 1) return "gait: " + one(gaits.front()) + "\n";
   std::string y = "gaits: [";
@@ -263,33 +264,33 @@ std::string gaits_yaml(const std::vector<GaitConfig>& gaits) {
 
 std::string DatagenConfig::to_yaml() const {
   std::ostringstream y;
-  const auto range = [](const Range& r) { return "[" + num(r.lo) + ", " + num(r.hi) + "]"; };
+  const auto range = [](const Range& r) { return "[" + format_shortest(r.lo) + ", " + format_shortest(r.hi) + "]"; };
   y << "robot: " << robot << "\n"
     << "seed: " << seed << "\n"
     << "instances: " << instances << "\n"
-    << "duration: " << num(duration) << "\n"
-    << "sample_rate: " << num(sample_rate) << "\n"
+    << "duration: " << format_shortest(duration) << "\n"
+    << "sample_rate: " << format_shortest(sample_rate) << "\n"
     << "payload: {mass: " << range(payload.mass_kg) << ", com_offset_xy: " << range(payload.com_offset_xy_m)
-    << ", com_offset_z: " << num(payload.com_offset_z_m) << "}\n"
-    << "identification: {method: " << identification_method_to_string(identification.method) << ", max_time: " << num(identification.max_time) << "}\n"
+    << ", com_offset_z: " << format_shortest(payload.com_offset_z_m) << "}\n"
+    << "identification: {method: " << identification_method_to_string(identification.method) << ", max_time: " << format_shortest(identification.max_time) << "}\n"
     << "controller: {name: " << controller.name << ", mass_model: " << mass_model_to_string(controller.mass_model)
     << (controller.defaults == ControllerDefaults::tuned ? ", defaults: tuned" : "") << "}\n"
     << gaits_yaml(gaits)
     << "excitation: {yaw: " << range(excitation.yaw_rad) << ", speed: " << range(excitation.speed_mps)
     << ", height: " << range(excitation.height_m) << ", pitch: " << range(excitation.pitch_rad)
     << ", pushes: " << excitation.pushes << ", push_force: " << range(excitation.push_force_N)
-    << ", push_duration: " << range(excitation.push_duration_s) << ", push_margin: " << num(excitation.push_margin_s);
+    << ", push_duration: " << range(excitation.push_duration_s) << ", push_margin: " << format_shortest(excitation.push_margin_s);
   // Written only when on, so that configurations without them keep the canonical text (and
   // the dataset bytes) they had before these settings existed.
   if (excitation.speed_interval_s.hi > 0.0) y << ", speed_interval: " << range(excitation.speed_interval_s);
   const ForceDitherConfig& fd = excitation.force_dither;
   if (fd.enabled())
-    y << ", force_dither: {amplitude: [" << num(fd.amplitude_N.x()) << ", " << num(fd.amplitude_N.y()) << ", "
-      << num(fd.amplitude_N.z()) << "], bandwidth: " << num(fd.bandwidth_hz) << "}";
+    y << ", force_dither: {amplitude: [" << format_shortest(fd.amplitude_N.x()) << ", " << format_shortest(fd.amplitude_N.y()) << ", "
+      << format_shortest(fd.amplitude_N.z()) << "], bandwidth: " << format_shortest(fd.bandwidth_hz) << "}";
   y << "}\n"
     << "replacement: {max_attempts: " << max_attempts << "}\n"
-    << "fall: {height_fraction: " << num(fall.height_fraction) << ", tilt: " << num(fall.max_tilt_rad) << "}\n"
-    << "start_timeout: " << num(start_timeout) << "\n";
+    << "fall: {height_fraction: " << format_shortest(fall.height_fraction) << ", tilt: " << format_shortest(fall.max_tilt_rad) << "}\n"
+    << "start_timeout: " << format_shortest(start_timeout) << "\n";
   return y.str();
 }
 

@@ -134,37 +134,26 @@ struct AdaptationStats {
   }
 };
 
-}  // namespace
-
-RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
-  opt.validate();
-  sim::Simulator simulator(sc.robot, sim_settings(sc));
-  prepare_simulator(sc, simulator);
-  std::unique_ptr<control::Controller> controller =
-      make_controller(sc, simulator.description(), payload_spec(sc.payload));
-
-  const double dt = simulator.timestep();
-  const auto steps = static_cast<long>(std::llround(sc.duration / dt));
-  const long log_every = std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt)));
-  std::vector<std::array<double, kLogCols>> log;
-  log.reserve(static_cast<std::size_t>(steps / log_every + 2));
-  std::vector<double> mpc_ms;
-  mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
-  AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
-  if (sc.controller.adaptation != "none") adaptation.start(steps);
-
+// What the runner gathers over the ticks: tracking (over the tracked phase and the whole
+// run), motor saturation, the estimator's errors, MPC and adaptation timings, the deepest
+// foot penetration and the log rows.
+struct RunRecord {
   TrackingMetrics tracking, all;
   MotorSaturation saturation_tracked, saturation_all;  // over the tracked phase, over the run
-  const Vec12 effort_limit = simulator.description().effort_limit;
   EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
+  std::vector<double> mpc_ms;
+  AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
   double max_penetration = 0.0;
-  FallCriteria fall = opt.fall;
-  fall.reference_height_m = sc.reference.height;
-  std::unique_ptr<sim::VideoRecorder> video;
-  if (!opt.video_path.empty()) video = std::make_unique<sim::VideoRecorder>(simulator, opt.video_path, opt.video);
+  std::vector<std::array<double, kLogCols>> log;
+  long log_every = 1;  // ticks between log rows
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
+  RunRecord(const Scenario& sc, long steps, long every) : log_every(every) {
+    log.reserve(static_cast<std::size_t>(steps / log_every + 2));
+    mpc_ms.reserve(static_cast<std::size_t>(steps / 5 + 1));
+    if (sc.controller.adaptation != "none") adaptation.start(steps);
+  }
+
+  void add(const LoopTick& tick, const sim::Simulator& simulator, const Vec12& effort_limit) {
     const RobotMeasurement& m = tick.m;
     const control::ControllerTelemetry& tel = tick.telemetry;
     const State x = truth_state(m);
@@ -179,20 +168,17 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     adaptation.add(tel);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
-    if (video) video->record_if_due();
-    return LoopControl::next;
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (video) video->finish();
+  }
+};
+
+// metrics.json's figures of the run but the controller's own blocks (docs/outputs.md).
+nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const LoopResult& loop, const RunResult& r) {
   const bool fell = loop.fell;
   const double fell_time = loop.fell_time_s;
-
-  RunResult r;
-  r.fell = fell;
-  r.sim_time = loop.ticks * dt;
-  r.wall_time = wall;
-  const TrackingMetrics& tm = tracking.count() > 0 ? tracking : all;
-  nlohmann::json& j = r.metrics;
+  const double wall = r.wall_time;
+  const TrackingMetrics& tm = rec.tracking.count() > 0 ? rec.tracking : rec.all;
+  const EstimatorMetrics& estimator = rec.estimator;
+  nlohmann::json j;
   j["fell"] = fell;
   j["fell_time_s"] = fell ? nlohmann::json(fell_time) : nlohmann::json(nullptr);
   j["rmse_position_m"] = tm.rmse_position();
@@ -206,21 +192,56 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   j["realtime_factor"] = wall > 0.0 ? r.sim_time / wall : 0.0;
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = wall;
-  j["mpc_ms"] = to_json(timing_stats(mpc_ms));
-  j["max_foot_penetration_m"] = max_penetration;
-  j["motor_saturation"] = (tracking.count() > 0 ? saturation_tracked : saturation_all).to_json();
+  j["mpc_ms"] = to_json(timing_stats(rec.mpc_ms));
+  j["max_foot_penetration_m"] = rec.max_penetration;
+  j["motor_saturation"] = (rec.tracking.count() > 0 ? rec.saturation_tracked : rec.saturation_all).to_json();
   j["payload_mass_kg"] = sc.payload.mass_kg;
   j["payload_com_offset_m"] = to_json(sc.payload.com_offset_B);
+  return j;
+}
 
+}  // namespace
+
+RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
+  opt.validate();
+  sim::Simulator simulator(sc.robot, sim_settings(sc));
+  prepare_simulator(sc, simulator);
+  std::unique_ptr<control::Controller> controller =
+      make_controller(sc, simulator.description(), payload_spec(sc.payload));
+
+  const double dt = simulator.timestep();
+  const auto steps = static_cast<long>(std::llround(sc.duration / dt));
+  RunRecord rec(sc, steps, std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt))));
+  const Vec12 effort_limit = simulator.description().effort_limit;
+  FallCriteria fall = opt.fall;
+  fall.reference_height_m = sc.reference.height;
+  std::unique_ptr<sim::VideoRecorder> video;
+  if (!opt.video_path.empty()) video = std::make_unique<sim::VideoRecorder>(simulator, opt.video_path, opt.video);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoopResult loop = run_loop(simulator, *controller, sc.duration, fall, [&](LoopTick& tick) {
+    rec.add(tick, simulator, effort_limit);
+    if (video) video->record_if_due();
+    return LoopControl::next;
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (video) video->finish();
+
+  RunResult r;
+  r.fell = loop.fell;
+  r.sim_time = loop.ticks * dt;
+  r.wall_time = wall;
+  r.metrics = run_metrics(sc, rec, loop, r);
+  nlohmann::json& j = r.metrics;
   const control::ControllerTelemetry& tel = controller->telemetry();
-  if (adaptation.enabled) j["adaptation"] = adaptation.to_json(sc.controller.adaptation, tel);
+  if (rec.adaptation.enabled) j["adaptation"] = rec.adaptation.to_json(sc.controller.adaptation, tel);
   if (controller->identifies_payload() && sc.identification.enabled)
     j["identification"] = identification_metrics(simulator.payload(), tel);
   if (video) j["video"] = video_metrics(*video, opt);
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);
-    write_files_atomic({{out / "log.csv", csv_text(log_header(), log)}, {out / "metrics.json", j.dump(2) + "\n"}});
+    write_files_atomic({{out / "log.csv", csv_text(log_header(), rec.log)}, {out / "metrics.json", j.dump(2) + "\n"}});
   }
   return r;
 }
