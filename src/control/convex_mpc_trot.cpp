@@ -63,13 +63,7 @@ void ConvexMpcTrot::update_mpc(const RobotMeasurement& m, const State& x, double
 
   const mpc::MpcStatus st = mpc_->solve(x, u_hold_);
   ++mpc_updates_;
-  if (mpc::usable(st)) {
-    u_hold_ = mpc_->input(0);
-  } else {
-    ++mpc_failures_;
-    for (int leg = 0; leg < kNumLegs; ++leg)
-      if (!d.stance[0][leg]) u_hold_.segment<3>(3 * leg).setZero();
-  }
+  if (!take_first_input(*mpc_, st, d, u_hold_)) ++mpc_failures_;
   telemetry.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -31,4 +31,14 @@ void fill_horizon(const LocomotionAssembly& legs, const locomotion::ReferenceTra
   }
 }
 
+bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, Input& u) noexcept {
+  if (mpc::usable(st)) {
+    u = mpc.input(0);
+    return true;
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    if (!d.stance[0][leg]) u.segment<3>(3 * leg).setZero();
+  return false;
+}
+
 }  // namespace pinnpc::control

@@ -10,6 +10,7 @@
 #include "common/types.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "locomotion/reference_trajectory.hpp"
+#include "mpc/mpc.hpp"
 #include "mpc/predictor.hpp"
 
 namespace pinnpc::control {
@@ -18,5 +19,10 @@ namespace pinnpc::control {
 void fill_horizon(const LocomotionAssembly& legs, const locomotion::ReferenceTrajectory& ref, double foot_radius,
                   const RobotMeasurement& m, const State& x, double t, double dt, int N,
                   mpc::HorizonData& d) noexcept;
+
+// After a solve with status `st`: u = the plan's first input if the solution is usable (returns
+// true); otherwise u keeps the previous input with the legs not in stance at the first step of
+// `d` zeroed (returns false: a failure the caller counts).
+bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, Input& u) noexcept;
 
 }  // namespace pinnpc::control

@@ -174,13 +174,7 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   mpc::MpcStatus st = mpc_->solve(x, u_opt_);
   for (int i = 1; i < settings_.sqp_iterations && mpc::usable(st); ++i) st = mpc_->solve(x, u_opt_);
   ++mpc_updates_;
-  if (mpc::usable(st)) {
-    u_opt_ = mpc_->input(0);
-  } else {
-    ++mpc_failures_;
-    for (int leg = 0; leg < kNumLegs; ++leg)
-      if (!d.stance[0][leg]) u_opt_.segment<3>(3 * leg).setZero();
-  }
+  if (!take_first_input(*mpc_, st, d, u_opt_)) ++mpc_failures_;
   telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -246,6 +240,13 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
     ++F_count_;
   }
 
+  fill_trot_telemetry(m, x, x_ref, stance, F);
+}
+
+void OpiPinnpcController::fill_trot_telemetry(const RobotMeasurement& m, const State& x, const State& x_ref,
+                                              const std::array<bool, kNumLegs>& stance, const Input& F) noexcept {
+  const LocomotionAssembly& legs = trot_.legs();
+  const StanceForceQp& qp = trot_.qp();
   telemetry_.x = x;
   telemetry_.x_ref = x_ref;
   for (int l = 0; l < kNumLegs; ++l) {

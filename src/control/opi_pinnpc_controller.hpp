@@ -116,6 +116,9 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
   void payload_changed_in_trot() noexcept override;
   void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
+  // The trot tick's telemetry: states, stance, commanded forces, effort use, payload, adaptation.
+  void fill_trot_telemetry(const RobotMeasurement& m, const State& x, const State& x_ref,
+                           const std::array<bool, kNumLegs>& stance, const Input& F) noexcept;
   // rls: the model's prediction error over the interval since the last MPC update into the
   // residual, then the residual of now into the horizon's data (after fill_horizon).
   void adapt_before_fill(const State& x, double t) noexcept;

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "common/error.hpp"
 
@@ -12,15 +11,7 @@ namespace pinnpc::ident {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-void require(bool ok, const char* field, const char* expected, double got) {
-  if (!ok) throw InputError("", std::string("identification.") + field, std::string("expected ") + expected + ", got " + num(got));
-}
+const SettingCheck require{"", "identification.", 6};
 
 }  // namespace
 
