@@ -9,8 +9,6 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/controller.hpp"
-#include "experiments/scenario/runner.hpp"
-#include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -42,14 +40,6 @@ class TrackingRmse {
   double sp_ = 0.0, so_ = 0.0;
   long n_ = 0;
 };
-
-// The scenario file `path` (relative to the working directory) run through the factory and the
-// runner, shortened to `duration_s`.
-inline experiments::RunResult run_shortened(const std::string& path, double duration_s) {
-  experiments::Scenario sc = experiments::load_scenario(path);
-  sc.duration = duration_s;
-  return experiments::run_scenario(sc, experiments::RunOptions{});
-}
 
 // The field the InputError thrown by f() names ("none" if f does not throw one).
 template <class F>

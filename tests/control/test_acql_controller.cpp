@@ -19,8 +19,6 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "control/acql_controller.hpp"
-#include "experiments/scenario/runner.hpp"
-#include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_fixture.hpp"
@@ -174,7 +172,7 @@ TEST(AcqlController, ContinuousIdentificationFollowsAPayloadChangeDuringTheTrot)
 // test's printout): within 5 % after 0.370 s / 0.400 s (up / down); RMSE before the change
 // 4.55 / 5.29 mm and 9.15 / 15.44 mrad, after it 6.15 / 1.42 mm and 16.49 / 3.25 mrad; the
 // RMSE bounds are 1.5× those.
-TEST(AcqlController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {
+TEST(AcqlController, ContinuousIdentificationFollowsPayloadChangesUpAndDownWithin2s) {
   for (const test_util::PayloadChangeCase& pc : {test_util::kChangeUp, test_util::kChangeDown}) {
     const bool up = pc.mass_after_kg > pc.mass_before_kg;
     AcqlSettings st = control::default_acql_settings();
@@ -224,66 +222,6 @@ TEST(AcqlController, APayloadChangeDuringTheBiasCalibrationIsFollowedWithoutTheB
   EXPECT_LE(r.mass_within_s, 2.0);
 }
 
-// configs/scenarios/acql-payload-change-50-100.yaml through the factory and the runner, shortened
-// to 10 s (2 s after the change at 8 s), into a folder: metrics.json's identification block holds
-// the payload at the end (100 kg at (−0.03, 0.02) m; the top-level keys keep the initial one)
-// and the final estimate, with the detection time; log.csv has the estimate's and the truth's
-// time series (mass_est, offset_est_*, mass_true, offset_true_*; docs/outputs.md).
-TEST(AcqlController, ScenarioWithAPayloadEventReportsTheFinalPayloadAndItsTimeSeries) {
-  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/acql-payload-change-50-100.yaml");
-  ASSERT_TRUE(sc.identification.continuous);
-  sc.duration = 10.0;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("pinnpc_contid_" + std::to_string(::getpid()));
-  experiments::RunOptions opt;
-  opt.out_dir = dir.string();
-  const experiments::RunResult r = experiments::run_scenario(sc, opt);
-  EXPECT_FALSE(r.fell);
-  EXPECT_DOUBLE_EQ(r.metrics["payload_mass_kg"].get<double>(), 50.0);
-  const nlohmann::json& id = r.metrics["identification"];
-  EXPECT_DOUBLE_EQ(id["mass_true_kg"].get<double>(), 100.0);
-  EXPECT_DOUBLE_EQ(id["offset_true_m"][0].get<double>(), -0.03);
-  EXPECT_DOUBLE_EQ(id["offset_true_m"][1].get<double>(), 0.02);
-  EXPECT_NEAR(id["mass_est_kg"].get<double>(), 100.0, 0.05 * 100.0);
-  EXPECT_LT(id["mass_error_rel"].get<double>(), 0.05);
-  EXPECT_LT(id["offset_error_xy_m"].get<double>(), 0.005);
-  ASSERT_TRUE(id["change_detected_s"].is_number());
-  EXPECT_GT(id["change_detected_s"].get<double>(), 8.0);
-  EXPECT_LT(id["change_detected_s"].get<double>(), 8.5);
-  // log.csv: the header's payload columns and the rows before and after the change.
-  std::ifstream log(dir / "log.csv");
-  std::string header, line, last, before;
-  std::getline(log, header);
-  std::vector<std::string> names;
-  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-  const auto col = [&](const std::string& n) {
-    const auto it = std::find(names.begin(), names.end(), n);
-    EXPECT_NE(it, names.end()) << n;
-    return static_cast<std::size_t>(it - names.begin());
-  };
-  const std::size_t t_c = col("t"), m_true = col("mass_true"), m_est = col("mass_est"), ox = col("offset_true_x"),
-                    oy = col("offset_true_y"), oz = col("offset_true_z");
-  EXPECT_EQ(oz, names.size() - 1);  // the last three columns
-  const auto fields = [](const std::string& row) {
-    std::vector<double> v;
-    std::string f;
-    for (std::stringstream s(row); std::getline(s, f, ',');) v.push_back(std::stod(f));
-    return v;
-  };
-  while (std::getline(log, line)) {
-    if (fields(line)[t_c] < 7.99) before = line;
-    last = line;
-  }
-  const std::vector<double> b = fields(before), e = fields(last);
-  EXPECT_DOUBLE_EQ(b[m_true], 50.0);
-  EXPECT_DOUBLE_EQ(b[ox], 0.05);
-  EXPECT_DOUBLE_EQ(b[oy], 0.0);
-  EXPECT_NEAR(b[m_est], 50.0, 0.02 * 50.0);
-  EXPECT_DOUBLE_EQ(e[m_true], 100.0);
-  EXPECT_DOUBLE_EQ(e[ox], -0.03);
-  EXPECT_DOUBLE_EQ(e[oy], 0.02);
-  EXPECT_NEAR(e[m_est], 100.0, 0.05 * 100.0);
-  std::filesystem::remove_all(dir);
-}
 
 TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   AcqlSettings st;
@@ -346,18 +284,3 @@ TEST(AcqlController, SettingsAreValidated) {
   EXPECT_THROW(bad_mu.validate(), InputError);
 }
 
-TEST(AcqlController, ScenarioRunFillsTheIdentificationBlock) {
-  // configs/scenarios/acql-50kg.yaml through the factory and the runner, shortened to 5 s.
-  EXPECT_EQ(experiments::load_scenario("configs/scenarios/acql-50kg.yaml").controller.name, "acql");
-  const experiments::RunResult r = test_util::run_shortened("configs/scenarios/acql-50kg.yaml", 5.0);
-  EXPECT_FALSE(r.fell);
-  const nlohmann::json& id = r.metrics["identification"];
-  EXPECT_DOUBLE_EQ(id["mass_true_kg"].get<double>(), 50.0);
-  EXPECT_NEAR(id["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
-  EXPECT_LT(id["offset_error_xy_m"].get<double>(), 0.01);
-  ASSERT_FALSE(id["converged_s"].is_null());
-  EXPECT_GT(id["converged_s"].get<double>(), 0.5);
-  EXPECT_LE(id["converged_s"].get<double>(), 3.0);
-  EXPECT_TRUE(id["done"].get<bool>());
-  EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
-}

@@ -11,8 +11,6 @@
 #include "common/error.hpp"
 #include "control/l1_mpc_controller.hpp"
 #include "control/tuned_defaults.hpp"
-#include "experiments/scenario/runner.hpp"
-#include "experiments/scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_fixture.hpp"
@@ -24,37 +22,8 @@ using pinnpc::control::L1MpcSettings;
 namespace {
 
 constexpr double kYaw = 2.95;
-
-// m, rad: twice l1-mpc's RMSE at its defaults (control::default_l1_mpc_settings) on
-// configs/scenarios/l1-mpc-50kg.yaml, the standard set's m50_x+0.05_y+0.00 case, as measured
-// (docs/l1-mpc.md "Results"): a regression of the adaptation or the MPC shows.
-constexpr double kPositionBound = 2.0 * 0.0020;
-constexpr double kOrientationBound = 2.0 * 0.00082;
-
 }  // namespace
 
-// The standard 50 kg case (CoM 5 cm forward, never told to the controller): 0.5 s of standing,
-// 10 s of trot. cmpc with the payload equally unknown (its tuned nominal defaults) on the same
-// case, for the comparison.
-TEST(L1MpcController, TrotsTheStandard50KgCaseAndBeatsCmpcWithTheUnknownPayload) {
-  const experiments::RunResult r = test_util::run_shortened("configs/scenarios/l1-mpc-50kg.yaml", 10.5);
-  const nlohmann::json& j = r.metrics;
-  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/l1-mpc-50kg.yaml");
-  sc.controller.name = "cmpc";
-  const nlohmann::json cmpc = experiments::run_scenario(sc, experiments::RunOptions{}).metrics;
-  const double pos = j["rmse_position_m"].get<double>(), ori = j["rmse_orientation_rad"].get<double>();
-  const double cmpc_pos = cmpc["rmse_position_m"].get<double>(), cmpc_ori = cmpc["rmse_orientation_rad"].get<double>();
-  std::printf("50 kg at (0.05, 0): l1-mpc %.4f m %.4f rad, cmpc %.4f m %.4f rad\n", pos, ori, cmpc_pos, cmpc_ori);
-  EXPECT_FALSE(j["fell"].get<bool>());
-  EXPECT_EQ(j["tracked_samples"].get<int>(), 10000);  // 10 s of trot after the 0.5 s stand
-  EXPECT_EQ(j["mpc_ms"]["count"].get<int>(), 1050);   // 100 Hz
-  EXPECT_FALSE(j.contains("identification"));         // it identifies nothing
-  EXPECT_LT(pos, kPositionBound);
-  EXPECT_LT(ori, kOrientationBound);
-  EXPECT_FALSE(cmpc["fell"].get<bool>());
-  EXPECT_LT(pos, 0.5 * cmpc_pos);
-  EXPECT_LT(ori, 0.5 * cmpc_ori);
-}
 
 // Standing (the gait type stand, all feet down, the reference still) for 2 s with 0 and with
 // 75 kg unknown: the height stays within 2 mm of the reference, and the adaptation's vertical

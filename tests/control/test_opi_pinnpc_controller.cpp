@@ -14,8 +14,6 @@
 #include "control/opi_pinnpc_controller.hpp"
 #include "control/tuned_defaults.hpp"
 #include "dynamics/srb_params.hpp"
-#include "experiments/scenario/runner.hpp"
-#include "experiments/scenario/scenario.hpp"
 #include "mpc/pinn_predictor.hpp"
 #include "mpc/srb_rk4_predictor.hpp"
 #include "sim/simulator.hpp"
@@ -119,7 +117,7 @@ TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
 // test's printout): within 5 % after 0.360 s / 0.400 s (up / down); RMSE before the change
 // 1.94 / 0.74 mm and 0.85 / 0.85 mrad, after it 5.27 / 1.00 mm and 3.50 / 0.59 mrad; the RMSE
 // bounds are 1.5× those.
-TEST(OpiPinnpcController, ContinuousIdentificationFollowsTheIssuesPayloadChangesWithin2s) {
+TEST(OpiPinnpcController, ContinuousIdentificationFollowsPayloadChangesUpAndDownWithin2s) {
   const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kDefaultPinn));
   for (const test_util::PayloadChangeCase& pc : {test_util::kChangeUp, test_util::kChangeDown}) {
     const bool up = pc.mass_after_kg > pc.mass_before_kg;
@@ -185,7 +183,7 @@ TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) 
   }
 }
 
-TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
+TEST(OpiPinnpcController, SettingsAreValidated) {
   sim::Simulator s(kModel);
   OpiPinnpcSettings st;
   st.pid.kp_position.x() = -1.0;
@@ -195,52 +193,4 @@ TEST(OpiPinnpcController, SettingsAndScenarioOptionsAreValidated) {
   st.mpc_decimation = 0;
   EXPECT_EQ(test_util::error_field([&] { st.validate(); }), "mpc_decimation");
   EXPECT_THROW(OpiPinnpcController(s.description(), OpiPinnpcSettings{}, nullptr), InputError);
-  // The scenario's controller options: predictor, model, step_weight.
-  experiments::Scenario sc = experiments::load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
-  EXPECT_EQ(sc.controller.name, "opi-pinnpc");
-  EXPECT_EQ(sc.controller.predictor, "pinn");
-  EXPECT_FALSE(sc.controller.step_weight.has_value());  // the predictor's tuned default
-}
-
-// The scenario runner with the SRB-RK4 predictor (configs/scenarios/opi-srb-50kg.yaml),
-// shortened to 5 s: no fall, the identification block filled.
-TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
-  EXPECT_EQ(experiments::load_scenario("configs/scenarios/opi-srb-50kg.yaml").controller.predictor, "srb-rk4");
-  const experiments::RunResult r = test_util::run_shortened("configs/scenarios/opi-srb-50kg.yaml", 5.0);
-  EXPECT_FALSE(r.fell);
-  EXPECT_NEAR(r.metrics["identification"]["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
-  EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
-}
-
-// The online adaptation in the closed loop (docs/pinn.md "Online adaptation"): the trot-trained
-// default PINN in a bound it was not trained on (Kirin, 50 kg, kf, sensor noise, 6 s of bound
-// after the OPI phase and the stand), with and without `adaptation: rls`. Measured here (main,
-// 13.5 s runs): orientation 7.83 → 3.84 mrad, position 5.13 → 4.04 mm, no reset. The test asserts
-// no fall, no monitor reset, the adapted orientation RMSE below 0.75× the offline one, and the
-// monitor's adapted one-step residual below the model's.
-TEST(OpiPinnpcController, OnlineAdaptationImprovesTheTrotModelInABound) {
-  const auto run = [](const std::string& adaptation) {
-    experiments::Scenario sc = experiments::parse_scenario(ConfigNode::from_string(
-        "robot: models/kirin/kirin.xml\n"
-        "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, adaptation: " +
-            adaptation +
-            "}\n"
-            "duration: 9.5\nseed: 1\npayload: {mass: 50.0}\n"
-            "identification: {enabled: true, max_time: 3.0}\n"
-            "reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"
-            "gait: {type: bound}\nestimator: kf\n"
-            "noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}\n",
-        "bound.yaml"));
-    return experiments::run_scenario(sc, experiments::RunOptions{}).metrics;
-  };
-  const nlohmann::json off = run("none"), on = run("rls");
-  ASSERT_FALSE(off["fell"].get<bool>());
-  ASSERT_FALSE(on["fell"].get<bool>());
-  ASSERT_TRUE(on.contains("adaptation"));
-  EXPECT_FALSE(off.contains("adaptation"));
-  const double ori_off = off["rmse_orientation_rad"].get<double>(), ori_on = on["rmse_orientation_rad"].get<double>();
-  EXPECT_LT(ori_on, 0.75 * ori_off) << "orientation RMSE " << ori_off << " -> " << ori_on;
-  EXPECT_EQ(on["adaptation"]["resets"].get<int>(), 0);
-  EXPECT_LT(on["adaptation"]["adapted_residual_rms"].get<double>(), on["adaptation"]["model_residual_rms"].get<double>());
-  EXPECT_GT(on["adaptation"]["updates_ms"]["count"].get<int>(), 500);
 }

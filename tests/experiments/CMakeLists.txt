@@ -7,8 +7,9 @@ pinnpc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_statistics
 pinnpc_add_test(test_metrics SOURCES test_metrics.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_adopt SOURCES test_adopt.cpp LIBS pinnpc_experiments)
 # The controllers on shipped scenarios through the runner: cmpc's trot and gaits, every gait of
-# the other controllers, the shipped robots.
-pinnpc_add_test(test_scenario_runs SOURCES test_cmpc_trot.cpp test_cmpc_gaits.cpp test_robots.cpp LIBS pinnpc_experiments)
+# the other controllers, the shipped robots, the identifying controllers' and l1-mpc's scenario runs.
+pinnpc_add_test(test_scenario_runs SOURCES test_cmpc_trot.cpp test_cmpc_gaits.cpp test_robots.cpp test_controller_scenarios.cpp
+                LIBS pinnpc_experiments)
 # datagen end to end, and the shipped default model on a fresh trot with a payload outside its draws.
 pinnpc_add_test(test_dataset_generate SOURCES test_dataset_generate.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_pinn_default SOURCES test_default_model.cpp LIBS pinnpc_experiments)
