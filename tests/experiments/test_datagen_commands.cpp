@@ -220,3 +220,22 @@ TEST(DatagenCommands, ADrawnGaitIsTheOneRecorded) {
   }
   EXPECT_TRUE(seen[0] && seen[1]);
 }
+
+// identification.max_time is read by one parser for a datagen config and a scenario: the same
+// bounds, the same message.
+TEST(DatagenCommands, IdentificationMaxTimeHasTheScenariosBounds) {
+  const std::string dir = std::filesystem::path(kQuick).parent_path().string();
+  std::ifstream f(kQuick);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string key = "max_time: 3.0";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "max_time: 0.05");
+  EXPECT_EQ(error_of([&] { parse_datagen_config(ConfigNode::from_string(text, dir + "/bad.yaml")); }),
+            dir + "/bad.yaml: identification.max_time: expected a number in [0.1, 60], got 0.05");
+  const std::string scenario = "robot: models/kirin/kirin.xml\ncontroller: acql\nduration: 5\n"
+                               "identification: {enabled: true, max_time: 0.05}\n";
+  EXPECT_EQ(error_of([&] { parse_scenario(ConfigNode::from_string(scenario, "s.yaml")); }),
+            "s.yaml: identification.max_time: expected a number in [0.1, 60], got 0.05");
+  EXPECT_EQ(DatagenConfig{}.identification.max_time, IdentificationConfig{}.max_time);
+  EXPECT_EQ(IdentificationConfig{}.max_time, ident::IdentificationSettings{}.max_time);
+}

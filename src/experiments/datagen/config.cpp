@@ -199,7 +199,7 @@ DatagenConfig parse_datagen_config(const ConfigNode& root) {
     const auto k = identification_method_from_string(method);
     if (!k) id->fail("method", "expected one of " + join(kIdentMethods) + ", got '" + method + "'");
     c.identification.method = *k;
-    c.identification.max_time = id->get_double_in("max_time", 0.1, 60.0, c.identification.max_time);
+    c.identification.max_time = parse_identification_max_time(*id, c.identification.max_time);
     id->finish();
   }
   parse_controller(root.node("controller"), c.controller);

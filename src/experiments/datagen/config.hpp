@@ -27,7 +27,7 @@ struct DatagenIdentificationConfig {
   // identified ("opi"): the paper's OPI phase (control::IdentifyOnlyController); oracle
   // ("truth"): ω̂ = ω (e.g. for ablations or when OPI is not the subject). none is invalid.
   control::PayloadKnowledge method = control::PayloadKnowledge::identified;
-  double max_time = 3.0;  // s, longest identification phase (identified)
+  double max_time = IdentificationConfig{}.max_time;  // s, longest identification phase (identified)
 };
 
 struct DatagenControllerConfig {

@@ -206,6 +206,10 @@ GaitConfig parse_gait_config(const ConfigNode& g) {
   return c;
 }
 
+double parse_identification_max_time(const ConfigNode& identification, double fallback) {
+  return identification.get_double_in("max_time", 0.1, 60.0, fallback);
+}
+
 Scenario parse_scenario(const ConfigNode& root) {
   if (!root.is_map()) root.fail("", "expected a mapping of scenario keys");
   Scenario s;
@@ -223,7 +227,7 @@ Scenario parse_scenario(const ConfigNode& root) {
 
   if (auto id = root.child_opt("identification")) {
     s.identification.enabled = id->get_bool("enabled", s.identification.enabled);
-    s.identification.max_time = id->get_double_in("max_time", 0.0, 60.0, s.identification.max_time);
+    s.identification.max_time = parse_identification_max_time(*id, s.identification.max_time);
     s.identification.continuous = id->get_bool("continuous", s.identification.continuous);
     s.identification.e_threshold = id->get_double_in("e_threshold", 1e-6, 1e3, s.identification.e_threshold);
     id->finish();

@@ -11,6 +11,7 @@
 #include "common/yaml_util.hpp"
 #include "control/gain_multipliers.hpp"
 #include "experiments/scenario/controller_registry.hpp"
+#include "ident/payload_identifier.hpp"
 #include "locomotion/reference_trajectory.hpp"
 #include "mpc/online_residual.hpp"
 
@@ -67,12 +68,18 @@ struct ControllerConfig {
   control::GainMultipliers gains;
 };
 
+// The scenario's `identification:` block; the defaults are the identifier's own
+// (ident::IdentificationSettings).
 struct IdentificationConfig {
   bool enabled = true;       // run the identification phase before the trot
-  double max_time = 3.0;     // s, longest identification phase
+  double max_time = ident::IdentificationSettings{}.max_time;  // s, longest identification phase
   bool continuous = false;   // keep estimating during the trot
-  double e_threshold = 0.5;  // N·m, the estimate has settled when its residual moment error is below this
+  double e_threshold = ident::IdentificationSettings{}.e_threshold;  // N·m, settled when the residual moment error is below this
 };
+
+// `identification.max_time` of a scenario or a datagen config: s, in [0.1, 60] (the phase needs
+// some of its 1 kHz estimates); `fallback` when absent. Throws InputError naming the file and key.
+double parse_identification_max_time(const ConfigNode& identification, double fallback);
 
 // Sensor noise of the simulated measurement (white Gaussian, per tick; docs/ident.md lists
 // typical values). All σ default to 0 (no noise).
