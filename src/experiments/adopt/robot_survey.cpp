@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "experiments/scenario/controller_factory.hpp"
-#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/setup.hpp"
 #include "closed_loop/loop.hpp"
 #include "locomotion/kinematic_inertial_estimator.hpp"
 #include "sim/robot_map.hpp"

@@ -11,7 +11,7 @@
 #include "dynamics/srb_model.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/scenario/controller_factory.hpp"
-#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/setup.hpp"
 #include "experiments/datagen/force_dither.hpp"
 #include "closed_loop/loop.hpp"
 #include "locomotion/state_estimator.hpp"

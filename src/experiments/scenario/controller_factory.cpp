@@ -4,7 +4,7 @@
 #include "control/robot_scale.hpp"
 #include "dynamics/srb_params.hpp"
 #include "experiments/scenario/controller_recipe.hpp"
-#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/setup.hpp"
 
 namespace pinnpc::experiments {
 

@@ -9,7 +9,7 @@
 #include "common/file_util.hpp"
 #include "common/rotation.hpp"
 #include "experiments/scenario/controller_factory.hpp"
-#include "experiments/scenario/identify.hpp"
+#include "experiments/scenario/setup.hpp"
 #include "experiments/scenario/csv.hpp"
 #include "closed_loop/loop.hpp"
 #include "experiments/scenario/metrics.hpp"
