@@ -24,8 +24,10 @@ const std::vector<std::string>& invocation() { return g_invocation; }
 // Exit codes: 0 done, 2 bad input (pinnpc::InputError, a usage error), 1 a runtime failure;
 // a failed command leaves no directory it created empty. SIGINT/SIGTERM/SIGHUP: the interrupt
 // cleanup (common/interrupt.hpp), then death by the signal.
-int main(int argc, char** argv) {
-  pinnpc::install_interrupt_cleanup();
+namespace {
+
+// The command line run, its exit code: 0 done, 2 bad input, 1 a runtime failure.
+int run(int argc, char** argv) {
   pinnpc::cli::g_invocation.assign(argv, argv + argc);
   CLI::App app{"pinnpc: OPI-PINNPC — payload identification, PINN and NMPC for quadrupeds"};
   app.require_subcommand(1);
@@ -68,4 +70,13 @@ int main(int argc, char** argv) {
   }
   if (pinnpc::cli::g_exit_code != 0) pinnpc::remove_created_empty_dirs();
   return pinnpc::cli::g_exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pinnpc::install_interrupt_cleanup();
+  const int rc = run(argc, argv);
+  pinnpc::await_interrupt_cleanup();
+  return rc;
 }

@@ -19,6 +19,7 @@ namespace pinnpc {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_signal_received{false};  // set by the handler itself (lock-free: async-signal-safe)
 
 struct Registry {
   std::mutex mutex;
@@ -37,6 +38,7 @@ int g_pipe[2] = {-1, -1};  // the handler writes the signal's number, the cleanu
 // The handler (any thread may run it): only hands the signal to the cleanup thread.
 void on_signal(int sig) {
   const int saved = errno;
+  g_signal_received.store(true);
   const unsigned char b = static_cast<unsigned char>(sig);
   while (write(g_pipe[1], &b, 1) < 0 && errno == EINTR) {
   }
@@ -104,6 +106,11 @@ void install_interrupt_cleanup() {
 }
 
 bool interrupted() { return g_interrupted; }
+
+void await_interrupt_cleanup() {
+  if (!g_signal_received.load()) return;
+  for (;;) pause();  // the cleanup thread ends the process by the signal
+}
 
 bool register_child(pid_t pid) {
   Registry& r = registry();

@@ -20,6 +20,10 @@ namespace pinnpc {
 void install_interrupt_cleanup();
 // A signal has arrived (the cleanup is under way).
 bool interrupted();
+// If a signal has arrived: blocks until the cleanup ends the process by it (never returns);
+// otherwise returns at once. main calls it before it returns, so that an interrupted command
+// ends by its signal rather than by the exit code its interrupted work came back with.
+void await_interrupt_cleanup();
 
 // Registers a child process to stop on an interrupt; false (nothing registered) if the process
 // is already interrupted: the caller must then stop the child itself.

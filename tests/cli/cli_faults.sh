@@ -117,12 +117,14 @@ seed: 3
 controllers: [acql]
 duration: 6.0
 YAML
-"$PINNPC" trials --config "$work/trials.yaml" --out "$work/camp" --jobs 2 --no-progress > /dev/null 2>&1 &
+# a campaign long enough (about 5 s on 2 cores) to be still running when it is looked at and killed
+sed -e 's/^trials: 4/trials: 12/' -e 's/^duration: 6.0/duration: 12.0/' "$work/trials.yaml" > "$work/trials-long.yaml"
+"$PINNPC" trials --config "$work/trials-long.yaml" --out "$work/camp" --jobs 2 --no-progress > /dev/null 2>&1 &
 camp=$!
 for _ in $(seq 100); do [ -d "$work/camp/runs/c0-acql" ] && break; sleep 0.1; done
 sleep 0.5
 expect trials-locked 1 "$work/camp: in use by another pinnpc trials (pid $camp)" \
-  "$PINNPC" trials --config "$work/trials.yaml" --out "$work/camp" --jobs 1 --no-progress
+  "$PINNPC" trials --config "$work/trials-long.yaml" --out "$work/camp" --jobs 1 --no-progress
 children=$(pgrep -P "$camp" | tr '\n' ' ')
 [ -n "$children" ] || fail "trials-kill: no child runs to see"
 kill -TERM "$camp"
@@ -133,7 +135,7 @@ sleep 0.2
 for c in $children; do alive "$c" && fail "trials-kill: child $c still runs"; done
 left=$(find "$work/camp" -name '*.tmp*' | head -3)
 [ -z "$left" ] && ok "trials-kill: no temporary folder left" || fail "trials-kill: left $left"
-"$PINNPC" trials --config "$work/trials.yaml" --out "$work/camp2" --jobs 1 --no-progress > /dev/null 2>&1 &
+"$PINNPC" trials --config "$work/trials-long.yaml" --out "$work/camp2" --jobs 1 --no-progress > /dev/null 2>&1 &
 camp=$!
 for _ in $(seq 100); do [ -n "$(pgrep -P "$camp")" ] && break; sleep 0.1; done
 children=$(pgrep -P "$camp" | tr '\n' ' ')
@@ -141,7 +143,7 @@ kill -KILL "$camp"; wait "$camp" 2> /dev/null
 sleep 0.5
 for c in $children; do alive "$c" && fail "trials-sigkill: child $c outlived the campaign"; done
 [ -n "$children" ] && ok "trials-sigkill: the children ended with the campaign" || fail "trials-sigkill: no child to see"
-"$PINNPC" trials --config "$work/trials.yaml" --out "$work/camp2" --jobs 2 --no-progress > /dev/null 2>&1 || fail "trials-after-kill: rerun"
+"$PINNPC" trials --config "$work/trials-long.yaml" --out "$work/camp2" --jobs 2 --no-progress > /dev/null 2>&1 || fail "trials-after-kill: rerun"
 left=$(find "$work/camp2" -name '*.tmp*' | head -3)
 [ -z "$left" ] && ok "trials-after-kill: the rerun removed the killed campaign's temporary folders" || fail "trials-after-kill: left $left"
 mkdir -p "$work/tfolder" && touch "$work/tfolder/trials.yaml"
