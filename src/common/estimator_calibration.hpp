@@ -22,6 +22,7 @@ struct EstimatorCalibration {
   std::optional<double> meas_foot_velocity;            // m/s, σ of a stance leg's velocity rows
   std::optional<double> meas_foot_height;              // m, σ of a stance foot's height row (0: no height rows)
   std::optional<double> trust_ramp_time;               // s, a touching-down foot's contact trust ramp
+  std::optional<double> foot_creep_rate;               // m/(s·N), a stance foot's slide per N of horizontal ground force
 
   // True when no field is set (the robot runs the code defaults).
   bool empty() const;
@@ -37,7 +38,7 @@ struct EstimatorCalibrationField {
 };
 
 // The section's keys, in the order a saved map writes them.
-inline constexpr std::array<EstimatorCalibrationField, 10> kEstimatorCalibrationFields = {{
+inline constexpr std::array<EstimatorCalibrationField, 11> kEstimatorCalibrationFields = {{
     {"foot_stiffness", &EstimatorCalibration::foot_stiffness, 1e2, 1e10},
     {"foot_compression_offset", &EstimatorCalibration::foot_compression_offset, 0.0, 0.1},
     {"rolling_compression_fraction", &EstimatorCalibration::rolling_compression_fraction, 0.0, 1.0},
@@ -48,6 +49,7 @@ inline constexpr std::array<EstimatorCalibrationField, 10> kEstimatorCalibration
     {"meas_foot_velocity", &EstimatorCalibration::meas_foot_velocity, 1e-6, 10.0},
     {"meas_foot_height", &EstimatorCalibration::meas_foot_height, 0.0, 1.0},
     {"trust_ramp_time", &EstimatorCalibration::trust_ramp_time, 0.0, 0.5},
+    {"foot_creep_rate", &EstimatorCalibration::foot_creep_rate, -0.01, 0.01},
 }};
 
 inline bool EstimatorCalibration::empty() const {

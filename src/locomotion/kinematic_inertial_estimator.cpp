@@ -63,6 +63,7 @@ void KinematicInertialSettings::validate() const {
           "a finite offset ≥ 0 m", foot_compression_offset);
   require(rolling_compression_fraction >= 0.0 && rolling_compression_fraction <= 1.0, "rolling_compression_fraction",
           "a fraction in [0, 1]", rolling_compression_fraction);
+  require(std::isfinite(foot_creep_rate), "foot_creep_rate", "a finite rate in m/(s·N)", foot_creep_rate);
 }
 
 bool leg_ground_force_W(const RobotMeasurement& m, const Mat3& R_WB, int leg, Vec3& F_W) noexcept {
@@ -87,6 +88,7 @@ double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view 
   if (name == "foot_stiffness") return &s.foot_stiffness;
   if (name == "foot_compression_offset") return &s.foot_compression_offset;
   if (name == "rolling_compression_fraction") return &s.rolling_compression_fraction;
+  if (name == "foot_creep_rate") return &s.foot_creep_rate;
   return nullptr;
 }
 
@@ -117,6 +119,7 @@ void KinematicInertialEstimator::reset(const RobotMeasurement& m) {
     contact_time_[l] = m.contact[l] ? settings_.trust_ramp_time : 0.0;
     trust_[l] = m.contact[l] ? 1.0 : 0.0;
     compression_[l] = 0.0;
+    creep_W_[l].setZero();
   }
   planned_.fill(true);  // the robot stands at a reset
   t_prev_ = m.t;
@@ -141,9 +144,11 @@ void KinematicInertialEstimator::update_trust(const RobotMeasurement& m, double 
 void KinematicInertialEstimator::update_compression(const RobotMeasurement& m, const Mat3& R_WB) noexcept {
   for (int l = 0; l < kNumLegs; ++l) {
     compression_[l] = 0.0;
-    if (!supported(m, l) || !std::isfinite(settings_.foot_stiffness)) continue;
+    creep_W_[l].setZero();
     Vec3 F_W;
-    if (!leg_ground_force_W(m, R_WB, l, F_W)) continue;  // a singular leg: no force estimate
+    if (!supported(m, l) || !leg_ground_force_W(m, R_WB, l, F_W)) continue;  // a singular leg: no force estimate
+    creep_W_[l] = settings_.foot_creep_rate * Vec3(F_W.x(), F_W.y(), 0.0);
+    if (!std::isfinite(settings_.foot_stiffness)) continue;
     compression_[l] = std::max(F_W.z(), 0.0) / settings_.foot_stiffness + (F_W.z() > 0.0 ? settings_.foot_compression_offset : 0.0);
   }
 }
@@ -161,6 +166,7 @@ void KinematicInertialEstimator::predict(const RobotMeasurement& m, const Mat3& 
   for (int l = 0; l < kNumLegs; ++l) {
     // a rolling stance foot's centre moves with the sphere (its contact point stays)
     if (k.rolling_foot && supported(m, l)) s_.segment<3>(kFoot + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l), knee_) * dt;
+    s_.segment<3>(kFoot + 3 * l) += creep_W_[l] * dt;  // a creeping contact point (0 unless supported)
     const double w = trust_[l];
     const double q = w * k.process_foot_stance * k.process_foot_stance +
                      (1.0 - w) * k.process_foot_swing * k.process_foot_swing;
@@ -189,6 +195,7 @@ void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& 
     H_.block<3, 3>(kRowVel + 3 * l, kVel) = Mat3::Identity();
     y_.segment<3>(kRowVel + 3 * l) = -R_WB * (m.imu_gyro.cross(r_B) + rd_B);
     if (k.rolling_foot) y_.segment<3>(kRowVel + 3 * l) += rolling_centre_velocity(m, R_WB, l, rolling_radius(l), knee_);
+    y_.segment<3>(kRowVel + 3 * l) += creep_W_[l];  // the contact point's creep under the leg's force
     r_var_.segment<3>(kRowVel + 3 * l).setConstant(var_vel * suspect);
     // p_F,z = ground + foot radius − compression (a weak prior that makes the height observable)
     if (k.meas_foot_height > 0.0) {

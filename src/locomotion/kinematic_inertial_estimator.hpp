@@ -9,11 +9,12 @@
 //             small in stance, large in swing; a rolling stance foot's centre moves with the
 //             sphere, rolling_foot)
 //   measure   per leg i:  p_WF,i − p = R_WB r_BF,i(q)                           (3, always)
-//             per stance leg: v_roll,i = v_WF,i ⇒ v = v_roll,i − R_WB (ω_B × r_BF,i + J_BF,i q̇_i) (3)
+//             per stance leg: v_roll,i + v_creep,i = v_WF,i ⇒ v = v_roll,i − R_WB (ω_B × r_BF,i + J_BF,i q̇_i) (3)
 //             per stance leg: p_WF,i,z = ground_height + foot_radius − δ_i          (1, optional)
 // δ_i = F_n,i / foot_stiffness (+ foot_compression_offset if F_n,i > 0) is the loaded foot's compression (F_n,i: the leg's normal ground
 // force from its joint efforts, J_BF⁻ᵀ (τ_gravity − τ)); the rolling sphere's contact point lies
-// foot_radius − rolling_compression_fraction · δ_i below its centre.
+// foot_radius − rolling_compression_fraction · δ_i below its centre; the contact point creeps at
+// v_creep,i = foot_creep_rate · (F_x, F_y, 0)_W,i (a soft friction constraint; 0 by default).
 // The velocity and height rows of a leg and its foot's random walk are scaled by the leg's
 // contact trust ∈ [0, 1]: 0 unless the foot switch is closed (RobotMeasurement::contact) and
 // the gait plan has the leg in stance (set_planned_stance; use_planned_stance), ramping linearly
@@ -68,6 +69,12 @@ struct KinematicInertialSettings {
   // ∈ [0, 1]: the rolling contact point lies foot_radius − fraction · δ below the sphere's
   // centre (MuJoCo puts a contact at the middle of the penetration: 0.5).
   double rolling_compression_fraction = 0.5;
+  // m/(s·N), finite: a supported foot's contact point slides at foot_creep_rate · F_h (F_h: the
+  // horizontal part of the ground's force on the foot from the leg's efforts, world). MuJoCo's
+  // friction is a soft constraint: a loaded soft foot creeps against the force it transmits
+  // (negative: it slides opposite to the ground's force on it). 0: the contact point at rest
+  // (Kirin's stiff feet); docs/estimator.md "Foot creep".
+  double foot_creep_rate = 0.0;
   double max_dt = 0.01;                // s, > 0, a longer tick (or a time step back) predicts this far at most
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;
@@ -114,6 +121,7 @@ class KinematicInertialEstimator final : public StateEstimator {
   const Mat18& covariance() const { return P_; }      // of filter_state()
   double trust(int leg) const { return trust_[leg]; }  // ∈ [0, 1]
   double compression(int leg) const { return compression_[leg]; }  // m, δ of the last update (0 at zero trust)
+  const Vec3& creep_velocity_W(int leg) const { return creep_W_[leg]; }  // m/s, world, the last update's creep (0 unsupported)
   void set_planned_stance(const std::array<bool, kNumLegs>& stance) noexcept override { planned_ = stance; }
 
  private:
@@ -135,6 +143,7 @@ class KinematicInertialEstimator final : public StateEstimator {
   std::array<double, kNumLegs> trust_{};
   std::array<double, kNumLegs> contact_time_{};  // s since the leg became supported (0 in swing)
   std::array<double, kNumLegs> compression_{};   // m, δ_i (0 unless supported)
+  std::array<Vec3, kNumLegs> creep_W_{};          // m/s, world, the contact point's creep (0 unless supported)
   std::array<bool, kNumLegs> planned_{true, true, true, true};  // the plan's stance flags
   double t_prev_ = 0.0;
   double yaw_prev_ = 0.0;

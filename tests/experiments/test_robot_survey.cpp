@@ -85,6 +85,9 @@ TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
   EXPECT_LT(r.affine_offset_m, 0.0005);
   EXPECT_NEAR(1e6 / r.affine_stiffness_N_per_m, 1.7, 0.3);  // µm/N
   EXPECT_NEAR(r.rolling_fraction_fit, 0.5, 0.05);  // measured 0.51: MuJoCo's contact point, the code default
+  EXPECT_LT(r.creep_fit_r2, 0.05);  // Kirin's stiff feet show no creep: the check does not try it
+  EXPECT_EQ(r.closed_loop_candidates, (std::vector<std::string>{"code_ramp", "scanned_ramp"}));
+  EXPECT_EQ(r.calibration.foot_creep_rate.value_or(1.0), 0.0);
   EXPECT_LE(r.holdout_after.position_rmse_m, 1.02 * r.holdout_before.position_rmse_m);
   EXPECT_LE(r.holdout_after.velocity_rmse_mps, 1.02 * r.holdout_before.velocity_rmse_mps);
 }
@@ -111,11 +114,24 @@ TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
   ASSERT_TRUE(r.calibration.trust_ramp_time.has_value());
   EXPECT_GE(*r.calibration.trust_ramp_time, 0.07);
   EXPECT_NEAR(r.planned_stance_s, 0.2, 1e-6);
-  // The closed-loop check (10 s trots, the filter in the loop, cmpc + acql) takes the scanned ramp:
-  // tracking 9.55 mm against 18.47 with the code's 0.03 s ramp (the two controllers' sums,
-  // measured; asserted: the scanned ramp is taken and at least 15 % better here).
-  EXPECT_EQ(r.closed_loop_choice, 1);
-  EXPECT_LT(r.closed_loop_position_rmse_m[1], 0.85 * r.closed_loop_position_rmse_m[0]);
+  // The soft feet creep against the force they transmit: the contact points' horizontal velocity
+  // against the horizontal ground force, c = −4.2e-4 m/(s·N), R² 0.14 (Kirin: 2e-7, R² 0.002), so
+  // the check also tries the scanned ramp modelling 1/16 and 1/8 of it.
+  EXPECT_LT(r.creep_rate_fit, 0.0);
+  EXPECT_GE(r.creep_fit_r2, 0.05);
+  ASSERT_EQ(r.closed_loop_candidates.size(), 4u);
+  EXPECT_EQ(r.closed_loop_candidates[3], "scanned_ramp+creep/8");
+  // The closed-loop check (10 s trots, the filter in the loop, cmpc + acql) takes the scanned ramp
+  // with 1/8 of the creep: tracking 5.59 mm, 5.74 without the creep, 10.4 with the code's 0.03 s
+  // ramp (the two controllers' sums, measured; asserted: a scanned-ramp candidate is taken, at
+  // least 15 % better than the code's ramp, and the creep modelled is the candidate's).
+  EXPECT_GE(r.closed_loop_choice, 1);
+  EXPECT_NE(r.closed_loop_candidates[r.closed_loop_choice], "code_ramp");
+  EXPECT_LT(r.closed_loop_position_rmse_m[r.closed_loop_choice], 0.85 * r.closed_loop_position_rmse_m[0]);
+  if (r.closed_loop_choice >= 2) {
+    ASSERT_TRUE(r.calibration.foot_creep_rate.has_value());
+    EXPECT_NEAR(*r.calibration.foot_creep_rate, (r.closed_loop_choice == 2 ? 1.0 / 16 : 1.0 / 8) * r.creep_rate_fit, 1e-15);
+  }
   EXPECT_GT(std::abs(r.holdout_before.height_bias_m), 20.0 * std::abs(r.holdout_after.height_bias_m));
   EXPECT_NEAR(r.holdout_after.forward_speed_ratio, 1.0, 0.03);
   EXPECT_NEAR(r.rolling_fraction_fit, 0.5, 0.1);

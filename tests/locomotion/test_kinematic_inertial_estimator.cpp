@@ -67,7 +67,10 @@ class SyntheticTrot {
  public:
   // switch_lag: s, the foot switch stays closed this long after the planned lift-off (the
   // loaded foot rising out of its compression) while the foot already follows its swing.
-  explicit SyntheticTrot(double switch_lag = 0.0) : switch_lag_(switch_lag) {
+  // stance_force_W: N, world, the ground's force on every stance foot (from the legs' efforts,
+  // J_BF = I); creep_rate: m/(s·N), a stance foot slides at creep_rate × its horizontal part.
+  explicit SyntheticTrot(double switch_lag = 0.0, const Vec3& stance_force_W = Vec3::Zero(), double creep_rate = 0.0)
+      : switch_lag_(switch_lag), force_W_(stance_force_W), creep_W_(creep_rate * Vec3(stance_force_W.x(), stance_force_W.y(), 0.0)) {
     for (int l = 0; l < kNumLegs; ++l) {
       anchor_[l] = touchdown_point(l, 0.0);
       was_stance_[l] = true;
@@ -87,12 +90,13 @@ class SyntheticTrot {
     m.imu_acc = R.transpose() * (base_acceleration(t) + Vec3(0.0, 0.0, kGravity));
     for (int l = 0; l < kNumLegs; ++l) {
       const bool st = in_stance(l, t);
-      if (st && !was_stance_[l]) anchor_[l] = touchdown_point(l, t);
+      if (st && !was_stance_[l]) anchor_[l] = touchdown_point(l, t), touchdown_t_[l] = t;
       was_stance_[l] = st;
       Vec3 pF, vF;
       if (st) {
-        pF = anchor_[l];
-        vF.setZero();
+        pF = anchor_[l] + creep_W_ * (t - touchdown_t_[l]);
+        vF = creep_W_;
+        m.tau.segment<3>(3 * l) = -R.transpose() * force_W_;  // J_BFᵀ F_B = τ_gravity − τ
       } else {
         const double s = std::fmod(t, 0.5 * kPeriod) / (0.5 * kPeriod);
         const Vec3 lift(0.0, 0.0, 0.08 * std::sin(std::numbers::pi * s));
@@ -120,7 +124,9 @@ class SyntheticTrot {
     return p;
   }
   double switch_lag_ = 0.0;
+  Vec3 force_W_ = Vec3::Zero(), creep_W_ = Vec3::Zero();
   std::array<Vec3, kNumLegs> anchor_ = zero_per_leg<Vec3>();
+  std::array<double, kNumLegs> touchdown_t_{};
   std::array<bool, kNumLegs> was_stance_{};
   std::array<bool, kNumLegs> planned_{};
 };
@@ -321,6 +327,43 @@ TEST(KinematicInertialEstimator, PlannedLiftOffRemovesTheLiftingFootsVelocityBia
   EXPECT_GT(switch_only, 10.0 * with_plan);  // the lag matters: the test exercises the plan
 }
 
+// Soft feet creep under the horizontal force they transmit (MuJoCo's soft friction): stance feet
+// sliding at c F_h. A filter that models the creep (foot_creep_rate = c) reads the base velocity
+// without bias; one that assumes the contact point at rest reads the body c |F_h| too fast.
+TEST(KinematicInertialEstimator, CreepingStanceFeetAreReadWithTheCreepRate) {
+  const Vec3 F_W(40.0, -15.0, 150.0);  // N: the ground pushes the feet forward and sideways
+  constexpr double c = 2e-4;           // m/(s·N): the feet slide back at −c F_h = (−8, 3, 0) mm/s
+  const auto mean_v_error = [&](double creep_rate) {
+    SyntheticTrot robot(0.0, F_W, -c);
+    KinematicInertialSettings s;
+    s.rolling_foot = false;
+    s.foot_stiffness = std::numeric_limits<double>::infinity();
+    s.foot_creep_rate = creep_rate;
+    KinematicInertialEstimator est(kRadius, s);
+    est.reset(robot.at(0.0));
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (int k = 1; k <= 4000; ++k) {
+      const RobotMeasurement m = robot.at(k * kDt);
+      est.set_planned_stance(robot.planned());
+      est.update(m);
+      if (k * kDt >= 1.0) sum += est.state().segment<3>(sx::v) - m.v_WB, ++n;
+    }
+    if (creep_rate != 0.0) {
+      EXPECT_NEAR(est.creep_velocity_W(robot.planned()[0] ? 0 : 1).x(), creep_rate * F_W.x(), 1e-12);
+      EXPECT_EQ(est.creep_velocity_W(robot.planned()[0] ? 0 : 1).z(), 0.0);
+    }
+    return Vec3(sum / n);
+  };
+  const Vec3 modelled = mean_v_error(-c), at_rest = mean_v_error(0.0);
+  std::printf("mean v error from 1 s: creep modelled (%.5f %.5f) m/s, contact at rest (%.5f %.5f) m/s\n", modelled.x(),
+              modelled.y(), at_rest.x(), at_rest.y());
+  EXPECT_LT(modelled.head<2>().norm(), 2e-4);
+  // at rest: the feet's slide (−c F_h) is read as the body moving the other way, + c F_h
+  EXPECT_NEAR(at_rest.x(), c * F_W.x(), 0.3 * c * std::abs(F_W.x()));
+  EXPECT_NEAR(at_rest.y(), c * F_W.y(), 0.3 * c * std::abs(F_W.y()));
+}
+
 // A standing robot whose loaded feet sink δ = F_n / k into the ground: the leg forces come from
 // the joint efforts (J_BF = I: τ = −F_B), and the height rows read the compressed foot.
 TEST(KinematicInertialEstimator, HeightRowsReadTheLoadedFootsCompression) {
@@ -409,6 +452,19 @@ TEST(KinematicInertialEstimator, BadSettingsNameTheField) {
   }
   s = {};
   s.foot_stiffness = std::numeric_limits<double>::infinity();  // rigid
+  EXPECT_NO_THROW(s.validate());
+  for (double c : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    s = {};
+    s.foot_creep_rate = c;
+    try {
+      s.validate();
+      FAIL() << "expected InputError for foot_creep_rate " << c;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "foot_creep_rate");
+    }
+  }
+  s = {};
+  s.foot_creep_rate = -5e-5;  // a soft foot sliding against its force
   EXPECT_NO_THROW(s.validate());
   for (double f : {-0.1, 1.5}) {
     s = {};

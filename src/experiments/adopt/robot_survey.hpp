@@ -137,6 +137,12 @@ struct EstimatorCalibrationResult {
   // rolling model (reported; the calibration keeps the code default 0.5, MuJoCo's contact point)
   long rolling_samples = 0;
   double rolling_fraction_fit = 0.0;
+  // The contact point's creep (foot_creep_rate): the stance feet's true contact-point velocities
+  // (the centre's less the rolling model's) against the horizontal ground force from the efforts,
+  // v = c F_h; m/(s·N), and R² of that fit.
+  long creep_samples = 0;
+  double creep_rate_fit = 0.0;
+  double creep_fit_r2 = 0.0;
   // The touchdown trust ramp (trust_ramp_time): the ramp of the scan with the lowest cost (the
   // covariance search's) on the fit runs, scanned before and again after the search. A soft foot
   // sinks and rebounds for tens of ms after touchdown while the filter's rows assume it at rest.
@@ -148,12 +154,16 @@ struct EstimatorCalibrationResult {
   // The closed-loop check: the fit runs' trots again (closed_loop_time each) with the filter in the
   // loop, under cmpc told the true mass and under acql identifying the payload; the tracking
   // position RMSE (m: each controller's mean over the runs, summed over the two) of the
-  // candidates — [0] the covariance search with the code's ramp, [1] the scanned ramp with its
-  // search, [2] the robot map's calibration if it has one (a re-adoption) — and the one taken
-  // (the lowest). The ramp scan's figures above are candidate [1]'s.
+  // candidates — "code_ramp" (the covariance search with the code's ramp), "scanned_ramp" (the
+  // scanned ramp with its search), "incumbent" (the robot map's calibration, on a re-adoption) and,
+  // when the stance data shows a creep (creep_fit_r2 ≥ 0.05), "scanned_ramp+creep/16" and
+  // "…/8" (the scanned ramp modelling that fraction of the fitted creep) — and the one taken (the
+  // lowest; the scanned ramp unless another is strictly better). The ramp scan's figures above
+  // are the scanned ramp's.
+  std::vector<std::string> closed_loop_candidates;
   std::vector<double> closed_loop_position_rmse_m;
-  int closed_loop_choice = 1;
-  const char* closed_loop_choice_name() const;  // "code_ramp" | "scanned_ramp" | "incumbent"
+  int closed_loop_choice = 1;                   // index into closed_loop_candidates
+  const char* closed_loop_choice_name() const;  // closed_loop_candidates[closed_loop_choice]
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated
   double wall_time_s = 0.0;             // s

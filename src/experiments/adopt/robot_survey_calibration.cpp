@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <functional>
+#include <utility>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -223,6 +225,37 @@ double fit_rolling_fraction(const std::vector<Recording>& runs, const RobotDescr
   return den > 0.0 ? std::clamp(num / den, 0.0, 1.0) : 0.5;
 }
 
+// Fits the contact point's creep: the stance feet's true contact-point velocities (horizontal:
+// the centre's velocity less the rolling model's, fraction f) against the horizontal ground force
+// from the legs' efforts, v = c F_h (least squares through 0; R² of that line).
+double fit_creep_rate(const std::vector<Recording>& runs, const RobotDescription& robot, const KinematicInertialSettings& s,
+                      const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
+  double fv = 0.0, ff = 0.0, vv = 0.0;
+  long n = 0;
+  for (const Recording& r : runs) {
+    for (std::size_t i = 0; i < r.ticks.size(); ++i) {
+      const RecordedTick& t = r.ticks[i];
+      const RobotMeasurement& m = t.m;
+      const Mat3 R_true = m.quat_WB.toRotationMatrix();
+      for (int l = 0; l < kNumLegs; ++l) {
+        Vec3 F_W;
+        if (!settled_stance(r, i, l, o) || !locomotion::leg_ground_force_W(m, m.imu_quat.toRotationMatrix(), l, F_W))
+          continue;
+        const double delta = std::max(F_W.z(), 0.0) / s.foot_stiffness + (F_W.z() > 0.0 ? s.foot_compression_offset : 0.0);
+        const Vec3 w_W = R_true * locomotion::shank_angular_velocity_B(m.omega_B, m.q, t.qd_true, l, robot.knee);
+        const Vec3 v_roll = w_W.cross(Vec3(0.0, 0.0, robot.foot_radius - s.rolling_compression_fraction * delta));
+        const Eigen::Vector2d slip = (m.v_WF[l] - v_roll).head<2>(), F = F_W.head<2>();
+        fv += F.dot(slip), ff += F.squaredNorm(), vv += slip.squaredNorm();
+        ++n;
+      }
+    }
+  }
+  res.creep_samples = n;
+  const double c = ff > 0.0 ? fv / ff : 0.0;
+  res.creep_fit_r2 = vv > 0.0 ? 1.0 - (vv - 2.0 * c * fv + c * c * ff) / vv : 0.0;
+  return c;
+}
+
 // The filter with settings s replayed on run r: its errors against the truth while tracking.
 EstimatorErrors replay(const Recording& r, const KinematicInertialSettings& s, const RobotDescription& robot) {
   KinematicInertialEstimator kf(robot.foot_radius, s, robot.knee);
@@ -312,6 +345,7 @@ void choose_compression_model(const std::vector<Recording>& fit, const RobotDesc
   // middle of the penetration (0.5), which the fit confirms once the shank rate has the revolute
   // knee's rate (go-class 0.54, Kirin 0.51; 0.93 on go-class without it: docs/estimator.md).
   res.rolling_fraction_fit = fit_rolling_fraction(fit, robot, s.foot_stiffness, s.foot_compression_offset, o, res);
+  res.creep_rate_fit = fit_creep_rate(fit, robot, s, o, res);
 }
 
 // The fit runs' planned stance time (s): the median over the stance samples of since-touchdown +
@@ -362,6 +396,42 @@ void scan_trust_ramp(const std::vector<Recording>& runs, KinematicInertialSettin
   s.trust_ramp_time = best_ramp;
 }
 
+// The creep the stance data must show for the closed-loop check to try modelling it (R² of the
+// creep fit; Kirin 0.002, go-class 0.14), and the fractions of the fitted rate it tries: the fit
+// pools the stance's elastic back-and-forth with the creep, so the whole rate over-corrects
+// (go-class's evaluation with the whole rate: estimator 2.5 → 13.6 mm; docs/estimator.md "Foot creep").
+constexpr double kCreepShown = 0.05;
+constexpr std::array<std::pair<const char*, double>, 2> kCreepFractions = {
+    {{"scanned_ramp+creep/16", 1.0 / 16}, {"scanned_ramp+creep/8", 1.0 / 8}}};
+
+EstimatorCalibration calibration_of(const KinematicInertialSettings& s);
+
+// The closed-loop check: each candidate runs the fit payloads' trots again with the filter in the
+// loop under cmpc told the true mass and under acql identifying the payload; the lowest sum of the
+// two controllers' mean tracking position RMSE is taken, the scanned ramp ([1]) unless another is
+// strictly better. Fills res.closed_loop_*.
+void choose_in_closed_loop(const std::string& mjcf, const EstimatorCalibrationOptions& o,
+                           const std::function<double(double)>& payload,
+                           const std::vector<std::pair<std::string, KinematicInertialSettings>>& cand,
+                           EstimatorCalibrationResult& res) {
+  res.closed_loop_candidates.clear();
+  res.closed_loop_position_rmse_m.assign(cand.size(), 0.0);
+  for (std::size_t k = 0; k < cand.size(); ++k) {
+    res.closed_loop_candidates.push_back(cand[k].first);
+    for (const ControllerId controller : {ControllerId::cmpc, ControllerId::acql}) {
+      double sum = 0.0;
+      int run_seed = 1;
+      for (const double r : o.fit_payload_ratios)
+        sum += closed_loop_position_rmse(mjcf, controller, payload(r), run_seed++, o, calibration_of(cand[k].second));
+      res.closed_loop_position_rmse_m[k] += sum / static_cast<double>(o.fit_payload_ratios.size());
+    }
+  }
+  int best = 1;
+  for (std::size_t k = 0; k < cand.size(); ++k)
+    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = static_cast<int>(k);
+  res.closed_loop_choice = best;
+}
+
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
   EstimatorCalibration c;
   KinematicInertialSettings copy = s;
@@ -400,7 +470,9 @@ nlohmann::json EstimatorErrors::to_json() const {
 }
 
 const char* EstimatorCalibrationResult::closed_loop_choice_name() const {
-  return closed_loop_choice == 0 ? "code_ramp" : closed_loop_choice == 1 ? "scanned_ramp" : "incumbent";
+  return closed_loop_choice >= 0 && closed_loop_choice < static_cast<int>(closed_loop_candidates.size())
+             ? closed_loop_candidates[closed_loop_choice].c_str()
+             : "";
 }
 
 nlohmann::json EstimatorCalibrationResult::to_json() const {
@@ -420,11 +492,15 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"run_stiffness_N_per_m", run_stiffness_N_per_m},
           {"rolling_samples", rolling_samples},
           {"rolling_fraction_fit", rolling_fraction_fit},
+          {"creep_samples", creep_samples},
+          {"creep_rate_fit", creep_rate_fit},
+          {"creep_fit_r2", creep_fit_r2},
           {"planned_stance_s", planned_stance_s},
           {"ramp_scan_s", ramp_scan_s},
           {"ramp_scan_cost", ramp_scan_cost},
           {"settle_speed_mps", settle_speed_mps},
           {"closed_loop_position_rmse_m", closed_loop_position_rmse_m},
+          {"closed_loop_candidates", closed_loop_candidates},
           {"closed_loop_choice", closed_loop_choice_name()},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
@@ -463,29 +539,24 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
   s = search_covariances(fit, s, robot, res.fit_before, o, res.search_evaluations);
   scan_trust_ramp(fit, s, robot, res.fit_before, o, res);
-  // The calibration the robot has (o.incumbent) is the third candidate: calibrating again never
-  // installs a filter its own check finds worse than the one the robot has.
-  const bool has_map = !o.incumbent.empty();
-  KinematicInertialSettings from_map = code;
-  locomotion::apply_calibration(o.incumbent, from_map);
-  const KinematicInertialSettings* cand[3] = {&with_code_ramp, &s, &from_map};
-  const int n_cand = has_map ? 3 : 2;
-  res.closed_loop_position_rmse_m.assign(n_cand, 0.0);
-  for (int k = 0; k < n_cand; ++k) {
-    // the sum over the check's controllers of their mean over the fit payloads
-    for (const ControllerId controller : {ControllerId::cmpc, ControllerId::acql}) {
-      double sum = 0.0;
-      int run_seed = 1;
-      for (const double r : o.fit_payload_ratios)
-        sum += closed_loop_position_rmse(mjcf, controller, payload(r), run_seed++, o, calibration_of(*cand[k]));
-      res.closed_loop_position_rmse_m[k] += sum / static_cast<double>(o.fit_payload_ratios.size());
-    }
+  // The calibration the robot has (o.incumbent) is a candidate too: calibrating again never
+  // installs a filter its own check finds worse than the one the robot has. A creep the stance
+  // data shows (creep_fit_r2 ≥ kCreepShown) adds the scanned ramp with fractions of the fitted
+  // creep: the replays cannot see it (3 s, the recording's own forces), the closed loop does.
+  std::vector<std::pair<std::string, KinematicInertialSettings>> cand = {{"code_ramp", with_code_ramp}, {"scanned_ramp", s}};
+  if (!o.incumbent.empty()) {
+    KinematicInertialSettings from_map = code;
+    locomotion::apply_calibration(o.incumbent, from_map);
+    cand.emplace_back("incumbent", from_map);
   }
-  int best = 1;  // the scanned ramp unless another candidate is strictly better
-  for (int k = 0; k < n_cand; ++k)
-    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = k;
-  res.closed_loop_choice = best;
-  s = *cand[best];
+  if (res.creep_fit_r2 >= kCreepShown)
+    for (const auto& [name, fraction] : kCreepFractions) {
+      KinematicInertialSettings t = s;
+      t.foot_creep_rate = fraction * res.creep_rate_fit;
+      cand.emplace_back(name, t);
+    }
+  choose_in_closed_loop(mjcf, o, payload, cand, res);
+  s = cand[res.closed_loop_choice].second;
   res.fit_after = replay_all(fit, s, robot);
   res.holdout_before = replay_all(holdout, code, robot);
   res.holdout_after = replay_all(holdout, s, robot);
