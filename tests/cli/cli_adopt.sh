@@ -107,13 +107,18 @@ fi
 # intervals in evaluation.json and the checks
 seed1_run=$(ls -d "$work"/adopt/eval/runs/kf/opi-pinnpc/* | head -1)
 before=$(stat -c %Y "$seed1_run/metrics.json")
+# a seed-2 file an earlier adoption left beside the MJCF is replaced by this adoption's own
+cp "$work/robot/r.pinn.h5" "$work/robot/r.pinn-seed2.h5"
 if ! "$PINNPC" adopt --robot "$work/robot/r.xml" --out "$work/adopt" --quick --jobs 2 --no-video --no-progress \
     --seeds 2 2> "$work/seeds.log"; then
   fail "adopt --seeds 2:"; tail -5 "$work/seeds.log"
 fi
 [ "$(stat -c %Y "$seed1_run/metrics.json")" = "$before" ] || fail "--seeds 2 redid a run of seed 1"
 [ -s "$work/robot/r.pinn-seed2.h5" ] || fail "no PINN of seed 2 beside the map's"
-cmp -s "$work/robot/r.pinn.h5" "$work/robot/r.pinn-seed2.h5" && fail "seed 2's PINN is seed 1's"
+cmp -s "$work/robot/r.pinn.h5" "$work/robot/r.pinn-seed2.h5" && fail "seed 2's PINN is seed 1's (or an earlier adoption's file was kept)"
+seed2_trained=$(ls "$work"/adopt/data/*-seed2.h5 2> /dev/null | head -1)
+[ -n "$seed2_trained" ] && cmp -s "$seed2_trained" "$work/robot/r.pinn-seed2.h5" ||
+  fail "the installed seed-2 PINN is not the one this adoption trained ($seed2_trained)"
 /usr/bin/python3 - "$work/adopt" <<'PY' || fail "the seeds' figures"
 import json, os, sys
 d = sys.argv[1]

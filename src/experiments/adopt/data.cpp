@@ -229,8 +229,11 @@ void stage_data(Context& ctx) {
 namespace {
 
 // --seeds N: the chosen recipe trained again with training seeds 2…N (its config with `--seed K`),
-// installed beside seed 1's as <stem>.pinn-seedK.h5 (seed_model_file). A seed whose installed file
-// exists is kept. Each training runs on one thread, --jobs of them side by side.
+// installed beside seed 1's as <stem>.pinn-seedK.h5 (seed_model_file). A seed this adoption has
+// trained (its model in DIR/data) is not trained again; every seed's model is installed from
+// DIR/data, so that a file beside the MJCF left by an earlier adoption (another dataset, another
+// seed 1) is replaced, never evaluated as this adoption's. Each training runs on one thread,
+// --jobs of them side by side.
 void train_seeds(Context& ctx) {
   if (ctx.options.seeds < 2) return;
   const fs::path dir = ctx.out / "data";
@@ -238,9 +241,15 @@ void train_seeds(Context& ctx) {
   const fs::path chosen = trained["model"].get<std::string>();
   const fs::path config = fs::path(chosen).replace_extension(".yaml");
   const std::string installed = trained["installed"].get<std::string>();
+  const auto install = [&](int k) {
+    write_atomic_with(seed_model_file(installed, k), [&](const fs::path& tmp) {
+      fs::copy_file(seed_model_file(chosen.string(), k), tmp, fs::copy_options::overwrite_existing);
+    });
+  };
   std::vector<int> todo;
   for (int k = 2; k <= ctx.options.seeds; ++k)
-    if (!fs::exists(seed_model_file(installed, k))) todo.push_back(k);
+    if (!fs::exists(seed_model_file(chosen.string(), k))) todo.push_back(k);
+    else install(k);
   if (todo.empty()) return;
   ctx.say("train: seeds " + std::to_string(todo.front()) + "-" + std::to_string(todo.back()) + " of the chosen recipe (" +
           chosen.filename().string() + ")");
@@ -251,9 +260,7 @@ void train_seeds(Context& ctx) {
               {ctx.options.pinnpc, "train", "--config", config.string(), "--data", (dir / "dataset.h5").string(), "--out",
                model.string(), "--seed", std::to_string(k)},
               model, log);
-    write_atomic_with(seed_model_file(installed, k), [&](const fs::path& tmp) {
-      fs::copy_file(model, tmp, fs::copy_options::overwrite_existing);
-    });
+    install(k);
   };
   std::vector<std::future<void>> running;
   for (int k : todo) {
