@@ -16,7 +16,7 @@ tuned_gains:
   cmpc: {q_pose: 4, q_twist: 0.25, r: 0.5}
   l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
   opi-cmpc: {q_pose: 0.5, q_twist: 0.25, r: 2}
-  opi-pinnpc: {kd: 2, kp: 0.5, q_pose: 2, q_twist: 0.5, r: 0.5}
+  opi-pinnpc: {kd: 2, kp: 0.5, q_pose: 2, q_twist: 0.5}
   opi-srb: {kd: 2, ki: 2, kp: 0.5, q_twist: 0.5, r: 2}
 estimator:
   foot_stiffness: 29777.909307113012
@@ -29,4 +29,5 @@ estimator:
   meas_foot_velocity: 0.12
   meas_foot_height: 0.003
   trust_ramp_time: 0.14
+  foot_creep_rate: 0
 pinn: go-class.pinn.h5
