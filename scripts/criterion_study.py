@@ -11,6 +11,11 @@ force response, their sum: the `combined` criterion) and the closed-loop costs (
 figure with each closed-loop cost.
 
     /usr/bin/python3 scripts/criterion_study.py --adopt DIR --out OUT [--pinnpc build/pinnpc] [--jobs 2]
+        [--seeds N]
+
+--seeds N: instead of the eight variants, adopt's two candidates (force inputs on / off, 400
+epochs, no contact inputs) each trained with training seeds 1..N; the correlations are given over
+all 2 N models and within each recipe's N seeds (does a criterion pick the better seed?).
 
 DIR is a finished `pinnpc adopt` folder (data/dataset.h5, data/model.yaml, choose/ and eval/
 runs); OUT receives the models, the runs and criterion.md. Finished models and runs are kept.
@@ -28,8 +33,12 @@ from concurrent.futures import ThreadPoolExecutor
 VARIANTS = [(f, e, c) for f in (True, False) for e in (60, 400) for c in (False, True)]
 
 
-def name_of(forces, epochs, contact):
-    return f"{'force' if forces else 'noforce'}-e{epochs}{'-contact' if contact else ''}"
+def name_of(forces, epochs, contact, seed=0):
+    return f"{'force' if forces else 'noforce'}-e{epochs}{'-contact' if contact else ''}{f'-s{seed}' if seed else ''}"
+
+
+def recipe_of(name):
+    return re.sub(r"-s\d+$", "", name)
 
 
 def variant_yaml(base, forces, epochs, contact):
@@ -92,7 +101,12 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=0)
     a = ap.parse_args()
+    if a.seeds < 0:
+        sys.exit(f"criterion_study: --seeds: expected a count >= 1, got {a.seeds}")
+    variants = (VARIANTS if a.seeds == 0 else
+                [(f, 400, False, k) for f in (True, False) for k in range(1, a.seeds + 1)])
     adopt = os.path.abspath(a.adopt)
     out = os.path.abspath(a.out)
     pinnpc = os.path.abspath(a.pinnpc)
@@ -129,11 +143,12 @@ def main():
         model = os.path.join(out, n + ".h5")
         if not os.path.exists(model):
             cfg = os.path.join(out, n + ".yaml")
-            open(cfg, "w").write(variant_yaml(base, *v))
-            run([pinnpc, "train", "--config", cfg, "--data", data, "--out", model], os.path.join(out, n + ".train.log"))
+            open(cfg, "w").write(variant_yaml(base, *v[:3]))
+            seed = ["--seed", str(v[3])] if len(v) > 3 else []
+            run([pinnpc, "train", "--config", cfg, "--data", data, "--out", model] + seed, os.path.join(out, n + ".train.log"))
         return n
     with ThreadPoolExecutor(a.jobs) as ex:
-        names = list(ex.map(train, VARIANTS))
+        names = list(ex.map(train, variants))
 
     # the closed loop: tuning cases (as adopt's choice) and evaluation cases (kf)
     sets = {"tuning": sorted(os.listdir(os.path.join(adopt, "choose", "runs", "candidate0"))),
@@ -168,7 +183,8 @@ def main():
         rows.append(r)
     figs = ["val_data", "rollout", "force", "combined"]
     md = [f"# PINN criterion against the closed loop: {adopt}", "",
-          f"`/usr/bin/python3 scripts/criterion_study.py --adopt {a.adopt} --out {a.out}`", "",
+          f"`/usr/bin/python3 scripts/criterion_study.py --adopt {a.adopt} --out {a.out}"
+          f"{f' --seeds {a.seeds}' if a.seeds else ''}`", "",
           "| model | kept epoch | val data | rollout | force response | combined | tuning cost | evaluation cost (kf) |",
           "|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["tuning"]):
@@ -180,6 +196,14 @@ def main():
         md.append(f"| {f} | {spearman([r[f] for r in rows], [r['tuning'] for r in rows]):+.2f} | "
                   f"{spearman([r[f] for r in rows], [r['evaluation'] for r in rows]):+.2f} |")
     md.append(f"| tuning cost | 1 | {spearman([r['tuning'] for r in rows], [r['evaluation'] for r in rows]):+.2f} |")
+    for recipe in sorted({recipe_of(r["name"]) for r in rows}):
+        sel = [r for r in rows if recipe_of(r["name"]) == recipe]
+        if a.seeds == 0 or len(sel) < 3:
+            continue
+        md += ["", f"Within the {len(sel)} seeds of {recipe}:", "", "| figure | tuning cost | evaluation cost |", "|---|---|---|"]
+        for f in figs + ["tuning"]:
+            md.append(f"| {f if f != 'tuning' else 'tuning cost'} | {spearman([r[f] for r in sel], [r['tuning'] for r in sel]):+.2f} | "
+                      f"{spearman([r[f] for r in sel], [r['evaluation'] for r in sel]):+.2f} |")
     text = "\n".join(md) + "\n"
     tmp = os.path.join(out, "criterion.md.tmp")
     open(tmp, "w").write(text)
