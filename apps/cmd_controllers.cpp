@@ -63,6 +63,7 @@ json controller_json(const ControllerEntry& e) {
           {"mass_models", mass_models(e)},
           {"default_mass_model", experiments::to_string(e.default_mass_model)},
           {"payload_model", e.takes_payload_model},
+          {"qp_backend", e.has_mpc ? json::array({"sparse", "condensed"}) : json::array()},
           {"gains", e.gains},
           {"uses_pinn", uses_pinn(e)},
           {"options", options},
@@ -74,6 +75,7 @@ void print_text(const ControllerEntry& e) {
   std::printf("  mass_model     %s (default %s)\n", joined(mass_models(e), " | ").c_str(),
               experiments::to_string(e.default_mass_model));
   std::printf("  payload_model  %s\n", e.takes_payload_model ? "paper | composite" : "-");
+  std::printf("  qp_backend     %s\n", e.has_mpc ? "sparse | condensed (default sparse)" : "-");
   std::printf("  gains          %s\n", joined(e.gains, ", ").c_str());
   std::printf("  uses the PINN  %s\n", uses_pinn(e) ? "yes (a variant below)" : "no");
   for (const experiments::ControllerOption& o : e.options)

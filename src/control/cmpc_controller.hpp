@@ -65,6 +65,10 @@ class CmpcController final : public Controller, private IdentifyThenTrot::Trot {
 
   const CmpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return trot_.mpc(); }
+  bool record_mpc_qps(mpc::QpLog* log) override {
+    trot_.record_mpc_qps(log);
+    return true;
+  }
   // s, time at which the trot (and the tracked phase) starts; valid after the OPI phase.
   double trot_start_time() const { return trot_.trot_start_time(); }
   // MPC updates whose status was not usable (the previous forces were held), and all MPC

@@ -8,6 +8,10 @@
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 
+namespace pinnpc::mpc {
+class QpLog;  // mpc/qp_log.hpp
+}
+
 namespace pinnpc::control {
 
 // What a controller reports each tick for logging and metrics (not used for control).
@@ -60,6 +64,13 @@ class Controller {
   // Whether the controller estimates the payload itself (its telemetry's estimate is then
   // an identification result, reported in metrics.json's `identification` block).
   virtual bool identifies_payload() const { return false; }
+  // Records every QP its MPC solves into `log` (mpc/qp_log.hpp; not owned, outlives the
+  // controller's steps) and returns true; false for a controller without an MPC. Called
+  // before reset(), outside the real-time loop.
+  virtual bool record_mpc_qps(mpc::QpLog* log) {
+    (void)log;
+    return false;
+  }
 };
 
 }  // namespace pinnpc::control

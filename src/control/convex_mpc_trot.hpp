@@ -73,6 +73,8 @@ class ConvexMpcTrot {
   const LocomotionAssembly& legs() const noexcept { return legs_; }
   const locomotion::ReferenceTrajectory& reference() const noexcept { return ref_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
+  // The MPC's QPs into `log` (Controller::record_mpc_qps).
+  void record_mpc_qps(mpc::QpLog* log) noexcept { mpc_->set_recorder(log); }
   const mpc::ConvexSrbPredictor& predictor() const { return *predictor_; }
   // N, world: the MPC force being applied (held between updates), every foot.
   const Input& held_forces() const noexcept { return u_hold_; }

@@ -70,6 +70,10 @@ class L1MpcController final : public Controller {
   const L1MpcSettings& settings() const { return settings_; }
   const L1Adaptation& adaptation() const { return l1_; }
   const mpc::Mpc& mpc() const { return trot_.mpc(); }
+  bool record_mpc_qps(mpc::QpLog* log) override {
+    trot_.record_mpc_qps(log);
+    return true;
+  }
   double trot_start_time() const { return trot_.trot_start_time(); }  // s
   int mpc_failures() const { return trot_.mpc_failures(); }  // since reset()
   int mpc_updates() const { return trot_.mpc_updates(); }    // since reset()

@@ -104,6 +104,10 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
 
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
+  bool record_mpc_qps(mpc::QpLog* log) override {
+    mpc_->set_recorder(log);
+    return true;
+  }
   int mpc_updates() const { return mpc_updates_; }
   int mpc_failures() const { return mpc_failures_; }
   int qp_failures() const { return qp_failures_; }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "mpc/qp_log.hpp"
 
 namespace pinnpc::mpc {
 
@@ -74,6 +75,7 @@ Mpc::Mpc(const MpcSettings& settings, std::shared_ptr<const Predictor> predictor
   for (auto& s : data_.stance) s.fill(true);
   data_.payload.setZero();
   build_pattern();
+  if (settings_.qp_backend == QpBackend::condensed) condensed_.setup(settings_);
 }
 
 void Mpc::build_cost() {
@@ -305,19 +307,65 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   predictor_->linearize_horizon(data_, dt, std::span<const State>(x_bar_.data(), N),
                                 std::span<const Input>(u_bar_.data(), N), std::span<AffineModel>(models_.data(), N));
   if ((data_.accel_disturbance.array() != 0.0).any() || data_.accel_residual_steps > 0) add_accel_disturbance(dt);
-  const auto t1 = Clock::now();
-  times_.linearize_ms = ms_between(t0, t1);
+  times_.linearize_ms = ms_between(t0, Clock::now());
+  if (recorder_) recorder_->add(*this, x0, u_prev, first_solve_);
 
+  status_ = settings_.qp_backend == QpBackend::condensed ? solve_condensed(x0, u_prev) : solve_sparse(x0, u_prev);
+  if (recorder_) recorder_->add_outcome(status_, times_.qp_iterations, ms_between(t0, Clock::now()));
+  return status_;
+}
+
+MpcStatus Mpc::solve_condensed(const State& x0, const Input& u_prev) noexcept {
+  CondensedInputs in;
+  in.data = &data_;
+  in.models = models_.data();
+  in.u_bar = u_bar_.data();
+  in.x0 = x0;
+  in.u_prev = u_prev;
+  in.prev_stance = prev_stance_;
+  in.first = first_solve_;
+  const CondensedResult& r = condensed_.solve(in, condensed_warm_ ? u_sol_.data() : nullptr);
+  prev_stance_ = data_.stance[0];
+  first_solve_ = false;
+  times_.build_ms = r.build_ms;
+  times_.qp_update_ms = r.factor_ms;
+  times_.qp_solve_ms = r.solve_ms;
+  times_.qp_iterations = r.iterations;
+  times_.factorizations = r.factorizations;
+  MpcStatus st = MpcStatus::failed;
+  switch (r.status) {
+    case CondensedStatus::solved: st = MpcStatus::solved; break;
+    case CondensedStatus::solved_inaccurate: st = MpcStatus::solved_inaccurate; break;
+    case CondensedStatus::max_iterations:
+      st = settings_.accept_iteration_limit ? MpcStatus::iteration_limit : MpcStatus::failed;
+      break;
+    case CondensedStatus::invalid_data: st = MpcStatus::invalid_data; break;
+    case CondensedStatus::non_convex: st = MpcStatus::failed; break;
+  }
+  if (!usable(st)) {
+    condensed_.reset();
+    condensed_warm_ = false;
+    return st;
+  }
+  x_sol_[0] = x0;
+  for (int i = 1; i <= N_; ++i) x_sol_[i] = data_.x_ref[i] + condensed_.deviation(i);
+  for (int j = 0; j < N_; ++j) u_sol_[j] = condensed_.input(j);
+  has_solution_ = true;
+  condensed_warm_ = true;
+  return st;
+}
+
+MpcStatus Mpc::solve_sparse(const State& x0, const Input& u_prev) noexcept {
+  const int N = N_;
+  const auto t1 = Clock::now();
   write_model_values();
   write_effort_values();
   fill_bounds_and_cost(x0, u_prev);
   times_.build_ms = ms_between(t1, Clock::now());
 
   if (solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok || solver_.update_A_values(A_) != qp::UpdateStatus::ok ||
-      solver_.update_q(q_) != qp::UpdateStatus::ok) {
-    status_ = MpcStatus::invalid_data;
-    return status_;
-  }
+      solver_.update_q(q_) != qp::UpdateStatus::ok)
+    return MpcStatus::invalid_data;
   if (first_solve_) {
     // Start on the reference (δx = 0) with the applied input held over the horizon.
     warm_x_.setZero();
@@ -333,26 +381,27 @@ MpcStatus Mpc::solve(const State& x0, const Input& u_prev) noexcept {
   times_.qp_solve_ms = r.solve_ms;
   times_.qp_iterations = r.iterations;
   times_.factorizations = r.factorizations;
+  MpcStatus st = MpcStatus::failed;
   switch (r.status) {
-    case qp::Status::solved: status_ = MpcStatus::solved; break;
-    case qp::Status::solved_inaccurate: status_ = MpcStatus::solved_inaccurate; break;
+    case qp::Status::solved: st = MpcStatus::solved; break;
+    case qp::Status::solved_inaccurate: st = MpcStatus::solved_inaccurate; break;
     case qp::Status::max_iterations:
-      status_ = settings_.accept_iteration_limit ? MpcStatus::iteration_limit : MpcStatus::failed;
+      st = settings_.accept_iteration_limit ? MpcStatus::iteration_limit : MpcStatus::failed;
       break;
     case qp::Status::primal_infeasible:
-    case qp::Status::primal_infeasible_inaccurate: status_ = MpcStatus::infeasible; break;
-    default: status_ = MpcStatus::failed; break;
+    case qp::Status::primal_infeasible_inaccurate: st = MpcStatus::infeasible; break;
+    default: st = MpcStatus::failed; break;
   }
-  if (!usable(status_)) {
+  if (!usable(st)) {
     // The iterates of an infeasible or failed solve are no starting point for the next one.
     solver_.cold_start();
-    return status_;
+    return st;
   }
   x_sol_[0] = x0;
   for (int i = 1; i <= N; ++i) x_sol_[i] = data_.x_ref[i] + r.x.segment<12>(x_index(i));
   for (int j = 0; j < N; ++j) u_sol_[j] = kForceUnit * r.x.segment<12>(u_index(j));
   has_solution_ = true;
-  return status_;
+  return st;
 }
 
 }  // namespace pinnpc::mpc

@@ -48,6 +48,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mpc/condensed_qp.hpp"
 #include "mpc/predictor.hpp"
 #include "mpc/settings.hpp"
 #include "qp/solver.hpp"
@@ -80,6 +81,8 @@ struct MpcStepTimes {
   int qp_iterations = 0;      // ADMM iterations
   int factorizations = 0;     // numeric KKT factorizations (data update + ρ updates)
 };
+
+class QpLog;  // mpc/qp_log.hpp
 
 class Mpc {
  public:
@@ -117,6 +120,12 @@ class Mpc {
   const qp::Result& qp_result() const { return solver_.result(); }
   const MpcStepTimes& step_times() const noexcept { return times_; }
   const qp::Solver& qp_solver() const { return solver_; }
+  // The condensed backend (MpcSettings::qp_backend = condensed; set up only then).
+  const CondensedQp& condensed_qp() const { return condensed_; }
+  // Appends every solve's QP (its inputs and affine models, mpc/qp_log.hpp) and outcome to
+  // `log` (not owned; nullptr: none, the default). Recording allocates as the log grows: a
+  // diagnostic mode (pinnpc sim --record-qps), not the control loop's.
+  void set_recorder(QpLog* log) noexcept { recorder_ = log; }
 
   // Layout of the QP (see the header comment).
   int num_variables() const { return n_; }
@@ -131,7 +140,8 @@ class Mpc {
   // at step k < E.
   int effort_steps() const { return E_; }
   int effort_row(int k, int leg) const { return 44 * N_ + (settings_.state_bounds ? 12 * N_ : 0) + 12 * k + 3 * leg; }
-  // The QP data of the last solve (P upper triangle, constant; A; q; l; u).
+  // The QP data of the last solve (P upper triangle, constant; A; q; l; u) of the sparse
+  // backend (with the condensed one: those of the setup).
   const qp::SparseMatrix& P() const { return P_; }
   const qp::SparseMatrix& A() const { return A_; }
   const VecX& q() const { return q_; }
@@ -149,6 +159,8 @@ class Mpc {
   void write_model_values() noexcept;  // −A_k, −B_k·kForceUnit of models_ into A_
   void add_accel_disturbance(double dt) noexcept;  // data_.accel_disturbance (+ accel_residual[k]) into every c_k
   void write_effort_values() noexcept;  // kForceUnit·M_leg of data_.efforts into the effort rows
+  MpcStatus solve_sparse(const State& x0, const Input& u_prev) noexcept;
+  MpcStatus solve_condensed(const State& x0, const Input& u_prev) noexcept;
 
   MpcSettings settings_;
   std::shared_ptr<const Predictor> predictor_;
@@ -164,6 +176,9 @@ class Mpc {
   VecX q_, l_, u_;
   VecX warm_x_, warm_y_;
   qp::Solver solver_;
+  CondensedQp condensed_;
+  bool condensed_warm_ = false;  // the condensed backend warm-starts from u_sol_
+  QpLog* recorder_ = nullptr;
 
   std::vector<AffineModel> models_;
   std::vector<State> x_bar_, x_sol_;

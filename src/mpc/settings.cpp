@@ -19,6 +19,15 @@ std::string indexed(const char* field, int i) { return std::string(field) + "[" 
 
 }  // namespace
 
+std::string_view qp_backend_name(QpBackend b) { return b == QpBackend::condensed ? "condensed" : "sparse"; }
+
+bool parse_qp_backend(std::string_view name, QpBackend& out) {
+  if (name == "sparse") out = QpBackend::sparse;
+  else if (name == "condensed") out = QpBackend::condensed;
+  else return false;
+  return true;
+}
+
 qp::Settings default_mpc_qp_settings() {
   qp::Settings s;
   s.scaling = 4;
@@ -61,6 +70,11 @@ void MpcSettings::validate() const {
   // Δu is eliminated: the cost must still be strictly convex in u (R > 0 or α > 0).
   require(u_regularization > 0.0 || r_weights.minCoeff() > 0.0, "r_weights",
           "weights > 0 when u_regularization is 0 (the cost must be strictly convex in u)", r_weights.minCoeff());
+  require(condensed_admm_iterations >= 1, "condensed_admm_iterations", "an integer >= 1", condensed_admm_iterations);
+  require(condensed_ipm_iterations >= 0 && condensed_ipm_iterations <= 1000, "condensed_ipm_iterations",
+          "an integer in [0, 1000]", condensed_ipm_iterations);
+  if (state_bounds && qp_backend == QpBackend::condensed)
+    throw InputError(kSource, "qp_backend", "expected sparse with state_bounds (the condensed QP has no state rows), got condensed");
   if (state_bounds) {
     for (int i = 0; i < 12; ++i) {
       require(!std::isnan(x_min[i]), indexed("x_min", i), "a bound (may be -inf)", x_min[i]);

@@ -4,6 +4,8 @@
 //
 // Units: states in the docs/design.md convention (m, rad, m/s, rad/s), forces in N (world frame),
 // rates Δu in N per prediction step.
+#include <string_view>
+
 #include "common/types.hpp"
 #include "qp/settings.hpp"
 
@@ -18,6 +20,14 @@ inline constexpr int kMaxHorizon = 50;
 // warm-started MPC solve met the tolerances sooner, docs/mpc.md) so that a warm-started solve
 // stops after a few tens of iterations, at most 400 iterations, no polishing.
 qp::Settings default_mpc_qp_settings();
+
+// The QP path of Mpc (docs/mpc.md "The condensed backend"): the sparse QP of mpc/mpc.hpp solved
+// by src/qp's OSQP-algorithm solver (the reference), or the same QP condensed on the stance
+// forces (mpc/condensed_qp.hpp: states and swing forces eliminated, dense ADMM).
+enum class QpBackend { sparse, condensed };
+std::string_view qp_backend_name(QpBackend b);
+// The backend of a name ("sparse" | "condensed"), false for another.
+bool parse_qp_backend(std::string_view name, QpBackend& out);
 
 struct MpcSettings {
   int horizon = 10;    // N, prediction steps, in [1, kMaxHorizon]
@@ -58,6 +68,14 @@ struct MpcSettings {
   // real-time MPC: the iterate is near the optimum after tens of warm-started iterations);
   // false reports failed, and the controller holds its previous forces (docs/mpc.md).
   bool accept_iteration_limit = true;
+  // The QP path (above). condensed takes the same qp settings (ρ, σ, α, scaling passes,
+  // tolerances, termination checks, max_iter, adaptive ρ) and no state bounds.
+  QpBackend qp_backend = QpBackend::sparse;
+  // condensed only: ADMM iterations (≤ qp.max_iter) before an interior-point solve takes over
+  // from its iterate, and the interior point's iteration limit (0: no interior point, ADMM up to
+  // qp.max_iter). docs/mpc.md "The condensed backend".
+  int condensed_admm_iterations = 50;
+  int condensed_ipm_iterations = 25;
 
   // Throws InputError("mpc settings", field, "expected …, got …") for the first bad field.
   void validate() const;

@@ -13,3 +13,5 @@ pinnpc_add_test(test_scenario_runs SOURCES test_cmpc_trot.cpp test_cmpc_gaits.cp
 # datagen end to end, and the shipped default model on a fresh trot with a payload outside its draws.
 pinnpc_add_test(test_dataset_generate SOURCES test_dataset_generate.cpp LIBS pinnpc_experiments)
 pinnpc_add_test(test_pinn_default SOURCES test_default_model.cpp LIBS pinnpc_experiments)
+# The MPC's QPs of closed-loop runs (--record-qps): exact replay, the condensed backend's optimum.
+pinnpc_add_test(test_qp_log_replay SOURCES test_qp_log_replay.cpp LIBS pinnpc_experiments)

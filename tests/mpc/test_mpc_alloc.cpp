@@ -1,5 +1,5 @@
 // The MPC step (data update, linearization, QP update and solve; effort rows included) allocates
-// nothing after setup: a test_support::AllocationCounter counts heap allocations over a trot of solves.
+// nothing after setup (both QP backends): a test_support::AllocationCounter counts heap allocations over a trot of solves.
 #include <gtest/gtest.h>
 
 #include "mpc/convex_predictor.hpp"
@@ -12,9 +12,11 @@ using namespace pinnpc::mpc;
 using namespace pinnpc::mpc::test_util;
 
 TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
-  for (bool state_bounds : {false, true}) {
+  for (int variant = 0; variant < 3; ++variant) {  // sparse, sparse with state bounds, condensed
+    const bool state_bounds = variant == 1;
     MpcSettings s;
     s.state_bounds = state_bounds;
+    if (variant == 2) s.qp_backend = QpBackend::condensed;
     s.x_max(sx::p + 2) = 0.5;
     Mpc mpc(s, std::make_shared<const ConvexSrbPredictor>(kirin_params()));
     State x = standing_state();
@@ -36,7 +38,7 @@ TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
         x = mpc.state(1);
       }
     }
-    EXPECT_EQ(counter.count(), 0) << "state_bounds " << state_bounds;
+    EXPECT_EQ(counter.count(), 0) << "variant " << variant;
     EXPECT_EQ(usable_count, 100);
   }
 }

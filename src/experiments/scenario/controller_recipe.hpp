@@ -15,6 +15,7 @@
 #include "control/robot_scale.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 #include "locomotion/reference_trajectory.hpp"
+#include "mpc/settings.hpp"
 #include "sim/simulator.hpp"
 
 namespace pinnpc::experiments {
@@ -29,6 +30,7 @@ class ControllerRecipe {
   virtual control::LocomotionAssemblySettings* locomotion() noexcept { return nullptr; }
   virtual locomotion::ReferenceSettings* reference() noexcept { return nullptr; }
   virtual control::IdentifyThenTrotSettings* payload() noexcept { return nullptr; }
+  virtual mpc::MpcSettings* mpc() noexcept { return nullptr; }  // the MPC's settings (none: nullptr)
   // Its own parts (MPC, PID, force QP, stand gains) fitted to the robot.
   virtual void fit(const control::RobotScale& k) noexcept = 0;
   // Its own scenario options (`c`), as given: after the fit, in the robot's units.

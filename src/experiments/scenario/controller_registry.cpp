@@ -59,11 +59,16 @@ class TrotRecipe : public ControllerRecipe {
  public:
   static constexpr unsigned kGains = Gains;
   static constexpr bool kPayloadPhase = requires(S s) { s.payload; };
+  static constexpr bool kHasMpc = requires(S s) { s.mpc; };
 
   control::LocomotionAssemblySettings* locomotion() noexcept override { return &s_.locomotion; }
   pinnpc::locomotion::ReferenceSettings* reference() noexcept override { return &s_.reference; }
   control::IdentifyThenTrotSettings* payload() noexcept override {
     if constexpr (kPayloadPhase) return &s_.payload;
+    return nullptr;
+  }
+  mpc::MpcSettings* mpc() noexcept override {
+    if constexpr (kHasMpc) return &s_.mpc;
     return nullptr;
   }
   void scale(const control::GainMultipliers& g) noexcept override {
@@ -95,6 +100,7 @@ class StandRecipe final : public ControllerRecipe {
  public:
   static constexpr unsigned kGains = kNoGains;
   static constexpr bool kPayloadPhase = false;
+  static constexpr bool kHasMpc = false;
   StandRecipe(ControllerDefaults, const ControllerConfig&) {}
   void fit(const control::RobotScale& k) noexcept override { control::fit_to_robot(s_, k); }
   void configure(const ControllerConfig& c) override { s_.mass_model = c.mass_model == MassModel::True; }
@@ -320,6 +326,7 @@ ControllerEntry entry(ControllerId id, std::string name, std::string summary, st
   e.mass_models = std::move(mass_models);
   e.default_mass_model = default_mass_model;
   e.takes_payload_model = R::kPayloadPhase;
+  e.has_mpc = R::kHasMpc;
   e.gains = gain_names(R::kGains);
   e.recipe = &make_recipe<R>;
   return e;

@@ -80,6 +80,7 @@ struct ControllerEntry {
   MassModel default_mass_model = MassModel::Nominal;
   std::string mass_model_note;          // why the options are limited ("" : nothing to say)
   bool takes_payload_model = false;     // takes `payload_model:` (paper | composite)
+  bool has_mpc = false;                 // has an MPC: takes `qp_backend:` (sparse | condensed)
   std::vector<std::string> gains;       // the control::GainMultipliers names it takes (`gains:`, tuned_gains)
   std::vector<ControllerOption> options;  // further keys of its controller mapping
   // Reads `options` from the controller mapping into `c` (nullptr: none); throws InputError

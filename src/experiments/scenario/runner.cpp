@@ -13,6 +13,7 @@
 #include "experiments/scenario/csv.hpp"
 #include "closed_loop/loop.hpp"
 #include "experiments/scenario/metrics.hpp"
+#include "mpc/qp_log.hpp"
 #include "sim/simulator.hpp"
 
 namespace pinnpc::experiments {
@@ -200,6 +201,17 @@ nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const close
   return j;
 }
 
+// The log of the MPC's QPs (--record-qps) attached to the controller, or none.
+std::unique_ptr<mpc::QpLog> qp_recorder(const Scenario& sc, const RunOptions& opt, control::Controller& controller) {
+  if (opt.record_qps_path.empty()) return nullptr;
+  auto log = std::make_unique<mpc::QpLog>();
+  log->source = sc.file + " (" + sc.controller.name + ")";
+  if (!controller.record_mpc_qps(log.get()))
+    throw InputError("", "--record-qps",
+                     "expected a controller with an MPC (cmpc, opi-pinnpc or l1-mpc), got " + sc.controller.name);
+  return log;
+}
+
 }  // namespace
 
 RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
@@ -208,6 +220,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   prepare_simulator(sc, simulator);
   std::unique_ptr<control::Controller> controller =
       make_controller(sc, simulator.description(), payload_spec(sc.payload));
+  std::unique_ptr<mpc::QpLog> qp_log = qp_recorder(sc, opt, *controller);
 
   const double dt = simulator.timestep();
   const auto steps = static_cast<long>(std::llround(sc.duration / dt));
@@ -238,6 +251,10 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   if (controller->identifies_payload() && sc.identification.enabled)
     j["identification"] = identification_metrics(simulator.payload(), tel);
   if (video) j["video"] = video_metrics(*video, opt);
+  if (qp_log) {
+    qp_log->write(opt.record_qps_path);
+    j["qp_log"] = {{"file", opt.record_qps_path}, {"solves", qp_log->size()}};
+  }
 
   if (!opt.out_dir.empty()) {
     const std::filesystem::path out(opt.out_dir);

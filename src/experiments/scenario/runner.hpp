@@ -20,6 +20,10 @@ struct RunOptions {
   // loop runs exactly as without this option (one test of an empty pointer per tick).
   std::string video_path;
   sim::VideoSettings video;     // camera, size, fps, quality of the video
+  // Where the MPC's QPs go (mpc/qp_log.hpp, HDF5; docs/mpc.md "Closed-loop QP log"); empty:
+  // none. Only for a controller with an MPC (cmpc, opi-pinnpc, l1-mpc; InputError otherwise).
+  // Recording copies each QP's data in the MPC step (it allocates as the log grows).
+  std::string record_qps_path;
   void validate() const;
 };
 

@@ -49,6 +49,15 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const ControllerEntry&
   return g;
 }
 
+// `qp_backend:` of a controller mapping: sparse | condensed, for a controller with an MPC.
+mpc::QpBackend parse_qp_backend(const ConfigNode& n, const ControllerEntry& controller) {
+  if (!controller.has_mpc) n.fail("qp_backend", "expected no qp_backend for " + controller.name + " (it has no MPC)");
+  const std::string v = n.get_string("qp_backend");
+  mpc::QpBackend b = mpc::QpBackend::sparse;
+  if (!mpc::parse_qp_backend(v, b)) n.fail("qp_backend", "expected sparse or condensed, got '" + v + "'");
+  return b;
+}
+
 // `mass_model:` of a controller mapping: one of the controller's payload knowledge options.
 MassModel parse_mass_model(const ConfigNode& n, const ControllerEntry& controller, MassModel fallback) {
   const std::string mm = n.get_string("mass_model", to_string(fallback));
@@ -181,6 +190,7 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
         opts->fail("payload_model", "expected paper or composite, got '" + *c.payload_model + "'");
     }
     if (auto g = opts->child_opt("gains")) c.gains = parse_gains(*g, *entry);
+    if (opts->has("qp_backend")) c.qp_backend = parse_qp_backend(*opts, *entry);
     opts->finish();
   }
   if (uses_pinn(c))

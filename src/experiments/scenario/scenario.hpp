@@ -14,6 +14,7 @@
 #include "ident/payload_identifier.hpp"
 #include "locomotion/reference_trajectory.hpp"
 #include "mpc/online_residual.hpp"
+#include "mpc/settings.hpp"
 
 namespace pinnpc::experiments {
 
@@ -38,6 +39,9 @@ struct ControllerConfig {
   // like `robot`; default the robot map's `pinn`, else models/pinn/kirin-default.h5) and the MPC's proximal step weight
   // (default: the tuned value of the predictor, control::default_opi_pinnpc_settings).
   std::string predictor = "pinn";
+  // cmpc, opi-pinnpc, l1-mpc: the MPC's QP path (mpc::MpcSettings::qp_backend, `qp_backend:
+  // sparse | condensed`); unset: the controller's default (sparse).
+  std::optional<mpc::QpBackend> qp_backend;
   std::string model = "models/pinn/kirin-default.h5";
   std::optional<double> step_weight;
   // opi-pinnpc with predictor pinn: the Jacobians of the NMPC's affine models (mpc::JacobianSource):

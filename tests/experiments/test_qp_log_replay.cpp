@@ -1,0 +1,130 @@
+// The MPC's QPs logged from closed-loop runs (pinnpc sim --record-qps; mpc/qp_log.hpp): the
+// sparse backend's replay reproduces the loop's iterations exactly, and on every logged QP the
+// condensed backend (mpc/condensed_qp.hpp) reaches the sparse QP's optimum — objective, forces,
+// predicted states — with its own KKT residuals small. cmpc with 75 kg and a lateral push,
+// opi-pinnpc (the PINN) with 50 kg after its identification phase: contact switches, the push,
+// heavy payloads, dense PINN models.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "experiments/scenario/runner.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "mpc/mpc.hpp"
+#include "mpc/qp_log.hpp"
+
+using namespace pinnpc;
+using namespace pinnpc::experiments;
+
+namespace {
+
+mpc::QpLog record(Scenario sc, const std::string& name) {
+  RunOptions o;
+  o.record_qps_path = (std::filesystem::temp_directory_path() / ("pinnpc_test_" + name + ".h5")).string();
+  const RunResult r = run_scenario(sc, o);
+  EXPECT_FALSE(r.metrics["fell"].get<bool>());
+  EXPECT_EQ(r.metrics["qp_log"]["solves"].get<int>(), r.metrics["mpc_ms"]["count"].get<int>());
+  mpc::QpLog log = mpc::QpLog::read(o.record_qps_path);
+  std::filesystem::remove(o.record_qps_path);
+  return log;
+}
+
+// The condensed backend at the log's settings (ADMM, then the interior point): every solve
+// usable, the first-step forces near the exact optimum (sparse at 1e-9) as the sparse solver's
+// at the same settings are; printed, and bounded loosely (ADMM's stops at 1e-3 differ).
+void expect_usable_near(const mpc::QpLog& log) {
+  qp::Settings tight = log.settings().qp;
+  tight.eps_abs = tight.eps_rel = 1e-9;
+  tight.max_iter = 200000;
+  tight.check_termination = 25;
+  mpc::QpLogReplay exact(log, mpc::QpBackend::sparse, &tight), sparse(log, mpc::QpBackend::sparse),
+      condensed(log, mpc::QpBackend::condensed);
+  std::vector<double> es, ec;
+  for (int i = 0; i < log.size(); ++i) {
+    exact.solve(i);
+    sparse.solve(i);
+    ASSERT_TRUE(mpc::usable(condensed.solve(i))) << i;
+    es.push_back((sparse.mpc().input(0) - exact.mpc().input(0)).cwiseAbs().maxCoeff());
+    ec.push_back((condensed.mpc().input(0) - exact.mpc().input(0)).cwiseAbs().maxCoeff());
+  }
+  std::sort(es.begin(), es.end());
+  std::sort(ec.begin(), ec.end());
+  const std::size_t med = es.size() / 2, p99 = es.size() * 99 / 100;
+  std::printf("first-step force error at the log's settings (N): sparse median %.3f p99 %.3f max %.3f, condensed "
+              "median %.3f p99 %.3f max %.3f\n",
+              es[med], es[p99], es.back(), ec[med], ec[p99], ec.back());
+  EXPECT_LE(ec[med], 2.0 * es[med] + 0.05);
+  EXPECT_LE(ec[p99], 10.0 * es[p99] + 5.0);
+}
+
+void expect_exact_replay(const mpc::QpLog& log) {
+  mpc::QpLogReplay replay(log, mpc::QpBackend::sparse);
+  int differ = 0;
+  for (int i = 0; i < log.size(); ++i) {
+    replay.solve(i);
+    if (replay.mpc().qp_result().iterations != log.loop_iterations(i)) ++differ;
+  }
+  EXPECT_EQ(differ, 0) << "of " << log.size();
+}
+
+void expect_same_optimum(const mpc::QpLog& log) {
+  qp::Settings tight = log.settings().qp;
+  tight.eps_abs = tight.eps_rel = 1e-9;
+  tight.max_iter = 200000;
+  tight.check_termination = 25;
+  tight.polish = false;
+  // The condensed backend's ADMM to the same tolerances (no interior point).
+  mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight), condensed(log, mpc::QpBackend::condensed, &tight, 200000, 0);
+  double worst_obj = 0.0, worst_u = 0.0, worst_x = 0.0, worst_dual = 0.0, worst_prim = 0.0;
+  int switches = 0;
+  for (int i = 0; i < log.size(); ++i) {
+    ASSERT_EQ(sparse.solve(i), mpc::MpcStatus::solved) << i;
+    ASSERT_EQ(condensed.solve(i), mpc::MpcStatus::solved) << i;
+    const mpc::Mpc& s = sparse.mpc();
+    const mpc::Mpc& c = condensed.mpc();
+    const double obj = s.qp_result().objective;
+    worst_obj = std::max(worst_obj, std::abs(c.condensed_qp().result().objective - obj) / std::max(1.0, std::abs(obj)));
+    for (int j = 0; j < s.horizon(); ++j) worst_u = std::max(worst_u, (c.input(j) - s.input(j)).cwiseAbs().maxCoeff());
+    for (int k = 1; k <= s.horizon(); ++k) worst_x = std::max(worst_x, (c.state(k) - s.state(k)).cwiseAbs().maxCoeff());
+    worst_dual = std::max(worst_dual, c.condensed_qp().kkt_dual());
+    worst_prim = std::max(worst_prim, c.condensed_qp().kkt_primal());
+    if (s.data().stance[0] != s.data().stance[1]) ++switches;
+  }
+  std::printf("%d QPs (%d at a contact switch): worst objective rel diff %.2e, forces %.2e N, states %.2e, "
+              "condensed KKT primal %.2e dual %.2e\n",
+              log.size(), switches, worst_obj, worst_u, worst_x, worst_prim, worst_dual);
+  // The objectives agree to 1e-8–1e-6; the forces to ~1 N along the directions of internal
+  // force (two stance feet pushing against each other), whose only cost is α‖u‖² (curvature
+  // 2e-6 per N²), the states to 1e-5. The condensed gradient's entries are of order 1e4.
+  EXPECT_GT(switches, 10);
+  EXPECT_LE(worst_obj, 1e-5);
+  EXPECT_LE(worst_u, 3.0);
+  EXPECT_LE(worst_x, 1e-4);
+  EXPECT_LE(worst_prim, 1e-7);
+  EXPECT_LE(worst_dual, 2e-3);
+}
+
+}  // namespace
+
+TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
+  Scenario sc = load_scenario("configs/scenarios/trot-50kg.yaml");
+  sc.payload.mass_kg = 75.0;
+  sc.duration = 2.5;
+  sc.pushes.push_back({1.5, 0.2, Vec3(0.0, 150.0, 0.0)});
+  const mpc::QpLog log = record(sc, "cmpc");
+  EXPECT_EQ(log.size(), 250);
+  expect_exact_replay(log);
+  expect_same_optimum(log);
+  expect_usable_near(log);
+}
+
+TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
+  Scenario sc = load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
+  sc.duration = 5.0;
+  const mpc::QpLog log = record(sc, "opi");
+  EXPECT_GT(log.size(), 150);
+  expect_exact_replay(log);
+  expect_same_optimum(log);
+  expect_usable_near(log);
+}
