@@ -36,7 +36,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 struct Replayed {
-  std::vector<double> ms, iterations, objective;
+  std::vector<double> ms, iterations, objective, build_ms, update_ms, qp_ms;
   std::vector<Input> u0;
   int unusable = 0, limit = 0;
 };
@@ -58,6 +58,10 @@ Replayed replay(const mpc::QpLog& log, mpc::QpBackend backend, int repeat, const
       out.objective.push_back(backend == mpc::QpBackend::sparse ? rp.mpc().qp_result().objective
                                                                 : rp.mpc().condensed_qp().result().objective);
       out.u0.push_back(rp.mpc().input(0));
+      const mpc::MpcStepTimes& t = rp.mpc().step_times();
+      out.build_ms.push_back(t.build_ms);
+      out.update_ms.push_back(t.qp_update_ms);
+      out.qp_ms.push_back(t.qp_solve_ms);
     }
   }
   for (auto& t : times) out.ms.push_back(quantile(t, 0.5));
@@ -79,6 +83,8 @@ void print(const char* name, const Replayed& r) {
               std::accumulate(r.ms.begin(), r.ms.end(), 0.0) / std::max<std::size_t>(1, r.ms.size()),
               std::accumulate(r.iterations.begin(), r.iterations.end(), 0.0) / std::max<std::size_t>(1, r.iterations.size()),
               quantile(r.iterations, 0.99), quantile(r.iterations, 1.0), r.unusable, r.limit);
+  std::printf("  %-9s medians ms: build %.4f, factorization (update) %.4f, iterations %.4f\n", "", quantile(r.build_ms, 0.5),
+              quantile(r.update_ms, 0.5), quantile(r.qp_ms, 0.5));
 }
 
 }  // namespace

@@ -19,6 +19,8 @@ constexpr double kInf = qp::kInfinity;
 // Equilibration clips of src/qp (docs/qp.md "Scaling").
 constexpr double kMinScaling = 1e-4, kMaxScaling = 1e4;
 constexpr double kDivisionTol = 1e-10;
+// Least slack and multiplier of the interior point's start (scaled units).
+constexpr double kIpmStart = 0.01;
 
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -478,10 +480,10 @@ void CondensedQp::ipm_start() noexcept {
     for (int e = 0; e < row.nnz; ++e) cx += row.val[e] * x_[row.col[e]];
     q.up = us_[r] < kInf;
     q.lo = ls_[r] > -kInf;
-    q.su = q.up ? std::max(us_[r] - cx, 0.1) : 0.0;
-    q.sl = q.lo ? std::max(cx - ls_[r], 0.1) : 0.0;
-    q.lu = q.up ? std::max(y_[r], 0.1) : 0.0;
-    q.ll = q.lo ? std::max(-y_[r], 0.1) : 0.0;
+    q.su = q.up ? std::max(us_[r] - cx, kIpmStart) : 0.0;
+    q.sl = q.lo ? std::max(cx - ls_[r], kIpmStart) : 0.0;
+    q.lu = q.up ? std::max(y_[r], kIpmStart) : 0.0;
+    q.ll = q.lo ? std::max(-y_[r], kIpmStart) : 0.0;
     ipm_pairs_ += (q.up ? 1 : 0) + (q.lo ? 1 : 0);
   }
 }

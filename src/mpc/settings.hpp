@@ -74,8 +74,8 @@ struct MpcSettings {
   // condensed only: ADMM iterations (≤ qp.max_iter) before an interior-point solve takes over
   // from its iterate, and the interior point's iteration limit (0: no interior point, ADMM up to
   // qp.max_iter). docs/mpc.md "The condensed backend".
-  int condensed_admm_iterations = 50;
-  int condensed_ipm_iterations = 25;
+  int condensed_admm_iterations = 25;
+  int condensed_ipm_iterations = 40;
 
   // Throws InputError("mpc settings", field, "expected …, got …") for the first bad field.
   void validate() const;

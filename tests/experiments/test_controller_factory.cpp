@@ -37,3 +37,19 @@ TEST(ControllerFactory, RobotCalibrationIsTheFiltersDefault) {
     EXPECT_EQ(e.kf.process_velocity, code.process_velocity) << name;  // not set: the code default
   }
 }
+
+// `qp_backend:` reaches the MPC the controller builds (cmpc's; its default is sparse).
+TEST(ControllerFactory, QpBackendReachesTheMpc) {
+  const sim::Simulator kirin(std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml");
+  const RobotDescription robot = kirin.description();
+  Scenario sc;
+  sc.robot = robot.model_file;
+  sc.controller.name = "cmpc";
+  {
+    const auto c = make_controller(sc, robot, sim::PayloadSpec{});
+    EXPECT_EQ(dynamic_cast<const control::CmpcController&>(*c).mpc().settings().qp_backend, mpc::QpBackend::sparse);
+  }
+  sc.controller.qp_backend = mpc::QpBackend::condensed;
+  const auto c = make_controller(sc, robot, sim::PayloadSpec{});
+  EXPECT_EQ(dynamic_cast<const control::CmpcController&>(*c).mpc().settings().qp_backend, mpc::QpBackend::condensed);
+}

@@ -66,6 +66,21 @@ TEST(Scenario, ControllerMappingWithOptions) {
   EXPECT_EQ(s.controller.mass_model, ControllerConfig::MassModel::True);
 }
 
+TEST(Scenario, QpBackendOfAnMpcController) {
+  const auto backend_of = [](const std::string& c) {
+    return parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc", "controller: " + c), "s.yaml"))
+        .controller.qp_backend;
+  };
+  EXPECT_FALSE(backend_of("opi-pinnpc").has_value());
+  EXPECT_EQ(backend_of("{name: cmpc, qp_backend: condensed}"), mpc::QpBackend::condensed);
+  EXPECT_EQ(backend_of("{name: opi-pinnpc, qp_backend: sparse}"), mpc::QpBackend::sparse);
+  EXPECT_EQ(backend_of("{name: l1-mpc, qp_backend: condensed}"), mpc::QpBackend::condensed);
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, qp_backend: dense}")),
+            "s.yaml: controller.qp_backend: expected sparse or condensed, got 'dense'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, qp_backend: condensed}")),
+            "s.yaml: controller.qp_backend: expected no qp_backend for acql (it has no MPC)");
+}
+
 TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   auto controller_of = [](const std::string& c) {
     return parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc", "controller: " + c), "s.yaml"))

@@ -146,9 +146,9 @@ TEST(CondensedQp, DefaultTolerancesTrackTheSparseForces) {
     x = exact.state(1);
   }
   std::printf("first-step force error at eps 1e-3: sparse %.3f N, condensed %.3f N\n", worst_sparse, worst_condensed);
-  // ADMM stopped at the same tolerances on another problem's residuals (and the interior point
-  // after 50 iterations): measured 45 N against the sparse solver's 20 N.
-  EXPECT_LE(worst_condensed, 3.0 * worst_sparse);
+  // ADMM stopped at the same tolerances (the sparse QP's scales) and the interior point after
+  // 25 ADMM iterations: measured 6.5 N against the sparse solver's 20 N.
+  EXPECT_LE(worst_condensed, worst_sparse);
   EXPECT_GT(worst_sparse, 1.0);  // the comparison is not against an exact solver
 }
 
