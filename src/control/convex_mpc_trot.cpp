@@ -63,7 +63,8 @@ void ConvexMpcTrot::update_mpc(const RobotMeasurement& m, const State& x, double
 
   const mpc::MpcStatus st = mpc_->solve(x, u_hold_);
   ++mpc_updates_;
-  if (!take_first_input(*mpc_, st, d, u_hold_)) ++mpc_failures_;
+  if (!take_first_input(*mpc_, st, d, t, t_plan_, u_hold_)) ++mpc_failures_;
+  telemetry.mpc_status = static_cast<int>(st);
   telemetry.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -75,6 +76,7 @@ void ConvexMpcTrot::step(const RobotMeasurement& m, const State& x, Vec12& tau,
   const bool switched = legs_.plan(m, x, x_ref);
 
   telemetry.mpc_ms = -1.0;
+  telemetry.mpc_status = -1;
   if (ticks_to_mpc_ <= 0 || switched) {
     update_mpc(m, x, t, telemetry);
     ticks_to_mpc_ = mpc_decimation_;

@@ -105,6 +105,7 @@ class ConvexMpcTrot {
   Input u_hold_ = Input::Zero();            // N, world: the MPC force being applied
   int ticks_to_mpc_ = 0;
   int mpc_failures_ = 0, mpc_updates_ = 0;
+  double t_plan_ = 0.0;  // s, time of the last usable MPC solution (the fallback's plan)
 };
 
 }  // namespace pinnpc::control

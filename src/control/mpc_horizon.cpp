@@ -1,5 +1,8 @@
 #include "control/mpc_horizon.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace pinnpc::control {
 
 void fill_horizon(const LocomotionAssembly& legs, const locomotion::ReferenceTrajectory& ref, double foot_radius,
@@ -31,10 +34,17 @@ void fill_horizon(const LocomotionAssembly& legs, const locomotion::ReferenceTra
   }
 }
 
-bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, Input& u) noexcept {
+bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, double t, double& t_plan,
+                      Input& u) noexcept {
   if (mpc::usable(st)) {
     u = mpc.input(0);
+    t_plan = t;
     return true;
+  }
+  if (mpc.has_solution()) {
+    const double steps = std::floor((t - t_plan) / mpc.settings().dt);
+    const int k = static_cast<int>(std::clamp(steps, 0.0, static_cast<double>(mpc.horizon() - 1)));
+    u = mpc.input(k);
   }
   for (int leg = 0; leg < kNumLegs; ++leg)
     if (!d.stance[0][leg]) u.segment<3>(3 * leg).setZero();

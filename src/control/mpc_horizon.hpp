@@ -20,9 +20,12 @@ void fill_horizon(const LocomotionAssembly& legs, const locomotion::ReferenceTra
                   const RobotMeasurement& m, const State& x, double t, double dt, int N,
                   mpc::HorizonData& d) noexcept;
 
-// After a solve with status `st`: u = the plan's first input if the solution is usable (returns
-// true); otherwise u keeps the previous input with the legs not in stance at the first step of
-// `d` zeroed (returns false: a failure the caller counts).
-bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, Input& u) noexcept;
+// After a solve at time t (s) with status `st`: u = the plan's first input if the solution is
+// usable (returns true; t_plan = t). Otherwise (returns false: a failure the caller counts) the
+// fallback: the last usable plan shifted to t, its input of step k = ⌊(t − t_plan) / dt⌋ (dt the
+// MPC's step, k clamped to the horizon), or u held when there is none; either with the legs not
+// in stance at the first step of `d` zeroed.
+bool take_first_input(const mpc::Mpc& mpc, mpc::MpcStatus st, const mpc::HorizonData& d, double t, double& t_plan,
+                      Input& u) noexcept;
 
 }  // namespace pinnpc::control

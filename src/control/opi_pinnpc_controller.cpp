@@ -174,7 +174,8 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   mpc::MpcStatus st = mpc_->solve(x, u_opt_);
   for (int i = 1; i < settings_.sqp_iterations && mpc::usable(st); ++i) st = mpc_->solve(x, u_opt_);
   ++mpc_updates_;
-  if (!take_first_input(*mpc_, st, d, u_opt_)) ++mpc_failures_;
+  if (!take_first_input(*mpc_, st, d, t, t_plan_, u_opt_)) ++mpc_failures_;
+  telemetry_.mpc_status = static_cast<int>(st);
   telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -187,6 +188,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   const bool switched = legs.plan(m, x, x_ref);
 
   telemetry_.mpc_ms = -1.0;
+  telemetry_.mpc_status = -1;
   telemetry_.adaptation_ms = -1.0;
   if (ticks_to_mpc_ <= 0 || switched) {
     update_mpc(m, x, m.t);

@@ -142,6 +142,7 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
   Input F_ = Input::Zero();      // N, world: the stance forces of this tick
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
+  double t_plan_ = 0.0;  // s, time of the last usable MPC solution (the fallback's plan)
   // rls adaptation: the residual, the last MPC update's input and time, the residual it used, the
   // forces applied since (their sum over F_count_ ticks), the affine model of the measurement.
   std::optional<mpc::OnlineResidual> residual_;

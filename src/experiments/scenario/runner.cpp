@@ -13,6 +13,7 @@
 #include "experiments/scenario/csv.hpp"
 #include "closed_loop/loop.hpp"
 #include "experiments/scenario/metrics.hpp"
+#include "mpc/mpc.hpp"
 #include "mpc/qp_log.hpp"
 #include "sim/simulator.hpp"
 
@@ -143,6 +144,7 @@ struct RunRecord {
   MotorSaturation saturation_tracked, saturation_all;  // over the tracked phase, over the run
   EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
   std::vector<double> mpc_ms;
+  std::array<long, 7> mpc_status{};  // MPC updates per mpc::MpcStatus of their last solve
   AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
   double max_penetration = 0.0;
   std::vector<std::array<double, kLogCols>> log;
@@ -166,11 +168,27 @@ struct RunRecord {
       saturation_tracked.add(tick.tau, effort_limit, tel.stance, tel.effort_ratio, tel.effort_bound_share);
     }
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
+    if (tel.mpc_ms >= 0.0 && tel.mpc_status >= 0 && tel.mpc_status < static_cast<int>(mpc_status.size()))
+      ++mpc_status[static_cast<std::size_t>(tel.mpc_status)];
     adaptation.add(tel);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
   }
 };
+
+// metrics.json `mpc_solves`: the MPC updates by the status of their solve, and `fallback`: those
+// not usable, where the controller applied the last usable plan shifted (control/mpc_horizon.hpp).
+nlohmann::json mpc_solves_json(const std::array<long, 7>& counts) {
+  nlohmann::json j;
+  long fallback = 0;
+  for (std::size_t s = 1; s < counts.size(); ++s) {
+    const auto st = static_cast<mpc::MpcStatus>(s);
+    j[std::string(mpc::mpc_status_name(st))] = counts[s];
+    if (!mpc::usable(st)) fallback += counts[s];
+  }
+  j["fallback"] = fallback;
+  return j;
+}
 
 // metrics.json's figures of the run but the controller's own blocks (docs/outputs.md).
 nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const closed_loop::LoopResult& loop, const RunResult& r) {
@@ -194,6 +212,7 @@ nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const close
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = wall;
   j["mpc_ms"] = to_json(timing_stats(rec.mpc_ms));
+  j["mpc_solves"] = mpc_solves_json(rec.mpc_status);
   j["max_foot_penetration_m"] = rec.max_penetration;
   j["motor_saturation"] = (rec.tracking.count() > 0 ? rec.saturation_tracked : rec.saturation_all).to_json();
   j["payload_mass_kg"] = sc.payload.mass_kg;
