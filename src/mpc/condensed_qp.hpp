@@ -23,12 +23,16 @@
 // index of its row in the sparse QP (its dual there), which carries duals over from one solve
 // to the next as the sparse solver's warm start does.
 //
-// Solver: the ADMM of src/qp (OSQP's iteration, α over-relaxation, ρ per row, adaptive ρ,
-// OSQP's termination tests on the condensed problem, 10× tolerances for solved_inaccurate) on
+// Solver: the ADMM of src/qp (OSQP's iteration, α over-relaxation, ρ per row, adaptive ρ) on
 // the Ruiz-equilibrated dense problem; its linear system H + σI + Cᵀ diag(ρ) C (nv × nv) is
-// factored once per solve (dense Cholesky; again when ρ adapts). No infeasibility
-// certificates: an infeasible QP ends at the iteration limit. State bounds are not supported
-// (MpcSettings::validate rejects them with this backend).
+// factored once per solve (dense Cholesky; again when ρ adapts). After
+// MpcSettings::condensed_admm_iterations without convergence, a Mehrotra predictor-corrector
+// interior point continues from the ADMM iterate (≤ condensed_ipm_iterations; one Cholesky of
+// H + Cᵀ W C per iteration). Termination: OSQP's primal, dual and gap tests (10× tolerances for
+// solved_inaccurate) with the sparse QP's scales (‖2Q̄ δx‖, ‖P_vv v‖, ‖q_v‖, ‖Cᵀ y‖; zᵀPz, qᵀz)
+// rather than the condensed g and H v, which carry the free response and cancel at the optimum.
+// No infeasibility certificates: an infeasible QP ends at the iteration limit. State bounds are
+// not supported (MpcSettings::validate rejects them with this backend).
 //
 // setup() allocates for the horizon; solve() allocates nothing, does no I/O, never throws.
 #include <array>
