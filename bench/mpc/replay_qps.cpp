@@ -7,8 +7,9 @@
 // the largest difference of the first-step forces and of the objectives between the backends;
 // --accuracy: each backend's first-step forces against the exact optimum (the sparse solver at
 // 1e-9 tolerances on the same QPs), and the condensed backend's exact optimum against it.
-// --admm N, --ipm N, --eps E: the condensed backend's ADMM budget, interior-point limit and
-// tolerances (eps_abs = eps_rel) instead of the log's settings (MpcSettings::condensed_*).
+// --admm N, --ipm N, --eps E, --rho-interval N: the condensed backend's ADMM budget,
+// interior-point limit, tolerances (eps_abs = eps_rel) and ρ-adaptation interval instead of the
+// log's settings (MpcSettings::condensed_*, qp).
 // The loop's own figures (its logged solve times, the predictor's linearization included) are
 // printed beside them. docs/mpc.md "Closed-loop QP log".
 #include <algorithm>
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
   bool accuracy = false;
   int admm = -1, ipm = -1;
   double eps = 0.0;
+  int rho_interval = 0;
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--backend") && a + 1 < argc) backend = argv[++a];
@@ -103,10 +105,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--admm") && a + 1 < argc) admm = std::max(1, std::atoi(argv[++a]));
     else if (!std::strcmp(argv[a], "--ipm") && a + 1 < argc) ipm = std::max(0, std::atoi(argv[++a]));
     else if (!std::strcmp(argv[a], "--eps") && a + 1 < argc) eps = std::atof(argv[++a]);
+    else if (!std::strcmp(argv[a], "--rho-interval") && a + 1 < argc) rho_interval = std::max(1, std::atoi(argv[++a]));
     else files.emplace_back(argv[a]);
   }
   if (files.empty() || (backend != "sparse" && backend != "condensed" && backend != "both")) {
-    std::fprintf(stderr, "usage: replay_qps [--backend sparse|condensed|both] [--repeat R] [--accuracy] [--admm N] [--ipm N] [--eps E] LOG.h5...\n");
+    std::fprintf(stderr, "usage: replay_qps [--backend sparse|condensed|both] [--repeat R] [--accuracy] [--admm N] [--ipm N] [--eps E] [--rho-interval N] LOG.h5...\n");
     return 2;
   }
   try {
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
       if (backend != "condensed") print("sparse", sp = replay(log, mpc::QpBackend::sparse, repeat));
       qp::Settings cq = log.settings().qp;
       if (eps > 0.0) cq.eps_abs = cq.eps_rel = eps;
+      if (rho_interval > 0) cq.adaptive_rho_interval = rho_interval;
       if (backend != "sparse") print("condensed", co = replay(log, mpc::QpBackend::condensed, repeat, &cq, admm, ipm));
       if (backend == "both") {
         double du = 0.0, dobj = 0.0;
