@@ -8,6 +8,10 @@
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
 
+namespace pinnpc::mpc {
+class QpLog;  // mpc/qp_log.hpp
+}
+
 namespace pinnpc::control {
 
 // What a controller reports each tick for logging and metrics (not used for control).
@@ -18,6 +22,7 @@ struct ControllerTelemetry {
   std::array<bool, kNumLegs> stance{};  // planned stance per leg
   bool tracking = false;            // true during the tracked (trotting) phase
   double mpc_ms = -1.0;             // wall time of the MPC update done this tick, ms; <0 if none
+  int mpc_status = -1;              // mpc::MpcStatus (as int) of that update's last solve; <0 if none
   // Online adaptation of the MPC's model (opi-pinnpc's `adaptation: rls`): the wall time of its
   // update this tick (ms, within mpc_ms; < 0 if none), the residual acceleration in use
   // [d_v m/s², d_ω rad/s²] world, and the monitor's resets so far.
@@ -60,6 +65,13 @@ class Controller {
   // Whether the controller estimates the payload itself (its telemetry's estimate is then
   // an identification result, reported in metrics.json's `identification` block).
   virtual bool identifies_payload() const { return false; }
+  // Records every QP its MPC solves into `log` (mpc/qp_log.hpp; not owned, outlives the
+  // controller's steps) and returns true; false for a controller without an MPC. Called
+  // before reset(), outside the real-time loop.
+  virtual bool record_mpc_qps(mpc::QpLog* log) {
+    (void)log;
+    return false;
+  }
 };
 
 }  // namespace pinnpc::control

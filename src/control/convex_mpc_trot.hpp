@@ -73,6 +73,8 @@ class ConvexMpcTrot {
   const LocomotionAssembly& legs() const noexcept { return legs_; }
   const locomotion::ReferenceTrajectory& reference() const noexcept { return ref_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
+  // The MPC's QPs into `log` (Controller::record_mpc_qps).
+  void record_mpc_qps(mpc::QpLog* log) noexcept { mpc_->set_recorder(log); }
   const mpc::ConvexSrbPredictor& predictor() const { return *predictor_; }
   // N, world: the MPC force being applied (held between updates), every foot.
   const Input& held_forces() const noexcept { return u_hold_; }
@@ -103,6 +105,7 @@ class ConvexMpcTrot {
   Input u_hold_ = Input::Zero();            // N, world: the MPC force being applied
   int ticks_to_mpc_ = 0;
   int mpc_failures_ = 0, mpc_updates_ = 0;
+  double t_plan_ = 0.0;  // s, time of the last usable MPC solution (the fallback's plan)
 };
 
 }  // namespace pinnpc::control

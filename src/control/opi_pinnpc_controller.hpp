@@ -104,6 +104,10 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
 
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
+  bool record_mpc_qps(mpc::QpLog* log) override {
+    mpc_->set_recorder(log);
+    return true;
+  }
   int mpc_updates() const { return mpc_updates_; }
   int mpc_failures() const { return mpc_failures_; }
   int qp_failures() const { return qp_failures_; }
@@ -138,6 +142,7 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
   Input u_opt_ = Input::Zero();  // N, world: the NMPC's force being applied
   Input F_ = Input::Zero();      // N, world: the stance forces of this tick
   int ticks_to_mpc_ = 0, mpc_updates_ = 0, mpc_failures_ = 0, qp_failures_ = 0;
+  double t_plan_ = 0.0;  // s, time of the last usable MPC solution (the fallback's plan)
   // rls adaptation: the residual, the last MPC update's input and time, the residual it used, the
   // forces applied since (their sum over F_count_ ticks), the affine model of the measurement.
   std::optional<mpc::OnlineResidual> residual_;
