@@ -147,5 +147,16 @@ assert r["lead"] in ("method", "other", "none") and r["ratio"] > 0
 print(f"ok   --seeds 2: opi-pinnpc / opi-srb position {r['ratio']:.3f} {r['ratio_ci95']} lead {r['lead']}")
 PY
 grep -q "Over 2 seeds" "$work/adopt/report.md" || fail "the report has no seeds' table"
+
+# a seed trained again (its model gone from the folder's data) drops its stale evaluation
+rm -f "$seed2_trained"
+if ! "$PINNPC" adopt --robot "$work/robot/r.xml" --out "$work/adopt" --quick --jobs 2 --no-video --no-progress \
+    --seeds 2 --stop-after train 2> "$work/seeds2.log"; then
+  fail "adopt --seeds 2 --stop-after train:"; tail -5 "$work/seeds2.log"
+fi
+[ -s "$seed2_trained" ] || fail "seed 2 was not trained again"
+[ -e "$work/adopt/eval/runs/seed2" ] && fail "seed 2's runs with the earlier file were kept"
+[ -e "$work/adopt/evaluation.json" ] && fail "the evaluation with seed 2's earlier file was kept"
+[ -e "$seed1_run/metrics.json" ] || fail "seed 1's runs were dropped"
 echo "failures: $fails"
 [ "$fails" -eq 0 ]

@@ -232,7 +232,8 @@ namespace {
 // installed beside seed 1's as <stem>.pinn-seedK.h5 (seed_model_file). A seed this adoption has
 // trained (its model in DIR/data) is not trained again; every seed's model is installed from
 // DIR/data, so that a file beside the MJCF left by an earlier adoption (another dataset, another
-// seed 1) is replaced, never evaluated as this adoption's. Each training runs on one thread,
+// seed 1) is replaced, never evaluated as this adoption's; a seed trained again drops its
+// evaluation runs and evaluation.json (the runs name the file, not its content). Each training runs on one thread,
 // --jobs of them side by side.
 void train_seeds(Context& ctx) {
   if (ctx.options.seeds < 2) return;
@@ -253,6 +254,10 @@ void train_seeds(Context& ctx) {
   if (todo.empty()) return;
   ctx.say("train: seeds " + std::to_string(todo.front()) + "-" + std::to_string(todo.back()) + " of the chosen recipe (" +
           chosen.filename().string() + ")");
+  // A seed trained now makes its earlier evaluation (with another file under the same name) stale:
+  // its runs and the evaluation that holds them go, so the evaluate stage runs them again.
+  for (int k : todo) fs::remove_all(ctx.out / "eval" / "runs" / ("seed" + std::to_string(k)));
+  fs::remove(ctx.out / "evaluation.json");
   const auto train = [&](int k) {
     const fs::path model = seed_model_file(chosen.string(), k);
     const fs::path log = dir / (model.stem().string() + ".train.log");
