@@ -93,6 +93,11 @@ void CondensedQp::build_prediction(const CondensedInputs& in) noexcept {
   }
 }
 
+double CondensedQp::force_diagonal(int j, int a) const noexcept {
+  const double r = s_.r_weights[a];
+  return kF2 * (2.0 * r * (j < N_ - 1 ? 2.0 : 1.0) + 2.0 * s_.u_regularization + 2.0 * s_.step_weight);
+}
+
 void CondensedQp::build_cost(const CondensedInputs& in) noexcept {
   // W = √(2Q̄) G, wh = √(2Q̄) h: H = Wᵀ W (+ P_vv), g = Wᵀ wh (+ q_v), obj_const = ½ ‖wh‖².
   const State sq = (2.0 * s_.q_weights).cwiseSqrt();
@@ -120,7 +125,7 @@ void CondensedQp::build_cost(const CondensedInputs& in) noexcept {
       for (int a = 0; a < 3; ++a) {
         const int i = col_[j][leg] + a;
         const double r = s_.r_weights[a];
-        H_(i, i) += kF2 * (2.0 * r * (j < N_ - 1 ? 2.0 : 1.0) + 2.0 * s_.u_regularization + 2.0 * s_.step_weight);
+        H_(i, i) += force_diagonal(j, a);
         if (j + 1 < N_ && d.stance[j + 1][leg]) {
           const int i2 = col_[j + 1][leg] + a;
           H_(i2, i) -= 2.0 * kF2 * r;
@@ -389,7 +394,7 @@ CondensedQp::SparseScales CondensedQp::sparse_scales() noexcept {
       for (int a = 0; a < 3; ++a) {
         const int i = col_[j][leg] + a;
         const double r = s_.r_weights[a];
-        double pv = kF2 * (2.0 * r * (j < N_ - 1 ? 2.0 : 1.0) + 2.0 * s_.u_regularization + 2.0 * s_.step_weight) * v_[i];
+        double pv = force_diagonal(j, a) * v_[i];
         if (j > 0 && col_[j - 1][leg] >= 0) pv -= 2.0 * kF2 * r * v_[col_[j - 1][leg] + a];
         if (j + 1 < N_ && col_[j + 1][leg] >= 0) pv -= 2.0 * kF2 * r * v_[col_[j + 1][leg] + a];
         scale = std::max(scale, std::abs(pv));

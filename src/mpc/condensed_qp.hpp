@@ -110,6 +110,9 @@ class CondensedQp {
   void add_row(int slot, double lo, double hi, int c0, double v0, int c1 = -1, double v1 = 0.0, int c2 = -1,
                double v2 = 0.0) noexcept;
   void equilibrate() noexcept;
+  // The force block's diagonal entry of step j, axis a (the sparse QP's P_uu: Δu differences,
+  // α‖u‖², the proximal term), in the condensed units.
+  double force_diagonal(int j, int a) const noexcept;
   bool factor() noexcept;
   void warm(const CondensedInputs& in, const Input* u_warm) noexcept;
   void iterate() noexcept;

@@ -194,13 +194,12 @@ double fit_stiffness(const std::vector<Recording>& runs, double radius, const Es
   return k;
 }
 
-// Fits the rolling contact point's depth: the stance feet's true centre velocities (horizontal)
-// against the filter's rolling model v = ω_shank × (ρ − f δ) e_z, δ = offset + F / k, for f.
-double fit_rolling_fraction(const std::vector<Recording>& runs, const RobotDescription& robot, double k, double offset,
-                            const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
-  const double radius = robot.foot_radius;
-  double num = 0.0, den = 0.0;
-  long n = 0;
+// Calls f(m, F_W, w_W, leg) for every settled stance sample of the runs (settled_stance, a force from
+// the efforts): the measurement (its truth fields exact), the leg's ground force from its efforts
+// (world, the filter's), the shank's true angular velocity (world), and the leg.
+template <class F>
+void for_each_stance_sample(const std::vector<Recording>& runs, const RobotDescription& robot,
+                            const EstimatorCalibrationOptions& o, F&& f) {
   for (const Recording& r : runs) {
     for (std::size_t i = 0; i < r.ticks.size(); ++i) {
       const RecordedTick& t = r.ticks[i];
@@ -211,16 +210,28 @@ double fit_rolling_fraction(const std::vector<Recording>& runs, const RobotDescr
         if (!settled_stance(r, i, l, o) || !locomotion::leg_ground_force_W(m, m.imu_quat.toRotationMatrix(), l, F_W))
           continue;
         const Vec3 w_W = R_true * locomotion::shank_angular_velocity_B(m.omega_B, m.q, t.qd_true, l, robot.knee);
-        const Vec3 a = w_W.cross(Vec3(0.0, 0.0, radius));
-        const double delta = std::max(F_W.z(), 0.0) / k + (F_W.z() > 0.0 ? offset : 0.0);  // the filter's model
-        const Vec3 b = w_W.cross(Vec3(0.0, 0.0, delta));
-        const Vec3 v = m.v_WF[l];
-        num += b.head<2>().dot((a - v).head<2>());
-        den += b.head<2>().squaredNorm();
-        ++n;
+        f(m, F_W, w_W, l);
       }
     }
   }
+}
+
+// Fits the rolling contact point's depth: the stance feet's true centre velocities (horizontal)
+// against the filter's rolling model v = ω_shank × (ρ − f δ) e_z, δ = offset + F / k, for f.
+double fit_rolling_fraction(const std::vector<Recording>& runs, const RobotDescription& robot, double k, double offset,
+                            const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
+  const double radius = robot.foot_radius;
+  double num = 0.0, den = 0.0;
+  long n = 0;
+  for_each_stance_sample(runs, robot, o, [&](const RobotMeasurement& m, const Vec3& F_W, const Vec3& w_W, int l) {
+    const Vec3 a = w_W.cross(Vec3(0.0, 0.0, radius));
+    const double delta = std::max(F_W.z(), 0.0) / k + (F_W.z() > 0.0 ? offset : 0.0);  // the filter's model
+    const Vec3 b = w_W.cross(Vec3(0.0, 0.0, delta));
+    const Vec3 v = m.v_WF[l];
+    num += b.head<2>().dot((a - v).head<2>());
+    den += b.head<2>().squaredNorm();
+    ++n;
+  });
   res.rolling_samples = n;
   return den > 0.0 ? std::clamp(num / den, 0.0, 1.0) : 0.5;
 }
@@ -232,24 +243,13 @@ double fit_creep_rate(const std::vector<Recording>& runs, const RobotDescription
                       const EstimatorCalibrationOptions& o, EstimatorCalibrationResult& res) {
   double fv = 0.0, ff = 0.0, vv = 0.0;
   long n = 0;
-  for (const Recording& r : runs) {
-    for (std::size_t i = 0; i < r.ticks.size(); ++i) {
-      const RecordedTick& t = r.ticks[i];
-      const RobotMeasurement& m = t.m;
-      const Mat3 R_true = m.quat_WB.toRotationMatrix();
-      for (int l = 0; l < kNumLegs; ++l) {
-        Vec3 F_W;
-        if (!settled_stance(r, i, l, o) || !locomotion::leg_ground_force_W(m, m.imu_quat.toRotationMatrix(), l, F_W))
-          continue;
-        const double delta = std::max(F_W.z(), 0.0) / s.foot_stiffness + (F_W.z() > 0.0 ? s.foot_compression_offset : 0.0);
-        const Vec3 w_W = R_true * locomotion::shank_angular_velocity_B(m.omega_B, m.q, t.qd_true, l, robot.knee);
-        const Vec3 v_roll = w_W.cross(Vec3(0.0, 0.0, robot.foot_radius - s.rolling_compression_fraction * delta));
-        const Eigen::Vector2d slip = (m.v_WF[l] - v_roll).head<2>(), F = F_W.head<2>();
-        fv += F.dot(slip), ff += F.squaredNorm(), vv += slip.squaredNorm();
-        ++n;
-      }
-    }
-  }
+  for_each_stance_sample(runs, robot, o, [&](const RobotMeasurement& m, const Vec3& F_W, const Vec3& w_W, int l) {
+    const double delta = std::max(F_W.z(), 0.0) / s.foot_stiffness + (F_W.z() > 0.0 ? s.foot_compression_offset : 0.0);
+    const Vec3 v_roll = w_W.cross(Vec3(0.0, 0.0, robot.foot_radius - s.rolling_compression_fraction * delta));
+    const Eigen::Vector2d slip = (m.v_WF[l] - v_roll).head<2>(), F = F_W.head<2>();
+    fv += F.dot(slip), ff += F.squaredNorm(), vv += slip.squaredNorm();
+    ++n;
+  });
   res.creep_samples = n;
   const double c = ff > 0.0 ? fv / ff : 0.0;
   res.creep_fit_r2 = vv > 0.0 ? 1.0 - (vv - 2.0 * c * fv + c * c * ff) / vv : 0.0;
