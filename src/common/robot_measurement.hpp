@@ -13,7 +13,7 @@ struct RobotMeasurement {
   // Joints, order LF(HAA,HFE,KFE), RF, LH, RH. Hinges in rad, slides in m.
   Vec12 q = Vec12::Zero();    // rad | m
   Vec12 qd = Vec12::Zero();   // rad/s | m/s
-  Vec12 tau = Vec12::Zero();  // N·m | N, measured actuator effort (what was applied)
+  Vec12 tau = Vec12::Zero();  // N·m | N, measured actuator effort (what was applied, read with the nominal torque constant: docs/robustness.md)
 
   // IMU on the torso (body frame of the IMU site = torso frame).
   Quat imu_quat = Quat::Identity();  // orientation R_WB

@@ -13,9 +13,7 @@ namespace pinnpc::sim {
 // Nominal parameters at the standing pose, payload excluded (its mass is 0 after load).
 void Simulator::Impl::describe() {
   const mjtNum* key = m->key_qpos + static_cast<std::size_t>(key_stand) * m->nq;
-  mju_copy(d->qpos, key, m->nq);
-  mju_zero(d->qvel, m->nv);
-  mj_forward(m, d);
+  const double lowest = keyframe_clearance();  // d evaluated at the keyframe
   desc = RobotDescription{};
   desc.model_file = path;
   const Vec3 p_WB(d->xpos + 3 * torso_body);
@@ -23,14 +21,14 @@ void Simulator::Impl::describe() {
   double mass = 0.0;
   Vec3 mc = Vec3::Zero();
   for (int b = 1; b < m->nbody; ++b) {
-    if (b == payload_body) continue;
+    if (is_payload_body(b)) continue;
     mass += m->body_mass[b];
     mc += m->body_mass[b] * Vec3(d->xipos + 3 * b);
   }
   const Vec3 com_W = mc / mass;
   Mat3 I_W = Mat3::Zero();
   for (int b = 1; b < m->nbody; ++b) {
-    if (b == payload_body) continue;
+    if (is_payload_body(b)) continue;
     const Mat3 R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->ximat + 9 * b);
     const Vec3 r = Vec3(d->xipos + 3 * b) - com_W;
     I_W += R * Vec3(m->body_inertia + 3 * b).asDiagonal() * R.transpose() +
@@ -47,9 +45,6 @@ void Simulator::Impl::describe() {
     desc.foot_B[l] = R_WB.transpose() * (Vec3(d->geom_xpos + 3 * foot_geom[l]) - p_WB);
   }
   // The keyframe's lowest foot against the floor plane z = 0 (the base level at the keyframe's height).
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int l = 0; l < kNumLegs; ++l)
-    lowest = std::min(lowest, d->geom_xpos[3 * foot_geom[l] + 2] - m->geom_size[3 * foot_geom[l]]);
   desc.keyframe_foot_clearance = lowest;
   desc.keyframe_height_shift = std::abs(lowest) > kKeyframeClearanceTolerance ? -lowest : 0.0;
   if (desc.keyframe_height_shift != 0.0) report_keyframe_shift(lowest, key[2]);

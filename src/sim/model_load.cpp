@@ -1,5 +1,7 @@
 #include "sim/simulator_impl.hpp"
 
+#include "common/text.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -26,11 +28,13 @@ void Simulator::Impl::load() {
   map = load_robot_map(path, settings.missing_pinn);
   install_warning_handler();
   char err[1000] = "";
-  if (terrain->spec().flat()) {
+  const bool moving = settings.payload_motion.moving();
+  if (terrain->spec().flat() && !moving) {
     m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
   } else {
     // The edited text is loaded from memory (MuJoCo's virtual file system), never written.
-    const std::string text = terrain_model_text(path, map.floor, *terrain);
+    std::string text = terrain->spec().flat() ? read_text(path) : terrain_model_text(path, map.floor, *terrain);
+    if (moving) text = payload_motion_text(std::move(text));
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
     const std::string name = "pinnpc_terrain_model.xml";
@@ -42,7 +46,7 @@ void Simulator::Impl::load() {
     mj_deleteVFS(vfs.get());
   }
   if (!m) fail(std::string("MuJoCo could not load the model") + (terrain->spec().flat() ? "" : " with the terrain") +
-               ": " + err);
+               (moving ? " with the moving payload" : "") + ": " + err);
   if (!terrain->spec().flat()) fill_hfield();
   // MuJoCo accepts any number in <option>: a NaN or an infinity there makes the first step diverge.
   const mjOption& o = m->opt;
@@ -65,9 +69,11 @@ void Simulator::Impl::load() {
   torso_geom = m->body_geomadr[torso_body];
   if (m->body_parentid[payload_body] != torso_body || m->body_jntnum[payload_body] != 0)
     fail("expected body '" + n.payload + "' to be a child of '" + n.torso + "' without joints");
-  if (m->nq != 7 + kNumJoints || m->nv != 6 + kNumJoints)
-    fail("expected four legs of 3 joints (12 joints) besides the free joint, got " + std::to_string(m->nv - 6) +
+  const int extra = moving ? 2 : 0;  // the moving payload's slide joints
+  if (m->nq != 7 + kNumJoints + extra || m->nv != 6 + kNumJoints + extra)
+    fail("expected four legs of 3 joints (12 joints) besides the free joint, got " + std::to_string(m->nv - 6 - extra) +
          " joint DoF");
+  if (moving) resolve_mover();
 
   for (int l = 0; l < kNumLegs; ++l) resolve_leg(l);
   knee = m->jnt_type[jnt_id[2]] == mjJNT_SLIDE ? KneeType::prismatic : KneeType::revolute;

@@ -45,13 +45,16 @@ void PayloadSpec::validate() const {
 
 void Simulator::Impl::apply_payload(const PayloadSpec& p) noexcept {
   payload = p;
-  const Mat3 I = p.inertia ? *p.inertia : solid_box_inertia(p.mass_kg, desc.payload_box);
+  // With a moving part (payload_motion.cpp) the welded body keeps the rest of the mass and inertia.
+  const double fixed = mover_body >= 0 ? 1.0 - settings.payload_motion.fraction : 1.0;
+  const Mat3 I = fixed * (p.inertia ? *p.inertia : solid_box_inertia(p.mass_kg, desc.payload_box));
   Eigen::SelfAdjointEigenSolver<Mat3> es(I);
   Mat3 V = es.eigenvectors();
   if (V.determinant() < 0) V.col(0) = -V.col(0);
   const Quat q(V);
   const int b = payload_body;
-  m->body_mass[b] = p.mass_kg;
+  m->body_mass[b] = fixed * p.mass_kg;
+  if (mover_body >= 0) apply_mover(p);
   m->body_sameframe[b] = 0;  // the inertial frame (offset, principal axes) differs from the body's
   for (int i = 0; i < 3; ++i) {
     m->body_ipos[3 * b + i] = p.com_offset_B(i);
@@ -62,8 +65,8 @@ void Simulator::Impl::apply_payload(const PayloadSpec& p) noexcept {
   m->body_iquat[4 * b + 2] = q.y();
   m->body_iquat[4 * b + 3] = q.z();
   // mj_setConst evaluates the model at qpos0 in d: keep the state around it.
-  std::array<mjtNum, 7 + kNumJoints> qpos;
-  std::array<mjtNum, 6 + kNumJoints> qvel, warm;
+  std::array<mjtNum, 7 + kNumJoints + 2> qpos;  // + the moving payload's two joints, if any
+  std::array<mjtNum, 6 + kNumJoints + 2> qvel, warm;
   std::array<mjtNum, kNumJoints> ctrl;
   const mjtNum t = d->time;
   mju_copy(qpos.data(), d->qpos, m->nq);

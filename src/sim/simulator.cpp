@@ -10,9 +10,16 @@ void SimSettings::validate() const {
   if (!std::isfinite(timestep) || timestep <= 0.0 || timestep > 0.0025)
     throw InputError("", "sim.timestep", "expected a value in (0, 0.0025] s, got " + format_value(timestep));
   terrain.validate();
+  if (ground_friction != 0.0 && (!std::isfinite(ground_friction) || ground_friction < 0.05 || ground_friction > 3.0))
+    throw InputError("", "terrain.friction", "expected a friction coefficient in [0.05, 3], got " + format_value(ground_friction));
+  mismatch.validate();
+  actuators.validate();
+  payload_motion.validate();
 }
 
 Simulator::Impl::~Impl() {
+  if (d_nom) mj_deleteData(d_nom);
+  if (m_nom) mj_deleteModel(m_nom);
   if (d) mj_deleteData(d);
   if (m) mj_deleteModel(m);
 }
@@ -30,13 +37,14 @@ void Simulator::Impl::reset_standing(double yaw, const Eigen::Vector2d& xy) {
   mju_copy(d->qpos, key, m->nq);
   d->qpos[0] = xy.x();
   d->qpos[1] = xy.y();
-  d->qpos[2] += desc.keyframe_height_shift;  // 0 unless the keyframe was off the floor
+  d->qpos[2] += keyframe_shift;  // 0 unless the keyframe was off the floor (on the simulated robot's legs)
   d->qpos[3] = std::cos(0.5 * yaw);
   d->qpos[4] = 0.0;
   d->qpos[5] = 0.0;
   d->qpos[6] = std::sin(0.5 * yaw);
   next_payload_event = 0;
   reseed();
+  reset_motors();
   forward();
 }
 
@@ -48,6 +56,7 @@ Simulator::Simulator(const std::string& mjcf_path, const SimSettings& settings)
   impl_->terrain.emplace(settings.terrain);
   impl_->load();
   impl_->describe();
+  impl_->apply_realism();
   impl_->apply_payload(PayloadSpec{});
   impl_->reset_standing(0.0, Eigen::Vector2d::Zero());
 }
@@ -68,11 +77,23 @@ void Simulator::reset_standing(double yaw, const Eigen::Vector2d& xy) {
 void Simulator::step(const Vec12& tau) noexcept {
   Impl& s = *impl_;
   s.ensure_pv();
+  Vec12 u;
   for (int k = 0; k < kNumJoints; ++k) {
-    double u = std::isfinite(tau(k)) ? tau(k) : 0.0;
-    if (s.settings.clamp_torques) u = std::clamp(u, -s.effort_limit(k), s.effort_limit(k));
-    s.d->ctrl[s.act_id[k]] = u / s.m->actuator_gear[6 * s.act_id[k]];
+    u(k) = std::isfinite(tau(k)) ? tau(k) : 0.0;
+    if (s.settings.clamp_torques) u(k) = std::clamp(u(k), -s.effort_limit(k), s.effort_limit(k));
   }
+  if (s.settings.actuators.any()) {
+    if (!s.motor_primed) {  // the history before the first command: that command
+      for (Vec12& c : s.command_ring) c = u;
+      s.u_motor = u;
+      s.motor_primed = true;
+    }
+    for (int k = 0; k < kNumJoints; ++k) u(k) = s.motor_effort(k, u(k));
+    s.command_head = (s.command_head + 1) % s.command_ring.size();
+  }
+  // ctrl in the nominal gear's units: a motor-strength mismatch scales the model's gear, so the
+  // same command delivers (1 + strength) × the effort (and saturates at that × the limit).
+  for (int k = 0; k < kNumJoints; ++k) s.d->ctrl[s.act_id[k]] = u(k) / s.gear_nom(k);
   mjtNum* xf = s.d->xfrc_applied + 6 * s.torso_body;
   mju_zero(xf, 6);
   const double t = s.d->time, h = 0.5 * s.m->opt.timestep;

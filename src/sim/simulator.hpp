@@ -1,8 +1,11 @@
 #pragma once
 // The simulator layer: the Kirin-like robot (models/kirin/kirin.xml) in MuJoCo 2.2.2 at
-// 1 kHz, with a payload rigidly fixed on the torso whose mass, CoM offset and inertia can be
-// changed at run time, scenario events (pushes, payload changes) and a RobotMeasurement per
-// tick. This is the only module that includes MuJoCo; this header does not (pimpl).
+// 1 kHz, with a payload fixed on the torso whose mass, CoM offset and inertia can be changed at
+// run time (optionally with a sliding or sloshing part), scenario events (pushes, payload
+// changes) and a RobotMeasurement per tick; and what separates it from a real robot when asked
+// (SimSettings: model mismatch, motors and delays, ground friction; SensorNoise: noise and IMU
+// biases — docs/robustness.md). This is the only module that includes MuJoCo; this header does
+// not (pimpl).
 //
 // Loop protocol (one control tick):
 //   const RobotMeasurement& m = sim.measure();   // state at time t
@@ -62,6 +65,70 @@ struct PayloadEvent {
   PayloadSpec payload;
 };
 
+// The simulated robot differs from the robot the controllers are told of (docs/robustness.md
+// "Model mismatch"): description() stays the MJCF's nominal robot, and the measurement's
+// kinematics and model terms (feet, Jacobians, tau_gravity, com_robot_B) are computed with the
+// nominal model from the measured joints and base — as a real robot computes them from its URDF.
+// The simulator integrates the edited model. All zero: the MJCF as it is.
+struct ModelMismatch {
+  double torso_mass = 0.0;          // relative: the torso body's mass × (1 + this), in [−0.5, 1]
+  double leg_mass = 0.0;            // relative: every leg link's mass × (1 + this), in [−0.5, 1]
+  double inertia = 0.0;             // relative: every robot body's rotational inertia × (1 + this), in [−0.5, 1]
+  Vec3 com_shift_B = Vec3::Zero();  // m: the torso body's CoM moved by this (torso frame), each within ±0.1
+  // m per leg (LF, RF, LH, RH): the foot sphere this much further from its shank body's origin,
+  // along the line from that origin to the foot (the shank longer), each within ±0.05
+  std::array<double, kNumLegs> leg_length_m{};
+  // relative per joint: the effort delivered for a command (and the motor's limit) × (1 + this),
+  // in [−0.5, 0.5]; the measured effort reads the command (the current with the nominal torque
+  // constant), as a real drive's does
+  Vec12 motor_strength = Vec12::Zero();
+  bool any() const;
+  // Throws InputError("", "mismatch.<field>", "expected …, got …").
+  void validate() const;
+};
+
+// The motors and the control path (docs/robustness.md "Actuators and latency"). All zero: each
+// motor delivers the command (clipped to its limit) at once, the measurement is current.
+struct ActuatorSpec {
+  double lag_s = 0.0;  // s, first-order time constant of the delivered effort, in [0, 0.1]
+  // rad/s (hinges) | m/s (slides): the motor's no-load speed — its limit falls linearly from the
+  // effort limit at rest to 0 at this speed when speed and effort have the same sign (a motor
+  // braking keeps its full limit); 0: no speed limit; else in [0.1, 1000]
+  double no_load_speed_hinge = 0.0;
+  double no_load_speed_slide = 0.0;
+  // Coulomb friction in every joint, as a fraction of that joint's effort limit (MuJoCo's
+  // frictionloss, added to the model's), in [0, 0.2]
+  double friction = 0.0;
+  double damping_scale = 0.0;  // relative: every joint's viscous damping × (1 + this), in [−1, 10]
+  int command_delay_ticks = 0;      // the effort commanded at tick k reaches the motor at tick k + this, [0, 50]
+  // measure() at tick k gives the sensors and kinematics of tick k − this ([0, 50]); its time t,
+  // the truth fields (base pose and twist, contact forces) and the fall check stay current
+  int measurement_delay_ticks = 0;
+  bool any() const;
+  // Throws InputError("", "actuators.<field>", "expected …, got …").
+  void validate() const;
+};
+
+// A payload part that moves on the torso (docs/robustness.md "Moving payloads"): `fraction` of
+// the payload's mass is a point mass on two slide joints (torso x and y) about the payload's CoM,
+// within ±range_m (its container's walls, MuJoCo joint limits). slide: it slides on its floor
+// with Coulomb friction μ m g; slosh: a liquid-like mass on a spring and damper (natural
+// frequency, damping ratio). The payload truth (payload(), identification errors) is the
+// static one: its CoM with the moving mass at rest in the middle.
+struct PayloadMotion {
+  enum class Type { none, slide, slosh } type = Type::none;
+  double fraction = 0.5;       // of the payload's mass, in (0, 1]
+  double range_m = 0.05;       // m, travel each way in x and y, in (0, 0.3]
+  double frequency_hz = 1.5;   // slosh: natural frequency, in [0.2, 20]
+  double damping_ratio = 0.1;  // slosh: in [0, 2]
+  double friction = 0.1;       // slide: Coulomb coefficient of the mass on its floor, in [0, 1]
+  bool moving() const { return type != Type::none; }
+  // Throws InputError("", "payload.motion.<field>", "expected …, got …").
+  void validate() const;
+};
+
+const char* to_string(PayloadMotion::Type type);
+
 struct SimSettings {
   // s, physics step; the model's 0.001 by default. ≤ 0.0025 so that the foot contact time
   // constant (solref 0.005 s) spans at least two steps.
@@ -72,6 +139,13 @@ struct SimSettings {
   // The ground (sim/terrain.hpp): flat keeps the model's `floor` plane; rough and slope replace
   // it with a height field of the same name and contact settings, built at load.
   TerrainSpec terrain;
+  // The foot–ground sliding friction coefficient (set on the floor and every foot geom, MuJoCo
+  // taking the larger of a pair's); 0: the model's. Else in [0.05, 3]. RobotDescription::friction
+  // (the controllers' friction cone) stays the model's.
+  double ground_friction = 0.0;
+  ModelMismatch mismatch;
+  ActuatorSpec actuators;
+  PayloadMotion payload_motion;  // built into the model at load (two slide joints after the legs' in qpos)
   // What the robot map's loader does with a `pinn:` file that is not there (sim/robot_map.hpp):
   // refuse (InputError naming the map), or drop it (`pinnpc adopt`, which replaces the PINN).
   MissingPinn missing_pinn = MissingPinn::refuse;
@@ -92,6 +166,13 @@ struct SensorNoise {
   double imu_acc = 0.0;           // σ of the accelerometer per axis, m/s², ≥ 0
   double imu_orientation = 0.0;   // σ per axis of the body-frame rotation vector δθ applied
                                   // to imu_quat (q ⊗ exp(δθ/2)), rad, ≥ 0
+  // IMU biases (docs/robustness.md "IMU bias"): a constant per axis drawn N(0, σ²) when the
+  // generator is seeded, plus a random walk (σ per √s); the attitude's yaw integrates the gyro's z
+  // bias (roll and pitch are held by gravity in an attitude filter, the heading is not).
+  double imu_gyro_bias = 0.0;       // σ of the gyro's constant bias per axis, rad/s, ≥ 0
+  double imu_acc_bias = 0.0;        // σ of the accelerometer's constant bias per axis, m/s², ≥ 0
+  double imu_gyro_bias_walk = 0.0;  // σ of the gyro bias' random walk, rad/s/√s, ≥ 0
+  double imu_acc_bias_walk = 0.0;   // σ of the accelerometer bias' random walk, m/s²/√s, ≥ 0
   // Throws InputError("", "noise.<field>", "expected …, got …").
   void validate() const;
 };
@@ -193,8 +274,9 @@ class Simulator {
   bool diverged() const;
 
   // Raw state (MuJoCo layout: qpos 19 = base position, quaternion w x y z, 12 joints;
-  // qvel 18 = base linear velocity (world), angular velocity (body), 12 joints) for tests
-  // and checkpointing. set_state re-evaluates the model at the new state (mj_forward).
+  // qvel 18 = base linear velocity (world), angular velocity (body), 12 joints; with a moving
+  // payload part (SimSettings::payload_motion) its x and y slide joints follow: 21 and 20) for
+  // tests and checkpointing. set_state re-evaluates the model at the new state (mj_forward).
   VecX qpos() const;
   VecX qvel() const;
   void set_state(const VecX& qpos, const VecX& qvel);

@@ -11,6 +11,8 @@
 //   sensors.cpp           the RobotMeasurement: kinematics, sensors, model terms and noise
 //   contacts.cpp          foot and torso contacts with the floor, contact forces
 //   simulator.cpp         construction, reset, stepping, state access
+//   realism.cpp           model mismatch, the motors and latency, ground friction (docs/robustness.md)
+//   payload_motion.cpp    the moving payload part: its bodies and joints in the model text
 #include <mujoco/mujoco.h>
 
 #include <array>
@@ -69,6 +71,31 @@ struct Simulator::Impl {
   std::array<double, kNumLegs> Fn_contact{};                      // N, its normal components (≥ 0)
   RobotMeasurement meas;
 
+  // ---- realism (realism.cpp; docs/robustness.md)
+  // The nominal model (the MJCF as loaded, before the mismatch) and its data: the measurement's
+  // kinematics and model terms; null without a mismatch (m itself is nominal then).
+  mjModel* m_nom = nullptr;
+  mjData* d_nom = nullptr;
+  Vec12 gear_nom = Vec12::Ones();   // each actuator's gear before the motor-strength mismatch
+  double keyframe_shift = 0.0;      // m, the standing base's height correction on the simulated model
+  int mover_body = -1;              // the moving payload part's body (-1: none)
+  std::array<int, 2> mover_dof{{-1, -1}};  // its x and y slide joints' dof (= qpos) addresses
+  // The motor path: the command history (command_delay_ticks + 1 entries, a ring) and the lag's state.
+  std::vector<Vec12> command_ring;
+  std::size_t command_head = 0;
+  Vec12 u_motor = Vec12::Zero();
+  bool motor_primed = false;        // false until the first step after a reset fills the history
+  // The measurement history (measurement_delay_ticks + 1 entries) and the delayed measurement.
+  std::vector<RobotMeasurement> meas_ring;
+  std::size_t meas_head = 0;
+  long meas_ticks = -1;             // ticks stored since the reset (-1: none)
+  double meas_ring_time = -1.0;     // s, the time of the newest entry
+  RobotMeasurement meas_out;
+  // IMU bias state (SensorNoise::imu_*_bias): drawn at reseed, walking per tick.
+  Vec3 gyro_bias = Vec3::Zero(), acc_bias = Vec3::Zero();
+  double yaw_drift = 0.0;           // rad, the attitude's yaw error from the integrated gyro z bias
+  double noise_time = -1.0;         // s, the tick the bias last walked
+
   ~Impl();
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path, "", what); }
@@ -104,6 +131,19 @@ struct Simulator::Impl {
   void reseed() noexcept;
   void fill_measurement() noexcept;
   void apply_noise() noexcept;
+  void apply_imu_bias() noexcept;
+  // ---- realism.cpp
+  bool is_payload_body(int b) const { return b == payload_body || b == mover_body; }
+  void apply_realism();             // after describe(): mismatch, joint friction, ground friction
+  void apply_mismatch();
+  double keyframe_clearance();      // m, the lowest foot above the floor at the stand keyframe (d evaluated there)
+  double motor_effort(int k, double u) noexcept;   // the command history, lag and speed limit of joint k
+  void reset_motors() noexcept;
+  const RobotMeasurement& delayed(const RobotMeasurement& now) noexcept;
+  // ---- payload_motion.cpp
+  std::string payload_motion_text(std::string text) const;  // the model text with the moving part added
+  void resolve_mover();
+  void apply_mover(const PayloadSpec& p) noexcept;          // its mass, spring, damper, friction
   // ---- simulator.cpp
   void forward();
   void reset_standing(double yaw, const Eigen::Vector2d& xy);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "experiments/scenario/scenario.hpp"
+#include "experiments/scenario/setup.hpp"
 
 using namespace pinnpc;
 using namespace pinnpc::experiments;
@@ -319,6 +320,57 @@ TEST(Scenario, TerrainKey) {
            {"terrain: {type: rough, height: 0.03, size: 3}", "s.yaml: terrain.size: unknown key"},
            {"terrain: rough", "s.yaml: terrain: expected a mapping {type: flat | rough | slope, ...}"}}) {
     const std::string e = error_of(kBase + text + "\n");
+    EXPECT_NE(e.find(want), std::string::npos) << "got: " << e << "\nwant: " << want;
+  }
+}
+
+// The gap to a real robot (docs/robustness.md): profile, mismatch, actuators, IMU biases,
+// ground friction and a moving payload parse, reach the simulator's settings, and bad values
+// name their key.
+TEST(Scenario, RealismKeys) {
+  const Scenario ideal = parse_scenario(ConfigNode::from_string(kBase, "s.yaml"));
+  EXPECT_EQ(ideal.profile, "ideal");
+  EXPECT_FALSE(ideal.actuators.any());
+  EXPECT_FALSE(ideal.mismatch.any());
+  EXPECT_EQ(ideal.noise.imu_gyro_bias, 0.0);
+  const Scenario real = parse_scenario(ConfigNode::from_string(
+      kBase + "profile: realistic\nactuators: {command_delay: 3}\nnoise: {imu_gyro: 0.01}\n"
+              "mismatch: {torso_mass: 0.1, com_shift: [0.01, 0, 0], leg_length: [0.001, 0.002, 0.003, 0.004], motor_strength: -0.05}\n"
+              "terrain: {type: flat, friction: 0.5}\n",
+      "s.yaml"));
+  EXPECT_EQ(real.actuators.command_delay_ticks, 3);    // given
+  EXPECT_EQ(real.actuators.measurement_delay_ticks, 1);  // the profile's
+  EXPECT_EQ(real.actuators.lag_s, 0.003);
+  EXPECT_EQ(real.noise.imu_gyro, 0.01);                 // given over the profile's
+  EXPECT_EQ(real.noise.imu_acc, 0.04);                  // the profile's
+  EXPECT_EQ(real.noise.imu_gyro_bias, 5e-4);
+  EXPECT_EQ(real.mismatch.leg_length_m[3], 0.004);
+  EXPECT_EQ(real.mismatch.motor_strength(7), -0.05);    // one number: every motor
+  const sim::SimSettings st = sim_settings(real);
+  EXPECT_EQ(st.ground_friction, 0.5);
+  EXPECT_EQ(st.mismatch.torso_mass, 0.1);
+  EXPECT_EQ(st.actuators.command_delay_ticks, 3);
+  EXPECT_EQ(sensor_noise(real.noise).imu_acc_bias, 0.05);
+  const std::string kPayload = "payload: {mass: 50.0, com_offset: [0.0, 0.0, 0.0]}\n";
+  const Scenario slosh = parse_scenario(ConfigNode::from_string(
+      replace(kBase, kPayload, "payload: {mass: 30, com_offset: [0, 0, 0.2], motion: {type: slosh, fraction: 0.4, frequency: 2}}\n"),
+      "s.yaml"));
+  EXPECT_EQ(slosh.payload.motion.type, sim::PayloadMotion::Type::slosh);
+  EXPECT_EQ(sim_settings(slosh).payload_motion.fraction, 0.4);
+  EXPECT_EQ(sim_settings(slosh).payload_motion.frequency_hz, 2.0);
+  for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
+           {"profile: lab", "s.yaml: profile: expected ideal or realistic, got 'lab'"},
+           {"mismatch: {torso_mass: 2}", "s.yaml: mismatch.torso_mass: expected a number in [-0.5, 1], got 2"},
+           {"mismatch: {leg_length: [0.01, 0.01]}", "s.yaml: mismatch.leg_length"},
+           {"mismatch: {motor_strength: 0.9}", "s.yaml: mismatch.motor_strength: expected values in [-0.5, 0.5], got 0.9"},
+           {"mismatch: {mass: 0.1}", "s.yaml: mismatch.mass: unknown key"},
+           {"actuators: {command_delay: 60}", "s.yaml: actuators.command_delay: expected a number of 1 kHz ticks in [0, 50], got 60"},
+           {"actuators: {no_load_speed_hinge: 0.01}", "s.yaml: actuators.no_load_speed_hinge: expected 0 (no speed limit)"},
+           {"terrain: {type: flat, friction: 5}", "s.yaml: terrain.friction: expected a number in [0.05, 3], got 5"},
+           {"payload: {mass: 10, motion: {type: jelly}}", "s.yaml: payload.motion.type: expected none, slide or slosh, got 'jelly'"},
+           {"payload: {mass: 10, motion: {type: slosh, friction: 0.2}}", "s.yaml: payload.motion.friction: expected no 'friction' for motion type slosh"},
+           {"payload: {mass: 10, motion: {type: slide, range: 0.5}}", "s.yaml: payload.motion.range: expected a number in [1e-06, 0.3], got 0.5"}}) {
+    const std::string e = error_of(text.rfind("payload:", 0) == 0 ? replace(kBase, kPayload, text + "\n") : kBase + text + "\n");
     EXPECT_NE(e.find(want), std::string::npos) << "got: " << e << "\nwant: " << want;
   }
 }

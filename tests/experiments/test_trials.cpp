@@ -121,3 +121,62 @@ TEST(Trials, PlanIsTrialMajorAndItsScenariosHoldTheDraw) {
               plan[2 * t + 1].scenario_yaml.substr(plan[2 * t + 1].scenario_yaml.find("duration:")));
   }
 }
+
+// The realism draws (docs/robustness.md "Trials") come after every other one: a config that adds
+// them draws the same payloads, references, pushes and changes (its ideal twin), and each drawn
+// value is in its range and in the run's scenario.
+TEST(Trials, RealismDrawsLeaveTheOtherDrawsAndReachTheScenario) {
+  const std::string realistic = replace(
+      kConfig, "payload: {mass: [25, 225], com_offset_xy: [-0.06, 0.06]}\n",
+      "payload: {mass: [25, 225], com_offset_xy: [-0.06, 0.06], com_offset_z: [0.05, 0.25], box_scale: [0.5, 1.5],\n"
+      "          motion: {probability: 0.5, fraction: [0.2, 0.6], range: [0.02, 0.08]}}\n"
+      "profile: realistic\n"
+      "ground_friction: [0.4, 1.2]\n"
+      "actuators: {lag: 0.005}\n"
+      "mismatch: {torso_mass: [-0.1, 0.1], leg_length: [-0.005, 0.005], motor_strength: [-0.1, 0.1]}\n");
+  const TrialsConfig ideal = config(), real = config(realistic);
+  EXPECT_FALSE(ideal.realism());
+  EXPECT_TRUE(real.realism());
+  int moving = 0, sloshing = 0;
+  for (int t = 0; t < 50; ++t) {
+    const TrialDraw a = draw_trial(ideal, t), b = draw_trial(real, t);
+    EXPECT_EQ(a.mass, b.mass);
+    EXPECT_EQ(a.com_x, b.com_x);
+    EXPECT_EQ(a.yaw, b.yaw);
+    EXPECT_EQ(a.pushes.size(), b.pushes.size());
+    EXPECT_EQ(a.change_mass, b.change_mass);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.com_z, 0.0);
+    EXPECT_EQ(a.friction, 0.0);
+    EXPECT_EQ(a.motion, "none");
+    EXPECT_GE(b.com_z, 0.05);
+    EXPECT_LE(b.com_z, 0.25);
+    EXPECT_GE(b.friction, 0.4);
+    EXPECT_LE(b.friction, 1.2);
+    EXPECT_GE(b.box(0), 0.5 * 0.4 - 1e-4);
+    EXPECT_LE(b.box(2), 1.5 * 0.2 + 1e-4);
+    for (const double v : b.mm_motor_strength) EXPECT_LE(std::abs(v), 0.1);
+    EXPECT_EQ(b.mm_leg_mass, 0.0);  // a range not given: 0
+    moving += b.motion != "none";
+    sloshing += b.motion == "slosh";
+    // The scenario carries every drawn value.
+    const CampaignController& k = real.controllers[1];
+    const Scenario s = parse_scenario(ConfigNode::from_string(trial_scenario(real, b, k), "s.yaml"));
+    EXPECT_EQ(s.profile, "realistic");
+    EXPECT_EQ(s.payload.com_offset_B.z(), b.com_z);
+    EXPECT_EQ(s.terrain.friction, b.friction);
+    EXPECT_EQ(s.actuators.lag_s, 0.005);
+    EXPECT_EQ(s.actuators.command_delay_ticks, 1);  // the profile's, the given key kept
+    EXPECT_EQ(s.mismatch.torso_mass, b.mm_torso_mass);
+    EXPECT_EQ(s.mismatch.leg_length_m, b.mm_leg_length);
+    EXPECT_EQ(s.mismatch.motor_strength(11), b.mm_motor_strength[11]);
+    EXPECT_EQ(s.payload.motion.type == sim::PayloadMotion::Type::none, b.motion == "none");
+    if (b.motion != "none") EXPECT_EQ(s.payload.motion.fraction, b.motion_fraction);
+    EXPECT_EQ(s.noise.imu_gyro, 0.0055);  // noise: true over the profile's
+    EXPECT_GT(s.noise.imu_gyro_bias, 0.0);  // the profile's bias kept
+  }
+  EXPECT_GT(moving, 10);
+  EXPECT_LT(moving, 40);
+  EXPECT_GT(sloshing, 0);
+  EXPECT_LT(sloshing, moving);
+}

@@ -82,6 +82,107 @@ json stats(std::vector<double> v) {
 
 std::string csv_number(const json& j) { return j.is_number() ? format_general(j.get<double>(), 9) : ""; }
 
+// `payload:`'s realism keys: com_offset_z, box_scale, motion {probability, slosh_share, fraction, range,
+// frequency, damping_ratio, friction}.
+void parse_payload_realism(const ConfigNode& p, TrialsConfig& c) {
+  c.com_offset_z = get_range(p, "com_offset_z", -0.5, 0.5, c.com_offset_z);
+  c.box_given = p.has("box_scale");
+  c.box_scale = get_range(p, "box_scale", 0.1, 5.0, c.box_scale);
+  if (auto m = p.child_opt("motion")) {
+    c.motion_probability = m->get_double_in("probability", 0.0, 1.0);
+    c.slosh_share = m->get_double_in("slosh_share", 0.0, 1.0, c.slosh_share);
+    c.motion_fraction = get_range(*m, "fraction", 0.01, 1.0, c.motion_fraction);
+    c.motion_range = get_range(*m, "range", 0.001, 0.3, c.motion_range);
+    c.motion_frequency = get_range(*m, "frequency", 0.2, 20.0, c.motion_frequency);
+    c.motion_damping = get_range(*m, "damping_ratio", 0.0, 2.0, c.motion_damping);
+    c.motion_friction = get_range(*m, "friction", 0.0, 1.0, c.motion_friction);
+    m->finish();
+  }
+}
+
+// The top-level realism keys: profile, actuators (a fixed mapping, checked as a scenario's),
+// ground_friction, mismatch (ranges).
+void parse_realism(const ConfigNode& root, TrialsConfig& c) {
+  c.profile = root.get_string("profile", c.profile);
+  if (c.profile != "ideal" && c.profile != "realistic")
+    root.fail("profile", "expected ideal or realistic, got '" + c.profile + "'");
+  if (auto a = root.node_opt("actuators")) {
+    parse_actuators(*a, sim::ActuatorSpec{});
+    c.actuators_yaml = flow_yaml(a->yaml());
+  }
+  c.friction_given = root.has("ground_friction");
+  c.ground_friction = get_range(root, "ground_friction", 0.05, 3.0, c.ground_friction);
+  if (auto x = root.child_opt("mismatch")) {
+    c.mismatch_given = true;
+    c.mm_torso_mass = get_range(*x, "torso_mass", -0.5, 1.0, c.mm_torso_mass);
+    c.mm_leg_mass = get_range(*x, "leg_mass", -0.5, 1.0, c.mm_leg_mass);
+    c.mm_inertia = get_range(*x, "inertia", -0.5, 1.0, c.mm_inertia);
+    c.mm_com_shift_xy = get_range(*x, "com_shift_xy", -0.1, 0.1, c.mm_com_shift_xy);
+    c.mm_leg_length = get_range(*x, "leg_length", -0.05, 0.05, c.mm_leg_length);
+    c.mm_motor_strength = get_range(*x, "motor_strength", -0.5, 0.5, c.mm_motor_strength);
+    x->finish();
+  }
+}
+
+// The realism values of a trial, after every other draw (their order fixed whatever the ranges).
+void draw_realism(const TrialsConfig& c, std::mt19937_64& rng, TrialDraw& d, const Vec3& payload_box) {
+  d.com_z = round_to(uniform(rng, c.com_offset_z), 4);
+  for (int i = 0; i < 3; ++i) {
+    const double scale = uniform(rng, c.box_scale);
+    d.box(i) = c.box_given ? round_to(scale * payload_box(i), 4) : 0.0;
+  }
+  const bool moving = uniform(rng, Range{0.0, 1.0}) < c.motion_probability;
+  const bool slosh = uniform(rng, Range{0.0, 1.0}) < c.slosh_share;
+  d.motion_fraction = round_to(uniform(rng, c.motion_fraction), 3);
+  d.motion_range = round_to(uniform(rng, c.motion_range), 4);
+  d.motion_frequency = round_to(uniform(rng, c.motion_frequency), 3);
+  d.motion_damping = round_to(uniform(rng, c.motion_damping), 3);
+  d.motion_friction = round_to(uniform(rng, c.motion_friction), 3);
+  d.motion = moving ? (slosh ? "slosh" : "slide") : "none";
+  const double mu = round_to(uniform(rng, c.ground_friction), 3);
+  d.friction = c.friction_given ? mu : 0.0;
+  d.mm_torso_mass = round_to(uniform(rng, c.mm_torso_mass), 4);
+  d.mm_leg_mass = round_to(uniform(rng, c.mm_leg_mass), 4);
+  d.mm_inertia = round_to(uniform(rng, c.mm_inertia), 4);
+  d.mm_com_x = round_to(uniform(rng, c.mm_com_shift_xy), 4);
+  d.mm_com_y = round_to(uniform(rng, c.mm_com_shift_xy), 4);
+  for (double& v : d.mm_leg_length) v = round_to(uniform(rng, c.mm_leg_length), 5);
+  for (double& v : d.mm_motor_strength) v = round_to(uniform(rng, c.mm_motor_strength), 4);
+}
+
+std::string numbers_yaml(const double* v, std::size_t n, int decimals) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + format_fixed(v[i], decimals);
+  return s + "]";
+}
+
+// The realism lines of a trial's scenario (none for a config without them).
+void write_realism_yaml(std::ostringstream& s, const TrialsConfig& c, const TrialDraw& d) {
+  if (c.profile != "ideal") s << "profile: " << c.profile << '\n';
+  if (!c.actuators_yaml.empty()) s << "actuators: " << c.actuators_yaml << '\n';
+  if (c.mismatch_given)
+    s << "mismatch: {torso_mass: " << format_fixed(d.mm_torso_mass, 4) << ", leg_mass: " << format_fixed(d.mm_leg_mass, 4)
+      << ", inertia: " << format_fixed(d.mm_inertia, 4) << ", com_shift: [" << format_fixed(d.mm_com_x, 4) << ", "
+      << format_fixed(d.mm_com_y, 4) << ", 0], leg_length: " << numbers_yaml(d.mm_leg_length.data(), kNumLegs, 5)
+      << ", motor_strength: " << numbers_yaml(d.mm_motor_strength.data(), kNumJoints, 4) << "}\n";
+}
+
+// The payload's mapping in a trial's scenario: mass, offset (with its drawn height), box, motion.
+std::string payload_yaml(const TrialDraw& d, const std::string& offset) {
+  std::ostringstream s;
+  s << "{mass: " << format_fixed(d.mass, 3) << ", com_offset: " << offset;
+  if (d.box(0) > 0.0) s << ", box_size: " << numbers_yaml(d.box.data(), 3, 4);
+  if (d.motion == "slosh")
+    s << ", motion: {type: slosh, fraction: " << format_fixed(d.motion_fraction, 3) << ", range: "
+      << format_fixed(d.motion_range, 4) << ", frequency: " << format_fixed(d.motion_frequency, 3)
+      << ", damping_ratio: " << format_fixed(d.motion_damping, 3) << "}";
+  else if (d.motion == "slide")
+    s << ", motion: {type: slide, fraction: " << format_fixed(d.motion_fraction, 3) << ", range: "
+      << format_fixed(d.motion_range, 4) << ", friction: " << format_fixed(d.motion_friction, 3) << "}";
+  s << "}";
+  return s.str();
+}
+
 }  // namespace
 
 TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text) {
@@ -103,6 +204,7 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   if (auto p = root.child_opt("payload")) {
     c.payload_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.payload_mass);
     c.com_offset_xy = get_range(*p, "com_offset_xy", -0.5, 0.5, c.com_offset_xy);
+    parse_payload_realism(*p, c);
     p->finish();
   }
   if (auto r = root.child_opt("reference")) {
@@ -146,7 +248,9 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   if (auto t = root.node_opt("terrain")) {
     c.terrain = parse_terrain(*t, 1);
     c.terrain_seed_given = t->has("seed");
+    if (t->has("friction")) t->fail("friction", "expected the trials' friction as the top-level ground_friction range");
   }
+  parse_realism(root, c);
   root.finish();
   return c;
 }
@@ -192,6 +296,7 @@ TrialDraw draw_trial(const TrialsConfig& c, int index) {
     d.change_mass = change_mass;
   }
   d.seed = static_cast<int>(rng() >> 34) + 1;  // in [1, 2^30]
+  draw_realism(c, rng, d, robot_description(c.robot).payload_box);
   return d;
 }
 
@@ -202,19 +307,24 @@ std::string trial_scenario(const TrialsConfig& c, const TrialDraw& d, const Camp
   s << "controller: " << controller_run_yaml(k, k.config.model) << '\n';
   s << "duration: " << format_general(c.duration, 9) << '\n';
   s << "seed: " << d.seed << '\n';
-  const std::string offset = "[" + format_fixed(d.com_x, 4) + ", " + format_fixed(d.com_y, 4) + ", 0]";
-  s << "payload: {mass: " << format_fixed(d.mass, 3) << ", com_offset: " << offset << "}\n";
+  const std::string offset = "[" + format_fixed(d.com_x, 4) + ", " + format_fixed(d.com_y, 4) + ", " +
+                             (d.com_z == 0.0 ? std::string("0") : format_fixed(d.com_z, 4)) + "]";
+  s << "payload: " << payload_yaml(d, offset) << '\n';
+  write_realism_yaml(s, c, d);
   // A payload change is followed only by continuous identification (docs/trials.md).
   if (d.change) s << "identification: {continuous: true}\n";
   s << "reference: {speed: " << format_fixed(d.speed, 4) << ", yaw: " << format_fixed(d.yaw, 4)
     << ", height: " << format_fixed(d.height, 4) << ", pitch: " << format_fixed(d.pitch, 4) << "}\n";
   if (c.noise) s << "noise: " << kNoiseYaml << '\n';
   s << "estimator: " << c.estimator << '\n';
+  const std::string friction = d.friction > 0.0 ? ", friction: " + format_fixed(d.friction, 3) : "";
   if (c.terrain.type == "rough")
     s << "terrain: {type: rough, height: " << format_general(c.terrain.height, 9)
-      << ", seed: " << (c.terrain_seed_given ? c.terrain.seed : d.seed) << "}\n";
+      << ", seed: " << (c.terrain_seed_given ? c.terrain.seed : d.seed) << friction << "}\n";
   else if (c.terrain.type == "slope")
-    s << "terrain: {type: slope, angle: " << format_general(c.terrain.angle, 9) << "}\n";
+    s << "terrain: {type: slope, angle: " << format_general(c.terrain.angle, 9) << friction << "}\n";
+  else if (!friction.empty())
+    s << "terrain: {type: flat" << friction << "}\n";
   if (!d.pushes.empty() || d.change) {
     s << "events:\n";
     for (const TrialPush& p : d.pushes)
@@ -263,7 +373,11 @@ std::string trials_csv_header(const TrialsConfig& c) {
   for (int i = 1; i <= c.push_count.second; ++i)
     csv << ",push" << i << "_time_s,push" << i << "_fx_n,push" << i << "_fy_n,push" << i << "_duration_s";
   csv << ",payload_change,change_time_s,change_mass_kg,fell,fell_time_s,rmse_position_m,rmse_orientation_rad,"
-         "max_position_error_m,mass_error_kg,offset_error_xy_m,estimator_rmse_position_m\n";
+         "max_position_error_m,mass_error_kg,offset_error_xy_m,estimator_rmse_position_m";
+  if (c.realism())
+    csv << ",com_offset_z_m,box_x_m,box_y_m,box_z_m,motion,ground_friction,mismatch_torso_mass,mismatch_leg_mass,"
+           "mismatch_inertia,mismatch_com_x_m,mismatch_com_y_m,mismatch_leg_length_mean_m,mismatch_motor_strength_mean";
+  csv << '\n';
   return csv.str();
 }
 
@@ -297,7 +411,18 @@ void write_trials_csv_row(std::ostringstream& csv, const TrialsConfig& c, int t,
       << csv_number(m.value("fell_time_s", json())) << ',' << csv_number(m.value("rmse_position_m", json())) << ','
       << csv_number(m.value("rmse_orientation_rad", json())) << ','
       << csv_number(m.value("max_position_error_m", json())) << ',' << csv_number(mass_err) << ',' << csv_number(offset_err) << ','
-      << csv_number(m.value("estimator_rmse_position_m", json())) << '\n';
+      << csv_number(m.value("estimator_rmse_position_m", json()));
+  if (c.realism()) {
+    double legs = 0.0, motors = 0.0;
+    for (const double v : d.mm_leg_length) legs += v / kNumLegs;
+    for (const double v : d.mm_motor_strength) motors += v / kNumJoints;
+    csv << ',' << format_fixed(d.com_z, 4) << ',' << format_fixed(d.box(0), 4) << ',' << format_fixed(d.box(1), 4) << ','
+        << format_fixed(d.box(2), 4) << ',' << d.motion << ',' << format_fixed(d.friction, 3) << ','
+        << format_fixed(d.mm_torso_mass, 4) << ',' << format_fixed(d.mm_leg_mass, 4) << ',' << format_fixed(d.mm_inertia, 4)
+        << ',' << format_fixed(d.mm_com_x, 4) << ',' << format_fixed(d.mm_com_y, 4) << ',' << format_general(legs, 6) << ','
+        << format_general(motors, 6);
+  }
+  csv << '\n';
 }
 
 // metrics.json's `controllers`: per controller its folder, trials, falls and the statistics.

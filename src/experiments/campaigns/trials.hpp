@@ -23,6 +23,7 @@
 
 #include "experiments/campaigns/campaign.hpp"
 #include "common/range.hpp"
+#include "common/types.hpp"
 #include "common/shard.hpp"
 
 namespace pinnpc::experiments {
@@ -51,6 +52,29 @@ struct TrialsConfig {
   std::string estimator = "kf";       // kf | ground_truth (the scenarios' default, docs/estimator.md)
   TerrainConfig terrain;              // seed: the trial's unless the config names one
   bool terrain_seed_given = false;
+  // The gap to a real robot (docs/robustness.md "Trials"): every run's `profile`, its fixed
+  // `actuators` mapping (as flow YAML, "" for none), and the per-trial draws below.
+  std::string profile = "ideal";
+  std::string actuators_yaml;
+  Range com_offset_z{0.0, 0.0};       // m, payload CoM height above the torso origin, within ±0.5
+  Range box_scale{1.0, 1.0};          // the payload box's size per axis × this (the robot's payload_box), within [0.1, 5]
+  bool box_given = false;
+  double motion_probability = 0.0;    // of a moving payload part per trial, [0, 1]
+  double slosh_share = 0.5;           // of the moving ones, sloshing (else sliding), [0, 1]
+  Range motion_fraction{0.5, 0.5}, motion_range{0.05, 0.05}, motion_frequency{1.5, 1.5}, motion_damping{0.1, 0.1},
+      motion_friction{0.1, 0.1};
+  Range ground_friction{0.0, 0.0};    // the foot–ground friction coefficient, within [0.05, 3]; absent: the model's
+  bool friction_given = false;
+  // Model mismatch (relative, except the CoM shift and leg lengths in m): each value drawn per
+  // trial, each leg's length and each motor's strength independently.
+  Range mm_torso_mass{0.0, 0.0}, mm_leg_mass{0.0, 0.0}, mm_inertia{0.0, 0.0}, mm_com_shift_xy{0.0, 0.0},
+      mm_leg_length{0.0, 0.0}, mm_motor_strength{0.0, 0.0};
+  bool mismatch_given = false;
+  // Whether any of the above is used (trials.csv then has their columns).
+  bool realism() const {
+    return profile != "ideal" || !actuators_yaml.empty() || com_offset_z.hi != 0.0 || com_offset_z.lo != 0.0 ||
+           box_given || motion_probability > 0.0 || friction_given || mismatch_given;
+  }
 };
 
 TrialsConfig load_trials_config(const std::string& file);
@@ -71,6 +95,16 @@ struct TrialDraw {
   std::vector<TrialPush> pushes;      // by time
   bool change = false;
   double change_time = 0.0, change_mass = 0.0;
+  // The realism draws (TrialsConfig's; drawn after every value above, so that a config without
+  // them draws what it always did).
+  double com_z = 0.0;
+  Vec3 box = Vec3::Zero();            // m, the payload box (0: the robot's default, not drawn)
+  std::string motion = "none";        // none | slide | slosh
+  double motion_fraction = 0.0, motion_range = 0.0, motion_frequency = 0.0, motion_damping = 0.0, motion_friction = 0.0;
+  double friction = 0.0;              // 0: the model's
+  double mm_torso_mass = 0.0, mm_leg_mass = 0.0, mm_inertia = 0.0, mm_com_x = 0.0, mm_com_y = 0.0;
+  std::array<double, kNumLegs> mm_leg_length{};
+  std::array<double, kNumJoints> mm_motor_strength{};
 };
 
 // Trial `index`'s values: a generator seeded with a hash of (config seed, index), drawn in a

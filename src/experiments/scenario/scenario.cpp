@@ -113,6 +113,7 @@ TerrainConfig parse_terrain(const ConfigNode& n, int default_seed) {
   } else if (t.type != "flat") {
     n.fail("type", "expected flat, rough or slope, got '" + t.type + "'");
   }
+  if (n.has("friction")) t.friction = n.get_double_in("friction", 0.05, 3.0);
   for (const char* key : {"height", "seed", "angle"})
     if (n.has(key) && !((t.type == "rough" && std::string(key) != "angle") || (t.type == "slope" && std::string(key) == "angle")))
       n.fail(key, "expected no '" + std::string(key) + "' for terrain type " + t.type);
@@ -159,6 +160,7 @@ PayloadConfig parse_payload(const ConfigNode& n, double max_mass_kg) {
   } else {
     n.node_opt("box_size");  // optional: marks the key as known
   }
+  if (auto m = n.node_opt("motion")) p.motion = parse_payload_motion(*m);
   n.finish();
   return p;
 }
@@ -245,16 +247,29 @@ Scenario parse_scenario(const ConfigNode& root) {
   s.estimator = root.get_string("estimator", s.estimator);
   if (s.estimator != "kf" && s.estimator != "ground_truth")
     root.fail("estimator", "expected kf or ground_truth, got '" + s.estimator + "'");
+  s.profile = root.get_string("profile", s.profile);
+  if (s.profile != "ideal" && s.profile != "realistic")
+    root.fail("profile", "expected ideal or realistic, got '" + s.profile + "'");
+  const RealismProfile profile = realism_profile(s.profile);
+  s.noise = profile.noise;
   s.noise.seed = s.seed;
   if (auto nz = root.child_opt("noise")) {
-    s.noise.seed = nz->get_int("seed", s.seed);
-    s.noise.joint_torque = nz->get_double_in("joint_torque", 0.0, 0.5, 0.0);
-    s.noise.joint_velocity = nz->get_double_in("joint_velocity", 0.0, 10.0, 0.0);
-    s.noise.imu_gyro = nz->get_double_in("imu_gyro", 0.0, 1.0, 0.0);
-    s.noise.imu_acc = nz->get_double_in("imu_acc", 0.0, 10.0, 0.0);
-    s.noise.imu_orientation = nz->get_double_in("imu_orientation", 0.0, 0.5, 0.0);
+    NoiseConfig& n = s.noise;
+    n.seed = nz->get_int("seed", s.seed);
+    n.joint_torque = nz->get_double_in("joint_torque", 0.0, 0.5, n.joint_torque);
+    n.joint_velocity = nz->get_double_in("joint_velocity", 0.0, 10.0, n.joint_velocity);
+    n.imu_gyro = nz->get_double_in("imu_gyro", 0.0, 1.0, n.imu_gyro);
+    n.imu_acc = nz->get_double_in("imu_acc", 0.0, 10.0, n.imu_acc);
+    n.imu_orientation = nz->get_double_in("imu_orientation", 0.0, 0.5, n.imu_orientation);
+    n.imu_gyro_bias = nz->get_double_in("imu_gyro_bias", 0.0, 1.0, n.imu_gyro_bias);
+    n.imu_acc_bias = nz->get_double_in("imu_acc_bias", 0.0, 10.0, n.imu_acc_bias);
+    n.imu_gyro_bias_walk = nz->get_double_in("imu_gyro_bias_walk", 0.0, 1.0, n.imu_gyro_bias_walk);
+    n.imu_acc_bias_walk = nz->get_double_in("imu_acc_bias_walk", 0.0, 10.0, n.imu_acc_bias_walk);
     nz->finish();
   }
+  s.actuators = profile.actuators;
+  if (auto a = root.node_opt("actuators")) s.actuators = parse_actuators(*a, s.actuators);
+  if (auto x = root.node_opt("mismatch")) s.mismatch = parse_mismatch(*x);
   if (auto r = root.child_opt("reference")) {
     s.reference.speed = r->get_double_in("speed", -1.0, 1.0, s.reference.speed);
     s.reference.height = r->get_double_in("height", 0.2, 0.5, s.reference.height);

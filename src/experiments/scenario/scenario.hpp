@@ -15,6 +15,7 @@
 #include "locomotion/reference_trajectory.hpp"
 #include "mpc/online_residual.hpp"
 #include "mpc/settings.hpp"
+#include "sim/simulator.hpp"
 
 namespace pinnpc::experiments {
 
@@ -23,6 +24,9 @@ struct PayloadConfig {
   double mass_kg = 0.0;                  // [0, 225] kg
   Vec3 com_offset_B = Vec3::Zero();      // m, torso frame
   std::optional<Vec3> box_size;          // m, solid box whose inertia the payload gets (default in sim)
+  // A part that moves on the torso (`motion:`, the scenario's payload only: it is built into the
+  // model at the start; docs/robustness.md "Moving payloads").
+  sim::PayloadMotion motion;
 };
 
 // Controller choice and its options. `name` is a controller of the registry
@@ -94,6 +98,9 @@ struct NoiseConfig {
   double imu_gyro = 0.0;         // σ of the gyro per axis, rad/s
   double imu_acc = 0.0;          // σ of the accelerometer per axis, m/s²
   double imu_orientation = 0.0;  // σ of the IMU attitude per axis, rad
+  // IMU biases (sim::SensorNoise): σ of the constant per axis and of its random walk per √s
+  double imu_gyro_bias = 0.0, imu_acc_bias = 0.0;            // rad/s, m/s²
+  double imu_gyro_bias_walk = 0.0, imu_acc_bias_walk = 0.0;  // rad/s/√s, m/s²/√s
 };
 
 struct ReferenceConfig {
@@ -131,6 +138,7 @@ struct TerrainConfig {
   double height = 0.0;        // rough: m, peak-to-peak bound, in (0, 0.1]
   int seed = 1;               // rough: seed of the bumps (default: the scenario's seed)
   double angle = 0.0;         // slope: rad, in [−0.3, 0.3], rising along the initial heading
+  double friction = 0.0;      // any type: the foot–ground friction coefficient (sim::SimSettings::ground_friction); 0: the model's
 };
 
 struct Scenario {
@@ -151,7 +159,27 @@ struct Scenario {
   std::vector<PushEventConfig> pushes;
   std::vector<PayloadEventConfig> payload_events;
   TerrainConfig terrain;
+  // The gap to a real robot (docs/robustness.md): `profile: ideal | realistic` sets the defaults
+  // of `actuators` and `noise` (realistic_profile()); `mismatch` and `actuators` as given.
+  std::string profile = "ideal";
+  sim::ModelMismatch mismatch;
+  sim::ActuatorSpec actuators;
 };
+
+// The `realistic` profile's values (docs/robustness.md "The realistic profile"): the motors'
+// lag, speed limit and friction, a one-tick delay each way, docs/ident.md's sensor noise and
+// IMU biases. `ideal` is all zero (the paper's setting).
+struct RealismProfile {
+  sim::ActuatorSpec actuators;
+  NoiseConfig noise;
+};
+RealismProfile realism_profile(const std::string& name);  // ideal | realistic (else std::invalid_argument)
+
+// `mismatch:`, `actuators:` (starting from `base`) and `payload.motion:` mappings of a scenario
+// (docs/robustness.md); throw InputError naming the file and the key.
+sim::ModelMismatch parse_mismatch(const ConfigNode& n);
+sim::ActuatorSpec parse_actuators(const ConfigNode& n, const sim::ActuatorSpec& base);
+sim::PayloadMotion parse_payload_motion(const ConfigNode& n);
 
 inline constexpr double kMaxPayloadKg = 225.0;  // Kirin's rated maximum (its robot's payload_mass_max)
 

@@ -26,6 +26,10 @@ sim::SensorNoise sensor_noise(const NoiseConfig& n) {
   s.imu_gyro = n.imu_gyro;
   s.imu_acc = n.imu_acc;
   s.imu_orientation = n.imu_orientation;
+  s.imu_gyro_bias = n.imu_gyro_bias;
+  s.imu_acc_bias = n.imu_acc_bias;
+  s.imu_gyro_bias_walk = n.imu_gyro_bias_walk;
+  s.imu_acc_bias_walk = n.imu_acc_bias_walk;
   return s;
 }
 
@@ -40,6 +44,10 @@ sim::SimSettings sim_settings(const Scenario& sc) {
   s.terrain.angle_rad = t.angle;
   s.terrain.heading_rad = sc.reference.yaw;
   s.terrain.half_extent_m = std::clamp(4.0 + std::abs(sc.reference.speed) * sc.duration, 6.0, 50.0);
+  s.ground_friction = t.friction;
+  s.mismatch = sc.mismatch;
+  s.actuators = sc.actuators;
+  s.payload_motion = sc.payload.motion;
   return s;
 }
 

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Tables of docs/robustness.md from `pinnpc trials` folders (their trials.csv).
+
+  /usr/bin/python3 scripts/robustness_table.py --ideal DIR_IDEAL DIR [DIR ...]
+
+For each folder: every controller's falls, median and p90 position / orientation RMSE over the
+trials it did not fall in, and its degradation against the ideal folder (the same trials with
+every factor off): the ratio of the medians over the trials where neither run fell. Prints
+Markdown. The folders' configs must draw the same trials (the realism draws come after the
+others, docs/robustness.md), which the script checks on the payload mass and heading columns.
+"""
+import argparse
+import csv
+import os
+import sys
+
+LABELS = {
+    "acql": "acql",
+    "{name: cmpc, mass_model: identified}": "OPI + cMPC",
+    "{name: opi-pinnpc, predictor: srb-rk4}": "opi-srb",
+    "{name: opi-pinnpc, predictor: pinn}": "opi-pinnpc",
+    "l1-mpc": "l1-mpc",
+    "{name: cmpc, mass_model: nominal}": "cmpc (nominal)",
+}
+
+
+def load(folder):
+    path = os.path.join(folder, "trials.csv")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"{path}: expected trial rows, got none")
+    runs = {}
+    for r in rows:
+        runs[(r["controller"], int(r["trial"]))] = r
+    return runs
+
+
+def median(v):
+    v = sorted(v)
+    if not v:
+        return float("nan")
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def p90(v):
+    v = sorted(v)
+    if not v:
+        return float("nan")
+    pos = 0.9 * (len(v) - 1)
+    i = int(pos)
+    return v[i] + (pos - i) * (v[i + 1] - v[i]) if i + 1 < len(v) else v[i]
+
+
+def fell(r):
+    return r["fell"] == "1"
+
+
+def table(name, runs, ideal):
+    ctrls = [c for c in LABELS if any(k[0] == c for k in runs)]
+    ctrls += sorted({k[0] for k in runs} - set(ctrls))
+    print(f"\n### {name}\n")
+    print("| controller | trials | fell | position RMSE median / p90 (mm) | orientation RMSE median / p90 (mrad) "
+          "| ratio to ideal, position / orientation (trials) |")
+    print("|---|---|---|---|---|---|")
+    for c in ctrls:
+        mine = {t: r for (k, t), r in runs.items() if k == c}
+        ok = [r for r in mine.values() if not fell(r)]
+        pos = [1e3 * float(r["rmse_position_m"]) for r in ok]
+        ori = [1e3 * float(r["rmse_orientation_rad"]) for r in ok]
+        ratio = ""
+        if ideal is not None:
+            paired = [(r, ideal[(c, t)]) for t, r in mine.items() if (c, t) in ideal and not fell(r) and not fell(ideal[(c, t)])]
+            for t, r in mine.items():
+                i = ideal.get((c, t))
+                if i is not None and (i["payload_mass_kg"] != r["payload_mass_kg"] or i["yaw_rad"] != r["yaw_rad"]):
+                    sys.exit(f"{name}: trial {t} is not the ideal folder's trial {t} (another draw)")
+            if paired:
+                rp = median([float(a["rmse_position_m"]) for a, _ in paired]) / median([float(b["rmse_position_m"]) for _, b in paired])
+                ro = median([float(a["rmse_orientation_rad"]) for a, _ in paired]) / median(
+                    [float(b["rmse_orientation_rad"]) for _, b in paired])
+                ratio = f"{rp:.2f} / {ro:.2f} ({len(paired)})"
+        falls = sum(fell(r) for r in mine.values())
+        print(f"| {LABELS.get(c, c)} | {len(mine)} | {falls} | {median(pos):.2f} / {p90(pos):.2f} | "
+              f"{median(ori):.2f} / {p90(ori):.2f} | {ratio} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--ideal", help="the ideal twin's trials folder (ratios divide by it)")
+    ap.add_argument("folders", nargs="+")
+    a = ap.parse_args()
+    ideal = load(a.ideal) if a.ideal else None
+    for d in a.folders:
+        table(os.path.basename(os.path.normpath(d)), load(d), ideal)
+
+
+if __name__ == "__main__":
+    main()
