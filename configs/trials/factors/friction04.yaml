@@ -1,8 +1,8 @@
 # One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the ground's friction coefficient 0.4 (the controllers' cone assumes the model's 1.0).
-# The same 30 trials in every file of this folder (the realism draws come after the others).
+# The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/friction04.yaml --out out/factors/friction04 --jobs 2
 robot: models/kirin/kirin.xml
-trials: 30
+trials: 20
 seed: 1
 controllers: [acql, {name: cmpc, mass_model: identified}, {name: opi-pinnpc, predictor: srb-rk4},
               {name: opi-pinnpc, predictor: pinn}, l1-mpc, {name: cmpc, mass_model: nominal}]

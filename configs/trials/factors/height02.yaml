@@ -1,8 +1,8 @@
 # One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the payload mounted on top, its CoM 0.2 m above the torso origin (the identification assumes 0).
-# The same 30 trials in every file of this folder (the realism draws come after the others).
+# The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/height02.yaml --out out/factors/height02 --jobs 2
 robot: models/kirin/kirin.xml
-trials: 30
+trials: 20
 seed: 1
 controllers: [acql, {name: cmpc, mass_model: identified}, {name: opi-pinnpc, predictor: srb-rk4},
               {name: opi-pinnpc, predictor: pinn}, l1-mpc, {name: cmpc, mass_model: nominal}]

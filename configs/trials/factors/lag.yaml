@@ -1,8 +1,8 @@
 # One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the motors' torque lag, a first-order 3 ms time constant (the realistic profile's).
-# The same 30 trials in every file of this folder (the realism draws come after the others).
+# The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/lag.yaml --out out/factors/lag --jobs 2
 robot: models/kirin/kirin.xml
-trials: 30
+trials: 20
 seed: 1
 controllers: [acql, {name: cmpc, mass_model: identified}, {name: opi-pinnpc, predictor: srb-rk4},
               {name: opi-pinnpc, predictor: pinn}, l1-mpc, {name: cmpc, mass_model: nominal}]

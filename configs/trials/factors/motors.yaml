@@ -1,8 +1,8 @@
 # One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the motors' speed limit (no-load 30 rad/s, 1.5 m/s) and Coulomb friction (1 % of each joint's limit), the realistic profile's.
-# The same 30 trials in every file of this folder (the realism draws come after the others).
+# The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/motors.yaml --out out/factors/motors --jobs 2
 robot: models/kirin/kirin.xml
-trials: 30
+trials: 20
 seed: 1
 controllers: [acql, {name: cmpc, mass_model: identified}, {name: opi-pinnpc, predictor: srb-rk4},
               {name: opi-pinnpc, predictor: pinn}, l1-mpc, {name: cmpc, mass_model: nominal}]

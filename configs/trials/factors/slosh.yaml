@@ -1,8 +1,8 @@
 # One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): a sloshing payload: half its mass on a 1.5 Hz spring, damping ratio 0.1, ±5 cm of travel.
-# The same 30 trials in every file of this folder (the realism draws come after the others).
+# The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/slosh.yaml --out out/factors/slosh --jobs 2
 robot: models/kirin/kirin.xml
-trials: 30
+trials: 20
 seed: 1
 controllers: [acql, {name: cmpc, mass_model: identified}, {name: opi-pinnpc, predictor: srb-rk4},
               {name: opi-pinnpc, predictor: pinn}, l1-mpc, {name: cmpc, mass_model: nominal}]
