@@ -12,6 +12,7 @@ others, docs/robustness.md), which the script checks on the payload mass and hea
 import argparse
 import csv
 import os
+import re
 import sys
 
 LABELS = {
@@ -22,6 +23,17 @@ LABELS = {
     "l1-mpc": "l1-mpc",
     "{name: cmpc, mass_model: nominal}": "cmpc (nominal)",
 }
+
+
+def canon(name):
+    """The controller's NAME without a `friction:` option (its label then says the pyramid's μ)."""
+    m = re.search(r", friction: ([0-9.]+)", name)
+    return (name.replace(m.group(0), ""), m.group(1)) if m else (name, None)
+
+
+def label(name):
+    base, mu = canon(name)
+    return LABELS.get(base, base) + (f" (pyramid μ {mu})" if mu else "")
 
 
 def load(folder):
@@ -58,8 +70,8 @@ def fell(r):
 
 
 def table(name, runs, ideal):
-    ctrls = [c for c in LABELS if any(k[0] == c for k in runs)]
-    ctrls += sorted({k[0] for k in runs} - set(ctrls))
+    names = sorted({k[0] for k in runs}, key=lambda c: (list(LABELS).index(canon(c)[0]) if canon(c)[0] in LABELS else 99, c))
+    ctrls = names
     print(f"\n### {name}\n")
     print("| controller | trials | fell | position RMSE median / p90 (mm) | orientation RMSE median / p90 (mrad) "
           "| ratio to ideal, position / orientation (trials) |")
@@ -71,9 +83,12 @@ def table(name, runs, ideal):
         ori = [1e3 * float(r["rmse_orientation_rad"]) for r in ok]
         ratio = ""
         if ideal is not None:
-            paired = [(r, ideal[(c, t)]) for t, r in mine.items() if (c, t) in ideal and not fell(r) and not fell(ideal[(c, t)])]
+            base = canon(c)[0]
+            base = "acql" if base == "{name: acql}" else "l1-mpc" if base == "{name: l1-mpc}" else base
+            paired = [(r, ideal[(base, t)]) for t, r in mine.items()
+                      if (base, t) in ideal and not fell(r) and not fell(ideal[(base, t)])]
             for t, r in mine.items():
-                i = ideal.get((c, t))
+                i = ideal.get((base, t))
                 if i is not None and (i["payload_mass_kg"] != r["payload_mass_kg"] or i["yaw_rad"] != r["yaw_rad"]):
                     sys.exit(f"{name}: trial {t} is not the ideal folder's trial {t} (another draw)")
             if paired:
@@ -82,7 +97,7 @@ def table(name, runs, ideal):
                     [float(b["rmse_orientation_rad"]) for _, b in paired])
                 ratio = f"{rp:.2f} / {ro:.2f} ({len(paired)})"
         falls = sum(fell(r) for r in mine.values())
-        print(f"| {LABELS.get(c, c)} | {len(mine)} | {falls} | {median(pos):.2f} / {p90(pos):.2f} | "
+        print(f"| {label(c)} | {len(mine)} | {falls} | {median(pos):.2f} / {p90(pos):.2f} | "
               f"{median(ori):.2f} / {p90(ori):.2f} | {ratio} |")
 
 

@@ -2,7 +2,7 @@
 # controller where the simulation stops being what the controllers assume — the robot's masses,
 # inertia, CoM, leg lengths and motor strengths off the model (drawn per trial), motors with a
 # lag, a speed limit and friction and a 1 ms delay each way plus IMU biases (`profile: realistic`),
-# the ground's friction drawn in [0.4, 1.2] (the controllers assume the model's 1.0), payloads to
+# the ground's friction drawn in [0.4, 1.2] (the controllers' friction pyramids assume 0.6), payloads to
 # 100 kg mounted on top (CoM 5-25 cm above the torso origin, unknown to the identification), of
 # other sizes than the assumed box, 30 % of them with a sliding or sloshing part, pushes and a
 # payload change in 30 % of the trials, sensor noise and the Kalman filter.

@@ -4,6 +4,7 @@
 
 #include "control/acql_controller.hpp"
 #include "control/cmpc_controller.hpp"
+#include "control/opi_pinnpc_controller.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "sim/simulator.hpp"
 
@@ -52,4 +53,26 @@ TEST(ControllerFactory, QpBackendReachesTheMpc) {
   sc.controller.qp_backend = mpc::QpBackend::condensed;
   const auto c = make_controller(sc, robot, sim::PayloadSpec{});
   EXPECT_EQ(dynamic_cast<const control::CmpcController&>(*c).mpc().settings().qp_backend, mpc::QpBackend::condensed);
+}
+
+// `friction:` reaches every friction pyramid of the controller built (the MPC's and the force
+// QP's mu; docs/robustness.md "Ground friction"); unset, the defaults (0.6).
+TEST(ControllerFactory, FrictionReachesEveryPyramid) {
+  const sim::Simulator kirin(std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml");
+  const RobotDescription robot = kirin.description();
+  Scenario sc;
+  sc.robot = robot.model_file;
+  sc.controller.name = "cmpc";
+  EXPECT_EQ(dynamic_cast<const control::CmpcController&>(*make_controller(sc, robot, {})).mpc().settings().mu, 0.6);
+  sc.controller.friction = 0.4;
+  EXPECT_EQ(dynamic_cast<const control::CmpcController&>(*make_controller(sc, robot, {})).mpc().settings().mu, 0.4);
+  sc.controller.name = "acql";
+  sc.controller.mass_model = MassModel::Identified;
+  EXPECT_EQ(dynamic_cast<const control::AcqlController&>(*make_controller(sc, robot, {})).settings().qp.mu, 0.4);
+  sc.controller.name = "opi-pinnpc";
+  sc.controller.predictor = "srb-rk4";
+  const auto c = make_controller(sc, robot, {});
+  const auto& s = dynamic_cast<const control::OpiPinnpcController&>(*c).settings();
+  EXPECT_EQ(s.mpc.mu, 0.4);
+  EXPECT_EQ(s.qp.mu, 0.4);
 }

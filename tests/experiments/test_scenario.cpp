@@ -351,6 +351,10 @@ TEST(Scenario, RealismKeys) {
   EXPECT_EQ(st.mismatch.torso_mass, 0.1);
   EXPECT_EQ(st.actuators.command_delay_ticks, 3);
   EXPECT_EQ(sensor_noise(real.noise).imu_acc_bias, 0.05);
+  EXPECT_FALSE(real.controller.friction);
+  EXPECT_EQ(parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc\n", "controller: {name: cmpc, friction: 0.4}\n"),
+                                                   "s.yaml")).controller.friction,
+            0.4);
   const std::string kPayload = "payload: {mass: 50.0, com_offset: [0.0, 0.0, 0.0]}\n";
   const Scenario slosh = parse_scenario(ConfigNode::from_string(
       replace(kBase, kPayload, "payload: {mass: 30, com_offset: [0, 0, 0.2], motion: {type: slosh, fraction: 0.4, frequency: 2}}\n"),
@@ -360,6 +364,8 @@ TEST(Scenario, RealismKeys) {
   EXPECT_EQ(sim_settings(slosh).payload_motion.frequency_hz, 2.0);
   for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
            {"profile: lab", "s.yaml: profile: expected ideal or realistic, got 'lab'"},
+           {"controller: {name: stand, friction: 0.4}", "s.yaml: controller.friction: expected no friction for stand"},
+           {"controller: {name: acql, friction: 3}", "s.yaml: controller.friction: expected a number in [0.05, 2], got 3"},
            {"mismatch: {torso_mass: 2}", "s.yaml: mismatch.torso_mass: expected a number in [-0.5, 1], got 2"},
            {"mismatch: {leg_length: [0.01, 0.01]}", "s.yaml: mismatch.leg_length"},
            {"mismatch: {motor_strength: 0.9}", "s.yaml: mismatch.motor_strength: expected values in [-0.5, 0.5], got 0.9"},
@@ -370,7 +376,9 @@ TEST(Scenario, RealismKeys) {
            {"payload: {mass: 10, motion: {type: jelly}}", "s.yaml: payload.motion.type: expected none, slide or slosh, got 'jelly'"},
            {"payload: {mass: 10, motion: {type: slosh, friction: 0.2}}", "s.yaml: payload.motion.friction: expected no 'friction' for motion type slosh"},
            {"payload: {mass: 10, motion: {type: slide, range: 0.5}}", "s.yaml: payload.motion.range: expected a number in [1e-06, 0.3], got 0.5"}}) {
-    const std::string e = error_of(text.rfind("payload:", 0) == 0 ? replace(kBase, kPayload, text + "\n") : kBase + text + "\n");
+    const std::string e = error_of(text.rfind("payload:", 0) == 0      ? replace(kBase, kPayload, text + "\n")
+                                   : text.rfind("controller:", 0) == 0 ? replace(kBase, "controller: opi-pinnpc\n", text + "\n")
+                                                                        : kBase + text + "\n");
     EXPECT_NE(e.find(want), std::string::npos) << "got: " << e << "\nwant: " << want;
   }
 }

@@ -1,4 +1,4 @@
-# One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the ground's friction coefficient 0.4 (the controllers' cone assumes the model's 1.0).
+# One factor of the gap to a real robot alone (docs/robustness.md "Each factor alone"): the ground's friction coefficient 0.4 (the controllers' friction pyramids assume 0.6).
 # The same 20 trials in every file of this folder (the realism draws come after the others).
 #   build/pinnpc trials --config configs/trials/factors/friction04.yaml --out out/factors/friction04 --jobs 2
 robot: models/kirin/kirin.xml

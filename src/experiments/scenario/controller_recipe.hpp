@@ -35,6 +35,8 @@ class ControllerRecipe {
   virtual void fit(const control::RobotScale& k) noexcept = 0;
   // Its own scenario options (`c`), as given: after the fit, in the robot's units.
   virtual void configure(const ControllerConfig& c) { (void)c; }
+  // The friction coefficient its friction pyramids assume (the MPC's and the force QP's mu).
+  virtual void set_friction(double mu) noexcept { (void)mu; }
   // The multipliers of the gains it takes (ControllerEntry::gains; 1 keeps a gain).
   virtual void scale(const control::GainMultipliers& g) noexcept { (void)g; }
   // The controller of the resolved settings; `oracle`: the simulator's payload, handed over

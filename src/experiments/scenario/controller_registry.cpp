@@ -71,6 +71,10 @@ class TrotRecipe : public ControllerRecipe {
     if constexpr (kHasMpc) return &s_.mpc;
     return nullptr;
   }
+  void set_friction(double mu) noexcept override {
+    if constexpr (kHasMpc) s_.mpc.mu = mu;
+    if constexpr (requires(S s) { s.qp.mu; }) s_.qp.mu = mu;
+  }
   void scale(const control::GainMultipliers& g) noexcept override {
     if constexpr ((Gains & kMpcWeights) != 0) control::scale_mpc_weights(s_.mpc, g);
     if constexpr ((Gains & kPidGains) != 0) control::scale_pid_gains(s_.pid, g);

@@ -46,6 +46,10 @@ struct ControllerConfig {
   // cmpc, opi-pinnpc, l1-mpc: the MPC's QP path (mpc::MpcSettings::qp_backend, `qp_backend:
   // sparse | condensed`); unset: the controller's default (sparse).
   std::optional<mpc::QpBackend> qp_backend;
+  // Every trotting controller: the friction coefficient its friction pyramid assumes (the MPC's
+  // and the force QP's mu, each |f_x|, |f_y| ≤ μ f_z), in [0.05, 2]; unset: its default 0.6
+  // (docs/robustness.md "Ground friction").
+  std::optional<double> friction;
   std::string model = "models/pinn/kirin-default.h5";
   std::optional<double> step_weight;
   // opi-pinnpc with predictor pinn: the Jacobians of the NMPC's affine models (mpc::JacobianSource):
