@@ -57,6 +57,10 @@ check l1-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {omega
 check l1-pid-gain "${base/controller: stand/controller: {name: l1-mpc, gains: {ki: 2\}\}}" "controller.gains.ki: expected no 'ki' gain for controller l1-mpc"
 check terrain-type "$base
 terrain: {type: hills}" "terrain.type: expected flat, rough or slope, got 'hills'"
+check actuators-delay "$base
+actuators: {command_delay: 60}" "actuators.command_delay: expected a number of 1 kHz ticks in [0, 50], got 60"
+check mismatch-key "$base
+mismatch: {mass: 0.1}" "mismatch.mass: unknown key"
 check terrain-height "$base
 terrain: {type: rough, height: 0.2}" "terrain.height: expected a number in [1e-06, 0.1], got 0.2"
 check terrain-angle "$base
