@@ -24,6 +24,7 @@ set(PINNPC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Path to the sh
 option(PINNPC_BUILD_TRAINER "Build the libtorch trainer" ON)
 option(PINNPC_BUILD_TESTS "Build the tests" ON)
 option(PINNPC_BUILD_BENCH "Build the Google benchmarks" ON)
+option(PINNPC_BUILD_PYTHON "Build the pinnpc Python package (pybind11; docs/python.md)" ON)
 # The real-time kernels (MPC, PINN inference) vectorize with the host's AVX2/FMA when built
 # for it; turn off for a binary that must run on other x86-64 machines.
 option(PINNPC_NATIVE "Optimize for the building machine (-march=native)" ON)
@@ -54,6 +55,9 @@ target_include_directories(mujoco_lib SYSTEM INTERFACE /usr/include)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(PINNPC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PINNPC_BUILD_TESTS)
   enable_testing()

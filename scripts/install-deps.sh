@@ -11,6 +11,7 @@ PACKAGES=(
   libegl-dev libegl-mesa0 libgl-dev libgles-dev
   ffmpeg
   python3-matplotlib python3-h5py python3-numpy python3-yaml
+  pybind11-dev python3-dev python3-pytest python3-scipy python3-torch
 )
 
 missing=()

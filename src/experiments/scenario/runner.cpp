@@ -26,25 +26,29 @@ constexpr const char* kJointNames[12] = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA",
 constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw",
                                          "vx", "vy", "vz", "wx", "wy", "wz"};
 
-// One log row, fixed layout (see docs/outputs.md).
-constexpr int kLogCols = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6 + 3;
+constexpr int kLogCols = kLogColumns;
+
+std::vector<std::string> make_log_columns() {
+  std::vector<std::string> c = {"t", "tracking"};
+  for (auto n : kStateNames) c.emplace_back(n);
+  for (auto n : kStateNames) c.push_back(std::string("ref_") + n);
+  for (auto n : kJointNames) c.push_back(std::string("tau_") + n);
+  for (const char* kind : {"Fcmd_", "Ftrue_"})
+    for (int l = 0; l < 4; ++l)
+      for (char a : {'x', 'y', 'z'}) c.push_back(kind + std::string(kLegNames[l]) + '_' + a);
+  for (const char* kind : {"contact_", "stance_"})
+    for (int l = 0; l < 4; ++l) c.push_back(kind + std::string(kLegNames[l]));
+  for (const char* n : {"mass_est", "offset_est_x", "offset_est_y", "offset_est_z", "mass_true", "mpc_ms", "est_px",
+                        "est_py", "est_pz", "est_vx", "est_vy", "est_vz", "offset_true_x", "offset_true_y",
+                        "offset_true_z"})
+    c.emplace_back(n);
+  return c;
+}
 
 std::string log_header() {
-  std::ostringstream h;
-  h << "t,tracking";
-  for (auto n : kStateNames) h << ',' << n;
-  for (auto n : kStateNames) h << ",ref_" << n;
-  for (auto n : kJointNames) h << ",tau_" << n;
-  for (int l = 0; l < 4; ++l)
-    for (char a : {'x', 'y', 'z'}) h << ",Fcmd_" << kLegNames[l] << '_' << a;
-  for (int l = 0; l < 4; ++l)
-    for (char a : {'x', 'y', 'z'}) h << ",Ftrue_" << kLegNames[l] << '_' << a;
-  for (int l = 0; l < 4; ++l) h << ",contact_" << kLegNames[l];
-  for (int l = 0; l < 4; ++l) h << ",stance_" << kLegNames[l];
-  h << ",mass_est,offset_est_x,offset_est_y,offset_est_z,mass_true,mpc_ms";
-  h << ",est_px,est_py,est_pz,est_vx,est_vy,est_vz";
-  h << ",offset_true_x,offset_true_y,offset_true_z";
-  return h.str();
+  std::string h;
+  for (const std::string& c : log_columns()) h += (h.empty() ? "" : ",") + c;
+  return h;
 }
 
 // The log row of one tick.
@@ -90,6 +94,15 @@ nlohmann::json video_metrics(const sim::VideoRecorder& video, const RunOptions& 
 }
 
 }  // namespace
+
+const std::vector<std::string>& log_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = make_log_columns();
+    if (c.size() != static_cast<std::size_t>(kLogColumns)) throw std::logic_error("log_columns: wrong count");
+    return c;
+  }();
+  return columns;
+}
 
 void RunOptions::validate() const {
   if (!(log_rate_hz > 0.0 && log_rate_hz <= 1000.0))
@@ -279,6 +292,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
     const std::filesystem::path out(opt.out_dir);
     write_files_atomic({{out / "log.csv", csv_text(log_header(), rec.log)}, {out / "metrics.json", j.dump(2) + "\n"}});
   }
+  r.log = std::move(rec.log);
   return r;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // The scenario runner: simulator + controller at 1 kHz, scenario events, logging and
 // the metrics of docs/design.md ("metrics.json of pinnpc sim").
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "closed_loop/loop.hpp"
 #include "experiments/scenario/scenario.hpp"
@@ -27,8 +29,20 @@ struct RunOptions {
   void validate() const;
 };
 
+// The columns of a run's log (log.csv, docs/outputs.md): t, tracking, the truth state, its
+// reference, the efforts, commanded and true foot forces, contacts, planned stance, the payload
+// estimate and truth, the MPC's time, the estimator's position and velocity, the true offset.
+inline constexpr int kLogColumns = 1 + 1 + 12 + 12 + 12 + 12 + 12 + 4 + 4 + 1 + 3 + 1 + 1 + 6 + 3;
+using LogRow = std::array<double, kLogColumns>;
+// The names of the kLogColumns columns, in order (log.csv's header).
+const std::vector<std::string>& log_columns();
+
 struct RunResult {
   nlohmann::json metrics;       // what metrics.json holds
+  // The log in memory: the rows log.csv holds (one per 1 / RunOptions::log_rate_hz of simulated
+  // time, full double precision; log.csv prints them with 9 significant digits), also when
+  // nothing is written (out_dir empty: the Python package's pinnpc.run, docs/python.md).
+  std::vector<LogRow> log;
   bool fell = false;
   double sim_time = 0.0;        // s simulated
   double wall_time = 0.0;       // s of wall clock for the loop
