@@ -20,7 +20,7 @@ efforts τ_c (12)] — ``OBSERVATION_FIELDS`` names the blocks. Reward (per env 
 """
 import numpy as _np
 
-from . import Simulator, Controller, FallCriteria
+from . import Simulator, Controller, FallCriteria, load_scenario
 
 OBSERVATION_FIELDS = (("x", 12), ("x_ref", 12), ("q", 12), ("qd", 12), ("tau_controller", 12))
 
@@ -36,27 +36,29 @@ class LocomotionEnv:
     """Simulator + the scenario's shipped controller, as a reset/step environment."""
 
     def __init__(self, scenario, residual=True, decimation=1, reward=tracking_reward, fall=None):
-        self.simulator = Simulator(scenario)
-        self.scenario = self.simulator.scenario
+        self.scenario = load_scenario(scenario)
+        self.simulator = None
         self.residual = bool(residual)
         self.decimation = int(decimation)
         if self.decimation < 1:
             raise ValueError(f"decimation: expected an integer ≥ 1, got {decimation}")
         self.reward_fn = reward
         self.fall = fall if fall is not None else FallCriteria(self.scenario.reference_height_m)
-        self.max_ticks = int(round(self.scenario.duration / self.simulator.timestep))
+        self.max_ticks = None
         self.controller = None
         self.observation_size = sum(n for _, n in OBSERVATION_FIELDS)
         self.action_size = 12
         self._tau = _np.zeros(12)
 
     def reset(self, seed=None, options=None):
-        """Back to the scenario's initial condition with a new controller. Returns (obs, info).
+        """The scenario's initial condition: a new simulator (5 ms to load; a fresh one, so that
+        every episode is bit for bit pinnpc.run's) and a new controller. Returns (obs, info).
         The scenario fixes the randomness (its seed); ``seed`` is accepted for Gymnasium's
         signature and must be None or the scenario's."""
         if seed is not None and seed != self.scenario.seed:
             raise ValueError(f"seed: expected None or the scenario's seed {self.scenario.seed}, got {seed}")
-        self.simulator.reset()
+        self.simulator = Simulator(self.scenario)
+        self.max_ticks = int(round(self.scenario.duration / self.simulator.timestep))
         self.controller = Controller(self.simulator)
         self.m = self.simulator.measure()
         self.controller.reset(self.m)
