@@ -22,8 +22,17 @@ from ._pinnpc import InputError
 _c = _pinnpc.pinn
 #: The feature names (37, then the 4 stance flags of a model with contact inputs).
 feature_names = tuple(_c.feature_names.split(","))
-read_model_file = _c.read_model_file
-read_pairs = _c.read_pairs
+
+
+def read_model_file(path):
+    """A model file's contents as a dict (docs/python.md "Model file"), validated."""
+    return _c.read_model_file(_os.fspath(path))
+
+
+def read_pairs(path, window_samples=(1, 2, 3), stride=1):
+    """The training pairs of a dataset file (pinnpc datagen's, docs/data.md) as numpy arrays:
+    x0, u, r_c (n, 12), T (n,), w (n, 4), xT (n, 12), stance (n, 4), r_p_B (n, 3), instance."""
+    return _c.read_pairs(_os.fspath(path), list(window_samples), int(stride))
 
 
 def _points(a, width):

@@ -161,7 +161,8 @@ void bind_pinn(py::module_& m) {
       .def_property_readonly("file", [](const PinnModel& p) { return model_to_dict(p.file()); })
       .def("predict", [](const PinnModel& p, const Arr& x0, const Arr& u, const Arr& r_c, const Arr& T, const Arr& w,
                          const py::object& stance, const py::object& r_p) {
-        return predict_batch(p, make_batch(x0, u, r_c, T, w, stance, r_p), false)[0];
+        py::tuple out = predict_batch(p, make_batch(x0, u, r_c, T, w, stance, r_p), false);
+        return py::object(out[0]);
       }, py::arg("x0"), py::arg("u"), py::arg("r_c"), py::arg("T"), py::arg("w"), py::arg("stance") = py::none(),
          py::arg("r_p_B") = py::none())
       .def("predict_jacobians", [](const PinnModel& p, const Arr& x0, const Arr& u, const Arr& r_c, const Arr& T,
