@@ -16,9 +16,9 @@ TIMING_KEYS = {"realtime_factor", "wall_time_s", "mpc_ms"}
 
 
 def strip_timing(metrics):
-    """metrics.json without its wall-clock figures (the keys above and every *_ms)."""
+    """metrics.json without its wall-clock figures (the keys above and every *_ms*)."""
     if isinstance(metrics, dict):
-        return {k: strip_timing(v) for k, v in metrics.items() if k not in TIMING_KEYS and not k.endswith("_ms")}
+        return {k: strip_timing(v) for k, v in metrics.items() if k not in TIMING_KEYS and "_ms" not in k}
     return metrics
 
 
