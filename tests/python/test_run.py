@@ -19,6 +19,8 @@ def strip_timing(metrics):
     """metrics.json without its wall-clock figures (the keys above and every *_ms*)."""
     if isinstance(metrics, dict):
         return {k: strip_timing(v) for k, v in metrics.items() if k not in TIMING_KEYS and "_ms" not in k}
+    if isinstance(metrics, list):
+        return [strip_timing(v) for v in metrics]
     return metrics
 
 
