@@ -7,7 +7,7 @@ import pytest
 
 import pinnpc
 from conftest import DATA, run_cli
-from test_run import strip_timing
+from test_run import csv_without_timing, strip_timing
 
 CONFIG = DATA / "trials-tiny.yaml"
 
@@ -44,7 +44,7 @@ def test_reproduce_equals_the_cli(tmp_path):
     assert metrics["complete"] and metrics["claims"]
     assert strip_timing(metrics) == strip_timing(cli_metrics)
     for run in ("acql", "opi-pinnpc"):
-        folder = next((tmp_path / "py" / "runs").glob(f"*{run}*"))
-        cli_folder = tmp_path / "cli" / "runs" / folder.name
-        assert (folder / "log.csv").read_text().count("\n") == (cli_folder / "log.csv").read_text().count("\n")
+        py_log = tmp_path / "py" / "runs" / run / "m40" / "log.csv"
+        cli_log = tmp_path / "cli" / "runs" / run / "m40" / "log.csv"
+        assert csv_without_timing(py_log) == csv_without_timing(cli_log)
     assert (tmp_path / "py" / "report.md").exists()
