@@ -2,8 +2,8 @@
 # binding the libraries: runs, the simulator and the controllers, the PINN, the QP solver, the
 # campaigns) and the pure-Python modules of python/pinnpc/, assembled in build/python/pinnpc/ so
 # that `PYTHONPATH=build/python /usr/bin/python3 -c 'import pinnpc'` works after `make build`.
-# `cmake --install` puts the same package under PINNPC_PYTHON_INSTALL_DIR (a venv's
-# site-packages, docs/python.md "Install").
+# `cmake --install build --component python` puts the same package under
+# PINNPC_PYTHON_INSTALL_DIR (a venv's site-packages, docs/python.md "Install").
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
@@ -34,6 +34,7 @@ SOURCE_DIR = \"${CMAKE_SOURCE_DIR}\"
 set(PINNPC_PYTHON_INSTALL_DIR "" CACHE PATH
     "Where `cmake --install` puts the pinnpc package (e.g. a venv's site-packages); empty: not installed")
 if(PINNPC_PYTHON_INSTALL_DIR)
-  install(TARGETS pinnpc_python LIBRARY DESTINATION ${PINNPC_PYTHON_INSTALL_DIR}/pinnpc)
-  install(FILES ${pinnpc_py_files} ${PINNPC_PYTHON_PACKAGE_DIR}/_paths.py DESTINATION ${PINNPC_PYTHON_INSTALL_DIR}/pinnpc)
+  install(TARGETS pinnpc_python LIBRARY DESTINATION ${PINNPC_PYTHON_INSTALL_DIR}/pinnpc COMPONENT python)
+  install(FILES ${pinnpc_py_files} ${PINNPC_PYTHON_PACKAGE_DIR}/_paths.py
+          DESTINATION ${PINNPC_PYTHON_INSTALL_DIR}/pinnpc COMPONENT python)
 endif()
