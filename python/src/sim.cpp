@@ -139,6 +139,17 @@ void bind_simulator(py::module_& m) {
         h.sim.set_events(std::move(p), std::move(l));
       }, py::arg("pushes"), py::arg("payload_events"),
          "replaces the events: pushes (time s, duration s, force_W N), payload changes (time s, mass kg, com_offset_B m)")
+      .def("foot_contacts", [](const SimHandle& h) {
+        py::list out;
+        for (const sim::FootContactTruth& c : h.sim.foot_contacts())
+          out.append(py::dict(py::arg("touching") = c.touching, py::arg("penetration_m") = c.penetration_m,
+                              py::arg("normal_force_N") = c.normal_force_N));
+        return out;
+      }, "per leg (LF, RF, LH, RH), the truth of the floor contact (sim::FootContactTruth)")
+      .def("momentum", [](SimHandle& h) {
+        const sim::Momentum p = h.sim.momentum();
+        return py::make_tuple(p.linear_W, p.angular_W);
+      }, "(linear_W kg·m/s, angular_W kg·m²/s about the CoM) of robot + payload")
       .def_property_readonly("torso_contact", [](const SimHandle& h) { return h.sim.torso_contact(); })
       .def_property_readonly("diverged", [](const SimHandle& h) { return h.sim.diverged(); })
       .def("ground_height", [](const SimHandle& h, double x, double y) { return h.sim.ground_height(x, y); })

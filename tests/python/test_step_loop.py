@@ -122,3 +122,23 @@ def test_measurement_is_a_read_only_view_updated_by_measure():
         sim.step(np.zeros(11))
     sim.reset()
     assert sim.time == 0.0 and np.array_equal(sim.measure().q, q0)
+
+
+def test_truth_of_a_standing_robot_carries_its_weight():
+    """The stand controller for 0.8 s with 30 kg: the floor's normal forces (foot_contacts) and
+    the measurement's true contact forces carry the total weight, the momentum is near zero."""
+    sim = pinnpc.Simulator({"robot": "models/kirin/kirin.xml", "controller": "stand", "duration": 1.0,
+                            "payload": {"mass": 30.0}})
+    ctrl = pinnpc.Controller(sim)
+    ctrl.reset(sim.measure())
+    for _ in range(800):
+        m = sim.measure()
+        sim.step(ctrl.step(m))
+    weight = sim.total_mass * 9.81
+    assert sim.total_mass == pytest.approx(sim.robot_mass_kg + 30.0)
+    contacts = sim.foot_contacts()
+    assert all(c["touching"] for c in contacts)
+    assert sum(c["normal_force_N"] for c in contacts) == pytest.approx(weight, rel=0.01)
+    assert sim.measure().F_contact_W[:, 2].sum() == pytest.approx(weight, rel=0.01)
+    linear, angular = sim.momentum()
+    assert np.linalg.norm(linear) < 0.01 * sim.total_mass and np.linalg.norm(angular) < 0.1
