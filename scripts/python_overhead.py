@@ -96,14 +96,14 @@ def main():
     ap.add_argument("--qp-repeats", type=int, default=101)
     ap.add_argument("--scenario", default=str(ROOT / "configs/scenarios/trot-50kg.yaml"))
     ap.add_argument("--controller", action="append", default=None,
-                    help="controller names to time (default: cmpc, acql, opi-pinnpc)")
+                    help="controller names to time (default: stand, cmpc, acql, opi-pinnpc)")
     ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds per loop")
     ap.add_argument("--qps", default=str(ROOT.parent / "shared/qp-problems/mpc/QUADMPC0.QPS"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     os.chdir(ROOT)
     results = {"loop": [], "qp": None}
-    for name in args.controller or ["cmpc", "acql", "opi-pinnpc"]:
+    for name in args.controller or ["stand", "cmpc", "acql", "opi-pinnpc"]:
         a = argparse.Namespace(**vars(args))
         a.controller = name
         f = loop_figures(a)
