@@ -41,7 +41,8 @@ def settings(**kwargs):
     return s
 
 
-def _csc(M, name):
+def _csc(M):
+    """M as scipy.sparse CSC float64 (a dense array-like is converted)."""
     if not _sp.issparse(M):
         M = _sp.csc_matrix(_np.asarray(M, dtype=float))
     M = M.tocsc()
@@ -50,7 +51,8 @@ def _csc(M, name):
     return M
 
 
-def _vec(v, name):
+def _vec(v):
+    """v as a contiguous float64 vector."""
     return _np.ascontiguousarray(v, dtype=_np.float64).reshape(-1)
 
 
@@ -63,9 +65,9 @@ class Problem:
 
     def setup(self, P, q, A, l, u, **kwargs):
         """Sets up the problem (scaling, ordering, factorization). Settings as keywords."""
-        self._P, self._A = _csc(P, "P"), _csc(A, "A")
-        self._l, self._u = _vec(l, "l"), _vec(u, "u")
-        self._solver.setup(self._P, _vec(q, "q"), self._A, self._l, self._u, settings(**kwargs))
+        self._P, self._A = _csc(P), _csc(A)
+        self._l, self._u = _vec(l), _vec(u)
+        self._solver.setup(self._P, _vec(q), self._A, self._l, self._u, settings(**kwargs))
 
     def solve(self):
         """Runs ADMM (from the last iterates when warm_start, the default). Returns a Result."""
@@ -76,10 +78,10 @@ class Problem:
         of them with the other kept), the values of P and A — as OSQP's Px and Ax (the nonzeros in
         the CSC order of the matrices given to setup) or as matrices P, A of that pattern."""
         if q is not None:
-            self._solver.update_q(_vec(q, "q"))
+            self._solver.update_q(_vec(q))
         if l is not None or u is not None:
-            lo = _vec(l, "l") if l is not None else self._l
-            hi = _vec(u, "u") if u is not None else self._u
+            lo = _vec(l) if l is not None else self._l
+            hi = _vec(u) if u is not None else self._u
             self._solver.update_bounds(lo, hi)
             self._l, self._u = lo, hi
         newP = self._with_values(self._P, Px, P)
@@ -100,8 +102,8 @@ class Problem:
         if values is None and M is None:
             return None
         if M is not None:
-            return _csc(M, "matrix")
-        values = _vec(values, "values")
+            return _csc(M)
+        values = _vec(values)
         if values.size != M0.nnz:
             raise ValueError(f"update: expected {M0.nnz} values (the nonzeros of setup), got {values.size}")
         return _sp.csc_matrix((values, M0.indices, M0.indptr), shape=M0.shape)
@@ -109,21 +111,20 @@ class Problem:
     def warm_start(self, x=None, y=None):
         """Starts the next solve from x (n) and y (m) (zero for the one not given)."""
         n, m = self._solver.n, self._solver.m
-        self._solver.warm_start(_vec(x, "x") if x is not None else _np.zeros(n),
-                                _vec(y, "y") if y is not None else _np.zeros(m))
+        self._solver.warm_start(_vec(x) if x is not None else _np.zeros(n),
+                                _vec(y) if y is not None else _np.zeros(m))
 
     def cold_start(self):
         """The next solve starts from zero."""
         self._solver.cold_start()
 
     def update_settings(self, **kwargs):
-        """Changes settings that keep the factorization (tolerances, limits, polish, warm_start)."""
-        s = self._solver.settings
-        for key, value in kwargs.items():
-            if key not in SETTINGS:
-                raise InputError(f"qp settings: {key}: expected one of {', '.join(sorted(SETTINGS))}, got '{key}'")
-            setattr(s, key, type(SETTINGS[key])(value))
-        self._solver.update_settings(s)
+        """Changes settings that keep the factorization (tolerances, limits, polish, warm_start;
+        qp::Solver::update_settings): the current ones with these replaced, validated."""
+        current = self._solver.settings
+        merged = {name: getattr(current, name) for name in SETTINGS}
+        merged.update(kwargs)
+        self._solver.update_settings(settings(**merged))
 
     @property
     def n(self):

@@ -27,7 +27,7 @@ void bind_scenario(py::module_& m) {
   py::class_<Scenario>(m, "Scenario", "experiments::Scenario: a parsed, validated scenario (docs/scenarios.md)")
       .def_readonly("file", &Scenario::file)
       .def_readonly("robot", &Scenario::robot)
-      .def_readwrite("duration", &Scenario::duration)
+      .def_readonly("duration", &Scenario::duration)
       .def_readonly("seed", &Scenario::seed)
       .def_readonly("estimator", &Scenario::estimator)
       .def_property_readonly("controller", [](const Scenario& s) { return s.controller.name; })

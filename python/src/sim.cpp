@@ -192,7 +192,7 @@ void bind_controller(py::module_& m) {
         auto h = std::make_unique<H>();
         h->c = experiments::make_controller(s.scenario, s.sim.description(), experiments::payload_spec(s.scenario.payload));
         return h;
-      }), py::arg("simulator"))
+      }), py::arg("simulator"), py::keep_alive<1, 2>())  // the controller keeps its simulator alive
       .def("reset", [](H& h, const MeasurementView& v) { h.c->reset(*v.m); }, py::arg("measurement"))
       .def("step", [](py::object self, const MeasurementView& v) {
         H& h = self.cast<H&>();

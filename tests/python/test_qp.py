@@ -84,6 +84,10 @@ def test_explicit_warm_start_from_the_solution_converges_at_the_first_check():
     assert res.obj_val == pytest.approx(1.88, abs=1e-8)
     prob.warm_start(x=res.x, y=res.y)
     assert prob.solve().iter <= 25
+    prob.update_settings(max_iter=10, polish=False)
+    prob.cold_start()
+    capped = prob.solve()
+    assert capped.status == "max_iterations" and capped.iter == 10
 
 
 def test_infeasibility_is_a_status_with_a_certificate():
