@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
@@ -26,8 +25,7 @@ constexpr const char* kJointNames[12] = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA",
 constexpr const char* kStateNames[12] = {"px", "py", "pz", "roll", "pitch", "yaw",
                                          "vx", "vy", "vz", "wx", "wy", "wz"};
 
-constexpr int kLogCols = kLogColumns;
-
+// log.csv's columns in order (docs/outputs.md); log_columns() keeps them.
 std::vector<std::string> make_log_columns() {
   std::vector<std::string> c = {"t", "tracking"};
   for (auto n : kStateNames) c.emplace_back(n);
@@ -52,9 +50,9 @@ std::string log_header() {
 }
 
 // The log row of one tick.
-std::array<double, kLogCols> log_row(const RobotMeasurement& m, const State& x, const control::ControllerTelemetry& tel,
+LogRow log_row(const RobotMeasurement& m, const State& x, const control::ControllerTelemetry& tel,
                                      const Vec12& tau, const sim::PayloadSpec& payload) {
-  std::array<double, kLogCols> row{};
+  LogRow row{};
   int c = 0;
   row[c++] = m.t;
   row[c++] = tel.tracking ? 1.0 : 0.0;
@@ -160,7 +158,7 @@ struct RunRecord {
   std::array<long, 7> mpc_status{};  // MPC updates per mpc::MpcStatus of their last solve
   AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
   double max_penetration = 0.0;
-  std::vector<std::array<double, kLogCols>> log;
+  std::vector<LogRow> log;
   long log_every = 1;  // ticks between log rows
 
   RunRecord(const Scenario& sc, long steps, long every) : log_every(every) {
