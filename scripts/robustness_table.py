@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tables of docs/robustness.md from `pinnpc trials` folders (their trials.csv).
 
-  /usr/bin/python3 scripts/robustness_table.py --ideal DIR_IDEAL DIR [DIR ...]
+  /usr/bin/python3 scripts/robustness_table.py [--ideal DIR_IDEAL] [--common] DIR [DIR ...]
 
 For each folder: every controller's falls, median and p90 position / orientation RMSE over the
 trials it did not fall in, and its degradation against the ideal folder (the same trials with
@@ -101,14 +101,34 @@ def table(name, runs, ideal):
               f"{median(ori):.2f} / {p90(ori):.2f} | {ratio} |")
 
 
+def common_table(name, runs, skip):
+    """Medians over the trials that no controller (but those in `skip`) fell in: the same trials for all."""
+    names = sorted({k[0] for k in runs}, key=lambda c: (list(LABELS).index(canon(c)[0]) if canon(c)[0] in LABELS else 99, c))
+    kept = [c for c in names if LABELS.get(canon(c)[0], c) not in skip]
+    trials = sorted({t for _, t in runs})
+    common = [t for t in trials if all((c, t) in runs and not fell(runs[(c, t)]) for c in kept)]
+    print(f"\n{name}: over the {len(common)} of {len(trials)} trials none of " + ", ".join(label(c) for c in kept) + " fell in\n")
+    print("| controller | position RMSE median / p90 (mm) | orientation RMSE median / p90 (mrad) |")
+    print("|---|---|---|")
+    for c in kept:
+        pos = [1e3 * float(runs[(c, t)]["rmse_position_m"]) for t in common]
+        ori = [1e3 * float(runs[(c, t)]["rmse_orientation_rad"]) for t in common]
+        print(f"| {label(c)} | {median(pos):.2f} / {p90(pos):.2f} | {median(ori):.2f} / {p90(ori):.2f} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ideal", help="the ideal twin's trials folder (ratios divide by it)")
+    ap.add_argument("--common", action="store_true",
+                    help="also the medians over the trials no controller fell in (but cmpc (nominal), l1-mpc, acql)")
     ap.add_argument("folders", nargs="+")
     a = ap.parse_args()
     ideal = load(a.ideal) if a.ideal else None
     for d in a.folders:
-        table(os.path.basename(os.path.normpath(d)), load(d), ideal)
+        runs = load(d)
+        table(os.path.basename(os.path.normpath(d)), runs, ideal)
+        if a.common:
+            common_table(os.path.basename(os.path.normpath(d)), runs, {"cmpc (nominal)", "l1-mpc", "acql"})
 
 
 if __name__ == "__main__":
