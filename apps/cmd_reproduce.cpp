@@ -9,6 +9,7 @@
 
 #include "apps/commands.hpp"
 #include "common/error.hpp"
+#include "common/file_util.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 #include "experiments/campaigns/process.hpp"
 #include "experiments/campaigns/reproduce.hpp"
@@ -19,13 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A file of the checkout: as given if it exists from the working directory, else under the
-// source tree this binary was built from.
-std::string repo_file(const std::string& path) {
-  if (fs::exists(path) || fs::path(path).is_absolute()) return path;
-  const fs::path in_source = fs::path(PINNPC_SOURCE_DIR) / path;
-  return fs::exists(in_source) ? in_source.string() : path;
-}
+// A file of the checkout, as given or under the source tree this was built from.
+std::string repo_file(const std::string& path) { return checkout_file(path, PINNPC_SOURCE_DIR); }
 
 experiments::ReportTools report_tools(const std::string& python, bool no_progress) {
   experiments::ReportTools t;

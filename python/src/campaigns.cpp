@@ -11,6 +11,7 @@
 
 #include "bindings.hpp"
 #include "common/error.hpp"
+#include "common/file_util.hpp"
 #include "common/shard.hpp"
 #include "experiments/campaigns/reproduce.hpp"
 #include "experiments/campaigns/trials.hpp"
@@ -22,13 +23,8 @@ namespace pinnpc::python {
 namespace {
 namespace fs = std::filesystem;
 
-// A file of the checkout: as given if it exists from the working directory or is absolute, else
-// under the source tree the package was built from (the CLI's rule, apps/cmd_reproduce.cpp).
-std::string repo_file(const std::string& path) {
-  if (fs::exists(path) || fs::path(path).is_absolute()) return path;
-  const fs::path in_source = fs::path(PINNPC_SOURCE_DIR) / path;
-  return fs::exists(in_source) ? in_source.string() : path;
-}
+// A file of the checkout, as given or under the source tree this was built from.
+std::string repo_file(const std::string& path) { return checkout_file(path, PINNPC_SOURCE_DIR); }
 }  // namespace
 
 void bind_campaigns(py::module_& m) {

@@ -269,4 +269,10 @@ DirLock::~DirLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+std::string checkout_file(const std::string& path, const std::string& source_dir) {
+  if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;
+  const std::filesystem::path in_source = std::filesystem::path(source_dir) / path;
+  return std::filesystem::exists(in_source) ? in_source.string() : path;
+}
+
 }  // namespace pinnpc

@@ -93,6 +93,11 @@ void remove_created_empty_dirs();
 // "errno N" of the system as text: strerror (thread-safe).
 std::string system_error_text(int errno_value);
 
+// A file of the checkout `source_dir` (a build's PINNPC_SOURCE_DIR): `path` as given if it exists
+// from the working directory or is absolute, else `source_dir / path` if that exists, else `path`
+// (so that the error names what the user gave).
+std::string checkout_file(const std::string& path, const std::string& source_dir);
+
 // An exclusive lock on the folder `dir` (created if missing) for the life of the object:
 // flock on DIR/.lock, which records the holder's pid and `what`. The lock is never inherited by
 // child processes and ends with the process however it ends (a kill too). Throws
