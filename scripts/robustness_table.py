@@ -2,6 +2,7 @@
 """Tables of docs/robustness.md from `pinnpc trials` folders (their trials.csv).
 
   /usr/bin/python3 scripts/robustness_table.py [--ideal DIR_IDEAL] [--common] DIR [DIR ...]
+  /usr/bin/python3 scripts/robustness_table.py --ideal DIR_IDEAL --summary DIR [DIR ...]   (one table)
 
 For each folder: every controller's falls, median and p90 position / orientation RMSE over the
 trials it did not fall in, and its degradation against the ideal folder (the same trials with
@@ -116,14 +117,54 @@ def common_table(name, runs, skip):
         print(f"| {label(c)} | {median(pos):.2f} / {p90(pos):.2f} | {median(ori):.2f} / {p90(ori):.2f} |")
 
 
+def ratios(runs, ideal, c):
+    """(position ratio, orientation ratio, paired trials, falls) of controller c against the ideal runs."""
+    base = canon(c)[0]
+    base = "acql" if base == "{name: acql}" else "l1-mpc" if base == "{name: l1-mpc}" else base
+    mine = {t: r for (k, t), r in runs.items() if k == c}
+    paired = [(r, ideal[(base, t)]) for t, r in mine.items() if (base, t) in ideal and not fell(r) and not fell(ideal[(base, t)])]
+    falls = sum(fell(r) for r in mine.values())
+    if not paired:
+        return float("nan"), float("nan"), 0, falls
+    rp = median([float(a["rmse_position_m"]) for a, _ in paired]) / median([float(b["rmse_position_m"]) for _, b in paired])
+    ro = median([float(a["rmse_orientation_rad"]) for a, _ in paired]) / median([float(b["rmse_orientation_rad"]) for _, b in paired])
+    return rp, ro, len(paired), falls
+
+
+def summary_table(folders, ideal):
+    """One row per folder (a factor), one column per controller: its ratios to the ideal, (falls)."""
+    first = load(folders[0])
+    names = sorted({canon(k[0])[0] for k in first}, key=lambda c: (list(LABELS).index(c) if c in LABELS else 99, c))
+    print("| factor | " + " | ".join(LABELS.get(n, n) for n in names) + " |")
+    print("|---|" + "---|" * len(names))
+    for d in folders:
+        runs = load(d)
+        cells = []
+        for n in names:
+            c = next((k[0] for k in runs if canon(k[0])[0] == n or canon(k[0])[0] == "{name: " + n + "}"), None)
+            if c is None:
+                cells.append("")
+                continue
+            rp, ro, _, falls = ratios(runs, ideal, c)
+            cells.append(f"{rp:.2f} / {ro:.2f}" + (f" ({falls} fell)" if falls else ""))
+        print(f"| {os.path.basename(os.path.normpath(d))} | " + " | ".join(cells) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ideal", help="the ideal twin's trials folder (ratios divide by it)")
     ap.add_argument("--common", action="store_true",
                     help="also the medians over the trials no controller fell in (but cmpc (nominal), l1-mpc, acql)")
+    ap.add_argument("--summary", action="store_true",
+                    help="one table: a row per folder, each controller's position / orientation ratio to --ideal (falls)")
     ap.add_argument("folders", nargs="+")
     a = ap.parse_args()
     ideal = load(a.ideal) if a.ideal else None
+    if a.summary:
+        if ideal is None:
+            sys.exit("--summary needs --ideal")
+        summary_table(a.folders, ideal)
+        return
     for d in a.folders:
         runs = load(d)
         table(os.path.basename(os.path.normpath(d)), runs, ideal)
