@@ -34,6 +34,7 @@ def canon(name):
 
 def label(name):
     base, mu = canon(name)
+    base = re.sub(r"^\{name: ([a-z0-9-]+)\}$", r"\1", base)  # {name: acql} is acql
     return LABELS.get(base, base) + (f" (pyramid μ {mu})" if mu else "")
 
 
