@@ -1,7 +1,7 @@
 # The ideal twin of configs/trials/realistic.yaml (docs/robustness.md): the same 200 trials (the
 # same payload masses and xy offsets, references, pushes and payload changes: the realism draws
 # come after these, so a config without them draws the same values) with every realism factor
-# off — the robot as modelled, ideal motors, no delay, no IMU bias, the model's friction, rigid
+# off — the robot as modelled, ideal motors, no delay, no IMU bias, flat ground of the model's friction, rigid
 # payloads at the torso origin's height with the assumed box. The degradation ratios divide the
 # realistic campaign's figures by these, trial by trial (scripts/robustness_table.py).
 #   build/pinnpc trials --config configs/trials/realistic-ideal.yaml --out out/trials-realistic-ideal --jobs 2

@@ -5,7 +5,8 @@
 # the ground's friction drawn in [0.4, 1.2] (the controllers' friction pyramids assume 0.6), payloads to
 # 100 kg mounted on top (CoM 5-25 cm above the torso origin, unknown to the identification), of
 # other sizes than the assumed box, 30 % of them with a sliding or sloshing part, pushes and a
-# payload change in 30 % of the trials, sensor noise and the Kalman filter.
+# payload change in 30 % of the trials, rough ground (bumps within ±1.5 cm, a new ground per
+# trial, as configs/trials/rough.yaml), sensor noise and the Kalman filter.
 #   build/pinnpc trials --config configs/trials/realistic.yaml --out out/trials-realistic --jobs 2
 # Its ideal twin (the same trials, every factor off): configs/trials/realistic-ideal.yaml.
 robot: models/kirin/kirin.xml
@@ -26,6 +27,7 @@ pushes: {count: [0, 2], force: [0, 150], duration: [0.1, 0.2]}
 payload_change: {probability: 0.3, mass: [0, 100]}
 noise: true
 estimator: kf
+terrain: {type: rough, height: 0.03}
 profile: realistic
 ground_friction: [0.4, 1.2]
 mismatch: {torso_mass: [-0.1, 0.1], leg_mass: [-0.2, 0.2], inertia: [-0.2, 0.2], com_shift_xy: [-0.02, 0.02],
