@@ -105,6 +105,8 @@ void Simulator::Impl::apply_realism() {
   // The standing pose on the simulated robot's feet (its legs may be longer than described).
   const double lowest = keyframe_clearance();
   keyframe_shift = std::abs(lowest) > kKeyframeClearanceTolerance ? -lowest : 0.0;
+  lag_alpha = a.lag_s > 0.0 ? 1.0 - std::exp(-m->opt.timestep / a.lag_s) : 1.0;  // exact first-order step
+  motors_on = a.any();
   command_ring.assign(static_cast<std::size_t>(a.command_delay_ticks) + 1, Vec12::Zero());
   meas_ring.assign(static_cast<std::size_t>(a.measurement_delay_ticks) + 1, RobotMeasurement{});
 }
@@ -130,8 +132,7 @@ double Simulator::Impl::motor_effort(int k, double u) noexcept {
     u = command_ring[(command_head + 1) % n](k);               // n − 1 ticks old
   }
   if (a.lag_s > 0.0) {
-    const double alpha = 1.0 - std::exp(-m->opt.timestep / a.lag_s);
-    u_motor(k) += alpha * (u - u_motor(k));
+    u_motor(k) += lag_alpha * (u - u_motor(k));
     u = u_motor(k);
   }
   const double w0 = m->jnt_type[jnt_id[k]] == mjJNT_SLIDE ? a.no_load_speed_slide : a.no_load_speed_hinge;

@@ -178,12 +178,14 @@ const SensorNoise& Simulator::sensor_noise() const { return impl_->noise; }
 const RobotMeasurement& Simulator::measure() {
   Impl& s = *impl_;
   s.ensure_pv();
+  const bool delay = s.settings.actuators.measurement_delay_ticks > 0;
   if (!s.meas_current) {
     s.fill_measurement();
     s.apply_noise();
+    if (delay) s.delayed(s.meas);  // once per fresh measurement
     s.meas_current = true;
   }
-  return s.settings.actuators.measurement_delay_ticks > 0 ? s.delayed(s.meas) : s.meas;
+  return delay ? s.meas_out : s.meas;
 }
 
 }  // namespace pinnpc::sim

@@ -82,7 +82,7 @@ void Simulator::step(const Vec12& tau) noexcept {
     u(k) = std::isfinite(tau(k)) ? tau(k) : 0.0;
     if (s.settings.clamp_torques) u(k) = std::clamp(u(k), -s.effort_limit(k), s.effort_limit(k));
   }
-  if (s.settings.actuators.any()) {
+  if (s.motors_on) {
     if (!s.motor_primed) {  // the history before the first command: that command
       for (Vec12& c : s.command_ring) c = u;
       s.u_motor = u;

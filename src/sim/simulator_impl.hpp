@@ -84,6 +84,8 @@ struct Simulator::Impl {
   std::vector<Vec12> command_ring;
   std::size_t command_head = 0;
   Vec12 u_motor = Vec12::Zero();
+  double lag_alpha = 1.0;           // the lag's step factor 1 − e^(−dt/T) (apply_realism)
+  bool motors_on = false;           // settings.actuators.any(), once
   bool motor_primed = false;        // false until the first step after a reset fills the history
   // The measurement history (measurement_delay_ticks + 1 entries) and the delayed measurement.
   std::vector<RobotMeasurement> meas_ring;

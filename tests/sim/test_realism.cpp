@@ -87,14 +87,12 @@ TEST(ModelMismatch, MotorStrengthScalesTheDeliveredEffortNotTheMeasuredOne) {
   };
   const double u = 500.0;
   const auto [n1, tn] = dqd(nominal, u);
-  const auto [n0, tn0] = dqd(nominal, 0.0);
+  const double n0 = dqd(nominal, 0.0).first;
   const auto [r1, tr] = dqd(real, u);
-  const auto [r0, tr0] = dqd(real, 0.0);
+  const double r0 = dqd(real, 0.0).first;
   EXPECT_NEAR((r1 - r0) / (n1 - n0), 1.2, 1e-6);
   EXPECT_NEAR(tr, u, 1e-9);  // the drive reads the command (nominal torque constant)
   EXPECT_NEAR(tn, u, 1e-9);
-  (void)tn0;
-  (void)tr0;
 }
 
 TEST(Actuators, TheCommandReachesTheMotorKTicksLate) {
@@ -185,7 +183,7 @@ TEST(ImuBias, AConstantBiasPlusTheYawItIntegrates) {
   s.set_sensor_noise(n);
   control::StandController c(s.description());
   c.reset(s.measure());
-  Vec3 bias0 = Vec3::Zero(), acc0 = Vec3::Zero();
+  Vec3 bias0 = Vec3::Zero();
   for (int k = 0; k < 500; ++k) {
     const RobotMeasurement& m = s.measure();
     const Vec3 bias = m.imu_gyro - m.omega_B;
@@ -204,7 +202,6 @@ TEST(ImuBias, AConstantBiasPlusTheYawItIntegrates) {
   }
   EXPECT_GT(bias0.norm(), 1e-4);  // drawn: N(0, 0.01²) per axis
   EXPECT_LT(bias0.norm(), 0.06);
-  (void)acc0;
   // The same seed draws the same bias; no bias: the sequence it always drew.
   Simulator t(kModel);
   t.set_sensor_noise(n);
