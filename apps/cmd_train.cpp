@@ -92,6 +92,7 @@ void add_eval(CLI::App& app) {
   auto step = std::make_shared<double>(0.03);
   auto steps = std::make_shared<int>(10);
   auto stride = std::make_shared<int>(1);
+  auto mass = std::make_shared<std::vector<double>>();
   sub->add_option("--model", *model, "PINN model file (.h5)")->required();
   sub->add_option("--baseline", *baseline, "data-only model (default: MODEL's sibling .data-only.h5)");
   sub->add_option("--data", *data, "dataset (.h5)")->required();
@@ -100,6 +101,7 @@ void add_eval(CLI::App& app) {
   sub->add_option("--step", *step, "prediction step, s (default 0.03, the MPC's)");
   sub->add_option("--rollout-steps", *steps, "steps of the open-loop rollout (default 10)");
   sub->add_option("--stride", *stride, "samples between successive starts (default 1)");
+  sub->add_option("--payload-mass", *mass, "MIN MAX: only instances with a payload of MIN..MAX kg")->expected(2);
   set_command(sub, [=] {
     const pinn::PinnModel pinn = pinn::PinnModel::load(*model);
     pinn::ModelEvalOptions o;
@@ -111,6 +113,7 @@ void add_eval(CLI::App& app) {
     o.step = *step;
     o.rollout_steps = *steps;
     o.stride = *stride;
+    if (!mass->empty()) o.payload_mass_kg = {(*mass)[0], (*mass)[1]};
     OutputCheck()
         .input("--model", o.model)
         .input("--baseline", o.baseline)

@@ -402,6 +402,8 @@ void SplitSettings::validate() const {
   if (seed < 0) throw InputError("", "split.seed", "expected a seed >= 0, got " + std::to_string(seed));
   if (train_payloads < 0)
     throw InputError("", "split.train_payloads", "expected a count >= 0 (0: all), got " + std::to_string(train_payloads));
+  if (!(std::isfinite(train_mass_max) && train_mass_max >= 0.0))
+    throw InputError("", "split.train_mass_max", "expected a mass >= 0 kg (0: no limit), got " + format_general(train_mass_max, 9));
 }
 
 DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, const SplitSettings& settings) {
@@ -412,8 +414,10 @@ DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, cons
   for (const InstanceSummary& s : instances)
     by_payload[{s.payload_mass_kg, s.payload_com_offset_m.x(), s.payload_com_offset_m.y(), s.payload_com_offset_m.z()}]
         .push_back(s.index);
-  std::vector<const std::vector<std::int64_t>*> groups;
-  for (const auto& [key, members] : by_payload) groups.push_back(&members);
+  std::vector<const std::vector<std::int64_t>*> groups, out_of_range;
+  for (const auto& [key, members] : by_payload)
+    (settings.train_mass_max > 0.0 && std::get<0>(key) > settings.train_mass_max ? out_of_range : groups)
+        .push_back(&members);
   const auto G = static_cast<long>(groups.size());
 
   std::mt19937_64 rng(static_cast<std::uint64_t>(settings.seed));
@@ -447,6 +451,8 @@ DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, cons
     std::sort(to.begin(), to.end());
   };
   add(test_pos, out.test);
+  for (const auto* g : out_of_range) out.test.insert(out.test.end(), g->begin(), g->end());
+  std::sort(out.test.begin(), out.test.end());
   add(val_pos, out.validation);
   add(remaining, out.train);
   return out;

@@ -203,6 +203,10 @@ struct SplitSettings {
   // ≥ 0: keep only this many training payload groups, evenly spaced in mass (learning
   // curves: less data, the same validation and test parts); 0: all.
   std::int64_t train_payloads = 0;
+  // kg, > 0: payload groups heavier than this are neither trained nor validated on; they all
+  // join the test part (out-of-range evaluation: train to 75 kg, test 100-150 kg). The test
+  // and validation fractions then apply to the groups in range. 0: no limit.
+  double train_mass_max = 0.0;
   // Throws InputError("", "split.<field>", "expected …, got …").
   void validate() const;
 };
@@ -215,6 +219,7 @@ struct DatasetSplit {
 // spaced positions of that order (a seeded phase), so every part spans the payload range.
 // round(test · G) test groups and round(validation · G) validation groups of G groups; then,
 // if train_payloads > 0, that many of the remaining groups, picked the same way, train.
+// With train_mass_max > 0 the groups above it are set aside first and added to the test part.
 DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, const SplitSettings& settings);
 
 }  // namespace pinnpc::pinn

@@ -33,8 +33,19 @@ std::vector<std::int64_t> select_instances(const DatasetReader& reader, const Sp
   } else {
     throw InputError("--instances", "", "expected test, validation, train or all, got '" + o.instances + "'");
   }
+  const auto [lo, hi] = o.payload_mass_kg;
+  if (!(lo <= hi) || std::isnan(lo))
+    throw InputError("--payload-mass", "", "expected MIN <= MAX in kg, got " + format_general(lo, 9) + " " +
+                                               format_general(hi, 9));
+  std::erase_if(instances, [&](std::int64_t index) {
+    for (const auto& s : reader.summaries())
+      if (s.index == index) return s.payload_mass_kg < lo || s.payload_mass_kg > hi;
+    return true;
+  });
   if (instances.empty())
-    throw InputError(o.data, "", "expected " + o.instances + " instances in the model's split, got none");
+    throw InputError(o.data, "", "expected " + o.instances + " instances in the model's split" +
+                                     (std::isinf(hi) && lo == 0.0 ? "" : " with a payload in --payload-mass") +
+                                     ", got none");
   return instances;
 }
 
@@ -73,7 +84,7 @@ std::string metrics_json(const PinnModel& pinn, const ModelEvalOptions& o, const
     roll[kPredictorNames[i]] = errors_json(r.rollout[i]);
     force[kPredictorNames[i]] = {{"v_rows", r.force_response[i].v_rows}, {"w_rows", r.force_response[i].w_rows}};
   }
-  const nlohmann::json j = {{"one_step", one},
+  nlohmann::json j = {{"one_step", one},
                             {rep.rollout_key, roll},
                             {"force_response", force},
                             {"force_response_reference", "srb_true"},
@@ -89,6 +100,8 @@ std::string metrics_json(const PinnModel& pinn, const ModelEvalOptions& o, const
                             {"baseline", o.baseline},
                             {"srb_payload_model", dynamics::to_string(pinn.file().payload.model)},
                             {"dataset", o.data}};
+  if (o.payload_mass_kg[0] > 0.0 || std::isfinite(o.payload_mass_kg[1]))
+    j["payload_mass_kg"] = {o.payload_mass_kg[0], std::isfinite(o.payload_mass_kg[1]) ? nlohmann::json(o.payload_mass_kg[1]) : nlohmann::json()};
   return j.dump(2) + "\n";
 }
 

@@ -3,7 +3,9 @@
 // rollout errors of the PINN, its data-only network and the SRB models on instances of the
 // model's dataset split, written as DIR/metrics.json, summary.csv and rollout_steps.csv.
 // Library pinnpc_trainer, without torch.
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct ModelEvalOptions {
   double step = 0.03;              // s, the prediction step: a multiple of the sample period, ≤ the model's t_max
   int rollout_steps = 10;          // steps of the open-loop rollout
   int stride = 1;                  // samples between successive starts
+  // kg, [min, max]: only the chosen instances whose payload (the simulator's truth) lies in it
+  // (out-of-range evaluation); the default takes every payload.
+  std::array<double, 2> payload_mass_kg{0.0, std::numeric_limits<double>::infinity()};
 };
 
 struct ModelEvalReport {

@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/text.hpp"
 #include "common/yaml_util.hpp"
 
 namespace pinnpc::pinn {
@@ -57,6 +58,7 @@ void parse_data(const ConfigNode& data, PairSettings& pairs, SplitSettings& spli
     split.test = sp->get_double("test", split.test);
     split.seed = sp->get_int("seed", static_cast<int>(split.seed));
     split.train_payloads = sp->get_int("train_payloads", static_cast<int>(split.train_payloads));
+    split.train_mass_max = sp->get_double("train_mass_max", split.train_mass_max);
     try {
       split.validate();
     } catch (const InputError& e) {
@@ -141,7 +143,9 @@ std::string to_yaml(const TrainConfig& c) {
   y << "]\n  stride: " << c.pairs.stride << "\n  input: " << to_string(c.pairs.input) << "\n  hold: "
     << to_string(c.pairs.hold) << "\n  exclude_pushes: " << (c.pairs.exclude_pushes ? "true" : "false")
     << "\n  split: {validation: " << c.split.validation << ", test: " << c.split.test << ", seed: " << c.split.seed
-    << ", train_payloads: " << c.split.train_payloads << "}\nphysics: {gyroscopic: " << (c.gyroscopic ? "true" : "false")
+    << ", train_payloads: " << c.split.train_payloads
+    << (c.split.train_mass_max > 0.0 ? ", train_mass_max: " + format_general(c.split.train_mass_max, 17) : std::string())
+    << "}\nphysics: {gyroscopic: " << (c.gyroscopic ? "true" : "false")
     << ", com_offset: " << (c.com_offset ? "true" : "false") << ", payload_model: " << dynamics::to_string(c.payload_model)
     << ", payload_box: [" << c.payload_box.x() << ", " << c.payload_box.y() << ", " << c.payload_box.z()
     << "]}\nbaseline: " << (c.baseline ? "true" : "false")

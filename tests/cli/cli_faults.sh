@@ -228,6 +228,10 @@ expect qps-duplicate-rhs 2 "$work/duprhs.qps:9: expected each RHS entry per row 
   "$PINNPC" qp solve "$work/duprhs.qps" --out "$work/o10"
 expect eval-step-beyond-t-max 2 "--step: expected a step of at most the model's t_max 0.03 s" \
   "$PINNPC" eval-model --model "$work/M.h5" --data "$work/D.h5" --out "$work/o10" --step 0.05
+expect eval-payload-mass-reversed 2 "--payload-mass: expected MIN <= MAX in kg, got 150 100" \
+  "$PINNPC" eval-model --model "$work/M.h5" --data "$work/D.h5" --out "$work/o10" --payload-mass 150 100
+expect eval-payload-mass-empty 2 "$work/D.h5: expected all instances in the model's split with a payload in --payload-mass, got none" \
+  "$PINNPC" eval-model --model "$work/M.h5" --data "$work/D.h5" --out "$work/o10" --instances all --payload-mass 500 600
 printf '%s\n' "${base/controller: stand/controller: {name: opi-pinnpc, model: models/revolute/revolute.pinn.h5\}}" > "$work/other.yaml"
 expect other-robots-pinn 2 "$work/other.yaml: controller.model: expected a PINN of the robot" \
   "$PINNPC" sim --scenario "$work/other.yaml" --out "$work/o10"

@@ -366,4 +366,25 @@ TEST(Dataset, SplitKeepsPayloadsApartAndSpansTheRange) {
   ss.train_payloads = -1;
   EXPECT_NE(error_of([&] { split_instances(inst, ss); }).find("split.train_payloads: expected a count >= 0"),
             std::string::npos);
+
+  // train_mass_max: nothing above it is trained or validated on; every group above it is
+  // tested, beside test groups taken in range as usual.
+  ss = SplitSettings{};
+  ss.train_mass_max = 60.0;
+  const DatasetSplit capped = split_instances(inst, ss);
+  ASSERT_FALSE(capped.train.empty());
+  ASSERT_FALSE(capped.validation.empty());
+  for (auto i : capped.train) EXPECT_LE(mass(i), 60.0);
+  for (auto i : capped.validation) EXPECT_LE(mass(i), 60.0);
+  std::size_t above = 0, above_tested = 0, below_tested = 0;
+  for (const auto& s : inst) above += s.payload_mass_kg > 60.0;
+  for (auto i : capped.test) (mass(i) > 60.0 ? above_tested : below_tested) += 1;
+  EXPECT_GT(above, 0u);
+  EXPECT_EQ(above_tested, above);
+  EXPECT_GT(below_tested, 0u);
+  EXPECT_EQ(capped.train.size() + capped.validation.size() + capped.test.size(), inst.size());
+  EXPECT_TRUE(std::is_sorted(capped.test.begin(), capped.test.end()));
+  ss.train_mass_max = -1.0;
+  EXPECT_NE(error_of([&] { split_instances(inst, ss); }).find("split.train_mass_max: expected a mass >= 0 kg"),
+            std::string::npos);
 }
