@@ -24,6 +24,10 @@ set_tests_properties(cli.reproduce_quick PROPERTIES TIMEOUT 300 FIXTURES_SETUP r
 add_test(NAME cli.reproduce_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_shards.sh
          $<TARGET_FILE:pinnpc_cli> ${reproduce_quick_out} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.reproduce_shards PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED reproduce_quick)
+# A table's campaign (report: false, each controller's trot_duration after its own trot start).
+add_test(NAME cli.reproduce_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_table.sh $<TARGET_FILE:pinnpc_cli>
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.reproduce_table PROPERTIES TIMEOUT 120)
 if(TARGET pinnpc_trainer)
   add_test(NAME cli.reproduce_retrain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce_retrain.sh
            $<TARGET_FILE:pinnpc_cli> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -456,3 +456,132 @@ TEST(Campaign, ACaseScenarioReplacesOrAddsSharedKeysAndIsCheckedAsOne) {
             "c.yaml: cases[0].scenario.robot: expected no robot in a case (one robot per campaign; the controller from "
             "`controllers`, the payload from the case's own keys)");
 }
+
+namespace {
+
+// A table's campaign: every controller trots `trot_duration` after its own latest trot start.
+const std::string kTableCampaign =
+    "title: table\n"
+    "report: false\n"
+    "trot_duration: 6.0\n"
+    "controllers:\n"
+    "  acql: acql\n"
+    "  cmpc: {name: cmpc, mass_model: nominal}\n"
+    "  opi-cmpc: {name: cmpc, mass_model: identified}\n"
+    "  cmpc-true: {name: cmpc, mass_model: true}\n"
+    "  l1-mpc: l1-mpc\n"
+    "scenario:\n"
+    "  robot: models/kirin/kirin.xml\n"
+    "  identification: {enabled: true, max_time: 3.0}\n"
+    "  reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"
+    "cases: {set: tuning}\n";
+
+Scenario scenario_of(const std::vector<CampaignJob>& plan, const std::string& name) {
+  for (const CampaignJob& j : plan)
+    if (j.name == name) return parse_scenario(ConfigNode::from_string(j.scenario_yaml, name + ".yaml"));
+  ADD_FAILURE() << "no run " << name;
+  return {};
+}
+
+}  // namespace
+
+TEST(Campaign, TrotStartIsTheOpiPhasesMaxTimeForAnIdentifyingControllerThenTheStand) {
+  const auto start_of = [](const std::string& controller, const std::string& identification) {
+    return controller_trot_start_s(parse_scenario(ConfigNode::from_string(
+        "robot: models/kirin/kirin.xml\nduration: 20\ncontroller: " + controller + "\nidentification: " + identification +
+            "\n",
+        "s.yaml")));
+  };
+  EXPECT_DOUBLE_EQ(start_of("acql", "{max_time: 3.0}"), 3.5);
+  EXPECT_DOUBLE_EQ(start_of("acql", "{max_time: 2.0}"), 2.5);
+  EXPECT_DOUBLE_EQ(start_of("acql", "{enabled: false}"), 0.5);
+  EXPECT_DOUBLE_EQ(start_of("{name: opi-pinnpc, predictor: srb-rk4}", "{max_time: 3.0}"), 3.5);
+  EXPECT_DOUBLE_EQ(start_of("{name: cmpc, mass_model: identified}", "{max_time: 3.0}"), 3.5);
+  EXPECT_DOUBLE_EQ(start_of("{name: cmpc, mass_model: nominal}", "{max_time: 3.0}"), 0.5);
+  EXPECT_DOUBLE_EQ(start_of("{name: cmpc, mass_model: true}", "{max_time: 3.0}"), 0.5);
+  EXPECT_DOUBLE_EQ(start_of("l1-mpc", "{max_time: 3.0}"), 0.5);
+}
+
+TEST(Campaign, TrotDurationGivesEachControllerItsOwnDurationAndPushTimes) {
+  const Campaign c = parse(kTableCampaign);
+  EXPECT_FALSE(c.report);
+  ASSERT_TRUE(c.trot_duration_s.has_value());
+  EXPECT_TRUE(c.figures.empty());
+  ASSERT_EQ(c.cases.size(), 6u);
+  const auto plan = plan_campaign(c, kModel);
+  ASSERT_EQ(plan.size(), 5u * 6u);  // no identify run without a report
+  // t5_m55_push90: a push 4.0 s after the trot start; t6_m115_push120: 5.0 s after it.
+  for (const auto& [label, start] : std::vector<std::pair<std::string, double>>{
+           {"acql", 3.5}, {"cmpc", 0.5}, {"opi-cmpc", 3.5}, {"cmpc-true", 0.5}, {"l1-mpc", 0.5}}) {
+    const Scenario t1 = scenario_of(plan, label + "/t1_m40");
+    EXPECT_DOUBLE_EQ(t1.duration, start + 6.0) << label;
+    EXPECT_TRUE(t1.pushes.empty()) << label;
+    const Scenario t5 = scenario_of(plan, label + "/t5_m55_push90");
+    EXPECT_DOUBLE_EQ(t5.duration, start + 6.0) << label;
+    ASSERT_EQ(t5.pushes.size(), 1u) << label;
+    EXPECT_DOUBLE_EQ(t5.pushes[0].time, start + 4.0) << label;
+    EXPECT_DOUBLE_EQ(t5.pushes[0].force_W.y(), 90.0) << label;
+    EXPECT_DOUBLE_EQ(t5.pushes[0].duration, 0.2) << label;
+    const Scenario t6 = scenario_of(plan, label + "/t6_m115_push120");
+    ASSERT_EQ(t6.pushes.size(), 1u) << label;
+    EXPECT_DOUBLE_EQ(t6.pushes[0].time, start + 5.0) << label;
+    EXPECT_DOUBLE_EQ(t6.pushes[0].force_W.x(), -70.0) << label;
+    EXPECT_DOUBLE_EQ(t6.reference.speed, 0.22) << label;
+    EXPECT_DOUBLE_EQ(t6.reference.yaw, 1.2) << label;
+    EXPECT_DOUBLE_EQ(t6.payload.mass_kg, 115.0) << label;
+  }
+  // Without trot_duration every run has the shared duration and the set's pushes at trot_start.
+  const Campaign fixed = parse(replace(replace(kTableCampaign, "trot_duration: 6.0\n", ""), "  identification",
+                                       "  duration: 9.5\n  identification"));
+  const auto fixed_plan = plan_campaign(fixed, kModel);
+  EXPECT_DOUBLE_EQ(scenario_of(fixed_plan, "cmpc/t5_m55_push90").duration, 9.5);
+  EXPECT_DOUBLE_EQ(scenario_of(fixed_plan, "cmpc/t5_m55_push90").pushes[0].time, 7.5);
+}
+
+TEST(Campaign, AHandWrittenCaseWithPushesAndSharedEventsFollowsEachTrotStart) {
+  const std::string text = replace(
+      replace(kTableCampaign, "cases: {set: tuning}\n",
+              "cases:\n  - {name: k1, mass: 40.0, pushes: [{after_trot_start: 2.0, force: [0, 60], duration: 0.1}]}\n"),
+      "  identification: {enabled: true, max_time: 3.0}\n",
+      "  identification: {enabled: true, max_time: 2.0}\n"
+      "  events: [{time: 1.0, type: payload, mass: 30.0}]\n");
+  const auto plan = plan_campaign(parse(text), kModel);
+  const Scenario acql = scenario_of(plan, "acql/k1");
+  EXPECT_DOUBLE_EQ(acql.duration, 8.5);  // 2.0 + 0.5 + 6.0
+  ASSERT_EQ(acql.pushes.size(), 1u);
+  EXPECT_DOUBLE_EQ(acql.pushes[0].time, 4.5);
+  EXPECT_EQ(acql.payload_events.size(), 1u);  // the shared events kept beside the pushes
+  const Scenario cmpc = scenario_of(plan, "cmpc/k1");
+  EXPECT_DOUBLE_EQ(cmpc.duration, 6.5);
+  EXPECT_DOUBLE_EQ(cmpc.pushes[0].time, 2.5);
+}
+
+TEST(Campaign, TableCampaignKeysNameTheFileAndTheField) {
+  EXPECT_EQ(error_of(replace(kTableCampaign, "  identification", "  duration: 9.5\n  identification")),
+            "c.yaml: scenario.duration: expected no duration with trot_duration (each run lasts its controller's trot "
+            "start + trot_duration)");
+  EXPECT_EQ(error_of(replace(kTableCampaign, "{set: tuning}", "{set: tuning, trot_start: 3.5}")),
+            "c.yaml: cases.trot_start: expected no trot_start with trot_duration (each run's pushes follow its own "
+            "trot start)");
+  EXPECT_EQ(error_of(replace(kTableCampaign, "trot_duration: 6.0", "trot_duration: -1")),
+            "c.yaml: trot_duration: expected a number in [0.001, 3000], got -1");
+  EXPECT_EQ(error_of(kTableCampaign + "method: acql\n"), "c.yaml: method: expected no method with report: false (no report)");
+  EXPECT_EQ(error_of(kTableCampaign + "figures: [pos_error]\n"),
+            "c.yaml: figures: expected no figures with report: false (no report)");
+  EXPECT_EQ(error_of(replace(kCampaign, "  - {name: m25, mass: 25.0}",
+                             "  - {name: m25, mass: 25.0, pushes: [{after_trot_start: 1, force: [0, 1], duration: 0.1}]}")),
+            "c.yaml: cases[0].pushes: expected pushes only with trot_duration (else push events in the case's scenario)");
+  EXPECT_EQ(error_of(replace(kTableCampaign, "cases: {set: tuning}",
+                             "cases: [{name: k, mass: 1, pushes: [{after_trot_start: 1, force: [0], duration: 0.1}]}]"))
+                .rfind("c.yaml: cases[0].pushes[0].force: ", 0),
+            0u);
+  // An event past the end of a short run: the campaign's error, before any run.
+  const Campaign late = parse(replace(kTableCampaign, "  identification", "  events: [{time: 8.0, type: payload, mass: 30.0}]\n  identification"));
+  try {
+    plan_campaign(late, kModel);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("c.yaml: trot_duration: expected runs long enough for their events, got run cmpc/", 0), 0u)
+        << e.what();
+  }
+}

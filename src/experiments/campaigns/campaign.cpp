@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "common/text.hpp"
+#include "control/locomotion_assembly.hpp"
 #include "experiments/campaigns/case_sets.hpp"
 #include "experiments/scenario/controller_registry.hpp"
 
@@ -67,13 +68,24 @@ void parse_controllers(const ConfigNode& root, Campaign& c) {
   if (c.controllers.empty()) list.fail("", "expected at least one controller");
 }
 
+// With trot_duration a run's duration is its controller's (the scenario block has none); the
+// scenario parser checks the keys with the longest duration it takes in its place.
+void check_no_duration(const Campaign& c, const ConfigNode& block, YAML::Node& composed) {
+  if (!c.trot_duration_s) return;
+  if (block.has("duration"))
+    block.fail("duration", "expected no duration with trot_duration (each run lasts its controller's trot start + "
+                           "trot_duration)");
+  composed["duration"] = format_value(kMaxScenarioDuration);
+}
+
 // A case's `scenario`: shared scenario keys it replaces or adds (not robot, controller, payload),
 // checked by the scenario parser on the shared keys with the case's in their place.
-void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, CampaignCase& k) {
+void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, const Campaign& c, CampaignCase& k) {
   for (const char* key : {"robot", "controller", "payload"})
     if (over.has(key)) over.fail(key, std::string("expected no ") + key + " in a case (one robot per campaign; the " +
                                           "controller from `controllers`, the payload from the case's own keys)");
   YAML::Node composed = YAML::Clone(root.child("scenario").yaml());
+  check_no_duration(c, over, composed);
   for (const std::string& key : over.keys()) {
     composed[key] = YAML::Clone(over.yaml()[key]);
     k.scenario.emplace_back(key, flow_yaml(over.yaml()[key]));
@@ -82,11 +94,24 @@ void parse_case_scenario(const ConfigNode& root, const ConfigNode& over, Campaig
   parse_scenario(ConfigNode(composed, root.file(), over.key_path("").empty() ? "scenario" : over.key_path("")));
 }
 
+// A push of a case set as YAML: {time: T, type: push, force: [x, y, 0], duration: D}.
+YAML::Node push_event(const CasePush& p, double trot_start_s) {
+  YAML::Node push(YAML::NodeType::Map);
+  push["time"] = format_value(trot_start_s + p.after_trot_start_s);
+  push["type"] = "push";
+  YAML::Node force(YAML::NodeType::Sequence);
+  for (const double v : {p.force_W_N.x(), p.force_W_N.y(), 0.0}) force.push_back(format_value(v));
+  push["force"] = force;
+  push["duration"] = format_value(p.duration_s);
+  return push;
+}
+
 // `cases: {set: NAME, trot_start: S}`: the named case set (configs/cases/NAME.yaml) written out
 // as a list of cases — each with its payload, the shared reference with the case's speed and
 // heading, and its pushes as push events at S + after_trot_start (S: s, when the campaign's
-// controllers trot at the latest; OPI ≤ 3 s and 0.5 s standing: 3.5).
-ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec) {
+// controllers trot at the latest; OPI ≤ 3 s and 0.5 s standing: 3.5). With trot_duration (no S):
+// the pushes as the case's `pushes:`, placed at each run's own trot start by the plan.
+ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec, const Campaign& c) {
   const std::string name = spec.get_string("set");
   const std::vector<TrotCase>* set = nullptr;
   try {
@@ -94,6 +119,8 @@ ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec) {
   } catch (const InputError& e) {
     spec.fail("set", "expected a case set of configs/cases (" + join(case_set_names()) + "), got '" + name + "'");
   }
+  if (c.trot_duration_s && spec.has("trot_start"))
+    spec.fail("trot_start", "expected no trot_start with trot_duration (each run's pushes follow its own trot start)");
   const double trot_start = spec.get_double_in("trot_start", 0.0, 100.0, 3.5);
   spec.finish();
   const ConfigNode shared = root.child("scenario");
@@ -111,14 +138,16 @@ ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec) {
     reference["yaw"] = format_value(k.yaw_rad);
     e["scenario"]["reference"] = reference;
     for (const CasePush& p : k.pushes) {
+      if (!c.trot_duration_s) {
+        e["scenario"]["events"].push_back(push_event(p, trot_start));
+        continue;
+      }
       YAML::Node push(YAML::NodeType::Map);
-      push["time"] = format_value(trot_start + p.after_trot_start_s);
-      push["type"] = "push";
-      YAML::Node force(YAML::NodeType::Sequence);
-      for (const double v : {p.force_W_N.x(), p.force_W_N.y(), 0.0}) force.push_back(format_value(v));
-      push["force"] = force;
+      push["after_trot_start"] = format_value(p.after_trot_start_s);
+      push["force"].push_back(format_value(p.force_W_N.x()));
+      push["force"].push_back(format_value(p.force_W_N.y()));
       push["duration"] = format_value(p.duration_s);
-      e["scenario"]["events"].push_back(push);
+      e["pushes"].push_back(push);
     }
     list.push_back(e);
   }
@@ -127,7 +156,7 @@ ConfigNode set_cases(const ConfigNode& root, const ConfigNode& spec) {
 
 void parse_cases(const ConfigNode& root, Campaign& c) {
   const ConfigNode given = root.node("cases");
-  const ConfigNode list = given.is_map() ? set_cases(root, given) : given;
+  const ConfigNode list = given.is_map() ? set_cases(root, given, c) : given;
   if (!list.is_sequence() || list.size() == 0)
     list.fail("", "expected a list of cases {name, mass, com_offset} or a case set {set: NAME, trot_start: S}");
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -138,14 +167,20 @@ void parse_cases(const ConfigNode& root, Campaign& c) {
     require_name(e, "name", k.name, true);
     if (c.find_case(k.name)) e.fail("name", "expected each case name once, got '" + k.name + "' twice");
     const std::optional<ConfigNode> over = e.child_opt("scenario");  // (marks the key as read)
+    if (const auto pushes = e.node_opt("pushes")) {
+      if (!c.trot_duration_s)
+        pushes->fail("", "expected pushes only with trot_duration (else push events in the case's scenario)");
+      k.pushes = parse_pushes(*pushes);
+    }
     const PayloadConfig p = parse_payload(e);  // reads mass, com_offset, box_size; rejects other keys
     k.mass_kg = p.mass_kg;
     k.com_offset_B = p.com_offset_B;
     YAML::Node payload = YAML::Clone(e.yaml());
     payload.remove("name");
     payload.remove("scenario");
+    payload.remove("pushes");
     k.payload_yaml = flow_yaml(payload);
-    if (over) parse_case_scenario(root, *over, k);
+    if (over) parse_case_scenario(root, *over, c, k);
     c.cases.push_back(k);
   }
 }
@@ -195,6 +230,7 @@ void parse_shared_scenario(const ConfigNode& root, Campaign& c) {
       block.fail(key, std::string("expected no ") + key + " here (they come from `" +
                           (std::string(key) == "controller" ? "controllers" : "cases") + "`)");
   YAML::Node composed = YAML::Clone(block.yaml());
+  check_no_duration(c, block, composed);
   composed["controller"] = controller_name(ControllerId::stand);
   const Scenario s = parse_scenario(ConfigNode(composed, root.file(), "scenario"));
   for (const std::string& key : block.keys()) {
@@ -203,6 +239,17 @@ void parse_shared_scenario(const ConfigNode& root, Campaign& c) {
                        : flow_yaml(block.yaml()[key]);
     c.scenario.emplace_back(key, value);
   }
+}
+
+// The keys of the report, not given in a campaign with `report: false`.
+const char* const kReportKeys[] = {"method", "baseline", "compare", "sets", "headline", "identification_case",
+                                   "video", "figures"};
+
+// `report: false`: none of the report's keys; every case is in the trot table, no figure.
+void check_no_report_keys(const ConfigNode& root, Campaign& c) {
+  for (const char* key : kReportKeys)
+    if (root.has(key)) root.fail(key, "expected no " + std::string(key) + " with report: false (no report)");
+  for (const auto& k : c.cases) c.table_set.push_back(k.name);
 }
 
 void parse_sets(const ConfigNode& root, Campaign& c) {
@@ -240,6 +287,16 @@ void parse_outputs(const ConfigNode& root, Campaign& c) {
     c.convergence.window_s = conv->get_double_in("window_s", 0.01, 10.0, c.convergence.window_s);
     conv->finish();
   }
+  c.log_rate_hz = root.get_double_in("log_rate_hz", 1.0, 1000.0, c.log_rate_hz);
+  if (auto r = root.child_opt("retrain")) {
+    c.retrain_datagen = resolve_file(*r, "datagen", r->get_string("datagen"));
+    c.retrain_train = resolve_file(*r, "train", r->get_string("train"));
+    r->finish();
+  }
+}
+
+// The report's video and figures.
+void parse_report_outputs(const ConfigNode& root, Campaign& c) {
   if (auto v = root.child_opt("video")) {
     CampaignVideo video;
     video.controller = label_ref(c, *v, "controller", v->get_string("controller"));
@@ -259,27 +316,53 @@ void parse_outputs(const ConfigNode& root, Campaign& c) {
   } else {
     c.figures = kCampaignFigures;
   }
-  c.log_rate_hz = root.get_double_in("log_rate_hz", 1.0, 1000.0, c.log_rate_hz);
-  if (auto r = root.child_opt("retrain")) {
-    c.retrain_datagen = resolve_file(*r, "datagen", r->get_string("datagen"));
-    c.retrain_train = resolve_file(*r, "train", r->get_string("train"));
-    r->finish();
-  }
 }
 
-// The run's scenario: the shared keys with the case's in their place (the `seed` advanced by
-// seed_index − 1), its controller after `robot`, the case's payload.
-std::string scenario_text(const Campaign& c, const std::string& controller_yaml, const CampaignCase& cs,
-                          const std::string& what, int seed_index = 1) {
-  std::ostringstream s;
-  // No campaign file name here: a run depends on its scenario only, so a copy of the campaign with
-  // one more controller keeps every finished run.
-  s << "# pinnpc reproduce: " << what << " (docs/reproduce.md)\n";
-  std::vector<std::pair<std::string, std::string>> keys = c.scenario;  // the case's keys replace or follow them
+// The run's scenario keys but controller and payload: the shared keys with the case's in their
+// place or after them (flow YAML, in that order).
+std::vector<std::pair<std::string, std::string>> run_keys(const Campaign& c, const CampaignCase& cs) {
+  std::vector<std::pair<std::string, std::string>> keys = c.scenario;
   for (const auto& [key, value] : cs.scenario) {
     const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == key; });
     if (it != keys.end()) it->second = value;
     else keys.emplace_back(key, value);
+  }
+  return keys;
+}
+
+// The latest trot start of controller `controller_yaml` on case `cs` (a campaign with
+// trot_duration): its scenario parsed without the case's pushes and at the longest duration.
+double run_trot_start_s(const Campaign& c, const std::string& controller_yaml, const CampaignCase& cs) {
+  YAML::Node probe(YAML::NodeType::Map);
+  for (const auto& [key, value] : run_keys(c, cs)) probe[key] = YAML::Load(value);
+  probe["controller"] = YAML::Load(controller_yaml);
+  probe["payload"] = YAML::Load(cs.payload_yaml);
+  probe["duration"] = format_value(kMaxScenarioDuration);
+  return controller_trot_start_s(parse_scenario(ConfigNode(probe, c.file, "")));
+}
+
+// The run's scenario: the shared keys with the case's in their place (the `seed` advanced by
+// seed_index − 1), its controller after `robot`, the case's payload.
+// With `trot_start_s` (a campaign with trot_duration): `duration` = the start + trot_duration
+// after the controller, and the case's pushes at the start + their time, after the events of the
+// shared and the case's keys.
+std::string scenario_text(const Campaign& c, const std::string& controller_yaml, const CampaignCase& cs,
+                          const std::string& what, int seed_index = 1, std::optional<double> trot_start_s = {}) {
+  std::ostringstream s;
+  // No campaign file name here: a run depends on its scenario only, so a copy of the campaign with
+  // one more controller keeps every finished run.
+  s << "# pinnpc reproduce: " << what << " (docs/reproduce.md)\n";
+  std::vector<std::pair<std::string, std::string>> keys = run_keys(c, cs);
+  const auto set_key = [&keys](const std::string& key, const std::string& value) {
+    const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it != keys.end()) it->second = value;
+    else keys.emplace_back(key, value);
+  };
+  if (trot_start_s && !cs.pushes.empty()) {
+    const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == "events"; });
+    YAML::Node events = it != keys.end() ? YAML::Load(it->second) : YAML::Node(YAML::NodeType::Sequence);
+    for (const CasePush& p : cs.pushes) events.push_back(push_event(p, *trot_start_s));
+    set_key("events", flow_yaml(events));
   }
   bool seeded = false;
   for (const auto& [key, value] : keys) {
@@ -289,7 +372,10 @@ std::string scenario_text(const Campaign& c, const std::string& controller_yaml,
     } else {
       s << key << ": " << value << '\n';
     }
-    if (key == "robot") s << "controller: " << controller_yaml << '\n';
+    if (key == "robot") {
+      s << "controller: " << controller_yaml << '\n';
+      if (trot_start_s) s << "duration: " << format_value(*trot_start_s + *c.trot_duration_s) << '\n';
+    }
   }
   if (!seeded && seed_index > 1) s << "seed: " << seed_index << '\n';  // the scenario default seed is 1
   s << "payload: " << cs.payload_yaml << '\n';
@@ -316,11 +402,18 @@ Campaign parse_campaign(const ConfigNode& root, const std::string& text) {
   c.file = root.file();
   c.text = text;
   c.title = root.get_string("title");
+  c.report = root.get_bool("report", true);
+  if (root.has("trot_duration")) c.trot_duration_s = root.get_double_in("trot_duration", 1e-3, 3000.0);
   parse_controllers(root, c);
   parse_shared_scenario(root, c);
   parse_cases(root, c);
-  parse_roles(root, c);
-  parse_sets(root, c);
+  if (c.report) {
+    parse_roles(root, c);
+    parse_sets(root, c);
+    parse_report_outputs(root, c);
+  } else {
+    check_no_report_keys(root, c);
+  }
   parse_outputs(root, c);
   root.finish();
   return c;
@@ -352,6 +445,37 @@ std::string seed_model_file(const std::string& model, int seed) {
 
 std::string seed_prefix(int seed) { return seed == 1 ? "" : "seed" + std::to_string(seed) + "/"; }
 
+double controller_trot_start_s(const Scenario& s) {
+  const bool identifies = s.identification.enabled && s.controller.mass_model == MassModel::Identified;
+  return (identifies ? s.identification.max_time : 0.0) + control::LocomotionAssemblySettings{}.stand_time;
+}
+
+namespace {
+
+// The scenario of run `what` of a controller on a case (at its own trot start with trot_duration).
+std::string run_scenario(const Campaign& c, const std::string& controller, const CampaignCase& cs,
+                         const std::string& what, int seed_index) {
+  if (!c.trot_duration_s) return scenario_text(c, controller, cs, what, seed_index);
+  return scenario_text(c, controller, cs, what, seed_index, run_trot_start_s(c, controller, cs));
+}
+
+// Every generated scenario parses: a failure is a bug, but with trot_duration an event past the
+// end of a short run is the campaign's.
+void check_plan(const Campaign& c, const std::vector<CampaignJob>& plan) {
+  for (const CampaignJob& j : plan) {
+    try {
+      parse_scenario(ConfigNode::from_string(j.scenario_yaml, "runs/" + j.name + "/scenario.yaml"));
+    } catch (const InputError& e) {
+      if (c.trot_duration_s)
+        throw InputError(c.file, "trot_duration",
+                         "expected runs long enough for their events, got run " + j.name + ": " + e.what());
+      throw std::logic_error(std::string("reproduce: the generated scenario does not parse: ") + e.what());
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::vector<std::string>& models) {
   if (models.empty()) throw std::logic_error("plan_campaign: no model (seed 1's is required)");
   const std::string& model = models.front();
@@ -366,7 +490,7 @@ std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::vector<std:
         j.seed = k_seed;
         j.controller = k.label;
         j.case_name = cs.name;
-        j.scenario_yaml = scenario_text(c, controller, cs, "run " + j.name, k_seed);
+        j.scenario_yaml = run_scenario(c, controller, cs, "run " + j.name, k_seed);
         j.video = k_seed == 1 && c.video && c.video->controller == k.label && c.video->case_name == cs.name;
         plan.push_back(j);
       }
@@ -378,17 +502,11 @@ std::vector<CampaignJob> plan_campaign(const Campaign& c, const std::vector<std:
     j.name = "identify/" + cs.name;
     j.kind = JobKind::identify;
     j.case_name = cs.name;
-    j.scenario_yaml = scenario_text(c, controller_run_yaml(*c.controller(c.method), model), cs,
-                                    "the identification run (pinnpc identify) of case " + cs.name);
+    j.scenario_yaml = run_scenario(c, controller_run_yaml(*c.controller(c.method), model), cs,
+                                   "the identification run (pinnpc identify) of case " + cs.name, 1);
     plan.push_back(j);
   }
-  for (const CampaignJob& j : plan) {
-    try {
-      parse_scenario(ConfigNode::from_string(j.scenario_yaml, "runs/" + j.name + "/scenario.yaml"));
-    } catch (const InputError& e) {
-      throw std::logic_error(std::string("reproduce: the generated scenario does not parse: ") + e.what());
-    }
-  }
+  check_plan(c, plan);
   return plan;
 }
 

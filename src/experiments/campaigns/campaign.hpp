@@ -16,6 +16,7 @@
 
 #include "common/types.hpp"
 #include "common/yaml_util.hpp"
+#include "experiments/campaigns/case_sets.hpp"
 #include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::experiments {
@@ -34,6 +35,9 @@ struct CampaignCase {
   // The case's `scenario:` keys (flow YAML, file order): they replace the shared key of that name
   // or follow the shared keys (e.g. the case's reference speed and heading, its pushes as events).
   std::vector<std::pair<std::string, std::string>> scenario;
+  // The case's `pushes:` (a campaign with trot_duration only): push events at each run's own
+  // trot start plus their time after it (a case set's pushes, or a hand-written case's).
+  std::vector<CasePush> pushes;
 };
 
 // Convergence of a run (docs/reproduce.md "Convergence"): the time from the start of the
@@ -72,6 +76,14 @@ struct Campaign {
   std::optional<CampaignVideo> video;
   std::vector<std::string> figures;      // names from kCampaignFigures, in file order
   double log_rate_hz = 50.0;             // log.csv rows per second of every run
+  // s of trot of every run after its own controller's latest trot start (controller_trot_start_s):
+  // each run lasts that start + trot_duration_s and its case's pushes fall at that start + their
+  // time after it. Unset: every run lasts `scenario.duration`.
+  std::optional<double> trot_duration_s;
+  // false: no claims and no report (method, baseline, compare, sets, headline, identification_case,
+  // video and figures are not given, no identify run); DIR/metrics.json holds the campaign and its
+  // runs (the runs of the trot tables of scripts/, docs/reproduce.md "Table campaigns").
+  bool report = true;
   std::string retrain_datagen, retrain_train;  // configs of --retrain (resolved paths)
 
   const CampaignController* controller(const std::string& label) const;
@@ -84,6 +96,11 @@ struct Campaign {
 // parents, as in scenario files.
 Campaign load_campaign(const std::string& file);
 Campaign parse_campaign(const ConfigNode& root, const std::string& text);
+
+// s: the latest time at which the scenario's controller starts to trot — its OPI phase's
+// identification.max_time when it identifies the payload (mass_model identified, identification
+// enabled), then the locomotion's stand_time (control::LocomotionAssemblySettings, 0.5 s).
+double controller_trot_start_s(const Scenario& scenario);
 
 enum class JobKind { sim, identify };
 
@@ -104,8 +121,10 @@ struct CampaignJob {
 // every opi-pinnpc controller with predictor pinn that names none (absolute or relative to the
 // working directory); seed K's runs have the scenario seed `scenario.seed + K − 1` (the campaign's
 // seed, default 1), so their sensor noise differs too. Seed 1's runs are those of a campaign
-// without seeds. Each scenario is checked with parse_scenario (a failure is a bug:
-// std::logic_error).
+// without seeds. With the campaign's trot_duration, each run's duration and push times are its
+// controller's (controller_trot_start_s of the run's scenario). Each scenario is checked with
+// parse_scenario (a failure is a bug: std::logic_error; with trot_duration an event past a run's
+// end is the campaign's: InputError naming `trot_duration`).
 std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::vector<std::string>& models);
 inline std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const std::string& model) {
   return plan_campaign(campaign, std::vector<std::string>{model});

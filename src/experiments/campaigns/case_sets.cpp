@@ -35,18 +35,7 @@ TrotCase parse_case(const ConfigNode& e) {
   c.offset_B_m = vec2(e, "com_offset");
   c.speed_mps = e.get_double_in("speed", -1.0, 1.0);
   c.yaw_rad = e.get_double_in("yaw", -3.2, 3.2);
-  if (const auto pushes = e.node_opt("pushes")) {
-    if (!pushes->is_sequence()) pushes->fail("", "expected a list of {after_trot_start, force, duration}");
-    for (std::size_t i = 0; i < pushes->size(); ++i) {
-      const ConfigNode p = pushes->element(i);
-      CasePush q;
-      q.after_trot_start_s = p.get_double_in("after_trot_start", 0.0, 100.0);
-      q.force_W_N = vec2(p, "force");
-      q.duration_s = p.get_double_in("duration", 1e-3, 10.0);
-      p.finish();
-      c.pushes.push_back(q);
-    }
-  }
+  if (const auto pushes = e.node_opt("pushes")) c.pushes = parse_pushes(*pushes);
   e.finish();
   return c;
 }
@@ -67,6 +56,22 @@ std::vector<TrotCase> parse_set(const std::string& name, const std::string& text
 }
 
 }  // namespace
+
+std::vector<CasePush> parse_pushes(const ConfigNode& pushes) {
+  if (!pushes.is_sequence()) pushes.fail("", "expected a list of {after_trot_start, force, duration}");
+  std::vector<CasePush> out;
+  for (std::size_t i = 0; i < pushes.size(); ++i) {
+    const ConfigNode p = pushes.element(i);
+    if (!p.is_map()) p.fail("", "expected a push {after_trot_start, force: [x, y], duration}");
+    CasePush q;
+    q.after_trot_start_s = p.get_double_in("after_trot_start", 0.0, 100.0);
+    q.force_W_N = vec2(p, "force");
+    q.duration_s = p.get_double_in("duration", 1e-3, 10.0);
+    p.finish();
+    out.push_back(q);
+  }
+  return out;
+}
 
 std::vector<std::string> case_set_names() {
   std::vector<std::string> names;

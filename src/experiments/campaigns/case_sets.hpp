@@ -9,6 +9,10 @@
 
 #include "common/types.hpp"
 
+namespace pinnpc {
+class ConfigNode;
+}
+
 namespace pinnpc::experiments {
 
 struct CasePush {
@@ -26,6 +30,10 @@ struct TrotCase {
   double yaw_rad = 0.0;                                  // rad, heading
   std::vector<CasePush> pushes;
 };
+
+// A `pushes:` list of a case ({after_trot_start (s), force: [x, y] (N, world), duration (s)});
+// throws InputError naming the node's file and key.
+std::vector<CasePush> parse_pushes(const ConfigNode& pushes);
 
 // The embedded sets' names, sorted.
 std::vector<std::string> case_set_names();

@@ -134,6 +134,13 @@ bool finish(const Campaign& c, const std::vector<CampaignJob>& plan, const fs::p
                  plan.size() - missing.size(), plan.size(), (out / "metrics.json").c_str());
     return false;
   }
+  if (!c.report) {  // a table's campaign: the runs only
+    m["claims"] = nullptr;
+    m["runs"] = runs;
+    write_file_atomic(out / "metrics.json", m.dump(2) + "\n");
+    std::fprintf(stderr, "reproduce: wrote %s (report: false, no report)\n", (out / "metrics.json").c_str());
+    return true;
+  }
   m["claims"] = campaign_claims(c, entries);
   m["seeds"] = seed_statistics(c, entries, static_cast<int>(models.size()));
   m["runs"] = runs;

@@ -329,6 +329,8 @@ json campaign_json(const Campaign& c, const std::vector<std::string>& models, bo
               {"window_s", c.convergence.window_s}}},
             {"figures", c.figures},
             {"log_rate_hz", c.log_rate_hz},
+            {"trot_duration_s", c.trot_duration_s ? json(*c.trot_duration_s) : json(nullptr)},
+            {"report", c.report},
             {"seeds", models.size()},
             {"model", {{"file", models.front()}, {"seed_files", models}, {"retrained", retrained}}}};
   j["video"] = c.video ? json{{"controller", c.video->controller}, {"case", c.video->case_name},

@@ -236,7 +236,7 @@ Scenario parse_scenario(const ConfigNode& root) {
   check_tuned_gains(*robot);  // the registry's variants and gains
   s.reference.height = robot->stand_height;
   s.controller = parse_controller(root.node("controller"), robot->pinn_model);
-  s.duration = root.get_double_in("duration", 1e-3, 3600.0);
+  s.duration = root.get_double_in("duration", 1e-3, kMaxScenarioDuration);
   s.seed = root.get_int("seed", 1);
 
   if (auto p = root.child_opt("payload")) s.payload = parse_payload(*p, robot->payload_mass_max);

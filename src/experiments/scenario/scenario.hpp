@@ -145,6 +145,9 @@ struct TerrainConfig {
   double friction = 0.0;      // any type: the foot–ground friction coefficient (sim::SimSettings::ground_friction); 0: the model's
 };
 
+// s: the longest `duration` a scenario takes.
+inline constexpr double kMaxScenarioDuration = 3600.0;
+
 struct Scenario {
   std::string file;           // the YAML it was read from
   std::string robot;          // MJCF path as resolved (exists)
