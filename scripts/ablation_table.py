@@ -12,8 +12,10 @@ Run from the repository root after building:
 EVAL_DIR defaults to MODEL without .h5 plus `-eval` (`pinnpc eval-model --model MODEL.h5 --data
 D --out EVAL_DIR`); a missing EVAL_DIR leaves the open-loop cells empty. `LABEL=MODEL.h5:EVAL_DIR@data-only`
 reads the eval directory's `nn_data_only` row instead of `pinn` (for the data-only baseline that
-`train` writes beside a model, evaluated with it). Closed-loop runs are kept under DIR (a rerun reuses them).
-Prints the Markdown table and writes DIR/ablation.md and DIR/ablation.json."""
+`train` writes beside a model, evaluated with it). The closed-loop runs are one `pinnpc reproduce`
+campaign in DIR (scripts/cases.py campaign_text, docs/reproduce.md "Table campaigns"; runs
+DIR/runs/LABEL/CASE, LABEL of letters, digits, _ + -; the SRB-RK4 row's label srb-rk4), kept: a
+rerun reuses them. Prints the Markdown table and writes DIR/ablation.md and DIR/ablation.json."""
 import argparse
 import json
 import os
@@ -37,12 +39,9 @@ def open_loop(eval_dir, row):
             "force_response": [fr["v_rows"], fr["w_rows"]] if fr else [None, None]}
 
 
-def closed_loop(a, label, controller):
-    variant = "abl-" + label
-    cases.VARIANTS[variant] = (controller, 3.5)
-    tasks = [dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, "runs", label, c["name"]), variant=variant, case=c)
-             for c in cases.STANDARD]
-    res = cases.run_many(a.jobs, tasks)
+def closed_loop(runs, label):
+    """The mean closed-loop figures of controller `label` over the standard cases of the campaign's runs."""
+    res = [runs[(label, c["name"])] for c in cases.STANDARD]
     ms = [r["mpc_ms_median"] for r in res if r["mpc_ms_median"] is not None]
     return {"rmse_position_m": statistics.mean(r["rmse_position_m"] for r in res),
             "rmse_orientation_rad": statistics.mean(r["rmse_orientation_rad"] for r in res),
@@ -62,7 +61,8 @@ def main():
     ap.add_argument("--srb-eval", default=None, help="an eval-model directory whose srb_identified row is the SRB-RK4 row")
     ap.add_argument("models", nargs="+", help="LABEL=MODEL.h5[:EVAL_DIR][@data-only]")
     a = ap.parse_args()
-    rows = []
+    cases.load_controllers(a.pinnpc)  # the registry's variants: opi-pinnpc's and opi-srb's controller values
+    rows, controllers = [], []
     for spec in a.models:
         if "=" not in spec:
             sys.exit(f"error: {spec}: expected LABEL=MODEL.h5[:EVAL_DIR]")
@@ -74,13 +74,14 @@ def main():
         if not os.path.exists(model):
             sys.exit(f"error: {model}: file not found")
         eval_dir = eval_dir or (model[:-3] if model.endswith(".h5") else model) + "-eval"
-        rows.append({"label": label, "model": model, "open_loop": open_loop(eval_dir, row),
-                     "closed_loop": closed_loop(a, label, f"{{name: opi-pinnpc, predictor: pinn, model: {model}}}")})
-        print(f"  {label}: done", flush=True)
-    srb = {"label": "SRB-RK4, identified payload (opi-srb)", "model": None,
-           "open_loop": open_loop(a.srb_eval, "srb_identified") if a.srb_eval else None,
-           "closed_loop": closed_loop(a, "srb-rk4", "{name: opi-pinnpc, predictor: srb-rk4}")}
-    rows.append(srb)
+        rows.append({"label": label, "model": model, "open_loop": open_loop(eval_dir, row)})
+        controllers.append((label, cases.controller_text("opi-pinnpc", model=model)))
+    rows.append({"label": "SRB-RK4, identified payload (opi-srb)", "model": None,
+                 "open_loop": open_loop(a.srb_eval, "srb_identified") if a.srb_eval else None})
+    controllers.append(("srb-rk4", cases.VARIANTS["opi-srb"]))
+    runs = cases.run_campaign(a.pinnpc, a.out, cases.campaign_text("model ablation", controllers, "standard"), a.jobs)
+    for r, (label, _) in zip(rows, controllers):
+        r["closed_loop"] = closed_loop(runs, label)
     head = ("| model | 1-step p (m) | 1-step Θ (rad) | 1-step v (m/s) | 10-step p (m) | 10-step Θ (rad) | "
             "10-step v (m/s) | B err v | B err ω | closed loop pos (mm) | ori (mrad) | fell | mpc_ms median |\n"
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|")

@@ -1,5 +1,6 @@
-"""The closed-loop case sets and controller variants of the comparisons (docs/tuning.md), and a
-parallel runner of `pinnpc sim` over them. Used by scripts/tune.py and scripts/trot_table.py.
+"""The closed-loop case sets and controller variants of the comparisons (docs/tuning.md), and the
+table scripts' campaigns on `pinnpc reproduce` (docs/reproduce.md "Table campaigns"). Used by
+scripts/tune.py, trot_table.py, gait_table.py, robot_table.py and ablation_table.py.
 The variants are the controller registry's (`pinnpc controllers --json`, load_controllers); the
 case sets are configs/cases/*.yaml (their one definition: `pinnpc reproduce` and `pinnpc adopt`
 embed the same files; docs/reproduce.md "Case sets").
@@ -9,15 +10,16 @@ Case sets (payload unknown to every controller but the oracle `cmpc-true`):
             (−0.05, 0.03) m, 0.2 m/s along yaw 2.95 rad, no pushes            (16 cases)
   hard      speeds to 0.3 m/s, other headings, one or two 60–150 N pushes, 25–150 kg (10 cases)
   tuning    disjoint from both (other masses, offsets, speeds, headings, pushes)   (6 cases)
-Every case trots for 10 s (the tuning cases: 6 s) after the controller's own start phase
-(OPI ≤ 3 s; cmpc's 0.5 s stand); pushes are placed at a time after the latest possible trot
-start."""
+A table's runs are one campaign (campaign_text, run_campaign): every controller trots for the
+table's time (10 s; the tuning cases 6 s) after its own latest trot start, and a case's pushes
+fall at that start plus their time after it (the campaign's `trot_duration`; the start is the
+binary's: OPI's max_time for a controller that identifies the payload, then 0.5 s standing)."""
 import json
 import os
 import subprocess
+import sys
 
 import yaml
-from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -71,9 +73,7 @@ def robot_cases(case_list, robot):
 # The controller variants, read from `pinnpc controllers --json` (the controller registry,
 # src/experiments/scenario/controller_registry.hpp) by load_controllers(PINNPC), which every script calls
 # with its --pinnpc before it uses them:
-#   VARIANTS      variant → (scenario controller mapping without gains, latest trot start s): the
-#                 trot lasts 10 s after it. OPI takes ≤ 3 s; every controller then stands 0.5 s
-#                 under its own control (a variant that identifies the payload starts by 3.5 s).
+#   VARIANTS      variant → its scenario controller mapping without gains (flow YAML)
 #   TUNED_PARAMS  variant → what the tuning searches: the gain multipliers its controller takes
 #                 (src/control/gain_multipliers.hpp), and the proximal step weight (absolute,
 #                 1/N²) where the controller takes `step_weight`
@@ -86,8 +86,6 @@ VARIANTS = {}
 TUNED_PARAMS = {}
 PINN_VARIANTS = set()
 ABLATION_COMPOSITES = ("nmpc", "nmpc+qp")
-IDENTIFIED_TROT_START = 3.5  # s: OPI ≤ 3 s, then 0.5 s standing
-NOMINAL_TROT_START = 0.5     # s: 0.5 s standing
 
 
 def load_controllers(pinnpc):
@@ -103,8 +101,7 @@ def load_controllers(pinnpc):
     PINN_VARIANTS.clear()
     for v in j["variants"]:
         options = {o["name"]: o for o in controllers[v["controller"]]["options"]}
-        start = IDENTIFIED_TROT_START if v["mass_model"] == "identified" else NOMINAL_TROT_START
-        VARIANTS[v["name"]] = (v["scenario"], start)
+        VARIANTS[v["name"]] = v["scenario"]
         TUNED_PARAMS[v["name"]] = v["gains"] + (["step_weight"] if "step_weight" in options else [])
         if v["uses_pinn"]:
             PINN_VARIANTS.add(v["name"])
@@ -112,7 +109,7 @@ def load_controllers(pinnpc):
             for composite in ABLATION_COMPOSITES:
                 assert composite in options["composite"]["values"], (composite, options["composite"])
                 name = v["name"] + "-" + composite.replace("+", "-")
-                VARIANTS[name] = (v["scenario"][:-1] + f", composite: {composite}}}", start)
+                VARIANTS[name] = v["scenario"][:-1] + f", composite: {composite}}}"
                 if v["uses_pinn"]:
                     PINN_VARIANTS.add(name)
 
@@ -122,7 +119,9 @@ NOISE_ON = {"joint_torque": 0.02, "joint_velocity": 0.02, "imu_gyro": 0.0055, "i
 
 
 def controller_text(variant, params=None, model=None):
-    base, _ = VARIANTS[variant]
+    """The variant's scenario `controller:` value (flow YAML) with the PINN `model` (PINN variants
+    only), the proximal `step_weight` and the `gains:` multipliers of `params`."""
+    base = VARIANTS[variant]
     extra = []
     if model and variant in PINN_VARIANTS:
         extra.append(f"model: {model}")
@@ -146,56 +145,76 @@ TABLE_ESTIMATOR = "ground_truth"
 
 
 KIRIN = "models/kirin/kirin.xml"
+TABLE_LOG_RATE_HZ = 10  # log.csv rows per second of the tables' runs
 
 
-def scenario_text(variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None, gait=TROT,
-                  robot=KIRIN, ramp_time=None):
-    """estimator: None (TABLE_ESTIMATOR) | "kf" | "ground_truth"; gait: the
-    scenario's `gait:` mapping (docs/locomotion.md "Gaits"); robot: the MJCF (another robot than
-    Kirin trots at its own standing height, docs/robots.md); ramp_time: s, the speed's ramp at the
-    trot start (None: the scenario default, a step)."""
-    _, t_start = VARIANTS[variant]
+def reference_text(speed, yaw, robot=KIRIN, ramp_time=None):
+    """A trot reference (flow YAML): Kirin at its 0.38 m, another robot at its own standing height
+    (docs/robots.md); ramp_time: s, the speed's ramp at the trot start (None: a step)."""
     height = "height: 0.38, " if robot == KIRIN else ""
-    lines = [
-        "# generated by scripts/cases.py",
-        f"robot: {robot}",
-        f"controller: {controller_text(variant, params, model)}",
-        f"duration: {t_start + trot_s}",
-        "seed: 1",
-        f"payload: {{mass: {case['mass']}, com_offset: [{case['offset'][0]}, {case['offset'][1]}, 0.0]}}",
-        "identification: {enabled: true, max_time: 3.0}",
-        f"reference: {{speed: {case['speed']}, {height}pitch: -0.05, yaw: {case['yaw']}"
-        + (f", ramp_time: {ramp_time}" if ramp_time is not None else "") + "}",
-        f"gait: {gait}",
-    ]
-    lines.append(f"estimator: {estimator or TABLE_ESTIMATOR}")
+    ramp = f", ramp_time: {ramp_time}" if ramp_time is not None else ""
+    return f"{{speed: {speed}, {height}pitch: -0.05, yaw: {yaw}{ramp}}}"
+
+
+def case_text(case, robot=KIRIN, ramp_time=None, scenario=None):
+    """A campaign case (flow YAML) of a case dict (load_case_set's keys): its payload, its reference
+    (its speed and heading), its pushes after the trot start, and `scenario` (more scenario keys,
+    flow YAML, e.g. "gait: {type: pace}")."""
+    keys = [f"reference: {reference_text(case['speed'], case['yaw'], robot, ramp_time)}"] + ([scenario] if scenario else [])
+    pushes = ", ".join(f"{{after_trot_start: {t}, force: [{f[0]}, {f[1]}], duration: {d}}}" for (t, f, d) in case["pushes"])
+    return (f"{{name: {case['name']}, mass: {case['mass']}, com_offset: [{case['offset'][0]}, {case['offset'][1]}, 0.0], "
+            f"scenario: {{{', '.join(keys)}}}" + (f", pushes: [{pushes}]" if pushes else "") + "}")
+
+
+def campaign_text(title, controllers, cases, trot_s=10.0, noise=False, estimator=None, gait=TROT, robot=KIRIN,
+                  ramp_time=None):
+    """A table's campaign file (docs/reproduce.md "Table campaigns"): `controllers` [(label, controller
+    value)], `cases` a case set's name (`cases: {set: NAME}`) or a list of case_text strings; every run
+    trots trot_s after its own trot start, on `robot` with the trot reference (reference_text), `gait`,
+    the estimator (None: TABLE_ESTIMATOR) and with noise=True docs/ident.md's sensor noise."""
+    lines = [f"title: {json.dumps(title)}", "report: false", f"trot_duration: {trot_s}",
+             f"log_rate_hz: {TABLE_LOG_RATE_HZ}", "controllers:"]
+    lines += [f"  {label}: {value}" for label, value in controllers]
+    lines += ["scenario:", f"  robot: {robot}", "  seed: 1", "  identification: {enabled: true, max_time: 3.0}",
+              f"  reference: {reference_text(0.2, 2.95, robot, ramp_time)}", f"  gait: {gait}",
+              f"  estimator: {estimator or TABLE_ESTIMATOR}"]
     if noise:
-        lines.append("noise: {" + ", ".join(f"{k}: {v}" for k, v in NOISE_ON.items()) + "}")
-    if case["pushes"]:
-        lines.append("events:")
-        for (dt, f, dur) in case["pushes"]:
-            lines.append(f"  - {{time: {t_start + dt}, type: push, force: [{f[0]}, {f[1]}, 0.0], duration: {dur}}}")
-    return "\n".join(lines) + "\n"
+        lines.append("  noise: {" + ", ".join(f"{k}: {v}" for k, v in NOISE_ON.items()) + "}")
+    if isinstance(cases, str):
+        lines.append(f"cases: {{set: {cases}}}")
+    else:
+        lines += ["cases:"] + [f"  - {c}" for c in cases]
+    return "# written by scripts/cases.py (campaign_text)\n" + "\n".join(lines) + "\n"
 
 
-def run_case(pinnpc, out_dir, variant, case, params=None, model=None, noise=False, trot_s=10.0, estimator=None,
-             gait=TROT, robot=KIRIN, ramp_time=None):
-    """Runs one case (kept if its metrics.json exists) and returns the metrics we compare."""
-    os.makedirs(out_dir, exist_ok=True)
-    metrics = os.path.join(out_dir, "metrics.json")
-    if not os.path.exists(metrics):
-        sc = os.path.join(out_dir, "scenario.yaml")
-        with open(sc, "w") as f:
-            f.write(scenario_text(variant, case, params, model, noise, trot_s, estimator, gait, robot, ramp_time))
-        subprocess.run([pinnpc, "sim", "--scenario", sc, "--out", out_dir, "--log-rate", "10"], check=True,
-                       stdout=subprocess.DEVNULL)
-    with open(metrics) as f:
+def run_metrics(run_dir, case_name):
+    """The figures the tables compare, from a run's metrics.json (`pinnpc sim`'s, docs/outputs.md)."""
+    with open(os.path.join(run_dir, "metrics.json")) as f:
         j = json.load(f)
-    return {"case": case["name"], "fell": j["fell"], "rmse_position_m": j["rmse_position_m"],
+    return {"case": case_name, "fell": j["fell"], "rmse_position_m": j["rmse_position_m"],
             "rmse_orientation_rad": j["rmse_orientation_rad"], "rmse_xyz_m": j["rmse_xyz_m"],
             "rmse_rpy_rad": j["rmse_rpy_rad"], "tracked_samples": j["tracked_samples"], "mpc_ms_median": (j.get("mpc_ms") or {}).get("median"),
             "estimator_rmse_position_m": j.get("estimator_rmse_position_m"),
             "estimator_rmse_velocity_mps": j.get("estimator_rmse_velocity_mps")}
+
+
+def run_campaign(pinnpc, out_dir, text, jobs):
+    """Writes the campaign `text` to OUT/table-campaign.yaml and runs it: `PINNPC reproduce --config
+    it --out OUT --jobs N` (finished runs kept: a rerun runs what is missing or stale). Exits with
+    its code and its error line on failure. Returns {(label, case): run_metrics} of its runs."""
+    os.makedirs(out_dir, exist_ok=True)
+    config = os.path.join(out_dir, "table-campaign.yaml")
+    with open(config + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(config + ".tmp", config)
+    r = subprocess.run([pinnpc, "reproduce", "--config", config, "--out", out_dir, "--jobs", str(jobs), "--no-progress"],
+                       stdout=subprocess.DEVNULL)
+    if r.returncode != 0:
+        sys.exit(r.returncode)
+    with open(os.path.join(out_dir, "metrics.json")) as f:
+        runs = json.load(f)["runs"]
+    return {(e["controller"], e["case"]): run_metrics(os.path.join(out_dir, e["dir"]), e["case"]) for e in runs
+            if e["kind"] == "sim"}
 
 
 def write_table(out_dir, name, text, data):
@@ -205,12 +224,6 @@ def write_table(out_dir, name, text, data):
         f.write(text)
     with open(os.path.join(out_dir, name + ".json"), "w") as f:
         json.dump(data, f, indent=1)
-
-
-def run_many(jobs, tasks):
-    """tasks: list of kwargs of run_case; results in the same order."""
-    with ThreadPoolExecutor(max_workers=jobs) as ex:
-        return list(ex.map(lambda t: run_case(**t), tasks))
 
 
 def cost(results):

@@ -16,8 +16,10 @@ Run from the repository root after building:
     /usr/bin/python3 scripts/gait_table.py [--gaits trot,pace,bound,walk]
         [--controllers opi-cmpc,cmpc,acql,opi-pinnpc] [--mass 30] [--jobs 2] [--pinnpc build/pinnpc]
         [--set tuning|standard|hard] [--model M.h5] [--estimator kf|ground_truth] [--out out/gait-table]
-Writes one output folder per run under OUT (kept: a rerun reuses finished runs — delete OUT
-after a rebuild that changes the controllers), prints a Markdown table (position and
+The runs are `pinnpc reproduce` campaigns (scripts/cases.py campaign_text; docs/reproduce.md
+"Table campaigns"): one in OUT with a case per gait (runs OUT/runs/VARIANT/GAIT), with --set one
+per gait in OUT/GAIT (runs OUT/GAIT/runs/VARIANT/CASE); kept: a rerun reuses finished runs —
+delete OUT after a rebuild that changes the controllers. Prints a Markdown table (position and
 orientation RMSE, per-axis RMSEs, falls) and writes it to OUT/table.md and the figures to
 OUT/table.json. Exits 1 if a run fell."""
 import argparse
@@ -53,10 +55,11 @@ def main():
             sys.exit(f"error: --controllers: expected names from {', '.join(cases.VARIANTS)}, got '{c}'")
     if a.set:
         return case_set_table(a, gaits, ctrls)
-    case = {"name": f"m{a.mass:g}", "mass": a.mass, "offset": (0.0, 0.0), "speed": 0.2, "yaw": 2.95, "pushes": []}
-    tasks = [dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, c, g), variant=c, case=case,
-                  gait=f"{{type: {g}}}", model=a.model, estimator=a.estimator) for g in gaits for c in ctrls]
-    results = cases.run_many(a.jobs, tasks)
+    gait_cases = [cases.case_text({"name": g, "mass": a.mass, "offset": (0.0, 0.0), "speed": 0.2, "yaw": 2.95, "pushes": []},
+                                  scenario=f"gait: {{type: {g}}}") for g in gaits]
+    text = cases.campaign_text(f"gait table, {a.mass:g} kg", [(c, cases.controller_text(c, model=a.model)) for c in ctrls],
+                               gait_cases, estimator=a.estimator)
+    by = cases.run_campaign(a.pinnpc, a.out, text, a.jobs)
 
     def f3(v):
         return ", ".join(f"{x:.4f}" for x in v)
@@ -64,11 +67,11 @@ def main():
     lines = ["| gait | controller | fell | rmse_position_m | rmse_orientation_rad | rmse_xyz_m | rmse_rpy_rad | "
              "tracked s |", "|---|---|---|---|---|---|---|---|"]
     rows, ok = [], True
-    for t, r in zip(tasks, results):
-        g = t["gait"][7:-1]
+    for g, c in ((g, c) for g in gaits for c in ctrls):
+        r = dict(by[(c, g)], case=f"m{a.mass:g}")
         ok &= not r["fell"]
-        rows.append({"gait": g, "variant": t["variant"], **r})
-        lines.append(f"| {g} | {t['variant']} | {'yes' if r['fell'] else 'no'} | {r['rmse_position_m']:.4f} | "
+        rows.append({"gait": g, "variant": c, **r})
+        lines.append(f"| {g} | {c} | {'yes' if r['fell'] else 'no'} | {r['rmse_position_m']:.4f} | "
                      f"{r['rmse_orientation_rad']:.4f} | {f3(r['rmse_xyz_m'])} | {f3(r['rmse_rpy_rad'])} | "
                      f"{r['tracked_samples'] / 1000.0:.1f} |")
     table = "\n".join(lines) + "\n"
@@ -83,13 +86,14 @@ def main():
 def case_set_table(a, gaits, ctrls):
     """Every gait × controller × case of the set: mean position / orientation RMSE (mm / mrad) per
     gait and controller, falls, and each gait's per-case figures in OUT/table.json."""
-    tasks = [dict(pinnpc=a.pinnpc, out_dir=os.path.join(a.out, c, g, k["name"]), variant=c, case=k,
-                  gait=f"{{type: {g}}}", model=a.model, estimator=a.estimator)
-             for g in gaits for c in ctrls for k in cases.SETS[a.set]]
-    results = cases.run_many(a.jobs, tasks)
     by = {}
-    for t, r in zip(tasks, results):
-        by.setdefault((t["gait"][7:-1], t["variant"]), []).append(r)
+    for g in gaits:
+        text = cases.campaign_text(f"gait table, {g}, {a.set} set",
+                                   [(c, cases.controller_text(c, model=a.model)) for c in ctrls], a.set,
+                                   estimator=a.estimator, gait=f"{{type: {g}}}")
+        runs = cases.run_campaign(a.pinnpc, os.path.join(a.out, g), text, a.jobs)
+        for c in ctrls:
+            by[(g, c)] = [runs[(c, k["name"])] for k in cases.SETS[a.set]]
     lines = [f"Set `{a.set}` ({len(cases.SETS[a.set])} cases) in each gait, estimator "
              f"`{a.estimator or cases.TABLE_ESTIMATOR}`; mean over the cases, position mm / orientation mrad.", "",
              "| gait | " + " | ".join(ctrls) + " |", "|---|" + "---|" * len(ctrls)]

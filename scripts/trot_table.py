@@ -16,9 +16,11 @@ evaluation sets); RMSE over the trot.
 Run from the repository root after building:
     /usr/bin/python3 scripts/trot_table.py [--set standard|hard|tuning] [--controllers acql,opi-pinnpc,...]
         [--model F.h5] [--noise] [--estimator kf|ground_truth] [--jobs 2] [--pinnpc build/pinnpc] [--out out/trot-table]
-Writes one output folder per run under OUT/SET (kept: a rerun reuses finished runs — delete
-OUT after a rebuild that changes the controllers), prints a Markdown table and writes it to
-OUT/SET/table.md and the figures to OUT/SET/table.json. Exits 1 if a run fell."""
+The runs are one `pinnpc reproduce` campaign (scripts/cases.py campaign_text; docs/reproduce.md
+"Table campaigns") in OUT/SET (OUT/SET/table-campaign.yaml, its runs OUT/SET/runs/VARIANT/CASE,
+kept: a rerun reuses finished runs — delete OUT after a rebuild that changes the controllers);
+the script prints a Markdown table and writes it to OUT/SET/table.md and the figures to
+OUT/SET/table.json. Exits 1 if a run fell."""
 import argparse
 import json
 import os
@@ -48,13 +50,9 @@ def main():
     case_list = cases.SETS[a.set]
     trot_s = 6.0 if a.set == "tuning" else 10.0  # the tuning cases trot as in scripts/tune.py
     root = os.path.join(a.out, a.set + ("_noise" if a.noise else "") + (f"_{a.estimator}" if a.estimator else ""))
-    tasks = []
-    for case in case_list:
-        for c in ctrls:
-            tasks.append(dict(pinnpc=a.pinnpc, out_dir=os.path.join(root, c, case["name"]), variant=c, case=case,
-                              model=a.model, noise=a.noise, estimator=a.estimator, trot_s=trot_s))
-    results = cases.run_many(a.jobs, tasks)
-    by = {(t["variant"], t["case"]["name"]): r for t, r in zip(tasks, results)}
+    text = cases.campaign_text(f"trot table, {a.set} set", [(c, cases.controller_text(c, model=a.model)) for c in ctrls],
+                               a.set, trot_s=trot_s, noise=a.noise, estimator=a.estimator)
+    by = cases.run_campaign(a.pinnpc, root, text, a.jobs)
 
     head = "| case | " + " | ".join(f"{c} pos (m) / ori (rad)" for c in ctrls) + " |\n|---|" + "---|" * len(ctrls)
     lines = [head]

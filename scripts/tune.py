@@ -32,7 +32,9 @@ relative to the defaults.
 Writes OUT/LABEL/sweep.json (every evaluation: parameters, per-case results, cost),
 OUT/summary.json (each variant's default and best cost and parameters), OUT/sweep.md (every
 evaluation of every variant as Markdown tables), prints a table.
-Finished runs are kept: a rerun continues where it stopped."""
+Each evaluation is one `pinnpc reproduce` campaign (scripts/cases.py campaign_text, docs/reproduce.md
+"Table campaigns") in OUT/LABEL/POINT (runs OUT/LABEL/POINT/runs/LABEL/CASE); finished runs are
+kept: a rerun continues where it stopped."""
 import argparse
 import json
 import math
@@ -61,16 +63,19 @@ def label(a, variant):
 
 
 def evaluate(a, variant, params):
-    tasks = []
+    """One evaluation: the variant with `params` on every tuning case (one campaign)."""
     mjcf, model, _, _ = cases.ROBOTS[a.robot]
-    extra = {} if a.robot == "kirin" else dict(robot=mjcf, model=model, ramp_time=cases.ROBOT_RAMP_TIME)
-    if a.model:
-        extra["model"] = a.model
-    for case in cases.robot_cases(cases.TUNING, a.robot):
-        out = os.path.join(a.out, label(a, variant), point_key(params), case["name"])
-        tasks.append(dict(pinnpc=a.pinnpc, out_dir=out, variant=variant, case=case, params=params, trot_s=TUNING_TROT_S,
-                          **extra))
-    res = cases.run_many(a.jobs, tasks)
+    name = label(a, variant)
+    controller = [(name, cases.controller_text(variant, params, a.model or (None if a.robot == "kirin" else model)))]
+    if a.robot == "kirin":
+        text = cases.campaign_text(f"tuning, {name}", controller, "tuning", trot_s=TUNING_TROT_S)
+    else:
+        ramp = cases.ROBOT_RAMP_TIME
+        text = cases.campaign_text(f"tuning, {name} on {a.robot}", controller,
+                                   [cases.case_text(k, mjcf, ramp) for k in cases.robot_cases(cases.TUNING, a.robot)],
+                                   trot_s=TUNING_TROT_S, robot=mjcf, ramp_time=ramp)
+    runs = cases.run_campaign(a.pinnpc, os.path.join(a.out, name, point_key(params)), text, a.jobs)
+    res = [runs[(name, c["name"])] for c in cases.TUNING]
     return cases.cost(res), res
 
 
