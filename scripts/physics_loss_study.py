@@ -21,7 +21,7 @@ headline table), opi-srb and the shipped default beside them. Finished models, e
 runs are kept (rerun = resume).
 
     /usr/bin/python3 scripts/physics_loss_study.py --data data/default.h5 --out OUT
-        [--pinnpc build/pinnpc] [--jobs 2] [--seeds 1] [--recipes ours,paper]
+        [--pinnpc build/pinnpc] [--jobs 2] [--seeds 1] [--first-seed 1] [--recipes ours,paper]
         [--conditions n5,n10,n25,all,to75] [--lambdas 0,0.1,1] [--no-closed-loop]
 
 Writes OUT/physics_loss.md (the tables) and OUT/physics_loss.json (every figure).
@@ -96,7 +96,7 @@ def campaign_text(set_name, models, default_model):
            "default": "{name: opi-pinnpc, predictor: pinn, model: %s}" % default_model}
     for name, path in models:
         ctl[name] = "{name: opi-pinnpc, predictor: pinn, model: %s}" % path
-    lines = [f"# Written by scripts/physics_loss_study.py: every model of the study in opi-pinnpc at the",
+    lines = ["# Written by scripts/physics_loss_study.py: every model of the study in opi-pinnpc at the",
              f"# shipped gains on the {set_name} set (configs/reproduce/paper.yaml's scenario).",
              f'title: "physics-loss study, {set_name} set"', "method: default", "baseline: opi-srb",
              "controllers:"] + [f"  {k}: {v}" for k, v in ctl.items()]
@@ -164,7 +164,7 @@ def fmt(v, spec=".2f"):
 
 def tables(a, names, rec):
     md = ["# The physics loss where the paper says it matters", "",
-          f"Written by `scripts/physics_loss_study.py` (data {a.data}, seeds {a.seeds}).", ""]
+          f"Written by `scripts/physics_loss_study.py` (data {a.data}, training seeds {a.first_seed}..{a.seeds}).", ""]
     md += ["## Open loop (test instances; to75: its 100-150 kg instances)", "",
            "| recipe | data | λ | train pairs | 1-step p (mm) | 1-step Θ (mrad) | 1-step v (mm/s) | 10-step p (mm) | "
            "10-step Θ (mrad) | 10-step v (mm/s) | B err v | B err ω | srb 10-step p / Θ / v |", "|" + "---|" * 13]
@@ -196,7 +196,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--pinnpc", default="build/pinnpc")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--seeds", type=int, default=1)
+    ap.add_argument("--seeds", type=int, default=1, help="training seeds first-seed..seeds (seed K > 1: models NAME-sK)")
+    ap.add_argument("--first-seed", type=int, default=1)
     ap.add_argument("--recipes", default="ours,paper")
     ap.add_argument("--conditions", default="n5,n10,n25,all,to75")
     ap.add_argument("--lambdas", default="0,0.1,1")
@@ -214,7 +215,9 @@ def main():
             sys.exit(f"physics_loss_study: --conditions: unknown condition '{c}' (expected {', '.join(CONDITIONS)})")
     lambdas = [float(x) for x in a.lambdas.split(",")]
     os.makedirs(a.out, exist_ok=True)
-    jobs = [(r, c, l, s) for s in range(1, a.seeds + 1) for r in recipes for c in conds for l in lambdas]
+    if not 1 <= a.first_seed <= a.seeds:
+        sys.exit(f"physics_loss_study: --first-seed: expected 1..--seeds ({a.seeds}), got {a.first_seed}")
+    jobs = [(r, c, l, s) for s in range(a.first_seed, a.seeds + 1) for r in recipes for c in conds for l in lambdas]
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
         names = list(ex.map(lambda t: train_and_eval(a, *t), jobs))
     print(f"physics_loss_study: {len(names)} models trained and evaluated", file=sys.stderr)

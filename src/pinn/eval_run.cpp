@@ -73,7 +73,11 @@ EvalSettings eval_settings(const PinnModel& pinn, const DatasetReader& reader, c
 }
 
 nlohmann::json errors_json(const StateErrors& e) {
-  return {{"position_m", e.position_m}, {"orientation_rad", e.orientation_rad}, {"velocity_mps", e.velocity_mps}};
+  return {{"position_m", e.position_m},
+          {"orientation_rad", e.orientation_rad},
+          {"velocity_mps", e.velocity_mps},
+          {"angular_velocity_radps", e.angular_velocity_radps},
+          {"state_mse_si", e.state_mse_si}};
 }
 
 std::string metrics_json(const PinnModel& pinn, const ModelEvalOptions& o, const ModelEvalReport& rep) {

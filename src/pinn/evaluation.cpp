@@ -14,17 +14,19 @@ namespace pinnpc::pinn {
 namespace {
 
 struct SqSums {
-  double p = 0.0, th = 0.0, v = 0.0;
+  double p = 0.0, th = 0.0, v = 0.0, w = 0.0;
   std::int64_t n = 0;
   void add(const State& pred, const State& truth) {
     p += (pred.segment<3>(sx::p) - truth.segment<3>(sx::p)).squaredNorm();
     th += wrap_angles(pred.segment<3>(sx::theta) - truth.segment<3>(sx::theta)).squaredNorm();
     v += (pred.segment<3>(sx::v) - truth.segment<3>(sx::v)).squaredNorm();
+    w += (pred.segment<3>(sx::w) - truth.segment<3>(sx::w)).squaredNorm();
     ++n;
   }
   StateErrors rmse() const {
     if (n == 0) return {};
-    return {std::sqrt(p / n), std::sqrt(th / n), std::sqrt(v / n)};
+    const auto N = static_cast<double>(n);
+    return {std::sqrt(p / N), std::sqrt(th / N), std::sqrt(v / N), std::sqrt(w / N), (p + th + v + w) / (12.0 * N)};
   }
 };
 

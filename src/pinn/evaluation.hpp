@@ -69,6 +69,10 @@ struct StateErrors {
   double position_m = 0.0;       // RMSE of ‖p̂ − p‖, m
   double orientation_rad = 0.0;  // RMSE of ‖wrap(Θ̂ − Θ)‖, rad
   double velocity_mps = 0.0;     // RMSE of ‖v̂ − v‖, m/s
+  double angular_velocity_radps = 0.0;  // RMSE of ‖ω̂ − ω‖ (world), rad/s
+  // Mean over the 12 state components [p, Θ, v, ω] of the squared error in SI units (m, rad,
+  // m/s, rad/s; Θ wrapped): a state MSE as the paper states its loss, without normalization.
+  double state_mse_si = 0.0;
 };
 
 struct EvalResult {

@@ -158,6 +158,17 @@ TEST(TrainRun, TrainsWritesAndEvaluatesOnAnSrbDataset) {
   // 1.5 kg of identification error (≈ 4e-3 m/s per step), and no payload at all, show.
   EXPECT_GT(id.velocity_mps, 1e-3);
   EXPECT_GT(nom.velocity_mps, 10.0 * id.velocity_mps);
+  // The SI state MSE is the mean squared error over the 12 components: (Σ RMSE² of the four
+  // 3-vectors) / 12; the nominal model's error is mostly its velocity (and ω), so the MSE lies
+  // between v²/12 and that plus the angular velocity's share.
+  for (const StateErrors* s : {&t, &id, &nom}) {
+    const double sum = s->position_m * s->position_m + s->orientation_rad * s->orientation_rad +
+                       s->velocity_mps * s->velocity_mps + s->angular_velocity_radps * s->angular_velocity_radps;
+    EXPECT_NEAR(s->state_mse_si, sum / 12.0, 1e-12 * (1.0 + sum));
+  }
+  EXPECT_LT(t.angular_velocity_radps, 1e-5);
+  EXPECT_GT(nom.state_mse_si, 100.0 * t.state_mse_si);
+  EXPECT_GE(nom.state_mse_si, nom.velocity_mps * nom.velocity_mps / 12.0);
   // Force response against srb_true (the reference: 0): the identified mass 1.5 kg off shows
   // in B's v rows (≈ 1.5 / (m + m_p) ≈ 1–2 %), the nominal model without the payload far more.
   EXPECT_EQ(a.force_response[4].v_rows, 0.0);

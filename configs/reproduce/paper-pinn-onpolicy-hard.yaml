@@ -1,0 +1,33 @@
+# The paper's PINN recipe trained on the project's data (models/pinn/kirin-paper-onpolicy.h5 and its
+# -seedK siblings, configs/pinn/paper-onpolicy.yaml) at its tuned gains, beside opi-srb, on the
+# hard set (docs/tuning.md "The paper's recipe on the project's data").
+# `pinnpc reproduce --config configs/reproduce/paper-pinn-onpolicy-hard.yaml --model models/pinn/kirin-paper-onpolicy.h5 --seeds 5 --out DIR`.
+title: "The paper's PINN recipe on the project's data: the hard set"
+method: opi-pinnpc-paper-onpolicy   # the paper's recipe on the project's data
+baseline: opi-srb        # claims are its gains over the rigid body
+compare: [opi-pinnpc-paper-onpolicy, opi-srb]
+controllers:              # label: a scenario `controller:` value (docs/scenarios.md)
+  opi-srb: {name: opi-pinnpc, predictor: srb-rk4}   # the rigid body with the identified payload: the reference row
+  # the paper's recipe on the project's data (configs/pinn/paper-onpolicy.yaml): names no model, so
+  # it runs --model's file, seed K its -seedK sibling; the NMPC on the network's Jacobians (the
+  # default for a direct model), at the gains scripts/tune.py found for it (36 evaluations from
+  # opi-pinnpc's defaults on the tuning cases: multipliers q_pose 2, q_twist 2, r 2, kp 1/√2)
+  opi-pinnpc-paper-onpolicy: {name: opi-pinnpc, predictor: pinn, gains: {q_pose: 2, q_twist: 2, r: 2, kp: 0.7071067811865475}}
+scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
+  robot: models/kirin/kirin.xml
+  duration: 13.5           # s: OPI (<= 3 s) + 0.5 s stand + >= 10 s of trot
+  seed: 1
+  identification: {enabled: true, max_time: 3.0}
+  reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}   # each case replaces it (its speed, heading)
+  gait: {type: trot, period: 0.4, duty: 0.5}
+  estimator: kf            # the scenario default, the Kalman filter (docs/estimator.md)
+  noise: {joint_torque: 0.02, joint_velocity: 0.02, imu_gyro: 0.0055, imu_acc: 0.04, imu_orientation: 0.001}
+                           # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
+cases: {set: hard, trot_start: 3.5}   # configs/cases/hard.yaml (pushes at 3.5 s + their time after the trot start)
+sets:
+  paper: [h01_m25_fast, h02_m150, h03_m125_yaw0.5, h04_m60_yaw-1.5_fast, h05_m50_push100, h06_m100_push150, h07_m75_yaw1.5_2push, h08_m140_slow, h09_m35_yaw3_push80, h10_m110_yaw-0.5_fast]   # the RMSE bars: every case
+headline: h01_m25_fast
+convergence: {position_m: 0.005, orientation_rad: 0.01, window_s: 0.4}
+figures: [rmse_vs_payload, error_norm]
+log_rate_hz: 50
+retrain: {datagen: configs/datagen/default.yaml, train: configs/pinn/paper-onpolicy.yaml}
