@@ -54,7 +54,7 @@ void add_reproduce_commands(CLI::App& app) {
                   "runs per controller x case, seed K with the PINN STEM-seedK.h5 and scenario seed + K - 1 (default 1)");
   sub->add_option("--model", opts->model,
                   "PINN model for " + experiments::controller_name(experiments::ControllerId::opi_pinnpc) +
-                      " controllers that name none (default models/pinn/kirin-default.h5)");
+                      " controllers that name none (default: the robot map's pinn, else models/pinn/kirin-default.h5)");
   sub->add_option("--python", *python, "Python 3 with matplotlib and h5py for the report (default /usr/bin/python3)");
   sub->add_flag("--no-progress", *no_progress, "no progress line on stderr");
   auto* merge = sub->add_subcommand("merge", "Merge the runs of shard folders into --out and write the report");

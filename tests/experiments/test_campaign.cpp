@@ -585,3 +585,24 @@ TEST(Campaign, TableCampaignKeysNameTheFileAndTheField) {
         << e.what();
   }
 }
+
+TEST(Campaign, APinnControllerNamingNoModelRunsTheRobotsOwnAsSimDoes) {
+  // Kirin has no robot map: the fallback (models/pinn/kirin-default.h5).
+  EXPECT_EQ(campaign_default_model(parse(kCampaign), kModel), kModel);
+  const std::string text = replace(replace(kCampaign, "robot: models/kirin/kirin.xml", "robot: models/revolute/revolute.xml"),
+                                   "mass: 50.0", "mass: 10.0");  // the revolute robot carries up to 25 kg
+  const Campaign c = parse(text);
+  const std::string own = fs::absolute("models/revolute/revolute.pinn.h5").lexically_normal().string();
+  EXPECT_EQ(c.robot, fs::absolute("models/revolute/revolute.xml").lexically_normal().string());
+  EXPECT_EQ(campaign_default_model(c, kModel), own);
+  EXPECT_EQ(c.controllers[2].config.model, own);  // the value as parsed: the robot's PINN
+  const auto plan = plan_campaign(c, campaign_default_model(c, kModel));
+  ASSERT_EQ(plan[4].name, "opi/m25");
+  const Scenario run = parse_scenario(ConfigNode::from_string(plan[4].scenario_yaml, "s.yaml"));
+  // `pinnpc sim` of the same scenario with the controller value as the campaign file gives it.
+  const std::string given = replace(plan[4].scenario_yaml, "{name: opi-pinnpc, predictor: pinn, model: " + own + "}",
+                                    "{name: opi-pinnpc, predictor: pinn}");
+  const Scenario sim = parse_scenario(ConfigNode::from_string(given, "s.yaml"));
+  EXPECT_EQ(run.controller.model, own);
+  EXPECT_EQ(sim.controller.model, own);
+}

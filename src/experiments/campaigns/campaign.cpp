@@ -56,6 +56,8 @@ std::string resolve_file(const ConfigNode& node, const std::string& key, const s
 
 void parse_controllers(const ConfigNode& root, Campaign& c) {
   const ConfigNode list = root.child("controllers");
+  // A PINN controller naming no model takes the robot's own, as in a scenario of that robot.
+  const std::string& own_model = robot_description(c.robot).pinn_model;
   for (const std::string& label : list.keys()) {
     require_name(list, label, label, false);
     if (label == "identify") list.fail(label, "expected a label other than 'identify' (the folder of the identify run)");
@@ -63,7 +65,7 @@ void parse_controllers(const ConfigNode& root, Campaign& c) {
         std::all_of(label.begin() + 4, label.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }))
       list.fail(label, "expected a label other than seedN (the folder of seed N's runs)");
     const ConfigNode value = list.node(label);
-    c.controllers.push_back({label, flow_yaml(value.yaml()), parse_controller(value)});
+    c.controllers.push_back({label, flow_yaml(value.yaml()), parse_controller(value, own_model)});
   }
   if (c.controllers.empty()) list.fail("", "expected at least one controller");
 }
@@ -233,10 +235,9 @@ void parse_shared_scenario(const ConfigNode& root, Campaign& c) {
   check_no_duration(c, block, composed);
   composed["controller"] = controller_name(ControllerId::stand);
   const Scenario s = parse_scenario(ConfigNode(composed, root.file(), "scenario"));
+  c.robot = fs::absolute(s.robot).lexically_normal().string();
   for (const std::string& key : block.keys()) {
-    const std::string value =
-        key == "robot" ? flow_yaml(YAML::Node(fs::absolute(s.robot).lexically_normal().string()))
-                       : flow_yaml(block.yaml()[key]);
+    const std::string value = key == "robot" ? flow_yaml(YAML::Node(c.robot)) : flow_yaml(block.yaml()[key]);
     c.scenario.emplace_back(key, value);
   }
 }
@@ -404,8 +405,8 @@ Campaign parse_campaign(const ConfigNode& root, const std::string& text) {
   c.title = root.get_string("title");
   c.report = root.get_bool("report", true);
   if (root.has("trot_duration")) c.trot_duration_s = root.get_double_in("trot_duration", 1e-3, 3000.0);
+  parse_shared_scenario(root, c);  // the robot first: the controllers' default PINN is its own
   parse_controllers(root, c);
-  parse_shared_scenario(root, c);
   parse_cases(root, c);
   if (c.report) {
     parse_roles(root, c);
@@ -435,6 +436,11 @@ std::string controller_run_yaml(const CampaignController& k, const std::string& 
   const std::string file = v["model"] ? k.config.model : model;
   v["model"] = fs::absolute(file).lexically_normal().string();
   return flow_yaml(v);
+}
+
+std::string campaign_default_model(const Campaign& c, const std::string& fallback) {
+  const std::string& own = robot_description(c.robot).pinn_model;
+  return own.empty() ? fallback : own;
 }
 
 std::string seed_model_file(const std::string& model, int seed) {

@@ -68,6 +68,7 @@ struct Campaign {
   // The shared scenario keys (every key of docs/scenarios.md but controller and payload),
   // each `key: value` as flow YAML in file order; `robot` is resolved to an absolute path.
   std::vector<std::pair<std::string, std::string>> scenario;
+  std::string robot;                     // the shared scenario's robot (absolute path)
   std::vector<std::string> paper_set;    // cases of the RMSE bars and the RMSE claims (one per payload)
   std::vector<std::string> table_set;    // cases of the trot table
   std::string headline;                  // case of the time-series figures and the convergence claim
@@ -130,6 +131,10 @@ inline std::vector<CampaignJob> plan_campaign(const Campaign& campaign, const st
   return plan_campaign(campaign, std::vector<std::string>{model});
 }
 
+// The PINN of the opi-pinnpc controllers that name none when no model is given (--model,
+// --retrain): the campaign robot's own (its robot map's `pinn:`, as `pinnpc sim` takes it for the
+// same controller value), else `fallback` (models/pinn/kirin-default.h5).
+std::string campaign_default_model(const Campaign& campaign, const std::string& fallback);
 // The PINN of seed K when seed 1's is `model`: `model` itself for K = 1, else its sibling
 // STEM-seedK.EXT (models/pinn/kirin-default.h5 → models/pinn/kirin-default-seed2.h5).
 std::string seed_model_file(const std::string& model, int seed);

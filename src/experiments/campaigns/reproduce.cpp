@@ -76,9 +76,11 @@ std::vector<std::string> retrain(const Campaign& c, const ReproduceOptions& o) {
   return models;
 }
 
-// The PINN of each seed: --model (or the default) for seed 1, its STEM-seedK siblings after it.
-std::vector<std::string> seed_models(const ReproduceOptions& o) {
-  const std::string model = fs::absolute(o.model.empty() ? o.default_model : o.model).lexically_normal().string();
+// The PINN of each seed: --model (or the campaign robot's, or the default) for seed 1, its
+// STEM-seedK siblings after it.
+std::vector<std::string> seed_models(const Campaign& c, const ReproduceOptions& o) {
+  const std::string model =
+      fs::absolute(o.model.empty() ? campaign_default_model(c, o.default_model) : o.model).lexically_normal().string();
   std::vector<std::string> models;
   for (int k = 1; k <= o.seeds; ++k) models.push_back(seed_model_file(model, k));
   return models;
@@ -182,7 +184,7 @@ void check_options(const Campaign& c, const ReproduceOptions& o) {
     pinn::PinnModel::load(o.model);
   }
   if (o.retrain) return;
-  const std::vector<std::string> models = seed_models(o);
+  const std::vector<std::string> models = seed_models(c, o);
   for (int k = 2; k <= o.seeds; ++k) {
     const std::string& m = models[static_cast<std::size_t>(k - 1)];
     std::error_code ec;
@@ -204,7 +206,7 @@ int reproduce(const ReproduceOptions& o) {
       .dir("--out", o.out, {"campaign.yaml", "campaign.json", "metrics.json", "report.md", "report.html"})
       .check();
   const auto lock = lock_campaign_folder(o.out, "reproduce");
-  const std::vector<std::string> models = o.retrain ? retrain(c, o) : seed_models(o);
+  const std::vector<std::string> models = o.retrain ? retrain(c, o) : seed_models(c, o);
   const std::vector<CampaignJob> plan = plan_campaign(c, models);
   write_campaign_files(o.out, c, models, o.retrain);
   const std::vector<CampaignJob> mine = shard_jobs(plan, o.shard.index, o.shard.count);

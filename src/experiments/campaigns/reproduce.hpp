@@ -36,7 +36,8 @@ struct ReproduceOptions {
   int seeds = 1;                      // --seeds: runs per controller × case, in [1, 100] (docs/reproduce.md "Seeds")
   bool retrain = false;               // datagen + train (the campaign's `retrain` configs) first; with
                                       // seeds, one model per seed (`pinnpc train --seed K`)
-  std::string model;                  // --model: the PINN of opi-pinnpc controllers that name none; empty: default_model
+  std::string model;                  // --model: the PINN of opi-pinnpc controllers that name none; empty:
+                                      // the campaign robot's, else default_model (campaign_default_model)
   std::string default_model;          // models/pinn/kirin-default.h5 as found
   std::string pinnpc;                 // the binary the runs execute (this one)
   bool trainer_available = false;     // this build has `pinnpc train`
