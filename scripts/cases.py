@@ -1,6 +1,7 @@
 """The closed-loop case sets and controller variants of the comparisons (docs/tuning.md), and the
 table scripts' campaigns on `pinnpc reproduce` (docs/reproduce.md "Table campaigns"). Used by
-scripts/tune.py, trot_table.py, gait_table.py, robot_table.py and ablation_table.py.
+scripts/tune.py, trot_table.py, gait_table.py, robot_table.py and ablation_table.py; its campaigns of
+existing scenario files (rerun_campaign_text) by adopt_variant.py and criterion_study.py.
 The variants are the controller registry's (`pinnpc controllers --json`, load_controllers); the
 case sets are configs/cases/*.yaml (their one definition: `pinnpc reproduce` and `pinnpc adopt`
 embed the same files; docs/reproduce.md "Case sets").
@@ -16,6 +17,7 @@ fall at that start plus their time after it (the campaign's `trot_duration`; the
 binary's: OPI's max_time for a controller that identifies the payload, then 0.5 s standing)."""
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -185,6 +187,87 @@ def campaign_text(title, controllers, cases, trot_s=10.0, noise=False, estimator
     else:
         lines += ["cases:"] + [f"  - {c}" for c in cases]
     return "# written by scripts/cases.py (campaign_text)\n" + "\n".join(lines) + "\n"
+
+
+# log.csv rows per second of `pinnpc sim` (its --log-rate default): the rate of the runs that rerun
+# scenario files (rerun_campaign_text), so their logs are those of `pinnpc sim` of the file.
+SIM_LOG_RATE_HZ = 200
+# A scalar written plain in the campaign (else as a JSON string): numbers, names, paths.
+_PLAIN_SCALAR = re.compile(r"-?[A-Za-z0-9_./][A-Za-z0-9_.+/-]*\Z")
+
+
+def _flow(value):
+    """A scenario value read with yaml.BaseLoader (every scalar as written) as flow YAML."""
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_flow(k)}: {_flow(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_flow(v) for v in value) + "]"
+    return value if _PLAIN_SCALAR.match(value) else json.dumps(value)
+
+
+def _read_scenario(path):
+    """A scenario file's keys, every scalar as written (a string; the binary parses them)."""
+    try:
+        with open(path) as f:
+            s = yaml.load(f, Loader=yaml.BaseLoader)
+    except OSError as e:
+        raise SystemExit(f"error: {path}: {e.strerror}")
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        raise SystemExit(f"error: {path}: expected YAML, got a syntax error" + (f" at line {mark.line + 1}" if mark else ""))
+    if not isinstance(s, dict):
+        raise SystemExit(f"error: {path}: expected a mapping of scenario keys")
+    for key in ("robot", "payload"):
+        if key not in s:
+            raise SystemExit(f"error: {path}: {key}: required key is missing (a campaign case needs it)")
+    if not isinstance(s["payload"], dict):
+        raise SystemExit(f"error: {path}: payload: expected a mapping {{mass, com_offset}}")
+    return s
+
+
+def _resolve_robot(robot, scenario_file):
+    """The scenario's robot as an absolute path, found as the binary finds it: the working
+    directory, then the scenario file's folder and its parents."""
+    if os.path.isabs(robot) or os.path.exists(robot):
+        return os.path.abspath(robot)
+    d = os.path.dirname(os.path.abspath(scenario_file))
+    while True:
+        if os.path.exists(os.path.join(d, robot)):
+            return os.path.join(d, robot)
+        if os.path.dirname(d) == d:
+            return robot  # not found: the binary names it
+        d = os.path.dirname(d)
+
+
+def rerun_campaign_text(title, controllers, scenarios, robot=None):
+    """A campaign that runs existing scenario files again with other controllers (e.g. an
+    adoption's runs): `controllers` [(label, controller value)], `scenarios` [(case name, scenario
+    file)] of one robot. The shared `scenario` keys are the ones every file gives alike, each case is
+    its file's payload with the keys that differ as its `scenario`, every file's `controller` is
+    left out; no trot_duration: every run keeps its file's duration and event times, and logs at
+    `pinnpc sim`'s rate. `robot`: every run on this MJCF instead (the files' robots are not
+    compared). Run `pinnpc reproduce` of it: each run is `pinnpc sim` of its file with the controller
+    (and `robot`) replaced."""
+    files = [(name, path, _read_scenario(path)) for name, path in scenarios]
+    if not files:
+        raise SystemExit("error: rerun_campaign_text: expected at least one scenario file")
+    first = _resolve_robot(files[0][2]["robot"], files[0][1])
+    for _, path, s in files[1:] if robot is None else []:
+        if _resolve_robot(s["robot"], path) != first:
+            raise SystemExit(f"error: {path}: robot: expected {files[0][1]}'s robot {first} (one robot per campaign), "
+                             f"got {s['robot']}")
+    keys = [k for k in files[0][2] if k not in ("robot", "controller", "payload")]
+    shared = [k for k in keys if all(k in s and s[k] == files[0][2][k] for _, _, s in files)]
+    lines = [f"title: {json.dumps(title)}", "report: false", f"log_rate_hz: {SIM_LOG_RATE_HZ}", "controllers:"]
+    lines += [f"  {label}: {value}" for label, value in controllers]
+    lines += ["scenario:", f"  robot: {_flow(os.path.abspath(robot) if robot else first)}"]
+    lines += [f"  {k}: {_flow(files[0][2][k])}" for k in shared]
+    lines.append("cases:")
+    for name, _, s in files:
+        own = {k: v for k, v in s.items() if k not in ("robot", "controller", "payload") and k not in shared}
+        case = {"name": name, **s["payload"]}
+        lines.append("  - " + _flow(case)[:-1] + (f", scenario: {_flow(own)}" if own else "") + "}")
+    return "# written by scripts/cases.py (rerun_campaign_text)\n" + "\n".join(lines) + "\n"
 
 
 def run_metrics(run_dir, case_name):
