@@ -18,7 +18,13 @@ epochs, no contact inputs) each trained with training seeds 1..N; the correlatio
 all 2 N models and within each recipe's N seeds (does a criterion pick the better seed?).
 
 DIR is a finished `pinnpc adopt` folder (data/dataset.h5, data/model.yaml, choose/ and eval/
-runs); OUT receives the models, the runs and criterion.md. Finished models and runs are kept.
+runs); OUT receives the models, the robot without its tuned gains (robot/), the runs and
+criterion.md. Finished models and runs are kept.
+
+The runs are two `pinnpc reproduce` campaigns (scripts/cases.py rerun_campaign_text; docs/reproduce.md
+"Table campaigns"), OUT/tuning/ and OUT/evaluation/: every model a controller, every case the
+adoption's scenario of it (choose/runs/candidate0/CASE, eval/runs/kf/opi-pinnpc/CASE) on OUT/robot/
+with the model; the runs in OUT/SET/runs/MODEL/CASE/.
 """
 import argparse
 import csv
@@ -29,6 +35,9 @@ import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cases  # noqa: E402
 
 VARIANTS = [(f, e, c) for f in (True, False) for e in (60, 400) for c in (False, True)]
 
@@ -61,14 +70,6 @@ def kept_row(losses_csv, best_epoch):
     return {"val_data": float(best["val_data"]), "rollout": float(best["val_rollout"]),
             "force": float(best["val_force"]), "combined": float(best["val_rollout"]) + float(best["val_force"]),
             "kept_epoch": best_epoch}
-
-
-def cost(metrics_files):
-    c = 0.0
-    for f in metrics_files:
-        m = json.load(open(f))
-        c += 200.0 if m["fell"] else 1e3 * (m["rmse_position_m"] + m["rmse_orientation_rad"])
-    return c / len(metrics_files)
 
 
 def ranks(v):
@@ -116,6 +117,11 @@ def main():
     for p in (data, pinnpc):
         if not os.path.exists(p):
             sys.exit(f"criterion_study: {p}: not found")
+    src = {"tuning": os.path.join(adopt, "choose", "runs", "candidate0"),
+           "evaluation": os.path.join(adopt, "eval", "runs", "kf", "opi-pinnpc")}
+    for s, d in src.items():
+        if not os.path.isdir(d) or not any(os.path.exists(os.path.join(d, c, "scenario.yaml")) for c in os.listdir(d)):
+            sys.exit(f"criterion_study: {d}: expected the adoption's {s} runs, got none")
 
     # the robot without its tuned gains: opi-pinnpc at its fitted defaults, as adopt's choice runs it
     mjcf = json.load(open(os.path.join(adopt, "metrics.json")))["robot"]["mjcf"]
@@ -150,35 +156,24 @@ def main():
     with ThreadPoolExecutor(a.jobs) as ex:
         names = list(ex.map(train, variants))
 
-    # the closed loop: tuning cases (as adopt's choice) and evaluation cases (kf)
-    sets = {"tuning": sorted(os.listdir(os.path.join(adopt, "choose", "runs", "candidate0"))),
-            "evaluation": sorted(os.listdir(os.path.join(adopt, "eval", "runs", "kf", "opi-pinnpc")))}
-    src = {"tuning": os.path.join(adopt, "choose", "runs", "candidate0"),
-           "evaluation": os.path.join(adopt, "eval", "runs", "kf", "opi-pinnpc")}
-    jobs = []
-    for n in names:
-        for s, cases in sets.items():
-            for c in cases:
-                d = os.path.join(out, "runs", n, s, c)
-                if os.path.exists(os.path.join(d, "metrics.json")):
-                    continue
-                text = open(os.path.join(src[s], c, "scenario.yaml")).read()
-                text = re.sub(r"^robot: .*$", f"robot: '{robot}'", text, flags=re.M)
-                text = re.sub(r"controller: \{name: opi-pinnpc[^\n]*\}", "controller: {name: opi-pinnpc, predictor: pinn, "
-                              f"model: '{os.path.join(out, n + '.h5')}'}}", text)
-                os.makedirs(d, exist_ok=True)
-                open(os.path.join(d, "scenario.yaml"), "w").write(text)
-                jobs.append(d)
-    with ThreadPoolExecutor(a.jobs) as ex:
-        list(ex.map(lambda d: run([pinnpc, "sim", "--scenario", os.path.join(d, "scenario.yaml"), "--out", d],
-                                  os.path.join(d, "pinnpc.log")), jobs))
+    # the closed loop: tuning cases (as adopt's choice) and evaluation cases (kf), one campaign each
+    controllers = [(n, "{name: opi-pinnpc, predictor: pinn, model: %s}" % json.dumps(os.path.join(out, n + ".h5")))
+                   for n in names]
+    costs = {}
+    for s, d in src.items():
+        cases_of = sorted(c for c in os.listdir(d) if os.path.exists(os.path.join(d, c, "scenario.yaml")))
+        text = cases.rerun_campaign_text(f"criterion study, {s} cases of {adopt}", controllers,
+                                         [(c, os.path.join(d, c, "scenario.yaml")) for c in cases_of], robot=robot)
+        runs = cases.run_campaign(pinnpc, os.path.join(out, s), text, a.jobs)
+        for n in names:
+            costs[(n, s)] = cases.cost([runs[(n, c)] for c in cases_of])
 
     rows = []
     for n in names:
         m = json.load(open(os.path.join(out, n + ".metrics.json")))["pinn"]
         r = kept_row(os.path.join(out, n + ".losses.csv"), m["best_epoch"])
-        for s, cases in sets.items():
-            r[s] = cost([os.path.join(out, "runs", n, s, c, "metrics.json") for c in cases])
+        for s in src:
+            r[s] = costs[(n, s)]
         r["name"] = n
         rows.append(r)
     figs = ["val_data", "rollout", "force", "combined"]
