@@ -111,17 +111,17 @@ def main():
     adopt = os.path.abspath(a.adopt)
     out = os.path.abspath(a.out)
     pinnpc = os.path.abspath(a.pinnpc)
-    os.makedirs(out, exist_ok=True)
     data = os.path.join(adopt, "data", "dataset.h5")
-    base = open(os.path.join(adopt, "data", "model.yaml")).read()
-    for p in (data, pinnpc):
+    for p in (data, os.path.join(adopt, "data", "model.yaml"), os.path.join(adopt, "metrics.json"), pinnpc):
         if not os.path.exists(p):
             sys.exit(f"criterion_study: {p}: not found")
+    base = open(os.path.join(adopt, "data", "model.yaml")).read()
     src = {"tuning": os.path.join(adopt, "choose", "runs", "candidate0"),
            "evaluation": os.path.join(adopt, "eval", "runs", "kf", "opi-pinnpc")}
     for s, d in src.items():
         if not os.path.isdir(d) or not any(os.path.exists(os.path.join(d, c, "scenario.yaml")) for c in os.listdir(d)):
             sys.exit(f"criterion_study: {d}: expected the adoption's {s} runs, got none")
+    os.makedirs(out, exist_ok=True)
 
     # the robot without its tuned gains: opi-pinnpc at its fitted defaults, as adopt's choice runs it
     mjcf = json.load(open(os.path.join(adopt, "metrics.json")))["robot"]["mjcf"]
