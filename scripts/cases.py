@@ -278,7 +278,8 @@ def run_metrics(run_dir, case_name):
             "rmse_orientation_rad": j["rmse_orientation_rad"], "rmse_xyz_m": j["rmse_xyz_m"],
             "rmse_rpy_rad": j["rmse_rpy_rad"], "tracked_samples": j["tracked_samples"], "mpc_ms_median": (j.get("mpc_ms") or {}).get("median"),
             "estimator_rmse_position_m": j.get("estimator_rmse_position_m"),
-            "estimator_rmse_velocity_mps": j.get("estimator_rmse_velocity_mps")}
+            "estimator_rmse_velocity_mps": j.get("estimator_rmse_velocity_mps"),
+            "estimator_rmse_orientation_rad": j.get("estimator_rmse_orientation_rad")}
 
 
 def run_campaign(pinnpc, out_dir, text, jobs):

@@ -23,6 +23,8 @@ struct EstimatorCalibration {
   std::optional<double> meas_foot_height;              // m, σ of a stance foot's height row (0: no height rows)
   std::optional<double> trust_ramp_time;               // s, a touching-down foot's contact trust ramp
   std::optional<double> foot_creep_rate;               // m/(s·N), a stance foot's slide per N of horizontal ground force
+  std::optional<double> process_attitude;              // rad/√s, the attitude filter's random walk between IMU samples
+  std::optional<double> meas_attitude;                 // rad, σ of the IMU's orientation per sample (0: no attitude filter)
 
   // True when no field is set (the robot runs the code defaults).
   bool empty() const;
@@ -38,7 +40,7 @@ struct EstimatorCalibrationField {
 };
 
 // The section's keys, in the order a saved map writes them.
-inline constexpr std::array<EstimatorCalibrationField, 11> kEstimatorCalibrationFields = {{
+inline constexpr std::array<EstimatorCalibrationField, 13> kEstimatorCalibrationFields = {{
     {"foot_stiffness", &EstimatorCalibration::foot_stiffness, 1e2, 1e10},
     {"foot_compression_offset", &EstimatorCalibration::foot_compression_offset, 0.0, 0.1},
     {"rolling_compression_fraction", &EstimatorCalibration::rolling_compression_fraction, 0.0, 1.0},
@@ -50,6 +52,8 @@ inline constexpr std::array<EstimatorCalibrationField, 11> kEstimatorCalibration
     {"meas_foot_height", &EstimatorCalibration::meas_foot_height, 0.0, 1.0},
     {"trust_ramp_time", &EstimatorCalibration::trust_ramp_time, 0.0, 0.5},
     {"foot_creep_rate", &EstimatorCalibration::foot_creep_rate, -0.01, 0.01},
+    {"process_attitude", &EstimatorCalibration::process_attitude, 1e-6, 1.0},
+    {"meas_attitude", &EstimatorCalibration::meas_attitude, 0.0, 0.1},
 }};
 
 inline bool EstimatorCalibration::empty() const {

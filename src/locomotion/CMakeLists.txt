@@ -5,6 +5,7 @@ add_library(pinnpc_locomotion STATIC
   swing_trajectory.cpp
   leg_controller.cpp
   state_estimator.cpp
+  attitude_filter.cpp
   kinematic_inertial_estimator.cpp
 )
 target_include_directories(pinnpc_locomotion PUBLIC ${CMAKE_SOURCE_DIR}/src)

@@ -58,6 +58,7 @@ void KinematicInertialSettings::validate() const {
   require(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
   require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
   require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
+  AttitudeFilterSettings{process_attitude, meas_attitude}.validate();
   require(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
   require(std::isfinite(foot_compression_offset) && foot_compression_offset >= 0.0, "foot_compression_offset",
           "a finite offset ≥ 0 m", foot_compression_offset);
@@ -89,6 +90,8 @@ double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view 
   if (name == "foot_compression_offset") return &s.foot_compression_offset;
   if (name == "rolling_compression_fraction") return &s.rolling_compression_fraction;
   if (name == "foot_creep_rate") return &s.foot_creep_rate;
+  if (name == "process_attitude") return &s.process_attitude;
+  if (name == "meas_attitude") return &s.meas_attitude;
   return nullptr;
 }
 
@@ -100,14 +103,17 @@ void apply_calibration(const EstimatorCalibration& c, KinematicInertialSettings&
 
 KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings,
                                                        KneeType knee)
-    : foot_radius_(foot_radius), knee_(knee), settings_(settings) {
-  settings_.validate();
+    : foot_radius_(foot_radius),
+      knee_(knee),
+      settings_(settings),
+      attitude_((settings.validate(), AttitudeFilterSettings{settings.process_attitude, settings.meas_attitude})) {
   if (!(std::isfinite(foot_radius) && foot_radius >= 0.0))
     throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + format_general(foot_radius, 9));
 }
 
 void KinematicInertialEstimator::reset(const RobotMeasurement& m) {
-  const Mat3 R_WB = m.imu_quat.toRotationMatrix();
+  attitude_.reset(m.imu_quat, m.imu_gyro);
+  const Mat3 R_WB = attitude_.quat_WB().toRotationMatrix();
   s_.setZero();
   s_.segment<3>(kPos) = m.p_WB;  // the odometry frame is anchored at the start pose
   P_.setZero();
@@ -219,7 +225,8 @@ void KinematicInertialEstimator::correct(const RobotMeasurement& m, const Mat3& 
 }
 
 void KinematicInertialEstimator::fill_outputs(const RobotMeasurement& m, const Mat3& R_WB) noexcept {
-  Vec3 rpy = rpy_from_quat(m.imu_quat);
+  const Quat& q_WB = attitude_.quat_WB();
+  Vec3 rpy = rpy_from_quat(q_WB);
   if (initialized_) {
     constexpr double two_pi = 2.0 * std::numbers::pi;
     rpy.z() += two_pi * std::round((yaw_prev_ - rpy.z()) / two_pi);
@@ -233,7 +240,8 @@ void KinematicInertialEstimator::fill_outputs(const RobotMeasurement& m, const M
   x_.segment<3>(sx::w) = omega_W;
   view_ = m;
   view_.p_WB = p;
-  view_.quat_WB = m.imu_quat;
+  view_.quat_WB = q_WB;
+  view_.imu_quat = q_WB;  // the fused attitude for every consumer of the view
   view_.v_WB = v;
   view_.omega_B = m.imu_gyro;
   view_.omega_W = omega_W;
@@ -252,7 +260,8 @@ void KinematicInertialEstimator::update(const RobotMeasurement& m) noexcept {
   }
   const double dt = std::clamp(m.t - t_prev_, 0.0, settings_.max_dt);
   t_prev_ = m.t;
-  const Mat3 R_WB = m.imu_quat.toRotationMatrix();
+  attitude_.update(m.imu_gyro, m.imu_quat, dt);
+  const Mat3 R_WB = attitude_.quat_WB().toRotationMatrix();
   update_trust(m, dt);
   update_compression(m, R_WB);
   if (dt > 0.0) predict(m, R_WB, dt);

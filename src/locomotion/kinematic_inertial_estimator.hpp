@@ -20,8 +20,10 @@
 // the gait plan has the leg in stance (set_planned_stance; use_planned_stance), ramping linearly
 // to 1 over trust_ramp_time after the later of the two, so that a touching-down foot (impact,
 // slip) enters the fusion gradually and a lifting foot (planned swing, switch still closed)
-// leaves it at once. Orientation Θ (ZYX, yaw unwrapped) and ω_W come from the IMU
-// (imu_quat, imu_gyro). The base truth of RobotMeasurement is read only by reset(), which
+// leaves it at once. Orientation: R_WB is the attitude filter's fusion of the gyro and the IMU's
+// orientation (AttitudeFilter, process_attitude / meas_attitude; meas_attitude 0: imu_quat as
+// it is), Θ its ZYX angles (yaw unwrapped), ω_W = R_WB imu_gyro; every row above uses it, and
+// the measurement view's imu_quat and quat_WB carry it. The base truth of RobotMeasurement is read only by reset(), which
 // anchors the odometry frame at the start pose (p_WB; the velocity starts at 0).
 #include <array>
 #include <memory>
@@ -32,6 +34,7 @@
 #include "common/robot_description.hpp"
 #include "common/robot_measurement.hpp"
 #include "common/types.hpp"
+#include "locomotion/attitude_filter.hpp"
 #include "locomotion/state_estimator.hpp"
 
 namespace pinnpc::locomotion {
@@ -75,6 +78,12 @@ struct KinematicInertialSettings {
   // (negative: it slides opposite to the ground's force on it). 0: the contact point at rest
   // (Kirin's stiff feet); docs/estimator.md "Foot creep".
   double foot_creep_rate = 0.0;
+  // The attitude filter (AttitudeFilterSettings, docs/estimator.md "Attitude"): rad/√s, > 0, the
+  // attitude's random walk between IMU samples (gyro noise 0.0055 rad/s per 1 kHz sample ≈
+  // 1.7e-4 rad/√s, with margin for a gyro bias); rad, ≥ 0, the IMU orientation's noise per sample
+  // (the campaigns' imu_orientation, 1 mrad), 0: no filter (R_WB = imu_quat, sessions ≤ 17).
+  double process_attitude = 1e-3;
+  double meas_attitude = 1e-3;
   double max_dt = 0.01;                // s, > 0, a longer tick (or a time step back) predicts this far at most
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;
@@ -122,6 +131,7 @@ class KinematicInertialEstimator final : public StateEstimator {
   double trust(int leg) const { return trust_[leg]; }  // ∈ [0, 1]
   double compression(int leg) const { return compression_[leg]; }  // m, δ of the last update (0 at zero trust)
   const Vec3& creep_velocity_W(int leg) const { return creep_W_[leg]; }  // m/s, world, the last update's creep (0 unsupported)
+  const AttitudeFilter& attitude() const { return attitude_; }  // the fused R_WB of the last update
   void set_planned_stance(const std::array<bool, kNumLegs>& stance) noexcept override { planned_ = stance; }
 
  private:
@@ -138,6 +148,7 @@ class KinematicInertialEstimator final : public StateEstimator {
   double foot_radius_ = 0.0;
   KneeType knee_ = KneeType::prismatic;
   KinematicInertialSettings settings_;
+  AttitudeFilter attitude_;
   Vec18 s_ = Vec18::Zero();
   Mat18 P_ = Mat18::Identity();
   std::array<double, kNumLegs> trust_{};

@@ -26,7 +26,8 @@
 //                         # for this robot: foot_stiffness, foot_compression_offset,
 //                         # rolling_compression_fraction,
 //                         # process_position, process_velocity, process_foot_stance,
-//                         # meas_foot_position, meas_foot_velocity, meas_foot_height
+//                         # meas_foot_position, meas_foot_velocity, meas_foot_height,
+//                         # trust_ramp_time, foot_creep_rate, process_attitude, meas_attitude
 //
 // Defaults: the names above, legs <L>_HAA, <L>_HFE, <L>_KFE and <L>_foot (L ∈ LF, RF, LH,
 // RH), payload_mass_max = kDefaultPayloadRatio × the robot's mass, payload_box Kirin's

@@ -4,6 +4,9 @@
 // 100 kg survives a 150 N lateral push of 0.2 s.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "experiments/scenario/runner.hpp"
 #include "experiments/scenario/scenario.hpp"
 
@@ -104,4 +107,11 @@ TEST(CmpcTrot, KalmanFilterEstimatorTracksLikeTheGroundTruth) {
   EXPECT_LE(rmse_kf, 1.3 * rmse_gt);  // the estimator's acceptance bound (docs/estimator.md)
   EXPECT_LE(p_err, 0.05);
   EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 1.3 * truth.metrics["rmse_orientation_rad"].get<double>() + 0.002);
+  // The attitude filter (docs/estimator.md "Attitude"): at its settled gain K ≈ 0.031 the white
+  // 1 mrad per axis leaves √3 · 1 mrad · √(K / 2) ≈ 0.22 mrad over the three angles (the sensor
+  // itself: √3 mrad); allowed 1.5× that for the closed loop's turning torso.
+  const double ori_err = j["estimator_rmse_orientation_rad"].get<double>();
+  std::printf("kf: estimator orientation RMSE %.3e rad\n", ori_err);
+  EXPECT_LE(ori_err, 1.5 * std::sqrt(3.0) * 1e-3 * std::sqrt(0.031 / 2.0));
+  EXPECT_DOUBLE_EQ(truth.metrics["estimator_rmse_orientation_rad"].get<double>(), 0.0);
 }

@@ -7,5 +7,6 @@ pinnpc_add_test(test_locomotion
     test_leg_controller.cpp
     test_state_estimator.cpp
     test_kinematic_inertial_estimator.cpp
+    test_attitude_filter.cpp
     test_allocations.cpp
   LIBS pinnpc_locomotion pinnpc_test_support)

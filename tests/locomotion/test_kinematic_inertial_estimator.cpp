@@ -167,7 +167,9 @@ TEST(KinematicInertialEstimator, NoiseFreeErrorConvergesFromAWrongStart) {
     max_v_err = std::max(max_v_err, (x.segment<3>(sx::v) - m.v_WB).norm());
     max_z_err = std::max(max_z_err, std::abs(x(sx::p + 2) - m.p_WB.z()));
     xy_drift = std::max(xy_drift, (x.segment<2>(sx::p) - m.p_WB.head<2>()).norm());
-    EXPECT_LT((x.segment<3>(sx::theta) - rpy_from_quat(m.imu_quat)).head<2>().norm(), 1e-12);
+    // the attitude filter's orientation, within its discretization error of the exact IMU's
+    EXPECT_LT(wrap_angles(x.segment<3>(sx::theta) - rpy_from_quat(est.attitude().quat_WB())).norm(), 1e-12);
+    EXPECT_LT((x.segment<3>(sx::theta) - rpy_from_quat(m.imu_quat)).head<2>().norm(), 1e-6);
   }
   // Exact kinematic velocity rows: the velocity error is the discretization's, O(|ȧ| dt) ≈ 1e-4.
   EXPECT_LT(max_v_err, 2e-3);
@@ -220,7 +222,10 @@ TEST(KinematicInertialEstimator, MeasurementViewComesFromTheEstimateAndKinematic
   est.update(m);
   m.p_WB += Vec3(5.0, 5.0, 5.0);  // a view must not read the base truth: poison it afterwards
   const RobotMeasurement& v = est.measurement(m);
-  const Mat3 R = m.imu_quat.toRotationMatrix();
+  const Mat3 R = est.attitude().quat_WB().toRotationMatrix();  // the fused attitude, ≈ the exact IMU's
+  EXPECT_LT(Eigen::AngleAxisd(Quat(R).conjugate() * m.imu_quat).angle(), 1e-5);
+  EXPECT_LT(Eigen::AngleAxisd(v.quat_WB.conjugate() * Quat(R)).angle(), 1e-15);
+  EXPECT_LT(Eigen::AngleAxisd(v.imu_quat.conjugate() * Quat(R)).angle(), 1e-15);
   const Vec3 p = est.state().segment<3>(sx::p);
   EXPECT_LT((v.p_WB - p).norm(), 1e-15);
   for (int l = 0; l < kNumLegs; ++l) {
@@ -339,6 +344,7 @@ TEST(KinematicInertialEstimator, CreepingStanceFeetAreReadWithTheCreepRate) {
     s.rolling_foot = false;
     s.foot_stiffness = std::numeric_limits<double>::infinity();
     s.foot_creep_rate = creep_rate;
+    s.meas_attitude = 0.0;  // R_WB the exact IMU's: the test rotates the force with the truth
     KinematicInertialEstimator est(kRadius, s);
     est.reset(robot.at(0.0));
     Vec3 sum = Vec3::Zero();

@@ -161,8 +161,8 @@ json eval_row(const TrotCase& c, const fs::path& run) {
   const json m = read_json_file(run / "metrics.json");
   json row = {{"case", c.name}, {"payload_kg", c.mass_kg}, {"fell", m.value("fell", true)},
               {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
-  for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "motor_saturation", "mpc_ms",
-                        "realtime_factor"})
+  for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "estimator_rmse_orientation_rad",
+                        "motor_saturation", "mpc_ms", "realtime_factor"})
     if (m.contains(k)) row[k] = m[k];
   return row;
 }

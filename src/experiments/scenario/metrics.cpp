@@ -25,11 +25,13 @@ Vec3 TrackingMetrics::rmse_rpy() const { return n_ ? Vec3((sum_sq_rpy_ / n_).cwi
 void EstimatorMetrics::add(const State& x_est, const State& x_true) {
   sum_sq_pos_ += (x_est.segment<3>(sx::p) - x_true.segment<3>(sx::p)).squaredNorm();
   sum_sq_vel_ += (x_est.segment<3>(sx::v) - x_true.segment<3>(sx::v)).squaredNorm();
+  sum_sq_ori_ += wrap_angles(x_est.segment<3>(sx::theta) - x_true.segment<3>(sx::theta)).squaredNorm();
   ++n_;
 }
 
 double EstimatorMetrics::rmse_position() const { return n_ ? std::sqrt(sum_sq_pos_ / n_) : 0.0; }
 double EstimatorMetrics::rmse_velocity() const { return n_ ? std::sqrt(sum_sq_vel_ / n_) : 0.0; }
+double EstimatorMetrics::rmse_orientation() const { return n_ ? std::sqrt(sum_sq_ori_ / n_) : 0.0; }
 
 void MotorSaturation::add(const Vec12& tau, const Vec12& limit, const std::array<bool, kNumLegs>& stance,
                           const Vec12& effort_ratio, double effort_bound_share) {

@@ -26,17 +26,19 @@ class TrackingMetrics {
 };
 
 // State-estimator error over the tracked phase: RMSE of the estimate's base position and
-// velocity (world, m and m/s) against the simulator's truth.
+// velocity (world, m and m/s) and of its ZYX angles (rad, each difference wrapped to ±π)
+// against the simulator's truth.
 class EstimatorMetrics {
  public:
   void add(const State& x_est, const State& x_true);
   std::size_t count() const { return n_; }
   double rmse_position() const;  // m, sqrt(mean ‖p̂ − p‖²)
   double rmse_velocity() const;  // m/s, sqrt(mean ‖v̂ − v‖²)
+  double rmse_orientation() const;  // rad, sqrt(mean ‖wrap(Θ̂ − Θ)‖²)
 
  private:
   std::size_t n_ = 0;
-  double sum_sq_pos_ = 0.0, sum_sq_vel_ = 0.0;
+  double sum_sq_pos_ = 0.0, sum_sq_vel_ = 0.0, sum_sq_ori_ = 0.0;
 };
 
 // The motors at their effort limits over the legs' samples (docs/outputs.md "motor_saturation"):

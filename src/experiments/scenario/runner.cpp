@@ -235,6 +235,8 @@ nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const close
   j["tracked_samples"] = tm.count();
   j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
   j["estimator_rmse_velocity_mps"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_velocity()) : nlohmann::json(nullptr);
+  j["estimator_rmse_orientation_rad"] =
+      estimator.count() > 0 ? nlohmann::json(estimator.rmse_orientation()) : nlohmann::json(nullptr);
   j["realtime_factor"] = wall > 0.0 ? r.sim_time / wall : 0.0;
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = wall;
