@@ -11,10 +11,15 @@ the step on the log scale, f ← √f (f = 2 first). Stops when
 the budget of evaluations (each = all tuning cases) is spent. Objective: cases.cost (mean of
 mm + mrad, a fall costs 200).
 
+Conditions: the evaluation's (since round 5, docs/tuning.md): the default estimator `kf` with the
+campaigns' sensor noise (cases.NOISE_ON, scenario seed 1) — the conditions of the headline campaigns
+(configs/reproduce/*.yaml) and of `pinnpc adopt`'s tuning. `--estimator ground_truth --noise off`
+gives rounds 1-4's conditions (the simulator's truth, no noise).
+
 Run from the repository root after building:
     /usr/bin/python3 scripts/tune.py [--variants acql,cmpc,...] [--budget 12] [--jobs 2]
         [--robot kirin|kirin-light|revolute] [--model F.h5 [--label NAME]] [--start K=V,...]
-        [--pinnpc build/pinnpc] [--out out/tune]
+        [--estimator kf|ground_truth] [--noise on|off] [--pinnpc build/pinnpc] [--out out/tune]
 --robot: another shipped robot than Kirin (docs/robots.md) — the tuning cases scaled to it
 (cases.robot_cases), its PINN, the speed ramp of its cases; the multipliers found are on top
 of the robot's fitted defaults and go into its robot map's `tuned_gains` (opi-pinnpc's step
@@ -68,12 +73,14 @@ def evaluate(a, variant, params):
     name = label(a, variant)
     controller = [(name, cases.controller_text(variant, params, a.model or (None if a.robot == "kirin" else model)))]
     if a.robot == "kirin":
-        text = cases.campaign_text(f"tuning, {name}", controller, "tuning", trot_s=TUNING_TROT_S)
+        text = cases.campaign_text(f"tuning, {name}", controller, "tuning", trot_s=TUNING_TROT_S,
+                                   noise=a.noise == "on", estimator=a.estimator)
     else:
         ramp = cases.ROBOT_RAMP_TIME
         text = cases.campaign_text(f"tuning, {name} on {a.robot}", controller,
                                    [cases.case_text(k, mjcf, ramp) for k in cases.robot_cases(cases.TUNING, a.robot)],
-                                   trot_s=TUNING_TROT_S, robot=mjcf, ramp_time=ramp)
+                                   trot_s=TUNING_TROT_S, robot=mjcf, ramp_time=ramp,
+                                   noise=a.noise == "on", estimator=a.estimator)
     runs = cases.run_campaign(a.pinnpc, os.path.join(a.out, name, point_key(params)), text, a.jobs)
     res = [runs[(name, c["name"])] for c in cases.TUNING]
     return cases.cost(res), res
@@ -118,6 +125,7 @@ def tune(a, variant):
             f = math.sqrt(f)
     result = {"variant": variant, "label": label(a, variant), "model": a.model, "budget": a.budget,
               "cases": [c["name"] for c in cases.TUNING],
+              "conditions": {"estimator": a.estimator, "noise": a.noise == "on", "seed": 1},
               "default": {"params": start, "cost": sweep[0]["cost"]},
               "best": {"params": best, "cost": best_cost}, "sweep": sweep}
     path = os.path.join(a.out, label(a, variant), "sweep.json")
@@ -137,6 +145,10 @@ def main():
     ap.add_argument("--robot", default="kirin", choices=list(cases.ROBOTS))
     ap.add_argument("--model", default=None, help="opi-pinnpc's PINN file (controller.model); default: the robot's")
     ap.add_argument("--label", default=None, help="with --model: the tuned variant's name (default VARIANT-MODEL)")
+    ap.add_argument("--estimator", default="kf", choices=["kf", "ground_truth"],
+                    help="the tuning runs' state estimator (default kf: the evaluation's)")
+    ap.add_argument("--noise", default="on", choices=["on", "off"],
+                    help="the campaigns' sensor noise in the tuning runs (default on: the evaluation's)")
     ap.add_argument("--start", default="", help="K=V,...: the search's start (default: the defaults, all 1)")
     a = ap.parse_args()
     try:
@@ -164,10 +176,24 @@ def main():
     if a.budget < 1:
         sys.exit(f"error: --budget: expected an integer >= 1, got {a.budget}")
     os.makedirs(a.out, exist_ok=True)
+    # finished runs in OUT are reused: refuse an OUT whose runs were made in other conditions
+    conditions = {"estimator": a.estimator, "noise": a.noise == "on"}
+    cpath = os.path.join(a.out, "conditions.json")
+    if os.path.exists(cpath):
+        with open(cpath) as fh:
+            old_conditions = json.load(fh)
+        if old_conditions != conditions:
+            sys.exit(f"error: {cpath}: its runs were made with {old_conditions}, not {conditions}; choose another --out")
+    elif any(os.scandir(a.out)):
+        sys.exit(f"error: --out: {a.out} holds runs of unrecorded conditions (no {cpath}); choose another --out")
+    else:
+        with open(cpath + ".tmp", "w") as fh:
+            json.dump(conditions, fh)
+        os.replace(cpath + ".tmp", cpath)
     summary = {}
     for v in variants:
         r = tune(a, v)
-        summary[label(a, v)] = {"default": r["default"], "best": r["best"], "budget": r["budget"],
+        summary[label(a, v)] = {"default": r["default"], "best": r["best"], "budget": r["budget"], "conditions": conditions,
                                 **({"variant": v, "model": a.model} if a.model else {})}
     path = os.path.join(a.out, "summary.json")
     old = {}
