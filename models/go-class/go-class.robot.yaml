@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {ki: 0.5, kp: 0.5}
-  cmpc: {q_pose: 4, q_twist: 0.25, r: 0.5}
-  l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
-  opi-cmpc: {q_pose: 0.5, q_twist: 0.25, r: 2}
-  opi-pinnpc: {kd: 8, ki: 0.25, kp: 0.125, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25, r: 0.5}
-  opi-srb: {kd: 4, ki: 0.5, kp: 0.125, q_pose: 0.125, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25, r: 2}
+  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_force: 2, qp_moment: 0.7071067811865475}
+  cmpc: {q_pose: 2, q_twist: 0.5, r: 0.25}
+  l1-mpc: {a_m: 4, omega_c: 2, q_pose: 0.5, q_twist: 8, r: 2}
+  opi-cmpc: {q_pose: 0.0625, q_twist: 4, r: 2}
+  opi-pinnpc: {kd: 32, ki: 0.5, kp: 0.125, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.5}
+  opi-srb: {kd: 16, ki: 0.5, kp: 0.125, q_pose: 0.0625, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5}
 estimator:
   foot_stiffness: 29777.909307113012
   foot_compression_offset: 0.020061825606517484

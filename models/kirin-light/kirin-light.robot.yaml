@@ -11,12 +11,12 @@ legs:
   RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
 payload_mass_max: 225
 tuned_gains:
-  acql: {ki: 0.5}
-  cmpc: {q_pose: 4, q_twist: 0.25, r: 2}
-  l1-mpc: {omega_c: 0.5, q_pose: 2, q_twist: 2, r: 0.5}
-  opi-cmpc: {q_pose: 2, q_twist: 0.25, r: 4}
-  opi-pinnpc: {kd: 2, ki: 0.5, kp: 0.5, q_pose: 0.25, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25, r: 0.25}
-  opi-srb: {kd: 4, ki: 0.5, kp: 0.5, q_pose: 0.125, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25, r: 0.5}
+  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.7071067811865475, qp_force: 2, qp_moment: 0.7071067811865475}
+  cmpc: {q_pose: 2, q_twist: 0.5}
+  l1-mpc: {a_m: 2, omega_c: 0.5, q_pose: 2, q_twist: 16, r: 0.5}
+  opi-cmpc: {q_pose: 0.25, q_twist: 4, r: 4}
+  opi-pinnpc: {kd: 8, kp: 0.5, q_pose: 0.25, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.25}
+  opi-srb: {kd: 16, ki: 0.5, kp: 0.5, q_pose: 0.0625, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5, r: 0.25}
 estimator:
   foot_stiffness: 224970.6436684431
   foot_compression_offset: 0.00017662902105980533

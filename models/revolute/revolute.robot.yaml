@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
 tuned_gains:
-  acql: {ki: 0.5, kp: 0.5}
-  cmpc: {q_pose: 8, q_twist: 0.5, r: 0.25}
-  l1-mpc: {a_m: 0.5, omega_c: 2, q_pose: 0.5, q_twist: 0.5}
-  opi-cmpc: {q_pose: 8, q_twist: 0.25, r: 0.5}
-  opi-pinnpc: {kd: 2, ki: 0.5, kp: 0.5, q_pose: 2, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25}
-  opi-srb: {ki: 0.5, kp: 0.5, q_pose: 0.5, qp_force: 4, qp_moment: 0.25, qp_reg: 0.25, r: 0.5}
+  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_force: 2, qp_moment: 0.7071067811865475}
+  cmpc: {q_pose: 4, r: 0.125}
+  l1-mpc: {omega_c: 2, q_pose: 0.5, q_twist: 4}
+  opi-cmpc: {q_twist: 4, r: 0.5}
+  opi-pinnpc: {kd: 8, kp: 0.5, q_pose: 2, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
+  opi-srb: {kd: 4, ki: 0.5, kp: 0.5, q_pose: 0.25, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5, r: 0.25}
 estimator:
   foot_stiffness: 264999.9767893868
   foot_compression_offset: 0.00047166029476334063

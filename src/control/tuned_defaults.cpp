@@ -76,24 +76,49 @@ constexpr GainMultipliers kL1Round1{.q_pose = 0.5, .q_twist = 0.5, .r = 1.0, .om
 constexpr GainMultipliers kL1Round2{.q_pose = 1.0, .q_twist = 0.5, .r = 2.0, .omega_c = 1.0, .a_m = 0.5};
 constexpr GainMultipliers kL1Round3{.q_pose = 1.0, .q_twist = 0.5, .r = 1.0, .omega_c = 1.0, .a_m = 2.0};
 
+// Round 5 (session 18, docs/tuning.md "Round 5: in the evaluation's conditions"): every variant
+// again, 36 evaluations each from its round-4 defaults, now with the evaluation's estimator
+// (`kf`, with the attitude filter) and sensor noise (`scripts/tune.py --budget 36`; rounds 1-4
+// ran the simulator's truth without noise). The multipliers are on top of each variant's
+// earlier rounds; the step weights absolute.
+constexpr GainMultipliers kCmpcNoneRound5{.q_pose = 2.0, .q_twist = 0.5, .r = 2.0};
+constexpr GainMultipliers kCmpcIdentifiedRound5{.q_pose = 8.0, .q_twist = 0.0625};
+constexpr GainMultipliers kCmpcOracleRound5{.q_pose = 8.0, .q_twist = 0.21022410381342865};  // 0.25 / 2^¼
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr GainMultipliers kAcqlPaperRound5{.kp = kSqrt2, .kd = kSqrt2, .qp_force = 0.5, .qp_moment = kSqrt2};
+constexpr GainMultipliers kAcqlOpiPhaseRound5{.qp_moment = 4.0};
+constexpr GainMultipliers kOpiPinnpcPinnRound5{.q_twist = 2.0, .kd = 0.25, .ki = 0.5, .qp_force = 0.5, .qp_moment = 2.0};
+constexpr double kStepWeightPinnRound5 = 2.5e-5;  // 1/N², round 4's
+constexpr GainMultipliers kOpiPinnpcSrbRound5{.q_pose = 2.0, .q_twist = 4.0, .r = 2.0, .kd = 0.25, .qp_force = 0.5,
+                                              .qp_moment = 2.0, .qp_reg = 0.5};
+constexpr double kStepWeightSrbRound5 = 6.25e-6;  // 1/N²
+constexpr GainMultipliers kL1Round5{.q_twist = 0.125, .a_m = 0.5};
+
 }  // namespace
 
 CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge) {
   CmpcSettings s;
   s.payload.knowledge = knowledge;
-  scale_mpc_weights(s.mpc, knowledge == PayloadKnowledge::none         ? kCmpcNone
-                           : knowledge == PayloadKnowledge::identified ? kCmpcIdentified
-                                                                       : kCmpcOracle);
+  const bool none = knowledge == PayloadKnowledge::none, identified = knowledge == PayloadKnowledge::identified;
+  scale_mpc_weights(s.mpc, none ? kCmpcNone : identified ? kCmpcIdentified : kCmpcOracle);
+  scale_mpc_weights(s.mpc, none ? kCmpcNoneRound5 : identified ? kCmpcIdentifiedRound5 : kCmpcOracleRound5);
   return s;
+}
+
+GainMultipliers cmpc_oracle_round4_from_defaults() noexcept {
+  return {.q_pose = 1.0 / kCmpcOracleRound5.q_pose, .q_twist = 1.0 / kCmpcOracleRound5.q_twist,
+          .r = 1.0 / kCmpcOracleRound5.r};
 }
 
 AcqlSettings default_acql_settings(AcqlUpdateLaw law) {
   AcqlSettings s;
   s.update_law = law;
-  const GainMultipliers& g = law == AcqlUpdateLaw::paper ? kAcqlPaper : kAcqlOpiPhase;
+  const bool paper = law == AcqlUpdateLaw::paper;
   scale_pid_gains(s.pid, kAcqlStart);
-  scale_pid_gains(s.pid, g);
-  scale_qp_weights(s.qp, g);
+  for (const GainMultipliers& g : {paper ? kAcqlPaper : kAcqlOpiPhase, paper ? kAcqlPaperRound5 : kAcqlOpiPhaseRound5}) {
+    scale_pid_gains(s.pid, g);
+    scale_qp_weights(s.qp, g);
+  }
   return s;
 }
 
@@ -103,19 +128,20 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   const GainMultipliers& g = pinn ? kOpiPinnpcPinn : kOpiPinnpcSrb;
   scale_mpc_weights(s.mpc, kOpiStart);
   scale_pid_gains(s.pid, kOpiStart);
-  for (const GainMultipliers& r : {g, pinn ? kOpiPinnpcPinnRound4 : kOpiPinnpcSrbRound4}) {
+  for (const GainMultipliers& r : {g, pinn ? kOpiPinnpcPinnRound4 : kOpiPinnpcSrbRound4,
+                                   pinn ? kOpiPinnpcPinnRound5 : kOpiPinnpcSrbRound5}) {
     scale_mpc_weights(s.mpc, r);
     scale_pid_gains(s.pid, r);
     scale_qp_weights(s.qp, r);
   }
-  s.mpc.step_weight = pinn ? kStepWeightPinnRound4 : kStepWeightSrbRound4;
+  s.mpc.step_weight = pinn ? kStepWeightPinnRound5 : kStepWeightSrbRound5;
   return s;
 }
 
 L1MpcSettings default_l1_mpc_settings() {
   L1MpcSettings s;
   scale_mpc_weights(s.mpc, kL1Start);
-  for (const GainMultipliers& g : {kL1Round1, kL1Round2, kL1Round3}) {
+  for (const GainMultipliers& g : {kL1Round1, kL1Round2, kL1Round3, kL1Round5}) {
     scale_mpc_weights(s.mpc, g);
     scale_l1_gains(s.adaptation, g);
   }

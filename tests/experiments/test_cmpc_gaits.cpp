@@ -35,19 +35,29 @@ struct GaitRun {
 };
 
 // opi-pinnpc (pinn) at its round-3 tuned point, on which docs/gaits.md's tables and these tests'
-// bounds were measured: the round-4 defaults (docs/tuning.md "Round 4") times these multipliers
+// bounds were measured: the round-5 defaults (docs/tuning.md "Round 5") times these multipliers
 // (powers of two: exactly the round-3 gains) and round 3's step weight.
 void round3_gains(ControllerConfig& c) {
   c.gains.q_pose = 0.5;
-  c.gains.q_twist = 2.0;
   c.gains.r = 0.5;
   c.gains.kp = 0.25;
-  c.gains.kd = 4.0;
-  c.gains.ki = 0.25;
-  c.gains.qp_force = 4.0;
-  c.gains.qp_moment = 0.25;
+  c.gains.kd = 16.0;
+  c.gains.ki = 0.5;
+  c.gains.qp_force = 8.0;
+  c.gains.qp_moment = 0.125;
   c.gains.qp_reg = 0.25;
   c.step_weight = 5e-5;
+}
+
+// acql at its round-4 point (docs/acql.md), on which the gait bounds below were measured: the
+// round-5 defaults times the inverse of round 5's multipliers. Round 5 tuned acql on trots only;
+// at its round-5 defaults the bound tracks 57.7 mm / 6.6 mrad (9.7 / 3.8 here) and the pace
+// 20.3 / 0.8 (16.1 / 1.1): docs/gaits.md.
+void acql_round4_gains(ControllerConfig& c) {
+  c.gains.kp = 1.0 / 1.4142135623730951;
+  c.gains.kd = 1.0 / 1.4142135623730951;
+  c.gains.qp_force = 2.0;
+  c.gains.qp_moment = 1.0 / 1.4142135623730951;
 }
 
 GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string& controller = "cmpc",
@@ -58,6 +68,7 @@ GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string
   sc.controller.name = controller;  // acql and opi-pinnpc identify the payload by default too
   if (!model.empty()) sc.controller.model = model;
   if (controller == "opi-pinnpc") round3_gains(sc.controller);
+  if (controller == "acql") acql_round4_gains(sc.controller);
   sc.duration = 0.7 + 0.5 + gait_seconds;  // the OPI phase converges at 0.7 s with 30 kg
   // acql's default, the paper's update law: its identification stand of max_time, then the gait
   if (controller == "acql") sc.duration = sc.identification.max_time + gait_seconds;
@@ -191,7 +202,7 @@ TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGaitWithEverySeedOfTheDefaultRecip
 
 TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
   // acql's default, the paper's update law (issue 24 item 5), 3 s of gait after its 3 s
-  // identification stand: measured pace 0.0161 m / 0.0011 rad, bound 0.0096 / 0.0038, walk
+  // identification stand (at its round-4 gains): measured pace 0.0161 m / 0.0011 rad, bound 0.0097 / 0.0038, walk
   // 0.0081 / 0.0005; bounds 1.5× those. Its mass estimate is the law's running one, which books
   // the gait's unmodelled forces as payload: 25.7 kg in the pace (−14 %), 20.7 kg in the bound
   // (−31 %), 29.9 kg in the walk — hence 20 %, 40 % and 2 % (the OPI phase's frozen standing

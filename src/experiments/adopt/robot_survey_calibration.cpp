@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "control/tuned_defaults.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/scenario/setup.hpp"
 #include "closed_loop/loop.hpp"
@@ -68,6 +69,7 @@ Scenario calibration_scenario(const std::string& mjcf, const RobotDescription& r
   sc.robot = mjcf;
   sc.controller.name = controller_name(ControllerId::cmpc);
   sc.controller.mass_model = ControllerConfig::MassModel::True;
+  sc.controller.gains = control::cmpc_oracle_round4_from_defaults();  // the survey's trot at fixed gains
   sc.estimator = estimator;
   sc.identification.enabled = false;
   sc.payload.mass_kg = payload_kg;
