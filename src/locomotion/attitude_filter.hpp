@@ -18,8 +18,12 @@
 namespace pinnpc::locomotion {
 
 struct AttitudeFilterSettings {
-  double process_attitude = 1e-3;  // rad/√s, > 0: σ_p, the attitude's random walk between IMU samples
-  double meas_attitude = 1e-3;     // rad, ≥ 0: σ_m, the IMU orientation's noise per sample per axis; 0: no filter
+  // rad/√s, > 0: σ_p, the attitude's random walk between IMU samples (the simulated gyro's 0.0055
+  // rad/s per 1 kHz sample is 1.7e-4 rad/√s; the margin is for a bias the filter does not estimate)
+  double process_attitude = 1e-3;
+  // rad, ≥ 0: σ_m, the IMU orientation's noise per sample per axis (the campaigns' imu_orientation);
+  // 0: no filter
+  double meas_attitude = 1e-3;
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;
 };

@@ -58,7 +58,7 @@ void KinematicInertialSettings::validate() const {
   require(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
   require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
   require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
-  AttitudeFilterSettings{process_attitude, meas_attitude}.validate();
+  attitude.validate();
   require(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
   require(std::isfinite(foot_compression_offset) && foot_compression_offset >= 0.0, "foot_compression_offset",
           "a finite offset ≥ 0 m", foot_compression_offset);
@@ -90,8 +90,8 @@ double* kinematic_inertial_field(KinematicInertialSettings& s, std::string_view 
   if (name == "foot_compression_offset") return &s.foot_compression_offset;
   if (name == "rolling_compression_fraction") return &s.rolling_compression_fraction;
   if (name == "foot_creep_rate") return &s.foot_creep_rate;
-  if (name == "process_attitude") return &s.process_attitude;
-  if (name == "meas_attitude") return &s.meas_attitude;
+  if (name == "process_attitude") return &s.attitude.process_attitude;
+  if (name == "meas_attitude") return &s.attitude.meas_attitude;
   return nullptr;
 }
 
@@ -103,10 +103,8 @@ void apply_calibration(const EstimatorCalibration& c, KinematicInertialSettings&
 
 KinematicInertialEstimator::KinematicInertialEstimator(double foot_radius, const KinematicInertialSettings& settings,
                                                        KneeType knee)
-    : foot_radius_(foot_radius),
-      knee_(knee),
-      settings_(settings),
-      attitude_((settings.validate(), AttitudeFilterSettings{settings.process_attitude, settings.meas_attitude})) {
+    : foot_radius_(foot_radius), knee_(knee), settings_(settings), attitude_(settings.attitude) {
+  settings_.validate();
   if (!(std::isfinite(foot_radius) && foot_radius >= 0.0))
     throw InputError("estimator settings", "foot_radius", "expected a finite radius ≥ 0 m, got " + format_general(foot_radius, 9));
 }

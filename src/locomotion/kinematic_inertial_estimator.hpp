@@ -78,12 +78,10 @@ struct KinematicInertialSettings {
   // (negative: it slides opposite to the ground's force on it). 0: the contact point at rest
   // (Kirin's stiff feet); docs/estimator.md "Foot creep".
   double foot_creep_rate = 0.0;
-  // The attitude filter (AttitudeFilterSettings, docs/estimator.md "Attitude"): rad/√s, > 0, the
-  // attitude's random walk between IMU samples (gyro noise 0.0055 rad/s per 1 kHz sample ≈
-  // 1.7e-4 rad/√s, with margin for a gyro bias); rad, ≥ 0, the IMU orientation's noise per sample
-  // (the campaigns' imu_orientation, 1 mrad), 0: no filter (R_WB = imu_quat, sessions ≤ 17).
-  double process_attitude = 1e-3;
-  double meas_attitude = 1e-3;
+  // The attitude filter (docs/estimator.md "Attitude"): its process_attitude (rad/√s) and
+  // meas_attitude (rad; 0: no filter, R_WB = imu_quat as in sessions ≤ 17), the settings' fields
+  // of those names for kinematic_inertial_field and the robot maps.
+  AttitudeFilterSettings attitude;
   double max_dt = 0.01;                // s, > 0, a longer tick (or a time step back) predicts this far at most
   // Throws InputError("estimator settings", "<field>", "expected …, got …").
   void validate() const;

@@ -344,7 +344,7 @@ TEST(KinematicInertialEstimator, CreepingStanceFeetAreReadWithTheCreepRate) {
     s.rolling_foot = false;
     s.foot_stiffness = std::numeric_limits<double>::infinity();
     s.foot_creep_rate = creep_rate;
-    s.meas_attitude = 0.0;  // R_WB the exact IMU's: the test rotates the force with the truth
+    s.attitude.meas_attitude = 0.0;  // R_WB the exact IMU's: the test rotates the force with the truth
     KinematicInertialEstimator est(kRadius, s);
     est.reset(robot.at(0.0));
     Vec3 sum = Vec3::Zero();
