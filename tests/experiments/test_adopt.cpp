@@ -49,6 +49,42 @@ TEST(AdoptTune, CoordinateSearchFollowsTheProtocol) {
   EXPECT_TRUE(CoordinateSearch::shown(seen[0]).empty());
 }
 
+// A start (the map's previous tuned gains) is evaluated after the defaults, from the budget, and
+// the search walks from the better of the two; a start equal to the defaults, or one already
+// given, costs nothing; names outside the search are dropped.
+TEST(AdoptTune, CoordinateSearchWalksFromTheBetterStart) {
+  CoordinateSearch s({"a", "b"}, 7, {{{"a", 4.0}, {"b", 0.5}, {"c", 3.0}}, {{"a", 1.0}}, {{"a", 4.0}, {"b", 0.5}}});
+  std::vector<GainPoint> seen;
+  while (const auto p = s.next()) {
+    seen.push_back(*p);
+    s.report(bowl(*p));
+  }
+  ASSERT_EQ(seen.size(), 7u);
+  // defaults; the start (4, 0.5), the optimum; a ×2, a ÷2, b ×2, b ÷2 from it (all worse); the
+  // pass without a move halves the step: a ×√2.
+  const std::vector<std::pair<double, double>> expect = {{1, 1}, {4, 0.5}, {8, 0.5}, {2, 0.5}, {4, 1}, {4, 0.25},
+                                                         {4 * std::sqrt(2.0), 0.5}};
+  for (std::size_t i = 0; i < expect.size(); ++i) {
+    EXPECT_NEAR(seen[i].at("a"), expect[i].first, 1e-12) << "evaluation " << i + 1;
+    EXPECT_NEAR(seen[i].at("b"), expect[i].second, 1e-12) << "evaluation " << i + 1;
+    EXPECT_EQ(seen[i].count("c"), 0u);
+  }
+  EXPECT_DOUBLE_EQ(s.best_cost(), 0.0);
+  EXPECT_DOUBLE_EQ(s.default_cost(), 5.0);
+  // a worse start is evaluated and left: the search walks from the defaults as without it
+  CoordinateSearch w({"a", "b"}, 3, {{{"a", 0.25}}});
+  std::vector<GainPoint> w_seen;
+  while (const auto p = w.next()) {
+    w_seen.push_back(*p);
+    w.report(bowl(*p));
+  }
+  ASSERT_EQ(w_seen.size(), 3u);
+  EXPECT_DOUBLE_EQ(w_seen[1].at("a"), 0.25);
+  EXPECT_DOUBLE_EQ(w_seen[2].at("a"), 2.0);
+  EXPECT_DOUBLE_EQ(w_seen[2].at("b"), 1.0);
+  EXPECT_THROW(CoordinateSearch({"a"}, 3, {{{"a", 0.0}}}), std::invalid_argument);
+}
+
 TEST(AdoptTune, StepHalvesOnTheLogScaleAfterAPassWithoutAMove) {
   CoordinateSearch s({"a"}, 5);
   std::vector<double> a;

@@ -138,11 +138,15 @@ void init_map(Context& ctx) {
   nlohmann::json previous = nlohmann::json::object();  // the calibration the robot had (the calibrate stage's incumbent)
   for (const auto& f : kEstimatorCalibrationFields)
     if (const auto& v = fresh.estimator.*f.member) previous[f.name] = *v;
+  nlohmann::json previous_gains = nlohmann::json::object();  // the gains the robot had (the tune stage's second start)
+  for (const auto& [variant, gains] : fresh.tuned_gains)
+    for (const auto& [k, v] : gains) previous_gains[variant][k] = v;
   fresh.tuned_gains.clear();
   fresh.estimator = {};
   fresh.pinn.clear();
   sim::save_robot_map(fresh, ctx.map_path);
-  write_json_file(state, {{"map", ctx.map_path}, {"backup", backup}, {"previous_estimator", previous}});
+  write_json_file(state, {{"map", ctx.map_path}, {"backup", backup}, {"previous_estimator", previous},
+                          {"previous_tuned_gains", previous_gains}});
 }
 
 void check_options(const AdoptOptions& o) {

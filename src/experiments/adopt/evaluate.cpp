@@ -114,8 +114,19 @@ void stage_tune(Context& ctx) {
   const int choice_runs =
       trained.contains("candidates") ? std::max(0, static_cast<int>(trained["candidates"].size()) - 1) : 0;
   const auto budget_of = [&](const Variant& v) { return v.uses_pinn ? std::max(1, budget - choice_runs) : budget; };
+  // each search's second start: the variant's gains in the map before this adoption (map.json)
+  const json state = read_json_file(ctx.out / "map.json");
+  const json previous = state.value("previous_tuned_gains", json::object());
   std::vector<CoordinateSearch> searches;
-  for (const Variant* v : mine) searches.emplace_back(v->gains, budget_of(*v));
+  for (const Variant* v : mine) {
+    std::vector<GainPoint> starts;
+    if (previous.contains(v->name)) {
+      GainPoint p;
+      for (const auto& [k, x] : previous[v->name].items()) p[k] = x.get<double>();
+      starts.push_back(p);
+    }
+    searches.emplace_back(v->gains, budget_of(*v), starts);
+  }
   for (int round = 1;; ++round) {
     std::vector<CampaignJob> jobs;
     std::vector<std::size_t> owner;
@@ -138,6 +149,7 @@ void stage_tune(Context& ctx) {
     json j = search_json(*mine[i], searches[i], budget);
     // the budget's evaluations the gain search had (opi-pinnpc: the rest went to the PINN's choice)
     j["search_budget"] = budget_of(*mine[i]);
+    if (previous.contains(mine[i]->name)) j["previous_gains"] = previous[mine[i]->name];  // its second start
     write_json_file(ctx.out / "tune" / (mine[i]->name + ".json"), j);
     ctx.say("tune: " + mine[i]->name + ": cost " + format_general(searches[i].default_cost(), 4) + " -> " +
             format_general(searches[i].best_cost(), 4));

@@ -5,11 +5,32 @@
 
 namespace pinnpc::experiments::adoption {
 
-CoordinateSearch::CoordinateSearch(std::vector<std::string> params, int budget)
+namespace {
+bool same_point(const GainPoint& a, const GainPoint& b) {
+  for (const auto& [k, v] : a)
+    if (std::abs(std::log(v / b.at(k))) > 1e-9) return false;
+  return true;
+}
+}  // namespace
+
+CoordinateSearch::CoordinateSearch(std::vector<std::string> params, int budget, const std::vector<GainPoint>& starts)
     : params_(std::move(params)), budget_(budget) {
   if (budget_ < 1) throw std::invalid_argument("CoordinateSearch: budget must be >= 1");
   for (const std::string& p : params_) best_[p] = 1.0;
   candidate_ = best_;
+  std::vector<GainPoint> seen{best_};
+  for (const GainPoint& s : starts) {
+    GainPoint full = best_;
+    for (const auto& [k, v] : s) {
+      if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("CoordinateSearch: a start's multiplier must be > 0");
+      if (full.count(k)) full[k] = v;
+    }
+    bool fresh = true;
+    for (const GainPoint& q : seen) fresh = fresh && !same_point(full, q);
+    if (!fresh) continue;
+    seen.push_back(full);
+    starts_.push_back(full);
+  }
 }
 
 std::optional<GainPoint> CoordinateSearch::next() const {
@@ -21,9 +42,16 @@ std::optional<GainPoint> CoordinateSearch::next() const {
 void CoordinateSearch::report(double cost) {
   if (!next()) throw std::logic_error("CoordinateSearch::report: no point was pending");
   history_.emplace_back(candidate_, cost);
+  const bool was_start = history_.size() > 1 && !starts_.empty() && same_point(candidate_, starts_.front());
   if (history_.size() == 1) {
     best_ = candidate_;
     best_cost_ = cost;
+  } else if (was_start) {
+    starts_.erase(starts_.begin());
+    if (cost < best_cost_ - 1e-9) {
+      best_ = candidate_;
+      best_cost_ = cost;
+    }
   } else if (cost < best_cost_ - 1e-9) {
     best_ = candidate_;
     best_cost_ = cost;
@@ -40,6 +68,10 @@ void CoordinateSearch::report(double cost) {
 }
 
 void CoordinateSearch::advance() {
+  if (!starts_.empty()) {
+    candidate_ = starts_.front();
+    return;
+  }
   if (params_.empty()) return;
   if (history_.size() > 1 && param_ >= params_.size()) {
     if (!moved_in_pass_) factor_ = std::sqrt(factor_);

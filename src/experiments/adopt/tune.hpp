@@ -7,6 +7,11 @@
 //   and move to the first that lowers the cost; a full pass without a move halves the step on
 //   the log scale (f ← √f, f = 2 first); stops when `budget` evaluations are spent.
 //
+//   Optional starts (the robot's map's previous `tuned_gains` when `adopt` runs again): after
+//   the defaults, each start that differs from the points before it is evaluated (from the
+//   budget); the search then walks from the best point so far. A start names a subset of the
+//   parameters (the others stay 1); a name outside them is dropped.
+//
 // Objective (tuning_cost): the mean over the cases of position RMSE in mm + orientation RMSE in
 // mrad; a fall costs 200. scripts/tune.py runs the same search for Kirin's tables.
 #include <map>
@@ -20,7 +25,7 @@ using GainPoint = std::map<std::string, double>;  // multiplier name → value (
 
 class CoordinateSearch {
  public:
-  CoordinateSearch(std::vector<std::string> params, int budget);
+  CoordinateSearch(std::vector<std::string> params, int budget, const std::vector<GainPoint>& starts = {});
 
   // The point to evaluate next; none when the budget is spent. Call report() with its cost
   // before asking again.
@@ -49,6 +54,7 @@ class CoordinateSearch {
   int sign_ = 0;           // 0: × factor, 1: ÷ factor
   bool moved_in_pass_ = false;
   GainPoint candidate_;
+  std::vector<GainPoint> starts_;  // the starts not yet evaluated, in order
   std::vector<std::pair<GainPoint, double>> history_;
 };
 
