@@ -33,7 +33,7 @@
 namespace pinnpc::control {
 
 struct ConvexMpcTrotSettings {
-  mpc::MpcSettings mpc;                     // the MPC problem (horizon, weights, bounds, QP)
+  mpc::MpcSettings mpc = mpc::default_controller_mpc_settings();  // the MPC problem (horizon, weights, bounds, QP path)
   int mpc_decimation = 10;                  // control ticks between MPC updates (100 Hz at 1 kHz), ≥ 1
   // Gait, footholds, swing, legs, touchdown depth: the trotting defaults (t_start set by begin()).
   LocomotionAssemblySettings locomotion;

@@ -20,10 +20,10 @@ constexpr const char* kSource = "OpiPinnpcSettings";
 }  // namespace
 
 mpc::MpcSettings default_opi_pinnpc_mpc_settings() {
-  mpc::MpcSettings s;
+  mpc::MpcSettings s = mpc::default_controller_mpc_settings();
   s.step_weight = 1e-4;
-  // A compute budget of 60 ADMM iterations (≈ 0.8 ms on the reference machine, docs/opi-pinnpc.md,
-  // "Speed"): the few QPs at contact switches that need more apply the last iterate
+  // The sparse path's compute budget of 60 ADMM iterations (≈ 0.8 ms on the reference machine,
+  // docs/opi-pinnpc.md, "Speed"; `qp_backend: sparse`): the few QPs at contact switches that need more apply the last iterate
   // (accept_iteration_limit); the standard set's RMSE is the same as with 1000.
   s.qp.max_iter = 60;
   return s;

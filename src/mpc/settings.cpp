@@ -85,4 +85,10 @@ void MpcSettings::validate() const {
   qp.validate();
 }
 
+MpcSettings default_controller_mpc_settings() {
+  MpcSettings s;
+  s.qp_backend = QpBackend::condensed;
+  return s;
+}
+
 }  // namespace pinnpc::mpc

@@ -81,4 +81,12 @@ struct MpcSettings {
   void validate() const;
 };
 
+// The settings the trotting controllers' MPCs start from (cmpc, OPI + cMPC, l1-mpc, opi-pinnpc,
+// opi-srb; their tuned weights are applied on top): MpcSettings{} with the condensed QP path.
+// Chosen in issue 28 (docs/mpc.md "The default backend"): on the standard and hard sets over five
+// seeds every MPC controller tracks as with the sparse solver to within the closed loop's own
+// sensitivity to the QP's tolerance, at 3–17× less MPC time. MpcSettings{} keeps `sparse`, the
+// reference path and the one with state bounds; `qp_backend: sparse` selects it in a scenario.
+MpcSettings default_controller_mpc_settings();
+
 }  // namespace pinnpc::mpc

@@ -56,17 +56,29 @@ mpc::MpcSettings cmpc_mpc_settings(const std::function<void(ControllerConfig&)>&
 }
 }  // namespace
 
-// `qp_backend:` reaches the MPC the controller builds (cmpc's; its default is sparse).
+// `qp_backend:` reaches the MPC the controller builds (cmpc's; the controllers' default is
+// condensed, mpc::default_controller_mpc_settings).
 TEST(ControllerFactory, QpBackendReachesTheMpc) {
-  EXPECT_EQ(cmpc_mpc_settings([](ControllerConfig&) {}).qp_backend, mpc::QpBackend::sparse);
-  EXPECT_EQ(cmpc_mpc_settings([](ControllerConfig& c) { c.qp_backend = mpc::QpBackend::condensed; }).qp_backend,
-            mpc::QpBackend::condensed);
+  EXPECT_EQ(cmpc_mpc_settings([](ControllerConfig&) {}).qp_backend, mpc::QpBackend::condensed);
+  EXPECT_EQ(cmpc_mpc_settings([](ControllerConfig& c) { c.qp_backend = mpc::QpBackend::sparse; }).qp_backend,
+            mpc::QpBackend::sparse);
+  EXPECT_EQ(mpc::MpcSettings{}.qp_backend, mpc::QpBackend::sparse);  // the MPC library's own default: the reference
 }
 
 // `mpc_time_limit_ms:` reaches the MPC's QP settings (s); unset, no limit.
 TEST(ControllerFactory, MpcTimeLimitReachesTheQpSettings) {
   EXPECT_EQ(cmpc_mpc_settings([](ControllerConfig&) {}).qp.time_limit, 0.0);
   EXPECT_DOUBLE_EQ(cmpc_mpc_settings([](ControllerConfig& c) { c.mpc_time_limit_ms = 0.5; }).qp.time_limit, 5e-4);
+}
+
+// `mpc_tolerance:` sets both of the MPC's QP tolerances; unset, the MPC's 1e-3.
+TEST(ControllerFactory, MpcToleranceReachesTheQpSettings) {
+  const mpc::MpcSettings d = cmpc_mpc_settings([](ControllerConfig&) {});
+  EXPECT_EQ(d.qp.eps_abs, 1e-3);
+  EXPECT_EQ(d.qp.eps_rel, 1e-3);
+  const mpc::MpcSettings t = cmpc_mpc_settings([](ControllerConfig& c) { c.mpc_tolerance = 1e-5; });
+  EXPECT_EQ(t.qp.eps_abs, 1e-5);
+  EXPECT_EQ(t.qp.eps_rel, 1e-5);
 }
 
 // `friction:` reaches every friction pyramid of the controller built (the MPC's and the force

@@ -112,6 +112,7 @@ TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
   sc.payload.mass_kg = 75.0;
   sc.duration = 2.5;
   sc.pushes.push_back({1.5, 0.2, Vec3(0.0, 150.0, 0.0)});
+  sc.controller.qp_backend = mpc::QpBackend::sparse;  // the loop whose iterations the replay reproduces
   const mpc::QpLog log = record(sc, "cmpc");
   EXPECT_EQ(log.size(), 250);
   expect_exact_replay(log);
@@ -122,6 +123,7 @@ TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
 TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
   Scenario sc = load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
   sc.duration = 5.0;
+  sc.controller.qp_backend = mpc::QpBackend::sparse;
   const mpc::QpLog log = record(sc, "opi");
   EXPECT_GT(log.size(), 150);
   expect_exact_replay(log);

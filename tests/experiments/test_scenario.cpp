@@ -96,6 +96,20 @@ TEST(Scenario, MpcTimeLimitOfAnMpcController) {
             std::string::npos);
 }
 
+TEST(Scenario, MpcToleranceOfAnMpcController) {
+  const auto tol_of = [](const std::string& c) {
+    return parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc", "controller: " + c), "s.yaml"))
+        .controller.mpc_tolerance;
+  };
+  EXPECT_FALSE(tol_of("cmpc").has_value());
+  EXPECT_EQ(tol_of("{name: l1-mpc, mpc_tolerance: 1.0e-5}"), 1e-5);
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, mpc_tolerance: 1.0e-4}")),
+            "s.yaml: controller.mpc_tolerance: expected no mpc_tolerance for acql (it has no MPC)");
+  EXPECT_NE(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: cmpc, mpc_tolerance: 0.5}"))
+                .find("s.yaml: controller.mpc_tolerance: expected"),
+            std::string::npos);
+}
+
 TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   auto controller_of = [](const std::string& c) {
     return parse_scenario(ConfigNode::from_string(replace(kBase, "controller: opi-pinnpc", "controller: " + c), "s.yaml"))

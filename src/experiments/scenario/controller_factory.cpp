@@ -86,6 +86,7 @@ std::unique_ptr<control::Controller> make_controller(const Scenario& sc, const R
   recipe->configure(sc.controller);
   if (sc.controller.qp_backend) recipe->mpc()->qp_backend = *sc.controller.qp_backend;
   if (sc.controller.mpc_time_limit_ms) recipe->mpc()->qp.time_limit = 1e-3 * *sc.controller.mpc_time_limit_ms;
+  if (sc.controller.mpc_tolerance) recipe->mpc()->qp.eps_abs = recipe->mpc()->qp.eps_rel = *sc.controller.mpc_tolerance;
   if (sc.controller.friction) recipe->set_friction(*sc.controller.friction);
   if (legs) {
     legs->estimator = estimator_of(sc, robot);

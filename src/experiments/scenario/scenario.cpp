@@ -197,6 +197,10 @@ ControllerConfig parse_controller(const ConfigNode& n, const std::string& robot_
       if (!entry->has_mpc) opts->fail("mpc_time_limit_ms", "expected no mpc_time_limit_ms for " + c.name + " (it has no MPC)");
       c.mpc_time_limit_ms = opts->get_double_in("mpc_time_limit_ms", 1e-3, 1e4);
     }
+    if (opts->has("mpc_tolerance")) {
+      if (!entry->has_mpc) opts->fail("mpc_tolerance", "expected no mpc_tolerance for " + c.name + " (it has no MPC)");
+      c.mpc_tolerance = opts->get_double_in("mpc_tolerance", 1e-9, 0.1);
+    }
     if (opts->has("friction")) {
       if (entry->id == ControllerId::stand) opts->fail("friction", "expected no friction for stand (it has no friction pyramid)");
       c.friction = opts->get_double_in("friction", 0.05, 2.0);

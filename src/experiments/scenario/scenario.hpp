@@ -44,12 +44,15 @@ struct ControllerConfig {
   // (default: the tuned value of the predictor, control::default_opi_pinnpc_settings).
   std::string predictor = "pinn";
   // cmpc, opi-pinnpc, l1-mpc: the MPC's QP path (mpc::MpcSettings::qp_backend, `qp_backend:
-  // sparse | condensed`); unset: the controller's default (sparse).
+  // sparse | condensed`); unset: the controllers' default (condensed, mpc::default_controller_mpc_settings).
   std::optional<mpc::QpBackend> qp_backend;
   // cmpc, opi-pinnpc, l1-mpc: the wall-time budget of one QP solve, ms (> 0;
   // mpc::MpcSettings::qp.time_limit, `mpc_time_limit_ms:`); a solve that runs out falls back to the
   // last plan shifted (metrics.json mpc_solves.time_limit). Unset: no limit.
   std::optional<double> mpc_time_limit_ms;
+  // cmpc, opi-pinnpc, l1-mpc: the QP's stopping tolerance (mpc::MpcSettings::qp.eps_abs and eps_rel
+  // both, `mpc_tolerance:`, in [1e-9, 0.1]; both QP paths). Unset: the MPC's 1e-3.
+  std::optional<double> mpc_tolerance;
   // Every trotting controller: the friction coefficient its friction pyramid assumes (the MPC's
   // and the force QP's mu, each |f_x|, |f_y| ≤ μ f_z), in [0.05, 2]; unset: its default 0.6
   // (docs/robustness.md "Ground friction").
