@@ -12,22 +12,24 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_force: 2, qp_moment: 0.7071067811865475}
-  cmpc: {q_pose: 2, q_twist: 0.5, r: 0.25}
-  l1-mpc: {a_m: 4, omega_c: 2, q_pose: 0.5, q_twist: 8, r: 2}
-  opi-cmpc: {q_pose: 0.0625, q_twist: 4, r: 2}
-  opi-pinnpc: {kd: 32, ki: 0.5, kp: 0.125, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.5}
-  opi-srb: {kd: 16, ki: 0.5, kp: 0.125, q_pose: 0.0625, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5}
+  acql: {kd: 0.7071067811865475, kp: 0.3535533905932737, qp_moment: 1.414213562373095, qp_reg: 0.5}
+  cmpc: {q_pose: 16, q_twist: 0.25, r: 0.25}
+  l1-mpc: {a_m: 8, omega_c: 4, q_pose: 0.5, q_twist: 4, r: 2}
+  opi-cmpc: {q_pose: 0.0625, r: 2}
+  opi-pinnpc: {kd: 64, ki: 0.5, kp: 0.0625, q_pose: 2, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
+  opi-srb: {kd: 8, ki: 0.5, kp: 0.0625, q_pose: 0.03125, q_twist: 0.125, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5}
 estimator:
-  foot_stiffness: 29777.909307113012
-  foot_compression_offset: 0.020061825606517484
+  foot_stiffness: 31014.968109701116
+  foot_compression_offset: 0.020171024175795096
   rolling_compression_fraction: 0.5
   process_position: 0.002
   process_velocity: 0.005
-  process_foot_stance: 0.005
-  meas_foot_position: 0.00125
+  process_foot_stance: 0.02
+  meas_foot_position: 0.005
   meas_foot_velocity: 0.12
-  meas_foot_height: 0.003
+  meas_foot_height: 0.0015
   trust_ramp_time: 0.14
   foot_creep_rate: 0
+  process_attitude: 0.001
+  meas_attitude: 0.001
 pinn: go-class.pinn.h5
