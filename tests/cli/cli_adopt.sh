@@ -49,6 +49,16 @@ grep -q '^estimator:' "$work/robot/r.robot.yaml" || fail "the new map has no est
 grep -q '^payload_mass_max:' "$work/robot/r.robot.yaml" || fail "the new map has no payload bound"
 grep -q '^tuned_gains:' "$work/robot/r.robot.yaml" && grep -A1 '^tuned_gains:' "$work/robot/r.robot.yaml" | grep -q acql \
   && fail "the new map kept the old tuned gains"
+# the old map's tuned gains are kept in map.json as every search's second start (docs/adopt.md)
+/usr/bin/python3 - "$work/adopt/map.json" models/revolute/revolute.robot.yaml <<'PY' || fail "map.json previous_tuned_gains"
+import json, re, sys
+prev = json.load(open(sys.argv[1]))["previous_tuned_gains"]
+text = open(sys.argv[2]).read().split("tuned_gains:", 1)[1]
+names = re.findall(r"^  ([a-z0-9-]+): [{]", text, re.M)
+assert names and sorted(prev) == sorted(names), (sorted(prev), names)
+assert all(v > 0 for g in prev.values() for v in g.values()), prev
+print(f"ok   map.json keeps the old map's gains of {len(prev)} controllers")
+PY
 /usr/bin/python3 - "$work/adopt/bound.json" <<'PY' || fail "bound.json"
 import json, sys
 b = json.load(open(sys.argv[1]))
