@@ -165,10 +165,22 @@ def section_tuning(m):
     def budget(t):
         sb = t.get("search_budget", t["budget"])
         return str(t["budget"]) if sb == t["budget"] else f"{t['budget']} ({t['budget'] - sb} to the PINN's choice)"
-    rows = [[n, budget(t), t["default_cost"], t["best_cost"],
+    def earlier(t):
+        # the search's second point when it was the earlier map's gains (docs/adopt.md "The map")
+        prev = {k: v for k, v in t.get("previous_gains", {}).items() if abs(v - 1.0) > 1e-9}
+        hist = t.get("history", [])
+        if not prev or len(hist) < 2:
+            return "—"
+        second = hist[1]["params"]
+        same = all(abs(second.get(k, 1.0) - prev.get(k, 1.0)) < 1e-9 for k in set(second) | set(prev))
+        return hist[1]["cost"] if same else "—"
+    rows = [[n, budget(t), t["default_cost"], earlier(t), t["best_cost"],
              ", ".join(f"{k} {fmt(v)}" for k, v in t["best"].items()) or "defaults"] for n, t in m["tuning"].items()]
     return ["## Tuning (the same budget for every controller)", "",
-            table(["controller", "budget", "cost, fitted defaults", "cost, tuned", "multipliers"], rows), "",
+            "Each search starts at the robot's fitted defaults and, on a re-adoption, evaluates the controller's gains "
+            "in the robot's earlier map next (—: none, or the same as the defaults); it walks from the better.", "",
+            table(["controller", "budget", "cost, fitted defaults", "cost, earlier map's gains", "cost, tuned", "multipliers"],
+                  rows), "",
             "![tuning](figures/tuning.png)", ""]
 
 
