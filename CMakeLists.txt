@@ -29,6 +29,17 @@ option(PINNPC_BUILD_PYTHON "Build the pinnpc Python package (pybind11; docs/pyth
 # for it; turn off for a binary that must run on other x86-64 machines.
 option(PINNPC_NATIVE "Optimize for the building machine (-march=native)" ON)
 
+# Unity builds: each target's sources compile as one translation unit, so that its headers
+# (Eigen, yaml-cpp, nlohmann/json, gtest, torch) are parsed and their templates instantiated
+# once per target instead of once per file — the cold build's CPU time is about halved
+# (docs/testing.md "How long make test takes"); the binaries compute the same bits. Turn off
+# (-DPINNPC_UNITY_BUILD=OFF) when editing one file of a large target again and again.
+option(PINNPC_UNITY_BUILD "Compile each target as one translation unit" ON)
+if(PINNPC_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
+endif()
+
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)

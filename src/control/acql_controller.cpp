@@ -12,7 +12,7 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "AcqlSettings";
+constexpr const char* kAcqlSettings = "AcqlSettings";
 
 // The paper's law is acql's identification: with the payload told (oracle) or ignored (none)
 // acql uses that knowledge as with opi-phase.
@@ -44,8 +44,8 @@ void AcqlSettings::validate() const {
   payload.validate();
   locomotion.validate();
   reference.validate();
-  pid.validate(kSource);
-  require_setting(qp_decimation >= 1, kSource, "qp_decimation", "an integer ≥ 1", qp_decimation);
+  pid.validate(kAcqlSettings);
+  require_setting(qp_decimation >= 1, kAcqlSettings, "qp_decimation", "an integer ≥ 1", qp_decimation);
   qp.validate();
   paper_law.validate();
 }

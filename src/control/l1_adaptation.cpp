@@ -9,18 +9,18 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "l1 adaptation settings";
+constexpr const char* kL1Settings = "l1 adaptation settings";
 
 void require_positive(const Vec6& v, const char* field, const char* expected) {
   for (int i = 0; i < 6; ++i)
-    require_setting(std::isfinite(v[i]) && v[i] > 0.0, kSource, std::string(field) + "[" + std::to_string(i) + "]",
+    require_setting(std::isfinite(v[i]) && v[i] > 0.0, kL1Settings, std::string(field) + "[" + std::to_string(i) + "]",
                     expected, v[i]);
 }
 
 }  // namespace
 
 void L1AdaptationSettings::validate() const {
-  require_setting(std::isfinite(sample_time) && sample_time > 0.0, kSource, "sample_time", "a period > 0 s",
+  require_setting(std::isfinite(sample_time) && sample_time > 0.0, kL1Settings, "sample_time", "a period > 0 s",
                   sample_time);
   require_positive(predictor_poles, "predictor_poles", "a pole > 0 1/s (A_s = -diag(a) Hurwitz)");
   require_positive(cutoff, "cutoff", "a cut-off frequency > 0 rad/s");

@@ -15,7 +15,7 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "OpiPinnpcSettings";
+constexpr const char* kOpiPinnpcSettings = "OpiPinnpcSettings";
 
 }  // namespace
 
@@ -43,12 +43,12 @@ PosePidSettings default_opi_pinnpc_pid_settings() {
 void OpiPinnpcSettings::validate() const {
   payload.validate();
   mpc.validate();
-  require_setting(mpc_decimation >= 1, kSource, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
-  require_setting(sqp_iterations >= 1 && sqp_iterations <= 10, kSource, "sqp_iterations", "an integer in [1, 10]",
+  require_setting(mpc_decimation >= 1, kOpiPinnpcSettings, "mpc_decimation", "an integer ≥ 1", mpc_decimation);
+  require_setting(sqp_iterations >= 1 && sqp_iterations <= 10, kOpiPinnpcSettings, "sqp_iterations", "an integer in [1, 10]",
                   sqp_iterations);
   locomotion.validate();
   reference.validate();
-  pid.validate(kSource);
+  pid.validate(kOpiPinnpcSettings);
   qp.validate();
   if (adaptation == Adaptation::rls) residual.validate();
 }
@@ -63,7 +63,7 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
       predictor_(std::move(predictor)),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file) {
   settings_.validate();
-  if (!predictor_) throw InputError(kSource, "predictor", "expected a prediction model, got none");
+  if (!predictor_) throw InputError(kOpiPinnpcSettings, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
   if (settings_.adaptation == Adaptation::rls) residual_.emplace(settings_.residual);
   telemetry_.stance.fill(true);

@@ -12,9 +12,9 @@ namespace pinnpc::control {
 
 namespace {
 
-constexpr const char* kSource = "stance force qp settings";
+constexpr const char* kStanceQpSettings = "stance force qp settings";
 
-const SettingCheck require{kSource, "", 0};
+const SettingCheck require{kStanceQpSettings, "", 0};
 
 
 void require_gains(const Vec3& g, const char* field, bool positive) {

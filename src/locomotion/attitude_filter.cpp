@@ -4,12 +4,13 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "locomotion/check.hpp"
 
 namespace pinnpc::locomotion {
 
 namespace {
 
-const SettingCheck require{"estimator settings", "", 9};
+using detail::require_estimator;
 
 // The unit quaternion of the rotation vector φ (rad): Exp(φ).
 Quat exp_quat(const Vec3& phi) noexcept {
@@ -30,9 +31,9 @@ Vec3 log_quat(Quat q) noexcept {
 }  // namespace
 
 void AttitudeFilterSettings::validate() const {
-  require(std::isfinite(process_attitude) && process_attitude > 0.0, "process_attitude", "a finite value > 0 rad/√s",
+  require_estimator(std::isfinite(process_attitude) && process_attitude > 0.0, "process_attitude", "a finite value > 0 rad/√s",
           process_attitude);
-  require(std::isfinite(meas_attitude) && meas_attitude >= 0.0, "meas_attitude", "a finite value ≥ 0 rad", meas_attitude);
+  require_estimator(std::isfinite(meas_attitude) && meas_attitude >= 0.0, "meas_attitude", "a finite value ≥ 0 rad", meas_attitude);
 }
 
 AttitudeFilter::AttitudeFilter(const AttitudeFilterSettings& settings) : settings_(settings) { settings_.validate(); }

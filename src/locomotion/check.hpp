@@ -1,5 +1,5 @@
 #pragma once
-// Internal helper of the locomotion settings' validate(): one-line "expected …, got …" errors.
+// Internal helpers of the locomotion settings' validate(): one-line "expected …, got …" errors.
 #include <cmath>
 #include <string>
 
@@ -15,5 +15,8 @@ inline void require(bool ok, const char* settings, const std::string& field, con
 }
 
 inline bool finite(double v) { return std::isfinite(v); }
+
+// The state estimators' settings (kf, attitude filter): "estimator settings: <field>: expected …", 9 digits.
+inline const SettingCheck require_estimator{"estimator settings", "", 9};
 
 }  // namespace pinnpc::locomotion::detail

@@ -10,12 +10,13 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "common/text.hpp"
+#include "locomotion/check.hpp"
 
 namespace pinnpc::locomotion {
 
 namespace {
 
-const SettingCheck require{"estimator settings", "", 9};
+using detail::require_estimator;
 
 constexpr int kPos = 0;   // filter-state offset of p
 constexpr int kVel = 3;   // of v
@@ -42,29 +43,29 @@ Vec3 shank_angular_velocity_B(const Vec3& omega_B, const Vec12& q, const Vec12& 
 void KinematicInertialSettings::validate() const {
   const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  require(pos(process_position), "process_position", "a finite value > 0 m/√s", process_position);
-  require(pos(process_velocity), "process_velocity", "a finite value > 0 m/s/√s", process_velocity);
-  require(pos(process_foot_stance), "process_foot_stance", "a finite value > 0 m/√s", process_foot_stance);
-  require(pos(process_foot_swing) && process_foot_swing >= process_foot_stance, "process_foot_swing",
+  require_estimator(pos(process_position), "process_position", "a finite value > 0 m/√s", process_position);
+  require_estimator(pos(process_velocity), "process_velocity", "a finite value > 0 m/s/√s", process_velocity);
+  require_estimator(pos(process_foot_stance), "process_foot_stance", "a finite value > 0 m/√s", process_foot_stance);
+  require_estimator(pos(process_foot_swing) && process_foot_swing >= process_foot_stance, "process_foot_swing",
           "a finite value ≥ process_foot_stance m/√s", process_foot_swing);
-  require(pos(meas_foot_position), "meas_foot_position", "a finite value > 0 m", meas_foot_position);
-  require(pos(meas_foot_velocity), "meas_foot_velocity", "a finite value > 0 m/s", meas_foot_velocity);
-  require(nonneg(meas_foot_height), "meas_foot_height", "a finite value ≥ 0 m", meas_foot_height);
-  require(std::isfinite(swing_variance_scale) && swing_variance_scale >= 1.0, "swing_variance_scale",
+  require_estimator(pos(meas_foot_position), "meas_foot_position", "a finite value > 0 m", meas_foot_position);
+  require_estimator(pos(meas_foot_velocity), "meas_foot_velocity", "a finite value > 0 m/s", meas_foot_velocity);
+  require_estimator(nonneg(meas_foot_height), "meas_foot_height", "a finite value ≥ 0 m", meas_foot_height);
+  require_estimator(std::isfinite(swing_variance_scale) && swing_variance_scale >= 1.0, "swing_variance_scale",
           "a finite factor ≥ 1", swing_variance_scale);
-  require(nonneg(trust_ramp_time), "trust_ramp_time", "a finite time ≥ 0 s", trust_ramp_time);
-  require(std::isfinite(ground_height), "ground_height", "a finite height in m", ground_height);
-  require(pos(init_position), "init_position", "a finite value > 0 m", init_position);
-  require(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
-  require(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
-  require(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
+  require_estimator(nonneg(trust_ramp_time), "trust_ramp_time", "a finite time ≥ 0 s", trust_ramp_time);
+  require_estimator(std::isfinite(ground_height), "ground_height", "a finite height in m", ground_height);
+  require_estimator(pos(init_position), "init_position", "a finite value > 0 m", init_position);
+  require_estimator(pos(init_velocity), "init_velocity", "a finite value > 0 m/s", init_velocity);
+  require_estimator(pos(init_foot), "init_foot", "a finite value > 0 m", init_foot);
+  require_estimator(pos(max_dt), "max_dt", "a finite time > 0 s", max_dt);
   attitude.validate();
-  require(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
-  require(std::isfinite(foot_compression_offset) && foot_compression_offset >= 0.0, "foot_compression_offset",
+  require_estimator(foot_stiffness > 0.0, "foot_stiffness", "a stiffness > 0 N/m (inf: rigid)", foot_stiffness);
+  require_estimator(std::isfinite(foot_compression_offset) && foot_compression_offset >= 0.0, "foot_compression_offset",
           "a finite offset ≥ 0 m", foot_compression_offset);
-  require(rolling_compression_fraction >= 0.0 && rolling_compression_fraction <= 1.0, "rolling_compression_fraction",
+  require_estimator(rolling_compression_fraction >= 0.0 && rolling_compression_fraction <= 1.0, "rolling_compression_fraction",
           "a fraction in [0, 1]", rolling_compression_fraction);
-  require(std::isfinite(foot_creep_rate), "foot_creep_rate", "a finite rate in m/(s·N)", foot_creep_rate);
+  require_estimator(std::isfinite(foot_creep_rate), "foot_creep_rate", "a finite rate in m/(s·N)", foot_creep_rate);
 }
 
 bool leg_ground_force_W(const RobotMeasurement& m, const Mat3& R_WB, int leg, Vec3& F_W) noexcept {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "common/stopwatch.hpp"
 #include "qp/settings.hpp"
 
 namespace pinnpc::mpc {
@@ -13,18 +14,12 @@ namespace pinnpc::mpc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kForceUnit = 100.0;  // N, Mpc::kForceUnit (mpc/mpc.hpp)
-constexpr double kF2 = kForceUnit * kForceUnit;
 constexpr double kInf = qp::kInfinity;
 // Equilibration clips of src/qp (docs/qp.md "Scaling").
 constexpr double kMinScaling = 1e-4, kMaxScaling = 1e4;
 constexpr double kDivisionTol = 1e-10;
 // Least slack and multiplier of the interior point's start (scaled units).
 constexpr double kIpmStart = 0.01;
-
-double ms_between(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // A norm as the equilibration uses it: below kMinScaling counts as 1, then clipped.
 double clip_norm(double v) {
@@ -95,7 +90,7 @@ void CondensedQp::build_prediction(const CondensedInputs& in) noexcept {
 
 double CondensedQp::force_diagonal(int j, int a) const noexcept {
   const double r = s_.r_weights[a];
-  return kF2 * (2.0 * r * (j < N_ - 1 ? 2.0 : 1.0) + 2.0 * s_.u_regularization + 2.0 * s_.step_weight);
+  return kForceUnitSquared * (2.0 * r * (j < N_ - 1 ? 2.0 : 1.0) + 2.0 * s_.u_regularization + 2.0 * s_.step_weight);
 }
 
 void CondensedQp::build_cost(const CondensedInputs& in) noexcept {
@@ -128,8 +123,8 @@ void CondensedQp::build_cost(const CondensedInputs& in) noexcept {
         H_(i, i) += force_diagonal(j, a);
         if (j + 1 < N_ && d.stance[j + 1][leg]) {
           const int i2 = col_[j + 1][leg] + a;
-          H_(i2, i) -= 2.0 * kF2 * r;
-          H_(i, i2) -= 2.0 * kF2 * r;
+          H_(i2, i) -= 2.0 * kForceUnitSquared * r;
+          H_(i, i2) -= 2.0 * kForceUnitSquared * r;
         }
         qv_[i] = 0.0;
         if (j == 0) qv_[i] -= 2.0 * kForceUnit * r * in.u_prev[3 * leg + a];
@@ -395,8 +390,8 @@ CondensedQp::SparseScales CondensedQp::sparse_scales() noexcept {
         const int i = col_[j][leg] + a;
         const double r = s_.r_weights[a];
         double pv = force_diagonal(j, a) * v_[i];
-        if (j > 0 && col_[j - 1][leg] >= 0) pv -= 2.0 * kF2 * r * v_[col_[j - 1][leg] + a];
-        if (j + 1 < N_ && col_[j + 1][leg] >= 0) pv -= 2.0 * kF2 * r * v_[col_[j + 1][leg] + a];
+        if (j > 0 && col_[j - 1][leg] >= 0) pv -= 2.0 * kForceUnitSquared * r * v_[col_[j - 1][leg] + a];
+        if (j + 1 < N_ && col_[j + 1][leg] >= 0) pv -= 2.0 * kForceUnitSquared * r * v_[col_[j + 1][leg] + a];
         scale = std::max(scale, std::abs(pv));
         sc.zPz += v_[i] * pv;
       }

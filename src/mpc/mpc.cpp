@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/stopwatch.hpp"
 #include "mpc/qp_log.hpp"
 
 namespace pinnpc::mpc {
@@ -14,12 +15,6 @@ namespace {
 using Triplet = Eigen::Triplet<double, int>;
 using Clock = std::chrono::steady_clock;
 
-double ms_between(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-constexpr double kForceUnit = Mpc::kForceUnit;
-constexpr double kF2 = kForceUnit * kForceUnit;
 
 // Index of entry (r, c) in the values of a compressed column-major matrix (it must exist).
 int value_index(const qp::SparseMatrix& M, int r, int c) {
@@ -91,8 +86,8 @@ void Mpc::build_cost() {
     for (int c = 0; c < 12; ++c) {
       const double r = s.r_weights[c % 3];
       const double diag = 2.0 * r * (j < N - 1 ? 2.0 : 1.0) + 2.0 * s.u_regularization + 2.0 * s.step_weight;
-      pt.emplace_back(u_index(j) + c, u_index(j) + c, kF2 * diag);
-      if (j < N - 1) pt.emplace_back(u_index(j) + c, u_index(j + 1) + c, -2.0 * kF2 * r);
+      pt.emplace_back(u_index(j) + c, u_index(j) + c, kForceUnitSquared * diag);
+      if (j < N - 1) pt.emplace_back(u_index(j) + c, u_index(j + 1) + c, -2.0 * kForceUnitSquared * r);
     }
   P_.resize(n_, n_);
   P_.setFromTriplets(pt.begin(), pt.end());

@@ -88,7 +88,7 @@ class QpLog;  // mpc/qp_log.hpp
 
 class Mpc {
  public:
-  static constexpr double kForceUnit = 100.0;  // N, unit of the QP's force variables ũ
+  static constexpr double kForceUnit = mpc::kForceUnit;  // N, unit of the QP's force variables ũ
 
   // Validates the settings (throws InputError), reads the predictor's structure and sets the
   // QP up. The predictor is shared (e.g. with the controller that updates its parameters).

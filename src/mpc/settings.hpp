@@ -11,6 +11,10 @@
 
 namespace pinnpc::mpc {
 
+// N: the unit of both QP backends' force variables ũ = u / kForceUnit (mpc.hpp, condensed_qp.hpp).
+inline constexpr double kForceUnit = 100.0;
+inline constexpr double kForceUnitSquared = kForceUnit * kForceUnit;  // N²
+
 // Largest horizon the fixed-size horizon tables hold.
 inline constexpr int kMaxHorizon = 50;
 

@@ -1,4 +1,5 @@
 #include "pinn/dataset.hpp"
+#include "common/random.hpp"
 #include "common/text.hpp"
 
 #include <algorithm>
@@ -421,7 +422,7 @@ DatasetSplit split_instances(const std::vector<InstanceSummary>& instances, cons
   const auto G = static_cast<long>(groups.size());
 
   std::mt19937_64 rng(static_cast<std::uint64_t>(settings.seed));
-  const auto phase = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const auto phase = [&rng] { return uniform01(rng); };
   // Picks n of the positions `from` (in order) at evenly spaced places with a random phase.
   const auto pick = [&](std::vector<long>& from, long n, std::vector<long>& picked) {
     const double phi = phase();

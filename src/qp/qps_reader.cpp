@@ -54,7 +54,7 @@ std::vector<std::string_view> split(std::string_view s) {
   return out;
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -139,15 +139,15 @@ class QpsParser {
 
   int column(std::string_view name) const {
     const auto it = col_index_.find(std::string(name));
-    if (it == col_index_.end()) ps_.fail("a column defined in COLUMNS", quoted(name));
+    if (it == col_index_.end()) ps_.fail("a column defined in COLUMNS", in_quotes(name));
     return it->second;
   }
 
   int row(std::string_view name, bool allow_objective) const {
     const auto it = row_type_.find(std::string(name));
-    if (it == row_type_.end()) ps_.fail("a row defined in ROWS", quoted(name));
+    if (it == row_type_.end()) ps_.fail("a row defined in ROWS", in_quotes(name));
     if (it->second == RowType::objective || it->second == RowType::free) {
-      if (!allow_objective) ps_.fail("a constraint row", "objective/free row " + quoted(name));
+      if (!allow_objective) ps_.fail("a constraint row", "objective/free row " + in_quotes(name));
       return -1;
     }
     return row_index_.at(std::string(name));
@@ -182,10 +182,10 @@ class QpsParser {
     } else if (h == "ENDATA") {
       ended_ = true;
     } else {
-      ps_.fail("a section name (NAME, ROWS, COLUMNS, RHS, RANGES, BOUNDS, QUADOBJ, QMATRIX, ENDATA)", quoted(h));
+      ps_.fail("a section name (NAME, ROWS, COLUMNS, RHS, RANGES, BOUNDS, QUADOBJ, QMATRIX, ENDATA)", in_quotes(h));
     }
     if (tok.size() > 1 && sec_ != Section::name)
-      ps_.fail("nothing after the section name " + std::string(h), quoted(tok[1]));
+      ps_.fail("nothing after the section name " + std::string(h), in_quotes(tok[1]));
   }
 
   void data_line(std::string_view line, std::vector<std::string_view> tok) {
@@ -201,7 +201,7 @@ class QpsParser {
     switch (sec_) {
       case Section::none:
       case Section::name:
-      case Section::endata: ps_.fail("a section header", "data line " + quoted(tok[0]));
+      case Section::endata: ps_.fail("a section header", "data line " + in_quotes(tok[0]));
       case Section::rows: rows_line(tok); break;
       case Section::columns: columns_line(tok); break;
       case Section::rhs:
@@ -215,7 +215,7 @@ class QpsParser {
   void rows_line(const std::vector<std::string_view>& tok) {
     if (tok.size() != 2) ps_.fail("'TYPE NAME' (2 fields)", std::to_string(tok.size()) + " fields");
     const std::string name(tok[1]);
-    if (row_type_.count(name)) ps_.fail("a new row name", "duplicate row " + quoted(name));
+    if (row_type_.count(name)) ps_.fail("a new row name", "duplicate row " + in_quotes(name));
     RowType t;
     if (tok[0] == "N") {
       t = objective_row_.empty() ? RowType::objective : RowType::free;
@@ -227,7 +227,7 @@ class QpsParser {
     } else if (tok[0] == "G") {
       t = RowType::greater;
     } else {
-      ps_.fail("a row type N, E, L or G", quoted(tok[0]));
+      ps_.fail("a row type N, E, L or G", in_quotes(tok[0]));
     }
     row_type_[name] = t;
     if (t != RowType::objective && t != RowType::free) {
@@ -239,7 +239,7 @@ class QpsParser {
 
   void columns_line(const std::vector<std::string_view>& tok) {
     if (tok.size() >= 2 && tok[1] == "'MARKER'")
-      ps_.fail("continuous columns (integer MARKER lines are not supported)", quoted(tok[2 < tok.size() ? 2 : 1]));
+      ps_.fail("continuous columns (integer MARKER lines are not supported)", in_quotes(tok[2 < tok.size() ? 2 : 1]));
     if (tok.size() != 3 && tok.size() != 5)
       ps_.fail("'COLUMN ROW VALUE [ROW VALUE]' (3 or 5 fields)", std::to_string(tok.size()) + " fields");
     const std::string cname(tok[0]);
@@ -256,7 +256,7 @@ class QpsParser {
     for (std::size_t k = 1; k + 1 < tok.size(); k += 2) {
       const int i = row(tok[k], true);
       const double v = ps_.number(tok[k + 1]);
-      if (!std::isfinite(v)) ps_.fail("a finite coefficient", quoted(tok[k + 1]));
+      if (!std::isfinite(v)) ps_.fail("a finite coefficient", in_quotes(tok[k + 1]));
       // A repeated (column, row) entry is refused, not summed: a file means one value.
       if (i >= 0 || tok[k] == objective_row_) once(entry_line_, (static_cast<std::int64_t>(j) << 32) + (i + 1), "(column, row) entry");
       if (i < 0) {
@@ -280,7 +280,7 @@ class QpsParser {
     for (std::size_t k = first; k + 1 < tok.size(); k += 2) {
       const int i = row(tok[k], is_rhs);
       const double v = ps_.number(tok[k + 1]);
-      if (std::isnan(v)) ps_.fail("a number", quoted(tok[k + 1]));
+      if (std::isnan(v)) ps_.fail("a number", in_quotes(tok[k + 1]));
       // A repeated row is refused, not last-wins (the objective row's constant too).
       if (i >= 0 || tok[k] == objective_row_)
         once(is_rhs ? rhs_line_ : range_line_, i, is_rhs ? "RHS entry per row" : "RANGES entry per row");
@@ -312,14 +312,14 @@ class QpsParser {
     const std::string_view type = tok[0];
     const bool needs_value = type == "UP" || type == "LO" || type == "FX";
     const bool no_value = type == "FR" || type == "MI" || type == "PL";
-    if (!needs_value && !no_value) ps_.fail("a bound type UP, LO, FX, FR, MI or PL", quoted(type));
+    if (!needs_value && !no_value) ps_.fail("a bound type UP, LO, FX, FR, MI or PL", in_quotes(type));
     const std::size_t with_set = needs_value ? 4 : 3;
     if (tok.size() != with_set && tok.size() != with_set - 1)
       ps_.fail("'TYPE [SET] COLUMN" + std::string(needs_value ? " VALUE'" : "'"), std::to_string(tok.size()) + " fields");
     const std::size_t ci = tok.size() == with_set ? 2 : 1;
     const int j = column(tok[ci]);
     const double v = needs_value ? ps_.number(tok[ci + 1]) : 0.0;
-    if (std::isnan(v)) ps_.fail("a number", quoted(tok[ci + 1]));
+    if (std::isnan(v)) ps_.fail("a number", in_quotes(tok[ci + 1]));
     if (type == "UP") {
       var_up_[j] = v;
       if (v < 0.0 && !lower_set_[j] && var_lo_[j] == 0.0) var_lo_[j] = -kInf;
@@ -345,7 +345,7 @@ class QpsParser {
     if (tok.size() != 3) ps_.fail("'COLUMN COLUMN VALUE' (3 fields)", std::to_string(tok.size()) + " fields");
     const int a = column(tok[0]), b = column(tok[1]);
     const double v = ps_.number(tok[2]);
-    if (!std::isfinite(v)) ps_.fail("a finite coefficient", quoted(tok[2]));
+    if (!std::isfinite(v)) ps_.fail("a finite coefficient", in_quotes(tok[2]));
     q_entries_.push_back({a, b, v, ps_.line_no});
   }
 
@@ -394,7 +394,7 @@ class QpsParser {
     for (int j = 0; j < n; ++j)
       if (prob_.var_lower[j] > prob_.var_upper[j]) {
         ps_.line_no = 0;
-        throw InputError(ps_.file, "BOUNDS", "expected lower ≤ upper for column " + quoted(prob_.variable_names[j]) +
+        throw InputError(ps_.file, "BOUNDS", "expected lower ≤ upper for column " + in_quotes(prob_.variable_names[j]) +
                                                  ", got " + std::to_string(prob_.var_lower[j]) + " > " +
                                                  std::to_string(prob_.var_upper[j]));
       }

@@ -5,14 +5,11 @@
 #include <random>
 
 #include "common/error.hpp"
+#include "common/random.hpp"
 
 namespace pinnpc::sim {
 
 namespace {
-
-// Uniform in [0, 1) from the generator's top 53 bits (the same numbers on every platform,
-// unlike std::uniform_real_distribution).
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // 0 within the flat start disc, 1 beyond the blend.
 double blend(double r) { return std::clamp((r - kTerrainFlatRadius) / kTerrainBlend, 0.0, 1.0); }
@@ -52,7 +49,7 @@ Terrain::Terrain(const TerrainSpec& spec) : spec_(spec) {
     lattice_n = static_cast<int>(std::ceil(2.0 * spec_.half_extent_m / kTerrainLattice)) + 1;
     lattice.resize(static_cast<std::size_t>(lattice_n) * lattice_n);
     std::mt19937_64 rng(spec_.seed);
-    for (double& v : lattice) v = (unit(rng) - 0.5) * spec_.height_m;
+    for (double& v : lattice) v = (uniform01(rng) - 0.5) * spec_.height_m;
   }
   const double t = std::tan(spec_.angle_rad), cx = std::cos(spec_.heading_rad), sy = std::sin(spec_.heading_rad);
   for (int r = 0; r < nodes_; ++r) {

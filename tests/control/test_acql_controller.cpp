@@ -22,6 +22,7 @@
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_fixture.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::AcqlController;
@@ -32,7 +33,7 @@ using pinnpc::control::ForceQpStatus;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 FootVecs stance_lever_arms() {
   FootVecs r;
@@ -267,7 +268,7 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
   AcqlSettings st;
   st.payload.knowledge = pinnpc::control::PayloadKnowledge::oracle;
   st.payload.payload_model = dynamics::PayloadModel::paper;  // the paper's SRB: the weight moment
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   AcqlController c(s.description(), st);
   c.set_payload({50.0, Vec3(0.05, 0.0, 0.0)});
   c.reset(s.measure());
@@ -298,7 +299,7 @@ TEST(AcqlController, OracleSkipsNothingButUsesTheTruth) {
 // identification continuous through the trot.
 TEST(AcqlController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   for (const bool continuous : {false, true}) {
-    sim::Simulator s(kModel);
+    sim::Simulator s(kKirinModel);
     test_util::stand_with_50kg_forward(s);
     AcqlSettings st;  // payload.identify: true, the default
     st.payload.identification.ident.continuous = continuous;
@@ -313,7 +314,7 @@ TEST(AcqlController, TickAllocatesNothingThroughIdentificationAndHandOver) {
 }
 
 TEST(AcqlController, SettingsAreValidated) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   AcqlSettings st;
   st.pid.kp_position.x() = -1.0;
   EXPECT_EQ(test_util::error_field([&] { AcqlController c(s.description(), st); }), "kp_position[0]");
@@ -370,7 +371,7 @@ TEST(AcqlController, PaperLawConvergesToThePayloadsWrenchStandingAndTrotting) {
 // Every tick from the first after reset: the identification stand under the QP with the law
 // running, the start of the gait and two gait cycles of the trot.
 TEST(AcqlController, PaperLawTickAllocatesNothingThroughTheStandAndTheTrot) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   test_util::stand_with_50kg_forward(s);
   const AcqlSettings st = control::default_acql_settings(control::AcqlUpdateLaw::paper);
   AcqlController c(s.description(), st);
@@ -398,7 +399,7 @@ TEST(AcqlController, PaperLawIsTheIdentificationOnly) {
     AcqlSettings told = control::default_acql_settings(control::AcqlUpdateLaw::paper);
     told.payload.knowledge = pinnpc::control::PayloadKnowledge::oracle;
     told.payload.payload_model = dynamics::PayloadModel::paper;
-    sim::Simulator s(kModel);
+    sim::Simulator s(kKirinModel);
     AcqlController c(s.description(), told);
     c.set_payload({50.0, Vec3(0.05, 0.0, 0.0)});
     c.reset(s.measure());
@@ -409,7 +410,7 @@ TEST(AcqlController, PaperLawIsTheIdentificationOnly) {
   // identification disabled: the law does not run (ω̂ = 0), no identification stand
   AcqlSettings off = control::default_acql_settings(control::AcqlUpdateLaw::paper);
   off.payload.identify = false;
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   test_util::stand_with_50kg_forward(s);
   AcqlController c(s.description(), off);
   c.reset(s.measure());

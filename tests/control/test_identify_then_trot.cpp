@@ -6,6 +6,7 @@
 #include "common/error.hpp"
 #include "control/identify_then_trot.hpp"
 #include "sim/simulator.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::IdentifyThenTrot;
@@ -13,11 +14,11 @@ using pinnpc::control::IdentifyThenTrotSettings;
 using pinnpc::control::PayloadKnowledge;
 
 namespace {
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 }
 
 TEST(IdentifyThenTrot, KnowledgeWithoutAPhaseTrotsAtOnce) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   s.reset_standing(0.5);
   for (PayloadKnowledge k : {PayloadKnowledge::none, PayloadKnowledge::oracle, PayloadKnowledge::identified}) {
     IdentifyThenTrotSettings st;
@@ -44,7 +45,7 @@ TEST(IdentifyThenTrot, KnowledgeWithoutAPhaseTrotsAtOnce) {
 }
 
 TEST(IdentifyThenTrot, TheOpiPhaseIdentifiesThenHandsOver) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   s.reset_standing(0.5);
   sim::PayloadSpec payload;
   payload.mass_kg = 60.0;

@@ -19,6 +19,7 @@
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_fixture.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::OpiPinnpcController;
@@ -27,7 +28,7 @@ using pinnpc::control::Adaptation;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 const std::string kPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-paper.h5";
 // The shipped default model (residual form; docs/pinn.md).
 const std::string kDefaultPinn = std::string(PINNPC_SOURCE_DIR) + "/models/pinn/kirin-default.h5";
@@ -40,18 +41,18 @@ std::shared_ptr<const mpc::Predictor> srb_rk4(const RobotDescription& robot) {
   return std::make_shared<const mpc::SrbRk4Predictor>(dynamics::srb_params_from_robot(robot));
 }
 
-struct TrotRun {
+struct OpiTrotRun {
   bool fell = false;
   double rmse_pos = 0.0, rmse_ori = 0.0, trot_start = 0.0, mass_est = 0.0;
   int mpc_updates = 0, mpc_failures = 0, qp_failures = 0;
 };
 
-TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st,
+OpiTrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSettings& st,
              std::shared_ptr<const mpc::Predictor> predictor = nullptr) {
   test_support::Robot rig(2.95, m_p, offset);
   const RobotDescription& d = rig.sim.description();
   OpiPinnpcController c(d, st, predictor ? std::move(predictor) : srb_rk4(d));
-  TrotRun r;
+  OpiTrotRun r;
   test_util::TrackingRmse rmse;
   const auto observe = [&](closed_loop::LoopTick& t) {
     rmse.add(t.m, t.telemetry);
@@ -73,7 +74,7 @@ TrotRun trot(double m_p, const Vec3& offset, double duration, const OpiPinnpcSet
 // Identification (≤ 3 s standing), then 4 s of trot at 0.2 m/s with 75 kg off centre, unknown
 // to the controller: the same bounds as acql's closed-loop test (4 cm, 0.04 rad).
 TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor) {
-  const TrotRun r = trot(75.0, Vec3(-0.05, 0.03, 0.0), 7.0, OpiPinnpcSettings{});
+  const OpiTrotRun r = trot(75.0, Vec3(-0.05, 0.03, 0.0), 7.0, OpiPinnpcSettings{});
   std::printf("opi-pinnpc (srb-rk4), 75 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
               r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
   EXPECT_FALSE(r.fell);
@@ -96,7 +97,7 @@ TEST(OpiPinnpcController, TrotsWithAnUnknownOffCentrePayloadOnTheSrbRk4Predictor
 TEST(OpiPinnpcController, TrotsTheStandard50KgCaseOnTheShippedPinn) {
   const auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kDefaultPinn));
   const control::OpiPinnpcSettings st = control::default_opi_pinnpc_settings(control::NmpcModel::pinn);
-  const TrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.5, st,
+  const OpiTrotRun r = trot(50.0, Vec3(0.05, 0.0, 0.0), 13.5, st,
                          std::make_shared<const mpc::PinnPredictor>(model, mpc::JacobianSource::rigid_body));
   std::printf("opi-pinnpc (pinn), 50 kg: rmse %.4f m %.4f rad, m_p %.2f kg, %d MPC updates (%d failed)\n",
               r.rmse_pos, r.rmse_ori, r.mass_est, r.mpc_updates, r.mpc_failures);
@@ -162,7 +163,7 @@ TEST(OpiPinnpcController, ContinuousIdentificationFollowsPayloadChangesUpAndDown
 TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) {
   auto model = std::make_shared<const pinn::PinnModel>(pinn::PinnModel::load(kPinn));
   for (int which = 0; which < 3; ++which) {
-    sim::Simulator s(kModel);
+    sim::Simulator s(kKirinModel);
     test_util::stand_with_50kg_forward(s);
     OpiPinnpcSettings st;  // payload.identify: true, the default
     if (which == 2) st.adaptation = Adaptation::rls;  // the PINN with its online adaptation
@@ -184,7 +185,7 @@ TEST(OpiPinnpcController, TickAllocatesNothingThroughIdentificationAndHandOver) 
 }
 
 TEST(OpiPinnpcController, SettingsAreValidated) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   OpiPinnpcSettings st;
   st.pid.kp_position.x() = -1.0;
   EXPECT_EQ(test_util::error_field([&] { OpiPinnpcController c(s.description(), st, srb_rk4(s.description())); }),

@@ -7,13 +7,14 @@
 #include "control/opi_stand_controller.hpp"
 #include "sim/simulator.hpp"
 #include "support/robot_fixture.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::OpiStandController;
 using pinnpc::control::OpiStandSettings;
 
 namespace {
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 struct StandRun {
   double mass = 0.0, offset_err = 0.0, max_tilt = 0.0;
@@ -76,7 +77,7 @@ TEST(OpiStandController, FeedForwardKeepsTheTorsoLevelerWithTheSameEstimates) {
 }
 
 TEST(OpiStandController, SettingsAreValidated) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   OpiStandSettings st;
   st.ident.settle_window = 0.0;
   EXPECT_THROW(OpiStandController(s.description(), st), InputError);

@@ -8,6 +8,10 @@
 
 namespace pinnpc::dynamics::test_util {
 
+// Central-difference step and the tolerance of the derivative checks against it.
+inline constexpr double kFdStep = 1e-6;
+inline constexpr double kFdTol = 1e-6;
+
 class Sampler {
  public:
   explicit Sampler(unsigned seed) : rng_(seed) {}

@@ -10,6 +10,8 @@ using namespace pinnpc;
 using namespace pinnpc::dynamics;
 using pinnpc::dynamics::test_util::central_difference;
 using pinnpc::dynamics::test_util::max_scaled_error;
+using pinnpc::dynamics::test_util::kFdStep;
+using pinnpc::dynamics::test_util::kFdTol;
 using pinnpc::dynamics::test_util::Sampler;
 
 namespace {
@@ -19,8 +21,6 @@ constexpr double kMpcStep = 0.03;  // s, the MPC's prediction step (docs/design.
 // Same bound as for f (test_srb_model.cpp): central difference error
 // h²/6 |g'''| + ε |g| / h with |g| ≲ 1e2 for x⁺ (states and T·accelerations) and
 // h = 1e-6 gives ≲ 2e-8, far below the accepted 1e-6 · (1 + |J|).
-constexpr double kFdStep = 1e-6;
-constexpr double kFdTol = 1e-6;
 
 TEST(Rk4, DiscreteJacobiansMatchCentralDifferences) {
   Sampler s(31);

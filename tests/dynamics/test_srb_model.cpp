@@ -10,6 +10,8 @@ using namespace pinnpc;
 using namespace pinnpc::dynamics;
 using pinnpc::dynamics::test_util::central_difference;
 using pinnpc::dynamics::test_util::max_scaled_error;
+using pinnpc::dynamics::test_util::kFdStep;
+using pinnpc::dynamics::test_util::kFdTol;
 using pinnpc::dynamics::test_util::Sampler;
 
 namespace {
@@ -22,8 +24,6 @@ namespace {
 //   e ≲ 1e-12/6 · 1e3 + 2.2e-16 · 1e3 / 1e-6 ≈ 2e-10 + 2e-7.
 // We accept |J − J_fd| ≤ 1e-6 · (1 + |J|) elementwise: above that bound by ≥ 5×, while a
 // wrong or missing term (the smallest, ω × (ω × c_W) with |c_W| ≥ 1e-2 m, is ≥ 1e-3) fails.
-constexpr double kFdStep = 1e-6;
-constexpr double kFdTol = 1e-6;
 
 struct Case {
   bool gyroscopic;

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kCampaign =
+const std::string kSeededCampaign =
     "title: test\n"
     "method: opi\n"
     "baseline: acql\n"
@@ -33,12 +33,12 @@ const std::string kCampaign =
     "headline: m25\n"
     "video: {controller: opi, case: m25, file: opi-25kg.mp4}\n";
 
-Campaign parse(const std::string& text) { return parse_campaign(ConfigNode::from_string(text, "c.yaml"), text); }
+Campaign parse_seeded(const std::string& text) { return parse_campaign(ConfigNode::from_string(text, "c.yaml"), text); }
 
 }  // namespace
 
 TEST(CampaignSeeds, SeedKRunsUnderSeedKFolderWithItsModelAndTheScenarioSeedAdvanced) {
-  const Campaign c = parse(kCampaign);
+  const Campaign c = parse_seeded(kSeededCampaign);
   const std::string m1 = "models/pinn/kirin-default.h5";
   EXPECT_EQ(seed_model_file(m1, 1), m1);
   EXPECT_EQ(seed_model_file(m1, 3), "models/pinn/kirin-default-seed3.h5");
@@ -64,27 +64,27 @@ TEST(CampaignSeeds, SeedKRunsUnderSeedKFolderWithItsModelAndTheScenarioSeedAdvan
   for (const auto& j : plan) videos += j.video ? 1 : 0;
   EXPECT_EQ(videos, 1);  // seed 1's only
   // Without a `seed` key the scenario default (1) is advanced.
-  std::string text = kCampaign;
+  std::string text = kSeededCampaign;
   text.erase(text.find("  seed: 7\n"), 10);
-  const auto unseeded = plan_campaign(parse(text), {m1, m1});
+  const auto unseeded = plan_campaign(parse_seeded(text), {m1, m1});
   EXPECT_EQ(unseeded[0].scenario_yaml.find("seed:"), std::string::npos);
   EXPECT_NE(unseeded[4].scenario_yaml.find("\nseed: 2\n"), std::string::npos);
   // A label that would collide with a seed folder is refused.
-  std::string bad = kCampaign;
+  std::string bad = kSeededCampaign;
   bad.replace(bad.find("  acql: acql\n"), 13, "  seed2: acql\n");
-  EXPECT_THROW(parse(bad), InputError);
+  EXPECT_THROW(parse_seeded(bad), InputError);
 }
 
 // seeded_models: a controller naming its own PINN runs its sibling STEM-seedK.h5 for seed K
 // (kirin-paper-onpolicy-seed2.h5 ships); one not listed runs its named file for every seed; the
 // list takes only labels of controllers that name a model.
 TEST(CampaignSeeds, SeededModelsRunTheirOwnModelsSiblings) {
-  std::string text = kCampaign;
+  std::string text = kSeededCampaign;
   const std::string own = "models/pinn/kirin-paper-onpolicy.h5", fixed = "models/pinn/kirin-multigait.h5";
   text.replace(text.find("  opi: {name: opi-pinnpc, predictor: pinn}\n"), 42,
                "  opi: {name: opi-pinnpc, predictor: pinn}\n  paper: {name: opi-pinnpc, model: " + own +
                    "}\n  mg: {name: opi-pinnpc, model: " + fixed + "}\nseeded_models: [paper]\n");
-  const Campaign c = parse(text);
+  const Campaign c = parse_seeded(text);
   ASSERT_EQ(c.seeded_models, std::vector<std::string>{"paper"});
   const std::string m1 = "models/pinn/kirin-default.h5";
   const auto plan = plan_campaign(c, {m1, "models/pinn/kirin-default-seed2.h5"});
@@ -106,7 +106,7 @@ TEST(CampaignSeeds, SeededModelsRunTheirOwnModelsSiblings) {
     std::string t = text;
     t.replace(t.find("seeded_models: [paper]"), 22, bad);
     try {
-      parse(t);
+      parse_seeded(t);
       ADD_FAILURE() << bad;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
@@ -165,7 +165,7 @@ TEST(CampaignSeeds, BootstrapOfAConstantDifferenceIsThatDifferenceAndOfNoiseCove
 }
 
 TEST(CampaignSeeds, StatisticsBlockHasEverySeedsMeansAndTheMethodsLeadOnlyWhereTheIntervalsExcludeZero) {
-  const Campaign c = parse(kCampaign);
+  const Campaign c = parse_seeded(kSeededCampaign);
   std::vector<nlohmann::json> runs;
   // opi is 1 mm below acql in position in every seed (a lead); in orientation ±, no lead.
   for (int s = 1; s <= 5; ++s)

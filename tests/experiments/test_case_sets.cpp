@@ -39,14 +39,14 @@ const std::string kHead =
 const std::string kTail = "sets:\n  paper: [h01_m25_fast]\nheadline: h01_m25_fast\n";
 
 // A campaign of kHead, then `cases`, then kTail.
-Campaign parse(const std::string& text) {
+Campaign parse_cases(const std::string& text) {
   const std::string all = text + kTail;
   return parse_campaign(ConfigNode::from_string(all, "c.yaml"), all);
 }
 
-std::string error_of(const std::string& text) {
+std::string cases_error_of(const std::string& text) {
   try {
-    parse(text);
+    parse_cases(text);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -77,7 +77,7 @@ TEST(CaseSets, TheBinaryEmbedsTheShippedFiles) {
 
 TEST(CaseSets, ACampaignSetRunsTheScenariosOfTheCasesWrittenOut) {
   // three hard cases as a campaign writes them by hand (pushes at 3.5 s + their time after the trot start)
-  const Campaign written = parse(
+  const Campaign written = parse_cases(
       kHead +
       "cases:\n"
       "  - {name: h01_m25_fast, mass: 25.0, scenario: {reference: {speed: 0.3, height: 0.38, pitch: -0.05, yaw: 2.95}}}\n"
@@ -86,7 +86,7 @@ TEST(CaseSets, ACampaignSetRunsTheScenariosOfTheCasesWrittenOut) {
       "  - {name: h07_m75_yaw1.5_2push, mass: 75.0, com_offset: [0.0, -0.04, 0.0], scenario: {reference: {speed: 0.3, "
       "height: 0.38, pitch: -0.05, yaw: 1.5}, events: [{time: 6.5, type: push, force: [60, 0, 0.0], duration: 0.15}, "
       "{time: 10.5, type: push, force: [0, -120, 0.0], duration: 0.2}]}}\n");
-  const Campaign from_set = parse(kHead + "cases: {set: hard, trot_start: 3.5}\n");
+  const Campaign from_set = parse_cases(kHead + "cases: {set: hard, trot_start: 3.5}\n");
   ASSERT_EQ(from_set.cases.size(), 10u);
   const auto plan_w = plan_campaign(written, "");
   const auto plan_s = plan_campaign(from_set, "");
@@ -114,13 +114,13 @@ TEST(CaseSets, ACampaignSetRunsTheScenariosOfTheCasesWrittenOut) {
   }
   EXPECT_EQ(compared, 7);  // 2 controllers × 3 cases, and the identify run of the headline
   // another trot start moves the pushes only
-  const Campaign later = parse(kHead + "cases: {set: hard, trot_start: 4.0}\n");
+  const Campaign later = parse_cases(kHead + "cases: {set: hard, trot_start: 4.0}\n");
   const Scenario h07 = parse_scenario(ConfigNode::from_string(plan_campaign(later, "")[6].scenario_yaml, "s.yaml"));
   ASSERT_EQ(h07.pushes.size(), 2u);
   EXPECT_DOUBLE_EQ(h07.pushes[0].time, 7.0);
-  EXPECT_EQ(error_of(kHead + "cases: {set: nope}\n"),
+  EXPECT_EQ(cases_error_of(kHead + "cases: {set: nope}\n"),
             "c.yaml: cases.set: expected a case set of configs/cases (hard, standard, tuning), got 'nope'");
-  EXPECT_EQ(error_of(kHead + "cases: {set: hard, trot_start: -1}\n").rfind("c.yaml: cases.trot_start: ", 0), 0u);
-  EXPECT_EQ(error_of(kHead + "cases: {set: hard, colour: red}\n").rfind("c.yaml: cases.colour: ", 0), 0u)
-      << error_of(kHead + "cases: {set: hard, colour: red}\n");
+  EXPECT_EQ(cases_error_of(kHead + "cases: {set: hard, trot_start: -1}\n").rfind("c.yaml: cases.trot_start: ", 0), 0u);
+  EXPECT_EQ(cases_error_of(kHead + "cases: {set: hard, colour: red}\n").rfind("c.yaml: cases.colour: ", 0), 0u)
+      << cases_error_of(kHead + "cases: {set: hard, colour: red}\n");
 }

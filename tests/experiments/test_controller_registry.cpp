@@ -25,7 +25,7 @@ ControllerConfig parse(const std::string& value) {
   return parse_controller(ConfigNode::from_string(value, "c.yaml"), kKirinPinn);
 }
 
-std::string error_of(const std::string& value) {
+std::string registry_error_of(const std::string& value) {
   try {
     parse(value);
   } catch (const InputError& e) {
@@ -121,13 +121,13 @@ TEST(ControllerRegistry, TheParserTakesEachEntrysMassModelsAndGains) {
     for (const MassModel m : {MassModel::Nominal, MassModel::Identified, MassModel::True}) {
       const std::string value = "{name: " + e.name + ", mass_model: " + to_string(m) + "}";
       const bool taken = std::find(e.mass_models.begin(), e.mass_models.end(), m) != e.mass_models.end();
-      EXPECT_EQ(error_of(value).empty(), taken) << value;
+      EXPECT_EQ(registry_error_of(value).empty(), taken) << value;
       if (!taken)
-        EXPECT_EQ(error_of(value), "c.yaml: mass_model: expected " + e.mass_model_choices() + ", got '" + to_string(m) + "'");
+        EXPECT_EQ(registry_error_of(value), "c.yaml: mass_model: expected " + e.mass_model_choices() + ", got '" + to_string(m) + "'");
     }
     for (const std::string& g : kGainNames) {
       const std::string value = "{name: " + e.name + ", gains: {" + g + ": 2}}";
-      EXPECT_EQ(error_of(value).empty(), e.takes_gain(g)) << value;
+      EXPECT_EQ(registry_error_of(value).empty(), e.takes_gain(g)) << value;
     }
   }
   EXPECT_EQ(controller_entry(ControllerId::l1_mpc).mass_model_choices(),
@@ -137,8 +137,8 @@ TEST(ControllerRegistry, TheParserTakesEachEntrysMassModelsAndGains) {
 }
 
 TEST(ControllerRegistry, UnknownNamesKeepTheirErrors) {
-  EXPECT_EQ(error_of("pid9000"), "c.yaml: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'pid9000'");
-  EXPECT_EQ(error_of("{name: opi-cmpc}"),
+  EXPECT_EQ(registry_error_of("pid9000"), "c.yaml: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'pid9000'");
+  EXPECT_EQ(registry_error_of("{name: opi-cmpc}"),
             "c.yaml: name: expected one of stand | cmpc | acql | opi-pinnpc | l1-mpc, got 'opi-cmpc'");
   Scenario sc;
   sc.file = "s.yaml";

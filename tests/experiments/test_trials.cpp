@@ -24,7 +24,7 @@ const std::string kConfig =
     "estimator: kf\n"
     "terrain: {type: rough, height: 0.03}\n";
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
@@ -86,13 +86,13 @@ TEST(Trials, DrawsStayWithinTheRangesAndDependOnSeedAndIndexOnly) {
   EXPECT_GT(mass_max, 190.0);
   // Another index, another draw; another number of trials or controllers: the same draw.
   EXPECT_NE(draw_trial(c, 0).mass, draw_trial(c, 1).mass);
-  const TrialsConfig fewer = config(replace(replace(kConfig, "trials: 50", "trials: 7"),
+  const TrialsConfig fewer = config(replace_once(replace_once(kConfig, "trials: 50", "trials: 7"),
                                              "controllers: [acql, {name: opi-pinnpc, predictor: srb-rk4}]",
                                              "controllers: [cmpc]"));
   EXPECT_EQ(draw_trial(fewer, 4).mass, draw_trial(c, 4).mass);
   EXPECT_EQ(draw_trial(fewer, 4).yaw, draw_trial(c, 4).yaw);
   // Another seed, another campaign.
-  const TrialsConfig other = config(replace(kConfig, "seed: 3", "seed: 4"));
+  const TrialsConfig other = config(replace_once(kConfig, "seed: 3", "seed: 4"));
   EXPECT_NE(draw_trial(other, 4).mass, draw_trial(c, 4).mass);
 }
 
@@ -126,7 +126,7 @@ TEST(Trials, PlanIsTrialMajorAndItsScenariosHoldTheDraw) {
 // them draws the same payloads, references, pushes and changes (its ideal twin), and each drawn
 // value is in its range and in the run's scenario.
 TEST(Trials, RealismDrawsLeaveTheOtherDrawsAndReachTheScenario) {
-  const std::string realistic = replace(
+  const std::string realistic = replace_once(
       kConfig, "payload: {mass: [25, 225], com_offset_xy: [-0.06, 0.06]}\n",
       "payload: {mass: [25, 225], com_offset_xy: [-0.06, 0.06], com_offset_z: [0.05, 0.25], box_scale: [0.5, 1.5],\n"
       "          motion: {probability: 0.5, fraction: [0.2, 0.6], range: [0.02, 0.08]}}\n"

@@ -20,8 +20,8 @@ using namespace pinnpc::locomotion;
 
 namespace {
 
-constexpr double kDt = 0.001;     // s
-constexpr double kRadius = 0.02;  // m, foot sphere
+constexpr double kTick = 0.001;     // s
+constexpr double kFootRadius = 0.02;  // m, foot sphere
 constexpr double kPeriod = 0.4;   // s, trot period (duty 0.5)
 const double kTwoPi = 2.0 * std::numbers::pi;
 
@@ -48,7 +48,7 @@ Vec3 base_rate_B(double t) {
 // The robot description the factory reads (its foot sphere and knees).
 RobotDescription synthetic_robot() {
   RobotDescription r;
-  r.foot_radius = kRadius;
+  r.foot_radius = kFootRadius;
   return r;
 }
 
@@ -76,7 +76,7 @@ class SyntheticTrot {
       was_stance_[l] = true;
     }
   }
-  // The exact measurement at time t (t increasing by kDt between calls).
+  // The exact measurement at time t (t increasing by kTick between calls).
   RobotMeasurement at(double t) {
     RobotMeasurement m = test::zero_measurement();
     m.t = t;
@@ -120,7 +120,7 @@ class SyntheticTrot {
  private:
   static Vec3 touchdown_point(int leg, double t) {
     Vec3 p = base_position(t) + base_rotation(t) * kFootNominal_B[leg];
-    p.z() = kRadius;
+    p.z() = kFootRadius;
     return p;
   }
   double switch_lag_ = 0.0;
@@ -151,18 +151,18 @@ TEST(KinematicInertialEstimator, NoiseFreeErrorConvergesFromAWrongStart) {
   SyntheticTrot robot;
   KinematicInertialSettings s;
   s.rolling_foot = false;  // the synthetic feet do not roll (and J_BF = I has no joint axes)
-  KinematicInertialEstimator est(kRadius, s);
+  KinematicInertialEstimator est(kFootRadius, s);
   RobotMeasurement m0 = robot.at(0.0);
   m0.p_WB.z() += 0.05;  // the start pose is 5 cm too high; the velocity starts at 0 (truth 0.2 m/s)
   est.reset(m0);
   double max_v_err = 0.0, max_z_err = 0.0, xy_drift = 0.0;
   for (int k = 1; k <= 6000; ++k) {
-    const RobotMeasurement m = robot.at(k * kDt);
+    const RobotMeasurement m = robot.at(k * kTick);
     est.update(m);
     if (k % 500 == 0)
-      std::printf("t %.1f s: |v err| %.5f m/s, z err %.5f m\n", k * kDt, (est.state().segment<3>(sx::v) - m.v_WB).norm(),
+      std::printf("t %.1f s: |v err| %.5f m/s, z err %.5f m\n", k * kTick, (est.state().segment<3>(sx::v) - m.v_WB).norm(),
                   est.state()(sx::p + 2) - m.p_WB.z());
-    if (k * kDt < 3.0) continue;
+    if (k * kTick < 3.0) continue;
     const State& x = est.state();
     max_v_err = std::max(max_v_err, (x.segment<3>(sx::v) - m.v_WB).norm());
     max_z_err = std::max(max_z_err, std::abs(x(sx::p + 2) - m.p_WB.z()));
@@ -188,19 +188,19 @@ TEST(KinematicInertialEstimator, NoisySteadyStateVelocityErrorMatchesTheCovarian
   // Settings matched to the noise: per tick var(v) grows by (σ_acc² + (g σ_θ)²) dt², i.e. a
   // random walk of density √((σ_acc² + (g σ_θ)²) dt); a stance leg's velocity row has σ ≈ σ_q̇
   // (plus |r| σ_gyro); the kinematic position rows have |r| σ_θ.
-  s.process_velocity = std::sqrt((0.04 * 0.04 + std::pow(kGravity * 0.001, 2)) * kDt);
+  s.process_velocity = std::sqrt((0.04 * 0.04 + std::pow(kGravity * 0.001, 2)) * kTick);
   s.meas_foot_velocity = std::hypot(0.02, 0.5 * 0.0055);
   s.meas_foot_position = 0.5 * 0.001 + 1e-4;
   s.process_foot_stance = 1e-4;
-  KinematicInertialEstimator est(kRadius, s);
+  KinematicInertialEstimator est(kFootRadius, s);
   est.reset(robot.at(0.0));
   double sum_sq = 0.0, sum_var = 0.0;
   int n = 0;
   for (int k = 1; k <= 6000; ++k) {
-    RobotMeasurement m = robot.at(k * kDt);
+    RobotMeasurement m = robot.at(k * kTick);
     noise.apply(m);
     est.update(m);
-    if (k * kDt < 1.0) continue;
+    if (k * kTick < 1.0) continue;
     sum_sq += (est.state().segment<3>(sx::v) - m.v_WB).squaredNorm();
     sum_var += est.covariance().block<3, 3>(3, 3).trace();
     ++n;
@@ -215,10 +215,10 @@ TEST(KinematicInertialEstimator, MeasurementViewComesFromTheEstimateAndKinematic
   SyntheticTrot robot;
   KinematicInertialSettings s;
   s.rolling_foot = false;
-  KinematicInertialEstimator est(kRadius, s);
+  KinematicInertialEstimator est(kFootRadius, s);
   est.reset(robot.at(0.0));
-  for (int k = 1; k <= 500; ++k) est.update(robot.at(k * kDt));
-  RobotMeasurement m = robot.at(501 * kDt);
+  for (int k = 1; k <= 500; ++k) est.update(robot.at(k * kTick));
+  RobotMeasurement m = robot.at(501 * kTick);
   est.update(m);
   m.p_WB += Vec3(5.0, 5.0, 5.0);  // a view must not read the base truth: poison it afterwards
   const RobotMeasurement& v = est.measurement(m);
@@ -246,7 +246,7 @@ struct TrustRamp : ::testing::Test {
     return s;
   }
   KinematicInertialSettings s = ramp_settings();
-  KinematicInertialEstimator est{kRadius, s};
+  KinematicInertialEstimator est{kFootRadius, s};
   RobotMeasurement m = test::zero_measurement();
   TrustRamp() {
     m.contact.fill(true);
@@ -295,7 +295,7 @@ TEST_F(TrustRamp, FollowsThePlannedStanceWhileTheSwitchStaysClosed) {
   EXPECT_DOUBLE_EQ(est.trust(2), 0.0);
   // use_planned_stance = false: the switch alone
   s.use_planned_stance = false;
-  KinematicInertialEstimator sw(kRadius, s);
+  KinematicInertialEstimator sw(kFootRadius, s);
   m.contact.fill(true);
   sw.reset(m);
   plan[0] = false;
@@ -315,14 +315,14 @@ TEST(KinematicInertialEstimator, PlannedLiftOffRemovesTheLiftingFootsVelocityBia
     KinematicInertialSettings s;
     s.rolling_foot = false;
     s.use_planned_stance = use_plan;
-    KinematicInertialEstimator est(kRadius, s);
+    KinematicInertialEstimator est(kFootRadius, s);
     est.reset(robot.at(0.0));
     double max_err = 0.0;
     for (int k = 1; k <= 4000; ++k) {
-      const RobotMeasurement m = robot.at(k * kDt);
+      const RobotMeasurement m = robot.at(k * kTick);
       est.set_planned_stance(robot.planned());
       est.update(m);
-      if (k * kDt >= 1.0) max_err = std::max(max_err, (est.state().segment<3>(sx::v) - m.v_WB).norm());
+      if (k * kTick >= 1.0) max_err = std::max(max_err, (est.state().segment<3>(sx::v) - m.v_WB).norm());
     }
     return max_err;
   };
@@ -345,15 +345,15 @@ TEST(KinematicInertialEstimator, CreepingStanceFeetAreReadWithTheCreepRate) {
     s.foot_stiffness = std::numeric_limits<double>::infinity();
     s.foot_creep_rate = creep_rate;
     s.attitude.meas_attitude = 0.0;  // R_WB the exact IMU's: the test rotates the force with the truth
-    KinematicInertialEstimator est(kRadius, s);
+    KinematicInertialEstimator est(kFootRadius, s);
     est.reset(robot.at(0.0));
     Vec3 sum = Vec3::Zero();
     int n = 0;
     for (int k = 1; k <= 4000; ++k) {
-      const RobotMeasurement m = robot.at(k * kDt);
+      const RobotMeasurement m = robot.at(k * kTick);
       est.set_planned_stance(robot.planned());
       est.update(m);
-      if (k * kDt >= 1.0) sum += est.state().segment<3>(sx::v) - m.v_WB, ++n;
+      if (k * kTick >= 1.0) sum += est.state().segment<3>(sx::v) - m.v_WB, ++n;
     }
     if (creep_rate != 0.0) {
       EXPECT_NEAR(est.creep_velocity_W(robot.planned()[0] ? 0 : 1).x(), creep_rate * F_W.x(), 1e-12);
@@ -384,7 +384,7 @@ TEST(KinematicInertialEstimator, HeightRowsReadTheLoadedFootsCompression) {
   m.imu_acc = R.transpose() * Vec3(0.0, 0.0, kGravity);
   for (int l = 0; l < kNumLegs; ++l) {
     Vec3 pF = p + R * kFootNominal_B[l];
-    pF.z() = kRadius - delta;
+    pF.z() = kFootRadius - delta;
     m.p_WF[l] = pF;
     m.r_BF_B[l] = R.transpose() * (pF - p);
     m.J_BF_B[l] = Mat3::Identity();
@@ -394,12 +394,12 @@ TEST(KinematicInertialEstimator, HeightRowsReadTheLoadedFootsCompression) {
   const auto z_error = [&](double stiffness, double& compression) {
     KinematicInertialSettings s;
     s.foot_stiffness = stiffness;
-    KinematicInertialEstimator est(kRadius, s);
+    KinematicInertialEstimator est(kFootRadius, s);
     RobotMeasurement m0 = m;
     m0.p_WB.z() += 0.005;  // start 5 mm off, so that the height rows must bring z in
     est.reset(m0);
     for (int k = 1; k <= 3000; ++k) {
-      m.t = k * kDt;
+      m.t = k * kTick;
       est.update(m);
     }
     compression = est.compression(0);
@@ -418,7 +418,7 @@ TEST(KinematicInertialEstimator, HeightRowsReadTheLoadedFootsCompression) {
 TEST(KinematicInertialEstimator, UpdateAllocatesNothing) {
   SyntheticTrot robot;
   std::vector<RobotMeasurement> ms;
-  for (int k = 0; k <= 300; ++k) ms.push_back(robot.at(k * kDt));
+  for (int k = 0; k <= 300; ++k) ms.push_back(robot.at(k * kTick));
   auto est = make_state_estimator({EstimatorKind::kf, {}}, synthetic_robot());
   est->reset(ms[0]);
   test_support::AllocationCounter counter;

@@ -9,7 +9,7 @@
 namespace pinnpc::qp {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfBound = std::numeric_limits<double>::infinity();
 
 const char* kSmall = R"(NAME          SMALL TEST
 * a comment
@@ -61,8 +61,8 @@ TEST(QpsReader, ParsesSectionsRangesBoundsAndObjective) {
   EXPECT_DOUBLE_EQ(p.A.coeff(2, 1), 3.0);
   EXPECT_DOUBLE_EQ(p.A.coeff(4, 2), 1.0);
   EXPECT_EQ(p.A.nonZeros(), 8);
-  EXPECT_EQ(p.var_lower, Eigen::Vector3d(0.0, -1.0, -kInf));
-  EXPECT_EQ(p.var_upper, Eigen::Vector3d(20.0, kInf, -2.0));
+  EXPECT_EQ(p.var_lower, Eigen::Vector3d(0.0, -1.0, -kInfBound));
+  EXPECT_EQ(p.var_upper, Eigen::Vector3d(20.0, kInfBound, -2.0));
   // QUADOBJ lower triangle mirrored.
   EXPECT_DOUBLE_EQ(p.Q.coeff(0, 0), 8.0);
   EXPECT_DOUBLE_EQ(p.Q.coeff(0, 1), 2.0);
@@ -73,14 +73,14 @@ TEST(QpsReader, ParsesSectionsRangesBoundsAndObjective) {
 
 TEST(QpsReader, SolverFormStacksBoundRowsOfBoundedVariables) {
   QpsProblem p = parse_qps(kSmall, "small.qps");
-  p.var_lower[2] = -kInf;
-  p.var_upper[2] = kInf;  // free: no bound row
+  p.var_lower[2] = -kInfBound;
+  p.var_upper[2] = kInfBound;  // free: no bound row
   const QpData d = to_qp_data(p);
   ASSERT_EQ(d.A.rows(), 7);
   EXPECT_DOUBLE_EQ(d.A.coeff(5, 0), 1.0);
   EXPECT_DOUBLE_EQ(d.A.coeff(6, 1), 1.0);
   EXPECT_EQ(d.l.tail(2), Eigen::Vector2d(0.0, -1.0));
-  EXPECT_EQ(d.u.tail(2), Eigen::Vector2d(20.0, kInf));
+  EXPECT_EQ(d.u.tail(2), Eigen::Vector2d(20.0, kInfBound));
   EXPECT_DOUBLE_EQ(d.objective_constant, 4.0);
 }
 

@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "common/rotation.hpp"
 #include "sim/simulator.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::sim::SensorNoise;
@@ -14,7 +15,7 @@ using pinnpc::sim::Simulator;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 // Potential energy of the robot without payload, J: m g z_com with z_com from the base pose
 // and com_robot_B.
@@ -27,7 +28,7 @@ double potential(Simulator& s) {
 
 TEST(MeasurementTerms, LegGravityEffortsAreTheGradientOfThePotentialEnergy) {
   // τ_g = ∂V/∂q at fixed base: central differences of V(q) through set_state.
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   s.reset_standing(0.7);
   VecX qpos = s.qpos(), qvel = VecX::Zero(s.qvel().size());
   // A tilted base and a non-standing posture, so that every joint carries some weight.
@@ -52,7 +53,7 @@ TEST(MeasurementTerms, LegGravityEffortsAreTheGradientOfThePotentialEnergy) {
 }
 
 TEST(MeasurementTerms, RobotComIsTheDescriptionsAtTheStandingPoseAndExcludesThePayload) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   s.reset_standing(-1.2);
   EXPECT_LT((s.measure().com_robot_B - s.description().com_B).norm(), 1e-9);
   sim::PayloadSpec p;
@@ -68,7 +69,7 @@ TEST(MeasurementTerms, RobotComIsTheDescriptionsAtTheStandingPoseAndExcludesTheP
 }
 
 TEST(SensorNoise, IsSeededWhiteGaussianWithTheGivenSigmas) {
-  Simulator clean(kModel), noisy(kModel), again(kModel), other(kModel);
+  Simulator clean(kKirinModel), noisy(kKirinModel), again(kKirinModel), other(kKirinModel);
   SensorNoise n;
   n.joint_torque = 0.02;
   n.joint_velocity = 0.05;
@@ -125,7 +126,7 @@ TEST(SensorNoise, IsSeededWhiteGaussianWithTheGivenSigmas) {
 }
 
 TEST(SensorNoise, ResetReseedsAndBadSigmasAreRejected) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   SensorNoise n;
   n.imu_gyro = 0.01;
   n.seed = 5;

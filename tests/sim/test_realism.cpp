@@ -11,6 +11,7 @@
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::sim::Simulator;
@@ -18,7 +19,7 @@ using pinnpc::sim::SimSettings;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 // The robot lifted to `z` (feet in the air), legs at the keyframe, at rest.
 void lift(Simulator& s, double z) {
@@ -35,7 +36,7 @@ TEST(ModelMismatch, TheDescriptionStaysNominalAndTheMeasurementKinematicsToo) {
   st.mismatch.leg_mass = -0.1;
   st.mismatch.com_shift_B = Vec3(0.02, -0.01, 0.0);
   st.mismatch.leg_length_m = {0.01, 0.01, 0.01, 0.01};
-  Simulator nominal(kModel), real(kModel, st);
+  Simulator nominal(kKirinModel), real(kKirinModel, st);
   const RobotDescription& dn = nominal.description();
   const RobotDescription& dr = real.description();
   EXPECT_EQ(dr.mass_total, dn.mass_total);
@@ -75,7 +76,7 @@ TEST(ModelMismatch, TheDescriptionStaysNominalAndTheMeasurementKinematicsToo) {
 TEST(ModelMismatch, MotorStrengthScalesTheDeliveredEffortNotTheMeasuredOne) {
   SimSettings st;
   st.mismatch.motor_strength(2) = 0.2;  // LF knee
-  Simulator nominal(kModel), real(kModel, st);
+  Simulator nominal(kKirinModel), real(kKirinModel, st);
   // Feet in the air: the knee's velocity change over one step is affine in its effort.
   auto dqd = [](Simulator& s, double u) {
     lift(s, 2.0);
@@ -98,7 +99,7 @@ TEST(ModelMismatch, MotorStrengthScalesTheDeliveredEffortNotTheMeasuredOne) {
 TEST(Actuators, TheCommandReachesTheMotorKTicksLate) {
   SimSettings st;
   st.actuators.command_delay_ticks = 3;
-  Simulator s(kModel, st);
+  Simulator s(kKirinModel, st);
   lift(s, 2.0);
   std::vector<double> applied;
   for (int k = 0; k < 10; ++k) {
@@ -114,7 +115,7 @@ TEST(Actuators, TheCommandReachesTheMotorKTicksLate) {
 TEST(Actuators, TheLagIsFirstOrderAndTheSpeedLimitLinear) {
   SimSettings st;
   st.actuators.lag_s = 0.01;
-  Simulator s(kModel, st);
+  Simulator s(kKirinModel, st);
   lift(s, 2.0);
   Vec12 tau = Vec12::Zero();
   s.step(tau);  // primes the lag at 0
@@ -125,7 +126,7 @@ TEST(Actuators, TheLagIsFirstOrderAndTheSpeedLimitLinear) {
   }
   SimSettings sp;
   sp.actuators.no_load_speed_hinge = 20.0;
-  Simulator v(kModel, sp);
+  Simulator v(kKirinModel, sp);
   const double limit = v.description().effort_limit(1);
   for (const double qd : {-5.0, 0.0, 5.0, 15.0, 25.0}) {
     lift(v, 2.0);
@@ -143,7 +144,7 @@ TEST(Actuators, TheLagIsFirstOrderAndTheSpeedLimitLinear) {
 TEST(Actuators, ADelayedMeasurementIsTheOneKTicksAgoWithTheTruthCurrent) {
   SimSettings st;
   st.actuators.measurement_delay_ticks = 4;
-  Simulator delayed(kModel, st), now(kModel);
+  Simulator delayed(kKirinModel, st), now(kKirinModel);
   control::StandController c(now.description());
   c.reset(now.measure());
   std::vector<RobotMeasurement> history;
@@ -179,7 +180,7 @@ TEST(ImuBias, AConstantBiasPlusTheYawItIntegrates) {
   n.seed = 7;
   n.imu_gyro_bias = 0.01;
   n.imu_acc_bias = 0.1;
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   s.set_sensor_noise(n);
   control::StandController c(s.description());
   c.reset(s.measure());
@@ -203,7 +204,7 @@ TEST(ImuBias, AConstantBiasPlusTheYawItIntegrates) {
   EXPECT_GT(bias0.norm(), 1e-4);  // drawn: N(0, 0.01²) per axis
   EXPECT_LT(bias0.norm(), 0.06);
   // The same seed draws the same bias; no bias: the sequence it always drew.
-  Simulator t(kModel);
+  Simulator t(kKirinModel);
   t.set_sensor_noise(n);
   EXPECT_EQ(t.measure().imu_gyro - t.measure().omega_B, bias0);
 }
@@ -212,7 +213,7 @@ TEST(GroundFriction, ARobotStandingOnIceSlidesUnderAPushItHoldsOnRubber) {
   auto slide = [](double mu) {
     SimSettings st;
     st.ground_friction = mu;
-    Simulator s(kModel, st);
+    Simulator s(kKirinModel, st);
     control::StandController c(s.description());
     c.reset(s.measure());
     const double weight = s.total_mass() * 9.81;
@@ -226,7 +227,7 @@ TEST(GroundFriction, ARobotStandingOnIceSlidesUnderAPushItHoldsOnRubber) {
     // The feet's travel along the push.
     return s.measure().p_WF[0].x();
   };
-  const double start = Simulator(kModel).measure().p_WF[0].x();
+  const double start = Simulator(kKirinModel).measure().p_WF[0].x();
   EXPECT_GT(slide(0.1) - start, 0.2);            // μ = 0.1 < 0.3: the feet slide
   EXPECT_LT(std::abs(slide(1.0) - start), 0.02);  // μ = 1: they hold
 }
@@ -238,7 +239,7 @@ TEST(PayloadMotion, ASloshingMassOscillatesAtItsSpringsFrequency) {
   st.payload_motion.frequency_hz = 2.0;
   st.payload_motion.damping_ratio = 0.0;
   st.payload_motion.range_m = 0.2;
-  Simulator s(kModel, st);
+  Simulator s(kKirinModel, st);
   sim::PayloadSpec p;
   p.mass_kg = 40.0;
   s.set_payload(p);
@@ -271,7 +272,7 @@ TEST(PayloadMotion, ASloshingMassOscillatesAtItsSpringsFrequency) {
 TEST(Realism, BadValuesNameTheirField) {
   auto refused = [](const SimSettings& st, const std::string& field) {
     try {
-      Simulator s(kModel, st);
+      Simulator s(kKirinModel, st);
     } catch (const InputError& e) {
       EXPECT_EQ(e.field(), field);
       return;

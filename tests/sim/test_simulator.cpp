@@ -12,6 +12,7 @@
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::sim::PayloadSpec;
@@ -19,7 +20,7 @@ using pinnpc::sim::Simulator;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 // Whole-robot inertia about `about` (world), from the robot's description at a pose R_WB, p_WB
 // (rigid: joints at q_stand) and the payload.
@@ -38,7 +39,7 @@ void stand_for(Simulator& s, control::StandController& c, int steps) {
 }  // namespace
 
 TEST(Simulator, LoadsKirinWithTheRequiredMassesAndPosture) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   EXPECT_NEAR(d.mass_total, 50.0, 0.5);
   EXPECT_NEAR(s.total_mass(), d.mass_total, 1e-12);  // no payload: represented exactly as 0 kg
@@ -95,7 +96,7 @@ TEST(Simulator, MissingOrBrokenModelIsAnInputErrorNamingTheFile) {
 
 // The MJCF's <option timestep> is checked against the simulation step, not overridden.
 TEST(Simulator, ModelTimestepOtherThanTheSimulationStepIsAnInputError) {
-  std::ifstream in(kModel);
+  std::ifstream in(kKirinModel);
   std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string from = "timestep=\"0.001\"";
   const auto at = xml.find(from);
@@ -133,7 +134,7 @@ TEST(Simulator, SettingsAndPayloadAreValidated) {
   EXPECT_THROW(p.validate(), InputError);
   p.inertia = Vec3(1.0, 1.0, 1.5).asDiagonal().toDenseMatrix();
   EXPECT_NO_THROW(p.validate());
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   p.mass_kg = std::nan("");
   try {
     s.set_payload(p);
@@ -151,7 +152,7 @@ TEST(Simulator, SettingsAndPayloadAreValidated) {
 }
 
 TEST(Simulator, ResetStandingPutsFeetOnTheFloorAtTheStandHeight) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const double yaw = 2.95;
   s.reset_standing(yaw, Eigen::Vector2d(1.5, -0.5));
   const RobotMeasurement& m = s.measure();
@@ -173,7 +174,7 @@ TEST(Simulator, ResetStandingPutsFeetOnTheFloorAtTheStandHeight) {
 TEST(Simulator, WholeRobotInertiaMatchesMuJoCoAngularMomentum) {
   // A rigid rotation of the standing robot (joint velocities zero): L = I_W ω about the CoM and
   // P = M ω × (c − p_WB). MuJoCo computes both from its own body data (mj_subtreeVel).
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -195,7 +196,7 @@ TEST(Simulator, WholeRobotInertiaMatchesMuJoCoAngularMomentum) {
 }
 
 TEST(Simulator, PayloadChangesMassComAndInertiaButKeepsTheState) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   control::StandController c(d);
   s.reset_standing(0.7, Eigen::Vector2d(0.2, 0.1));
@@ -247,7 +248,7 @@ TEST(Simulator, PayloadChangesMassComAndInertiaButKeepsTheState) {
 }
 
 TEST(Simulator, MeasurementIsConsistentWithTheIntegratedState) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   control::StandController c(s.description());
   s.reset_standing(1.0);
   c.reset(s.measure());
@@ -283,7 +284,7 @@ TEST(Simulator, MeasurementIsConsistentWithTheIntegratedState) {
 }
 
 TEST(Simulator, FootJacobianMatchesFiniteDifferences) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0), w(-1.0, 1.0);
@@ -320,7 +321,7 @@ TEST(Simulator, FootJacobianMatchesFiniteDifferences) {
 }
 
 TEST(Simulator, EffortsAreClampedToTheLimitsUnlessDisabled) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   const Vec12 lim = s.description().effort_limit;
   Vec12 tau;
   for (int k = 0; k < kNumJoints; ++k) tau(k) = (k % 2 ? 3.0 : -3.0) * lim(k);
@@ -329,13 +330,13 @@ TEST(Simulator, EffortsAreClampedToTheLimitsUnlessDisabled) {
 
   sim::SimSettings raw;
   raw.clamp_torques = false;
-  Simulator u(kModel, raw);
+  Simulator u(kKirinModel, raw);
   u.step(tau);
   EXPECT_LT((u.measure().tau - tau).norm(), 1e-6);
 }
 
 TEST(Simulator, PayloadEventChangesTheMassAtItsTime) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   control::StandController c(s.description());
   s.reset_standing(0.0);
   c.reset(s.measure());
@@ -363,7 +364,7 @@ TEST(Simulator, PushIsAnImpulseOnTheRobot) {
   // Impulse–momentum: over [0, T], ΔP = Σ dt (F_push + Σ F_contact) − M g T e_z, with the
   // contact forces as measured. Then the push must have moved the robot compared to none.
   auto run = [](bool push, Vec3& dP, Vec3& impulse, Vec3& y_end) {
-    Simulator s(kModel);
+    Simulator s(kKirinModel);
     control::StandController c(s.description());
     s.reset_standing(0.0);
     c.reset(s.measure());
@@ -396,7 +397,7 @@ TEST(Simulator, PushIsAnImpulseOnTheRobot) {
 }
 
 TEST(Simulator, MeasureAndStepDoNotAllocate) {
-  Simulator s(kModel);
+  Simulator s(kKirinModel);
   control::StandController c(s.description());
   s.reset_standing(0.3);
   c.reset(s.measure());

@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "control/stand_controller.hpp"
 #include "sim/simulator.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::sim::Simulator;
@@ -17,7 +18,7 @@ using pinnpc::sim::TerrainSpec;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 TerrainSpec rough(double h, unsigned long long seed) {
   TerrainSpec t;
@@ -90,7 +91,7 @@ TEST(Terrain, ThePhysicsFloorIsTheHeightMap) {
   // points keep 2.5 % of a cell off the node lines and the diagonal: MuJoCo 2.2.2's
   // mj_rayHfield can miss a ray on a cell border (it then reports its base box).
   for (const TerrainSpec& spec : {rough(0.03, 3), slope(0.15, -2.0)}) {
-    Simulator sim(kModel, with(spec));
+    Simulator sim(kKirinModel, with(spec));
     const Terrain& t = sim.terrain();
     const double tol = 1e-5 + 1e-6 * (t.max_height() - t.min_height());
     std::mt19937 rng(5);
@@ -116,7 +117,7 @@ TEST(Terrain, ThePhysicsFloorIsTheHeightMap) {
     // Beyond the extent there is no ground.
     EXPECT_TRUE(std::isnan(sim.ray_ground_height(7.0, 0.3)));
   }
-  Simulator flat(kModel);
+  Simulator flat(kKirinModel);
   EXPECT_NEAR(flat.ray_ground_height(1.3, -2.2), 0.0, 1e-12);
   EXPECT_EQ(flat.ground_height(1.3, -2.2), 0.0);
 }
@@ -125,7 +126,7 @@ TEST(Terrain, TheRobotStandsOnRoughGround) {
   // The stand controller (blind: it assumes a flat floor) holds the robot 3 s on 3 cm rough
   // ground, then on 5 cm; the feet keep contact, the base stays at its stand height.
   for (double h : {0.03, 0.05}) {
-    Simulator sim(kModel, with(rough(h, 11)));
+    Simulator sim(kKirinModel, with(rough(h, 11)));
     sim.reset_standing(0.4);
     EXPECT_LT(sim.max_foot_penetration(), 1e-6);
     control::StandController c(sim.description());
@@ -146,7 +147,7 @@ TEST(Terrain, TheRobotStandsOnRoughGround) {
 TEST(Terrain, BadValuesAreInputErrors) {
   auto field_of = [](const TerrainSpec& t) {
     try {
-      Simulator s(kModel, with(t));
+      Simulator s(kKirinModel, with(t));
     } catch (const InputError& e) {
       return e.field();
     }

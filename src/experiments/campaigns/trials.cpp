@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/random.hpp"
 #include "common/text.hpp"
 #include "experiments/campaigns/runs.hpp"
 #include "experiments/scenario/controller_registry.hpp"
@@ -59,7 +60,7 @@ std::string parse_robot(const ConfigNode& root) {
 }
 
 double uniform(std::mt19937_64& rng, const Range& r) {
-  return r.at(static_cast<double>(rng() >> 11) * 0x1.0p-53);  // u in [0, 1), the same on every platform
+  return r.at(uniform01(rng));
 }
 
 std::string run_name(const TrialsConfig& c, const CampaignController& k, int trial) {

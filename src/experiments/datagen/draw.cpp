@@ -5,13 +5,11 @@
 #include <cmath>
 #include <random>
 
+#include "common/random.hpp"
+
 namespace pinnpc::experiments {
 
 namespace {
-
-// Uniform in [0, 1) from 53 bits of a 64-bit generator (std::mt19937_64 is specified by the
-// standard, unlike the library's distributions, so draws are the same on every platform).
-double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 constexpr std::uint32_t kPayloadStream = 0x7061796cU;  // "payl"
 constexpr std::uint32_t kCommandStream = 0x636d6473U;  // "cmds"

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 
+#include "common/random.hpp"
+
 namespace pinnpc::experiments {
 
 namespace {
@@ -11,8 +13,6 @@ namespace {
 constexpr int kStates = 2 * ForceDither::kSections;
 using MatS = Eigen::Matrix<double, kStates, kStates>;
 using VecS = Eigen::Matrix<double, kStates, 1>;
-
-double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

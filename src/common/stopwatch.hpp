@@ -1,0 +1,20 @@
+#pragma once
+// Wall-clock intervals of the steady clock, as the CLI's timing output and the telemetry report them.
+#include <chrono>
+
+namespace pinnpc {
+
+using SteadyClock = std::chrono::steady_clock;
+
+// Milliseconds from a to b.
+inline double ms_between(SteadyClock::time_point a, SteadyClock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// Milliseconds and seconds from t0 to now.
+inline double ms_since(SteadyClock::time_point t0) { return ms_between(t0, SteadyClock::now()); }
+inline double seconds_since(SteadyClock::time_point t0) {
+  return std::chrono::duration<double>(SteadyClock::now() - t0).count();
+}
+
+}  // namespace pinnpc
