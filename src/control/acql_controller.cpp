@@ -51,39 +51,20 @@ void AcqlSettings::validate() const {
 }
 
 AcqlController::AcqlController(const RobotDescription& robot, const AcqlSettings& settings)
-    : robot_(robot),
-      phase_(robot, phase_settings(settings)),
-      trot_(robot, trot_locomotion(settings), settings.reference, settings.qp, settings.pid,
-            settings.payload.payload_model),
-      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)),
+    : IdentifyingForceQpController(robot, phase_settings(settings), settings.locomotion, trot_locomotion(settings),
+                                   settings.reference, settings.qp, settings.pid),
       settings_(settings),
       law_(robot, settings.paper_law) {
   settings_.validate();
-  telemetry_.stance.fill(true);
 }
 
 void AcqlController::reset(const RobotMeasurement& m_in) {
-  estimator_->reset(m_in);
-  const RobotMeasurement& m = estimator_->measurement(m_in);
-  yaw0_ = estimator_->state()(sx::theta + 2);
-  phase_.reset(m);
-  t_prev_ = m.t;
-  trot_.pid().reset();
-  telemetry_ = phase_.identification_telemetry();
-  telemetry_.tracking = false;
+  reset_phase(m_in);
   qp_failures_ = qp_solves_ = 0;
   ticks_to_qp_ = 0;
   tau_p_W_.setZero();
   update_payload_terms();
   if (phase_.trotting()) start_trot(estimator_->measurement(m_in));
-}
-
-void AcqlController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
-  double estimator_ms = -1.0;
-  const RobotMeasurement& m = trot_.legs().estimate(*estimator_, m_in, estimator_ms);  // base and feet as estimated
-  phase_.step(m, tau, telemetry_, *this);  // (the identification phase replaces telemetry_)
-  telemetry_.estimator_ms = estimator_ms;
-  t_prev_ = m.t;
 }
 
 void AcqlController::start_trot(const RobotMeasurement& m) noexcept {

@@ -31,6 +31,7 @@
 #include "control/controller.hpp"
 #include "control/force_qp_trot.hpp"
 #include "control/identify_then_trot.hpp"
+#include "control/identifying_force_qp_controller.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
@@ -66,30 +67,14 @@ struct AcqlSettings {
   void validate() const;
 };
 
-class AcqlController final : public Controller, private IdentifyThenTrot::Trot {
+class AcqlController final : public IdentifyingForceQpController {
  public:
   // Validates (throws InputError); sets the force QP up.
   explicit AcqlController(const RobotDescription& robot, const AcqlSettings& settings = {});
 
   void reset(const RobotMeasurement& m) override;
-  // One tick: the state estimate, then the payload phase with this controller's trot (its
-  // torques while it identifies; the hooks below from the hand-over on).
-  void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
-  const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  bool identifies_payload() const override { return true; }
-  // The oracle's payload (used with PayloadKnowledge::oracle; mass ≥ 0). Throws
-  // InputError("", "payload.<field>", …). Takes effect at the next reset().
-  void set_payload(const dynamics::PayloadEstimate& payload) { phase_.set_oracle(payload); }
-  bool trotting() const { return phase_.trotting(); }
-  // The payload phase (its identifier: the running estimate, change detection).
-  const IdentifyThenTrot& payload_phase() const { return phase_; }
-  // s, the gait's start (stand_time after the hand-over); valid once trotting()
-  double trot_start_time() const { return trot_.legs().gait().start_time(); }
-  // The body of the last desired wrench (ForceQpTrot::wrench_body_used).
-  const ForceQpTrot::WrenchBody& wrench_body_used() const noexcept { return trot_.wrench_body_used(); }
 
   const AcqlSettings& settings() const { return settings_; }
-  const ident::PayloadIdentifier& identifier() const { return phase_.identifier(); }
   const StanceForceQp& force_qp() const { return trot_.qp(); }
   int qp_failures() const { return qp_failures_; }
   int qp_solves() const { return qp_solves_; }
@@ -109,15 +94,8 @@ class AcqlController final : public Controller, private IdentifyThenTrot::Trot {
     return settings_.update_law == AcqlUpdateLaw::paper && settings_.payload.knowledge == PayloadKnowledge::identified;
   }
 
-  RobotDescription robot_;
-  IdentifyThenTrot phase_;
-  ForceQpTrot trot_;
-  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   AcqlSettings settings_;
   ident::PayloadWrenchLaw law_;  // update_law paper
-  double yaw0_ = 0.0;    // rad, yaw at reset (the reference's heading)
-  double t_prev_ = 0.0;  // s, time of the previous tick
-  ControllerTelemetry telemetry_;
   Vec3 tau_p_W_ = Vec3::Zero();    // N·m, world, payload weight moment about the CoM used
   int ticks_to_qp_ = 0, qp_failures_ = 0, qp_solves_ = 0;
 };

@@ -55,10 +55,8 @@ void OpiPinnpcSettings::validate() const {
 
 OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const OpiPinnpcSettings& settings,
                                          std::shared_ptr<const mpc::Predictor> predictor)
-    : robot_(robot),
-      phase_(robot, settings.payload),
-      trot_(robot, settings.locomotion, settings.reference, settings.qp, settings.pid, settings.payload.payload_model),
-      estimator_(locomotion::make_state_estimator(settings.locomotion.estimator, robot)),
+    : IdentifyingForceQpController(robot, settings.payload, settings.locomotion, settings.locomotion, settings.reference,
+                                   settings.qp, settings.pid),
       settings_(settings),
       predictor_(std::move(predictor)),
       srb_(dynamics::srb_params_from_robot(robot), robot.model_file.empty() ? "RobotDescription" : robot.model_file) {
@@ -66,30 +64,14 @@ OpiPinnpcController::OpiPinnpcController(const RobotDescription& robot, const Op
   if (!predictor_) throw InputError(kOpiPinnpcSettings, "predictor", "expected a prediction model, got none");
   mpc_ = std::make_unique<mpc::Mpc>(settings_.mpc, predictor_);
   if (settings_.adaptation == Adaptation::rls) residual_.emplace(settings_.residual);
-  telemetry_.stance.fill(true);
 }
 
 void OpiPinnpcController::reset(const RobotMeasurement& m_in) {
-  estimator_->reset(m_in);
-  const RobotMeasurement& m = estimator_->measurement(m_in);
-  yaw0_ = estimator_->state()(sx::theta + 2);
-  phase_.reset(m);
-  t_prev_ = m.t;
-  trot_.pid().reset();
-  telemetry_ = phase_.identification_telemetry();
-  telemetry_.tracking = false;
+  reset_phase(m_in);
   ticks_to_mpc_ = 0;
   mpc_updates_ = mpc_failures_ = qp_failures_ = 0;
   trot_.legs().set_payload(phase_.payload());
   if (phase_.trotting()) start_trot(estimator_->measurement(m_in));
-}
-
-void OpiPinnpcController::step(const RobotMeasurement& m_in, Vec12& tau) noexcept {
-  double estimator_ms = -1.0;
-  const RobotMeasurement& m = trot_.legs().estimate(*estimator_, m_in, estimator_ms);  // base and feet as estimated
-  phase_.step(m, tau, telemetry_, *this);  // (the identification phase replaces telemetry_)
-  telemetry_.estimator_ms = estimator_ms;
-  t_prev_ = m.t;
 }
 
 void OpiPinnpcController::start_trot(const RobotMeasurement& m) noexcept {

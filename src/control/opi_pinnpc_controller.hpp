@@ -26,6 +26,7 @@
 #include "control/controller.hpp"
 #include "control/force_qp_trot.hpp"
 #include "control/identify_then_trot.hpp"
+#include "control/identifying_force_qp_controller.hpp"
 #include "control/locomotion_assembly.hpp"
 #include "control/pose_pid.hpp"
 #include "control/stance_force_qp.hpp"
@@ -77,7 +78,7 @@ struct OpiPinnpcSettings {
   void validate() const;
 };
 
-class OpiPinnpcController final : public Controller, private IdentifyThenTrot::Trot {
+class OpiPinnpcController final : public IdentifyingForceQpController {
  public:
   // `predictor` is the NMPC's model (mpc::PinnPredictor or mpc::SrbRk4Predictor); `robot`
   // gives the nominal mass, inertia, CoM, hips, foot radius and effort limits. Validates
@@ -86,21 +87,6 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
                       std::shared_ptr<const mpc::Predictor> predictor);
 
   void reset(const RobotMeasurement& m) override;
-  // One tick: the state estimate, then the payload phase with this controller's trot (its
-  // torques while it identifies; the hooks below from the hand-over on).
-  void step(const RobotMeasurement& m, Vec12& tau) noexcept override;
-  const ControllerTelemetry& telemetry() const override { return telemetry_; }
-  bool identifies_payload() const override { return true; }
-  // The oracle's payload (used with PayloadKnowledge::oracle; mass ≥ 0). Throws
-  // InputError("", "payload.<field>", …). Takes effect at the next reset().
-  void set_payload(const dynamics::PayloadEstimate& payload) { phase_.set_oracle(payload); }
-  bool trotting() const { return phase_.trotting(); }
-  // The payload phase (its identifier: the running estimate, change detection).
-  const IdentifyThenTrot& payload_phase() const { return phase_; }
-  // s, the gait's start (stand_time after the hand-over); valid once trotting()
-  double trot_start_time() const { return trot_.legs().gait().start_time(); }
-  // The body of the last desired wrench (ForceQpTrot::wrench_body_used).
-  const ForceQpTrot::WrenchBody& wrench_body_used() const noexcept { return trot_.wrench_body_used(); }
 
   const OpiPinnpcSettings& settings() const { return settings_; }
   const mpc::Mpc& mpc() const { return *mpc_; }
@@ -128,14 +114,7 @@ class OpiPinnpcController final : public Controller, private IdentifyThenTrot::T
   void adapt_before_fill(const State& x, double t) noexcept;
   void adapt_after_fill(const State& x, double t) noexcept;
 
-  RobotDescription robot_;
-  IdentifyThenTrot phase_;
-  ForceQpTrot trot_;
-  std::unique_ptr<locomotion::StateEstimator> estimator_;  // settings.locomotion.estimator
   OpiPinnpcSettings settings_;
-  double yaw0_ = 0.0;    // rad, yaw at reset (the reference's heading)
-  double t_prev_ = 0.0;  // s, time of the previous tick
-  ControllerTelemetry telemetry_;
   std::shared_ptr<const mpc::Predictor> predictor_;
   std::unique_ptr<mpc::Mpc> mpc_;
   dynamics::SrbModel srb_;  // the nominal robot: p̂ from (m̂_p, r̂_p)
