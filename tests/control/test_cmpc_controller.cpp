@@ -9,6 +9,7 @@
 #include "control/cmpc_controller.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::CmpcController;
@@ -16,14 +17,14 @@ using pinnpc::control::CmpcSettings;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
-constexpr double kYaw = 2.95;
+using pinnpc::test_support::kKirinModel;
+using pinnpc::test_support::kTestYaw;
 
 struct Rig {
-  sim::Simulator sim{kModel};
+  sim::Simulator sim{kKirinModel};
   std::unique_ptr<CmpcController> c;
   explicit Rig(const CmpcSettings& s = {}, double payload = 0.0) {
-    sim.reset_standing(kYaw);
+    sim.reset_standing(kTestYaw);
     sim::PayloadSpec p;
     p.mass_kg = payload;
     sim.set_payload(p);
@@ -57,12 +58,12 @@ TEST(CmpcController, StandsThenTrotsWithTheMpcAt100Hz) {
     }
     EXPECT_EQ(tel.tracking, k >= 500) << t;
     // The reference: start position, height, pitch −0.05, yaw of the start, forward along it.
-    EXPECT_NEAR(tel.x_ref(sx::theta + 2), kYaw, 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::theta + 2), kTestYaw, 1e-12);
     EXPECT_NEAR(tel.x_ref(sx::theta + 1), -0.05, 1e-12);
     EXPECT_NEAR(tel.x_ref(sx::p + 2), 0.38, 1e-12);
     const double speed = k >= 500 ? 0.2 : 0.0;
-    EXPECT_NEAR(tel.x_ref(sx::v), speed * std::cos(kYaw), 1e-12);
-    EXPECT_NEAR(tel.x_ref(sx::v + 1), speed * std::sin(kYaw), 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::v), speed * std::cos(kTestYaw), 1e-12);
+    EXPECT_NEAR(tel.x_ref(sx::v + 1), speed * std::sin(kTestYaw), 1e-12);
     int stance = 0;
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const Vec3 F = tel.u_cmd.segment<3>(3 * leg);
@@ -85,7 +86,7 @@ TEST(CmpcController, StandsThenTrotsWithTheMpcAt100Hz) {
   EXPECT_EQ(swing_ticks, 2 * 1500);
   // It walked along the heading: about 0.2 m/s × 1.5 s.
   const Vec3 p = rig.sim.qpos().head<3>();
-  const Vec3 heading(std::cos(kYaw), std::sin(kYaw), 0.0);
+  const Vec3 heading(std::cos(kTestYaw), std::sin(kTestYaw), 0.0);
   EXPECT_NEAR(p.dot(heading), 0.3, 0.03);
   EXPECT_NEAR(p.z(), d.stand_height, 0.02);
 }
@@ -138,7 +139,7 @@ TEST(CmpcController, StepAllocatesNothing) {
 }
 
 TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
-  sim::Simulator sim(kModel);
+  sim::Simulator sim(kKirinModel);
   auto field_of = [&](const CmpcSettings& s) {
     try {
       CmpcController c(sim.description(), s);
@@ -176,7 +177,7 @@ TEST(CmpcController, BadSettingsAndPayloadAreInputErrors) {
 // every leg in stance before the first begin() (the OPI / stand phase) and during the
 // stand_time after it, then the trot's diagonal pairs.
 TEST(LocomotionAssembly, PlannedStanceForTheEstimatorFollowsTheGait) {
-  sim::Simulator sim{kModel};
+  sim::Simulator sim{kKirinModel};
   control::LocomotionAssemblySettings s;
   control::LocomotionAssembly legs(sim.description(), s);
   const std::array<bool, kNumLegs> all{true, true, true, true};

@@ -14,6 +14,7 @@
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_fixture.hpp"
+#include "support/models.hpp"
 
 using namespace pinnpc;
 using pinnpc::control::L1MpcController;
@@ -21,7 +22,7 @@ using pinnpc::control::L1MpcSettings;
 
 namespace {
 
-constexpr double kYaw = 2.95;
+using pinnpc::test_support::kTestYaw;
 }  // namespace
 
 
@@ -35,7 +36,7 @@ TEST(L1MpcController, AdaptationCarriesAnUnknownPayloadWhileStanding) {
   double implied[2] = {0.0, 0.0};
   for (int i = 0; i < 2; ++i) {
     const double m_p = i == 0 ? 0.0 : 75.0;
-    test_support::Robot rig(kYaw, m_p);
+    test_support::Robot rig(kTestYaw, m_p);
     L1MpcSettings s = control::default_l1_mpc_settings();
     s.locomotion.gait.type = locomotion::GaitType::stand;
     s.reference.speed = 0.0;
@@ -63,7 +64,7 @@ TEST(L1MpcController, AdaptationCarriesAnUnknownPayloadWhileStanding) {
 // Stand phase then trot: the MPC exactly on the 100 Hz grid, the stance pattern, forces of the
 // stance legs inside the pyramid, zero on the swing legs.
 TEST(L1MpcController, StandsThenTrotsWithTheMpcAt100Hz) {
-  test_support::Robot rig(kYaw, 50.0, Vec3(0.05, 0.0, 0.0));
+  test_support::Robot rig(kTestYaw, 50.0, Vec3(0.05, 0.0, 0.0));
   L1MpcController c(rig.sim.description(), control::default_l1_mpc_settings());
   EXPECT_FALSE(c.identifies_payload());
   int updates = 0, k = 0;
@@ -99,7 +100,7 @@ TEST(L1MpcController, StandsThenTrotsWithTheMpcAt100Hz) {
 // Every tick from the first after reset(): the stand phase, lift-offs, touchdowns, MPC updates,
 // the adaptation's update and predictor.
 TEST(L1MpcController, StepAllocatesNothing) {
-  test_support::Robot rig(kYaw, 50.0, Vec3(0.05, 0.0, 0.0));
+  test_support::Robot rig(kTestYaw, 50.0, Vec3(0.05, 0.0, 0.0));
   L1MpcController c(rig.sim.description(), control::default_l1_mpc_settings());
   c.reset(rig.sim.measure());
   Vec12 tau;

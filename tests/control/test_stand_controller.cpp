@@ -9,6 +9,7 @@
 #include "sim/simulator.hpp"
 #include "support/robot_fixture.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/models.hpp"
 
 using pinnpc::closed_loop::FallCriteria;
 
@@ -18,7 +19,7 @@ using pinnpc::control::StandSettings;
 
 namespace {
 
-const std::string kModel = std::string(PINNPC_SOURCE_DIR) + "/models/kirin/kirin.xml";
+using pinnpc::test_support::kKirinModel;
 
 // A measurement at the standing posture with random foot Jacobians (the controller must use
 // whatever Jacobian it is given).
@@ -35,7 +36,7 @@ RobotMeasurement standing_measurement(const RobotDescription& d, std::mt19937& r
 }  // namespace
 
 TEST(StandController, SettingsAreValidated) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   StandSettings st;
   st.kp.y() = 0.0;
   try {
@@ -55,7 +56,7 @@ TEST(StandController, SettingsAreValidated) {
 }
 
 TEST(StandController, GravityFeedForwardIsMinusJacobianTransposeTimesWeightShare) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   std::mt19937 rng(3);
   const RobotMeasurement m = standing_measurement(d, rng);
@@ -79,7 +80,7 @@ TEST(StandController, GravityFeedForwardIsMinusJacobianTransposeTimesWeightShare
 }
 
 TEST(StandController, PidTermsHaveTheGainsAndTheIntegralIsClamped) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   const RobotDescription& d = s.description();
   std::mt19937 rng(4);
   RobotMeasurement m = standing_measurement(d, rng);
@@ -121,7 +122,7 @@ TEST(StandController, PidTermsHaveTheGainsAndTheIntegralIsClamped) {
 }
 
 TEST(StandController, StepDoesNotAllocate) {
-  sim::Simulator s(kModel);
+  sim::Simulator s(kKirinModel);
   StandController c(s.description());
   s.reset_standing(0.0);
   c.reset(s.measure());
