@@ -1,5 +1,5 @@
 #pragma once
-// Wall-clock intervals of the steady clock, as the CLI's timing output and the telemetry report them.
+// Wall-clock intervals of the steady clock, as the MPC's telemetry and the video recorder's statistics report them.
 #include <chrono>
 
 namespace pinnpc {
@@ -11,10 +11,7 @@ inline double ms_between(SteadyClock::time_point a, SteadyClock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// Milliseconds and seconds from t0 to now.
+// Milliseconds from t0 to now.
 inline double ms_since(SteadyClock::time_point t0) { return ms_between(t0, SteadyClock::now()); }
-inline double seconds_since(SteadyClock::time_point t0) {
-  return std::chrono::duration<double>(SteadyClock::now() - t0).count();
-}
 
 }  // namespace pinnpc

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "common/stopwatch.hpp"
 #include "sim/mujoco_view.hpp"
 
 namespace pinnpc::sim {
@@ -122,10 +123,6 @@ class MujocoErrorsThrow {
  private:
   void (*previous_)(const char*);
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 
