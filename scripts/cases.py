@@ -10,7 +10,7 @@ Case sets (payload unknown to every controller but the oracle `cmpc-true`):
   standard  the paper's: 25/50/75/100 kg × CoM offsets (0, 0), (0.05, 0), (0, −0.04),
             (−0.05, 0.03) m, 0.2 m/s along yaw 2.95 rad, no pushes            (16 cases)
   hard      speeds to 0.3 m/s, other headings, one or two 60–150 N pushes, 25–150 kg (10 cases)
-  tuning    disjoint from both (other masses, offsets, speeds, headings, pushes)   (6 cases)
+  tuning    disjoint from both (other masses, offsets, speeds, headings, pushes)   (8 cases)
 A table's runs are one campaign (campaign_text, run_campaign): every controller trots for the
 table's time (10 s; the tuning cases 6 s) after its own latest trot start, and a case's pushes
 fall at that start plus their time after it (the campaign's `trot_duration`; the start is the

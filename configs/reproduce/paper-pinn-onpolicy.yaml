@@ -14,7 +14,7 @@ controllers:              # label: a scenario `controller:` value (docs/scenario
   # opi-pinnpc's round-3 defaults on the tuning cases: q_pose 2, q_twist 2, r 2, kp 1/√2; then
   # round 4's 36 over its space with the force QP's weights, from that point written on the
   # round-4 defaults: ki ×4; the multipliers below are of the round-4 defaults, β = 5e-5)
-  opi-pinnpc-paper-onpolicy: {name: opi-pinnpc, predictor: pinn, step_weight: 5.0e-5, gains: {kd: 16, ki: 2, kp: 0.1767766952966369, q_twist: 2, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}}
+  opi-pinnpc-paper-onpolicy: {name: opi-pinnpc, predictor: pinn, step_weight: 5.0e-5, gains: {kd: 8, ki: 2, kp: 0.1767766952966369, q_pose: 0.5, q_twist: 2, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}}
 scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
   robot: models/kirin/kirin.xml
   duration: 13.5          # s: OPI (<= 3 s) + 0.5 s stand + >= 10 s of trot

@@ -26,7 +26,7 @@ scenario:                 # the keys every run shares (docs/scenarios.md; not co
                            # docs/ident.md's "noise on" sensors, seeded by `seed` (--seeds K: seed + K - 1)
 cases: {set: tuning, trot_start: 3.5}   # configs/cases/tuning.yaml (pushes at 3.5 s + their time after the trot start)
 sets:
-  paper: [t1_m40, t2_m65, t3_m90, t4_m130, t5_m55_push90, t6_m115_push120]   # the RMSE bars: every case
+  paper: [t1_m40, t2_m65, t3_m90, t4_m130, t5_m55_push90, t6_m115_push120, t7_m145, t8_m90_push150]   # the RMSE bars: every case
 headline: t1_m40
 convergence: {position_m: 0.005, orientation_rad: 0.01, window_s: 0.4}
 figures: [pos_error, ori_error, error_norm, rmse_vs_payload]

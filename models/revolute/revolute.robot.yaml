@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
 tuned_gains:
-  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_force: 2, qp_moment: 0.7071067811865475}
-  cmpc: {q_pose: 4, r: 0.125}
-  l1-mpc: {omega_c: 2, q_pose: 0.5, q_twist: 4}
-  opi-cmpc: {q_twist: 4, r: 0.5}
-  opi-pinnpc: {kd: 8, kp: 0.5, q_pose: 2, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
-  opi-srb: {kd: 4, ki: 0.5, kp: 0.5, q_pose: 0.25, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.5, r: 0.25}
+  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_moment: 0.1767766952966369, qp_reg: 2}
+  cmpc: {q_pose: 2.181015465330515, q_twist: 2, r: 0.1051120519067143}
+  l1-mpc: {a_m: 0.25, omega_c: 4, q_pose: 0.5, q_twist: 4}
+  opi-cmpc: {q_pose: 2, q_twist: 5.65685424949238, r: 0.5}
+  opi-pinnpc: {kd: 4, kp: 0.5, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
+  opi-srb: {kd: 4, ki: 0.5, kp: 0.5, q_pose: 0.25, q_twist: 0.25, qp_force: 16, qp_moment: 0.0625, r: 0.125}
 estimator:
   foot_stiffness: 264999.9767893868
   foot_compression_offset: 0.00047166029476334063

@@ -94,6 +94,21 @@ constexpr GainMultipliers kOpiPinnpcSrbRound5{.q_pose = 2.0, .q_twist = 4.0, .r 
 constexpr double kStepWeightSrbRound5 = 6.25e-6;  // 1/N²
 constexpr GainMultipliers kL1Round5{.q_twist = 0.125, .a_m = 0.5};
 
+// Round 6 (session 21, docs/tuning.md "Round 6: tuning cases that reach the evaluation's
+// range"): the same protocol and conditions as round 5 (36 evaluations each from the round-5
+// defaults, kf with sensor noise), on the 8 tuning cases — t7_m145 and t8_m90_push150 added.
+// On top of round 5; the step weights absolute.
+constexpr GainMultipliers kCmpcNoneRound6{.q_pose = 1.8340080864093424, .q_twist = 0.5, .r = 1.189207115002721};  // 2^⅞, 2^¼
+constexpr GainMultipliers kCmpcIdentifiedRound6{.q_pose = 0.5, .q_twist = 0.7071067811865476};
+constexpr GainMultipliers kCmpcOracleRound6{.q_pose = 0.5221368912137069, .q_twist = 0.5};  // 2^(-15/16)
+constexpr GainMultipliers kAcqlPaperRound6{.qp_force = 2.0, .qp_moment = 4.0, .qp_reg = 0.5};
+constexpr GainMultipliers kAcqlOpiPhaseRound6{.kp = 2.0 * kSqrt2, .kd = 2.0, .ki = 2.0, .qp_force = 0.5, .qp_reg = kSqrt2};
+constexpr GainMultipliers kOpiPinnpcPinnRound6{.q_pose = 2.0, .kd = 2.0};
+constexpr double kStepWeightPinnRound6 = 2.5e-5;  // 1/N², round 4's (kept)
+constexpr GainMultipliers kOpiPinnpcSrbRound6{.r = 2.0, .qp_force = 0.5, .qp_moment = 2.0, .qp_reg = 0.5};
+constexpr double kStepWeightSrbRound6 = 1.25e-5;  // 1/N²
+constexpr GainMultipliers kL1Round6{.omega_c = 0.5, .a_m = 4.0};
+
 }  // namespace
 
 CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge) {
@@ -102,12 +117,14 @@ CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge) {
   const bool none = knowledge == PayloadKnowledge::none, identified = knowledge == PayloadKnowledge::identified;
   scale_mpc_weights(s.mpc, none ? kCmpcNone : identified ? kCmpcIdentified : kCmpcOracle);
   scale_mpc_weights(s.mpc, none ? kCmpcNoneRound5 : identified ? kCmpcIdentifiedRound5 : kCmpcOracleRound5);
+  scale_mpc_weights(s.mpc, none ? kCmpcNoneRound6 : identified ? kCmpcIdentifiedRound6 : kCmpcOracleRound6);
   return s;
 }
 
 GainMultipliers cmpc_oracle_round4_from_defaults() noexcept {
-  return {.q_pose = 1.0 / kCmpcOracleRound5.q_pose, .q_twist = 1.0 / kCmpcOracleRound5.q_twist,
-          .r = 1.0 / kCmpcOracleRound5.r};
+  return {.q_pose = 1.0 / (kCmpcOracleRound5.q_pose * kCmpcOracleRound6.q_pose),
+          .q_twist = 1.0 / (kCmpcOracleRound5.q_twist * kCmpcOracleRound6.q_twist),
+          .r = 1.0 / (kCmpcOracleRound5.r * kCmpcOracleRound6.r)};
 }
 
 AcqlSettings default_acql_settings(AcqlUpdateLaw law) {
@@ -115,7 +132,8 @@ AcqlSettings default_acql_settings(AcqlUpdateLaw law) {
   s.update_law = law;
   const bool paper = law == AcqlUpdateLaw::paper;
   scale_pid_gains(s.pid, kAcqlStart);
-  for (const GainMultipliers& g : {paper ? kAcqlPaper : kAcqlOpiPhase, paper ? kAcqlPaperRound5 : kAcqlOpiPhaseRound5}) {
+  for (const GainMultipliers& g : {paper ? kAcqlPaper : kAcqlOpiPhase, paper ? kAcqlPaperRound5 : kAcqlOpiPhaseRound5,
+                                   paper ? kAcqlPaperRound6 : kAcqlOpiPhaseRound6}) {
     scale_pid_gains(s.pid, g);
     scale_qp_weights(s.qp, g);
   }
@@ -129,19 +147,20 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   scale_mpc_weights(s.mpc, kOpiStart);
   scale_pid_gains(s.pid, kOpiStart);
   for (const GainMultipliers& r : {g, pinn ? kOpiPinnpcPinnRound4 : kOpiPinnpcSrbRound4,
-                                   pinn ? kOpiPinnpcPinnRound5 : kOpiPinnpcSrbRound5}) {
+                                   pinn ? kOpiPinnpcPinnRound5 : kOpiPinnpcSrbRound5,
+                                   pinn ? kOpiPinnpcPinnRound6 : kOpiPinnpcSrbRound6}) {
     scale_mpc_weights(s.mpc, r);
     scale_pid_gains(s.pid, r);
     scale_qp_weights(s.qp, r);
   }
-  s.mpc.step_weight = pinn ? kStepWeightPinnRound5 : kStepWeightSrbRound5;
+  s.mpc.step_weight = pinn ? kStepWeightPinnRound6 : kStepWeightSrbRound6;
   return s;
 }
 
 L1MpcSettings default_l1_mpc_settings() {
   L1MpcSettings s;
   scale_mpc_weights(s.mpc, kL1Start);
-  for (const GainMultipliers& g : {kL1Round1, kL1Round2, kL1Round3, kL1Round5}) {
+  for (const GainMultipliers& g : {kL1Round1, kL1Round2, kL1Round3, kL1Round5, kL1Round6}) {
     scale_mpc_weights(s.mpc, g);
     scale_l1_gains(s.adaptation, g);
   }

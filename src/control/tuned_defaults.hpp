@@ -26,7 +26,7 @@ CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge);
 // Multipliers of cmpc's oracle defaults (PayloadKnowledge::oracle) that give back its round-4
 // gains: the gains the robot survey's calibration trots were developed with
 // (experiments/adopt/robot_survey_calibration.cpp). The survey measures the robot, so its trot
-// does not move with Kirin's later tuning rounds (docs/tuning.md "Round 5").
+// does not move with Kirin's later tuning rounds (docs/tuning.md "Round 5", "Round 6").
 GainMultipliers cmpc_oracle_round4_from_defaults() noexcept;
 // acql with its update law (paper: ACQL's published law, the default; opi_phase: the OPI phase).
 AcqlSettings default_acql_settings(AcqlUpdateLaw law = AcqlUpdateLaw::paper);

@@ -106,7 +106,7 @@ TEST(AdoptTune, CostIsMeanOfMmPlusMradAndAFallCosts200) {
 TEST(AdoptCases, KirinScaleGivesKirinsCasesAndEveryRobotsAreDisjoint) {
   const CaseScale kirin;  // 50 kg, 0.38 m, bound 150 kg → masses × 0.8
   const auto t = tuning_cases(kirin), e = evaluation_cases(kirin);
-  ASSERT_EQ(t.size(), 6u);
+  ASSERT_EQ(t.size(), 8u);
   ASSERT_EQ(e.size(), 13u);
   EXPECT_DOUBLE_EQ(t[0].mass_kg, 32.0);
   EXPECT_DOUBLE_EQ(e[5].mass_kg, 120.0);

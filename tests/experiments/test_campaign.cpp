@@ -129,7 +129,7 @@ TEST(Campaign, ShippedCampaignsParse) {
   }
   EXPECT_GE(files, 11);
   EXPECT_EQ(load_campaign("configs/reproduce/hard.yaml").cases.size(), 10u);
-  EXPECT_EQ(load_campaign("configs/reproduce/tuning.yaml").cases.size(), 6u);
+  EXPECT_EQ(load_campaign("configs/reproduce/tuning.yaml").cases.size(), 8u);
 }
 
 TEST(Campaign, BadKeysNameTheFileAndTheField) {
@@ -517,9 +517,9 @@ TEST(Campaign, TrotDurationGivesEachControllerItsOwnDurationAndPushTimes) {
   EXPECT_FALSE(c.report);
   ASSERT_TRUE(c.trot_duration_s.has_value());
   EXPECT_TRUE(c.figures.empty());
-  ASSERT_EQ(c.cases.size(), 6u);
+  ASSERT_EQ(c.cases.size(), 8u);
   const auto plan = plan_campaign(c, kModel);
-  ASSERT_EQ(plan.size(), 5u * 6u);  // no identify run without a report
+  ASSERT_EQ(plan.size(), 5u * 8u);  // no identify run without a report
   // t5_m55_push90: a push 4.0 s after the trot start; t6_m115_push120: 5.0 s after it.
   for (const auto& [label, start] : std::vector<std::pair<std::string, double>>{
            {"acql", 3.5}, {"cmpc", 0.5}, {"opi-cmpc", 3.5}, {"cmpc-true", 0.5}, {"l1-mpc", 0.5}}) {

@@ -61,7 +61,7 @@ TEST(CaseSets, TheBinaryEmbedsTheShippedFiles) {
     EXPECT_EQ(case_set_text(name), read(std::string(PINNPC_SOURCE_DIR) + "/configs/cases/" + name + ".yaml")) << name;
   EXPECT_EQ(case_set("standard").size(), 16u);
   EXPECT_EQ(case_set("hard").size(), 10u);
-  EXPECT_EQ(case_set("tuning").size(), 6u);
+  EXPECT_EQ(case_set("tuning").size(), 8u);
   const TrotCase& h07 = find_case("hard", "h07_m75_yaw1.5_2push");
   EXPECT_DOUBLE_EQ(h07.mass_kg, 75.0);
   EXPECT_EQ(h07.offset_B_m, Eigen::Vector2d(0.0, -0.04));

@@ -35,13 +35,13 @@ struct GaitRun {
 };
 
 // opi-pinnpc (pinn) at its round-3 tuned point, on which docs/gaits.md's tables and these tests'
-// bounds were measured: the round-5 defaults (docs/tuning.md "Round 5") times these multipliers
+// bounds were measured: the round-6 defaults (docs/tuning.md "Round 6") times these multipliers
 // (powers of two: exactly the round-3 gains) and round 3's step weight.
 void round3_gains(ControllerConfig& c) {
-  c.gains.q_pose = 0.5;
+  c.gains.q_pose = 0.25;
   c.gains.r = 0.5;
   c.gains.kp = 0.25;
-  c.gains.kd = 16.0;
+  c.gains.kd = 8.0;
   c.gains.ki = 0.5;
   c.gains.qp_force = 8.0;
   c.gains.qp_moment = 0.125;
@@ -50,14 +50,15 @@ void round3_gains(ControllerConfig& c) {
 }
 
 // acql at its round-4 point (docs/acql.md), on which the gait bounds below were measured: the
-// round-5 defaults times the inverse of round 5's multipliers. Round 5 tuned acql on trots only;
-// at its round-5 defaults the bound tracks 57.7 mm / 6.6 mrad (9.7 / 3.8 here) and the pace
-// 20.3 / 0.8 (16.1 / 1.1): docs/gaits.md.
+// round-6 defaults times the inverse of rounds 5 and 6's multipliers. Rounds 5 and 6 tuned acql
+// on trots only; at its round-5 defaults the bound tracks 57.7 mm / 6.6 mrad (9.7 / 3.8 here) and
+// the pace 20.3 / 0.8 (16.1 / 1.1): docs/gaits.md.
 void acql_round4_gains(ControllerConfig& c) {
   c.gains.kp = 1.0 / 1.4142135623730951;
   c.gains.kd = 1.0 / 1.4142135623730951;
-  c.gains.qp_force = 2.0;
-  c.gains.qp_moment = 1.0 / 1.4142135623730951;
+  c.gains.qp_force = 2.0 / 2.0;
+  c.gains.qp_moment = 1.0 / (1.4142135623730951 * 4.0);
+  c.gains.qp_reg = 1.0 / 0.5;
 }
 
 GaitRun run_gait(const std::string& gait, double gait_seconds, const std::string& controller = "cmpc",

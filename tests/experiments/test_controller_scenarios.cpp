@@ -181,8 +181,8 @@ TEST(OpiPinnpcController, OnlineAdaptationImprovesTheTrotModelInABound) {
         "robot: models/kirin/kirin.xml\n"
         "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, adaptation: " +
             adaptation +
-            // the round-3 gains (docs/tuning.md "Round 5": its defaults times these powers of two)
-            ", step_weight: 5.0e-5, gains: {q_pose: 0.5, r: 0.5, kp: 0.25, kd: 16, ki: 0.5, qp_force: 8, "
+            // the round-3 gains (docs/tuning.md "Round 6": its defaults times these powers of two)
+            ", step_weight: 5.0e-5, gains: {q_pose: 0.25, r: 0.5, kp: 0.25, kd: 8, ki: 0.5, qp_force: 8, "
             "qp_moment: 0.125, qp_reg: 0.25}}\n"
             "duration: 9.5\nseed: 1\npayload: {mass: 50.0}\n"
             "identification: {enabled: true, max_time: 3.0}\n"

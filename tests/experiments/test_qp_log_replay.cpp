@@ -113,6 +113,12 @@ TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
   sc.duration = 2.5;
   sc.pushes.push_back({1.5, 0.2, Vec3(0.0, 150.0, 0.0)});
   sc.controller.qp_backend = mpc::QpBackend::sparse;  // the loop whose iterations the replay reproduces
+  // cmpc's round-5 gains, the loop these bounds were measured on: the round-6 defaults times the
+  // inverse of round 6's multipliers (docs/tuning.md "Round 6"). At the round-6 defaults the
+  // condensed ADMM to 1e-9 stops short on QP 5 after 200 000 iterations (docs/mpc.md).
+  sc.controller.gains.q_pose = 1.0 / 1.8340080864093424;
+  sc.controller.gains.q_twist = 2.0;
+  sc.controller.gains.r = 1.0 / 1.189207115002721;
   const mpc::QpLog log = record(sc, "cmpc");
   EXPECT_EQ(log.size(), 250);
   expect_exact_replay(log);
