@@ -161,6 +161,17 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+State OpiPinnpcController::pid_target(const State& x_ref, double t) const noexcept {
+  if (settings_.pid_target == PidTarget::reference || !mpc_->has_solution()) return x_ref;
+  // s = steps since the plan's start, within [0, N]: x_k + (s − k)(x_{k+1} − x_k).
+  const int N = mpc_->horizon();
+  const double s = std::clamp((t - t_plan_) / settings_.mpc.dt, 0.0, static_cast<double>(N));
+  const int k = std::min(static_cast<int>(s), N - 1);
+  State target = mpc_->state(k);
+  target.noalias() += (s - k) * (mpc_->state(k + 1) - mpc_->state(k));
+  return target;
+}
+
 void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   const double dt = std::max(0.0, m.t - t_prev_);
   const State& x = estimator_->state();
@@ -181,7 +192,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
   // PID feedback (acql's law without its feed-forward).
   const Mat3 R = rotation_from_rpy(x.segment<3>(sx::theta));
   Vec3 a_pid, alpha_B;
-  trot_.pid().update(x, x_ref, dt, a_pid, alpha_B);
+  trot_.pid().update(x, pid_target(x_ref, m.t), dt, a_pid, alpha_B);
 
   std::array<bool, kNumLegs> stance{};
   for (int l = 0; l < kNumLegs; ++l) stance[l] = legs.stance(l);

@@ -51,6 +51,15 @@ PosePidSettings default_opi_pinnpc_pid_settings();
 //   nmpc_pid_qp   the force QP realizes u_opt's wrench plus the PID wrench (the paper's composite)
 enum class Composite { nmpc, nmpc_qp, nmpc_pid_qp };
 
+// What the composite's PID feedback tracks (docs/opi-pinnpc.md, the PID feedback):
+//   reference   the reference trajectory, as acql's feedback does (the paper's reading of ACQL's
+//               composite; the default): the PID and the NMPC both act on the same pose error
+//   plan        the NMPC's planned state at the tick's time, interpolated along its last usable
+//               solution (x_0 = the state the plan started from, x_k at k·dt after it): the PID
+//               corrects the deviation from the plan between MPC updates, and its integral the
+//               model's bias along it; the reference before the first usable solution
+enum class PidTarget { reference, plan };
+
 // Online adaptation of the NMPC's model while walking (mpc/online_residual.hpp; docs/pinn.md
 // "Online adaptation"): none (the offline model as trained), or rls — a residual acceleration
 // learned by recursive least squares from the model's one-step prediction error at every MPC
@@ -71,6 +80,7 @@ struct OpiPinnpcSettings {
   Composite composite = Composite::nmpc_pid_qp;  // the composite's parts (above)
   // PID feedback of the composite controller (acql's law; a zero gain switches a term off).
   PosePidSettings pid = default_opi_pinnpc_pid_settings();
+  PidTarget pid_target = PidTarget::reference;  // what the PID tracks (above)
   StanceForceQpSettings qp;          // the force QP of the composite forces
   Adaptation adaptation = Adaptation::none;  // online adaptation of the model (above)
   mpc::OnlineResidualSettings residual;      // its settings (rls)
@@ -106,6 +116,8 @@ class OpiPinnpcController final : public IdentifyingForceQpController {
   void payload_changed_in_trot() noexcept override;
   void trot_step(const RobotMeasurement& m, Vec12& tau) noexcept override;
   void update_mpc(const RobotMeasurement& m, const State& x, double t) noexcept;
+  // The PID's target at time t (s): PidTarget's plan or x_ref.
+  State pid_target(const State& x_ref, double t) const noexcept;
   // The trot tick's telemetry: states, stance, commanded forces, effort use, payload, adaptation.
   void fill_trot_telemetry(const RobotMeasurement& m, const State& x, const State& x_ref,
                            const std::array<bool, kNumLegs>& stance, const Input& F) noexcept;

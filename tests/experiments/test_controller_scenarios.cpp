@@ -167,6 +167,28 @@ TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
   EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
 }
 
+// The composite's PID on the NMPC's plan (`pid_target: plan`, docs/opi-pinnpc.md): Kirin, 50 kg
+// 0.05 m ahead, the default PINN, kf without sensor noise, a 150 N lateral push 2.5 s into the trot.
+// Measured here (main): 4.26 mm / 0.91 mrad (the reference target, the default: 4.08 / 0.69). The
+// test asserts no fall and about twice the measured errors: a target off the plan (another step,
+// another time) destabilizes the trot or doubles them.
+TEST(OpiPinnpcController, PidOnThePlanTrotsThroughAPush) {
+  experiments::Scenario sc = experiments::parse_scenario(ConfigNode::from_string(
+      "robot: models/kirin/kirin.xml\n"
+      "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, pid_target: plan}\n"
+      "duration: 9.5\nseed: 1\npayload: {mass: 50.0, com_offset: [0.05, 0.0, 0.0]}\n"
+      "identification: {enabled: true, max_time: 3.0}\n"
+      "reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"
+      "gait: {type: trot, period: 0.4, duty: 0.5}\nestimator: kf\n"
+      "events:\n  - {time: 6.0, type: push, force: [0.0, 150.0, 0.0], duration: 0.2}\n",
+      "plan.yaml"));
+  EXPECT_EQ(sc.controller.pid_target, "plan");
+  const nlohmann::json m = experiments::run_scenario(sc, experiments::RunOptions{}).metrics;
+  ASSERT_FALSE(m["fell"].get<bool>());
+  EXPECT_LT(m["rmse_position_m"].get<double>(), 0.008);
+  EXPECT_LT(m["rmse_orientation_rad"].get<double>(), 0.002);
+}
+
 // The online adaptation in the closed loop (docs/pinn.md "Online adaptation"): the trot-trained
 // default PINN in a bound it was not trained on (Kirin, 50 kg, kf, sensor noise, 6 s of bound
 // after the OPI phase and the stand), with and without `adaptation: rls`, at the round-3 gains

@@ -129,6 +129,8 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_DOUBLE_EQ(controller_of("{name: acql, gains: {kp: 1.5}}").gains.kp, 1.5);
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").composite, "nmpc+pid+qp");
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}").composite, "nmpc");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").pid_target, "reference");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, pid_target: plan}").pid_target, "plan");
   EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
   // payload_model: unset means the controller's default (composite, control::IdentifyThenTrotSettings).
   EXPECT_FALSE(controller_of("{name: cmpc}").payload_model.has_value());
@@ -219,6 +221,10 @@ TEST(Scenario, BadInputNamesFileAndKey) {
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc",
                              "controller: {name: opi-pinnpc, predictor: srb-rk4, composite: pid}")),
             "s.yaml: controller.composite: expected nmpc, nmpc+qp or nmpc+pid+qp, got 'pid'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, pid_target: ref}")),
+            "s.yaml: controller.pid_target: expected reference or plan, got 'ref'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, pid_target: plan}")),
+            "s.yaml: controller.pid_target: unknown key");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, payload_model: box}")),
             "s.yaml: controller.payload_model: expected paper or composite, got 'box'");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: l1-mpc, payload_model: paper}")),

@@ -188,6 +188,8 @@ const std::vector<ControllerOption>& opi_pinnpc_options() {
       {"precision", {"float64", "float32"}, "predictor pinn, rigid_body Jacobians: the network's arithmetic (default float64)"},
       {"sqp_iterations", {}, "SQP iterations per MPC update, an integer in [1, 10] (default 1, the real-time iteration)"},
       {"composite", {"nmpc", "nmpc+qp", "nmpc+pid+qp"}, "the composite's parts (default nmpc+pid+qp)"},
+      {"pid_target", {"reference", "plan"},
+       "what the composite's PID tracks: the reference (default) or the NMPC's plan"},
       {"adaptation", {"none", "rls"},
        "online adaptation of the NMPC's model (default none); or {type: rls, ...} with mpc::OnlineResidualSettings' fields"},
   };
@@ -247,6 +249,7 @@ void parse_opi_pinnpc_options(const ConfigNode& n, ControllerConfig& c) {
     c.precision = choice(n, opi_option("precision"), "");
   }
   c.composite = choice(n, opi_option("composite"), c.composite);
+  c.pid_target = choice(n, opi_option("pid_target"), c.pid_target);
   if (auto a = n.node_opt("adaptation")) parse_adaptation(*a, c);
   if (n.has("step_weight")) {
     const double w = n.get_double("step_weight");
@@ -315,6 +318,7 @@ class OpiPinnpcRecipe final : public TrotRecipe<control::OpiPinnpcSettings, kMpc
     s_.composite = c.composite == "nmpc"      ? control::Composite::nmpc
                    : c.composite == "nmpc+qp" ? control::Composite::nmpc_qp
                                               : control::Composite::nmpc_pid_qp;
+    s_.pid_target = c.pid_target == "plan" ? control::PidTarget::plan : control::PidTarget::reference;
     if (c.step_weight) s_.mpc.step_weight = *c.step_weight;  // as given, the robot's units
   }
   std::unique_ptr<control::Controller> build(const Scenario& sc, const RobotDescription& robot,
