@@ -153,19 +153,28 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
   }
   // SQP iterations: each solve re-linearizes about the previous one's trajectory (the first
   // about the last update's: the real-time iteration), all from the same x and u_prev.
+  // A later iteration that fails keeps the last usable one's solution (Mpc::solve), which is this
+  // update's plan: it is applied as such (its first input, t_plan = t).
   mpc::MpcStatus st = mpc_->solve(x, u_opt_);
-  for (int i = 1; i < settings_.sqp_iterations && mpc::usable(st); ++i) st = mpc_->solve(x, u_opt_);
+  mpc::MpcStatus applied = st;
+  for (int i = 1; i < settings_.sqp_iterations && mpc::usable(st); ++i) {
+    st = mpc_->solve(x, u_opt_);
+    if (mpc::usable(st)) applied = st;
+  }
   ++mpc_updates_;
-  if (!take_first_input(*mpc_, st, d, t, t_plan_, u_opt_)) ++mpc_failures_;
+  if (!take_first_input(*mpc_, applied, d, t, t_plan_, u_opt_)) ++mpc_failures_;
   telemetry_.mpc_status = static_cast<int>(st);
   telemetry_.mpc_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 State OpiPinnpcController::pid_target(const State& x_ref, double t) const noexcept {
-  if (settings_.pid_target == PidTarget::reference || !mpc_->has_solution()) return x_ref;
-  // s = steps since the plan's start, within [0, N]: x_k + (s − k)(x_{k+1} − x_k).
   const int N = mpc_->horizon();
-  const double s = std::clamp((t - t_plan_) / settings_.mpc.dt, 0.0, static_cast<double>(N));
+  const double steps = (t - t_plan_) / settings_.mpc.dt;
+  // No plan, or one from before a reset or past its horizon: the reference.
+  if (settings_.pid_target == PidTarget::reference || !mpc_->has_solution() || steps < 0.0 || steps > N)
+    return x_ref;
+  // s = steps since the plan's start, within [0, N]: x_k + (s − k)(x_{k+1} − x_k).
+  const double s = steps;
   const int k = std::min(static_cast<int>(s), N - 1);
   State target = mpc_->state(k);
   target.noalias() += (s - k) * (mpc_->state(k + 1) - mpc_->state(k));

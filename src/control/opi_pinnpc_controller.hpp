@@ -57,7 +57,8 @@ enum class Composite { nmpc, nmpc_qp, nmpc_pid_qp };
 //   plan        the NMPC's planned state at the tick's time, interpolated along its last usable
 //               solution (x_0 = the state the plan started from, x_k at k·dt after it): the PID
 //               corrects the deviation from the plan between MPC updates, and its integral the
-//               model's bias along it; the reference before the first usable solution
+//               model's bias along it; the reference when there is no usable plan of the last
+//               N·dt (before the first solution, after a reset, or when the solves keep failing)
 enum class PidTarget { reference, plan };
 
 // Online adaptation of the NMPC's model while walking (mpc/online_residual.hpp; docs/pinn.md

@@ -223,6 +223,8 @@ TEST(Scenario, BadInputNamesFileAndKey) {
             "s.yaml: controller.composite: expected nmpc, nmpc+qp or nmpc+pid+qp, got 'pid'");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, pid_target: ref}")),
             "s.yaml: controller.pid_target: expected reference or plan, got 'ref'");
+  EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: opi-pinnpc, composite: nmpc+qp, pid_target: plan}")),
+            "s.yaml: controller.pid_target: expected no pid_target with composite nmpc+qp (it has no PID)");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, pid_target: plan}")),
             "s.yaml: controller.pid_target: unknown key");
   EXPECT_EQ(error_of(replace(kBase, "controller: opi-pinnpc", "controller: {name: acql, payload_model: box}")),

@@ -249,6 +249,8 @@ void parse_opi_pinnpc_options(const ConfigNode& n, ControllerConfig& c) {
     c.precision = choice(n, opi_option("precision"), "");
   }
   c.composite = choice(n, opi_option("composite"), c.composite);
+  if (n.has("pid_target") && c.composite != "nmpc+pid+qp")
+    n.fail("pid_target", "expected no pid_target with composite " + c.composite + " (it has no PID)");
   c.pid_target = choice(n, opi_option("pid_target"), c.pid_target);
   if (auto a = n.node_opt("adaptation")) parse_adaptation(*a, c);
   if (n.has("step_weight")) {
