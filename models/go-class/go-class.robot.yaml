@@ -12,15 +12,15 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {kd: 0.7071067811865475, kp: 0.3535533905932737, qp_force: 0.5, qp_moment: 0.3535533905932737}
-  cmpc: {q_pose: 8.724061861322062, q_twist: 0.5, r: 0.2102241038134287}
-  l1-mpc: {a_m: 2, omega_c: 8, q_pose: 0.5, q_twist: 4, r: 2}
-  opi-cmpc: {q_pose: 0.125, q_twist: 1.414213562373095, r: 2}
-  opi-pinnpc: {kd: 32, ki: 0.5, kp: 0.0625, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
-  opi-srb: {kd: 8, ki: 0.5, kp: 0.0625, q_pose: 0.03125, q_twist: 0.125, qp_force: 16, qp_moment: 0.0625, r: 0.5}
+  acql: {kd: 0.7071067811865475, ki: 2, kp: 0.3535533905932737, qp_force: 0.25, qp_moment: 0.7071067811865474}
+  cmpc: {q_pose: 69.79249489057649, q_twist: 0.5, r: 0.8408964152537148}
+  l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
+  opi-cmpc: {q_pose: 0.125, q_twist: 0.35355339059327373, r: 2}
+  opi-pinnpc: {kd: 64, ki: 0.5, kp: 0.0625, q_pose: 2, q_twist: 0.125, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.5}
+  opi-srb: {kd: 16, ki: 0.5, kp: 0.03125, q_pose: 0.03125, q_twist: 0.0625, qp_force: 16, qp_moment: 0.0625, r: 0.25}
 estimator:
-  foot_stiffness: 31014.968109701116
-  foot_compression_offset: 0.020171024175795096
+  foot_stiffness: 31016.82860633912
+  foot_compression_offset: 0.02017084045879207
   rolling_compression_fraction: 0.5
   process_position: 0.002
   process_velocity: 0.005

@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
 tuned_gains:
-  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.3535533905932737, qp_moment: 0.1767766952966369, qp_reg: 2}
-  cmpc: {q_pose: 2.181015465330515, q_twist: 2, r: 0.1051120519067143}
-  l1-mpc: {a_m: 0.25, omega_c: 4, q_pose: 0.5, q_twist: 4}
-  opi-cmpc: {q_pose: 2, q_twist: 5.65685424949238, r: 0.5}
-  opi-pinnpc: {kd: 4, kp: 0.5, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}
-  opi-srb: {kd: 4, ki: 0.5, kp: 0.5, q_pose: 0.25, q_twist: 0.25, qp_force: 16, qp_moment: 0.0625, r: 0.125}
+  acql: {kd: 2, ki: 2, qp_force: 0.5, qp_reg: 0.5}
+  cmpc: {q_pose: 8.72406186132206, q_twist: 0.5, r: 0.1051120519067143}
+  l1-mpc: {a_m: 0.125, omega_c: 4, q_pose: 0.5, q_twist: 2}
+  opi-cmpc: {q_pose: 2, q_twist: 0.5, r: 0.5}
+  opi-pinnpc: {kd: 2, ki: 2, q_pose: 2, q_twist: 0.5, r: 2}
+  opi-srb: {kd: 2, ki: 0.5, q_pose: 2, r: 0.5}
 estimator:
   foot_stiffness: 264999.9767893868
   foot_compression_offset: 0.00047166029476334063
@@ -29,4 +29,7 @@ estimator:
   meas_foot_velocity: 0.03
   meas_foot_height: 0.0015
   trust_ramp_time: 0.04
+  foot_creep_rate: 0
+  process_attitude: 0.001
+  meas_attitude: 0.001
 pinn: revolute.pinn.h5
