@@ -69,7 +69,9 @@ TEST_P(ShippedRobot, HoldsItsPayloadWithoutFalling) {
 // the earlier bounds). acql with the paper's update law (issue 24 item 5; the maps' acql gains were
 // tuned before it): revolute 3.3 / 1.3, its final mass estimate the law's running one in the trot,
 // 11.1 of 12.45 kg (−11 %: the trot's unmodelled leg forces, which the law compensates as payload;
-// 12.37 kg at the end of its 3 s stand), hence 15 % for it; kirin-light within 5 %.
+// 12.37 kg at the end of its 3 s stand), hence 15 % for it; kirin-light within 5 %. With
+// revolute's session-21 map (re-adopted on the eight tuning cases, docs/robots.md): stand 4.06 /
+// 1.13, acql 2.84 / 0.44, opi-pinnpc 1.01 / 1.15; acql with 22 kg (below) 3.29 / 0.43.
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                          ::testing::Values(Case{"revolute-stand-2x", 0.0062, 0.0017},
                                            Case{"kirin-light-stand-2x", 0.0033, 0.00045},
