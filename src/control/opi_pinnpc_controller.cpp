@@ -168,13 +168,12 @@ void OpiPinnpcController::update_mpc(const RobotMeasurement& m, const State& x, 
 }
 
 State OpiPinnpcController::pid_target(const State& x_ref, double t) const noexcept {
+  if (settings_.pid_target == PidTarget::reference) return x_ref;
+  // s = steps since the plan's start; x_k + (s − k)(x_{k+1} − x_k) for s in [0, N]. No plan, or
+  // one from before a reset or past its horizon: the reference.
   const int N = mpc_->horizon();
-  const double steps = (t - t_plan_) / settings_.mpc.dt;
-  // No plan, or one from before a reset or past its horizon: the reference.
-  if (settings_.pid_target == PidTarget::reference || !mpc_->has_solution() || steps < 0.0 || steps > N)
-    return x_ref;
-  // s = steps since the plan's start, within [0, N]: x_k + (s − k)(x_{k+1} − x_k).
-  const double s = steps;
+  const double s = (t - t_plan_) / settings_.mpc.dt;
+  if (!mpc_->has_solution() || s < 0.0 || s > N) return x_ref;
   const int k = std::min(static_cast<int>(s), N - 1);
   State target = mpc_->state(k);
   target.noalias() += (s - k) * (mpc_->state(k + 1) - mpc_->state(k));
