@@ -69,6 +69,29 @@ TEST(RobotSurvey, OptionsAreValidated) {
   EstimatorCalibrationOptions c;
   c.search_factor = 1.0;
   EXPECT_THROW(c.validate(), InputError);
+  c = EstimatorCalibrationOptions{};
+  c.closed_loop_seeds = 0;
+  EXPECT_THROW(c.validate(), InputError);
+  c = EstimatorCalibrationOptions{};
+  c.closed_loop_margin = 0.5;
+  EXPECT_THROW(c.validate(), InputError);
+}
+
+// The closed-loop check keeps its reference unless a candidate is better by more than the margin,
+// then takes the lowest of those that are: kirin-light's session-21 RMSEs (code ramp, scanned
+// ramp, incumbent; mm) with the incumbent the reference keep it at a 2 % margin and take the
+// scanned ramp (1.8 % lower) without one.
+TEST(EstimatorCalibration, TheCheckReplacesItsReferenceOnlyBeyondTheMargin) {
+  const std::vector<double> kirin_light = {6.110, 5.998, 6.108};
+  EXPECT_EQ(closed_loop_pick(kirin_light, 2, 0.02), 2);
+  EXPECT_EQ(closed_loop_pick(kirin_light, 2, 0.0), 1);
+  EXPECT_EQ(closed_loop_pick(kirin_light, 1, 0.02), 1);
+  const std::vector<double> spread = {10.0, 8.0, 9.9, 7.0};  // two clear the bar of 9.8: the lower is taken
+  EXPECT_EQ(closed_loop_pick(spread, 0, 0.02), 3);
+  EXPECT_EQ(closed_loop_pick(spread, 2, 0.2), 3);              // 7.0 < 0.8 × 9.9 = 7.92; 8.0 is not
+  EXPECT_EQ(closed_loop_pick(spread, 3, 0.02), 3);              // the lowest is the reference
+  EXPECT_THROW(closed_loop_pick(spread, 4, 0.02), std::invalid_argument);
+  EXPECT_THROW(closed_loop_pick(spread, -1, 0.02), std::invalid_argument);
 }
 
 // Kirin: the proportional fit is the hand calibration of docs/estimator.md (4.1e5 N/m from
@@ -77,7 +100,9 @@ TEST(RobotSurvey, OptionsAreValidated) {
 // calibrated filter is no worse than the hand-calibrated one on the held-out run (measured
 // 0.233 against 0.241 mm, 1.21 against 1.23 mm/s; 2 % margin).
 TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
-  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "kirin/kirin.xml");
+  EstimatorCalibrationOptions o;
+  o.closed_loop_seeds = 1;  // the fit is under test here, not the check's ranking (one seed: a third of its runs)
+  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "kirin/kirin.xml", o);
   std::printf("%s\n", r.to_json().dump().c_str());
   EXPECT_NEAR(r.proportional_stiffness_N_per_m, 4.1e5, 0.1 * 4.1e5);
   for (const double k : r.run_stiffness_N_per_m) EXPECT_NEAR(k, 3.9e5, 0.1 * 3.9e5);
@@ -100,7 +125,9 @@ TEST(EstimatorCalibration, KirinsFittedStiffnessIsTheHandCalibration) {
 // 0.03 s ramp they were 21, 4.1, 75). The rolling fit is MuJoCo's contact point (measured 0.537)
 // once the shank rate has the revolute knee's rate (0.93 without it).
 TEST(EstimatorCalibration, GoClassCalibrationBeatsKirinsConstants) {
-  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml");
+  EstimatorCalibrationOptions o;
+  o.closed_loop_seeds = 1;  // the first seed's check, as measured below (`pinnpc adopt` runs three)
+  const EstimatorCalibrationResult r = calibrate_estimator(kModels + "go-class/go-class.xml", o);
   std::printf("%s\n", r.to_json().dump().c_str());
   EXPECT_GT(r.holdout_before.height_bias_m, 0.015);
   EXPECT_EQ(r.compression_model, "affine");

@@ -94,6 +94,13 @@ struct EstimatorCalibrationOptions {
   double ramp_scan_step = 0.01;
   double ramp_scan_max_fraction = 0.75;
   double closed_loop_time = 10.0;       // s, > 0: the closed-loop check's trot per fit payload (the evaluation's length)
+  // The closed-loop check's seeds (sensor noise and identification) per fit payload, 1–10: one
+  // seed's ranking of two filters is noise (kirin-light: scanned ramp 1.8 % better than the
+  // incumbent with the first seed, 1.4–13.6 % worse with each of the next five; docs/estimator.md)
+  int closed_loop_seeds = 3;
+  // [0, 0.5): a candidate replaces the check's reference (the incumbent on a re-adoption, else the
+  // scanned ramp) only if its RMSE is lower by more than this fraction of the reference's
+  double closed_loop_margin = 0.02;
   // The calibration the robot has (its map's, `pinnpc adopt` on a robot adopted before): a third
   // candidate of the closed-loop check, so that calibrating again never installs a filter the
   // check finds worse. Empty: none.
@@ -157,18 +164,26 @@ struct EstimatorCalibrationResult {
   // candidates — "code_ramp" (the covariance search with the code's ramp), "scanned_ramp" (the
   // scanned ramp with its search), "incumbent" (the robot map's calibration, on a re-adoption) and,
   // when the stance data shows a creep (creep_fit_r2 ≥ 0.05), "scanned_ramp+creep/16" and
-  // "…/8" (the scanned ramp modelling that fraction of the fitted creep) — and the one taken (the
-  // lowest; the scanned ramp unless another is strictly better). The ramp scan's figures above
-  // are the scanned ramp's.
+  // "…/8" (the scanned ramp modelling that fraction of the fitted creep), each the mean over
+  // closed_loop_seeds seeds — and the one taken (closed_loop_pick: the lowest of those better than
+  // the reference by more than closed_loop_margin, else the reference). The ramp scan's figures
+  // above are the scanned ramp's.
   std::vector<std::string> closed_loop_candidates;
   std::vector<double> closed_loop_position_rmse_m;
   int closed_loop_choice = 1;                   // index into closed_loop_candidates
+  int closed_loop_reference = 1;                // the candidate kept unless another clears the margin
+  int closed_loop_seeds = 1;                    // seeds per fit payload behind each RMSE
   const char* closed_loop_choice_name() const;  // closed_loop_candidates[closed_loop_choice]
   EstimatorErrors fit_before, fit_after;          // the fit runs: code defaults, calibrated
   EstimatorErrors holdout_before, holdout_after;  // the held-out run: code defaults, calibrated
   double wall_time_s = 0.0;             // s
   nlohmann::json to_json() const;
 };
+
+// The closed-loop check's choice among candidates with these RMSEs (> 0): the reference candidate
+// unless another's RMSE is below (1 − margin) × the reference's, then the lowest such. Throws
+// std::invalid_argument for a reference outside [0, rmse.size()).
+int closed_loop_pick(const std::vector<double>& rmse, int reference, double margin);
 
 // Calibrates the Kalman filter on the robot at `mjcf` from its own stance data: closed-loop trots
 // (cmpc with the true payload mass, ground-truth estimator, sensor noise) at the fit payloads,

@@ -409,29 +409,33 @@ constexpr std::array<std::pair<const char*, double>, 2> kCreepFractions = {
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s);
 
 // The closed-loop check: each candidate runs the fit payloads' trots again with the filter in the
-// loop under cmpc told the true mass and under acql identifying the payload; the lowest sum of the
-// two controllers' mean tracking position RMSE is taken, the scanned ramp ([1]) unless another is
-// strictly better. Fills res.closed_loop_*.
+// loop under cmpc told the true mass and under acql identifying the payload, closed_loop_seeds
+// times with other seeds (the same seeds for every candidate: a paired comparison); the sum of the
+// two controllers' mean tracking position RMSE decides (closed_loop_pick), the incumbent the
+// reference when there is one, else the scanned ramp ([1]). Fills res.closed_loop_*.
 void choose_in_closed_loop(const std::string& mjcf, const EstimatorCalibrationOptions& o,
                            const std::function<double(double)>& payload,
                            const std::vector<std::pair<std::string, KinematicInertialSettings>>& cand,
                            EstimatorCalibrationResult& res) {
   res.closed_loop_candidates.clear();
   res.closed_loop_position_rmse_m.assign(cand.size(), 0.0);
+  const auto runs = static_cast<double>(o.fit_payload_ratios.size() * o.closed_loop_seeds);
+  int reference = 1;
   for (std::size_t k = 0; k < cand.size(); ++k) {
     res.closed_loop_candidates.push_back(cand[k].first);
+    if (cand[k].first == "incumbent") reference = static_cast<int>(k);
     for (const ControllerId controller : {ControllerId::cmpc, ControllerId::acql}) {
       double sum = 0.0;
       int run_seed = 1;
-      for (const double r : o.fit_payload_ratios)
-        sum += closed_loop_position_rmse(mjcf, controller, payload(r), run_seed++, o, calibration_of(cand[k].second));
-      res.closed_loop_position_rmse_m[k] += sum / static_cast<double>(o.fit_payload_ratios.size());
+      for (int rep = 0; rep < o.closed_loop_seeds; ++rep)
+        for (const double r : o.fit_payload_ratios)
+          sum += closed_loop_position_rmse(mjcf, controller, payload(r), run_seed++, o, calibration_of(cand[k].second));
+      res.closed_loop_position_rmse_m[k] += sum / runs;
     }
   }
-  int best = 1;
-  for (std::size_t k = 0; k < cand.size(); ++k)
-    if (res.closed_loop_position_rmse_m[k] < res.closed_loop_position_rmse_m[best]) best = static_cast<int>(k);
-  res.closed_loop_choice = best;
+  res.closed_loop_reference = reference;
+  res.closed_loop_seeds = o.closed_loop_seeds;
+  res.closed_loop_choice = closed_loop_pick(res.closed_loop_position_rmse_m, reference, o.closed_loop_margin);
 }
 
 EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
@@ -442,6 +446,17 @@ EstimatorCalibration calibration_of(const KinematicInertialSettings& s) {
 }
 
 }  // namespace
+
+int closed_loop_pick(const std::vector<double>& rmse, int reference, double margin) {
+  if (reference < 0 || reference >= static_cast<int>(rmse.size()))
+    throw std::invalid_argument("closed_loop_pick: reference " + std::to_string(reference) + " outside the " +
+                                std::to_string(rmse.size()) + " candidates");
+  int best = reference;
+  const double bar = (1.0 - margin) * rmse[reference];
+  for (std::size_t k = 0; k < rmse.size(); ++k)
+    if (rmse[k] < bar && rmse[k] < rmse[best]) best = static_cast<int>(k);
+  return best;
+}
 
 void EstimatorCalibrationOptions::validate() const {
   const char* src = "calibration options";
@@ -459,6 +474,10 @@ void EstimatorCalibrationOptions::validate() const {
                   "ramp_scan_max_fraction", "a fraction in (0, 1]", ramp_scan_max_fraction);
   require_setting(std::isfinite(closed_loop_time) && closed_loop_time > 0.0, src, "closed_loop_time", "a time > 0 s",
                   closed_loop_time);
+  require_setting(closed_loop_seeds >= 1 && closed_loop_seeds <= 10, src, "closed_loop_seeds", "an integer in [1, 10]",
+                  closed_loop_seeds);
+  require_setting(std::isfinite(closed_loop_margin) && closed_loop_margin >= 0.0 && closed_loop_margin < 0.5, src,
+                  "closed_loop_margin", "a fraction in [0, 0.5)", closed_loop_margin);
   require_setting(search_passes >= 0 && search_passes <= 10, src, "search_passes", "an integer in [0, 10]", search_passes);
   require_setting(std::isfinite(search_factor) && search_factor > 1.0, src, "search_factor", "a factor > 1", search_factor);
   require_setting(std::isfinite(search_range) && search_range >= 1.0, src, "search_range", "a factor ≥ 1", search_range);
@@ -504,6 +523,8 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"closed_loop_position_rmse_m", closed_loop_position_rmse_m},
           {"closed_loop_candidates", closed_loop_candidates},
           {"closed_loop_choice", closed_loop_choice_name()},
+          {"closed_loop_reference", closed_loop_candidates.empty() ? std::string() : closed_loop_candidates[closed_loop_reference]},
+          {"closed_loop_seeds", closed_loop_seeds},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},
           {"fit_after", fit_after.to_json()},
