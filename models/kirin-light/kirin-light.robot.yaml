@@ -11,12 +11,12 @@ legs:
   RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
 payload_mass_max: 225
 tuned_gains:
-  acql: {kd: 0.7071067811865475, ki: 0.5, kp: 0.7071067811865475, qp_moment: 0.1767766952966369, qp_reg: 2}
-  cmpc: {q_pose: 1.090507732665258, r: 0.8408964152537146}
-  l1-mpc: {a_m: 0.5, q_pose: 2, q_twist: 16, r: 0.5}
-  opi-cmpc: {q_pose: 0.5, q_twist: 5.65685424949238, r: 4}
-  opi-pinnpc: {kd: 4, kp: 0.5, q_pose: 0.125, q_twist: 0.5, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.25}
-  opi-srb: {kd: 16, ki: 0.5, kp: 0.5, q_pose: 0.0625, q_twist: 0.25, qp_force: 16, qp_moment: 0.0625, r: 0.125}
+  acql: {kd: 2, ki: 2, kp: 2, qp_moment: 2, qp_reg: 0.5}
+  cmpc: {q_pose: 2.181015465330516, r: 0.8408964152537146}
+  l1-mpc: {omega_c: 0.5, q_pose: 4, q_twist: 16, r: 0.5}
+  opi-cmpc: {q_pose: 0.5, q_twist: 1.414213562373095, r: 4}
+  opi-pinnpc: {kd: 8, kp: 0.5, q_pose: 0.125, q_twist: 0.25, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.125}
+  opi-srb: {kd: 32, ki: 0.5, kp: 0.5, q_pose: 0.03125, q_twist: 0.125, qp_force: 16, qp_moment: 0.0625, r: 0.125}
 estimator:
   foot_stiffness: 224970.6436684431
   foot_compression_offset: 0.00017662902105980533
@@ -28,4 +28,7 @@ estimator:
   meas_foot_velocity: 0.12
   meas_foot_height: 0.003
   trust_ramp_time: 0.03
+  foot_creep_rate: 0
+  process_attitude: 0.001
+  meas_attitude: 0.001
 pinn: kirin-light.pinn.h5
