@@ -65,6 +65,8 @@ m = json.load(open(f"{w}/a/metrics.json"))
 c = m["controllers"]["acql"]
 assert m["complete"] is True and m["trials"] == 2 and c["trials"] == 2, m
 assert c["fell"] == sum(r["fell"] == "1" for r in rows), (c, rows)
+assert abs(m["lost_tracking_m"] - 0.1) < 1e-12, m  # Kirin's default: 0.1 m x 0.38 m / 0.38 m
+assert c["lost_tracking"] == sum(r["fell"] == "0" and float(r["max_position_error_m"]) > m["lost_tracking_m"] for r in rows), (c, rows)
 ok = sorted(float(r["rmse_position_m"]) for r in rows if r["fell"] == "0")
 if ok:
     assert abs(c["rmse_position_m"]["max"] - ok[-1]) < 1e-9 * max(1, ok[-1]), (c, ok)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/error.hpp"
 #include "experiments/campaigns/trials.hpp"
 
 using namespace pinnpc;
@@ -120,6 +121,17 @@ TEST(Trials, PlanIsTrialMajorAndItsScenariosHoldTheDraw) {
     EXPECT_EQ(plan[2 * t].scenario_yaml.substr(plan[2 * t].scenario_yaml.find("duration:")),
               plan[2 * t + 1].scenario_yaml.substr(plan[2 * t + 1].scenario_yaml.find("duration:")));
   }
+}
+
+// A run that stays up but leaves its reference by more than lost_tracking_m counts as lost
+// tracking: 0.1 m on Kirin (0.38 m standing), scaled by the standing height on another robot.
+TEST(Trials, LostTrackingThresholdScalesWithTheRobotAndIsValidated) {
+  EXPECT_DOUBLE_EQ(config().lost_tracking_m, 0.1);
+  EXPECT_DOUBLE_EQ(config(kConfig + "lost_tracking: 0.05\n").lost_tracking_m, 0.05);
+  EXPECT_THROW(config(kConfig + "lost_tracking: 0\n"), InputError);
+  const TrialsConfig r = config("robot: models/revolute/revolute.xml\ntrials: 2\ncontrollers: [acql]\nduration: 13.0\n");
+  EXPECT_NEAR(r.lost_tracking_m, 0.1 * r.height.lo / 0.38, 1e-12);  // the height range defaults to its standing height
+  EXPECT_LT(r.lost_tracking_m, 0.1);
 }
 
 // The realism draws (docs/robustness.md "Trials") come after every other one: a config that adds

@@ -196,12 +196,14 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   // Robot-dependent defaults (Kirin: [25, 225] kg, 0.38 m).
   c.payload_mass = {0.5 * robot.mass_total, robot.payload_mass_max};
   c.height = {robot.stand_height, robot.stand_height};
+  c.lost_tracking_m = 0.1 * robot.stand_height / 0.38;
   c.trials = root.get_int("trials");
   if (c.trials < 1 || c.trials > 100000)
     root.fail("trials", "expected a number of trials in [1, 100000], got " + std::to_string(c.trials));
   c.seed = root.get_int("seed", c.seed);
   parse_controllers(root, c);
   c.duration = root.get_double_in("duration", 1e-3, 3600.0);
+  c.lost_tracking_m = root.get_double_in("lost_tracking", 1e-3, 10.0, c.lost_tracking_m);
   if (auto p = root.child_opt("payload")) {
     c.payload_mass = get_range(*p, "mass", 0.0, robot.payload_mass_max, c.payload_mass);
     c.com_offset_xy = get_range(*p, "com_offset_xy", -0.5, 0.5, c.com_offset_xy);
@@ -363,7 +365,7 @@ namespace {
 
 // One controller's tally over its trials: runs, falls, and the figures of its runs.
 struct ControllerTally {
-  int trials = 0, fell = 0;
+  int trials = 0, fell = 0, lost = 0;  // lost: did not fall, largest position error > lost_tracking_m
   std::vector<double> pos, ori, mass_err, offset_err;
 };
 
@@ -433,7 +435,8 @@ json controllers_json(const TrialsConfig& c, const std::vector<ControllerTally>&
     const ControllerTally& a = acc[i];
     controllers[c.controllers[i].value_yaml] = {
         {"folder", c.controllers[i].label},  {"trials", a.trials},
-        {"fell", a.fell},                    {"rmse_position_m", stats(a.pos)},
+        {"fell", a.fell},                    {"lost_tracking", a.lost},
+        {"rmse_position_m", stats(a.pos)},
         {"rmse_orientation_rad", stats(a.ori)}, {"identification_mass_error_abs_kg", stats(a.mass_err)},
         {"identification_offset_error_xy_m", stats(a.offset_err)}};
   }
@@ -467,6 +470,7 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
     ControllerTally& a = acc[ci];
     ++a.trials;
     if (fell) ++a.fell;
+    if (!fell && m["max_position_error_m"].is_number() && m["max_position_error_m"].get<double>() > c.lost_tracking_m) ++a.lost;
     if (!fell && m["rmse_position_m"].is_number()) a.pos.push_back(m["rmse_position_m"].get<double>());
     if (!fell && m["rmse_orientation_rad"].is_number()) a.ori.push_back(m["rmse_orientation_rad"].get<double>());
     if (mass_err.is_number()) a.mass_err.push_back(std::abs(mass_err.get<double>()));
@@ -480,6 +484,7 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
                  {"config", c.file},
                  {"trials", c.trials},
                  {"seed", c.seed},
+                 {"lost_tracking_m", c.lost_tracking_m},
                  {"runs", plan.size()},
                  {"runs_present", sum.present},
                  {"missing", missing.size() > 20 ? json(std::vector<std::string>(missing.begin(), missing.begin() + 20))
@@ -522,7 +527,8 @@ int run_trials(const TrialsOptions& o) {
   sum.metrics["runs_kept"] = r.kept;
   write_files_atomic({{o.out / "trials.csv", sum.csv}, {o.out / "metrics.json", sum.metrics.dump(2) + "\n"}});
   for (const auto& [name, v] : sum.metrics["controllers"].items())
-    std::fprintf(stderr, "trials: %s: %d trials, %d fell\n", name.c_str(), v["trials"].get<int>(), v["fell"].get<int>());
+    std::fprintf(stderr, "trials: %s: %d trials, %d fell, %d lost tracking (> %s m)\n", name.c_str(), v["trials"].get<int>(),
+                 v["fell"].get<int>(), v["lost_tracking"].get<int>(), format_general(c.lost_tracking_m, 3).c_str());
   std::fprintf(stderr, "trials: %d of %zu runs present; wrote %s and %s\n", sum.present, plan.size(),
                (o.out / "trials.csv").c_str(), (o.out / "metrics.json").c_str());
   return r.failed.empty() ? 0 : 1;

@@ -10,7 +10,7 @@
 //   DIR/runs/CTRL/tNNNN/     one run each (scenario.yaml, metrics.json, log.csv at 10 Hz, pinnpc.log)
 //   DIR/trials.csv           a row per trial and controller: the drawn values and the results
 //                            (no timings: the same bytes for the same config)
-//   DIR/metrics.json         per controller: trials, falls, RMSE median / p90 / max; wall time
+//   DIR/metrics.json         per controller: trials, falls, lost tracking, RMSE median / p90 / max; wall time
 //
 // Every file is written atomically. Bad input throws InputError("FILE", "KEY.PATH", …) before
 // any run.
@@ -36,6 +36,13 @@ struct TrialsConfig {
   int seed = 1;                       // the campaign's seed
   std::vector<CampaignController> controllers;  // label = the folder name cI-NAME; value_yaml = NAME of metrics.json
   double duration = 13.0;             // s, each run's (identification included), (0, 3600]
+  // m, (0, 10]: a run that does not fall but whose largest position error from its reference
+  // (metrics.json max_position_error_m, while tracking) exceeds this has lost tracking (metrics.json
+  // controllers.*.lost_tracking). The fall criteria look at the base's height and attitude only: a
+  // robot that wanders off upright is not a fall. Default 0.1 m × stand height / 0.38 m (Kirin:
+  // 0.1 m, above the 77 mm worst of a tracking run in session 22's trials, below the 133 mm least
+  // of the runs that lost it; docs/trials.md).
+  double lost_tracking_m = 0.1;
   Range payload_mass{25.0, 225.0};    // kg, within [0, the robot's payload_mass_max]; default [m/2, max]
   Range com_offset_xy{0.0, 0.0};      // m, x and y drawn independently, within ±0.5
   Range speed{0.2, 0.2};              // m/s, within [−1, 1]
