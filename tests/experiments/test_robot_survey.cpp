@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "common/error.hpp"
 #include "experiments/adopt/robot_survey.hpp"

@@ -96,7 +96,7 @@ struct EstimatorCalibrationOptions {
   double closed_loop_time = 10.0;       // s, > 0: the closed-loop check's trot per fit payload (the evaluation's length)
   // The closed-loop check's seeds (sensor noise and identification) per fit payload, 1–10: one
   // seed's ranking of two filters is noise (kirin-light: scanned ramp 1.8 % better than the
-  // incumbent with the first seed, 1.4–13.6 % worse with each of the next five; docs/estimator.md)
+  // incumbent with the first seed, 1.4–13.7 % worse with each of the next five; docs/estimator.md)
   int closed_loop_seeds = 3;
   // [0, 0.5): a candidate replaces the check's reference (the incumbent on a re-adoption, else the
   // scanned ramp) only if its RMSE is lower by more than this fraction of the reference's

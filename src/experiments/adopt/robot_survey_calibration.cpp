@@ -523,7 +523,9 @@ nlohmann::json EstimatorCalibrationResult::to_json() const {
           {"closed_loop_position_rmse_m", closed_loop_position_rmse_m},
           {"closed_loop_candidates", closed_loop_candidates},
           {"closed_loop_choice", closed_loop_choice_name()},
-          {"closed_loop_reference", closed_loop_candidates.empty() ? std::string() : closed_loop_candidates[closed_loop_reference]},
+          {"closed_loop_reference", closed_loop_reference >= 0 && closed_loop_reference < static_cast<int>(closed_loop_candidates.size())
+                                        ? closed_loop_candidates[closed_loop_reference]
+                                        : std::string()},
           {"closed_loop_seeds", closed_loop_seeds},
           {"search_evaluations", search_evaluations},
           {"fit_before", fit_before.to_json()},

@@ -36,8 +36,8 @@ struct TrialsConfig {
   int seed = 1;                       // the campaign's seed
   std::vector<CampaignController> controllers;  // label = the folder name cI-NAME; value_yaml = NAME of metrics.json
   double duration = 13.0;             // s, each run's (identification included), (0, 3600]
-  // m, (0, 10]: a run that does not fall but whose largest position error from its reference
-  // (metrics.json max_position_error_m, while tracking) exceeds this has lost tracking (metrics.json
+  // m, [0.001, 10]: a run that does not fall but whose largest position error from its reference
+  // (metrics.json max_position_error_m) exceeds this has lost tracking (metrics.json
   // controllers.*.lost_tracking). The fall criteria look at the base's height and attitude only: a
   // robot that wanders off upright is not a fall. Default 0.1 m × stand height / 0.38 m (Kirin:
   // 0.1 m, above the 77 mm worst of a tracking run in session 22's trials, below the 133 mm least
