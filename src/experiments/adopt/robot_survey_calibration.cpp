@@ -412,18 +412,16 @@ EstimatorCalibration calibration_of(const KinematicInertialSettings& s);
 // loop under cmpc told the true mass and under acql identifying the payload, closed_loop_seeds
 // times with other seeds (the same seeds for every candidate: a paired comparison); the sum of the
 // two controllers' mean tracking position RMSE decides (closed_loop_pick), the incumbent the
-// reference when there is one, else the scanned ramp ([1]). Fills res.closed_loop_*.
+// reference when there is one, else the scanned ramp: cand[reference]. Fills res.closed_loop_*.
 void choose_in_closed_loop(const std::string& mjcf, const EstimatorCalibrationOptions& o,
                            const std::function<double(double)>& payload,
-                           const std::vector<std::pair<std::string, KinematicInertialSettings>>& cand,
+                           const std::vector<std::pair<std::string, KinematicInertialSettings>>& cand, int reference,
                            EstimatorCalibrationResult& res) {
   res.closed_loop_candidates.clear();
   res.closed_loop_position_rmse_m.assign(cand.size(), 0.0);
   const auto runs = static_cast<double>(o.fit_payload_ratios.size() * o.closed_loop_seeds);
-  int reference = 1;
   for (std::size_t k = 0; k < cand.size(); ++k) {
     res.closed_loop_candidates.push_back(cand[k].first);
-    if (cand[k].first == "incumbent") reference = static_cast<int>(k);
     for (const ControllerId controller : {ControllerId::cmpc, ControllerId::acql}) {
       double sum = 0.0;
       int run_seed = 1;
@@ -569,9 +567,11 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
   // data shows (creep_fit_r2 ≥ kCreepShown) adds the scanned ramp with fractions of the fitted
   // creep: the replays cannot see it (3 s, the recording's own forces), the closed loop does.
   std::vector<std::pair<std::string, KinematicInertialSettings>> cand = {{"code_ramp", with_code_ramp}, {"scanned_ramp", s}};
+  int reference = 1;  // the scanned ramp, or the incumbent when the robot has a calibration
   if (!o.incumbent.empty()) {
     KinematicInertialSettings from_map = code;
     locomotion::apply_calibration(o.incumbent, from_map);
+    reference = static_cast<int>(cand.size());
     cand.emplace_back("incumbent", from_map);
   }
   if (res.creep_fit_r2 >= kCreepShown)
@@ -580,7 +580,7 @@ EstimatorCalibrationResult calibrate_estimator(const std::string& mjcf, const Es
       t.foot_creep_rate = fraction * res.creep_rate_fit;
       cand.emplace_back(name, t);
     }
-  choose_in_closed_loop(mjcf, o, payload, cand, res);
+  choose_in_closed_loop(mjcf, o, payload, cand, reference, res);
   s = cand[res.closed_loop_choice].second;
   res.fit_after = replay_all(fit, s, robot);
   res.holdout_before = replay_all(holdout, code, robot);

@@ -39,7 +39,10 @@ void stage_calibrate(Context& ctx) {
   if (fs::exists(result)) return;
   ctx.stage(2, "the Kalman filter's contact model and covariances from the robot's stance data");
   EstimatorCalibrationOptions o;
-  if (ctx.options.quick) o.search_passes = 1, o.closed_loop_seeds = 1;
+  if (ctx.options.quick) {
+    o.search_passes = 1;
+    o.closed_loop_seeds = 1;
+  }
   const json state = read_json_file(ctx.out / "map.json");
   if (state.contains("previous_estimator"))
     for (const auto& f : kEstimatorCalibrationFields)
