@@ -50,10 +50,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 
 # 1/N²: opi-pinnpc's proximal step weight at its tuned defaults per variant
-# (src/control/tuned_defaults.cpp kStepWeightPinnRound6, kStepWeightSrbRound6), the start of its
+# (src/control/tuned_defaults.cpp kStepWeightPinnRound7, kStepWeightSrbRound7), the start of its
 # search. Rounds 1-3 started from 1e-4, round 4 from 5e-5, round 5 from 2.5e-5 / 1.25e-5, round 6
-# from 2.5e-5 / 6.25e-6, the defaults of their time.
-STEP_WEIGHT_DEFAULT = {"opi-pinnpc": 2.5e-5, "opi-srb": 1.25e-5}
+# from 2.5e-5 / 6.25e-6, round 7 (the PID on the plan) from 2.5e-5 / 1.25e-5, the defaults of
+# their time.
+STEP_WEIGHT_DEFAULT = {"opi-pinnpc": 1.25e-5, "opi-srb": 3.125e-6}
 TUNING_TROT_S = 6.0  # s of trot per tuning case (the evaluation cases trot 10 s)
 
 

@@ -17,7 +17,7 @@ controllers:              # label: a scenario `controller:` value (docs/scenario
   # the paper's PINN recipe (a direct network, physics loss λ = 1) on the project's data
   # (configs/pinn/paper-onpolicy.yaml), at the gains scripts/tune.py found for it (docs/tuning.md
   # "The paper's recipe on the project's data"); seed K runs its -seedK sibling (seeded_models)
-  opi-pinnpc-paper-onpolicy: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-paper-onpolicy.h5, step_weight: 1.0e-4, gains: {kd: 8, kp: 0.1767766952966369, q_twist: 8, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25}}
+  opi-pinnpc-paper-onpolicy: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-paper-onpolicy.h5, pid_target: reference, step_weight: 1.0e-4, gains: {kd: 4, ki: 0.25, kp: 0.04419417382415922, q_pose: 0.5, q_twist: 64, qp_force: 4, qp_moment: 0.03125, qp_reg: 0.25}}
 seeded_models: [opi-pinnpc-paper-onpolicy]
 scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
   robot: models/kirin/kirin.xml

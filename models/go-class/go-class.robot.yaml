@@ -16,8 +16,8 @@ tuned_gains:
   cmpc: {q_pose: 69.79249489057649, q_twist: 0.5, r: 0.8408964152537148}
   l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
   opi-cmpc: {q_pose: 0.125, q_twist: 0.35355339059327373, r: 2}
-  opi-pinnpc: {kd: 64, ki: 0.5, kp: 0.0625, q_pose: 2, q_twist: 0.125, qp_force: 8, qp_moment: 0.125, qp_reg: 0.25, r: 0.5}
-  opi-srb: {kd: 16, ki: 0.5, kp: 0.03125, q_pose: 0.03125, q_twist: 0.0625, qp_force: 16, qp_moment: 0.0625, r: 0.25}
+  opi-pinnpc: {kd: 32, ki: 0.125, kp: 0.015625, qp_force: 4, qp_moment: 0.03125, qp_reg: 0.25, r: 0.5}
+  opi-srb: {kd: 32, ki: 0.125, kp: 0.0078125, q_pose: 0.015625, q_twist: 0.0625, qp_force: 8, qp_moment: 0.0625, r: 0.25}
 estimator:
   foot_stiffness: 31016.82860633912
   foot_compression_offset: 0.02017084045879207

@@ -16,8 +16,8 @@ tuned_gains:
   cmpc: {q_pose: 8.72406186132206, q_twist: 0.5, r: 0.1051120519067143}
   l1-mpc: {a_m: 0.125, omega_c: 4, q_pose: 0.5, q_twist: 2}
   opi-cmpc: {q_pose: 2, q_twist: 0.5, r: 0.5}
-  opi-pinnpc: {kd: 2, ki: 2, q_pose: 2, q_twist: 0.5, r: 2}
-  opi-srb: {kd: 2, ki: 0.5, q_pose: 2, r: 0.5}
+  opi-pinnpc: {ki: 0.5, kp: 0.25, q_twist: 4, qp_force: 0.5, qp_moment: 0.25, r: 2}
+  opi-srb: {kd: 4, ki: 0.125, kp: 0.25, qp_force: 0.5, r: 0.5}
 estimator:
   foot_stiffness: 264999.9767893868
   foot_compression_offset: 0.00047166029476334063

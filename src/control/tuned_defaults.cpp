@@ -109,6 +109,16 @@ constexpr GainMultipliers kOpiPinnpcSrbRound6{.r = 2.0, .qp_force = 0.5, .qp_mom
 constexpr double kStepWeightSrbRound6 = 1.25e-5;  // 1/N²
 constexpr GainMultipliers kL1Round6{.omega_c = 0.5, .a_m = 4.0};
 
+// Round 7 (session 22, docs/tuning.md "The PID on the plan"): the composites' PID on the NMPC's
+// plan (PidTarget::plan), at the gains session 21's round for that target found (36 evaluations
+// each from the round-6 defaults on the 8 tuning cases, kf with sensor noise). On top of round 6;
+// the step weights absolute.
+constexpr GainMultipliers kOpiPinnpcPinnRound7{.q_pose = 2.0, .q_twist = 0.125, .kp = 4.0, .kd = 2.0, .ki = 4.0,
+                                               .qp_force = 2.0, .qp_moment = 4.0};
+constexpr double kStepWeightPinnRound7 = 1.25e-5;  // 1/N²
+constexpr GainMultipliers kOpiPinnpcSrbRound7{.q_pose = 2.0, .kp = 4.0, .kd = 0.5, .ki = 4.0, .qp_force = 2.0};
+constexpr double kStepWeightSrbRound7 = 3.125e-6;  // 1/N²
+
 }  // namespace
 
 CmpcSettings default_cmpc_settings(PayloadKnowledge knowledge) {
@@ -148,12 +158,14 @@ OpiPinnpcSettings default_opi_pinnpc_settings(NmpcModel model) {
   scale_pid_gains(s.pid, kOpiStart);
   for (const GainMultipliers& r : {g, pinn ? kOpiPinnpcPinnRound4 : kOpiPinnpcSrbRound4,
                                    pinn ? kOpiPinnpcPinnRound5 : kOpiPinnpcSrbRound5,
-                                   pinn ? kOpiPinnpcPinnRound6 : kOpiPinnpcSrbRound6}) {
+                                   pinn ? kOpiPinnpcPinnRound6 : kOpiPinnpcSrbRound6,
+                                   pinn ? kOpiPinnpcPinnRound7 : kOpiPinnpcSrbRound7}) {
     scale_mpc_weights(s.mpc, r);
     scale_pid_gains(s.pid, r);
     scale_qp_weights(s.qp, r);
   }
-  s.mpc.step_weight = pinn ? kStepWeightPinnRound6 : kStepWeightSrbRound6;
+  s.mpc.step_weight = pinn ? kStepWeightPinnRound7 : kStepWeightSrbRound7;
+  s.pid_target = PidTarget::plan;
   return s;
 }
 

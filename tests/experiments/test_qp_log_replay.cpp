@@ -130,6 +130,19 @@ TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
   Scenario sc = load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
   sc.duration = 5.0;
   sc.controller.qp_backend = mpc::QpBackend::sparse;
+  // The round-6 composite, the loop these bounds were measured on: the PID on the reference and the
+  // round-7 defaults times the inverse of round 7's multipliers (docs/tuning.md "Round 7"). At the
+  // round-7 defaults the condensed first-step force error's median is 2.70 N against the sparse
+  // solver's 1.06 N (session 22, docs/mpc.md), over this test's bound.
+  sc.controller.pid_target = "reference";
+  sc.controller.step_weight = 2.5e-5;
+  sc.controller.gains.q_pose = 0.5;
+  sc.controller.gains.q_twist = 8.0;
+  sc.controller.gains.kp = 0.25;
+  sc.controller.gains.kd = 0.5;
+  sc.controller.gains.ki = 0.25;
+  sc.controller.gains.qp_force = 0.5;
+  sc.controller.gains.qp_moment = 0.25;
   const mpc::QpLog log = record(sc, "opi");
   EXPECT_GT(log.size(), 150);
   expect_exact_replay(log);

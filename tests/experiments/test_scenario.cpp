@@ -129,7 +129,8 @@ TEST(Scenario, PayloadKnowledgeDefaultsAndGains) {
   EXPECT_DOUBLE_EQ(controller_of("{name: acql, gains: {kp: 1.5}}").gains.kp, 1.5);
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").composite, "nmpc+pid+qp");
   EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4, composite: nmpc}").composite, "nmpc");
-  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").pid_target, "reference");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, predictor: srb-rk4}").pid_target, "plan");
+  EXPECT_EQ(controller_of("{name: opi-pinnpc, pid_target: reference}").pid_target, "reference");
   EXPECT_EQ(controller_of("{name: opi-pinnpc, pid_target: plan}").pid_target, "plan");
   EXPECT_DOUBLE_EQ(controller_of("{name: cmpc, gains: {r: 0.25}}").gains.r, 0.25);
   // payload_model: unset means the controller's default (composite, control::IdentifyThenTrotSettings).

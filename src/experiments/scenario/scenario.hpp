@@ -70,7 +70,7 @@ struct ControllerConfig {
   // opi-pinnpc only: the composite's parts (control::Composite): nmpc | nmpc+qp | nmpc+pid+qp.
   std::string composite = "nmpc+pid+qp";
   // opi-pinnpc only: what the composite's PID tracks (control::PidTarget): reference | plan.
-  std::string pid_target = "reference";
+  std::string pid_target = "plan";
   // acql only: its update law (control::AcqlUpdateLaw): paper (ACQL's published recursive law,
   // concurrent with the stand and the trot; the default) | opi-phase (the OPI standing phase,
   // then ω̂).
