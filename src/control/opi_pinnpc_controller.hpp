@@ -53,7 +53,11 @@ enum class Composite { nmpc, nmpc_qp, nmpc_pid_qp };
 
 // What the composite's PID feedback tracks (docs/opi-pinnpc.md, the PID feedback):
 //   reference   the reference trajectory, as acql's feedback does (the paper's reading of ACQL's
-//               composite; the default): the PID and the NMPC both act on the same pose error
+//               composite; this struct's default, the untuned start): the PID and the NMPC both
+//               act on the same pose error
+//   (default_opi_pinnpc_settings, the tuned defaults every scenario starts from, take plan since
+//   round 7: with both loops on one error the composite loses control at the motors' bounds;
+//   docs/tuning.md "Round 7")
 //   plan        the NMPC's planned state at the tick's time, interpolated along its last usable
 //               solution (x_0 = the state the plan started from, x_k at k·dt after it): the PID
 //               corrects the deviation from the plan between MPC updates, and its integral the

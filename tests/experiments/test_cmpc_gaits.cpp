@@ -35,18 +35,20 @@ struct GaitRun {
 };
 
 // opi-pinnpc (pinn) at its round-3 tuned point, on which docs/gaits.md's tables and these tests'
-// bounds were measured: the round-6 defaults (docs/tuning.md "Round 6") times these multipliers
-// (powers of two: exactly the round-3 gains) and round 3's step weight.
+// bounds were measured: the round-7 defaults (docs/tuning.md "Round 7") times these multipliers
+// (powers of two: exactly the round-3 gains), round 3's step weight and its PID on the reference.
 void round3_gains(ControllerConfig& c) {
-  c.gains.q_pose = 0.25;
+  c.gains.q_pose = 0.125;
+  c.gains.q_twist = 8.0;
   c.gains.r = 0.5;
-  c.gains.kp = 0.25;
-  c.gains.kd = 8.0;
-  c.gains.ki = 0.5;
-  c.gains.qp_force = 8.0;
-  c.gains.qp_moment = 0.125;
+  c.gains.kp = 0.0625;
+  c.gains.kd = 4.0;
+  c.gains.ki = 0.125;
+  c.gains.qp_force = 4.0;
+  c.gains.qp_moment = 0.03125;
   c.gains.qp_reg = 0.25;
   c.step_weight = 5e-5;
+  c.pid_target = "reference";
 }
 
 // acql at its round-4 point (docs/acql.md), on which the gait bounds below were measured: the

@@ -203,9 +203,10 @@ TEST(OpiPinnpcController, OnlineAdaptationImprovesTheTrotModelInABound) {
         "robot: models/kirin/kirin.xml\n"
         "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, adaptation: " +
             adaptation +
-            // the round-3 gains (docs/tuning.md "Round 6": its defaults times these powers of two)
-            ", step_weight: 5.0e-5, gains: {q_pose: 0.25, r: 0.5, kp: 0.25, kd: 8, ki: 0.5, qp_force: 8, "
-            "qp_moment: 0.125, qp_reg: 0.25}}\n"
+            // the round-3 gains (docs/tuning.md "Round 7": its defaults times these powers of two),
+            // the PID on the reference as in round 3
+            ", pid_target: reference, step_weight: 5.0e-5, gains: {q_pose: 0.125, q_twist: 8, r: 0.5, kp: 0.0625, "
+            "kd: 4, ki: 0.125, qp_force: 4, qp_moment: 0.03125, qp_reg: 0.25}}\n"
             "duration: 9.5\nseed: 1\npayload: {mass: 50.0}\n"
             "identification: {enabled: true, max_time: 3.0}\n"
             "reference: {speed: 0.2, height: 0.38, pitch: -0.05, yaw: 2.95}\n"

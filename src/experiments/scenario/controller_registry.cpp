@@ -189,7 +189,7 @@ const std::vector<ControllerOption>& opi_pinnpc_options() {
       {"sqp_iterations", {}, "SQP iterations per MPC update, an integer in [1, 10] (default 1, the real-time iteration)"},
       {"composite", {"nmpc", "nmpc+qp", "nmpc+pid+qp"}, "the composite's parts (default nmpc+pid+qp)"},
       {"pid_target", {"reference", "plan"},
-       "what the composite's PID tracks: the reference (default) or the NMPC's plan"},
+       "what the composite's PID tracks: the NMPC's plan (default, round 7) or the reference"},
       {"adaptation", {"none", "rls"},
        "online adaptation of the NMPC's model (default none); or {type: rls, ...} with mpc::OnlineResidualSettings' fields"},
   };
