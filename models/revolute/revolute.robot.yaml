@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 25
 payload_box: [0.2, 0.15, 0.1]
 tuned_gains:
-  acql: {kd: 2, ki: 2, qp_force: 0.5, qp_reg: 0.5}
-  cmpc: {q_pose: 8.72406186132206, q_twist: 0.5, r: 0.1051120519067143}
-  l1-mpc: {a_m: 0.125, omega_c: 4, q_pose: 0.5, q_twist: 2}
+  acql: {kd: 2, ki: 4, kp: 2, qp_moment: 2, qp_reg: 0.25}
+  cmpc: {q_pose: 34.89624744528824, q_twist: 0.25, r: 0.1051120519067143}
+  l1-mpc: {a_m: 0.25, omega_c: 4, q_pose: 0.5}
   opi-cmpc: {q_pose: 2, q_twist: 0.5, r: 0.5}
-  opi-pinnpc: {ki: 0.5, kp: 0.25, q_twist: 4, qp_force: 0.5, qp_moment: 0.25, r: 2}
-  opi-srb: {kd: 4, ki: 0.125, kp: 0.25, qp_force: 0.5, r: 0.5}
+  opi-pinnpc: {kd: 2, ki: 2, kp: 2, q_pose: 0.5, q_twist: 0.5, r: 2}
+  opi-srb: {ki: 2, kp: 2, q_pose: 0.5, q_twist: 0.5}
 estimator:
   foot_stiffness: 264999.9767893868
   foot_compression_offset: 0.00047166029476334063
