@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {kd: 0.7071067811865475, ki: 2, kp: 0.3535533905932737, qp_force: 0.25, qp_moment: 0.7071067811865474}
-  cmpc: {q_pose: 69.79249489057649, q_twist: 0.5, r: 0.8408964152537148}
-  l1-mpc: {a_m: 2, omega_c: 2, q_pose: 0.5, r: 2}
-  opi-cmpc: {q_pose: 0.125, q_twist: 0.35355339059327373, r: 2}
-  opi-pinnpc: {kd: 32, ki: 0.125, kp: 0.015625, qp_force: 4, qp_moment: 0.03125, qp_reg: 0.25, r: 0.5}
-  opi-srb: {kd: 32, ki: 0.125, kp: 0.0078125, q_pose: 0.015625, q_twist: 0.0625, qp_force: 8, qp_moment: 0.0625, r: 0.25}
+  acql: {kd: 1.414213562373095, ki: 4, kp: 0.3535533905932737, qp_force: 0.25, qp_moment: 0.7071067811865474, qp_reg: 0.5}
+  cmpc: {q_pose: 279.16997956230597, q_twist: 0.25, r: 0.8408964152537148}
+  l1-mpc: {a_m: 4, omega_c: 4, q_pose: 0.5, r: 2}
+  opi-cmpc: {q_pose: 0.125, q_twist: 0.08838834764831843, r: 2}
+  opi-pinnpc: {ki: 2, kp: 2, q_pose: 2, q_twist: 0.5}
+  opi-srb: {ki: 2, kp: 2, q_pose: 0.5, q_twist: 0.5, r: 2}
 estimator:
   foot_stiffness: 31016.82860633912
   foot_compression_offset: 0.02017084045879207
