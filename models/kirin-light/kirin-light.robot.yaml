@@ -11,12 +11,12 @@ legs:
   RH: {joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_foot}
 payload_mass_max: 225
 tuned_gains:
-  acql: {kd: 2, ki: 2, kp: 2, qp_moment: 2, qp_reg: 0.5}
+  acql: {kd: 2, ki: 4, kp: 2, qp_force: 2, qp_moment: 2, qp_reg: 0.25}
   cmpc: {q_pose: 2.181015465330516, r: 0.8408964152537146}
-  l1-mpc: {omega_c: 0.5, q_pose: 4, q_twist: 16, r: 0.5}
-  opi-cmpc: {q_pose: 0.5, q_twist: 1.414213562373095, r: 4}
-  opi-pinnpc: {kd: 4, ki: 0.25, kp: 0.125, q_pose: 0.0625, q_twist: 2, qp_force: 4, qp_moment: 0.03125, qp_reg: 0.25, r: 0.125}
-  opi-srb: {kd: 64, ki: 0.125, kp: 0.125, q_pose: 0.015625, q_twist: 0.125, qp_force: 8, qp_moment: 0.0625, r: 0.125}
+  l1-mpc: {omega_c: 0.25, q_pose: 4, q_twist: 16, r: 0.5}
+  opi-cmpc: {q_pose: 0.5, q_twist: 0.35355339059327373, r: 4}
+  opi-pinnpc: {ki: 2, kp: 2, q_pose: 2, q_twist: 2, qp_force: 2, r: 0.5}
+  opi-srb: {kd: 2, ki: 2, kp: 2, qp_force: 2, r: 2}
 estimator:
   foot_stiffness: 224970.6436684431
   foot_compression_offset: 0.00017662902105980533
