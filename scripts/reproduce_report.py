@@ -557,9 +557,11 @@ def seed_blocks(r):
     for set_name, title in (("trot_table", "trot table cases"), ("paper", "paper set")):
         s = st["sets"][set_name]
         rows = [[k, interval_cell(s["controllers"][k]["position"]), interval_cell(s["controllers"][k]["orientation"]),
-                 f"{s['controllers'][k]['falls']} of {n * len(s['cases'])}"] for k in r.labels]
+                 f"{s['controllers'][k]['falls']} of {n * len(s['cases'])}",
+                 str(s["controllers"][k].get("lost_tracking", "—"))] for k in r.labels]
         blocks += [("h3", f"Mean RMSE over the {title} ({len(s['cases'])} cases), mean over seeds [95 % interval]"),
-                   ("table", ["controller", "position (mm)", "orientation (mrad)", "falls (runs)"], rows)]
+                   ("table", ["controller", "position (mm)", "orientation (mrad)", "falls (runs)",
+                              "lost tracking (runs)"], rows)]
         rows = [[k, paired_cell(s["method_vs"][k]["position"]), paired_cell(s["method_vs"][k]["orientation"])]
                 for k in r.labels if k in s["method_vs"]]
         blocks += [("p", f"{r.method} − other on the {title}: mean paired difference (mm, mrad) [95 % bootstrap "

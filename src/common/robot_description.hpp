@@ -48,4 +48,12 @@ struct RobotDescription {
   EstimatorCalibration estimator;
 };
 
+// m: a run that does not fall but whose largest position error from its reference exceeds this
+// has lost tracking (a run's metrics.json `lost_tracking`, the campaigns' counts, trials'
+// `lost_tracking` default): 0.1 m at Kirin's 0.38 m standing height, scaled with the robot's —
+// above the 77 mm worst of a run that tracked in session 22's trials, below the 133 mm least of
+// the runs that lost it (docs/trials.md). The fall criteria look at the base's height and attitude
+// only: a robot that wanders off upright is not a fall.
+inline double default_lost_tracking_m(const RobotDescription& robot) { return 0.1 * (robot.stand_height / 0.38); }
+
 }  // namespace pinnpc

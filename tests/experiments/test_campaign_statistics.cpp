@@ -174,8 +174,11 @@ TEST(CampaignSeeds, StatisticsBlockHasEverySeedsMeansAndTheMethodsLeadOnlyWhereT
         const bool opi = std::string(k) == "opi";
         const double p = 0.004 + 0.0002 * s - (opi ? 0.001 : 0.0);
         const double o = 0.008 + (opi ? (s % 2 ? 0.001 : -0.001) : 0.0);
-        runs.push_back({{"kind", "sim"}, {"controller", k}, {"case", cs}, {"seed", s}, {"fell", s == 3 && !opi},
-                        {"rmse_position_m", p}, {"rmse_orientation_rad", o}});
+        nlohmann::json run = {{"kind", "sim"}, {"controller", k}, {"case", cs}, {"seed", s}, {"fell", s == 3 && !opi},
+                              {"rmse_position_m", p}, {"rmse_orientation_rad", o}};
+        // opi loses tracking on m50 in seed 4; a run without the key (written before it existed) counts as not
+        if (opi) run["lost_tracking"] = s == 4 && std::string(cs) == "m50";
+        runs.push_back(run);
       }
   const nlohmann::json st = seed_statistics(c, runs, 5);
   EXPECT_EQ(st["count"], 5);
@@ -183,6 +186,9 @@ TEST(CampaignSeeds, StatisticsBlockHasEverySeedsMeansAndTheMethodsLeadOnlyWhereT
   EXPECT_NEAR(set["controllers"]["acql"]["position"]["mean"].get<double>(), 0.0046, 1e-12);
   EXPECT_EQ(set["controllers"]["acql"]["position"]["per_seed"].size(), 5u);
   EXPECT_EQ(set["controllers"]["acql"]["falls"], 2);
+  EXPECT_EQ(set["controllers"]["acql"]["lost_tracking"], 0);
+  EXPECT_EQ(set["controllers"]["opi"]["lost_tracking"], 1);
+  EXPECT_EQ(set["controllers"]["opi"]["falls"], 0);
   const auto& p = set["method_vs"]["acql"]["position"];
   EXPECT_NEAR(p["difference"].get<double>(), -0.001, 1e-12);
   EXPECT_EQ(p["lead"], "method");

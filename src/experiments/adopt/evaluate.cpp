@@ -172,7 +172,7 @@ namespace {
 json eval_row(const TrotCase& c, const fs::path& run) {
   const json m = read_json_file(run / "metrics.json");
   json row = {{"case", c.name}, {"payload_kg", c.mass_kg}, {"fell", m.value("fell", true)},
-              {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
+              {"lost_tracking", m.value("lost_tracking", false)}, {"rmse_position_m", m["rmse_position_m"]}, {"rmse_orientation_rad", m["rmse_orientation_rad"]}};
   for (const char* k : {"estimator_rmse_position_m", "estimator_rmse_velocity_mps", "estimator_rmse_orientation_rad",
                         "motor_saturation", "mpc_ms", "realtime_factor"})
     if (m.contains(k)) row[k] = m[k];
@@ -203,7 +203,7 @@ json seeds_block(const json& all, const std::vector<TrotCase>& cases, int seeds)
     const json& per = all[v.name];
     auto& pos = t.position[v.name];
     auto& ori = t.orientation[v.name];
-    int falls = 0;
+    int falls = 0, lost = 0;
     for (int k = 1; k <= seeds; ++k) {
       const json& rows = k == 1 ? per["kf"] : per["seeds"][std::to_string(k)];
       std::vector<double> p, o;
@@ -211,11 +211,13 @@ json seeds_block(const json& all, const std::vector<TrotCase>& cases, int seeds)
         p.push_back(r["rmse_position_m"].is_number() ? r["rmse_position_m"].get<double>() : NAN);
         o.push_back(r["rmse_orientation_rad"].is_number() ? r["rmse_orientation_rad"].get<double>() : NAN);
         falls += r["fell"].get<bool>() ? 1 : 0;
+        lost += r.value("lost_tracking", false) ? 1 : 0;
       }
       pos.push_back(p);
       ori.push_back(o);
     }
     t.falls[v.name] = falls;
+    t.lost_tracking[v.name] = lost;
   }
   return {{"count", seeds}, {"estimator", "kf"}, {"method", t.method}, {"intervals", seed_intervals_text()},
           {"set", seed_set_statistics(t, names)}};

@@ -167,12 +167,14 @@ json paired_json(const std::vector<std::vector<double>>& m, const std::vector<st
           {"lead", lead}};
 }
 
-int falls_of(const std::vector<json>& runs, const std::string& label, const std::vector<std::string>& cases) {
+// The sim runs of `label` on `cases` whose boolean `key` (fell, lost_tracking) is true.
+int count_of(const std::vector<json>& runs, const std::string& label, const std::vector<std::string>& cases,
+             const char* key) {
   int n = 0;
   for (const json& r : runs)
     if (r.at("kind") == "sim" && r.at("controller") == label &&
         std::find(cases.begin(), cases.end(), r.at("case").get<std::string>()) != cases.end())
-      n += r.at("fell").get<bool>() ? 1 : 0;
+      n += r.value(key, false) ? 1 : 0;
   return n;
 }
 
@@ -183,7 +185,10 @@ json set_json(const Campaign& c, const std::vector<json>& runs, int seeds, const
   for (const auto& k : c.controllers) t.labels.push_back(k.label);
   t.position = seed_table(c, runs, seeds, cases, kKeys[0]);
   t.orientation = seed_table(c, runs, seeds, cases, kKeys[1]);
-  for (const auto& k : c.controllers) t.falls[k.label] = falls_of(runs, k.label, cases);
+  for (const auto& k : c.controllers) {
+    t.falls[k.label] = count_of(runs, k.label, cases, "fell");
+    t.lost_tracking[k.label] = count_of(runs, k.label, cases, "lost_tracking");
+  }
   return seed_set_statistics(t, cases);
 }
 
@@ -210,6 +215,8 @@ json seed_set_statistics(const SeedTables& t, const std::vector<std::string>& ca
   for (const std::string& label : t.labels) {
     const auto f = t.falls.find(label);
     controllers[label]["falls"] = f == t.falls.end() ? 0 : f->second;
+    const auto l = t.lost_tracking.find(label);
+    controllers[label]["lost_tracking"] = l == t.lost_tracking.end() ? 0 : l->second;
   }
   return {{"cases", cases}, {"controllers", controllers}, {"method_vs", paired}};
 }

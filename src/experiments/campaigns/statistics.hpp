@@ -61,10 +61,13 @@ struct SeedTables {
   SeedValues position;                 // m, position RMSE
   SeedValues orientation;              // rad, orientation RMSE
   std::map<std::string, int> falls;    // runs that fell, over every seed (absent: 0)
+  // runs that stayed up with their largest position error above default_lost_tracking_m (a run's
+  // metrics.json lost_tracking), over every seed (absent: 0)
+  std::map<std::string, int> lost_tracking;
 };
 
 // The set's block: {cases, controllers: {LABEL: {position, orientation: {mean, ci95, per_seed},
-// falls}}, method_vs: {LABEL: {position, orientation: the paired comparison}}} — the intervals
+// falls, lost_tracking}}, method_vs: {LABEL: {position, orientation: the paired comparison}}} — the intervals
 // and the lead as described below.
 nlohmann::json seed_set_statistics(const SeedTables& tables, const std::vector<std::string>& cases);
 // The one-line description of those intervals that a `seeds` block carries as `intervals`.

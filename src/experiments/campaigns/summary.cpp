@@ -229,6 +229,7 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
   }
   r["controller"] = job.controller;
   r["fell"] = m.at("fell").get<bool>();
+  r["lost_tracking"] = m.value("lost_tracking", false);  // absent in runs written before session 23
   for (const char* key : {"fell_time_s", "rmse_position_m", "rmse_orientation_rad", "rmse_xyz_m", "rmse_rpy_rad",
                           "max_position_error_m"})
     r[key] = m.at(key);
@@ -303,19 +304,21 @@ json campaign_claims(const Campaign& c, const std::vector<json>& runs) {
   claims["method"] = c.method;
   claims["baseline"] = c.baseline;
   claims["rmse_gain_vs_" + c.baseline + "_pct"] = gain_pair(idx, c.method, c.baseline, c.paper_set);
-  json by_case, of_method, paper, table, falls, mpc, compute;
+  json by_case, of_method, paper, table, falls, lost, mpc, compute;
   for (const std::string& cs : c.paper_set) by_case[cs] = gain_pair(idx, c.method, c.baseline, {cs});
   for (const auto& k : c.controllers) {
     if (k.label != c.method) of_method[k.label] = gain_pair(idx, c.method, k.label, c.paper_set);
     paper[k.label] = rmse_means(idx.at(k.label), c.paper_set);
     table[k.label] = rmse_means(idx.at(k.label), c.table_set);
     std::vector<double> ms;
-    int fell = 0;
+    int fell = 0, lost_tracking = 0;
     for (const auto& [name, run] : idx.at(k.label)) {
       fell += run->at("fell").get<bool>() ? 1 : 0;
+      lost_tracking += run->value("lost_tracking", false) ? 1 : 0;
       if (run->at("mpc_ms_median").is_number()) ms.push_back(run->at("mpc_ms_median").get<double>());
     }
     falls[k.label] = fell;
+    lost[k.label] = lost_tracking;
     mpc[k.label] = ms.empty() ? json(nullptr) : json(timing_stats(ms).median);
     compute[k.label] = compute_claims(idx.at(k.label));
   }
@@ -326,6 +329,7 @@ json campaign_claims(const Campaign& c, const std::vector<json>& runs) {
   claims["axes_better_than_baseline"] = axes_better(idx, c);
   claims["convergence_time_s"] = convergence_claims(idx, c, claims);
   claims["falls"] = falls;
+  claims["lost_tracking"] = lost;  // runs that stayed up with their largest error above the robot's threshold
   claims["mpc_ms_median"] = mpc;
   claims["compute"] = compute;
   claims["identification"] = nullptr;

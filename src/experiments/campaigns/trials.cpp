@@ -196,7 +196,7 @@ TrialsConfig parse_trials_config(const ConfigNode& root, const std::string& text
   // Robot-dependent defaults (Kirin: [25, 225] kg, 0.38 m).
   c.payload_mass = {0.5 * robot.mass_total, robot.payload_mass_max};
   c.height = {robot.stand_height, robot.stand_height};
-  c.lost_tracking_m = 0.1 * robot.stand_height / 0.38;
+  c.lost_tracking_m = default_lost_tracking_m(robot);
   c.trials = root.get_int("trials");
   if (c.trials < 1 || c.trials > 100000)
     root.fail("trials", "expected a number of trials in [1, 100000], got " + std::to_string(c.trials));

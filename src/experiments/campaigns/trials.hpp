@@ -39,7 +39,8 @@ struct TrialsConfig {
   // m, [0.001, 10]: a run that does not fall but whose largest position error from its reference
   // (metrics.json max_position_error_m) exceeds this has lost tracking (metrics.json
   // controllers.*.lost_tracking). The fall criteria look at the base's height and attitude only: a
-  // robot that wanders off upright is not a fall. Default 0.1 m × stand height / 0.38 m (Kirin:
+  // robot that wanders off upright is not a fall. Default common/robot_description.hpp's
+  // default_lost_tracking_m, the threshold of every run's metrics.json: 0.1 m × stand height / 0.38 m (Kirin:
   // 0.1 m, above the 77 mm worst of a tracking run in session 22's trials, below the 133 mm least
   // of the runs that lost it; docs/trials.md).
   double lost_tracking_m = 0.1;

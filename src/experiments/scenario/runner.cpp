@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/file_util.hpp"
+#include "common/robot_description.hpp"
 #include "common/rotation.hpp"
 #include "experiments/scenario/controller_factory.hpp"
 #include "experiments/scenario/setup.hpp"
@@ -232,6 +233,9 @@ nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const close
   j["rmse_xyz_m"] = to_json(tm.rmse_xyz());
   j["rmse_rpy_rad"] = to_json(tm.rmse_rpy());
   j["max_position_error_m"] = tm.max_position_error();
+  // Stayed up but wandered off its reference (common/robot_description.hpp default_lost_tracking_m).
+  j["lost_tracking_m"] = default_lost_tracking_m(robot_description(sc.robot));
+  j["lost_tracking"] = !fell && tm.max_position_error() > j["lost_tracking_m"].get<double>();
   j["tracked_samples"] = tm.count();
   j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
   j["estimator_rmse_velocity_mps"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_velocity()) : nlohmann::json(nullptr);
