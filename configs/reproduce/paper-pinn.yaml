@@ -18,7 +18,7 @@ controllers:              # label: a scenario `controller:` value (docs/scenario
   # (docs/tuning.md "The paper's PINN, tuned with the same budget"): its round of 12 evaluations
   # from today's defaults, and a second round of 12 from that round's best. A controller that
   # names its model runs that file for every seed (only the scenario seed varies).
-  opi-pinnpc-paper: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-paper.h5, pid_target: reference, gains: {ki: 0.25, kp: 0.25, q_pose: 0.5, q_twist: 8, qp_moment: 0.125}}
+  opi-pinnpc-paper: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-paper.h5, pid_target: reference, step_weight: 2.5e-5, gains: {ki: 0.25, kp: 0.25, q_pose: 0.5, q_twist: 8, qp_moment: 0.125}}
   opi-pinnpc-paper-r2: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-paper.h5, pid_target: reference, step_weight: 1e-4, gains: {ki: 0.25, kp: 0.25, q_pose: 0.5, q_twist: 16, qp_moment: 0.125, r: 2}}
 scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
   robot: models/kirin/kirin.xml

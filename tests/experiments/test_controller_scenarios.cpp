@@ -169,8 +169,8 @@ TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
 
 // The composite's PID on the NMPC's plan (`pid_target: plan`, docs/opi-pinnpc.md): Kirin, 50 kg
 // 0.05 m ahead, the default PINN, kf without sensor noise, a 150 N lateral push 2.5 s into the trot.
-// Measured here (main): 4.26 mm / 0.91 mrad (the reference target, the default: 4.08 / 0.69). The
-// test asserts no fall and about twice the measured errors: a target off the plan (another step,
+// Measured here: at the round-7 defaults (the plan, session 23) 4.15 mm / 0.84 mrad; at the round-6
+// gains (session 21) 4.26 / 0.91, with the reference target there 4.08 / 0.69. The test asserts no fall and about twice the measured errors: a target off the plan (another step,
 // another time) destabilizes the trot or doubles them.
 TEST(OpiPinnpcController, PidOnThePlanTrotsThroughAPush) {
   experiments::Scenario sc = experiments::parse_scenario(ConfigNode::from_string(
