@@ -230,7 +230,7 @@ def section_evaluation(m):
                 return f"{e['mean'] * 1e3:.2f}" if e["mean"] is not None else "—"
             return f"{e['mean'] * 1e3:.2f} [{e['ci95'][0] * 1e3:.2f}, {e['ci95'][1] * 1e3:.2f}]"
         lines += [table(["controller", f"kf pos (mm), mean of {n} seeds [95 %]", "kf ori (mrad) [95 %]", "falls",
-                         "lost tracking"],
+                         "lost tracking (runs)"],
                         [[NAMES.get(k, k), ci(e["position"]), ci(e["orientation"]), e["falls"], e.get("lost_tracking", "—")]
                          for k, e in st.items()]), ""]
     lines += ["Per case (kf" + (", seed 1" if seeds else "") + "):", "", table(["case", "payload (kg)"] + list(means),

@@ -17,7 +17,8 @@ ORDER = ["acql", "cmpc", "opi-cmpc", "opi-srb", "opi-pinnpc", "l1-mpc"]
 
 def cell(e):
     s = f"{e['rmse_position_m'] * 1e3:.2f} / {e['rmse_orientation_rad'] * 1e3:.2f}"
-    return s + (f" ({e['falls']} fell)" if e["falls"] else "")
+    s += f" ({e['falls']} fell)" if e["falls"] else ""
+    return s + (f" ({e['lost_tracking']} lost)" if e.get("lost_tracking") else "")
 
 
 def main():

@@ -400,13 +400,17 @@ def claim_rows(r):
 
 def claim_rows_model(r, paper):
     cl, m = r.claims, r.method
+    lost = cl.get("lost_tracking", {}).get(m, 0)  # absent in campaigns summarized before session 23
     rows = []
     pos = [r.run(m, c)["rmse_position_m"] for c in paper]
     ori = [r.run(m, c)["rmse_orientation_rad"] for c in paper]
     rows.append([f"{m} keeps its accuracy across the payloads (25–100 kg)", "adaptive across 25–100 kg",
                  f"position RMSE {mm(min(pos))}–{mm(max(pos))} mm, orientation {mm(min(ori))}–{mm(max(ori))} mrad "
-                 f"over {len(paper)} payloads; it fell in {cl['falls'][m]} of {len(r.cases)} cases",
-                 verdict(cl["falls"][m] == 0, "no fall" if cl["falls"][m] == 0 else "it fell"), runs_ref([m], paper)])
+                 f"over {len(paper)} payloads; it fell in {cl['falls'][m]} of {len(r.cases)} cases"
+                 + (f", lost tracking (upright, off its reference) in {lost}" if lost else ""),
+                 verdict(cl["falls"][m] == 0 and not lost,
+                         "no fall" if cl["falls"][m] == 0 and not lost else "it fell" if cl["falls"][m] else "it lost tracking"),
+                 runs_ref([m], paper)])
     idn = cl.get("identification")
     if idn:
         ok = idn["mass_error_rel"] is not None and abs(idn["mass_error_rel"]) <= 0.02 and idn["offset_error_xy_m"] <= 0.01
@@ -558,7 +562,7 @@ def seed_blocks(r):
         s = st["sets"][set_name]
         rows = [[k, interval_cell(s["controllers"][k]["position"]), interval_cell(s["controllers"][k]["orientation"]),
                  f"{s['controllers'][k]['falls']} of {n * len(s['cases'])}",
-                 str(s["controllers"][k].get("lost_tracking", "—"))] for k in r.labels]
+                 f"{s['controllers'][k].get('lost_tracking', '—')} of {n * len(s['cases'])}"] for k in r.labels]
         blocks += [("h3", f"Mean RMSE over the {title} ({len(s['cases'])} cases), mean over seeds [95 % interval]"),
                    ("table", ["controller", "position (mm)", "orientation (mrad)", "falls (runs)",
                               "lost tracking (runs)"], rows)]

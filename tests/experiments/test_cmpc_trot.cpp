@@ -35,13 +35,14 @@ TEST(CmpcTrot, FiftyKilogramsWithTheTrueMassTracksWithinTheAcceptanceBounds) {
   EXPECT_LE(j["rmse_position_m"].get<double>(), 0.03);
   EXPECT_LE(j["rmse_orientation_rad"].get<double>(), 0.03);
   EXPECT_EQ(j["mpc_ms"]["count"].get<int>(), 450);  // 100 Hz over 4.5 s
-  EXPECT_EQ(j["lost_tracking_m"].get<double>(), 0.1);  // Kirin's standing height: 0.1 m exactly
+  EXPECT_DOUBLE_EQ(j["lost_tracking_m"].get<double>(), 0.1);  // Kirin's standing height: 0.1 m exactly
   EXPECT_FALSE(j["lost_tracking"].get<bool>());
 }
 
 // metrics.json `lost_tracking` (common/robot_description.hpp default_lost_tracking_m): a 500 N
 // lateral push held for 1.5 s carries the trotting robot off its reference without a fall
-// (measured: largest position error 0.78 m, upright; 350 N: 0.13 m) — a run that lost tracking.
+// (measured: largest position error 0.78 m, upright; 350 N: 0.13 m) — a run that lost tracking;
+// 1500 N knocks it over (1.32 m off when it fell): a fall, which is not counted as lost tracking.
 TEST(CmpcTrot, ALongPushCarriesTheRobotOffItsReferenceWithoutAFallAndCountsAsLostTracking) {
   Scenario sc = trot(50.0, ControllerConfig::MassModel::True, 4.5);
   sc.pushes.push_back({2.0, 1.5, Vec3(0.0, 500.0, 0.0)});
@@ -49,6 +50,11 @@ TEST(CmpcTrot, ALongPushCarriesTheRobotOffItsReferenceWithoutAFallAndCountsAsLos
   ASSERT_FALSE(j["fell"].get<bool>());
   EXPECT_GT(j["max_position_error_m"].get<double>(), 0.3);
   EXPECT_TRUE(j["lost_tracking"].get<bool>());
+  sc.pushes.back().force_W = Vec3(0.0, 1500.0, 0.0);
+  const nlohmann::json fallen = run_scenario(sc, RunOptions{}).metrics;
+  ASSERT_TRUE(fallen["fell"].get<bool>());
+  EXPECT_GT(fallen["max_position_error_m"].get<double>(), 0.3);
+  EXPECT_FALSE(fallen["lost_tracking"].get<bool>());
 }
 
 TEST(CmpcTrot, NominalMassSagsUnderTheUnknownPayload) {

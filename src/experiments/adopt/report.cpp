@@ -17,18 +17,19 @@ using nlohmann::json;
 
 namespace {
 
-// Mean position and orientation RMSE and falls of one controller's rows.
+// Mean position and orientation RMSE, falls and lost tracking of one controller's rows.
 json means(const json& rows) {
   double p = 0.0, o = 0.0, sat = 0.0;
-  int falls = 0, n = 0;
+  int falls = 0, lost = 0, n = 0;
   for (const json& r : rows) {
     ++n;
     if (r.contains("motor_saturation")) sat += r["motor_saturation"].value("share", 0.0);
     if (r["fell"].get<bool>()) ++falls;
+    if (r.value("lost_tracking", false)) ++lost;
     p += r["rmse_position_m"].is_number() ? r["rmse_position_m"].get<double>() : 0.0;
     o += r["rmse_orientation_rad"].is_number() ? r["rmse_orientation_rad"].get<double>() : 0.0;
   }
-  return {{"cases", n}, {"falls", falls}, {"rmse_position_m", p / n}, {"rmse_orientation_rad", o / n},
+  return {{"cases", n}, {"falls", falls}, {"lost_tracking", lost}, {"rmse_position_m", p / n}, {"rmse_orientation_rad", o / n},
           {"motor_saturation_share", sat / n}};
 }
 

@@ -167,14 +167,15 @@ json paired_json(const std::vector<std::vector<double>>& m, const std::vector<st
           {"lead", lead}};
 }
 
-// The sim runs of `label` on `cases` whose boolean `key` (fell, lost_tracking) is true.
+// The sim runs of `label` on `cases` whose boolean `key` (fell, lost_tracking) is true; every sim
+// run has `fell` (a run without it throws), a run written before session 23 no `lost_tracking`.
 int count_of(const std::vector<json>& runs, const std::string& label, const std::vector<std::string>& cases,
              const char* key) {
   int n = 0;
   for (const json& r : runs)
     if (r.at("kind") == "sim" && r.at("controller") == label &&
         std::find(cases.begin(), cases.end(), r.at("case").get<std::string>()) != cases.end())
-      n += r.value(key, false) ? 1 : 0;
+      n += (std::string(key) == "fell" ? r.at(key).get<bool>() : r.value(key, false)) ? 1 : 0;
   return n;
 }
 

@@ -219,7 +219,8 @@ nlohmann::json loop_profile_json(const closed_loop::LoopResult& loop) {
 }
 
 // metrics.json's figures of the run but the controller's own blocks (docs/outputs.md).
-nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const closed_loop::LoopResult& loop, const RunResult& r) {
+nlohmann::json run_metrics(const Scenario& sc, const RobotDescription& robot, const RunRecord& rec,
+                           const closed_loop::LoopResult& loop, const RunResult& r) {
   const bool fell = loop.fell;
   const double fell_time = loop.fell_time_s;
   const double wall = r.wall_time;
@@ -234,7 +235,7 @@ nlohmann::json run_metrics(const Scenario& sc, const RunRecord& rec, const close
   j["rmse_rpy_rad"] = to_json(tm.rmse_rpy());
   j["max_position_error_m"] = tm.max_position_error();
   // Stayed up but wandered off its reference (common/robot_description.hpp default_lost_tracking_m).
-  j["lost_tracking_m"] = default_lost_tracking_m(robot_description(sc.robot));
+  j["lost_tracking_m"] = default_lost_tracking_m(robot);
   j["lost_tracking"] = !fell && tm.max_position_error() > j["lost_tracking_m"].get<double>();
   j["tracked_samples"] = tm.count();
   j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
@@ -297,7 +298,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& opt) {
   r.fell = loop.fell;
   r.sim_time = loop.ticks * dt;
   r.wall_time = wall;
-  r.metrics = run_metrics(sc, rec, loop, r);
+  r.metrics = run_metrics(sc, simulator.description(), rec, loop, r);
   nlohmann::json& j = r.metrics;
   const control::ControllerTelemetry& tel = controller->telemetry();
   if (rec.adaptation.enabled) j["adaptation"] = rec.adaptation.to_json(sc.controller.adaptation, tel);
