@@ -300,6 +300,7 @@ TEST(CampaignClaims, GainsAreMeansOfThePerCaseGainsAndConvergenceIsTheHeadlines)
     if (label == "cmpc") r["convergence_s"]["both"] = nullptr;
     r["realtime_factor"] = name == "cmpc/m25" ? 10.0 : 20.0;
     if (label == "opi") r["loop_profile_us"] = {{"mpc", name == "opi/m25" ? 30.0 : 40.0}, {"estimator", 7.0}};
+    r["lost_tracking"] = name == "cmpc/m50_x+0.05";
     runs.push_back(r);
   }
   const nlohmann::json claims = campaign_claims(c, runs);
@@ -324,6 +325,8 @@ TEST(CampaignClaims, GainsAreMeansOfThePerCaseGainsAndConvergenceIsTheHeadlines)
   EXPECT_TRUE(claims["mpc_ms_median"]["acql"].is_null());
   EXPECT_DOUBLE_EQ(claims["mpc_ms_median"]["opi"].get<double>(), 0.5);
   EXPECT_EQ(claims["falls"]["opi"], 0);
+  EXPECT_EQ(claims["lost_tracking"]["opi"], 0);
+  EXPECT_EQ(claims["lost_tracking"]["cmpc"], 1);
   EXPECT_TRUE(claims["identification"].is_null());  // no identify run among these
   runs.pop_back();
   EXPECT_THROW(campaign_claims(c, runs), std::logic_error);

@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/robot_description.hpp"
 #include "common/rotation.hpp"
 #include "experiments/campaigns/runs.hpp"
 #include "experiments/scenario/metrics.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 namespace pinnpc::experiments {
 
@@ -229,7 +231,12 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
   }
   r["controller"] = job.controller;
   r["fell"] = m.at("fell").get<bool>();
-  r["lost_tracking"] = m.value("lost_tracking", false);  // absent in runs written before session 23
+  // A run written before session 23 has no `lost_tracking`: the runner's rule on its largest
+  // error with the campaign robot's threshold.
+  r["lost_tracking"] = m.contains("lost_tracking")
+                           ? m.at("lost_tracking").get<bool>()
+                           : !r["fell"].get<bool>() && m.at("max_position_error_m").is_number() &&
+                                 m.at("max_position_error_m").get<double>() > default_lost_tracking_m(robot_description(c.robot));
   for (const char* key : {"fell_time_s", "rmse_position_m", "rmse_orientation_rad", "rmse_xyz_m", "rmse_rpy_rad",
                           "max_position_error_m"})
     r[key] = m.at(key);
