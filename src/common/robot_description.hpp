@@ -55,5 +55,10 @@ struct RobotDescription {
 // the runs that lost it (docs/trials.md). The fall criteria look at the base's height and attitude
 // only: a robot that wanders off upright is not a fall.
 inline double default_lost_tracking_m(const RobotDescription& robot) { return 0.1 * (robot.stand_height / 0.38); }
+// The rule itself: a run lost tracking when it did not fall and its largest position error (m)
+// exceeds the threshold (m).
+inline bool lost_tracking(bool fell, double max_position_error_m, double threshold_m) {
+  return !fell && max_position_error_m > threshold_m;
+}
 
 }  // namespace pinnpc

@@ -6,6 +6,8 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace pinnpc::experiments {
 
@@ -167,16 +169,18 @@ json paired_json(const std::vector<std::vector<double>>& m, const std::vector<st
           {"lead", lead}};
 }
 
-// The sim runs of `label` on `cases` whose boolean `key` (fell, lost_tracking) is true; every sim
-// run has `fell` (a run without it throws), a run written before session 23 no `lost_tracking`.
-int count_of(const std::vector<json>& runs, const std::string& label, const std::vector<std::string>& cases,
-             const char* key) {
-  int n = 0;
+// The sim runs of `label` on `cases` that fell and that lost tracking: every sim run has `fell`
+// (a run without it throws), a run entry without `lost_tracking` counts as not lost.
+std::pair<int, int> falls_and_lost_of(const std::vector<json>& runs, const std::string& label,
+                                      const std::vector<std::string>& cases) {
+  int fell = 0, lost = 0;
   for (const json& r : runs)
     if (r.at("kind") == "sim" && r.at("controller") == label &&
-        std::find(cases.begin(), cases.end(), r.at("case").get<std::string>()) != cases.end())
-      n += (std::string(key) == "fell" ? r.at(key).get<bool>() : r.value(key, false)) ? 1 : 0;
-  return n;
+        std::find(cases.begin(), cases.end(), r.at("case").get<std::string>()) != cases.end()) {
+      fell += r.at("fell").get<bool>() ? 1 : 0;
+      lost += r.value("lost_tracking", false) ? 1 : 0;
+    }
+  return {fell, lost};
 }
 
 // One set's block of a campaign: its runs' tables, then seed_set_statistics.
@@ -186,10 +190,8 @@ json set_json(const Campaign& c, const std::vector<json>& runs, int seeds, const
   for (const auto& k : c.controllers) t.labels.push_back(k.label);
   t.position = seed_table(c, runs, seeds, cases, kKeys[0]);
   t.orientation = seed_table(c, runs, seeds, cases, kKeys[1]);
-  for (const auto& k : c.controllers) {
-    t.falls[k.label] = count_of(runs, k.label, cases, "fell");
-    t.lost_tracking[k.label] = count_of(runs, k.label, cases, "lost_tracking");
-  }
+  for (const auto& k : c.controllers)
+    std::tie(t.falls[k.label], t.lost_tracking[k.label]) = falls_and_lost_of(runs, k.label, cases);
   return seed_set_statistics(t, cases);
 }
 

@@ -235,8 +235,9 @@ json summarize_run(const fs::path& out, const CampaignJob& job, const Campaign& 
   // error with the campaign robot's threshold.
   r["lost_tracking"] = m.contains("lost_tracking")
                            ? m.at("lost_tracking").get<bool>()
-                           : !r["fell"].get<bool>() && m.at("max_position_error_m").is_number() &&
-                                 m.at("max_position_error_m").get<double>() > default_lost_tracking_m(robot_description(c.robot));
+                           : m.at("max_position_error_m").is_number() &&
+                                 lost_tracking(r["fell"].get<bool>(), m.at("max_position_error_m").get<double>(),
+                                               default_lost_tracking_m(robot_description(c.robot)));
   for (const char* key : {"fell_time_s", "rmse_position_m", "rmse_orientation_rad", "rmse_xyz_m", "rmse_rpy_rad",
                           "max_position_error_m"})
     r[key] = m.at(key);

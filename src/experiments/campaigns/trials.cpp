@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "common/file_util.hpp"
 #include "common/random.hpp"
+#include "common/robot_description.hpp"
 #include "common/text.hpp"
 #include "experiments/campaigns/runs.hpp"
 #include "experiments/scenario/controller_registry.hpp"
@@ -470,7 +471,8 @@ TrialsSummary summarize_trials(const TrialsConfig& c, const std::vector<Campaign
     ControllerTally& a = acc[ci];
     ++a.trials;
     if (fell) ++a.fell;
-    if (!fell && m["max_position_error_m"].is_number() && m["max_position_error_m"].get<double>() > c.lost_tracking_m) ++a.lost;
+    if (m["max_position_error_m"].is_number() && lost_tracking(fell, m["max_position_error_m"].get<double>(), c.lost_tracking_m))
+      ++a.lost;
     if (!fell && m["rmse_position_m"].is_number()) a.pos.push_back(m["rmse_position_m"].get<double>());
     if (!fell && m["rmse_orientation_rad"].is_number()) a.ori.push_back(m["rmse_orientation_rad"].get<double>());
     if (mass_err.is_number()) a.mass_err.push_back(std::abs(mass_err.get<double>()));

@@ -236,7 +236,7 @@ nlohmann::json run_metrics(const Scenario& sc, const RobotDescription& robot, co
   j["max_position_error_m"] = tm.max_position_error();
   // Stayed up but wandered off its reference (common/robot_description.hpp default_lost_tracking_m).
   j["lost_tracking_m"] = default_lost_tracking_m(robot);
-  j["lost_tracking"] = !fell && tm.max_position_error() > j["lost_tracking_m"].get<double>();
+  j["lost_tracking"] = lost_tracking(fell, tm.max_position_error(), j["lost_tracking_m"].get<double>());
   j["tracked_samples"] = tm.count();
   j["estimator_rmse_position_m"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_position()) : nlohmann::json(nullptr);
   j["estimator_rmse_velocity_mps"] = estimator.count() > 0 ? nlohmann::json(estimator.rmse_velocity()) : nlohmann::json(nullptr);
