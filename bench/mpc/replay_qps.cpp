@@ -7,9 +7,9 @@
 // the largest difference of the first-step forces and of the objectives between the backends;
 // --accuracy: each backend's first-step forces against the exact optimum (the sparse solver at
 // 1e-9 tolerances on the same QPs), and the condensed backend's exact optimum against it.
-// --admm N, --ipm N, --eps E, --rho-interval N: the condensed backend's ADMM budget,
-// interior-point limit, tolerances (eps_abs = eps_rel) and ρ-adaptation interval instead of the
-// log's settings (MpcSettings::condensed_*, qp).
+// --admm N, --ipm N, --eps E, --rho-interval N, --active-set N: the condensed backend's ADMM
+// budget, interior-point limit, tolerances (eps_abs = eps_rel), ρ-adaptation interval and
+// dual active-set limit (0: off) instead of the log's settings (MpcSettings::condensed_*, qp).
 // The loop's own figures (its logged solve times, the predictor's linearization included) are
 // printed beside them. docs/mpc.md "Closed-loop QP log".
 #include <algorithm>
@@ -38,17 +38,18 @@ double quantile(std::vector<double> v, double q) {
 
 struct Replayed {
   std::vector<double> ms, iterations, objective, build_ms, update_ms, qp_ms;
+  std::vector<int> ipm, nv;  // condensed: interior-point iterations and variables per QP
   std::vector<Input> u0;
   int unusable = 0, limit = 0;
 };
 
 Replayed replay(const mpc::QpLog& log, mpc::QpBackend backend, int repeat, const qp::Settings* qp = nullptr,
-                int admm = -1, int ipm = -1) {
+                int admm = -1, int ipm = -1, int active_set = -1) {
   Replayed out;
   const int S = log.size();
   std::vector<std::vector<double>> times(S);
   for (int r = 0; r < repeat; ++r) {
-    mpc::QpLogReplay rp(log, backend, qp, admm, ipm);
+    mpc::QpLogReplay rp(log, backend, qp, admm, ipm, active_set);
     for (int i = 0; i < S; ++i) {
       const mpc::MpcStatus st = rp.solve(i);
       times[i].push_back(rp.last_ms());
@@ -63,6 +64,10 @@ Replayed replay(const mpc::QpLog& log, mpc::QpBackend backend, int repeat, const
       out.build_ms.push_back(t.build_ms);
       out.update_ms.push_back(t.qp_update_ms);
       out.qp_ms.push_back(t.qp_solve_ms);
+      if (backend == mpc::QpBackend::condensed) {
+        out.ipm.push_back(rp.mpc().condensed_qp().result().ipm_iterations);
+        out.nv.push_back(rp.mpc().condensed_qp().result().num_variables);
+      }
     }
   }
   for (auto& t : times) out.ms.push_back(quantile(t, 0.5));
@@ -86,6 +91,18 @@ void print(const char* name, const Replayed& r) {
               quantile(r.iterations, 0.99), quantile(r.iterations, 1.0), r.unusable, r.limit);
   std::printf("  %-9s medians ms: build %.4f, factorization (update) %.4f, iterations %.4f\n", "", quantile(r.build_ms, 0.5),
               quantile(r.update_ms, 0.5), quantile(r.qp_ms, 0.5));
+  if (r.ipm.empty()) return;
+  // The condensed solves split by whether the interior point ran, and by their size.
+  std::vector<double> with, without, ipm_it, big;
+  for (std::size_t i = 0; i < r.ipm.size(); ++i) {
+    (r.ipm[i] > 0 ? with : without).push_back(r.ms[i]);
+    if (r.ipm[i] > 0) ipm_it.push_back(r.ipm[i]);
+    if (r.nv[i] > 60) big.push_back(r.ms[i]);
+  }
+  std::printf("  %-9s ADMM alone %zu QPs (median %.4f ms, p99 %.4f); interior point %zu QPs (median %.4f ms, p99 %.4f; "
+              "its iterations median %.0f p99 %.0f); nv > 60: %zu QPs (median %.4f ms)\n",
+              "", without.size(), quantile(without, 0.5), quantile(without, 0.99), with.size(), quantile(with, 0.5),
+              quantile(with, 0.99), quantile(ipm_it, 0.5), quantile(ipm_it, 0.99), big.size(), quantile(big, 0.5));
 }
 
 }  // namespace
@@ -94,7 +111,7 @@ int main(int argc, char** argv) {
   std::string backend = "both";
   int repeat = 5;
   bool accuracy = false;
-  int admm = -1, ipm = -1;
+  int admm = -1, ipm = -1, active_set = -1;
   double eps = 0.0;
   int rho_interval = 0;
   std::vector<std::string> files;
@@ -104,12 +121,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--accuracy")) accuracy = true;
     else if (!std::strcmp(argv[a], "--admm") && a + 1 < argc) admm = std::max(1, std::atoi(argv[++a]));
     else if (!std::strcmp(argv[a], "--ipm") && a + 1 < argc) ipm = std::max(0, std::atoi(argv[++a]));
+    else if (!std::strcmp(argv[a], "--active-set") && a + 1 < argc) active_set = std::max(0, std::atoi(argv[++a]));
     else if (!std::strcmp(argv[a], "--eps") && a + 1 < argc) eps = std::atof(argv[++a]);
     else if (!std::strcmp(argv[a], "--rho-interval") && a + 1 < argc) rho_interval = std::max(1, std::atoi(argv[++a]));
     else files.emplace_back(argv[a]);
   }
   if (files.empty() || (backend != "sparse" && backend != "condensed" && backend != "both")) {
-    std::fprintf(stderr, "usage: replay_qps [--backend sparse|condensed|both] [--repeat R] [--accuracy] [--admm N] [--ipm N] [--eps E] [--rho-interval N] LOG.h5...\n");
+    std::fprintf(stderr, "usage: replay_qps [--backend sparse|condensed|both] [--repeat R] [--accuracy] [--admm N] [--ipm N] [--eps E] [--rho-interval N] [--active-set N] LOG.h5...\n");
     return 2;
   }
   try {
@@ -132,7 +150,7 @@ int main(int argc, char** argv) {
       qp::Settings cq = log.settings().qp;
       if (eps > 0.0) cq.eps_abs = cq.eps_rel = eps;
       if (rho_interval > 0) cq.adaptive_rho_interval = rho_interval;
-      if (backend != "sparse") print("condensed", co = replay(log, mpc::QpBackend::condensed, repeat, &cq, admm, ipm));
+      if (backend != "sparse") print("condensed", co = replay(log, mpc::QpBackend::condensed, repeat, &cq, admm, ipm, active_set));
       if (backend == "both") {
         double du = 0.0, dobj = 0.0;
         std::vector<double> du_all;

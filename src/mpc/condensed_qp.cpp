@@ -42,6 +42,12 @@ void CondensedQp::setup(const MpcSettings& settings) {
   H_.setZero(n_max_, n_max_);
   Hs_.setZero(n_max_, n_max_);
   K_.setZero(n_max_, n_max_);
+  if (s_.condensed_active_set_iterations > 0) {
+    J_.setZero(n_max_, n_max_);
+    R_.setZero(n_max_, n_max_);
+    for (VecX* v : {&as_d_, &as_z_, &as_r_, &as_u_}) v->setZero(n_max_);
+    as_act_.assign(n_max_, 0);
+  }
   h_.setZero(12 * N_);
   w_.setZero(std::max(12 * N_, n_max_));
   ipm_.assign(m_max_, IpmRow{});
@@ -615,6 +621,21 @@ const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input
   equilibrate();
   const auto t1 = Clock::now();
   result_.build_ms = ms_between(t0, t1);
+  if (s_.condensed_active_set_iterations > 0) {
+    if (active_set(s_.condensed_active_set_iterations)) {
+      result_.factor_ms = 0.0;
+      result_.iterations = result_.active_set_iterations;
+      result_.status = converged(1.0) ? CondensedStatus::solved
+                       : converged(10.0) ? CondensedStatus::solved_inaccurate
+                                         : CondensedStatus::max_iterations;
+      return finish_solve(t1);
+    }
+    if (time_out_) {
+      result_.status = CondensedStatus::time_limit;
+      return finish_solve(t1);
+    }
+    result_.active_set_fallback = true;
+  }
   if (!factor()) {
     result_.status = CondensedStatus::non_convex;
     return result_;
@@ -643,15 +664,19 @@ const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input
   // ADMM's budget spent (the hard QPs of contact switches and pushes): the interior point
   // from its iterate, whose iteration count does not grow with the QP's difficulty.
   if (!solved && !time_out_ && s_.condensed_ipm_iterations > 0) solved = interior_point(s_.condensed_ipm_iterations);
-  result_.iterations = it + result_.ipm_iterations;
+  result_.iterations = it + result_.ipm_iterations + result_.active_set_iterations;
   if (solved) result_.status = CondensedStatus::solved;
   else if (converged(10.0)) result_.status = CondensedStatus::solved_inaccurate;
   else result_.status = time_out_ ? CondensedStatus::time_limit : CondensedStatus::max_iterations;
+  return finish_solve(t2);
+}
+
+const CondensedResult& CondensedQp::finish_solve(Clock::time_point t_solve) noexcept {
   finish();
   y_slot_.setZero();
   for (int r = 0; r < m_; ++r) y_slot_[rows_[r].slot] = yv_[r];
   have_duals_ = true;
-  result_.solve_ms = ms_between(t2, Clock::now());
+  result_.solve_ms = ms_between(t_solve, Clock::now());
   return result_;
 }
 

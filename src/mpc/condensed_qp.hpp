@@ -53,6 +53,8 @@ struct CondensedResult {
   CondensedStatus status = CondensedStatus::max_iterations;
   int iterations = 0;        // ADMM iterations + interior-point iterations
   int ipm_iterations = 0;    // interior-point iterations (0: ADMM converged within its budget)
+  int active_set_iterations = 0;  // the dual active-set solve's additions and drops
+  bool active_set_fallback = false;  // the active-set solve ran and failed: ADMM and the interior point solved
   int factorizations = 0;   // dense Cholesky factorizations (1 + ρ updates)
   int num_variables = 0;    // nv (3 per stance foot and step)
   int num_rows = 0;         // rows of C
@@ -133,6 +135,19 @@ class CondensedQp {
   bool ipm_factor(double& mu) noexcept;  // residuals, μ and the factored K; false if not PD
   void ipm_direction(bool affine, double sigma_mu) noexcept;
   double ipm_step() const noexcept;
+  // The dual active-set solve (condensed_active_set.cpp): true with x_, y_, z_ at the optimum of
+  // the scaled problem, false (not PD, infeasible, `max_iter` steps, time limit) otherwise.
+  bool active_set(int max_iter) noexcept;
+  // Constraint `con` = 2 r (row r's lower side, nᵀ = ĉ_r, b = l̂_r) or 2 r + 1 (its upper side,
+  // nᵀ = −ĉ_r, b = −û_r): nᵀ v and b.
+  double as_normal_dot(int con, const VecX& v) const noexcept;
+  double as_bound(int con) const noexcept;
+  void as_direction(int con) noexcept;  // d = Jᵀ n, z = J₂ d₂, r = R⁻¹ d₁
+  void as_add(int con) noexcept;
+  void as_drop(int k) noexcept;         // k: position in the active set
+  int as_most_violated() const noexcept;  // −1: none
+  // Adds p after the partial steps (drops) it needs; false: infeasible, budget or time spent.
+  bool as_satisfy(int p, int& steps, int max_iter) noexcept;
   // The sparse QP's termination scales at the current iterate: ‖P z‖∞ = max(‖2Q̄ δx‖∞,
   // ‖P_vv v‖∞), ‖q‖∞ = ‖q_v‖∞, zᵀ P z and qᵀ z (z = [δx; v], δx = G v + h).
   struct SparseScales {
@@ -140,6 +155,8 @@ class CondensedQp {
   };
   SparseScales sparse_scales() noexcept;
   void finish() noexcept;
+  // finish(), the duals kept for the next warm start, solve_ms from t_solve.
+  const CondensedResult& finish_solve(std::chrono::steady_clock::time_point t_solve) noexcept;
 
   MpcSettings s_;
   int N_ = 0, E_ = 0, n_max_ = 0, m_max_ = 0;
@@ -175,6 +192,12 @@ class CondensedQp {
   bool time_out_ = false;
   VecX rd_, dx_;
   int ipm_pairs_ = 0;
+  // Dual active set: J (n × n), R (upper triangular, q × q), the active constraints and their
+  // multipliers (scaled), d = Jᵀ n, the primal step z and the multipliers' step r.
+  Eigen::MatrixXd J_, R_;
+  VecX as_d_, as_z_, as_r_, as_u_;
+  std::vector<int> as_act_;
+  int as_q_ = 0;
   VecX y_slot_;  // duals by sparse row (unscaled), for the warm start
   bool have_duals_ = false;
   std::vector<Input> u_out_;

@@ -74,6 +74,7 @@ void write_settings(const h5::Group& f, const MpcSettings& s) {
   f.set_attr("qp_backend", std::string(qp_backend_name(s.qp_backend)));
   f.set_attr("condensed_admm_iterations", static_cast<std::int64_t>(s.condensed_admm_iterations));
   f.set_attr("condensed_ipm_iterations", static_cast<std::int64_t>(s.condensed_ipm_iterations));
+  f.set_attr("condensed_active_set_iterations", static_cast<std::int64_t>(s.condensed_active_set_iterations));
   const qp::Settings& q = s.qp;
   for (const auto& [k, v] : {std::pair{"qp.rho", q.rho}, {"qp.sigma", q.sigma}, {"qp.alpha", q.alpha},
                              {"qp.eps_abs", q.eps_abs}, {"qp.eps_rel", q.eps_rel}, {"qp.rho_min", q.rho_min},
@@ -114,6 +115,9 @@ MpcSettings read_settings(const h5::Group& f) {
     f.fail("qp_backend", "expected sparse or condensed, got '" + f.attr_string("qp_backend") + "'");
   s.condensed_admm_iterations = static_cast<int>(f.attr_int("condensed_admm_iterations"));
   s.condensed_ipm_iterations = static_cast<int>(f.attr_int("condensed_ipm_iterations"));
+  // Logs written before the active-set solve existed ran without it.
+  if (f.has_attr("condensed_active_set_iterations"))
+    s.condensed_active_set_iterations = static_cast<int>(f.attr_int("condensed_active_set_iterations"));
   qp::Settings& q = s.qp;
   q.rho = f.attr_double("qp.rho");
   q.sigma = f.attr_double("qp.sigma");
@@ -283,11 +287,12 @@ class QpLogReplay::Predictor final : public mpc::Predictor {
 };
 
 QpLogReplay::QpLogReplay(const QpLog& log, QpBackend backend, const qp::Settings* qp_settings, int admm_iterations,
-                         int ipm_iterations)
+                         int ipm_iterations, int active_set_iterations)
     : log_(log), settings_(log.settings()), predictor_(std::make_shared<Predictor>(log.structure())) {
   settings_.qp_backend = backend;
   if (admm_iterations >= 0) settings_.condensed_admm_iterations = admm_iterations;
   if (ipm_iterations >= 0) settings_.condensed_ipm_iterations = ipm_iterations;
+  if (active_set_iterations >= 0) settings_.condensed_active_set_iterations = active_set_iterations;
   if (qp_settings) settings_.qp = *qp_settings;
   predictor_->models.assign(static_cast<std::size_t>(log.horizon()), AffineModel{});
 }

@@ -68,8 +68,9 @@ class QpLog {
 class QpLogReplay {
  public:
   // admm_iterations, ipm_iterations ≥ 0: the condensed backend's budgets instead of the log's.
+  // active_set_iterations ≥ 0: MpcSettings::condensed_active_set_iterations instead of the log's.
   QpLogReplay(const QpLog& log, QpBackend backend, const qp::Settings* qp_settings = nullptr, int admm_iterations = -1,
-              int ipm_iterations = -1);
+              int ipm_iterations = -1, int active_set_iterations = -1);
   ~QpLogReplay();
   MpcStatus solve(int i);
   const Mpc& mpc() const { return *mpc_; }

@@ -73,6 +73,8 @@ void MpcSettings::validate() const {
   require(condensed_admm_iterations >= 1, "condensed_admm_iterations", "an integer >= 1", condensed_admm_iterations);
   require(condensed_ipm_iterations >= 0 && condensed_ipm_iterations <= 1000, "condensed_ipm_iterations",
           "an integer in [0, 1000]", condensed_ipm_iterations);
+  require(condensed_active_set_iterations >= 0 && condensed_active_set_iterations <= 100000,
+          "condensed_active_set_iterations", "an integer in [0, 100000]", condensed_active_set_iterations);
   if (state_bounds && qp_backend == QpBackend::condensed)
     throw InputError(kSource, "qp_backend", "expected sparse with state_bounds (the condensed QP has no state rows), got condensed");
   if (state_bounds) {
@@ -88,6 +90,7 @@ void MpcSettings::validate() const {
 MpcSettings default_controller_mpc_settings() {
   MpcSettings s;
   s.qp_backend = QpBackend::condensed;
+  s.condensed_active_set_iterations = kDefaultActiveSetIterations;
   return s;
 }
 

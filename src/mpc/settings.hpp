@@ -80,13 +80,22 @@ struct MpcSettings {
   // qp.max_iter). docs/mpc.md "The condensed backend".
   int condensed_admm_iterations = 25;
   int condensed_ipm_iterations = 40;
+  // condensed only: > 0 solves with the dual active-set method first (exact to rounding; at most
+  // this many constraint additions and drops), ADMM and the interior point only when it fails;
+  // 0: ADMM, then the interior point. docs/mpc.md "The dual active-set solve".
+  int condensed_active_set_iterations = 0;
 
   // Throws InputError("mpc settings", field, "expected …, got …") for the first bad field.
   void validate() const;
 };
 
+// The dual active set's limit in the controllers' MPCs: the logged closed-loop QPs need ≤ 91
+// additions and drops (docs/mpc.md "The dual active-set solve").
+inline constexpr int kDefaultActiveSetIterations = 500;
+
 // The settings the trotting controllers' MPCs start from (cmpc, OPI + cMPC, l1-mpc, opi-pinnpc,
-// opi-srb; their tuned weights are applied on top): MpcSettings{} with the condensed QP path.
+// opi-srb; their tuned weights are applied on top): MpcSettings{} with the condensed QP path,
+// solved by the dual active set (ADMM and the interior point where it fails).
 // Chosen in issue 28 (docs/mpc.md "The default backend"): on the standard and hard sets over five
 // seeds every MPC controller tracks as with the sparse solver to within the closed loop's own
 // sensitivity to the QP's tolerance, at 3–17× less MPC time. MpcSettings{} keeps `sparse`, the

@@ -39,7 +39,7 @@ void expect_usable_near(const mpc::QpLog& log) {
   tight.max_iter = 200000;
   tight.check_termination = 25;
   mpc::QpLogReplay exact(log, mpc::QpBackend::sparse, &tight), sparse(log, mpc::QpBackend::sparse),
-      condensed(log, mpc::QpBackend::condensed);
+      condensed(log, mpc::QpBackend::condensed, nullptr, -1, -1, /*active_set_iterations=*/0);
   std::vector<double> es, ec;
   for (int i = 0; i < log.size(); ++i) {
     exact.solve(i);
@@ -75,7 +75,8 @@ void expect_same_optimum(const mpc::QpLog& log) {
   tight.check_termination = 25;
   tight.polish = false;
   // The condensed backend's ADMM to the same tolerances (no interior point).
-  mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight), condensed(log, mpc::QpBackend::condensed, &tight, 200000, 0);
+  mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight),
+      condensed(log, mpc::QpBackend::condensed, &tight, 200000, 0, /*active_set_iterations=*/0);
   double worst_obj = 0.0, worst_u = 0.0, worst_x = 0.0, worst_dual = 0.0, worst_prim = 0.0;
   int switches = 0;
   for (int i = 0; i < log.size(); ++i) {
@@ -105,6 +106,48 @@ void expect_same_optimum(const mpc::QpLog& log) {
   EXPECT_LE(worst_dual, 2e-3);
 }
 
+// The dual active set at the log's own settings (the MPC's 1e-3 tolerances) against the sparse
+// solver at 1e-9: every logged QP solved by it (no fallback), at the exact optimum — objective,
+// states, the condensed KKT residuals to rounding; the forces to the sparse solver's own ~1 N
+// along internal-force directions (above).
+void expect_active_set_exact(const mpc::QpLog& log) {
+  qp::Settings tight = log.settings().qp;
+  tight.eps_abs = tight.eps_rel = 1e-9;
+  tight.max_iter = 200000;
+  tight.check_termination = 25;
+  tight.polish = false;
+  mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight),
+      active(log, mpc::QpBackend::condensed, nullptr, -1, -1, mpc::kDefaultActiveSetIterations);
+  double worst_obj = 0.0, worst_u = 0.0, worst_x = 0.0, worst_dual = 0.0, worst_prim = 0.0, worst_comp = 0.0;
+  int constrained = 0;
+  for (int i = 0; i < log.size(); ++i) {
+    ASSERT_EQ(sparse.solve(i), mpc::MpcStatus::solved) << i;
+    ASSERT_EQ(active.solve(i), mpc::MpcStatus::solved) << i;
+    const mpc::Mpc& s = sparse.mpc();
+    const mpc::Mpc& c = active.mpc();
+    const mpc::CondensedResult& r = c.condensed_qp().result();
+    ASSERT_FALSE(r.active_set_fallback) << i;
+    if (r.active_set_iterations > 0) ++constrained;
+    const double obj = s.qp_result().objective;
+    worst_obj = std::max(worst_obj, std::abs(r.objective - obj) / std::max(1.0, std::abs(obj)));
+    for (int j = 0; j < s.horizon(); ++j) worst_u = std::max(worst_u, (c.input(j) - s.input(j)).cwiseAbs().maxCoeff());
+    for (int k = 1; k <= s.horizon(); ++k) worst_x = std::max(worst_x, (c.state(k) - s.state(k)).cwiseAbs().maxCoeff());
+    worst_dual = std::max(worst_dual, c.condensed_qp().kkt_dual());
+    worst_prim = std::max(worst_prim, c.condensed_qp().kkt_primal());
+    worst_comp = std::max(worst_comp, c.condensed_qp().kkt_complementarity());
+  }
+  std::printf("active set on %d QPs (%d with active constraints): worst objective rel diff %.2e, forces %.2e N, "
+              "states %.2e, condensed KKT primal %.2e dual %.2e complementarity %.2e\n",
+              log.size(), constrained, worst_obj, worst_u, worst_x, worst_prim, worst_dual, worst_comp);
+  EXPECT_GT(constrained, 10);
+  EXPECT_LE(worst_obj, 1e-5);
+  EXPECT_LE(worst_u, 3.0);
+  EXPECT_LE(worst_x, 1e-4);
+  EXPECT_LE(worst_prim, 1e-9);
+  EXPECT_LE(worst_dual, 1e-5);
+  EXPECT_LE(worst_comp, 1e-6);
+}
+
 }  // namespace
 
 TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
@@ -124,6 +167,7 @@ TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
   expect_exact_replay(log);
   expect_same_optimum(log);
   expect_usable_near(log);
+  expect_active_set_exact(log);
 }
 
 TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
@@ -148,4 +192,5 @@ TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
   expect_exact_replay(log);
   expect_same_optimum(log);
   expect_usable_near(log);
+  expect_active_set_exact(log);
 }

@@ -42,7 +42,7 @@ double sparse_violation(const Mpc& sparse, const Mpc& other) {
 // of the trot, and its KKT residuals.
 struct Comparison {
   double obj = 0.0, u = 0.0, x = 0.0, prim = 0.0, dual = 0.0, comp = 0.0, sparse_rows = 0.0;
-  int effort_active = 0, ipm_solves = 0;
+  int effort_active = 0, ipm_solves = 0, active_set_solves = 0, fallbacks = 0;
 };
 
 Comparison compare(const MpcSettings& s, const MpcSettings& c) {
@@ -67,6 +67,8 @@ Comparison compare(const MpcSettings& s, const MpcSettings& c) {
     w.comp = std::max(w.comp, condensed.condensed_qp().kkt_complementarity());
     w.sparse_rows = std::max(w.sparse_rows, sparse_violation(sparse, condensed));
     if (r.ipm_iterations > 0) ++w.ipm_solves;
+    if (r.active_set_iterations > 0) ++w.active_set_solves;
+    if (r.active_set_fallback) ++w.fallbacks;
     // 3 variables per stance foot and step: 2 feet in a trot (4 where a step has both pairs).
     EXPECT_GE(r.num_variables, 6 * s.horizon);
     EXPECT_LE(r.num_variables, 6 * s.horizon + 6);
@@ -124,6 +126,50 @@ TEST(CondensedQp, InteriorPointReachesTheSparseOptimumOnATrot) {
   EXPECT_LE(w.dual, 1e-2);
   EXPECT_LE(w.comp, 1e-3);
   EXPECT_LE(w.sparse_rows, 1e-6);
+}
+
+TEST(CondensedQp, ActiveSetReachesTheSparseOptimumOnATrot) {
+  // The dual active set at the MPC's own tolerances (1e-3) against the sparse solver at 1e-9:
+  // it is exact to rounding, so it meets the ADMM-to-1e-9 bounds above.
+  MpcSettings s = tight(MpcSettings{});
+  s.qp.polish = false;
+  MpcSettings c = MpcSettings{};
+  c.qp_backend = QpBackend::condensed;
+  c.condensed_active_set_iterations = 500;
+  const Comparison w = compare(s, c);
+  EXPECT_LE(w.obj, 1e-7);
+  EXPECT_LE(w.u, 1e-2);
+  EXPECT_LE(w.x, 1e-6);
+  EXPECT_LE(w.prim, 1e-8);
+  EXPECT_LE(w.dual, 2e-5);
+  EXPECT_LE(w.comp, 1e-6);
+  EXPECT_LE(w.sparse_rows, 1e-8);
+  EXPECT_GT(w.effort_active, 0);
+  EXPECT_GT(w.active_set_solves, 10);  // constraints were added (not only unconstrained minima)
+  EXPECT_EQ(w.fallbacks, 0);
+  EXPECT_EQ(w.ipm_solves, 0);
+}
+
+TEST(CondensedQp, ActiveSetFallsBackOnAnInfeasibleQp) {
+  // Knee limits below what f_z ≥ fz_min needs: no force satisfies the rows. The active set
+  // finds that (or spends its budget) and the ADMM path answers as it does without it.
+  MpcSettings c;
+  c.qp_backend = QpBackend::condensed;
+  MpcSettings a = c;
+  a.condensed_active_set_iterations = 500;
+  auto predictor = std::make_shared<const ConvexSrbPredictor>(kirin_params());
+  Mpc plain(c, predictor), with(a, predictor);
+  for (Mpc* m : {&plain, &with}) {
+    fill_step(m->data(), c, 0);
+    for (int leg = 0; leg < kNumLegs; ++leg) m->data().efforts.tau_max.segment<3>(3 * leg) = Vec3(300.0, 300.0, 1.0);
+  }
+  const State x = standing_state();
+  const Input u = weight_split(plain.data(), 50.0);
+  const MpcStatus sp = plain.solve(x, u), sw = with.solve(x, u);
+  EXPECT_TRUE(with.condensed_qp().result().active_set_fallback);
+  EXPECT_EQ(sw, sp);
+  EXPECT_NE(sw, MpcStatus::solved);
+  EXPECT_EQ(with.condensed_qp().result().ipm_iterations, plain.condensed_qp().result().ipm_iterations);
 }
 
 TEST(CondensedQp, DefaultTolerancesTrackTheSparseForces) {

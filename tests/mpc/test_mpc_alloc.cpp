@@ -12,11 +12,14 @@ using namespace pinnpc::mpc;
 using namespace pinnpc::mpc::test_util;
 
 TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
-  for (int variant = 0; variant < 3; ++variant) {  // sparse, sparse with state bounds, condensed
+  // sparse, sparse with state bounds, condensed (ADMM and the interior point), condensed with the
+  // dual active set
+  for (int variant = 0; variant < 4; ++variant) {
     const bool state_bounds = variant == 1;
     MpcSettings s;
     s.state_bounds = state_bounds;
-    if (variant == 2) s.qp_backend = QpBackend::condensed;
+    if (variant >= 2) s.qp_backend = QpBackend::condensed;
+    s.condensed_active_set_iterations = variant == 3 ? 500 : 0;
     s.x_max(sx::p + 2) = 0.5;
     Mpc mpc(s, std::make_shared<const ConvexSrbPredictor>(kirin_params()));
     State x = standing_state();
