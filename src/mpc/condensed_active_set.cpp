@@ -9,7 +9,9 @@
 // It holds J = L⁻ᵀ Q and the upper triangular R with Jᵀ N_A = [R; 0] (L Lᵀ = Ĥ, N_A the active
 // normals): a constraint is added with Givens rotations of J's columns q … n − 1 and dropped with
 // rotations of R's rows and J's columns, O(n²) each; no factorization after the first. The
-// solution is exact to rounding: no tolerance but the violation's.
+// solution is exact to rounding: no tolerance but the violation's. Warm start: the last solve's
+// active constraints (by sparse row, mpc.hpp's layout) are put into the factorization first and
+// the most negative multiplier dropped until the start is dual feasible.
 //
 // Ends with x_, z_ = Π(Ĉ x̂) and y_ = λ_upper − λ_lower (the scaled duals of the ADMM's
 // convention), or false: Ĥ not positive definite, the QP infeasible (a violated constraint no
@@ -54,15 +56,22 @@ double CondensedQp::as_normal_dot(int con, const VecX& v) const noexcept {
 
 double CondensedQp::as_bound(int con) const noexcept { return (con & 1) ? -us_[con >> 1] : ls_[con >> 1]; }
 
-void CondensedQp::as_direction(int con) noexcept {
-  // d = Jᵀ n, z = J₂ d₂ (the primal step per unit multiplier), r = R⁻¹ d₁ (the active
-  // multipliers' change).
+bool CondensedQp::as_project(int con) noexcept {
   const int n = nv_, q = as_q_;
   const Row& row = rows_s_[con >> 1];
   const double sign = (con & 1) ? -1.0 : 1.0;
   auto J = J_.topLeftCorner(n, n);
   as_d_.head(n).setZero();
   for (int e = 0; e < row.nnz; ++e) as_d_.head(n).noalias() += (sign * row.val[e]) * J.row(row.col[e]).transpose();
+  return as_d_.segment(q, n - q).squaredNorm() > kDependent * as_d_.head(n).squaredNorm();
+}
+
+void CondensedQp::as_direction(int con) noexcept {
+  // d = Jᵀ n, z = J₂ d₂ (the primal step per unit multiplier), r = R⁻¹ d₁ (the active
+  // multipliers' change).
+  const int n = nv_, q = as_q_;
+  as_project(con);
+  auto J = J_.topLeftCorner(n, n);
   as_z_.head(n).noalias() = J.rightCols(n - q) * as_d_.segment(q, n - q);
   as_r_.head(q) = as_d_.head(q);
   R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(as_r_.head(q));
@@ -110,6 +119,62 @@ void CondensedQp::as_drop(int k) noexcept {
     }
   }
   as_q_ = q - 1;
+}
+
+void CondensedQp::as_solve_active() noexcept {
+  // With x = J w: w₁ = R⁻ᵀ b_A, w₂ = −(Jᵀ ĝ)₂ (the minimum on the active constraints' plane), and
+  // Jᵀ (Ĥ x + ĝ) = [R u; 0] gives u = R⁻¹ (w₁ + (Jᵀ ĝ)₁).
+  const int n = nv_, q = as_q_;
+  auto J = J_.topLeftCorner(n, n);
+  as_d_.head(n).noalias() = J.transpose() * gs_.head(n);
+  for (int j = 0; j < q; ++j) as_z_[j] = as_bound(as_act_[j]);
+  R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(as_z_.head(q));
+  x_.head(n).noalias() = J.rightCols(n - q) * as_d_.segment(q, n - q);
+  x_.head(n) = -x_.head(n);
+  if (q > 0) x_.head(n).noalias() += J.leftCols(q) * as_z_.head(q);
+  as_u_.head(q) = as_z_.head(q) + as_d_.head(q);
+  R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(as_u_.head(q));
+}
+
+void CondensedQp::as_warm_start() noexcept {
+  // The last solve's active constraints (by their sparse rows) that this QP has, added to the
+  // factorization; then the plane's minimum, dropping the most negative multiplier until all are
+  // ≥ 0 (the dual-feasible start the method needs).
+  if (as_prev_count_ == 0) return;
+  std::fill(slot_row_.begin(), slot_row_.end(), -1);
+  for (int r = 0; r < m_; ++r) slot_row_[rows_[r].slot] = r;
+  for (int i = 0; i < as_prev_count_ && as_q_ < nv_; ++i) {
+    const int slot = as_prev_[i] >> 1, side = as_prev_[i] & 1;
+    const int r = slot_row_[slot];
+    if (r < 0) continue;
+    const int con = 2 * r + side;
+    if (side ? !(us_[r] < qp::kInfinity) : !(ls_[r] > -qp::kInfinity)) continue;
+    if (as_project(con)) as_add(con);
+  }
+  ++result_.active_set_warm;
+  for (;;) {
+    as_solve_active();
+    int k = -1;
+    double most = 0.0;
+    for (int j = 0; j < as_q_; ++j)
+      if (as_u_[j] < most) {
+        most = as_u_[j];
+        k = j;
+      }
+    if (k < 0) return;
+    as_drop(k);
+  }
+}
+
+void CondensedQp::as_remember() noexcept {
+  // This solve's active constraints by sparse row and side, for the next solve's warm start. In
+  // place, not one step on: on the logged 140 kg cmpc trot the shifted guess needed 79 additions
+  // and drops per QP, the unshifted one 39 (cold: 145) — docs/mpc.md.
+  as_prev_count_ = 0;
+  for (int j = 0; j < as_q_; ++j) {
+    const int con = as_act_[j];
+    as_prev_[as_prev_count_++] = 2 * rows_[con >> 1].slot + (con & 1);
+  }
 }
 
 int CondensedQp::as_most_violated() const noexcept {
@@ -196,10 +261,15 @@ bool CondensedQp::active_set(int max_iter) noexcept {
   as_d_.head(n).noalias() = J.transpose() * gs_.head(n);
   x_.head(n).noalias() = J * as_d_.head(n);
   x_.head(n) = -x_.head(n);
+  as_warm_start();
 
   int steps = 0;
   for (int p = as_most_violated(); p >= 0; p = as_most_violated())
-    if (!as_satisfy(p, steps, max_iter)) return false;
+    if (!as_satisfy(p, steps, max_iter)) {
+      as_prev_count_ = 0;
+      return false;
+    }
+  as_remember();
   // Duals and z in the ADMM's convention.
   y_.head(m).setZero();
   for (int j = 0; j < as_q_; ++j) {

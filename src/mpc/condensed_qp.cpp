@@ -47,6 +47,8 @@ void CondensedQp::setup(const MpcSettings& settings) {
     R_.setZero(n_max_, n_max_);
     for (VecX* v : {&as_d_, &as_z_, &as_r_, &as_u_}) v->setZero(n_max_);
     as_act_.assign(n_max_, 0);
+    as_prev_.assign(n_max_, 0);
+    slot_row_.assign(44 * N_ + 12 * E_, -1);
   }
   h_.setZero(12 * N_);
   w_.setZero(std::max(12 * N_, n_max_));
@@ -63,6 +65,7 @@ void CondensedQp::setup(const MpcSettings& settings) {
 
 void CondensedQp::reset() noexcept {
   y_slot_.setZero();
+  as_prev_count_ = 0;
   have_duals_ = false;
   rho_base_ = s_.qp.rho;
 }

@@ -54,6 +54,7 @@ struct CondensedResult {
   int iterations = 0;        // ADMM iterations + interior-point iterations
   int ipm_iterations = 0;    // interior-point iterations (0: ADMM converged within its budget)
   int active_set_iterations = 0;  // the dual active-set solve's additions and drops
+  int active_set_warm = 0;        // 1: it started from the last solve's active set
   bool active_set_fallback = false;  // the active-set solve ran and failed: ADMM and the interior point solved
   int factorizations = 0;   // dense Cholesky factorizations (1 + ρ updates)
   int num_variables = 0;    // nv (3 per stance foot and step)
@@ -142,7 +143,11 @@ class CondensedQp {
   // nᵀ = −ĉ_r, b = −û_r): nᵀ v and b.
   double as_normal_dot(int con, const VecX& v) const noexcept;
   double as_bound(int con) const noexcept;
+  bool as_project(int con) noexcept;    // d = Jᵀ n; true when n is independent of the active normals
   void as_direction(int con) noexcept;  // d = Jᵀ n, z = J₂ d₂, r = R⁻¹ d₁
+  void as_solve_active() noexcept;      // x̂ and the multipliers of the active set's plane
+  void as_warm_start() noexcept;        // the last solve's active set, dual feasible
+  void as_remember() noexcept;
   void as_add(int con) noexcept;
   void as_drop(int k) noexcept;         // k: position in the active set
   int as_most_violated() const noexcept;  // −1: none
@@ -198,6 +203,10 @@ class CondensedQp {
   VecX as_d_, as_z_, as_r_, as_u_;
   std::vector<int> as_act_;
   int as_q_ = 0;
+  // The last active-set solve's active constraints, 2 × sparse row + side (empty after a failed
+  // solve or reset()), and this solve's row of each sparse row (−1: none).
+  std::vector<int> as_prev_, slot_row_;
+  int as_prev_count_ = 0;
   VecX y_slot_;  // duals by sparse row (unscaled), for the warm start
   bool have_duals_ = false;
   std::vector<Input> u_out_;
