@@ -23,7 +23,10 @@
 // index of its row in the sparse QP (its dual there), which carries duals over from one solve
 // to the next as the sparse solver's warm start does.
 //
-// Solver: the ADMM of src/qp (OSQP's iteration, α over-relaxation, ρ per row, adaptive ρ) on
+// Solvers: with MpcSettings::condensed_active_set_iterations > 0 (the controllers' default), a
+// dual active-set method (Goldfarb–Idnani, condensed_active_set.cpp; exact to rounding, warm-started
+// from the last solve's active constraints) first; where it fails (not PD, infeasible, its limit),
+// or with 0, the ADMM of src/qp (OSQP's iteration, α over-relaxation, ρ per row, adaptive ρ) on
 // the Ruiz-equilibrated dense problem; its linear system H + σI + Cᵀ diag(ρ) C (nv × nv) is
 // factored once per solve (dense Cholesky; again when ρ adapts). After
 // MpcSettings::condensed_admm_iterations without convergence, a Mehrotra predictor-corrector
