@@ -15,8 +15,8 @@
 //
 // Ends with x_, z_ = Π(Ĉ x̂) and y_ = λ_upper − λ_lower (the scaled duals of the ADMM's
 // convention), or false: Ĥ not positive definite, the QP infeasible (a violated constraint no
-// step can reach), `max_iter` additions and drops spent, the time limit — the caller then
-// solves with ADMM and the interior point.
+// step can reach), `max_iter` additions and drops spent — the caller then solves with ADMM and
+// the interior point — or the time limit (time_out_ set; the caller ends the solve).
 #include <algorithm>
 #include <cmath>
 
@@ -151,7 +151,7 @@ void CondensedQp::as_warm_start() noexcept {
     if (side ? !(us_[r] < qp::kInfinity) : !(ls_[r] > -qp::kInfinity)) continue;
     if (as_project(con)) as_add(con);
   }
-  ++result_.active_set_warm;
+  if (as_q_ > 0) result_.active_set_warm = 1;
   for (;;) {
     as_solve_active();
     int k = -1;
@@ -240,7 +240,10 @@ bool CondensedQp::as_satisfy(int p, int& steps, int max_iter) noexcept {
 bool CondensedQp::active_set(int max_iter) noexcept {
   const int n = nv_, m = m_;
   as_q_ = 0;
-  if (n == 0) return false;
+  if (n == 0) {
+    as_prev_count_ = 0;
+    return false;
+  }
   // L Lᵀ = Ĥ (in K_), J = L⁻ᵀ, x̂ = −J Jᵀ ĝ.
   auto K = K_.topLeftCorner(n, n);
   K = Hs_.topLeftCorner(n, n);
@@ -248,7 +251,10 @@ bool CondensedQp::active_set(int max_iter) noexcept {
     Eigen::Ref<Eigen::MatrixXd> ref(K);
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(ref);
     ++result_.factorizations;
-    if (llt.info() != Eigen::Success) return false;
+    if (llt.info() != Eigen::Success) {
+      as_prev_count_ = 0;
+      return false;
+    }
   }
   // J = L⁻ᵀ is upper triangular: column i solves L_iᵀ j = e_i with L_i the leading (i + 1) block
   // (vector solves: Eigen's matrix-RHS solve allocates its blocking workspace).

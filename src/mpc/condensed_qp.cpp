@@ -626,7 +626,7 @@ const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input
   result_.build_ms = ms_between(t0, t1);
   if (s_.condensed_active_set_iterations > 0) {
     if (active_set(s_.condensed_active_set_iterations)) {
-      result_.factor_ms = 0.0;
+      result_.factor_ms = 0.0;  // its Cholesky and J = L⁻ᵀ are in solve_ms
       result_.iterations = result_.active_set_iterations;
       result_.status = converged(1.0) ? CondensedStatus::solved
                        : converged(10.0) ? CondensedStatus::solved_inaccurate
@@ -634,8 +634,12 @@ const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input
       return finish_solve(t1);
     }
     if (time_out_) {
+      // No solution to keep: the next solve starts cold (ADMM duals and active set forgotten).
       result_.status = CondensedStatus::time_limit;
-      return finish_solve(t1);
+      finish();
+      reset();
+      result_.solve_ms = ms_between(t1, Clock::now());
+      return result_;
     }
     result_.active_set_fallback = true;
   }

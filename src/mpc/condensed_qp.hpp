@@ -54,11 +54,14 @@ enum class CondensedStatus { solved, solved_inaccurate, max_iterations, non_conv
 
 struct CondensedResult {
   CondensedStatus status = CondensedStatus::max_iterations;
-  int iterations = 0;        // ADMM iterations + interior-point iterations
+  int iterations = 0;        // ADMM + interior-point iterations + active-set additions and drops
   int ipm_iterations = 0;    // interior-point iterations (0: ADMM converged within its budget)
-  int active_set_iterations = 0;  // the dual active-set solve's additions and drops
-  int active_set_warm = 0;        // 1: it started from the last solve's active set
-  bool active_set_fallback = false;  // the active-set solve ran and failed: ADMM and the interior point solved
+  int active_set_iterations = 0;  // the dual active-set solve's additions and drops (main loop;
+                                  // the warm start's re-additions not counted)
+  int active_set_warm = 0;        // 1: it started from the last solve's active set (≥ 1 constraint)
+  bool active_set_fallback = false;  // the active-set solve ran and failed (not PD, infeasible, its
+                                     // limit): ADMM and the interior point solved; a time limit
+                                     // ends the solve instead (status time_limit)
   int factorizations = 0;   // dense Cholesky factorizations (1 + ρ updates)
   int num_variables = 0;    // nv (3 per stance foot and step)
   int num_rows = 0;         // rows of C

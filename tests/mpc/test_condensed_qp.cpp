@@ -42,7 +42,7 @@ double sparse_violation(const Mpc& sparse, const Mpc& other) {
 // of the trot, and its KKT residuals.
 struct Comparison {
   double obj = 0.0, u = 0.0, x = 0.0, prim = 0.0, dual = 0.0, comp = 0.0, sparse_rows = 0.0;
-  int effort_active = 0, ipm_solves = 0, active_set_solves = 0, fallbacks = 0;
+  int effort_active = 0, ipm_solves = 0, active_set_solves = 0, fallbacks = 0, warm = 0;
 };
 
 Comparison compare(const MpcSettings& s, const MpcSettings& c) {
@@ -69,6 +69,7 @@ Comparison compare(const MpcSettings& s, const MpcSettings& c) {
     if (r.ipm_iterations > 0) ++w.ipm_solves;
     if (r.active_set_iterations > 0) ++w.active_set_solves;
     if (r.active_set_fallback) ++w.fallbacks;
+    if (r.active_set_warm > 0) ++w.warm;
     // 3 variables per stance foot and step: 2 feet in a trot (4 where a step has both pairs).
     EXPECT_GE(r.num_variables, 6 * s.horizon);
     EXPECT_LE(r.num_variables, 6 * s.horizon + 6);
@@ -146,6 +147,7 @@ TEST(CondensedQp, ActiveSetReachesTheSparseOptimumOnATrot) {
   EXPECT_LE(w.sparse_rows, 1e-8);
   EXPECT_GT(w.effort_active, 0);
   EXPECT_GT(w.active_set_solves, 10);  // constraints were added (not only unconstrained minima)
+  EXPECT_GT(w.warm, 10);               // and solves started from the last active set
   EXPECT_EQ(w.fallbacks, 0);
   EXPECT_EQ(w.ipm_solves, 0);
 }
@@ -167,6 +169,7 @@ TEST(CondensedQp, ActiveSetFallsBackOnAnInfeasibleQp) {
   const Input u = weight_split(plain.data(), 50.0);
   const MpcStatus sp = plain.solve(x, u), sw = with.solve(x, u);
   EXPECT_TRUE(with.condensed_qp().result().active_set_fallback);
+  EXPECT_LT(with.condensed_qp().result().active_set_iterations, 500);  // found infeasible, not the budget
   EXPECT_EQ(sw, sp);
   EXPECT_NE(sw, MpcStatus::solved);
   EXPECT_EQ(with.condensed_qp().result().ipm_iterations, plain.condensed_qp().result().ipm_iterations);
@@ -217,6 +220,7 @@ TEST(CondensedQp, RejectsStateBounds) {
 
 TEST(MpcQpLog, RoundTripAndExactReplay) {
   MpcSettings s;
+  s.condensed_active_set_iterations = 321;  // recorded with the log (the sparse path ignores it)
   auto predictor = std::make_shared<const ConvexSrbPredictor>(kirin_params());
   Mpc mpc(s, predictor);
   QpLog log;
@@ -243,6 +247,7 @@ TEST(MpcQpLog, RoundTripAndExactReplay) {
   EXPECT_TRUE(back.first(0));
   EXPECT_FALSE(back.first(1));
   EXPECT_EQ(back.settings().qp.max_iter, s.qp.max_iter);
+  EXPECT_EQ(back.settings().condensed_active_set_iterations, s.condensed_active_set_iterations);
   QpLogReplay replay(back, QpBackend::sparse);
   for (int i = 0; i < back.size(); ++i) {
     ASSERT_TRUE(usable(replay.solve(i)));

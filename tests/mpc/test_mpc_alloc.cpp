@@ -30,12 +30,17 @@ TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
       mpc.data().efforts.tau_max.segment<3>(3 * leg) = Vec3(300.0, 300.0, 400.0);
     }
     Input u = weight_split(mpc.data(), 50.0);
-    int usable_count = 0;
+    int usable_count = 0, active_set_solved = 0, active_set_added = 0;
     test_support::AllocationCounter counter;
     for (int step = 0; step < 100; ++step) {
       fill_trot(mpc.data(), s.horizon, s.dt, 0.01 * step);
       mpc.data().payload(0) = 0.1 * step;
-      if (usable(mpc.solve(x, u))) {
+      const MpcStatus st = mpc.solve(x, u);
+      if (variant == 3 && !mpc.condensed_qp().result().active_set_fallback) {
+        ++active_set_solved;
+        if (mpc.condensed_qp().result().active_set_iterations > 0) ++active_set_added;
+      }
+      if (usable(st)) {
         ++usable_count;
         u = mpc.input(0);
         x = mpc.state(1);
@@ -43,5 +48,9 @@ TEST(MpcAllocations, SolveAllocatesNothingAfterSetup) {
     }
     EXPECT_EQ(counter.count(), 0) << "variant " << variant;
     EXPECT_EQ(usable_count, 100);
+    if (variant == 3) {  // every solve by the active set (no fallback), some with constraints added
+      EXPECT_EQ(active_set_solved, 100);
+      EXPECT_GT(active_set_added, 0);
+    }
   }
 }
