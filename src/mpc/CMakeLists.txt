@@ -6,7 +6,6 @@ add_library(pinnpc_mpc STATIC
   pinn_predictor.cpp
   mpc.cpp
   condensed_qp.cpp
-  condensed_active_set.cpp
   qp_log.cpp
 )
 target_include_directories(pinnpc_mpc PUBLIC ${CMAKE_SOURCE_DIR}/src)

@@ -42,14 +42,7 @@ void CondensedQp::setup(const MpcSettings& settings) {
   H_.setZero(n_max_, n_max_);
   Hs_.setZero(n_max_, n_max_);
   K_.setZero(n_max_, n_max_);
-  if (s_.condensed_active_set_iterations > 0) {
-    J_.setZero(n_max_, n_max_);
-    R_.setZero(n_max_, n_max_);
-    for (VecX* v : {&as_d_, &as_z_, &as_r_, &as_u_}) v->setZero(n_max_);
-    as_act_.assign(n_max_, 0);
-    as_prev_.assign(n_max_, 0);
-    slot_row_.assign(44 * N_ + 12 * E_, -1);
-  }
+  if (s_.condensed_active_set_iterations > 0) as_.setup(n_max_, 44 * N_ + 12 * E_);
   h_.setZero(12 * N_);
   w_.setZero(std::max(12 * N_, n_max_));
   ipm_.assign(m_max_, IpmRow{});
@@ -65,7 +58,7 @@ void CondensedQp::setup(const MpcSettings& settings) {
 
 void CondensedQp::reset() noexcept {
   y_slot_.setZero();
-  as_prev_count_ = 0;
+  as_.forget();
   have_duals_ = false;
   rho_base_ = s_.qp.rho;
 }
@@ -146,7 +139,7 @@ void CondensedQp::build_cost(const CondensedInputs& in) noexcept {
 void CondensedQp::add_row(int slot, double lo, double hi, int c0, double v0, int c1, double v1, int c2,
                           double v2) noexcept {
   Row& r = rows_[m_];
-  r.slot = slot;
+  r.key = slot;
   r.nnz = 0;
   for (const auto& [c, v] : {std::pair{c0, v0}, std::pair{c1, v1}, std::pair{c2, v2}})
     if (c >= 0) {
@@ -287,7 +280,7 @@ void CondensedQp::warm(const CondensedInputs& in, const Input* u_warm) noexcept 
     double z = 0.0;
     for (int e = 0; e < row.nnz; ++e) z += row.val[e] * x_[row.col[e]];
     z_[r] = z;
-    y_[r] = have_duals_ ? c_ * y_slot_[row.slot] / E_row_[r] : 0.0;
+    y_[r] = have_duals_ ? c_ * y_slot_[row.key] / E_row_[r] : 0.0;
   }
 }
 
@@ -606,6 +599,26 @@ void CondensedQp::finish() noexcept {
   result_.objective = 0.5 * v_.head(n).dot(w_.head(n)) + g_.head(n).dot(v_.head(n)) + obj_const_;
 }
 
+bool CondensedQp::active_set(int max_iter) noexcept {
+  const int n = nv_, m = m_;
+  const qp::ActiveSetStatus st = as_.solve(n, m, Hs_, gs_, rows_s_, ls_, us_, max_iter, s_.qp.time_limit, solve_start_);
+  result_.factorizations += as_.factorizations();
+  result_.active_set_iterations = as_.iterations();
+  result_.active_set_warm = as_.warm() ? 1 : 0;
+  if (st == qp::ActiveSetStatus::time_limit) time_out_ = true;
+  if (st != qp::ActiveSetStatus::solved) return false;
+  // x̂, the duals and z in the ADMM's convention.
+  x_.head(n) = as_.x().head(n);
+  as_.row_duals(m, y_);
+  for (int r = 0; r < m; ++r) {
+    const Row& row = rows_s_[r];
+    double cx = 0.0;
+    for (int e = 0; e < row.nnz; ++e) cx += row.val[e] * x_[row.col[e]];
+    z_[r] = std::clamp(cx, ls_[r], us_[r]);
+  }
+  return true;
+}
+
 const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input* u_warm) noexcept {
   const auto t0 = Clock::now();
   solve_start_ = t0;
@@ -681,7 +694,7 @@ const CondensedResult& CondensedQp::solve(const CondensedInputs& in, const Input
 const CondensedResult& CondensedQp::finish_solve(Clock::time_point t_solve) noexcept {
   finish();
   y_slot_.setZero();
-  for (int r = 0; r < m_; ++r) y_slot_[rows_[r].slot] = yv_[r];
+  for (int r = 0; r < m_; ++r) y_slot_[rows_[r].key] = yv_[r];
   have_duals_ = true;
   result_.solve_ms = ms_between(t_solve, Clock::now());
   return result_;

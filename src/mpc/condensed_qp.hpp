@@ -24,7 +24,7 @@
 // to the next as the sparse solver's warm start does.
 //
 // Solvers: with MpcSettings::condensed_active_set_iterations > 0 (the controllers' default), a
-// dual active-set method (Goldfarb–Idnani, condensed_active_set.cpp; exact to rounding, warm-started
+// dual active-set method (Goldfarb–Idnani, qp/dual_active_set.hpp; exact to rounding, warm-started
 // from the last solve's active constraints) first; where it fails (not PD, infeasible, its limit),
 // or with 0, the ADMM of src/qp (OSQP's iteration, α over-relaxation, ρ per row, adaptive ρ) on
 // the Ruiz-equilibrated dense problem; its linear system H + σI + Cᵀ diag(ρ) C (nv × nv) is
@@ -45,6 +45,7 @@
 
 #include "mpc/predictor.hpp"
 #include "mpc/settings.hpp"
+#include "qp/dual_active_set.hpp"
 
 namespace pinnpc::mpc {
 
@@ -110,12 +111,7 @@ class CondensedQp {
   double kkt_complementarity() const noexcept;
 
  private:
-  struct Row {
-    int nnz = 0;
-    std::array<int, 3> col{};
-    std::array<double, 3> val{};
-    int slot = 0;  // the row's index in the sparse QP (mpc/mpc.hpp's layout)
-  };
+  using Row = qp::ShortRow;  // key: the row's index in the sparse QP (mpc/mpc.hpp's layout)
   void build(const CondensedInputs& in) noexcept;
   void build_prediction(const CondensedInputs& in) noexcept;
   void build_cost(const CondensedInputs& in) noexcept;
@@ -142,23 +138,9 @@ class CondensedQp {
   bool ipm_factor(double& mu) noexcept;  // residuals, μ and the factored K; false if not PD
   void ipm_direction(bool affine, double sigma_mu) noexcept;
   double ipm_step() const noexcept;
-  // The dual active-set solve (condensed_active_set.cpp): true with x_, y_, z_ at the optimum of
-  // the scaled problem, false (not PD, infeasible, `max_iter` steps, time limit) otherwise.
+  // The dual active-set solve (qp/dual_active_set.hpp) of the scaled problem: true with x_, y_,
+  // z_ at its optimum, false (not PD, infeasible, `max_iter` steps, time limit: time_out_) otherwise.
   bool active_set(int max_iter) noexcept;
-  // Constraint `con` = 2 r (row r's lower side, nᵀ = ĉ_r, b = l̂_r) or 2 r + 1 (its upper side,
-  // nᵀ = −ĉ_r, b = −û_r): nᵀ v and b.
-  double as_normal_dot(int con, const VecX& v) const noexcept;
-  double as_bound(int con) const noexcept;
-  bool as_project(int con) noexcept;    // d = Jᵀ n; true when n is independent of the active normals
-  void as_direction(int con) noexcept;  // d = Jᵀ n, z = J₂ d₂, r = R⁻¹ d₁
-  void as_solve_active() noexcept;      // x̂ and the multipliers of the active set's plane
-  void as_warm_start() noexcept;        // the last solve's active set, dual feasible
-  void as_remember() noexcept;
-  void as_add(int con) noexcept;
-  void as_drop(int k) noexcept;         // k: position in the active set
-  int as_most_violated() const noexcept;  // −1: none
-  // Adds p after the partial steps (drops) it needs; false: infeasible, budget or time spent.
-  bool as_satisfy(int p, int& steps, int max_iter) noexcept;
   // The sparse QP's termination scales at the current iterate: ‖P z‖∞ = max(‖2Q̄ δx‖∞,
   // ‖P_vv v‖∞), ‖q‖∞ = ‖q_v‖∞, zᵀ P z and qᵀ z (z = [δx; v], δx = G v + h).
   struct SparseScales {
@@ -203,16 +185,8 @@ class CondensedQp {
   bool time_out_ = false;
   VecX rd_, dx_;
   int ipm_pairs_ = 0;
-  // Dual active set: J (n × n), R (upper triangular, q × q), the active constraints and their
-  // multipliers (scaled), d = Jᵀ n, the primal step z and the multipliers' step r.
-  Eigen::MatrixXd J_, R_;
-  VecX as_d_, as_z_, as_r_, as_u_;
-  std::vector<int> as_act_;
-  int as_q_ = 0;
-  // The last active-set solve's active constraints, 2 × sparse row + side (empty after a failed
-  // solve or reset()), and this solve's row of each sparse row (−1: none).
-  std::vector<int> as_prev_, slot_row_;
-  int as_prev_count_ = 0;
+  // Dual active set (its own factorization and warm start, keyed by sparse row).
+  qp::DualActiveSet as_;
   VecX y_slot_;  // duals by sparse row (unscaled), for the warm start
   bool have_duals_ = false;
   std::vector<Input> u_out_;

@@ -2,6 +2,7 @@ add_library(pinnpc_qp STATIC
   settings.cpp
   ldl.cpp
   solver.cpp
+  dual_active_set.cpp
   scaling.cpp
   kkt.cpp
   updates.cpp

@@ -1,5 +1,5 @@
 pinnpc_add_test(test_qp
-  SOURCES test_ldl.cpp test_solver.cpp test_alloc.cpp test_qps_reader.cpp test_maros_meszaros.cpp
+  SOURCES test_ldl.cpp test_solver.cpp test_alloc.cpp test_qps_reader.cpp test_maros_meszaros.cpp test_dual_active_set.cpp
   LIBS pinnpc_qp pinnpc_test_support
   TIMEOUT 120)
 
