@@ -62,6 +62,7 @@ void StanceForceQpSettings::validate() const {
   require(std::isfinite(fz_max) && fz_max > fz_min, "qp.fz_max", "a force > fz_min = " + format_value(fz_min) + " N", fz_max);
   require(std::isfinite(effort_margin) && effort_margin >= 0.0 && effort_margin < 1.0, "qp.effort_margin",
           "a share in [0, 1)", effort_margin);
+  require(active_set_iterations >= 0, "qp.active_set_iterations", "a count ≥ 0", active_set_iterations);
   qp.validate();
 }
 
@@ -115,6 +116,14 @@ StanceForceQp::StanceForceQp(const StanceForceQpSettings& settings) : settings_(
     u_.segment<5>(force_row(l)) << 0.0, qp::kInfinity, 0.0, qp::kInfinity, settings_.fz_max;
   }
   solver_.setup(P_, q_, C_, l_, u_, settings_.qp);
+  y_ = Eigen::VectorXd::Zero(m);
+  if (settings_.active_set_iterations > 0) {
+    as_.setup(12, m);
+    H_.setZero(12, 12);
+    for (Eigen::VectorXd* v : {&g_}) v->setZero(12);
+    for (Eigen::VectorXd* v : {&ls_, &us_, &ys_}) v->setZero(m);
+    rows_.assign(m, qp::ShortRow{});
+  }
 }
 
 void StanceForceQp::write_effort_rows(const std::array<bool, kNumLegs>& stance) noexcept {
@@ -136,6 +145,74 @@ void StanceForceQp::write_effort_rows(const std::array<bool, kNumLegs>& stance) 
 void StanceForceQp::reset(const Input& F) noexcept {
   F_ = F;
   solver_.cold_start();
+  as_.forget();
+}
+
+bool StanceForceQp::solve_active_set(const std::array<bool, kNumLegs>& stance) noexcept {
+  // Variables: the stance feet's forces, in leg order; rows: their force rows and their effort
+  // rows with a finite side, each keyed by its row in the full layout.
+  int n = 0;
+  for (int l = 0; l < kNumLegs; ++l) {
+    col_[l] = stance[l] ? n : -1;
+    if (stance[l]) n += 3;
+  }
+  for (int a = 0; a < kNumLegs; ++a) {
+    if (col_[a] < 0) continue;
+    g_.segment<3>(col_[a]) = q_.segment<3>(3 * a);
+    for (int b = 0; b < kNumLegs; ++b)
+      if (col_[b] >= 0) H_.block<3, 3>(col_[a], col_[b]) = Pd_.block<3, 3>(3 * a, 3 * b);
+  }
+  const int* outer = C_.outerIndexPtr();
+  const int* inner = C_.innerIndexPtr();
+  const double* val = C_.valuePtr();
+  int m = 0;
+  for (int l = 0; l < kNumLegs; ++l) {
+    if (col_[l] < 0) continue;
+    const int n_rows = settings_.effort_limits ? 8 : 5;
+    for (int k = 0; k < n_rows; ++k) {
+      const int r = k < 5 ? force_row(l) + k : effort_row(l) + (k - 5);
+      if (!(l_[r] > -qp::kInfinity) && !(u_[r] < qp::kInfinity)) continue;
+      qp::ShortRow& row = rows_[m];
+      row.nnz = 0;
+      row.key = r;
+      for (int c = 3 * l; c < 3 * l + 3; ++c)  // the row's entries in this foot's columns
+        for (int i = outer[c]; i < outer[c + 1]; ++i)
+          if (inner[i] == r && val[i] != 0.0) {
+            row.col[row.nnz] = col_[l] + (c - 3 * l);
+            row.val[row.nnz++] = val[i];
+          }
+      ls_[m] = l_[r];
+      us_[m] = u_[r];
+      ++m;
+    }
+  }
+  if (as_.solve(n, m, H_, g_, rows_, ls_, us_, settings_.active_set_iterations) != qp::ActiveSetStatus::solved) return false;
+  const Eigen::VectorXd& x = as_.x();
+  F_.setZero();
+  for (int l = 0; l < kNumLegs; ++l)
+    if (col_[l] >= 0) F_.segment<3>(3 * l) = x.segment<3>(col_[l]);
+  as_.row_duals(m, ys_);
+  y_.setZero();
+  for (int k = 0; k < m; ++k) y_[rows_[k].key] = ys_[k];
+  return true;
+}
+
+bool StanceForceQp::solve_admm(const std::array<bool, kNumLegs>& stance) noexcept {
+  double* v = P_.valuePtr();
+  int idx = 0;
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i <= j; ++i) v[idx++] = Pd_(i, j);
+  if (solver_.update_P_values(P_) != qp::UpdateStatus::ok || solver_.update_q(q_) != qp::UpdateStatus::ok ||
+      solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok ||
+      (settings_.effort_limits && solver_.update_A_values(C_) != qp::UpdateStatus::ok))
+    return false;
+  const qp::Result& res = solver_.solve();
+  if (res.status != qp::Status::solved && res.status != qp::Status::solved_inaccurate) return false;
+  for (int i = 0; i < 12; ++i) F_(i) = res.x(i);
+  for (int l = 0; l < kNumLegs; ++l)
+    if (!stance[l]) F_.segment<3>(3 * l).setZero();
+  y_ = res.y;
+  return true;
 }
 
 ForceQpStatus StanceForceQp::solve(const std::array<bool, kNumLegs>& stance, const FootVecs& r,
@@ -145,11 +222,9 @@ ForceQpStatus StanceForceQp::solve(const std::array<bool, kNumLegs>& stance, con
   S << settings_.force_weight, settings_.moment_weight;
   const Eigen::Matrix<double, 12, 6> AtS = A_.transpose() * S.asDiagonal();
   const double diag = settings_.regularization + settings_.smoothing;
-  // P values in the order of the pattern (column-major upper triangle).
-  double* v = P_.valuePtr();
-  int idx = 0;
+  // P = AᵀSA + (α + β) I (+ 1e-9 I, as at setup), q = −AᵀS w − β F_prev.
   for (int j = 0; j < 12; ++j)
-    for (int i = 0; i <= j; ++i) v[idx++] = AtS.row(i).dot(A_.col(j)) + (i == j ? diag + 1e-9 : 0.0);
+    for (int i = 0; i <= j; ++i) Pd_(i, j) = Pd_(j, i) = AtS.row(i).dot(A_.col(j)) + (i == j ? diag + 1e-9 : 0.0);
   const Vec12 qv = -AtS * w - settings_.smoothing * F_;
   for (int i = 0; i < 12; ++i) q_(i) = qv(i);
   for (int l = 0; l < kNumLegs; ++l) {
@@ -162,16 +237,20 @@ ForceQpStatus StanceForceQp::solve(const std::array<bool, kNumLegs>& stance, con
     }
   }
   if (settings_.effort_limits) write_effort_rows(stance);
-  if (solver_.update_P_values(P_) != qp::UpdateStatus::ok || solver_.update_q(q_) != qp::UpdateStatus::ok ||
-      solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok ||
-      (settings_.effort_limits && solver_.update_A_values(C_) != qp::UpdateStatus::ok))
+  if (settings_.active_set_iterations > 0) {
+    if (solve_active_set(stance)) {
+      by_active_set_ = true;
+      return ForceQpStatus::solved;
+    }
+    ++fallbacks_;
+  }
+  const Input F_prev = F_;
+  if (!solve_admm(stance)) {
+    F_ = F_prev;
     return ForceQpStatus::failed;
-  const qp::Result& res = solver_.solve();
-  if (res.status != qp::Status::solved && res.status != qp::Status::solved_inaccurate) return ForceQpStatus::failed;
-  for (int i = 0; i < 12; ++i) F_(i) = res.x(i);
-  for (int l = 0; l < kNumLegs; ++l)
-    if (!stance[l]) F_.segment<3>(3 * l).setZero();
-  return res.status == qp::Status::solved ? ForceQpStatus::solved : ForceQpStatus::inaccurate;
+  }
+  by_active_set_ = false;
+  return solver_.result().status == qp::Status::solved ? ForceQpStatus::solved : ForceQpStatus::inaccurate;
 }
 
 }  // namespace pinnpc::control

@@ -18,11 +18,21 @@
 // w = [f_des; τ_des]. P = AᵀSA + (α + β) I changes with r_i (values only; the pattern, the
 // dense upper triangle, is fixed at setup), so each solve updates P, q and the bounds and
 // warm-starts from the previous solution; the effort rows' values (M_leg) are written in place
-// from efforts() at each solve. Allocation-free and non-throwing after setup.
+// from efforts() at each solve.
+//
+// Solve (session 25): the dual active set of qp/dual_active_set.hpp on the stance feet's
+// variables (3 per stance foot; the swing feet's forces are 0), exact to rounding and
+// warm-started from the last solve's active rows (by their row in the layout above); where it
+// fails (not positive definite, infeasible — effort rows no f_z ≥ fz_min can meet — or its
+// limit) or with active_set_iterations = 0, the sparse OSQP-algorithm solver on all 12 variables
+// as before, warm-started from its previous solution, to the tolerances of `qp`.
+// Allocation-free and non-throwing after setup.
 #include <array>
+#include <vector>
 
 #include "common/types.hpp"
 #include "mpc/effort_limits.hpp"
+#include "qp/dual_active_set.hpp"
 #include "qp/solver.hpp"
 
 namespace pinnpc::control {
@@ -41,7 +51,8 @@ struct StanceForceQpSettings {
   double fz_max = 2500.0;                     // N, largest normal force, > fz_min
   bool effort_limits = true;                  // add the motors' effort rows (pattern fixed at setup)
   double effort_margin = 0.05;                // share of each motor's limit the effort rows keep free, in [0, 1)
-  qp::Settings qp = default_stance_force_qp_settings();  // solver settings (tolerances, iterations)
+  int active_set_iterations = 200;            // the active set's additions and drops; 0: ADMM only
+  qp::Settings qp = default_stance_force_qp_settings();  // the ADMM fallback's settings (tolerances, iterations)
   // Throws InputError("stance force qp settings", "qp.<field>", "expected …, got …").
   void validate() const;
 };
@@ -62,7 +73,12 @@ class StanceForceQp {
                       const Eigen::Matrix<double, 6, 1>& w) noexcept;
   const Input& forces() const noexcept { return F_; }  // N, world, the last usable solution
   void reset(const Input& F) noexcept;                  // sets F_prev (and the held forces)
-  const qp::Solver& solver() const noexcept { return solver_; }
+  const qp::Solver& solver() const noexcept { return solver_; }  // the ADMM fallback
+  // The row duals of the last usable solve (num_constraints(), the ADMM's sign: y > 0 at an
+  // upper bound, y < 0 at a lower one; 0 on swing feet's rows when the active set solved).
+  const Eigen::VectorXd& duals() const noexcept { return y_; }
+  bool solved_by_active_set() const noexcept { return by_active_set_; }  // the last usable solve
+  int active_set_fallbacks() const noexcept { return fallbacks_; }      // solves the ADMM took over
   const StanceForceQpSettings& settings() const noexcept { return settings_; }
   // Layout: the first of the five force rows and of the three effort rows of `leg`.
   static constexpr int force_row(int leg) { return 5 * leg; }
@@ -83,6 +99,17 @@ class StanceForceQp {
   Eigen::Matrix<double, 6, 12> A_ = Eigen::Matrix<double, 6, 12>::Zero();
   Input F_ = Input::Zero();
   void write_effort_rows(const std::array<bool, kNumLegs>& stance) noexcept;  // M values and bounds
+  // The active-set path: the stance feet's QP from Pd_, q_ and the rows; true when solved.
+  bool solve_active_set(const std::array<bool, kNumLegs>& stance) noexcept;
+  bool solve_admm(const std::array<bool, kNumLegs>& stance) noexcept;
+  Mat12 Pd_ = Mat12::Zero();  // P (full, symmetric) of the current solve
+  qp::DualActiveSet as_;
+  Eigen::MatrixXd H_;
+  Eigen::VectorXd g_, ls_, us_, ys_, y_;
+  std::vector<qp::ShortRow> rows_;
+  std::array<int, kNumLegs> col_{};  // first variable of a stance foot in the active-set QP, −1 in swing
+  bool by_active_set_ = false;
+  int fallbacks_ = 0;
   mpc::LegEffortLimits efforts_;
   std::array<int, 9 * kNumLegs> effort_value_{};  // value index in C_ of M_leg(j, a)
 };

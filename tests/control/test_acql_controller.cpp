@@ -113,7 +113,7 @@ TEST(StanceForceQp, RealizesAFeasibleWrenchWithinTheFrictionPyramid) {
     EXPECT_LT(err.head<3>().norm(), 0.2) << err.transpose();
     EXPECT_LT(err.tail<3>().norm(), 0.02) << err.transpose();
     EXPECT_LT(violation(st, stance, F), 0.1);
-    EXPECT_LT(qp.solver().result().dual_res, 0.1);
+    EXPECT_TRUE(qp.solved_by_active_set());
   }
 }
 
@@ -138,7 +138,7 @@ TEST(StanceForceQp, SatisfiesTheKktConditionsAtAcqlsTunedWeights) {
     const Eigen::Matrix<double, 12, 12> P =
         A.transpose() * S.asDiagonal() * A + (st.regularization + st.smoothing) * Eigen::Matrix<double, 12, 12>::Identity();
     const Input q = -A.transpose() * S.asDiagonal() * w - st.smoothing * F;  // β = 0 here: F_prev drops out
-    const Eigen::VectorXd& y = qp.solver().result().y;
+    const Eigen::VectorXd& y = qp.duals();
     const Eigen::MatrixXd C = Eigen::MatrixXd(qp.constraints());
     const Eigen::VectorXd Cty = C.transpose() * y;
     const Input grad = P * F + q;
@@ -153,6 +153,58 @@ TEST(StanceForceQp, SatisfiesTheKktConditionsAtAcqlsTunedWeights) {
       if (y(i) < -1e-6 * scale) EXPECT_NEAR(CF(i), l, tol) << "row " << i << " y " << y(i);
     }
   }
+}
+
+// The active set's exact optimum against the ADMM fallback's (active_set_iterations = 0) solved
+// to 1e-9 and polished, with the motors' effort rows active (a 1100 N wrench, knees of 30 N·m):
+// the same forces to 1e-4 N and the same duals on the stance feet's rows. An effort limit no f_z ≥ fz_min meets:
+// both paths fail, the forces stay, the fallback is counted.
+TEST(StanceForceQp, ActiveSetMatchesThePolishedAdmmWithEffortRowsActive) {
+  StanceForceQpSettings st = control::default_acql_settings().qp;
+  StanceForceQpSettings admm = st;
+  admm.active_set_iterations = 0;
+  admm.qp.eps_abs = admm.qp.eps_rel = 1e-9;
+  admm.qp.max_iter = 200000;
+  admm.qp.polish = true;
+  StanceForceQp a(st), b(admm);
+  for (StanceForceQp* qp : {&a, &b}) {
+    mpc::LegEffortLimits& e = qp->efforts();
+    for (int l = 0; l < 4; ++l) {
+      e.M[l] << 0.0, -0.25, 0.05 * l, 0.3, 0.0, -0.1, 0.15, 0.0, 0.28;
+      for (int j = 0; j < 3; ++j) e.tau_max[3 * l + j] = j == 2 ? 30.0 : 60.0;
+      e.tau_0.segment<3>(3 * l) = Vec3(0.1, -0.2, 0.3);
+    }
+  }
+  const FootVecs r = stance_lever_arms();
+  Eigen::Matrix<double, 6, 1> w;
+  w << 40.0, -25.0, 1100.0, 30.0, -12.0, 6.0;
+  int active_effort_rows = 0;
+  for (const auto& stance : {std::array<bool, 4>{true, false, false, true}, std::array<bool, 4>{true, true, true, true},
+                             std::array<bool, 4>{false, true, true, false}}) {
+    ASSERT_EQ(a.solve(stance, r, w), ForceQpStatus::solved);
+    ASSERT_TRUE(a.solved_by_active_set());
+    ASSERT_EQ(b.solve(stance, r, w), ForceQpStatus::solved);
+    EXPECT_LT((a.forces() - b.forces()).cwiseAbs().maxCoeff(), 1e-4) << a.forces().transpose() << "\n" << b.forces().transpose();
+    // The stance feet's rows (the ADMM's swing rows, F = 0, carry the swing variables' gradient;
+    // the active set has no such variables).
+    const double ys = std::max(1.0, b.duals().cwiseAbs().maxCoeff());
+    for (int l = 0; l < 4; ++l) {
+      if (!stance[l]) continue;
+      for (int k = 0; k < 5; ++k)
+        EXPECT_NEAR(a.duals()[StanceForceQp::force_row(l) + k], b.duals()[StanceForceQp::force_row(l) + k], 1e-5 * ys);
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(a.duals()[StanceForceQp::effort_row(l) + j], b.duals()[StanceForceQp::effort_row(l) + j], 1e-5 * ys);
+    }
+    for (int l = 0; l < 4; ++l)
+      for (int j = 0; j < 3; ++j) active_effort_rows += std::abs(a.duals()[StanceForceQp::effort_row(l) + j]) > 1e-9;
+  }
+  EXPECT_GE(active_effort_rows, 3);  // the motors bound the forces: the rows did work
+  EXPECT_EQ(a.active_set_fallbacks(), 0);
+  const Input kept = a.forces();
+  for (int l = 0; l < 4; ++l) a.efforts().tau_max.segment<3>(3 * l).setConstant(0.5);  // f_z ≥ 10 N needs > 2.8 N·m
+  EXPECT_EQ(a.solve({true, true, true, true}, r, w), ForceQpStatus::failed);
+  EXPECT_EQ(a.active_set_fallbacks(), 1);
+  EXPECT_EQ(a.forces(), kept);
 }
 
 TEST(StanceForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
