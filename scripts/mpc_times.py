@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """The MPC's time per controller over a campaign's runs (`pinnpc reproduce` or `trials` folders):
 from every run's metrics.json `mpc_ms` and `realtime_factor`, per controller the median over runs
-of each run's median and p99 update time, the worst run's p99, the median real-time factor and the
-fallbacks (`mpc_solves.fallback`) — docs/mpc.md "Closed loop, both backends".
+of each run's median and p99 update time, the worst run's p99, the median real-time factor, the
+fallbacks (`mpc_solves.fallback`) and the median µs per tick of the controller outside the MPC
+(`loop_profile_us.controller_other`: the force QP, PID, legs) — docs/mpc.md "Closed loop, both
+backends". Controllers without an MPC (acql) get their real-time factor and tick only.
 
     /usr/bin/python3 scripts/mpc_times.py DIR [DIR ...]"""
 import glob
@@ -22,19 +24,24 @@ def main():
         per = {}
         for f in glob.glob(os.path.join(runs, "**", "metrics.json"), recursive=True):
             m = json.load(open(f))
-            if not m.get("mpc_ms") or not m["mpc_ms"].get("count"):
-                continue
             rel = os.path.relpath(f, runs).split(os.sep)
             label = rel[1] if rel[0].startswith("seed") and len(rel) > 3 else rel[0]
             per.setdefault(label, []).append(m)
-        print(f"{d}\n| controller | runs | median ms | p99 ms, median run | p99 ms, worst run | real-time factor | fallbacks |")
-        print("|---|---|---|---|---|---|---|")
+        print(f"{d}\n| controller | runs | median ms | p99 ms, median run | p99 ms, worst run | real-time factor | "
+              "fallbacks | rest of the controller µs/tick |")
+        print("|---|---|---|---|---|---|---|---|")
         for label in sorted(per):
             ms = per[label]
-            print(f"| {label} | {len(ms)} | {statistics.median(m['mpc_ms']['median'] for m in ms):.3f} | "
-                  f"{statistics.median(m['mpc_ms']['p99'] for m in ms):.3f} | {max(m['mpc_ms']['p99'] for m in ms):.3f} | "
-                  f"{statistics.median(m['realtime_factor'] for m in ms):.1f} | "
-                  f"{sum(m.get('mpc_solves', {}).get('fallback', 0) for m in ms)} |")
+            rtf = statistics.median(m["realtime_factor"] for m in ms)
+            other = [m["loop_profile_us"]["controller_other"] for m in ms if "loop_profile_us" in m]
+            rest = f"{statistics.median(other):.1f}" if other else "—"
+            mpc = [m for m in ms if m.get("mpc_ms") and m["mpc_ms"].get("count")]
+            if not mpc:
+                print(f"| {label} | {len(ms)} | — | — | — | {rtf:.1f} | — | {rest} |")
+                continue
+            print(f"| {label} | {len(ms)} | {statistics.median(m['mpc_ms']['median'] for m in mpc):.3f} | "
+                  f"{statistics.median(m['mpc_ms']['p99'] for m in mpc):.3f} | {max(m['mpc_ms']['p99'] for m in mpc):.3f} | "
+                  f"{rtf:.1f} | {sum(m.get('mpc_solves', {}).get('fallback', 0) for m in mpc)} | {rest} |")
 
 
 if __name__ == "__main__":

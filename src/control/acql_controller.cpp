@@ -140,9 +140,11 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
     w.tail<3>() = I_W * (R * alpha_B) - tau_p_W_ - tau_legs;
   }
 
+  int path = -1;
   if (ticks_to_qp_ <= 0 || switched) {
     legs.effort_limits(m, qp.efforts());
     const ForceQpStatus st = qp.solve(stance, r, w);
+    path = force_qp_path(st, qp);
     ++qp_solves_;
     if (st == ForceQpStatus::failed) ++qp_failures_;
     ticks_to_qp_ = settings_.qp_decimation;
@@ -159,6 +161,7 @@ void AcqlController::trot_step(const RobotMeasurement& m, Vec12& tau) noexcept {
   }
   telemetry_.tracking = m.t >= legs.gait().start_time();
   telemetry_.mpc_ms = -1.0;
+  telemetry_.force_qp_path = path;
   telemetry_.effort_ratio = legs.effort_ratio();
   telemetry_.effort_bound_share = qp.settings().effort_limits ? 1.0 - qp.settings().effort_margin : 1.0;
   phase_.fill_telemetry(telemetry_);

@@ -24,6 +24,9 @@ struct ControllerTelemetry {
   double mpc_ms = -1.0;             // wall time of the MPC update done this tick, ms; <0 if none
   double estimator_ms = -1.0;       // wall time of the state estimator's update this tick, ms; <0 if none
   int mpc_status = -1;              // mpc::MpcStatus (as int) of that update's last solve; <0 if none
+  // The stance-force QP solved this tick (acql, the composites; control/stance_force_qp.hpp):
+  // 0 by the active set, 1 by the ADMM fallback, 2 failed (the previous forces kept); <0 if none.
+  int force_qp_path = -1;
   // Online adaptation of the MPC's model (opi-pinnpc's `adaptation: rls`): the wall time of its
   // update this tick (ms, within mpc_ms; < 0 if none), the residual acceleration in use
   // [d_v m/s², d_ω rad/s²] world, and the monitor's resets so far.

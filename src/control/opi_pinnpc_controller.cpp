@@ -190,6 +190,7 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
 
   telemetry_.mpc_ms = -1.0;
   telemetry_.mpc_status = -1;
+  telemetry_.force_qp_path = -1;
   telemetry_.adaptation_ms = -1.0;
   if (ticks_to_mpc_ <= 0 || switched) {
     update_mpc(m, x, m.t);
@@ -227,7 +228,9 @@ void OpiPinnpcController::trot_step(const RobotMeasurement& m, Vec12& tau) noexc
       w.tail<3>() += I_W * (R * alpha_B);
     }
     legs.effort_limits(m, qp.efforts());
-    if (qp.solve(stance, r, w) == ForceQpStatus::failed) ++qp_failures_;
+    const ForceQpStatus st = qp.solve(stance, r, w);
+    if (st == ForceQpStatus::failed) ++qp_failures_;
+    telemetry_.force_qp_path = force_qp_path(st, qp);
   }
   Input& F = F_;
   if (settings_.composite == Composite::nmpc) {

@@ -142,6 +142,10 @@ void StanceForceQp::write_effort_rows(const std::array<bool, kNumLegs>& stance) 
   }
 }
 
+int force_qp_path(ForceQpStatus st, const StanceForceQp& qp) noexcept {
+  return st == ForceQpStatus::failed ? 2 : qp.solved_by_active_set() ? 0 : 1;
+}
+
 void StanceForceQp::reset(const Input& F) noexcept {
   F_ = F;
   solver_.cold_start();

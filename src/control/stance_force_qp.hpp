@@ -59,6 +59,10 @@ struct StanceForceQpSettings {
 
 enum class ForceQpStatus { solved, inaccurate, failed };
 
+class StanceForceQp;
+// The telemetry's force_qp_path of a solve that returned `st` (control/controller.hpp).
+int force_qp_path(ForceQpStatus st, const StanceForceQp& qp) noexcept;
+
 class StanceForceQp {
  public:
   // Sets the QP up (allocates). Throws InputError on bad settings.

@@ -115,6 +115,11 @@ TEST(AcqlController, ScenarioRunFillsTheIdentificationBlock) {
   EXPECT_TRUE(id["converged_s"].is_null());
   EXPECT_TRUE(id["done"].get<bool>());
   EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
+  // acql solves its force QP every tick (qp_decimation 1), each by the exact active set.
+  const nlohmann::json& fq = r.metrics["force_qp_solves"];
+  EXPECT_EQ(fq["active_set"].get<long>(), r.metrics["loop_profile_us"]["ticks"].get<long>());
+  EXPECT_EQ(fq["admm_fallback"].get<long>(), 0);
+  EXPECT_EQ(fq["failed"].get<long>(), 0);
   // With the OPI phase: its stop rule's settling time.
   experiments::Scenario sc = experiments::load_scenario("configs/scenarios/acql-50kg.yaml");
   sc.controller.update_law = "opi-phase";
@@ -165,6 +170,11 @@ TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
   EXPECT_FALSE(r.fell);
   EXPECT_NEAR(r.metrics["identification"]["mass_est_kg"].get<double>(), 50.0, 0.02 * 50.0);
   EXPECT_LT(r.metrics["rmse_position_m"].get<double>(), 0.04);
+  // The composite's forces: the force QP every trot tick, by the active set; none in the OPI phase.
+  const nlohmann::json& fq = r.metrics["force_qp_solves"];
+  EXPECT_GT(fq["active_set"].get<long>(), 1000);
+  EXPECT_LT(fq["active_set"].get<long>(), r.metrics["loop_profile_us"]["ticks"].get<long>());
+  EXPECT_EQ(fq["admm_fallback"].get<long>() + fq["failed"].get<long>(), 0);
 }
 
 // The composite's PID on the NMPC's plan (`pid_target: plan`, docs/opi-pinnpc.md): Kirin, 50 kg

@@ -158,6 +158,7 @@ struct RunRecord {
   EstimatorMetrics estimator;  // the controller's estimate (telemetry x) against the truth
   std::vector<double> mpc_ms;
   std::array<long, 8> mpc_status{};  // MPC updates per mpc::MpcStatus of their last solve
+  std::array<long, 3> force_qp{};    // stance-force QP solves per path (telemetry force_qp_path)
   AdaptationStats adaptation;  // opi-pinnpc's online adaptation, when it has one
   double max_penetration = 0.0;
   std::vector<LogRow> log;
@@ -183,6 +184,8 @@ struct RunRecord {
     if (tel.mpc_ms >= 0.0) mpc_ms.push_back(tel.mpc_ms);
     if (tel.mpc_ms >= 0.0 && tel.mpc_status >= 0 && tel.mpc_status < static_cast<int>(mpc_status.size()))
       ++mpc_status[static_cast<std::size_t>(tel.mpc_status)];
+    if (tel.force_qp_path >= 0 && tel.force_qp_path < static_cast<int>(force_qp.size()))
+      ++force_qp[static_cast<std::size_t>(tel.force_qp_path)];
     adaptation.add(tel);
     max_penetration = std::max(max_penetration, simulator.max_foot_penetration());
     if (tick.k % log_every == 0) log.push_back(log_row(m, x, tel, tick.tau, simulator.payload()));
@@ -201,6 +204,11 @@ nlohmann::json mpc_solves_json(const std::array<long, 8>& counts) {
   }
   j["fallback"] = fallback;
   return j;
+}
+
+// metrics.json `force_qp_solves`: the stance-force QP's solves by path (control/stance_force_qp.hpp).
+nlohmann::json force_qp_json(const std::array<long, 3>& counts) {
+  return {{"active_set", counts[0]}, {"admm_fallback", counts[1]}, {"failed", counts[2]}};
 }
 
 // metrics.json's `loop_profile_us`: the loop's stages per tick, mean µs (closed_loop::LoopProfile).
@@ -248,6 +256,7 @@ nlohmann::json run_metrics(const Scenario& sc, const RobotDescription& robot, co
   j["mpc_ms"] = to_json(timing_stats(rec.mpc_ms));
   j["loop_profile_us"] = loop_profile_json(loop);
   j["mpc_solves"] = mpc_solves_json(rec.mpc_status);
+  j["force_qp_solves"] = force_qp_json(rec.force_qp);
   j["max_foot_penetration_m"] = rec.max_penetration;
   j["motor_saturation"] = (rec.tracking.count() > 0 ? rec.saturation_tracked : rec.saturation_all).to_json();
   j["payload_mass_kg"] = sc.payload.mass_kg;
