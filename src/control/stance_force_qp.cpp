@@ -160,6 +160,12 @@ bool StanceForceQp::solve_active_set(const std::array<bool, kNumLegs>& stance) n
     col_[l] = stance[l] ? n : -1;
     if (stance[l]) n += 3;
   }
+  if (n == 0) {  // no foot in stance: every force is 0, nothing to solve
+    F_.setZero();
+    y_.setZero();
+    as_.forget();
+    return true;
+  }
   for (int a = 0; a < kNumLegs; ++a) {
     if (col_[a] < 0) continue;
     g_.segment<3>(col_[a]) = q_.segment<3>(3 * a);

@@ -205,6 +205,11 @@ TEST(StanceForceQp, ActiveSetMatchesThePolishedAdmmWithEffortRowsActive) {
   EXPECT_EQ(a.solve({true, true, true, true}, r, w), ForceQpStatus::failed);
   EXPECT_EQ(a.active_set_fallbacks(), 1);
   EXPECT_EQ(a.forces(), kept);
+  // No foot in stance (a bound's flight): zero forces, nothing to solve, no fallback.
+  ASSERT_EQ(a.solve({false, false, false, false}, r, w), ForceQpStatus::solved);
+  EXPECT_TRUE(a.solved_by_active_set());
+  EXPECT_EQ(a.forces(), Input::Zero());
+  EXPECT_EQ(a.active_set_fallbacks(), 1);
 }
 
 TEST(StanceForceQp, ClipsAnUnachievableWrenchToTheConstraints) {
