@@ -117,6 +117,7 @@ StanceForceQp::StanceForceQp(const StanceForceQpSettings& settings) : settings_(
   }
   solver_.setup(P_, q_, C_, l_, u_, settings_.qp);
   y_ = Eigen::VectorXd::Zero(m);
+  x_warm_ = Eigen::VectorXd::Zero(12);
   if (settings_.active_set_iterations > 0) {
     as_.setup(12, m);
     H_.setZero(12, 12);
@@ -150,6 +151,8 @@ void StanceForceQp::reset(const Input& F) noexcept {
   F_ = F;
   solver_.cold_start();
   as_.forget();
+  y_.setZero();
+  by_active_set_ = false;
 }
 
 bool StanceForceQp::solve_active_set(const std::array<bool, kNumLegs>& stance) noexcept {
@@ -204,6 +207,18 @@ bool StanceForceQp::solve_active_set(const std::array<bool, kNumLegs>& stance) n
   as_.row_duals(m, ys_);
   y_.setZero();
   for (int k = 0; k < m; ++k) y_[rows_[k].key] = ys_[k];
+  // The swing feet's rows (F = 0, the ADMM's layout) take their columns' gradient ∇ = (P F + q)_b,
+  // so that duals() is a full KKT certificate: C_bᵀ y_b = −∇ with rows 0, 2 and 4 (f_x − μ f_z,
+  // f_y − μ f_z, f_z).
+  const Vec12 grad = Pd_ * F_ + Vec12(q_.head<12>());
+  const double mu = settings_.mu;
+  for (int l = 0; l < kNumLegs; ++l) {
+    if (col_[l] >= 0) continue;
+    const Vec3 gb = grad.segment<3>(3 * l);
+    y_[force_row(l) + 0] = -gb.x();
+    y_[force_row(l) + 2] = -gb.y();
+    y_[force_row(l) + 4] = -gb.z() - mu * (gb.x() + gb.y());
+  }
   return true;
 }
 
@@ -216,6 +231,10 @@ bool StanceForceQp::solve_admm(const std::array<bool, kNumLegs>& stance) noexcep
       solver_.update_bounds(l_, u_) != qp::UpdateStatus::ok ||
       (settings_.effort_limits && solver_.update_A_values(C_) != qp::UpdateStatus::ok))
     return false;
+  // From the last usable solution (the active set's, when it solved the ticks before; the
+  // solver's own iterate can be many ticks old).
+  for (int i = 0; i < 12; ++i) x_warm_[i] = F_(i);
+  if (solver_.warm_start(x_warm_, y_) != qp::UpdateStatus::ok) return false;
   const qp::Result& res = solver_.solve();
   if (res.status != qp::Status::solved && res.status != qp::Status::solved_inaccurate) return false;
   for (int i = 0; i < 12; ++i) F_(i) = res.x(i);
@@ -247,6 +266,11 @@ ForceQpStatus StanceForceQp::solve(const std::array<bool, kNumLegs>& stance, con
     }
   }
   if (settings_.effort_limits) write_effort_rows(stance);
+  // Non-finite data (a NaN lever arm, wrench or effort map) fails here, as the ADMM's updates
+  // refuse it: the previous forces stay. (The active set would take NaN for a free side.)
+  if (!Pd_.allFinite() || !q_.allFinite() || l_.hasNaN() || u_.hasNaN() ||
+      !Eigen::Map<const Eigen::VectorXd>(C_.valuePtr(), C_.nonZeros()).allFinite())
+    return ForceQpStatus::failed;
   if (settings_.active_set_iterations > 0) {
     if (solve_active_set(stance)) {
       by_active_set_ = true;

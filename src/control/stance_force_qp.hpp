@@ -44,7 +44,8 @@ qp::Settings default_stance_force_qp_settings();
 struct StanceForceQpSettings {
   Vec3 force_weight = Vec3::Constant(1.0);    // S for f_x, f_y, f_z, 1/N², > 0
   Vec3 moment_weight = Vec3::Constant(20.0);  // S for τ_x, τ_y, τ_z, 1/(N·m)², > 0
-  double regularization = 1e-4;               // α, 1/N², ≥ 0
+  double regularization = 1e-4;               // α, 1/N², ≥ 0 (with β = 0 too, H = AᵀSA + 1e-9 I is
+                                              // near singular: the active set may fail, the ADMM then runs)
   double smoothing = 0.0;                     // β, 1/N², ≥ 0 (tie to the previous forces)
   double mu = 0.6;                            // friction coefficient of the pyramid, in (0, 2]
   double fz_min = 10.0;                       // N, least normal force of a stance foot, ≥ 0
@@ -109,7 +110,7 @@ class StanceForceQp {
   Mat12 Pd_ = Mat12::Zero();  // P (full, symmetric) of the current solve
   qp::DualActiveSet as_;
   Eigen::MatrixXd H_;
-  Eigen::VectorXd g_, ls_, us_, ys_, y_;
+  Eigen::VectorXd g_, ls_, us_, ys_, y_, x_warm_;
   std::vector<qp::ShortRow> rows_;
   std::array<int, kNumLegs> col_{};  // first variable of a stance foot in the active-set QP, −1 in swing
   bool by_active_set_ = false;

@@ -605,7 +605,10 @@ bool CondensedQp::active_set(int max_iter) noexcept {
   result_.factorizations += as_.factorizations();
   result_.active_set_iterations = as_.iterations();
   result_.active_set_warm = as_.warm() ? 1 : 0;
-  if (st == qp::ActiveSetStatus::time_limit) time_out_ = true;
+  if (st == qp::ActiveSetStatus::time_limit) {
+    time_out_ = true;
+    x_.head(n) = as_.x().head(n);  // the partial iterate, which finish() reports (as before the extraction)
+  }
   if (st != qp::ActiveSetStatus::solved) return false;
   // x̂, the duals and z in the ADMM's convention.
   x_.head(n) = as_.x().head(n);

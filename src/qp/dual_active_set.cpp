@@ -3,6 +3,7 @@
 #include "qp/dual_active_set.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -143,7 +144,10 @@ void DualActiveSet::warm_start() noexcept {
   if (prev_count_ == 0) return;
   const std::vector<ShortRow>& rows = *rows_;
   std::fill(key_row_.begin(), key_row_.end(), -1);
-  for (int r = 0; r < m_; ++r) key_row_[rows[r].key] = r;
+  for (int r = 0; r < m_; ++r) {
+    assert(rows[r].key >= 0 && rows[r].key < static_cast<int>(key_row_.size()));
+    key_row_[rows[r].key] = r;
+  }
   for (int i = 0; i < prev_count_ && q_ < n_; ++i) {
     const int key = prev_[i] >> 1, side = prev_[i] & 1;
     const int r = key_row_[key];
@@ -254,6 +258,7 @@ bool DualActiveSet::satisfy(int p, int& steps, int max_iter, ActiveSetStatus& wh
 ActiveSetStatus DualActiveSet::solve(int n, int m, const Eigen::MatrixXd& H, const VecX& g,
                                      const std::vector<ShortRow>& rows, const VecX& l, const VecX& u, int max_iter,
                                      double time_limit_s, std::chrono::steady_clock::time_point start) noexcept {
+  assert(n >= 0 && n <= K_.rows() && m >= 0 && m <= static_cast<int>(rows.size()) && m <= l.size() && m <= u.size());
   n_ = n;
   m_ = m;
   g_ = &g;

@@ -3,6 +3,8 @@
 // following a payload change, and the allocation-free tick.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -131,6 +133,7 @@ TEST(StanceForceQp, SatisfiesTheKktConditionsAtAcqlsTunedWeights) {
   w << 40.0, -25.0, 1100.0, 30.0, -12.0, 6.0;
   for (const auto& stance : {std::array<bool, 4>{true, false, false, true}, std::array<bool, 4>{true, true, true, true}}) {
     for (int rep = 0; rep < 3; ++rep) ASSERT_NE(qp.solve(stance, r, w), ForceQpStatus::failed);
+    ASSERT_TRUE(qp.solved_by_active_set());  // exact: the conditions hold to rounding (1e-8 here)
     const Input& F = qp.forces();
     const Eigen::Matrix<double, 6, 12>& A = qp.wrench_matrix();
     Eigen::Matrix<double, 6, 1> S;
@@ -143,10 +146,10 @@ TEST(StanceForceQp, SatisfiesTheKktConditionsAtAcqlsTunedWeights) {
     const Eigen::VectorXd Cty = C.transpose() * y;
     const Input grad = P * F + q;
     const double scale = std::max({grad.cwiseAbs().maxCoeff(), q.cwiseAbs().maxCoeff(), Cty.cwiseAbs().maxCoeff()});
-    EXPECT_LT((grad + Cty).cwiseAbs().maxCoeff(), 1e-3 * scale) << (grad + Cty).transpose();
+    EXPECT_LT((grad + Cty).cwiseAbs().maxCoeff(), 1e-8 * scale) << (grad + Cty).transpose();
     const Eigen::VectorXd CF = C * F;
     for (int i = 0; i < qp.num_constraints(); ++i) {
-      const double l = qp.lower()(i), u = qp.upper()(i), tol = 1e-3 * (1.0 + std::abs(CF(i)));
+      const double l = qp.lower()(i), u = qp.upper()(i), tol = 1e-8 * (1.0 + std::abs(CF(i)));
       EXPECT_GE(CF(i), l - tol) << i;
       EXPECT_LE(CF(i), u + tol) << i;
       if (y(i) > 1e-6 * scale) EXPECT_NEAR(CF(i), u, tol) << "row " << i << " y " << y(i);
@@ -210,6 +213,16 @@ TEST(StanceForceQp, ActiveSetMatchesThePolishedAdmmWithEffortRowsActive) {
   EXPECT_TRUE(a.solved_by_active_set());
   EXPECT_EQ(a.forces(), Input::Zero());
   EXPECT_EQ(a.active_set_fallbacks(), 1);
+  // Non-finite data (a NaN lever arm) fails before either solver: the forces stay.
+  ASSERT_EQ(a.solve({true, true, true, true}, r, w), ForceQpStatus::failed);  // still infeasible: the limit above
+  for (int l = 0; l < 4; ++l) a.efforts().tau_max.segment<3>(3 * l).setConstant(60.0);
+  ASSERT_EQ(a.solve({true, false, false, true}, r, w), ForceQpStatus::solved);
+  const Input good = a.forces();
+  FootVecs r_nan = r;
+  r_nan(4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(a.solve({true, false, false, true}, r_nan, w), ForceQpStatus::failed);
+  EXPECT_EQ(a.forces(), good);
+  EXPECT_EQ(a.active_set_fallbacks(), 2);  // the infeasible one again; the NaN never reached a solver
 }
 
 TEST(StanceForceQp, ClipsAnUnachievableWrenchToTheConstraints) {

@@ -3,6 +3,7 @@
 // start, and the failures it reports (infeasible, not positive definite, iteration limit).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <random>
 #include <vector>
 
@@ -153,6 +154,15 @@ TEST(DualActiveSet, WarmStartFromTheLastActiveSetTakesFewerSteps) {
   ASSERT_EQ(as.solve(q.n, q.m, q.H, q.g, q.rows, q.l, q.u, 500), ActiveSetStatus::solved);
   EXPECT_TRUE(as.warm());
   EXPECT_LT(as.iterations(), cold);
+  const Eigen::VectorXd x_warm = as.x().head(q.n);
+  const int active_warm = as.num_active();
+  // The same problem solved cold: the same active set size and point.
+  as.forget();
+  ASSERT_EQ(as.solve(q.n, q.m, q.H, q.g, q.rows, q.l, q.u, 500), ActiveSetStatus::solved);
+  EXPECT_FALSE(as.warm());
+  EXPECT_EQ(as.num_active(), active_warm);
+  EXPECT_LT((as.x().head(q.n) - x_warm).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + x_warm.lpNorm<Eigen::Infinity>()));
+  as.solve(q.n, q.m, q.H, q.g, q.rows, q.l, q.u, 500);  // (warm again for the checks below)
   Eigen::VectorXd y(q.m);
   as.row_duals(q.m, y);
   const Kkt k = short_row_kkt(q, as.x().head(q.n), y);
@@ -183,12 +193,25 @@ TEST(DualActiveSet, ReportsInfeasibleNotPositiveDefiniteAndItsLimit) {
   EXPECT_FALSE(as.warm());
   p.u[1] = 2.0;  // feasible now
   ASSERT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 100), ActiveSetStatus::solved);
+  ASSERT_EQ(as.num_active(), 1);
+  // A failed solve leaves no warm start: solved, infeasible, solved again cold.
+  p.u[1] = 0.0;
+  EXPECT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 100), ActiveSetStatus::infeasible);
+  p.u[1] = 2.0;
+  ASSERT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 100), ActiveSetStatus::solved);
+  EXPECT_FALSE(as.warm());
   EXPECT_NEAR(as.x()[0], 0.5, 1e-12);
   EXPECT_NEAR(as.x()[1], 0.5, 1e-12);
   EXPECT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 0), ActiveSetStatus::solved);  // warm: no step needed
   EXPECT_TRUE(as.warm());
   as.forget();
   EXPECT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 0), ActiveSetStatus::iteration_limit);
+  // A time limit already spent: stopped before the first step (which the cold solve needs).
+  as.forget();
+  EXPECT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 100, 1e-3,
+                     std::chrono::steady_clock::now() - std::chrono::seconds(1)),
+            ActiveSetStatus::time_limit);
+  EXPECT_EQ(as.solve(0, 0, p.H, p.g, p.rows, p.l, p.u, 100), ActiveSetStatus::not_positive_definite);  // no variable
   p.H(1, 1) = -1.0;
   EXPECT_EQ(as.solve(p.n, p.m, p.H, p.g, p.rows, p.l, p.u, 100), ActiveSetStatus::not_positive_definite);
 }
