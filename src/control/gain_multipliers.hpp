@@ -20,6 +20,9 @@ struct GainMultipliers {  // all > 0; 1 keeps a gain
   double qp_reg = 1.0;     // stance-force QP: the regularization α ‖F‖² (acql, opi-pinnpc)
 };
 
+// The range of a multiplier a scenario's `gains:` accepts (and the adoption's gain search stays in).
+inline constexpr double kGainMultiplierMin = 1e-3, kGainMultiplierMax = 1e3;
+
 // The multiplier named `name` (the field names above, as scenarios and robot maps spell them),
 // nullptr for another name.
 inline double* gain_field(GainMultipliers& g, std::string_view name) noexcept {

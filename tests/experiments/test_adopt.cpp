@@ -3,6 +3,8 @@
 // disjointness, and the scenarios they generate parsed by the scenario parser.
 #include <gtest/gtest.h>
 
+#include "control/gain_multipliers.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -47,6 +49,32 @@ TEST(AdoptTune, CoordinateSearchFollowsTheProtocol) {
   EXPECT_DOUBLE_EQ(s.default_cost(), 5.0);
   EXPECT_EQ(CoordinateSearch::shown(s.best()).size(), 2u);
   EXPECT_TRUE(CoordinateSearch::shown(seen[0]).empty());
+}
+
+// The search stays within what a scenario's `gains:` accepts ([1e-3, 1e3]): on go-class's cmpc
+// (a map start q_pose 279) the doublings walked to 1117 and every tuning run was refused. A cost
+// that keeps falling with a: the search reaches the bound and evaluates nothing beyond it, a
+// start beyond it is clamped onto it.
+TEST(AdoptTune, CoordinateSearchStaysWithinTheScenariosGainRange) {
+  const auto falling = [](const GainPoint& p) { return 1.0 / p.at("a") + std::abs(std::log(p.at("b"))); };
+  CoordinateSearch s({"a", "b"}, 12, {{{"a", 279.0}}});
+  std::vector<GainPoint> seen;
+  while (const auto p = s.next()) {
+    seen.push_back(*p);
+    s.report(falling(*p));
+  }
+  ASSERT_EQ(seen.size(), 12u);
+  double a_max = 0.0;
+  for (const GainPoint& p : seen) {
+    EXPECT_LE(p.at("a"), control::kGainMultiplierMax * (1.0 + 1e-12));
+    EXPECT_GE(p.at("b"), control::kGainMultiplierMin);
+    a_max = std::max(a_max, p.at("a"));
+  }
+  EXPECT_GT(a_max, 500.0);  // it did walk up to the bound (279 × 2 = 558; × 2 again would be 1116)
+  CoordinateSearch c({"a"}, 2, {{{"a", 5000.0}}});
+  c.report(1.0);
+  ASSERT_TRUE(c.next().has_value());
+  EXPECT_DOUBLE_EQ(c.next()->at("a"), control::kGainMultiplierMax);
 }
 
 // A start (the map's previous tuned gains) is evaluated after the defaults, from the budget, and

@@ -1,7 +1,10 @@
 #include "experiments/adopt/tune.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "control/gain_multipliers.hpp"
 
 namespace pinnpc::experiments::adoption {
 
@@ -10,6 +13,10 @@ bool same_point(const GainPoint& a, const GainPoint& b) {
   for (const auto& [k, v] : a)
     if (std::abs(std::log(v / b.at(k))) > 1e-9) return false;
   return true;
+}
+
+bool in_range(double v) {  // with rounding's slack: 1000 reached by doublings stays in
+  return v >= control::kGainMultiplierMin * (1.0 - 1e-12) && v <= control::kGainMultiplierMax * (1.0 + 1e-12);
 }
 }  // namespace
 
@@ -23,7 +30,7 @@ CoordinateSearch::CoordinateSearch(std::vector<std::string> params, int budget, 
     GainPoint full = best_;
     for (const auto& [k, v] : s) {
       if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("CoordinateSearch: a start's multiplier must be > 0");
-      if (full.count(k)) full[k] = v;
+      if (full.count(k)) full[k] = std::clamp(v, control::kGainMultiplierMin, control::kGainMultiplierMax);
     }
     bool fresh = true;
     for (const GainPoint& q : seen) fresh = fresh && !same_point(full, q);
@@ -73,13 +80,25 @@ void CoordinateSearch::advance() {
     return;
   }
   if (params_.empty()) return;
-  if (history_.size() > 1 && param_ >= params_.size()) {
-    if (!moved_in_pass_) factor_ = std::sqrt(factor_);
-    moved_in_pass_ = false;
-    param_ = 0;
+  for (;;) {
+    if (param_ >= params_.size()) {
+      if (!moved_in_pass_) factor_ = std::sqrt(factor_);
+      moved_in_pass_ = false;
+      param_ = 0;
+    }
+    candidate_ = best_;
+    double& v = candidate_[params_[param_]];
+    v *= sign_ == 0 ? factor_ : 1.0 / factor_;
+    if (in_range(v)) return;
+    // Outside what a scenario accepts (control::kGainMultiplierMin … Max): taken as tried and
+    // not better, without an evaluation.
+    if (sign_ == 0) {
+      sign_ = 1;
+    } else {
+      ++param_;
+      sign_ = 0;
+    }
   }
-  candidate_ = best_;
-  candidate_[params_[param_]] *= sign_ == 0 ? factor_ : 1.0 / factor_;
 }
 
 GainPoint CoordinateSearch::shown(const GainPoint& p) {

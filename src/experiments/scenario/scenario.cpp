@@ -43,7 +43,7 @@ control::GainMultipliers parse_gains(const ConfigNode& n, const ControllerEntry&
     double* field = control::gain_field(g, key);
     if (!field) continue;  // finish() refuses it
     if (!controller.takes_gain(key)) n.fail(key, "expected no '" + key + "' gain for controller " + controller.name);
-    *field = n.get_double_in(key, 1e-3, 1e3);
+    *field = n.get_double_in(key, control::kGainMultiplierMin, control::kGainMultiplierMax);
   }
   n.finish();
   return g;
