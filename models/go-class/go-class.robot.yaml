@@ -12,12 +12,12 @@ legs:
 payload_mass_max: 26
 payload_box: [0.19, 0.1, 0.1]
 tuned_gains:
-  acql: {kd: 1.414213562373095, ki: 4, kp: 0.3535533905932737, qp_force: 0.25, qp_moment: 0.7071067811865474, qp_reg: 0.5}
-  cmpc: {q_pose: 279.16997956230597, q_twist: 0.25, r: 0.8408964152537148}
-  l1-mpc: {a_m: 4, omega_c: 4, q_pose: 0.5, r: 2}
-  opi-cmpc: {q_pose: 0.125, q_twist: 0.08838834764831843, r: 2}
-  opi-pinnpc: {ki: 2, kp: 2, q_pose: 2, q_twist: 0.5}
-  opi-srb: {ki: 2, kp: 2, q_pose: 0.5, q_twist: 0.5, r: 2}
+  acql: {kd: 1.414213562373095, ki: 8, kp: 0.7071067811865474, qp_force: 0.125, qp_moment: 1.4142135623730947}
+  cmpc: {q_pose: 558.3399591246119, q_twist: 0.0625, r: 0.2102241038134287}
+  l1-mpc: {a_m: 8, omega_c: 4, q_pose: 0.5, q_twist: 0.5, r: 2}
+  opi-cmpc: {q_pose: 0.125, q_twist: 0.022097086912079608, r: 2}
+  opi-pinnpc: {ki: 2, kp: 2, q_pose: 4, q_twist: 0.25}
+  opi-srb: {kd: 2, ki: 2, kp: 2, q_pose: 0.25, q_twist: 0.25, r: 4}
 estimator:
   foot_stiffness: 31016.82860633912
   foot_compression_offset: 0.02017084045879207
