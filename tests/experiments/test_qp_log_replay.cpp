@@ -68,42 +68,56 @@ void expect_exact_replay(const mpc::QpLog& log) {
   EXPECT_EQ(differ, 0) << "of " << log.size();
 }
 
-void expect_same_optimum(const mpc::QpLog& log) {
+// The sparse reference's settings: the log's, to 1e-9, no polish.
+qp::Settings tight_settings(const mpc::QpLog& log) {
   qp::Settings tight = log.settings().qp;
   tight.eps_abs = tight.eps_rel = 1e-9;
   tight.max_iter = 200000;
   tight.check_termination = 25;
   tight.polish = false;
+  return tight;
+}
+
+// The worst differences of the condensed solutions from the sparse reference's over a log, and
+// the condensed problem's KKT residuals.
+struct Worst {
+  double obj = 0.0, u = 0.0, x = 0.0, dual = 0.0, prim = 0.0, comp = 0.0;
+  void add(const mpc::Mpc& s, const mpc::Mpc& c) {
+    const double ref = s.qp_result().objective;
+    obj = std::max(obj, std::abs(c.condensed_qp().result().objective - ref) / std::max(1.0, std::abs(ref)));
+    for (int j = 0; j < s.horizon(); ++j) u = std::max(u, (c.input(j) - s.input(j)).cwiseAbs().maxCoeff());
+    for (int k = 1; k <= s.horizon(); ++k) x = std::max(x, (c.state(k) - s.state(k)).cwiseAbs().maxCoeff());
+    dual = std::max(dual, c.condensed_qp().kkt_dual());
+    prim = std::max(prim, c.condensed_qp().kkt_primal());
+    comp = std::max(comp, c.condensed_qp().kkt_complementarity());
+  }
+};
+
+void expect_same_optimum(const mpc::QpLog& log) {
+  const qp::Settings tight = tight_settings(log);
   // The condensed backend's ADMM to the same tolerances (no interior point).
   mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight),
       condensed(log, mpc::QpBackend::condensed, &tight, 200000, 0, /*active_set_iterations=*/0);
-  double worst_obj = 0.0, worst_u = 0.0, worst_x = 0.0, worst_dual = 0.0, worst_prim = 0.0;
+  Worst w;
   int switches = 0;
   for (int i = 0; i < log.size(); ++i) {
     ASSERT_EQ(sparse.solve(i), mpc::MpcStatus::solved) << i;
     ASSERT_EQ(condensed.solve(i), mpc::MpcStatus::solved) << i;
-    const mpc::Mpc& s = sparse.mpc();
-    const mpc::Mpc& c = condensed.mpc();
-    const double obj = s.qp_result().objective;
-    worst_obj = std::max(worst_obj, std::abs(c.condensed_qp().result().objective - obj) / std::max(1.0, std::abs(obj)));
-    for (int j = 0; j < s.horizon(); ++j) worst_u = std::max(worst_u, (c.input(j) - s.input(j)).cwiseAbs().maxCoeff());
-    for (int k = 1; k <= s.horizon(); ++k) worst_x = std::max(worst_x, (c.state(k) - s.state(k)).cwiseAbs().maxCoeff());
-    worst_dual = std::max(worst_dual, c.condensed_qp().kkt_dual());
-    worst_prim = std::max(worst_prim, c.condensed_qp().kkt_primal());
-    if (s.data().stance[0] != s.data().stance[1]) ++switches;
+    w.add(sparse.mpc(), condensed.mpc());
+    if (sparse.mpc().data().stance[0] != sparse.mpc().data().stance[1]) ++switches;
   }
   std::printf("%d QPs (%d at a contact switch): worst objective rel diff %.2e, forces %.2e N, states %.2e, "
               "condensed KKT primal %.2e dual %.2e\n",
-              log.size(), switches, worst_obj, worst_u, worst_x, worst_prim, worst_dual);
+              log.size(), switches, w.obj, w.u, w.x, w.prim, w.dual);
   // The objectives agree to 1e-8–1e-6; the forces to ~1 N along the directions of internal
   // force (two stance feet pushing against each other), whose only cost is α‖u‖² (curvature
   // 2e-6 per N²), the states to 1e-5. The condensed gradient's entries are of order 1e4.
   EXPECT_GT(switches, 10);
-  EXPECT_LE(worst_obj, 1e-5);
-  EXPECT_LE(worst_u, 3.0);
-  EXPECT_LE(worst_x, 1e-4);
-  EXPECT_LE(worst_prim, 1e-7);
-  EXPECT_LE(worst_dual, 2e-3);
+  EXPECT_LE(w.obj, 1e-5);
+  EXPECT_LE(w.u, 3.0);
+  EXPECT_LE(w.x, 1e-4);
+  EXPECT_LE(w.prim, 1e-7);
+  EXPECT_LE(w.dual, 2e-3);
 }
 
 // The dual active set at the log's own settings (the MPC's 1e-3 tolerances) against the sparse
@@ -111,41 +125,29 @@ void expect_same_optimum(const mpc::QpLog& log) {
 // states, the condensed KKT residuals to rounding; the forces to the sparse solver's own ~1 N
 // along internal-force directions (above).
 void expect_active_set_exact(const mpc::QpLog& log) {
-  qp::Settings tight = log.settings().qp;
-  tight.eps_abs = tight.eps_rel = 1e-9;
-  tight.max_iter = 200000;
-  tight.check_termination = 25;
-  tight.polish = false;
+  const qp::Settings tight = tight_settings(log);
   mpc::QpLogReplay sparse(log, mpc::QpBackend::sparse, &tight),
       active(log, mpc::QpBackend::condensed, nullptr, -1, -1, mpc::kDefaultActiveSetIterations);
-  double worst_obj = 0.0, worst_u = 0.0, worst_x = 0.0, worst_dual = 0.0, worst_prim = 0.0, worst_comp = 0.0;
+  Worst w;
   int constrained = 0;
   for (int i = 0; i < log.size(); ++i) {
     ASSERT_EQ(sparse.solve(i), mpc::MpcStatus::solved) << i;
     ASSERT_EQ(active.solve(i), mpc::MpcStatus::solved) << i;
-    const mpc::Mpc& s = sparse.mpc();
-    const mpc::Mpc& c = active.mpc();
-    const mpc::CondensedResult& r = c.condensed_qp().result();
+    const mpc::CondensedResult& r = active.mpc().condensed_qp().result();
     ASSERT_FALSE(r.active_set_fallback) << i;
     if (r.active_set_iterations > 0) ++constrained;
-    const double obj = s.qp_result().objective;
-    worst_obj = std::max(worst_obj, std::abs(r.objective - obj) / std::max(1.0, std::abs(obj)));
-    for (int j = 0; j < s.horizon(); ++j) worst_u = std::max(worst_u, (c.input(j) - s.input(j)).cwiseAbs().maxCoeff());
-    for (int k = 1; k <= s.horizon(); ++k) worst_x = std::max(worst_x, (c.state(k) - s.state(k)).cwiseAbs().maxCoeff());
-    worst_dual = std::max(worst_dual, c.condensed_qp().kkt_dual());
-    worst_prim = std::max(worst_prim, c.condensed_qp().kkt_primal());
-    worst_comp = std::max(worst_comp, c.condensed_qp().kkt_complementarity());
+    w.add(sparse.mpc(), active.mpc());
   }
   std::printf("active set on %d QPs (%d with active constraints): worst objective rel diff %.2e, forces %.2e N, "
               "states %.2e, condensed KKT primal %.2e dual %.2e complementarity %.2e\n",
-              log.size(), constrained, worst_obj, worst_u, worst_x, worst_prim, worst_dual, worst_comp);
+              log.size(), constrained, w.obj, w.u, w.x, w.prim, w.dual, w.comp);
   EXPECT_GT(constrained, 10);
-  EXPECT_LE(worst_obj, 1e-5);
-  EXPECT_LE(worst_u, 3.0);
-  EXPECT_LE(worst_x, 1e-4);
-  EXPECT_LE(worst_prim, 1e-9);
-  EXPECT_LE(worst_dual, 1e-5);
-  EXPECT_LE(worst_comp, 1e-6);
+  EXPECT_LE(w.obj, 1e-5);
+  EXPECT_LE(w.u, 3.0);
+  EXPECT_LE(w.x, 1e-4);
+  EXPECT_LE(w.prim, 1e-9);
+  EXPECT_LE(w.dual, 1e-5);
+  EXPECT_LE(w.comp, 1e-6);
 }
 
 }  // namespace

@@ -88,6 +88,20 @@ Comparison compare(const MpcSettings& s, const MpcSettings& c) {
   return w;
 }
 
+// The bounds of a solve exact to 1e-9 (ADMM to 1e-9, or the active set): the sparse solver's
+// optimum and the condensed problem's KKT residuals (its gradient entries are of order 1e4, the
+// free response's weight: 1e-9 of the scales the tolerances use); active effort rows covered.
+void expect_at_the_sparse_optimum(const Comparison& w) {
+  EXPECT_LE(w.obj, 1e-7);
+  EXPECT_LE(w.u, 1e-2);
+  EXPECT_LE(w.x, 1e-6);
+  EXPECT_LE(w.prim, 1e-8);
+  EXPECT_LE(w.dual, 2e-5);
+  EXPECT_LE(w.comp, 1e-6);
+  EXPECT_LE(w.sparse_rows, 1e-8);
+  EXPECT_GT(w.effort_active, 0);
+}
+
 }  // namespace
 
 TEST(CondensedQp, AdmmReachesTheSparseOptimumOnATrot) {
@@ -97,16 +111,7 @@ TEST(CondensedQp, AdmmReachesTheSparseOptimumOnATrot) {
   c.qp_backend = QpBackend::condensed;
   c.condensed_ipm_iterations = 0;  // ADMM to 1e-9
   const Comparison w = compare(s, c);
-  EXPECT_LE(w.obj, 1e-7);
-  EXPECT_LE(w.u, 1e-2);
-  EXPECT_LE(w.x, 1e-6);
-  // The condensed problem's KKT residuals (its gradient entries are of order 1e4, the free
-  // response's weight: 1e-9 of the scales the tolerances use).
-  EXPECT_LE(w.prim, 1e-8);
-  EXPECT_LE(w.dual, 2e-5);
-  EXPECT_LE(w.comp, 1e-6);
-  EXPECT_LE(w.sparse_rows, 1e-8);
-  EXPECT_GT(w.effort_active, 0);  // the comparison covers active effort rows
+  expect_at_the_sparse_optimum(w);
   EXPECT_EQ(w.ipm_solves, 0);
 }
 
@@ -138,14 +143,7 @@ TEST(CondensedQp, ActiveSetReachesTheSparseOptimumOnATrot) {
   c.qp_backend = QpBackend::condensed;
   c.condensed_active_set_iterations = 500;
   const Comparison w = compare(s, c);
-  EXPECT_LE(w.obj, 1e-7);
-  EXPECT_LE(w.u, 1e-2);
-  EXPECT_LE(w.x, 1e-6);
-  EXPECT_LE(w.prim, 1e-8);
-  EXPECT_LE(w.dual, 2e-5);
-  EXPECT_LE(w.comp, 1e-6);
-  EXPECT_LE(w.sparse_rows, 1e-8);
-  EXPECT_GT(w.effort_active, 0);
+  expect_at_the_sparse_optimum(w);
   EXPECT_GT(w.active_set_solves, 10);  // constraints were added (not only unconstrained minima)
   EXPECT_GT(w.warm, 10);               // and solves started from the last active set
   EXPECT_EQ(w.fallbacks, 0);
