@@ -2,7 +2,7 @@
 """Does the physics loss help where the paper says it matters? (docs/pinn.md "The physics loss
 where it should matter").
 
-Two recipes — ours (configs/pinn/default.yaml: the residual form over the composite rigid body,
+Two recipes — ours (configs/pinn/trot.yaml: the residual form over the composite rigid body,
 combined selection) and the paper's (configs/pinn/ablation/paper.yaml: a direct network of the
 state rate, the paper's 4 x 96 ReLU, validation-loss selection; the short schedule both) — each
 trained with physics weights lambda in {0, 0.1, 1} under five data conditions on one dataset:
@@ -35,7 +35,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import yaml
 
-RECIPES = {"ours": "configs/pinn/default.yaml", "paper": "configs/pinn/ablation/paper.yaml"}
+RECIPES = {"ours": "configs/pinn/trot.yaml", "paper": "configs/pinn/ablation/paper.yaml"}
 CONDITIONS = {"n5": {"train_payloads": 5}, "n10": {"train_payloads": 10}, "n25": {"train_payloads": 25},
               "all": {}, "to75": {"train_mass_max": 75.0}}
 OUT_OF_RANGE_KG = (100.0, 150.0)

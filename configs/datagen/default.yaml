@@ -1,16 +1,16 @@
-# The shipped default PINN's training data (docs/pinn.md, "The shipped default model"):
-# configs/datagen/onpolicy.yaml with payload draws up to 150 kg instead of 100 kg (the payload
-# range of the evaluation's hard set). onpolicy.yaml: the excited trots
-# of excited.yaml (headings over the full circle, new speed commands every 2-4 s, a 40 N / 10 Hz
-# band-limited force dither on the stance feet, two pushes) recorded under the controller as it
-# runs — OPI, then cmpc with ω̂ and its tuned defaults (`defaults: tuned`: the CoM footholds, the
-# tuned weights) — so the network learns what the rigid body leaves on the states and foot
-# placements the NMPC visits (paper.yaml and excited.yaml record with the untuned settings).
-# Run: build/pinnpc datagen --config configs/datagen/default.yaml --out data/default.h5
+# The shipped default PINN's training data (models/pinn/kirin-default.h5; docs/gaits.md "One model
+# for every gait", docs/pinn.md "The shipped default model"): the on-policy excited runs of
+# configs/datagen/trot.yaml (OPI, then cmpc with the identified payload and its tuned defaults;
+# 25-150 kg, headings over the full circle, speed changes, two pushes, a 40 N / 10 Hz force dither)
+# with each instance's gait drawn from the list below — the trot listed twice, so about 2 in 5
+# instances trot (this seed: 117 trots, 62 paces, 62 bounds, 59 walks of 300; the trot-only data
+# had 100 trots) — each gait at its own default period and duty. The gait of each instance is in
+# its `gait` attribute.
+# Run: build/pinnpc datagen --config configs/datagen/default.yaml --out data/default.h5   (2 min, 2 threads)
 # Keys and layout: docs/data.md.
 robot: models/kirin/kirin.xml
 seed: 1
-instances: 100
+instances: 300
 duration: 10.0            # s recorded per instance (from the trot start): 1000 samples
 sample_rate: 100.0        # Hz
 payload:
@@ -19,7 +19,7 @@ payload:
   com_offset_z: 0.0       # m
 identification: {method: opi, max_time: 3.0}
 controller: {name: cmpc, mass_model: estimate, defaults: tuned}
-gait: {type: trot, period: 0.4, duty: 0.5}
+gaits: [{type: trot}, {type: trot}, {type: pace}, {type: bound}, {type: walk}]   # trot drawn twice: 2 in 5 instances
 excitation:
   yaw: [-3.141592653589793, 3.141592653589793]  # rad, initial heading over the full circle
   speed: [0.0, 0.3]       # m/s, forward speed commands (the first and every new one)

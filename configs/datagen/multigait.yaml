@@ -1,5 +1,5 @@
-# A multi-gait dataset (docs/gaits.md "One model for every gait"): configs/datagen/default.yaml
-# (the shipped default PINN's data: on-policy excited trots, 25-150 kg) with each instance's gait
+# A multi-gait dataset (docs/gaits.md "One model for every gait"; 100 instances, superseded by configs/datagen/default.yaml's 300): configs/datagen/trot.yaml
+# (the trot-only default PINN's data until session 26: on-policy excited trots, 25-150 kg) with each instance's gait
 # drawn from trot, pace, bound and walk (each with its own period and duty, docs/gaits.md), so
 # that one network serves every gait. The gait of each instance is in its `gait` attribute.
 # Run: build/pinnpc datagen --config configs/datagen/multigait.yaml --out data/multigait.h5

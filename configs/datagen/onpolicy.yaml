@@ -1,5 +1,5 @@
 # The on-policy data of the ablation (docs/pinn.md; formerly the shipped default's, now
-# models/pinn/kirin-residual-100kg.h5; the default's data is default.yaml): the excited trots
+# models/pinn/kirin-residual-100kg.h5; the trot-only default's data until session 26 is trot.yaml): the excited trots
 # of excited.yaml (headings over the full circle, new speed commands every 2-4 s, a 40 N / 10 Hz
 # band-limited force dither on the stance feet, two pushes) recorded under the controller as it
 # runs — OPI, then cmpc with ω̂ and its tuned defaults (`defaults: tuned`: the CoM footholds, the

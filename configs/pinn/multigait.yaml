@@ -1,4 +1,4 @@
-# The multi-gait PINN (docs/gaits.md "One model for every gait"): configs/pinn/default.yaml's
+# The multi-gait PINN (docs/gaits.md "One model for every gait"): configs/pinn/trot.yaml's
 # recipe with the planned stance flags as inputs (the network sees which legs the gait puts on
 # the ground), trained on configs/datagen/multigait.yaml's trot, pace, bound and walk.
 # Run: build/pinnpc train --config configs/pinn/multigait.yaml --data data/multigait.h5 --out models/pinn/kirin-multigait.h5

@@ -4,11 +4,11 @@
 # composite payload, force-jittered physics points), weights kept at the lowest validation total
 # loss — on the short schedule every model here shares (400 Adam epochs + 40 L-BFGS iterations;
 # the paper's 5000 epochs, configs/pinn/paper.yaml, were level with it on the tuning cases), trained
-# on the default data (configs/datagen/default.yaml), as the residual default is. docs/pinn.md
+# on the trot-only data (configs/datagen/trot.yaml), as the residual trot model kirin-trot.h5 is. docs/pinn.md
 # "The physics loss where the paper says it matters", docs/tuning.md "The paper's recipe on the
 # project's data".
-# Run: build/pinnpc datagen --config configs/datagen/default.yaml --out data/default.h5
-#      build/pinnpc train --config configs/pinn/paper-onpolicy.yaml --data data/default.h5 --out models/pinn/kirin-paper-onpolicy.h5
+# Run: build/pinnpc datagen --config configs/datagen/trot.yaml --out data/trot.h5
+#      build/pinnpc train --config configs/pinn/paper-onpolicy.yaml --data data/trot.h5 --out models/pinn/kirin-paper-onpolicy.h5
 network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: direct, inputs: {contact: false}}
 selection: {criterion: val_total, every: 5, rollout_steps: 10, rollout_starts: 500, force_points: 500}
 loss: {physics_weight: 1.0, collocation_fraction: 0.25, t_max: 0.03, collocation_jitter_forces: 0.1}

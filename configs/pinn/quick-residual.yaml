@@ -1,5 +1,5 @@
 # The quick training of `pinnpc reproduce --quick --retrain` (configs/reproduce/quick.yaml): the
-# shipped default's form (configs/pinn/default.yaml: one RK4 step of the composite rigid body of
+# trot-only model's form (configs/pinn/trot.yaml: one RK4 step of the composite rigid body of
 # robot and identified payload plus the network's term, no contact inputs, data loss alone) on
 # the small dataset of configs/datagen/quick.yaml, with the short schedule of quick.yaml. The
 # paper's direct network (quick.yaml) trained this briefly does not carry the NMPC through the

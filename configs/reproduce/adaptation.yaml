@@ -1,19 +1,21 @@
 # Online adaptation (docs/pinn.md "Online adaptation"): the gait campaign's cases (trot, pace,
 # bound and walk with 25-100 kg at the paper's 0.2 m/s) with the NMPC's model adapted while walking
-# (`adaptation: rls`) beside the same controllers without it: opi-srb and opi-pinnpc (the
-# trot-trained default PINN) each with and without, the multi-gait model (offline) as the target,
-# and OPI + cMPC. `pinnpc reproduce --config configs/reproduce/adaptation.yaml --out DIR`.
+# (`adaptation: rls`) beside the same controllers without it: opi-srb and opi-pinnpc with the
+# trot-only PINN (models/pinn/kirin-trot.h5, the default until session 26) each with and without,
+# the default multi-gait PINN (offline) as the target, and OPI + cMPC.
+# `pinnpc reproduce --config configs/reproduce/adaptation.yaml [--seeds 5] --out DIR`.
 title: "Online adaptation of the NMPC's model in every gait"
-method: opi-pinnpc-rls    # the adaptive variant of the default (trot-trained) PINN
-baseline: opi-pinnpc      # the same controller offline
-compare: [opi-pinnpc-rls, opi-pinnpc]
+method: opi-pinnpc-trot-rls   # the adaptive variant of the trot-only PINN
+baseline: opi-pinnpc-trot     # the same controller offline
+compare: [opi-pinnpc-trot-rls, opi-pinnpc-trot]
 controllers:
   opi-cmpc: {name: cmpc, mass_model: identified}
   opi-srb: {name: opi-pinnpc, predictor: srb-rk4}
   opi-srb-rls: {name: opi-pinnpc, predictor: srb-rk4, adaptation: rls}
-  opi-pinnpc: {name: opi-pinnpc, predictor: pinn}
-  opi-pinnpc-rls: {name: opi-pinnpc, predictor: pinn, adaptation: rls}
-  opi-pinnpc-mg: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-multigait.h5}   # the multi-gait model (one training seed)
+  opi-pinnpc-trot: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-trot.h5}
+  opi-pinnpc-trot-rls: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-trot.h5, adaptation: rls}
+  opi-pinnpc: {name: opi-pinnpc, predictor: pinn}   # the default, multi-gait model: the target
+seeded_models: [opi-pinnpc-trot, opi-pinnpc-trot-rls]   # seed K runs kirin-trot-seedK.h5
 scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
   robot: models/kirin/kirin.xml
   duration: 13.5          # s: OPI (<= 3 s) + 0.5 s stand + >= 10 s of trot

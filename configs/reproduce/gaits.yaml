@@ -1,7 +1,8 @@
 # Every gait (docs/gaits.md): the paper set's four centred payloads (25-100 kg, the paper's 0.2 m/s
 # along yaw 2.95 rad) in trot, pace, bound and walk, each at its gait's default period and duty
-# (docs/locomotion.md "Gaits"); the trot-trained default PINN (its five seeds) and the multi-gait
-# model (one seed: its runs vary in noise only) beside the other controllers.
+# (docs/locomotion.md "Gaits"); the default PINN (multi-gait since session 26, its five seeds) and
+# the trot-only model it replaced (models/pinn/kirin-trot.h5, its five seeds) beside the other
+# controllers.
 # `pinnpc reproduce --config configs/reproduce/gaits.yaml --seeds 5 --out DIR` (docs/reproduce.md).
 title: "OPI-PINNPC in every gait: trot, pace, bound, walk with 25-100 kg"
 method: opi-pinnpc        # the method: OPI + NMPC + PID with the default PINN (the residual form; docs/pinn.md)
@@ -15,7 +16,8 @@ controllers:              # label: a scenario `controller:` value (docs/scenario
   opi-srb: {name: opi-pinnpc, predictor: srb-rk4}
   opi-pinnpc: {name: opi-pinnpc, predictor: pinn}
   l1-mpc: l1-mpc           # the L1-adaptive MPC baseline (docs/l1-mpc.md), no identification
-  opi-pinnpc-mg: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-multigait.h5}   # the multi-gait model (one training seed)
+  opi-pinnpc-trot: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-trot.h5}   # the trot-only model, the default until session 26
+seeded_models: [opi-pinnpc-trot]   # seed K runs kirin-trot-seedK.h5
 scenario:                 # the keys every run shares (docs/scenarios.md; not controller, payload)
   robot: models/kirin/kirin.xml
   duration: 13.5          # s: OPI (<= 3 s) + 0.5 s stand + >= 10 s of trot
@@ -49,4 +51,4 @@ headline: bound_m50
 convergence: {position_m: 0.005, orientation_rad: 0.01, window_s: 0.4}
 figures: [pos_error, ori_error, error_norm, rmse_vs_payload]
 log_rate_hz: 50
-retrain: {datagen: configs/datagen/default.yaml, train: configs/pinn/default.yaml}   # the default recipe (the multi-gait row names its model)
+retrain: {datagen: configs/datagen/default.yaml, train: configs/pinn/default.yaml}   # the default recipe (the trot row names its model)

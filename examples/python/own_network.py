@@ -27,7 +27,7 @@ ap.add_argument("--duration", type=float, default=9.0, help="s of the opi-pinnpc
 args = ap.parse_args()
 out = pathlib.Path(args.out or tempfile.mkdtemp(prefix="own-network-"))
 out.mkdir(parents=True, exist_ok=True)
-BASE = "models/pinn/kirin-default.h5"      # the shipped model: its SRB physics, payload model, ranges
+BASE = "models/pinn/kirin-trot.h5"         # a shipped model of this layout (forces in, no stance flags): its SRB physics, payload model, ranges
 
 # %% 1. Data: 12 short trots under random payloads (configs/datagen/quick.yaml, 3 s here)
 data = out / "quick.h5"

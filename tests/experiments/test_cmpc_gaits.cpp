@@ -185,21 +185,23 @@ TEST(CmpcGaits, WalkWithThirtyKilograms) {
   EXPECT_EQ(changes, 20);  // 4 s of a 0.8 s walk: five cycles of four swings
 }
 
-// The trot-trained default recipe on the other gaits, every one of its five training seeds
-// (models/pinn/kirin-default.h5 and its -seedK siblings; docs/reproduce.md "Seeds"): how well a
-// network trained on trots carries to pace and bound depends on its seed. Measured (3 s of gait,
-// pos m / ori rad), seeds 1-5: pace 0.0055 / 0.0122, 0.0052 / 0.0103, 0.0052 / 0.0104,
-// 0.0054 / 0.0086, 0.0055 / 0.0082; bound 0.0048 / 0.0082, 0.0051 / 0.0087, 0.0046 / 0.0087,
-// 0.0049 / 0.0098, 0.0048 / 0.0069; walk 0.0016 / 0.0032, 0.0015 / 0.0027, 0.0016 / 0.0038,
-// 0.0014 / 0.0027, 0.0016 / 0.0024. Bounds: 1.3x the worst seed.
+// The default recipe (multi-gait data, the planned stance flags among the inputs; docs/gaits.md
+// "One model for every gait") on the gaits other than the trot, every one of its five training
+// seeds (models/pinn/kirin-default.h5 and its -seedK siblings; docs/reproduce.md "Seeds").
+// Measured (3 s of gait, pos m / ori rad), seeds 1-5: pace 0.0046 / 0.0018, 0.0046 / 0.0019,
+// 0.0046 / 0.0018, 0.0046 / 0.0018, 0.0047 / 0.0018; bound 0.0037 / 0.0021, 0.0037 / 0.0024,
+// 0.0037 / 0.0020, 0.0037 / 0.0022, 0.0037 / 0.0024; walk 0.0006 / 0.0009, 0.0009 / 0.0010,
+// 0.0007 / 0.0010, 0.0008 / 0.0009, 0.0007 / 0.0009. Bounds: 1.3x the worst seed. (The trot-only
+// recipe's seeds, the default until session 26: pace up to 0.0055 / 0.0122, bound 0.0051 /
+// 0.0098, walk 0.0016 / 0.0038.)
 TEST(GaitsOtherControllers, OpiPinnpcRunsEveryGaitWithEverySeedOfTheDefaultRecipe) {
   for (const char* model : {"models/pinn/kirin-default.h5", "models/pinn/kirin-default-seed2.h5",
                             "models/pinn/kirin-default-seed3.h5", "models/pinn/kirin-default-seed4.h5",
                             "models/pinn/kirin-default-seed5.h5"}) {
     const std::string m = model;
-    expect_tracks(run_gait("pace", 3.0, "opi-pinnpc", m).metrics, 0.0072, 0.0159, ("pace " + m).c_str(), 3000);
-    expect_tracks(run_gait("bound", 3.0, "opi-pinnpc", m).metrics, 0.0066, 0.0127, ("bound " + m).c_str(), 3000);
-    expect_tracks(run_gait("walk", 3.0, "opi-pinnpc", m).metrics, 0.0021, 0.0049, ("walk " + m).c_str(), 3000);
+    expect_tracks(run_gait("pace", 3.0, "opi-pinnpc", m).metrics, 0.0061, 0.0025, ("pace " + m).c_str(), 3000);
+    expect_tracks(run_gait("bound", 3.0, "opi-pinnpc", m).metrics, 0.0048, 0.0031, ("bound " + m).c_str(), 3000);
+    expect_tracks(run_gait("walk", 3.0, "opi-pinnpc", m).metrics, 0.0012, 0.0013, ("walk " + m).c_str(), 3000);
   }
 }
 
@@ -216,21 +218,22 @@ TEST(GaitsOtherControllers, AcqlRunsEveryGait) {
   expect_tracks(run_gait("walk", 3.0, "acql").metrics, 0.0122, 0.00075, "acql walk", 3000);
 }
 
-// The multi-gait model (docs/gaits.md "One model for every gait": trained on trots, paces, bounds
-// and walks, the planned stance flags as inputs) against the trot-trained default in the same
-// runs (kf, 3 s of gait): measured pace 0.0047 m / 0.0017 rad (default 0.0055 / 0.0122), bound
-// 0.0038 / 0.0034 (0.0048 / 0.0082), walk 0.0009 / 0.0008 (0.0016 / 0.0032). Asserted: no fall,
-// bounds ≈ 1.5× the measured values, and the orientation at most half the default's in each gait.
+// The default, multi-gait model (docs/gaits.md "One model for every gait": trained on trots, paces,
+// bounds and walks, the planned stance flags as inputs) against the trot-trained model
+// (models/pinn/kirin-trot.h5, the default until session 26) in the same runs (kf, 3 s of gait):
+// measured pace 0.0046 m / 0.0018 rad (trot model 0.0055 / 0.0123), bound 0.0037 / 0.0021
+// (0.0047 / 0.0073), walk 0.0006 / 0.0009 (0.0017 / 0.0032). Asserted: no fall, bounds ≈ 1.5× the
+// measured values, and the orientation at most half the trot model's in each gait.
 TEST(GaitsOtherControllers, TheMultiGaitModelTracksEveryGaitBetterThanTheTrotModel) {
   struct Bound {
     const char* gait;
     double pos_m, ori_rad;
   };
-  for (const Bound b : {Bound{"pace", 0.007, 0.0026}, Bound{"bound", 0.0056, 0.0053}, Bound{"walk", 0.0014, 0.0012}}) {
+  for (const Bound b : {Bound{"pace", 0.0069, 0.0027}, Bound{"bound", 0.0056, 0.0032}, Bound{"walk", 0.0009, 0.00135}}) {
     const std::string gait = b.gait;
-    const nlohmann::json mg = run_gait(gait, 3.0, "opi-pinnpc", "models/pinn/kirin-multigait.h5").metrics;
-    const nlohmann::json def = run_gait(gait, 3.0, "opi-pinnpc").metrics;
-    std::printf("%s: multigait %.4f m / %.4f rad, default %.4f / %.4f\n", gait.c_str(), mg["rmse_position_m"].get<double>(),
+    const nlohmann::json mg = run_gait(gait, 3.0, "opi-pinnpc").metrics;
+    const nlohmann::json def = run_gait(gait, 3.0, "opi-pinnpc", "models/pinn/kirin-trot.h5").metrics;
+    std::printf("%s: multigait default %.4f m / %.4f rad, trot model %.4f / %.4f\n", gait.c_str(), mg["rmse_position_m"].get<double>(),
                 mg["rmse_orientation_rad"].get<double>(), def["rmse_position_m"].get<double>(),
                 def["rmse_orientation_rad"].get<double>());
     EXPECT_FALSE(mg["fell"].get<bool>()) << gait;

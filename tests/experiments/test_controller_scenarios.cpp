@@ -179,7 +179,8 @@ TEST(OpiPinnpcController, ScenarioRunWithTheSrbRk4Predictor) {
 
 // The composite's PID on the NMPC's plan (`pid_target: plan`, docs/opi-pinnpc.md): Kirin, 50 kg
 // 0.05 m ahead, the default PINN, kf without sensor noise, a 150 N lateral push 2.5 s into the trot.
-// Measured here: at the round-7 defaults (the plan, session 23) 4.15 mm / 0.84 mrad; at the round-6
+// Measured here: at the round-7 defaults (the plan) with the multi-gait default PINN of session 26
+// 4.23 mm / 1.00 mrad, with the trot-only one before it 4.15 / 0.82 (session 23: 4.15 / 0.84); at the round-6
 // gains (session 21) 4.26 / 0.91, with the reference target there 4.08 / 0.69. The test asserts no fall and about twice the measured errors: a target off the plan (another step,
 // another time) destabilizes the trot or doubles them.
 TEST(OpiPinnpcController, PidOnThePlanTrotsThroughAPush) {
@@ -200,7 +201,7 @@ TEST(OpiPinnpcController, PidOnThePlanTrotsThroughAPush) {
 }
 
 // The online adaptation in the closed loop (docs/pinn.md "Online adaptation"): the trot-trained
-// default PINN in a bound it was not trained on (Kirin, 50 kg, kf, sensor noise, 6 s of bound
+// PINN (models/pinn/kirin-trot.h5, the default until session 26) in a bound it was not trained on (Kirin, 50 kg, kf, sensor noise, 6 s of bound
 // after the OPI phase and the stand), with and without `adaptation: rls`, at the round-3 gains
 // the adaptation was measured at (at the round-4 defaults the offline model's bound is 3.54 mrad
 // and rls does not improve it: 3.65). Measured here (main, 13.5 s runs): orientation 7.83 → 3.84
@@ -211,7 +212,7 @@ TEST(OpiPinnpcController, OnlineAdaptationImprovesTheTrotModelInABound) {
   const auto run = [](const std::string& adaptation) {
     experiments::Scenario sc = experiments::parse_scenario(ConfigNode::from_string(
         "robot: models/kirin/kirin.xml\n"
-        "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-default.h5, adaptation: " +
+        "controller: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-trot.h5, adaptation: " +
             adaptation +
             // the round-3 gains (docs/tuning.md "Round 7": its defaults times these powers of two),
             // the PID on the reference as in round 3

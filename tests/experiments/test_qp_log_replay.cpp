@@ -175,6 +175,10 @@ TEST(ClosedLoopQpLog, CmpcSeventyFiveKilogramsWithAPush) {
 TEST(ClosedLoopQpLog, OpiPinnpcFiftyKilograms) {
   Scenario sc = load_scenario("configs/scenarios/opi-pinnpc-50kg.yaml");
   sc.duration = 5.0;
+  // The trot-only PINN, the default these bounds were measured with (the QPs are the solvers'
+  // subject here, the loop only their source; with the multi-gait default of session 26 the
+  // condensed first-step force error's median is 0.84 N against the sparse solver's 0.38 N).
+  sc.controller.model = "models/pinn/kirin-trot.h5";
   sc.controller.qp_backend = mpc::QpBackend::sparse;
   // The round-6 composite, the loop these bounds were measured on: the PID on the reference and the
   // round-7 defaults times the inverse of round 7's multipliers (docs/tuning.md "Round 7"). At the

@@ -1,4 +1,4 @@
-# A hand-written datagen recipe for the revolute robot (docs/robots.md; `pinnpc adopt` writes its own, scaled to the found trotting bound): configs/datagen/default.yaml's
+# A hand-written datagen recipe for the revolute robot (docs/robots.md; `pinnpc adopt` writes its own, scaled to the found trotting bound): configs/datagen/trot.yaml's
 # recipe (on-policy excited trots: OPI, then cmpc with ω̂ and its tuned defaults, here fitted
 # to the robot by control/robot_scale.hpp) on models/revolute/revolute.xml, with every
 # dimensional value scaled as the controllers' are: payloads to 1.5x the robot's mass

@@ -1,6 +1,6 @@
 # Ablation row: the default model with the planned stance flags as inputs (docs/pinn.md, the
 # ablation at the current defaults; models/pinn/kirin-default-contact.h5, the default before the
-# tuning cases ranked the two): configs/pinn/default.yaml with inputs.contact true — the residual form, λ = 0, the
+# tuning cases ranked the two): configs/pinn/trot.yaml with inputs.contact true — the residual form, λ = 0, the
 # short schedule, the same data (on-policy excited).
 # Run: build/pinnpc train --config configs/pinn/ablation/default-contact.yaml --data data/onpolicy.h5 --out M.h5
 network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: residual, inputs: {contact: true}}

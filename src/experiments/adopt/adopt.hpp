@@ -12,7 +12,7 @@
 //   4 data       DIR/data/              robot-scaled datagen config, dataset.h5, labels.json (the
 //                                       identified payloads against the truth; a biased dataset is
 //                                       refused with its figures)
-//   5 train      DIR/data/model.h5      the PINN (configs/pinn/default.yaml's recipe, the robot's
+//   5 train      DIR/data/model.h5      the PINN (configs/pinn/trot.yaml's recipe, the robot's
 //                                       payload box) → <stem>.pinn.h5 beside the MJCF, map `pinn`
 //   6 tune       DIR/tune.json          every controller, the same budget, on the robot-scaled
 //                                       tuning cases (docs/tuning.md's protocol) → map `tuned_gains`

@@ -58,14 +58,14 @@ void run_child(const std::string& what, const std::vector<std::string>& cmd, con
                              last_line(log) + " (log: " + log.string() + ")");
 }
 
-// The data recipe of configs/datagen/default.yaml on this robot, every dimensional value scaled
+// The data recipe of configs/datagen/trot.yaml on this robot, every dimensional value scaled
 // as the controllers' are (docs/robots.md): payloads [0.1, 0.8] × the trotting bound, offsets
 // × h / 0.38, heights ± 0.02 × h / 0.38 around standing, pushes and the dither × m / 50.
 std::string datagen_yaml(const Context& ctx, double trot_max) {
   const double h = ctx.robot.stand_height, km = ctx.robot.mass_total / 50.0, kl = h / 0.38;
   const double lo = std::max(0.0, 0.1 * trot_max), hi = std::max(lo + 1e-3, 0.8 * trot_max);
   std::ostringstream y;
-  y << "# written by pinnpc adopt (docs/adopt.md): configs/datagen/default.yaml's recipe scaled to the robot\n"
+  y << "# written by pinnpc adopt (docs/adopt.md): configs/datagen/trot.yaml's recipe scaled to the robot\n"
     << "robot: '" << ctx.mjcf << "'\n"
     << "seed: 1\n"
     << "instances: " << (ctx.options.quick ? 24 : 100) << "\n"
@@ -92,8 +92,8 @@ std::string datagen_yaml(const Context& ctx, double trot_max) {
   return y.str();
 }
 
-// configs/pinn/default.yaml's recipe with the robot's payload box (quick: 60 epochs).
-// The PINN candidates: configs/pinn/default.yaml's recipe (the network sees the feet's forces
+// configs/pinn/trot.yaml's recipe with the robot's payload box (quick: 60 epochs).
+// The PINN candidates: configs/pinn/trot.yaml's recipe (the network sees the feet's forces
 // beside the state) and the same without force inputs (its force response is the rigid body's
 // by construction, docs/pinn.md "No force inputs"). Which one a robot gets is decided in closed
 // loop on the tuning cases (stage_train).
@@ -106,7 +106,7 @@ constexpr Candidate kCandidates[] = {{"model", true}, {"model-noforce", false}};
 std::string train_yaml(const Context& ctx, const Candidate& cand) {
   const Vec3 b = ctx.robot.payload_box;
   std::ostringstream y;
-  y << "# written by pinnpc adopt (docs/adopt.md): configs/pinn/default.yaml's recipe with the robot's payload box"
+  y << "# written by pinnpc adopt (docs/adopt.md): configs/pinn/trot.yaml's recipe with the robot's payload box"
     << (cand.force_inputs ? "" : ", without force inputs") << "\n"
     << "network: {hidden_layers: 4, hidden_width: 96, activation: relu, form: residual, inputs: {contact: false"
     << (cand.force_inputs ? "" : ", forces: false") << "}}\n"
