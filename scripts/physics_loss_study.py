@@ -20,7 +20,7 @@ each model at the shipped gains on the standard and hard case sets, by the C++ c
 headline table), opi-srb and the shipped default beside them. Finished models, evaluations and
 runs are kept (rerun = resume).
 
-    /usr/bin/python3 scripts/physics_loss_study.py --data data/default.h5 --out OUT
+    /usr/bin/python3 scripts/physics_loss_study.py --data data/trot.h5 --out OUT
         [--pinnpc build/pinnpc] [--jobs 2] [--seeds 1] [--first-seed 1] [--recipes ours,paper]
         [--conditions n5,n10,n25,all,to75] [--lambdas 0,0.1,1] [--no-closed-loop]
 
@@ -113,7 +113,7 @@ def campaign_text(set_name, models, default_model):
 
 def closed_loop(a, names):
     models = [(n, os.path.abspath(os.path.join(a.out, "models", n + ".h5"))) for n in names]
-    default_model = os.path.abspath("models/pinn/kirin-default.h5")
+    default_model = os.path.abspath("models/pinn/kirin-trot.h5")  # the trot model: the recipes' own data
     for set_name in ("standard", "hard"):
         path = os.path.join(a.out, f"campaign-{set_name}.yaml")
         text = campaign_text(set_name, models, default_model)

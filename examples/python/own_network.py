@@ -2,9 +2,9 @@
 """Your own network in opi-pinnpc, without C++ (docs/python.md "Tutorial 3").
 
 Notebook-style: each block is a cell. It generates a small dataset with the CLI, trains an MLP in
-PyTorch on the residual of the shipped model's rigid-body step, exports it into a model file
+PyTorch on the residual of the shipped trot model's rigid-body step, exports it into a model file
 (the layout checked), checks that the C++ kernel predicts what PyTorch predicts, and trots
-under opi-pinnpc with it, beside the shipped PINN and the rigid-body NMPC.
+under opi-pinnpc with it, beside that shipped PINN (models/pinn/kirin-trot.h5) and the rigid-body NMPC.
 
 Run from the checkout's root after `make build`:
     PYTHONPATH=build/python /usr/bin/python3 examples/python/own_network.py [--out DIR] [--epochs N]
@@ -99,7 +99,7 @@ scenario = {"robot": "models/kirin/kirin.xml", "duration": args.duration, "seed"
             "identification": {"enabled": True, "max_time": 3.0},
             "reference": {"speed": 0.2, "height": 0.38, "pitch": -0.05, "yaw": 2.95}}
 for label, controller in [("your network", {"name": "opi-pinnpc", "predictor": "pinn", "model": str(out / "mine.h5")}),
-                          ("shipped PINN", {"name": "opi-pinnpc", "predictor": "pinn", "model": BASE}),
+                          ("trot PINN   ", {"name": "opi-pinnpc", "predictor": "pinn", "model": BASE}),
                           ("rigid body", {"name": "opi-pinnpc", "predictor": "srb-rk4"})]:
     r = pinnpc.run(dict(scenario, controller=controller))
     print(f"opi-pinnpc, {label:12s}: fell {r.fell}, position RMSE {r.metrics['rmse_position_m'] * 1e3:.2f} mm, "

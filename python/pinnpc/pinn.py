@@ -3,10 +3,10 @@ a network trained in PyTorch into the model file the controllers load (docs/pyth
 the layout in docs/model.md and src/pinn/layout.hpp).
 
     model = pinnpc.pinn.load("models/pinn/kirin-default.h5")
-    x = model.predict(x0, u, r_c, T, w)                # (n, 12) from (n, 12), (n, 12), (n, 12), (n,), (n, 4)
-    x, A, B = model.predict_jacobians(x0, u, r_c, T, w)   # A = ∂x/∂x₀, B = ∂x/∂u, (n, 12, 12)
-    phi = pinnpc.pinn.features(x0, u, r_c, T, w)       # (n, 37) the network's raw inputs
-    pinnpc.pinn.export_torch(net, "my.h5", normalization, t_max=0.03, base="models/pinn/kirin-default.h5")
+    x = model.predict(x0, u, r_c, T, w, stance=s)      # (n, 12) from (n, 12), (n, 12), (n, 12), (n,), (n, 4); s (n, 4) planned stance
+    x, A, B = model.predict_jacobians(x0, u, r_c, T, w, stance=s)   # A = ∂x/∂x₀, B = ∂x/∂u, (n, 12, 12)
+    phi = pinnpc.pinn.features(x0, u, r_c, T, w)       # (n, 37) the raw inputs of a model without contact inputs
+    pinnpc.pinn.export_torch(net, "my.h5", normalization, t_max=0.03, base="models/pinn/kirin-trot.h5")  # a 37-input net
 
 Units: x₀ = [p_W m, Θ rad (ZYX), v_W m/s, ω_W rad/s]; u: foot forces, world, N (LF, RF, LH, RH);
 r_c: feet minus the base origin, world, m; T: s; w = ω̂ = [m̂_p kg, p̂ (3) rad/s² world].
@@ -142,7 +142,8 @@ def export_torch(net, path, normalization, t_max, base=None, form=None, contact_
     normalization: dict of input_mean, input_std, output_mean, output_std (and optionally
     data_scale, default output_std). t_max (s): the largest T trained on. base: a model file
     whose other entries (the SRB physics of a residual model, the payload ranges, the options)
-    the new file keeps — e.g. the shipped models/pinn/kirin-default.h5; None: the defaults of
+    the new file keeps — e.g. the shipped models/pinn/kirin-trot.h5 (forces in, no contact inputs: a
+    37-input network; kirin-default.h5 has contact inputs and no force inputs); None: the defaults of
     pinn::ModelFile (form direct, no contact inputs). form, contact_inputs: override base's.
     Further keywords: model file entries (pinnpc.pinn.read_model_file's keys). The file is
     validated by the C++ reader's checks (the layout: dimensions, finiteness, positive scales)

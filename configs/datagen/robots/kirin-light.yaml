@@ -1,5 +1,5 @@
 # A hand-written datagen recipe for the light-leg Kirin (docs/robots.md; `pinnpc adopt` writes its own): configs/datagen/trot.yaml (the
-# shipped Kirin model's recipe) on models/kirin-light/kirin-light.xml — the same robot mass,
+# trot-only Kirin model's recipe, which adopt scales) on models/kirin-light/kirin-light.xml — the same robot mass,
 # payloads, excitation and on-policy controller (OPI, then cmpc with ω̂ and its tuned defaults
 # fitted to the robot: control/robot_scale.hpp; on this robot every factor but the leg mass is 1).
 # Run: build/pinnpc datagen --config configs/datagen/robots/kirin-light.yaml --out data/kirin-light.h5

@@ -1,4 +1,4 @@
-# Ablation row: the default model with the planned stance flags as inputs (docs/pinn.md, the
+# Ablation row: the trot-only model (the default until session 26) with the planned stance flags as inputs (docs/pinn.md, the
 # ablation at the current defaults; models/pinn/kirin-default-contact.h5, the default before the
 # tuning cases ranked the two): configs/pinn/trot.yaml with inputs.contact true — the residual form, λ = 0, the
 # short schedule, the same data (on-policy excited).
