@@ -448,9 +448,10 @@ def ablation_blocks(r):
         if not line.startswith("|"):
             break
         table.append([cell.strip() for cell in line.strip().strip("|").split("|")])
-    note = ("Copied from docs/pinn.md (\"Model options: the ablation\", at the current tuned defaults; closed loop on "
-            "the 16 standard cases, open loop on the paper dataset's test instances). It was measured with the "
-            "shipped models, not by this campaign.")
+    note = ("Copied from docs/pinn.md (\"Model options: the ablation\": closed loop on the 16 standard cases, open "
+            "loop on the paper dataset's test instances, at the tuned defaults and with the models of the session it "
+            "names — its default row is the trot-only model, models/pinn/kirin-trot.h5). It was not measured by this "
+            "campaign.")
     if r.c["model"]["retrained"]:
         t = r.claims["rmse_table"][r.method]
         note += (f" **This campaign retrained the model (--retrain): the stored table does not describe it.** The "
