@@ -1,8 +1,8 @@
 # Every gait (docs/gaits.md): the paper set's four centred payloads (25-100 kg, the paper's 0.2 m/s
 # along yaw 2.95 rad) in trot, pace, bound and walk, each at its gait's default period and duty
 # (docs/locomotion.md "Gaits"); the default PINN (multi-gait since session 26, its five seeds) and
-# the trot-only model it replaced (models/pinn/kirin-trot.h5, its five seeds) beside the other
-# controllers.
+# the trot-only model it replaced (models/pinn/kirin-trot.h5, its five seeds) and the default with
+# the online adaptation beside the other controllers.
 # `pinnpc reproduce --config configs/reproduce/gaits.yaml --seeds 5 --out DIR` (docs/reproduce.md).
 title: "OPI-PINNPC in every gait: trot, pace, bound, walk with 25-100 kg"
 method: opi-pinnpc        # the method: OPI + NMPC + PID with the default PINN (the residual form; docs/pinn.md)
@@ -15,6 +15,7 @@ controllers:              # label: a scenario `controller:` value (docs/scenario
   cmpc-true: {name: cmpc, mass_model: true}
   opi-srb: {name: opi-pinnpc, predictor: srb-rk4}
   opi-pinnpc: {name: opi-pinnpc, predictor: pinn}
+  opi-pinnpc-rls: {name: opi-pinnpc, predictor: pinn, adaptation: rls}   # the default with the online adaptation (docs/pinn.md)
   l1-mpc: l1-mpc           # the L1-adaptive MPC baseline (docs/l1-mpc.md), no identification
   opi-pinnpc-trot: {name: opi-pinnpc, predictor: pinn, model: models/pinn/kirin-trot.h5}   # the trot-only model, the default until session 26
 seeded_models: [opi-pinnpc-trot]   # seed K runs kirin-trot-seedK.h5
