@@ -44,10 +44,11 @@ enum class MassModel { Nominal, Identified, True };
 // The settings a controller starts from:
 //   tuned      each controller's tuned defaults (control/tuned_defaults.hpp, docs/tuning.md):
 //              every comparison, `pinnpc sim`
-//   recording  the settings the shipped dataset was recorded with (datagen; docs/data.md):
-//              each controller's untuned in-class settings, and cmpc's footholds not shifted
-//              under the payload — so that retuning a comparison does not change the training
-//              data of the shipped PINN
+//   recording  the settings the paper-style datasets are recorded with (datagen `defaults:
+//              recording`: configs/datagen/paper.yaml, excited.yaml; docs/data.md): each
+//              controller's untuned in-class settings, and cmpc's footholds not shifted under the
+//              payload — so that retuning a comparison does not change those datasets (the
+//              shipped PINN's on-policy data records with `tuned`)
 enum class ControllerDefaults { tuned, recording };
 
 // The controllers, in the registry's order (that of every listing and error message).
