@@ -25,15 +25,22 @@ double bowl(const GainPoint& p) {
   return a * a + b * b;
 }
 
+// Every point the search proposes, in order, each reported with its cost under `cost`.
+template <class Cost>
+std::vector<GainPoint> run_search(CoordinateSearch& s, Cost cost) {
+  std::vector<GainPoint> seen;
+  while (const auto p = s.next()) {
+    seen.push_back(*p);
+    s.report(cost(*p));
+  }
+  return seen;
+}
+
 }  // namespace
 
 TEST(AdoptTune, CoordinateSearchFollowsTheProtocol) {
   CoordinateSearch s({"a", "b"}, 8);
-  std::vector<GainPoint> seen;
-  while (const auto p = s.next()) {
-    seen.push_back(*p);
-    s.report(bowl(*p));
-  }
+  const std::vector<GainPoint> seen = run_search(s, bowl);
   ASSERT_EQ(seen.size(), 8u);
   // defaults; a ×2 (better, next parameter); b ×2 (worse); b ÷2 (better); pass ends with moves:
   // a ×2 from (2, 0.5) = 4 (better); b ×2 → 1 (worse); b ÷2 → 0.25 (worse); pass with a move, f stays 2;
@@ -58,11 +65,7 @@ TEST(AdoptTune, CoordinateSearchFollowsTheProtocol) {
 TEST(AdoptTune, CoordinateSearchStaysWithinTheScenariosGainRange) {
   const auto falling = [](const GainPoint& p) { return 1.0 / p.at("a") + std::abs(std::log(p.at("b"))); };
   CoordinateSearch s({"a", "b"}, 12, {{{"a", 279.0}}});
-  std::vector<GainPoint> seen;
-  while (const auto p = s.next()) {
-    seen.push_back(*p);
-    s.report(falling(*p));
-  }
+  const std::vector<GainPoint> seen = run_search(s, falling);
   ASSERT_EQ(seen.size(), 12u);
   double a_max = 0.0;
   for (const GainPoint& p : seen) {
@@ -82,11 +85,7 @@ TEST(AdoptTune, CoordinateSearchStaysWithinTheScenariosGainRange) {
 // given, costs nothing; names outside the search are dropped.
 TEST(AdoptTune, CoordinateSearchWalksFromTheBetterStart) {
   CoordinateSearch s({"a", "b"}, 7, {{{"a", 4.0}, {"b", 0.5}, {"c", 3.0}}, {{"a", 1.0}}, {{"a", 4.0}, {"b", 0.5}}});
-  std::vector<GainPoint> seen;
-  while (const auto p = s.next()) {
-    seen.push_back(*p);
-    s.report(bowl(*p));
-  }
+  const std::vector<GainPoint> seen = run_search(s, bowl);
   ASSERT_EQ(seen.size(), 7u);
   // defaults; the start (4, 0.5), the optimum; a ×2, a ÷2, b ×2, b ÷2 from it (all worse); the
   // pass without a move halves the step: a ×√2.
@@ -101,11 +100,7 @@ TEST(AdoptTune, CoordinateSearchWalksFromTheBetterStart) {
   EXPECT_DOUBLE_EQ(s.default_cost(), 5.0);
   // a worse start is evaluated and left: the search walks from the defaults as without it
   CoordinateSearch w({"a", "b"}, 3, {{{"a", 0.25}}});
-  std::vector<GainPoint> w_seen;
-  while (const auto p = w.next()) {
-    w_seen.push_back(*p);
-    w.report(bowl(*p));
-  }
+  const std::vector<GainPoint> w_seen = run_search(w, bowl);
   ASSERT_EQ(w_seen.size(), 3u);
   EXPECT_DOUBLE_EQ(w_seen[1].at("a"), 0.25);
   EXPECT_DOUBLE_EQ(w_seen[2].at("a"), 2.0);
